@@ -1,0 +1,6 @@
+add_executable(mpc-sim mpc_sim.cpp)
+target_link_libraries(mpc-sim PRIVATE mpc_core mpc_warnings)
+if(MPC_BUILD_GUI)
+  add_executable(mpc-planner mpc_planner.cpp)
+  target_link_libraries(mpc-planner PRIVATE mpc_ui mpc_warnings)
+endif()

@@ -1,0 +1,17 @@
+# The physics and control core: Eigen, NLopt and Qt6::Core (JSON, atomic files) only.
+add_library(mpc_core STATIC
+  so3.cpp
+  vehicle.cpp
+  reference.cpp
+  obstacle.cpp
+  controller_params.cpp
+  scenario.cpp
+  scenario_io.cpp
+  run_csv.cpp
+  position_mpc.cpp
+  attitude_mpc.cpp
+  simulation.cpp
+  run_summary.cpp
+)
+target_include_directories(mpc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(mpc_core PUBLIC Eigen3::Eigen Qt6::Core PRIVATE NLopt::nlopt mpc_warnings)

@@ -1,0 +1,42 @@
+#pragma once
+// Tuning of the two contractive MPCs. Defaults are the paper's Table 1 plus the choices of
+// shared/design/mpc-notes.md (sample time, input bounds, epsilon) and a measured safety margin.
+#include <Eigen/Core>
+
+#include "so3.hpp"
+
+namespace mpc {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+enum class AvoidanceMode { None, Penalty, Constraints };
+const char* toString(AvoidanceMode mode);
+// Returns false when `text` names no mode.
+bool avoidanceModeFromString(const char* text, AvoidanceMode* mode);
+
+struct PositionMpcParams {
+  double k1 = 3.2;
+  double horizon = 3.0;  // Pp * Ts, seconds
+  Vec6 Q = (Vec6() << 2, 2, 2, 5, 5, 5).finished();  // diagonal of Q1 over [eps1; delta1]
+  Vec3 S = Vec3(1, 1, 1);                              // diagonal of S1
+  double alpha = 0.5;                                  // contraction factor alpha1
+  Vec3 uMin = Vec3(-6, -6, -6);
+  Vec3 uMax = Vec3(6, 6, 6);
+  double epsilon = 0.01;       // penalty singularity guard of eq. (22)
+  double safetyMargin = 0.03;  // m added to every obstacle radius in constraint mode
+};
+
+struct AttitudeMpcParams {
+  double lambda = 1.0;
+  double horizon = 1.0;  // Pr * Ts, seconds
+  Vec3 Q = Vec3(1, 1, 1);  // diagonal of Q2
+  Vec3 S = Vec3(1, 1, 1);  // diagonal of S2
+  double alpha = 0.1;      // contraction factor alpha2
+  Vec3 gammaMin = Vec3(-2, -2, -2);
+  Vec3 gammaMax = Vec3(2, 2, 2);
+};
+
+// Horizon length in samples (at least 1).
+int horizonSteps(double horizon, double sampleTime);
+
+}  // namespace mpc

@@ -1,0 +1,29 @@
+#pragma once
+// The figures an operator reads after a run: collisions, tracking, contraction, solver health, speed.
+#include <string>
+#include <vector>
+
+#include "sample_record.hpp"
+#include "scenario.hpp"
+
+namespace mpc {
+
+struct RunSummary {
+  int samples = 0;
+  bool collision = false;
+  std::vector<double> minClearancePerObstacle;  // m, per scenario obstacle, negative = entered
+  double finalTrackingError = 0.0;              // ||xi - xi_d|| at the last sample, m
+  double maxTrackingError = 0.0;
+  int contractionViolations = 0;                // samples whose contraction did not hold
+  int positionFailures = 0;                     // samples with status Infeasible or Fallback
+  int attitudeFailures = 0;
+  double positionSolveMedianMs = 0.0, positionSolveP99Ms = 0.0;
+  double attitudeSolveMedianMs = 0.0, attitudeSolveP99Ms = 0.0;
+  double realTimeFactor = 0.0;                  // simulated seconds per wall-clock second
+};
+
+RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord>& records,
+                        double wallSeconds);
+std::string formatSummary(const Scenario& scenario, const RunSummary& summary);
+
+}  // namespace mpc

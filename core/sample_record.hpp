@@ -1,0 +1,33 @@
+#pragma once
+// One row of a run: the state at a control instant and what the controllers decided there.
+#include "solver_status.hpp"
+#include "vehicle.hpp"
+
+namespace mpc {
+
+struct SampleRecord {
+  double t = 0.0;
+  VehicleState state;              // at t, before the inputs below are applied
+  Vec3 referencePosition = Vec3::Zero();
+  double thrust = 0.0;             // T applied over [t, t + Ts]
+  Vec3 torque = Vec3::Zero();      // Gamma applied over [t, t + Ts]
+  Vec3 u = Vec3::Zero();           // first control of the position MPC, eq. (7)
+  double L1 = 0.0;                 // L1 of the measured position error, eq. (10)
+  double L1Bound = 0.0;            // right-hand side alpha1 * L1(X_k) of the contraction
+  double L2 = 0.0;                 // L2 of the measured attitude error, eq. (20)
+  double L2Bound = 0.0;            // right-hand side alpha2 * L2 of the contraction
+  bool positionContractionOk = true;
+  bool attitudeContractionOk = true;
+  SolveStatus positionStatus = SolveStatus::ClosedForm;
+  SolveStatus attitudeStatus = SolveStatus::ClosedForm;
+  int positionEvaluations = 0;
+  int attitudeEvaluations = 0;
+  double positionSolveMs = 0.0;
+  double attitudeSolveMs = 0.0;
+  double minClearance = 0.0;       // signed distance to the nearest obstacle surface, m
+  int detected = 0;                // obstacles known to the controller
+
+  bool contractionOk() const { return positionContractionOk && attitudeContractionOk; }
+};
+
+}  // namespace mpc

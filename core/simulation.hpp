@@ -1,0 +1,75 @@
+#pragma once
+// The closed loop of the paper: plant (eq. 2), position MPC (eq. 9-14, 22, 23), attitude MPC
+// (eq. 15-21). Steps one control period at a time so that a GUI worker or the CLI can drive it,
+// pause it, and change parameters and obstacles between steps. Knows nothing of any UI.
+#include <memory>
+#include <vector>
+
+#include "sample_record.hpp"
+#include "scenario.hpp"
+
+namespace mpc {
+
+class PositionMpc;
+class AttitudeMpc;
+
+class Simulation {
+ public:
+  explicit Simulation(const Scenario& scenario);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // Back to t = 0 at the start of the reference, at rest, keeping the current settings.
+  void reset();
+  // Runs one control period and returns its record (also appended to records()).
+  const SampleRecord& step();
+  bool finished() const;
+  // Steps until finished().
+  void runToEnd();
+
+  double time() const { return time_; }
+  const VehicleState& state() const { return state_; }
+  const Scenario& scenario() const { return scenario_; }
+  const std::vector<SampleRecord>& records() const { return records_; }
+  // Predicted positions of the position MPC at the last step, one per horizon sample (inertial).
+  const std::vector<Vec3>& predictedPath() const { return predictedPath_; }
+  // Per obstacle: whether the controller knows it.
+  const std::vector<bool>& detected() const { return detected_; }
+  // Wall-clock seconds spent in step() since the last reset.
+  double wallSeconds() const { return wallSeconds_; }
+
+  // Edits between steps take effect at the next control period.
+  void setObstacles(const std::vector<Obstacle>& obstacles);
+  void setAvoidance(AvoidanceMode mode);
+  void setDetectionRange(double range);
+  void setReference(const ReferenceSpec& reference);
+  void setDuration(double duration);
+  // Weight changes apply at the next step; a change of horizon rebuilds the controller and
+  // restarts the contraction period.
+  void setPositionParams(const PositionMpcParams& params);
+  void setAttitudeParams(const AttitudeMpcParams& params);
+  // A new sample time or vehicle changes the problem's structure: the run restarts (reset()).
+  void setSampleTimeAndRestart(double sampleTime);
+  void setVehicleAndRestart(const VehicleParams& vehicle);
+
+ private:
+  void rebuildControllers();
+  void updateDetections();
+
+  Scenario scenario_;
+  std::unique_ptr<PositionMpc> positionMpc_;
+  std::unique_ptr<AttitudeMpc> attitudeMpc_;
+  double time_ = 0.0;
+  int stepIndex_ = 0;
+  VehicleState state_;
+  std::vector<SampleRecord> records_;
+  std::vector<Vec3> predictedPath_;
+  std::vector<bool> detected_;
+  Mat3 previousRd_ = Mat3::Identity();
+  Vec3 previousOmegaD_ = Vec3::Zero();
+  bool haveRdHistory_ = false;
+  double wallSeconds_ = 0.0;
+};
+
+}  // namespace mpc

@@ -1,0 +1,25 @@
+#pragma once
+// Rotation helpers on SO(3). Frame: the paper's inertial frame (e1, e2, e3) with e3 pointing down;
+// R maps body coordinates to inertial coordinates.
+#include <Eigen/Core>
+
+namespace mpc {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+Mat3 skew(const Vec3& a);
+Vec3 vee(const Mat3& skewSymmetric);
+
+// Euler ZYX: R = Rz(yaw) * Ry(pitch) * Rx(roll), as in the paper's eq. (1) (corrected).
+Mat3 rotationFromEuler(double roll, double pitch, double yaw);
+// Returns (roll, pitch, yaw); pitch in [-pi/2, pi/2].
+Vec3 eulerFromRotation(const Mat3& R);
+
+Mat3 expSO3(const Vec3& rotationVector);
+Vec3 logSO3(const Mat3& R);
+// Nearest rotation matrix in the Frobenius norm.
+Mat3 projectToSO3(const Mat3& M);
+double orthonormalityError(const Mat3& R);
+
+}  // namespace mpc
