@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "reference.hpp"
 #include "sample_record.hpp"
 #include "scenario.hpp"
 
@@ -58,6 +59,7 @@ class Simulation {
   void updateDetections();
 
   Scenario scenario_;
+  PolylineReference reference_;
   std::unique_ptr<PositionMpc> positionMpc_;
   std::unique_ptr<AttitudeMpc> attitudeMpc_;
   double time_ = 0.0;

@@ -2,6 +2,7 @@
 // Rotation helpers on SO(3). Frame: the paper's inertial frame (e1, e2, e3) with e3 pointing down;
 // R maps body coordinates to inertial coordinates.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace mpc {
 

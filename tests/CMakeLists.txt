@@ -5,7 +5,7 @@ function(mpc_core_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE mpc_core GTest::gtest_main mpc_warnings)
   target_compile_definitions(${name} PRIVATE
-    MPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MPC_TEST_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/core/fixtures")
+    MPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MPC_TEST_FIXTURES="${PROJECT_SOURCE_DIR}/tests/core/fixtures")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 

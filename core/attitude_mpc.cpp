@@ -1,0 +1,320 @@
+#include "attitude_mpc.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include <nlopt.h>
+#include <unsupported/Eigen/AutoDiff>
+
+namespace mpc {
+namespace {
+
+using Jet = Eigen::AutoDiffScalar<Eigen::Matrix<double, 15, 1>>;
+using Stage = Eigen::Matrix<double, 12, 15>;
+
+constexpr double kL2Floor = 1e-6;  // about a milliradian: below the solver tolerances
+constexpr int kMaxEvaluations = 120;
+constexpr double kConstraintTolerance = 1e-8;
+
+// Right-hand side of eq. (18), with gamma = Gamma - Wd x I Wd - I dWd substituted, so that the
+// equilibrium (R~ = I, W~ = 0) holds for gamma = 0 whatever Omega_d and its derivative.
+template <typename T>
+Eigen::Matrix<T, 12, 1> errorDynamics(const Eigen::Matrix<T, 12, 1>& z, const Eigen::Matrix<T, 3, 1>& gamma,
+                                      const Vec3& inertia, const Vec3& omegaD, const Vec3& omegaDotD) {
+  using V3 = Eigen::Matrix<T, 3, 1>;
+  using M3 = Eigen::Matrix<T, 3, 3>;
+  const M3 R = Eigen::Map<const M3>(z.data());
+  const V3 W = z.template tail<3>();
+  const V3 I = inertia.cast<T>();
+  const V3 wd = omegaD.cast<T>();
+  const V3 wdd = omegaDotD.cast<T>();
+  M3 Wx;
+  Wx << T(0), -W(2), W(1), W(2), T(0), -W(0), -W(1), W(0), T(0);
+  const V3 RtWd = R.transpose() * wd;
+  const V3 w = W + RtWd;
+  const V3 torque = -w.cross(I.cwiseProduct(w)) + wd.cross(I.cwiseProduct(wd)) + gamma + I.cwiseProduct(wdd) +
+                    I.cwiseProduct(W.cross(RtWd)) - I.cwiseProduct(R.transpose() * wdd);
+  Eigen::Matrix<T, 12, 1> dz;
+  Eigen::Map<M3>(dz.data()) = R * Wx;
+  dz.template tail<3>() = torque.cwiseQuotient(I);
+  return dz;
+}
+
+// Evaluates the right-hand side and its Jacobian with respect to (z, gamma).
+Vec12 evaluateStage(const Vec12& z, const Vec3& gamma, const Vec3& inertia, const Vec3& omegaD,
+                    const Vec3& omegaDotD, Stage* jacobian) {
+  Eigen::Matrix<Jet, 12, 1> zj;
+  Eigen::Matrix<Jet, 3, 1> gj;
+  for (int i = 0; i < 12; ++i) zj(i) = Jet(z(i), 15, i);
+  for (int i = 0; i < 3; ++i) gj(i) = Jet(gamma(i), 15, 12 + i);
+  const Eigen::Matrix<Jet, 12, 1> dz = errorDynamics(zj, gj, inertia, omegaD, omegaDotD);
+  Vec12 value;
+  for (int i = 0; i < 12; ++i) {
+    value(i) = dz(i).value();
+    jacobian->row(i) = dz(i).derivatives().transpose();
+  }
+  return value;
+}
+
+Vec12 pack(const AttitudeError& e) {
+  Vec12 z;
+  Eigen::Map<Mat3>(z.data()) = e.R;
+  z.tail<3>() = e.omega;
+  return z;
+}
+
+AttitudeError unpack(const Vec12& z) {
+  AttitudeError e;
+  e.R = Eigen::Map<const Mat3>(z.data());
+  e.omega = z.tail<3>();
+  return e;
+}
+
+}  // namespace
+
+AttitudeMpcModel::AttitudeMpcModel(const VehicleParams& vehicle, const AttitudeMpcParams& params, double sampleTime)
+    : vehicle_(vehicle), params_(params), sampleTime_(sampleTime), steps_(horizonSteps(params.horizon, sampleTime)) {
+  const int boundaries = steps_ * kSubsteps + 1;
+  lastX_.assign(size(), 0.0);
+  boundaries_.assign(boundaries, Vec12::Zero());
+  stageJacobians_.assign(4 * (boundaries - 1), Stage::Zero());
+  seeds_.assign(boundaries, Vec12::Zero());
+}
+
+double AttitudeMpcModel::lyapunov(const AttitudeError& e) const {
+  return 0.5 * (3.0 - e.R.trace()) + 0.5 * e.omega.dot(vehicle_.inertia.cwiseProduct(e.omega));
+}
+
+void AttitudeMpcModel::setProblem(const AttitudeError& initial, const Vec3& omegaD, const Vec3& omegaDotD) {
+  initial_ = initial;
+  omegaD_ = omegaD;
+  omegaDotD_ = omegaDotD;
+  forwardValid_ = false;
+}
+
+void AttitudeMpcModel::forward(const double* x) {
+  const size_t bytes = sizeof(double) * static_cast<size_t>(size());
+  if (forwardValid_ && std::memcmp(lastX_.data(), x, bytes) == 0) return;
+  std::memcpy(lastX_.data(), x, bytes);
+  forwardValid_ = true;
+  const double h = sampleTime_ / kSubsteps;
+  const Vec3& I = vehicle_.inertia;
+  Vec12 z = pack(initial_);
+  boundaries_[0] = z;
+  int n = 0;
+  for (int i = 0; i < steps_; ++i) {
+    const Vec3 gamma(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+    for (int s = 0; s < kSubsteps; ++s, ++n) {
+      Stage* J = &stageJacobians_[4 * n];
+      const Vec12 k1 = evaluateStage(z, gamma, I, omegaD_, omegaDotD_, J + 0);
+      const Vec12 k2 = evaluateStage(z + 0.5 * h * k1, gamma, I, omegaD_, omegaDotD_, J + 1);
+      const Vec12 k3 = evaluateStage(z + 0.5 * h * k2, gamma, I, omegaD_, omegaDotD_, J + 2);
+      const Vec12 k4 = evaluateStage(z + h * k3, gamma, I, omegaD_, omegaDotD_, J + 3);
+      z += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      boundaries_[n + 1] = z;
+    }
+  }
+}
+
+void AttitudeMpcModel::backward(const std::vector<Vec12>& seeds, int lastBoundary, double* grad) const {
+  const double h = sampleTime_ / kSubsteps;
+  Vec12 a = seeds[lastBoundary];
+  for (int n = lastBoundary - 1; n >= 0; --n) {
+    // Reverse sweep through z_{n+1} = z_n + h/6 (k1 + 2 k2 + 2 k3 + k4).
+    const Stage* J = &stageJacobians_[4 * n];
+    Vec12 ak1 = (h / 6.0) * a, ak2 = (h / 3.0) * a, ak3 = (h / 3.0) * a;
+    const Vec12 ak4 = (h / 6.0) * a;
+    Vec12 az = a;
+    Vec3 ag = Vec3::Zero();
+    const Vec12 t4 = J[3].leftCols<12>().transpose() * ak4;
+    az += t4;
+    ak3 += h * t4;
+    ag += J[3].rightCols<3>().transpose() * ak4;
+    const Vec12 t3 = J[2].leftCols<12>().transpose() * ak3;
+    az += t3;
+    ak2 += 0.5 * h * t3;
+    ag += J[2].rightCols<3>().transpose() * ak3;
+    const Vec12 t2 = J[1].leftCols<12>().transpose() * ak2;
+    az += t2;
+    ak1 += 0.5 * h * t2;
+    ag += J[1].rightCols<3>().transpose() * ak2;
+    az += J[0].leftCols<12>().transpose() * ak1;
+    ag += J[0].rightCols<3>().transpose() * ak1;
+    const int sample = n / kSubsteps;
+    for (int k = 0; k < 3; ++k) grad[3 * sample + k] += ag(k);
+    a = az + seeds[n];
+  }
+}
+
+double AttitudeMpcModel::cost(const double* x, double* grad) {
+  forward(x);
+  const double h = sampleTime_ / kSubsteps;
+  const int last = steps_ * kSubsteps;
+  double value = 0.0;
+  for (int n = 0; n <= last; ++n) {
+    const Vec12& z = boundaries_[n];
+    const Vec3 W = z.tail<3>();
+    const double trapezoid = (n == 0 || n == last) ? 0.5 * h : h;
+    const double trace = z(0) + z(4) + z(8);
+    value += trapezoid * (params_.lambda * (3.0 - trace) + W.dot(params_.Q.cwiseProduct(W)));
+    if (grad) {
+      seeds_[n].setZero();
+      seeds_[n](0) = seeds_[n](4) = seeds_[n](8) = -trapezoid * params_.lambda;
+      seeds_[n].tail<3>() = 2.0 * trapezoid * params_.Q.cwiseProduct(W);
+    }
+  }
+  for (int i = 0; i < steps_; ++i) {
+    const Eigen::Map<const Vec3> gamma(x + 3 * i);
+    value += sampleTime_ * gamma.dot(params_.S.cwiseProduct(gamma));
+    if (grad) Eigen::Map<Vec3>(grad + 3 * i) = 2.0 * sampleTime_ * params_.S.cwiseProduct(gamma);
+  }
+  if (grad) backward(seeds_, last, grad);
+  return value;
+}
+
+double AttitudeMpcModel::lyapunovAtStep(const double* x, int remaining, double* grad) {
+  forward(x);
+  const int boundary = remaining * kSubsteps;
+  const Vec12& z = boundaries_[boundary];
+  const Vec3 W = z.tail<3>();
+  if (grad) {
+    std::fill(grad, grad + size(), 0.0);
+    for (int n = 0; n <= boundary; ++n) seeds_[n].setZero();
+    seeds_[boundary](0) = seeds_[boundary](4) = seeds_[boundary](8) = -0.5;
+    seeds_[boundary].tail<3>() = vehicle_.inertia.cwiseProduct(W);
+    backward(seeds_, boundary, grad);
+  }
+  return lyapunov(unpack(z));
+}
+
+AttitudeError AttitudeMpcModel::predicted(const double* x, int sample) {
+  forward(x);
+  return unpack(boundaries_[sample * kSubsteps]);
+}
+
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+struct AttitudeProblem {
+  AttitudeMpcModel* model;
+  int remaining;
+  double bound;
+  int evaluations = 0;
+};
+
+double attitudeObjective(unsigned, const double* x, double* grad, void* data) {
+  auto* p = static_cast<AttitudeProblem*>(data);
+  ++p->evaluations;
+  return p->model->cost(x, grad);
+}
+
+double attitudeContraction(unsigned, const double* x, double* grad, void* data) {
+  auto* p = static_cast<AttitudeProblem*>(data);
+  return p->model->lyapunovAtStep(x, p->remaining, grad) - p->bound;
+}
+
+}  // namespace
+
+AttitudeMpc::AttitudeMpc(const VehicleParams& vehicle, const AttitudeMpcParams& params, double sampleTime)
+    : vehicle_(vehicle), params_(params), sampleTime_(sampleTime), model_(vehicle, params, sampleTime) {
+  reset();
+}
+
+void AttitudeMpc::setParams(const AttitudeMpcParams& params) {
+  params_ = params;
+  model_ = AttitudeMpcModel(vehicle_, params_, sampleTime_);
+  if (plan_.size() != model_.size()) reset();
+}
+
+void AttitudeMpc::reset() {
+  plan_ = Eigen::VectorXd::Zero(model_.size());
+  havePlan_ = false;
+  periodStep_ = 0;
+  contractionReleased_ = false;
+}
+
+AttitudeMpcResult AttitudeMpc::solve(const Mat3& R, const Vec3& omega, const Mat3& Rd, const Vec3& omegaD,
+                                     const Vec3& omegaDotD) {
+  const int n = model_.size();
+  const int Pr = model_.steps();
+  AttitudeError error;
+  error.R = Rd.transpose() * R;
+  error.omega = omega - error.R.transpose() * omegaD;
+  model_.setProblem(error, omegaD, omegaDotD);
+
+  if (periodStep_ == 0) {
+    periodStartR_ = R;
+    periodStartOmega_ = omega;
+    contractionReleased_ = false;
+  }
+  // Rd jumps at every position sample, so the period's start is re-referenced to the current Rd
+  // and Omega_d before alpha2 * L2 is taken (see README, "The contraction of the attitude loop").
+  AttitudeError start;
+  start.R = Rd.transpose() * periodStartR_;
+  start.omega = periodStartOmega_ - start.R.transpose() * omegaD;
+
+  AttitudeMpcResult result;
+  result.L2 = model_.lyapunov(error);
+  result.L2Bound = std::max(params_.alpha * model_.lyapunov(start), kL2Floor);
+  AttitudeProblem problem{&model_, Pr - periodStep_, result.L2Bound};
+
+  Eigen::VectorXd lower(n), upper(n);
+  for (int i = 0; i < Pr; ++i) {
+    lower.segment<3>(3 * i) = params_.gammaMin;
+    upper.segment<3>(3 * i) = params_.gammaMax;
+  }
+  Eigen::VectorXd warm(n);
+  if (havePlan_) {
+    warm.head(n - 3) = plan_.tail(n - 3);
+    warm.tail<3>() = plan_.tail<3>();
+  } else {
+    warm.setZero();
+  }
+  warm = warm.cwiseMax(lower).cwiseMin(upper);
+
+  nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, static_cast<unsigned>(n));
+  nlopt_set_lower_bounds(opt, lower.data());
+  nlopt_set_upper_bounds(opt, upper.data());
+  nlopt_set_min_objective(opt, attitudeObjective, &problem);
+  nlopt_set_xtol_abs1(opt, 1e-4);  // 0.1 mN m of torque
+  nlopt_set_ftol_rel(opt, 1e-7);
+  nlopt_set_maxeval(opt, kMaxEvaluations);
+  auto holds = [&](Eigen::VectorXd& x) {
+    return model_.lyapunovAtStep(x.data(), problem.remaining, nullptr) <= problem.bound + kConstraintTolerance;
+  };
+
+  Eigen::VectorXd x = warm;
+  double f = 0.0;
+  nlopt_result code = NLOPT_FAILURE;
+  if (!contractionReleased_) {
+    nlopt_add_inequality_constraint(opt, attitudeContraction, &problem, kConstraintTolerance);
+    code = nlopt_optimize(opt, x.data(), &f);
+    if (!x.allFinite() || !holds(x)) {
+      // Same policy as the position loop: release the contraction for the rest of the period.
+      contractionReleased_ = true;
+      nlopt_remove_inequality_constraints(opt);
+      if (!x.allFinite()) x = warm;
+    }
+  }
+  if (contractionReleased_) code = nlopt_optimize(opt, x.data(), &f);
+  nlopt_destroy(opt);
+
+  if (!x.allFinite() || code == NLOPT_INVALID_ARGS || code == NLOPT_OUT_OF_MEMORY) {
+    x = warm;
+    result.status = SolveStatus::Fallback;
+  } else {
+    result.status = code == NLOPT_MAXEVAL_REACHED ? SolveStatus::IterationCap : SolveStatus::Converged;
+  }
+  x = x.cwiseMax(lower).cwiseMin(upper);
+  result.contractionOk = !contractionReleased_ && holds(x);
+  result.gamma = x.head<3>();
+  result.evaluations = problem.evaluations;
+  plan_ = x;
+  havePlan_ = true;
+  periodStep_ = (periodStep_ + 1) % Pr;
+  return result;
+}
+
+}  // namespace mpc

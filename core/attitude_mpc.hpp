@@ -1,0 +1,106 @@
+#pragma once
+// The attitude contractive MPC of the paper's eq. (15)-(21).
+//
+// State z = (R~, W~) with R~ = Rd^T R and W~ = Omega - R~^T Omega_d, error dynamics (18). Over the
+// horizon Omega_d and its derivative are held at their current values (the simulation estimates
+// them by backward differences of the applied Rd). The prediction is RK4 on R^3x3 x R^3 with
+// `substeps` steps per sample; the cost integral of (19) is the trapezoidal rule on those steps.
+// Gradients are exact for that discretisation: a reverse (adjoint) sweep through the RK4 stages,
+// whose Jacobians come from forward-mode automatic differentiation of the right-hand side.
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "controller_params.hpp"
+#include "solver_status.hpp"
+#include "vehicle.hpp"
+
+namespace mpc {
+
+using Vec12 = Eigen::Matrix<double, 12, 1>;
+
+struct AttitudeError {
+  Mat3 R = Mat3::Identity();  // R~
+  Vec3 omega = Vec3::Zero();  // W~
+};
+
+class AttitudeMpcModel {
+ public:
+  static constexpr int kSubsteps = 2;
+
+  AttitudeMpcModel(const VehicleParams& vehicle, const AttitudeMpcParams& params, double sampleTime);
+
+  int steps() const { return steps_; }
+  int size() const { return 3 * steps_; }
+  double sampleTime() const { return sampleTime_; }
+  const AttitudeMpcParams& params() const { return params_; }
+
+  // Lyapunov function of eq. (20).
+  double lyapunov(const AttitudeError& e) const;
+
+  // Sets the exogenous signals and the initial error for the following evaluations.
+  void setProblem(const AttitudeError& initial, const Vec3& omegaD, const Vec3& omegaDotD);
+  // Cost of eq. (19) for gamma sequence x (3 * steps values); fills grad when non-null.
+  double cost(const double* x, double* grad);
+  // L2 at the end of sample `remaining` (1..steps) of the prediction; fills grad when non-null.
+  double lyapunovAtStep(const double* x, int remaining, double* grad);
+  // Predicted error after `sample` samples (0..steps).
+  AttitudeError predicted(const double* x, int sample);
+
+ private:
+  void forward(const double* x);
+  // Adjoint sweep: seeds[n] is dJ/dz_n for every substep boundary n; writes dJ/dgamma.
+  void backward(const std::vector<Vec12>& seeds, int lastBoundary, double* grad) const;
+
+  VehicleParams vehicle_;
+  AttitudeMpcParams params_;
+  double sampleTime_;
+  int steps_;
+  AttitudeError initial_;
+  Vec3 omegaD_ = Vec3::Zero(), omegaDotD_ = Vec3::Zero();
+  // Forward-pass storage, sized once per model.
+  std::vector<double> lastX_;
+  bool forwardValid_ = false;
+  std::vector<Vec12> boundaries_;                       // z at each substep boundary
+  std::vector<Eigen::Matrix<double, 12, 15>> stageJacobians_;  // d f / d(z, gamma) at each stage
+  std::vector<Vec12> seeds_;
+};
+
+struct AttitudeMpcResult {
+  Vec3 gamma = Vec3::Zero();
+  SolveStatus status = SolveStatus::Converged;
+  bool contractionOk = true;
+  double L2 = 0.0;
+  double L2Bound = 0.0;
+  int evaluations = 0;
+};
+
+class AttitudeMpc {
+ public:
+  AttitudeMpc(const VehicleParams& vehicle, const AttitudeMpcParams& params, double sampleTime);
+
+  void setParams(const AttitudeMpcParams& params);
+  const AttitudeMpcParams& params() const { return params_; }
+  void reset();
+
+  // R: measured attitude, omega: measured body rate; Rd, omegaD, omegaDotD: desired attitude and
+  // its body rate and acceleration. Returns gamma; the torque is eq. (21).
+  AttitudeMpcResult solve(const Mat3& R, const Vec3& omega, const Mat3& Rd, const Vec3& omegaD, const Vec3& omegaDotD);
+
+  AttitudeMpcModel& model() { return model_; }
+
+ private:
+  VehicleParams vehicle_;
+  AttitudeMpcParams params_;
+  double sampleTime_;
+  AttitudeMpcModel model_;
+  Eigen::VectorXd plan_;
+  bool havePlan_ = false;
+  int periodStep_ = 0;
+  Mat3 periodStartR_ = Mat3::Identity();
+  Vec3 periodStartOmega_ = Vec3::Zero();
+  bool contractionReleased_ = false;
+};
+
+}  // namespace mpc

@@ -1,0 +1,151 @@
+#pragma once
+// The position contractive MPC of the paper's eq. (5)-(14), with obstacle avoidance by penalty
+// terms (eq. 22) or state constraints (eq. 23).
+//
+// The error model (6) is linear, X' = A X + B u, and its 2x2 block squares to zero, so the
+// zero-order-hold discretisation is exact and closed form (notes, section 2). The cost of (9) is
+// therefore a fixed quadratic form U'HU + 2U'F X0 + X0'C0 X0, integrated exactly with 3-point
+// Gauss-Legendre per period, and every predicted position is an affine map of the control
+// sequence U = [u_0; ...; u_{Pp-1}] (3 Pp variables). All of that is precomputed here.
+#include <memory>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include "controller_params.hpp"
+#include "obstacle.hpp"
+#include "reference.hpp"
+#include "solver_status.hpp"
+#include "vehicle.hpp"
+
+namespace mpc {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+class PositionMpcModel {
+ public:
+  PositionMpcModel(double mass, const PositionMpcParams& params, double sampleTime);
+
+  int steps() const { return steps_; }
+  int size() const { return 3 * steps_; }
+  double sampleTime() const { return sampleTime_; }
+  const Mat6& A() const { return A_; }
+  const Mat6& Ad() const { return Ad_; }
+  const Eigen::Matrix<double, 6, 3>& Bd() const { return Bd_; }
+
+  // X at time tau in [0, Pp*Ts] after X0 under the piecewise-constant sequence U (exact).
+  Vec6 predictState(const Vec6& X0, const Eigen::VectorXd& U, double tau) const;
+
+  // Quadratic tracking cost of eq. (9) (with the S-term), and optionally its gradient.
+  double trackingCost(const Eigen::Ref<const Eigen::VectorXd>& U, const Vec6& X0, double* gradient) const;
+  // The unconstrained minimiser of trackingCost: U = K X0.
+  const Eigen::MatrixXd& unconstrainedGain() const { return K_; }
+
+  // Whitened variables w = L^T U with H = L L^T: the tracking cost becomes w'w + 2 w' (b X0) + c,
+  // whose Hessian is the identity SLSQP starts from, so its first step is already Newton's.
+  // U = whitening() w; the *White maps are the maps above composed with whitening().
+  const Eigen::MatrixXd& whitening() const { return T_; }
+  const Eigen::MatrixXd& choleskyFactorTransposed() const { return Lt_; }
+  const Eigen::MatrixXd& whiteLinear() const { return whiteLinear_; }  // T^T F
+  const Eigen::MatrixXd& endPositionMapWhite() const { return endMapWhite_; }
+  const Eigen::MatrixXd& nodePositionMapWhite() const { return nodeMapWhite_; }
+  const Eigen::MatrixXd& contractionMapWhite(int remaining) const { return contractionMapWhite_[remaining]; }
+  const Mat6& constantCost() const { return C0_; }
+
+  // Known exogenous offsets D_i of the predicted state (the error jumps where the reference
+  // velocity changes) add sum_i periodLinear(i) D_i to the linear term F X0 of the cost
+  // (period i's nodes are offset by (I + A s) D_i).
+  const Eigen::MatrixXd& periodLinear(int period) const { return periodLinear_[period]; }
+  // H^{-1} v, for the closed-form plan with offsets.
+  Eigen::VectorXd solveHessian(const Eigen::VectorXd& v) const { return llt_.solve(v); }
+
+  // Position error eps1 at the end of period i (i = 0..Pp-1) is endFree_[i] X0 + endMap_[i] U;
+  // rows 3i..3i+2 of these stacked matrices.
+  const Eigen::MatrixXd& endPositionMap() const { return endMap_; }
+  const Eigen::MatrixXd& endPositionFree() const { return endFree_; }
+  // The same at the Gauss-Legendre nodes (3 per period), with their times and weights.
+  const Eigen::MatrixXd& nodePositionMap() const { return nodeMap_; }
+  const Eigen::MatrixXd& nodePositionFree() const { return nodeFree_; }
+  const std::vector<double>& nodeTimes() const { return nodeTimes_; }
+  const std::vector<double>& nodeWeights() const { return nodeWeights_; }
+
+  // Nominal state at the end of the contraction period when `remaining` controls are left:
+  // X(t_{k+1}) = Ad^remaining X + contractionMap(remaining) U (only the first 3*remaining columns).
+  const Mat6& contractionFree(int remaining) const { return contractionFree_[remaining]; }
+  const Eigen::MatrixXd& contractionMap(int remaining) const { return contractionMap_[remaining]; }
+
+ private:
+  int steps_;
+  double sampleTime_;
+  Mat6 A_, Ad_;
+  Eigen::Matrix<double, 6, 3> Bd_;
+  Eigen::MatrixXd H_, F_, K_;
+  Mat6 C0_;
+  Eigen::MatrixXd endMap_, endFree_, nodeMap_, nodeFree_;
+  std::vector<double> nodeTimes_, nodeWeights_;
+  std::vector<Mat6> contractionFree_;
+  std::vector<Eigen::MatrixXd> contractionMap_;
+  std::vector<Eigen::MatrixXd> periodLinear_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::MatrixXd T_, Lt_, whiteLinear_, endMapWhite_, nodeMapWhite_;
+  std::vector<Eigen::MatrixXd> contractionMapWhite_;
+};
+
+struct PositionMpcResult {
+  Vec3 u = Vec3::Zero();
+  SolveStatus status = SolveStatus::ClosedForm;
+  bool contractionOk = true;  // the contraction of eq. (9) holds for the applied plan
+  double L1 = 0.0;            // of the measured error
+  double L1Bound = 0.0;       // alpha1 * L1(X_k), floored (see README)
+  int evaluations = 0;
+  double maxObstacleViolation = 0.0;  // m^2 in the P-metric, 0 when all constraints hold
+};
+
+class PositionMpc {
+ public:
+  PositionMpc(const VehicleParams& vehicle, const PositionMpcParams& params, double sampleTime);
+  ~PositionMpc();
+
+  // Weights, bounds, alpha and margins apply from the next solve; a new horizon or k1 rebuilds
+  // the model and restarts the contraction period.
+  void setParams(const PositionMpcParams& params);
+  const PositionMpcParams& params() const { return params_; }
+  const PositionMpcModel& model() const { return model_; }
+  // Forget the warm start and start a new contraction period at the next solve.
+  void reset();
+
+  // One sample: X is the measured error [eps1; delta1] at time t. `obstacles` are the detected ones.
+  PositionMpcResult solve(const Vec6& X, double t, const PolylineReference& reference,
+                          const std::vector<Obstacle>& obstacles, AvoidanceMode mode);
+
+  // Inertial positions predicted by the last solve at the end of each period of the horizon.
+  const std::vector<Vec3>& predictedPositions() const { return predicted_; }
+  // The full plan of the last solve.
+  const Eigen::VectorXd& plan() const { return plan_; }
+
+  // The NLopt problem of the last solve, in whitened variables w (U = model().whitening() w),
+  // with the constraints that solve used: for tests of the gradients and for benchmarks.
+  int lastConstraintCount() const;
+  double lastObjective(const Eigen::VectorXd& w, Eigen::VectorXd* gradient);
+  Eigen::VectorXd lastConstraints(const Eigen::VectorXd& w, Eigen::MatrixXd* jacobian);
+
+  struct Problem;  // solver-callback data, defined in the .cpp
+
+ private:
+  VehicleParams vehicle_;
+  PositionMpcParams params_;
+  double sampleTime_;
+  PositionMpcModel model_;
+  Eigen::VectorXd plan_;
+  bool havePlan_ = false;
+  int periodStep_ = 0;          // j: samples elapsed in the current contraction period
+  Vec6 periodStartError_ = Vec6::Zero();
+  Vec6 nominalError_ = Vec6::Zero();  // X-check of eq. (12)
+  bool contractionReleased_ = false;
+  std::vector<Vec3> predicted_;
+  std::unique_ptr<Problem> problem_;
+};
+
+}  // namespace mpc

@@ -1,0 +1,39 @@
+#include "reference.hpp"
+
+#include <algorithm>
+
+namespace mpc {
+
+PolylineReference::PolylineReference(const ReferenceSpec& spec) : spec_(spec) {
+  cumulativeTime_.reserve(spec_.waypoints.size());
+  double t = 0.0;
+  for (size_t i = 0; i < spec_.waypoints.size(); ++i) {
+    if (i > 0) t += (spec_.waypoints[i] - spec_.waypoints[i - 1]).norm() / spec_.speed;
+    cumulativeTime_.push_back(t);
+  }
+}
+
+ReferenceSample PolylineReference::at(double t) const {
+  ReferenceSample r;
+  r.yaw = spec_.yaw;
+  const auto& w = spec_.waypoints;
+  if (w.empty()) return r;
+  if (w.size() == 1 || t <= 0.0) {
+    r.position = w.front();
+    if (w.size() > 1 && t == 0.0) r.velocity = (w[1] - w[0]).normalized() * spec_.speed;
+    return r;
+  }
+  if (t >= cumulativeTime_.back()) {
+    r.position = w.back();  // hold the last waypoint, at rest
+    return r;
+  }
+  // Segment i spans [cumulativeTime_[i], cumulativeTime_[i+1]).
+  const size_t i = static_cast<size_t>(
+      std::upper_bound(cumulativeTime_.begin(), cumulativeTime_.end(), t) - cumulativeTime_.begin() - 1);
+  const Vec3 direction = (w[i + 1] - w[i]).normalized();
+  r.velocity = direction * spec_.speed;
+  r.position = w[i] + r.velocity * (t - cumulativeTime_[i]);
+  return r;
+}
+
+}  // namespace mpc

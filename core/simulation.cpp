@@ -1,0 +1,209 @@
+#include "simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "attitude_mpc.hpp"
+#include "position_mpc.hpp"
+
+namespace mpc {
+namespace {
+
+// Plant integration steps per control period: 10 ms with the paper's Ts, well below it.
+constexpr int kPlantSubsteps = 10;
+
+double millisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Desired attitude from the thrust direction b3 = Rd e3 and the yaw reference (notes, section 2).
+Mat3 desiredAttitude(const Vec3& b3, double yaw) {
+  const Vec3 b1c(std::cos(yaw), std::sin(yaw), 0.0);
+  Vec3 b2 = b3.cross(b1c);
+  if (b2.norm() < 1e-9) b2 = b3.cross(Vec3::UnitX());  // thrust along the yaw heading: any b2 will do
+  b2.normalize();
+  Mat3 Rd;
+  Rd.col(0) = b2.cross(b3);
+  Rd.col(1) = b2;
+  Rd.col(2) = b3;
+  return Rd;
+}
+
+bool sameObstacle(const Obstacle& a, const Obstacle& b) {
+  return a.shape == b.shape && a.center == b.center && a.radius == b.radius;
+}
+
+}  // namespace
+
+Simulation::Simulation(const Scenario& scenario) : scenario_(scenario), reference_(scenario.reference) {
+  rebuildControllers();
+  reset();
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::rebuildControllers() {
+  positionMpc_ = std::make_unique<PositionMpc>(scenario_.vehicle, scenario_.positionMpc, scenario_.sampleTime);
+  attitudeMpc_ = std::make_unique<AttitudeMpc>(scenario_.vehicle, scenario_.attitudeMpc, scenario_.sampleTime);
+}
+
+void Simulation::reset() {
+  time_ = 0.0;
+  stepIndex_ = 0;
+  state_ = VehicleState{};
+  state_.position = reference_.at(0.0).position;
+  records_.clear();
+  records_.reserve(static_cast<size_t>(std::ceil(scenario_.duration / scenario_.sampleTime)) + 1);
+  predictedPath_.clear();
+  detected_.assign(scenario_.obstacles.size(), false);
+  haveRdHistory_ = false;
+  previousRd_ = Mat3::Identity();
+  previousOmegaD_ = Vec3::Zero();
+  wallSeconds_ = 0.0;
+  positionMpc_->reset();
+  attitudeMpc_->reset();
+}
+
+bool Simulation::finished() const {
+  return stepIndex_ >= static_cast<int>(std::lround(scenario_.duration / scenario_.sampleTime));
+}
+
+void Simulation::runToEnd() {
+  while (!finished()) step();
+}
+
+void Simulation::updateDetections() {
+  for (size_t i = 0; i < scenario_.obstacles.size(); ++i)
+    if (!detected_[i] && scenario_.obstacles[i].signedDistance(state_.position) <= scenario_.detectionRange)
+      detected_[i] = true;  // a detected obstacle stays in the controller's map
+}
+
+const SampleRecord& Simulation::step() {
+  const auto wallStart = std::chrono::steady_clock::now();
+  const VehicleParams& vehicle = scenario_.vehicle;
+  const double Ts = scenario_.sampleTime;
+  const double m = vehicle.mass;
+  const double k1 = scenario_.positionMpc.k1;
+  const Vec3 e3 = Vec3::UnitZ();
+  const ReferenceSample ref = reference_.at(time_);
+
+  updateDetections();
+  std::vector<Obstacle> known;
+  for (size_t i = 0; i < scenario_.obstacles.size(); ++i)
+    if (detected_[i]) known.push_back(scenario_.obstacles[i]);
+
+  SampleRecord rec;
+  rec.t = time_;
+  rec.state = state_;
+  rec.referencePosition = ref.position;
+  rec.detected = static_cast<int>(known.size());
+  rec.minClearance = minSignedDistance(scenario_.obstacles, state_.position);
+
+  // Position loop, eq. (5), (9)-(14).
+  const Vec3 eps1 = state_.position - ref.position;
+  const Vec3 eps2 = state_.velocity - ref.velocity;
+  Vec6 X;
+  X << eps1, (m / k1) * eps2 + eps1;
+  auto t0 = std::chrono::steady_clock::now();
+  const PositionMpcResult pos = positionMpc_->solve(X, time_, reference_, known, scenario_.avoidance);
+  rec.positionSolveMs = millisecondsSince(t0);
+  rec.u = pos.u;
+  rec.L1 = pos.L1;
+  rec.L1Bound = pos.L1Bound;
+  rec.positionContractionOk = pos.contractionOk;
+  rec.positionStatus = pos.status;
+  rec.positionEvaluations = pos.evaluations;
+
+  // Eq. (13), (14) with the reference acceleration (the paper's "m vd" is a misprint).
+  const Vec3 force = k1 * pos.u - m * vehicle.gravity * e3 + m * ref.acceleration;
+  double thrust = force.norm();
+  Vec3 b3 = -force / thrust;
+  if (!std::isfinite(thrust) || thrust < 1e-6 || !b3.allFinite()) {
+    // The input bounds are meant to keep T* > 0; should they be set too wide, hover thrust is the
+    // safe choice rather than an undefined direction.
+    thrust = m * vehicle.gravity;
+    b3 = e3;
+    rec.positionStatus = SolveStatus::Fallback;
+  }
+  const Mat3 Rd = desiredAttitude(b3, ref.yaw);
+
+  // Omega_d and its derivative by backward differences of the applied Rd (notes, section 7).
+  Vec3 omegaD = Vec3::Zero(), omegaDotD = Vec3::Zero();
+  if (haveRdHistory_) {
+    omegaD = logSO3(previousRd_.transpose() * Rd) / Ts;
+    omegaDotD = (omegaD - previousOmegaD_) / Ts;
+  }
+  previousRd_ = Rd;
+  previousOmegaD_ = omegaD;
+  haveRdHistory_ = true;
+
+  // Attitude loop, eq. (15)-(21).
+  t0 = std::chrono::steady_clock::now();
+  const AttitudeMpcResult att = attitudeMpc_->solve(state_.attitude, state_.angularVelocity, Rd, omegaD, omegaDotD);
+  rec.attitudeSolveMs = millisecondsSince(t0);
+  rec.L2 = att.L2;
+  rec.L2Bound = att.L2Bound;
+  rec.attitudeContractionOk = att.contractionOk;
+  rec.attitudeStatus = att.status;
+  rec.attitudeEvaluations = att.evaluations;
+  const Vec3 inertiaOmegaD = vehicle.inertia.cwiseProduct(omegaD);
+  Vec3 torque = att.gamma + omegaD.cross(inertiaOmegaD) + vehicle.inertia.cwiseProduct(omegaDotD);
+  if (!torque.allFinite()) {
+    torque.setZero();
+    rec.attitudeStatus = SolveStatus::Fallback;
+  }
+  rec.thrust = thrust;
+  rec.torque = torque;
+
+  const auto& plan = positionMpc_->predictedPositions();
+  predictedPath_.assign(plan.begin(), plan.end());
+
+  state_ = integratePlant(vehicle, state_, thrust, torque, Ts, kPlantSubsteps);
+  ++stepIndex_;
+  time_ = stepIndex_ * Ts;
+  records_.push_back(rec);
+  wallSeconds_ += millisecondsSince(wallStart) / 1000.0;
+  return records_.back();
+}
+
+void Simulation::setObstacles(const std::vector<Obstacle>& obstacles) {
+  std::vector<bool> detected(obstacles.size(), false);
+  for (size_t i = 0; i < obstacles.size() && i < scenario_.obstacles.size(); ++i)
+    detected[i] = detected_[i] && sameObstacle(obstacles[i], scenario_.obstacles[i]);
+  scenario_.obstacles = obstacles;
+  detected_ = detected;
+}
+
+void Simulation::setAvoidance(AvoidanceMode mode) { scenario_.avoidance = mode; }
+void Simulation::setDetectionRange(double range) { scenario_.detectionRange = range; }
+
+void Simulation::setReference(const ReferenceSpec& reference) {
+  scenario_.reference = reference;
+  reference_ = PolylineReference(reference);
+}
+
+void Simulation::setDuration(double duration) { scenario_.duration = duration; }
+
+void Simulation::setPositionParams(const PositionMpcParams& params) {
+  scenario_.positionMpc = params;
+  positionMpc_->setParams(params);
+}
+
+void Simulation::setAttitudeParams(const AttitudeMpcParams& params) {
+  scenario_.attitudeMpc = params;
+  attitudeMpc_->setParams(params);
+}
+
+void Simulation::setSampleTimeAndRestart(double sampleTime) {
+  scenario_.sampleTime = sampleTime;
+  rebuildControllers();
+  reset();
+}
+
+void Simulation::setVehicleAndRestart(const VehicleParams& vehicle) {
+  scenario_.vehicle = vehicle;
+  rebuildControllers();
+  reset();
+}
+
+}  // namespace mpc

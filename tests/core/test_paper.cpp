@@ -1,0 +1,139 @@
+// The paper's results (section 4, figures 2 and 3; notes, section 6) on its scenario, end to end.
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "core/run_summary.hpp"
+#include "core/simulation.hpp"
+
+using namespace mpc;
+
+namespace {
+
+struct FlownRun {
+  Scenario scenario;
+  std::vector<SampleRecord> records;
+  RunSummary summary;
+};
+
+FlownRun fly(Scenario s, AvoidanceMode mode, size_t obstacleCount = 2) {
+  s.avoidance = mode;
+  s.obstacles.resize(std::min(obstacleCount, s.obstacles.size()));
+  Simulation sim(s);
+  sim.runToEnd();
+  FlownRun run{s, sim.records(), {}};
+  run.summary = summarizeRun(s, run.records, sim.wallSeconds());
+  return run;
+}
+
+// Deviation from the reference line through [0,0,2] along (1,1,0), split into the vertical part
+// and the horizontal part across the line, at the sample closest to an obstacle.
+struct Deviation {
+  double vertical = 0.0, horizontal = 0.0;
+};
+
+Deviation deviationNear(const FlownRun& run, const Obstacle& o) {
+  const Vec3 across = Vec3(1, -1, 0).normalized();
+  double best = std::numeric_limits<double>::infinity();
+  Deviation d;
+  for (const SampleRecord& r : run.records) {
+    const double clearance = o.signedDistance(r.state.position);
+    if (clearance >= best) continue;
+    best = clearance;
+    const Vec3 offset = r.state.position - Vec3(0, 0, 2);
+    d.vertical = std::abs(offset.z());
+    d.horizontal = std::abs(offset.dot(across));
+  }
+  return d;
+}
+
+double maxErrorBetween(const FlownRun& run, double from, double to) {
+  double worst = 0.0;
+  for (const SampleRecord& r : run.records)
+    if (r.t >= from && r.t <= to) worst = std::max(worst, (r.state.position - r.referencePosition).norm());
+  return worst;
+}
+
+bool allFinite(const FlownRun& run) {
+  for (const SampleRecord& r : run.records)
+    if (!r.state.position.allFinite() || !r.state.attitude.allFinite() || !std::isfinite(r.thrust) || !r.torque.allFinite())
+      return false;
+  return true;
+}
+
+}  // namespace
+
+TEST(Paper, WithoutObstaclesTrackingConverges) {
+  const FlownRun run = fly(paperScenario(), AvoidanceMode::None);
+  ASSERT_TRUE(allFinite(run));
+  EXPECT_EQ(run.summary.positionFailures + run.summary.attitudeFailures, 0);
+  // Section 3.3: the error goes to zero. After the start transient it decays on the segment,
+  // and the stop at [8, 8, 2] (t = 22.6 s) is anticipated, so the end is reached cleanly.
+  EXPECT_GT(maxErrorBetween(run, 0.0, 5.0), 0.3);  // the start from rest is a real transient
+  EXPECT_LT(maxErrorBetween(run, 12.0, 14.0), 0.03);
+  EXPECT_LT(maxErrorBetween(run, 17.0, 19.0), 0.005);
+  EXPECT_LT(run.summary.finalTrackingError, 0.02);
+  EXPECT_LT(maxErrorBetween(run, 17.0, 19.0), maxErrorBetween(run, 12.0, 14.0));
+}
+
+TEST(Paper, Figure3ConstraintsAvoidTheSphereVertically) {
+  const FlownRun run = fly(paperScenario(), AvoidanceMode::Constraints, 1);
+  ASSERT_TRUE(allFinite(run));
+  EXPECT_FALSE(run.summary.collision);
+  EXPECT_GE(run.summary.minClearancePerObstacle[0], 0.0);
+  const Deviation d = deviationNear(run, run.scenario.obstacles[0]);
+  EXPECT_GT(d.vertical, 0.4);
+  EXPECT_GT(d.vertical, 3.0 * d.horizontal);
+}
+
+TEST(Paper, Figure3ConstraintsAvoidBothObstaclesAndReturn) {
+  const FlownRun run = fly(paperScenario(), AvoidanceMode::Constraints);
+  ASSERT_TRUE(allFinite(run));
+  EXPECT_FALSE(run.summary.collision);
+  EXPECT_GE(run.summary.minClearancePerObstacle[0], 0.0);
+  EXPECT_GE(run.summary.minClearancePerObstacle[1], 0.0);
+  EXPECT_EQ(run.summary.positionFailures, 0);
+  const Deviation sphere = deviationNear(run, run.scenario.obstacles[0]);
+  const Deviation cylinder = deviationNear(run, run.scenario.obstacles[1]);
+  EXPECT_GT(sphere.vertical, 3.0 * sphere.horizontal);      // over the sphere
+  EXPECT_GT(cylinder.horizontal, 0.4);                      // around the cylinder, in the plane
+  EXPECT_GT(cylinder.horizontal, 10.0 * cylinder.vertical);
+  // Back towards the reference after the cylinder (slowly: see README, "Known limits").
+  EXPECT_LT(run.summary.finalTrackingError, maxErrorBetween(run, 15.0, 18.0));
+}
+
+TEST(Paper, Figure2PenaltyDeflectsNearBothObstacles) {
+  const FlownRun run = fly(paperScenario(), AvoidanceMode::Penalty);
+  ASSERT_TRUE(allFinite(run));
+  const Deviation sphere = deviationNear(run, run.scenario.obstacles[0]);
+  const Deviation cylinder = deviationNear(run, run.scenario.obstacles[1]);
+  EXPECT_GT(sphere.vertical, 0.2);     // Q1obs = diag(1,1,4): vertical evasion
+  EXPECT_GT(sphere.vertical, 3.0 * sphere.horizontal);
+  EXPECT_GT(cylinder.horizontal, 0.2);  // Q2obs = diag(1,1,0): in the plane
+}
+
+TEST(Paper, Figure2PenaltyGivesNoGuaranteeAndEntersObstacle1) {
+  // Figure 2: the penalty path enters obstacle 1. With the exact integral of eq. (22), K = 15
+  // deflects this implementation by enough to clear the sphere (README, "Reproducing figure 2");
+  // a weaker penalty, K = 3, shows the paper's point: deflected, yet inside, where the constraint
+  // formulation of the same scenario stays out.
+  Scenario s = paperScenario();
+  for (Obstacle& o : s.obstacles) o.penaltyK = 3.0;
+  const FlownRun penalty = fly(s, AvoidanceMode::Penalty, 1);
+  const FlownRun constraints = fly(s, AvoidanceMode::Constraints, 1);
+  ASSERT_TRUE(allFinite(penalty));
+  EXPECT_LT(penalty.summary.minClearancePerObstacle[0], 0.0);
+  EXPECT_GT(deviationNear(penalty, s.obstacles[0]).vertical, 0.1);
+  EXPECT_GE(constraints.summary.minClearancePerObstacle[0], 0.0);
+}
+
+TEST(Paper, LateDetectionStillAvoids) {
+  // Online detection: the sphere becomes known only 1.5 m away.
+  Scenario s = paperScenario();
+  s.detectionRange = 1.5;
+  const FlownRun run = fly(s, AvoidanceMode::Constraints, 1);
+  ASSERT_TRUE(allFinite(run));
+  EXPECT_GE(run.summary.minClearancePerObstacle[0], 0.0);
+  EXPECT_EQ(run.records.front().detected, 0);
+  EXPECT_EQ(run.records.back().detected, 1);
+}

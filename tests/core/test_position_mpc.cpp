@@ -1,0 +1,178 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/position_mpc.hpp"
+#include "core/scenario.hpp"
+
+using namespace mpc;
+
+namespace {
+
+Eigen::VectorXd randomPlan(int n, unsigned seed, double scale = 2.0) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-scale, scale);
+  Eigen::VectorXd U(n);
+  for (int i = 0; i < n; ++i) U(i) = u(rng);
+  return U;
+}
+
+Vec6 someError() { return (Vec6() << 0.3, -0.2, 0.1, -0.5, 0.4, 0.2).finished(); }
+
+// Fine RK4 of eq. (6) without disturbance, X' = A X + B u, u piecewise constant.
+Vec6 rk4(const PositionMpcModel& model, Vec6 X, const Eigen::VectorXd& U, double tau) {
+  const int substeps = 200;
+  const double Ts = model.sampleTime();
+  double t = 0.0;
+  for (int i = 0; i < model.steps() && t < tau - 1e-12; ++i) {
+    const double end = std::min(tau, (i + 1) * Ts);
+    const double h = (end - t) / substeps;
+    Vec6 Bu = Vec6::Zero();
+    Bu.tail<3>() = U.segment<3>(3 * i);
+    auto f = [&](const Vec6& x) -> Vec6 { return model.A() * x + Bu; };
+    for (int s = 0; s < substeps; ++s) {
+      const Vec6 k1 = f(X), k2 = f(X + 0.5 * h * k1), k3 = f(X + 0.5 * h * k2), k4 = f(X + h * k3);
+      X += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+    t = end;
+  }
+  return X;
+}
+
+}  // namespace
+
+TEST(PositionModel, ExactDiscretisationMatchesFineRk4) {
+  const PositionMpcModel model(8.0, PositionMpcParams{}, 0.1);
+  const Eigen::VectorXd U = randomPlan(model.size(), 1);
+  for (double tau : {0.05, 0.1, 0.73, 1.5, 2.99, 3.0})
+    EXPECT_LT((model.predictState(someError(), U, tau) - rk4(model, someError(), U, tau)).norm(), 1e-10) << tau;
+}
+
+TEST(PositionModel, QuadraticCostEqualsTheIntegralOfEquation9) {
+  const PositionMpcParams params;
+  const PositionMpcModel model(8.0, params, 0.1);
+  const Eigen::VectorXd U = randomPlan(model.size(), 2);
+  const Vec6 X0 = someError();
+  // Composite Simpson with many points on the exact trajectory.
+  const int N = 6000;
+  const double horizon = model.steps() * 0.1, h = horizon / N;
+  double integral = 0.0;
+  for (int k = 0; k <= N; ++k) {
+    const double tau = k * h;
+    const Vec6 X = model.predictState(X0, U, tau);
+    const double w = (k == 0 || k == N) ? 1.0 : (k % 2 ? 4.0 : 2.0);
+    integral += w * X.dot(params.Q.cwiseProduct(X));
+  }
+  integral *= h / 3.0;
+  for (int i = 0; i < model.steps(); ++i) integral += 0.1 * U.segment<3>(3 * i).dot(params.S.cwiseProduct(U.segment<3>(3 * i)));
+  EXPECT_NEAR(model.trackingCost(U, X0, nullptr), integral, 1e-6 * integral);
+}
+
+TEST(PositionModel, CostGradientMatchesFiniteDifferences) {
+  const PositionMpcModel model(8.0, PositionMpcParams{}, 0.1);
+  const Eigen::VectorXd U = randomPlan(model.size(), 3);
+  Eigen::VectorXd g(model.size());
+  model.trackingCost(U, someError(), g.data());
+  for (int i = 0; i < model.size(); i += 7) {
+    Eigen::VectorXd a = U, b = U;
+    a(i) += 1e-6;
+    b(i) -= 1e-6;
+    const double fd = (model.trackingCost(a, someError(), nullptr) - model.trackingCost(b, someError(), nullptr)) / 2e-6;
+    EXPECT_NEAR(g(i), fd, 1e-5 * std::max(1.0, std::abs(fd)));
+  }
+}
+
+TEST(PositionModel, EndPositionMapsAgreeWithPrediction) {
+  const PositionMpcModel model(8.0, PositionMpcParams{}, 0.1);
+  const Eigen::VectorXd U = randomPlan(model.size(), 4);
+  const Eigen::VectorXd ends = model.endPositionMap() * U + model.endPositionFree() * someError();
+  for (int i = 0; i < model.steps(); ++i)
+    EXPECT_LT((ends.segment<3>(3 * i) - model.predictState(someError(), U, (i + 1) * 0.1).head<3>()).norm(), 1e-12);
+  const Eigen::VectorXd w = model.choleskyFactorTransposed() * U;
+  EXPECT_LT((model.whitening() * w - U).norm(), 1e-9);
+}
+
+namespace {
+
+// Checks every analytic gradient of the last solve's NLopt problem against central differences.
+void expectProblemGradientsMatch(PositionMpc& mpc, unsigned seed) {
+  const int n = mpc.model().size();
+  const Eigen::VectorXd w = mpc.model().choleskyFactorTransposed() * (mpc.plan() + 0.3 * randomPlan(n, seed));
+  Eigen::VectorXd g;
+  mpc.lastObjective(w, &g);
+  Eigen::MatrixXd J;
+  mpc.lastConstraints(w, &J);
+  ASSERT_GT(J.rows(), 0);
+  for (int i = 0; i < n; i += 5) {
+    Eigen::VectorXd a = w, b = w;
+    const double h = 1e-6;
+    a(i) += h;
+    b(i) -= h;
+    const double fd = (mpc.lastObjective(a, nullptr) - mpc.lastObjective(b, nullptr)) / (2 * h);
+    EXPECT_NEAR(g(i), fd, 1e-5 * std::max(1.0, std::abs(fd))) << "objective, variable " << i;
+    const Eigen::VectorXd cd = (mpc.lastConstraints(a, nullptr) - mpc.lastConstraints(b, nullptr)) / (2 * h);
+    for (int k = 0; k < J.rows(); ++k)
+      EXPECT_NEAR(J(k, i), cd(k), 1e-5 * std::max(1.0, std::abs(cd(k)))) << "constraint " << k << ", variable " << i;
+  }
+}
+
+}  // namespace
+
+TEST(PositionMpc, ConstraintModeGradientsMatchFiniteDifferences) {
+  const Scenario s = paperScenario();
+  PositionMpc mpc(s.vehicle, s.positionMpc, s.sampleTime);
+  const PolylineReference ref(s.reference);
+  // Near the sphere with an error, so that contraction, check points and bounds are all present.
+  Vec6 X = someError();
+  mpc.solve(X, 4.0, ref, s.obstacles, AvoidanceMode::Constraints);
+  mpc.solve(X, 4.1, ref, s.obstacles, AvoidanceMode::Constraints);
+  expectProblemGradientsMatch(mpc, 5);
+}
+
+TEST(PositionMpc, PenaltyModeGradientsMatchFiniteDifferences) {
+  const Scenario s = paperScenario();
+  PositionMpc mpc(s.vehicle, s.positionMpc, s.sampleTime);
+  const PolylineReference ref(s.reference);
+  mpc.solve(someError(), 4.0, ref, s.obstacles, AvoidanceMode::Penalty);
+  expectProblemGradientsMatch(mpc, 6);
+}
+
+TEST(PositionMpc, ContractionHoldsOnTheNominalState) {
+  // Without disturbance the nominal state of eq. (12) is the true one, so whenever the solver
+  // reports the contraction held for a whole period, L1 at the period's end must be within
+  // alpha1 * L1 at its start (or the floor).
+  const Scenario s = paperScenario();
+  PositionMpc mpc(s.vehicle, s.positionMpc, s.sampleTime);
+  const PolylineReference ref(s.reference);
+  const PositionMpcModel& model = mpc.model();
+  Vec6 X = (Vec6() << 0.8, -0.6, 0.4, 1.5, -1.0, 0.6).finished();
+  const int Pp = model.steps();
+  int checkedPeriods = 0;
+  for (int period = 0; period < 4; ++period) {
+    const double startL1 = 0.5 * X.squaredNorm();
+    bool held = true;
+    double bound = 0.0;
+    for (int j = 0; j < Pp; ++j) {
+      const double t = (period * Pp + j) * 0.1;  // on the straight segment, before its end
+      const PositionMpcResult r = mpc.solve(X, t, ref, {}, AvoidanceMode::None);
+      held = held && r.contractionOk;
+      bound = r.L1Bound;
+      X = model.Ad() * X + model.Bd() * r.u;
+    }
+    if (!held) continue;
+    ++checkedPeriods;
+    EXPECT_LE(0.5 * X.squaredNorm(), bound + 1e-6) << "period " << period;
+    EXPECT_LE(0.5 * X.squaredNorm(), std::max(s.positionMpc.alpha * startL1, 1e-6) + 1e-6);
+  }
+  EXPECT_GE(checkedPeriods, 3);
+}
+
+TEST(PositionMpc, ClosedFormIsUsedWhenItIsFeasible) {
+  const Scenario s = paperScenario();
+  PositionMpc mpc(s.vehicle, s.positionMpc, s.sampleTime);
+  const PolylineReference ref(s.reference);
+  const PositionMpcResult r = mpc.solve(Vec6::Constant(0.01), 10.0, ref, {}, AvoidanceMode::None);
+  EXPECT_EQ(r.status, SolveStatus::ClosedForm);
+  EXPECT_TRUE(r.contractionOk);
+  EXPECT_LT((mpc.plan() - mpc.model().unconstrainedGain() * Vec6::Constant(0.01)).norm(), 1e-12);
+}

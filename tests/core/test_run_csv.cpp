@@ -1,0 +1,297 @@
+#include "core/run_csv.hpp"
+
+#include <gtest/gtest.h>
+
+#include <QDir>
+#include <QFile>
+#include <QTemporaryDir>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/so3.hpp"
+
+namespace mpc {
+namespace {
+
+const char* const kHeader =
+    "t,x,y,z,vx,vy,vz,roll,pitch,yaw,p,q,r,xd,yd,zd,thrust,tau1,tau2,tau3,ux,uy,uz,L1,L1_bound,L2,L2_bound,"
+    "contraction_ok,pos_contraction_ok,att_contraction_ok,pos_status,att_status,pos_evals,att_evals,"
+    "pos_solve_ms,att_solve_ms,min_clearance,detected";
+
+const SolveStatus kStatuses[] = {SolveStatus::ClosedForm, SolveStatus::Converged, SolveStatus::IterationCap,
+                                 SolveStatus::Infeasible, SolveStatus::Fallback};
+
+// Every field differs from its neighbours and from the defaults, and few are short decimals.
+std::vector<SampleRecord> distinctiveRecords() {
+  const double eulers[][3] = {{0.1, -0.2, 3.0}, {-1.0 / 3.0, 1.5, -3.1}, {0, 0, 0}, {2.5, -1.2, 0.7}, {-0.01, 0.02, 1e-9}};
+  std::vector<SampleRecord> records;
+  for (int k = 0; k < 5; ++k) {
+    const double s = k + 1.0 / 7.0;
+    SampleRecord r;
+    r.t = 0.1 * k;
+    r.state.position = Vec3(s, -2e-17 * s, 1e10 + s);
+    r.state.velocity = Vec3(-s / 3, s * M_PI, -0.5);
+    r.state.attitude = rotationFromEuler(eulers[k][0], eulers[k][1], eulers[k][2]);
+    r.state.angularVelocity = Vec3(0.01 * s, -0.02 * s, 0.03 * s);
+    r.referencePosition = Vec3(s / 11, s / 13, 2);
+    r.thrust = 78.48 + s;
+    r.torque = Vec3(-1.5 + s, 1e-300, -s);
+    r.u = Vec3(6 - s, -6 + s, std::nextafter(0.0, 1.0));
+    r.L1 = 12.5 / s;
+    r.L1Bound = 0.5 * r.L1;
+    r.L2 = std::sqrt(s);
+    r.L2Bound = 0.1 * r.L2;
+    r.positionContractionOk = k % 2 == 0;
+    r.attitudeContractionOk = k % 3 != 1;
+    r.positionStatus = kStatuses[k];
+    r.attitudeStatus = kStatuses[(k + 2) % 5];
+    r.positionEvaluations = 1000 * k + 7;
+    r.attitudeEvaluations = 123456789 - k;
+    r.positionSolveMs = 16.6 * s;
+    r.attitudeSolveMs = 2.5 / s;
+    r.minClearance = k == 0 ? std::numeric_limits<double>::infinity() : k == 1 ? -0.07 : 0.25 * s;
+    r.detected = k;
+    records.push_back(r);
+  }
+  return records;
+}
+
+void expectSameRecord(const SampleRecord& a, const SampleRecord& b) {
+  EXPECT_EQ(a.t, b.t);
+  EXPECT_EQ(a.state.position, b.state.position);
+  EXPECT_EQ(a.state.velocity, b.state.velocity);
+  EXPECT_LE((a.state.attitude - b.state.attitude).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(a.state.angularVelocity, b.state.angularVelocity);
+  EXPECT_EQ(a.referencePosition, b.referencePosition);
+  EXPECT_EQ(a.thrust, b.thrust);
+  EXPECT_EQ(a.torque, b.torque);
+  EXPECT_EQ(a.u, b.u);
+  EXPECT_EQ(a.L1, b.L1);
+  EXPECT_EQ(a.L1Bound, b.L1Bound);
+  EXPECT_EQ(a.L2, b.L2);
+  EXPECT_EQ(a.L2Bound, b.L2Bound);
+  EXPECT_EQ(a.positionContractionOk, b.positionContractionOk);
+  EXPECT_EQ(a.attitudeContractionOk, b.attitudeContractionOk);
+  EXPECT_EQ(a.positionStatus, b.positionStatus);
+  EXPECT_EQ(a.attitudeStatus, b.attitudeStatus);
+  EXPECT_EQ(a.positionEvaluations, b.positionEvaluations);
+  EXPECT_EQ(a.attitudeEvaluations, b.attitudeEvaluations);
+  EXPECT_EQ(a.positionSolveMs, b.positionSolveMs);
+  EXPECT_EQ(a.attitudeSolveMs, b.attitudeSolveMs);
+  EXPECT_EQ(a.minClearance, b.minClearance);
+  EXPECT_EQ(a.detected, b.detected);
+}
+
+std::vector<std::string> split(const std::string& text, char separator) {
+  std::vector<std::string> parts;
+  std::stringstream stream(text);
+  for (std::string part; std::getline(stream, part, separator);) parts.push_back(part);
+  return parts;
+}
+
+std::string join(const std::vector<std::string>& parts, char separator) {
+  std::string text;
+  for (const std::string& part : parts) text += part + separator;
+  return text;
+}
+
+class RunCsv : public testing::Test {
+ protected:
+  void SetUp() override { ASSERT_TRUE(dir_.isValid()); }
+  std::string path(const std::string& name) const { return dir_.filePath(QString::fromStdString(name)).toStdString(); }
+
+  std::string readText(const std::string& file) const {
+    QFile f(QString::fromStdString(file));
+    EXPECT_TRUE(f.open(QIODevice::ReadOnly));
+    return f.readAll().toStdString();
+  }
+  void writeText(const std::string& file, const std::string& text) const {
+    QFile f(QString::fromStdString(file));
+    ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+    f.write(text.data(), static_cast<qint64>(text.size()));
+  }
+
+  // Writes the distinctive records, replaces one cell (line numbers as an editor shows them) and
+  // returns what readRunCsv says about the result.
+  std::string errorAfterReplacing(int line, const std::string& column, const std::string& cell) {
+    std::string error;
+    EXPECT_TRUE(writeRunCsv(distinctiveRecords(), path("run.csv"), &error)) << error;
+    std::vector<std::string> lines = split(readText(path("run.csv")), '\n');
+    const std::vector<std::string> names = split(kHeader, ',');
+    std::vector<std::string> cells = split(lines[static_cast<std::size_t>(line - 1)], ',');
+    cells[static_cast<std::size_t>(std::find(names.begin(), names.end(), column) - names.begin())] = cell;
+    std::string edited;
+    for (std::size_t i = 0; i < cells.size(); ++i) edited += (i ? "," : "") + cells[i];
+    lines[static_cast<std::size_t>(line - 1)] = edited;
+    writeText(path("run.csv"), join(lines, '\n'));
+    std::vector<SampleRecord> records(1);
+    EXPECT_FALSE(readRunCsv(path("run.csv"), &records, &error));
+    EXPECT_EQ(records.size(), 1u) << "a failed read must leave the output alone";
+    return error;
+  }
+
+  QTemporaryDir dir_;
+};
+
+TEST(RunCsvFormat, HeaderIsExact) {
+  EXPECT_EQ(runCsvHeader(), kHeader);
+}
+
+TEST(RunCsvFormat, RowHasOneCellPerColumnInTheHeadersOrder) {
+  SampleRecord r;
+  r.t = 1.25;
+  r.state.position = Vec3(1, 2, 3);
+  r.state.attitude = rotationFromEuler(0.5, -0.25, 0.125);
+  r.thrust = 78.5;
+  r.positionContractionOk = false;
+  r.positionStatus = SolveStatus::IterationCap;
+  r.attitudeStatus = SolveStatus::Infeasible;
+  r.minClearance = std::numeric_limits<double>::infinity();
+  r.detected = 2;
+  const std::vector<std::string> cells = split(runCsvRow(r), ',');
+  const std::vector<std::string> names = split(kHeader, ',');
+  ASSERT_EQ(cells.size(), names.size());
+  const auto cell = [&](const std::string& name) {
+    return cells[static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin())];
+  };
+  EXPECT_EQ(cell("t"), "1.25");
+  EXPECT_EQ(cell("z"), "3");
+  EXPECT_EQ(std::stod(cell("roll")), 0.5);
+  EXPECT_NEAR(std::stod(cell("pitch")), -0.25, 1e-15);
+  EXPECT_NEAR(std::stod(cell("yaw")), 0.125, 1e-15);
+  EXPECT_EQ(cell("thrust"), "78.5");
+  EXPECT_EQ(cell("contraction_ok"), "0");
+  EXPECT_EQ(cell("pos_contraction_ok"), "0");
+  EXPECT_EQ(cell("att_contraction_ok"), "1");
+  EXPECT_EQ(cell("pos_status"), "iteration_cap");
+  EXPECT_EQ(cell("att_status"), "infeasible");
+  EXPECT_EQ(cell("min_clearance"), "inf");
+  EXPECT_EQ(cell("detected"), "2");
+}
+
+TEST_F(RunCsv, RecordsRoundTripFieldByField) {
+  const std::vector<SampleRecord> records = distinctiveRecords();
+  std::string error;
+  ASSERT_TRUE(writeRunCsv(records, path("run.csv"), &error)) << error;
+  std::vector<SampleRecord> read;
+  ASSERT_TRUE(readRunCsv(path("run.csv"), &read, &error)) << error;
+  ASSERT_EQ(read.size(), records.size());
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    SCOPED_TRACE("record " + std::to_string(i));
+    expectSameRecord(read[i], records[i]);
+  }
+  const std::string text = readText(path("run.csv"));
+  EXPECT_EQ(text.rfind(std::string(kHeader) + "\n", 0), 0u);
+  EXPECT_EQ(split(text, '\n').size(), records.size() + 1);
+}
+
+TEST_F(RunCsv, EmptyRunIsJustTheHeader) {
+  std::string error;
+  ASSERT_TRUE(writeRunCsv({}, path("run.csv"), &error)) << error;
+  EXPECT_EQ(readText(path("run.csv")), std::string(kHeader) + "\n");
+  std::vector<SampleRecord> read(3);
+  ASSERT_TRUE(readRunCsv(path("run.csv"), &read, &error)) << error;
+  EXPECT_TRUE(read.empty());
+}
+
+TEST_F(RunCsv, WindowsLineEndingsAreRead) {
+  std::string error;
+  ASSERT_TRUE(writeRunCsv(distinctiveRecords(), path("run.csv"), &error)) << error;
+  std::string crlf;
+  for (const std::string& line : split(readText(path("run.csv")), '\n')) crlf += line + "\r\n";
+  writeText(path("run.csv"), crlf);
+  std::vector<SampleRecord> read;
+  ASSERT_TRUE(readRunCsv(path("run.csv"), &read, &error)) << error;
+  EXPECT_EQ(read.size(), 5u);
+}
+
+TEST_F(RunCsv, BadCellNamesLineAndColumn) {
+  EXPECT_NE(errorAfterReplacing(5, "thrust", "abc").find(R"(line 5, column "thrust": not a number ("abc"))"),
+            std::string::npos);
+  EXPECT_NE(errorAfterReplacing(2, "t", "").find(R"(line 2, column "t": not a number (""))"), std::string::npos);
+  EXPECT_NE(errorAfterReplacing(3, "x", "1.5x").find(R"(line 3, column "x": not a number ("1.5x"))"),
+            std::string::npos);
+  EXPECT_NE(errorAfterReplacing(3, "pos_evals", "1.5").find(R"(line 3, column "pos_evals": not an integer ("1.5"))"),
+            std::string::npos);
+  EXPECT_NE(errorAfterReplacing(4, "att_contraction_ok", "yes")
+                .find(R"(line 4, column "att_contraction_ok": not 0 or 1 ("yes"))"),
+            std::string::npos);
+  EXPECT_NE(errorAfterReplacing(6, "att_status", "stuck").find(R"(line 6, column "att_status": not a solver status ("stuck"))"),
+            std::string::npos);
+  // contraction_ok is derived from the other two; the distinctive record 0 has both true.
+  EXPECT_NE(errorAfterReplacing(2, "contraction_ok", "0").find(R"(line 2, column "contraction_ok": disagrees)"),
+            std::string::npos);
+}
+
+TEST_F(RunCsv, BadStructureNamesTheLine) {
+  std::string error;
+  ASSERT_TRUE(writeRunCsv(distinctiveRecords(), path("run.csv"), &error)) << error;
+  std::vector<std::string> lines = split(readText(path("run.csv")), '\n');
+  const std::vector<std::string> good = lines;
+
+  lines[3] += ",7";
+  writeText(path("run.csv"), join(lines, '\n'));
+  std::vector<SampleRecord> read;
+  EXPECT_FALSE(readRunCsv(path("run.csv"), &read, &error));
+  EXPECT_NE(error.find("line 4: expected 38 columns, found 39"), std::string::npos) << error;
+
+  lines = good;
+  lines[0].replace(lines[0].find(",vx,"), 4, ",VX,");
+  writeText(path("run.csv"), join(lines, '\n'));
+  EXPECT_FALSE(readRunCsv(path("run.csv"), &read, &error));
+  EXPECT_NE(error.find(R"(line 1, column 5: not a run file: expected "vx" in the header (got "VX"))"), std::string::npos)
+      << error;
+
+  lines = good;
+  lines.insert(lines.begin() + 2, "");
+  writeText(path("run.csv"), join(lines, '\n'));
+  EXPECT_FALSE(readRunCsv(path("run.csv"), &read, &error));
+  EXPECT_NE(error.find("line 3: expected 38 columns, found 1"), std::string::npos) << error;
+
+  writeText(path("run.csv"), "");
+  EXPECT_FALSE(readRunCsv(path("run.csv"), &read, &error));
+  EXPECT_NE(error.find("empty file"), std::string::npos) << error;
+
+  writeText(path("run.csv"), "t,x,y\n0,1,2\n");
+  EXPECT_FALSE(readRunCsv(path("run.csv"), &read, &error));
+  EXPECT_NE(error.find("line 1: not a run file"), std::string::npos) << error;
+  EXPECT_TRUE(read.empty());
+}
+
+TEST_F(RunCsv, MissingFileNamesThePath) {
+  std::vector<SampleRecord> read;
+  std::string error;
+  EXPECT_FALSE(readRunCsv(path("nope.csv"), &read, &error));
+  EXPECT_NE(error.find(path("nope.csv")), std::string::npos) << error;
+  EXPECT_NE(error.find("No such file or directory"), std::string::npos) << error;
+}
+
+TEST_F(RunCsv, FailedWriteReturnsFalseAndLeavesNoFile) {
+  const std::string target = path("missing-dir/run.csv");
+  std::string error;
+  EXPECT_FALSE(writeRunCsv(distinctiveRecords(), target, &error));
+  EXPECT_NE(error.find(target), std::string::npos) << error;
+  EXPECT_NE(error.find("No such file or directory"), std::string::npos) << error;
+  EXPECT_FALSE(QFile::exists(QString::fromStdString(target)));
+  EXPECT_TRUE(QDir(dir_.path()).entryList(QDir::AllEntries | QDir::NoDotAndDotDot).isEmpty());
+  EXPECT_FALSE(writeRunCsv({}, target, nullptr));
+}
+
+TEST_F(RunCsv, OverwriteReplacesTheOldRunAtomically) {
+  std::string error;
+  ASSERT_TRUE(writeRunCsv(distinctiveRecords(), path("run.csv"), &error)) << error;
+  ASSERT_TRUE(writeRunCsv({distinctiveRecords()[2]}, path("run.csv"), &error)) << error;
+  std::vector<SampleRecord> read;
+  ASSERT_TRUE(readRunCsv(path("run.csv"), &read, &error)) << error;
+  ASSERT_EQ(read.size(), 1u);
+  expectSameRecord(read[0], distinctiveRecords()[2]);
+  EXPECT_EQ(QDir(dir_.path()).entryList(QDir::Files), QStringList{"run.csv"});
+}
+
+}  // namespace
+}  // namespace mpc
