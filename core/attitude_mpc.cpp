@@ -1,4 +1,5 @@
 #include "attitude_mpc.hpp"
+#include "receding_horizon.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -260,18 +261,8 @@ AttitudeMpcResult AttitudeMpc::solve(const Mat3& R, const Vec3& omega, const Mat
   result.L2Bound = std::max(params_.alpha * model_.lyapunov(start), kL2Floor);
   AttitudeProblem problem{&model_, Pr - periodStep_, result.L2Bound};
 
-  Eigen::VectorXd lower(n), upper(n);
-  for (int i = 0; i < Pr; ++i) {
-    lower.segment<3>(3 * i) = params_.gammaMin;
-    upper.segment<3>(3 * i) = params_.gammaMax;
-  }
-  Eigen::VectorXd warm(n);
-  if (havePlan_) {
-    warm.head(n - 3) = plan_.tail(n - 3);
-    warm.tail<3>() = plan_.tail<3>();
-  } else {
-    warm.setZero();
-  }
+  const Eigen::VectorXd lower = stackedBound(params_.gammaMin, Pr), upper = stackedBound(params_.gammaMax, Pr);
+  Eigen::VectorXd warm = shiftedPlan(plan_, havePlan_);
   warm = warm.cwiseMax(lower).cwiseMin(upper);
 
   nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, static_cast<unsigned>(n));

@@ -1,4 +1,5 @@
 #include "position_mpc.hpp"
+#include "receding_horizon.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -452,22 +453,12 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
     pb.referenceNodes.resize(3 * static_cast<int>(times.size()));
     for (size_t q = 0; q < times.size(); ++q) pb.referenceNodes.segment<3>(3 * q) = reference.at(t + times[q]).position;
   }
-  pb.lower.resize(n);
-  pb.upper.resize(n);
-  for (int i = 0; i < Pp; ++i) {
-    pb.lower.segment<3>(3 * i) = params_.uMin;
-    pb.upper.segment<3>(3 * i) = params_.uMax;
-  }
+  pb.lower = stackedBound(params_.uMin, Pp);
+  pb.upper = stackedBound(params_.uMax, Pp);
   auto clampToBounds = [&](const Eigen::VectorXd& plan) -> Eigen::VectorXd { return plan.cwiseMax(pb.lower).cwiseMin(pb.upper); };
 
   // Warm start: the previous plan shifted by one sample.
-  Eigen::VectorXd warm(n);
-  if (havePlan_) {
-    warm.head(n - 3) = plan_.tail(n - 3);
-    warm.tail<3>() = plan_.tail<3>();
-  } else {
-    warm.setZero();
-  }
+  Eigen::VectorXd warm = shiftedPlan(plan_, havePlan_);
   warm = clampToBounds(warm);
 
   auto contractionHolds = [&](const Eigen::VectorXd& plan) { return pb.contractionExcess(plan) <= kConstraintTolerance; };
