@@ -17,9 +17,7 @@ namespace {
 
 const double kInf = std::numeric_limits<double>::infinity();
 
-// Not MPC_TEST_FIXTURES: tests/CMakeLists.txt builds it from CMAKE_CURRENT_SOURCE_DIR inside a
-// function, which names the calling directory, so it points at tests/core/core/fixtures.
-std::string fixture(const std::string& name) { return std::string(MPC_SOURCE_DIR) + "/tests/core/fixtures/" + name; }
+std::string fixture(const std::string& name) { return std::string(MPC_TEST_FIXTURES) + "/" + name; }
 std::string resource(const std::string& name) { return std::string(MPC_SOURCE_DIR) + "/resources/scenarios/" + name; }
 
 void expectSameObstacle(const Obstacle& a, const Obstacle& b, const std::string& where) {
