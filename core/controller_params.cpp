@@ -27,6 +27,8 @@ bool avoidanceModeFromString(const char* text, AvoidanceMode* mode) {
   return false;
 }
 
+const char* toString(ContractionState state) { return state == ContractionState::Nominal ? "nominal" : "measured"; }
+
 int horizonSteps(double horizon, double sampleTime) {
   return std::max(1, static_cast<int>(std::lround(horizon / sampleTime)));
 }

@@ -14,6 +14,12 @@ const char* toString(AvoidanceMode mode);
 // Returns false when `text` names no mode.
 bool avoidanceModeFromString(const char* text, AvoidanceMode* mode);
 
+// Which state the position loop's contraction constraint starts from at samples after a
+// period's first: the paper's nominal state of eq. (12), propagated with the applied controls, or
+// the measurement (which sees the attitude-lag disturbance the nominal state ignores).
+enum class ContractionState { Nominal, Measured };
+const char* toString(ContractionState state);
+
 struct PositionMpcParams {
   double k1 = 3.2;
   double horizon = 3.0;  // Pp * Ts, seconds
@@ -24,6 +30,7 @@ struct PositionMpcParams {
   Vec3 uMax = Vec3(6, 6, 6);
   double epsilon = 0.01;       // penalty singularity guard of eq. (22)
   double safetyMargin = 0.03;  // m added to every obstacle radius in constraint mode
+  ContractionState contractionState = ContractionState::Nominal;
 };
 
 struct AttitudeMpcParams {

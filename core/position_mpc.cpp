@@ -407,7 +407,9 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
   if (anyJump) pb.linearTerm.noalias() += model_.whitening().transpose() * linear;
 
   // Contraction bookkeeping, eq. (12): at a period start the nominal state is the measurement;
-  // afterwards it is propagated with the controls actually applied.
+  // afterwards it is propagated with the controls actually applied (or, on request, it is the
+  // measurement at every sample).
+  if (params_.contractionState == ContractionState::Measured) nominalError_ = X;
   if (periodStep_ == 0) {
     periodStartError_ = X;
     nominalError_ = X;

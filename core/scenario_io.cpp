@@ -56,6 +56,7 @@ constexpr Range kPositiveOrInfinite{0, false, kInf, true, true};
 constexpr std::array<ObstacleShape, 2> kShapes{ObstacleShape::Sphere, ObstacleShape::Cylinder};
 constexpr std::array<AvoidanceMode, 3> kAvoidanceModes{AvoidanceMode::None, AvoidanceMode::Penalty,
                                                        AvoidanceMode::Constraints};
+constexpr std::array<ContractionState, 2> kContractionStates{ContractionState::Nominal, ContractionState::Measured};
 
 std::string formatNumber(double value) {
   return QByteArray::number(value, 'g', QLocale::FloatingPointShortest).toStdString();
@@ -250,6 +251,7 @@ void describeScenario(Visitor& v, Scenario& s) {
     bounds(v, "u_min", p.uMin, "u_max", p.uMax);
     v.number("epsilon", p.epsilon, kPositive);
     length(v, "safety_margin", p.safetyMargin, kNonNegative);
+    choice(v, "contraction_state", p.contractionState, kContractionStates, "contraction state");
   });
   v.object("attitude_mpc", [&] {
     AttitudeMpcParams& p = s.attitudeMpc;

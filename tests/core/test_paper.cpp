@@ -137,3 +137,17 @@ TEST(Paper, LateDetectionStillAvoids) {
   EXPECT_EQ(run.records.front().detected, 0);
   EXPECT_EQ(run.records.back().detected, 1);
 }
+
+TEST(Paper, MeasuredContractionStateReturnsToTheReference) {
+  // The same run with the contraction taken from the measured state at every sample: the
+  // attitude-lag disturbance is seen, and the path comes back onto the reference.
+  Scenario s = paperScenario();
+  s.positionMpc.contractionState = ContractionState::Measured;
+  const FlownRun run = fly(s, AvoidanceMode::Constraints);
+  ASSERT_TRUE(allFinite(run));
+  EXPECT_FALSE(run.summary.collision);
+  EXPECT_LT(run.summary.finalTrackingError, 0.02);
+  EXPECT_LT(run.summary.maxTrackingError, 0.7);
+  const FlownRun nominal = fly(paperScenario(), AvoidanceMode::Constraints);
+  EXPECT_LT(run.summary.maxTrackingError, nominal.summary.maxTrackingError);
+}

@@ -257,6 +257,7 @@ const BadCase kBadCases[] = {
     {"all-zero P", R"({"obstacles": [{"constraint": {"P": [0, 0, 0]}}]})", "obstacles[0].constraint.P: needs an entry > 0"},
     {"zero epsilon", R"({"position_mpc": {"epsilon": 0}})", "position_mpc.epsilon: must be > 0"},
     {"negative safety margin", R"({"position_mpc": {"safety_margin": -0.01}})", "position_mpc.safety_margin: must be >= 0"},
+    {"unknown contraction state", R"({"position_mpc": {"contraction_state": "both"}})", "position_mpc.contraction_state"},
     {"zero detection range", R"({"detection_range": 0})", "detection_range: must be > 0 (got 0)"},
     {"enormous waypoint coordinate", R"({"reference": {"waypoints": [[0, 0, 2], [2e6, 0, 2]]}})",
      "reference.waypoints[1][0]: must be in [-1e+06, 1e+06] (got 2e+06)"},
