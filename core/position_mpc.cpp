@@ -6,6 +6,7 @@
 #include <limits>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <nlopt.h>
 
 namespace mpc {
@@ -313,6 +314,46 @@ void constraintsThunk(unsigned m, double* result, unsigned, const double* x, dou
   static_cast<PositionMpc::Problem*>(data)->constraints(m, result, x, grad);
 }
 
+// The exact minimiser of 1/2 |w|^2 + b'w subject to 1/2 |e + C w|^2 <= beta alone (C: 6 x n).
+// By the KKT conditions w = -b - mu C' r with residual r(mu) = (I + mu C C')^{-1} (e - C b), whose
+// norm falls monotonically in mu >= 0, so mu is a one-dimensional root (found on the
+// eigenvalues of C C'). Returns false when no mu reaches the bound: the contraction cannot hold
+// whatever the controls. The problem is convex, so this is its global optimum.
+bool solveContractionOnly(const Eigen::VectorXd& b, const Vec6& e, const Eigen::MatrixXd& C, double beta,
+                          Eigen::VectorXd* w) {
+  const Mat6 G = C * C.transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat6> eig(G);
+  const Vec6 lambda = eig.eigenvalues().cwiseMax(0.0);
+  const Vec6 p = eig.eigenvectors().transpose() * (e - C * b);  // r in the eigenbasis, times (1 + mu lambda)
+  auto halfSquaredResidual = [&](double mu) {
+    return 0.5 * (p.array() / (1.0 + mu * lambda.array())).square().sum();
+  };
+  if (halfSquaredResidual(0.0) <= beta) {
+    *w = -b;
+    return true;
+  }
+  // Components the controls cannot reach (lambda = 0) stay whatever mu is.
+  double unreachable = 0.0;
+  for (int k = 0; k < 6; ++k)
+    if (lambda(k) <= 1e-12 * lambda.maxCoeff()) unreachable += 0.5 * p(k) * p(k);
+  if (unreachable >= beta) return false;
+  double lo = 0.0, hi = 1.0;
+  while (halfSquaredResidual(hi) > beta) {
+    lo = hi;
+    hi *= 4.0;
+    if (hi > 1e15) return false;
+  }
+  // Bisection in log space then on the bracket: the residual is smooth and monotone.
+  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
+    const double mid = lo > 0.0 ? std::sqrt(lo * hi) : 0.5 * hi;
+    (halfSquaredResidual(mid) > beta ? lo : hi) = mid;
+  }
+  const double mu = hi;  // the feasible side
+  const Vec6 r = eig.eigenvectors() * (p.array() / (1.0 + mu * lambda.array())).matrix();
+  *w = -b - mu * C.transpose() * r;
+  return true;
+}
+
 // Bounds within this distance of being active in a candidate plan enter the problem.
 constexpr double kBoundBand = 1.0;
 
@@ -471,9 +512,28 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
   if (anyJump) closedForm -= model_.solveHessian(linear);
   Eigen::VectorXd U = closedForm;
   bool solved = false;
-  if (!penalty && closedForm == clampToBounds(closedForm) && contractionHolds(closedForm) && obstaclesHold(closedForm)) {
-    result.status = SolveStatus::ClosedForm;
-    solved = true;
+  if (!penalty && closedForm == clampToBounds(closedForm) && obstaclesHold(closedForm)) {
+    if (contractionHolds(closedForm)) {
+      result.status = SolveStatus::ClosedForm;
+      solved = true;
+    } else {
+      // Only the contraction binds in the relaxation without bounds and obstacles: solve that
+      // exactly; if the result meets the bounds and the obstacles too, it is the optimum.
+      Eigen::VectorXd w;
+      const Vec6 e = model_.contractionFree(pb.remaining) * pb.nominal + pb.contractionOffset;
+      if (solveContractionOnly(pb.linearTerm, e, model_.contractionMapWhite(pb.remaining), pb.bound, &w)) {
+        const Eigen::VectorXd candidate = model_.whitening() * w;
+        if (candidate == clampToBounds(candidate) && contractionHolds(candidate) && obstaclesHold(candidate)) {
+          U = candidate;
+          result.status = SolveStatus::ClosedForm;
+          solved = true;
+        }
+      } else {
+        // No control sequence meets the contraction: release it now rather than after a failed solve.
+        contractionReleased_ = true;
+        pb.contractionActive = false;
+      }
+    }
   }
 
   if (!solved) {
