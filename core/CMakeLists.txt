@@ -5,6 +5,7 @@ add_library(mpc_core STATIC
   reference.cpp
   obstacle.cpp
   controller_params.cpp
+  nlopt_support.cpp
   scenario.cpp
   scenario_io.cpp
   run_csv.cpp

@@ -1,11 +1,11 @@
 #include "attitude_mpc.hpp"
+#include "nlopt_support.hpp"
 #include "receding_horizon.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
-#include <nlopt.h>
 #include <unsupported/Eigen/AutoDiff>
 
 namespace mpc {
@@ -202,18 +202,27 @@ struct AttitudeProblem {
   AttitudeMpcModel* model;
   int remaining;
   double bound;
+  bool finiteDifferences;
   int evaluations = 0;
+  std::vector<double> fdPoint;  // scratch of the finite-difference gradients
 };
 
-double attitudeObjective(unsigned, const double* x, double* grad, void* data) {
+double attitudeObjective(unsigned n, const double* x, double* grad, void* data) {
   auto* p = static_cast<AttitudeProblem*>(data);
   ++p->evaluations;
-  return p->model->cost(x, grad);
+  if (!grad || !p->finiteDifferences) return p->model->cost(x, grad);
+  p->fdPoint.assign(x, x + n);
+  centralDifferenceGradient([p](const double* y) { return p->model->cost(y, nullptr); }, p->fdPoint.data(), n, grad);
+  return p->model->cost(x, nullptr);
 }
 
-double attitudeContraction(unsigned, const double* x, double* grad, void* data) {
+double attitudeContraction(unsigned n, const double* x, double* grad, void* data) {
   auto* p = static_cast<AttitudeProblem*>(data);
-  return p->model->lyapunovAtStep(x, p->remaining, grad) - p->bound;
+  if (!grad || !p->finiteDifferences) return p->model->lyapunovAtStep(x, p->remaining, grad) - p->bound;
+  p->fdPoint.assign(x, x + n);
+  centralDifferenceGradient([p](const double* y) { return p->model->lyapunovAtStep(y, p->remaining, nullptr); },
+                            p->fdPoint.data(), n, grad);
+  return p->model->lyapunovAtStep(x, p->remaining, nullptr) - p->bound;
 }
 
 }  // namespace
@@ -259,19 +268,19 @@ AttitudeMpcResult AttitudeMpc::solve(const Mat3& R, const Vec3& omega, const Mat
   AttitudeMpcResult result;
   result.L2 = model_.lyapunov(error);
   result.L2Bound = std::max(params_.alpha * model_.lyapunov(start), kL2Floor);
-  AttitudeProblem problem{&model_, Pr - periodStep_, result.L2Bound};
+  AttitudeProblem problem{&model_, Pr - periodStep_, result.L2Bound, options_.finiteDifferenceGradients, 0, {}};
 
   const Eigen::VectorXd lower = stackedBound(params_.gammaMin, Pr), upper = stackedBound(params_.gammaMax, Pr);
   Eigen::VectorXd warm = shiftedPlan(plan_, havePlan_);
   warm = warm.cwiseMax(lower).cwiseMin(upper);
 
-  nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, static_cast<unsigned>(n));
+  nlopt_opt opt = createOptimizer(options_, static_cast<unsigned>(n));
   nlopt_set_lower_bounds(opt, lower.data());
   nlopt_set_upper_bounds(opt, upper.data());
   nlopt_set_min_objective(opt, attitudeObjective, &problem);
   nlopt_set_xtol_abs1(opt, 1e-4);  // 0.1 mN m of torque
   nlopt_set_ftol_rel(opt, 1e-7);
-  nlopt_set_maxeval(opt, kMaxEvaluations);
+  nlopt_set_maxeval(opt, options_.maxEvaluations > 0 ? options_.maxEvaluations : kMaxEvaluations);
   auto holds = [&](Eigen::VectorXd& x) {
     return model_.lyapunovAtStep(x.data(), problem.remaining, nullptr) <= problem.bound + kConstraintTolerance;
   };

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "controller_params.hpp"
+#include "solver_options.hpp"
 #include "solver_status.hpp"
 #include "vehicle.hpp"
 
@@ -83,6 +84,9 @@ class AttitudeMpc {
   void setParams(const AttitudeMpcParams& params);
   const AttitudeMpcParams& params() const { return params_; }
   void reset();
+  // Algorithm and gradients for NLopt (the benchmark's alternatives); apply from the next solve.
+  void setSolverOptions(const SolverOptions& options) { options_ = options; }
+  const SolverOptions& solverOptions() const { return options_; }
 
   // R: measured attitude, omega: measured body rate; Rd, omegaD, omegaDotD: desired attitude and
   // its body rate and acceleration. Returns gamma; the torque is eq. (21).
@@ -93,6 +97,7 @@ class AttitudeMpc {
  private:
   VehicleParams vehicle_;
   AttitudeMpcParams params_;
+  SolverOptions options_;
   double sampleTime_;
   AttitudeMpcModel model_;
   Eigen::VectorXd plan_;

@@ -1,4 +1,5 @@
 #include "position_mpc.hpp"
+#include "nlopt_support.hpp"
 #include "receding_horizon.hpp"
 
 #include <algorithm>
@@ -7,7 +8,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
-#include <nlopt.h>
 
 namespace mpc {
 namespace {
@@ -173,6 +173,8 @@ struct PositionMpc::Problem {
   Vec6 contractionOffset = Vec6::Zero();
   Eigen::VectorXd endPositions, nodePositions, U;  // scratch
   int evaluations = 0;
+  bool finiteDifferences = false;
+  std::vector<double> fdPoint, fdUp, fdDown;  // scratch of the finite-difference gradients
 
   void endPositionsFromWhite(const double* w) {
     const Eigen::Map<const Eigen::VectorXd> wv(w, model->size());
@@ -306,12 +308,22 @@ struct PositionMpc::Problem {
 
 namespace {
 
-double objectiveThunk(unsigned, const double* x, double* grad, void* data) {
-  return static_cast<PositionMpc::Problem*>(data)->objective(x, grad);
+double objectiveThunk(unsigned n, const double* x, double* grad, void* data) {
+  auto* pb = static_cast<PositionMpc::Problem*>(data);
+  if (!grad || !pb->finiteDifferences) return pb->objective(x, grad);
+  const double value = pb->objective(x, nullptr);
+  pb->fdPoint.assign(x, x + n);
+  centralDifferenceGradient([pb](const double* y) { return pb->objective(y, nullptr); }, pb->fdPoint.data(), n, grad);
+  return value;
 }
 
-void constraintsThunk(unsigned m, double* result, unsigned, const double* x, double* grad, void* data) {
-  static_cast<PositionMpc::Problem*>(data)->constraints(m, result, x, grad);
+void constraintsThunk(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
+  auto* pb = static_cast<PositionMpc::Problem*>(data);
+  if (!grad || !pb->finiteDifferences) return pb->constraints(m, result, x, grad);
+  pb->constraints(m, result, x, nullptr);
+  pb->fdPoint.assign(x, x + n);
+  centralDifferenceJacobian([pb, m](const double* y, double* r) { pb->constraints(m, r, y, nullptr); },
+                            pb->fdPoint.data(), n, m, grad, pb->fdUp, pb->fdDown);
 }
 
 // The exact minimiser of 1/2 |w|^2 + b'w subject to 1/2 |e + C w|^2 <= beta alone (C: 6 x n).
@@ -512,7 +524,7 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
   if (anyJump) closedForm -= model_.solveHessian(linear);
   Eigen::VectorXd U = closedForm;
   bool solved = false;
-  if (!penalty && closedForm == clampToBounds(closedForm) && obstaclesHold(closedForm)) {
+  if (options_.exactShortcuts && !penalty && closedForm == clampToBounds(closedForm) && obstaclesHold(closedForm)) {
     if (contractionHolds(closedForm)) {
       result.status = SolveStatus::ClosedForm;
       solved = true;
@@ -559,13 +571,13 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
       if (low < pb.lower(i) + kBoundBand) pb.boundRows.push_back({i, false});
     }
 
-    nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, static_cast<unsigned>(n));
+    nlopt_opt opt = createOptimizer(options_, static_cast<unsigned>(n));
     nlopt_set_min_objective(opt, objectiveThunk, &pb);
     // Tolerances that match the physics: w is in sqrt(cost) units, where 1e-4 moves a control by
     // well under a millinewton.
     nlopt_set_xtol_abs1(opt, 1e-4);
     nlopt_set_ftol_rel(opt, 1e-7);
-    nlopt_set_maxeval(opt, kMaxEvaluations);
+    nlopt_set_maxeval(opt, options_.maxEvaluations > 0 ? options_.maxEvaluations : kMaxEvaluations);
     std::vector<double> tolerances;
     nlopt_result code = NLOPT_SUCCESS;
 

@@ -16,6 +16,7 @@
 #include "controller_params.hpp"
 #include "obstacle.hpp"
 #include "reference.hpp"
+#include "solver_options.hpp"
 #include "solver_status.hpp"
 #include "vehicle.hpp"
 
@@ -113,6 +114,9 @@ class PositionMpc {
   void setParams(const PositionMpcParams& params);
   const PositionMpcParams& params() const { return params_; }
   const PositionMpcModel& model() const { return model_; }
+  // Algorithm and gradients for NLopt (the benchmark's alternatives); apply from the next solve.
+  void setSolverOptions(const SolverOptions& options) { options_ = options; }
+  const SolverOptions& solverOptions() const { return options_; }
   // Forget the warm start and start a new contraction period at the next solve.
   void reset();
 
@@ -136,6 +140,7 @@ class PositionMpc {
  private:
   VehicleParams vehicle_;
   PositionMpcParams params_;
+  SolverOptions options_;
   double sampleTime_;
   PositionMpcModel model_;
   Eigen::VectorXd plan_;

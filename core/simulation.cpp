@@ -45,6 +45,15 @@ Simulation::~Simulation() = default;
 void Simulation::rebuildControllers() {
   positionMpc_ = std::make_unique<PositionMpc>(scenario_.vehicle, scenario_.positionMpc, scenario_.sampleTime);
   attitudeMpc_ = std::make_unique<AttitudeMpc>(scenario_.vehicle, scenario_.attitudeMpc, scenario_.sampleTime);
+  positionMpc_->setSolverOptions(positionOptions_);
+  attitudeMpc_->setSolverOptions(attitudeOptions_);
+}
+
+void Simulation::setSolverOptions(const SolverOptions& position, const SolverOptions& attitude) {
+  positionOptions_ = position;
+  attitudeOptions_ = attitude;
+  positionMpc_->setSolverOptions(position);
+  attitudeMpc_->setSolverOptions(attitude);
 }
 
 void Simulation::reset() {

@@ -8,6 +8,7 @@
 #include "reference.hpp"
 #include "sample_record.hpp"
 #include "scenario.hpp"
+#include "solver_options.hpp"
 
 namespace mpc {
 
@@ -53,6 +54,8 @@ class Simulation {
   // A new sample time or vehicle changes the problem's structure: the run restarts (reset()).
   void setSampleTimeAndRestart(double sampleTime);
   void setVehicleAndRestart(const VehicleParams& vehicle);
+  // NLopt algorithm and gradients of each controller (for benchmarks); apply from the next step.
+  void setSolverOptions(const SolverOptions& position, const SolverOptions& attitude);
 
  private:
   void rebuildControllers();
@@ -72,6 +75,7 @@ class Simulation {
   Vec3 previousOmegaD_ = Vec3::Zero();
   bool haveRdHistory_ = false;
   double wallSeconds_ = 0.0;
+  SolverOptions positionOptions_, attitudeOptions_;
 };
 
 }  // namespace mpc

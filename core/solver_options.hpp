@@ -1,0 +1,25 @@
+#pragma once
+// How the MPCs call NLopt. The defaults are the product's; the alternatives exist so that the
+// benchmark can compare them on identical problems.
+
+namespace mpc {
+
+enum class NloptAlgorithm {
+  Slsqp,   // sequential quadratic programming (NLOPT_LD_SLSQP), the default
+  Mma,     // method of moving asymptotes (NLOPT_LD_MMA)
+  Ccsaq,   // conservative convex separable approximation, quadratic (NLOPT_LD_CCSAQ)
+  AugLag,  // augmented Lagrangian (NLOPT_AUGLAG) around L-BFGS for the subproblems
+};
+const char* toString(NloptAlgorithm algorithm);
+
+struct SolverOptions {
+  NloptAlgorithm algorithm = NloptAlgorithm::Slsqp;
+  // Central differences instead of the analytic gradients (the common approach of NLopt-based
+  // MPC codes): 2 n extra evaluations per gradient.
+  bool finiteDifferenceGradients = false;
+  // Position loop: use the closed-form and contraction-only exact solutions when they are feasible.
+  bool exactShortcuts = true;
+  int maxEvaluations = 0;  // 0: the controller's own cap
+};
+
+}  // namespace mpc
