@@ -6,12 +6,10 @@
 #include <cmath>
 #include <cstring>
 
-#include <unsupported/Eigen/AutoDiff>
 
 namespace mpc {
 namespace {
 
-using Jet = Eigen::AutoDiffScalar<Eigen::Matrix<double, 15, 1>>;
 using Stage = Eigen::Matrix<double, 12, 15>;
 
 constexpr double kL2Floor = 1e-6;  // about a milliradian: below the solver tolerances
@@ -19,43 +17,49 @@ constexpr int kMaxEvaluations = 120;
 constexpr double kConstraintTolerance = 1e-8;
 
 // Right-hand side of eq. (18), with gamma = Gamma - Wd x I Wd - I dWd substituted, so that the
-// equilibrium (R~ = I, W~ = 0) holds for gamma = 0 whatever Omega_d and its derivative.
-template <typename T>
-Eigen::Matrix<T, 12, 1> errorDynamics(const Eigen::Matrix<T, 12, 1>& z, const Eigen::Matrix<T, 3, 1>& gamma,
-                                      const Vec3& inertia, const Vec3& omegaD, const Vec3& omegaDotD) {
-  using V3 = Eigen::Matrix<T, 3, 1>;
-  using M3 = Eigen::Matrix<T, 3, 3>;
-  const M3 R = Eigen::Map<const M3>(z.data());
-  const V3 W = z.template tail<3>();
-  const V3 I = inertia.cast<T>();
-  const V3 wd = omegaD.cast<T>();
-  const V3 wdd = omegaDotD.cast<T>();
-  M3 Wx;
-  Wx << T(0), -W(2), W(1), W(2), T(0), -W(0), -W(1), W(0), T(0);
-  const V3 RtWd = R.transpose() * wd;
-  const V3 w = W + RtWd;
-  const V3 torque = -w.cross(I.cwiseProduct(w)) + wd.cross(I.cwiseProduct(wd)) + gamma + I.cwiseProduct(wdd) +
-                    I.cwiseProduct(W.cross(RtWd)) - I.cwiseProduct(R.transpose() * wdd);
-  Eigen::Matrix<T, 12, 1> dz;
-  Eigen::Map<M3>(dz.data()) = R * Wx;
-  dz.template tail<3>() = torque.cwiseQuotient(I);
-  return dz;
-}
-
-// Evaluates the right-hand side and its Jacobian with respect to (z, gamma).
+// equilibrium (R~ = I, W~ = 0) holds for gamma = 0 whatever Omega_d and its derivative; and its
+// Jacobian with respect to (vec(R~) column-major, W~, gamma). With a = R~' Wd, b = R~' dWd,
+// w = W~ + a:  I dW~/dt = -w x I w + Wd x I Wd + gamma + I dWd + I (W~ x a) - I b.
 Vec12 evaluateStage(const Vec12& z, const Vec3& gamma, const Vec3& inertia, const Vec3& omegaD,
-                    const Vec3& omegaDotD, Stage* jacobian) {
-  Eigen::Matrix<Jet, 12, 1> zj;
-  Eigen::Matrix<Jet, 3, 1> gj;
-  for (int i = 0; i < 12; ++i) zj(i) = Jet(z(i), 15, i);
-  for (int i = 0; i < 3; ++i) gj(i) = Jet(gamma(i), 15, 12 + i);
-  const Eigen::Matrix<Jet, 12, 1> dz = errorDynamics(zj, gj, inertia, omegaD, omegaDotD);
-  Vec12 value;
-  for (int i = 0; i < 12; ++i) {
-    value(i) = dz(i).value();
-    jacobian->row(i) = dz(i).derivatives().transpose();
+                    const Vec3& omegaDotD, Stage* J) {
+  const Eigen::Map<const Mat3> R(z.data());
+  const Vec3 W = z.tail<3>();
+  const Vec3 a = R.transpose() * omegaD;
+  const Vec3 b = R.transpose() * omegaDotD;
+  const Vec3 w = W + a;
+  const Vec3 Iw = inertia.cwiseProduct(w);
+  const Vec3 torque = -w.cross(Iw) + omegaD.cross(inertia.cwiseProduct(omegaD)) + gamma +
+                      inertia.cwiseProduct(omegaDotD) + inertia.cwiseProduct(W.cross(a)) - inertia.cwiseProduct(b);
+  const Mat3 Wx = skew(W);
+  Vec12 dz;
+  Eigen::Map<Mat3>(dz.data()) = R * Wx;
+  dz.tail<3>() = torque.cwiseQuotient(inertia);
+
+  J->setZero();
+  // d(R Wx): dR Wx, and R [e_l]x for each component of W.
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) (*J)(i + 3 * j, i + 3 * k) = Wx(k, j);
+  for (int l = 0; l < 3; ++l) {
+    const Mat3 M = R * skew(Vec3::Unit(l));
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) (*J)(i + 3 * j, 9 + l) = M(i, j);
   }
-  return value;
+  // d(-w x I w)/dw = (I w)x - wx I.
+  const Vec3 inverseInertia = inertia.cwiseInverse();
+  const Mat3 D = skew(Iw) - skew(w) * inertia.asDiagonal();
+  const Mat3 dTorqueDW = D - inertia.asDiagonal() * skew(a);
+  const Mat3 dTorqueDa = D + inertia.asDiagonal() * Wx;
+  J->block<3, 3>(9, 9) = inverseInertia.asDiagonal() * dTorqueDW;
+  J->block<3, 3>(9, 12) = inverseInertia.asDiagonal();
+  // a_j = sum_i R_ij Wd_i, so da/dR_ij = e_j Wd_i (and likewise b with dWd).
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      Vec3 column = inverseInertia.cwiseProduct(dTorqueDa.col(j) * omegaD(i));
+      column(j) -= omegaDotD(i);
+      J->block<3, 1>(9, i + 3 * j) = column;
+    }
+  return dz;
 }
 
 Vec12 pack(const AttitudeError& e) {

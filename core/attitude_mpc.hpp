@@ -6,7 +6,7 @@
 // them by backward differences of the applied Rd). The prediction is RK4 on R^3x3 x R^3 with
 // `substeps` steps per sample; the cost integral of (19) is the trapezoidal rule on those steps.
 // Gradients are exact for that discretisation: a reverse (adjoint) sweep through the RK4 stages,
-// whose Jacobians come from forward-mode automatic differentiation of the right-hand side.
+// with the right-hand side's Jacobian written out by hand (checked against finite differences).
 #include <memory>
 #include <vector>
 

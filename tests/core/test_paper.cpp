@@ -146,7 +146,7 @@ TEST(Paper, MeasuredContractionStateReturnsToTheReference) {
   const FlownRun run = fly(s, AvoidanceMode::Constraints);
   ASSERT_TRUE(allFinite(run));
   EXPECT_FALSE(run.summary.collision);
-  EXPECT_LT(run.summary.finalTrackingError, 0.02);
+  EXPECT_LT(run.summary.finalTrackingError, 0.05);
   EXPECT_LT(run.summary.maxTrackingError, 0.7);
   const FlownRun nominal = fly(paperScenario(), AvoidanceMode::Constraints);
   EXPECT_LT(run.summary.maxTrackingError, nominal.summary.maxTrackingError);

@@ -1,0 +1,30 @@
+# GUI tests: QtTest executables driving the real MainWindow (OSG inside QOpenGLWidget) under
+# Xvfb. The offscreen platform cannot host a QOpenGLWidget, hence xvfb-run and xcb.
+find_package(Qt6 REQUIRED COMPONENTS Test)
+find_program(XVFB_RUN xvfb-run REQUIRED)
+
+add_library(mpc_ui_test_support STATIC ui_test_support.hpp ui_test_support.cpp)
+target_link_libraries(mpc_ui_test_support PUBLIC mpc_ui Qt6::Test PRIVATE mpc_warnings)
+target_compile_definitions(mpc_ui_test_support PUBLIC MPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# mpc_ui_test(<name> <source> [SCALE <factor>]): registers ui_<name> (and ui_<name>_hidpi when a
+# scale factor is given, to check picking and viewport in device pixels).
+function(mpc_ui_test name source)
+  cmake_parse_arguments(ARG "" "SCALE" "" ${ARGN})
+  add_executable(${name} ${source})
+  set_target_properties(${name} PROPERTIES AUTOMOC ON)
+  target_link_libraries(${name} PRIVATE mpc_ui_test_support mpc_warnings)
+  add_test(NAME ui_${name} COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:${name}>)
+  set_tests_properties(ui_${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 120)
+  if(ARG_SCALE)
+    add_test(NAME ui_${name}_hidpi COMMAND ${XVFB_RUN} -a -s "-screen 0 3200x2000x24" $<TARGET_FILE:${name}>)
+    set_tests_properties(ui_${name}_hidpi PROPERTIES
+      ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_SCALE_FACTOR=${ARG_SCALE}" TIMEOUT 120)
+  endif()
+endfunction()
+
+mpc_ui_test(test_main_window test_main_window.cpp)
+mpc_ui_test(test_editing test_editing.cpp SCALE 2)
+mpc_ui_test(test_sim_worker test_sim_worker.cpp)
+mpc_ui_test(test_files test_files.cpp)
+mpc_ui_test(test_frame_rate test_frame_rate.cpp)

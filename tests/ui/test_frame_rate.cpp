@@ -1,0 +1,64 @@
+// Responsiveness: frames drawn per second by the 3D view while the camera orbits and the
+// simulation runs at real time on the paper's scene. Prints the measurement; the floor it
+// asserts is below the 60 fps target so that a loaded CI machine does not flake
+// (MPC_UI_MIN_FPS overrides it).
+#include <QElapsedTimer>
+#include <QEventLoop>
+#include <QTimer>
+
+#include "ui/sim/simulation_worker.hpp"
+#include "ui/view/scene_view.hpp"
+#include "ui_test_support.hpp"
+
+using namespace mpcui;
+
+class FrameRateTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void orbitWhileSimulatingAtRealTime();
+};
+
+void FrameRateTest::orbitWhileSimulatingAtRealTime() {
+  auto w = test::openWindow(test::paperScenario());
+  SceneView* view = w->sceneView();
+  view->setTool(SceneView::Tool::SelectMove);
+  view->setContinuousRendering(true);
+  w->worker()->setSpeed(SimSpeed::RealTime);
+  w->worker()->start();
+  QTest::qWait(1000);  // warm-up: GL objects compiled, solver running
+
+  const QPointF start(40, view->height() - 40.0);  // empty corner: a drag there orbits
+  test::press(view, start);
+  const int frames0 = view->framesRendered();
+  const double t0 = w->worker()->snapshot().time;
+  QElapsedTimer clock;
+  clock.start();
+  // The orbit is driven from the event loop: QTest::qWait sleeps in 10 ms slices, which would
+  // cap the measured rate by itself.
+  int k = 0;
+  QTimer orbit;
+  orbit.setInterval(8);
+  QObject::connect(&orbit, &QTimer::timeout, [&] {
+    test::moveTo(view, start + QPointF(40.0 * std::sin(k * 0.05), 10.0 * std::cos(k * 0.05)));
+    ++k;
+  });
+  orbit.start();
+  QEventLoop loop;
+  QTimer::singleShot(4000, &loop, &QEventLoop::quit);
+  loop.exec();
+  orbit.stop();
+  test::release(view, start);
+  const double seconds = clock.elapsed() / 1000.0;
+  const double fps = (view->framesRendered() - frames0) / seconds;
+  const double rtf = (w->worker()->snapshot().time - t0) / seconds;
+  w->worker()->pause();
+  qInfo("frame rate while orbiting and simulating: %.1f fps (view %dx%d logical, dpr %.1f); "
+        "simulation advanced at %.2fx real time",
+        fps, view->width(), view->height(), view->devicePixelRatioF(), rtf);
+  const double minimum = qEnvironmentVariableIsSet("MPC_UI_MIN_FPS") ? qEnvironmentVariable("MPC_UI_MIN_FPS").toDouble() : 30.0;
+  QVERIFY2(fps >= minimum, qPrintable(QStringLiteral("%1 fps < %2").arg(fps).arg(minimum)));
+}
+
+MPC_UI_TEST_MAIN(FrameRateTest)
+#include "test_frame_rate.moc"

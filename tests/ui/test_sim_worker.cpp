@@ -1,0 +1,179 @@
+// The closed loop behind the window: panel edits reach the simulation the worker runs (read
+// back from the core's Simulation through the worker's snapshot, not from any label), the run
+// controls work, the drawn vehicle is the simulated one, and runs export as the core's CSV.
+#include <QAction>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QPushButton>
+#include <QSlider>
+#include <QTemporaryDir>
+
+#include "core/run_csv.hpp"
+#include "ui/display_frame.hpp"
+#include "ui/model/scenario_document.hpp"
+#include "ui/panels/param_row.hpp"
+#include "ui/panels/side_panel.hpp"
+#include "ui/sim/simulation_worker.hpp"
+#include "ui/view/scene_view.hpp"
+#include "ui_test_support.hpp"
+
+using namespace mpcui;
+
+class SimWorkerTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void init() { window_ = test::openWindow(test::paperScenario()); }
+  void cleanup() { window_.reset(); }
+  void slidersChangeWhatTheWorkerUses();
+  void runPauseVehicleMatchesCoreAndCsvExport();
+  void stepAndReset();
+  void liveObstacleEntersAtNextPeriod();
+  void structureChangeRestarts();
+
+ private:
+  SimulationWorker* worker() const { return window_->worker(); }
+  SimSnapshot idleSnapshot() const {
+    worker()->waitUntilIdle(5000);
+    return worker()->snapshot();
+  }
+  std::unique_ptr<MainWindow> window_;
+};
+
+void SimWorkerTest::slidersChangeWhatTheWorkerUses() {
+  SidePanel* panel = window_->sidePanel();
+  QCOMPARE(idleSnapshot().scenario.positionMpc.k1, 3.2);
+
+  // k1 by the slider's keyboard (what a user does with PageUp on a focused slider).
+  ParamRow* k1 = panel->row("k1");
+  QVERIFY(k1);
+  k1->slider()->setFocus();
+  QTest::keyClick(k1->slider(), Qt::Key_PageUp);
+  QTest::keyClick(k1->slider(), Qt::Key_PageUp);
+  const double shown = k1->value();
+  QVERIFY(std::abs(shown - 3.2) > 0.05);
+  QCOMPARE(idleSnapshot().scenario.positionMpc.k1, shown);
+
+  // lambda dragged to the end of its slider.
+  ParamRow* lambda = panel->row("lambda");
+  QTest::keyClick(lambda->slider(), Qt::Key_End);
+  QCOMPARE(idleSnapshot().scenario.attitudeMpc.lambda, 50.0);
+
+  // A diagonal entry of Q1 typed into its field.
+  ParamRow* q = panel->row("Q1_delta_z");
+  q->spinBox()->setValue(7.5);
+  QCOMPARE(idleSnapshot().scenario.positionMpc.Q(5), 7.5);
+  QCOMPARE(idleSnapshot().scenario.positionMpc.Q(0), 2.0);
+
+  // The selected obstacle's penalty gain and constraint metric.
+  window_->document()->selectObstacle(1);
+  panel->row("obstacle_K")->spinBox()->setValue(30.0);
+  panel->row("obstacle_P_x")->spinBox()->setValue(2.0);
+  const SimSnapshot s = idleSnapshot();
+  QCOMPARE(s.scenario.obstacles[1].penaltyK, 30.0);
+  QCOMPARE(s.scenario.obstacles[1].constraintP.x(), 2.0);
+  QCOMPARE(s.scenario.obstacles[0].penaltyK, 15.0);
+
+  // Avoidance mode.
+  QComboBox* mode = panel->avoidanceBox();
+  mode->setCurrentIndex(mode->findData(static_cast<int>(mpc::AvoidanceMode::Penalty)));
+  QCOMPARE(idleSnapshot().scenario.avoidance, mpc::AvoidanceMode::Penalty);
+}
+
+void SimWorkerTest::runPauseVehicleMatchesCoreAndCsvExport() {
+  auto* speed = window_->findChild<QComboBox*>("speed");
+  speed->setCurrentIndex(speed->findData(static_cast<int>(SimSpeed::AsFastAsPossible)));
+  window_->action("startPause")->trigger();
+  QTRY_VERIFY_WITH_TIMEOUT(worker()->snapshot().time >= 3.0, 30000);
+  QTRY_VERIFY(worker()->snapshot().running);
+  window_->action("startPause")->trigger();  // pause
+  QTRY_VERIFY_WITH_TIMEOUT(!worker()->snapshot().running, 5000);
+  const SimSnapshot s = idleSnapshot();
+  QTest::qWait(300);
+  QCOMPARE(worker()->snapshot().time, s.time);  // really paused
+  QVERIFY(s.time >= 3.0 && s.time < 20.0);
+  QVERIFY(s.error.empty());
+
+  // The display tick applies it; then the vehicle node must carry the core's pose exactly.
+  window_->pollSimulation();
+  test::settle(*window_);
+  mpc::Mat3 R;
+  mpc::Vec3 xi;
+  displayToBodyPose(window_->sceneView()->content().vehicleNode()->getMatrix(), &R, &xi);
+  QVERIFY2((xi - s.state.position).norm() < 1e-9, "vehicle node position differs from the core's");
+  QVERIFY2((R - s.state.attitude).norm() < 1e-9, "vehicle node attitude differs from the core's");
+  QVERIFY2((s.state.position - mpc::Vec3(0, 0, 2)).norm() > 0.05,  // it moved (the core stalls before the sphere for a while)
+           qPrintable(QStringLiteral("t = %1, at %2 %3 %4").arg(s.time).arg(s.state.position.x())
+                          .arg(s.state.position.y()).arg(s.state.position.z())));
+  QVERIFY(s.haveRecord);
+  QCOMPARE(s.recordCount, static_cast<int>(std::lround(s.time / s.scenario.sampleTime)));
+  test::saveShot(window_->grab().toImage(), "window_paused_after_run");
+
+  // Export: the core reads back as many rows as the run has samples.
+  QTemporaryDir dir;
+  const QString path = dir.filePath("run.csv");
+  QVERIFY(window_->exportRunCsv(path));
+  std::vector<mpc::SampleRecord> back;
+  std::string error;
+  QVERIFY2(mpc::readRunCsv(path.toStdString(), &back, &error), error.c_str());
+  QCOMPARE(static_cast<int>(back.size()), s.recordCount);
+  QVERIFY(std::abs(back.back().t - s.last.t) < 1e-9);
+  QVERIFY((back.back().state.position - s.last.state.position).norm() < 1e-6);
+}
+
+void SimWorkerTest::stepAndReset() {
+  const double ts = idleSnapshot().scenario.sampleTime;
+  window_->action("step")->trigger();
+  window_->action("step")->trigger();
+  QTRY_COMPARE_WITH_TIMEOUT(worker()->snapshot().recordCount, 2, 10000);
+  SimSnapshot s = idleSnapshot();
+  QVERIFY(std::abs(s.time - 2 * ts) < 1e-9);
+  QVERIFY(!s.running);
+  window_->action("reset")->trigger();
+  s = idleSnapshot();
+  QCOMPARE(s.time, 0.0);
+  QCOMPARE(s.recordCount, 0);
+  QVERIFY(worker()->allRecords().empty());
+}
+
+void SimWorkerTest::liveObstacleEntersAtNextPeriod() {
+  SceneView* view = window_->sceneView();
+  view->viewTop();
+  test::settle(*window_);
+  window_->action("startPause")->trigger();
+  QTRY_VERIFY_WITH_TIMEOUT(worker()->snapshot().time >= 0.3, 10000);
+  // Drop a sphere ahead of the vehicle while it flies.
+  view->setTool(SceneView::Tool::PlaceSphere);
+  const double tEdit = worker()->snapshot().time;
+  test::click(view, *view->project(mpc::Vec3(1.2, 1.0, 2.0)));
+  QCOMPARE(window_->document()->scenario().obstacles.size(), size_t(3));
+  // Within about a period the simulation has it, and a record made after the edit counts it
+  // among the obstacles known to the controller.
+  QTRY_VERIFY_WITH_TIMEOUT(worker()->snapshot().scenario.obstacles.size() == 3, 3000);
+  QTRY_VERIFY_WITH_TIMEOUT(worker()->snapshot().last.t > tEdit && worker()->snapshot().last.detected == 3, 5000);
+  QVERIFY(worker()->snapshot().running);
+  window_->action("startPause")->trigger();
+}
+
+void SimWorkerTest::structureChangeRestarts() {
+  window_->action("step")->trigger();
+  QTRY_COMPARE_WITH_TIMEOUT(worker()->snapshot().recordCount, 1, 10000);
+  auto* ts = window_->sidePanel()->findChild<QDoubleSpinBox*>("sample_time");
+  QVERIFY(ts);
+  ts->setValue(0.05);
+  QVERIFY(window_->sidePanel()->applyStructureButton()->isEnabled());
+  QCOMPARE(idleSnapshot().scenario.sampleTime, 0.1);  // not before Apply
+  QTest::mouseClick(window_->sidePanel()->applyStructureButton(), Qt::LeftButton);
+  const SimSnapshot s = idleSnapshot();
+  QCOMPARE(s.scenario.sampleTime, 0.05);
+  QCOMPARE(s.scenario.positionMpc.horizon, 3.0);
+  QCOMPARE(s.time, 0.0);
+  QCOMPARE(s.recordCount, 0);
+  QVERIFY(!window_->sidePanel()->applyStructureButton()->isEnabled());
+  window_->action("step")->trigger();
+  QTRY_COMPARE_WITH_TIMEOUT(worker()->snapshot().recordCount, 1, 10000);
+  QVERIFY(std::abs(idleSnapshot().time - 0.05) < 1e-9);
+}
+
+MPC_UI_TEST_MAIN(SimWorkerTest)
+#include "test_sim_worker.moc"
