@@ -8,6 +8,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 
 namespace mpc {
 namespace {
@@ -175,6 +176,30 @@ struct PositionMpc::Problem {
   int evaluations = 0;
   bool finiteDifferences = false;
   std::vector<double> fdPoint, fdUp, fdDown;  // scratch of the finite-difference gradients
+  // Subspace reduction: w = -b + Z y (Z orthonormal, n x k), with scratch for the mapping.
+  Eigen::MatrixXd Z;
+  Eigen::VectorXd wFull, gFull;
+  std::vector<double> jacobianFull;
+
+  // Orthonormal basis of the gradients' span of every constraint now in the problem.
+  void buildSubspace() {
+    const int n = model->size();
+    std::vector<Eigen::VectorXd> generators;
+    if (contractionActive) {
+      const Eigen::MatrixXd& C = model->contractionMapWhite(remaining);
+      for (int r = 0; r < 6; ++r) generators.push_back(C.row(r).transpose());
+    }
+    for (const CheckPoint& c : checks)
+      for (int axis = 0; axis < 3; ++axis)
+        if (obstacles[c.obstacle].P(axis) != 0.0)
+          generators.push_back(model->endPositionMapWhite().row(3 * c.step + axis).transpose());
+    for (const BoundRow& b : boundRows) generators.push_back(model->whitening().row(b.index).transpose());
+    Eigen::MatrixXd A(n, static_cast<Eigen::Index>(generators.size()));
+    for (size_t j = 0; j < generators.size(); ++j) A.col(static_cast<Eigen::Index>(j)) = generators[j];
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+    const Eigen::Index rank = qr.rank();
+    Z = (qr.householderQ() * Eigen::MatrixXd::Identity(n, rank));
+  }
 
   void endPositionsFromWhite(const double* w) {
     const Eigen::Map<const Eigen::VectorXd> wv(w, model->size());
@@ -364,6 +389,33 @@ bool solveContractionOnly(const Eigen::VectorXd& b, const Vec6& e, const Eigen::
   const Vec6 r = eig.eigenvectors() * (p.array() / (1.0 + mu * lambda.array())).matrix();
   *w = -b - mu * C.transpose() * r;
   return true;
+}
+
+// The reduced problem in y (w = -b + Z y): the same functions, gradients mapped by Z.
+double reducedObjectiveThunk(unsigned k, const double* y, double* grad, void* data) {
+  auto* pb = static_cast<PositionMpc::Problem*>(data);
+  const Eigen::Map<const Eigen::VectorXd> yv(y, k);
+  pb->wFull.noalias() = pb->Z * yv;
+  pb->wFull -= pb->linearTerm;
+  const auto n = static_cast<unsigned>(pb->wFull.size());
+  pb->gFull.resize(n);
+  const double value = objectiveThunk(n, pb->wFull.data(), grad ? pb->gFull.data() : nullptr, data);
+  if (grad) Eigen::Map<Eigen::VectorXd>(grad, k).noalias() = pb->Z.transpose() * pb->gFull;
+  return value;
+}
+
+void reducedConstraintsThunk(unsigned m, double* result, unsigned k, const double* y, double* grad, void* data) {
+  auto* pb = static_cast<PositionMpc::Problem*>(data);
+  const Eigen::Map<const Eigen::VectorXd> yv(y, k);
+  pb->wFull.noalias() = pb->Z * yv;
+  pb->wFull -= pb->linearTerm;
+  const auto n = static_cast<unsigned>(pb->wFull.size());
+  pb->jacobianFull.resize(static_cast<size_t>(m) * n);
+  constraintsThunk(m, result, n, pb->wFull.data(), grad ? pb->jacobianFull.data() : nullptr, data);
+  if (grad) {
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    Eigen::Map<RowMajor>(grad, m, k).noalias() = Eigen::Map<const RowMajor>(pb->jacobianFull.data(), m, n) * pb->Z;
+  }
 }
 
 // Bounds within this distance of being active in a candidate plan enter the problem.
@@ -571,28 +623,44 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
       if (low < pb.lower(i) + kBoundBand) pb.boundRows.push_back({i, false});
     }
 
-    nlopt_opt opt = createOptimizer(options_, static_cast<unsigned>(n));
-    nlopt_set_min_objective(opt, objectiveThunk, &pb);
-    // Tolerances that match the physics: w is in sqrt(cost) units, where 1e-4 moves a control by
-    // well under a millinewton.
-    nlopt_set_xtol_abs1(opt, 1e-4);
-    nlopt_set_ftol_rel(opt, 1e-7);
-    nlopt_set_maxeval(opt, options_.maxEvaluations > 0 ? options_.maxEvaluations : kMaxEvaluations);
+    const int maxEvaluations = options_.maxEvaluations > 0 ? options_.maxEvaluations : kMaxEvaluations;
+    const bool reduce = options_.subspaceReduction && !penalty;
     std::vector<double> tolerances;
     nlopt_result code = NLOPT_SUCCESS;
+
+    // One NLopt run from plan x (in U), over all of w or over the subspace of the constraints.
+    auto runOnce = [&](Eigen::VectorXd& x) {
+      Eigen::VectorXd w = model_.choleskyFactorTransposed() * x;
+      const int m = pb.constraintCount();
+      tolerances.assign(m, kConstraintTolerance);
+      if (reduce) pb.buildSubspace();
+      const bool useSubspace = reduce && pb.Z.cols() > 0 && pb.Z.cols() < n;
+      Eigen::VectorXd variables = useSubspace ? Eigen::VectorXd(pb.Z.transpose() * (w + pb.linearTerm)) : w;
+      const auto size = static_cast<unsigned>(variables.size());
+      nlopt_opt opt = createOptimizer(options_, size);
+      nlopt_set_min_objective(opt, useSubspace ? reducedObjectiveThunk : objectiveThunk, &pb);
+      // Stopping tests: w is in sqrt(cost) units (Z is orthonormal, so y has the same scale). Looser
+      // tests (1e-4) stop SLSQP a few 1e-3 short of the optimum in u, about 10 mN, and the closed
+      // loop then depends on where it stopped; these leave well under a millinewton.
+      nlopt_set_xtol_abs1(opt, 1e-6);
+      nlopt_set_ftol_rel(opt, 1e-10);
+      nlopt_set_maxeval(opt, maxEvaluations);
+      if (m > 0)
+        nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(m), useSubspace ? reducedConstraintsThunk : constraintsThunk,
+                                         &pb, tolerances.data());
+      double f = 0.0;
+      code = nlopt_optimize(opt, variables.data(), &f);
+      nlopt_destroy(opt);
+      if (useSubspace) w = pb.Z * variables - pb.linearTerm;
+      else w = variables;
+      x = model_.whitening() * w;
+    };
 
     // Solves from plan `x` (in U), growing the problem by whatever the solution violates that was
     // left out, at most a few times.
     auto solveFrom = [&](Eigen::VectorXd& x) {
       for (int round = 0; round < 4; ++round) {
-        nlopt_remove_inequality_constraints(opt);
-        const int m = pb.constraintCount();
-        tolerances.assign(m, kConstraintTolerance);
-        if (m > 0) nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(m), constraintsThunk, &pb, tolerances.data());
-        Eigen::VectorXd w = model_.choleskyFactorTransposed() * x;
-        double f = 0.0;
-        code = nlopt_optimize(opt, w.data(), &f);
-        x = model_.whitening() * w;
+        runOnce(x);
         if (!x.allFinite()) return;
         std::vector<CheckPoint> missedChecks;
         std::vector<BoundRow> missedBounds;
@@ -614,7 +682,6 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
       if (!U.allFinite()) U = warm;
       solveFrom(U);
     }
-    nlopt_destroy(opt);
 
     if (!U.allFinite() || code == NLOPT_INVALID_ARGS || code == NLOPT_OUT_OF_MEMORY) {
       U = warm;
