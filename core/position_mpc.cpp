@@ -641,9 +641,10 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
       nlopt_set_min_objective(opt, useSubspace ? reducedObjectiveThunk : objectiveThunk, &pb);
       // Stopping tests: w is in sqrt(cost) units (Z is orthonormal, so y has the same scale). Looser
       // tests (1e-4) stop SLSQP a few 1e-3 short of the optimum in u, about 10 mN, and the closed
-      // loop then depends on where it stopped; these leave well under a millinewton.
-      nlopt_set_xtol_abs1(opt, 1e-6);
-      nlopt_set_ftol_rel(opt, 1e-10);
+      // loop then depends on where it stopped; these leave well under a millinewton. The penalty
+      // terms' steep, nonconvex landscape would take many more iterations for the same.
+      nlopt_set_xtol_abs1(opt, penalty ? 1e-5 : 1e-6);
+      nlopt_set_ftol_rel(opt, penalty ? 1e-8 : 1e-10);
       nlopt_set_maxeval(opt, maxEvaluations);
       if (m > 0)
         nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(m), useSubspace ? reducedConstraintsThunk : constraintsThunk,
