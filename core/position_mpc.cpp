@@ -3,6 +3,7 @@
 #include "receding_horizon.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -26,7 +27,13 @@ constexpr double kConstraintBand = 0.6;
 // evasion and inflated by as much, so it still contains the true obstacle. It breaks the tie of a
 // reference through the obstacle's centre, where the constraint's gradient vanishes.
 constexpr double kTieBreakShift = 1e-3;
-constexpr int kMaxEvaluations = 150;
+// Budgets of one sample's NLopt runs together (the first try, the problem grown by missed check
+// points, the run without contraction): evaluations, which keep runs deterministic, and a
+// wall-clock safety net far above what they take, for machines much slower than this one.
+constexpr int kMaxEvaluations = 300;
+constexpr double kMaxSolveSeconds = 0.25;
+// Deeper than this inside the inflated obstacle, a sample is reported infeasible (best effort).
+constexpr double kInsideTolerance = 0.005;
 constexpr double kConstraintTolerance = 1e-7;
 
 }  // namespace
@@ -351,6 +358,10 @@ void constraintsThunk(unsigned m, double* result, unsigned n, const double* x, d
                             pb->fdPoint.data(), n, m, grad, pb->fdUp, pb->fdDown);
 }
 
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 // The exact minimiser of 1/2 |w|^2 + b'w subject to 1/2 |e + C w|^2 <= beta alone (C: 6 x n).
 // By the KKT conditions w = -b - mu C' r with residual r(mu) = (I + mu C C')^{-1} (e - C b), whose
 // norm falls monotonically in mu >= 0, so mu is a one-dimensional root (found on the
@@ -533,6 +544,8 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
   pb.referenceEnd.resize(3 * Pp);
   for (int i = 0; i < Pp; ++i) pb.referenceEnd.segment<3>(3 * i) = reference.at(t + (i + 1) * Ts).position;
   pb.obstacles.clear();
+  const Vec3 vehiclePosition = X.head<3>() + reference.at(t).position;
+  bool insideObstacle = false;
   if (mode != AvoidanceMode::None) {
     const Vec3 vd = reference.at(t).velocity;
     for (const Obstacle& o : obstacles) {
@@ -545,7 +558,17 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
         preferred = h.norm() > 1e-9 ? Vec3(-h.y(), h.x(), 0.0).normalized() : Vec3::UnitX();
       }
       c.center = o.center - kTieBreakShift * preferred;
-      const double radius = o.radius + (mode == AvoidanceMode::Constraints ? params_.safetyMargin : 0.0) + kTieBreakShift;
+      double radius = o.radius + (mode == AvoidanceMode::Constraints ? params_.safetyMargin : 0.0) + kTieBreakShift;
+      // A vehicle already inside the (inflated) obstacle cannot meet the constraint at the first
+      // check points; dropping it would let the reference pull the vehicle deeper in. Instead the
+      // obstacle is enforced at the vehicle's current P-distance: no closer than now, always
+      // feasible, and growing back to the full radius as the vehicle leaves.
+      const Vec3 d = vehiclePosition - c.center;
+      const double current = std::sqrt(d.dot(o.constraintP.cwiseProduct(d)));
+      if (mode == AvoidanceMode::Constraints && current < radius) {
+        if (current < radius - kInsideTolerance) insideObstacle = true;
+        radius = current;
+      }
       c.squaredRadius = radius * radius;
       c.P = o.constraintP;
       c.Q = o.penaltyQ;
@@ -624,6 +647,7 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
     }
 
     const int maxEvaluations = options_.maxEvaluations > 0 ? options_.maxEvaluations : kMaxEvaluations;
+    const auto solveStart = std::chrono::steady_clock::now();
     const bool reduce = options_.subspaceReduction && !penalty;
     std::vector<double> tolerances;
     nlopt_result code = NLOPT_SUCCESS;
@@ -645,7 +669,8 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
       // terms' steep, nonconvex landscape would take many more iterations for the same.
       nlopt_set_xtol_abs1(opt, penalty ? 1e-5 : 1e-6);
       nlopt_set_ftol_rel(opt, penalty ? 1e-8 : 1e-10);
-      nlopt_set_maxeval(opt, maxEvaluations);
+      nlopt_set_maxeval(opt, std::max(1, maxEvaluations - pb.evaluations));
+      nlopt_set_maxtime(opt, std::max(kMaxSolveSeconds - secondsSince(solveStart), 1e-4));
       if (m > 0)
         nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(m), useSubspace ? reducedConstraintsThunk : constraintsThunk,
                                          &pb, tolerances.data());
@@ -660,7 +685,7 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
     // Solves from plan `x` (in U), growing the problem by whatever the solution violates that was
     // left out, at most a few times.
     auto solveFrom = [&](Eigen::VectorXd& x) {
-      for (int round = 0; round < 4; ++round) {
+      for (int round = 0; round < 4 && pb.evaluations < maxEvaluations; ++round) {
         runOnce(x);
         if (!x.allFinite()) return;
         std::vector<CheckPoint> missedChecks;
@@ -693,9 +718,12 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
       if (result.maxObstacleViolation > 0.0)
         result.status = SolveStatus::Infeasible;
       else
-        result.status = code == NLOPT_MAXEVAL_REACHED ? SolveStatus::IterationCap : SolveStatus::Converged;
+        result.status = code == NLOPT_MAXEVAL_REACHED || code == NLOPT_MAXTIME_REACHED ? SolveStatus::IterationCap
+                                                                                       : SolveStatus::Converged;
     }
   }
+  // Inside an obstacle the plan only keeps the vehicle from going deeper: best effort, reported.
+  if (insideObstacle && result.status != SolveStatus::Fallback) result.status = SolveStatus::Infeasible;
   result.contractionOk = !contractionReleased_ && contractionHolds(U);
   result.evaluations = pb.evaluations;
   result.u = U.head<3>();

@@ -3,12 +3,14 @@
 // controls work, the drawn vehicle is the simulated one, and runs export as the core's CSV.
 #include <QAction>
 #include <QComboBox>
+#include <QLabel>
 #include <QDoubleSpinBox>
 #include <QPushButton>
 #include <QSlider>
 #include <QTemporaryDir>
 
 #include "core/run_csv.hpp"
+#include "core/scenario_io.hpp"
 #include "ui/display_frame.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/param_row.hpp"
@@ -30,6 +32,8 @@ class SimWorkerTest : public QObject {
   void stepAndReset();
   void liveObstacleEntersAtNextPeriod();
   void structureChangeRestarts();
+  void collisionTurnsRedAndTrailShowsIt();
+  void detectionRangeScenario();
 
  private:
   SimulationWorker* worker() const { return window_->worker(); }
@@ -173,6 +177,47 @@ void SimWorkerTest::structureChangeRestarts() {
   window_->action("step")->trigger();
   QTRY_COMPARE_WITH_TIMEOUT(worker()->snapshot().recordCount, 1, 10000);
   QVERIFY(std::abs(idleSnapshot().time - 0.05) < 1e-9);
+}
+
+void SimWorkerTest::collisionTurnsRedAndTrailShowsIt() {
+  // Without avoidance the paper's path goes through the sphere's centre.
+  QComboBox* mode = window_->sidePanel()->avoidanceBox();
+  mode->setCurrentIndex(mode->findData(static_cast<int>(mpc::AvoidanceMode::None)));
+  auto* speed = window_->findChild<QComboBox*>("speed");
+  speed->setCurrentIndex(speed->findData(static_cast<int>(SimSpeed::AsFastAsPossible)));
+  window_->action("startPause")->trigger();
+  QTRY_VERIFY_WITH_TIMEOUT(worker()->snapshot().time >= 9.0, 30000);
+  window_->action("startPause")->trigger();
+  QTRY_VERIFY_WITH_TIMEOUT(!worker()->snapshot().running, 5000);
+  const SimSnapshot s = idleSnapshot();
+  QVERIFY(s.collision);
+  QVERIFY(s.minClearance < 0.0);
+  // The display tick shows it: a red status badge, a red HUD word, red trail in the sphere.
+  QTRY_VERIFY(window_->findChild<QLabel*>("clearanceLabel")->text().contains("COLLISION"));
+  QVERIFY(window_->findChild<QLabel*>("clearanceLabel")->styleSheet().contains("#c0392b"));
+  window_->sceneView()->viewTop();
+  test::settle(*window_);
+  const QImage image = window_->sceneView()->grabFramebuffer();
+  const double dpr = image.devicePixelRatio();
+  const auto centre = window_->sceneView()->project(mpc::Vec3(2, 2, 2));
+  QVERIFY(centre);
+  test::saveShot(image, "view_collision_top");
+  QVERIFY2(test::hueFraction(image, *centre * dpr, 12.0 * dpr, colours::trailInside(), 12.0, 0.5) > 0.01,
+           "no red trail inside the sphere");
+  test::saveShot(window_->grab().toImage(), "window_collision_top");
+}
+
+void SimWorkerTest::detectionRangeScenario() {
+  const mpc::ScenarioLoadResult r = mpc::loadScenarioFile(MPC_SOURCE_DIR "/resources/scenarios/pop-up-obstacle.json");
+  if (!r.ok) QSKIP("pop-up-obstacle.json not shipped");
+  QVERIFY(window_->openScenarioFile(MPC_SOURCE_DIR "/resources/scenarios/pop-up-obstacle.json"));
+  const double range = window_->document()->scenario().detectionRange;
+  QVERIFY(std::isfinite(range));
+  window_->action("step")->trigger();
+  QTRY_COMPARE_WITH_TIMEOUT(worker()->snapshot().recordCount, 1, 10000);
+  QCOMPARE(idleSnapshot().scenario.detectionRange, range);
+  test::settle(*window_);
+  test::saveShot(window_->grab().toImage(), "window_detection_range");
 }
 
 MPC_UI_TEST_MAIN(SimWorkerTest)
