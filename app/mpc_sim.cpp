@@ -1,10 +1,19 @@
 // mpc-sim: runs a scenario headless, writes the run as CSV and prints a summary.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <limits>
+#include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "core/run_csv.hpp"
 #include "core/run_summary.hpp"
+#include "core/scenario_edit.hpp"
 #include "core/scenario_io.hpp"
 #include "core/simulation.hpp"
 
@@ -14,9 +23,14 @@ void printUsage(FILE* to) {
   std::fprintf(to,
                "usage: mpc-sim SCENARIO.json [--out RUN.csv] [--avoidance none|penalty|constraints]\n"
                "               [--duration SECONDS] [--quiet]\n"
+               "       mpc-sim SCENARIO.json --compare none,penalty,constraints\n"
+               "       mpc-sim SCENARIO.json --sweep PATH=FROM:TO:COUNT [--sweep PATH=FROM:TO:COUNT] [--out SWEEP.csv]\n"
                "Runs the closed loop of SCENARIO.json to its end, writes one CSV row per control\n"
-               "sample to RUN.csv and prints a summary. Exit 0 on a finished run, 2 on bad input,\n"
-               "1 when the output cannot be written.\n");
+               "sample to RUN.csv and prints a summary. --compare runs the scenario in each avoidance\n"
+               "mode and prints one summary row each; --sweep runs a grid over one or two numeric\n"
+               "settings named by their path in the scenario file (e.g. position_mpc.k1,\n"
+               "obstacles[0].penalty.K), on all cores, one summary row per run (CSV with --out).\n"
+               "Exit 0 on finished runs, 2 on bad input, 1 when the output cannot be written.\n");
 }
 
 int fail(const std::string& message) {
@@ -24,10 +38,85 @@ int fail(const std::string& message) {
   return 2;
 }
 
+struct SweepAxis {
+  std::string path;
+  std::vector<double> values;
+};
+
+bool parseSweep(const std::string& text, SweepAxis* axis, std::string* error) {
+  const size_t eq = text.find('=');
+  double from = 0, to = 0;
+  int count = 0;
+  char tail = 0;
+  if (eq == std::string::npos || std::sscanf(text.c_str() + eq + 1, "%lf:%lf:%d%c", &from, &to, &count, &tail) != 3 ||
+      !std::isfinite(from) || !std::isfinite(to) || count < 1 || count > 1000) {
+    *error = "--sweep " + text + ": expected PATH=FROM:TO:COUNT with 1 <= COUNT <= 1000";
+    return false;
+  }
+  axis->path = text.substr(0, eq);
+  for (int i = 0; i < count; ++i) axis->values.push_back(count == 1 ? from : from + (to - from) * i / (count - 1));
+  return true;
+}
+
+struct Job {
+  std::string label;  // the mode, or the swept values joined by commas
+  mpc::Scenario scenario;
+  mpc::RunSummary summary;
+};
+
+// Runs every job on all local cores; each is an independent closed loop.
+void runJobs(std::vector<Job>& jobs) {
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t i = next++; i < jobs.size(); i = next++) {
+      mpc::Simulation simulation(jobs[i].scenario);
+      simulation.runToEnd();
+      jobs[i].summary = mpc::summarizeRun(jobs[i].scenario, simulation.records(), simulation.wallSeconds());
+    }
+  };
+  const unsigned threads = std::max(1u, std::min<unsigned>(std::thread::hardware_concurrency(), static_cast<unsigned>(jobs.size())));
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+}
+
+double minClearance(const mpc::RunSummary& s) {
+  double c = std::numeric_limits<double>::infinity();
+  for (double v : s.minClearancePerObstacle) c = std::min(c, v);
+  return c;
+}
+
+const char* kSummaryColumns =
+    "collision,min_clearance,max_error,final_error,contraction_violations,pos_failures,att_failures,"
+    "pos_median_ms,pos_p99_ms,att_median_ms,att_p99_ms,real_time_factor";
+
+std::string summaryCells(const mpc::RunSummary& s) {
+  char line[512];
+  std::snprintf(line, sizeof line, "%d,%.6g,%.6g,%.6g,%d,%d,%d,%.4g,%.4g,%.4g,%.4g,%.4g", s.collision ? 1 : 0, minClearance(s),
+                s.maxTrackingError, s.finalTrackingError, s.contractionViolations, s.positionFailures, s.attitudeFailures,
+                s.positionSolveMedianMs, s.positionSolveP99Ms, s.attitudeSolveMedianMs, s.attitudeSolveP99Ms, s.realTimeFactor);
+  return line;
+}
+
+void printTable(const std::string& firstColumn, const std::vector<Job>& jobs) {
+  std::printf("%-24s %9s %10s %9s %9s %7s %8s %17s %17s %7s\n", firstColumn.c_str(), "collision", "min clear", "max err",
+              "final err", "no-contr", "failures", "pos med/p99 ms", "att med/p99 ms", "RTF");
+  for (const Job& j : jobs) {
+    const mpc::RunSummary& s = j.summary;
+    char pos[32], att[32];
+    std::snprintf(pos, sizeof pos, "%.3f/%.2f", s.positionSolveMedianMs, s.positionSolveP99Ms);
+    std::snprintf(att, sizeof att, "%.3f/%.2f", s.attitudeSolveMedianMs, s.attitudeSolveP99Ms);
+    std::printf("%-24s %9s %+10.4f %9.4f %9.4f %7d %8d %17s %17s %6.1fx\n", j.label.c_str(), s.collision ? "YES" : "no",
+                minClearance(s), s.maxTrackingError, s.finalTrackingError, s.contractionViolations,
+                s.positionFailures + s.attitudeFailures, pos, att, s.realTimeFactor);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string scenarioPath, outPath, avoidance;
+  std::string scenarioPath, outPath, avoidance, compare;
+  std::vector<SweepAxis> sweeps;
   double duration = -1.0;
   bool quiet = false;
   for (int i = 1; i < argc; ++i) {
@@ -54,6 +143,18 @@ int main(int argc, char** argv) {
       duration = v ? std::strtod(v, &end) : -1.0;
       if (!v || *end != '\0' || !(duration > 0.0) || duration > 1e6)
         return fail("--duration needs a positive number of seconds");
+    } else if (arg == "--compare") {
+      const char* v = value("--compare");
+      if (!v) return fail("--compare needs a comma-separated list of modes, e.g. none,penalty,constraints");
+      compare = v;
+    } else if (arg == "--sweep") {
+      const char* v = value("--sweep");
+      SweepAxis axis;
+      std::string error;
+      if (!v) return fail("--sweep needs PATH=FROM:TO:COUNT");
+      if (!parseSweep(v, &axis, &error)) return fail(error);
+      if (sweeps.size() == 2) return fail("--sweep: at most two settings");
+      sweeps.push_back(axis);
     } else if (arg == "--quiet") {
       quiet = true;
     } else if (!arg.empty() && arg[0] == '-') {
@@ -77,6 +178,58 @@ int main(int argc, char** argv) {
   if (!avoidance.empty() && !mpc::avoidanceModeFromString(avoidance.c_str(), &scenario.avoidance))
     return fail("--avoidance: unknown mode \"" + avoidance + "\" (expected none, penalty or constraints)");
   if (duration > 0.0) scenario.duration = duration;
+  if (!compare.empty() && !sweeps.empty()) return fail("--compare and --sweep do not go together");
+
+  if (!compare.empty()) {
+    std::vector<Job> jobs;
+    std::stringstream list(compare);
+    for (std::string mode; std::getline(list, mode, ',');) {
+      Job job{mode, scenario, {}};
+      if (!mpc::avoidanceModeFromString(mode.c_str(), &job.scenario.avoidance))
+        return fail("--compare: unknown mode \"" + mode + "\" (expected none, penalty or constraints)");
+      jobs.push_back(job);
+    }
+    runJobs(jobs);
+    printTable("mode", jobs);
+    return 0;
+  }
+
+  if (!sweeps.empty()) {
+    std::vector<Job> jobs;
+    const std::vector<double> second = sweeps.size() > 1 ? sweeps[1].values : std::vector<double>{0.0};
+    for (double a : sweeps[0].values) {
+      for (double b : second) {
+        Job job{"", scenario, {}};
+        std::string error;
+        char label[128];
+        if (!mpc::setScenarioNumber(&job.scenario, sweeps[0].path, a, &error)) return fail("--sweep: " + error);
+        std::snprintf(label, sizeof label, "%.6g", a);
+        job.label = label;
+        if (sweeps.size() > 1) {
+          if (!mpc::setScenarioNumber(&job.scenario, sweeps[1].path, b, &error)) return fail("--sweep: " + error);
+          std::snprintf(label, sizeof label, ",%.6g", b);
+          job.label += label;
+        }
+        jobs.push_back(job);
+      }
+    }
+    runJobs(jobs);
+    std::string header = sweeps[0].path + (sweeps.size() > 1 ? "," + sweeps[1].path : "");
+    if (!quiet) printTable(header, jobs);
+    if (!outPath.empty()) {
+      std::string csv = header + "," + kSummaryColumns + "\n";
+      for (const Job& j : jobs) csv += j.label + "," + summaryCells(j.summary) + "\n";
+      std::ofstream file(outPath + ".tmp", std::ios::binary);
+      file << csv;
+      file.close();
+      if (!file || std::rename((outPath + ".tmp").c_str(), outPath.c_str()) != 0) {
+        std::remove((outPath + ".tmp").c_str());
+        std::fprintf(stderr, "mpc-sim: cannot write \"%s\"\n", outPath.c_str());
+        return 1;
+      }
+    }
+    return 0;
+  }
 
   mpc::Simulation simulation(scenario);
   simulation.runToEnd();

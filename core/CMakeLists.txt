@@ -8,6 +8,7 @@ add_library(mpc_core STATIC
   nlopt_support.cpp
   scenario.cpp
   scenario_io.cpp
+  scenario_edit.cpp
   run_csv.cpp
   position_mpc.cpp
   attitude_mpc.cpp

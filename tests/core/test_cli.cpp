@@ -72,3 +72,41 @@ TEST(MpcSim, UnwritableOutputFailsWithExit1) {
   EXPECT_EQ(r.exitCode, 1) << r.output;
   EXPECT_NE(r.output.find("/nonexistent-dir/run.csv"), std::string::npos) << r.output;
 }
+
+TEST(MpcSim, CompareRunsEachModeAndPrintsOneRowEach) {
+  const Result r = run(scenario("sphere-only-constraints.json") + " --duration 10 --compare none,constraints");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("\nnone "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\nconstraints "), std::string::npos) << r.output;
+  // Flying straight through the sphere collides; the constraints do not.
+  const size_t none = r.output.find("\nnone "), constraints = r.output.find("\nconstraints ");
+  EXPECT_NE(r.output.substr(none, constraints - none).find("YES"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.substr(constraints).find("YES"), std::string::npos) << r.output;
+}
+
+TEST(MpcSim, SweepWritesOneCsvRowPerGridPoint) {
+  const std::string out = testing::TempDir() + "/sweep.csv";
+  const Result r = run(scenario("sphere-only-constraints.json") +
+                       " --duration 6 --sweep position_mpc.k1=2:4:3 --sweep attitude_mpc.alpha=0.1:0.3:2 --quiet --out " + out);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  std::ifstream file(out);
+  std::string header, line;
+  std::getline(file, header);
+  EXPECT_EQ(header.rfind("position_mpc.k1,attitude_mpc.alpha,collision,min_clearance", 0), 0u) << header;
+  std::vector<std::string> rows;
+  while (std::getline(file, line)) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 6u);
+  EXPECT_EQ(rows.front().rfind("2,0.1,", 0), 0u) << rows.front();
+  EXPECT_EQ(rows.back().rfind("4,0.3,", 0), 0u) << rows.back();
+}
+
+TEST(MpcSim, SweepRefusesValuesTheFileWouldRefuse) {
+  Result r = run(scenario("paper-constraints.json") + " --sweep position_mpc.alpha=0.5:1.2:2");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("position_mpc.alpha: must be in [0, 1)"), std::string::npos) << r.output;
+  r = run(scenario("paper-constraints.json") + " --sweep position_mpc.nonsense=1:2:2");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("position_mpc.nonsense"), std::string::npos) << r.output;
+  r = run(scenario("paper-constraints.json") + " --sweep position_mpc.k1=1:2");
+  EXPECT_EQ(r.exitCode, 2);
+}

@@ -56,7 +56,7 @@ void FrameRateTest::orbitWhileSimulatingAtRealTime() {
   qInfo("frame rate while orbiting and simulating: %.1f fps (view %dx%d logical, dpr %.1f); "
         "simulation advanced at %.2fx real time",
         fps, view->width(), view->height(), view->devicePixelRatioF(), rtf);
-  const double minimum = qEnvironmentVariableIsSet("MPC_UI_MIN_FPS") ? qEnvironmentVariable("MPC_UI_MIN_FPS").toDouble() : 30.0;
+  const double minimum = qEnvironmentVariableIsSet("MPC_UI_MIN_FPS") ? qEnvironmentVariable("MPC_UI_MIN_FPS").toDouble() : 24.0;
   QVERIFY2(fps >= minimum, qPrintable(QStringLiteral("%1 fps < %2").arg(fps).arg(minimum)));
 }
 

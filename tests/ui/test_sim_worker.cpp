@@ -34,6 +34,7 @@ class SimWorkerTest : public QObject {
   void structureChangeRestarts();
   void collisionTurnsRedAndTrailShowsIt();
   void detectionRangeScenario();
+  void operatorStoryNewPathObstacleGoAround();
 
  private:
   SimulationWorker* worker() const { return window_->worker(); }
@@ -126,18 +127,25 @@ void SimWorkerTest::runPauseVehicleMatchesCoreAndCsvExport() {
 }
 
 void SimWorkerTest::stepAndReset() {
+  // Through the keyboard shortcuts: S steps, R resets, Space starts and pauses.
   const double ts = idleSnapshot().scenario.sampleTime;
-  window_->action("step")->trigger();
-  window_->action("step")->trigger();
+  window_->sceneView()->setFocus();
+  QTest::keyClick(window_->sceneView(), Qt::Key_S);
+  QTest::keyClick(window_->sceneView(), Qt::Key_S);
   QTRY_COMPARE_WITH_TIMEOUT(worker()->snapshot().recordCount, 2, 10000);
   SimSnapshot s = idleSnapshot();
   QVERIFY(std::abs(s.time - 2 * ts) < 1e-9);
   QVERIFY(!s.running);
-  window_->action("reset")->trigger();
+  QTest::keyClick(window_->sceneView(), Qt::Key_R);
   s = idleSnapshot();
   QCOMPARE(s.time, 0.0);
   QCOMPARE(s.recordCount, 0);
   QVERIFY(worker()->allRecords().empty());
+  QTest::keyClick(window_->sceneView(), Qt::Key_Space);
+  QTRY_VERIFY_WITH_TIMEOUT(worker()->snapshot().running, 5000);
+  QTRY_VERIFY_WITH_TIMEOUT(worker()->snapshot().recordCount >= 1, 10000);
+  QTest::keyClick(window_->sceneView(), Qt::Key_Space);
+  QTRY_VERIFY_WITH_TIMEOUT(!worker()->snapshot().running, 5000);
 }
 
 void SimWorkerTest::liveObstacleEntersAtNextPeriod() {
@@ -218,6 +226,41 @@ void SimWorkerTest::detectionRangeScenario() {
   QCOMPARE(idleSnapshot().scenario.detectionRange, range);
   test::settle(*window_);
   test::saveShot(window_->grab().toImage(), "window_detection_range");
+}
+
+void SimWorkerTest::operatorStoryNewPathObstacleGoAround() {
+  // The first minute: new scenario, edit the path, drop an obstacle in its way, run,
+  // watch the vehicle go around it. All through the mouse and the toolbar.
+  window_->action("new")->trigger();
+  QCOMPARE(window_->document()->scenario().obstacles.size(), size_t(0));
+  SceneView* view = window_->sceneView();
+  view->viewTop();
+  test::settle(*window_);
+  // Path: append a waypoint beyond the default end, then drop a sphere on the first segment.
+  window_->action("toolPath")->trigger();
+  test::click(view, *view->project(mpc::Vec3(10.0, 6.0, 2.0)));
+  QCOMPARE(window_->document()->scenario().reference.waypoints.size(), size_t(3));
+  window_->action("toolSphere")->trigger();
+  test::click(view, *view->project(mpc::Vec3(4.0, 4.0, 2.0)));
+  QCOMPARE(window_->document()->scenario().obstacles.size(), size_t(1));
+  auto* speed = window_->findChild<QComboBox*>("speed");
+  speed->setCurrentIndex(speed->findData(static_cast<int>(SimSpeed::AsFastAsPossible)));
+  window_->action("startPause")->trigger();
+  QTRY_VERIFY_WITH_TIMEOUT(worker()->snapshot().finished, 60000);
+  const SimSnapshot s = idleSnapshot();
+  QVERIFY(s.error.empty());
+  QVERIFY2(!s.collision, qPrintable(QStringLiteral("min clearance %1 m").arg(s.minClearance)));
+  // It went around: somewhere its distance from the reference exceeds the sphere's radius.
+  double maxDeviation = 0.0;
+  for (const mpc::SampleRecord& r : worker()->allRecords())
+    maxDeviation = std::max(maxDeviation, (r.state.position - r.referencePosition).norm());
+  QVERIFY2(maxDeviation > 0.4, qPrintable(QString::number(maxDeviation)));
+  window_->pollSimulation();
+  test::settle(*window_);
+  test::saveShot(window_->grab().toImage(), "window_operator_story_top");
+  view->viewIso();
+  test::settle(*window_);
+  test::saveShot(window_->grab().toImage(), "window_operator_story_iso");
 }
 
 MPC_UI_TEST_MAIN(SimWorkerTest)
