@@ -123,6 +123,9 @@ void EditingTest::waypointsAddDragInsertDelete() {
   QVERIFY(changed.count() >= 1);
   QVERIFY((w.back() - target).norm() < kTolerance);
   QCOMPARE(doc_->selectedWaypoint(), 2);
+  // A second click on the same spot would make a zero-length segment: refused.
+  test::click(view_, *view_->project(target));
+  QCOMPARE(w.size(), size_t(3));
 
   // Drag the new handle.
   test::settle(*window_);

@@ -23,6 +23,10 @@ std::unique_ptr<MainWindow> openWindow(const mpc::Scenario& scenario) {
   w->resize(1400, 880);
   w->show();
   if (!QTest::qWaitForWindowExposed(w.get())) qWarning("window not exposed");
+  // Window shortcuts (Space, S, R...) fire only in the active window; Xvfb has no window
+  // manager to activate it.
+  w->activateWindow();
+  if (!QTest::qWaitForWindowActive(w.get())) qWarning("window not active: shortcuts will not fire");
   settle(*w, 100);
   return w;
 }

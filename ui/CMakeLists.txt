@@ -1,0 +1,37 @@
+# The Qt6 + OpenSceneGraph planner GUI, as a library so that the app and the GUI tests share it.
+add_library(mpc_ui STATIC
+  display_frame.hpp
+  display_frame.cpp
+  main_window.hpp
+  main_window.cpp
+  icons.hpp
+  icons.cpp
+  model/scenario_document.hpp
+  model/scenario_document.cpp
+  sim/simulation_worker.hpp
+  sim/simulation_worker.cpp
+  view/scene_content.hpp
+  view/scene_content.cpp
+  view/scene_view.hpp
+  view/scene_view.cpp
+  view/edit_mode.hpp
+  view/edit_mode.cpp
+  view/reference_edit_mode.hpp
+  view/reference_edit_mode.cpp
+  view/place_obstacle_mode.hpp
+  view/place_obstacle_mode.cpp
+  view/select_move_mode.hpp
+  view/select_move_mode.cpp
+  panels/param_row.hpp
+  panels/param_row.cpp
+  panels/side_panel.hpp
+  panels/side_panel.cpp
+)
+set_target_properties(mpc_ui PROPERTIES AUTOMOC ON)
+target_include_directories(mpc_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# OSG's headers are not -Wshadow/-Wpedantic clean: SYSTEM keeps their warnings out of ours.
+target_include_directories(mpc_ui SYSTEM PUBLIC ${OPENSCENEGRAPH_INCLUDE_DIRS})
+find_package(Threads REQUIRED)
+target_link_libraries(mpc_ui
+  PUBLIC mpc_core Qt6::Widgets Qt6::OpenGLWidgets Qt6::OpenGL ${OPENSCENEGRAPH_LIBRARIES} Threads::Threads
+  PRIVATE mpc_warnings)

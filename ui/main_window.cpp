@@ -1,0 +1,588 @@
+#include "main_window.hpp"
+
+#include <cmath>
+
+#include <QAction>
+#include <QActionGroup>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDir>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QImage>
+#include <QKeySequence>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QScrollArea>
+#include <QSettings>
+#include <QSignalBlocker>
+#include <QStatusBar>
+#include <QStyle>
+#include <QSurfaceFormat>
+#include <QTimer>
+#include <QToolBar>
+
+#include "core/run_csv.hpp"
+#include "core/scenario_io.hpp"
+#include "ui/display_frame.hpp"
+#include "ui/icons.hpp"
+#include "ui/model/scenario_document.hpp"
+#include "ui/panels/side_panel.hpp"
+#include "ui/sim/simulation_worker.hpp"
+#include "ui/view/edit_mode.hpp"
+#include "ui/view/scene_view.hpp"
+
+namespace mpcui {
+
+namespace {
+constexpr int kMaxRecentFiles = 8;
+const char* const kRecentKey = "recentFiles";
+const char* const kScenarioFilter = "Scenarios (*.json);;All files (*)";
+
+QString speedName(SimSpeed s) {
+  switch (s) {
+    case SimSpeed::RealTime: return QStringLiteral("real time");
+    case SimSpeed::Double: return QString::fromUtf8("2\xC3\x97");
+    case SimSpeed::Five: return QString::fromUtf8("5\xC3\x97");
+    case SimSpeed::AsFastAsPossible: return QStringLiteral("as fast as it goes");
+  }
+  return {};
+}
+
+void setBadge(QLabel* label, const QString& text, const char* background) {
+  label->setText(text);
+  label->setStyleSheet(background ? QStringLiteral("QLabel { background: %1; color: white; padding: 0 4px; }")
+                                        .arg(QLatin1String(background))
+                                  : QStringLiteral("QLabel { padding: 0 4px; }"));
+}
+}  // namespace
+
+MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, const QString& displayName,
+                       QWidget* parent)
+    : QMainWindow(parent) {
+  document_ = new ScenarioDocument(this);
+  document_->replace(scenario, filePath, displayName);
+  worker_ = std::make_unique<SimulationWorker>(scenario);
+
+  view_ = new SceneView(document_, this);
+  setCentralWidget(view_);
+
+  panel_ = new SidePanel(document_, this);
+  auto* scroll = new QScrollArea(this);
+  scroll->setWidget(panel_);
+  scroll->setWidgetResizable(true);
+  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  scroll->setMinimumWidth(panel_->sizeHint().width() + 24);
+  auto* dock = new QDockWidget(tr("Settings"), this);
+  dock->setObjectName(QStringLiteral("settingsDock"));
+  dock->setWidget(scroll);
+  dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
+  addDockWidget(Qt::RightDockWidgetArea, dock);
+
+  buildActions();
+  buildMenus();
+  buildToolBars();
+  buildStatusBar();
+  connectDocumentToWorker();
+
+  connect(view_, &SceneView::statusMessage, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+  connect(panel_, &SidePanel::message, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+  connect(document_, &ScenarioDocument::modifiedChanged, this, &MainWindow::refreshTitle);
+  connect(document_, &ScenarioDocument::scenarioReplaced, this, &MainWindow::refreshTitle);
+
+  // The display tick: read the newest published state at the display rate.
+  displayTimer_ = new QTimer(this);
+  displayTimer_->setTimerType(Qt::PreciseTimer);
+  displayTimer_->setInterval(16);
+  connect(displayTimer_, &QTimer::timeout, this, &MainWindow::pollSimulation);
+  displayTimer_->start();
+
+  refreshTitle();
+  refreshRecentMenu();
+  resize(1400, 880);
+  statusBar()->showMessage(view_->activeMode()->hint(), 10000);
+}
+
+void MainWindow::configureSurfaceFormat() {
+  // OSG draws with fixed-function GL: a core profile renders nothing (ui-notes.md).
+  QSurfaceFormat format;
+  format.setRenderableType(QSurfaceFormat::OpenGL);
+  format.setProfile(QSurfaceFormat::CompatibilityProfile);
+  format.setVersion(2, 1);
+  format.setDepthBufferSize(24);
+  format.setStencilBufferSize(8);
+  QSurfaceFormat::setDefaultFormat(format);
+}
+
+MainWindow::~MainWindow() {
+  displayTimer_->stop();
+  worker_.reset();  // joins the simulation thread before the widgets go
+}
+
+QAction* MainWindow::action(const QString& objectName) const { return findChild<QAction*>(objectName); }
+
+void MainWindow::buildActions() {
+  auto make = [this](const QString& name, const QString& text, const QKeySequence& key, const QString& tip,
+                     auto slot) {
+    auto* a = new QAction(text, this);
+    a->setObjectName(name);
+    if (!key.isEmpty()) a->setShortcut(key);
+    a->setToolTip(key.isEmpty() ? tip : QStringLiteral("%1 (%2)").arg(tip, key.toString(QKeySequence::NativeText)));
+    a->setStatusTip(tip);
+    connect(a, &QAction::triggered, this, slot);
+    addAction(a);  // shortcuts work while the focus is anywhere in the window
+    return a;
+  };
+  make("new", tr("&New"), QKeySequence::New, tr("Start from an empty scenario (straight path, no obstacles)"),
+       [this] { newScenario(); });
+  make("open", tr("&Open\xE2\x80\xA6"), QKeySequence::Open, tr("Open a scenario file (JSON)"),
+       [this] { openScenarioDialog(); });
+  make("save", tr("&Save"), QKeySequence::Save, tr("Save the scenario"), [this] { saveScenario(); });
+  make("saveAs", tr("Save &As\xE2\x80\xA6"), QKeySequence::SaveAs, tr("Save the scenario under a new name"),
+       [this] { saveScenarioAs(); });
+  make("exportCsv", tr("Export Run as &CSV\xE2\x80\xA6"), QKeySequence(), tr("Write every sample of the current run"),
+       [this] { exportRunCsvDialog(); });
+  make("exportPng", tr("Export View as &PNG\xE2\x80\xA6"), QKeySequence(), tr("Save an image of the 3D view"),
+       [this] { exportViewPngDialog(); });
+  make("quit", tr("&Quit"), QKeySequence::Quit, tr("Close the planner"), [this] { close(); });
+
+  startPause_ = make("startPause", tr("Start"), QKeySequence(Qt::Key_Space), tr("Start or pause the simulation"),
+                     [this] { toggleRun(); });
+  startPause_->setIcon(style()->standardIcon(QStyle::SP_MediaPlay));
+  auto* step = make("step", tr("Step"), QKeySequence(Qt::Key_S), tr("Advance one control period and pause"),
+                    [this] { worker_->stepOnce(); });
+  step->setIcon(style()->standardIcon(QStyle::SP_MediaSkipForward));
+  auto* reset = make("reset", tr("Reset"), QKeySequence(Qt::Key_R), tr("Back to t = 0, keeping every setting"),
+                     [this] { worker_->reset(); });
+  reset->setIcon(style()->standardIcon(QStyle::SP_MediaSkipBackward));
+
+  make("fit", tr("&Fit All"), QKeySequence(Qt::Key_F), tr("Frame the whole scene"), [this] { view_->fitAll(); })
+      ->setIcon(icons::fitView());
+  make("viewTop", tr("&Top"), QKeySequence(Qt::Key_T), tr("Look down: x right, y down the screen"),
+       [this] { view_->viewTop(); })
+      ->setIcon(icons::topView());
+  make("viewSide", tr("&Side"), QKeySequence(Qt::SHIFT | Qt::Key_S), tr("From the side: x right, altitude up"),
+       [this] { view_->viewSide(); })
+      ->setIcon(icons::sideView());
+  make("viewIso", tr("&Iso"), QKeySequence(Qt::Key_I), tr("Oblique view from above"), [this] { view_->viewIso(); })
+      ->setIcon(icons::isoView());
+  QAction* ortho = make("ortho", tr("&Parallel Projection"), QKeySequence(Qt::Key_P),
+                        tr("Parallel (orthographic) projection; Top and Side switch it on, Iso off"),
+                        [this](bool on) { view_->setOrthographic(on); });
+  ortho->setCheckable(true);
+  ortho->setChecked(view_->orthographic());
+  connect(view_, &SceneView::projectionChanged, ortho, [ortho](bool on) {
+    const QSignalBlocker block(ortho);
+    ortho->setChecked(on);
+  });
+  make("delete", tr("&Delete Selected"), QKeySequence(Qt::Key_Delete), tr("Remove the selected obstacle or waypoint"),
+       [this] {
+         QKeyEvent del(QEvent::KeyPress, Qt::Key_Delete, Qt::NoModifier);
+         view_->activeMode()->keyPress(&del);
+       });
+
+  tools_ = new QActionGroup(this);
+  tools_->setExclusive(true);
+  const struct {
+    const char* name;
+    QString text;
+    QIcon icon;
+    SceneView::Tool tool;
+    Qt::Key key;
+  } tools[] = {{"toolSelect", tr("Select / move"), icons::selectTool(), SceneView::Tool::SelectMove, Qt::Key_1},
+               {"toolPath", tr("Edit path"), icons::pathTool(), SceneView::Tool::EditPath, Qt::Key_2},
+               {"toolSphere", tr("Place sphere"), icons::sphereTool(), SceneView::Tool::PlaceSphere, Qt::Key_3},
+               {"toolCylinder", tr("Place cylinder"), icons::cylinderTool(), SceneView::Tool::PlaceCylinder, Qt::Key_4}};
+  for (const auto& t : tools) {
+    auto* a = new QAction(t.icon, t.text, tools_);
+    a->setObjectName(QLatin1String(t.name));
+    a->setCheckable(true);
+    a->setShortcut(QKeySequence(t.key));
+    a->setToolTip(QStringLiteral("%1 (%2)").arg(t.text, QKeySequence(t.key).toString()));
+    const SceneView::Tool tool = t.tool;
+    connect(a, &QAction::triggered, this, [this, tool] { view_->setTool(tool); });
+    addAction(a);
+    if (tool == view_->tool()) a->setChecked(true);
+  }
+  connect(view_, &SceneView::toolChanged, this, [this](SceneView::Tool tool) {
+    tools_->actions().at(static_cast<int>(tool))->setChecked(true);
+  });
+}
+
+void MainWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(action("new"));
+  file->addAction(action("open"));
+  recentMenu_ = file->addMenu(tr("Open &Recent"));
+  file->addAction(action("save"));
+  file->addAction(action("saveAs"));
+  file->addSeparator();
+  file->addAction(action("exportCsv"));
+  file->addAction(action("exportPng"));
+  file->addSeparator();
+  file->addAction(action("quit"));
+
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  edit->addActions(tools_->actions());
+  edit->addSeparator();
+  edit->addAction(action("delete"));
+
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  view->addAction(action("fit"));
+  view->addAction(action("viewTop"));
+  view->addAction(action("viewSide"));
+  view->addAction(action("viewIso"));
+  view->addSeparator();
+  view->addAction(action("ortho"));
+
+  QMenu* sim = menuBar()->addMenu(tr("&Simulation"));
+  sim->addAction(startPause_);
+  sim->addAction(action("step"));
+  sim->addAction(action("reset"));
+
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("&Controls"), this, [this] {
+    QMessageBox::information(
+        this, tr("Controls"),
+        tr("<b>Camera</b>: left-drag on empty space orbits (Alt+left-drag in any tool), middle-drag pans, "
+           "right-drag or the wheel zooms. F fits, T/Shift+S/I are the top/side/iso views.<br>"
+           "<b>Tools</b> (1-4): select/move, edit path, place sphere, place cylinder. Shift while dragging "
+           "changes altitude. Delete removes the selection, Esc clears it.<br>"
+           "<b>Simulation</b>: Space start/pause, S one step, R reset. Edits apply at the next control period.<br>"
+           "<b>Frame</b>: the paper's x, y, z with z pointing down; altitude = \xE2\x88\x92z."));
+  });
+}
+
+void MainWindow::buildToolBars() {
+  QToolBar* tools = addToolBar(tr("Tools"));
+  tools->setObjectName(QStringLiteral("toolsBar"));
+  tools->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  tools->addActions(tools_->actions());
+  tools->addSeparator();
+  tools->addWidget(new QLabel(tr(" Edit plane altitude "), tools));
+  planeAltitude_ = new QDoubleSpinBox(tools);
+  planeAltitude_->setObjectName(QStringLiteral("planeAltitude"));
+  planeAltitude_->setRange(-100.0, 100.0);
+  planeAltitude_->setDecimals(2);
+  planeAltitude_->setSingleStep(0.25);
+  planeAltitude_->setSuffix(QStringLiteral(" m"));
+  planeAltitude_->setKeyboardTracking(false);
+  planeAltitude_->setToolTip(tr("Altitude (= \xE2\x88\x92z) of the grid where clicks add waypoints and obstacles. "
+                                "0 is the paper's origin plane; its scenario flies at \xE2\x88\x92" "2 m (z = 2)."));
+  planeAltitude_->setValue(altitudeFromZ(view_->editPlaneZ()));
+  connect(planeAltitude_, &QDoubleSpinBox::valueChanged, this,
+          [this](double a) { view_->setEditPlaneZ(zFromAltitude(a)); });
+  connect(document_, &ScenarioDocument::scenarioReplaced, this, [this] {
+    const QSignalBlocker block(planeAltitude_);
+    planeAltitude_->setValue(altitudeFromZ(view_->editPlaneZ()));
+  });
+  tools->addWidget(planeAltitude_);
+  tools->addWidget(new QLabel(tr("  Radius "), tools));
+  placementRadius_ = new QDoubleSpinBox(tools);
+  placementRadius_->setObjectName(QStringLiteral("placementRadius"));
+  placementRadius_->setRange(0.05, 10.0);
+  placementRadius_->setDecimals(2);
+  placementRadius_->setSingleStep(0.1);
+  placementRadius_->setSuffix(QStringLiteral(" m"));
+  placementRadius_->setValue(view_->placementRadius());
+  placementRadius_->setToolTip(tr("Radius of a new obstacle placed by a click (a drag sets it instead)."));
+  connect(placementRadius_, &QDoubleSpinBox::valueChanged, this, [this](double r) { view_->setPlacementRadius(r); });
+  tools->addWidget(placementRadius_);
+
+  QToolBar* run = addToolBar(tr("Simulation"));
+  run->setObjectName(QStringLiteral("runBar"));
+  run->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  run->addAction(startPause_);
+  run->addAction(action("step"));
+  run->addAction(action("reset"));
+  speed_ = new QComboBox(run);
+  speed_->setObjectName(QStringLiteral("speed"));
+  for (SimSpeed s : {SimSpeed::RealTime, SimSpeed::Double, SimSpeed::Five, SimSpeed::AsFastAsPossible})
+    speed_->addItem(speedName(s), static_cast<int>(s));
+  speed_->setToolTip(tr("Simulated seconds per wall-clock second"));
+  connect(speed_, &QComboBox::currentIndexChanged, this,
+          [this](int) { worker_->setSpeed(static_cast<SimSpeed>(speed_->currentData().toInt())); });
+  run->addWidget(speed_);
+
+  QToolBar* camera = addToolBar(tr("View"));
+  camera->setObjectName(QStringLiteral("viewBar"));
+  camera->addAction(action("fit"));
+  camera->addAction(action("viewTop"));
+  camera->addAction(action("viewSide"));
+  camera->addAction(action("viewIso"));
+}
+
+void MainWindow::buildStatusBar() {
+  auto label = [this](const QString& tip) {
+    auto* l = new QLabel(this);
+    l->setToolTip(tip);
+    statusBar()->addPermanentWidget(l);
+    return l;
+  };
+  timeLabel_ = label(tr("Simulated time"));
+  timeLabel_->setObjectName(QStringLiteral("timeLabel"));
+  positionLabel_ = label(tr("How the last position-MPC solve ended, and its time"));
+  positionLabel_->setObjectName(QStringLiteral("positionLabel"));
+  attitudeLabel_ = label(tr("How the last attitude-MPC solve ended, and its time"));
+  attitudeLabel_->setObjectName(QStringLiteral("attitudeLabel"));
+  contractionLabel_ = label(tr("Whether both contractive constraints held at the last sample"));
+  contractionLabel_->setObjectName(QStringLiteral("contractionLabel"));
+  clearanceLabel_ = label(tr("Distance from the vehicle to the nearest obstacle surface now; red after a collision"));
+  clearanceLabel_->setObjectName(QStringLiteral("clearanceLabel"));
+  rateLabel_ = label(tr("Simulated seconds per wall second while running, and frames drawn in the last second "
+                        "(the view redraws only when something changes)"));
+  setBadge(timeLabel_, tr("t = 0.00 s"), nullptr);
+}
+
+void MainWindow::connectDocumentToWorker() {
+  ScenarioDocument* d = document_;
+  SimulationWorker* w = worker_.get();
+  connect(d, &ScenarioDocument::obstaclesChanged, this, [d, w] { w->setObstacles(d->scenario().obstacles); });
+  connect(d, &ScenarioDocument::referenceChanged, this, [d, w] { w->setReference(d->scenario().reference); });
+  connect(d, &ScenarioDocument::avoidanceChanged, this, [d, w] { w->setAvoidance(d->scenario().avoidance); });
+  connect(d, &ScenarioDocument::positionParamsChanged, this, [d, w] { w->setPositionParams(d->scenario().positionMpc); });
+  connect(d, &ScenarioDocument::attitudeParamsChanged, this, [d, w] { w->setAttitudeParams(d->scenario().attitudeMpc); });
+  connect(d, &ScenarioDocument::detectionRangeChanged, this, [d, w] { w->setDetectionRange(d->scenario().detectionRange); });
+  connect(d, &ScenarioDocument::durationChanged, this, [d, w] { w->setDuration(d->scenario().duration); });
+  connect(d, &ScenarioDocument::structureChanged, this, [d, w] {
+    const mpc::Scenario& s = d->scenario();
+    w->restartWithStructure(s.sampleTime, s.positionMpc.horizon, s.attitudeMpc.horizon);
+  });
+  connect(d, &ScenarioDocument::scenarioReplaced, this, [d, w] { w->replaceScenario(d->scenario()); });
+}
+
+void MainWindow::toggleRun() { worker_->toggleRun(); }
+
+void MainWindow::pollSimulation() {
+  SimSnapshot s;
+  if (!worker_->snapshotIfNewer(&snapshotVersion_, &s)) {
+    rateLabel_->setText(tr("%1\xC3\x97 real time \xC2\xB7 %2 fps").arg(realTimeFactor_, 0, 'f', 1).arg(view_->framesPerSecond(), 0, 'f', 0));
+    return;
+  }
+  realTimeFactor_ = s.running ? s.realTimeFactor : 0.0;
+  if (s.finished && !finished_)
+    statusBar()->showMessage(tr("Run finished at t = %1 s: Start runs it again from t = 0, File \xE2\x96\xB8 Export Run "
+                                "as CSV saves it.").arg(s.time, 0, 'f', 2), 15000);
+  finished_ = s.finished;
+  if (s.runId != shownRunId_) {
+    shownRunId_ = s.runId;
+    shownRecords_ = 0;
+  }
+  std::vector<mpc::SampleRecord> fresh = worker_->recordsSince(s.runId, shownRecords_);
+  // Records published after this snapshot wait for the next tick, so that the trail never runs
+  // ahead of the vehicle.
+  const size_t wanted = static_cast<size_t>(s.recordCount) > shownRecords_ ? s.recordCount - shownRecords_ : 0;
+  if (fresh.size() > wanted) fresh.resize(wanted);
+  shownRecords_ += fresh.size();
+  view_->applySnapshot(s, fresh);
+
+  if (s.running != running_) {
+    running_ = s.running;
+    startPause_->setText(running_ ? tr("Pause") : tr("Start"));
+    startPause_->setIcon(style()->standardIcon(running_ ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
+  }
+
+  setBadge(timeLabel_, tr("t = %1 / %2 s").arg(s.time, 0, 'f', 2).arg(s.scenario.duration, 0, 'f', 1), nullptr);
+  if (s.haveRecord) {
+    const mpc::SampleRecord& r = s.last;
+    auto bad = [](mpc::SolveStatus st) { return st == mpc::SolveStatus::Infeasible || st == mpc::SolveStatus::Fallback; };
+    setBadge(positionLabel_,
+             tr("position: %1 %2 ms").arg(QLatin1String(mpc::toString(r.positionStatus))).arg(r.positionSolveMs, 0, 'f', 1),
+             bad(r.positionStatus) ? "#b35a00" : nullptr);
+    setBadge(attitudeLabel_,
+             tr("attitude: %1 %2 ms").arg(QLatin1String(mpc::toString(r.attitudeStatus))).arg(r.attitudeSolveMs, 0, 'f', 1),
+             bad(r.attitudeStatus) ? "#b35a00" : nullptr);
+    setBadge(contractionLabel_,
+             r.contractionOk() ? tr("contraction held")
+                               : tr("contraction relaxed (%1%2)")
+                                     .arg(r.positionContractionOk ? "" : "position")
+                                     .arg(r.attitudeContractionOk ? "" : (r.positionContractionOk ? "attitude" : ", attitude")),
+             r.contractionOk() ? nullptr : "#b35a00");
+    const QString clearance = std::isfinite(r.minClearance) ? tr("%1 m").arg(r.minClearance, 0, 'f', 3) : tr("\xE2\x88\x9E");
+    if (s.collision)
+      setBadge(clearanceLabel_, tr("COLLISION (min %1 m) \xC2\xB7 clearance %2").arg(s.minClearance, 0, 'f', 3).arg(clearance),
+               "#c0392b");
+    else
+      setBadge(clearanceLabel_, tr("clearance %1").arg(clearance), nullptr);
+  } else {
+    setBadge(positionLabel_, tr("position: \xE2\x80\x94"), nullptr);
+    setBadge(attitudeLabel_, tr("attitude: \xE2\x80\x94"), nullptr);
+    setBadge(contractionLabel_, tr("contraction: \xE2\x80\x94"), nullptr);
+    setBadge(clearanceLabel_, tr("clearance: \xE2\x80\x94"), nullptr);
+  }
+  rateLabel_->setText(tr("%1\xC3\x97 real time \xC2\xB7 %2 fps").arg(realTimeFactor_, 0, 'f', 1).arg(view_->framesPerSecond(), 0, 'f', 0));
+  if (!s.error.empty()) statusBar()->showMessage(tr("Simulation stopped: %1").arg(QString::fromStdString(s.error)));
+
+  const QString state = !s.error.empty() ? tr("stopped on an error")
+                        : s.finished     ? tr("finished")
+                        : s.running      ? tr("running, %1").arg(speedName(static_cast<SimSpeed>(speed_->currentData().toInt())))
+                                         : tr("paused");
+  int detected = 0;
+  for (bool b : s.detected) detected += b;
+  const QString known = std::isfinite(s.scenario.detectionRange)
+                            ? tr("obstacles detected: %1/%2 (range %3 m)").arg(detected).arg(s.detected.size()).arg(s.scenario.detectionRange)
+                            : tr("%1 obstacle(s), all known").arg(s.scenario.obstacles.size());
+  view_->setHudText(tr("t = %1 s  \xC2\xB7  %2  \xC2\xB7  avoidance: %3  \xC2\xB7  %4%5")
+                        .arg(s.time, 0, 'f', 2)
+                        .arg(state)
+                        .arg(QLatin1String(mpc::toString(s.scenario.avoidance)))
+                        .arg(known)
+                        .arg(s.collision ? tr("  \xC2\xB7  COLLISION") : QString()));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Files
+
+void MainWindow::showError(const QString& title, const QString& text) { QMessageBox::critical(this, title, text); }
+
+bool MainWindow::maybeDiscardChanges() {
+  if (!document_->isModified()) return true;
+  const auto answer = QMessageBox::question(this, tr("Unsaved changes"),
+                                            tr("The scenario has unsaved changes. Discard them?"),
+                                            QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Cancel);
+  return answer == QMessageBox::Discard;
+}
+
+void MainWindow::newScenario() {
+  if (!maybeDiscardChanges()) return;
+  mpc::Scenario blank;  // the reference's default straight segment, no obstacles
+  document_->replace(blank, QString());
+  statusBar()->showMessage(tr("New scenario: add obstacles with the place tools (3, 4)."), 8000);
+}
+
+void MainWindow::openScenarioDialog() {
+  if (!maybeDiscardChanges()) return;
+  const QString path = QFileDialog::getOpenFileName(this, tr("Open scenario"), QFileInfo(document_->filePath()).path(),
+                                                    tr(kScenarioFilter));
+  if (!path.isEmpty()) openScenarioFile(path);
+}
+
+bool MainWindow::openScenarioFile(const QString& path) {
+  const mpc::ScenarioLoadResult result = mpc::loadScenarioFile(path.toStdString());
+  if (!result.ok) {
+    showError(tr("Cannot open scenario"), tr("%1\n\n%2\n\nThe current scenario is kept.")
+                                              .arg(QDir::toNativeSeparators(path), QString::fromStdString(result.error)));
+    return false;
+  }
+  document_->replace(result.scenario, path);
+  addRecentFile(path);
+  QString msg = tr("Opened %1").arg(QFileInfo(path).fileName());
+  if (!result.warnings.empty())
+    msg += tr(" (%1 warning(s): %2)").arg(result.warnings.size()).arg(QString::fromStdString(result.warnings.front()));
+  statusBar()->showMessage(msg, 10000);
+  return true;
+}
+
+bool MainWindow::saveScenario() {
+  if (document_->filePath().isEmpty()) return saveScenarioAs();
+  return saveScenarioFile(document_->filePath());
+}
+
+bool MainWindow::saveScenarioAs() {
+  QString path = QFileDialog::getSaveFileName(this, tr("Save scenario"), document_->filePath(), tr(kScenarioFilter));
+  if (path.isEmpty()) return false;
+  if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".json");
+  return saveScenarioFile(path);
+}
+
+bool MainWindow::saveScenarioFile(const QString& path) {
+  const std::string invalid = mpc::validateScenario(document_->scenario());
+  if (!invalid.empty()) {
+    showError(tr("Cannot save scenario"), tr("The scenario is not valid: %1").arg(QString::fromStdString(invalid)));
+    return false;
+  }
+  std::string error;
+  if (!mpc::saveScenarioFile(document_->scenario(), path.toStdString(), &error)) {
+    showError(tr("Cannot save scenario"), tr("%1\n\n%2").arg(QDir::toNativeSeparators(path), QString::fromStdString(error)));
+    return false;
+  }
+  document_->setFilePath(path);
+  document_->setModified(false);
+  addRecentFile(path);
+  refreshTitle();
+  statusBar()->showMessage(tr("Saved %1").arg(QDir::toNativeSeparators(path)), 8000);
+  return true;
+}
+
+void MainWindow::exportRunCsvDialog() {
+  QString path = QFileDialog::getSaveFileName(this, tr("Export run"), QString(), tr("CSV (*.csv)"));
+  if (path.isEmpty()) return;
+  if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".csv");
+  exportRunCsv(path);
+}
+
+bool MainWindow::exportRunCsv(const QString& path) {
+  const std::vector<mpc::SampleRecord> records = worker_->allRecords();
+  if (records.empty()) {
+    showError(tr("Nothing to export"), tr("The current run has no samples yet: start or step the simulation first."));
+    return false;
+  }
+  std::string error;
+  if (!mpc::writeRunCsv(records, path.toStdString(), &error)) {
+    showError(tr("Cannot export run"), tr("%1\n\n%2").arg(QDir::toNativeSeparators(path), QString::fromStdString(error)));
+    return false;
+  }
+  statusBar()->showMessage(tr("Wrote %1 samples to %2").arg(records.size()).arg(QDir::toNativeSeparators(path)), 8000);
+  return true;
+}
+
+void MainWindow::exportViewPngDialog() {
+  QString path = QFileDialog::getSaveFileName(this, tr("Export view"), QString(), tr("PNG images (*.png)"));
+  if (path.isEmpty()) return;
+  if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".png");
+  exportViewPng(path);
+}
+
+bool MainWindow::exportViewPng(const QString& path) {
+  const QImage image = view_->renderImage();
+  if (image.isNull() || !image.save(path, "PNG")) {
+    showError(tr("Cannot export view"), tr("Could not write %1").arg(QDir::toNativeSeparators(path)));
+    return false;
+  }
+  statusBar()->showMessage(tr("Saved the view to %1").arg(QDir::toNativeSeparators(path)), 8000);
+  return true;
+}
+
+QStringList MainWindow::recentFiles() const { return QSettings().value(kRecentKey).toStringList(); }
+
+void MainWindow::addRecentFile(const QString& path) {
+  QStringList files = recentFiles();
+  const QString absolute = QFileInfo(path).absoluteFilePath();
+  files.removeAll(absolute);
+  files.prepend(absolute);
+  while (files.size() > kMaxRecentFiles) files.removeLast();
+  QSettings().setValue(kRecentKey, files);
+  refreshRecentMenu();
+}
+
+void MainWindow::refreshRecentMenu() {
+  recentMenu_->clear();
+  const QStringList files = recentFiles();
+  for (const QString& f : files) {
+    recentMenu_->addAction(QFileInfo(f).fileName(), this, [this, f] {
+      if (maybeDiscardChanges()) openScenarioFile(f);
+    })->setToolTip(f);
+  }
+  recentMenu_->setEnabled(!files.isEmpty());
+}
+
+void MainWindow::refreshTitle() {
+  const QString name = !document_->filePath().isEmpty()   ? QFileInfo(document_->filePath()).fileName()
+                       : !document_->displayName().isEmpty() ? document_->displayName()
+                                                              : tr("untitled");
+  setWindowTitle(tr("%1[*] \xE2\x80\x94 mpc-planner").arg(name));
+  setWindowModified(document_->isModified());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (maybeDiscardChanges())
+    event->accept();
+  else
+    event->ignore();
+}
+
+}  // namespace mpcui

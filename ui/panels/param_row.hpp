@@ -1,0 +1,43 @@
+#pragma once
+// A labelled setting: slider + numeric field + unit, kept in sync. Weights span decades, so
+// their sliders are logarithmic; the field always shows (and accepts) the exact value.
+#include <QString>
+#include <QWidget>
+
+class QSlider;
+class QDoubleSpinBox;
+class QLabel;
+
+namespace mpcui {
+
+class ParamRow : public QWidget {
+  Q_OBJECT
+
+ public:
+  enum class Scale { Linear, Log };
+  ParamRow(const QString& label, const QString& unit, double minimum, double maximum, int decimals, Scale scale,
+           const QString& toolTip, QWidget* parent = nullptr);
+
+  double value() const;
+  // Sets the shown value without emitting valueEdited.
+  void setValue(double value);
+  QSlider* slider() const { return slider_; }
+  QDoubleSpinBox* spinBox() const { return spin_; }
+  QLabel* label() const { return label_; }
+
+ signals:
+  // The operator changed the value (slider or field); not emitted by setValue().
+  void valueEdited(double value);
+
+ private:
+  int sliderPosition(double value) const;
+  double sliderValue(int position) const;
+
+  QLabel* label_;
+  QSlider* slider_;
+  QDoubleSpinBox* spin_;
+  double minimum_, maximum_;
+  Scale scale_;
+};
+
+}  // namespace mpcui

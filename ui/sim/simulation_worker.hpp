@@ -1,0 +1,130 @@
+#pragma once
+// The closed loop in its own thread. The worker owns the mpc::Simulation; nothing else touches
+// it. The GUI talks to it in two bounded ways:
+//   - commands: one latest-value slot per parameter group (a newer edit overwrites an older one
+//     that has not been applied yet) plus run flags and a capped step counter, all drained
+//     between two control periods, so a slider dragged at 1 kHz costs one copy per period;
+//   - a published snapshot of plain Eigen data that the GUI copies at the display rate, and the
+//     run's records so far (bounded by duration / Ts; cleared on every reset).
+// Neither grows with how long the window stays open or how fast the operator edits.
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/sample_record.hpp"
+#include "core/scenario.hpp"
+
+namespace mpcui {
+
+enum class SimSpeed { RealTime, Double, Five, AsFastAsPossible };
+double speedFactor(SimSpeed speed);  // simulated seconds per wall second; 0 = unpaced
+
+struct SimSnapshot {
+  std::uint64_t version = 0;  // bumps on every publish
+  std::uint64_t runId = 0;    // bumps on every reset/restart/new scenario: the trail starts over
+  double time = 0.0;
+  mpc::VehicleState state;
+  std::vector<mpc::Vec3> predictedPath;  // position MPC's plan from the last step
+  std::vector<bool> detected;            // per obstacle of `scenario`
+  bool haveRecord = false;
+  mpc::SampleRecord last;                // the newest record, when haveRecord
+  int recordCount = 0;
+  bool running = false;                  // stepping on its own (not paused)
+  bool finished = false;
+  bool collision = false;                // some sample of this run had minClearance < 0
+  double minClearance = 0.0;             // smallest minClearance of this run (m)
+  double realTimeFactor = 0.0;           // measured over the last second of running
+  mpc::Scenario scenario;                // the settings the simulation is using right now
+  std::string error;                     // the core threw; the run is paused
+};
+
+class SimulationWorker {
+ public:
+  explicit SimulationWorker(const mpc::Scenario& scenario);
+  ~SimulationWorker();
+  SimulationWorker(const SimulationWorker&) = delete;
+  SimulationWorker& operator=(const SimulationWorker&) = delete;
+
+  // Run control. start() on a finished run resets it first.
+  void start();
+  void pause();
+  // Start if paused, pause if running, decided by the worker's own state (so two quick presses
+  // are a start and a pause even before the GUI has seen the first one take effect).
+  void toggleRun();
+  void stepOnce();
+  void reset();
+  void setSpeed(SimSpeed speed);
+
+  // Applied between control periods, so they reach the controller at the next one.
+  void setObstacles(const std::vector<mpc::Obstacle>& obstacles);
+  void setReference(const mpc::ReferenceSpec& reference);
+  void setAvoidance(mpc::AvoidanceMode mode);
+  void setDetectionRange(double range);
+  void setDuration(double duration);
+  void setPositionParams(const mpc::PositionMpcParams& params);
+  void setAttitudeParams(const mpc::AttitudeMpcParams& params);
+  // Sample time and horizons change the problem's structure: the run restarts at t = 0.
+  void restartWithStructure(double sampleTime, double positionHorizon, double attitudeHorizon);
+  // New or opened scenario: a fresh Simulation, paused at t = 0.
+  void replaceScenario(const mpc::Scenario& scenario);
+
+  // Copies the snapshot if it is newer than `*version`; returns whether it did.
+  bool snapshotIfNewer(std::uint64_t* version, SimSnapshot* out) const;
+  SimSnapshot snapshot() const;
+  // Records [from, end) of run `runId`; empty if that run is gone.
+  std::vector<mpc::SampleRecord> recordsSince(std::uint64_t runId, size_t from) const;
+  std::vector<mpc::SampleRecord> allRecords() const;
+  // Blocks (up to timeoutMs) until every command issued before the call has been applied and
+  // published. For tests and for exports that must include the latest edit.
+  bool waitUntilIdle(int timeoutMs) const;
+
+ private:
+  struct Commands {
+    std::optional<mpc::Scenario> replace;
+    struct Structure {
+      double sampleTime, positionHorizon, attitudeHorizon;
+    };
+    std::optional<Structure> structure;
+    std::optional<std::vector<mpc::Obstacle>> obstacles;
+    std::optional<mpc::ReferenceSpec> reference;
+    std::optional<mpc::AvoidanceMode> avoidance;
+    std::optional<double> detectionRange;
+    std::optional<double> duration;
+    std::optional<mpc::PositionMpcParams> position;
+    std::optional<mpc::AttitudeMpcParams> attitude;
+    bool reset = false;
+    std::optional<bool> run;
+    bool toggle = false;  // flip the run state once (two flips cancel)
+    int steps = 0;  // capped at kMaxQueuedSteps
+    std::optional<SimSpeed> speed;
+    bool any() const;
+  };
+  static constexpr int kMaxQueuedSteps = 100;
+
+  void threadMain();
+  template <typename F>
+  void post(F&& edit);
+  void publish(bool appendedRecord);
+
+  mutable std::mutex commandMutex_;
+  std::condition_variable commandCv_;
+  Commands pending_;
+  std::uint64_t postedSerial_ = 0;  // commands posted so far
+  bool quit_ = false;
+
+  mutable std::mutex snapshotMutex_;
+  mutable std::condition_variable appliedCv_;
+  SimSnapshot snapshot_;
+  std::vector<mpc::SampleRecord> records_;
+  std::uint64_t appliedSerial_ = 0;  // guarded by snapshotMutex_
+
+  mpc::Scenario initial_;
+  std::thread thread_;
+};
+
+}  // namespace mpcui

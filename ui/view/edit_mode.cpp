@@ -1,0 +1,84 @@
+#include "edit_mode.hpp"
+
+#include <QKeyEvent>
+
+#include "ui/model/scenario_document.hpp"
+#include "ui/view/scene_view.hpp"
+
+namespace mpcui {
+
+mpc::Vec3 EditMode::targetPosition(const PickTarget& target) const {
+  const mpc::Scenario& s = document_.scenario();
+  const auto i = static_cast<size_t>(target.index);
+  if (target.kind == PickTarget::Kind::Waypoint && i < s.reference.waypoints.size()) return s.reference.waypoints[i];
+  if (target.kind == PickTarget::Kind::Obstacle && i < s.obstacles.size()) return s.obstacles[i].center;
+  return mpc::Vec3::Zero();
+}
+
+void EditMode::beginDrag(const PickTarget& target, const QPointF& pos) {
+  drag_ = Drag{};
+  drag_.target = target;
+  drag_.start = targetPosition(target);
+  drag_.pressPos = pos;
+  if (auto hit = view_.pickOnHorizontalPlane(pos, drag_.start.z())) {
+    drag_.grabOffset = drag_.start - *hit;
+    drag_.grabOffset.z() = 0.0;
+  }
+}
+
+void EditMode::mouseDrag(const QPointF& pos, Qt::KeyboardModifiers modifiers) {
+  if (!dragging()) return;
+  const mpc::Vec3 current = targetPosition(drag_.target);
+  mpc::Vec3 next = current;
+  if (modifiers & Qt::ShiftModifier) {
+    // Altitude only: intersect with the vertical plane through the object facing the camera.
+    auto hit = view_.pickOnVerticalPlane(pos, current);
+    if (!hit) return;
+    next.z() = hit->z();
+  } else {
+    auto hit = view_.pickOnHorizontalPlane(pos, current.z());
+    if (!hit) return;
+    next.x() = hit->x() + drag_.grabOffset.x();
+    next.y() = hit->y() + drag_.grabOffset.y();
+  }
+  if (drag_.target.kind == PickTarget::Kind::Waypoint)
+    document_.moveWaypoint(drag_.target.index, next);
+  else
+    document_.moveObstacle(drag_.target.index, next);
+}
+
+void EditMode::mouseRelease(const QPointF& pos, Qt::KeyboardModifiers modifiers) {
+  if (dragging()) mouseDrag(pos, modifiers);
+  endDrag();
+}
+
+bool EditMode::deleteSelection() {
+  if (document_.selectedWaypoint() >= 0) {
+    if (!document_.removeWaypoint(document_.selectedWaypoint())) {
+      view_.showMessage(QStringLiteral("A path needs at least %1 waypoints: add one before deleting this one.")
+                            .arg(ScenarioDocument::kMinWaypoints));
+      return true;
+    }
+    view_.showMessage(QStringLiteral("Waypoint deleted."));
+    return true;
+  }
+  if (document_.selectedObstacle() >= 0) {
+    document_.removeObstacle(document_.selectedObstacle());
+    view_.showMessage(QStringLiteral("Obstacle deleted."));
+    return true;
+  }
+  view_.showMessage(QStringLiteral("Nothing selected to delete."));
+  return false;
+}
+
+bool EditMode::keyPress(QKeyEvent* event) {
+  if (event->key() == Qt::Key_Delete || event->key() == Qt::Key_Backspace) return deleteSelection();
+  if (event->key() == Qt::Key_Escape) {
+    endDrag();
+    document_.clearSelection();
+    return true;
+  }
+  return false;
+}
+
+}  // namespace mpcui

@@ -1,0 +1,69 @@
+#pragma once
+// Mouse tools of the 3D view. One SceneView hosts them; exactly one is active. The view gives a
+// tool the first look at a left-button press: if the tool takes it (returns true) it receives the
+// drag and the release; if not, the press goes to the camera manipulator (orbit), and a release
+// close to the press is delivered to the tool as a click. Middle/right buttons and the wheel
+// always move the camera, and Alt+left always orbits, so every tool keeps full camera control.
+//
+// Tools edit only through ScenarioDocument; the scene redraws from the document's signals.
+#include <QPointF>
+#include <QString>
+#include <Qt>
+
+#include "core/so3.hpp"
+#include "ui/view/scene_content.hpp"
+
+class QKeyEvent;
+
+namespace mpcui {
+
+class SceneView;
+class ScenarioDocument;
+
+class EditMode {
+ public:
+  EditMode(SceneView& view, ScenarioDocument& document) : view_(view), document_(document) {}
+  virtual ~EditMode() = default;
+  EditMode(const EditMode&) = delete;
+  EditMode& operator=(const EditMode&) = delete;
+
+  virtual QString name() const = 0;
+  // One line for the status bar: what a click and a drag do in this tool.
+  virtual QString hint() const = 0;
+  virtual void activate() {}
+  virtual void deactivate() { endDrag(); }
+
+  // Positions are in logical widget pixels (QMouseEvent::position()).
+  virtual bool mousePress(const QPointF& pos, Qt::KeyboardModifiers modifiers) = 0;
+  virtual void mouseDrag(const QPointF& pos, Qt::KeyboardModifiers modifiers);
+  virtual void mouseRelease(const QPointF& pos, Qt::KeyboardModifiers modifiers);
+  virtual void click(const QPointF& pos, Qt::KeyboardModifiers modifiers) = 0;
+  // Delete/Backspace and friends; returns whether the key was used.
+  virtual bool keyPress(QKeyEvent* event);
+
+  bool dragging() const { return drag_.target.kind != PickTarget::Kind::None; }
+
+ protected:
+  // Dragging an existing waypoint or obstacle: horizontally in the plane of its current
+  // altitude, or vertically (its altitude only) while Shift is held. The grab offset keeps the
+  // object from jumping to the cursor.
+  void beginDrag(const PickTarget& target, const QPointF& pos);
+  void endDrag() { drag_ = Drag{}; }
+  // Deletes the selected waypoint or obstacle, reporting a refusal in the status bar.
+  bool deleteSelection();
+
+  SceneView& view_;
+  ScenarioDocument& document_;
+
+ private:
+  struct Drag {
+    PickTarget target;
+    mpc::Vec3 start = mpc::Vec3::Zero();       // object position at the press
+    mpc::Vec3 grabOffset = mpc::Vec3::Zero();  // object - picked point, in the horizontal plane
+    QPointF pressPos;
+  };
+  mpc::Vec3 targetPosition(const PickTarget& target) const;
+  Drag drag_;
+};
+
+}  // namespace mpcui

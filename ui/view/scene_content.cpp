@@ -1,0 +1,564 @@
+#include "scene_content.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <QFile>
+#include <osg/BlendFunc>
+#include <osg/Depth>
+#include <osg/Geode>
+#include <osg/LightModel>
+#include <osg/LineStipple>
+#include <osg/LineWidth>
+#include <osg/Point>
+#include <osg/PolygonMode>
+#include <osg/ShapeDrawable>
+#include <osg/ValueObject>
+#include <osgText/Font>
+
+#include "ui/display_frame.hpp"
+
+namespace mpcui {
+
+namespace colours {
+osg::Vec4 background() { return {0.11f, 0.12f, 0.15f, 1.0f}; }
+osg::Vec4 path() { return {1.0f, 0.62f, 0.10f, 1.0f}; }
+osg::Vec4 handle() { return {1.0f, 0.85f, 0.60f, 1.0f}; }
+osg::Vec4 handleSelected() { return {1.0f, 1.0f, 0.2f, 1.0f}; }
+osg::Vec4 obstacle(int index) {
+  // Blue, green, violet, teal, lime, pink: none near orange (path), red (trail inside), magenta
+  // (plan) or the selection yellow, so each stays recognisable when blended.
+  static const osg::Vec4 palette[] = {
+      {0.25f, 0.55f, 1.00f, 1.0f}, {0.25f, 0.85f, 0.35f, 1.0f}, {0.62f, 0.42f, 1.00f, 1.0f},
+      {0.15f, 0.80f, 0.80f, 1.0f}, {0.65f, 0.90f, 0.20f, 1.0f}, {1.00f, 0.55f, 0.80f, 1.0f}};
+  const int n = static_cast<int>(sizeof(palette) / sizeof(palette[0]));
+  return palette[((index % n) + n) % n];
+}
+osg::Vec4 selection() { return {1.0f, 1.0f, 0.25f, 1.0f}; }
+osg::Vec4 trail() { return {0.55f, 0.95f, 1.0f, 1.0f}; }
+osg::Vec4 trailInside() { return {1.0f, 0.12f, 0.12f, 1.0f}; }
+osg::Vec4 prediction() { return {1.0f, 0.25f, 0.95f, 1.0f}; }
+osg::Vec4 detection() { return {0.5f, 0.75f, 1.0f, 0.35f}; }
+}  // namespace colours
+
+namespace {
+
+osgText::Font* font() {
+  static osg::ref_ptr<osgText::Font> f = [] {
+    for (const char* path : {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+                             "/usr/share/fonts/TTF/DejaVuSans.ttf", "/usr/share/fonts/dejavu/DejaVuSans.ttf"}) {
+      if (QFile::exists(QString::fromLatin1(path))) {
+        osg::ref_ptr<osgText::Font> loaded = osgText::readRefFontFile(path);
+        if (loaded) return loaded;
+      }
+    }
+    return osgText::Font::getDefaultFont();  // built-in, ugly but always there
+  }();
+  return f.get();
+}
+
+void unlit(osg::StateSet* ss) { ss->setMode(GL_LIGHTING, osg::StateAttribute::OFF | osg::StateAttribute::OVERRIDE); }
+
+void translucent(osg::StateSet* ss) {
+  ss->setMode(GL_BLEND, osg::StateAttribute::ON);
+  ss->setAttributeAndModes(new osg::BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA));
+  ss->setAttributeAndModes(new osg::Depth(osg::Depth::LESS, 0.0, 1.0, false));
+  ss->setRenderingHint(osg::StateSet::TRANSPARENT_BIN);
+  ss->setMode(GL_CULL_FACE, osg::StateAttribute::OFF);
+  auto* lm = new osg::LightModel;
+  lm->setTwoSided(true);
+  ss->setAttributeAndModes(lm);
+}
+
+osg::ref_ptr<osg::Geometry> lines(const std::vector<osg::Vec3d>& vertices, const osg::Vec4& colour, GLenum mode,
+                                  float width) {
+  osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+  auto* v = new osg::Vec3Array;
+  for (const auto& p : vertices) v->push_back(osg::Vec3(p));
+  auto* c = new osg::Vec4Array;
+  c->push_back(colour);
+  g->setVertexArray(v);
+  g->setColorArray(c, osg::Array::BIND_OVERALL);
+  g->addPrimitiveSet(new osg::DrawArrays(mode, 0, static_cast<GLsizei>(v->size())));
+  osg::StateSet* ss = g->getOrCreateStateSet();
+  unlit(ss);
+  ss->setAttributeAndModes(new osg::LineWidth(width));
+  if (colour.a() < 1.0f) translucent(ss);
+  return g;
+}
+
+osg::ref_ptr<osg::Geometry> dynamicStrip(float width, bool perVertexColour) {
+  osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+  g->setDataVariance(osg::Object::DYNAMIC);
+  g->setUseDisplayList(false);
+  g->setUseVertexBufferObjects(true);
+  g->setVertexArray(new osg::Vec3Array);
+  g->setColorArray(new osg::Vec4Array, perVertexColour ? osg::Array::BIND_PER_VERTEX : osg::Array::BIND_OVERALL);
+  g->addPrimitiveSet(new osg::DrawArrays(GL_LINE_STRIP, 0, 0));
+  osg::StateSet* ss = g->getOrCreateStateSet();
+  unlit(ss);
+  ss->setAttributeAndModes(new osg::LineWidth(width));
+  // Trail and plan lie on the path they follow: drawn after it with LEQUAL they win the tie.
+  // They also come after the translucent obstacles (bin 10), which write no depth, so the
+  // stretch flown inside an obstacle is drawn unblended, in full red.
+  ss->setAttributeAndModes(new osg::Depth(osg::Depth::LEQUAL));
+  ss->setRenderBinDetails(15, "RenderBin");
+  return g;
+}
+
+osg::ref_ptr<osgText::Text> label3d(const std::string& text, const osg::Vec3d& at, const osg::Vec4& colour,
+                                    float sizePx, osgText::Text::AlignmentType align) {
+  osg::ref_ptr<osgText::Text> t = new osgText::Text;
+  t->setFont(font());
+  t->setCharacterSizeMode(osgText::Text::SCREEN_COORDS);
+  t->setCharacterSize(sizePx);
+  t->setAxisAlignment(osgText::Text::SCREEN);
+  t->setAlignment(align);
+  t->setColor(colour);
+  t->setPosition(osg::Vec3(at));
+  t->setText(text, osgText::String::ENCODING_UTF8);
+  t->setDataVariance(osg::Object::STATIC);
+  // Labels go last and ignore depth: always readable, and never blended under a translucent
+  // obstacle, which tinted them.
+  osg::StateSet* ss = t->getOrCreateStateSet();
+  ss->setRenderBinDetails(20, "RenderBin");
+  ss->setMode(GL_DEPTH_TEST, osg::StateAttribute::OFF);
+  return t;
+}
+
+osg::ref_ptr<osg::Geode> shapeGeode(osg::Shape* shape, const osg::Vec4& colour, float detail) {
+  osg::ref_ptr<osg::TessellationHints> hints = new osg::TessellationHints;
+  hints->setDetailRatio(detail);
+  auto* d = new osg::ShapeDrawable(shape, hints.get());
+  d->setColor(colour);
+  osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+  geode->addDrawable(d);
+  return geode;
+}
+
+std::string fmt(const char* format, double a) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, a);
+  return buf;
+}
+
+// Unicode minus so that negative numbers read cleanly in labels.
+std::string metres(double v) {
+  std::string s = fmt("%g", std::abs(v) < 1e-9 ? 0.0 : v);
+  if (!s.empty() && s[0] == '-') s = "\xE2\x88\x92" + s.substr(1);
+  return s;
+}
+
+}  // namespace
+
+SceneContent::SceneContent() {
+  root_ = new osg::Group;
+  grid_ = new osg::Group;
+  axes_ = new osg::Group;
+  reference_ = new osg::Group;
+  obstacles_ = new osg::Group;
+  vehicle_ = new osg::MatrixTransform;
+  detection_ = new osg::MatrixTransform;
+
+  grid_->setNodeMask(kMaskDraw);
+  axes_->setNodeMask(kMaskDraw);
+  vehicle_->setNodeMask(kMaskDraw);
+  detection_->setNodeMask(0);  // shown only when the range is finite
+  reference_->setNodeMask(kMaskDraw | kMaskPick);
+  obstacles_->setNodeMask(kMaskDraw | kMaskPick);
+
+  // The grid is drawn first and writes no depth: it reads as the ground under everything and
+  // never hides the lower half of an obstacle or a path lying on the edit plane.
+  osg::StateSet* gs = grid_->getOrCreateStateSet();
+  gs->setRenderBinDetails(-1, "RenderBin");
+  gs->setAttributeAndModes(new osg::Depth(osg::Depth::LESS, 0.0, 1.0, false));
+  unlit(gs);
+
+  root_->addChild(grid_);
+  root_->addChild(axes_);
+  root_->addChild(reference_);
+  root_->addChild(vehicle_);
+
+  trail_ = dynamicStrip(3.0f, true);
+  auto* trailGeode = new osg::Geode;
+  trailGeode->addDrawable(trail_);
+  trailGeode->setNodeMask(kMaskDraw);
+  root_->addChild(trailGeode);
+
+  prediction_ = dynamicStrip(2.0f, false);
+  static_cast<osg::Vec4Array*>(prediction_->getColorArray())->push_back(colours::prediction());
+  prediction_->addPrimitiveSet(new osg::DrawArrays(GL_POINTS, 0, 0));
+  prediction_->getOrCreateStateSet()->setAttributeAndModes(new osg::Point(5.0f));
+  auto* predictionGeode = new osg::Geode;
+  predictionGeode->addDrawable(prediction_);
+  predictionGeode->setNodeMask(kMaskDraw);
+  root_->addChild(predictionGeode);
+
+  // Translucent things last in the graph; the transparent bin sorts them anyway.
+  root_->addChild(obstacles_);
+  root_->addChild(detection_);
+
+  buildAxes();
+  buildVehicle();
+
+  // Wire sphere of radius 1, scaled to the detection range: 3 great circles and 2 latitudes.
+  std::vector<osg::Vec3d> v;
+  const int n = 72;
+  auto ring = [&](auto point) {
+    for (int i = 0; i < n; ++i) {
+      v.push_back(point(2 * M_PI * i / n));
+      v.push_back(point(2 * M_PI * (i + 1) / n));
+    }
+  };
+  ring([](double a) { return osg::Vec3d(std::cos(a), std::sin(a), 0); });
+  ring([](double a) { return osg::Vec3d(std::cos(a), 0, std::sin(a)); });
+  ring([](double a) { return osg::Vec3d(0, std::cos(a), std::sin(a)); });
+  for (double lat : {-0.5, 0.5}) {
+    const double r = std::sqrt(1 - lat * lat);
+    ring([r, lat](double a) { return osg::Vec3d(r * std::cos(a), r * std::sin(a), lat); });
+  }
+  auto* dg = new osg::Geode;
+  dg->addDrawable(lines(v, colours::detection(), GL_LINES, 1.0f));
+  detection_->addChild(dg);
+}
+
+void SceneContent::buildAxes() {
+  // The paper's axes at its origin, 1 m long; z is drawn pointing down, because it does.
+  const osg::Vec3d o = toDisplay(mpc::Vec3::Zero());
+  const struct {
+    mpc::Vec3 dir;
+    osg::Vec4 colour;
+    const char* name;
+  } axes[] = {{mpc::Vec3::UnitX(), {1.0f, 0.3f, 0.3f, 1.0f}, "x"},
+              {mpc::Vec3::UnitY(), {0.4f, 1.0f, 0.4f, 1.0f}, "y"},
+              {mpc::Vec3::UnitZ(), {0.45f, 0.6f, 1.0f, 1.0f}, "z (down)"}};
+  auto* geode = new osg::Geode;
+  for (const auto& a : axes) {
+    const osg::Vec3d tip = toDisplay(a.dir);
+    geode->addDrawable(lines({o, tip}, a.colour, GL_LINES, px(2.5)));
+    // Arrow head: a small cone pointing along the axis.
+    auto* cone = new osg::Cone(osg::Vec3(tip), 0.05f, 0.15f);
+    osg::Quat q;
+    q.makeRotate(osg::Vec3d(0, 0, 1), tip - o);
+    cone->setRotation(q);
+    osg::ref_ptr<osg::Geode> head = shapeGeode(cone, a.colour, 0.5f);
+    unlit(head->getOrCreateStateSet());
+    axes_->addChild(head);
+    geode->addDrawable(label3d(a.name, tip * 1.15, a.colour, static_cast<float>(15.0 * dpr_), osgText::Text::LEFT_CENTER));
+  }
+  axes_->addChild(geode);
+}
+
+void SceneContent::buildVehicle() {
+  // Built in the paper's body axes (x forward, y right, z DOWN) and placed by
+  // bodyPoseToDisplay, so the rotors, at negative body z, sit on top when the vehicle hovers.
+  auto* model = new osg::Group;
+  const float arm = 0.30f;  // m, centre to rotor
+  const osg::Vec4 frame(0.85f, 0.87f, 0.9f, 1.0f), front(1.0f, 0.35f, 0.2f, 1.0f), back(0.3f, 0.3f, 0.35f, 1.0f);
+  auto* hub = new osg::Box(osg::Vec3(0, 0, 0), 0.14f, 0.14f, 0.06f);
+  model->addChild(shapeGeode(hub, frame, 0.5f));
+  for (int k = 0; k < 2; ++k) {
+    auto* bar = new osg::Box(osg::Vec3(0, 0, 0), 2 * arm, 0.03f, 0.02f);
+    bar->setRotation(osg::Quat(M_PI / 4 + k * M_PI / 2, osg::Vec3(0, 0, 1)));
+    model->addChild(shapeGeode(bar, frame, 0.5f));
+  }
+  for (int k = 0; k < 4; ++k) {
+    const double a = M_PI / 4 + k * M_PI / 2;  // rotors on the diagonals: "X" configuration
+    const osg::Vec3 c(static_cast<float>(arm * std::cos(a)), static_cast<float>(arm * std::sin(a)), -0.03f);
+    auto* rotor = new osg::Cylinder(c, 0.11f, 0.012f);
+    model->addChild(shapeGeode(rotor, std::cos(a) > 0 ? front : back, 0.6f));
+  }
+  // Heading mark: a cone ahead of the hub, pointing along body x.
+  auto* nose = new osg::Cone(osg::Vec3(0.16f, 0, 0), 0.04f, 0.14f);
+  nose->setRotation(osg::Quat(M_PI / 2, osg::Vec3(0, 1, 0)));
+  model->addChild(shapeGeode(nose, front, 0.6f));
+  vehicle_->addChild(model);
+  // A screen-sized dot drawn through everything, so the (0.6 m) vehicle is found at any zoom.
+  {
+    osg::ref_ptr<osg::Geometry> dot = lines({osg::Vec3d()}, {1.0f, 1.0f, 1.0f, 0.55f}, GL_POINTS, 1.0f);
+    osg::StateSet* ds = dot->getOrCreateStateSet();
+    ds->setAttributeAndModes(new osg::Point(11.0f));
+    ds->setMode(GL_DEPTH_TEST, osg::StateAttribute::OFF);
+    ds->setRenderBinDetails(19, "RenderBin");
+    vehicleMarker_ = dot;
+    auto* g = new osg::Geode;
+    g->addDrawable(dot);
+    vehicle_->addChild(g);
+  }
+  vehicle_->getOrCreateStateSet()->setMode(GL_NORMALIZE, osg::StateAttribute::ON);
+  setVehicle(mpc::VehicleState{});
+}
+
+void SceneContent::setDevicePixelRatio(double devicePixelRatio) {
+  if (devicePixelRatio == dpr_) return;
+  dpr_ = devicePixelRatio;
+  vehicleMarker_->getOrCreateStateSet()->setAttributeAndModes(new osg::Point(px(11.0)));
+  trail_->getOrCreateStateSet()->setAttributeAndModes(new osg::LineWidth(px(3.0)));
+  prediction_->getOrCreateStateSet()->setAttributeAndModes(new osg::LineWidth(px(2.0)));
+  prediction_->getOrCreateStateSet()->setAttributeAndModes(new osg::Point(px(5.0)));
+  axes_->removeChildren(0, axes_->getNumChildren());
+  buildAxes();
+  setGrid(gridPlaneZ_, contentLo_, contentHi_);  // rebuilds the grid's and obstacles' labels
+}
+
+void SceneContent::setGrid(double planeZ, const mpc::Vec3& lo, const mpc::Vec3& hi) {
+  gridPlaneZ_ = planeZ;
+  contentLo_ = lo;
+  contentHi_ = hi;
+  grid_->removeChildren(0, grid_->getNumChildren());
+
+  const double extent = std::max(hi.x() - lo.x(), hi.y() - lo.y());
+  const double step = extent > 40 ? 5.0 : 1.0;
+  const double x0 = std::floor(lo.x() / step) * step - 2 * step, x1 = std::ceil(hi.x() / step) * step + 2 * step;
+  const double y0 = std::floor(lo.y() / step) * step - 2 * step, y1 = std::ceil(hi.y() / step) * step + 2 * step;
+  std::vector<osg::Vec3d> minor, major;
+  auto at = [planeZ](double x, double y) { return toDisplay(mpc::Vec3(x, y, planeZ)); };
+  for (double x = x0; x <= x1 + 1e-9; x += step) {
+    auto& dst = std::fmod(std::abs(x), 5 * step) < 1e-9 ? major : minor;
+    dst.push_back(at(x, y0));
+    dst.push_back(at(x, y1));
+  }
+  for (double y = y0; y <= y1 + 1e-9; y += step) {
+    auto& dst = std::fmod(std::abs(y), 5 * step) < 1e-9 ? major : minor;
+    dst.push_back(at(x0, y));
+    dst.push_back(at(x1, y));
+  }
+  auto* geode = new osg::Geode;
+  geode->addDrawable(lines(minor, {0.32f, 0.34f, 0.38f, 1.0f}, GL_LINES, px(1.0)));
+  geode->addDrawable(lines(major, {0.48f, 0.5f, 0.56f, 1.0f}, GL_LINES, px(1.5)));
+  // Metric labels: x along the far-y edge (the bottom of the Top view), y along the low-x edge.
+  const float labelPx = px(13.0);
+  const osg::Vec4 lc(0.7f, 0.72f, 0.78f, 1.0f);
+  // About eight labels per edge: each osgText costs ~0.1 ms per frame on llvmpipe.
+  const int labelEvery = std::max(1, static_cast<int>(std::ceil((x1 - x0) / step / 8.0)));
+  int k = 0;
+  for (double x = x0; x <= x1 + 1e-9; x += step, ++k) {
+    if (k % labelEvery) continue;
+    geode->addDrawable(label3d(metres(x), at(x, y1 + 0.35 * step), lc, labelPx, osgText::Text::CENTER_CENTER));
+  }
+  k = 0;
+  for (double y = y0; y <= y1 + 1e-9; y += step, ++k) {
+    if (k % labelEvery) continue;
+    geode->addDrawable(label3d(metres(y), at(x0 - 0.35 * step, y), lc, labelPx, osgText::Text::CENTER_CENTER));
+  }
+  geode->addDrawable(label3d("x [m]", at(x1 + 0.6 * step, y1 + 0.35 * step), lc, labelPx, osgText::Text::LEFT_CENTER));
+  geode->addDrawable(label3d("y [m]", at(x0 - 0.35 * step, y1 + 0.9 * step), lc, labelPx, osgText::Text::CENTER_CENTER));
+  geode->addDrawable(label3d("edit plane: altitude " + metres(altitudeFromZ(planeZ)) + " m  (z = " + metres(planeZ) + " m)",
+                             at(x1, y0 - 0.5 * step), lc, labelPx, osgText::Text::RIGHT_CENTER));
+  // Altitude ruler at the far corner: the depth cue the flat grid lacks, and the scale of the
+  // Side view, where the grid is seen edge-on.
+  {
+    const double zHigh = std::floor(std::min({lo.z(), planeZ, 0.0}) - 1.0);  // paper z: smaller = higher
+    const double zLow = std::ceil(std::max(hi.z(), planeZ) + 1.0);
+    std::vector<osg::Vec3d> ruler{toDisplay(mpc::Vec3(x0, y0, zHigh)), toDisplay(mpc::Vec3(x0, y0, zLow))};
+    const double tick = 0.15 * step;
+    for (double z = zHigh; z <= zLow + 1e-9; z += 1.0) {
+      ruler.push_back(toDisplay(mpc::Vec3(x0, y0, z)));
+      ruler.push_back(toDisplay(mpc::Vec3(x0 - tick, y0, z)));
+      geode->addDrawable(label3d(metres(altitudeFromZ(z)) + " ", toDisplay(mpc::Vec3(x0 - tick, y0, z)), lc, labelPx,
+                                 osgText::Text::RIGHT_CENTER));
+    }
+    geode->addDrawable(lines(ruler, {0.55f, 0.6f, 0.68f, 1.0f}, GL_LINES, px(1.5)));
+    geode->addDrawable(label3d("altitude [m]", toDisplay(mpc::Vec3(x0, y0, zHigh - 0.4)), lc, labelPx,
+                               osgText::Text::CENTER_BOTTOM));
+  }
+  grid_->addChild(geode);
+  rebuildObstacleGeometry();  // cylinders span the content's altitudes
+}
+
+void SceneContent::setReference(const mpc::ReferenceSpec& reference, int selectedWaypoint) {
+  reference_->removeChildren(0, reference_->getNumChildren());
+  handles_.clear();
+  handlePositions_ = reference.waypoints;
+
+  std::vector<osg::Vec3d> polyline, drops;
+  for (const auto& w : reference.waypoints) {
+    polyline.push_back(toDisplay(w));
+    if (std::abs(w.z() - gridPlaneZ_) > 0.01) {
+      drops.push_back(toDisplay(w));
+      drops.push_back(toDisplay(mpc::Vec3(w.x(), w.y(), gridPlaneZ_)));
+    }
+  }
+  auto* geode = new osg::Geode;
+  geode->setNodeMask(kMaskDraw);  // only the handles are pickable
+  geode->addDrawable(lines(polyline, colours::path(), GL_LINE_STRIP, px(3.0)));
+  if (!drops.empty()) {
+    osg::ref_ptr<osg::Geometry> d = lines(drops, {1.0f, 0.62f, 0.10f, 0.6f}, GL_LINES, px(1.0));
+    d->getOrCreateStateSet()->setAttributeAndModes(new osg::LineStipple(2, 0x00FF));
+    geode->addDrawable(d);
+  }
+  if (!reference.waypoints.empty()) {
+    const osg::Vec4 lc(1.0f, 0.8f, 0.55f, 1.0f);
+    const float labelPx = px(13.0);
+    geode->addDrawable(label3d("  start", toDisplay(reference.waypoints.front()), lc, labelPx, osgText::Text::LEFT_BOTTOM));
+    if (reference.waypoints.size() > 1)
+      geode->addDrawable(label3d("  end", toDisplay(reference.waypoints.back()), lc, labelPx, osgText::Text::LEFT_BOTTOM));
+  }
+  reference_->addChild(geode);
+
+  osg::ref_ptr<osg::Geode> unitSphere = shapeGeode(new osg::Sphere(osg::Vec3(), 1.0f), colours::handle(), 0.4f);
+  osg::ref_ptr<osg::Geode> unitSphereSelected =
+      shapeGeode(new osg::Sphere(osg::Vec3(), 1.0f), colours::handleSelected(), 0.4f);
+  for (size_t i = 0; i < reference.waypoints.size(); ++i) {
+    osg::ref_ptr<osg::MatrixTransform> h = new osg::MatrixTransform;
+    h->setMatrix(osg::Matrix::translate(toDisplay(reference.waypoints[i])));
+    h->addChild(static_cast<int>(i) == selectedWaypoint ? unitSphereSelected : unitSphere);
+    h->setUserValue("waypoint", static_cast<int>(i));
+    h->setNodeMask(kMaskDraw | kMaskPick);
+    h->getOrCreateStateSet()->setMode(GL_NORMALIZE, osg::StateAttribute::ON);
+    reference_->addChild(h);
+    handles_.push_back(h);
+  }
+}
+
+void SceneContent::setObstacles(const std::vector<mpc::Obstacle>& obstacles, int selected,
+                                const std::vector<bool>& detected) {
+  obstacleData_ = obstacles;
+  selectedObstacle_ = selected;
+  detected_ = detected;
+  rebuildObstacleGeometry();
+}
+
+void SceneContent::rebuildObstacleGeometry() {
+  obstacles_->removeChildren(0, obstacles_->getNumChildren());
+  obstacleNodes_.clear();
+  // Infinite cylinders are drawn over the altitudes where anything happens, plus margins.
+  double zTop = std::min({contentLo_.z(), gridPlaneZ_, 0.0}) - 3.0;  // paper z: smaller = higher
+  double zBottom = std::max({contentHi_.z(), gridPlaneZ_}) + 2.0;
+  const float labelPx = px(13.0);
+  for (size_t i = 0; i < obstacleData_.size(); ++i) {
+    const mpc::Obstacle& o = obstacleData_[i];
+    const bool known = i >= detected_.size() || detected_[i];
+    const bool isSelected = static_cast<int>(i) == selectedObstacle_;
+    osg::Vec4 colour = colours::obstacle(static_cast<int>(i));
+    colour.a() = !known ? 0.15f : isSelected ? 0.6f : 0.45f;
+    osg::ref_ptr<osg::MatrixTransform> node = new osg::MatrixTransform;
+    osg::Shape* shape = nullptr;
+    osg::Shape* cage = nullptr;
+    const float r = static_cast<float>(o.radius);
+    mpc::Vec3 labelAt = o.center;
+    if (o.shape == mpc::ObstacleShape::Sphere) {
+      node->setMatrix(osg::Matrix::translate(toDisplay(o.center)));
+      shape = new osg::Sphere(osg::Vec3(), r);
+      if (isSelected) cage = new osg::Sphere(osg::Vec3(), r * 1.01f);
+      labelAt.z() -= o.radius;
+    } else {
+      const double zMid = 0.5 * (zTop + zBottom);
+      node->setMatrix(osg::Matrix::translate(toDisplay(mpc::Vec3(o.center.x(), o.center.y(), zMid))));
+      const float h = static_cast<float>(zBottom - zTop);
+      shape = new osg::Cylinder(osg::Vec3(), r, h);
+      if (isSelected) cage = new osg::Cylinder(osg::Vec3(), r * 1.01f, h);
+      labelAt.z() = zTop;
+    }
+    osg::ref_ptr<osg::Geode> body = shapeGeode(shape, colour, o.shape == mpc::ObstacleShape::Sphere ? 0.9f : 1.0f);
+    translucent(body->getOrCreateStateSet());
+    node->addChild(body);
+    if (cage) {
+      osg::ref_ptr<osg::Geode> wire = shapeGeode(cage, colours::selection(), 0.25f);
+      osg::StateSet* ws = wire->getOrCreateStateSet();
+      ws->setAttributeAndModes(new osg::PolygonMode(osg::PolygonMode::FRONT_AND_BACK, osg::PolygonMode::LINE));
+      unlit(ws);
+      wire->setNodeMask(kMaskDraw);  // picking hits the body, not the cage
+      node->addChild(wire);
+    }
+    node->setUserValue("obstacle", static_cast<int>(i));
+    node->setNodeMask(kMaskDraw | kMaskPick);
+    obstacles_->addChild(node);
+    obstacleNodes_.push_back(node);
+
+    char text[96];
+    std::snprintf(text, sizeof text, "#%zu %s r=%.2f m%s", i + 1, mpc::toString(o.shape), o.radius,
+                  known ? "" : " (not detected yet)");
+    auto* lg = new osg::Geode;
+    lg->setNodeMask(kMaskDraw);
+    osg::Vec4 lc = colours::obstacle(static_cast<int>(i));
+    if (isSelected) lc = colours::selection();
+    lg->addDrawable(label3d(text, toDisplay(labelAt) + osg::Vec3d(0, 0, 0.08), lc, labelPx, osgText::Text::CENTER_BOTTOM));
+    obstacles_->addChild(lg);
+  }
+}
+
+void SceneContent::setVehicle(const mpc::VehicleState& state) {
+  vehicle_->setMatrix(bodyPoseToDisplay(state.attitude, state.position));
+}
+
+void SceneContent::setTrail(const std::vector<TrailPoint>& points, const std::optional<mpc::Vec3>& current) {
+  auto* v = static_cast<osg::Vec3Array*>(trail_->getVertexArray());
+  auto* c = static_cast<osg::Vec4Array*>(trail_->getColorArray());
+  v->clear();
+  c->clear();
+  for (const TrailPoint& p : points) {
+    v->push_back(osg::Vec3(toDisplay(p.position)));
+    c->push_back(p.inside ? colours::trailInside() : colours::trail());
+  }
+  if (current && !points.empty()) {
+    v->push_back(osg::Vec3(toDisplay(*current)));
+    c->push_back(c->back());
+  }
+  v->dirty();
+  c->dirty();
+  static_cast<osg::DrawArrays*>(trail_->getPrimitiveSet(0))->setCount(static_cast<GLsizei>(v->size()));
+  trail_->dirtyBound();
+}
+
+void SceneContent::setPrediction(const mpc::Vec3& from, const std::vector<mpc::Vec3>& path) {
+  auto* v = static_cast<osg::Vec3Array*>(prediction_->getVertexArray());
+  v->clear();
+  if (!path.empty()) {
+    v->push_back(osg::Vec3(toDisplay(from)));
+    for (const auto& p : path) v->push_back(osg::Vec3(toDisplay(p)));
+  }
+  v->dirty();
+  const auto n = static_cast<GLsizei>(v->size());
+  static_cast<osg::DrawArrays*>(prediction_->getPrimitiveSet(0))->setCount(n);
+  auto* points = static_cast<osg::DrawArrays*>(prediction_->getPrimitiveSet(1));
+  points->setFirst(n > 0 ? 1 : 0);
+  points->setCount(n > 0 ? n - 1 : 0);
+  prediction_->dirtyBound();
+}
+
+void SceneContent::setDetectionRange(double range, const mpc::Vec3& center) {
+  if (!std::isfinite(range) || range <= 0.0 || range > 1e3) {
+    detection_->setNodeMask(0);
+    return;
+  }
+  detection_->setNodeMask(kMaskDraw);
+  detection_->setMatrix(osg::Matrix::scale(range, range, range) * osg::Matrix::translate(toDisplay(center)));
+}
+
+void SceneContent::updateHandleScale(const osg::Camera& camera, double radiusPx) {
+  const osg::Viewport* vp = camera.getViewport();
+  if (!vp || vp->height() <= 0) return;
+  double fovy = 30, aspect = 1, zNear = 1, zFar = 100, left = 0, right = 0, bottom = 0, top = 0;
+  const bool perspective = camera.getProjectionMatrix().getPerspective(fovy, aspect, zNear, zFar);
+  if (!perspective && !camera.getProjectionMatrix().getOrtho(left, right, bottom, top, zNear, zFar)) return;
+  const osg::Vec3d eye = osg::Vec3d() * osg::Matrixd::inverse(camera.getViewMatrix());
+  // World size of one pixel at distance 1 (perspective) or anywhere (parallel).
+  const double perPixel = perspective ? 2.0 * std::tan(osg::DegreesToRadians(fovy) / 2.0) / vp->height()
+                                      : (top - bottom) / vp->height();
+  for (size_t i = 0; i < handles_.size(); ++i) {
+    const osg::Vec3d p = toDisplay(handlePositions_[i]);
+    const double s = std::max(1e-3, (perspective ? (p - eye).length() : 1.0) * perPixel * radiusPx);
+    handles_[i]->setMatrix(osg::Matrix::scale(s, s, s) * osg::Matrix::translate(p));
+  }
+}
+
+osg::Node* SceneContent::waypointNode(int i) const {
+  return i >= 0 && i < static_cast<int>(handles_.size()) ? handles_[static_cast<size_t>(i)].get() : nullptr;
+}
+
+osg::Node* SceneContent::obstacleNode(int i) const {
+  return i >= 0 && i < static_cast<int>(obstacleNodes_.size()) ? obstacleNodes_[static_cast<size_t>(i)].get() : nullptr;
+}
+
+PickTarget SceneContent::targetOf(const osg::NodePath& path) {
+  for (auto it = path.rbegin(); it != path.rend(); ++it) {
+    int index = -1;
+    if ((*it)->getUserValue("waypoint", index)) return {PickTarget::Kind::Waypoint, index};
+    if ((*it)->getUserValue("obstacle", index)) return {PickTarget::Kind::Obstacle, index};
+  }
+  return {};
+}
+
+}  // namespace mpcui

@@ -1,0 +1,110 @@
+#pragma once
+// The scene graph of the planner view and the code that builds and updates it. Owned and touched
+// only by the GUI thread (SceneView); it takes core data, maps it with display_frame.hpp, and
+// never reads the simulation itself.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <osg/Camera>
+#include <osg/Geometry>
+#include <osg/Group>
+#include <osg/MatrixTransform>
+#include <osg/ref_ptr>
+#include <osgText/Text>
+
+#include "core/obstacle.hpp"
+#include "core/reference.hpp"
+#include "core/vehicle.hpp"
+
+namespace mpcui {
+
+// Node masks: the camera draws everything; the pick visitor only enters kMaskPick nodes.
+constexpr unsigned kMaskDraw = 0x1;
+constexpr unsigned kMaskPick = 0x2;
+
+// Colours (RGBA, 0..1), shared with the tests that look for them in the rendered image.
+namespace colours {
+osg::Vec4 background();
+osg::Vec4 path();
+osg::Vec4 handle();
+osg::Vec4 handleSelected();
+osg::Vec4 obstacle(int index);  // a palette that avoids the path's, trail's and plan's hues
+osg::Vec4 selection();
+osg::Vec4 trail();
+osg::Vec4 trailInside();
+osg::Vec4 prediction();
+osg::Vec4 detection();
+}  // namespace colours
+
+struct TrailPoint {
+  mpc::Vec3 position;
+  bool inside = false;  // flown inside an obstacle
+};
+
+struct PickTarget {
+  enum class Kind { None, Waypoint, Obstacle };
+  Kind kind = Kind::None;
+  int index = -1;
+};
+
+class SceneContent {
+ public:
+  SceneContent();
+
+  osg::Group* root() const { return root_.get(); }
+
+  // Ground grid at the edit plane (paper z); covers `lo`..`hi` in x and y plus a margin.
+  void setGrid(double planeZ, const mpc::Vec3& lo, const mpc::Vec3& hi);
+  double gridPlaneZ() const { return gridPlaneZ_; }
+  void setReference(const mpc::ReferenceSpec& reference, int selectedWaypoint);
+  void setObstacles(const std::vector<mpc::Obstacle>& obstacles, int selected, const std::vector<bool>& detected);
+  void setVehicle(const mpc::VehicleState& state);
+  void setTrail(const std::vector<TrailPoint>& points, const std::optional<mpc::Vec3>& current);
+  void setPrediction(const mpc::Vec3& from, const std::vector<mpc::Vec3>& path);
+  void setDetectionRange(double range, const mpc::Vec3& center);
+  // Label sizes are in device pixels: scaled by this (HiDPI).
+  void setDevicePixelRatio(double devicePixelRatio);
+
+  // Keeps waypoint handles about `radiusPx` device pixels wide whatever the zoom, so that they
+  // stay grabbable; called before every frame with the main camera.
+  void updateHandleScale(const osg::Camera& camera, double radiusPx);
+
+  osg::MatrixTransform* vehicleNode() const { return vehicle_.get(); }
+  // The handle of waypoint i, or of obstacle i (for tests and picking).
+  osg::Node* waypointNode(int i) const;
+  osg::Node* obstacleNode(int i) const;
+
+  // What a node path from an intersector belongs to.
+  static PickTarget targetOf(const osg::NodePath& path);
+
+ private:
+  void buildAxes();
+  void buildVehicle();
+  void rebuildObstacleGeometry();
+  // Device pixels for a size given in logical pixels (line widths, point sizes).
+  float px(double logical) const { return static_cast<float>(logical * dpr_); }
+
+  osg::ref_ptr<osg::Group> root_;
+  osg::ref_ptr<osg::Group> grid_;
+  osg::ref_ptr<osg::Group> axes_;
+  osg::ref_ptr<osg::Group> reference_;
+  osg::ref_ptr<osg::Group> obstacles_;
+  osg::ref_ptr<osg::MatrixTransform> vehicle_;
+  osg::ref_ptr<osg::Geometry> vehicleMarker_;
+  osg::ref_ptr<osg::Geometry> trail_;
+  osg::ref_ptr<osg::Geometry> prediction_;
+  osg::ref_ptr<osg::MatrixTransform> detection_;
+  std::vector<osg::ref_ptr<osg::MatrixTransform>> handles_;
+  std::vector<mpc::Vec3> handlePositions_;
+  std::vector<osg::ref_ptr<osg::Node>> obstacleNodes_;
+
+  double gridPlaneZ_ = 2.0;
+  mpc::Vec3 contentLo_ = mpc::Vec3::Zero(), contentHi_ = mpc::Vec3::Zero();
+  std::vector<mpc::Obstacle> obstacleData_;
+  int selectedObstacle_ = -1;
+  std::vector<bool> detected_;
+  double dpr_ = 1.0;
+};
+
+}  // namespace mpcui

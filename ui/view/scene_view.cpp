@@ -1,0 +1,583 @@
+#include "scene_view.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <QKeyEvent>
+#include <QLabel>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QTimer>
+#include <QVBoxLayout>
+#include <QWheelEvent>
+#include <osgGA/OrbitManipulator>
+#include <osgUtil/LineSegmentIntersector>
+#include <osgViewer/Viewer>
+
+#include "ui/display_frame.hpp"
+#include "ui/model/scenario_document.hpp"
+#include "ui/sim/simulation_worker.hpp"
+#include "ui/view/place_obstacle_mode.hpp"
+#include "ui/view/reference_edit_mode.hpp"
+#include "ui/view/select_move_mode.hpp"
+
+namespace mpcui {
+
+namespace {
+
+int osgButton(Qt::MouseButton b) {
+  switch (b) {
+    case Qt::LeftButton: return 1;
+    case Qt::MiddleButton: return 2;
+    case Qt::RightButton: return 3;
+    default: return 0;
+  }
+}
+
+unsigned osgModifiers(Qt::KeyboardModifiers m) {
+  unsigned k = 0;
+  if (m & Qt::ShiftModifier) k |= osgGA::GUIEventAdapter::MODKEY_SHIFT;
+  if (m & Qt::ControlModifier) k |= osgGA::GUIEventAdapter::MODKEY_CTRL;
+  if (m & Qt::AltModifier) k |= osgGA::GUIEventAdapter::MODKEY_ALT;
+  return k;
+}
+
+constexpr double kClickTolerancePx = 5.0;  // logical pixels between press and release
+constexpr double kHandleRadiusPx = 7.0;    // logical pixels
+
+}  // namespace
+
+SceneView::SceneView(ScenarioDocument* document, QWidget* parent)
+    : QOpenGLWidget(parent), document_(document), content_(std::make_unique<SceneContent>()) {
+  // No alpha channel in Qt's FBO: blended obstacles and labels leave alpha < 1 behind, and Qt
+  // would then compose the view semi-transparently over the window (tinted, purple labels).
+  setTextureFormat(0x8051 /* GL_RGB8 */);
+  setFocusPolicy(Qt::StrongFocus);
+  setMouseTracking(false);
+  setMinimumSize(320, 240);
+
+  // One viewer for this widget, rendering into Qt's context from paintGL (single GL thread).
+  viewer_ = new osgViewer::Viewer;
+  viewer_->setThreadingModel(osgViewer::ViewerBase::SingleThreaded);
+  viewer_->setKeyEventSetsDone(0);  // Escape must not end the viewer
+  viewer_->setQuitEventSetsDone(false);
+  window_ = viewer_->setUpViewerAsEmbeddedInWindow(0, 0, 800, 600);
+  osg::Camera* camera = viewer_->getCamera();
+  camera->setClearColor(colours::background());
+  camera->setViewport(0, 0, 800, 600);
+  camera->setSmallFeatureCullingPixelSize(-1.0f);  // never cull thin trails or far handles
+  viewer_->setLightingMode(osg::View::HEADLIGHT);
+  viewer_->setSceneData(content_->root());
+
+  manipulator_ = new osgGA::OrbitManipulator;
+  manipulator_->setAllowThrow(false);  // a released drag must not keep the scene spinning
+  manipulator_->setVerticalAxisFixed(true);
+  manipulator_->setWheelZoomFactor(0.12);
+  manipulator_->setMinimumDistance(0.3);
+  viewer_->setCameraManipulator(manipulator_, false);
+  updateProjection();
+
+  modes_.push_back(std::make_unique<SelectMoveMode>(*this, *document_));
+  modes_.push_back(std::make_unique<ReferenceEditMode>(*this, *document_));
+  modes_.push_back(std::make_unique<PlaceObstacleMode>(*this, *document_, mpc::ObstacleShape::Sphere));
+  modes_.push_back(std::make_unique<PlaceObstacleMode>(*this, *document_, mpc::ObstacleShape::Cylinder));
+
+  if (!document_->scenario().reference.waypoints.empty())
+    editPlaneZ_ = document_->scenario().reference.waypoints.front().z();
+
+  connect(document_, &ScenarioDocument::referenceChanged, this, [this] {
+    rebuildGrid();
+    rebuildReference();
+  });
+  connect(document_, &ScenarioDocument::obstaclesChanged, this, [this] {
+    rebuildGrid();
+    rebuildObstacles();
+  });
+  connect(document_, &ScenarioDocument::selectionChanged, this, [this] {
+    rebuildReference();
+    rebuildObstacles();
+  });
+  connect(document_, &ScenarioDocument::scenarioReplaced, this, [this] {
+    const auto& w = document_->scenario().reference.waypoints;
+    if (!w.empty()) editPlaneZ_ = w.front().z();
+    trail_.clear();
+    detected_.clear();
+    content_->setTrail({}, std::nullopt);
+    content_->setPrediction(mpc::Vec3::Zero(), {});
+    rebuildGrid();
+    rebuildReference();
+    rebuildObstacles();
+    fitAll();
+  });
+
+  rebuildGrid();
+  rebuildReference();
+  rebuildObstacles();
+  if (!document_->scenario().reference.waypoints.empty()) {
+    mpc::VehicleState s;
+    s.position = document_->scenario().reference.waypoints.front();
+    content_->setVehicle(s);
+  }
+  viewIso();
+
+  auto makeLabel = [this](const char* css) {
+    auto* l = new QLabel(this);
+    l->setAttribute(Qt::WA_TransparentForMouseEvents);
+    l->setTextFormat(Qt::RichText);
+    l->setStyleSheet(QLatin1String(css));
+    return l;
+  };
+  hudStatus_ = makeLabel("QLabel { color: #f2f2f2; background: transparent; font-weight: bold; }");
+  hudStatus_->setTextFormat(Qt::PlainText);
+  hudTool_ = makeLabel("QLabel { color: #c0c8d0; background: transparent; }");
+  hudLegend_ = makeLabel("QLabel { color: #c0c8d0; background: transparent; }");
+  auto css = [](const osg::Vec4& c) { return QColor::fromRgbF(c.r(), c.g(), c.b()).name(); };
+  hudLegend_->setText(QStringLiteral("<span style='color:%1'>\u2014 reference path (drag the handles)</span><br>"
+                                     "<span style='color:%2'>\u2014 flown trail</span> "
+                                     "<span style='color:%3'>(red: inside an obstacle)</span><br>"
+                                     "<span style='color:%4'>\u2014 position MPC prediction</span><br>"
+                                     "axes: x, y, z down; altitude = \u2212z")
+                          .arg(css(colours::path()), css(colours::trail()), css(colours::trailInside()),
+                               css(colours::prediction())));
+  auto* overlay = new QVBoxLayout(this);
+  overlay->setContentsMargins(10, 8, 10, 8);
+  overlay->setSpacing(2);
+  overlay->addWidget(hudStatus_);
+  overlay->addWidget(hudTool_);
+  overlay->addStretch(1);
+  overlay->addWidget(hudLegend_);
+  setHudText(QStringLiteral("t = 0.00 s   paused"));
+
+  auto* tick = new QTimer(this);
+  tick->setTimerType(Qt::PreciseTimer);  // a coarse 16 ms timer drifts to 50-55 Hz
+  tick->setInterval(16);
+  connect(tick, &QTimer::timeout, this, [this] {
+    if (continuous_) update();
+  });
+  tick->start();
+  fpsClock_.start();
+}
+
+SceneView::~SceneView() {
+  // Release OSG's GL objects while Qt's context still exists and is current.
+  makeCurrent();
+  if (viewer_) {
+    viewer_->setSceneData(nullptr);
+    if (window_) window_->close(true);
+  }
+  viewer_ = nullptr;
+  window_ = nullptr;
+  doneCurrent();
+}
+
+EditMode* SceneView::activeMode() const { return modes_[static_cast<size_t>(tool_)].get(); }
+
+void SceneView::setTool(Tool tool) {
+  if (tool == tool_) {
+    emit statusMessage(activeMode()->hint());
+    return;
+  }
+  activeMode()->deactivate();
+  tool_ = tool;
+  leftDown_ = false;
+  modeOwnsLeft_ = false;
+  activeMode()->activate();
+  setHudText(hudText_);
+  emit toolChanged(tool_);
+  emit statusMessage(activeMode()->hint());
+  requestFrame();
+}
+
+void SceneView::setEditPlaneZ(double z) {
+  if (!std::isfinite(z) || z == editPlaneZ_) return;
+  editPlaneZ_ = z;
+  rebuildGrid();
+  rebuildReference();  // drop lines go to the plane
+  requestFrame();
+}
+
+void SceneView::showMessage(const QString& message) { emit statusMessage(message); }
+
+void SceneView::requestFrame() { update(); }
+
+// ---------------------------------------------------------------------------------------------
+// Scene rebuilds from the document
+
+void SceneView::contentBounds(mpc::Vec3* lo, mpc::Vec3* hi) const {
+  const mpc::Scenario& s = document_->scenario();
+  mpc::Vec3 a = mpc::Vec3::Constant(std::numeric_limits<double>::infinity());
+  mpc::Vec3 b = -a;
+  auto grow = [&](const mpc::Vec3& p, double r) {
+    a = a.cwiseMin(p - mpc::Vec3::Constant(r));
+    b = b.cwiseMax(p + mpc::Vec3::Constant(r));
+  };
+  grow(mpc::Vec3::Zero(), 0.0);  // the origin and its axes stay in view
+  for (const auto& w : s.reference.waypoints) grow(w, 0.0);
+  grow(mpc::Vec3(a.x(), a.y(), editPlaneZ_), 0.0);
+  for (const auto& o : s.obstacles) grow(o.center, o.radius);
+  *lo = a;
+  *hi = b;
+}
+
+void SceneView::rebuildGrid() {
+  mpc::Vec3 lo, hi;
+  contentBounds(&lo, &hi);
+  content_->setGrid(editPlaneZ_, lo, hi);
+  requestFrame();
+}
+
+void SceneView::rebuildReference() {
+  content_->setReference(document_->scenario().reference, document_->selectedWaypoint());
+  requestFrame();
+}
+
+void SceneView::rebuildObstacles() {
+  content_->setObstacles(document_->scenario().obstacles, document_->selectedObstacle(), detected_);
+  requestFrame();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Simulation state
+
+void SceneView::applySnapshot(const SimSnapshot& snapshot, const std::vector<mpc::SampleRecord>& newRecords) {
+  if (snapshot.runId != trailRunId_) {
+    trail_.clear();
+    trailRunId_ = snapshot.runId;
+  }
+  for (const auto& r : newRecords) trail_.push_back({r.state.position, r.minClearance < 0.0});
+  content_->setTrail(trail_, snapshot.state.position);
+  content_->setVehicle(snapshot.state);
+  content_->setPrediction(snapshot.state.position, snapshot.predictedPath);
+  content_->setDetectionRange(snapshot.scenario.detectionRange, snapshot.state.position);
+  // Undetected obstacles are drawn faint; the list follows the simulation's obstacles, which
+  // trail the document's by at most one control period.
+  std::vector<bool> detected = snapshot.detected;
+  if (!std::isfinite(snapshot.scenario.detectionRange)) detected.assign(detected.size(), true);
+  if (detected != detected_) {
+    detected_ = detected;
+    rebuildObstacles();
+  }
+  requestFrame();
+}
+
+void SceneView::setHudText(const QString& status) {
+  hudText_ = status;
+  if (hudStatus_->text() != status) hudStatus_->setText(status);
+  const QString tool = QStringLiteral("Tool: ") + activeMode()->name();
+  if (hudTool_->text() != tool) hudTool_->setText(tool);
+}
+
+QImage SceneView::renderImage() {
+  QImage image = grabFramebuffer();
+  if (image.isNull()) return image;
+  QPainter painter(&image);  // the image carries the device pixel ratio: logical coordinates
+  for (QLabel* label : {hudStatus_, hudTool_, hudLegend_})
+    if (label->isVisible()) label->render(&painter, label->pos(), QRegion(), QWidget::DrawChildren);
+  return image;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Camera
+
+void SceneView::setCameraLookAt(const osg::Vec3d& eye, const osg::Vec3d& center, const osg::Vec3d& up) {
+  manipulator_->setTransformation(eye, center, up);
+  syncCameraMatrices();
+  requestFrame();
+}
+
+void SceneView::syncCameraMatrices() const {
+  viewer_->getCamera()->setViewMatrix(manipulator_->getInverseMatrix());
+  updateProjection();
+}
+
+void SceneView::updateProjection() const {
+  osg::Camera* camera = viewer_->getCamera();
+  const osg::Viewport* vp = camera->getViewport();
+  const double aspect = vp && vp->height() > 0 ? vp->width() / vp->height() : 4.0 / 3.0;
+  if (ortho_) {
+    // The parallel view shows what the perspective one shows at the orbit centre, so zooming
+    // (which changes the orbit distance) zooms it too.
+    const double half = manipulator_->getDistance() * std::tan(osg::DegreesToRadians(kFovyDeg) / 2.0);
+    const double depth = 10.0 * manipulator_->getDistance() + 1000.0;
+    camera->setProjectionMatrixAsOrtho(-half * aspect, half * aspect, -half, half, -depth, depth);
+  } else {
+    camera->setProjectionMatrixAsPerspective(kFovyDeg, aspect, 0.05, 5000.0);
+  }
+}
+
+void SceneView::setOrthographic(bool on) {
+  if (on == ortho_) return;
+  ortho_ = on;
+  syncCameraMatrices();
+  requestFrame();
+  emit projectionChanged(ortho_);
+}
+
+void SceneView::fitCenterDistance(osg::Vec3d* center, double* distance) const {
+  mpc::Vec3 lo, hi;
+  contentBounds(&lo, &hi);
+  // Frame the grid's labelled margin too, not only the content.
+  lo -= mpc::Vec3(1.5, 1.5, 0.0);
+  hi += mpc::Vec3(1.5, 1.5, 0.0);
+  const osg::Vec3d a = toDisplay(lo), b = toDisplay(hi);
+  *center = (a + b) * 0.5;
+  const double radius = std::max(1.0, (a - b).length() * 0.5);
+  const osg::Viewport* vp = viewer_->getCamera()->getViewport();
+  const double aspect = vp && vp->height() > 0 ? vp->width() / vp->height() : 4.0 / 3.0;
+  const double halfFov = osg::DegreesToRadians(std::min(kFovyDeg, kFovyDeg * aspect)) * 0.5;
+  *distance = radius / std::sin(halfFov) * 1.05;
+}
+
+void SceneView::fitAll() {
+  osg::Vec3d center;
+  double distance = 10;
+  fitCenterDistance(&center, &distance);
+  // Keep the current viewing direction.
+  osg::Vec3d eye, oldCenter, up;
+  manipulator_->getInverseMatrix().getLookAt(eye, oldCenter, up);
+  osg::Vec3d dir = eye - oldCenter;
+  if (dir.length2() < 1e-12) dir = osg::Vec3d(0.35, -1, 0.75);
+  dir.normalize();
+  setCameraLookAt(center + dir * distance, center, up);
+}
+
+void SceneView::viewTop() {
+  osg::Vec3d center;
+  double distance = 10;
+  fitCenterDistance(&center, &distance);
+  setOrthographic(true);
+  // Looking down; display +Y (paper -y) up the screen, so x runs right and y runs down.
+  setCameraLookAt(center + osg::Vec3d(0, 0, distance), center, osg::Vec3d(0, 1, 0));
+}
+
+void SceneView::viewSide() {
+  osg::Vec3d center;
+  double distance = 10;
+  fitCenterDistance(&center, &distance);
+  setOrthographic(true);
+  // From the +y side of the paper's frame: x to the right, altitude up.
+  setCameraLookAt(center + osg::Vec3d(0, -distance, 0), center, osg::Vec3d(0, 0, 1));
+}
+
+void SceneView::viewIso() {
+  osg::Vec3d center;
+  double distance = 10;
+  fitCenterDistance(&center, &distance);
+  setOrthographic(false);
+  osg::Vec3d dir(0.35, -1.0, 0.75);
+  dir.normalize();
+  setCameraLookAt(center + dir * distance, center, osg::Vec3d(0, 0, 1));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Picking
+
+osg::Matrixd SceneView::windowMatrix() const {
+  const osg::Camera* camera = viewer_->getCamera();
+  osg::Matrixd m = camera->getViewMatrix() * camera->getProjectionMatrix();
+  if (camera->getViewport()) m = m * camera->getViewport()->computeWindowMatrix();
+  return m;
+}
+
+// Device pixels with OSG's window convention (origin bottom-left, y up).
+osg::Vec3d SceneView::devicePoint(const QPointF& pos) const {
+  const double dpr = devicePixelRatioF();
+  const double heightPx = viewer_->getCamera()->getViewport() ? viewer_->getCamera()->getViewport()->height()
+                                                             : height() * dpr;
+  return osg::Vec3d(pos.x() * dpr, heightPx - pos.y() * dpr, 0.0);
+}
+
+bool SceneView::rayAt(const QPointF& pos, osg::Vec3d* nearPoint, osg::Vec3d* farPoint) const {
+  syncCameraMatrices();
+  osg::Matrixd inverse;
+  if (!inverse.invert(windowMatrix())) return false;
+  const osg::Vec3d d = devicePoint(pos);
+  *nearPoint = osg::Vec3d(d.x(), d.y(), 0.0) * inverse;
+  *farPoint = osg::Vec3d(d.x(), d.y(), 1.0) * inverse;
+  return true;
+}
+
+std::optional<mpc::Vec3> SceneView::pickOnHorizontalPlane(const QPointF& pos, double z) const {
+  osg::Vec3d n, f;
+  if (!rayAt(pos, &n, &f)) return std::nullopt;
+  const double planeZ = toDisplay(mpc::Vec3(0, 0, z)).z();
+  const osg::Vec3d dir = f - n;
+  if (std::abs(dir.z()) < 1e-12) return std::nullopt;  // ray parallel to the plane
+  const double t = (planeZ - n.z()) / dir.z();
+  if (t < 0.0) return std::nullopt;  // plane behind the eye
+  mpc::Vec3 p = fromDisplay(n + dir * t);
+  p.z() = z;  // exact, not rounded through the matrices
+  return p;
+}
+
+std::optional<mpc::Vec3> SceneView::pickOnVerticalPlane(const QPointF& pos, const mpc::Vec3& through) const {
+  osg::Vec3d n, f;
+  if (!rayAt(pos, &n, &f)) return std::nullopt;
+  osg::Vec3d eye, center, up;
+  viewer_->getCamera()->getViewMatrixAsLookAt(eye, center, up);
+  osg::Vec3d normal = center - eye;
+  normal.z() = 0.0;  // vertical plane facing the camera
+  if (normal.length2() < 1e-12) return std::nullopt;  // looking straight down: no altitude drag
+  normal.normalize();
+  const osg::Vec3d p0 = toDisplay(through);
+  const osg::Vec3d dir = f - n;
+  const double denom = dir * normal;
+  if (std::abs(denom) < 1e-12) return std::nullopt;
+  const double t = ((p0 - n) * normal) / denom;
+  if (t < 0.0) return std::nullopt;
+  return fromDisplay(n + dir * t);
+}
+
+PickTarget SceneView::pickObject(const QPointF& pos, bool waypointsOnly) const {
+  syncCameraMatrices();
+  const osg::Vec3d d = devicePoint(pos);
+  osgUtil::LineSegmentIntersector::Intersections hits;
+  if (!viewer_->computeIntersections(viewer_->getCamera(), osgUtil::Intersector::WINDOW, d.x(), d.y(), hits,
+                                     kMaskPick))
+    return {};
+  PickTarget obstacle;
+  for (const auto& hit : hits) {  // nearest first
+    const PickTarget t = SceneContent::targetOf(hit.nodePath);
+    if (t.kind == PickTarget::Kind::Waypoint) return t;  // handles are small: if hit, meant
+    if (t.kind == PickTarget::Kind::Obstacle && obstacle.kind == PickTarget::Kind::None) obstacle = t;
+  }
+  return waypointsOnly ? PickTarget{} : obstacle;
+}
+
+std::optional<QPointF> SceneView::project(const mpc::Vec3& p) const {
+  syncCameraMatrices();
+  const osg::Camera* camera = viewer_->getCamera();
+  const osg::Vec4d clip = osg::Vec4d(toDisplay(p), 1.0) * (camera->getViewMatrix() * camera->getProjectionMatrix());
+  if (clip.w() <= 0.0) return std::nullopt;
+  const osg::Vec3d w = toDisplay(p) * windowMatrix();
+  const double dpr = devicePixelRatioF();
+  const double heightPx = camera->getViewport() ? camera->getViewport()->height() : height() * dpr;
+  return QPointF(w.x() / dpr, (heightPx - w.y()) / dpr);
+}
+
+// ---------------------------------------------------------------------------------------------
+// GL
+
+void SceneView::initializeGL() {
+  // Nothing GL-specific to create: OSG compiles its objects lazily inside the first frame.
+  viewer_->realize();
+}
+
+void SceneView::resizeGL(int /*w*/, int /*h*/) {
+  const double dpr = devicePixelRatioF();
+  const int w = static_cast<int>(std::lround(width() * dpr));
+  const int h = static_cast<int>(std::lround(height() * dpr));
+  if (w == lastWidthPx_ && h == lastHeightPx_) return;
+  lastWidthPx_ = w;
+  lastHeightPx_ = h;
+  window_->resized(0, 0, w, h);
+  window_->getEventQueue()->windowResize(0, 0, w, h);
+  viewer_->getCamera()->setViewport(0, 0, w, h);
+  updateProjection();
+  if (dpr != contentDpr_) {
+    contentDpr_ = dpr;
+    content_->setDevicePixelRatio(dpr);
+    rebuildReference();
+  }
+}
+
+void SceneView::paintGL() {
+  resizeGL(width(), height());  // cheap no-op unless the size or the pixel ratio changed
+  // QOpenGLWidget draws into its own FBO, whose id can change on resize.
+  window_->setDefaultFboId(defaultFramebufferObject());
+  viewer_->advance();
+  viewer_->eventTraversal();
+  viewer_->updateTraversal();
+  updateProjection();  // after the manipulator moved: the parallel view's size follows zoom
+  content_->updateHandleScale(*viewer_->getCamera(), kHandleRadiusPx * devicePixelRatioF());
+  viewer_->renderingTraversals();
+
+  ++frames_;
+  const qint64 ms = fpsClock_.elapsed();
+  if (ms >= 1000) {
+    fps_ = (frames_ - framesAtMark_) * 1000.0 / static_cast<double>(ms);
+    framesAtMark_ = frames_;
+    fpsClock_.restart();
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Input
+
+void SceneView::forwardButton(QMouseEvent* event, bool press) {
+  const double dpr = devicePixelRatioF();
+  const float x = static_cast<float>(event->position().x() * dpr);
+  const float y = static_cast<float>(event->position().y() * dpr);
+  osgGA::EventQueue* q = window_->getEventQueue();
+  q->getCurrentEventState()->setModKeyMask(osgModifiers(event->modifiers()));
+  if (press)
+    q->mouseButtonPress(x, y, static_cast<unsigned>(osgButton(event->button())));
+  else
+    q->mouseButtonRelease(x, y, static_cast<unsigned>(osgButton(event->button())));
+  update();
+}
+
+void SceneView::mousePressEvent(QMouseEvent* event) {
+  setFocus(Qt::MouseFocusReason);
+  if (event->button() == Qt::LeftButton) {
+    leftDown_ = true;
+    pressPos_ = event->position();
+    modeOwnsLeft_ = !(event->modifiers() & Qt::AltModifier) &&
+                    activeMode()->mousePress(event->position(), event->modifiers());
+    if (modeOwnsLeft_) {
+      update();
+      return;
+    }
+  }
+  forwardButton(event, true);
+}
+
+void SceneView::mouseMoveEvent(QMouseEvent* event) {
+  if (leftDown_ && modeOwnsLeft_) {
+    activeMode()->mouseDrag(event->position(), event->modifiers());
+    update();
+    return;
+  }
+  const double dpr = devicePixelRatioF();
+  window_->getEventQueue()->mouseMotion(static_cast<float>(event->position().x() * dpr),
+                                        static_cast<float>(event->position().y() * dpr));
+  update();
+}
+
+void SceneView::mouseReleaseEvent(QMouseEvent* event) {
+  if (event->button() == Qt::LeftButton && leftDown_) {
+    leftDown_ = false;
+    if (modeOwnsLeft_) {
+      modeOwnsLeft_ = false;
+      activeMode()->mouseRelease(event->position(), event->modifiers());
+      update();
+      return;
+    }
+    forwardButton(event, false);
+    const QPointF d = event->position() - pressPos_;
+    if (std::hypot(d.x(), d.y()) <= kClickTolerancePx && !(event->modifiers() & Qt::AltModifier))
+      activeMode()->click(event->position(), event->modifiers());
+    return;
+  }
+  forwardButton(event, false);
+}
+
+void SceneView::wheelEvent(QWheelEvent* event) {
+  const int delta = event->angleDelta().y();
+  if (delta == 0) return;
+  window_->getEventQueue()->mouseScroll(delta > 0 ? osgGA::GUIEventAdapter::SCROLL_UP
+                                                  : osgGA::GUIEventAdapter::SCROLL_DOWN);
+  update();
+  event->accept();
+}
+
+void SceneView::keyPressEvent(QKeyEvent* event) {
+  if (activeMode()->keyPress(event)) {
+    event->accept();
+    update();
+    return;
+  }
+  QOpenGLWidget::keyPressEvent(event);
+}
+
+}  // namespace mpcui

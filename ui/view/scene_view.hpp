@@ -1,0 +1,152 @@
+#pragma once
+// The 3D view: OpenSceneGraph rendered inside a QOpenGLWidget (compatibility profile, one GL
+// thread, see shared/design/ui-notes.md), hosting the edit tools and the camera.
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <QElapsedTimer>
+#include <QImage>
+#include <QOpenGLWidget>
+#include <QPointF>
+#include <osg/ref_ptr>
+
+#include "core/sample_record.hpp"
+#include "ui/view/scene_content.hpp"
+
+class QLabel;
+
+namespace osgViewer {
+class Viewer;
+class GraphicsWindowEmbedded;
+}  // namespace osgViewer
+namespace osgGA {
+class OrbitManipulator;
+}
+
+namespace mpcui {
+
+class ScenarioDocument;
+class EditMode;
+struct SimSnapshot;
+
+class SceneView : public QOpenGLWidget {
+  Q_OBJECT
+
+ public:
+  enum class Tool { SelectMove, EditPath, PlaceSphere, PlaceCylinder };
+
+  explicit SceneView(ScenarioDocument* document, QWidget* parent = nullptr);
+  ~SceneView() override;
+
+  SceneContent& content() { return *content_; }
+  const SceneContent& content() const { return *content_; }
+
+  void setTool(Tool tool);
+  Tool tool() const { return tool_; }
+  EditMode* activeMode() const;
+
+  // The horizontal plane (paper z) that clicks land on and the grid is drawn at.
+  double editPlaneZ() const { return editPlaneZ_; }
+  void setEditPlaneZ(double z);
+  double placementRadius() const { return placementRadius_; }
+  void setPlacementRadius(double radius) { placementRadius_ = radius; }
+
+  // Camera presets. Each one takes effect for picking at once, not only at the next frame.
+  void fitAll();
+  void viewTop();
+  void viewSide();
+  void viewIso();
+  // Top and Side switch to a parallel projection (what a plan or elevation drawing shows),
+  // Iso to perspective; the operator can toggle it.
+  void setOrthographic(bool on);
+  bool orthographic() const { return ortho_; }
+
+  // Picking, in logical widget coordinates (as QMouseEvent::position()).
+  std::optional<mpc::Vec3> pickOnHorizontalPlane(const QPointF& pos, double z) const;
+  std::optional<mpc::Vec3> pickOnVerticalPlane(const QPointF& pos, const mpc::Vec3& through) const;
+  PickTarget pickObject(const QPointF& pos, bool waypointsOnly) const;
+  // Where a paper-frame point appears, in logical widget coordinates; nullopt when behind.
+  std::optional<QPointF> project(const mpc::Vec3& p) const;
+
+  // The newest simulation state (GUI thread). New records extend the trail.
+  void applySnapshot(const SimSnapshot& snapshot, const std::vector<mpc::SampleRecord>& newRecords);
+  void setHudText(const QString& status);
+  // The 3D view as the operator sees it: the GL image with the text overlay painted on it.
+  QImage renderImage();
+
+  // Frames actually rendered over the last second.
+  double framesPerSecond() const { return fps_; }
+  int framesRendered() const { return frames_; }
+  // Render every timer tick even when nothing changed (frame-rate measurements).
+  void setContinuousRendering(bool on) { continuous_ = on; }
+
+  void showMessage(const QString& message);
+
+ signals:
+  void statusMessage(const QString& message);
+  void toolChanged(Tool tool);
+  void projectionChanged(bool orthographic);
+
+ protected:
+  void initializeGL() override;
+  void resizeGL(int w, int h) override;
+  void paintGL() override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+  void keyPressEvent(QKeyEvent* event) override;
+
+ private:
+  void rebuildReference();
+  void rebuildObstacles();
+  void rebuildGrid();
+  void contentBounds(mpc::Vec3* lo, mpc::Vec3* hi) const;
+  void setCameraLookAt(const osg::Vec3d& eye, const osg::Vec3d& center, const osg::Vec3d& up);
+  void syncCameraMatrices() const;
+  void updateProjection() const;
+  void fitCenterDistance(osg::Vec3d* center, double* distance) const;
+  osg::Matrixd windowMatrix() const;  // view * projection * viewport, device pixels
+  osg::Vec3d devicePoint(const QPointF& pos) const;
+  bool rayAt(const QPointF& pos, osg::Vec3d* nearPoint, osg::Vec3d* farPoint) const;
+  void forwardButton(QMouseEvent* event, bool press);
+  void requestFrame();
+
+  ScenarioDocument* document_;
+  std::unique_ptr<SceneContent> content_;
+  osg::ref_ptr<osgViewer::Viewer> viewer_;
+  osg::ref_ptr<osgViewer::GraphicsWindowEmbedded> window_;
+  osg::ref_ptr<osgGA::OrbitManipulator> manipulator_;
+  std::vector<std::unique_ptr<EditMode>> modes_;
+  Tool tool_ = Tool::SelectMove;
+  double editPlaneZ_ = 2.0;
+  double placementRadius_ = 0.5;
+
+  // Mouse routing (see edit_mode.hpp).
+  bool leftDown_ = false;
+  bool modeOwnsLeft_ = false;
+  QPointF pressPos_;
+
+  // Trail of the current run.
+  std::uint64_t trailRunId_ = 0;
+  std::vector<TrailPoint> trail_;
+  std::vector<bool> detected_;
+
+  // Text overlay as Qt child widgets: osgText costs several ms per frame on llvmpipe, a QLabel
+  // is composed by Qt for free until its text changes.
+  QLabel* hudStatus_ = nullptr;
+  QLabel* hudTool_ = nullptr;
+  QLabel* hudLegend_ = nullptr;
+  QString hudText_;
+  double contentDpr_ = 0.0;
+  bool ortho_ = false;
+  static constexpr double kFovyDeg = 35.0;
+  bool continuous_ = false;
+  QElapsedTimer fpsClock_;
+  int frames_ = 0, framesAtMark_ = 0;
+  double fps_ = 0.0;
+  int lastWidthPx_ = 0, lastHeightPx_ = 0;
+};
+
+}  // namespace mpcui
