@@ -93,6 +93,8 @@ class AttitudeMpc {
   AttitudeMpcResult solve(const Mat3& R, const Vec3& omega, const Mat3& Rd, const Vec3& omegaD, const Vec3& omegaDotD);
 
   AttitudeMpcModel& model() { return model_; }
+  // The full gamma sequence of the last solve.
+  const Eigen::VectorXd& plan() const { return plan_; }
 
  private:
   VehicleParams vehicle_;

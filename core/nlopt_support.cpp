@@ -15,8 +15,15 @@ const char* toString(NloptAlgorithm algorithm) {
 nlopt_opt createOptimizer(const SolverOptions& options, unsigned n) {
   switch (options.algorithm) {
     case NloptAlgorithm::Slsqp: return nlopt_create(NLOPT_LD_SLSQP, n);
-    case NloptAlgorithm::Mma: return nlopt_create(NLOPT_LD_MMA, n);
-    case NloptAlgorithm::Ccsaq: return nlopt_create(NLOPT_LD_CCSAQ, n);
+    case NloptAlgorithm::Mma:
+    case NloptAlgorithm::Ccsaq: {
+      nlopt_opt opt = nlopt_create(options.algorithm == NloptAlgorithm::Mma ? NLOPT_LD_MMA : NLOPT_LD_CCSAQ, n);
+      // The inner dual problem's defaults (1e-14, 100000 evaluations) spend most of the time far
+      // below the outer tolerances.
+      nlopt_set_param(opt, "dual_ftol_rel", 1e-10);
+      nlopt_set_param(opt, "dual_maxeval", 1000);
+      return opt;
+    }
     case NloptAlgorithm::AugLag: {
       nlopt_opt opt = nlopt_create(NLOPT_AUGLAG, n);
       nlopt_opt local = nlopt_create(NLOPT_LD_LBFGS, n);

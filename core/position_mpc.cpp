@@ -201,6 +201,10 @@ struct PositionMpc::Problem {
         if (obstacles[c.obstacle].P(axis) != 0.0)
           generators.push_back(model->endPositionMapWhite().row(3 * c.step + axis).transpose());
     for (const BoundRow& b : boundRows) generators.push_back(model->whitening().row(b.index).transpose());
+    if (generators.empty()) {
+      Z.resize(n, 0);  // no constraint: the caller runs over all of w
+      return;
+    }
     Eigen::MatrixXd A(n, static_cast<Eigen::Index>(generators.size()));
     for (size_t j = 0; j < generators.size(); ++j) A.col(static_cast<Eigen::Index>(j)) = generators[j];
     const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
@@ -487,6 +491,7 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
   pb.epsilon = params_.epsilon;
   pb.X0 = X;
   pb.evaluations = 0;
+  pb.finiteDifferences = options_.finiteDifferenceGradients;
 
   // Where the reference velocity changes within the horizon (a corner, the stop at the end), the
   // error state jumps by [0; -(m/k1) dvd]: a known exogenous input of the model (the v-dot-d of

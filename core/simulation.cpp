@@ -16,19 +16,6 @@ double millisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-// Desired attitude from the thrust direction b3 = Rd e3 and the yaw reference (notes, section 2).
-Mat3 desiredAttitude(const Vec3& b3, double yaw) {
-  const Vec3 b1c(std::cos(yaw), std::sin(yaw), 0.0);
-  Vec3 b2 = b3.cross(b1c);
-  if (b2.norm() < 1e-9) b2 = b3.cross(Vec3::UnitX());  // thrust along the yaw heading: any b2 will do
-  b2.normalize();
-  Mat3 Rd;
-  Rd.col(0) = b2.cross(b3);
-  Rd.col(1) = b2;
-  Rd.col(2) = b3;
-  return Rd;
-}
-
 bool sameObstacle(const Obstacle& a, const Obstacle& b) {
   return a.shape == b.shape && a.center == b.center && a.radius == b.radius;
 }
@@ -134,7 +121,7 @@ const SampleRecord& Simulation::step() {
     b3 = e3;
     rec.positionStatus = SolveStatus::Fallback;
   }
-  const Mat3 Rd = desiredAttitude(b3, ref.yaw);
+  const Mat3 Rd = attitudeFromThrustDirection(b3, ref.yaw);
 
   // Omega_d and its derivative by backward differences of the applied Rd (notes, section 7).
   Vec3 omegaD = Vec3::Zero(), omegaDotD = Vec3::Zero();

@@ -67,4 +67,16 @@ Mat3 projectToSO3(const Mat3& M) {
 
 double orthonormalityError(const Mat3& R) { return (R.transpose() * R - Mat3::Identity()).norm(); }
 
+Mat3 attitudeFromThrustDirection(const Vec3& b3, double yaw) {
+  const Vec3 b1c(std::cos(yaw), std::sin(yaw), 0.0);
+  Vec3 b2 = b3.cross(b1c);
+  if (b2.norm() < 1e-9) b2 = b3.cross(Vec3::UnitX());  // thrust along the heading: any b2 will do
+  b2.normalize();
+  Mat3 R;
+  R.col(0) = b2.cross(b3);
+  R.col(1) = b2;
+  R.col(2) = b3;
+  return R;
+}
+
 }  // namespace mpc

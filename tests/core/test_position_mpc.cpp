@@ -4,6 +4,7 @@
 
 #include "core/position_mpc.hpp"
 #include "core/scenario.hpp"
+#include "core/simulation.hpp"
 
 using namespace mpc;
 
@@ -175,4 +176,31 @@ TEST(PositionMpc, ClosedFormIsUsedWhenItIsFeasible) {
   EXPECT_EQ(r.status, SolveStatus::ClosedForm);
   EXPECT_TRUE(r.contractionOk);
   EXPECT_LT((mpc.plan() - mpc.model().unconstrainedGain() * Vec6::Constant(0.01)).norm(), 1e-12);
+}
+
+TEST(PositionMpc, FiniteDifferenceOptionComputesTheSameSolutionTheSlowWay) {
+  const Scenario s = paperScenario();
+  const PolylineReference ref(s.reference);
+  PositionMpc analytic(s.vehicle, s.positionMpc, s.sampleTime), numeric(s.vehicle, s.positionMpc, s.sampleTime);
+  SolverOptions fd;
+  fd.finiteDifferenceGradients = true;
+  numeric.setSolverOptions(fd);
+  const Vec6 X = someError();
+  const PositionMpcResult a = analytic.solve(X, 4.0, ref, s.obstacles, AvoidanceMode::Penalty);
+  const PositionMpcResult b = numeric.solve(X, 4.0, ref, s.obstacles, AvoidanceMode::Penalty);
+  EXPECT_LT((a.u - b.u).norm(), 1e-3);
+  EXPECT_GT(b.evaluations, 20 * a.evaluations);  // 2 n evaluations per gradient
+}
+
+TEST(PositionMpc, SolvesWithoutAnyConstraintLeftInTheProblem) {
+  // A crash found by the benchmark: with the contraction released, no check point and no bound
+  // near, the subspace of constraint gradients is empty. (This closed loop reached that case.)
+  Scenario s = paperScenario();
+  s.positionMpc.contractionState = ContractionState::Measured;
+  Simulation sim(s);
+  SolverOptions attitudeFd;
+  attitudeFd.finiteDifferenceGradients = true;
+  sim.setSolverOptions(SolverOptions{}, attitudeFd);
+  sim.runToEnd();
+  EXPECT_TRUE(sim.records().back().state.position.allFinite());
 }
