@@ -212,6 +212,7 @@ struct AttitudeProblem {
 };
 
 double attitudeObjective(unsigned n, const double* x, double* grad, void* data) {
+  const SolverCallbackScope scope;
   auto* p = static_cast<AttitudeProblem*>(data);
   ++p->evaluations;
   if (!grad || !p->finiteDifferences) return p->model->cost(x, grad);
@@ -221,6 +222,7 @@ double attitudeObjective(unsigned n, const double* x, double* grad, void* data) 
 }
 
 double attitudeContraction(unsigned n, const double* x, double* grad, void* data) {
+  const SolverCallbackScope scope;
   auto* p = static_cast<AttitudeProblem*>(data);
   if (!grad || !p->finiteDifferences) return p->model->lyapunovAtStep(x, p->remaining, grad) - p->bound;
   p->fdPoint.assign(x, x + n);
@@ -273,6 +275,7 @@ AttitudeMpcResult AttitudeMpc::solve(const Mat3& R, const Vec3& omega, const Mat
   result.L2 = model_.lyapunov(error);
   result.L2Bound = std::max(params_.alpha * model_.lyapunov(start), kL2Floor);
   AttitudeProblem problem{&model_, Pr - periodStep_, result.L2Bound, options_.finiteDifferenceGradients, 0, {}};
+  problem.fdPoint.reserve(n);  // so that the callbacks never allocate
 
   const Eigen::VectorXd lower = stackedBound(params_.gammaMin, Pr), upper = stackedBound(params_.gammaMax, Pr);
   Eigen::VectorXd warm = shiftedPlan(plan_, havePlan_);

@@ -2,11 +2,25 @@
 // Core-internal helpers around NLopt's C API, shared by both MPCs.
 #include <vector>
 
+#include <Eigen/Core>
 #include <nlopt.h>
 
 #include "solver_options.hpp"
 
 namespace mpc {
+
+// Marks a solver callback. In the no-allocation test build (EIGEN_RUNTIME_NO_MALLOC defined,
+// tests/core/CMakeLists.txt) Eigen asserts on any heap allocation while one is alive; elsewhere it
+// is empty.
+struct SolverCallbackScope {
+#ifdef EIGEN_RUNTIME_NO_MALLOC
+  SolverCallbackScope() : previous(Eigen::internal::is_malloc_allowed()) { Eigen::internal::set_is_malloc_allowed(false); }
+  ~SolverCallbackScope() { Eigen::internal::set_is_malloc_allowed(previous); }
+  bool previous;
+#else
+  ~SolverCallbackScope() {}  // user-provided, so that an unused-variable warning does not fire
+#endif
+};
 
 // An optimiser of `n` variables for `options.algorithm`, with the local optimiser AUGLAG needs.
 nlopt_opt createOptimizer(const SolverOptions& options, unsigned n);

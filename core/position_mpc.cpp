@@ -263,7 +263,11 @@ struct PositionMpc::Problem {
     auto gradRow = [&](unsigned row) { return Eigen::Map<Eigen::VectorXd>(grad + static_cast<size_t>(row) * n, n); };
     if (contractionActive && k < m) {
       const Eigen::MatrixXd& map = model->contractionMapWhite(remaining);
-      const Vec6 end = model->contractionFree(remaining) * nominal + map * wv + contractionOffset;
+      // Accumulated in place: a dynamic-size product inside a sum would be evaluated into a
+      // heap-allocated temporary, here inside the solver's callback.
+      Vec6 end = contractionOffset;
+      end.noalias() += model->contractionFree(remaining) * nominal;
+      end.noalias() += map * wv;
       result[k] = 0.5 * end.squaredNorm() - bound;
       if (grad) gradRow(k).noalias() = map.transpose() * end;
       ++k;
@@ -345,6 +349,7 @@ struct PositionMpc::Problem {
 namespace {
 
 double objectiveThunk(unsigned n, const double* x, double* grad, void* data) {
+  const SolverCallbackScope scope;
   auto* pb = static_cast<PositionMpc::Problem*>(data);
   if (!grad || !pb->finiteDifferences) return pb->objective(x, grad);
   const double value = pb->objective(x, nullptr);
@@ -354,6 +359,7 @@ double objectiveThunk(unsigned n, const double* x, double* grad, void* data) {
 }
 
 void constraintsThunk(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
+  const SolverCallbackScope scope;
   auto* pb = static_cast<PositionMpc::Problem*>(data);
   if (!grad || !pb->finiteDifferences) return pb->constraints(m, result, x, grad);
   pb->constraints(m, result, x, nullptr);
@@ -408,6 +414,7 @@ bool solveContractionOnly(const Eigen::VectorXd& b, const Vec6& e, const Eigen::
 
 // The reduced problem in y (w = -b + Z y): the same functions, gradients mapped by Z.
 double reducedObjectiveThunk(unsigned k, const double* y, double* grad, void* data) {
+  const SolverCallbackScope scope;
   auto* pb = static_cast<PositionMpc::Problem*>(data);
   const Eigen::Map<const Eigen::VectorXd> yv(y, k);
   pb->wFull.noalias() = pb->Z * yv;
@@ -420,6 +427,7 @@ double reducedObjectiveThunk(unsigned k, const double* y, double* grad, void* da
 }
 
 void reducedConstraintsThunk(unsigned m, double* result, unsigned k, const double* y, double* grad, void* data) {
+  const SolverCallbackScope scope;
   auto* pb = static_cast<PositionMpc::Problem*>(data);
   const Eigen::Map<const Eigen::VectorXd> yv(y, k);
   pb->wFull.noalias() = pb->Z * yv;
@@ -492,6 +500,12 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
   pb.X0 = X;
   pb.evaluations = 0;
   pb.finiteDifferences = options_.finiteDifferenceGradients;
+  // Scratch sized here, so that the solver's callbacks never allocate.
+  pb.endPositions.resize(3 * Pp);
+  pb.nodePositions.resize(9 * Pp);
+  pb.wFull.resize(n);
+  pb.gFull.resize(n);
+  pb.fdPoint.reserve(n);
 
   // Where the reference velocity changes within the horizon (a corner, the stop at the end), the
   // error state jumps by [0; -(m/k1) dvd]: a known exogenous input of the model (the v-dot-d of
@@ -662,6 +676,9 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
       Eigen::VectorXd w = model_.choleskyFactorTransposed() * x;
       const int m = pb.constraintCount();
       tolerances.assign(m, kConstraintTolerance);
+      pb.jacobianFull.resize(static_cast<size_t>(m) * n);
+      pb.fdUp.reserve(m);
+      pb.fdDown.reserve(m);
       if (reduce) pb.buildSubspace();
       const bool useSubspace = reduce && pb.Z.cols() > 0 && pb.Z.cols() < n;
       Eigen::VectorXd variables = useSubspace ? Eigen::VectorXd(pb.Z.transpose() * (w + pb.linearTerm)) : w;

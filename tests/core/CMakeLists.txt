@@ -7,3 +7,16 @@ mpc_core_test(test_hard_situations test_hard_situations.cpp)
 mpc_core_test(test_cli test_cli.cpp)
 add_dependencies(test_cli mpc-sim)
 target_compile_definitions(test_cli PRIVATE MPC_SIM_EXE="$<TARGET_FILE:mpc-sim>")
+
+# The core again, built with Eigen's run-time allocation check (and assertions on), so that any
+# heap allocation inside a solver callback aborts the test (core/nlopt_support.hpp).
+get_target_property(core_sources mpc_core SOURCES)
+list(TRANSFORM core_sources PREPEND ${PROJECT_SOURCE_DIR}/core/)
+add_library(mpc_core_no_malloc STATIC ${core_sources})
+target_include_directories(mpc_core_no_malloc PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(mpc_core_no_malloc PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(mpc_core_no_malloc PUBLIC -UNDEBUG)
+target_link_libraries(mpc_core_no_malloc PUBLIC Eigen3::Eigen Qt6::Core PRIVATE NLopt::nlopt mpc_warnings)
+add_executable(test_no_allocation test_no_allocation.cpp)
+target_link_libraries(test_no_allocation PRIVATE mpc_core_no_malloc GTest::gtest_main mpc_warnings)
+gtest_discover_tests(test_no_allocation DISCOVERY_TIMEOUT 60)
