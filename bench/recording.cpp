@@ -26,7 +26,6 @@ Recording recordClosedLoop(const mpc::Scenario& scenario) {
   const double Ts = scenario.sampleTime;
   const double m = vehicle.mass;
   const double k1 = scenario.positionMpc.k1;
-  const Vec3 e3 = Vec3::UnitZ();
   mpc::PositionMpc positionMpc(vehicle, scenario.positionMpc, Ts);
   mpc::AttitudeMpc attitudeMpc(vehicle, scenario.attitudeMpc, Ts);
 
@@ -56,17 +55,12 @@ Recording recordClosedLoop(const mpc::Scenario& scenario) {
     const mpc::PositionMpcResult pos = positionMpc.solve(in.X, t, rec.reference, in.known, scenario.avoidance);
     rec.position.push_back(in);
 
-    const Vec3 force = k1 * pos.u - m * vehicle.gravity * e3 + m * ref.acceleration;
-    double thrust = force.norm();
-    Vec3 b3 = -force / thrust;
-    if (!std::isfinite(thrust) || thrust < 1e-6 || !b3.allFinite()) {
-      thrust = m * vehicle.gravity;
-      b3 = e3;
-    }
+    const mpc::ThrustCommand command = mpc::thrustCommand(vehicle, k1, pos.u, ref.acceleration, ref.yaw);
+    const double thrust = command.thrust;
     AttitudeInput a;
     a.R = state.attitude;
     a.omega = state.angularVelocity;
-    a.Rd = mpc::attitudeFromThrustDirection(b3, ref.yaw);
+    a.Rd = command.desiredAttitude;
     if (haveRdHistory) {
       a.omegaD = mpc::logSO3(previousRd.transpose() * a.Rd) / Ts;
       a.omegaDotD = (a.omegaD - previousOmegaD) / Ts;

@@ -413,13 +413,17 @@ bool solveContractionOnly(const Eigen::VectorXd& b, const Vec6& e, const Eigen::
 }
 
 // The reduced problem in y (w = -b + Z y): the same functions, gradients mapped by Z.
+// w = -b + Z y into the problem's scratch; returns the full size n.
+unsigned fullFromReduced(PositionMpc::Problem* pb, const double* y, unsigned k) {
+  pb->wFull.noalias() = pb->Z * Eigen::Map<const Eigen::VectorXd>(y, k);
+  pb->wFull -= pb->linearTerm;
+  return static_cast<unsigned>(pb->wFull.size());
+}
+
 double reducedObjectiveThunk(unsigned k, const double* y, double* grad, void* data) {
   const SolverCallbackScope scope;
   auto* pb = static_cast<PositionMpc::Problem*>(data);
-  const Eigen::Map<const Eigen::VectorXd> yv(y, k);
-  pb->wFull.noalias() = pb->Z * yv;
-  pb->wFull -= pb->linearTerm;
-  const auto n = static_cast<unsigned>(pb->wFull.size());
+  const unsigned n = fullFromReduced(pb, y, k);
   pb->gFull.resize(n);
   const double value = objectiveThunk(n, pb->wFull.data(), grad ? pb->gFull.data() : nullptr, data);
   if (grad) Eigen::Map<Eigen::VectorXd>(grad, k).noalias() = pb->Z.transpose() * pb->gFull;
@@ -429,10 +433,7 @@ double reducedObjectiveThunk(unsigned k, const double* y, double* grad, void* da
 void reducedConstraintsThunk(unsigned m, double* result, unsigned k, const double* y, double* grad, void* data) {
   const SolverCallbackScope scope;
   auto* pb = static_cast<PositionMpc::Problem*>(data);
-  const Eigen::Map<const Eigen::VectorXd> yv(y, k);
-  pb->wFull.noalias() = pb->Z * yv;
-  pb->wFull -= pb->linearTerm;
-  const auto n = static_cast<unsigned>(pb->wFull.size());
+  const unsigned n = fullFromReduced(pb, y, k);
   pb->jacobianFull.resize(static_cast<size_t>(m) * n);
   constraintsThunk(m, result, n, pb->wFull.data(), grad ? pb->jacobianFull.data() : nullptr, data);
   if (grad) {

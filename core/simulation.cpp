@@ -80,7 +80,6 @@ const SampleRecord& Simulation::step() {
   const double Ts = scenario_.sampleTime;
   const double m = vehicle.mass;
   const double k1 = scenario_.positionMpc.k1;
-  const Vec3 e3 = Vec3::UnitZ();
   const ReferenceSample ref = reference_.at(time_);
 
   updateDetections();
@@ -110,18 +109,10 @@ const SampleRecord& Simulation::step() {
   rec.positionStatus = pos.status;
   rec.positionEvaluations = pos.evaluations;
 
-  // Eq. (13), (14) with the reference acceleration (the paper's "m vd" is a misprint).
-  const Vec3 force = k1 * pos.u - m * vehicle.gravity * e3 + m * ref.acceleration;
-  double thrust = force.norm();
-  Vec3 b3 = -force / thrust;
-  if (!std::isfinite(thrust) || thrust < 1e-6 || !b3.allFinite()) {
-    // The input bounds are meant to keep T* > 0; should they be set too wide, hover thrust is the
-    // safe choice rather than an undefined direction.
-    thrust = m * vehicle.gravity;
-    b3 = e3;
-    rec.positionStatus = SolveStatus::Fallback;
-  }
-  const Mat3 Rd = attitudeFromThrustDirection(b3, ref.yaw);
+  const ThrustCommand command = thrustCommand(vehicle, k1, pos.u, ref.acceleration, ref.yaw);
+  if (command.fallback) rec.positionStatus = SolveStatus::Fallback;
+  const double thrust = command.thrust;
+  const Mat3& Rd = command.desiredAttitude;
 
   // Omega_d and its derivative by backward differences of the applied Rd (notes, section 7).
   Vec3 omegaD = Vec3::Zero(), omegaDotD = Vec3::Zero();

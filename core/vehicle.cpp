@@ -1,5 +1,7 @@
 #include "vehicle.hpp"
 
+#include <cmath>
+
 namespace mpc {
 namespace {
 
@@ -31,6 +33,25 @@ VehicleState advance(const VehicleState& s, const Derivative& d, double h) {
 }
 
 }  // namespace
+
+ThrustCommand thrustCommand(const VehicleParams& vehicle, double k1, const Vec3& u, const Vec3& referenceAcceleration,
+                            double yaw) {
+  const Vec3 e3 = Vec3::UnitZ();
+  const double m = vehicle.mass;
+  const Vec3 force = k1 * u - m * vehicle.gravity * e3 + m * referenceAcceleration;
+  ThrustCommand command;
+  command.thrust = force.norm();
+  Vec3 b3 = -force / command.thrust;
+  if (!std::isfinite(command.thrust) || command.thrust < 1e-6 || !b3.allFinite()) {
+    // The input bounds are meant to keep T* > 0; should they be set too wide, hover thrust is the
+    // safe choice rather than an undefined direction.
+    command.thrust = m * vehicle.gravity;
+    b3 = e3;
+    command.fallback = true;
+  }
+  command.desiredAttitude = attitudeFromThrustDirection(b3, yaw);
+  return command;
+}
 
 VehicleState integratePlant(const VehicleParams& vehicle, const VehicleState& state, double thrust,
                             const Vec3& torque, double duration, int substeps) {

@@ -17,6 +17,16 @@ struct VehicleState {
   Vec3 angularVelocity = Vec3::Zero();  // Omega, body axes
 };
 
+// Eq. (13)-(14): the thrust and desired attitude that realise the position controller's u, with the
+// reference acceleration (the paper's "m vd" is a misprint for m dvd/dt) and the yaw reference.
+struct ThrustCommand {
+  double thrust = 0.0;
+  Mat3 desiredAttitude = Mat3::Identity();
+  bool fallback = false;  // u gave no positive thrust: hover thrust, level attitude
+};
+ThrustCommand thrustCommand(const VehicleParams& vehicle, double k1, const Vec3& u, const Vec3& referenceAcceleration,
+                            double yaw);
+
 // Integrates eq. (2) over `duration` with thrust and torque held constant (zero-order hold of one
 // control period), using `substeps` RK4 steps and projecting R back onto SO(3) after each step.
 VehicleState integratePlant(const VehicleParams& vehicle, const VehicleState& state, double thrust,
