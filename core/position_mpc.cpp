@@ -31,7 +31,7 @@ constexpr double kTieBreakShift = 1e-3;
 // points, the run without contraction): evaluations, which keep runs deterministic, and a
 // wall-clock safety net far above what they take, for machines much slower than this one.
 constexpr int kMaxEvaluations = 300;
-constexpr double kMaxSolveSeconds = 0.25;
+constexpr double kMaxSolveSeconds = 1.0;
 // Deeper than this inside the inflated obstacle, a sample is reported infeasible (best effort).
 constexpr double kInsideTolerance = 0.005;
 constexpr double kConstraintTolerance = 1e-7;

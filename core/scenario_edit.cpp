@@ -22,7 +22,12 @@ bool parsePath(const std::string& path, std::vector<Step>* steps) {
     if (!m.hasMatch()) return false;
     steps->push_back({m.captured(1), -1});
     static const QRegularExpression index(R"(\[(\d+)\])");
-    for (auto it = index.globalMatch(m.captured(2)); it.hasNext();) steps->push_back({QString(), it.next().captured(1).toInt()});
+    for (auto it = index.globalMatch(m.captured(2)); it.hasNext();) {
+      bool ok = false;
+      const int value = it.next().captured(1).toInt(&ok);
+      if (!ok) return false;  // an index beyond int would otherwise read as 0 and edit the wrong item
+      steps->push_back({QString(), value});
+    }
   }
   return !steps->empty();
 }

@@ -1,5 +1,7 @@
 #include "scenario_io.hpp"
 
+#include <cstdio>
+
 #include <QByteArray>
 #include <QFile>
 #include <QJsonArray>
@@ -593,7 +595,7 @@ std::string syntaxError(const QByteArray& text, const QJsonParseError& error) {
   return path.empty() ? message : path + ": " + message;
 }
 
-ScenarioLoadResult parseBytes(const QByteArray& text) {
+ScenarioLoadResult parseBytesUnchecked(const QByteArray& text) {
   ScenarioLoadResult result;
   if (text.trimmed().isEmpty()) {
     result.error = "empty document (expected a JSON object)";
@@ -618,6 +620,34 @@ ScenarioLoadResult parseBytes(const QByteArray& text) {
   }
   result.warnings = reader.finish();
   result.ok = true;
+  return result;
+}
+
+// Messages quote keys and text from the file, which may hold line breaks or other control
+// characters: escaped, so that every error and warning stays one line (the fuzzer found this).
+std::string oneLine(const std::string& message) {
+  std::string out;
+  out.reserve(message.size());
+  for (const char c : message) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') out += "\\n";
+    else if (c == '\r') out += "\\r";
+    else if (c == '\t') out += "\\t";
+    else if (u < 0x20 || u == 0x7f) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\x%02x", u);
+      out += escaped;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+ScenarioLoadResult parseBytes(const QByteArray& text) {
+  ScenarioLoadResult result = parseBytesUnchecked(text);
+  result.error = oneLine(result.error);
+  for (std::string& w : result.warnings) w = oneLine(w);
   return result;
 }
 

@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the build, the planner and the tests need, when they are missing.
+# --fuzz: also clang and its sanitizer runtimes (libFuzzer), for scripts/run-sanitizers.sh fuzz.
 set -euo pipefail
 packages=(
   cmake ninja-build g++ pkg-config
   libeigen3-dev libnlopt-dev libnlopt-cxx-dev
-  qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev
+  qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev
   libopenscenegraph-dev
   libgtest-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri
 )
+if [ "${1:-}" = "--fuzz" ]; then
+  packages+=(clang-14 libclang-rt-14-dev clang)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -26,6 +26,8 @@ add_library(mpc_ui STATIC
   panels/param_row.cpp
   panels/side_panel.hpp
   panels/side_panel.cpp
+  plots/plots_panel.hpp
+  plots/plots_panel.cpp
 )
 set_target_properties(mpc_ui PROPERTIES AUTOMOC ON)
 target_include_directories(mpc_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
@@ -33,5 +35,5 @@ target_include_directories(mpc_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(mpc_ui SYSTEM PUBLIC ${OPENSCENEGRAPH_INCLUDE_DIRS})
 find_package(Threads REQUIRED)
 target_link_libraries(mpc_ui
-  PUBLIC mpc_core Qt6::Widgets Qt6::OpenGLWidgets Qt6::OpenGL ${OPENSCENEGRAPH_LIBRARIES} Threads::Threads
+  PUBLIC mpc_core Qt6::Widgets Qt6::OpenGLWidgets Qt6::OpenGL Qt6::Charts ${OPENSCENEGRAPH_LIBRARIES} Threads::Threads
   PRIVATE mpc_warnings)

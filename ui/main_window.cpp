@@ -25,6 +25,7 @@
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <QToolBar>
+#include <QUndoStack>
 
 #include "core/run_csv.hpp"
 #include "core/scenario_io.hpp"
@@ -32,6 +33,7 @@
 #include "ui/icons.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/side_panel.hpp"
+#include "ui/plots/plots_panel.hpp"
 #include "ui/sim/simulation_worker.hpp"
 #include "ui/view/edit_mode.hpp"
 #include "ui/view/scene_view.hpp"
@@ -82,6 +84,24 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
   dock->setWidget(scroll);
   dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
   addDockWidget(Qt::RightDockWidgetArea, dock);
+
+  // The plots sit on the other side of the view, so that the settings and the curves they
+  // change are both in sight.
+  plots_ = new PlotsPanel(this);
+  auto* plotScroll = new QScrollArea(this);
+  plotScroll->setWidget(plots_);
+  plotScroll->setWidgetResizable(true);
+  plotScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  plotScroll->setMinimumWidth(340);
+  plotsDock_ = new QDockWidget(tr("Plots"), this);
+  plotsDock_->setObjectName(QStringLiteral("plotsDock"));
+  plotsDock_->setWidget(plotScroll);
+  addDockWidget(Qt::LeftDockWidgetArea, plotsDock_);
+  // Redrawing eight charts costs the software renderer most of its frame budget (measured: 20-30 fps
+  // of the 3D view fall to 5-19 while orbiting), so the curves are opt-in: View > Plots.
+  plotsDock_->hide();
+  plots_->setScenario(scenario);
+  plots_->start(worker_.get());
 
   buildActions();
   buildMenus();
@@ -146,6 +166,8 @@ void MainWindow::buildActions() {
        [this] { saveScenarioAs(); });
   make("exportCsv", tr("Export Run as &CSV\xE2\x80\xA6"), QKeySequence(), tr("Write every sample of the current run"),
        [this] { exportRunCsvDialog(); });
+  make("exportPlots", tr("Export P&lots as PNG\xE2\x80\xA6"), QKeySequence(),
+       tr("Save an image of every plot of the run"), [this] { exportPlotsPngDialog(); });
   make("exportPng", tr("Export View as &PNG\xE2\x80\xA6"), QKeySequence(), tr("Save an image of the 3D view"),
        [this] { exportViewPngDialog(); });
   make("quit", tr("&Quit"), QKeySequence::Quit, tr("Close the planner"), [this] { close(); });
@@ -185,6 +207,23 @@ void MainWindow::buildActions() {
          view_->activeMode()->keyPress(&del);
        });
 
+  // The stack's own actions keep their text ("Undo Move sphere #1") and enabled state current.
+  QUndoStack* history = document_->undoStack();
+  QAction* undo = history->createUndoAction(this, tr("&Undo"));
+  undo->setObjectName(QStringLiteral("undo"));
+  undo->setShortcuts(QKeySequence::Undo);
+  undo->setStatusTip(tr("Undo the last edit of the scenario"));
+  addAction(undo);
+  QAction* redo = history->createRedoAction(this, tr("&Redo"));
+  redo->setObjectName(QStringLiteral("redo"));
+  // Both conventions: Ctrl+Shift+Z (and whatever the platform adds) and Ctrl+Y.
+  QList<QKeySequence> redoKeys = QKeySequence::keyBindings(QKeySequence::Redo);
+  for (const QKeySequence& k : {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)})
+    if (!redoKeys.contains(k)) redoKeys.append(k);
+  redo->setShortcuts(redoKeys);
+  redo->setStatusTip(tr("Redo the last undone edit"));
+  addAction(redo);
+
   tools_ = new QActionGroup(this);
   tools_->setExclusive(true);
   const struct {
@@ -223,15 +262,21 @@ void MainWindow::buildMenus() {
   file->addSeparator();
   file->addAction(action("exportCsv"));
   file->addAction(action("exportPng"));
+  file->addAction(action("exportPlots"));
   file->addSeparator();
   file->addAction(action("quit"));
 
   QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  edit->addAction(action("undo"));
+  edit->addAction(action("redo"));
+  edit->addSeparator();
   edit->addActions(tools_->actions());
   edit->addSeparator();
   edit->addAction(action("delete"));
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
+  view->addAction(plotsDock_->toggleViewAction());
+  view->addSeparator();
   view->addAction(action("fit"));
   view->addAction(action("viewTop"));
   view->addAction(action("viewSide"));
@@ -535,6 +580,22 @@ void MainWindow::exportViewPngDialog() {
   if (path.isEmpty()) return;
   if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".png");
   exportViewPng(path);
+}
+
+void MainWindow::exportPlotsPngDialog() {
+  QString path = QFileDialog::getSaveFileName(this, tr("Export plots"), QString(), tr("PNG images (*.png)"));
+  if (path.isEmpty()) return;
+  if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".png");
+  exportPlotsPng(path);
+}
+
+bool MainWindow::exportPlotsPng(const QString& path) {
+  if (!plots_->exportPng(path)) {
+    showError(tr("Cannot export plots"), tr("Could not write %1").arg(QDir::toNativeSeparators(path)));
+    return false;
+  }
+  statusBar()->showMessage(tr("Saved the plots to %1").arg(QDir::toNativeSeparators(path)), 8000);
+  return true;
 }
 
 bool MainWindow::exportViewPng(const QString& path) {

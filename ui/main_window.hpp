@@ -10,6 +10,7 @@
 class QAction;
 class QActionGroup;
 class QComboBox;
+class QDockWidget;
 class QDoubleSpinBox;
 class QLabel;
 class QMenu;
@@ -17,6 +18,7 @@ class QTimer;
 
 namespace mpcui {
 
+class PlotsPanel;
 class ScenarioDocument;
 class SceneView;
 class SidePanel;
@@ -38,6 +40,7 @@ class MainWindow : public QMainWindow {
   SimulationWorker* worker() const { return worker_.get(); }
   SceneView* sceneView() const { return view_; }
   SidePanel* sidePanel() const { return panel_; }
+  PlotsPanel* plotsPanel() const { return plots_; }
   QAction* action(const QString& objectName) const;
 
   // File operations without dialogs for paths (errors still show a message box).
@@ -45,6 +48,7 @@ class MainWindow : public QMainWindow {
   bool saveScenarioFile(const QString& path);
   bool exportRunCsv(const QString& path);
   bool exportViewPng(const QString& path);
+  bool exportPlotsPng(const QString& path);
   QStringList recentFiles() const;
 
   // Applies the newest simulation snapshot to the view and the status bar (the display tick).
@@ -70,12 +74,15 @@ class MainWindow : public QMainWindow {
   bool saveScenarioAs();
   void exportRunCsvDialog();
   void exportViewPngDialog();
+  void exportPlotsPngDialog();
   void toggleRun();
 
   ScenarioDocument* document_ = nullptr;
   std::unique_ptr<SimulationWorker> worker_;
   SceneView* view_ = nullptr;
   SidePanel* panel_ = nullptr;
+  PlotsPanel* plots_ = nullptr;
+  QDockWidget* plotsDock_ = nullptr;
   QTimer* displayTimer_ = nullptr;
 
   QAction* startPause_ = nullptr;

@@ -26,7 +26,10 @@ endfunction()
 mpc_ui_test(test_main_window test_main_window.cpp)
 mpc_ui_test(test_editing test_editing.cpp SCALE 2)
 mpc_ui_test(test_sim_worker test_sim_worker.cpp)
+mpc_ui_test(test_worker_stress test_worker_stress.cpp)
 mpc_ui_test(test_files test_files.cpp)
+mpc_ui_test(test_undo test_undo.cpp)
+mpc_ui_test(test_plots test_plots.cpp)
 # The frame rate is a measurement, not a pass/fail test (timings vary with the machine's load): it
 # is built here and run by hand, see README "The planner".
 add_executable(measure_frame_rate test_frame_rate.cpp)

@@ -3,19 +3,111 @@
 #include <algorithm>
 #include <cmath>
 
+#include <QUndoCommand>
+#include <QUndoStack>
+
 namespace mpcui {
 
-ScenarioDocument::ScenarioDocument(QObject* parent) : QObject(parent), scenario_(mpc::paperScenario()) {}
+// Holds whole scenarios: they are a few hundred bytes, and a snapshot cannot get out of step with
+// an index shifted by another edit the way a replayed "insert at i" could.
+class ScenarioEditCommand : public QUndoCommand {
+ public:
+  ScenarioEditCommand(ScenarioDocument* document, const QString& text, unsigned changes, mpc::Scenario before,
+                      ScenarioDocument::Selection selectionBefore, mpc::Scenario after,
+                      ScenarioDocument::Selection selectionAfter, quint64 gesture)
+      : QUndoCommand(text),
+        document_(document),
+        changes_(changes),
+        before_(std::move(before)),
+        after_(std::move(after)),
+        selectionBefore_(selectionBefore),
+        selectionAfter_(selectionAfter),
+        gesture_(gesture) {}
+
+  void undo() override {
+    document_->apply(before_, selectionBefore_, changes_);
+    emit document_->historyApplied();
+  }
+  void redo() override {
+    document_->apply(after_, selectionAfter_, changes_);
+    // The push itself runs redo(): only a later redo is history.
+    if (pushed_) emit document_->historyApplied();
+    pushed_ = true;
+  }
+  int id() const override { return 1; }
+  bool mergeWith(const QUndoCommand* other) override {
+    const auto* o = static_cast<const ScenarioEditCommand*>(other);
+    if (gesture_ == 0 || o->gesture_ != gesture_) return false;
+    after_ = o->after_;
+    selectionAfter_ = o->selectionAfter_;
+    changes_ |= o->changes_;
+    return true;
+  }
+
+ private:
+  ScenarioDocument* document_;
+  unsigned changes_;
+  mpc::Scenario before_, after_;
+  ScenarioDocument::Selection selectionBefore_, selectionAfter_;
+  quint64 gesture_;
+  bool pushed_ = false;
+};
+
+ScenarioDocument::ScenarioDocument(QObject* parent)
+    : QObject(parent), scenario_(mpc::paperScenario()), undoStack_(new QUndoStack(this)) {
+  connect(undoStack_, &QUndoStack::cleanChanged, this, [this](bool clean) { setModifiedFlag(!clean); });
+}
 
 void ScenarioDocument::setFilePath(const QString& path) { filePath_ = path; }
 
-void ScenarioDocument::setModified(bool modified) {
+void ScenarioDocument::setModifiedFlag(bool modified) {
   if (modified_ == modified) return;
   modified_ = modified;
   emit modifiedChanged(modified_);
 }
 
-void ScenarioDocument::touched() { setModified(true); }
+void ScenarioDocument::setModified(bool modified) {
+  if (!modified) undoStack_->setClean();
+  setModifiedFlag(modified);
+}
+
+void ScenarioDocument::beginGesture() {
+  if (gestureDepth_++ == 0) gesture_ = ++lastGesture_;
+}
+
+void ScenarioDocument::endGesture() {
+  if (gestureDepth_ == 0) return;
+  if (--gestureDepth_ == 0) gesture_ = 0;
+}
+
+void ScenarioDocument::commit(const QString& text, unsigned changes, const mpc::Scenario& next, Selection selection) {
+  undoStack_->push(new ScenarioEditCommand(this, text, changes, scenario_, {selectedObstacle_, selectedWaypoint_},
+                                           next, selection, gesture_));
+}
+
+void ScenarioDocument::apply(const mpc::Scenario& scenario, Selection selection, unsigned changes) {
+  scenario_ = scenario;
+  // The selection may have moved on since the command was recorded: keep only what still exists.
+  if (!validObstacle(selection.obstacle)) selection.obstacle = -1;
+  if (!validWaypoint(selection.waypoint)) selection.waypoint = -1;
+  const bool selectionMoved = selection.obstacle != selectedObstacle_ || selection.waypoint != selectedWaypoint_;
+  selectedObstacle_ = selection.obstacle;
+  selectedWaypoint_ = selection.waypoint;
+  if (changes & Structure) emit structureChanged();
+  if (changes & Reference) emit referenceChanged();
+  if (changes & Obstacles) emit obstaclesChanged();
+  if (changes & Avoidance) emit avoidanceChanged();
+  if (changes & PositionParams) emit positionParamsChanged();
+  if (changes & AttitudeParams) emit attitudeParamsChanged();
+  if (changes & DetectionRange) emit detectionRangeChanged();
+  if (changes & Duration) emit durationChanged();
+  if (selectionMoved) emit selectionChanged();
+}
+
+QString ScenarioDocument::obstacleName(int index) const {
+  const bool sphere = validObstacle(index) && scenario_.obstacles[static_cast<size_t>(index)].shape == mpc::ObstacleShape::Sphere;
+  return QStringLiteral("%1 #%2").arg(sphere ? QStringLiteral("sphere") : QStringLiteral("cylinder")).arg(index + 1);
+}
 
 bool ScenarioDocument::validWaypoint(int index) const {
   return index >= 0 && index < static_cast<int>(scenario_.reference.waypoints.size());
@@ -26,6 +118,10 @@ bool ScenarioDocument::validObstacle(int index) const {
 }
 
 void ScenarioDocument::replace(const mpc::Scenario& scenario, const QString& filePath, const QString& displayName) {
+  // Commands hold scenarios of the old document: none of them applies to the new one.
+  undoStack_->clear();
+  gestureDepth_ = 0;
+  gesture_ = 0;
   scenario_ = scenario;
   filePath_ = filePath;
   displayName_ = displayName;
@@ -44,147 +140,153 @@ bool ScenarioDocument::segmentsOk(const std::vector<mpc::Vec3>& w, size_t index)
 }
 
 int ScenarioDocument::addWaypoint(const mpc::Vec3& p) {
-  auto& w = scenario_.reference.waypoints;
+  const auto& w = scenario_.reference.waypoints;
   if (!p.allFinite() || (!w.empty() && (p - w.back()).norm() < kMinSegment)) return -1;
-  w.push_back(p);
-  touched();
-  emit referenceChanged();
-  return static_cast<int>(w.size()) - 1;
+  mpc::Scenario next = scenario_;
+  next.reference.waypoints.push_back(p);
+  const int index = static_cast<int>(next.reference.waypoints.size()) - 1;
+  commit(QStringLiteral("Add waypoint #%1").arg(index + 1), Reference, next);
+  return index;
 }
 
 bool ScenarioDocument::insertWaypoint(int index, const mpc::Vec3& p) {
-  auto& w = scenario_.reference.waypoints;
   if (!p.allFinite()) return false;
+  mpc::Scenario next = scenario_;
+  auto& w = next.reference.waypoints;
   index = std::clamp(index, 0, static_cast<int>(w.size()));
   w.insert(w.begin() + index, p);
-  if (!segmentsOk(w, static_cast<size_t>(index))) {
-    w.erase(w.begin() + index);
-    return false;
-  }
-  if (selectedWaypoint_ >= index) ++selectedWaypoint_;
-  touched();
-  emit referenceChanged();
+  if (!segmentsOk(w, static_cast<size_t>(index))) return false;
+  Selection selection{selectedObstacle_, selectedWaypoint_};
+  if (selection.waypoint >= index) ++selection.waypoint;
+  commit(QStringLiteral("Insert waypoint #%1").arg(index + 1), Reference, next, selection);
   return true;
 }
 
 bool ScenarioDocument::moveWaypoint(int index, const mpc::Vec3& p) {
   if (!validWaypoint(index) || !p.allFinite()) return false;
-  auto& w = scenario_.reference.waypoints;
-  const mpc::Vec3 old = w[static_cast<size_t>(index)];
+  mpc::Scenario next = scenario_;
+  auto& w = next.reference.waypoints;
+  if (w[static_cast<size_t>(index)] == p) return true;
   w[static_cast<size_t>(index)] = p;
-  if (!segmentsOk(w, static_cast<size_t>(index))) {
-    w[static_cast<size_t>(index)] = old;
-    return false;
-  }
-  touched();
-  emit referenceChanged();
+  if (!segmentsOk(w, static_cast<size_t>(index))) return false;
+  commit(QStringLiteral("Move waypoint #%1").arg(index + 1), Reference, next);
   return true;
 }
 
 bool ScenarioDocument::removeWaypoint(int index) {
-  auto& w = scenario_.reference.waypoints;
-  if (!validWaypoint(index) || static_cast<int>(w.size()) <= kMinWaypoints) return false;
-  w.erase(w.begin() + index);
-  if (selectedWaypoint_ == index) {
-    selectedWaypoint_ = -1;
-    emit selectionChanged();
-  } else if (selectedWaypoint_ > index) {
-    --selectedWaypoint_;
-  }
-  touched();
-  emit referenceChanged();
+  if (!validWaypoint(index) || static_cast<int>(scenario_.reference.waypoints.size()) <= kMinWaypoints) return false;
+  mpc::Scenario next = scenario_;
+  next.reference.waypoints.erase(next.reference.waypoints.begin() + index);
+  Selection selection{selectedObstacle_, selectedWaypoint_};
+  if (selection.waypoint == index)
+    selection.waypoint = -1;
+  else if (selection.waypoint > index)
+    --selection.waypoint;
+  commit(QStringLiteral("Delete waypoint #%1").arg(index + 1), Reference, next, selection);
   return true;
 }
 
 void ScenarioDocument::setReferenceSpeed(double speed) {
   if (!(speed > 0.0) || speed == scenario_.reference.speed) return;
-  scenario_.reference.speed = speed;
-  touched();
-  emit referenceChanged();
+  mpc::Scenario next = scenario_;
+  next.reference.speed = speed;
+  commit(QStringLiteral("Change speed"), Reference, next);
 }
 
 void ScenarioDocument::setReferenceYaw(double yaw) {
   if (!std::isfinite(yaw) || yaw == scenario_.reference.yaw) return;
-  scenario_.reference.yaw = yaw;
-  touched();
-  emit referenceChanged();
+  mpc::Scenario next = scenario_;
+  next.reference.yaw = yaw;
+  commit(QStringLiteral("Change yaw"), Reference, next);
 }
 
 int ScenarioDocument::addObstacle(const mpc::Obstacle& obstacle) {
-  scenario_.obstacles.push_back(obstacle);
-  touched();
-  emit obstaclesChanged();
-  return static_cast<int>(scenario_.obstacles.size()) - 1;
+  mpc::Scenario next = scenario_;
+  next.obstacles.push_back(obstacle);
+  const int index = static_cast<int>(next.obstacles.size()) - 1;
+  commit(QStringLiteral("Place %1 #%2")
+             .arg(obstacle.shape == mpc::ObstacleShape::Sphere ? QStringLiteral("sphere") : QStringLiteral("cylinder"))
+             .arg(index + 1),
+         Obstacles, next);
+  return index;
 }
 
-void ScenarioDocument::setObstacle(int index, const mpc::Obstacle& obstacle) {
+void ScenarioDocument::setObstacle(int index, const mpc::Obstacle& obstacle, const QString& what) {
   if (!validObstacle(index) || !(obstacle.radius > 0.0)) return;
-  scenario_.obstacles[static_cast<size_t>(index)] = obstacle;
-  touched();
-  emit obstaclesChanged();
+  mpc::Scenario next = scenario_;
+  mpc::Obstacle& o = next.obstacles[static_cast<size_t>(index)];
+  const bool onlyRadius = o.radius != obstacle.radius && o.center == obstacle.center && o.shape == obstacle.shape;
+  o = obstacle;
+  const QString text = !what.isEmpty() ? QStringLiteral("Change %1 of %2").arg(what, obstacleName(index))
+                       : onlyRadius    ? QStringLiteral("Resize %1").arg(obstacleName(index))
+                                       : QStringLiteral("Edit %1").arg(obstacleName(index));
+  commit(text, Obstacles, next);
 }
 
 void ScenarioDocument::moveObstacle(int index, const mpc::Vec3& center) {
   if (!validObstacle(index) || !center.allFinite()) return;
-  scenario_.obstacles[static_cast<size_t>(index)].center = center;
-  touched();
-  emit obstaclesChanged();
+  if (scenario_.obstacles[static_cast<size_t>(index)].center == center) return;
+  mpc::Scenario next = scenario_;
+  next.obstacles[static_cast<size_t>(index)].center = center;
+  commit(QStringLiteral("Move %1").arg(obstacleName(index)), Obstacles, next);
 }
 
 bool ScenarioDocument::removeObstacle(int index) {
   if (!validObstacle(index)) return false;
-  scenario_.obstacles.erase(scenario_.obstacles.begin() + index);
-  if (selectedObstacle_ == index) {
-    selectedObstacle_ = -1;
-    emit selectionChanged();
-  } else if (selectedObstacle_ > index) {
-    --selectedObstacle_;
-  }
-  touched();
-  emit obstaclesChanged();
+  const QString text = QStringLiteral("Delete %1").arg(obstacleName(index));
+  mpc::Scenario next = scenario_;
+  next.obstacles.erase(next.obstacles.begin() + index);
+  Selection selection{selectedObstacle_, selectedWaypoint_};
+  if (selection.obstacle == index)
+    selection.obstacle = -1;
+  else if (selection.obstacle > index)
+    --selection.obstacle;
+  commit(text, Obstacles, next, selection);
   return true;
 }
 
 void ScenarioDocument::setAvoidance(mpc::AvoidanceMode mode) {
   if (mode == scenario_.avoidance) return;
-  scenario_.avoidance = mode;
-  touched();
-  emit avoidanceChanged();
+  mpc::Scenario next = scenario_;
+  next.avoidance = mode;
+  commit(QStringLiteral("Set avoidance to %1").arg(QString::fromLatin1(mpc::toString(mode))), Avoidance, next);
 }
 
-void ScenarioDocument::setPositionParams(const mpc::PositionMpcParams& params) {
-  scenario_.positionMpc = params;
-  touched();
-  emit positionParamsChanged();
+void ScenarioDocument::setPositionParams(const mpc::PositionMpcParams& params, const QString& what) {
+  mpc::Scenario next = scenario_;
+  next.positionMpc = params;
+  commit(QStringLiteral("Change %1").arg(what.isEmpty() ? QStringLiteral("position MPC settings") : what),
+         PositionParams, next);
 }
 
-void ScenarioDocument::setAttitudeParams(const mpc::AttitudeMpcParams& params) {
-  scenario_.attitudeMpc = params;
-  touched();
-  emit attitudeParamsChanged();
+void ScenarioDocument::setAttitudeParams(const mpc::AttitudeMpcParams& params, const QString& what) {
+  mpc::Scenario next = scenario_;
+  next.attitudeMpc = params;
+  commit(QStringLiteral("Change %1").arg(what.isEmpty() ? QStringLiteral("attitude MPC settings") : what),
+         AttitudeParams, next);
 }
 
 void ScenarioDocument::setDetectionRange(double range) {
   if (!(range > 0.0) || range == scenario_.detectionRange) return;
-  scenario_.detectionRange = range;
-  touched();
-  emit detectionRangeChanged();
+  mpc::Scenario next = scenario_;
+  next.detectionRange = range;
+  commit(QStringLiteral("Change detection range"), DetectionRange, next);
 }
 
 void ScenarioDocument::setDuration(double duration) {
   if (!(duration > 0.0) || duration == scenario_.duration) return;
-  scenario_.duration = duration;
-  touched();
-  emit durationChanged();
+  mpc::Scenario next = scenario_;
+  next.duration = duration;
+  commit(QStringLiteral("Change duration"), Duration, next);
 }
 
 void ScenarioDocument::setStructure(double sampleTime, double positionHorizon, double attitudeHorizon) {
   if (!(sampleTime > 0.0) || !(positionHorizon > 0.0) || !(attitudeHorizon > 0.0)) return;
-  scenario_.sampleTime = sampleTime;
-  scenario_.positionMpc.horizon = positionHorizon;
-  scenario_.attitudeMpc.horizon = attitudeHorizon;
-  touched();
-  emit structureChanged();
+  mpc::Scenario next = scenario_;
+  next.sampleTime = sampleTime;
+  next.positionMpc.horizon = positionHorizon;
+  next.attitudeMpc.horizon = attitudeHorizon;
+  commit(QStringLiteral("Change sample time and horizons"), Structure, next);
 }
 
 void ScenarioDocument::selectObstacle(int index) {

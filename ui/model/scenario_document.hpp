@@ -1,14 +1,19 @@
 #pragma once
 // The editable scenario. Every edit of the GUI (mouse tools, side panel, file menu) goes through
 // this object, which validates it, stores it and announces it; the scene, the panel and the
-// simulation worker only listen. Keeping one entry point is what will let an undo stack be added
-// later without touching the tools.
+// simulation worker only listen. Each accepted edit is an undo command holding the scenario before
+// and after, so undo and redo announce themselves through the very signals the edit used and
+// reach the scene, the panel and the running simulation the same way.
 #include <QObject>
 #include <QString>
 
 #include "core/scenario.hpp"
 
+class QUndoStack;
+
 namespace mpcui {
+
+class ScenarioEditCommand;
 
 class ScenarioDocument : public QObject {
   Q_OBJECT
@@ -20,7 +25,15 @@ class ScenarioDocument : public QObject {
   const QString& filePath() const { return filePath_; }
   bool isModified() const { return modified_; }
   void setFilePath(const QString& path);
+  // false marks the current undo state as the saved one; true forces "modified" until then.
   void setModified(bool modified);
+
+  // Undo history of the edits; cleared by replace(). Its clean state is the saved state.
+  QUndoStack* undoStack() const { return undoStack_; }
+  // Every edit between begin and end (a mouse drag, a slider gesture) is one undo step, named
+  // after its first edit. Nesting is counted; an unmatched end is ignored.
+  void beginGesture();
+  void endGesture();
 
   // Replaces everything (new/open); clears the selection and the modified flag. `displayName`
   // titles a document that has no file of its own yet (e.g. the built-in paper scenario).
@@ -41,14 +54,15 @@ class ScenarioDocument : public QObject {
 
   // Obstacles.
   int addObstacle(const mpc::Obstacle& obstacle);  // returns its index
-  void setObstacle(int index, const mpc::Obstacle& obstacle);
+  void setObstacle(int index, const mpc::Obstacle& obstacle, const QString& what = QString());
   void moveObstacle(int index, const mpc::Vec3& center);
   bool removeObstacle(int index);
 
   // Settings that the worker applies live.
   void setAvoidance(mpc::AvoidanceMode mode);
-  void setPositionParams(const mpc::PositionMpcParams& params);
-  void setAttitudeParams(const mpc::AttitudeMpcParams& params);
+  // `what` names the changed setting in the undo text (e.g. "k1"); empty = the group's name.
+  void setPositionParams(const mpc::PositionMpcParams& params, const QString& what = QString());
+  void setAttitudeParams(const mpc::AttitudeMpcParams& params, const QString& what = QString());
   void setDetectionRange(double range);
   void setDuration(double duration);
   // Settings that change the problem's structure: the run restarts.
@@ -73,9 +87,35 @@ class ScenarioDocument : public QObject {
   void structureChanged();
   void selectionChanged();
   void modifiedChanged(bool modified);
+  // After an undo or a redo (not after the edit itself), once its own signals went out: for
+  // widgets that show values they otherwise only write, such as the side panel's fields.
+  void historyApplied();
 
  private:
-  void touched();
+  friend class ScenarioEditCommand;
+  // Which signals an edit announces (on redo and on undo alike).
+  enum Change : unsigned {
+    Reference = 1u << 0,
+    Obstacles = 1u << 1,
+    Avoidance = 1u << 2,
+    PositionParams = 1u << 3,
+    AttitudeParams = 1u << 4,
+    DetectionRange = 1u << 5,
+    Duration = 1u << 6,
+    Structure = 1u << 7,
+  };
+  struct Selection {
+    int obstacle = -1;
+    int waypoint = -1;
+  };
+  // Records `next` (with `selection` after it) as one undo step and applies it.
+  void commit(const QString& text, unsigned changes, const mpc::Scenario& next, Selection selection);
+  void commit(const QString& text, unsigned changes, const mpc::Scenario& next) {
+    commit(text, changes, next, {selectedObstacle_, selectedWaypoint_});
+  }
+  void apply(const mpc::Scenario& scenario, Selection selection, unsigned changes);
+  QString obstacleName(int index) const;
+  void setModifiedFlag(bool modified);
   bool validWaypoint(int index) const;
   bool validObstacle(int index) const;
   // Whether `p` at position `index` of `w` (already in place) keeps every segment long enough.
@@ -85,6 +125,10 @@ class ScenarioDocument : public QObject {
   QString filePath_;
   QString displayName_;
   bool modified_ = false;
+  QUndoStack* undoStack_ = nullptr;
+  int gestureDepth_ = 0;
+  quint64 gesture_ = 0;  // id of the open gesture, 0 = none
+  quint64 lastGesture_ = 0;
   int selectedObstacle_ = -1;
   int selectedWaypoint_ = -1;
 };

@@ -10,6 +10,8 @@
 #include <QGroupBox>
 #include <QLabel>
 #include <QPushButton>
+#include <QRegularExpression>
+#include <QSlider>
 #include <QSignalBlocker>
 #include <QVBoxLayout>
 
@@ -40,6 +42,7 @@ SidePanel::SidePanel(ScenarioDocument* document, QWidget* parent) : QWidget(pare
   connect(document_, &ScenarioDocument::obstaclesChanged, this, &SidePanel::refreshObstacle);
   connect(document_, &ScenarioDocument::selectionChanged, this, &SidePanel::refreshObstacle);
   connect(document_, &ScenarioDocument::structureChanged, this, &SidePanel::refreshStructure);
+  connect(document_, &ScenarioDocument::historyApplied, this, &SidePanel::refreshAll);
   refreshAll();
 }
 
@@ -54,6 +57,9 @@ ParamRow* SidePanel::addRow(QWidget* group, const QString& name, const QString& 
   auto* r = new ParamRow(label, unit, lo, hi, decimals, log ? ParamRow::Scale::Log : ParamRow::Scale::Linear, tip,
                          group);
   r->setObjectName(name);
+  // One undo step per slider gesture, however many values the drag went through.
+  connect(r->slider(), &QSlider::sliderPressed, document_, &ScenarioDocument::beginGesture);
+  connect(r->slider(), &QSlider::sliderReleased, document_, &ScenarioDocument::endGesture);
   group->layout()->addWidget(r);
   rows_.push_back(r);
   return r;
@@ -62,13 +68,13 @@ ParamRow* SidePanel::addRow(QWidget* group, const QString& name, const QString& 
 void SidePanel::editPosition(const std::function<void(mpc::PositionMpcParams&)>& edit) {
   mpc::PositionMpcParams p = document_->scenario().positionMpc;
   edit(p);
-  document_->setPositionParams(p);
+  document_->setPositionParams(p, editedName());
 }
 
 void SidePanel::editAttitude(const std::function<void(mpc::AttitudeMpcParams&)>& edit) {
   mpc::AttitudeMpcParams p = document_->scenario().attitudeMpc;
   edit(p);
-  document_->setAttitudeParams(p);
+  document_->setAttitudeParams(p, editedName());
 }
 
 void SidePanel::editObstacle(const std::function<void(mpc::Obstacle&)>& edit) {
@@ -76,7 +82,14 @@ void SidePanel::editObstacle(const std::function<void(mpc::Obstacle&)>& edit) {
   if (i < 0) return;
   mpc::Obstacle o = document_->scenario().obstacles[static_cast<size_t>(i)];
   edit(o);
-  document_->setObstacle(i, o);
+  document_->setObstacle(i, o, editedName());
+}
+
+QString SidePanel::editedName() const {
+  // The rows' labels are rich text ("k<sub>1</sub>"); the undo menu shows plain text.
+  const auto* r = qobject_cast<const ParamRow*>(sender());
+  if (!r) return QString();
+  return QString(r->label()->text()).remove(QRegularExpression(QStringLiteral("<[^>]*>")));
 }
 
 QGroupBox* SidePanel::buildAvoidance() {

@@ -49,6 +49,8 @@ class SidePanel : public QWidget {
   void editPosition(const std::function<void(mpc::PositionMpcParams&)>& edit);
   void editAttitude(const std::function<void(mpc::AttitudeMpcParams&)>& edit);
   void editObstacle(const std::function<void(mpc::Obstacle&)>& edit);
+  // Plain-text label of the ParamRow whose signal is being handled, for the undo text.
+  QString editedName() const;
 
   ScenarioDocument* document_;
   std::vector<ParamRow*> rows_;

@@ -16,6 +16,9 @@ mpc::Vec3 EditMode::targetPosition(const PickTarget& target) const {
 }
 
 void EditMode::beginDrag(const PickTarget& target, const QPointF& pos) {
+  endDrag();
+  // However many mouse moves it takes, a drag is one undo step.
+  document_.beginGesture();
   drag_ = Drag{};
   drag_.target = target;
   drag_.start = targetPosition(target);
@@ -24,6 +27,11 @@ void EditMode::beginDrag(const PickTarget& target, const QPointF& pos) {
     drag_.grabOffset = drag_.start - *hit;
     drag_.grabOffset.z() = 0.0;
   }
+}
+
+void EditMode::endDrag() {
+  if (dragging()) document_.endGesture();
+  drag_ = Drag{};
 }
 
 void EditMode::mouseDrag(const QPointF& pos, Qt::KeyboardModifiers modifiers) {

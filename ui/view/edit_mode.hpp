@@ -48,7 +48,7 @@ class EditMode {
   // altitude, or vertically (its altitude only) while Shift is held. The grab offset keeps the
   // object from jumping to the cursor.
   void beginDrag(const PickTarget& target, const QPointF& pos);
-  void endDrag() { drag_ = Drag{}; }
+  void endDrag();
   // Deletes the selected waypoint or obstacle, reporting a refusal in the status bar.
   bool deleteSelection();
 

@@ -31,6 +31,8 @@ bool PlaceObstacleMode::mousePress(const QPointF& pos, Qt::KeyboardModifiers /*m
   const double r = view_.placementRadius();
   const mpc::Obstacle o = shape_ == mpc::ObstacleShape::Sphere ? mpc::Obstacle::sphere(center_, r)
                                                                 : mpc::Obstacle::cylinder(center_, r);
+  // Placing and sizing by the drag that follows is one undo step.
+  document_.beginGesture();
   placing_ = document_.addObstacle(o);
   document_.selectObstacle(placing_);
   return true;
@@ -65,6 +67,7 @@ void PlaceObstacleMode::mouseRelease(const QPointF& pos, Qt::KeyboardModifiers m
                           .arg(o.radius, 0, 'f', 2));
   }
   placing_ = -1;
+  document_.endGesture();
 }
 
 void PlaceObstacleMode::click(const QPointF& /*pos*/, Qt::KeyboardModifiers /*modifiers*/) {
@@ -74,6 +77,7 @@ void PlaceObstacleMode::click(const QPointF& /*pos*/, Qt::KeyboardModifiers /*mo
 }
 
 void PlaceObstacleMode::deactivate() {
+  if (placing_ >= 0) document_.endGesture();
   placing_ = -1;
   EditMode::deactivate();
 }

@@ -1,0 +1,135 @@
+// The live plots: after a few seconds of flight every series holds exactly the values of the
+// worker's records at the records' times, polling appends only what is new, a reset empties the
+// plots, and the export writes an image of them.
+#include <QAction>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QFileInfo>
+#include <QLineSeries>
+#include <QValueAxis>
+#include <QChartView>
+
+#include "ui/plots/plots_panel.hpp"
+#include "ui/sim/simulation_worker.hpp"
+#include "ui_test_support.hpp"
+
+using namespace mpcui;
+
+class PlotsTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void init();
+  void cleanup() { window_.reset(); }
+  void seriesEqualTheRecords();
+  void resetClearsThePlots();
+  void exportWritesPng();
+
+ private:
+  // Flies at full speed until t >= `seconds`, then pauses and lets the plots catch up.
+  std::vector<mpc::SampleRecord> fly(double seconds);
+  std::unique_ptr<MainWindow> window_;
+  PlotsPanel* plots_ = nullptr;
+};
+
+void PlotsTest::init() {
+  window_ = test::openWindow(test::paperScenario());
+  plots_ = window_->plotsPanel();
+  QVERIFY(plots_);
+  // The dock starts hidden (it costs the 3D view frame rate); the operator opens it from View.
+  auto* dock = window_->findChild<QDockWidget*>("plotsDock");
+  QVERIFY(dock && !dock->isVisible());
+  dock->toggleViewAction()->trigger();
+  QVERIFY(dock->isVisible());
+}
+
+std::vector<mpc::SampleRecord> PlotsTest::fly(double seconds) {
+  SimulationWorker* worker = window_->worker();
+  auto* speed = window_->findChild<QComboBox*>("speed");
+  speed->setCurrentIndex(speed->findData(static_cast<int>(SimSpeed::AsFastAsPossible)));
+  window_->action("startPause")->trigger();
+  [&] { QTRY_VERIFY_WITH_TIMEOUT(worker->snapshot().time >= seconds, 30000); }();
+  window_->action("startPause")->trigger();
+  [&] { QTRY_VERIFY_WITH_TIMEOUT(!worker->snapshot().running, 5000); }();
+  worker->waitUntilIdle(5000);
+  const std::vector<mpc::SampleRecord> records = worker->allRecords();
+  // The panel's own 10 Hz timer feeds it; wait for it rather than calling poll().
+  [&] { QTRY_COMPARE_WITH_TIMEOUT(plots_->sampleCount(), records.size(), 5000); }();
+  return records;
+}
+
+void PlotsTest::seriesEqualTheRecords() {
+  const std::vector<mpc::SampleRecord> records = fly(3.0);
+  QVERIFY(records.size() >= 30);
+  auto check = [&](const char* name, const std::function<double(const mpc::SampleRecord&)>& value) {
+    const QLineSeries* s = plots_->series(QLatin1String(name));
+    QVERIFY2(s, name);
+    QCOMPARE(static_cast<size_t>(s->count()), records.size());
+    for (size_t i = 0; i < records.size(); ++i) {
+      const QPointF p = s->at(static_cast<int>(i));
+      QCOMPARE(p.x(), records[i].t);
+      QVERIFY2(p.y() == value(records[i]),
+               qPrintable(QStringLiteral("%1[%2] = %3, record says %4").arg(name).arg(i).arg(p.y()).arg(value(records[i]))));
+    }
+  };
+  check("error_x", [](const auto& r) { return (r.state.position - r.referencePosition).x(); });
+  check("error_y", [](const auto& r) { return (r.state.position - r.referencePosition).y(); });
+  check("error_z", [](const auto& r) { return (r.state.position - r.referencePosition).z(); });
+  check("error_norm", [](const auto& r) { return (r.state.position - r.referencePosition).norm(); });
+  check("thrust", [](const auto& r) { return r.thrust; });
+  check("tau1", [](const auto& r) { return r.torque.x(); });
+  check("tau2", [](const auto& r) { return r.torque.y(); });
+  check("tau3", [](const auto& r) { return r.torque.z(); });
+  check("ux", [](const auto& r) { return r.u.x(); });
+  check("uy", [](const auto& r) { return r.u.y(); });
+  check("uz", [](const auto& r) { return r.u.z(); });
+  check("clearance", [](const auto& r) { return r.minClearance; });
+  check("L1", [](const auto& r) { return r.L1; });
+  check("L1_bound", [](const auto& r) { return r.L1Bound; });
+  check("L2", [](const auto& r) { return r.L2; });
+  check("L2_bound", [](const auto& r) { return r.L2Bound; });
+  check("pos_solve_ms", [](const auto& r) { return r.positionSolveMs; });
+  check("att_solve_ms", [](const auto& r) { return r.attitudeSolveMs; });
+
+  // The bounds: u's limits in the scenario and the clearance's zero line.
+  const mpc::Scenario s = window_->worker()->snapshot().scenario;
+  QCOMPARE(plots_->series("ux_max")->at(0).y(), s.positionMpc.uMax(0));
+  QCOMPARE(plots_->series("uz_min")->at(1).y(), s.positionMpc.uMin(2));
+  QCOMPARE(plots_->series("clearance_zero")->at(0).y(), 0.0);
+
+  // The time axis scrolls with the run: the newest sample is in view, within the window.
+  const auto axes = plots_->chartView("error")->chart()->axes(Qt::Horizontal);
+  QCOMPARE(axes.size(), 1);
+  const auto* x = static_cast<const QValueAxis*>(axes.front());
+  QVERIFY(x->min() <= records.back().t && records.back().t <= x->max());
+  QCOMPARE(x->max() - x->min(), PlotsPanel::kWindow);
+
+  // Polling again without new records appends nothing.
+  plots_->poll(*window_->worker());
+  QCOMPARE(plots_->series("thrust")->count(), static_cast<int>(records.size()));
+  test::saveShot(window_->grab().toImage(), "plots-window");
+}
+
+void PlotsTest::resetClearsThePlots() {
+  fly(1.0);
+  QVERIFY(plots_->series("L1")->count() > 0);
+  window_->action("reset")->trigger();
+  QTRY_COMPARE_WITH_TIMEOUT(plots_->sampleCount(), size_t(0), 5000);
+  for (const char* name : {"error_norm", "thrust", "tau2", "clearance", "L1", "L2_bound", "pos_solve_ms"})
+    QCOMPARE(plots_->series(QLatin1String(name))->count(), 0);
+}
+
+void PlotsTest::exportWritesPng() {
+  fly(1.0);
+  const QString path = QDir::temp().filePath(QStringLiteral("mpc-plots-test.png"));
+  QFile::remove(path);
+  QVERIFY(window_->exportPlotsPng(path));
+  const QImage image(path);
+  QVERIFY(!image.isNull());
+  QVERIFY(image.height() > image.width());  // the charts, stacked
+  test::saveShot(image, "plots-export");
+  QFile::remove(path);
+}
+
+MPC_UI_TEST_MAIN(PlotsTest)
+#include "test_plots.moc"

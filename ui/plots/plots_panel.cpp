@@ -1,0 +1,347 @@
+#include "plots_panel.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <QChart>
+#include <QChartView>
+#include <QCoreApplication>
+#include <QEventLoop>
+#include <QGraphicsLayout>
+#include <QImage>
+#include <QLegend>
+#include <QLegendMarker>
+#include <QLineSeries>
+#include <QPainter>
+#include <QPen>
+#include <QTimer>
+#include <QVBoxLayout>
+#include <QValueAxis>
+
+#include "ui/sim/simulation_worker.hpp"
+
+namespace mpcui {
+
+namespace {
+const QColor kX(0xd6, 0x27, 0x28), kY(0x2c, 0xa0, 0x2c), kZ(0x1f, 0x77, 0xb4), kNorm(0x30, 0x30, 0x30);
+const QColor kBound(0x80, 0x80, 0x80);
+const char* const kAxisNames[] = {"x", "y", "z"};
+constexpr int kPollMs = 100;  // 10 Hz: smooth enough to read; each poll with new samples repaints every chart
+}  // namespace
+
+PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  layout->setSpacing(2);
+  charts_.reserve(8);  // Chart& references stay valid while building
+
+  Chart& error = addChart("error", tr("Position error"), "m");
+  addSeries(error, "error_x", "x", kX);
+  addSeries(error, "error_y", "y", kY);
+  addSeries(error, "error_z", "z", kZ);
+  addSeries(error, "error_norm", "|e|", kNorm);
+
+  Chart& thrust = addChart("thrust", tr("Thrust"), "N");
+  addSeries(thrust, "thrust", "T", kNorm);
+
+  Chart& torque = addChart("torque", tr("Torques"), "N\xC2\xB7m");
+  addSeries(torque, "tau1", "\xCE\x93\xE2\x82\x81", kX);
+  addSeries(torque, "tau2", "\xCE\x93\xE2\x82\x82", kY);
+  addSeries(torque, "tau3", "\xCE\x93\xE2\x82\x83", kZ);
+  // Thrust and torques have no bounds of their own: gamma_min/max bound the torque minus its
+  // feed-forward (eq. 21), which is not recorded. The bounded input that is recorded is u.
+  Chart& u = addChart("u", tr("Position MPC control u (eq. 7)"), "");
+  addSeries(u, "ux", "x", kX);
+  addSeries(u, "uy", "y", kY);
+  addSeries(u, "uz", "z", kZ);
+  const QColor axis[3] = {kX, kY, kZ};
+  for (int k = 0; k < 3; ++k) {
+    uMin_[k] = addSeries(u, QStringLiteral("u%1_min").arg(kAxisNames[k]), QString(), axis[k].lighter(140), true);
+    uMax_[k] = addSeries(u, QStringLiteral("u%1_max").arg(kAxisNames[k]), QString(), axis[k].lighter(140), true);
+  }
+
+  Chart& clearance = addChart("clearance", tr("Minimum clearance"), "m");
+  clearance.fixedZero = true;
+  addSeries(clearance, "clearance", tr("clearance"), kZ);
+  zeroLine_ = addSeries(clearance, "clearance_zero", QString(), kX, true);
+
+  Chart& l1 = addChart("L1", tr("Position contraction"), "");
+  addSeries(l1, "L1", "L\xE2\x82\x81", kZ);
+  addSeries(l1, "L1_bound", "\xCE\xB1\xE2\x82\x81L\xE2\x82\x81(X\xE2\x82\x96)", kBound, true);
+
+  Chart& l2 = addChart("L2", tr("Attitude contraction"), "");
+  addSeries(l2, "L2", "L\xE2\x82\x82", kY);
+  addSeries(l2, "L2_bound", "\xCE\xB1\xE2\x82\x82L\xE2\x82\x82", kBound, true);
+
+  Chart& solve = addChart("solve", tr("Solve time"), "ms");
+  addSeries(solve, "pos_solve_ms", tr("position"), kZ);
+  addSeries(solve, "att_solve_ms", tr("attitude"), kY);
+
+  for (QLineSeries* s : series_)
+    if (s->name().isEmpty()) {
+      // Bound and zero lines: no legend entry of their own.
+      for (QLegendMarker* m : s->chart()->legend()->markers(s)) m->setVisible(false);
+    }
+  layout->addStretch(0);
+
+  timer_ = new QTimer(this);
+  timer_->setInterval(kPollMs);
+  connect(timer_, &QTimer::timeout, this, [this] {
+    if (worker_ && isVisible()) poll(*worker_);
+  });
+  updateAxes();
+}
+
+PlotsPanel::Chart& PlotsPanel::addChart(const QString& name, const QString& title, const QString& unit) {
+  auto* chart = new QChart();
+  chart->setTitle(unit.isEmpty() ? title : QStringLiteral("%1 (%2)").arg(title, unit));
+  chart->setMargins(QMargins(2, 2, 2, 2));
+  chart->layout()->setContentsMargins(0, 0, 0, 0);
+  chart->setBackgroundRoundness(0);
+  chart->legend()->setAlignment(Qt::AlignTop);
+  QFont small = chart->titleFont();
+  small.setPointSizeF(small.pointSizeF() * 0.9);
+  chart->setTitleFont(small);
+  chart->legend()->setFont(small);
+  auto* x = new QValueAxis(chart);
+  auto* y = new QValueAxis(chart);
+  for (QValueAxis* a : {x, y}) {
+    a->setLabelsFont(small);
+    a->setTickCount(5);
+    a->setTruncateLabels(false);  // an elided "…" tick label says nothing
+  }
+  x->setTickType(QValueAxis::TicksDynamic);
+  x->setLabelFormat("%.0f");
+  y->setLabelFormat("%.3g");
+  chart->addAxis(x, Qt::AlignBottom);
+  chart->addAxis(y, Qt::AlignLeft);
+  auto* view = new QChartView(chart, this);
+  view->setObjectName(name);
+  // No antialiasing: on a software GL stack it multiplies the cost of every repaint.
+  view->setRubberBand(QChartView::RectangleRubberBand);
+  view->setMinimumHeight(150);
+  layout()->addWidget(view);
+  views_.push_back(view);
+  charts_.push_back(Chart{view, x, y});
+  return charts_.back();
+}
+
+QLineSeries* PlotsPanel::addSeries(Chart& chart, const QString& name, const QString& label, const QColor& colour,
+                                   bool dashed) {
+  auto* s = new QLineSeries(chart.view->chart());
+  s->setObjectName(name);
+  s->setName(label);
+  QPen pen(colour);
+  pen.setWidthF(1.0);  // thin solid lines take the raster engine's fast path
+  if (dashed) pen.setStyle(Qt::DashLine);
+  s->setPen(pen);
+  chart.view->chart()->addSeries(s);
+  s->attachAxis(chart.x);
+  s->attachAxis(chart.y);
+  series_.push_back(s);
+  return s;
+}
+
+QLineSeries* PlotsPanel::series(const QString& name) const {
+  for (QLineSeries* s : series_)
+    if (s->objectName() == name) return s;
+  return nullptr;
+}
+
+QChartView* PlotsPanel::chartView(const QString& name) const {
+  for (QChartView* v : views_)
+    if (v->objectName() == name) return v;
+  return nullptr;
+}
+
+void PlotsPanel::start(const SimulationWorker* worker) {
+  worker_ = worker;
+  timer_->start();
+}
+
+void PlotsPanel::poll(const SimulationWorker& worker) {
+  const SimSnapshot s = worker.snapshot();
+  if (s.runId != runId_) {
+    runId_ = s.runId;
+    clear();
+  }
+  if (s.scenario.positionMpc.uMin != scenario_.positionMpc.uMin ||
+      s.scenario.positionMpc.uMax != scenario_.positionMpc.uMax)
+    setScenario(s.scenario);
+  appendRecords(worker.recordsSince(s.runId, samples_));
+  setFinished(s.finished);
+}
+
+void PlotsPanel::clear() {
+  for (QLineSeries* s : series_) s->clear();
+  for (Chart& c : charts_) {
+    c.empty = true;
+    c.rescale = true;
+  }
+  samples_ = 0;
+  tFirst_ = tLast_ = 0.0;
+  finished_ = false;
+  updateAxes();
+}
+
+void PlotsPanel::setScenario(const mpc::Scenario& scenario) {
+  scenario_ = scenario;
+  for (Chart& c : charts_) c.rescale = true;
+  updateAxes();
+}
+
+void PlotsPanel::setFinished(bool finished) {
+  if (finished == finished_) return;
+  finished_ = finished;
+  updateAxes();
+}
+
+void PlotsPanel::extend(Chart& chart, double y) {
+  if (!std::isfinite(y)) return;
+  if (chart.empty) {
+    chart.lo = chart.hi = y;
+    chart.empty = false;
+  } else {
+    chart.lo = std::min(chart.lo, y);
+    chart.hi = std::max(chart.hi, y);
+  }
+}
+
+void PlotsPanel::appendRecords(const std::vector<mpc::SampleRecord>& records) {
+  if (records.empty()) return;
+  // One batch per series: QLineSeries::append(QList) repaints once, per-point append would
+  // repaint per sample.
+  QList<QPointF> ex, ey, ez, en, thrust, t1, t2, t3, ux, uy, uz, clearance, l1, l1b, l2, l2b, ps, as;
+  for (const mpc::SampleRecord& r : records) {
+    const mpc::Vec3 e = r.state.position - r.referencePosition;
+    const double t = r.t;
+    ex.append({t, e.x()});
+    ey.append({t, e.y()});
+    ez.append({t, e.z()});
+    en.append({t, e.norm()});
+    thrust.append({t, r.thrust});
+    t1.append({t, r.torque.x()});
+    t2.append({t, r.torque.y()});
+    t3.append({t, r.torque.z()});
+    ux.append({t, r.u.x()});
+    uy.append({t, r.u.y()});
+    uz.append({t, r.u.z()});
+    // No obstacle: minClearance is +inf, which a chart cannot draw.
+    if (std::isfinite(r.minClearance)) clearance.append({t, r.minClearance});
+    l1.append({t, r.L1});
+    l1b.append({t, r.L1Bound});
+    l2.append({t, r.L2});
+    l2b.append({t, r.L2Bound});
+    ps.append({t, r.positionSolveMs});
+    as.append({t, r.attitudeSolveMs});
+    extend(charts_[0], e.x());
+    extend(charts_[0], e.y());
+    extend(charts_[0], e.z());
+    extend(charts_[0], e.norm());
+    extend(charts_[1], r.thrust);
+    for (int k = 0; k < 3; ++k) extend(charts_[2], r.torque(k));
+    for (int k = 0; k < 3; ++k) extend(charts_[3], r.u(k));
+    extend(charts_[4], r.minClearance);
+    extend(charts_[5], r.L1);
+    extend(charts_[5], r.L1Bound);
+    extend(charts_[6], r.L2);
+    extend(charts_[6], r.L2Bound);
+    extend(charts_[7], r.positionSolveMs);
+    extend(charts_[7], r.attitudeSolveMs);
+  }
+  if (samples_ == 0) tFirst_ = records.front().t;
+  tLast_ = records.back().t;
+  samples_ += records.size();
+  const std::pair<const char*, QList<QPointF>*> batches[] = {
+      {"error_x", &ex}, {"error_y", &ey}, {"error_z", &ez}, {"error_norm", &en}, {"thrust", &thrust},
+      {"tau1", &t1}, {"tau2", &t2}, {"tau3", &t3}, {"ux", &ux}, {"uy", &uy}, {"uz", &uz}, {"clearance", &clearance}, {"L1", &l1}, {"L1_bound", &l1b},
+      {"L2", &l2}, {"L2_bound", &l2b}, {"pos_solve_ms", &ps}, {"att_solve_ms", &as}};
+  for (const auto& [name, points] : batches)
+    if (!points->isEmpty()) series(QLatin1String(name))->append(*points);
+  updateAxes();
+}
+
+void PlotsPanel::updateAxes() {
+  // Changing an axis re-lays the whole chart out, which costs far more than drawing a few new
+  // points: the time axis therefore moves in steps of kStep, and a value axis only grows, so most
+  // polls change no axis at all and the GUI thread stays free for the 3D view.
+  constexpr double kStep = 2.0;  // s
+  double t0 = 0.0, t1 = kWindow;
+  if (finished_ && tLast_ > tFirst_) {
+    t0 = tFirst_;
+    t1 = tLast_;
+  } else if (tLast_ > kWindow) {
+    t1 = std::ceil(tLast_ / kStep) * kStep;
+    t0 = t1 - kWindow;
+  }
+  const double span = t1 - t0;
+  const double tick = span <= 6 ? 1.0 : span <= 12 ? 2.0 : span <= 30 ? 5.0 : span <= 60 ? 10.0 : 30.0;
+  for (Chart& c : charts_) {
+    if (c.x->min() == t0 && c.x->max() == t1) continue;
+    c.x->setRange(t0, t1);
+    c.x->setTickAnchor(0.0);
+    c.x->setTickInterval(tick);
+  }
+  // Every time, not only when the span moved: Qt Charts (6.4) skips drawing lines that were last
+  // set before the chart's first layout. Three points each, so this is free.
+  updateBoundLines(t0, t1);
+
+  const auto& p = scenario_.positionMpc;
+  for (size_t i = 0; i < charts_.size(); ++i) {
+    Chart& c = charts_[i];
+    double lo = c.empty ? 0.0 : c.lo, hi = c.empty ? 1.0 : c.hi;
+    if (i == 3)  // u: its bounds are always in view
+      for (int k = 0; k < 3; ++k) {
+        lo = std::min(lo, p.uMin(k));
+        hi = std::max(hi, p.uMax(k));
+      }
+    if (c.fixedZero) {
+      lo = std::min(lo, 0.0);
+      hi = std::max(hi, 0.0);
+    }
+    if (!c.rescale && lo >= c.y->min() && hi <= c.y->max()) continue;
+    c.rescale = false;
+    const double pad = hi > lo ? 0.05 * (hi - lo) : std::max(1e-3, 0.1 * std::abs(hi));
+    c.y->setRange(lo - pad, hi + pad);
+    c.y->applyNiceNumbers();
+  }
+}
+
+void PlotsPanel::updateBoundLines(double t0, double t1) {
+  // The shown time span, with a point inside it: without antialiasing Qt Charts drops a segment
+  // whose two ends both lie on or outside the plot's edge.
+  const double tm = 0.5 * (t0 + t1);
+  const auto line = [&](double y) { return QList<QPointF>{{t0, y}, {tm, y}, {t1, y}}; };
+  const auto& p = scenario_.positionMpc;
+  for (int k = 0; k < 3; ++k) {
+    uMin_[k]->replace(line(p.uMin(k)));
+    uMax_[k]->replace(line(p.uMax(k)));
+  }
+  zeroLine_->replace(line(0.0));
+}
+
+QImage PlotsPanel::render() const {
+  // A chart applies new axis ranges in its next layout pass: without it an image taken right after
+  // a poll shows the new points against the old axes.
+  QCoreApplication::processEvents(QEventLoop::ExcludeUserInputEvents);
+  int height = 0, width = 0;
+  for (QChartView* v : views_) {
+    height += v->height();
+    width = std::max(width, v->width());
+  }
+  const qreal dpr = devicePixelRatioF();
+  QImage image(QSize(width, height) * dpr, QImage::Format_ARGB32_Premultiplied);
+  image.setDevicePixelRatio(dpr);
+  image.fill(Qt::white);
+  QPainter painter(&image);
+  int y = 0;
+  for (QChartView* v : views_) {
+    v->render(&painter, QRectF(0, y, v->width(), v->height()));
+    y += v->height();
+  }
+  return image;
+}
+
+bool PlotsPanel::exportPng(const QString& path) const { return render().save(path, "PNG"); }
+
+}  // namespace mpcui
