@@ -25,7 +25,7 @@ find_package(Qt6 REQUIRED COMPONENTS Core)
 
 add_subdirectory(core)
 if(MPC_BUILD_GUI)
-  find_package(Qt6 REQUIRED COMPONENTS Widgets OpenGLWidgets OpenGL Charts)
+  find_package(Qt6 REQUIRED COMPONENTS Widgets OpenGLWidgets OpenGL Charts Svg)
   find_package(OpenSceneGraph 3.6 REQUIRED COMPONENTS osgViewer osgGA osgUtil osgText osgDB)
   add_subdirectory(ui)
 endif()

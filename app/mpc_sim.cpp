@@ -1,16 +1,14 @@
 // mpc-sim: runs a scenario headless, writes the run as CSV and prints a summary.
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <limits>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
+#include "core/run_batch.hpp"
 #include "core/run_csv.hpp"
 #include "core/run_summary.hpp"
 #include "core/scenario_edit.hpp"
@@ -24,12 +22,15 @@ void printUsage(FILE* to) {
                "usage: mpc-sim SCENARIO.json [--out RUN.csv] [--avoidance none|penalty|constraints]\n"
                "               [--duration SECONDS] [--quiet]\n"
                "       mpc-sim SCENARIO.json --compare none,penalty,constraints\n"
+               "       mpc-sim SCENARIO.json --figure 2|3\n"
                "       mpc-sim SCENARIO.json --sweep PATH=FROM:TO:COUNT [--sweep PATH=FROM:TO:COUNT] [--out SWEEP.csv]\n"
                "Runs the closed loop of SCENARIO.json to its end, writes one CSV row per control\n"
                "sample to RUN.csv and prints a summary. --compare runs the scenario in each avoidance\n"
                "mode and prints one summary row each; --sweep runs a grid over one or two numeric\n"
                "settings named by their path in the scenario file (e.g. position_mpc.k1,\n"
                "obstacles[0].penalty.K), on all cores, one summary row per run (CSV with --out).\n"
+               "--figure runs the paper's figure 2 (penalty) or 3 (constraints) on the scenario's first\n"
+               "two obstacles: the first only, then both.\n"
                "Exit 0 on finished runs, 2 on bad input, 1 when the output cannot be written.\n");
 }
 
@@ -58,33 +59,10 @@ bool parseSweep(const std::string& text, SweepAxis* axis, std::string* error) {
   return true;
 }
 
-struct Job {
-  std::string label;  // the mode, or the swept values joined by commas
-  mpc::Scenario scenario;
-  mpc::RunSummary summary;
-};
+using Job = mpc::RunRequest;
 
-// Runs every job on all local cores; each is an independent closed loop.
-void runJobs(std::vector<Job>& jobs) {
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t i = next++; i < jobs.size(); i = next++) {
-      mpc::Simulation simulation(jobs[i].scenario);
-      simulation.runToEnd();
-      jobs[i].summary = mpc::summarizeRun(jobs[i].scenario, simulation.records(), simulation.wallSeconds());
-    }
-  };
-  const unsigned threads = std::max(1u, std::min<unsigned>(std::thread::hardware_concurrency(), static_cast<unsigned>(jobs.size())));
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
-  for (std::thread& t : pool) t.join();
-}
-
-double minClearance(const mpc::RunSummary& s) {
-  double c = std::numeric_limits<double>::infinity();
-  for (double v : s.minClearancePerObstacle) c = std::min(c, v);
-  return c;
-}
+// On all local cores: each job is an independent closed loop.
+std::vector<mpc::FinishedRun> runJobs(const std::vector<Job>& jobs) { return mpc::runBatch(jobs); }
 
 const char* kSummaryColumns =
     "collision,min_clearance,max_error,final_error,contraction_violations,pos_failures,att_failures,"
@@ -92,22 +70,22 @@ const char* kSummaryColumns =
 
 std::string summaryCells(const mpc::RunSummary& s) {
   char line[512];
-  std::snprintf(line, sizeof line, "%d,%.6g,%.6g,%.6g,%d,%d,%d,%.4g,%.4g,%.4g,%.4g,%.4g", s.collision ? 1 : 0, minClearance(s),
+  std::snprintf(line, sizeof line, "%d,%.6g,%.6g,%.6g,%d,%d,%d,%.4g,%.4g,%.4g,%.4g,%.4g", s.collision ? 1 : 0, s.minClearance(),
                 s.maxTrackingError, s.finalTrackingError, s.contractionViolations, s.positionFailures, s.attitudeFailures,
                 s.positionSolveMedianMs, s.positionSolveP99Ms, s.attitudeSolveMedianMs, s.attitudeSolveP99Ms, s.realTimeFactor);
   return line;
 }
 
-void printTable(const std::string& firstColumn, const std::vector<Job>& jobs) {
+void printTable(const std::string& firstColumn, const std::vector<mpc::FinishedRun>& jobs) {
   std::printf("%-24s %9s %10s %9s %9s %7s %8s %17s %17s %7s\n", firstColumn.c_str(), "collision", "min clear", "max err",
               "final err", "no-contr", "failures", "pos med/p99 ms", "att med/p99 ms", "RTF");
-  for (const Job& j : jobs) {
+  for (const mpc::FinishedRun& j : jobs) {
     const mpc::RunSummary& s = j.summary;
     char pos[32], att[32];
     std::snprintf(pos, sizeof pos, "%.3f/%.2f", s.positionSolveMedianMs, s.positionSolveP99Ms);
     std::snprintf(att, sizeof att, "%.3f/%.2f", s.attitudeSolveMedianMs, s.attitudeSolveP99Ms);
     std::printf("%-24s %9s %+10.4f %9.4f %9.4f %7d %8d %17s %17s %6.1fx\n", j.label.c_str(), s.collision ? "YES" : "no",
-                minClearance(s), s.maxTrackingError, s.finalTrackingError, s.contractionViolations,
+                s.minClearance(), s.maxTrackingError, s.finalTrackingError, s.contractionViolations,
                 s.positionFailures + s.attitudeFailures, pos, att, s.realTimeFactor);
   }
 }
@@ -116,6 +94,7 @@ void printTable(const std::string& firstColumn, const std::vector<Job>& jobs) {
 
 int main(int argc, char** argv) {
   std::string scenarioPath, outPath, avoidance, compare;
+  int figure = 0;
   std::vector<SweepAxis> sweeps;
   double duration = -1.0;
   bool quiet = false;
@@ -147,6 +126,11 @@ int main(int argc, char** argv) {
       const char* v = value("--compare");
       if (!v) return fail("--compare needs a comma-separated list of modes, e.g. none,penalty,constraints");
       compare = v;
+    } else if (arg == "--figure") {
+      const char* v = value("--figure");
+      if (!v || (std::strcmp(v, "2") != 0 && std::strcmp(v, "3") != 0))
+        return fail("--figure needs 2 (penalty) or 3 (constraints)");
+      figure = std::atoi(v);
     } else if (arg == "--sweep") {
       const char* v = value("--sweep");
       SweepAxis axis;
@@ -178,19 +162,26 @@ int main(int argc, char** argv) {
   if (!avoidance.empty() && !mpc::avoidanceModeFromString(avoidance.c_str(), &scenario.avoidance))
     return fail("--avoidance: unknown mode \"" + avoidance + "\" (expected none, penalty or constraints)");
   if (duration > 0.0) scenario.duration = duration;
-  if (!compare.empty() && !sweeps.empty()) return fail("--compare and --sweep do not go together");
+  if ((!compare.empty()) + (!sweeps.empty()) + (figure != 0) > 1)
+    return fail("--compare, --sweep and --figure do not go together");
+
+  if (figure != 0) {
+    const std::vector<Job> jobs = mpc::paperFigureRuns(figure, scenario);
+    if (jobs.empty()) return fail("--figure needs a scenario with at least two obstacles (the paper's sphere and cylinder)");
+    printTable("run", runJobs(jobs));
+    return 0;
+  }
 
   if (!compare.empty()) {
     std::vector<Job> jobs;
     std::stringstream list(compare);
     for (std::string mode; std::getline(list, mode, ',');) {
-      Job job{mode, scenario, {}};
+      Job job{mode, scenario};
       if (!mpc::avoidanceModeFromString(mode.c_str(), &job.scenario.avoidance))
         return fail("--compare: unknown mode \"" + mode + "\" (expected none, penalty or constraints)");
       jobs.push_back(job);
     }
-    runJobs(jobs);
-    printTable("mode", jobs);
+    printTable("mode", runJobs(jobs));
     return 0;
   }
 
@@ -199,7 +190,7 @@ int main(int argc, char** argv) {
     const std::vector<double> second = sweeps.size() > 1 ? sweeps[1].values : std::vector<double>{0.0};
     for (double a : sweeps[0].values) {
       for (double b : second) {
-        Job job{"", scenario, {}};
+        Job job{"", scenario};
         std::string error;
         char label[128];
         if (!mpc::setScenarioNumber(&job.scenario, sweeps[0].path, a, &error)) return fail("--sweep: " + error);
@@ -213,12 +204,12 @@ int main(int argc, char** argv) {
         jobs.push_back(job);
       }
     }
-    runJobs(jobs);
+    const std::vector<mpc::FinishedRun> runs = runJobs(jobs);
     std::string header = sweeps[0].path + (sweeps.size() > 1 ? "," + sweeps[1].path : "");
-    if (!quiet) printTable(header, jobs);
+    if (!quiet) printTable(header, runs);
     if (!outPath.empty()) {
       std::string csv = header + "," + kSummaryColumns + "\n";
-      for (const Job& j : jobs) csv += j.label + "," + summaryCells(j.summary) + "\n";
+      for (const mpc::FinishedRun& r : runs) csv += r.label + "," + summaryCells(r.summary) + "\n";
       std::ofstream file(outPath + ".tmp", std::ios::binary);
       file << csv;
       file.close();

@@ -14,6 +14,7 @@ add_library(mpc_core STATIC
   attitude_mpc.cpp
   simulation.cpp
   run_summary.cpp
+  run_batch.cpp
 )
 target_include_directories(mpc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(mpc_core PUBLIC Eigen3::Eigen Qt6::Core PRIVATE NLopt::nlopt mpc_warnings)

@@ -19,6 +19,12 @@ bool isFailure(SolveStatus s) { return s == SolveStatus::Infeasible || s == Solv
 
 }  // namespace
 
+double RunSummary::minClearance() const {
+  double c = std::numeric_limits<double>::infinity();
+  for (double v : minClearancePerObstacle) c = std::min(c, v);
+  return c;
+}
+
 RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord>& records, double wallSeconds) {
   RunSummary s;
   s.samples = static_cast<int>(records.size());

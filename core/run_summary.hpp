@@ -20,6 +20,9 @@ struct RunSummary {
   double positionSolveMedianMs = 0.0, positionSolveP99Ms = 0.0;
   double attitudeSolveMedianMs = 0.0, attitudeSolveP99Ms = 0.0;
   double realTimeFactor = 0.0;                  // simulated seconds per wall-clock second
+
+  // Over every obstacle; +inf without obstacles.
+  double minClearance() const;
 };
 
 RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord>& records,

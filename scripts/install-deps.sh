@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   cmake ninja-build g++ pkg-config
   libeigen3-dev libnlopt-dev libnlopt-cxx-dev
-  qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev
+  qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev qt6-svg-dev
   libopenscenegraph-dev
   libgtest-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri

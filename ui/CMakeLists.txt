@@ -28,6 +28,14 @@ add_library(mpc_ui STATIC
   panels/side_panel.cpp
   plots/plots_panel.hpp
   plots/plots_panel.cpp
+  compare/run_library.hpp
+  compare/run_library.cpp
+  compare/batch_runner.hpp
+  compare/batch_runner.cpp
+  compare/compare_panel.hpp
+  compare/compare_panel.cpp
+  view/timeline_bar.hpp
+  view/timeline_bar.cpp
 )
 set_target_properties(mpc_ui PROPERTIES AUTOMOC ON)
 target_include_directories(mpc_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
@@ -35,5 +43,5 @@ target_include_directories(mpc_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(mpc_ui SYSTEM PUBLIC ${OPENSCENEGRAPH_INCLUDE_DIRS})
 find_package(Threads REQUIRED)
 target_link_libraries(mpc_ui
-  PUBLIC mpc_core Qt6::Widgets Qt6::OpenGLWidgets Qt6::OpenGL Qt6::Charts ${OPENSCENEGRAPH_LIBRARIES} Threads::Threads
+  PUBLIC mpc_core Qt6::Widgets Qt6::OpenGLWidgets Qt6::OpenGL Qt6::Charts Qt6::Svg ${OPENSCENEGRAPH_LIBRARIES} Threads::Threads
   PRIVATE mpc_warnings)

@@ -26,9 +26,14 @@
 #include <QTimer>
 #include <QToolBar>
 #include <QUndoStack>
+#include <QVBoxLayout>
 
 #include "core/run_csv.hpp"
+#include "core/run_summary.hpp"
 #include "core/scenario_io.hpp"
+#include "ui/compare/batch_runner.hpp"
+#include "ui/compare/compare_panel.hpp"
+#include "ui/compare/run_library.hpp"
 #include "ui/display_frame.hpp"
 #include "ui/icons.hpp"
 #include "ui/model/scenario_document.hpp"
@@ -37,6 +42,7 @@
 #include "ui/sim/simulation_worker.hpp"
 #include "ui/view/edit_mode.hpp"
 #include "ui/view/scene_view.hpp"
+#include "ui/view/timeline_bar.hpp"
 
 namespace mpcui {
 
@@ -55,6 +61,20 @@ QString speedName(SimSpeed s) {
   return {};
 }
 
+// The same obstacles where the same path goes: runs of one are comparable with runs of the other.
+bool sameLayout(const mpc::Scenario& a, const mpc::Scenario& b) {
+  if (a.obstacles.size() != b.obstacles.size() || a.reference.waypoints != b.reference.waypoints) return false;
+  for (size_t i = 0; i < a.obstacles.size(); ++i) {
+    const mpc::Obstacle &p = a.obstacles[i], &q = b.obstacles[i];
+    if (p.shape != q.shape || p.center != q.center || p.radius != q.radius) return false;
+  }
+  return true;
+}
+
+osg::Vec4 toOsg(const QColor& c) {
+  return osg::Vec4(static_cast<float>(c.redF()), static_cast<float>(c.greenF()), static_cast<float>(c.blueF()), 1.0f);
+}
+
 void setBadge(QLabel* label, const QString& text, const char* background) {
   label->setText(text);
   label->setStyleSheet(background ? QStringLiteral("QLabel { background: %1; color: white; padding: 0 4px; }")
@@ -70,8 +90,18 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
   document_->replace(scenario, filePath, displayName);
   worker_ = std::make_unique<SimulationWorker>(scenario);
 
-  view_ = new SceneView(document_, this);
-  setCentralWidget(view_);
+  // The view with the replay timeline under it.
+  auto* centre = new QWidget(this);
+  auto* centreLayout = new QVBoxLayout(centre);
+  centreLayout->setContentsMargins(0, 0, 0, 0);
+  centreLayout->setSpacing(0);
+  view_ = new SceneView(document_, centre);
+  timeline_ = new TimelineBar(centre);
+  centreLayout->addWidget(view_, 1);
+  centreLayout->addWidget(timeline_);
+  setCentralWidget(centre);
+  connect(timeline_, &TimelineBar::scrubbed, this, &MainWindow::scrubTo);
+  connect(timeline_, &TimelineBar::liveRequested, this, &MainWindow::goLive);
 
   panel_ = new SidePanel(document_, this);
   auto* scroll = new QScrollArea(this);
@@ -103,6 +133,26 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
   plots_->setScenario(scenario);
   plots_->start(worker_.get());
 
+  // Kept runs to compare, under the view: a table wants width more than height.
+  library_ = new RunLibrary(this);
+  runner_ = new BatchRunner(this);
+  compare_ = new ComparePanel(library_, this);
+  compareDock_ = new QDockWidget(tr("Compare runs"), this);
+  compareDock_->setObjectName(QStringLiteral("compareDock"));
+  compareDock_->setWidget(compare_);
+  addDockWidget(Qt::BottomDockWidgetArea, compareDock_);
+  compareDock_->hide();
+  connect(compare_, &ComparePanel::keepCurrentRequested, this, &MainWindow::keepCurrentRun);
+  connect(compare_, &ComparePanel::modesRequested, this, &MainWindow::flyEveryMode);
+  connect(compare_, &ComparePanel::figureRequested, this, &MainWindow::flyPaperFigure);
+  connect(library_, &RunLibrary::changed, this, [this] {
+    refreshPlotOverlays();
+    refreshOverlays();
+  });
+  connect(runner_, &BatchRunner::batchStarted, this,
+          [this](int runs) { compare_->setProgress(tr("Flying %n run(s) to the end", nullptr, runs) + QChar(0x2026)); });
+  connect(runner_, &BatchRunner::batchFinished, this, &MainWindow::acceptBatch);
+
   buildActions();
   buildMenus();
   buildToolBars();
@@ -113,6 +163,10 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
   connect(panel_, &SidePanel::message, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
   connect(document_, &ScenarioDocument::modifiedChanged, this, &MainWindow::refreshTitle);
   connect(document_, &ScenarioDocument::scenarioReplaced, this, &MainWindow::refreshTitle);
+  connect(document_, &ScenarioDocument::scenarioReplaced, this, [this] {
+    ++scenarioGeneration_;
+    library_->clear();
+  });
 
   // The display tick: read the newest published state at the display rate.
   displayTimer_ = new QTimer(this);
@@ -166,17 +220,28 @@ void MainWindow::buildActions() {
        [this] { saveScenarioAs(); });
   make("exportCsv", tr("Export Run as &CSV\xE2\x80\xA6"), QKeySequence(), tr("Write every sample of the current run"),
        [this] { exportRunCsvDialog(); });
-  make("exportPlots", tr("Export P&lots as PNG\xE2\x80\xA6"), QKeySequence(),
-       tr("Save an image of every plot of the run"), [this] { exportPlotsPngDialog(); });
+  make("exportPlots", tr("Export P&lots\xE2\x80\xA6"), QKeySequence(),
+       tr("Save every plot of the run as a PNG image or an SVG drawing"), [this] { exportPlotsDialog(); });
   make("exportPng", tr("Export View as &PNG\xE2\x80\xA6"), QKeySequence(), tr("Save an image of the 3D view"),
        [this] { exportViewPngDialog(); });
+  make("keepRun", tr("&Keep Current Run"), QKeySequence(Qt::CTRL | Qt::Key_K),
+       tr("Add the run in the view to the comparison"), [this] { keepCurrentRun(); });
+  make("flyModes", tr("Fly Every &Mode"), QKeySequence(Qt::CTRL | Qt::Key_M),
+       tr("Fly the scenario without avoidance, with penalty terms and with constraints, and compare"),
+       [this] { flyEveryMode(); });
+  make("figure2", tr("Paper Figure &2"), QKeySequence(),
+       tr("The paper's figure 2: penalty terms, the sphere only, then both obstacles"), [this] { flyPaperFigure(2); });
+  make("figure3", tr("Paper Figure &3"), QKeySequence(),
+       tr("The paper's figure 3: state constraints, the sphere only, then both obstacles"), [this] { flyPaperFigure(3); });
   make("quit", tr("&Quit"), QKeySequence::Quit, tr("Close the planner"), [this] { close(); });
 
   startPause_ = make("startPause", tr("Start"), QKeySequence(Qt::Key_Space), tr("Start or pause the simulation"),
                      [this] { toggleRun(); });
   startPause_->setIcon(style()->standardIcon(QStyle::SP_MediaPlay));
-  auto* step = make("step", tr("Step"), QKeySequence(Qt::Key_S), tr("Advance one control period and pause"),
-                    [this] { worker_->stepOnce(); });
+  auto* step = make("step", tr("Step"), QKeySequence(Qt::Key_S), tr("Advance one control period and pause"), [this] {
+    goLive();
+    worker_->stepOnce();
+  });
   step->setIcon(style()->standardIcon(QStyle::SP_MediaSkipForward));
   auto* reset = make("reset", tr("Reset"), QKeySequence(Qt::Key_R), tr("Back to t = 0, keeping every setting"),
                      [this] { worker_->reset(); });
@@ -276,6 +341,7 @@ void MainWindow::buildMenus() {
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(plotsDock_->toggleViewAction());
+  view->addAction(compareDock_->toggleViewAction());
   view->addSeparator();
   view->addAction(action("fit"));
   view->addAction(action("viewTop"));
@@ -288,6 +354,13 @@ void MainWindow::buildMenus() {
   sim->addAction(startPause_);
   sim->addAction(action("step"));
   sim->addAction(action("reset"));
+
+  QMenu* compare = menuBar()->addMenu(tr("&Compare"));
+  compare->addAction(action("keepRun"));
+  compare->addAction(action("flyModes"));
+  compare->addSeparator();
+  compare->addAction(action("figure2"));
+  compare->addAction(action("figure3"));
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("&Controls"), this, [this] {
@@ -400,7 +473,10 @@ void MainWindow::connectDocumentToWorker() {
   connect(d, &ScenarioDocument::scenarioReplaced, this, [d, w] { w->replaceScenario(d->scenario()); });
 }
 
-void MainWindow::toggleRun() { worker_->toggleRun(); }
+void MainWindow::toggleRun() {
+  goLive();
+  worker_->toggleRun();
+}
 
 void MainWindow::pollSimulation() {
   SimSnapshot s;
@@ -416,6 +492,8 @@ void MainWindow::pollSimulation() {
   if (s.runId != shownRunId_) {
     shownRunId_ = s.runId;
     shownRecords_ = 0;
+    runRecords_.clear();
+    goLive();
   }
   std::vector<mpc::SampleRecord> fresh = worker_->recordsSince(s.runId, shownRecords_);
   // Records published after this snapshot wait for the next tick, so that the trail never runs
@@ -423,7 +501,12 @@ void MainWindow::pollSimulation() {
   const size_t wanted = static_cast<size_t>(s.recordCount) > shownRecords_ ? s.recordCount - shownRecords_ : 0;
   if (fresh.size() > wanted) fresh.resize(wanted);
   shownRecords_ += fresh.size();
+  runRecords_.insert(runRecords_.end(), fresh.begin(), fresh.end());
+  detectionRange_ = s.scenario.detectionRange;
+  if (s.running) goLive();  // started again: the replay gives way to the flight
   view_->applySnapshot(s, fresh);
+  timeline_->setRunLength(static_cast<int>(runRecords_.size()), runRecords_.empty() ? 0.0 : runRecords_.back().t,
+                          s.scenario.duration);
 
   if (s.running != running_) {
     running_ = s.running;
@@ -477,6 +560,140 @@ void MainWindow::pollSimulation() {
                         .arg(QLatin1String(mpc::toString(s.scenario.avoidance)))
                         .arg(known)
                         .arg(s.collision ? tr("  \xC2\xB7  COLLISION") : QString()));
+  // An edit while replaying republished the live state: the replayed sample stays in view.
+  if (timeline_->replaying()) scrubTo(timeline_->cursor());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Replay
+
+void MainWindow::scrubTo(int sample) {
+  if (sample < 0 || sample >= static_cast<int>(runRecords_.size())) return;
+  if (worker_->snapshot().running) {
+    // The operator took the timeline: the flight stops where it is, and the pause is applied
+    // before the next poll so that no newer sample pulls the view back to live.
+    worker_->pause();
+    worker_->waitUntilIdle(2000);
+  }
+  const mpc::SampleRecord& r = runRecords_[static_cast<size_t>(sample)];
+  timeline_->showSample(sample, r.t);
+  view_->showReplay(r, worker_->planAt(shownRunId_, static_cast<size_t>(sample)), detectionRange_);
+  plots_->setCursor(r.t);
+  refreshOverlays();
+  showReplayHud(r);
+}
+
+void MainWindow::goLive() {
+  if (!timeline_->replaying()) return;
+  timeline_->showLive();
+  plots_->setCursor(std::nullopt);
+  refreshOverlays();
+  // The next poll redraws the live state, even when nothing new was published.
+  snapshotVersion_ = 0;
+}
+
+void MainWindow::showReplayHud(const mpc::SampleRecord& r) {
+  const QString clearance = std::isfinite(r.minClearance) ? tr("%1 m").arg(r.minClearance, 0, 'f', 3) : tr("\xE2\x88\x9E");
+  view_->setHudText(tr("replay t = %1 s  \xC2\xB7  position error %2 m  \xC2\xB7  clearance %3  \xC2\xB7  %4  \xC2\xB7  Live: back to the flight")
+                        .arg(r.t, 0, 'f', 2)
+                        .arg((r.state.position - r.referencePosition).norm(), 0, 'f', 3)
+                        .arg(clearance)
+                        .arg(r.contractionOk() ? tr("contraction held") : tr("contraction relaxed")));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Comparison
+
+void MainWindow::showComparison() {
+  compareDock_->show();
+  plotsDock_->show();
+}
+
+void MainWindow::keepCurrentRun() {
+  std::vector<mpc::SampleRecord> records = worker_->allRecords();
+  if (records.empty()) {
+    statusBar()->showMessage(tr("Nothing to keep yet: start or step the simulation first."), 8000);
+    return;
+  }
+  const SimSnapshot s = worker_->snapshot();
+  mpc::RunSummary summary = mpc::summarizeRun(s.scenario, records, 0.0);
+  const double end = records.back().t;
+  QString label = tr("run %1: %2").arg(++keptRuns_).arg(QLatin1String(mpc::toString(s.scenario.avoidance)));
+  if (!s.finished) label += tr(" (to t = %1 s)").arg(end, 0, 'f', 1);
+  library_->add(mpc::FinishedRun{label.toStdString(), s.scenario, std::move(records), std::move(summary)}, label);
+  showComparison();
+  statusBar()->showMessage(tr("Kept %1 for comparison").arg(label), 8000);
+}
+
+void MainWindow::flyEveryMode() {
+  const mpc::Scenario& scenario = document_->scenario();
+  const std::string invalid = mpc::validateScenario(scenario);
+  if (!invalid.empty()) {
+    showError(tr("Cannot fly the scenario"), tr("The scenario is not valid: %1").arg(QString::fromStdString(invalid)));
+    return;
+  }
+  std::vector<mpc::RunRequest> requests;
+  for (mpc::AvoidanceMode mode : {mpc::AvoidanceMode::None, mpc::AvoidanceMode::Penalty, mpc::AvoidanceMode::Constraints}) {
+    mpc::RunRequest r{std::string("mode: ") + mpc::toString(mode), scenario};
+    r.scenario.avoidance = mode;
+    requests.push_back(std::move(r));
+  }
+  startBatch(std::move(requests));
+}
+
+void MainWindow::flyPaperFigure(int figure) {
+  const mpc::Scenario paper = mpc::paperScenario();
+  if (!sameLayout(document_->scenario(), paper)) {
+    // The figure is the paper's: its runs are compared on its scenario, which opens first.
+    if (!maybeDiscardChanges()) return;
+    document_->replace(paper, QString(), tr("paper scenario"));
+    statusBar()->showMessage(tr("Opened the paper's scenario for figure %1").arg(figure), 8000);
+  }
+  startBatch(mpc::paperFigureRuns(figure, paper));
+}
+
+void MainWindow::startBatch(std::vector<mpc::RunRequest> requests) {
+  if (requests.empty()) return;
+  batchGenerations_.push_back(scenarioGeneration_);
+  showComparison();
+  runner_->start(std::move(requests));
+}
+
+void MainWindow::acceptBatch(const std::vector<mpc::FinishedRun>& runs) {
+  const std::uint64_t generation = batchGenerations_.empty() ? 0 : batchGenerations_.front();
+  if (!batchGenerations_.empty()) batchGenerations_.pop_front();
+  if (runner_->pendingRuns() == 0) compare_->setProgress(QString());
+  if (generation != scenarioGeneration_) {
+    statusBar()->showMessage(tr("%n run(s) of the previous scenario left out of the comparison", nullptr,
+                                static_cast<int>(runs.size())), 8000);
+    return;
+  }
+  for (const mpc::FinishedRun& r : runs) library_->add(r, QString::fromStdString(r.label));
+}
+
+void MainWindow::refreshPlotOverlays() {
+  std::vector<PlotsPanel::Overlay> overlays;
+  for (const KeptRun& k : library_->runs())
+    if (k.visible) overlays.push_back({k.label, k.colour, k.run.records});
+  plots_->setOverlays(overlays);
+}
+
+void MainWindow::refreshOverlays() {
+  std::optional<double> cursor;
+  if (timeline_->replaying() && timeline_->cursor() < static_cast<int>(runRecords_.size()))
+    cursor = runRecords_[static_cast<size_t>(timeline_->cursor())].t;
+  std::vector<OverlayPath> paths;
+  for (const KeptRun& k : library_->runs()) {
+    if (!k.visible) continue;
+    OverlayPath path{toOsg(k.colour), {}, std::nullopt};
+    path.points.reserve(k.run.records.size());
+    for (const mpc::SampleRecord& r : k.run.records) {
+      path.points.push_back(r.state.position);
+      if (cursor && r.t <= *cursor + 1e-9) path.marker = r.state.position;
+    }
+    paths.push_back(std::move(path));
+  }
+  view_->setOverlays(paths);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -582,11 +799,23 @@ void MainWindow::exportViewPngDialog() {
   exportViewPng(path);
 }
 
-void MainWindow::exportPlotsPngDialog() {
-  QString path = QFileDialog::getSaveFileName(this, tr("Export plots"), QString(), tr("PNG images (*.png)"));
+void MainWindow::exportPlotsDialog() {
+  QString filter;
+  QString path = QFileDialog::getSaveFileName(this, tr("Export plots"), QString(),
+                                              tr("PNG images (*.png);;SVG drawings (*.svg)"), &filter);
   if (path.isEmpty()) return;
-  if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".png");
-  exportPlotsPng(path);
+  if (QFileInfo(path).suffix().isEmpty()) path += filter.contains(QLatin1String("svg")) ? QStringLiteral(".svg") : QStringLiteral(".png");
+  exportPlots(path);
+}
+
+bool MainWindow::exportPlots(const QString& path) {
+  if (QFileInfo(path).suffix().compare(QLatin1String("svg"), Qt::CaseInsensitive) != 0) return exportPlotsPng(path);
+  if (!plots_->exportSvg(path)) {
+    showError(tr("Cannot export plots"), tr("Could not write %1").arg(QDir::toNativeSeparators(path)));
+    return false;
+  }
+  statusBar()->showMessage(tr("Saved the plots to %1").arg(QDir::toNativeSeparators(path)), 8000);
+  return true;
 }
 
 bool MainWindow::exportPlotsPng(const QString& path) {

@@ -1,10 +1,14 @@
 #pragma once
 // The planner's main window: the 3D view in the middle, the side panel on the right, run
 // controls and tools in the toolbar, solver health in the status bar, files in the menu.
+#include <deque>
 #include <memory>
+#include <vector>
 
 #include <QMainWindow>
 
+#include "core/run_batch.hpp"
+#include "core/sample_record.hpp"
 #include "core/scenario.hpp"
 
 class QAction;
@@ -18,8 +22,12 @@ class QTimer;
 
 namespace mpcui {
 
+class BatchRunner;
+class ComparePanel;
 class PlotsPanel;
+class RunLibrary;
 class ScenarioDocument;
+class TimelineBar;
 class SceneView;
 class SidePanel;
 class SimulationWorker;
@@ -41,7 +49,22 @@ class MainWindow : public QMainWindow {
   SceneView* sceneView() const { return view_; }
   SidePanel* sidePanel() const { return panel_; }
   PlotsPanel* plotsPanel() const { return plots_; }
+  RunLibrary* runLibrary() const { return library_; }
+  ComparePanel* comparePanel() const { return compare_; }
+  BatchRunner* batchRunner() const { return runner_; }
+  TimelineBar* timeline() const { return timeline_; }
   QAction* action(const QString& objectName) const;
+
+  // Comparison: keep the run in the view; fly every avoidance mode of the scenario; fly the
+  // paper's figure 2 or 3 (opening the paper's scenario first if another one is open).
+  void keepCurrentRun();
+  void flyEveryMode();
+  void flyPaperFigure(int figure);
+  // Replay of the current run: show recorded sample `sample`; back to the live state.
+  void scrubTo(int sample);
+  void goLive();
+  // Records of the current run as the window has shown them.
+  const std::vector<mpc::SampleRecord>& shownRecords() const { return runRecords_; }
 
   // File operations without dialogs for paths (errors still show a message box).
   bool openScenarioFile(const QString& path);
@@ -49,6 +72,7 @@ class MainWindow : public QMainWindow {
   bool exportRunCsv(const QString& path);
   bool exportViewPng(const QString& path);
   bool exportPlotsPng(const QString& path);
+  bool exportPlots(const QString& path);  // PNG or SVG, by the suffix
   QStringList recentFiles() const;
 
   // Applies the newest simulation snapshot to the view and the status bar (the display tick).
@@ -74,8 +98,14 @@ class MainWindow : public QMainWindow {
   bool saveScenarioAs();
   void exportRunCsvDialog();
   void exportViewPngDialog();
-  void exportPlotsPngDialog();
+  void exportPlotsDialog();
   void toggleRun();
+  void showComparison();
+  void startBatch(std::vector<mpc::RunRequest> requests);
+  void acceptBatch(const std::vector<mpc::FinishedRun>& runs);
+  void refreshOverlays();
+  void refreshPlotOverlays();
+  void showReplayHud(const mpc::SampleRecord& record);
 
   ScenarioDocument* document_ = nullptr;
   std::unique_ptr<SimulationWorker> worker_;
@@ -83,6 +113,11 @@ class MainWindow : public QMainWindow {
   SidePanel* panel_ = nullptr;
   PlotsPanel* plots_ = nullptr;
   QDockWidget* plotsDock_ = nullptr;
+  RunLibrary* library_ = nullptr;
+  BatchRunner* runner_ = nullptr;
+  ComparePanel* compare_ = nullptr;
+  QDockWidget* compareDock_ = nullptr;
+  TimelineBar* timeline_ = nullptr;
   QTimer* displayTimer_ = nullptr;
 
   QAction* startPause_ = nullptr;
@@ -98,6 +133,14 @@ class MainWindow : public QMainWindow {
   QLabel* contractionLabel_ = nullptr;
   QLabel* clearanceLabel_ = nullptr;
   QLabel* rateLabel_ = nullptr;
+
+  std::vector<mpc::SampleRecord> runRecords_;  // of run shownRunId_, as far as shown
+  int keptRuns_ = 0;                            // numbers the kept runs' labels
+  // Batches fly in order; each remembers the scenario it belongs to, so that the runs of a
+  // scenario since replaced (New, Open) are not compared with the new one.
+  std::uint64_t scenarioGeneration_ = 0;
+  std::deque<std::uint64_t> batchGenerations_;
+  double detectionRange_ = 0.0;  // of the last snapshot, for the replayed detection sphere
 
   std::uint64_t snapshotVersion_ = 0;
   std::uint64_t shownRunId_ = 0;

@@ -24,6 +24,7 @@ class PlotsTest : public QObject {
   void seriesEqualTheRecords();
   void resetClearsThePlots();
   void exportWritesPng();
+  void exportWritesSvg();
 
  private:
   // Flies at full speed until t >= `seconds`, then pauses and lets the plots catch up.
@@ -128,6 +129,24 @@ void PlotsTest::exportWritesPng() {
   QVERIFY(!image.isNull());
   QVERIFY(image.height() > image.width());  // the charts, stacked
   test::saveShot(image, "plots-export");
+  QFile::remove(path);
+}
+
+void PlotsTest::exportWritesSvg() {
+  fly(1.0);
+  const QString path = QDir::temp().filePath(QStringLiteral("mpc-plots-test.svg"));
+  QFile::remove(path);
+  QVERIFY(window_->exportPlots(path));
+  QFile file(path);
+  QVERIFY(file.open(QIODevice::ReadOnly));
+  const QByteArray svg = file.readAll();
+  // A vector drawing: the charts' titles as text and their curves as paths, not one bitmap.
+  QVERIFY(svg.contains("<svg"));
+  QVERIFY(svg.contains("Position error"));
+  QVERIFY(svg.contains("Attitude contraction"));
+  QVERIFY(svg.count("<path") + svg.count("<polyline") >= 8);
+  QVERIFY(!svg.contains("<image"));
+  file.close();
   QFile::remove(path);
 }
 

@@ -14,6 +14,8 @@
 #include <QLineSeries>
 #include <QPainter>
 #include <QPen>
+#include <QSaveFile>
+#include <QSvgGenerator>
 #include <QTimer>
 #include <QVBoxLayout>
 #include <QValueAxis>
@@ -77,9 +79,11 @@ PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
   addSeries(solve, "pos_solve_ms", tr("position"), kZ);
   addSeries(solve, "att_solve_ms", tr("attitude"), kY);
 
+  for (Chart& c : charts_)
+    c.cursor = addSeries(c, QStringLiteral("cursor_%1").arg(c.view->objectName()), QString(), QColor(0xe0, 0x8a, 0x00), true);
   for (QLineSeries* s : series_)
     if (s->name().isEmpty()) {
-      // Bound and zero lines: no legend entry of their own.
+      // Bound, zero and cursor lines: no legend entry of their own.
       for (QLegendMarker* m : s->chart()->legend()->markers(s)) m->setVisible(false);
     }
   layout->addStretch(0);
@@ -122,7 +126,11 @@ PlotsPanel::Chart& PlotsPanel::addChart(const QString& name, const QString& titl
   view->setMinimumHeight(150);
   layout()->addWidget(view);
   views_.push_back(view);
-  charts_.push_back(Chart{view, x, y});
+  Chart entry;
+  entry.view = view;
+  entry.x = x;
+  entry.y = y;
+  charts_.push_back(entry);
   return charts_.back();
 }
 
@@ -261,15 +269,113 @@ void PlotsPanel::appendRecords(const std::vector<mpc::SampleRecord>& records) {
   updateAxes();
 }
 
+namespace {
+// What an overlay shows in each chart, in the order the charts are built: one curve per run
+// keeps a comparison of several runs readable.
+using Quantity = double (*)(const mpc::SampleRecord&);
+const Quantity kOverlayQuantities[] = {
+    [](const mpc::SampleRecord& r) { return (r.state.position - r.referencePosition).norm(); },
+    [](const mpc::SampleRecord& r) { return r.thrust; },
+    [](const mpc::SampleRecord& r) { return r.torque.norm(); },
+    [](const mpc::SampleRecord& r) { return r.u.norm(); },
+    [](const mpc::SampleRecord& r) { return r.minClearance; },
+    [](const mpc::SampleRecord& r) { return r.L1; },
+    [](const mpc::SampleRecord& r) { return r.L2; },
+    [](const mpc::SampleRecord& r) { return r.positionSolveMs; }};
+}  // namespace
+
+void PlotsPanel::setOverlays(const std::vector<Overlay>& overlays) {
+  static_assert(std::size(kOverlayQuantities) == 8, "one overlay quantity per chart");
+  for (Chart& c : charts_) {
+    for (QLineSeries* s : c.overlays) {
+      c.view->chart()->removeSeries(s);
+      delete s;
+    }
+    c.overlays.clear();
+    c.overlayEmpty = true;
+    c.rescale = true;
+  }
+  overlayCount_ = overlays.size();
+  overlayT0_ = overlayT1_ = 0.0;
+  bool anyTime = false;
+  for (const Overlay& o : overlays) {
+    if (!o.records.empty()) {
+      overlayT0_ = anyTime ? std::min(overlayT0_, o.records.front().t) : o.records.front().t;
+      overlayT1_ = anyTime ? std::max(overlayT1_, o.records.back().t) : o.records.back().t;
+      anyTime = true;
+    }
+    for (size_t i = 0; i < charts_.size(); ++i) {
+      Chart& c = charts_[i];
+      QList<QPointF> points;
+      points.reserve(static_cast<qsizetype>(o.records.size()));
+      for (const mpc::SampleRecord& r : o.records) {
+        const double y = kOverlayQuantities[i](r);
+        if (!std::isfinite(y)) continue;
+        points.append({r.t, y});
+        if (c.overlayEmpty) {
+          c.overlayLo = c.overlayHi = y;
+          c.overlayEmpty = false;
+        } else {
+          c.overlayLo = std::min(c.overlayLo, y);
+          c.overlayHi = std::max(c.overlayHi, y);
+        }
+      }
+      auto* s = new QLineSeries(c.view->chart());
+      s->setName(o.label);
+      QPen pen(o.colour);
+      pen.setWidthF(1.5);
+      s->setPen(pen);
+      c.view->chart()->addSeries(s);
+      s->attachAxis(c.x);
+      s->attachAxis(c.y);
+      s->replace(points);
+      if (i != 0)
+        for (QLegendMarker* m : c.view->chart()->legend()->markers(s)) m->setVisible(false);
+      c.overlays.push_back(s);
+    }
+  }
+  updateAxes();
+}
+
+QLineSeries* PlotsPanel::overlaySeries(const QString& chartName, size_t index) const {
+  for (const Chart& c : charts_)
+    if (c.view->objectName() == chartName) return index < c.overlays.size() ? c.overlays[index] : nullptr;
+  return nullptr;
+}
+
+void PlotsPanel::setCursor(std::optional<double> t) {
+  if (t && !std::isfinite(*t)) t.reset();
+  if (t == cursor_) return;
+  cursor_ = t;
+  updateCursor();
+}
+
+void PlotsPanel::updateCursor() {
+  for (Chart& c : charts_) {
+    if (!cursor_) {
+      c.cursor->clear();
+      continue;
+    }
+    // Three points, as for the bound lines: Qt Charts drops a segment with both ends on the edge.
+    const double lo = c.y->min(), hi = c.y->max();
+    c.cursor->replace(QList<QPointF>{{*cursor_, lo}, {*cursor_, 0.5 * (lo + hi)}, {*cursor_, hi}});
+  }
+}
+
 void PlotsPanel::updateAxes() {
   // Changing an axis re-lays the whole chart out, which costs far more than drawing a few new
   // points: the time axis therefore moves in steps of kStep, and a value axis only grows, so most
   // polls change no axis at all and the GUI thread stays free for the 3D view.
   constexpr double kStep = 2.0;  // s
   double t0 = 0.0, t1 = kWindow;
+  const bool overlays = overlayT1_ > overlayT0_;
   if (finished_ && tLast_ > tFirst_) {
-    t0 = tFirst_;
-    t1 = tLast_;
+    t0 = overlays ? std::min(tFirst_, overlayT0_) : tFirst_;
+    t1 = overlays ? std::max(tLast_, overlayT1_) : tLast_;
+  } else if (overlays && samples_ == 0) {
+    // Kept runs and no live one yet: show them whole.
+    t0 = overlayT0_;
+    t1 = overlayT1_;
   } else if (tLast_ > kWindow) {
     t1 = std::ceil(tLast_ / kStep) * kStep;
     t0 = t1 - kWindow;
@@ -290,6 +396,10 @@ void PlotsPanel::updateAxes() {
   for (size_t i = 0; i < charts_.size(); ++i) {
     Chart& c = charts_[i];
     double lo = c.empty ? 0.0 : c.lo, hi = c.empty ? 1.0 : c.hi;
+    if (!c.overlayEmpty) {
+      lo = c.empty ? c.overlayLo : std::min(lo, c.overlayLo);
+      hi = c.empty ? c.overlayHi : std::max(hi, c.overlayHi);
+    }
     if (i == 3)  // u: its bounds are always in view
       for (int k = 0; k < 3; ++k) {
         lo = std::min(lo, p.uMin(k));
@@ -305,6 +415,7 @@ void PlotsPanel::updateAxes() {
     c.y->setRange(lo - pad, hi + pad);
     c.y->applyNiceNumbers();
   }
+  updateCursor();
 }
 
 void PlotsPanel::updateBoundLines(double t0, double t1) {
@@ -320,28 +431,58 @@ void PlotsPanel::updateBoundLines(double t0, double t1) {
   zeroLine_->replace(line(0.0));
 }
 
-QImage PlotsPanel::render() const {
-  // A chart applies new axis ranges in its next layout pass: without it an image taken right after
-  // a poll shows the new points against the old axes.
-  QCoreApplication::processEvents(QEventLoop::ExcludeUserInputEvents);
+QSize PlotsPanel::stackSize() const {
   int height = 0, width = 0;
   for (QChartView* v : views_) {
     height += v->height();
     width = std::max(width, v->width());
   }
+  return {width, height};
+}
+
+void PlotsPanel::paintStack(QPainter* painter) const {
+  int y = 0;
+  for (QChartView* v : views_) {
+    v->render(painter, QRectF(0, y, v->width(), v->height()));
+    y += v->height();
+  }
+}
+
+QImage PlotsPanel::render() const {
+  // A chart applies new axis ranges in its next layout pass: without it an image taken right after
+  // a poll shows the new points against the old axes.
+  QCoreApplication::processEvents(QEventLoop::ExcludeUserInputEvents);
   const qreal dpr = devicePixelRatioF();
-  QImage image(QSize(width, height) * dpr, QImage::Format_ARGB32_Premultiplied);
+  QImage image(stackSize() * dpr, QImage::Format_ARGB32_Premultiplied);
   image.setDevicePixelRatio(dpr);
   image.fill(Qt::white);
   QPainter painter(&image);
-  int y = 0;
-  for (QChartView* v : views_) {
-    v->render(&painter, QRectF(0, y, v->width(), v->height()));
-    y += v->height();
-  }
+  paintStack(&painter);
   return image;
 }
 
-bool PlotsPanel::exportPng(const QString& path) const { return render().save(path, "PNG"); }
+// Both exports write through QSaveFile: a failure midway leaves the previous file as it was.
+bool PlotsPanel::exportPng(const QString& path) const {
+  const QImage image = render();
+  QSaveFile file(path);
+  return file.open(QIODevice::WriteOnly) && image.save(&file, "PNG") && file.commit();
+}
+
+bool PlotsPanel::exportSvg(const QString& path) const {
+  QCoreApplication::processEvents(QEventLoop::ExcludeUserInputEvents);
+  QSaveFile file(path);
+  if (!file.open(QIODevice::WriteOnly)) return false;
+  const QSize size = stackSize();
+  QSvgGenerator svg;
+  svg.setOutputDevice(&file);
+  svg.setSize(size);
+  svg.setViewBox(QRect(QPoint(0, 0), size));
+  svg.setTitle(QStringLiteral("mpc-planner plots"));
+  QPainter painter;
+  if (!painter.begin(&svg)) return false;
+  painter.fillRect(QRect(QPoint(0, 0), size), Qt::white);
+  paintStack(&painter);
+  return painter.end() && file.commit();
+}
 
 }  // namespace mpcui

@@ -5,8 +5,10 @@
 // at a modest rate: each poll appends only the records it has not seen, so the cost per poll is the
 // new samples, not the run.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
+#include <QColor>
 #include <QString>
 #include <QWidget>
 
@@ -14,6 +16,7 @@
 #include "core/scenario.hpp"
 
 class QChart;
+class QPainter;
 class QChartView;
 class QLineSeries;
 class QValueAxis;
@@ -48,8 +51,25 @@ class PlotsPanel : public QWidget {
   std::vector<QChartView*> chartViews() const { return views_; }
   size_t sampleCount() const { return samples_; }
 
-  // Every chart, stacked, as one PNG (Qt SVG is not available on the target: no SVG export).
+  // Kept runs drawn over the live curves, each in its own colour: one quantity per chart (|e|,
+  // T, |Γ|, |u|, clearance, L1, L2, position solve time). Their key is the first chart's legend.
+  struct Overlay {
+    QString label;
+    QColor colour;
+    std::vector<mpc::SampleRecord> records;
+  };
+  void setOverlays(const std::vector<Overlay>& overlays);
+  // Series of overlay `index` in the chart `chartName` ("error", "thrust", ...).
+  QLineSeries* overlaySeries(const QString& chartName, size_t index) const;
+  size_t overlayCount() const { return overlayCount_; }
+
+  // The replay cursor: a vertical line at time t on every chart; nullopt hides it.
+  void setCursor(std::optional<double> t);
+  std::optional<double> cursor() const { return cursor_; }
+
+  // Every chart, stacked, as one image: PNG (raster) or SVG (vector, for papers and reports).
   bool exportPng(const QString& path) const;
+  bool exportSvg(const QString& path) const;
   QImage render() const;
 
  private:
@@ -61,6 +81,10 @@ class PlotsPanel : public QWidget {
     bool empty = true;
     bool fixedZero = false;     // keep 0 in range (clearance's zero line)
     bool rescale = true;        // fit the y axis anew (after a clear), not only grow it
+    double overlayLo = 0.0, overlayHi = 0.0;  // data range of the overlays
+    bool overlayEmpty = true;
+    QLineSeries* cursor = nullptr;
+    std::vector<QLineSeries*> overlays;  // one per overlay run
   };
   Chart& addChart(const QString& name, const QString& title, const QString& unit);
   QLineSeries* addSeries(Chart& chart, const QString& name, const QString& label, const QColor& colour,
@@ -68,6 +92,9 @@ class PlotsPanel : public QWidget {
   void extend(Chart& chart, double y);
   void updateAxes();
   void updateBoundLines(double t0, double t1);
+  void updateCursor();
+  void paintStack(QPainter* painter) const;
+  QSize stackSize() const;
 
   std::vector<Chart> charts_;
   std::vector<QChartView*> views_;
@@ -82,6 +109,9 @@ class PlotsPanel : public QWidget {
   size_t samples_ = 0;
   double tFirst_ = 0.0, tLast_ = 0.0;
   bool finished_ = false;
+  size_t overlayCount_ = 0;
+  double overlayT0_ = 0.0, overlayT1_ = 0.0;  // time span of the overlays (0, 0 without)
+  std::optional<double> cursor_;
 };
 
 }  // namespace mpcui

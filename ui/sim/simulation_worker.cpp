@@ -132,6 +132,12 @@ std::vector<mpc::SampleRecord> SimulationWorker::recordsSince(std::uint64_t runI
   return std::vector<mpc::SampleRecord>(records_.begin() + static_cast<std::ptrdiff_t>(from), records_.end());
 }
 
+std::vector<mpc::Vec3> SimulationWorker::planAt(std::uint64_t runId, size_t index) const {
+  std::lock_guard<std::mutex> lock(snapshotMutex_);
+  if (runId != snapshot_.runId || index >= plans_.size()) return {};
+  return plans_[index];
+}
+
 std::vector<mpc::SampleRecord> SimulationWorker::allRecords() const {
   std::lock_guard<std::mutex> lock(snapshotMutex_);
   return records_;
@@ -180,6 +186,7 @@ void SimulationWorker::threadMain() {
     SimSnapshot& s = snapshot_;
     if (s.runId != runId) {
       records_.clear();
+      plans_.clear();
       s.collision = false;
       s.minClearance = std::numeric_limits<double>::infinity();
       s.haveRecord = false;
@@ -194,6 +201,7 @@ void SimulationWorker::threadMain() {
       s.scenario = sim->scenario();
       if (appended && !sim->records().empty()) {
         records_.push_back(sim->records().back());
+        plans_.push_back(sim->predictedPath());
         s.last = records_.back();
         s.haveRecord = true;
         s.minClearance = std::min(s.minClearance, s.last.minClearance);

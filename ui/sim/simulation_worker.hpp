@@ -79,6 +79,8 @@ class SimulationWorker {
   // Records [from, end) of run `runId`; empty if that run is gone.
   std::vector<mpc::SampleRecord> recordsSince(std::uint64_t runId, size_t from) const;
   std::vector<mpc::SampleRecord> allRecords() const;
+  // The position MPC's plan made at record `index` of run `runId` (replay); empty if gone.
+  std::vector<mpc::Vec3> planAt(std::uint64_t runId, size_t index) const;
   // Blocks (up to timeoutMs) until every command issued before the call has been applied and
   // published. For tests and for exports that must include the latest edit.
   bool waitUntilIdle(int timeoutMs) const;
@@ -121,6 +123,7 @@ class SimulationWorker {
   mutable std::condition_variable appliedCv_;
   SimSnapshot snapshot_;
   std::vector<mpc::SampleRecord> records_;
+  std::vector<std::vector<mpc::Vec3>> plans_;  // one per record: bounded like records_
   std::uint64_t appliedSerial_ = 0;  // guarded by snapshotMutex_
 
   mpc::Scenario initial_;

@@ -195,6 +195,10 @@ SceneContent::SceneContent() {
   predictionGeode->setNodeMask(kMaskDraw);
   root_->addChild(predictionGeode);
 
+  overlays_ = new osg::Group;
+  overlays_->setNodeMask(kMaskDraw);
+  root_->addChild(overlays_);
+
   // Translucent things last in the graph; the transparent bin sorts them anyway.
   root_->addChild(obstacles_);
   root_->addChild(detection_);
@@ -300,6 +304,8 @@ void SceneContent::setDevicePixelRatio(double devicePixelRatio) {
   axes_->removeChildren(0, axes_->getNumChildren());
   buildAxes();
   setGrid(gridPlaneZ_, contentLo_, contentHi_);  // rebuilds the grid's and obstacles' labels
+  const std::vector<OverlayPath> overlays = overlayData_;
+  setOverlays(overlays);
 }
 
 void SceneContent::setGrid(double planeZ, const mpc::Vec3& lo, const mpc::Vec3& hi) {
@@ -516,6 +522,32 @@ void SceneContent::setPrediction(const mpc::Vec3& from, const std::vector<mpc::V
   points->setFirst(n > 0 ? 1 : 0);
   points->setCount(n > 0 ? n - 1 : 0);
   prediction_->dirtyBound();
+}
+
+void SceneContent::setOverlays(const std::vector<OverlayPath>& overlays) {
+  // Rebuilt whole: a dozen runs of a few hundred points each, changed only when the kept runs or
+  // the replay cursor change.
+  overlayData_ = overlays;
+  overlays_->removeChildren(0, overlays_->getNumChildren());
+  for (const OverlayPath& o : overlays) {
+    auto* geode = new osg::Geode;
+    std::vector<osg::Vec3d> strip;
+    strip.reserve(o.points.size());
+    for (const mpc::Vec3& p : o.points) strip.push_back(toDisplay(p));
+    osg::ref_ptr<osg::Geometry> line = lines(strip, o.colour, GL_LINE_STRIP, px(2.0));
+    // Like the trail: on the path they follow they win the depth tie, after the obstacles.
+    line->getOrCreateStateSet()->setAttributeAndModes(new osg::Depth(osg::Depth::LEQUAL));
+    line->getOrCreateStateSet()->setRenderBinDetails(15, "RenderBin");
+    geode->addDrawable(line);
+    if (o.marker) {
+      osg::ref_ptr<osg::Geometry> dot = lines({toDisplay(*o.marker)}, o.colour, GL_POINTS, 1.0f);
+      dot->getOrCreateStateSet()->setAttributeAndModes(new osg::Point(px(9.0)));
+      dot->getOrCreateStateSet()->setMode(GL_DEPTH_TEST, osg::StateAttribute::OFF);
+      dot->getOrCreateStateSet()->setRenderBinDetails(16, "RenderBin");
+      geode->addDrawable(dot);
+    }
+    overlays_->addChild(geode);
+  }
 }
 
 void SceneContent::setDetectionRange(double range, const mpc::Vec3& center) {

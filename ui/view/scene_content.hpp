@@ -42,6 +42,13 @@ struct TrailPoint {
   bool inside = false;  // flown inside an obstacle
 };
 
+// A kept run drawn beside the live one (comparison).
+struct OverlayPath {
+  osg::Vec4 colour;
+  std::vector<mpc::Vec3> points;
+  std::optional<mpc::Vec3> marker;  // where that run was at the replay cursor's time
+};
+
 struct PickTarget {
   enum class Kind { None, Waypoint, Obstacle };
   Kind kind = Kind::None;
@@ -63,6 +70,8 @@ class SceneContent {
   void setTrail(const std::vector<TrailPoint>& points, const std::optional<mpc::Vec3>& current);
   void setPrediction(const mpc::Vec3& from, const std::vector<mpc::Vec3>& path);
   void setDetectionRange(double range, const mpc::Vec3& center);
+  void setOverlays(const std::vector<OverlayPath>& overlays);
+  osg::Group* overlaysNode() const { return overlays_.get(); }
   // Label sizes are in device pixels: scaled by this (HiDPI).
   void setDevicePixelRatio(double devicePixelRatio);
 
@@ -71,6 +80,7 @@ class SceneContent {
   void updateHandleScale(const osg::Camera& camera, double radiusPx);
 
   osg::MatrixTransform* vehicleNode() const { return vehicle_.get(); }
+  osg::Geometry* predictionGeometry() const { return prediction_.get(); }
   // The handle of waypoint i, or of obstacle i (for tests and picking).
   osg::Node* waypointNode(int i) const;
   osg::Node* obstacleNode(int i) const;
@@ -95,6 +105,8 @@ class SceneContent {
   osg::ref_ptr<osg::Geometry> trail_;
   osg::ref_ptr<osg::Geometry> prediction_;
   osg::ref_ptr<osg::MatrixTransform> detection_;
+  osg::ref_ptr<osg::Group> overlays_;
+  std::vector<OverlayPath> overlayData_;
   std::vector<osg::ref_ptr<osg::MatrixTransform>> handles_;
   std::vector<mpc::Vec3> handlePositions_;
   std::vector<osg::ref_ptr<osg::Node>> obstacleNodes_;

@@ -260,6 +260,18 @@ void SceneView::applySnapshot(const SimSnapshot& snapshot, const std::vector<mpc
   requestFrame();
 }
 
+void SceneView::showReplay(const mpc::SampleRecord& record, const std::vector<mpc::Vec3>& plan, double detectionRange) {
+  content_->setVehicle(record.state);
+  content_->setPrediction(record.state.position, plan);
+  content_->setDetectionRange(detectionRange, record.state.position);
+  requestFrame();
+}
+
+void SceneView::setOverlays(const std::vector<OverlayPath>& overlays) {
+  content_->setOverlays(overlays);
+  requestFrame();
+}
+
 void SceneView::setHudText(const QString& status) {
   hudText_ = status;
   if (hudStatus_->text() != status) hudStatus_->setText(status);

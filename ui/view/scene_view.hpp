@@ -71,6 +71,10 @@ class SceneView : public QOpenGLWidget {
 
   // The newest simulation state (GUI thread). New records extend the trail.
   void applySnapshot(const SimSnapshot& snapshot, const std::vector<mpc::SampleRecord>& newRecords);
+  // Replay: the vehicle and plan of a recorded sample; the trail stays the whole run's.
+  void showReplay(const mpc::SampleRecord& record, const std::vector<mpc::Vec3>& plan, double detectionRange);
+  // Kept runs of the comparison, drawn beside the live one.
+  void setOverlays(const std::vector<OverlayPath>& overlays);
   void setHudText(const QString& status);
   // The 3D view as the operator sees it: the GL image with the text overlay painted on it.
   QImage renderImage();

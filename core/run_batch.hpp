@@ -1,0 +1,38 @@
+#pragma once
+// Several independent closed loops of one study (modes, settings, the paper's figures), run to
+// the end side by side: what `mpc-sim --compare/--sweep` prints and what the planner overlays.
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include "run_summary.hpp"
+#include "sample_record.hpp"
+#include "scenario.hpp"
+
+namespace mpc {
+
+struct RunRequest {
+  std::string label;
+  Scenario scenario;
+};
+
+struct FinishedRun {
+  std::string label;
+  Scenario scenario;
+  std::vector<SampleRecord> records;
+  RunSummary summary;
+};
+
+// Runs every request to its end on up to `threads` threads (0: one per core), results in the
+// order of the requests. When `cancel` turns true the runs stop between two control periods and
+// the result is empty: a half-flown run would compare as if it were whole.
+std::vector<FinishedRun> runBatch(const std::vector<RunRequest>& requests, unsigned threads = 0,
+                                  const std::atomic<bool>* cancel = nullptr);
+
+// The runs behind the paper's figure 2 (penalty terms, eq. 22) or figure 3 (state constraints,
+// eq. 23): the first obstacle only, then both, on `base` (the paper's scenario: obstacle 0 the
+// sphere, obstacle 1 the cylinder). Other figure numbers or a base with fewer than two obstacles
+// give no runs.
+std::vector<RunRequest> paperFigureRuns(int figure, const Scenario& base);
+
+}  // namespace mpc

@@ -1,0 +1,81 @@
+#include "timeline_bar.hpp"
+
+#include <algorithm>
+
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QSlider>
+#include <QToolButton>
+
+namespace mpcui {
+
+TimelineBar::TimelineBar(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QHBoxLayout(this);
+  layout->setContentsMargins(6, 2, 6, 2);
+  auto* title = new QLabel(tr("Replay"), this);
+  layout->addWidget(title);
+  slider_ = new QSlider(Qt::Horizontal, this);
+  slider_->setObjectName(QStringLiteral("timeline"));
+  slider_->setRange(0, 0);
+  slider_->setEnabled(false);
+  slider_->setToolTip(tr("Drag through the recorded run: the vehicle, its plan and the plots' cursor follow. "
+                         "Dragging pauses a running simulation."));
+  layout->addWidget(slider_, 1);
+  label_ = new QLabel(this);
+  label_->setObjectName(QStringLiteral("timelineLabel"));
+  label_->setMinimumWidth(label_->fontMetrics().horizontalAdvance(QStringLiteral("t = 888.88 / 888.8 s (replay)")));
+  layout->addWidget(label_);
+  live_ = new QToolButton(this);
+  live_->setObjectName(QStringLiteral("timelineLive"));
+  live_->setText(tr("Live"));
+  live_->setToolTip(tr("Back to the simulation's current state"));
+  live_->setEnabled(false);
+  layout->addWidget(live_);
+  connect(live_, &QToolButton::clicked, this, &TimelineBar::liveRequested);
+  connect(slider_, &QSlider::valueChanged, this, [this](int value) {
+    if (programmatic_) return;
+    replaying_ = true;
+    live_->setEnabled(true);
+    emit scrubbed(value);
+  });
+  updateLabel(0.0);
+}
+
+int TimelineBar::cursor() const { return slider_->value(); }
+
+void TimelineBar::setRunLength(int samples, double lastTime, double duration) {
+  samples_ = std::max(0, samples);
+  lastTime_ = lastTime;
+  duration_ = duration;
+  programmatic_ = true;
+  slider_->setRange(0, std::max(0, samples_ - 1));
+  slider_->setEnabled(samples_ > 0);
+  if (!replaying_) slider_->setValue(slider_->maximum());
+  programmatic_ = false;
+  if (!replaying_) updateLabel(lastTime_);
+}
+
+void TimelineBar::showSample(int sample, double time) {
+  programmatic_ = true;
+  slider_->setValue(sample);
+  programmatic_ = false;
+  replaying_ = true;
+  live_->setEnabled(true);
+  updateLabel(time);
+}
+
+void TimelineBar::showLive() {
+  replaying_ = false;
+  live_->setEnabled(false);
+  programmatic_ = true;
+  slider_->setValue(slider_->maximum());
+  programmatic_ = false;
+  updateLabel(lastTime_);
+}
+
+void TimelineBar::updateLabel(double time) {
+  label_->setText(replaying_ ? tr("t = %1 / %2 s (replay)").arg(time, 0, 'f', 2).arg(lastTime_, 0, 'f', 2)
+                             : tr("t = %1 / %2 s").arg(time, 0, 'f', 2).arg(duration_, 0, 'f', 1));
+}
+
+}  // namespace mpcui
