@@ -77,14 +77,16 @@ std::string summaryCells(const mpc::RunSummary& s) {
 }
 
 void printTable(const std::string& firstColumn, const std::vector<mpc::FinishedRun>& jobs) {
-  std::printf("%-24s %9s %10s %9s %9s %7s %8s %17s %17s %7s\n", firstColumn.c_str(), "collision", "min clear", "max err",
-              "final err", "no-contr", "failures", "pos med/p99 ms", "att med/p99 ms", "RTF");
+  int width = std::max<int>(24, static_cast<int>(firstColumn.size()));
+  for (const mpc::FinishedRun& j : jobs) width = std::max(width, static_cast<int>(j.label.size()));
+  std::printf("%-*s %9s %10s %9s %9s %7s %8s %17s %17s %7s\n", width, firstColumn.c_str(), "collision", "min clear",
+              "max err", "final err", "no-contr", "failures", "pos med/p99 ms", "att med/p99 ms", "RTF");
   for (const mpc::FinishedRun& j : jobs) {
     const mpc::RunSummary& s = j.summary;
     char pos[32], att[32];
     std::snprintf(pos, sizeof pos, "%.3f/%.2f", s.positionSolveMedianMs, s.positionSolveP99Ms);
     std::snprintf(att, sizeof att, "%.3f/%.2f", s.attitudeSolveMedianMs, s.attitudeSolveP99Ms);
-    std::printf("%-24s %9s %+10.4f %9.4f %9.4f %7d %8d %17s %17s %6.1fx\n", j.label.c_str(), s.collision ? "YES" : "no",
+    std::printf("%-*s %9s %+10.4f %9.4f %9.4f %7d %8d %17s %17s %6.1fx\n", width, j.label.c_str(), s.collision ? "YES" : "no",
                 s.minClearance(), s.maxTrackingError, s.finalTrackingError, s.contractionViolations,
                 s.positionFailures + s.attitudeFailures, pos, att, s.realTimeFactor);
   }

@@ -84,6 +84,23 @@ TEST(MpcSim, CompareRunsEachModeAndPrintsOneRowEach) {
   EXPECT_EQ(r.output.substr(constraints).find("YES"), std::string::npos) << r.output;
 }
 
+TEST(MpcSim, FigureFliesThePapersTwoCasesInItsMode) {
+  Result r = run(scenario("paper-constraints.json") + " --duration 8 --figure 3");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const size_t one = r.output.find("fig. 3, constraints: obstacle 1 only"), both = r.output.find("fig. 3, constraints: both");
+  ASSERT_NE(one, std::string::npos) << r.output;
+  ASSERT_NE(both, std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("YES"), std::string::npos) << r.output;  // figure 3: no collision
+  r = run(scenario("paper-constraints.json") + " --figure 4");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("--figure"), std::string::npos) << r.output;
+  r = run(scenario("sphere-only-constraints.json") + " --figure 2");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("two obstacles"), std::string::npos) << r.output;
+  r = run(scenario("paper-constraints.json") + " --figure 2 --compare none");
+  EXPECT_EQ(r.exitCode, 2);
+}
+
 TEST(MpcSim, SweepWritesOneCsvRowPerGridPoint) {
   const std::string out = testing::TempDir() + "/sweep.csv";
   const Result r = run(scenario("sphere-only-constraints.json") +

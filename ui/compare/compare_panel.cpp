@@ -55,7 +55,9 @@ ComparePanel::ComparePanel(RunLibrary* library, QWidget* parent) : QWidget(paren
                               tr("Fly the current scenario to its end without avoidance, with penalty terms and with "
                                  "constraints, side by side"));
   QPushButton* fig2 = button("figure2", tr("Paper figure 2"),
-                             tr("The paper's scenario with penalty terms (eq. 22): the sphere only, then both obstacles"));
+                             tr("The paper's scenario with penalty terms (eq. 22): the sphere only, then both obstacles. "
+                                "(The paper's path enters the sphere; with the exact integral of eq. 22 this one "
+                                "clears it by 0.19 m, see the README.)"));
   QPushButton* fig3 = button("figure3", tr("Paper figure 3"),
                              tr("The paper's scenario with state constraints (eq. 23): the sphere only, then both obstacles"));
   buttons->addStretch(1);

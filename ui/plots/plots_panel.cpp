@@ -9,6 +9,7 @@
 #include <QEventLoop>
 #include <QGraphicsLayout>
 #include <QImage>
+#include <QLabel>
 #include <QLegend>
 #include <QLegendMarker>
 #include <QLineSeries>
@@ -36,6 +37,14 @@ PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
   layout->setContentsMargins(2, 2, 2, 2);
   layout->setSpacing(2);
   charts_.reserve(8);  // Chart& references stay valid while building
+  // The kept runs' colours, above the charts: a legend entry per run in a 340 px chart would be
+  // elided to nothing.
+  key_ = new QLabel(this);
+  key_->setObjectName(QStringLiteral("overlayKey"));
+  key_->setWordWrap(true);
+  key_->setTextFormat(Qt::RichText);
+  key_->hide();
+  layout->addWidget(key_);
 
   Chart& error = addChart("error", tr("Position error"), "m");
   addSeries(error, "error_x", "x", kX);
@@ -329,11 +338,16 @@ void PlotsPanel::setOverlays(const std::vector<Overlay>& overlays) {
       s->attachAxis(c.x);
       s->attachAxis(c.y);
       s->replace(points);
-      if (i != 0)
-        for (QLegendMarker* m : c.view->chart()->legend()->markers(s)) m->setVisible(false);
+      for (QLegendMarker* m : c.view->chart()->legend()->markers(s)) m->setVisible(false);
       c.overlays.push_back(s);
     }
   }
+  QStringList key;
+  for (const Overlay& o : overlays)
+    key << QStringLiteral("<span style='color:%1'>&#9632;</span>&nbsp;%2").arg(o.colour.name(), o.label.toHtmlEscaped());
+  key_->setText(tr("Kept runs (|e|, T, |\u0393|, |u|, clearance, L\u2081, L\u2082, position solve): %1")
+                    .arg(key.join(QStringLiteral(" &nbsp; "))));
+  key_->setVisible(!overlays.empty());
   updateAxes();
 }
 
@@ -432,7 +446,7 @@ void PlotsPanel::updateBoundLines(double t0, double t1) {
 }
 
 QSize PlotsPanel::stackSize() const {
-  int height = 0, width = 0;
+  int height = key_->isVisible() ? key_->height() : 0, width = 0;
   for (QChartView* v : views_) {
     height += v->height();
     width = std::max(width, v->width());
@@ -442,6 +456,10 @@ QSize PlotsPanel::stackSize() const {
 
 void PlotsPanel::paintStack(QPainter* painter) const {
   int y = 0;
+  if (key_->isVisible()) {
+    key_->render(painter, QPoint(0, 0), QRegion(), QWidget::DrawChildren);
+    y += key_->height();
+  }
   for (QChartView* v : views_) {
     v->render(painter, QRectF(0, y, v->width(), v->height()));
     y += v->height();

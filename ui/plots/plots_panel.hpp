@@ -18,6 +18,7 @@
 class QChart;
 class QPainter;
 class QChartView;
+class QLabel;
 class QLineSeries;
 class QValueAxis;
 class QTimer;
@@ -52,7 +53,7 @@ class PlotsPanel : public QWidget {
   size_t sampleCount() const { return samples_; }
 
   // Kept runs drawn over the live curves, each in its own colour: one quantity per chart (|e|,
-  // T, |Γ|, |u|, clearance, L1, L2, position solve time). Their key is the first chart's legend.
+  // T, |Gamma|, |u|, clearance, L1, L2, position solve time), with a key of colours above.
   struct Overlay {
     QString label;
     QColor colour;
@@ -104,6 +105,7 @@ class PlotsPanel : public QWidget {
   QLineSeries* zeroLine_ = nullptr;
   mpc::Scenario scenario_;
   QTimer* timer_ = nullptr;
+  QLabel* key_ = nullptr;
   const SimulationWorker* worker_ = nullptr;
   std::uint64_t runId_ = 0;
   size_t samples_ = 0;
