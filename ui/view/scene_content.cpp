@@ -345,7 +345,9 @@ void SceneContent::setGrid(double planeZ, const mpc::Vec3& lo, const mpc::Vec3& 
   }
   k = 0;
   for (double y = y0; y <= y1 + 1e-9; y += step, ++k) {
-    if (k % labelEvery) continue;
+    // Not at y0: the altitude ruler stands in that corner, and its label at the edit plane's
+    // altitude would print over this one.
+    if (k % labelEvery || k == 0) continue;
     geode->addDrawable(label3d(metres(y), at(x0 - 0.35 * step, y), lc, labelPx, osgText::Text::CENTER_CENTER));
   }
   geode->addDrawable(label3d("x [m]", at(x1 + 0.6 * step, y1 + 0.35 * step), lc, labelPx, osgText::Text::LEFT_CENTER));
