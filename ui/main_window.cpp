@@ -1,5 +1,6 @@
 #include "main_window.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <QAction>
@@ -148,6 +149,7 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
   connect(library_, &RunLibrary::changed, this, [this] {
     refreshPlotOverlays();
     refreshOverlays();
+    refreshTimeline();
   });
   connect(runner_, &BatchRunner::batchStarted, this,
           [this](int runs) { compare_->setProgress(tr("Flying %n run(s) to the end", nullptr, runs) + QChar(0x2026)); });
@@ -505,8 +507,7 @@ void MainWindow::pollSimulation() {
   detectionRange_ = s.scenario.detectionRange;
   if (s.running) goLive();  // started again: the replay gives way to the flight
   view_->applySnapshot(s, fresh);
-  timeline_->setRunLength(static_cast<int>(runRecords_.size()), runRecords_.empty() ? 0.0 : runRecords_.back().t,
-                          s.scenario.duration);
+  refreshTimeline();
 
   if (s.running != running_) {
     running_ = s.running;
@@ -567,20 +568,46 @@ void MainWindow::pollSimulation() {
 // ---------------------------------------------------------------------------------------------
 // Replay
 
+const mpc::SampleRecord* MainWindow::timelineSample(int sample) const {
+  if (sample < 0) return nullptr;
+  const auto k = static_cast<size_t>(sample);
+  if (k < runRecords_.size()) return &runRecords_[k];
+  for (const KeptRun& kept : library_->runs())
+    if (kept.visible && k < kept.run.records.size()) return &kept.run.records[k];
+  return nullptr;
+}
+
+void MainWindow::refreshTimeline() {
+  // The current run and the shown kept runs: right after a figure is flown there is no current
+  // run yet, and its runs are what the operator wants to scrub through.
+  size_t length = runRecords_.size();
+  for (const KeptRun& kept : library_->runs())
+    if (kept.visible) length = std::max(length, kept.run.records.size());
+  const int n = static_cast<int>(length);
+  const mpc::SampleRecord* last = timelineSample(n - 1);
+  timeline_->setRunLength(n, last ? last->t : 0.0, document_->scenario().duration);
+}
+
 void MainWindow::scrubTo(int sample) {
-  if (sample < 0 || sample >= static_cast<int>(runRecords_.size())) return;
+  const mpc::SampleRecord* at = timelineSample(sample);
+  if (!at) return;
   if (worker_->snapshot().running) {
     // The operator took the timeline: the flight stops where it is, and the pause is applied
     // before the next poll so that no newer sample pulls the view back to live.
     worker_->pause();
     worker_->waitUntilIdle(2000);
   }
-  const mpc::SampleRecord& r = runRecords_[static_cast<size_t>(sample)];
-  timeline_->showSample(sample, r.t);
-  view_->showReplay(r, worker_->planAt(shownRunId_, static_cast<size_t>(sample)), detectionRange_);
-  plots_->setCursor(r.t);
+  timeline_->showSample(sample, at->t);
+  plots_->setCursor(at->t);
   refreshOverlays();
-  showReplayHud(r);
+  if (static_cast<size_t>(sample) < runRecords_.size()) {
+    view_->showReplay(*at, worker_->planAt(shownRunId_, static_cast<size_t>(sample)), detectionRange_);
+    showReplayHud(*at);
+  } else {
+    // Past the current run's end only the kept runs' markers move; the vehicle stays where it is.
+    view_->setHudText(tr("replay t = %1 s  \xC2\xB7  kept runs at their dots  \xC2\xB7  Live: back to the flight")
+                          .arg(at->t, 0, 'f', 2));
+  }
 }
 
 void MainWindow::goLive() {
@@ -680,8 +707,7 @@ void MainWindow::refreshPlotOverlays() {
 
 void MainWindow::refreshOverlays() {
   std::optional<double> cursor;
-  if (timeline_->replaying() && timeline_->cursor() < static_cast<int>(runRecords_.size()))
-    cursor = runRecords_[static_cast<size_t>(timeline_->cursor())].t;
+  if (const mpc::SampleRecord* at = timelineSample(timeline_->cursor()); at && timeline_->replaying()) cursor = at->t;
   std::vector<OverlayPath> paths;
   for (const KeptRun& k : library_->runs()) {
     if (!k.visible) continue;

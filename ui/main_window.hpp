@@ -106,6 +106,9 @@ class MainWindow : public QMainWindow {
   void refreshOverlays();
   void refreshPlotOverlays();
   void showReplayHud(const mpc::SampleRecord& record);
+  // Sample `sample` of the timeline: the current run's, or past its end a shown kept run's.
+  const mpc::SampleRecord* timelineSample(int sample) const;
+  void refreshTimeline();
 
   ScenarioDocument* document_ = nullptr;
   std::unique_ptr<SimulationWorker> worker_;

@@ -29,6 +29,7 @@ class ReplayTest : public QObject {
   void scrubbingShowsTheRecordedSample();
   void keptRunsMarkTheCursorTime();
   void draggingDuringAFlightPausesAndStartGoesLive();
+  void aFiguresRunsCanBeScrubbedBeforeAnyFlight();
 
  private:
   void flyToTheEnd();
@@ -148,6 +149,28 @@ void ReplayTest::draggingDuringAFlightPausesAndStartGoesLive() {
   QVERIFY(window_->timeline()->replaying());
   window_->action("step")->trigger();
   QVERIFY(!window_->timeline()->replaying());
+}
+
+void ReplayTest::aFiguresRunsCanBeScrubbedBeforeAnyFlight() {
+  window_->action("figure3")->trigger();  // the paper's scenario again, at its full 28 s
+  QTRY_VERIFY_WITH_TIMEOUT(window_->runLibrary()->runs().size() == 2, 120000);
+  QVERIFY(window_->shownRecords().empty());
+  const auto& runs = window_->runLibrary()->runs();
+  QVERIFY(slider()->isEnabled());
+  QCOMPARE(slider()->maximum(), static_cast<int>(runs[0].run.records.size()) - 1);
+  const int k = 150;  // t = 15 s: at the cylinder
+  slider()->setValue(k);
+  QCOMPARE(*window_->plotsPanel()->cursor(), runs[0].run.records[k].t);
+  osg::Group* overlays = window_->sceneView()->content().overlaysNode();
+  QCOMPARE(overlays->getNumChildren(), 2u);
+  for (unsigned i = 0; i < 2; ++i) {
+    osg::Geode* geode = overlays->getChild(i)->asGeode();
+    QCOMPARE(geode->getNumDrawables(), 2u);
+    const auto* marker = static_cast<const osg::Vec3Array*>(geode->getDrawable(1)->asGeometry()->getVertexArray());
+    QVERIFY(((*marker)[0] - osg::Vec3(toDisplay(runs[i].run.records[k].state.position))).length() < 1e-5);
+  }
+  test::settle(*window_, 100);
+  test::saveShot(window_->grab().toImage(), "replay-figure3");
 }
 
 MPC_UI_TEST_MAIN(ReplayTest)

@@ -543,7 +543,7 @@ void SceneContent::setOverlays(const std::vector<OverlayPath>& overlays) {
     geode->addDrawable(line);
     if (o.marker) {
       osg::ref_ptr<osg::Geometry> dot = lines({toDisplay(*o.marker)}, o.colour, GL_POINTS, 1.0f);
-      dot->getOrCreateStateSet()->setAttributeAndModes(new osg::Point(px(9.0)));
+      dot->getOrCreateStateSet()->setAttributeAndModes(new osg::Point(px(11.0)));
       dot->getOrCreateStateSet()->setMode(GL_DEPTH_TEST, osg::StateAttribute::OFF);
       dot->getOrCreateStateSet()->setRenderBinDetails(16, "RenderBin");
       geode->addDrawable(dot);
