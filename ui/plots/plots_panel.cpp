@@ -360,14 +360,18 @@ QLineSeries* PlotsPanel::overlaySeries(const QString& chartName, size_t index) c
 void PlotsPanel::setCursor(std::optional<double> t) {
   if (t && !std::isfinite(*t)) t.reset();
   if (t == cursor_) return;
+  const bool toggled = t.has_value() != cursor_.has_value();
   cursor_ = t;
-  updateCursor();
+  if (toggled)
+    updateAxes();  // a replay shows the whole run, as a finished one; updates the cursor too
+  else
+    updateCursor();
 }
 
 void PlotsPanel::updateCursor() {
   for (Chart& c : charts_) {
     if (!cursor_) {
-      c.cursor->clear();
+      if (c.cursor->count() > 0) c.cursor->clear();
       continue;
     }
     // Three points, as for the bound lines: Qt Charts drops a segment with both ends on the edge.
@@ -383,7 +387,8 @@ void PlotsPanel::updateAxes() {
   constexpr double kStep = 2.0;  // s
   double t0 = 0.0, t1 = kWindow;
   const bool overlays = overlayT1_ > overlayT0_;
-  if (finished_ && tLast_ > tFirst_) {
+  // A finished run, or one being replayed, is shown whole.
+  if ((finished_ || cursor_) && tLast_ > tFirst_) {
     t0 = overlays ? std::min(tFirst_, overlayT0_) : tFirst_;
     t1 = overlays ? std::max(tLast_, overlayT1_) : tLast_;
   } else if (overlays && samples_ == 0) {
