@@ -632,8 +632,11 @@ void MainWindow::showReplayHud(const mpc::SampleRecord& r) {
 // Comparison
 
 void MainWindow::showComparison() {
+  const bool first = !compareDock_->isVisible();
   compareDock_->show();
   plotsDock_->show();
+  // A few rows are what a comparison holds: the 3D view keeps the height.
+  if (first) resizeDocks({compareDock_}, {170}, Qt::Vertical);
 }
 
 void MainWindow::keepCurrentRun() {
