@@ -161,6 +161,7 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
   buildStatusBar();
   connectDocumentToWorker();
 
+  connect(view_, &SceneView::interactionChanged, plots_, &PlotsPanel::setHeld);
   connect(view_, &SceneView::statusMessage, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
   connect(panel_, &SidePanel::message, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
   connect(document_, &ScenarioDocument::modifiedChanged, this, &MainWindow::refreshTitle);

@@ -2,6 +2,7 @@
 // simulation runs at real time on the paper's scene. Prints the measurement; the floor it
 // asserts is below the 60 fps target so that a loaded CI machine does not flake
 // (MPC_UI_MIN_FPS overrides it).
+#include <QDockWidget>
 #include <QElapsedTimer>
 #include <QEventLoop>
 #include <QTimer>
@@ -21,6 +22,12 @@ class FrameRateTest : public QObject {
 
 void FrameRateTest::orbitWhileSimulatingAtRealTime() {
   auto w = test::openWindow(test::paperScenario());
+  // MPC_UI_PLOTS=1: with the live plots dock open, as an operator watching the curves would.
+  if (qEnvironmentVariableIntValue("MPC_UI_PLOTS") == 1) {
+    w->findChild<QDockWidget*>("plotsDock")->show();
+    if (qEnvironmentVariableIntValue("MPC_UI_FLOAT") == 1) w->findChild<QDockWidget*>("plotsDock")->setFloating(true);
+    test::settle(*w, 200);
+  }
   SceneView* view = w->sceneView();
   view->setTool(SceneView::Tool::SelectMove);
   view->setContinuousRendering(true);

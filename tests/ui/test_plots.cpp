@@ -11,6 +11,7 @@
 
 #include "ui/plots/plots_panel.hpp"
 #include "ui/sim/simulation_worker.hpp"
+#include "ui/view/scene_view.hpp"
 #include "ui_test_support.hpp"
 
 using namespace mpcui;
@@ -25,6 +26,7 @@ class PlotsTest : public QObject {
   void resetClearsThePlots();
   void exportWritesPng();
   void exportWritesSvg();
+  void chartsWaitWhileTheCameraMoves();
 
  private:
   // Flies at full speed until t >= `seconds`, then pauses and lets the plots catch up.
@@ -148,6 +150,30 @@ void PlotsTest::exportWritesSvg() {
   QVERIFY(!svg.contains("<image"));
   file.close();
   QFile::remove(path);
+}
+
+void PlotsTest::chartsWaitWhileTheCameraMoves() {
+  SimulationWorker* worker = window_->worker();
+  worker->setSpeed(SimSpeed::RealTime);
+  worker->start();
+  QTRY_VERIFY_WITH_TIMEOUT(plots_->sampleCount() >= 5, 10000);
+  // A drag on empty space orbits: the charts hold still meanwhile (each repaint would cost the
+  // 3D view a composition of the whole window).
+  SceneView* view = window_->sceneView();
+  const QPointF corner(40, view->height() - 40.0);
+  test::press(view, corner);
+  QVERIFY(plots_->held());
+  const size_t before = plots_->sampleCount();
+  for (int i = 0; i < 10; ++i) {
+    test::moveTo(view, corner + QPointF(3.0 * i, 0.0));
+    QTest::qWait(60);
+  }
+  QCOMPARE(plots_->sampleCount(), before);
+  QVERIFY(worker->snapshot().recordCount > static_cast<int>(before));  // the flight went on
+  test::release(view, corner + QPointF(27.0, 0.0));
+  QVERIFY(!plots_->held());
+  QVERIFY(plots_->sampleCount() > before);  // caught up at once
+  worker->pause();
 }
 
 MPC_UI_TEST_MAIN(PlotsTest)

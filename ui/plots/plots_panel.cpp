@@ -100,7 +100,7 @@ PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
   timer_ = new QTimer(this);
   timer_->setInterval(kPollMs);
   connect(timer_, &QTimer::timeout, this, [this] {
-    if (worker_ && isVisible()) poll(*worker_);
+    if (worker_ && isVisible() && !held_) poll(*worker_);
   });
   updateAxes();
 }
@@ -169,6 +169,12 @@ QChartView* PlotsPanel::chartView(const QString& name) const {
   for (QChartView* v : views_)
     if (v->objectName() == name) return v;
   return nullptr;
+}
+
+void PlotsPanel::setHeld(bool held) {
+  if (held == held_) return;
+  held_ = held;
+  if (!held_ && worker_ && isVisible()) poll(*worker_);
 }
 
 void PlotsPanel::start(const SimulationWorker* worker) {

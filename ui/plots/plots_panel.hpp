@@ -37,6 +37,11 @@ class PlotsPanel : public QWidget {
   // 10 Hz once start() was called; tests call it directly.
   void poll(const SimulationWorker& worker);
   void start(const SimulationWorker* worker);
+  // While held, the timer leaves the charts as they are; they catch up when released. Each chart
+  // repaint makes Qt compose the whole window with the GL view again, which on a software GL
+  // stack costs the 3D view half its frame rate while the operator moves the camera.
+  void setHeld(bool held);
+  bool held() const { return held_; }
   void appendRecords(const std::vector<mpc::SampleRecord>& records);
   void clear();
   // Bound lines drawn with u (u_min/u_max of the position MPC).
@@ -111,6 +116,7 @@ class PlotsPanel : public QWidget {
   size_t samples_ = 0;
   double tFirst_ = 0.0, tLast_ = 0.0;
   bool finished_ = false;
+  bool held_ = false;
   size_t overlayCount_ = 0;
   double overlayT0_ = 0.0, overlayT1_ = 0.0;  // time span of the overlays (0, 0 without)
   std::optional<double> cursor_;

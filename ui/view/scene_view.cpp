@@ -529,7 +529,15 @@ void SceneView::forwardButton(QMouseEvent* event, bool press) {
   update();
 }
 
+void SceneView::noteButtons(Qt::MouseButtons buttons) {
+  const bool held = buttons != Qt::NoButton;
+  if (held == interacting_) return;
+  interacting_ = held;
+  emit interactionChanged(held);
+}
+
 void SceneView::mousePressEvent(QMouseEvent* event) {
+  noteButtons(event->buttons());
   setFocus(Qt::MouseFocusReason);
   if (event->button() == Qt::LeftButton) {
     leftDown_ = true;
@@ -557,6 +565,7 @@ void SceneView::mouseMoveEvent(QMouseEvent* event) {
 }
 
 void SceneView::mouseReleaseEvent(QMouseEvent* event) {
+  noteButtons(event->buttons());  // without the released one
   if (event->button() == Qt::LeftButton && leftDown_) {
     leftDown_ = false;
     if (modeOwnsLeft_) {

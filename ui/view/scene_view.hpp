@@ -86,11 +86,14 @@ class SceneView : public QOpenGLWidget {
   void setContinuousRendering(bool on) { continuous_ = on; }
 
   void showMessage(const QString& message);
+  // A mouse button is held in the view: the operator is orbiting, panning or dragging.
+  bool interacting() const { return interacting_; }
 
  signals:
   void statusMessage(const QString& message);
   void toolChanged(Tool tool);
   void projectionChanged(bool orthographic);
+  void interactionChanged(bool interacting);
 
  protected:
   void initializeGL() override;
@@ -115,6 +118,7 @@ class SceneView : public QOpenGLWidget {
   osg::Vec3d devicePoint(const QPointF& pos) const;
   bool rayAt(const QPointF& pos, osg::Vec3d* nearPoint, osg::Vec3d* farPoint) const;
   void forwardButton(QMouseEvent* event, bool press);
+  void noteButtons(Qt::MouseButtons buttons);
   void requestFrame();
 
   ScenarioDocument* document_;
@@ -129,6 +133,7 @@ class SceneView : public QOpenGLWidget {
 
   // Mouse routing (see edit_mode.hpp).
   bool leftDown_ = false;
+  bool interacting_ = false;
   bool modeOwnsLeft_ = false;
   QPointF pressPos_;
 
