@@ -187,6 +187,9 @@ struct PositionMpc::Problem {
   Eigen::MatrixXd Z;
   Eigen::VectorXd wFull, gFull;
   std::vector<double> jacobianFull;
+  Eigen::MatrixXd reducedMap;
+  Eigen::VectorXd reducedOffset, reducedValues;
+  double reducedConstant = 0.0;
 
   // Orthonormal basis of the gradients' span of every constraint now in the problem.
   void buildSubspace() {
@@ -210,6 +213,80 @@ struct PositionMpc::Problem {
     const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
     const Eigen::Index rank = qr.rank();
     Z = (qr.householderQ() * Eigen::MatrixXd::Identity(n, rank));
+    buildReducedMaps();
+  }
+
+  // Every constraint of the reduced problem is a function of an affine image of y: the contraction
+  // of the period's end state (6 rows), a check point of its position minus the obstacle's centre
+  // (3 rows), a bound row of one control (1 row). Composed with Z once per problem, so that an
+  // evaluation costs O(rows k) instead of the O(n^2) of the maps in w. And since Z'Z = I, the
+  // objective 1/2 |w|^2 + b'w is 1/2 |y|^2 - 1/2 |b|^2 (+ the constant of the cost).
+  void buildReducedMaps() {
+    const Eigen::Index rows = (contractionActive ? 6 : 0) + 3 * static_cast<Eigen::Index>(checks.size()) +
+                              static_cast<Eigen::Index>(boundRows.size());
+    reducedMap.resize(rows, Z.cols());
+    reducedOffset.resize(rows);
+    reducedValues.resize(rows);
+    Eigen::Index r = 0;
+    auto append = [&](const auto& map, const auto& offset) {
+      const Eigen::Index count = map.rows();
+      reducedMap.middleRows(r, count).noalias() = map * Z;
+      reducedOffset.segment(r, count) = offset;
+      reducedOffset.segment(r, count).noalias() -= map * linearTerm;
+      r += count;
+    };
+    if (contractionActive)
+      append(model->contractionMapWhite(remaining),
+             Vec6(contractionOffset + model->contractionFree(remaining) * nominal));
+    for (const CheckPoint& c : checks) {
+      const Vec3 free = model->endPositionFree().middleRows<3>(3 * c.step) * X0 +
+                        referenceEnd.segment<3>(3 * c.step) + endOffsets.segment<3>(3 * c.step) -
+                        obstacles[c.obstacle].center;
+      append(model->endPositionMapWhite().middleRows<3>(3 * c.step), free);
+    }
+    for (const BoundRow& b : boundRows) append(model->whitening().row(b.index), Eigen::Matrix<double, 1, 1>::Zero());
+    reducedConstant = -0.5 * linearTerm.squaredNorm() + 0.5 * X0.dot(model->constantCost() * X0);
+  }
+
+  double reducedObjective(const double* y, double* grad) {
+    ++evaluations;
+    const Eigen::Map<const Eigen::VectorXd> yv(y, Z.cols());
+    if (grad) Eigen::Map<Eigen::VectorXd>(grad, Z.cols()) = yv;
+    return 0.5 * yv.squaredNorm() + reducedConstant;
+  }
+
+  void reducedConstraints(unsigned m, double* result, const double* y, double* grad) {
+    const Eigen::Index k = Z.cols();
+    reducedValues.noalias() = reducedMap * Eigen::Map<const Eigen::VectorXd>(y, k);
+    reducedValues += reducedOffset;
+    auto gradRow = [&](unsigned row) { return Eigen::Map<Eigen::VectorXd>(grad + static_cast<size_t>(row) * k, k); };
+    unsigned c = 0;
+    Eigen::Index r = 0;
+    if (contractionActive && c < m) {
+      const Vec6 end = reducedValues.segment<6>(r);
+      result[c] = 0.5 * end.squaredNorm() - bound;
+      if (grad) gradRow(c).noalias() = reducedMap.middleRows<6>(r).transpose() * end;
+      ++c;
+      r += 6;
+    }
+    for (const CheckPoint& check : checks) {
+      if (c >= m) break;
+      const ControllerObstacle& o = obstacles[check.obstacle];
+      const Vec3 d = reducedValues.segment<3>(r);
+      const Vec3 Pd = o.P.cwiseProduct(d);
+      result[c] = o.squaredRadius - d.dot(Pd);
+      if (grad) gradRow(c).noalias() = -2.0 * reducedMap.middleRows<3>(r).transpose() * Pd;
+      ++c;
+      r += 3;
+    }
+    for (const BoundRow& b : boundRows) {
+      if (c >= m) break;
+      const double Ui = reducedValues(r);
+      result[c] = b.upper ? Ui - upper(b.index) : lower(b.index) - Ui;
+      if (grad) gradRow(c) = (b.upper ? 1.0 : -1.0) * reducedMap.row(r).transpose();
+      ++c;
+      ++r;
+    }
   }
 
   void endPositionsFromWhite(const double* w) {
@@ -423,6 +500,8 @@ unsigned fullFromReduced(PositionMpc::Problem* pb, const double* y, unsigned k) 
 double reducedObjectiveThunk(unsigned k, const double* y, double* grad, void* data) {
   const SolverCallbackScope scope;
   auto* pb = static_cast<PositionMpc::Problem*>(data);
+  if (!pb->finiteDifferences) return pb->reducedObjective(y, grad);
+  // Finite differences stay in w (2 n evaluations per gradient), as the benchmark compares them.
   const unsigned n = fullFromReduced(pb, y, k);
   pb->gFull.resize(n);
   const double value = objectiveThunk(n, pb->wFull.data(), grad ? pb->gFull.data() : nullptr, data);
@@ -433,6 +512,7 @@ double reducedObjectiveThunk(unsigned k, const double* y, double* grad, void* da
 void reducedConstraintsThunk(unsigned m, double* result, unsigned k, const double* y, double* grad, void* data) {
   const SolverCallbackScope scope;
   auto* pb = static_cast<PositionMpc::Problem*>(data);
+  if (!pb->finiteDifferences) return pb->reducedConstraints(m, result, y, grad);
   const unsigned n = fullFromReduced(pb, y, k);
   pb->jacobianFull.resize(static_cast<size_t>(m) * n);
   constraintsThunk(m, result, n, pb->wFull.data(), grad ? pb->jacobianFull.data() : nullptr, data);
