@@ -20,9 +20,13 @@ constexpr double kGaussWeights[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
 // A contraction bound below this (1 mm / 1 mm/s scale in L1) is treated as this: it is the
 // resolution of the solver tolerances, not a physical requirement.
 constexpr double kL1Floor = 1e-6;
-// Obstacle check points whose gap exceeds this band (m) in the warm start and in the closed-form
-// plan are left out of the problem; the solution is verified against all of them afterwards.
-constexpr double kConstraintBand = 0.6;
+// Obstacle check points whose gap exceeds this band (m) in the warm start and in the relaxation's
+// plan are left out of the problem; the solution is verified against all of them afterwards and
+// the problem grown by any it violates. At the solutions of the paper's run one to a few check
+// points of an obstacle are active out of the 30 within 0.6 m, so a narrow band keeps the span of
+// the constraint gradients, and with it SLSQP's dense subproblem, small (from up to 90 variables
+// to 10-45); a missed one costs a second, warm-started round.
+constexpr double kConstraintBand = 0.01;
 // The controller's copy of each obstacle is moved this far away from the preferred side of
 // evasion and inflated by as much, so it still contains the true obstacle. It breaks the tie of a
 // reference through the obstacle's centre, where the constraint's gradient vanishes.
@@ -374,6 +378,23 @@ struct PositionMpc::Problem {
     }
   }
 
+  // True when every plan that meets the contraction ends its period inside one obstacle. The
+  // contraction holds the end state's error within sqrt(2 beta) of zero, and the check point at the
+  // period's end is that error plus the reference there plus the measured state's offset from the
+  // nominal one, propagated: a ball of positions. Inside an obstacle's region as a whole, no control
+  // sequence meets both (notes, section 7: the paper's reference at 6 s is inside the sphere).
+  bool contractionEndsInsideAnObstacle() const {
+    const int step = remaining - 1;
+    const Vec3 centre = referenceEnd.segment<3>(3 * step) +
+                        (model->contractionFree(remaining) * (X0 - nominal)).head<3>();
+    const double reach = std::sqrt(2.0 * bound);
+    for (const ControllerObstacle& o : obstacles) {
+      const Vec3 d = centre - o.center;
+      if (std::sqrt(d.dot(o.P.cwiseProduct(d))) + std::sqrt(o.P.maxCoeff()) * reach < std::sqrt(o.squaredRadius)) return true;
+    }
+    return false;
+  }
+
   double contractionExcess(const Eigen::VectorXd& plan) const {
     if (!contractionActive) return 0.0;
     const Vec6 end = model->contractionFree(remaining) * nominal + model->contractionMap(remaining) * plan + contractionOffset;
@@ -678,6 +699,11 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
   }
   const bool penalty = mode == AvoidanceMode::Penalty && !pb.obstacles.empty();
   const bool constrained = mode == AvoidanceMode::Constraints && !pb.obstacles.empty();
+  if (constrained && pb.contractionActive && pb.contractionEndsInsideAnObstacle()) {
+    // Released at once rather than after a long failed solve (the infeasibility policy).
+    contractionReleased_ = true;
+    pb.contractionActive = false;
+  }
   if (penalty) {
     const auto& times = model_.nodeTimes();
     pb.referenceNodes.resize(3 * static_cast<int>(times.size()));
@@ -699,37 +725,36 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
   if (anyJump) closedForm -= model_.solveHessian(linear);
   Eigen::VectorXd U = closedForm;
   bool solved = false;
-  if (options_.exactShortcuts && !penalty && closedForm == clampToBounds(closedForm) && obstaclesHold(closedForm)) {
-    if (contractionHolds(closedForm)) {
-      result.status = SolveStatus::ClosedForm;
-      solved = true;
-    } else {
-      // Only the contraction binds in the relaxation without bounds and obstacles: solve that
-      // exactly; if the result meets the bounds and the obstacles too, it is the optimum.
+  // The solution of a relaxation is the exact optimum whenever it is feasible: the unconstrained
+  // minimiser, or, when it misses the contraction, the minimiser under the contraction alone
+  // (whatever the obstacles and bounds did to the unconstrained one).
+  Eigen::VectorXd relaxed = closedForm;
+  if (options_.exactShortcuts && !penalty) {
+    if (!contractionHolds(closedForm)) {
       Eigen::VectorXd w;
       const Vec6 e = model_.contractionFree(pb.remaining) * pb.nominal + pb.contractionOffset;
       if (solveContractionOnly(pb.linearTerm, e, model_.contractionMapWhite(pb.remaining), pb.bound, &w)) {
-        const Eigen::VectorXd candidate = model_.whitening() * w;
-        if (candidate == clampToBounds(candidate) && contractionHolds(candidate) && obstaclesHold(candidate)) {
-          U = candidate;
-          result.status = SolveStatus::ClosedForm;
-          solved = true;
-        }
+        relaxed = model_.whitening() * w;
       } else {
         // No control sequence meets the contraction: release it now rather than after a failed solve.
         contractionReleased_ = true;
         pb.contractionActive = false;
       }
     }
+    if (relaxed == clampToBounds(relaxed) && contractionHolds(relaxed) && obstaclesHold(relaxed)) {
+      U = relaxed;
+      result.status = SolveStatus::ClosedForm;
+      solved = true;
+    }
   }
 
   if (!solved) {
-    // Check points and bounds near the warm start or the closed-form plan enter the problem; the
+    // Check points and bounds near the warm start or the relaxation's plan enter the problem; the
     // solution is verified against all of them and the problem grown when one is missed.
     pb.checks.clear();
     pb.boundRows.clear();
     std::vector<double> gaps(pb.obstacles.size() * Pp, std::numeric_limits<double>::infinity());
-    const Eigen::VectorXd* candidates[] = {&warm, &closedForm};
+    const Eigen::VectorXd* candidates[] = {&warm, &relaxed};
     for (const Eigen::VectorXd* candidate : candidates) {
       if (constrained) {
         pb.endPositionsFromPlan(*candidate);
@@ -741,7 +766,7 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
       for (int i = 0; i < Pp; ++i)
         if (gaps[o * Pp + i] < kConstraintBand) pb.checks.push_back({o, i});
     for (int i = 0; i < n; ++i) {
-      const double high = std::max(warm(i), closedForm(i)), low = std::min(warm(i), closedForm(i));
+      const double high = std::max(warm(i), relaxed(i)), low = std::min(warm(i), relaxed(i));
       if (high > pb.upper(i) - kBoundBand) pb.boundRows.push_back({i, true});
       if (low < pb.lower(i) + kBoundBand) pb.boundRows.push_back({i, false});
     }
