@@ -40,10 +40,11 @@ Vec12 evaluateStage(const Vec12& z, const Vec3& gamma, const Vec3& inertia, cons
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       for (int k = 0; k < 3; ++k) (*J)(i + 3 * j, i + 3 * k) = Wx(k, j);
+  // R [e_l]x e_j = R (e_l x e_j): column j of it is +-R's third column, or zero.
   for (int l = 0; l < 3; ++l) {
-    const Mat3 M = R * skew(Vec3::Unit(l));
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) (*J)(i + 3 * j, 9 + l) = M(i, j);
+    const int next = (l + 1) % 3, previous = (l + 2) % 3;
+    J->block<3, 1>(3 * next, 9 + l) = R.col(previous);
+    J->block<3, 1>(3 * previous, 9 + l) = -R.col(next);
   }
   // d(-w x I w)/dw = (I w)x - wx I.
   const Vec3 inverseInertia = inertia.cwiseInverse();
@@ -126,26 +127,27 @@ void AttitudeMpcModel::backward(const std::vector<Vec12>& seeds, int lastBoundar
   const double h = sampleTime_ / kSubsteps;
   Vec12 a = seeds[lastBoundary];
   for (int n = lastBoundary - 1; n >= 0; --n) {
-    // Reverse sweep through z_{n+1} = z_n + h/6 (k1 + 2 k2 + 2 k3 + k4).
+    // Reverse sweep through z_{n+1} = z_n + h/6 (k1 + 2 k2 + 2 k3 + k4). lazyProduct keeps the
+    // transposed fixed-size blocks out of Eigen's generic matrix-vector kernel.
     const Stage* J = &stageJacobians_[4 * n];
     Vec12 ak1 = (h / 6.0) * a, ak2 = (h / 3.0) * a, ak3 = (h / 3.0) * a;
     const Vec12 ak4 = (h / 6.0) * a;
     Vec12 az = a;
     Vec3 ag = Vec3::Zero();
-    const Vec12 t4 = J[3].leftCols<12>().transpose() * ak4;
+    const Vec12 t4 = J[3].leftCols<12>().transpose().lazyProduct(ak4);
     az += t4;
     ak3 += h * t4;
-    ag += J[3].rightCols<3>().transpose() * ak4;
-    const Vec12 t3 = J[2].leftCols<12>().transpose() * ak3;
+    ag += J[3].rightCols<3>().transpose().lazyProduct(ak4);
+    const Vec12 t3 = J[2].leftCols<12>().transpose().lazyProduct(ak3);
     az += t3;
     ak2 += 0.5 * h * t3;
-    ag += J[2].rightCols<3>().transpose() * ak3;
-    const Vec12 t2 = J[1].leftCols<12>().transpose() * ak2;
+    ag += J[2].rightCols<3>().transpose().lazyProduct(ak3);
+    const Vec12 t2 = J[1].leftCols<12>().transpose().lazyProduct(ak2);
     az += t2;
     ak1 += 0.5 * h * t2;
-    ag += J[1].rightCols<3>().transpose() * ak2;
-    az += J[0].leftCols<12>().transpose() * ak1;
-    ag += J[0].rightCols<3>().transpose() * ak1;
+    ag += J[1].rightCols<3>().transpose().lazyProduct(ak2);
+    az += J[0].leftCols<12>().transpose().lazyProduct(ak1);
+    ag += J[0].rightCols<3>().transpose().lazyProduct(ak1);
     const int sample = n / kSubsteps;
     for (int k = 0; k < 3; ++k) grad[3 * sample + k] += ag(k);
     a = az + seeds[n];

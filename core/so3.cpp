@@ -7,12 +7,6 @@
 
 namespace mpc {
 
-Mat3 skew(const Vec3& a) {
-  Mat3 s;
-  s << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
-  return s;
-}
-
 Vec3 vee(const Mat3& s) { return Vec3(s(2, 1) - s(1, 2), s(0, 2) - s(2, 0), s(1, 0) - s(0, 1)) * 0.5; }
 
 Mat3 rotationFromEuler(double roll, double pitch, double yaw) {

@@ -9,7 +9,12 @@ namespace mpc {
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
-Mat3 skew(const Vec3& a);
+// Inline: it sits in the attitude MPC's stage Jacobian, evaluated 80 times per cost evaluation.
+inline Mat3 skew(const Vec3& a) {
+  Mat3 s;
+  s << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+  return s;
+}
 Vec3 vee(const Mat3& skewSymmetric);
 
 // Euler ZYX: R = Rz(yaw) * Ry(pitch) * Rx(roll), as in the paper's eq. (1) (corrected).
