@@ -36,6 +36,14 @@ constexpr double kTieBreakShift = 1e-3;
 // wall-clock safety net far above what they take, for machines much slower than this one.
 constexpr int kMaxEvaluations = 300;
 constexpr double kMaxSolveSeconds = 1.0;
+// One SLSQP run stops here. It converges on these problems within about 60 evaluations when it
+// converges at all; past that it creeps along an obstacle's surface by less than 1e-4 in u per
+// step (its quasi-Newton model of the constraints' curvature has gone bad), and the best feasible
+// point it has found is kept. So the sample's budget always leaves room for the verification
+// rounds and for the run without the contraction.
+constexpr int kMaxEvaluationsPerRun = 100;
+// Verification rounds of one solve: each adds the check points and bounds the last one violated.
+constexpr int kMaxRounds = 8;
 // Deeper than this inside the inflated obstacle, a sample is reported infeasible (best effort).
 constexpr double kInsideTolerance = 0.005;
 constexpr double kConstraintTolerance = 1e-7;
@@ -753,18 +761,26 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
     // solution is verified against all of them and the problem grown when one is missed.
     pb.checks.clear();
     pb.boundRows.clear();
-    std::vector<double> gaps(pb.obstacles.size() * Pp, std::numeric_limits<double>::infinity());
+    // Of a run of check points deep inside an obstacle only the deepest enters: pushing the path
+    // out there moves its neighbours out with it, and those still inside are added by the
+    // verification. Check points near the surface all enter.
+    std::vector<char> chosen(pb.obstacles.size() * Pp, 0);
+    std::vector<double> gaps(Pp);
     const Eigen::VectorXd* candidates[] = {&warm, &relaxed};
     for (const Eigen::VectorXd* candidate : candidates) {
-      if (constrained) {
-        pb.endPositionsFromPlan(*candidate);
-        for (int o = 0; o < static_cast<int>(pb.obstacles.size()); ++o)
-          for (int i = 0; i < Pp; ++i) gaps[o * Pp + i] = std::min(gaps[o * Pp + i], pb.gap(o, i));
+      if (!constrained) break;
+      pb.endPositionsFromPlan(*candidate);
+      for (int o = 0; o < static_cast<int>(pb.obstacles.size()); ++o) {
+        for (int i = 0; i < Pp; ++i) gaps[i] = pb.gap(o, i);
+        for (int i = 0; i < Pp; ++i) {
+          const bool deepest = (i == 0 || gaps[i] <= gaps[i - 1]) && (i + 1 == Pp || gaps[i] <= gaps[i + 1]);
+          if (gaps[i] < kConstraintBand && (gaps[i] > -kConstraintBand || deepest)) chosen[o * Pp + i] = 1;
+        }
       }
     }
     for (int o = 0; constrained && o < static_cast<int>(pb.obstacles.size()); ++o)
       for (int i = 0; i < Pp; ++i)
-        if (gaps[o * Pp + i] < kConstraintBand) pb.checks.push_back({o, i});
+        if (chosen[o * Pp + i]) pb.checks.push_back({o, i});
     for (int i = 0; i < n; ++i) {
       const double high = std::max(warm(i), relaxed(i)), low = std::min(warm(i), relaxed(i));
       if (high > pb.upper(i) - kBoundBand) pb.boundRows.push_back({i, true});
@@ -772,6 +788,7 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
     }
 
     const int maxEvaluations = options_.maxEvaluations > 0 ? options_.maxEvaluations : kMaxEvaluations;
+    const int runCap = options_.algorithm == NloptAlgorithm::Slsqp ? kMaxEvaluationsPerRun : maxEvaluations;
     const auto solveStart = std::chrono::steady_clock::now();
     const bool reduce = options_.subspaceReduction && !penalty;
     std::vector<double> tolerances;
@@ -797,7 +814,7 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
       // terms' steep, nonconvex landscape would take many more iterations for the same.
       nlopt_set_xtol_abs1(opt, penalty ? 1e-5 : 1e-6);
       nlopt_set_ftol_rel(opt, penalty ? 1e-8 : 1e-10);
-      nlopt_set_maxeval(opt, std::max(1, maxEvaluations - pb.evaluations));
+      nlopt_set_maxeval(opt, std::max(1, std::min(runCap, maxEvaluations - pb.evaluations)));
       nlopt_set_maxtime(opt, std::max(kMaxSolveSeconds - secondsSince(solveStart), 1e-4));
       if (m > 0)
         nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(m), useSubspace ? reducedConstraintsThunk : constraintsThunk,
@@ -811,9 +828,9 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
     };
 
     // Solves from plan `x` (in U), growing the problem by whatever the solution violates that was
-    // left out, at most a few times.
+    // left out, at most kMaxRounds times.
     auto solveFrom = [&](Eigen::VectorXd& x) {
-      for (int round = 0; round < 4 && pb.evaluations < maxEvaluations; ++round) {
+      for (int round = 0; round < kMaxRounds && pb.evaluations < maxEvaluations; ++round) {
         runOnce(x);
         if (!x.allFinite()) return;
         std::vector<CheckPoint> missedChecks;
