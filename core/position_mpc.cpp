@@ -192,7 +192,8 @@ struct PositionMpc::Problem {
   Eigen::VectorXd endOffsets, nodeOffsets;       // position part of the exogenous offsets
   Vec6 contractionOffset = Vec6::Zero();
   Eigen::VectorXd endPositions, nodePositions, U;  // scratch
-  int evaluations = 0;
+  int evaluations = 0;   // of the objective, finite-difference probes included
+  int solverCalls = 0;   // NLopt's evaluations, which the sample's budget counts
   bool finiteDifferences = false;
   std::vector<double> fdPoint, fdUp, fdDown;  // scratch of the finite-difference gradients
   // Subspace reduction: w = -b + Z y (Z orthonormal, n x k), with scratch for the mapping.
@@ -457,6 +458,7 @@ namespace {
 double objectiveThunk(unsigned n, const double* x, double* grad, void* data) {
   const SolverCallbackScope scope;
   auto* pb = static_cast<PositionMpc::Problem*>(data);
+  ++pb->solverCalls;
   if (!grad || !pb->finiteDifferences) return pb->objective(x, grad);
   const double value = pb->objective(x, nullptr);
   pb->fdPoint.assign(x, x + n);
@@ -529,7 +531,10 @@ unsigned fullFromReduced(PositionMpc::Problem* pb, const double* y, unsigned k) 
 double reducedObjectiveThunk(unsigned k, const double* y, double* grad, void* data) {
   const SolverCallbackScope scope;
   auto* pb = static_cast<PositionMpc::Problem*>(data);
-  if (!pb->finiteDifferences) return pb->reducedObjective(y, grad);
+  if (!pb->finiteDifferences) {
+    ++pb->solverCalls;
+    return pb->reducedObjective(y, grad);
+  }
   // Finite differences stay in w (2 n evaluations per gradient), as the benchmark compares them.
   const unsigned n = fullFromReduced(pb, y, k);
   pb->gFull.resize(n);
@@ -609,6 +614,7 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
   pb.epsilon = params_.epsilon;
   pb.X0 = X;
   pb.evaluations = 0;
+  pb.solverCalls = 0;
   pb.finiteDifferences = options_.finiteDifferenceGradients;
   // Scratch sized here, so that the solver's callbacks never allocate.
   pb.endPositions.resize(3 * Pp);
@@ -814,7 +820,7 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
       // terms' steep, nonconvex landscape would take many more iterations for the same.
       nlopt_set_xtol_abs1(opt, penalty ? 1e-5 : 1e-6);
       nlopt_set_ftol_rel(opt, penalty ? 1e-8 : 1e-10);
-      nlopt_set_maxeval(opt, std::max(1, std::min(runCap, maxEvaluations - pb.evaluations)));
+      nlopt_set_maxeval(opt, std::max(1, std::min(runCap, maxEvaluations - pb.solverCalls)));
       nlopt_set_maxtime(opt, std::max(kMaxSolveSeconds - secondsSince(solveStart), 1e-4));
       if (m > 0)
         nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(m), useSubspace ? reducedConstraintsThunk : constraintsThunk,
@@ -830,7 +836,7 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
     // Solves from plan `x` (in U), growing the problem by whatever the solution violates that was
     // left out, at most kMaxRounds times.
     auto solveFrom = [&](Eigen::VectorXd& x) {
-      for (int round = 0; round < kMaxRounds && pb.evaluations < maxEvaluations; ++round) {
+      for (int round = 0; round < kMaxRounds && pb.solverCalls < maxEvaluations; ++round) {
         runOnce(x);
         if (!x.allFinite()) return;
         std::vector<CheckPoint> missedChecks;
