@@ -204,3 +204,21 @@ TEST(PositionMpc, SolvesWithoutAnyConstraintLeftInTheProblem) {
   sim.runToEnd();
   EXPECT_TRUE(sim.records().back().state.position.allFinite());
 }
+
+TEST(PositionMpc, ContractionThatCanOnlyEndInsideAnObstacleIsReleasedBeforeAnySolve) {
+  // On the reference with a tiny error, the contraction allows the period to end only within about
+  // 2 mm of the reference point at t = 3 s; a sphere around that point excludes all of them.
+  const Scenario s = paperScenario();
+  const PolylineReference ref(s.reference);
+  for (const double above : {0.0, 0.3}) {
+    PositionMpc mpc(s.vehicle, s.positionMpc, s.sampleTime);
+    const std::vector<Obstacle> obstacles{Obstacle::sphere(ref.at(3.0).position - Vec3(0, 0, above), 0.5)};
+    const PositionMpcResult r = mpc.solve(Vec6::Constant(0.001), 0.0, ref, obstacles, AvoidanceMode::Constraints);
+    EXPECT_FALSE(r.contractionOk) << above;
+    EXPECT_EQ(r.maxObstacleViolation, 0.0) << above;  // the plan without it clears the sphere
+    if (above > 0.0) {
+      EXPECT_EQ(r.status, SolveStatus::Converged);
+      EXPECT_LT(r.evaluations, 50);  // one solve without the contraction, not a failed one with it first
+    }
+  }
+}
