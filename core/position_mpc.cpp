@@ -20,9 +20,13 @@ constexpr double kGaussWeights[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
 // A contraction bound below this (1 mm / 1 mm/s scale in L1) is treated as this: it is the
 // resolution of the solver tolerances, not a physical requirement.
 constexpr double kL1Floor = 1e-6;
-// Obstacle check points whose gap exceeds this band (m) in the warm start and in the closed-form
-// plan are left out of the problem; the solution is verified against all of them afterwards.
-constexpr double kConstraintBand = 0.6;
+// Obstacle check points whose gap exceeds this band (m) in the warm start and in the relaxation's
+// plan are left out of the problem; the solution is verified against all of them afterwards and
+// the problem grown by any it violates. At the solutions of the paper's run one to a few check
+// points of an obstacle are active out of the 30 within 0.6 m, so a narrow band keeps the span of
+// the constraint gradients, and with it SLSQP's dense subproblem, small (from up to 90 variables
+// to 10-45); a missed one costs a second, warm-started round.
+constexpr double kConstraintBand = 0.01;
 // The controller's copy of each obstacle is moved this far away from the preferred side of
 // evasion and inflated by as much, so it still contains the true obstacle. It breaks the tie of a
 // reference through the obstacle's centre, where the constraint's gradient vanishes.
@@ -32,6 +36,14 @@ constexpr double kTieBreakShift = 1e-3;
 // wall-clock safety net far above what they take, for machines much slower than this one.
 constexpr int kMaxEvaluations = 300;
 constexpr double kMaxSolveSeconds = 1.0;
+// One SLSQP run stops here. It converges on these problems within about 60 evaluations when it
+// converges at all; past that it creeps along an obstacle's surface by less than 1e-4 in u per
+// step (its quasi-Newton model of the constraints' curvature has gone bad), and the best feasible
+// point it has found is kept. So the sample's budget always leaves room for the verification
+// rounds and for the run without the contraction.
+constexpr int kMaxEvaluationsPerRun = 100;
+// Verification rounds of one solve: each adds the check points and bounds the last one violated.
+constexpr int kMaxRounds = 8;
 // Deeper than this inside the inflated obstacle, a sample is reported infeasible (best effort).
 constexpr double kInsideTolerance = 0.005;
 constexpr double kConstraintTolerance = 1e-7;
@@ -180,13 +192,17 @@ struct PositionMpc::Problem {
   Eigen::VectorXd endOffsets, nodeOffsets;       // position part of the exogenous offsets
   Vec6 contractionOffset = Vec6::Zero();
   Eigen::VectorXd endPositions, nodePositions, U;  // scratch
-  int evaluations = 0;
+  int evaluations = 0;   // of the objective, finite-difference probes included
+  int solverCalls = 0;   // NLopt's evaluations, which the sample's budget counts
   bool finiteDifferences = false;
   std::vector<double> fdPoint, fdUp, fdDown;  // scratch of the finite-difference gradients
   // Subspace reduction: w = -b + Z y (Z orthonormal, n x k), with scratch for the mapping.
   Eigen::MatrixXd Z;
   Eigen::VectorXd wFull, gFull;
   std::vector<double> jacobianFull;
+  Eigen::MatrixXd reducedMap;
+  Eigen::VectorXd reducedOffset, reducedValues;
+  double reducedConstant = 0.0;
 
   // Orthonormal basis of the gradients' span of every constraint now in the problem.
   void buildSubspace() {
@@ -210,6 +226,80 @@ struct PositionMpc::Problem {
     const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
     const Eigen::Index rank = qr.rank();
     Z = (qr.householderQ() * Eigen::MatrixXd::Identity(n, rank));
+    buildReducedMaps();
+  }
+
+  // Every constraint of the reduced problem is a function of an affine image of y: the contraction
+  // of the period's end state (6 rows), a check point of its position minus the obstacle's centre
+  // (3 rows), a bound row of one control (1 row). Composed with Z once per problem, so that an
+  // evaluation costs O(rows k) instead of the O(n^2) of the maps in w. And since Z'Z = I, the
+  // objective 1/2 |w|^2 + b'w is 1/2 |y|^2 - 1/2 |b|^2 (+ the constant of the cost).
+  void buildReducedMaps() {
+    const Eigen::Index rows = (contractionActive ? 6 : 0) + 3 * static_cast<Eigen::Index>(checks.size()) +
+                              static_cast<Eigen::Index>(boundRows.size());
+    reducedMap.resize(rows, Z.cols());
+    reducedOffset.resize(rows);
+    reducedValues.resize(rows);
+    Eigen::Index r = 0;
+    auto append = [&](const auto& map, const auto& offset) {
+      const Eigen::Index count = map.rows();
+      reducedMap.middleRows(r, count).noalias() = map * Z;
+      reducedOffset.segment(r, count) = offset;
+      reducedOffset.segment(r, count).noalias() -= map * linearTerm;
+      r += count;
+    };
+    if (contractionActive)
+      append(model->contractionMapWhite(remaining),
+             Vec6(contractionOffset + model->contractionFree(remaining) * nominal));
+    for (const CheckPoint& c : checks) {
+      const Vec3 free = model->endPositionFree().middleRows<3>(3 * c.step) * X0 +
+                        referenceEnd.segment<3>(3 * c.step) + endOffsets.segment<3>(3 * c.step) -
+                        obstacles[c.obstacle].center;
+      append(model->endPositionMapWhite().middleRows<3>(3 * c.step), free);
+    }
+    for (const BoundRow& b : boundRows) append(model->whitening().row(b.index), Eigen::Matrix<double, 1, 1>::Zero());
+    reducedConstant = -0.5 * linearTerm.squaredNorm() + 0.5 * X0.dot(model->constantCost() * X0);
+  }
+
+  double reducedObjective(const double* y, double* grad) {
+    ++evaluations;
+    const Eigen::Map<const Eigen::VectorXd> yv(y, Z.cols());
+    if (grad) Eigen::Map<Eigen::VectorXd>(grad, Z.cols()) = yv;
+    return 0.5 * yv.squaredNorm() + reducedConstant;
+  }
+
+  void reducedConstraints(unsigned m, double* result, const double* y, double* grad) {
+    const Eigen::Index k = Z.cols();
+    reducedValues.noalias() = reducedMap * Eigen::Map<const Eigen::VectorXd>(y, k);
+    reducedValues += reducedOffset;
+    auto gradRow = [&](unsigned row) { return Eigen::Map<Eigen::VectorXd>(grad + static_cast<size_t>(row) * k, k); };
+    unsigned c = 0;
+    Eigen::Index r = 0;
+    if (contractionActive && c < m) {
+      const Vec6 end = reducedValues.segment<6>(r);
+      result[c] = 0.5 * end.squaredNorm() - bound;
+      if (grad) gradRow(c).noalias() = reducedMap.middleRows<6>(r).transpose() * end;
+      ++c;
+      r += 6;
+    }
+    for (const CheckPoint& check : checks) {
+      if (c >= m) break;
+      const ControllerObstacle& o = obstacles[check.obstacle];
+      const Vec3 d = reducedValues.segment<3>(r);
+      const Vec3 Pd = o.P.cwiseProduct(d);
+      result[c] = o.squaredRadius - d.dot(Pd);
+      if (grad) gradRow(c).noalias() = -2.0 * reducedMap.middleRows<3>(r).transpose() * Pd;
+      ++c;
+      r += 3;
+    }
+    for (const BoundRow& b : boundRows) {
+      if (c >= m) break;
+      const double Ui = reducedValues(r);
+      result[c] = b.upper ? Ui - upper(b.index) : lower(b.index) - Ui;
+      if (grad) gradRow(c) = (b.upper ? 1.0 : -1.0) * reducedMap.row(r).transpose();
+      ++c;
+      ++r;
+    }
   }
 
   void endPositionsFromWhite(const double* w) {
@@ -297,6 +387,23 @@ struct PositionMpc::Problem {
     }
   }
 
+  // True when every plan that meets the contraction ends its period inside one obstacle. The
+  // contraction holds the end state's error within sqrt(2 beta) of zero, and the check point at the
+  // period's end is that error plus the reference there plus the measured state's offset from the
+  // nominal one, propagated: a ball of positions. Inside an obstacle's region as a whole, no control
+  // sequence meets both (notes, section 7: the paper's reference at 6 s is inside the sphere).
+  bool contractionEndsInsideAnObstacle() const {
+    const int step = remaining - 1;
+    const Vec3 centre = referenceEnd.segment<3>(3 * step) +
+                        (model->contractionFree(remaining) * (X0 - nominal)).head<3>();
+    const double reach = std::sqrt(2.0 * bound);
+    for (const ControllerObstacle& o : obstacles) {
+      const Vec3 d = centre - o.center;
+      if (std::sqrt(d.dot(o.P.cwiseProduct(d))) + std::sqrt(o.P.maxCoeff()) * reach < std::sqrt(o.squaredRadius)) return true;
+    }
+    return false;
+  }
+
   double contractionExcess(const Eigen::VectorXd& plan) const {
     if (!contractionActive) return 0.0;
     const Vec6 end = model->contractionFree(remaining) * nominal + model->contractionMap(remaining) * plan + contractionOffset;
@@ -351,6 +458,7 @@ namespace {
 double objectiveThunk(unsigned n, const double* x, double* grad, void* data) {
   const SolverCallbackScope scope;
   auto* pb = static_cast<PositionMpc::Problem*>(data);
+  ++pb->solverCalls;
   if (!grad || !pb->finiteDifferences) return pb->objective(x, grad);
   const double value = pb->objective(x, nullptr);
   pb->fdPoint.assign(x, x + n);
@@ -423,6 +531,11 @@ unsigned fullFromReduced(PositionMpc::Problem* pb, const double* y, unsigned k) 
 double reducedObjectiveThunk(unsigned k, const double* y, double* grad, void* data) {
   const SolverCallbackScope scope;
   auto* pb = static_cast<PositionMpc::Problem*>(data);
+  if (!pb->finiteDifferences) {
+    ++pb->solverCalls;
+    return pb->reducedObjective(y, grad);
+  }
+  // Finite differences stay in w (2 n evaluations per gradient), as the benchmark compares them.
   const unsigned n = fullFromReduced(pb, y, k);
   pb->gFull.resize(n);
   const double value = objectiveThunk(n, pb->wFull.data(), grad ? pb->gFull.data() : nullptr, data);
@@ -433,6 +546,7 @@ double reducedObjectiveThunk(unsigned k, const double* y, double* grad, void* da
 void reducedConstraintsThunk(unsigned m, double* result, unsigned k, const double* y, double* grad, void* data) {
   const SolverCallbackScope scope;
   auto* pb = static_cast<PositionMpc::Problem*>(data);
+  if (!pb->finiteDifferences) return pb->reducedConstraints(m, result, y, grad);
   const unsigned n = fullFromReduced(pb, y, k);
   pb->jacobianFull.resize(static_cast<size_t>(m) * n);
   constraintsThunk(m, result, n, pb->wFull.data(), grad ? pb->jacobianFull.data() : nullptr, data);
@@ -500,6 +614,7 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
   pb.epsilon = params_.epsilon;
   pb.X0 = X;
   pb.evaluations = 0;
+  pb.solverCalls = 0;
   pb.finiteDifferences = options_.finiteDifferenceGradients;
   // Scratch sized here, so that the solver's callbacks never allocate.
   pb.endPositions.resize(3 * Pp);
@@ -598,6 +713,11 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
   }
   const bool penalty = mode == AvoidanceMode::Penalty && !pb.obstacles.empty();
   const bool constrained = mode == AvoidanceMode::Constraints && !pb.obstacles.empty();
+  if (constrained && pb.contractionActive && pb.contractionEndsInsideAnObstacle()) {
+    // Released at once rather than after a long failed solve (the infeasibility policy).
+    contractionReleased_ = true;
+    pb.contractionActive = false;
+  }
   if (penalty) {
     const auto& times = model_.nodeTimes();
     pb.referenceNodes.resize(3 * static_cast<int>(times.size()));
@@ -619,54 +739,62 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
   if (anyJump) closedForm -= model_.solveHessian(linear);
   Eigen::VectorXd U = closedForm;
   bool solved = false;
-  if (options_.exactShortcuts && !penalty && closedForm == clampToBounds(closedForm) && obstaclesHold(closedForm)) {
-    if (contractionHolds(closedForm)) {
-      result.status = SolveStatus::ClosedForm;
-      solved = true;
-    } else {
-      // Only the contraction binds in the relaxation without bounds and obstacles: solve that
-      // exactly; if the result meets the bounds and the obstacles too, it is the optimum.
+  // The solution of a relaxation is the exact optimum whenever it is feasible: the unconstrained
+  // minimiser, or, when it misses the contraction, the minimiser under the contraction alone
+  // (whatever the obstacles and bounds did to the unconstrained one).
+  Eigen::VectorXd relaxed = closedForm;
+  if (options_.exactShortcuts && !penalty) {
+    if (!contractionHolds(closedForm)) {
       Eigen::VectorXd w;
       const Vec6 e = model_.contractionFree(pb.remaining) * pb.nominal + pb.contractionOffset;
       if (solveContractionOnly(pb.linearTerm, e, model_.contractionMapWhite(pb.remaining), pb.bound, &w)) {
-        const Eigen::VectorXd candidate = model_.whitening() * w;
-        if (candidate == clampToBounds(candidate) && contractionHolds(candidate) && obstaclesHold(candidate)) {
-          U = candidate;
-          result.status = SolveStatus::ClosedForm;
-          solved = true;
-        }
+        relaxed = model_.whitening() * w;
       } else {
         // No control sequence meets the contraction: release it now rather than after a failed solve.
         contractionReleased_ = true;
         pb.contractionActive = false;
       }
     }
+    if (relaxed == clampToBounds(relaxed) && contractionHolds(relaxed) && obstaclesHold(relaxed)) {
+      U = relaxed;
+      result.status = SolveStatus::ClosedForm;
+      solved = true;
+    }
   }
 
   if (!solved) {
-    // Check points and bounds near the warm start or the closed-form plan enter the problem; the
+    // Check points and bounds near the warm start or the relaxation's plan enter the problem; the
     // solution is verified against all of them and the problem grown when one is missed.
     pb.checks.clear();
     pb.boundRows.clear();
-    std::vector<double> gaps(pb.obstacles.size() * Pp, std::numeric_limits<double>::infinity());
-    const Eigen::VectorXd* candidates[] = {&warm, &closedForm};
+    // Of a run of check points deep inside an obstacle only the deepest enters: pushing the path
+    // out there moves its neighbours out with it, and those still inside are added by the
+    // verification. Check points near the surface all enter.
+    std::vector<char> chosen(pb.obstacles.size() * Pp, 0);
+    std::vector<double> gaps(Pp);
+    const Eigen::VectorXd* candidates[] = {&warm, &relaxed};
     for (const Eigen::VectorXd* candidate : candidates) {
-      if (constrained) {
-        pb.endPositionsFromPlan(*candidate);
-        for (int o = 0; o < static_cast<int>(pb.obstacles.size()); ++o)
-          for (int i = 0; i < Pp; ++i) gaps[o * Pp + i] = std::min(gaps[o * Pp + i], pb.gap(o, i));
+      if (!constrained) break;
+      pb.endPositionsFromPlan(*candidate);
+      for (int o = 0; o < static_cast<int>(pb.obstacles.size()); ++o) {
+        for (int i = 0; i < Pp; ++i) gaps[i] = pb.gap(o, i);
+        for (int i = 0; i < Pp; ++i) {
+          const bool deepest = (i == 0 || gaps[i] <= gaps[i - 1]) && (i + 1 == Pp || gaps[i] <= gaps[i + 1]);
+          if (gaps[i] < kConstraintBand && (gaps[i] > -kConstraintBand || deepest)) chosen[o * Pp + i] = 1;
+        }
       }
     }
     for (int o = 0; constrained && o < static_cast<int>(pb.obstacles.size()); ++o)
       for (int i = 0; i < Pp; ++i)
-        if (gaps[o * Pp + i] < kConstraintBand) pb.checks.push_back({o, i});
+        if (chosen[o * Pp + i]) pb.checks.push_back({o, i});
     for (int i = 0; i < n; ++i) {
-      const double high = std::max(warm(i), closedForm(i)), low = std::min(warm(i), closedForm(i));
+      const double high = std::max(warm(i), relaxed(i)), low = std::min(warm(i), relaxed(i));
       if (high > pb.upper(i) - kBoundBand) pb.boundRows.push_back({i, true});
       if (low < pb.lower(i) + kBoundBand) pb.boundRows.push_back({i, false});
     }
 
     const int maxEvaluations = options_.maxEvaluations > 0 ? options_.maxEvaluations : kMaxEvaluations;
+    const int runCap = options_.algorithm == NloptAlgorithm::Slsqp ? kMaxEvaluationsPerRun : maxEvaluations;
     const auto solveStart = std::chrono::steady_clock::now();
     const bool reduce = options_.subspaceReduction && !penalty;
     std::vector<double> tolerances;
@@ -692,7 +820,7 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
       // terms' steep, nonconvex landscape would take many more iterations for the same.
       nlopt_set_xtol_abs1(opt, penalty ? 1e-5 : 1e-6);
       nlopt_set_ftol_rel(opt, penalty ? 1e-8 : 1e-10);
-      nlopt_set_maxeval(opt, std::max(1, maxEvaluations - pb.evaluations));
+      nlopt_set_maxeval(opt, std::max(1, std::min(runCap, maxEvaluations - pb.solverCalls)));
       nlopt_set_maxtime(opt, std::max(kMaxSolveSeconds - secondsSince(solveStart), 1e-4));
       if (m > 0)
         nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(m), useSubspace ? reducedConstraintsThunk : constraintsThunk,
@@ -706,9 +834,9 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
     };
 
     // Solves from plan `x` (in U), growing the problem by whatever the solution violates that was
-    // left out, at most a few times.
+    // left out, at most kMaxRounds times.
     auto solveFrom = [&](Eigen::VectorXd& x) {
-      for (int round = 0; round < 4 && pb.evaluations < maxEvaluations; ++round) {
+      for (int round = 0; round < kMaxRounds && pb.solverCalls < maxEvaluations; ++round) {
         runOnce(x);
         if (!x.allFinite()) return;
         std::vector<CheckPoint> missedChecks;
