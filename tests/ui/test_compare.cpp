@@ -137,7 +137,9 @@ void CompareTest::everyModeAndKeptRunShowTheirSummaries() {
   // Keep the live run after two seconds: its row is the summary of the worker's records.
   SimulationWorker* worker = window_->worker();
   auto* speed = window_->findChild<QComboBox*>("speed");
-  speed->setCurrentIndex(speed->findData(static_cast<int>(SimSpeed::AsFastAsPossible)));
+  // 5x, not as fast as it goes: the whole run takes a tenth of a second then, too fast to pause
+  // at a chosen time.
+  speed->setCurrentIndex(speed->findData(static_cast<int>(SimSpeed::Five)));
   window_->action("startPause")->trigger();
   QTRY_VERIFY_WITH_TIMEOUT(worker->snapshot().time >= 2.0, 30000);
   window_->action("startPause")->trigger();

@@ -49,7 +49,9 @@ void PlotsTest::init() {
 std::vector<mpc::SampleRecord> PlotsTest::fly(double seconds) {
   SimulationWorker* worker = window_->worker();
   auto* speed = window_->findChild<QComboBox*>("speed");
-  speed->setCurrentIndex(speed->findData(static_cast<int>(SimSpeed::AsFastAsPossible)));
+  // 5x, not as fast as it goes: the whole run takes a tenth of a second then, too fast to pause
+  // at a chosen time.
+  speed->setCurrentIndex(speed->findData(static_cast<int>(SimSpeed::Five)));
   window_->action("startPause")->trigger();
   [&] { QTRY_VERIFY_WITH_TIMEOUT(worker->snapshot().time >= seconds, 30000); }();
   window_->action("startPause")->trigger();

@@ -87,7 +87,9 @@ void SimWorkerTest::slidersChangeWhatTheWorkerUses() {
 
 void SimWorkerTest::runPauseVehicleMatchesCoreAndCsvExport() {
   auto* speed = window_->findChild<QComboBox*>("speed");
-  speed->setCurrentIndex(speed->findData(static_cast<int>(SimSpeed::AsFastAsPossible)));
+  // 5x, not as fast as it goes: the whole run takes a tenth of a second then, too fast to pause
+  // at a chosen time.
+  speed->setCurrentIndex(speed->findData(static_cast<int>(SimSpeed::Five)));
   window_->action("startPause")->trigger();
   QTRY_VERIFY_WITH_TIMEOUT(worker()->snapshot().time >= 3.0, 30000);
   QTRY_VERIFY(worker()->snapshot().running);
@@ -192,7 +194,9 @@ void SimWorkerTest::collisionTurnsRedAndTrailShowsIt() {
   QComboBox* mode = window_->sidePanel()->avoidanceBox();
   mode->setCurrentIndex(mode->findData(static_cast<int>(mpc::AvoidanceMode::None)));
   auto* speed = window_->findChild<QComboBox*>("speed");
-  speed->setCurrentIndex(speed->findData(static_cast<int>(SimSpeed::AsFastAsPossible)));
+  // 5x, not as fast as it goes: the whole run takes a tenth of a second then, too fast to pause
+  // at a chosen time.
+  speed->setCurrentIndex(speed->findData(static_cast<int>(SimSpeed::Five)));
   window_->action("startPause")->trigger();
   QTRY_VERIFY_WITH_TIMEOUT(worker()->snapshot().time >= 9.0, 30000);
   window_->action("startPause")->trigger();
