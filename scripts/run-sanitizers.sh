@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Builds and runs the sanitizer and fuzz checks (presets in CMakePresets.json):
 #   asan  core + its tests under AddressSanitizer (leaks included) + UBSan    -> build-asan/
+#   asan-gui  the same worker stress test under ASan (leaks included) + UBSan      -> build-asan-gui/
 #   tsan  the worker stress test (ui_test_worker_stress: the SimulationWorker driven from other
 #         threads, no window) under ThreadSanitizer, suppressions in scripts/tsan.supp -> build-tsan/
 #         ui_test_sim_worker is not run under TSan: its MainWindow (Qt, glib, Mesa llvmpipe, none of
 #         them instrumented) gives ~27 reports all inside those libraries and, 10x slower, its
 #         timed steps time out (5 min). The worker code it exercises is what the stress test drives.
 #   fuzz  libFuzzer (clang) on parseScenarioJson and setScenarioNumber, bounded  -> build-fuzz/
-# Usage: scripts/run-sanitizers.sh [asan] [tsan] [fuzz]   (default: all three, in that order)
+# Usage: scripts/run-sanitizers.sh [asan] [asan-gui] [tsan] [fuzz]   (default: all four, in that order)
 # Environment: MPC_FUZZ_SECONDS (per target, default 60), MPC_SANITIZER_JOBS (default nproc),
 #   MPC_ASAN_EXCLUDE (ctest -E regex of core tests left out under ASan; default below).
 # A fuzzer finding is left in build-fuzz/artifacts/<target>/ and fails the run: copy it to
@@ -15,7 +16,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 parts=("$@")
-[ ${#parts[@]} -eq 0 ] && parts=(asan tsan fuzz)
+[ ${#parts[@]} -eq 0 ] && parts=(asan asan-gui tsan fuzz)
+for p in "${parts[@]}"; do
+  case "$p" in asan|asan-gui|tsan|fuzz) ;; *) echo "run-sanitizers.sh: unknown part '$p' (asan, asan-gui, tsan, fuzz)" >&2; exit 2;; esac
+done
 jobs="${MPC_SANITIZER_JOBS:-$(nproc)}"
 fuzz_seconds="${MPC_FUZZ_SECONDS:-60}"
 want() { local p; for p in "${parts[@]}"; do [ "$p" = "$1" ] && return 0; done; return 1; }
@@ -35,6 +39,17 @@ if want asan; then
   exclude=(-E "${MPC_ASAN_EXCLUDE-FiniteDifferenceOptionComputesTheSameSolutionTheSlowWay}")
   [ -z "${MPC_ASAN_EXCLUDE-x}" ] && exclude=()
   ctest --preset asan --parallel "$jobs" --timeout 900 "${exclude[@]}" || status=1
+fi
+
+if want asan-gui; then
+  # Only the worker stress test: it needs the ui library, but no window and no GL. The window
+  # tests (test_sim_worker, ...) would put Qt's GUI, Mesa llvmpipe and OSG, none instrumented,
+  # under LeakSanitizer and multiply their run time; the worker code they reach is what this drives.
+  stamp "asan-gui: build the worker stress test"
+  cmake --preset asan-gui >/dev/null
+  cmake --build --preset asan-gui --parallel "$jobs" --target test_worker_stress
+  stamp "asan-gui: worker stress test"
+  ctest --preset asan-gui --timeout 600 || status=1
 fi
 
 if want tsan; then
