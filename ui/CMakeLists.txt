@@ -24,6 +24,8 @@ add_library(mpc_ui STATIC
   view/select_move_mode.cpp
   panels/param_row.hpp
   panels/param_row.cpp
+  panels/range_spin_box.hpp
+  panels/range_spin_box.cpp
   panels/side_panel.hpp
   panels/side_panel.cpp
   plots/plots_panel.hpp

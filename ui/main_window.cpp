@@ -32,6 +32,7 @@
 #include "ui/display_frame.hpp"
 #include "ui/icons.hpp"
 #include "ui/model/scenario_document.hpp"
+#include "ui/panels/range_spin_box.hpp"
 #include "ui/panels/side_panel.hpp"
 #include "ui/plots/plots_panel.hpp"
 #include "ui/sim/simulation_worker.hpp"
@@ -111,6 +112,7 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
 
   connect(view_, &SceneView::statusMessage, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
   connect(panel_, &SidePanel::message, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+  connect(document_, &ScenarioDocument::editRefused, this, [this](const QString& m) { statusBar()->showMessage(m, 12000); });
   connect(document_, &ScenarioDocument::modifiedChanged, this, &MainWindow::refreshTitle);
   connect(document_, &ScenarioDocument::scenarioReplaced, this, &MainWindow::refreshTitle);
 
@@ -309,7 +311,8 @@ void MainWindow::buildToolBars() {
   tools->addActions(tools_->actions());
   tools->addSeparator();
   tools->addWidget(new QLabel(tr(" Edit plane altitude "), tools));
-  planeAltitude_ = new QDoubleSpinBox(tools);
+  auto* planeAltitude = new RangeSpinBox(tr("Edit plane altitude"), tools);
+  planeAltitude_ = planeAltitude;
   planeAltitude_->setObjectName(QStringLiteral("planeAltitude"));
   planeAltitude_->setRange(-100.0, 100.0);
   planeAltitude_->setDecimals(2);
@@ -327,7 +330,8 @@ void MainWindow::buildToolBars() {
   });
   tools->addWidget(planeAltitude_);
   tools->addWidget(new QLabel(tr("  Radius "), tools));
-  placementRadius_ = new QDoubleSpinBox(tools);
+  auto* placementRadius = new RangeSpinBox(tr("Placement radius"), tools);
+  placementRadius_ = placementRadius;
   placementRadius_->setObjectName(QStringLiteral("placementRadius"));
   placementRadius_->setRange(0.05, 10.0);
   placementRadius_->setDecimals(2);
@@ -337,6 +341,8 @@ void MainWindow::buildToolBars() {
   placementRadius_->setToolTip(tr("Radius of a new obstacle placed by a click (a drag sets it instead)."));
   connect(placementRadius_, &QDoubleSpinBox::valueChanged, this, [this](double r) { view_->setPlacementRadius(r); });
   tools->addWidget(placementRadius_);
+  for (RangeSpinBox* box : {planeAltitude, placementRadius})
+    connect(box, &RangeSpinBox::refused, this, [this](const QString& m) { statusBar()->showMessage(m, 12000); });
 
   QToolBar* run = addToolBar(tr("Simulation"));
   run->setObjectName(QStringLiteral("runBar"));

@@ -6,6 +6,8 @@
 #include <QUndoCommand>
 #include <QUndoStack>
 
+#include "core/scenario_io.hpp"
+
 namespace mpcui {
 
 // Holds whole scenarios: they are a few hundred bytes, and a snapshot cannot get out of step with
@@ -80,9 +82,16 @@ void ScenarioDocument::endGesture() {
   if (--gestureDepth_ == 0) gesture_ = 0;
 }
 
-void ScenarioDocument::commit(const QString& text, unsigned changes, const mpc::Scenario& next, Selection selection) {
+bool ScenarioDocument::commit(const QString& text, unsigned changes, const mpc::Scenario& next, Selection selection) {
+  // The last line of defence: whatever a widget or a tool lets through, a scenario the loader
+  // would refuse never reaches the history, the view or the simulation.
+  if (const std::string invalid = mpc::validateScenario(next); !invalid.empty()) {
+    emit editRefused(QStringLiteral("%1 refused: %2").arg(text, QString::fromStdString(invalid)));
+    return false;
+  }
   undoStack_->push(new ScenarioEditCommand(this, text, changes, scenario_, {selectedObstacle_, selectedWaypoint_},
                                            next, selection, gesture_));
+  return true;
 }
 
 void ScenarioDocument::apply(const mpc::Scenario& scenario, Selection selection, unsigned changes) {
@@ -145,8 +154,7 @@ int ScenarioDocument::addWaypoint(const mpc::Vec3& p) {
   mpc::Scenario next = scenario_;
   next.reference.waypoints.push_back(p);
   const int index = static_cast<int>(next.reference.waypoints.size()) - 1;
-  commit(QStringLiteral("Add waypoint #%1").arg(index + 1), Reference, next);
-  return index;
+  return commit(QStringLiteral("Add waypoint #%1").arg(index + 1), Reference, next) ? index : -1;
 }
 
 bool ScenarioDocument::insertWaypoint(int index, const mpc::Vec3& p) {
@@ -158,8 +166,7 @@ bool ScenarioDocument::insertWaypoint(int index, const mpc::Vec3& p) {
   if (!segmentsOk(w, static_cast<size_t>(index))) return false;
   Selection selection{selectedObstacle_, selectedWaypoint_};
   if (selection.waypoint >= index) ++selection.waypoint;
-  commit(QStringLiteral("Insert waypoint #%1").arg(index + 1), Reference, next, selection);
-  return true;
+  return commit(QStringLiteral("Insert waypoint #%1").arg(index + 1), Reference, next, selection);
 }
 
 bool ScenarioDocument::moveWaypoint(int index, const mpc::Vec3& p) {
@@ -169,8 +176,7 @@ bool ScenarioDocument::moveWaypoint(int index, const mpc::Vec3& p) {
   if (w[static_cast<size_t>(index)] == p) return true;
   w[static_cast<size_t>(index)] = p;
   if (!segmentsOk(w, static_cast<size_t>(index))) return false;
-  commit(QStringLiteral("Move waypoint #%1").arg(index + 1), Reference, next);
-  return true;
+  return commit(QStringLiteral("Move waypoint #%1").arg(index + 1), Reference, next);
 }
 
 bool ScenarioDocument::removeWaypoint(int index) {
@@ -182,12 +188,11 @@ bool ScenarioDocument::removeWaypoint(int index) {
     selection.waypoint = -1;
   else if (selection.waypoint > index)
     --selection.waypoint;
-  commit(QStringLiteral("Delete waypoint #%1").arg(index + 1), Reference, next, selection);
-  return true;
+  return commit(QStringLiteral("Delete waypoint #%1").arg(index + 1), Reference, next, selection);
 }
 
 void ScenarioDocument::setReferenceSpeed(double speed) {
-  if (!(speed > 0.0) || speed == scenario_.reference.speed) return;
+  if (speed == scenario_.reference.speed) return;
   mpc::Scenario next = scenario_;
   next.reference.speed = speed;
   commit(QStringLiteral("Change speed"), Reference, next);
@@ -204,15 +209,16 @@ int ScenarioDocument::addObstacle(const mpc::Obstacle& obstacle) {
   mpc::Scenario next = scenario_;
   next.obstacles.push_back(obstacle);
   const int index = static_cast<int>(next.obstacles.size()) - 1;
-  commit(QStringLiteral("Place %1 #%2")
-             .arg(obstacle.shape == mpc::ObstacleShape::Sphere ? QStringLiteral("sphere") : QStringLiteral("cylinder"))
-             .arg(index + 1),
-         Obstacles, next);
-  return index;
+  const bool done = commit(QStringLiteral("Place %1 #%2")
+                               .arg(obstacle.shape == mpc::ObstacleShape::Sphere ? QStringLiteral("sphere")
+                                                                                 : QStringLiteral("cylinder"))
+                               .arg(index + 1),
+                           Obstacles, next);
+  return done ? index : -1;
 }
 
 void ScenarioDocument::setObstacle(int index, const mpc::Obstacle& obstacle, const QString& what) {
-  if (!validObstacle(index) || !(obstacle.radius > 0.0)) return;
+  if (!validObstacle(index)) return;
   mpc::Scenario next = scenario_;
   mpc::Obstacle& o = next.obstacles[static_cast<size_t>(index)];
   const bool onlyRadius = o.radius != obstacle.radius && o.center == obstacle.center && o.shape == obstacle.shape;
@@ -241,8 +247,7 @@ bool ScenarioDocument::removeObstacle(int index) {
     selection.obstacle = -1;
   else if (selection.obstacle > index)
     --selection.obstacle;
-  commit(text, Obstacles, next, selection);
-  return true;
+  return commit(text, Obstacles, next, selection);
 }
 
 void ScenarioDocument::setAvoidance(mpc::AvoidanceMode mode) {
@@ -267,21 +272,20 @@ void ScenarioDocument::setAttitudeParams(const mpc::AttitudeMpcParams& params, c
 }
 
 void ScenarioDocument::setDetectionRange(double range) {
-  if (!(range > 0.0) || range == scenario_.detectionRange) return;
+  if (range == scenario_.detectionRange) return;
   mpc::Scenario next = scenario_;
   next.detectionRange = range;
   commit(QStringLiteral("Change detection range"), DetectionRange, next);
 }
 
 void ScenarioDocument::setDuration(double duration) {
-  if (!(duration > 0.0) || duration == scenario_.duration) return;
+  if (duration == scenario_.duration) return;
   mpc::Scenario next = scenario_;
   next.duration = duration;
   commit(QStringLiteral("Change duration"), Duration, next);
 }
 
 void ScenarioDocument::setStructure(double sampleTime, double positionHorizon, double attitudeHorizon) {
-  if (!(sampleTime > 0.0) || !(positionHorizon > 0.0) || !(attitudeHorizon > 0.0)) return;
   mpc::Scenario next = scenario_;
   next.sampleTime = sampleTime;
   next.positionMpc.horizon = positionHorizon;

@@ -53,7 +53,7 @@ class ScenarioDocument : public QObject {
   void setReferenceYaw(double yaw);
 
   // Obstacles.
-  int addObstacle(const mpc::Obstacle& obstacle);  // returns its index
+  int addObstacle(const mpc::Obstacle& obstacle);  // returns its index, or -1 when refused
   void setObstacle(int index, const mpc::Obstacle& obstacle, const QString& what = QString());
   void moveObstacle(int index, const mpc::Vec3& center);
   bool removeObstacle(int index);
@@ -90,6 +90,9 @@ class ScenarioDocument : public QObject {
   // After an undo or a redo (not after the edit itself), once its own signals went out: for
   // widgets that show values they otherwise only write, such as the side panel's fields.
   void historyApplied();
+  // An edit was refused because the scenario would break a rule of the file format (every rule
+  // of mpc::validateScenario, e.g. alpha < 1, radius > 0); `message` names the edit and the field.
+  void editRefused(const QString& message);
 
  private:
   friend class ScenarioEditCommand;
@@ -109,9 +112,10 @@ class ScenarioDocument : public QObject {
     int waypoint = -1;
   };
   // Records `next` (with `selection` after it) as one undo step and applies it.
-  void commit(const QString& text, unsigned changes, const mpc::Scenario& next, Selection selection);
-  void commit(const QString& text, unsigned changes, const mpc::Scenario& next) {
-    commit(text, changes, next, {selectedObstacle_, selectedWaypoint_});
+  // false (and editRefused) when `next` is not a valid scenario: nothing changes then.
+  bool commit(const QString& text, unsigned changes, const mpc::Scenario& next, Selection selection);
+  bool commit(const QString& text, unsigned changes, const mpc::Scenario& next) {
+    return commit(text, changes, next, {selectedObstacle_, selectedWaypoint_});
   }
   void apply(const mpc::Scenario& scenario, Selection selection, unsigned changes);
   QString obstacleName(int index) const;

@@ -6,8 +6,11 @@
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QRegularExpression>
 #include <QSignalBlocker>
 #include <QSlider>
+
+#include "ui/panels/range_spin_box.hpp"
 
 namespace mpcui {
 
@@ -27,7 +30,9 @@ ParamRow::ParamRow(const QString& label, const QString& unit, double minimum, do
   slider_ = new QSlider(Qt::Horizontal, this);
   slider_->setRange(0, kSteps);
   slider_->setMinimumWidth(90);
-  spin_ = new QDoubleSpinBox(this);
+  // The label is rich text ("k<sub>1</sub>"); messages are not.
+  spin_ = new RangeSpinBox(QString(label).remove(QRegularExpression(QStringLiteral("<[^>]*>"))), this);
+  connect(spin_, &RangeSpinBox::refused, this, &ParamRow::refused);
   spin_->setRange(minimum, maximum);
   spin_->setDecimals(decimals);
   spin_->setSingleStep(std::pow(10.0, -std::min(decimals, 2)));
@@ -59,6 +64,8 @@ ParamRow::ParamRow(const QString& label, const QString& unit, double minimum, do
 }
 
 double ParamRow::value() const { return spin_->value(); }
+
+QDoubleSpinBox* ParamRow::spinBox() const { return spin_; }
 
 void ParamRow::setValue(double value) {
   const QSignalBlocker a(spin_), b(slider_);

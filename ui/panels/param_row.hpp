@@ -10,6 +10,8 @@ class QLabel;
 
 namespace mpcui {
 
+class RangeSpinBox;
+
 class ParamRow : public QWidget {
   Q_OBJECT
 
@@ -22,12 +24,14 @@ class ParamRow : public QWidget {
   // Sets the shown value without emitting valueEdited.
   void setValue(double value);
   QSlider* slider() const { return slider_; }
-  QDoubleSpinBox* spinBox() const { return spin_; }
+  QDoubleSpinBox* spinBox() const;
   QLabel* label() const { return label_; }
 
  signals:
   // The operator changed the value (slider or field); not emitted by setValue().
   void valueEdited(double value);
+  // A typed value outside the range was refused (the message names the field); nothing changed.
+  void refused(const QString& message);
 
  private:
   int sliderPosition(double value) const;
@@ -35,7 +39,7 @@ class ParamRow : public QWidget {
 
   QLabel* label_;
   QSlider* slider_;
-  QDoubleSpinBox* spin_;
+  RangeSpinBox* spin_;
   double minimum_, maximum_;
   Scale scale_;
 };

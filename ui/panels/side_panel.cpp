@@ -18,6 +18,7 @@
 #include "ui/display_frame.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/param_row.hpp"
+#include "ui/panels/range_spin_box.hpp"
 
 namespace mpcui {
 
@@ -43,6 +44,8 @@ SidePanel::SidePanel(ScenarioDocument* document, QWidget* parent) : QWidget(pare
   connect(document_, &ScenarioDocument::selectionChanged, this, &SidePanel::refreshObstacle);
   connect(document_, &ScenarioDocument::structureChanged, this, &SidePanel::refreshStructure);
   connect(document_, &ScenarioDocument::historyApplied, this, &SidePanel::refreshAll);
+  // A refused edit leaves the document as it was: show its values again, not the refused one.
+  connect(document_, &ScenarioDocument::editRefused, this, &SidePanel::refreshAll);
   refreshAll();
 }
 
@@ -60,6 +63,7 @@ ParamRow* SidePanel::addRow(QWidget* group, const QString& name, const QString& 
   // One undo step per slider gesture, however many values the drag went through.
   connect(r->slider(), &QSlider::sliderPressed, document_, &ScenarioDocument::beginGesture);
   connect(r->slider(), &QSlider::sliderReleased, document_, &ScenarioDocument::endGesture);
+  connect(r, &ParamRow::refused, this, &SidePanel::message);
   group->layout()->addWidget(r);
   rows_.push_back(r);
   return r;
@@ -236,8 +240,9 @@ QGroupBox* SidePanel::buildObstacle() {
 QGroupBox* SidePanel::buildStructure() {
   auto* g = new QGroupBox(tr("Structure (changing it restarts the run)"), this);
   auto* form = new QFormLayout(g);
-  auto spin = [g](double lo, double hi, int decimals, const QString& tip) {
-    auto* s = new QDoubleSpinBox(g);
+  auto spin = [this, g](const QString& field, double lo, double hi, int decimals, const QString& tip) {
+    auto* s = new RangeSpinBox(field, g);
+    connect(s, &RangeSpinBox::refused, this, &SidePanel::message);
     s->setRange(lo, hi);
     s->setDecimals(decimals);
     s->setSingleStep(decimals >= 2 ? 0.01 : 0.1);
@@ -246,11 +251,11 @@ QGroupBox* SidePanel::buildStructure() {
     s->setToolTip(tip);
     return s;
   };
-  sampleTime_ = spin(0.01, 1.0, 3, tr("Control period Ts of both MPCs."));
+  sampleTime_ = spin(tr("Sample time"), 0.01, 1.0, 3, tr("Control period Ts of both MPCs."));
   sampleTime_->setObjectName(QStringLiteral("sample_time"));
-  positionHorizon_ = spin(0.1, 10.0, 2, tr("Prediction horizon Pp\xC2\xB7Ts of the position MPC (the paper: 3 s)."));
+  positionHorizon_ = spin(tr("Position horizon"), 0.1, 10.0, 2, tr("Prediction horizon Pp\xC2\xB7Ts of the position MPC (the paper: 3 s)."));
   positionHorizon_->setObjectName(QStringLiteral("position_horizon"));
-  attitudeHorizon_ = spin(0.05, 5.0, 2, tr("Prediction horizon Pr\xC2\xB7Ts of the attitude MPC (the paper: 1 s)."));
+  attitudeHorizon_ = spin(tr("Attitude horizon"), 0.05, 5.0, 2, tr("Prediction horizon Pr\xC2\xB7Ts of the attitude MPC (the paper: 1 s)."));
   attitudeHorizon_->setObjectName(QStringLiteral("attitude_horizon"));
   form->addRow(tr("Sample time T<sub>s</sub>"), sampleTime_);
   form->addRow(tr("P<sub>p</sub>\xC2\xB7T<sub>s</sub>"), positionHorizon_);

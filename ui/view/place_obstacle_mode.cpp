@@ -34,6 +34,10 @@ bool PlaceObstacleMode::mousePress(const QPointF& pos, Qt::KeyboardModifiers /*m
   // Placing and sizing by the drag that follows is one undo step.
   document_.beginGesture();
   placing_ = document_.addObstacle(o);
+  if (placing_ < 0) {
+    document_.endGesture();  // refused (the document said why): no drag to size it
+    return true;
+  }
   document_.selectObstacle(placing_);
   return true;
 }

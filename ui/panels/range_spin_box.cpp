@@ -1,0 +1,52 @@
+#include "range_spin_box.hpp"
+
+#include <QRegularExpression>
+#include <QTimer>
+
+namespace mpcui {
+
+RangeSpinBox::RangeSpinBox(const QString& field, QWidget* parent) : QDoubleSpinBox(parent), field_(field) {}
+
+QString RangeSpinBox::stripped(const QString& text) const {
+  QString t = text;
+  if (!prefix().isEmpty() && t.startsWith(prefix())) t.remove(0, prefix().size());
+  if (!suffix().isEmpty() && t.endsWith(suffix())) t.chop(suffix().size());
+  return t.trimmed();
+}
+
+QValidator::State RangeSpinBox::validate(QString& text, int& pos) const {
+  const QValidator::State stock = QDoubleSpinBox::validate(text, pos);
+  if (stock == QValidator::Acceptable) return stock;
+  const QString t = stripped(text);
+  bool ok = false;
+  locale().toDouble(t, &ok);
+  // A number outside the range, or the start of one ("-", "1e"): let it be typed, so that fixup()
+  // can say what is wrong with it instead of the keystroke silently vanishing.
+  static const QRegularExpression partial(QStringLiteral("^[+-]?[0-9]*([.,][0-9]*)?([eE][+-]?[0-9]*)?$"));
+  if (ok || partial.match(t).hasMatch()) return QValidator::Intermediate;
+  return stock;
+}
+
+void RangeSpinBox::fixup(QString& input) const {
+  QDoubleSpinBox::fixup(input);
+  bool ok = false;
+  const double v = locale().toDouble(stripped(input), &ok);
+  if (!ok || (v >= minimum() && v <= maximum())) return;
+  const QString unit = suffix().trimmed();
+  const auto show = [&](double x) {
+    return unit.isEmpty() ? locale().toString(x, 'g', 6) : locale().toString(x, 'g', 6) + QLatin1Char(' ') + unit;
+  };
+  const QString message = tr("%1: must be between %2 and %3 (got %4); kept %5")
+                              .arg(field_, locale().toString(minimum(), 'g', 6), show(maximum()),
+                                   locale().toString(v, 'g', 10), show(value()));
+  // Qt asks for a fixup more than once per Enter (the line edit, then the spin box): one message.
+  if (reportPending_) return;
+  reportPending_ = true;
+  auto* self = const_cast<RangeSpinBox*>(this);
+  QTimer::singleShot(0, self, [self, message] {
+    self->reportPending_ = false;
+    emit self->refused(message);
+  });
+}
+
+}  // namespace mpcui
