@@ -8,6 +8,8 @@ add_library(mpc_ui STATIC
   icons.cpp
   model/scenario_document.hpp
   model/scenario_document.cpp
+  model/autosave.hpp
+  model/autosave.cpp
   sim/simulation_worker.hpp
   sim/simulation_worker.cpp
   view/scene_content.hpp

@@ -15,8 +15,10 @@
 #include <QImage>
 #include <QKeySequence>
 #include <QLabel>
+#include <QLocale>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QPushButton>
 #include <QScrollArea>
 #include <QSettings>
 #include <QSignalBlocker>
@@ -31,6 +33,7 @@
 #include "core/scenario_io.hpp"
 #include "ui/display_frame.hpp"
 #include "ui/icons.hpp"
+#include "ui/model/autosave.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/range_spin_box.hpp"
 #include "ui/panels/side_panel.hpp"
@@ -492,10 +495,17 @@ void MainWindow::showError(const QString& title, const QString& text) { QMessage
 
 bool MainWindow::maybeDiscardChanges() {
   if (!document_->isModified()) return true;
-  const auto answer = QMessageBox::question(this, tr("Unsaved changes"),
-                                            tr("The scenario has unsaved changes. Discard them?"),
-                                            QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Cancel);
-  return answer == QMessageBox::Discard;
+  QMessageBox box(QMessageBox::Warning, tr("Unsaved changes"),
+                  tr("%1 has unsaved changes.").arg(documentName()), QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel,
+                  this);
+  box.setInformativeText(tr("Save them before going on?"));
+  box.setDefaultButton(QMessageBox::Save);
+  box.setEscapeButton(QMessageBox::Cancel);
+  switch (box.exec()) {
+    case QMessageBox::Save: return saveScenario();  // a failed or cancelled save keeps everything
+    case QMessageBox::Discard: return true;
+    default: return false;
+  }
 }
 
 void MainWindow::newScenario() {
@@ -637,19 +647,65 @@ void MainWindow::refreshRecentMenu() {
   recentMenu_->setEnabled(!files.isEmpty());
 }
 
+QString MainWindow::documentName() const {
+  return !document_->filePath().isEmpty()      ? QFileInfo(document_->filePath()).fileName()
+         : !document_->displayName().isEmpty() ? document_->displayName()
+                                                : tr("untitled");
+}
+
 void MainWindow::refreshTitle() {
-  const QString name = !document_->filePath().isEmpty()   ? QFileInfo(document_->filePath()).fileName()
-                       : !document_->displayName().isEmpty() ? document_->displayName()
-                                                              : tr("untitled");
-  setWindowTitle(tr("%1[*] \xE2\x80\x94 mpc-planner").arg(name));
+  setWindowTitle(tr("%1[*] \xE2\x80\x94 mpc-planner").arg(documentName()));
   setWindowModified(document_->isModified());
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
-  if (maybeDiscardChanges())
-    event->accept();
-  else
+  if (!maybeDiscardChanges()) {
     event->ignore();
+    return;
+  }
+  if (autosave_) autosave_->finish();  // a clean exit: nothing left to restore
+  event->accept();
+}
+
+void MainWindow::startAutosave(const QString& directory, int delayMs) {
+  if (autosave_) return;
+  autosave_ = new Autosave(document_, directory, delayMs, this);
+  connect(autosave_, &Autosave::failed, this, [this](const QString& m) { statusBar()->showMessage(m, 15000); });
+  if (!autosave_->active()) {
+    statusBar()->showMessage(tr("Unsaved edits are not autosaved: %1").arg(autosave_->error()), 15000);
+    return;
+  }
+  const Autosave::Found& found = autosave_->found();
+  if (found.kind == Autosave::Found::Kind::Unreadable) {
+    const QString aside = autosave_->setAsideUnreadable();
+    showError(tr("Cannot restore the autosave"),
+              tr("The planner did not exit cleanly last time, but its autosave cannot be read:\n%1\n\n%2\n\nThe "
+                 "planner starts with the scenario it was given.")
+                  .arg(found.error)
+                  .arg(aside.isEmpty() ? tr("It was left at %1.").arg(QDir::toNativeSeparators(autosave_->filePath()))
+                                       : tr("It was moved to %1.").arg(QDir::toNativeSeparators(aside))));
+  } else if (found.kind == Autosave::Found::Kind::Readable) {
+    const QString name = !found.documentPath.isEmpty() ? QFileInfo(found.documentPath).fileName()
+                         : !found.displayName.isEmpty() ? found.displayName
+                                                        : tr("an untitled scenario");
+    QMessageBox box(QMessageBox::Question, tr("Restore unsaved changes?"),
+                    tr("The planner did not exit cleanly last time. Unsaved changes to %1 were autosaved at %2.")
+                        .arg(name, QLocale().toString(found.savedAt, QLocale::ShortFormat)),
+                    QMessageBox::NoButton, this);
+    box.setInformativeText(tr("Restore them, or discard them and keep the scenario this session opened?"));
+    QPushButton* restore = box.addButton(tr("Restore"), QMessageBox::AcceptRole);
+    box.addButton(QMessageBox::Discard);
+    box.setDefaultButton(restore);
+    box.exec();
+    if (box.clickedButton() == restore) {
+      document_->replace(found.scenario, found.documentPath, found.displayName);
+      document_->setModified(true);  // restored, not saved: Save still has work to do
+      statusBar()->showMessage(tr("Restored the unsaved changes to %1.").arg(name), 10000);
+    } else {
+      autosave_->discardFound();
+    }
+  }
+  autosave_->start();
 }
 
 }  // namespace mpcui

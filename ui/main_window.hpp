@@ -18,6 +18,7 @@ class QTimer;
 
 namespace mpcui {
 
+class Autosave;
 class PlotsPanel;
 class ScenarioDocument;
 class SceneView;
@@ -51,6 +52,12 @@ class MainWindow : public QMainWindow {
   bool exportPlotsPng(const QString& path);
   QStringList recentFiles() const;
 
+  // Keeps a copy of unsaved edits in `directory` (Autosave::defaultDirectory() in the planner) and,
+  // when the last session there did not end cleanly, first offers to restore its copy. Off unless
+  // called, so that a test's window never finds another test's copy.
+  void startAutosave(const QString& directory, int delayMs = 3000);
+  Autosave* autosave() const { return autosave_; }
+
   // Applies the newest simulation snapshot to the view and the status bar (the display tick).
   void pollSimulation();
 
@@ -63,7 +70,9 @@ class MainWindow : public QMainWindow {
   void buildToolBars();
   void buildStatusBar();
   void connectDocumentToWorker();
+  // Save / Discard / Cancel over unsaved changes; true when the caller may go on.
   bool maybeDiscardChanges();
+  QString documentName() const;
   void addRecentFile(const QString& path);
   void refreshRecentMenu();
   void refreshTitle();
@@ -78,6 +87,7 @@ class MainWindow : public QMainWindow {
   void toggleRun();
 
   ScenarioDocument* document_ = nullptr;
+  Autosave* autosave_ = nullptr;
   std::unique_ptr<SimulationWorker> worker_;
   SceneView* view_ = nullptr;
   SidePanel* panel_ = nullptr;

@@ -30,6 +30,7 @@ mpc_ui_test(test_worker_stress test_worker_stress.cpp)
 mpc_ui_test(test_files test_files.cpp)
 mpc_ui_test(test_undo test_undo.cpp)
 mpc_ui_test(test_plots test_plots.cpp)
+mpc_ui_test(test_unsaved_work test_unsaved_work.cpp)
 mpc_ui_test(test_refusals test_refusals.cpp)
 # The frame rate is a measurement, not a pass/fail test (timings vary with the machine's load): it
 # is built here and run by hand, see README "The planner".

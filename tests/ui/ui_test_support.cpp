@@ -4,6 +4,7 @@
 
 #include <QApplication>
 #include <QDir>
+#include <QAbstractButton>
 #include <QMessageBox>
 #include <QMouseEvent>
 #include <QTimer>
@@ -95,6 +96,34 @@ QString captureMessageBox(const std::function<void()>& action) {
       if (text.isEmpty()) text = box->text() + QStringLiteral("\n") + box->informativeText();
       box->done(QMessageBox::Ok);
     }
+  });
+  poll.start();
+  action();
+  poll.stop();
+  return text;
+}
+
+QString answerMessageBox(const std::function<void()>& action, const QString& button, const QString& shot) {
+  QString text;
+  bool first = true;
+  QTimer poll;
+  poll.setInterval(20);
+  QObject::connect(&poll, &QTimer::timeout, [&] {
+    auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+    if (!box || !box->isVisible()) return;
+    if (first) {
+      first = false;
+      text = box->text() + QStringLiteral("\n") + box->informativeText();
+      if (!shot.isEmpty()) saveShot(box->grab().toImage(), shot);
+    }
+    for (QAbstractButton* b : box->buttons()) {
+      if (b->text().remove(QLatin1Char('&')) == button) {
+        b->click();
+        return;
+      }
+    }
+    qWarning("message box without a \"%s\" button: closed (%s)", qPrintable(button), qPrintable(box->text()));
+    box->done(QMessageBox::Cancel);
   });
   poll.start();
   action();

@@ -43,6 +43,11 @@ double hueFraction(const QImage& image, const QPointF& centerPx, double radiusPx
 // appears, closing it.
 QString captureMessageBox(const std::function<void()>& action);
 
+// Runs `action` and answers every message box that appears while it runs by clicking its button
+// labelled `button` (mnemonics ignored; a box without one is closed). Returns the first box's text
+// and informative text; `shot` non-empty saves an image of that box under that name (saveShot).
+QString answerMessageBox(const std::function<void()>& action, const QString& button, const QString& shot = QString());
+
 // Saves a screenshot for a human to look at: $MPC_UI_SHOTS or /tmp/mpc-planner-ui/<name>.png.
 QString saveShot(const QImage& image, const QString& name);
 

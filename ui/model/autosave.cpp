@@ -1,0 +1,177 @@
+#include "autosave.hpp"
+
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QLockFile>
+#include <QSaveFile>
+#include <QStandardPaths>
+#include <QTimer>
+#include <QUndoStack>
+
+#include "core/scenario_io.hpp"
+#include "ui/model/scenario_document.hpp"
+
+namespace mpcui {
+
+namespace {
+// More planners than this at once share nothing: the next one runs without autosave.
+constexpr int kSlots = 8;
+
+QString slotBase(const QString& directory, int slot) {
+  return QDir(directory).filePath(QStringLiteral("slot-%1").arg(slot));
+}
+}  // namespace
+
+QString Autosave::defaultDirectory() {
+  return QDir(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation)).filePath(QStringLiteral("autosave"));
+}
+
+Autosave::Autosave(ScenarioDocument* document, const QString& directory, int delayMs, QObject* parent)
+    : QObject(parent), document_(document), directory_(directory) {
+  timer_ = new QTimer(this);
+  timer_->setSingleShot(true);
+  timer_->setInterval(delayMs);
+  connect(timer_, &QTimer::timeout, this, &Autosave::saveNow);
+
+  if (!QDir().mkpath(directory_)) {
+    error_ = tr("cannot create the autosave folder %1").arg(QDir::toNativeSeparators(directory_));
+    return;
+  }
+  // Prefer a free slot that holds a copy, so that a crashed session's work is offered at the next
+  // start even when it did not run in the first slot.
+  std::unique_ptr<QLockFile> candidate;
+  int candidateSlot = -1;
+  for (int i = 0; i < kSlots; ++i) {
+    auto lock = std::make_unique<QLockFile>(slotBase(directory_, i) + QStringLiteral(".lock"));
+    // Only a dead owner makes a lock stale: a planner left open for days keeps its slot.
+    lock->setStaleLockTime(0);
+    if (!lock->tryLock(0)) continue;
+    if (QFileInfo::exists(slotBase(directory_, i) + QStringLiteral(".json"))) {
+      candidate = std::move(lock);
+      candidateSlot = i;
+      break;
+    }
+    if (!candidate) {
+      candidate = std::move(lock);
+      candidateSlot = i;
+    }
+  }
+  if (!candidate) {
+    error_ = tr("%1 other planners hold every autosave slot in %2").arg(kSlots).arg(QDir::toNativeSeparators(directory_));
+    return;
+  }
+  lock_ = std::move(candidate);
+  slot_ = candidateSlot;
+  readFound();
+}
+
+Autosave::~Autosave() = default;
+
+QString Autosave::filePath() const {
+  return slot_ < 0 ? QString() : slotBase(directory_, slot_) + QStringLiteral(".json");
+}
+
+QString Autosave::metaPath() const {
+  return slot_ < 0 ? QString() : slotBase(directory_, slot_) + QStringLiteral(".meta.json");
+}
+
+void Autosave::readFound() {
+  if (!QFileInfo::exists(filePath())) return;
+  const mpc::ScenarioLoadResult r = mpc::loadScenarioFile(filePath().toStdString());
+  found_.kind = r.ok ? Found::Kind::Readable : Found::Kind::Unreadable;
+  found_.scenario = r.scenario;
+  found_.error = QString::fromStdString(r.error);
+  found_.savedAt = QFileInfo(filePath()).lastModified();
+  // The side file only names the document; without it the copy is still restorable, untitled.
+  QFile meta(metaPath());
+  if (meta.open(QIODevice::ReadOnly)) {
+    const QJsonObject o = QJsonDocument::fromJson(meta.readAll()).object();
+    found_.documentPath = o.value(QStringLiteral("document")).toString();
+    found_.displayName = o.value(QStringLiteral("display_name")).toString();
+  }
+}
+
+void Autosave::discardFound() {
+  if (found_.kind == Found::Kind::None) return;
+  removeCopy();
+  found_ = Found();
+}
+
+QString Autosave::setAsideUnreadable() {
+  if (found_.kind != Found::Kind::Unreadable) return QString();
+  const QString aside =
+      filePath() + QStringLiteral(".unreadable-") + QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-hhmmss"));
+  if (!QFile::rename(filePath(), aside)) return QString();
+  QFile::remove(metaPath());
+  found_ = Found();
+  return aside;
+}
+
+void Autosave::start() {
+  if (!active() || started_) return;
+  started_ = true;
+  // Every edit, undo and redo moves the stack's index; a save, new or open makes it clean.
+  connect(document_->undoStack(), &QUndoStack::indexChanged, this, &Autosave::schedule);
+  connect(document_, &ScenarioDocument::modifiedChanged, this, [this](bool modified) {
+    if (modified)
+      schedule();
+    else
+      saveNow();  // nothing unsaved any more: remove the copy at once
+  });
+  connect(document_, &ScenarioDocument::scenarioReplaced, this, &Autosave::saveNow);
+  if (document_->isModified()) schedule();
+}
+
+void Autosave::schedule() {
+  // Not restarted by later edits: a long drag still gets its copy `delayMs` after it began.
+  if (started_ && !timer_->isActive()) timer_->start();
+}
+
+void Autosave::saveNow() {
+  timer_->stop();
+  if (!active() || !started_) return;
+  if (!document_->isModified()) {
+    removeCopy();
+    return;
+  }
+  // The side file first: a copy is never newer than the name it is shown under.
+  QJsonObject meta;
+  meta.insert(QStringLiteral("document"), document_->filePath());
+  meta.insert(QStringLiteral("display_name"), document_->displayName());
+  QSaveFile side(metaPath());
+  std::string error;
+  if (!side.open(QIODevice::WriteOnly) || side.write(QJsonDocument(meta).toJson()) < 0 || !side.commit()) {
+    error = QStringLiteral("cannot write \"%1\": %2").arg(metaPath(), side.errorString()).toStdString();
+  } else {
+    mpc::saveScenarioFile(document_->scenario(), filePath().toStdString(), &error);
+  }
+  if (error.empty()) {
+    lastFailure_.clear();
+    return;
+  }
+  const QString message = tr("Autosave failed: %1").arg(QString::fromStdString(error));
+  if (message != lastFailure_) emit failed(message);
+  lastFailure_ = message;
+}
+
+void Autosave::removeCopy() {
+  if (slot_ < 0) return;
+  QFile::remove(filePath());
+  QFile::remove(metaPath());
+}
+
+void Autosave::finish() {
+  if (!active()) return;
+  timer_->stop();
+  removeCopy();
+  started_ = false;
+  disconnect(document_, nullptr, this, nullptr);
+  disconnect(document_->undoStack(), nullptr, this, nullptr);
+  lock_.reset();  // unlocks and removes the lock file
+  slot_ = -1;
+}
+
+}  // namespace mpcui
