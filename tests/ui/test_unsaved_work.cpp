@@ -159,6 +159,11 @@ void UnsavedWorkTest::cleanCloseAndSaveLeaveNoCopy() {
     // Undo past the saved state makes it unsaved again, and the copy comes back.
     w->document()->undoStack()->undo();
     QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(copy), 5000);
+    // New, discarding the edits: nothing unsaved, no copy.
+    test::answerMessageBox([&] { w->action("new")->trigger(); }, QStringLiteral("Discard"));
+    QVERIFY(!QFile::exists(copy));
+    edit(*w);
+    QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(copy), 5000);
 
     bool closed = false;
     test::answerMessageBox([&] { closed = w->close(); }, QStringLiteral("Discard"));

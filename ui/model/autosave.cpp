@@ -113,7 +113,8 @@ QString Autosave::setAsideUnreadable() {
 void Autosave::start() {
   if (!active() || started_) return;
   started_ = true;
-  // Every edit, undo and redo moves the stack's index; a save, new or open makes it clean.
+  // Every edit, undo and redo moves the stack's index. A save, an undo back to the saved state,
+  // new and open (replace() always announces a clean document) clear the modified flag.
   connect(document_->undoStack(), &QUndoStack::indexChanged, this, &Autosave::schedule);
   connect(document_, &ScenarioDocument::modifiedChanged, this, [this](bool modified) {
     if (modified)
@@ -121,7 +122,6 @@ void Autosave::start() {
     else
       saveNow();  // nothing unsaved any more: remove the copy at once
   });
-  connect(document_, &ScenarioDocument::scenarioReplaced, this, &Autosave::saveNow);
   if (document_->isModified()) schedule();
 }
 
