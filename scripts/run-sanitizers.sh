@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds and runs the sanitizer and fuzz checks (presets in CMakePresets.json):
 #   asan  core + its tests under AddressSanitizer (leaks included) + UBSan    -> build-asan/
-#   asan-gui  the same worker stress test under ASan (leaks included) + UBSan      -> build-asan-gui/
+#   asan-gui  the worker stress test (see tsan) under ASan (leaks included) + UBSan, and the window
+#         worker test (ui_test_sim_worker) under ASan + UBSan without the leak check   -> build-asan-gui/
 #   tsan  the worker stress test (ui_test_worker_stress: the SimulationWorker driven from other
 #         threads, no window) under ThreadSanitizer, suppressions in scripts/tsan.supp -> build-tsan/
 #         ui_test_sim_worker is not run under TSan: its MainWindow (Qt, glib, Mesa llvmpipe, none of
@@ -42,14 +43,19 @@ if want asan; then
 fi
 
 if want asan-gui; then
-  # Only the worker stress test: it needs the ui library, but no window and no GL. The window
-  # tests (test_sim_worker, ...) would put Qt's GUI, Mesa llvmpipe and OSG, none instrumented,
-  # under LeakSanitizer and multiply their run time; the worker code they reach is what this drives.
-  stamp "asan-gui: build the worker stress test"
+  stamp "asan-gui: build the worker tests"
   cmake --preset asan-gui >/dev/null
-  cmake --build --preset asan-gui --parallel "$jobs" --target test_worker_stress
+  cmake --build --preset asan-gui --parallel "$jobs" --target test_worker_stress test_sim_worker
   stamp "asan-gui: worker stress test"
   ctest --preset asan-gui --timeout 600 || status=1
+  # test_sim_worker drives the worker through the real window (Qt xcb, Mesa llvmpipe, OSG), under
+  # ASan + UBSan but without the leak check: those uninstrumented libraries leave ~1 kB behind at
+  # exit (libdbus, and a module already unloaded when LSan looks, which no suppression can name).
+  # strict_string_checks is off too: libxkbcommon's strndup of an unterminated buffer is legal C
+  # that the strict check reports. Leaks in our code stay covered by the stress test above.
+  stamp "asan-gui: window worker test (no leak check)"
+  ASAN_OPTIONS=detect_leaks=0:detect_stack_use_after_return=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan-gui -R '^ui_test_sim_worker$' --output-on-failure --timeout 600 || status=1
 fi
 
 if want tsan; then
@@ -95,6 +101,10 @@ if want fuzz; then
       status=1
       echo "$target found a problem (log: $root/$target.log, inputs: $artifacts/):"
       grep -E "ERROR|SUMMARY|fuzz_(parse|set)|Test unit written" "$root/$target.log" | head -20
+      # A CI machine is gone after the run: the log is the only place the input survives.
+      for f in "$artifacts"/*; do
+        [ -f "$f" ] && echo "input $(basename "$f"), base64 (decode into tests/core/fixtures/fuzz/): $(head -c 65536 "$f" | base64 -w0)"
+      done
     fi
     grep -E "^stat::(number_of_executed_units|average_exec_per_sec|new_units_added|peak_rss_mb)|^#[0-9]+.*DONE" \
       "$root/$target.log" || true
