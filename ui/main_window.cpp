@@ -675,15 +675,18 @@ void MainWindow::startAutosave(const QString& directory, int delayMs) {
     statusBar()->showMessage(tr("Unsaved edits are not autosaved: %1").arg(autosave_->error()), 15000);
     return;
   }
-  const Autosave::Found& found = autosave_->found();
+  const Autosave::Found found = autosave_->found();  // a copy: setting the copy aside clears it
   if (found.kind == Autosave::Found::Kind::Unreadable) {
     const QString aside = autosave_->setAsideUnreadable();
     showError(tr("Cannot restore the autosave"),
               tr("The planner did not exit cleanly last time, but its autosave cannot be read:\n%1\n\n%2\n\nThe "
                  "planner starts with the scenario it was given.")
                   .arg(found.error)
-                  .arg(aside.isEmpty() ? tr("It was left at %1.").arg(QDir::toNativeSeparators(autosave_->filePath()))
+                  .arg(aside.isEmpty() ? tr("It could not be moved aside and was left at %1; this session does "
+                                            "not autosave, so as not to overwrite it.")
+                                             .arg(QDir::toNativeSeparators(autosave_->filePath()))
                                        : tr("It was moved to %1.").arg(QDir::toNativeSeparators(aside))));
+    if (aside.isEmpty()) return;
   } else if (found.kind == Autosave::Found::Kind::Readable) {
     const QString name = !found.documentPath.isEmpty() ? QFileInfo(found.documentPath).fileName()
                          : !found.displayName.isEmpty() ? found.displayName

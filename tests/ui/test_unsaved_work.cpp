@@ -185,8 +185,10 @@ void UnsavedWorkTest::unreadableCopyIsReportedAndSetAside() {
     f.write("{\"format\": \"mpc-planner-scenario\", \"version\": 1, \"obstacles\": [{\"shape\": \"sph");  // cut short
   }
   auto w = test::openWindow(test::paperScenario());
-  const QString text = test::captureMessageBox([&] { w->startAutosave(dir.path(), kDelayMs); });
+  const QString text = test::answerMessageBox([&] { w->startAutosave(dir.path(), kDelayMs); }, QStringLiteral("OK"),
+                                               QStringLiteral("autosave-unreadable"));
   QVERIFY2(text.contains("cannot be read"), qPrintable(text));
+  QVERIFY2(text.contains("JSON syntax error"), qPrintable(text));  // the loader's own words
   QVERIFY2(text.contains("slot-0.json.unreadable-"), qPrintable(text));  // says where it went
   // The start-up went on with the scenario it was given, and the planner works.
   QCOMPARE(json(w->document()->scenario()), json(test::paperScenario()));

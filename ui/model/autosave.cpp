@@ -166,7 +166,7 @@ void Autosave::removeCopy() {
 void Autosave::finish() {
   if (!active()) return;
   timer_->stop();
-  removeCopy();
+  if (started_) removeCopy();  // never started: the slot may still hold a copy nobody has seen
   started_ = false;
   disconnect(document_, nullptr, this, nullptr);
   disconnect(document_->undoStack(), nullptr, this, nullptr);

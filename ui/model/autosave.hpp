@@ -62,7 +62,7 @@ class Autosave : public QObject {
   void start();
   // Writes the copy now if the document has unsaved changes, removes it otherwise.
   void saveNow();
-  // A clean end of the session: removes the copy and frees the slot.
+  // A clean end of the session: removes the copy (if start() was called) and frees the slot.
   void finish();
 
  signals:
