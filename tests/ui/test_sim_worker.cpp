@@ -191,13 +191,15 @@ void SimWorkerTest::collisionTurnsRedAndTrailShowsIt() {
   // Without avoidance the paper's path goes through the sphere's centre.
   QComboBox* mode = window_->sidePanel()->avoidanceBox();
   mode->setCurrentIndex(mode->findData(static_cast<int>(mpc::AvoidanceMode::None)));
+  // The run ends by itself past the sphere. Pausing it once t >= 9 raced the unpaced loop: on a
+  // quiet machine it reached the end (28 s) between two polls, and Start then began a new run.
+  window_->document()->setDuration(9.5);
   auto* speed = window_->findChild<QComboBox*>("speed");
   speed->setCurrentIndex(speed->findData(static_cast<int>(SimSpeed::AsFastAsPossible)));
   window_->action("startPause")->trigger();
-  QTRY_VERIFY_WITH_TIMEOUT(worker()->snapshot().time >= 9.0, 30000);
-  window_->action("startPause")->trigger();
-  QTRY_VERIFY_WITH_TIMEOUT(!worker()->snapshot().running, 5000);
+  QTRY_VERIFY_WITH_TIMEOUT(worker()->snapshot().finished, 30000);
   const SimSnapshot s = idleSnapshot();
+  QVERIFY(std::abs(s.time - 9.5) < 1e-6);
   QVERIFY(s.collision);
   QVERIFY(s.minClearance < 0.0);
   // The display tick shows it: a red status badge, a red HUD word, red trail in the sphere.
