@@ -119,6 +119,19 @@ void RefusalsTest::structureAndToolbarFieldsRefuseToo() {
   QCOMPARE(sampleTime->value(), doc->scenario().sampleTime);
   QVERIFY(!window_->sidePanel()->applyStructureButton()->isEnabled());  // nothing pending to apply
 
+  // Each field in range, the combination not: an attitude horizon shorter than the sample time.
+  auto* attitudeHorizon = window_->findChild<QDoubleSpinBox*>("attitude_horizon");
+  QVERIFY(attitudeHorizon);
+  const std::string before = mpc::scenarioToJson(doc->scenario());
+  type(sampleTime, QStringLiteral("0.5"));
+  type(attitudeHorizon, QStringLiteral("0.2"));
+  QVERIFY(window_->sidePanel()->applyStructureButton()->isEnabled());
+  window_->sidePanel()->applyStructureButton()->click();
+  QVERIFY2(window_->statusBar()->currentMessage().contains("attitude_mpc.horizon: must be >= sample_time"),
+           qPrintable(window_->statusBar()->currentMessage()));
+  QCOMPARE(mpc::scenarioToJson(doc->scenario()), before);
+  QCOMPARE(sampleTime->value(), doc->scenario().sampleTime);  // the fields show what is in force
+
   auto* radius = window_->findChild<QDoubleSpinBox*>("placementRadius");
   QVERIFY(radius);
   const double placement = window_->sceneView()->placementRadius();

@@ -285,12 +285,12 @@ void ScenarioDocument::setDuration(double duration) {
   commit(QStringLiteral("Change duration"), Duration, next);
 }
 
-void ScenarioDocument::setStructure(double sampleTime, double positionHorizon, double attitudeHorizon) {
+bool ScenarioDocument::setStructure(double sampleTime, double positionHorizon, double attitudeHorizon) {
   mpc::Scenario next = scenario_;
   next.sampleTime = sampleTime;
   next.positionMpc.horizon = positionHorizon;
   next.attitudeMpc.horizon = attitudeHorizon;
-  commit(QStringLiteral("Change sample time and horizons"), Structure, next);
+  return commit(QStringLiteral("Change sample time and horizons"), Structure, next);
 }
 
 void ScenarioDocument::selectObstacle(int index) {

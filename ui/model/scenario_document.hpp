@@ -66,7 +66,8 @@ class ScenarioDocument : public QObject {
   void setDetectionRange(double range);
   void setDuration(double duration);
   // Settings that change the problem's structure: the run restarts.
-  void setStructure(double sampleTime, double positionHorizon, double attitudeHorizon);
+  // false when refused (e.g. a horizon shorter than the sample time; editRefused says why).
+  bool setStructure(double sampleTime, double positionHorizon, double attitudeHorizon);
 
   // Selection (not part of the saved scenario). -1 = none. Selecting one kind clears the other.
   int selectedObstacle() const { return selectedObstacle_; }

@@ -281,8 +281,9 @@ QGroupBox* SidePanel::buildStructure() {
   for (QDoubleSpinBox* s : {sampleTime_, positionHorizon_, attitudeHorizon_})
     connect(s, &QDoubleSpinBox::valueChanged, this, pending);
   connect(applyStructure_, &QPushButton::clicked, this, [this] {
-    document_->setStructure(sampleTime_->value(), positionHorizon_->value(), attitudeHorizon_->value());
-    emit message(tr("Sample time and horizons applied: the simulation restarted at t = 0."));
+    // A refused combination has already said why (editRefused): claiming a restart would hide it.
+    if (document_->setStructure(sampleTime_->value(), positionHorizon_->value(), attitudeHorizon_->value()))
+      emit message(tr("Sample time and horizons applied: the simulation restarted at t = 0."));
   });
   connect(document_, &ScenarioDocument::structureChanged, this, pending);
   connect(document_, &ScenarioDocument::scenarioReplaced, this, pending);
