@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Builds and runs the sanitizer and fuzz checks (presets in CMakePresets.json):
 #   asan  core + its tests under AddressSanitizer (leaks included) + UBSan    -> build-asan/
+#   asan-gui  the worker stress test (see tsan) under ASan (leaks included) + UBSan, and the window
+#         worker test (ui_test_sim_worker) under ASan + UBSan without the leak check   -> build-asan-gui/
 #   tsan  the worker stress test (ui_test_worker_stress: the SimulationWorker driven from other
 #         threads, no window) under ThreadSanitizer, suppressions in scripts/tsan.supp -> build-tsan/
 #         ui_test_sim_worker is not run under TSan: its MainWindow (Qt, glib, Mesa llvmpipe, none of
 #         them instrumented) gives ~27 reports all inside those libraries and, 10x slower, its
 #         timed steps time out (5 min). The worker code it exercises is what the stress test drives.
 #   fuzz  libFuzzer (clang) on parseScenarioJson and setScenarioNumber, bounded  -> build-fuzz/
-# Usage: scripts/run-sanitizers.sh [asan] [tsan] [fuzz]   (default: all three, in that order)
+# Usage: scripts/run-sanitizers.sh [asan] [asan-gui] [tsan] [fuzz]   (default: all four, in that order)
 # Environment: MPC_FUZZ_SECONDS (per target, default 60), MPC_SANITIZER_JOBS (default nproc),
 #   MPC_ASAN_EXCLUDE (ctest -E regex of core tests left out under ASan; default below).
 # A fuzzer finding is left in build-fuzz/artifacts/<target>/ and fails the run: copy it to
@@ -15,7 +17,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 parts=("$@")
-[ ${#parts[@]} -eq 0 ] && parts=(asan tsan fuzz)
+[ ${#parts[@]} -eq 0 ] && parts=(asan asan-gui tsan fuzz)
+for p in "${parts[@]}"; do
+  case "$p" in asan|asan-gui|tsan|fuzz) ;; *) echo "run-sanitizers.sh: unknown part '$p' (asan, asan-gui, tsan, fuzz)" >&2; exit 2;; esac
+done
 jobs="${MPC_SANITIZER_JOBS:-$(nproc)}"
 fuzz_seconds="${MPC_FUZZ_SECONDS:-60}"
 want() { local p; for p in "${parts[@]}"; do [ "$p" = "$1" ] && return 0; done; return 1; }
@@ -35,6 +40,22 @@ if want asan; then
   exclude=(-E "${MPC_ASAN_EXCLUDE-FiniteDifferenceOptionComputesTheSameSolutionTheSlowWay}")
   [ -z "${MPC_ASAN_EXCLUDE-x}" ] && exclude=()
   ctest --preset asan --parallel "$jobs" --timeout 900 "${exclude[@]}" || status=1
+fi
+
+if want asan-gui; then
+  stamp "asan-gui: build the worker tests"
+  cmake --preset asan-gui >/dev/null
+  cmake --build --preset asan-gui --parallel "$jobs" --target test_worker_stress test_sim_worker
+  stamp "asan-gui: worker stress test"
+  ctest --preset asan-gui --timeout 600 || status=1
+  # test_sim_worker drives the worker through the real window (Qt xcb, Mesa llvmpipe, OSG), under
+  # ASan + UBSan but without the leak check: those uninstrumented libraries leave ~1 kB behind at
+  # exit (libdbus, and a module already unloaded when LSan looks, which no suppression can name).
+  # strict_string_checks is off too: libxkbcommon's strndup of an unterminated buffer is legal C
+  # that the strict check reports. Leaks in our code stay covered by the stress test above.
+  stamp "asan-gui: window worker test (no leak check)"
+  ASAN_OPTIONS=detect_leaks=0:detect_stack_use_after_return=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan-gui -R '^ui_test_sim_worker$' --output-on-failure --timeout 600 || status=1
 fi
 
 if want tsan; then
@@ -80,6 +101,10 @@ if want fuzz; then
       status=1
       echo "$target found a problem (log: $root/$target.log, inputs: $artifacts/):"
       grep -E "ERROR|SUMMARY|fuzz_(parse|set)|Test unit written" "$root/$target.log" | head -20
+      # A CI machine is gone after the run: the log is the only place the input survives.
+      for f in "$artifacts"/*; do
+        [ -f "$f" ] && echo "input $(basename "$f"), base64 (decode into tests/core/fixtures/fuzz/): $(head -c 65536 "$f" | base64 -w0)"
+      done
     fi
     grep -E "^stat::(number_of_executed_units|average_exec_per_sec|new_units_added|peak_rss_mb)|^#[0-9]+.*DONE" \
       "$root/$target.log" || true

@@ -8,6 +8,8 @@ add_library(mpc_ui STATIC
   icons.cpp
   model/scenario_document.hpp
   model/scenario_document.cpp
+  model/autosave.hpp
+  model/autosave.cpp
   sim/simulation_worker.hpp
   sim/simulation_worker.cpp
   view/scene_content.hpp
@@ -24,6 +26,8 @@ add_library(mpc_ui STATIC
   view/select_move_mode.cpp
   panels/param_row.hpp
   panels/param_row.cpp
+  panels/range_spin_box.hpp
+  panels/range_spin_box.cpp
   panels/side_panel.hpp
   panels/side_panel.cpp
   plots/plots_panel.hpp

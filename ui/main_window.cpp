@@ -16,8 +16,10 @@
 #include <QImage>
 #include <QKeySequence>
 #include <QLabel>
+#include <QLocale>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QPushButton>
 #include <QScrollArea>
 #include <QSettings>
 #include <QSignalBlocker>
@@ -37,7 +39,9 @@
 #include "ui/compare/run_library.hpp"
 #include "ui/display_frame.hpp"
 #include "ui/icons.hpp"
+#include "ui/model/autosave.hpp"
 #include "ui/model/scenario_document.hpp"
+#include "ui/panels/range_spin_box.hpp"
 #include "ui/panels/side_panel.hpp"
 #include "ui/plots/plots_panel.hpp"
 #include "ui/sim/simulation_worker.hpp"
@@ -164,6 +168,7 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
   connect(view_, &SceneView::interactionChanged, plots_, &PlotsPanel::setHeld);
   connect(view_, &SceneView::statusMessage, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
   connect(panel_, &SidePanel::message, this, [this](const QString& m) { statusBar()->showMessage(m, 8000); });
+  connect(document_, &ScenarioDocument::editRefused, this, [this](const QString& m) { statusBar()->showMessage(m, 12000); });
   connect(document_, &ScenarioDocument::modifiedChanged, this, &MainWindow::refreshTitle);
   connect(document_, &ScenarioDocument::scenarioReplaced, this, &MainWindow::refreshTitle);
   connect(document_, &ScenarioDocument::scenarioReplaced, this, [this] {
@@ -385,7 +390,8 @@ void MainWindow::buildToolBars() {
   tools->addActions(tools_->actions());
   tools->addSeparator();
   tools->addWidget(new QLabel(tr(" Edit plane altitude "), tools));
-  planeAltitude_ = new QDoubleSpinBox(tools);
+  auto* planeAltitude = new RangeSpinBox(tr("Edit plane altitude"), tools);
+  planeAltitude_ = planeAltitude;
   planeAltitude_->setObjectName(QStringLiteral("planeAltitude"));
   planeAltitude_->setRange(-100.0, 100.0);
   planeAltitude_->setDecimals(2);
@@ -403,7 +409,8 @@ void MainWindow::buildToolBars() {
   });
   tools->addWidget(planeAltitude_);
   tools->addWidget(new QLabel(tr("  Radius "), tools));
-  placementRadius_ = new QDoubleSpinBox(tools);
+  auto* placementRadius = new RangeSpinBox(tr("Placement radius"), tools);
+  placementRadius_ = placementRadius;
   placementRadius_->setObjectName(QStringLiteral("placementRadius"));
   placementRadius_->setRange(0.05, 10.0);
   placementRadius_->setDecimals(2);
@@ -413,6 +420,8 @@ void MainWindow::buildToolBars() {
   placementRadius_->setToolTip(tr("Radius of a new obstacle placed by a click (a drag sets it instead)."));
   connect(placementRadius_, &QDoubleSpinBox::valueChanged, this, [this](double r) { view_->setPlacementRadius(r); });
   tools->addWidget(placementRadius_);
+  for (RangeSpinBox* box : {planeAltitude, placementRadius})
+    connect(box, &RangeSpinBox::refused, this, [this](const QString& m) { statusBar()->showMessage(m, 12000); });
 
   QToolBar* run = addToolBar(tr("Simulation"));
   run->setObjectName(QStringLiteral("runBar"));
@@ -733,10 +742,17 @@ void MainWindow::showError(const QString& title, const QString& text) { QMessage
 
 bool MainWindow::maybeDiscardChanges() {
   if (!document_->isModified()) return true;
-  const auto answer = QMessageBox::question(this, tr("Unsaved changes"),
-                                            tr("The scenario has unsaved changes. Discard them?"),
-                                            QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Cancel);
-  return answer == QMessageBox::Discard;
+  QMessageBox box(QMessageBox::Warning, tr("Unsaved changes"),
+                  tr("%1 has unsaved changes.").arg(documentName()), QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel,
+                  this);
+  box.setInformativeText(tr("Save them before going on?"));
+  box.setDefaultButton(QMessageBox::Save);
+  box.setEscapeButton(QMessageBox::Cancel);
+  switch (box.exec()) {
+    case QMessageBox::Save: return saveScenario();  // a failed or cancelled save keeps everything
+    case QMessageBox::Discard: return true;
+    default: return false;
+  }
 }
 
 void MainWindow::newScenario() {
@@ -890,19 +906,68 @@ void MainWindow::refreshRecentMenu() {
   recentMenu_->setEnabled(!files.isEmpty());
 }
 
+QString MainWindow::documentName() const {
+  return !document_->filePath().isEmpty()      ? QFileInfo(document_->filePath()).fileName()
+         : !document_->displayName().isEmpty() ? document_->displayName()
+                                                : tr("untitled");
+}
+
 void MainWindow::refreshTitle() {
-  const QString name = !document_->filePath().isEmpty()   ? QFileInfo(document_->filePath()).fileName()
-                       : !document_->displayName().isEmpty() ? document_->displayName()
-                                                              : tr("untitled");
-  setWindowTitle(tr("%1[*] \xE2\x80\x94 mpc-planner").arg(name));
+  setWindowTitle(tr("%1[*] \xE2\x80\x94 mpc-planner").arg(documentName()));
   setWindowModified(document_->isModified());
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
-  if (maybeDiscardChanges())
-    event->accept();
-  else
+  if (!maybeDiscardChanges()) {
     event->ignore();
+    return;
+  }
+  if (autosave_) autosave_->finish();  // a clean exit: nothing left to restore
+  event->accept();
+}
+
+void MainWindow::startAutosave(const QString& directory, int delayMs) {
+  if (autosave_) return;
+  autosave_ = new Autosave(document_, directory, delayMs, this);
+  connect(autosave_, &Autosave::failed, this, [this](const QString& m) { statusBar()->showMessage(m, 15000); });
+  if (!autosave_->active()) {
+    statusBar()->showMessage(tr("Unsaved edits are not autosaved: %1").arg(autosave_->error()), 15000);
+    return;
+  }
+  const Autosave::Found found = autosave_->found();  // a copy: setting the copy aside clears it
+  if (found.kind == Autosave::Found::Kind::Unreadable) {
+    const QString aside = autosave_->setAsideUnreadable();
+    showError(tr("Cannot restore the autosave"),
+              tr("The planner did not exit cleanly last time, but its autosave cannot be read:\n%1\n\n%2\n\nThe "
+                 "planner starts with the scenario it was given.")
+                  .arg(found.error)
+                  .arg(aside.isEmpty() ? tr("It could not be moved aside and was left at %1; this session does "
+                                            "not autosave, so as not to overwrite it.")
+                                             .arg(QDir::toNativeSeparators(autosave_->filePath()))
+                                       : tr("It was moved to %1.").arg(QDir::toNativeSeparators(aside))));
+    if (aside.isEmpty()) return;
+  } else if (found.kind == Autosave::Found::Kind::Readable) {
+    const QString name = !found.documentPath.isEmpty() ? QFileInfo(found.documentPath).fileName()
+                         : !found.displayName.isEmpty() ? found.displayName
+                                                        : tr("an untitled scenario");
+    QMessageBox box(QMessageBox::Question, tr("Restore unsaved changes?"),
+                    tr("The planner did not exit cleanly last time. Unsaved changes to %1 were autosaved at %2.")
+                        .arg(name, QLocale().toString(found.savedAt, QLocale::ShortFormat)),
+                    QMessageBox::NoButton, this);
+    box.setInformativeText(tr("Restore them, or discard them and keep the scenario this session opened?"));
+    QPushButton* restore = box.addButton(tr("Restore"), QMessageBox::AcceptRole);
+    box.addButton(QMessageBox::Discard);
+    box.setDefaultButton(restore);
+    box.exec();
+    if (box.clickedButton() == restore) {
+      document_->replace(found.scenario, found.documentPath, found.displayName);
+      document_->setModified(true);  // restored, not saved: Save still has work to do
+      statusBar()->showMessage(tr("Restored the unsaved changes to %1.").arg(name), 10000);
+    } else {
+      autosave_->discardFound();
+    }
+  }
+  autosave_->start();
 }
 
 }  // namespace mpcui
