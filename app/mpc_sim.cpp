@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,8 +20,8 @@ void printUsage(FILE* to) {
   std::fprintf(to,
                "usage: mpc-sim SCENARIO.json [--out RUN.csv] [--avoidance none|penalty|constraints]\n"
                "               [--duration SECONDS] [--quiet]\n"
-               "       mpc-sim SCENARIO.json --compare none,penalty,constraints\n"
-               "       mpc-sim SCENARIO.json --figure 2|3\n"
+               "       mpc-sim SCENARIO.json --compare none,penalty,constraints [--out SUMMARY.csv]\n"
+               "       mpc-sim SCENARIO.json --figure 2|3 [--out SUMMARY.csv]\n"
                "       mpc-sim SCENARIO.json --sweep PATH=FROM:TO:COUNT [--sweep PATH=FROM:TO:COUNT] [--out SWEEP.csv]\n"
                "Runs the closed loop of SCENARIO.json to its end, writes one CSV row per control\n"
                "sample to RUN.csv and prints a summary. --compare runs the scenario in each avoidance\n"
@@ -30,7 +29,8 @@ void printUsage(FILE* to) {
                "settings named by their path in the scenario file (e.g. position_mpc.k1,\n"
                "obstacles[0].penalty.K), on all cores, one summary row per run (CSV with --out).\n"
                "--figure runs the paper's figure 2 (penalty) or 3 (constraints) on the scenario's first\n"
-               "two obstacles: the first only, then both.\n"
+               "two obstacles: the first only, then both. With --out, --compare, --figure and --sweep\n"
+               "write one summary row per run as CSV.\n"
                "Exit 0 on finished runs, 2 on bad input, 1 when the output cannot be written.\n");
 }
 
@@ -64,18 +64,6 @@ using Job = mpc::RunRequest;
 // On all local cores: each job is an independent closed loop.
 std::vector<mpc::FinishedRun> runJobs(const std::vector<Job>& jobs) { return mpc::runBatch(jobs); }
 
-const char* kSummaryColumns =
-    "collision,min_clearance,max_error,final_error,contraction_violations,pos_failures,att_failures,"
-    "pos_median_ms,pos_p99_ms,att_median_ms,att_p99_ms,real_time_factor";
-
-std::string summaryCells(const mpc::RunSummary& s) {
-  char line[512];
-  std::snprintf(line, sizeof line, "%d,%.6g,%.6g,%.6g,%d,%d,%d,%.4g,%.4g,%.4g,%.4g,%.4g", s.collision ? 1 : 0, s.minClearance(),
-                s.maxTrackingError, s.finalTrackingError, s.contractionViolations, s.positionFailures, s.attitudeFailures,
-                s.positionSolveMedianMs, s.positionSolveP99Ms, s.attitudeSolveMedianMs, s.attitudeSolveP99Ms, s.realTimeFactor);
-  return line;
-}
-
 void printTable(const std::string& firstColumn, const std::vector<mpc::FinishedRun>& jobs) {
   int width = std::max<int>(24, static_cast<int>(firstColumn.size()));
   for (const mpc::FinishedRun& j : jobs) width = std::max(width, static_cast<int>(j.label.size()));
@@ -90,6 +78,30 @@ void printTable(const std::string& firstColumn, const std::vector<mpc::FinishedR
                 s.minClearance(), s.maxTrackingError, s.finalTrackingError, s.contractionViolations,
                 s.positionFailures + s.attitudeFailures, pos, att, s.realTimeFactor);
   }
+}
+
+// Prints the study's table (unless quiet) and, with --out, writes its summaries as CSV.
+int reportStudy(const std::vector<std::string>& labelColumns, const std::vector<std::vector<std::string>>& labels,
+                const std::vector<mpc::FinishedRun>& runs, const std::string& outPath, bool quiet) {
+  std::string header;
+  for (const std::string& c : labelColumns) header += (header.empty() ? "" : ",") + c;
+  if (!quiet) printTable(header, runs);
+  if (outPath.empty()) return 0;
+  std::vector<mpc::SummaryRow> rows;
+  for (size_t i = 0; i < runs.size(); ++i) rows.push_back({labels[i], runs[i].summary});
+  std::string error;
+  if (!mpc::writeSummaryCsv(labelColumns, rows, outPath, &error)) {
+    std::fprintf(stderr, "mpc-sim: %s\n", error.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+// Each run's label as its one label cell.
+std::vector<std::vector<std::string>> labelCells(const std::vector<mpc::RunRequest>& jobs) {
+  std::vector<std::vector<std::string>> cells;
+  for (const mpc::RunRequest& j : jobs) cells.push_back({j.label});
+  return cells;
 }
 
 }  // namespace
@@ -170,8 +182,7 @@ int main(int argc, char** argv) {
   if (figure != 0) {
     const std::vector<Job> jobs = mpc::paperFigureRuns(figure, scenario);
     if (jobs.empty()) return fail("--figure needs a scenario with at least two obstacles (the paper's sphere and cylinder)");
-    printTable("run", runJobs(jobs));
-    return 0;
+    return reportStudy({"run"}, labelCells(jobs), runJobs(jobs), outPath, quiet);
   }
 
   if (!compare.empty()) {
@@ -183,45 +194,35 @@ int main(int argc, char** argv) {
         return fail("--compare: unknown mode \"" + mode + "\" (expected none, penalty or constraints)");
       jobs.push_back(job);
     }
-    printTable("mode", runJobs(jobs));
-    return 0;
+    return reportStudy({"mode"}, labelCells(jobs), runJobs(jobs), outPath, quiet);
   }
 
   if (!sweeps.empty()) {
     std::vector<Job> jobs;
+    std::vector<std::vector<std::string>> values;  // the swept values of each job, one cell each
     const std::vector<double> second = sweeps.size() > 1 ? sweeps[1].values : std::vector<double>{0.0};
     for (double a : sweeps[0].values) {
       for (double b : second) {
         Job job{"", scenario};
+        std::vector<std::string> cells;
         std::string error;
-        char label[128];
+        char text[64];
         if (!mpc::setScenarioNumber(&job.scenario, sweeps[0].path, a, &error)) return fail("--sweep: " + error);
-        std::snprintf(label, sizeof label, "%.6g", a);
-        job.label = label;
+        std::snprintf(text, sizeof text, "%.6g", a);
+        cells.push_back(text);
         if (sweeps.size() > 1) {
           if (!mpc::setScenarioNumber(&job.scenario, sweeps[1].path, b, &error)) return fail("--sweep: " + error);
-          std::snprintf(label, sizeof label, ",%.6g", b);
-          job.label += label;
+          std::snprintf(text, sizeof text, "%.6g", b);
+          cells.push_back(text);
         }
+        job.label = cells.size() > 1 ? cells[0] + "," + cells[1] : cells[0];
         jobs.push_back(job);
+        values.push_back(cells);
       }
     }
-    const std::vector<mpc::FinishedRun> runs = runJobs(jobs);
-    std::string header = sweeps[0].path + (sweeps.size() > 1 ? "," + sweeps[1].path : "");
-    if (!quiet) printTable(header, runs);
-    if (!outPath.empty()) {
-      std::string csv = header + "," + kSummaryColumns + "\n";
-      for (const mpc::FinishedRun& r : runs) csv += r.label + "," + summaryCells(r.summary) + "\n";
-      std::ofstream file(outPath + ".tmp", std::ios::binary);
-      file << csv;
-      file.close();
-      if (!file || std::rename((outPath + ".tmp").c_str(), outPath.c_str()) != 0) {
-        std::remove((outPath + ".tmp").c_str());
-        std::fprintf(stderr, "mpc-sim: cannot write \"%s\"\n", outPath.c_str());
-        return 1;
-      }
-    }
-    return 0;
+    std::vector<std::string> columns{sweeps[0].path};
+    if (sweeps.size() > 1) columns.push_back(sweeps[1].path);
+    return reportStudy(columns, values, runJobs(jobs), outPath, quiet);
   }
 
   mpc::Simulation simulation(scenario);

@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <limits>
 
+#include <QSaveFile>
+#include <QString>
+
 namespace mpc {
 namespace {
 
@@ -81,6 +84,43 @@ std::string formatSummary(const Scenario& scenario, const RunSummary& s) {
   std::snprintf(line, sizeof line, "real-time factor: %.1fx\n", s.realTimeFactor);
   add(line);
   return out;
+}
+
+namespace {
+std::string csvCell(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + '"';
+}
+}  // namespace
+
+bool writeSummaryCsv(const std::vector<std::string>& labelColumns, const std::vector<SummaryRow>& rows,
+                     const std::string& path, std::string* error) {
+  std::string csv;
+  for (const std::string& column : labelColumns) csv += csvCell(column) + ",";
+  csv += "collision,min_clearance,max_error,final_error,contraction_violations,pos_failures,att_failures,"
+         "pos_median_ms,pos_p99_ms,att_median_ms,att_p99_ms,real_time_factor\n";
+  for (const SummaryRow& row : rows) {
+    for (const std::string& label : row.labels) csv += csvCell(label) + ",";
+    const RunSummary& s = row.summary;
+    char cells[512];
+    std::snprintf(cells, sizeof cells, "%d,%.6g,%.6g,%.6g,%d,%d,%d,%.4g,%.4g,%.4g,%.4g,%.4g\n", s.collision ? 1 : 0,
+                  s.minClearance(), s.maxTrackingError, s.finalTrackingError, s.contractionViolations, s.positionFailures,
+                  s.attitudeFailures, s.positionSolveMedianMs, s.positionSolveP99Ms, s.attitudeSolveMedianMs,
+                  s.attitudeSolveP99Ms, s.realTimeFactor);
+    csv += cells;
+  }
+  QSaveFile file(QString::fromStdString(path));
+  if (!file.open(QIODevice::WriteOnly) || file.write(csv.data(), static_cast<qint64>(csv.size())) != static_cast<qint64>(csv.size()) ||
+      !file.commit()) {
+    if (error) *error = "cannot write \"" + path + "\": " + file.errorString().toStdString();
+    return false;
+  }
+  return true;
 }
 
 }  // namespace mpc

@@ -29,4 +29,16 @@ RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord
                         double wallSeconds);
 std::string formatSummary(const Scenario& scenario, const RunSummary& summary);
 
+// A study's summaries as CSV, one row per run: the label columns (a run's name, or the values of
+// the swept settings), then collision, min_clearance, max_error, final_error,
+// contraction_violations, pos_failures, att_failures, pos_median_ms, pos_p99_ms, att_median_ms,
+// att_p99_ms, real_time_factor. Labels are quoted when they hold a comma, a quote or a line break.
+// Atomic (temporary file + rename); on failure false, with the path and the reason in *error.
+struct SummaryRow {
+  std::vector<std::string> labels;
+  RunSummary summary;
+};
+bool writeSummaryCsv(const std::vector<std::string>& labelColumns, const std::vector<SummaryRow>& rows,
+                     const std::string& path, std::string* error);
+
 }  // namespace mpc

@@ -150,6 +150,7 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
   connect(compare_, &ComparePanel::keepCurrentRequested, this, &MainWindow::keepCurrentRun);
   connect(compare_, &ComparePanel::modesRequested, this, &MainWindow::flyEveryMode);
   connect(compare_, &ComparePanel::figureRequested, this, &MainWindow::flyPaperFigure);
+  connect(compare_, &ComparePanel::exportRequested, this, &MainWindow::exportComparisonCsvDialog);
   connect(library_, &RunLibrary::changed, this, [this] {
     refreshPlotOverlays();
     refreshOverlays();
@@ -241,6 +242,8 @@ void MainWindow::buildActions() {
        tr("The paper's figure 2: penalty terms, the sphere only, then both obstacles"), [this] { flyPaperFigure(2); });
   make("figure3", tr("Paper Figure &3"), QKeySequence(),
        tr("The paper's figure 3: state constraints, the sphere only, then both obstacles"), [this] { flyPaperFigure(3); });
+  make("exportComparison", tr("&Export Comparison as CSV\xE2\x80\xA6"), QKeySequence(),
+       tr("Write the comparison table, one row per kept run"), [this] { exportComparisonCsvDialog(); });
   make("quit", tr("&Quit"), QKeySequence::Quit, tr("Close the planner"), [this] { close(); });
 
   startPause_ = make("startPause", tr("Start"), QKeySequence(Qt::Key_Space), tr("Start or pause the simulation"),
@@ -369,6 +372,8 @@ void MainWindow::buildMenus() {
   compare->addSeparator();
   compare->addAction(action("figure2"));
   compare->addAction(action("figure3"));
+  compare->addSeparator();
+  compare->addAction(action("exportComparison"));
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("&Controls"), this, [this] {
@@ -709,6 +714,29 @@ void MainWindow::acceptBatch(const std::vector<mpc::FinishedRun>& runs) {
     return;
   }
   for (const mpc::FinishedRun& r : runs) library_->add(r, QString::fromStdString(r.label));
+}
+
+void MainWindow::exportComparisonCsvDialog() {
+  QString path = QFileDialog::getSaveFileName(this, tr("Export comparison"), QString(), tr("CSV (*.csv)"));
+  if (path.isEmpty()) return;
+  if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".csv");
+  exportComparisonCsv(path);
+}
+
+bool MainWindow::exportComparisonCsv(const QString& path) {
+  if (library_->empty()) {
+    showError(tr("Nothing to export"), tr("No run is kept for comparison yet."));
+    return false;
+  }
+  std::vector<mpc::SummaryRow> rows;
+  for (const KeptRun& k : library_->runs()) rows.push_back({{k.label.toStdString()}, k.run.summary});
+  std::string error;
+  if (!mpc::writeSummaryCsv({"run"}, rows, path.toStdString(), &error)) {
+    showError(tr("Cannot export the comparison"), QString::fromStdString(error));
+    return false;
+  }
+  statusBar()->showMessage(tr("Wrote %n run(s) to %1", nullptr, static_cast<int>(rows.size())).arg(QDir::toNativeSeparators(path)), 8000);
+  return true;
 }
 
 void MainWindow::refreshPlotOverlays() {

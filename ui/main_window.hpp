@@ -61,6 +61,8 @@ class MainWindow : public QMainWindow {
   void keepCurrentRun();
   void flyEveryMode();
   void flyPaperFigure(int figure);
+  // The comparison table as CSV (the columns of mpc-sim --compare --out), atomically.
+  bool exportComparisonCsv(const QString& path);
   // Replay of the current run: show recorded sample `sample`; back to the live state.
   void scrubTo(int sample);
   void goLive();
@@ -110,6 +112,7 @@ class MainWindow : public QMainWindow {
   void exportPlotsDialog();
   void toggleRun();
   void showComparison();
+  void exportComparisonCsvDialog();
   void startBatch(std::vector<mpc::RunRequest> requests);
   void acceptBatch(const std::vector<mpc::FinishedRun>& runs);
   void refreshOverlays();

@@ -91,6 +91,20 @@ TEST(MpcSim, FigureFliesThePapersTwoCasesInItsMode) {
   ASSERT_NE(one, std::string::npos) << r.output;
   ASSERT_NE(both, std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("YES"), std::string::npos) << r.output;  // figure 3: no collision
+  // With --out, one summary row per run; the labels hold commas, so they are quoted.
+  const std::string out = testing::TempDir() + "/figure3.csv";
+  r = run(scenario("paper-constraints.json") + " --duration 8 --figure 3 --quiet --out " + out);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_TRUE(r.output.empty()) << r.output;
+  std::ifstream csv(out);
+  std::string header, first, second, extra;
+  std::getline(csv, header);
+  std::getline(csv, first);
+  std::getline(csv, second);
+  EXPECT_FALSE(std::getline(csv, extra));
+  EXPECT_EQ(header.rfind("run,collision,min_clearance,max_error,", 0), 0u) << header;
+  EXPECT_EQ(first.rfind("\"fig. 3, constraints: obstacle 1 only\",0,", 0), 0u) << first;
+  EXPECT_EQ(second.rfind("\"fig. 3, constraints: both obstacles\",0,", 0), 0u) << second;
   r = run(scenario("paper-constraints.json") + " --figure 4");
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.output.find("--figure"), std::string::npos) << r.output;

@@ -3,7 +3,9 @@
 // plots from its own records; runs of a scenario since replaced are not compared with the new one.
 #include <QAction>
 #include <QComboBox>
+#include <QDir>
 #include <QDockWidget>
+#include <QFile>
 #include <QLineSeries>
 #include <QPushButton>
 #include <QTableWidget>
@@ -97,6 +99,22 @@ void CompareTest::figure3FliesTheSphereOnlyThenBothCollisionFree() {
     QCOMPARE(overlayVertices(static_cast<unsigned>(i)), static_cast<int>(k.run.records.size()));
   }
   QVERIFY(runs[0].colour != runs[1].colour);
+  // The table as CSV: one row per kept run, the summary's figures, the labels quoted.
+  const QString csvPath = QDir::temp().filePath(QStringLiteral("mpc-compare-test.csv"));
+  QVERIFY(window_->exportComparisonCsv(csvPath));
+  QFile csv(csvPath);
+  QVERIFY(csv.open(QIODevice::ReadOnly));
+  const QStringList lines = QString::fromUtf8(csv.readAll()).split('\n', Qt::SkipEmptyParts);
+  QCOMPARE(lines.size(), 3);
+  QVERIFY(lines[0].startsWith("run,collision,min_clearance,max_error,final_error,"));
+  for (int i = 0; i < 2; ++i) {
+    const QString quoted = QStringLiteral("\"%1\",").arg(runs[static_cast<size_t>(i)].label);
+    QVERIFY2(lines[i + 1].startsWith(quoted + "0,"), qPrintable(lines[i + 1]));
+    const double clearance = lines[i + 1].mid(quoted.size()).split(',').at(1).toDouble();
+    QVERIFY(std::abs(clearance - runs[static_cast<size_t>(i)].run.summary.minClearance()) < 1e-5);
+  }
+  csv.close();
+  QFile::remove(csvPath);
   test::settle(*window_, 200);
   test::saveShot(window_->grab().toImage(), "compare-figure3");
   test::saveShot(window_->plotsPanel()->render(), "compare-figure3-plots");

@@ -61,6 +61,7 @@ ComparePanel::ComparePanel(RunLibrary* library, QWidget* parent) : QWidget(paren
   QPushButton* fig3 = button("figure3", tr("Paper figure 3"),
                              tr("The paper's scenario with state constraints (eq. 23): the sphere only, then both obstacles"));
   buttons->addStretch(1);
+  export_ = button("exportRuns", tr("Export CSV\u2026"), tr("Write the table, one row per kept run, as CSV"));
   remove_ = button("removeRun", tr("Remove"), tr("Remove the selected runs from the comparison"));
   clear_ = button("clearRuns", tr("Clear"), tr("Remove every kept run"));
   layout->addLayout(buttons);
@@ -69,6 +70,7 @@ ComparePanel::ComparePanel(RunLibrary* library, QWidget* parent) : QWidget(paren
   connect(fig2, &QPushButton::clicked, this, [this] { emit figureRequested(2); });
   connect(fig3, &QPushButton::clicked, this, [this] { emit figureRequested(3); });
   connect(remove_, &QPushButton::clicked, this, &ComparePanel::removeSelected);
+  connect(export_, &QPushButton::clicked, this, &ComparePanel::exportRequested);
   connect(clear_, &QPushButton::clicked, library_, &RunLibrary::clear);
 
   progress_ = new QLabel(this);
@@ -156,6 +158,7 @@ void ComparePanel::refresh() {
   }
   remove_->setEnabled(!table_->selectionModel()->selectedRows().isEmpty());
   clear_->setEnabled(!runs.empty());
+  export_->setEnabled(!runs.empty());
   refreshing_ = false;
 }
 

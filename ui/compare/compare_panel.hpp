@@ -28,6 +28,7 @@ class ComparePanel : public QWidget {
   void keepCurrentRequested();
   void figureRequested(int figure);
   void modesRequested();
+  void exportRequested();
 
  private:
   void refresh();
@@ -38,6 +39,7 @@ class ComparePanel : public QWidget {
   QLabel* progress_ = nullptr;
   QPushButton* remove_ = nullptr;
   QPushButton* clear_ = nullptr;
+  QPushButton* export_ = nullptr;
   bool refreshing_ = false;
 };
 
