@@ -61,8 +61,6 @@ bool parseSweep(const std::string& text, SweepAxis* axis, std::string* error) {
 
 using Job = mpc::RunRequest;
 
-// On all local cores: each job is an independent closed loop.
-std::vector<mpc::FinishedRun> runJobs(const std::vector<Job>& jobs) { return mpc::runBatch(jobs); }
 
 void printTable(const std::string& firstColumn, const std::vector<mpc::FinishedRun>& jobs) {
   int width = std::max<int>(24, static_cast<int>(firstColumn.size()));
@@ -182,7 +180,7 @@ int main(int argc, char** argv) {
   if (figure != 0) {
     const std::vector<Job> jobs = mpc::paperFigureRuns(figure, scenario);
     if (jobs.empty()) return fail("--figure needs a scenario with at least two obstacles (the paper's sphere and cylinder)");
-    return reportStudy({"run"}, labelCells(jobs), runJobs(jobs), outPath, quiet);
+    return reportStudy({"run"}, labelCells(jobs), mpc::runBatch(jobs), outPath, quiet);
   }
 
   if (!compare.empty()) {
@@ -194,7 +192,7 @@ int main(int argc, char** argv) {
         return fail("--compare: unknown mode \"" + mode + "\" (expected none, penalty or constraints)");
       jobs.push_back(job);
     }
-    return reportStudy({"mode"}, labelCells(jobs), runJobs(jobs), outPath, quiet);
+    return reportStudy({"mode"}, labelCells(jobs), mpc::runBatch(jobs), outPath, quiet);
   }
 
   if (!sweeps.empty()) {
@@ -222,7 +220,7 @@ int main(int argc, char** argv) {
     }
     std::vector<std::string> columns{sweeps[0].path};
     if (sweeps.size() > 1) columns.push_back(sweeps[1].path);
-    return reportStudy(columns, values, runJobs(jobs), outPath, quiet);
+    return reportStudy(columns, values, mpc::runBatch(jobs), outPath, quiet);
   }
 
   mpc::Simulation simulation(scenario);

@@ -20,6 +20,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QScrollArea>
 #include <QSettings>
 #include <QSignalBlocker>
@@ -717,10 +718,8 @@ void MainWindow::acceptBatch(const std::vector<mpc::FinishedRun>& runs) {
 }
 
 void MainWindow::exportComparisonCsvDialog() {
-  QString path = QFileDialog::getSaveFileName(this, tr("Export comparison"), QString(), tr("CSV (*.csv)"));
-  if (path.isEmpty()) return;
-  if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".csv");
-  exportComparisonCsv(path);
+  const QString path = askSavePath(tr("Export comparison"), QString(), tr("CSV (*.csv)"));
+  if (!path.isEmpty()) exportComparisonCsv(path);
 }
 
 bool MainWindow::exportComparisonCsv(const QString& path) {
@@ -818,11 +817,20 @@ bool MainWindow::saveScenario() {
   return saveScenarioFile(document_->filePath());
 }
 
+QString MainWindow::askSavePath(const QString& title, const QString& start, const QString& filters) {
+  QString chosen;
+  QString path = QFileDialog::getSaveFileName(this, title, start, filters, &chosen);
+  if (path.isEmpty() || !QFileInfo(path).suffix().isEmpty()) return path;
+  // No suffix typed: the chosen filter's ("All files (*)" has none: the first filter's).
+  static const QRegularExpression extension(QStringLiteral("\\*\\.(\\w+)"));
+  QRegularExpressionMatch m = extension.match(chosen);
+  if (!m.hasMatch()) m = extension.match(filters);
+  return m.hasMatch() ? path + QLatin1Char('.') + m.captured(1) : path;
+}
+
 bool MainWindow::saveScenarioAs() {
-  QString path = QFileDialog::getSaveFileName(this, tr("Save scenario"), document_->filePath(), tr(kScenarioFilter));
-  if (path.isEmpty()) return false;
-  if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".json");
-  return saveScenarioFile(path);
+  const QString path = askSavePath(tr("Save scenario"), document_->filePath(), tr(kScenarioFilter));
+  return !path.isEmpty() && saveScenarioFile(path);
 }
 
 bool MainWindow::saveScenarioFile(const QString& path) {
@@ -845,10 +853,8 @@ bool MainWindow::saveScenarioFile(const QString& path) {
 }
 
 void MainWindow::exportRunCsvDialog() {
-  QString path = QFileDialog::getSaveFileName(this, tr("Export run"), QString(), tr("CSV (*.csv)"));
-  if (path.isEmpty()) return;
-  if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".csv");
-  exportRunCsv(path);
+  const QString path = askSavePath(tr("Export run"), QString(), tr("CSV (*.csv)"));
+  if (!path.isEmpty()) exportRunCsv(path);
 }
 
 bool MainWindow::exportRunCsv(const QString& path) {
@@ -867,48 +873,34 @@ bool MainWindow::exportRunCsv(const QString& path) {
 }
 
 void MainWindow::exportViewPngDialog() {
-  QString path = QFileDialog::getSaveFileName(this, tr("Export view"), QString(), tr("PNG images (*.png)"));
-  if (path.isEmpty()) return;
-  if (QFileInfo(path).suffix().isEmpty()) path += QStringLiteral(".png");
-  exportViewPng(path);
+  const QString path = askSavePath(tr("Export view"), QString(), tr("PNG images (*.png)"));
+  if (!path.isEmpty()) exportViewPng(path);
 }
 
 void MainWindow::exportPlotsDialog() {
-  QString filter;
-  QString path = QFileDialog::getSaveFileName(this, tr("Export plots"), QString(),
-                                              tr("PNG images (*.png);;SVG drawings (*.svg)"), &filter);
-  if (path.isEmpty()) return;
-  if (QFileInfo(path).suffix().isEmpty()) path += filter.contains(QLatin1String("svg")) ? QStringLiteral(".svg") : QStringLiteral(".png");
-  exportPlots(path);
+  const QString path = askSavePath(tr("Export plots"), QString(), tr("PNG images (*.png);;SVG drawings (*.svg)"));
+  if (!path.isEmpty()) exportPlots(path);
+}
+
+bool MainWindow::reportImageWrite(bool written, const QString& path, const QString& what) {
+  if (!written) {
+    showError(tr("Cannot export %1").arg(what), tr("Could not write %1").arg(QDir::toNativeSeparators(path)));
+    return false;
+  }
+  statusBar()->showMessage(tr("Saved the %1 to %2").arg(what, QDir::toNativeSeparators(path)), 8000);
+  return true;
 }
 
 bool MainWindow::exportPlots(const QString& path) {
-  if (QFileInfo(path).suffix().compare(QLatin1String("svg"), Qt::CaseInsensitive) != 0) return exportPlotsPng(path);
-  if (!plots_->exportSvg(path)) {
-    showError(tr("Cannot export plots"), tr("Could not write %1").arg(QDir::toNativeSeparators(path)));
-    return false;
-  }
-  statusBar()->showMessage(tr("Saved the plots to %1").arg(QDir::toNativeSeparators(path)), 8000);
-  return true;
+  const bool svg = QFileInfo(path).suffix().compare(QLatin1String("svg"), Qt::CaseInsensitive) == 0;
+  return reportImageWrite(svg ? plots_->exportSvg(path) : plots_->exportPng(path), path, tr("plots"));
 }
 
-bool MainWindow::exportPlotsPng(const QString& path) {
-  if (!plots_->exportPng(path)) {
-    showError(tr("Cannot export plots"), tr("Could not write %1").arg(QDir::toNativeSeparators(path)));
-    return false;
-  }
-  statusBar()->showMessage(tr("Saved the plots to %1").arg(QDir::toNativeSeparators(path)), 8000);
-  return true;
-}
+bool MainWindow::exportPlotsPng(const QString& path) { return reportImageWrite(plots_->exportPng(path), path, tr("plots")); }
 
 bool MainWindow::exportViewPng(const QString& path) {
   const QImage image = view_->renderImage();
-  if (image.isNull() || !image.save(path, "PNG")) {
-    showError(tr("Cannot export view"), tr("Could not write %1").arg(QDir::toNativeSeparators(path)));
-    return false;
-  }
-  statusBar()->showMessage(tr("Saved the view to %1").arg(QDir::toNativeSeparators(path)), 8000);
-  return true;
+  return reportImageWrite(!image.isNull() && image.save(path, "PNG"), path, tr("view"));
 }
 
 QStringList MainWindow::recentFiles() const { return QSettings().value(kRecentKey).toStringList(); }

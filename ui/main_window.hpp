@@ -110,6 +110,10 @@ class MainWindow : public QMainWindow {
   void exportRunCsvDialog();
   void exportViewPngDialog();
   void exportPlotsDialog();
+  // A save dialog; without a typed suffix the chosen filter's is added. Empty when cancelled.
+  QString askSavePath(const QString& title, const QString& start, const QString& filters);
+  // The message box or the status message after writing an export ("plots", "view").
+  bool reportImageWrite(bool written, const QString& path, const QString& what);
   void toggleRun();
   void showComparison();
   void exportComparisonCsvDialog();

@@ -44,12 +44,11 @@ TimelineBar::TimelineBar(QWidget* parent) : QWidget(parent) {
 int TimelineBar::cursor() const { return slider_->value(); }
 
 void TimelineBar::setRunLength(int samples, double lastTime, double duration) {
-  samples_ = std::max(0, samples);
   lastTime_ = lastTime;
   duration_ = duration;
   programmatic_ = true;
-  slider_->setRange(0, std::max(0, samples_ - 1));
-  slider_->setEnabled(samples_ > 0);
+  slider_->setRange(0, std::max(0, samples - 1));
+  slider_->setEnabled(samples > 0);
   if (!replaying_) slider_->setValue(slider_->maximum());
   programmatic_ = false;
   if (!replaying_) updateLabel(lastTime_);

@@ -38,7 +38,6 @@ class TimelineBar : public QWidget {
   QToolButton* live_ = nullptr;
   bool replaying_ = false;
   bool programmatic_ = false;
-  int samples_ = 0;
   double lastTime_ = 0.0, duration_ = 0.0;
 };
 
