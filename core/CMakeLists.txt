@@ -11,6 +11,8 @@ add_library(mpc_core STATIC
   scenario_edit.cpp
   run_csv.cpp
   position_mpc.cpp
+  position_mpc_model.cpp
+  position_mpc_problem.cpp
   attitude_mpc.cpp
   simulation.cpp
   run_summary.cpp

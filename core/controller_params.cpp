@@ -29,6 +29,37 @@ bool avoidanceModeFromString(const char* text, AvoidanceMode* mode) {
 
 const char* toString(ContractionState state) { return state == ContractionState::Nominal ? "nominal" : "measured"; }
 
+const char* toString(LagModel model) {
+  switch (model) {
+    case LagModel::None: return "none";
+    case LagModel::Held: return "held";
+    case LagModel::Decaying: return "decaying";
+  }
+  return "none";
+}
+
+const char* toString(ContractionRelease reason) {
+  switch (reason) {
+    case ContractionRelease::Held: return "";
+    case ContractionRelease::NoControl: return "no_control";
+    case ContractionRelease::Obstacle: return "obstacle";
+    case ContractionRelease::Solver: return "solver";
+    case ContractionRelease::Attitude: return "attitude";
+  }
+  return "";
+}
+
+bool contractionReleaseFromString(const char* text, ContractionRelease* reason) {
+  for (int i = 0; i < kContractionReleaseCount; ++i) {
+    const auto r = static_cast<ContractionRelease>(i);
+    if (std::strcmp(text, toString(r)) == 0) {
+      *reason = r;
+      return true;
+    }
+  }
+  return false;
+}
+
 int horizonSteps(double horizon, double sampleTime) {
   return std::max(1, static_cast<int>(std::lround(horizon / sampleTime)));
 }

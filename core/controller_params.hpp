@@ -20,6 +20,24 @@ bool avoidanceModeFromString(const char* text, AvoidanceMode* mode);
 enum class ContractionState { Nominal, Measured };
 const char* toString(ContractionState state);
 
+// How the position loop's predictions (11) and nominal state (12) treat the attitude lag
+// d = -(T/k1)(R - Rd) e3 of eq. (7), which enters the error model exactly as an input, X' = A X +
+// B (u + d), and is measured at every sample: left out (the paper), held at the measured value
+// over the horizon, or decaying from it at the attitude loop's rate lambda.
+enum class LagModel { None, Held, Decaying };
+const char* toString(LagModel model);
+
+// Why a sample's contraction was not held (the run CSV's contraction_release column).
+//  NoControl: no control sequence can meet the position contraction (its exact relaxation is empty).
+//  Obstacle:  every end point the contraction allows lies inside an obstacle.
+//  Solver:    the position solver ended without meeting it (the cascade's lag included).
+//  Attitude:  the position contraction held, the attitude loop's did not.
+// A release lasts to the end of its contraction period, and so does its reason.
+enum class ContractionRelease { Held, NoControl, Obstacle, Solver, Attitude };
+constexpr int kContractionReleaseCount = 5;
+const char* toString(ContractionRelease reason);  // "" for Held
+bool contractionReleaseFromString(const char* text, ContractionRelease* reason);
+
 struct PositionMpcParams {
   double k1 = 3.2;
   double horizon = 3.0;  // Pp * Ts, seconds
@@ -29,8 +47,9 @@ struct PositionMpcParams {
   Vec3 uMin = Vec3(-6, -6, -6);
   Vec3 uMax = Vec3(6, 6, 6);
   double epsilon = 0.01;       // penalty singularity guard of eq. (22)
-  double safetyMargin = 0.03;  // m added to every obstacle radius in constraint mode
-  ContractionState contractionState = ContractionState::Nominal;
+  double safetyMargin = 0.035;  // m added to every obstacle radius in constraint mode
+  ContractionState contractionState = ContractionState::Measured;
+  LagModel lagModel = LagModel::Decaying;
 };
 
 struct AttitudeMpcParams {

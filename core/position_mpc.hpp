@@ -59,6 +59,9 @@ class PositionMpcModel {
   // velocity changes) add sum_i periodLinear(i) D_i to the linear term F X0 of the cost
   // (period i's nodes are offset by (I + A s) D_i).
   const Eigen::MatrixXd& periodLinear(int period) const { return periodLinear_[period]; }
+  // The tracking part of the Hessian, H minus the S-term: a known input sequence D added to U
+  // (the attitude lag) adds inputCostCoupling() D to the linear term F X0.
+  const Eigen::MatrixXd& inputCostCoupling() const { return Hq_; }
   // H^{-1} v, for the closed-form plan with offsets.
   Eigen::VectorXd solveHessian(const Eigen::VectorXd& v) const { return llt_.solve(v); }
 
@@ -82,7 +85,7 @@ class PositionMpcModel {
   double sampleTime_;
   Mat6 A_, Ad_;
   Eigen::Matrix<double, 6, 3> Bd_;
-  Eigen::MatrixXd H_, F_, K_;
+  Eigen::MatrixXd H_, Hq_, F_, K_;
   Mat6 C0_;
   Eigen::MatrixXd endMap_, endFree_, nodeMap_, nodeFree_;
   std::vector<double> nodeTimes_, nodeWeights_;
@@ -99,9 +102,12 @@ struct PositionMpcResult {
   SolveStatus status = SolveStatus::ClosedForm;
   bool contractionOk = true;  // the contraction of eq. (9) holds for the applied plan
   double L1 = 0.0;            // of the measured error
-  double L1Bound = 0.0;       // alpha1 * L1(X_k), floored (see README)
+  double L1Bound = 0.0;       // alpha1 * L1(X_k), floored (docs/design.md)
   int evaluations = 0;
   double maxObstacleViolation = 0.0;  // m^2 in the P-metric, 0 when all constraints hold
+  // Why the contraction is released at this sample (Held when it is not): the reason of the
+  // release in this contraction period, or Solver when the applied plan misses it unreleased.
+  ContractionRelease release = ContractionRelease::Held;
 };
 
 class PositionMpc {
@@ -121,8 +127,12 @@ class PositionMpc {
   void reset();
 
   // One sample: X is the measured error [eps1; delta1] at time t. `obstacles` are the detected ones.
+  // `lag` is the measured attitude lag d of eq. (7), used as params().lagModel says.
   PositionMpcResult solve(const Vec6& X, double t, const PolylineReference& reference,
-                          const std::vector<Obstacle>& obstacles, AvoidanceMode mode);
+                          const std::vector<Obstacle>& obstacles, AvoidanceMode mode,
+                          const Vec3& lag = Vec3::Zero());
+  // Rate (1/s) at which the Decaying lag model lets the lag fade: the attitude loop's lambda.
+  void setLagDecayRate(double rate) { lagDecayRate_ = rate; }
 
   // Inertial positions predicted by the last solve at the end of each period of the horizon.
   const std::vector<Vec3>& predictedPositions() const { return predicted_; }
@@ -135,9 +145,22 @@ class PositionMpc {
   double lastObjective(const Eigen::VectorXd& w, Eigen::VectorXd* gradient);
   Eigen::VectorXd lastConstraints(const Eigen::VectorXd& w, Eigen::MatrixXd* jacobian);
 
-  struct Problem;  // solver-callback data, defined in the .cpp
+  struct Problem;  // solver-callback data, defined in position_mpc_problem.hpp
 
  private:
+  struct Sample;  // one solve's working data, defined in the .cpp
+  // The steps of solve(), in order.
+  void prepareProblem(const Vec6& X, AvoidanceMode mode);
+  void exogenousOffsets(Sample& s, double t, const PolylineReference& reference, const Vec3& lag);
+  void contractionBookkeeping(Sample& s, const Vec6& X);
+  void controllerObstacles(Sample& s, const Vec6& X, double t, const PolylineReference& reference,
+                           const std::vector<Obstacle>& obstacles, AvoidanceMode mode);
+  bool exactShortcuts(Sample& s, const Vec6& X);
+  void chooseActiveSet(Sample& s);
+  void slsqpRounds(Sample& s);
+  void classify(Sample& s);
+  void release(ContractionRelease reason);
+
   VehicleParams vehicle_;
   PositionMpcParams params_;
   SolverOptions options_;
@@ -148,7 +171,8 @@ class PositionMpc {
   int periodStep_ = 0;          // j: samples elapsed in the current contraction period
   Vec6 periodStartError_ = Vec6::Zero();
   Vec6 nominalError_ = Vec6::Zero();  // X-check of eq. (12)
-  bool contractionReleased_ = false;
+  ContractionRelease released_ = ContractionRelease::Held;  // this period's release, if any
+  double lagDecayRate_ = 1.0;
   std::vector<Vec3> predicted_;
   std::unique_ptr<Problem> problem_;
 };

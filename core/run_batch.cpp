@@ -36,7 +36,7 @@ std::vector<RunRequest> paperFigureRuns(int figure, const Scenario& base) {
   const std::string prefix = "fig. " + std::to_string(figure) + ", " + toString(mode) + ": ";
   std::vector<RunRequest> runs;
   for (size_t count : {size_t{1}, size_t{2}}) {
-    RunRequest r{prefix + (count == 1 ? "obstacle 1 only" : "both obstacles"), base};
+    RunRequest r{prefix + (count == 1 ? "obstacle 1 only" : "both obstacles"), withPaperSettings(base)};
     r.scenario.avoidance = mode;
     r.scenario.obstacles.resize(count);
     runs.push_back(std::move(r));

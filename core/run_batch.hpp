@@ -31,7 +31,7 @@ std::vector<FinishedRun> runBatch(const std::vector<RunRequest>& requests, unsig
 
 // The runs behind the paper's figure 2 (penalty terms, eq. 22) or figure 3 (state constraints,
 // eq. 23): the first obstacle only, then both, on `base` (the paper's scenario: obstacle 0 the
-// sphere, obstacle 1 the cylinder). Other figure numbers or a base with fewer than two obstacles
+// sphere, obstacle 1 the cylinder) under the paper's literal settings (withPaperSettings). Other figure numbers or a base with fewer than two obstacles
 // give no runs.
 std::vector<RunRequest> paperFigureRuns(int figure, const Scenario& base);
 

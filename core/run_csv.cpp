@@ -67,7 +67,12 @@ void forEachColumn(Row& row, Column&& column) {
   column("att_solve_ms", r.attitudeSolveMs);
   column("min_clearance", r.minClearance);
   column("detected", r.detected);
+  column("contraction_release", r.contractionRelease);
 }
+
+// Files written before the contraction_release column end at "detected": they still load, with
+// the reason derived from the contraction flags (Solver or Attitude, as it cannot be told better).
+constexpr const char* kLastColumnAdded = "contraction_release";
 
 std::vector<const char*> columnNames() {
   std::vector<const char*> names;
@@ -88,6 +93,7 @@ void appendCell(std::string& out, int value) {
 }
 void appendCell(std::string& out, bool value) { out += value ? '1' : '0'; }
 void appendCell(std::string& out, SolveStatus value) { out += toString(value); }
+void appendCell(std::string& out, ContractionRelease value) { out += toString(value); }
 
 template <class Number>
 bool parseNumber(std::string_view text, Number& value) {
@@ -110,6 +116,9 @@ const char* parseCell(std::string_view text, bool& value) {
 }
 const char* parseCell(std::string_view text, SolveStatus& value) {
   return solveStatusFromString(std::string(text).c_str(), &value) ? nullptr : "not a solver status";
+}
+const char* parseCell(std::string_view text, ContractionRelease& value) {
+  return contractionReleaseFromString(std::string(text).c_str(), &value) ? nullptr : "not a contraction release reason";
 }
 
 std::vector<std::string_view> splitCells(std::string_view line) {
@@ -141,8 +150,9 @@ std::string headerProblem(std::string_view line, const std::vector<const char*>&
   return {};
 }
 
-// Empty when `line` holds a valid record, which is then stored in `record`.
-std::string parseRow(std::string_view line, int lineNumber, std::size_t columnCount, SampleRecord& record) {
+// Empty when `line` holds a valid record, which is then stored in `record`. A legacy file's rows
+// lack the last column.
+std::string parseRow(std::string_view line, int lineNumber, std::size_t columnCount, bool legacy, SampleRecord& record) {
   const std::vector<std::string_view> cells = splitCells(line);
   if (cells.size() != columnCount) {
     return linePrefix(lineNumber) + ": expected " + std::to_string(columnCount) + " columns, found " +
@@ -152,7 +162,7 @@ std::string parseRow(std::string_view line, int lineNumber, std::size_t columnCo
   std::string problem;
   std::size_t i = 0;
   forEachColumn(row, [&](const char* name, auto& value) {
-    if (problem.empty()) {
+    if (problem.empty() && i < cells.size()) {
       if (const char* wrong = parseCell(cells[i], value)) {
         problem = linePrefix(lineNumber) + ", column \"" + name + "\": " + wrong + " (\"" + std::string(cells[i]) + "\")";
       }
@@ -163,6 +173,15 @@ std::string parseRow(std::string_view line, int lineNumber, std::size_t columnCo
   // A derived column that disagrees with its sources means the file was edited inconsistently.
   if (row.contractionOk != row.record.contractionOk()) {
     return linePrefix(lineNumber) + ", column \"contraction_ok\": disagrees with pos_contraction_ok and att_contraction_ok";
+  }
+  SampleRecord& r = row.record;
+  if (legacy) {
+    r.contractionRelease = r.contractionOk()             ? ContractionRelease::Held
+                           : !r.positionContractionOk ? ContractionRelease::Solver
+                                                      : ContractionRelease::Attitude;
+  } else if ((r.contractionRelease == ContractionRelease::Held) != r.contractionOk()) {
+    return linePrefix(lineNumber) + ", column \"contraction_release\": " +
+           (r.contractionOk() ? "a reason for a held contraction" : "empty for a contraction not held");
   }
   record = std::move(row.record);
   record.state.attitude = rotationFromEuler(row.euler.x(), row.euler.y(), row.euler.z());
@@ -223,7 +242,8 @@ bool readRunCsv(const std::string& path, std::vector<SampleRecord>* records, std
     return false;
   };
   if (!file.open(QIODevice::ReadOnly)) return fail(file.errorString().toStdString());
-  const std::vector<const char*> names = columnNames();
+  std::vector<const char*> names = columnNames();
+  bool legacy = false;
   std::vector<SampleRecord> result;
   int lineNumber = 0;
   while (!file.atEnd()) {
@@ -234,11 +254,16 @@ bool readRunCsv(const std::string& path, std::vector<SampleRecord>* records, std
     if (!line.empty() && line.back() == '\n') line.remove_suffix(1);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     if (lineNumber == 1) {
-      if (const std::string problem = headerProblem(line, names); !problem.empty()) return fail(problem);
+      if (const std::string problem = headerProblem(line, names); !problem.empty()) {
+        const std::vector<const char*> older(names.begin(), names.end() - 1);
+        if (std::string(names.back()) != kLastColumnAdded || !headerProblem(line, older).empty()) return fail(problem);
+        legacy = true;
+        names.pop_back();
+      }
       continue;
     }
     SampleRecord record;
-    if (const std::string problem = parseRow(line, lineNumber, names.size(), record); !problem.empty()) {
+    if (const std::string problem = parseRow(line, lineNumber, names.size(), legacy, record); !problem.empty()) {
       return fail(problem);
     }
     result.push_back(record);

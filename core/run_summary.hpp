@@ -1,5 +1,6 @@
 #pragma once
 // The figures an operator reads after a run: collisions, tracking, contraction, solver health, speed.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,13 @@ struct RunSummary {
   double finalTrackingError = 0.0;              // ||xi - xi_d|| at the last sample, m
   double maxTrackingError = 0.0;
   int contractionViolations = 0;                // samples whose contraction did not hold
+  // Those samples by reason, indexed by ContractionRelease (index 0, Held, stays 0).
+  std::array<int, kContractionReleaseCount> releases{};
+  // The largest fall of the vehicle's progress along the polyline (arc length of its nearest
+  // point) below the most it had made before: how far it ever moved backwards, m.
+  double maxBackwardMotion = 0.0;
+  double finalDistanceToGoal = 0.0;             // from the last waypoint at the last sample, m
+  bool arrived = true;                          // finalDistanceToGoal <= kArrivalTolerance
   int positionFailures = 0;                     // samples with status Infeasible or Fallback
   int attitudeFailures = 0;
   double positionSolveMedianMs = 0.0, positionSolveP99Ms = 0.0;
@@ -25,6 +33,9 @@ struct RunSummary {
   double minClearance() const;
 };
 
+// Arc length along `waypoints` of the point of the polyline nearest to `p`.
+double progressAlong(const std::vector<Vec3>& waypoints, const Vec3& p);
+
 RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord>& records,
                         double wallSeconds);
 std::string formatSummary(const Scenario& scenario, const RunSummary& summary);
@@ -32,7 +43,8 @@ std::string formatSummary(const Scenario& scenario, const RunSummary& summary);
 // A study's summaries as CSV, one row per run: the label columns (a run's name, or the values of
 // the swept settings), then collision, min_clearance, max_error, final_error,
 // contraction_violations, pos_failures, att_failures, pos_median_ms, pos_p99_ms, att_median_ms,
-// att_p99_ms, real_time_factor. Labels are quoted when they hold a comma, a quote or a line break.
+// att_p99_ms, real_time_factor, arrived, final_distance_to_goal, max_backward_motion,
+// releases_no_control, releases_obstacle, releases_solver, releases_attitude. Labels are quoted when they hold a comma, a quote or a line break.
 // Atomic (temporary file + rename); on failure false, with the path and the reason in *error.
 struct SummaryRow {
   std::vector<std::string> labels;

@@ -1,5 +1,6 @@
 #pragma once
 // One row of a run: the state at a control instant and what the controllers decided there.
+#include "controller_params.hpp"
 #include "solver_status.hpp"
 #include "vehicle.hpp"
 
@@ -26,6 +27,8 @@ struct SampleRecord {
   double attitudeSolveMs = 0.0;
   double minClearance = 0.0;       // signed distance to the nearest obstacle surface, m
   int detected = 0;                // obstacles known to the controller
+  // Why the contraction was not held at this sample (Held when both loops held it).
+  ContractionRelease contractionRelease = ContractionRelease::Held;
 
   bool contractionOk() const { return positionContractionOk && attitudeContractionOk; }
 };

@@ -8,4 +8,18 @@ Scenario paperScenario() {
   return s;
 }
 
+double arrivalTime(const Scenario& scenario) { return PolylineReference(scenario.reference).travelTime(); }
+
+double runDuration(const Scenario& scenario) {
+  return scenario.duration == kAutoDuration ? arrivalTime(scenario) + kSettlingTime : scenario.duration;
+}
+
+Scenario withPaperSettings(Scenario scenario) {
+  scenario.reference.profile = ReferenceProfile::Constant;
+  scenario.reference.start = StartState::Auto;
+  scenario.positionMpc.contractionState = ContractionState::Nominal;
+  scenario.positionMpc.lagModel = LagModel::None;
+  return scenario;
+}
+
 }  // namespace mpc

@@ -59,6 +59,11 @@ constexpr std::array<ObstacleShape, 2> kShapes{ObstacleShape::Sphere, ObstacleSh
 constexpr std::array<AvoidanceMode, 3> kAvoidanceModes{AvoidanceMode::None, AvoidanceMode::Penalty,
                                                        AvoidanceMode::Constraints};
 constexpr std::array<ContractionState, 2> kContractionStates{ContractionState::Nominal, ContractionState::Measured};
+constexpr std::array<LagModel, 3> kLagModels{LagModel::None, LagModel::Held, LagModel::Decaying};
+constexpr std::array<ReferenceProfile, 2> kProfiles{ReferenceProfile::Smooth, ReferenceProfile::Constant};
+constexpr std::array<StartState, 3> kStartStates{StartState::Auto, StartState::Rest, StartState::Moving};
+// The file's word for a number the program derives (duration: "auto").
+constexpr const char* kAutoWord = "auto";
 
 std::string formatNumber(double value) {
   return QByteArray::number(value, 'g', QLocale::FloatingPointShortest).toStdString();
@@ -140,6 +145,8 @@ class Visitor {
   virtual void number(Key key, double& value, const Range& range) = 0;
   // A fixed-length array of numbers.
   virtual void numbers(Key key, double* values, int count, const Range& range) = 0;
+  // A number within `range`, or the word "auto" in the file, held as `autoValue` in memory.
+  virtual void autoNumber(Key key, double& value, const Range& range, double autoValue) = 0;
   // Returns true when it assigned `index` from a file.
   virtual bool choice(Key key, int& index, const std::vector<const char*>& names, const char* noun) = 0;
   // A rule beyond the range of one number; `problem` explains it at `key`.
@@ -234,14 +241,22 @@ void describeScenario(Visitor& v, Scenario& s) {
               "need at least 2 waypoints (got " + std::to_string(waypoints.size()) + ")");
     v.number("speed", s.reference.speed, kPositive);
     v.number("yaw", s.reference.yaw, kAny);
+    // Absent in files saved before the profiles existed: those get the smooth default.
+    choice(v, "profile", s.reference.profile, kProfiles, "reference profile");
+    v.number("acceleration", s.reference.acceleration, kPositive);
+    choice(v, "start", s.reference.start, kStartStates, "start state");
   });
   list(v, "obstacles", s.obstacles, [&](std::size_t i, Obstacle& o) { v.object(i, [&] { describeObstacle(v, o); }); });
   choice(v, "avoidance", s.avoidance, kAvoidanceModes, "avoidance mode");
   v.number("sample_time", s.sampleTime, kPositive);
-  v.number("duration", s.duration, kPositive);
-  v.require(s.duration / s.sampleTime <= kMaxRunSamples, "duration",
-            "must be at most " + formatNumber(kMaxRunSamples) + " samples (got " + formatNumber(s.duration) +
-                " s at sample_time " + formatNumber(s.sampleTime) + ")");
+  v.autoNumber("duration", s.duration, kPositive, kAutoDuration);
+  {
+    const double duration = runDuration(s);
+    v.require(duration / s.sampleTime <= kMaxRunSamples, "duration",
+              "must be at most " + formatNumber(kMaxRunSamples) + " samples (got " + formatNumber(duration) + " s" +
+                  (s.duration == kAutoDuration ? " from \"auto\"" : "") + " at sample_time " +
+                  formatNumber(s.sampleTime) + ")");
+  }
   v.number("detection_range", s.detectionRange, kPositiveOrInfinite);
   v.object("position_mpc", [&] {
     PositionMpcParams& p = s.positionMpc;
@@ -254,6 +269,7 @@ void describeScenario(Visitor& v, Scenario& s) {
     v.number("epsilon", p.epsilon, kPositive);
     length(v, "safety_margin", p.safetyMargin, kNonNegative);
     choice(v, "contraction_state", p.contractionState, kContractionStates, "contraction state");
+    choice(v, "lag_model", p.lagModel, kLagModels, "lag model");
   });
   v.object("attitude_mpc", [&] {
     AttitudeMpcParams& p = s.attitudeMpc;
@@ -294,6 +310,10 @@ class Checker : public Visitor {
         failElement(key, static_cast<std::size_t>(i), problem);
       }
     }
+  }
+  void autoNumber(Key key, double& value, const Range& range, double autoValue) override {
+    if (value == autoValue) return;
+    if (const std::string problem = rangeProblem(value, range); !problem.empty()) fail(key, problem + " or \"auto\"");
   }
   bool choice(Key, int&, const std::vector<const char*>&, const char*) override { return false; }
   void require(bool holds, Key key, const std::string& problem) override {
@@ -374,6 +394,20 @@ class Reader : public Checker {
       fail(key, std::string("expected a number") + (range.infinityIsNull ? " or null" : "") + got(json));
     }
     Checker::number(key, value, range);
+  }
+
+  void autoNumber(Key key, double& value, const Range& range, double autoValue) override {
+    const QJsonValue json = take(key);
+    if (json.isDouble()) {
+      value = json.toDouble();
+      // The in-memory spelling of "auto" is not a number the file may use.
+      if (value == autoValue) fail(key, rangeProblem(value, range) + " or \"auto\"");
+    } else if (json.isString() && json.toString() == QLatin1String(kAutoWord)) {
+      value = autoValue;
+    } else if (!json.isUndefined()) {
+      fail(key, std::string("expected a number or \"auto\"") + got(json));
+    }
+    Checker::autoNumber(key, value, range, autoValue);
   }
 
   void numbers(Key key, double* values, int count, const Range& range) override {
@@ -474,6 +508,11 @@ class Writer : public Visitor {
       appendNumber(values[i]);
     }
     out_ += ']';
+  }
+  void autoNumber(Key key, double& value, const Range&, double autoValue) override {
+    item(key);
+    if (value == autoValue) out_ += std::string("\"") + kAutoWord + "\"";
+    else appendNumber(value);
   }
   bool choice(Key key, int& index, const std::vector<const char*>& names, const char*) override {
     item(key);

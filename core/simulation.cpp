@@ -34,6 +34,7 @@ void Simulation::rebuildControllers() {
   attitudeMpc_ = std::make_unique<AttitudeMpc>(scenario_.vehicle, scenario_.attitudeMpc, scenario_.sampleTime);
   positionMpc_->setSolverOptions(positionOptions_);
   attitudeMpc_->setSolverOptions(attitudeOptions_);
+  positionMpc_->setLagDecayRate(scenario_.attitudeMpc.lambda);
 }
 
 void Simulation::setSolverOptions(const SolverOptions& position, const SolverOptions& attitude) {
@@ -47,22 +48,27 @@ void Simulation::reset() {
   time_ = 0.0;
   stepIndex_ = 0;
   state_ = VehicleState{};
-  state_.position = reference_.at(0.0).position;
+  const ReferenceSample start = reference_.at(0.0);
+  state_.position = start.position;
+  if (reference_.startsMoving()) state_.velocity = start.velocity;
   records_.clear();
-  records_.reserve(static_cast<size_t>(std::ceil(scenario_.duration / scenario_.sampleTime)) + 1);
+  records_.reserve(static_cast<size_t>(std::ceil(duration() / scenario_.sampleTime)) + 1);
   predictedPath_.clear();
   detected_.assign(scenario_.obstacles.size(), false);
   haveRdHistory_ = false;
   previousRd_ = Mat3::Identity();
   previousOmegaD_ = Vec3::Zero();
+  previousThrust_ = 0.0;
   wallSeconds_ = 0.0;
   positionMpc_->reset();
   attitudeMpc_->reset();
 }
 
-bool Simulation::finished() const {
-  return stepIndex_ >= static_cast<int>(std::lround(scenario_.duration / scenario_.sampleTime));
+double Simulation::duration() const {
+  return scenario_.duration == kAutoDuration ? reference_.travelTime() + kSettlingTime : scenario_.duration;
 }
+
+bool Simulation::finished() const { return stepIndex_ >= static_cast<int>(std::lround(duration() / scenario_.sampleTime)); }
 
 void Simulation::runToEnd() {
   while (!finished()) step();
@@ -99,8 +105,12 @@ const SampleRecord& Simulation::step() {
   const Vec3 eps2 = state_.velocity - ref.velocity;
   Vec6 X;
   X << eps1, (m / k1) * eps2 + eps1;
+  // The attitude lag d = -(T/k1)(R - Rd) e3 of eq. (7) acting now: the thrust and Rd applied over
+  // the last period against the measured attitude.
+  Vec3 lag = Vec3::Zero();
+  if (haveRdHistory_) lag = -(previousThrust_ / k1) * (state_.attitude - previousRd_) * Vec3::UnitZ();
   auto t0 = std::chrono::steady_clock::now();
-  const PositionMpcResult pos = positionMpc_->solve(X, time_, reference_, known, scenario_.avoidance);
+  const PositionMpcResult pos = positionMpc_->solve(X, time_, reference_, known, scenario_.avoidance, lag);
   rec.positionSolveMs = millisecondsSince(t0);
   rec.u = pos.u;
   rec.L1 = pos.L1;
@@ -114,13 +124,14 @@ const SampleRecord& Simulation::step() {
   const double thrust = command.thrust;
   const Mat3& Rd = command.desiredAttitude;
 
-  // Omega_d and its derivative by backward differences of the applied Rd (notes, section 7).
+  // Omega_d and its derivative by backward differences of the applied Rd (docs/design.md).
   Vec3 omegaD = Vec3::Zero(), omegaDotD = Vec3::Zero();
   if (haveRdHistory_) {
     omegaD = logSO3(previousRd_.transpose() * Rd) / Ts;
     omegaDotD = (omegaD - previousOmegaD_) / Ts;
   }
   previousRd_ = Rd;
+  previousThrust_ = thrust;
   previousOmegaD_ = omegaD;
   haveRdHistory_ = true;
 
@@ -133,6 +144,9 @@ const SampleRecord& Simulation::step() {
   rec.attitudeContractionOk = att.contractionOk;
   rec.attitudeStatus = att.status;
   rec.attitudeEvaluations = att.evaluations;
+  rec.contractionRelease = pos.release != ContractionRelease::Held ? pos.release
+                           : att.contractionOk                     ? ContractionRelease::Held
+                                                                   : ContractionRelease::Attitude;
   const Vec3 inertiaOmegaD = vehicle.inertia.cwiseProduct(omegaD);
   Vec3 torque = att.gamma + omegaD.cross(inertiaOmegaD) + vehicle.inertia.cwiseProduct(omegaDotD);
   if (!torque.allFinite()) {
@@ -179,6 +193,7 @@ void Simulation::setPositionParams(const PositionMpcParams& params) {
 void Simulation::setAttitudeParams(const AttitudeMpcParams& params) {
   scenario_.attitudeMpc = params;
   attitudeMpc_->setParams(params);
+  positionMpc_->setLagDecayRate(params.lambda);
 }
 
 void Simulation::setSampleTimeAndRestart(double sampleTime) {

@@ -22,7 +22,8 @@ class Simulation {
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
-  // Back to t = 0 at the start of the reference, at rest, keeping the current settings.
+  // Back to t = 0 at the start of the reference, keeping the current settings: hovering at rest,
+  // or moving at the reference's velocity when the reference says so (ReferenceSpec::start).
   void reset();
   // Runs one control period and returns its record (also appended to records()).
   const SampleRecord& step();
@@ -31,6 +32,9 @@ class Simulation {
   void runToEnd();
 
   double time() const { return time_; }
+  // The run's length in seconds: the scenario's duration, or for "auto" the reference's arrival
+  // time plus kSettlingTime (following setReference).
+  double duration() const;
   const VehicleState& state() const { return state_; }
   const Scenario& scenario() const { return scenario_; }
   const std::vector<SampleRecord>& records() const { return records_; }
@@ -73,6 +77,7 @@ class Simulation {
   std::vector<bool> detected_;
   Mat3 previousRd_ = Mat3::Identity();
   Vec3 previousOmegaD_ = Vec3::Zero();
+  double previousThrust_ = 0.0;
   bool haveRdHistory_ = false;
   double wallSeconds_ = 0.0;
   SolverOptions positionOptions_, attitudeOptions_;

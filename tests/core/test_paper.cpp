@@ -1,4 +1,6 @@
-// The paper's results (section 4, figures 2 and 3; notes, section 6) on its scenario, end to end.
+// The paper's results (section 4, figures 2 and 3) on its scenario, end to end, under the paper's
+// literal settings (withPaperSettings: constant-speed reference started on it, eq. 12, no lag
+// model). What the defaults fly is in test_flight.cpp.
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -61,15 +63,25 @@ bool allFinite(const FlownRun& run) {
   return true;
 }
 
+Scenario literal() { return withPaperSettings(paperScenario()); }
+
 }  // namespace
 
 TEST(Paper, WithoutObstaclesTrackingConverges) {
-  const FlownRun run = fly(paperScenario(), AvoidanceMode::None);
+  // Started at rest while the reference leaves at its speed (this program's start before the
+  // smooth profile): a real transient, from which the error still converges.
+  Scenario s = literal();
+  s.reference.start = StartState::Rest;
+  const FlownRun run = fly(s, AvoidanceMode::None);
   ASSERT_TRUE(allFinite(run));
   EXPECT_EQ(run.summary.positionFailures + run.summary.attitudeFailures, 0);
   // Section 3.3: the error goes to zero. After the start transient it decays on the segment,
   // and the stop at [8, 8, 2] (t = 22.6 s) is anticipated, so the end is reached cleanly.
   EXPECT_GT(maxErrorBetween(run, 0.0, 5.0), 0.3);  // the start from rest is a real transient
+  // Started on the reference (the literal settings' default), the error never grows to that.
+  const FlownRun onReference = fly(literal(), AvoidanceMode::None);
+  EXPECT_LT(onReference.summary.maxTrackingError, 0.1);
+  EXPECT_LT(onReference.summary.finalTrackingError, 0.02);
   EXPECT_LT(maxErrorBetween(run, 12.0, 14.0), 0.03);
   EXPECT_LT(maxErrorBetween(run, 17.0, 19.0), 0.005);
   EXPECT_LT(run.summary.finalTrackingError, 0.02);
@@ -77,7 +89,7 @@ TEST(Paper, WithoutObstaclesTrackingConverges) {
 }
 
 TEST(Paper, Figure3ConstraintsAvoidTheSphereVertically) {
-  const FlownRun run = fly(paperScenario(), AvoidanceMode::Constraints, 1);
+  const FlownRun run = fly(literal(), AvoidanceMode::Constraints, 1);
   ASSERT_TRUE(allFinite(run));
   EXPECT_FALSE(run.summary.collision);
   EXPECT_GE(run.summary.minClearancePerObstacle[0], 0.0);
@@ -87,7 +99,7 @@ TEST(Paper, Figure3ConstraintsAvoidTheSphereVertically) {
 }
 
 TEST(Paper, Figure3ConstraintsAvoidBothObstaclesAndReturn) {
-  const FlownRun run = fly(paperScenario(), AvoidanceMode::Constraints);
+  const FlownRun run = fly(literal(), AvoidanceMode::Constraints);
   ASSERT_TRUE(allFinite(run));
   EXPECT_FALSE(run.summary.collision);
   EXPECT_GE(run.summary.minClearancePerObstacle[0], 0.0);
@@ -103,7 +115,7 @@ TEST(Paper, Figure3ConstraintsAvoidBothObstaclesAndReturn) {
 }
 
 TEST(Paper, Figure2PenaltyDeflectsNearBothObstacles) {
-  const FlownRun run = fly(paperScenario(), AvoidanceMode::Penalty);
+  const FlownRun run = fly(literal(), AvoidanceMode::Penalty);
   ASSERT_TRUE(allFinite(run));
   const Deviation sphere = deviationNear(run, run.scenario.obstacles[0]);
   const Deviation cylinder = deviationNear(run, run.scenario.obstacles[1]);
@@ -117,7 +129,7 @@ TEST(Paper, Figure2PenaltyGivesNoGuaranteeAndEntersObstacle1) {
   // deflects this implementation by enough to clear the sphere (README, "Reproducing figure 2");
   // a weaker penalty, K = 3, shows the paper's point: deflected, yet inside, where the constraint
   // formulation of the same scenario stays out.
-  Scenario s = paperScenario();
+  Scenario s = literal();
   for (Obstacle& o : s.obstacles) o.penaltyK = 3.0;
   const FlownRun penalty = fly(s, AvoidanceMode::Penalty, 1);
   const FlownRun constraints = fly(s, AvoidanceMode::Constraints, 1);
@@ -129,7 +141,7 @@ TEST(Paper, Figure2PenaltyGivesNoGuaranteeAndEntersObstacle1) {
 
 TEST(Paper, LateDetectionStillAvoids) {
   // Online detection: the sphere becomes known only 1.5 m away.
-  Scenario s = paperScenario();
+  Scenario s = literal();
   s.detectionRange = 1.5;
   const FlownRun run = fly(s, AvoidanceMode::Constraints, 1);
   ASSERT_TRUE(allFinite(run));
@@ -141,12 +153,12 @@ TEST(Paper, LateDetectionStillAvoids) {
 TEST(Paper, MeasuredContractionStateReturnsToTheReference) {
   // The same run with the contraction taken from the measured state at every sample: the
   // attitude-lag disturbance is seen, and the path comes back onto the reference.
-  Scenario s = paperScenario();
+  Scenario s = literal();
   s.positionMpc.contractionState = ContractionState::Measured;
   const FlownRun run = fly(s, AvoidanceMode::Constraints);
   ASSERT_TRUE(allFinite(run));
   EXPECT_FALSE(run.summary.collision);
   EXPECT_LT(run.summary.finalTrackingError, 0.05);
-  const FlownRun nominal = fly(paperScenario(), AvoidanceMode::Constraints);
+  const FlownRun nominal = fly(literal(), AvoidanceMode::Constraints);
   EXPECT_LT(run.summary.finalTrackingError, 0.5 * nominal.summary.finalTrackingError);
 }

@@ -21,7 +21,7 @@ namespace {
 const char* const kHeader =
     "t,x,y,z,vx,vy,vz,roll,pitch,yaw,p,q,r,xd,yd,zd,thrust,tau1,tau2,tau3,ux,uy,uz,L1,L1_bound,L2,L2_bound,"
     "contraction_ok,pos_contraction_ok,att_contraction_ok,pos_status,att_status,pos_evals,att_evals,"
-    "pos_solve_ms,att_solve_ms,min_clearance,detected";
+    "pos_solve_ms,att_solve_ms,min_clearance,detected,contraction_release";
 
 const SolveStatus kStatuses[] = {SolveStatus::ClosedForm, SolveStatus::Converged, SolveStatus::IterationCap,
                                  SolveStatus::Infeasible, SolveStatus::Fallback};
@@ -56,6 +56,10 @@ std::vector<SampleRecord> distinctiveRecords() {
     r.attitudeSolveMs = 2.5 / s;
     r.minClearance = k == 0 ? std::numeric_limits<double>::infinity() : k == 1 ? -0.07 : 0.25 * s;
     r.detected = k;
+    // A reason exactly where a loop did not hold its contraction, as the simulation records it.
+    r.contractionRelease = !r.positionContractionOk ? (k == 1 ? ContractionRelease::NoControl : ContractionRelease::Obstacle)
+                           : !r.attitudeContractionOk ? ContractionRelease::Attitude
+                                                      : ContractionRelease::Held;
     records.push_back(r);
   }
   return records;
@@ -85,12 +89,17 @@ void expectSameRecord(const SampleRecord& a, const SampleRecord& b) {
   EXPECT_EQ(a.attitudeSolveMs, b.attitudeSolveMs);
   EXPECT_EQ(a.minClearance, b.minClearance);
   EXPECT_EQ(a.detected, b.detected);
+  EXPECT_EQ(a.contractionRelease, b.contractionRelease);
 }
 
+// Keeps a trailing empty cell (the contraction_release of a held sample); drops the empty piece
+// after a final line break.
 std::vector<std::string> split(const std::string& text, char separator) {
   std::vector<std::string> parts;
-  std::stringstream stream(text);
-  for (std::string part; std::getline(stream, part, separator);) parts.push_back(part);
+  std::size_t start = 0;
+  for (std::size_t at; (at = text.find(separator, start)) != std::string::npos; start = at + 1)
+    parts.push_back(text.substr(start, at - start));
+  if (start < text.size() || separator != '\n') parts.push_back(text.substr(start));
   return parts;
 }
 
@@ -172,6 +181,9 @@ TEST(RunCsvFormat, RowHasOneCellPerColumnInTheHeadersOrder) {
   EXPECT_EQ(cell("att_status"), "infeasible");
   EXPECT_EQ(cell("min_clearance"), "inf");
   EXPECT_EQ(cell("detected"), "2");
+  EXPECT_EQ(cell("contraction_release"), "");  // held
+  r.contractionRelease = ContractionRelease::Obstacle;
+  EXPECT_EQ(split(runCsvRow(r), ',').back(), "obstacle");
 }
 
 TEST_F(RunCsv, RecordsRoundTripFieldByField) {
@@ -238,7 +250,7 @@ TEST_F(RunCsv, BadStructureNamesTheLine) {
   writeText(path("run.csv"), join(lines, '\n'));
   std::vector<SampleRecord> read;
   EXPECT_FALSE(readRunCsv(path("run.csv"), &read, &error));
-  EXPECT_NE(error.find("line 4: expected 38 columns, found 39"), std::string::npos) << error;
+  EXPECT_NE(error.find("line 4: expected 39 columns, found 40"), std::string::npos) << error;
 
   lines = good;
   lines[0].replace(lines[0].find(",vx,"), 4, ",VX,");
@@ -251,7 +263,7 @@ TEST_F(RunCsv, BadStructureNamesTheLine) {
   lines.insert(lines.begin() + 2, "");
   writeText(path("run.csv"), join(lines, '\n'));
   EXPECT_FALSE(readRunCsv(path("run.csv"), &read, &error));
-  EXPECT_NE(error.find("line 3: expected 38 columns, found 1"), std::string::npos) << error;
+  EXPECT_NE(error.find("line 3: expected 39 columns, found 1"), std::string::npos) << error;
 
   writeText(path("run.csv"), "");
   EXPECT_FALSE(readRunCsv(path("run.csv"), &read, &error));
@@ -261,6 +273,32 @@ TEST_F(RunCsv, BadStructureNamesTheLine) {
   EXPECT_FALSE(readRunCsv(path("run.csv"), &read, &error));
   EXPECT_NE(error.find("line 1: not a run file"), std::string::npos) << error;
   EXPECT_TRUE(read.empty());
+}
+
+TEST_F(RunCsv, ReleaseReasonIsReadAndCheckedAgainstTheContractionFlags) {
+  // Record 0 holds both contractions, record 1 released the position loop's (no_control).
+  EXPECT_NE(errorAfterReplacing(3, "contraction_release", "tired")
+                .find(R"(line 3, column "contraction_release": not a contraction release reason ("tired"))"),
+            std::string::npos);
+  EXPECT_NE(errorAfterReplacing(2, "contraction_release", "solver").find("a reason for a held contraction"),
+            std::string::npos);
+  EXPECT_NE(errorAfterReplacing(3, "contraction_release", "").find("empty for a contraction not held"),
+            std::string::npos);
+}
+
+TEST_F(RunCsv, RunFilesWrittenBeforeTheReleaseColumnStillLoad) {
+  std::string error;
+  ASSERT_TRUE(writeRunCsv(distinctiveRecords(), path("run.csv"), &error)) << error;
+  std::string older;
+  for (const std::string& line : split(readText(path("run.csv")), '\n')) older += line.substr(0, line.rfind(',')) + "\n";
+  writeText(path("run.csv"), older);
+  std::vector<SampleRecord> read;
+  ASSERT_TRUE(readRunCsv(path("run.csv"), &read, &error)) << error;
+  ASSERT_EQ(read.size(), 5u);
+  EXPECT_EQ(read[0].contractionRelease, ContractionRelease::Held);
+  EXPECT_EQ(read[1].contractionRelease, ContractionRelease::Solver);    // position loop: cannot tell which
+  EXPECT_EQ(read[4].contractionRelease, ContractionRelease::Attitude);  // only the attitude loop did not hold
+  EXPECT_EQ(read[1].positionContractionOk, false);
 }
 
 TEST_F(RunCsv, MissingFileNamesThePath) {

@@ -38,6 +38,9 @@ void expectSameScenario(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.reference.waypoints, b.reference.waypoints);
   EXPECT_EQ(a.reference.speed, b.reference.speed);
   EXPECT_EQ(a.reference.yaw, b.reference.yaw);
+  EXPECT_EQ(a.reference.profile, b.reference.profile);
+  EXPECT_EQ(a.reference.acceleration, b.reference.acceleration);
+  EXPECT_EQ(a.reference.start, b.reference.start);
   ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
   for (std::size_t i = 0; i < a.obstacles.size(); ++i) {
     expectSameObstacle(a.obstacles[i], b.obstacles[i], "obstacle " + std::to_string(i));
@@ -56,6 +59,8 @@ void expectSameScenario(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(p.uMax, q.uMax);
   EXPECT_EQ(p.epsilon, q.epsilon);
   EXPECT_EQ(p.safetyMargin, q.safetyMargin);
+  EXPECT_EQ(p.contractionState, q.contractionState);
+  EXPECT_EQ(p.lagModel, q.lagModel);
   const AttitudeMpcParams &r = a.attitudeMpc, &t = b.attitudeMpc;
   EXPECT_EQ(r.lambda, t.lambda);
   EXPECT_EQ(r.horizon, t.horizon);
@@ -80,6 +85,12 @@ Scenario awkwardScenario() {
   s.vehicle.inertia = Vec3(0.1 + 0.2, 1e-7, 123456.789);
   s.reference.waypoints = {Vec3(-1.0 / 7.0, 0, 2), Vec3(5e-324, 1, 2), Vec3(999999.99999, -3, 0.5)};
   s.reference.yaw = -M_PI;
+  s.reference.profile = ReferenceProfile::Constant;
+  s.reference.acceleration = 1.0 / 3.0;
+  s.reference.start = StartState::Moving;
+  s.duration = 28.0 + 1.0 / 3.0;  // an explicit duration: "auto" would fly the 1000 km path
+  s.positionMpc.lagModel = LagModel::Decaying;
+  s.positionMpc.contractionState = ContractionState::Measured;
   s.obstacles.push_back(Obstacle::cylinder(Vec3(std::nextafter(1.0, 2.0), -2, 0), 0.25));
   s.obstacles[0].penaltyK = 0;
   s.avoidance = AvoidanceMode::Penalty;
@@ -155,6 +166,45 @@ TEST(ScenarioJson, GivenWeightsOverrideShapeDefaultsWhateverTheKeyOrder) {
   EXPECT_EQ(o.constraintP, Vec3(2, 2, 0));
   EXPECT_EQ(o.penaltyK, 3.0);
   EXPECT_EQ(o.penaltyQ, Vec3(1, 1, 0));
+}
+
+TEST(ScenarioJson, DurationAutoIsTheArrivalPlusTheSettlingTime) {
+  const ScenarioLoadResult r = parseOk(R"({"duration": "auto", "reference": {"waypoints": [[0, 0, 2], [3, 4, 2]],
+                                           "speed": 0.5, "acceleration": 0.25, "profile": "smooth"}})");
+  EXPECT_EQ(r.scenario.duration, kAutoDuration);
+  // 5 m at 0.5 m/s plus one ramp's time 2 v / a = 4 s more than at constant speed.
+  EXPECT_NEAR(arrivalTime(r.scenario), 10.0 + 4.0, 1e-12);
+  EXPECT_NEAR(runDuration(r.scenario), 14.0 + kSettlingTime, 1e-12);
+  EXPECT_NE(scenarioToJson(r.scenario).find("\"duration\": \"auto\""), std::string::npos);
+  // An explicit number still wins.
+  EXPECT_EQ(runDuration(parseOk(R"({"duration": 7.5})").scenario), 7.5);
+}
+
+TEST(ScenarioJson, FilesWithoutTheFlightSettingsGetTheNewDefaults) {
+  // As saved before the profiles existed (every other key spelled out, duration a number).
+  const ScenarioLoadResult r =
+      parseOk(R"({"reference": {"waypoints": [[0, 0, 2], [8, 8, 2]], "speed": 0.5, "yaw": 0}, "duration": 28,
+                  "position_mpc": {"contraction_state": "nominal"}})");
+  EXPECT_EQ(r.scenario.reference.profile, ReferenceProfile::Smooth);
+  EXPECT_EQ(r.scenario.reference.start, StartState::Auto);
+  EXPECT_EQ(r.scenario.reference.acceleration, ReferenceSpec{}.acceleration);
+  EXPECT_EQ(r.scenario.positionMpc.lagModel, PositionMpcParams{}.lagModel);
+  EXPECT_EQ(r.scenario.duration, 28.0);
+}
+
+TEST(ScenarioJson, PaperSettingsAreOneCallAway) {
+  const Scenario literal = withPaperSettings(paperScenario());
+  EXPECT_EQ(literal.reference.profile, ReferenceProfile::Constant);
+  EXPECT_EQ(literal.positionMpc.lagModel, LagModel::None);
+  EXPECT_EQ(literal.positionMpc.contractionState, ContractionState::Nominal);
+  EXPECT_TRUE(PolylineReference(literal.reference).startsMoving());
+  EXPECT_FALSE(PolylineReference(paperScenario().reference).startsMoving());
+  // Everything else is the scenario's own.
+  Scenario back = literal;
+  back.reference.profile = paperScenario().reference.profile;
+  back.positionMpc.lagModel = paperScenario().positionMpc.lagModel;
+  back.positionMpc.contractionState = paperScenario().positionMpc.contractionState;
+  EXPECT_EQ(scenarioToJson(back), scenarioToJson(paperScenario()));
 }
 
 TEST(ScenarioJson, DetectionRangeNullIsInfinity) {
@@ -283,6 +333,19 @@ const BadCase kBadCases[] = {
     {"version 1.5", R"({"version": 1.5})", "version: expected an integer (got 1.5)"},
     {"version as a string", R"({"version": "1"})", "version: expected an integer"},
     {"wrong format", R"({"format": "something-else"})", R"(format: expected "mpc-planner-scenario")"},
+    // the flight settings
+    {"duration is a word", R"({"duration": "soon"})", R"(duration: expected a number or "auto" (got the string "soon"))"},
+    {"duration is zero", R"({"duration": 0})", R"(duration: must be > 0 (got 0) or "auto")"},
+    {"duration is negative", R"({"duration": -3})", R"(duration: must be > 0 (got -3) or "auto")"},
+    {"auto duration too long", R"({"sample_time": 0.001, "reference": {"speed": 1e-6}})",
+     R"(duration: must be at most 1e+06 samples (got)"},
+    {"unknown profile", R"({"reference": {"profile": "wobbly"}})",
+     R"(reference.profile: unknown reference profile "wobbly" (expected "smooth" or "constant"))"},
+    {"zero acceleration", R"({"reference": {"acceleration": 0}})", "reference.acceleration: must be > 0 (got 0)"},
+    {"unknown start", R"({"reference": {"start": "running"}})",
+     R"(reference.start: unknown start state "running" (expected "auto", "rest" or "moving"))"},
+    {"unknown lag model", R"({"position_mpc": {"lag_model": "guess"}})",
+     R"(position_mpc.lag_model: unknown lag model "guess" (expected "none", "held" or "decaying"))"},
     // syntax and encoding
     {"truncated", "{\"reference\": {\"waypoints\": [[0, 0, 2], [8, 8", "reference.waypoints[1][1]: JSON syntax error"},
     {"truncated after a key", R"({"vehicle": {"mass")", "vehicle.mass: JSON syntax error"},

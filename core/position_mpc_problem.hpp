@@ -1,0 +1,337 @@
+#pragma once
+// The position MPC's NLopt problem (internal to position_mpc*.cpp): its data, the evaluators of
+// its objective and constraints, in the whitened variables w and in the subspace y of the
+// constraints, and the callbacks NLopt calls.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include <Eigen/QR>
+
+#include "position_mpc.hpp"
+
+namespace mpc {
+namespace position_detail {
+
+// A constraint counts as met within this (m^2 in the P-metric for an obstacle, L1 units for the
+// contraction).
+constexpr double kConstraintTolerance = 1e-7;
+
+struct ControllerObstacle {
+  Vec3 center;
+  double squaredRadius;  // (r + margin + tie-break)^2 in the P-metric
+  Vec3 P, Q;
+  double K;
+};
+
+struct CheckPoint {
+  int obstacle;
+  int step;
+};
+
+struct BoundRow {
+  int index;   // component of U
+  bool upper;  // U_index <= upper bound, else >= lower bound
+};
+
+}  // namespace position_detail
+
+using position_detail::BoundRow;
+using position_detail::CheckPoint;
+using position_detail::ControllerObstacle;
+using position_detail::kConstraintTolerance;
+
+// The NLopt problem in whitened variables w (U = T w). The objective is half the tracking cost
+// (Hessian exactly I) plus half the penalty terms.
+struct PositionMpc::Problem {
+  const PositionMpcModel* model = nullptr;
+  AvoidanceMode mode = AvoidanceMode::None;
+  double epsilon = 0.01;
+  Vec6 X0 = Vec6::Zero();
+  bool contractionActive = false;
+  int remaining = 0;
+  Vec6 nominal = Vec6::Zero();
+  double bound = 0.0;
+  std::vector<ControllerObstacle> obstacles;
+  std::vector<CheckPoint> checks;   // obstacle check points in the problem
+  std::vector<BoundRow> boundRows;  // input bounds in the problem (the others are verified after)
+  Eigen::VectorXd referenceEnd, referenceNodes;  // inertial reference at end points and nodes
+  Eigen::VectorXd lower, upper;
+  Eigen::VectorXd linearTerm;                    // b = T^T (F X0 + sum_i L_i D_i)
+  Eigen::VectorXd endOffsets, nodeOffsets;       // position part of the exogenous offsets
+  Vec6 contractionOffset = Vec6::Zero();
+  Eigen::VectorXd endPositions, nodePositions, U;  // scratch
+  int evaluations = 0;   // of the objective, finite-difference probes included
+  int solverCalls = 0;   // NLopt's evaluations, which the sample's budget counts
+  bool finiteDifferences = false;
+  std::vector<double> fdPoint, fdUp, fdDown;  // scratch of the finite-difference gradients
+  // Subspace reduction: w = -b + Z y (Z orthonormal, n x k), with scratch for the mapping.
+  Eigen::MatrixXd Z;
+  Eigen::VectorXd wFull, gFull;
+  std::vector<double> jacobianFull;
+  Eigen::MatrixXd reducedMap;
+  Eigen::VectorXd reducedOffset, reducedValues;
+  double reducedConstant = 0.0;
+
+  // Orthonormal basis of the gradients' span of every constraint now in the problem.
+  void buildSubspace() {
+    const int n = model->size();
+    std::vector<Eigen::VectorXd> generators;
+    if (contractionActive) {
+      const Eigen::MatrixXd& C = model->contractionMapWhite(remaining);
+      for (int r = 0; r < 6; ++r) generators.push_back(C.row(r).transpose());
+    }
+    for (const CheckPoint& c : checks)
+      for (int axis = 0; axis < 3; ++axis)
+        if (obstacles[c.obstacle].P(axis) != 0.0)
+          generators.push_back(model->endPositionMapWhite().row(3 * c.step + axis).transpose());
+    for (const BoundRow& b : boundRows) generators.push_back(model->whitening().row(b.index).transpose());
+    if (generators.empty()) {
+      Z.resize(n, 0);  // no constraint: the caller runs over all of w
+      return;
+    }
+    Eigen::MatrixXd A(n, static_cast<Eigen::Index>(generators.size()));
+    for (size_t j = 0; j < generators.size(); ++j) A.col(static_cast<Eigen::Index>(j)) = generators[j];
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+    const Eigen::Index rank = qr.rank();
+    Z = (qr.householderQ() * Eigen::MatrixXd::Identity(n, rank));
+    buildReducedMaps();
+  }
+
+  // Every constraint of the reduced problem is a function of an affine image of y: the contraction
+  // of the period's end state (6 rows), a check point of its position minus the obstacle's centre
+  // (3 rows), a bound row of one control (1 row). Composed with Z once per problem, so that an
+  // evaluation costs O(rows k) instead of the O(n^2) of the maps in w. And since Z'Z = I, the
+  // objective 1/2 |w|^2 + b'w is 1/2 |y|^2 - 1/2 |b|^2 (+ the constant of the cost).
+  void buildReducedMaps() {
+    const Eigen::Index rows = (contractionActive ? 6 : 0) + 3 * static_cast<Eigen::Index>(checks.size()) +
+                              static_cast<Eigen::Index>(boundRows.size());
+    reducedMap.resize(rows, Z.cols());
+    reducedOffset.resize(rows);
+    reducedValues.resize(rows);
+    Eigen::Index r = 0;
+    auto append = [&](const auto& map, const auto& offset) {
+      const Eigen::Index count = map.rows();
+      reducedMap.middleRows(r, count).noalias() = map * Z;
+      reducedOffset.segment(r, count) = offset;
+      reducedOffset.segment(r, count).noalias() -= map * linearTerm;
+      r += count;
+    };
+    if (contractionActive)
+      append(model->contractionMapWhite(remaining),
+             Vec6(contractionOffset + model->contractionFree(remaining) * nominal));
+    for (const CheckPoint& c : checks) {
+      const Vec3 free = model->endPositionFree().middleRows<3>(3 * c.step) * X0 +
+                        referenceEnd.segment<3>(3 * c.step) + endOffsets.segment<3>(3 * c.step) -
+                        obstacles[c.obstacle].center;
+      append(model->endPositionMapWhite().middleRows<3>(3 * c.step), free);
+    }
+    for (const BoundRow& b : boundRows) append(model->whitening().row(b.index), Eigen::Matrix<double, 1, 1>::Zero());
+    reducedConstant = -0.5 * linearTerm.squaredNorm() + 0.5 * X0.dot(model->constantCost() * X0);
+  }
+
+  double reducedObjective(const double* y, double* grad) {
+    ++evaluations;
+    const Eigen::Map<const Eigen::VectorXd> yv(y, Z.cols());
+    if (grad) Eigen::Map<Eigen::VectorXd>(grad, Z.cols()) = yv;
+    return 0.5 * yv.squaredNorm() + reducedConstant;
+  }
+
+  void reducedConstraints(unsigned m, double* result, const double* y, double* grad) {
+    const Eigen::Index k = Z.cols();
+    reducedValues.noalias() = reducedMap * Eigen::Map<const Eigen::VectorXd>(y, k);
+    reducedValues += reducedOffset;
+    auto gradRow = [&](unsigned row) { return Eigen::Map<Eigen::VectorXd>(grad + static_cast<size_t>(row) * k, k); };
+    unsigned c = 0;
+    Eigen::Index r = 0;
+    if (contractionActive && c < m) {
+      const Vec6 end = reducedValues.segment<6>(r);
+      result[c] = 0.5 * end.squaredNorm() - bound;
+      if (grad) gradRow(c).noalias() = reducedMap.middleRows<6>(r).transpose() * end;
+      ++c;
+      r += 6;
+    }
+    for (const CheckPoint& check : checks) {
+      if (c >= m) break;
+      const ControllerObstacle& o = obstacles[check.obstacle];
+      const Vec3 d = reducedValues.segment<3>(r);
+      const Vec3 Pd = o.P.cwiseProduct(d);
+      result[c] = o.squaredRadius - d.dot(Pd);
+      if (grad) gradRow(c).noalias() = -2.0 * reducedMap.middleRows<3>(r).transpose() * Pd;
+      ++c;
+      r += 3;
+    }
+    for (const BoundRow& b : boundRows) {
+      if (c >= m) break;
+      const double Ui = reducedValues(r);
+      result[c] = b.upper ? Ui - upper(b.index) : lower(b.index) - Ui;
+      if (grad) gradRow(c) = (b.upper ? 1.0 : -1.0) * reducedMap.row(r).transpose();
+      ++c;
+      ++r;
+    }
+  }
+
+  void endPositionsFromWhite(const double* w) {
+    const Eigen::Map<const Eigen::VectorXd> wv(w, model->size());
+    endPositions.noalias() = model->endPositionMapWhite() * wv;
+    endPositions.noalias() += model->endPositionFree() * X0;
+    endPositions += referenceEnd + endOffsets;
+  }
+  void endPositionsFromPlan(const Eigen::VectorXd& plan) {
+    endPositions.noalias() = model->endPositionMap() * plan;
+    endPositions.noalias() += model->endPositionFree() * X0;
+    endPositions += referenceEnd + endOffsets;
+  }
+
+  double objective(const double* w, double* grad) {
+    ++evaluations;
+    const int n = model->size();
+    const Eigen::Map<const Eigen::VectorXd> wv(w, n);
+    double value = 0.5 * wv.squaredNorm() + wv.dot(linearTerm) + 0.5 * X0.dot(model->constantCost() * X0);
+    if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = wv + linearTerm;
+    if (mode != AvoidanceMode::Penalty || obstacles.empty()) return value;
+    nodePositions.noalias() = model->nodePositionMapWhite() * wv;
+    nodePositions.noalias() += model->nodePositionFree() * X0;
+    nodePositions += referenceNodes + nodeOffsets;
+    const auto& weights = model->nodeWeights();
+    const int nodes = static_cast<int>(weights.size());
+    for (const ControllerObstacle& o : obstacles) {
+      for (int q = 0; q < nodes; ++q) {
+        const Vec3 d = nodePositions.segment<3>(3 * q) - o.center;
+        const double denominator = epsilon + d.dot(o.Q.cwiseProduct(d));
+        value += 0.5 * weights[q] * o.K / denominator;
+        if (grad) {
+          const Vec3 dPosition = (-weights[q] * o.K / (denominator * denominator)) * o.Q.cwiseProduct(d);
+          Eigen::Map<Eigen::VectorXd>(grad, n).noalias() +=
+              model->nodePositionMapWhite().middleRows<3>(3 * q).transpose() * dPosition;
+        }
+      }
+    }
+    return value;
+  }
+
+  int constraintCount() const {
+    return (contractionActive ? 1 : 0) + static_cast<int>(checks.size() + boundRows.size());
+  }
+
+  void constraints(unsigned m, double* result, const double* w, double* grad) {
+    const int n = model->size();
+    const Eigen::Map<const Eigen::VectorXd> wv(w, n);
+    endPositionsFromWhite(w);
+    unsigned k = 0;
+    auto gradRow = [&](unsigned row) { return Eigen::Map<Eigen::VectorXd>(grad + static_cast<size_t>(row) * n, n); };
+    if (contractionActive && k < m) {
+      const Eigen::MatrixXd& map = model->contractionMapWhite(remaining);
+      // Accumulated in place: a dynamic-size product inside a sum would be evaluated into a
+      // heap-allocated temporary, here inside the solver's callback.
+      Vec6 end = contractionOffset;
+      end.noalias() += model->contractionFree(remaining) * nominal;
+      end.noalias() += map * wv;
+      result[k] = 0.5 * end.squaredNorm() - bound;
+      if (grad) gradRow(k).noalias() = map.transpose() * end;
+      ++k;
+    }
+    for (const CheckPoint& c : checks) {
+      if (k >= m) break;
+      const ControllerObstacle& o = obstacles[c.obstacle];
+      const Vec3 d = endPositions.segment<3>(3 * c.step) - o.center;
+      const Vec3 Pd = o.P.cwiseProduct(d);
+      result[k] = o.squaredRadius - d.dot(Pd);
+      if (grad) gradRow(k).noalias() = -2.0 * model->endPositionMapWhite().middleRows<3>(3 * c.step).transpose() * Pd;
+      ++k;
+    }
+    const Eigen::MatrixXd& T = model->whitening();
+    for (const BoundRow& b : boundRows) {
+      if (k >= m) break;
+      // T is upper triangular: U_i depends on w_j for j >= i only.
+      const int i = b.index;
+      const double Ui = T.row(i).tail(n - i).dot(wv.tail(n - i));
+      result[k] = b.upper ? Ui - upper(i) : lower(i) - Ui;
+      if (grad) {
+        auto g = gradRow(k);
+        g.head(i).setZero();
+        g.tail(n - i) = (b.upper ? 1.0 : -1.0) * T.row(i).tail(n - i).transpose();
+      }
+      ++k;
+    }
+  }
+
+  // True when every plan that meets the contraction ends its period inside one obstacle. The
+  // contraction holds the end state's error within sqrt(2 beta) of zero, and the check point at the
+  // period's end is that error plus the reference there plus the measured state's offset from the
+  // nominal one, propagated: a ball of positions. Inside an obstacle's region as a whole, no control
+  // sequence meets both (notes, section 7: the paper's reference at 6 s is inside the sphere).
+  bool contractionEndsInsideAnObstacle() const {
+    const int step = remaining - 1;
+    const Vec3 centre = referenceEnd.segment<3>(3 * step) +
+                        (model->contractionFree(remaining) * (X0 - nominal)).head<3>();
+    const double reach = std::sqrt(2.0 * bound);
+    for (const ControllerObstacle& o : obstacles) {
+      const Vec3 d = centre - o.center;
+      if (std::sqrt(d.dot(o.P.cwiseProduct(d))) + std::sqrt(o.P.maxCoeff()) * reach < std::sqrt(o.squaredRadius)) return true;
+    }
+    return false;
+  }
+
+  double contractionExcess(const Eigen::VectorXd& plan) const {
+    if (!contractionActive) return 0.0;
+    const Vec6 end = model->contractionFree(remaining) * nominal + model->contractionMap(remaining) * plan + contractionOffset;
+    return 0.5 * end.squaredNorm() - bound;
+  }
+
+  double checkValue(int o, int step) const {
+    const ControllerObstacle& ob = obstacles[o];
+    const Vec3 d = endPositions.segment<3>(3 * step) - ob.center;
+    return ob.squaredRadius - d.dot(ob.P.cwiseProduct(d));
+  }
+
+  // Largest obstacle violation of `plan` over every check point; collects those not in the problem.
+  double maxObstacleViolation(const Eigen::VectorXd& plan, std::vector<CheckPoint>* missing) {
+    endPositionsFromPlan(plan);
+    double worst = 0.0;
+    for (int o = 0; o < static_cast<int>(obstacles.size()); ++o) {
+      for (int i = 0; i < model->steps(); ++i) {
+        const double h = checkValue(o, i);
+        if (h <= kConstraintTolerance) continue;
+        worst = std::max(worst, h);
+        if (missing && std::none_of(checks.begin(), checks.end(),
+                                    [&](const CheckPoint& c) { return c.obstacle == o && c.step == i; }))
+          missing->push_back({o, i});
+      }
+    }
+    return worst;
+  }
+
+  // Input bounds that `plan` violates and that are not in the problem.
+  void missingBounds(const Eigen::VectorXd& plan, std::vector<BoundRow>* missing) const {
+    for (int i = 0; i < plan.size(); ++i) {
+      const bool high = plan(i) > upper(i) + 1e-6, low = plan(i) < lower(i) - 1e-6;
+      if (!high && !low) continue;
+      const BoundRow row{i, high};
+      if (std::none_of(boundRows.begin(), boundRows.end(),
+                       [&](const BoundRow& b) { return b.index == row.index && b.upper == row.upper; }))
+        missing->push_back(row);
+    }
+  }
+
+  // Gap (m, in the P-metric) of check point (o, i) for the end positions last computed.
+  double gap(int o, int i) const {
+    const ControllerObstacle& ob = obstacles[o];
+    const Vec3 d = endPositions.segment<3>(3 * i) - ob.center;
+    return std::sqrt(d.dot(ob.P.cwiseProduct(d))) - std::sqrt(ob.squaredRadius);
+  }
+};
+
+namespace position_detail {
+
+double objectiveThunk(unsigned n, const double* x, double* grad, void* data);
+void constraintsThunk(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data);
+double reducedObjectiveThunk(unsigned k, const double* y, double* grad, void* data);
+void reducedConstraintsThunk(unsigned m, double* result, unsigned k, const double* y, double* grad, void* data);
+double secondsSince(std::chrono::steady_clock::time_point start);
+bool solveContractionOnly(const Eigen::VectorXd& b, const Vec6& e, const Eigen::MatrixXd& C, double beta,
+                          Eigen::VectorXd* w);
+
+}  // namespace position_detail
+}  // namespace mpc
