@@ -7,6 +7,8 @@ add_library(mpc_core STATIC
   controller_params.cpp
   nlopt_support.cpp
   scenario.cpp
+  settings.cpp
+  json_messages.cpp
   scenario_io.cpp
   scenario_edit.cpp
   run_csv.cpp

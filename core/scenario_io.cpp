@@ -1,7 +1,5 @@
 #include "scenario_io.hpp"
 
-#include <cstdio>
-
 #include <QByteArray>
 #include <QFile>
 #include <QJsonArray>
@@ -9,18 +7,19 @@
 #include <QJsonObject>
 #include <QJsonParseError>
 #include <QJsonValue>
-#include <QLocale>
 #include <QSaveFile>
 #include <QSet>
 #include <QString>
 
-#include <algorithm>
 #include <array>
-#include <cctype>
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <stdexcept>
 #include <utility>
+
+#include "json_messages.hpp"
+#include "settings.hpp"
 
 namespace mpc {
 namespace {
@@ -29,106 +28,58 @@ constexpr const char* kFormatName = "mpc-planner-scenario";
 constexpr int kFormatVersion = 1;
 // A scenario is a few KiB; anything this big is a wrong file, and Qt would hold it in memory twice.
 constexpr qint64 kMaxFileBytes = 16 * 1024 * 1024;
-// Beyond this a length is a typo or a unit mistake, and its square loses the precision the
-// solvers need.
-constexpr double kMaxLength = 1e6;  // m
 // Keep a run's memory and one solve's size bounded whatever sample time an operator types.
 constexpr double kMaxRunSamples = 1e6;
 constexpr double kMaxHorizonSamples = 1000;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The allowed values of a number. Non-finite values are refused, except +infinity when
-// `infinityIsNull` (the file spells it null).
-struct Range {
-  double min = -kInf;
-  bool minInclusive = true;
-  double max = kInf;
-  bool maxInclusive = true;
-  bool infinityIsNull = false;
-};
-
-constexpr Range kAny{};
-constexpr Range kPositive{0, false};
-constexpr Range kNonNegative{0, true};
-constexpr Range kFraction{0, true, 1, false};
-constexpr Range kCoordinate{-kMaxLength, true, kMaxLength, true};
-constexpr Range kPositiveOrInfinite{0, false, kInf, true, true};
-
 constexpr std::array<ObstacleShape, 2> kShapes{ObstacleShape::Sphere, ObstacleShape::Cylinder};
 constexpr std::array<AvoidanceMode, 3> kAvoidanceModes{AvoidanceMode::None, AvoidanceMode::Penalty,
                                                        AvoidanceMode::Constraints};
 constexpr std::array<ContractionState, 2> kContractionStates{ContractionState::Nominal, ContractionState::Measured};
 
-std::string formatNumber(double value) {
-  return QByteArray::number(value, 'g', QLocale::FloatingPointShortest).toStdString();
-}
+const auto formatNumber = formatShortest;
+const auto quoted = quotedText;
+const auto got = describeJsonValue;
 
-// Empty when `value` is allowed.
-std::string rangeProblem(double value, const Range& range) {
-  if (range.infinityIsNull && value == kInf) return {};
-  if (!std::isfinite(value)) return "must be a finite number (got " + formatNumber(value) + ")";
-  const bool aboveMin = range.minInclusive ? value >= range.min : value > range.min;
-  const bool belowMax = range.maxInclusive ? value <= range.max : value < range.max;
-  if (aboveMin && belowMax) return {};
-  const bool hasMin = range.min > -kInf, hasMax = range.max < kInf;
-  std::string rule;
-  if (hasMin && hasMax) {
-    rule = std::string("must be in ") + (range.minInclusive ? "[" : "(") + formatNumber(range.min) + ", " +
-           formatNumber(range.max) + (range.maxInclusive ? "]" : ")");
-  } else if (hasMin) {
-    rule = std::string("must be ") + (range.minInclusive ? ">= " : "> ") + formatNumber(range.min);
-  } else {
-    rule = std::string("must be ") + (range.maxInclusive ? "<= " : "< ") + formatNumber(range.max);
-  }
-  return rule + " (got " + formatNumber(value) + ")";
-}
-
-// JSON escaping keeps a message on one line whatever the file contains.
-std::string quoted(const QString& text) {
-  constexpr int kMaxShown = 40;
-  const QString shown = text.size() > kMaxShown ? text.left(kMaxShown) + QStringLiteral("...") : text;
-  const QByteArray json = QJsonDocument(QJsonArray{shown}).toJson(QJsonDocument::Compact);
-  return json.mid(1, json.size() - 2).toStdString();
-}
-
-std::string got(const QJsonValue& value) {
-  switch (value.type()) {
-    case QJsonValue::Null: return " (got null)";
-    case QJsonValue::Bool: return value.toBool() ? " (got true)" : " (got false)";
-    case QJsonValue::Double: return " (got " + formatNumber(value.toDouble()) + ")";
-    case QJsonValue::String: return " (got the string " + quoted(value.toString()) + ")";
-    case QJsonValue::Array: {
-      const auto size = value.toArray().size();
-      return size == 0 ? " (got an empty array)" : " (got an array of " + std::to_string(size) + ")";
-    }
-    case QJsonValue::Object: return " (got an object)";
-    case QJsonValue::Undefined: break;
-  }
-  return {};
-}
-
-// One step of a field path: an object member or an array element.
+// One step of a field path: an object member, an item of a list (a template's "[i]") or an
+// element of a fixed-size vector of numbers.
 struct Key {
   Key(const char* memberName) : name(memberName) {}
   Key(std::size_t elementIndex) : index(elementIndex) {}
+  static Key item(std::size_t itemIndex) {
+    Key k(itemIndex);
+    k.isItem = true;
+    return k;
+  }
   const char* name = nullptr;
   std::size_t index = 0;
+  bool isItem = false;
 };
 
 void appendToPath(std::string& path, const Key& key) {
   if (key.name == nullptr) {
-    path += "[" + std::to_string(key.index) + "]";
-    return;
+    appendIndex(path, key.index);
+  } else {
+    appendMember(path, key.name);
   }
-  if (!path.empty()) path += '.';
-  path += key.name;
 }
 
-// The format is described once, by describeScenario(); a visitor gives that description a
-// meaning: read a file, check an in-memory scenario, or write a file. Members are visited in
-// the order they are written, which is also the order they are read (whatever their order in
-// the file) so that a rule can rely on the fields visited before it.
+// The description's template path: list items as "[i]".
+void appendToTemplate(std::string& path, const Key& key) {
+  if (key.isItem) {
+    path += "[i]";
+  } else {
+    appendToPath(path, key);
+  }
+}
+
+// The format's layout is written once, by describeScenario(); a visitor gives that layout a
+// meaning: read a file, check an in-memory scenario, or write a file. The legal range of each
+// number is the settings description's (settings.hpp). Members are visited in the order they are
+// written, which is also the order they are read (whatever their order in the file) so that a
+// rule can rely on the fields visited before it.
 class Visitor {
  public:
   virtual ~Visitor() = default;
@@ -137,9 +88,9 @@ class Visitor {
   // `resize` is called before the elements are visited when a file dictates the length.
   virtual void array(Key key, std::size_t size, const std::function<void(std::size_t)>& resize,
                      const std::function<void(std::size_t)>& element) = 0;
-  virtual void number(Key key, double& value, const Range& range) = 0;
+  virtual void number(Key key, double& value) = 0;
   // A fixed-length array of numbers.
-  virtual void numbers(Key key, double* values, int count, const Range& range) = 0;
+  virtual void numbers(Key key, double* values, int count) = 0;
   // Returns true when it assigned `index` from a file.
   virtual bool choice(Key key, int& index, const std::vector<const char*>& names, const char* noun) = 0;
   // A rule beyond the range of one number; `problem` explains it at `key`.
@@ -147,15 +98,15 @@ class Visitor {
 };
 
 template <int N>
-void numbers(Visitor& v, Key key, Eigen::Matrix<double, N, 1>& value, const Range& range) {
-  v.numbers(key, value.data(), N, range);
+void numbers(Visitor& v, Key key, Eigen::Matrix<double, N, 1>& value) {
+  v.numbers(key, value.data(), N);
 }
 
 template <class T, class VisitElement>
 void list(Visitor& v, Key key, std::vector<T>& items, VisitElement visitElement) {
   v.array(
       key, items.size(), [&items](std::size_t size) { items.resize(size); },
-      [&](std::size_t i) { visitElement(i, items[i]); });
+      [&](std::size_t i) { visitElement(Key::item(i), i, items[i]); });
 }
 
 template <class Enum, std::size_t N>
@@ -171,15 +122,9 @@ bool choice(Visitor& v, Key key, Enum& value, const std::array<Enum, N>& options
   return true;
 }
 
-void length(Visitor& v, Key key, double& value, const Range& range) {
-  v.number(key, value, range);
-  v.require(std::abs(value) <= kMaxLength, key,
-            "must be <= " + formatNumber(kMaxLength) + " m (got " + formatNumber(value) + ")");
-}
-
 void bounds(Visitor& v, const char* minKey, Vec3& lower, const char* maxKey, Vec3& upper) {
-  numbers(v, minKey, lower, kAny);
-  numbers(v, maxKey, upper, kAny);
+  numbers(v, minKey, lower);
+  numbers(v, maxKey, upper);
   for (int i = 0; i < 3; ++i) {
     v.require(lower[i] <= upper[i], minKey,
               std::string("must not exceed ") + maxKey + " (component " + std::to_string(i) + ": " +
@@ -188,7 +133,7 @@ void bounds(Visitor& v, const char* minKey, Vec3& lower, const char* maxKey, Vec
 }
 
 void horizon(Visitor& v, double& value, double sampleTime) {
-  v.number("horizon", value, kPositive);
+  v.number("horizon", value);
   v.require(value >= sampleTime, "horizon",
             "must be >= sample_time (" + formatNumber(sampleTime) + ") (got " + formatNumber(value) + ")");
   v.require(value / sampleTime <= kMaxHorizonSamples, "horizon",
@@ -202,14 +147,14 @@ void describeObstacle(Visitor& v, Obstacle& o) {
     o = o.shape == ObstacleShape::Sphere ? Obstacle::sphere(o.center, o.radius)
                                          : Obstacle::cylinder(o.center, o.radius);
   }
-  numbers(v, "center", o.center, kCoordinate);
-  length(v, "radius", o.radius, kPositive);
+  numbers(v, "center", o.center);
+  v.number("radius", o.radius);
   v.object("penalty", [&] {
-    v.number("K", o.penaltyK, kNonNegative);
-    numbers(v, "Q", o.penaltyQ, kNonNegative);
+    v.number("K", o.penaltyK);
+    numbers(v, "Q", o.penaltyQ);
   });
   v.object("constraint", [&] {
-    numbers(v, "P", o.constraintP, kNonNegative);
+    numbers(v, "P", o.constraintP);
     v.require(o.constraintP.maxCoeff() > 0, "P", "needs an entry > 0 (with P = 0 the constraint can never hold)");
   });
 }
@@ -217,51 +162,52 @@ void describeObstacle(Visitor& v, Obstacle& o) {
 void describeScenario(Visitor& v, Scenario& s) {
   v.header();
   v.object("vehicle", [&] {
-    v.number("mass", s.vehicle.mass, kPositive);
-    numbers(v, "inertia", s.vehicle.inertia, kPositive);
-    v.number("gravity", s.vehicle.gravity, kNonNegative);
+    v.number("mass", s.vehicle.mass);
+    numbers(v, "inertia", s.vehicle.inertia);
+    v.number("gravity", s.vehicle.gravity);
   });
   v.object("reference", [&] {
     std::vector<Vec3>& waypoints = s.reference.waypoints;
-    list(v, "waypoints", waypoints, [&](std::size_t i, Vec3& point) {
-      numbers(v, i, point, kCoordinate);
+    list(v, "waypoints", waypoints, [&](Key key, std::size_t i, Vec3& point) {
+      numbers(v, key, point);
       if (i > 0) {
-        v.require(point != waypoints[i - 1], i,
+        v.require(point != waypoints[i - 1], key,
                   "repeats waypoints[" + std::to_string(i - 1) + "] (zero-length segment)");
       }
     });
     v.require(waypoints.size() >= 2, "waypoints",
               "need at least 2 waypoints (got " + std::to_string(waypoints.size()) + ")");
-    v.number("speed", s.reference.speed, kPositive);
-    v.number("yaw", s.reference.yaw, kAny);
+    v.number("speed", s.reference.speed);
+    v.number("yaw", s.reference.yaw);
   });
-  list(v, "obstacles", s.obstacles, [&](std::size_t i, Obstacle& o) { v.object(i, [&] { describeObstacle(v, o); }); });
+  list(v, "obstacles", s.obstacles,
+       [&](Key key, std::size_t, Obstacle& o) { v.object(key, [&] { describeObstacle(v, o); }); });
   choice(v, "avoidance", s.avoidance, kAvoidanceModes, "avoidance mode");
-  v.number("sample_time", s.sampleTime, kPositive);
-  v.number("duration", s.duration, kPositive);
+  v.number("sample_time", s.sampleTime);
+  v.number("duration", s.duration);
   v.require(s.duration / s.sampleTime <= kMaxRunSamples, "duration",
             "must be at most " + formatNumber(kMaxRunSamples) + " samples (got " + formatNumber(s.duration) +
                 " s at sample_time " + formatNumber(s.sampleTime) + ")");
-  v.number("detection_range", s.detectionRange, kPositiveOrInfinite);
+  v.number("detection_range", s.detectionRange);
   v.object("position_mpc", [&] {
     PositionMpcParams& p = s.positionMpc;
-    v.number("k1", p.k1, kPositive);
+    v.number("k1", p.k1);
     horizon(v, p.horizon, s.sampleTime);
-    numbers(v, "Q", p.Q, kNonNegative);
-    numbers(v, "S", p.S, kPositive);  // S must be positive definite
-    v.number("alpha", p.alpha, kFraction);
+    numbers(v, "Q", p.Q);
+    numbers(v, "S", p.S);  // S must be positive definite
+    v.number("alpha", p.alpha);
     bounds(v, "u_min", p.uMin, "u_max", p.uMax);
-    v.number("epsilon", p.epsilon, kPositive);
-    length(v, "safety_margin", p.safetyMargin, kNonNegative);
+    v.number("epsilon", p.epsilon);
+    v.number("safety_margin", p.safetyMargin);
     choice(v, "contraction_state", p.contractionState, kContractionStates, "contraction state");
   });
   v.object("attitude_mpc", [&] {
     AttitudeMpcParams& p = s.attitudeMpc;
-    v.number("lambda", p.lambda, kPositive);
+    v.number("lambda", p.lambda);
     horizon(v, p.horizon, s.sampleTime);
-    numbers(v, "Q", p.Q, kNonNegative);
-    numbers(v, "S", p.S, kPositive);
-    v.number("alpha", p.alpha, kFraction);
+    numbers(v, "Q", p.Q);
+    numbers(v, "S", p.S);
+    v.number("alpha", p.alpha);
     bounds(v, "gamma_min", p.gammaMin, "gamma_max", p.gammaMax);
   });
 }
@@ -285,12 +231,14 @@ class Checker : public Visitor {
     for (std::size_t i = 0; i < size; ++i) element(i);
     path_.pop_back();
   }
-  void number(Key key, double& value, const Range& range) override {
-    if (const std::string problem = rangeProblem(value, range); !problem.empty()) fail(key, problem);
+  void number(Key key, double& value) override {
+    if (const std::string problem = legal(templateOf(key)).problem(value); !problem.empty()) fail(key, problem);
   }
-  void numbers(Key key, double* values, int count, const Range& range) override {
+  void numbers(Key key, double* values, int count) override {
+    const std::string base = templateOf(key);
     for (int i = 0; i < count; ++i) {
-      if (const std::string problem = rangeProblem(values[i], range); !problem.empty()) {
+      const LegalRange& range = legal(base + "[" + std::to_string(i) + "]");
+      if (const std::string problem = range.problem(values[i]); !problem.empty()) {
         failElement(key, static_cast<std::size_t>(i), problem);
       }
     }
@@ -306,6 +254,20 @@ class Checker : public Visitor {
     for (const Key& step : path_) appendToPath(path, step);
     appendToPath(path, key);
     return path;
+  }
+  // The settings description's path of the field at `key`, e.g. "obstacles[i].radius".
+  std::string templateOf(Key key) const {
+    std::string path;
+    for (const Key& step : path_) appendToTemplate(path, step);
+    appendToTemplate(path, key);
+    return path;
+  }
+  // A field that the description lacks is this program's mistake, not the file's (a test visits
+  // every field).
+  static const LegalRange& legal(const std::string& templatePath) {
+    const Setting* setting = findSetting(templatePath);
+    if (setting == nullptr) throw std::logic_error("scenario field " + templatePath + " has no settings description");
+    return setting->legal;
   }
   [[noreturn]] void fail(Key key, const std::string& problem) const {
     throw FieldError{pathTo(key) + ": " + problem};
@@ -364,19 +326,20 @@ class Reader : public Checker {
     frames_.pop_back();
   }
 
-  void number(Key key, double& value, const Range& range) override {
+  void number(Key key, double& value) override {
+    const bool infinityIsNull = legal(templateOf(key)).infinityAllowed;
     const QJsonValue json = take(key);
     if (json.isDouble()) {
       value = json.toDouble();
-    } else if (json.isNull() && range.infinityIsNull) {
+    } else if (json.isNull() && infinityIsNull) {
       value = kInf;
     } else if (!json.isUndefined()) {
-      fail(key, std::string("expected a number") + (range.infinityIsNull ? " or null" : "") + got(json));
+      fail(key, std::string("expected a number") + (infinityIsNull ? " or null" : "") + got(json));
     }
-    Checker::number(key, value, range);
+    Checker::number(key, value);
   }
 
-  void numbers(Key key, double* values, int count, const Range& range) override {
+  void numbers(Key key, double* values, int count) override {
     const QJsonValue json = take(key);
     if (!json.isUndefined()) {
       const QJsonArray items = json.toArray();
@@ -388,7 +351,7 @@ class Reader : public Checker {
         values[i] = items[i].toDouble();
       }
     }
-    Checker::numbers(key, values, count, range);
+    Checker::numbers(key, values, count);
   }
 
   bool choice(Key key, int& index, const std::vector<const char*>& names, const char* noun) override {
@@ -462,11 +425,11 @@ class Writer : public Visitor {
     for (std::size_t i = 0; i < size; ++i) element(i);
     close(']');
   }
-  void number(Key key, double& value, const Range&) override {
+  void number(Key key, double& value) override {
     item(key);
     appendNumber(value);
   }
-  void numbers(Key key, double* values, int count, const Range&) override {
+  void numbers(Key key, double* values, int count) override {
     item(key);
     out_ += '[';
     for (int i = 0; i < count; ++i) {
@@ -514,87 +477,6 @@ class Writer : public Visitor {
   std::vector<bool> firstInLevel_{true};
 };
 
-// Qt reports a syntax error by offset only; walking the text up to it recovers the field path,
-// which is what an operator looks for in the file.
-std::string pathAtOffset(const QByteArray& text, qsizetype offset) {
-  struct Level {
-    bool isObject;
-    bool expectingKey;
-    std::string key;
-    std::size_t index;
-  };
-  std::vector<Level> levels;
-  const qsizetype end = std::min(offset, text.size());
-  for (qsizetype i = 0; i < end; ++i) {
-    const char c = text[i];
-    if (c == '"') {
-      std::string str;
-      for (++i; i < end && text[i] != '"'; ++i) {
-        if (text[i] == '\\') ++i;
-        if (i < end) str += text[i];
-      }
-      if (!levels.empty() && levels.back().isObject && levels.back().expectingKey) levels.back().key = str;
-      continue;
-    }
-    if (c == '{' || c == '[') {
-      levels.push_back(Level{c == '{', c == '{', {}, 0});
-    } else if ((c == '}' || c == ']') && !levels.empty()) {
-      levels.pop_back();
-    } else if (c == ':' && !levels.empty()) {
-      levels.back().expectingKey = false;
-    } else if (c == ',' && !levels.empty()) {
-      Level& level = levels.back();
-      if (level.isObject) {
-        level.expectingKey = true;
-        level.key.clear();
-      } else {
-        ++level.index;
-      }
-    }
-  }
-  std::string path;
-  for (const Level& level : levels) {
-    if (!level.isObject) {
-      appendToPath(path, level.index);
-    } else if (!level.key.empty()) {
-      appendToPath(path, level.key.c_str());
-    }
-  }
-  return path;
-}
-
-std::string syntaxError(const QByteArray& text, const QJsonParseError& error) {
-  qsizetype offset = std::min<qsizetype>(error.offset, text.size());
-  std::string token;
-  if (error.error == QJsonParseError::IllegalNumber) {
-    // Qt stops after the number (1e400, out of the range of a double) or before it (NaN); point
-    // at its start, where an editor shows it.
-    const auto inNumber = [&text](qsizetype i) {
-      const char c = text[i];
-      return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '+' || c == '-';
-    };
-    qsizetype first = offset, last = offset;
-    while (first > 0 && inNumber(first - 1)) --first;
-    while (last < text.size() && inNumber(last)) ++last;
-    if (last > first) token = " " + quoted(QString::fromLatin1(text.mid(first, last - first)));
-    offset = first;
-  }
-  int line = 1, column = 1;
-  for (qsizetype i = 0; i < offset; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) {  // count characters, not UTF-8 bytes
-      ++column;
-    }
-  }
-  const std::string message = "JSON syntax error at line " + std::to_string(line) + ", column " +
-                              std::to_string(column) + " (offset " + std::to_string(offset) +
-                              "): " + error.errorString().toStdString() + token;
-  const std::string path = pathAtOffset(text, offset);
-  return path.empty() ? message : path + ": " + message;
-}
-
 ScenarioLoadResult parseBytesUnchecked(const QByteArray& text) {
   ScenarioLoadResult result;
   if (text.trimmed().isEmpty()) {
@@ -604,7 +486,7 @@ ScenarioLoadResult parseBytesUnchecked(const QByteArray& text) {
   QJsonParseError parseError;
   const QJsonDocument document = QJsonDocument::fromJson(text, &parseError);
   if (parseError.error != QJsonParseError::NoError) {
-    result.error = syntaxError(text, parseError);
+    result.error = syntaxErrorMessage(text, parseError);
     return result;
   }
   if (!document.isObject()) {
@@ -621,27 +503,6 @@ ScenarioLoadResult parseBytesUnchecked(const QByteArray& text) {
   result.warnings = reader.finish();
   result.ok = true;
   return result;
-}
-
-// Messages quote keys and text from the file, which may hold line breaks or other control
-// characters: escaped, so that every error and warning stays one line (the fuzzer found this).
-std::string oneLine(const std::string& message) {
-  std::string out;
-  out.reserve(message.size());
-  for (const char c : message) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '\n') out += "\\n";
-    else if (c == '\r') out += "\\r";
-    else if (c == '\t') out += "\\t";
-    else if (u < 0x20 || u == 0x7f) {
-      char escaped[8];
-      std::snprintf(escaped, sizeof escaped, "\\x%02x", u);
-      out += escaped;
-    } else {
-      out += c;
-    }
-  }
-  return out;
 }
 
 ScenarioLoadResult parseBytes(const QByteArray& text) {

@@ -1,11 +1,15 @@
 // mpc-sim as a user runs it: exit codes, messages, the CSV it writes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "core/run_csv.hpp"
+#include "core/scenario_io.hpp"
+#include "core/settings.hpp"
 
 namespace {
 
@@ -140,4 +144,27 @@ TEST(MpcSim, SweepRefusesValuesTheFileWouldRefuse) {
   EXPECT_NE(r.output.find("position_mpc.nonsense"), std::string::npos) << r.output;
   r = run(scenario("paper-constraints.json") + " --sweep position_mpc.k1=1:2");
   EXPECT_EQ(r.exitCode, 2);
+}
+
+// Every numeric setting of the description (core/settings.hpp) is a --sweep axis: the paper's
+// file swept over its own value of each, two settings per run.
+TEST(MpcSim, SweepTakesEverySettingOfTheDescription) {
+  const mpc::ScenarioLoadResult loaded = mpc::loadScenarioFile(scenario("paper-constraints.json"));
+  ASSERT_TRUE(loaded.ok) << loaded.error;
+  std::vector<std::string> axes;
+  for (const mpc::SettingRef& ref : mpc::concreteSettings(loaded.scenario)) {
+    if (ref.setting->kind != mpc::SettingKind::Number) continue;
+    const std::string path = mpc::settingPath(ref);
+    double value = path == "duration" ? 0.2 : mpc::settingValue(loaded.scenario, ref);
+    if (std::isinf(value)) value = ref.setting->displayMax;  // detection_range: a sweep is of finite values
+    const std::string v = mpc::formatShortest(value);
+    axes.push_back("'" + path + "=" + v + ":" + v + ":1'");  // quoted: [0] is a shell pattern
+  }
+  ASSERT_GT(axes.size(), 60u);
+  for (std::size_t i = 0; i < axes.size(); i += 2) {
+    std::string arguments = scenario("paper-constraints.json") + " --duration 0.2 --quiet --sweep " + axes[i];
+    if (i + 1 < axes.size()) arguments += " --sweep " + axes[i + 1];
+    const Result r = run(arguments);
+    EXPECT_EQ(r.exitCode, 0) << arguments << "\n" << r.output;
+  }
 }

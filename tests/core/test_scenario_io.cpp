@@ -226,9 +226,9 @@ const BadCase kBadCases[] = {
     // ranges
     {"negative radius",
      R"({"obstacles": [{"shape": "sphere"}, {"shape": "cylinder", "center": [6, 6, 2], "radius": -0.5}]})",
-     "obstacles[1].radius: must be > 0 (got -0.5)"},
-    {"zero radius", R"({"obstacles": [{"radius": 0}]})", "obstacles[0].radius: must be > 0"},
-    {"enormous radius", R"({"obstacles": [{"radius": 2e6}]})", "obstacles[0].radius: must be <= 1e+06 m"},
+     "obstacles[1].radius: must be in [0.05, 1e+05] (got -0.5)"},
+    {"zero radius", R"({"obstacles": [{"radius": 0}]})", "obstacles[0].radius: must be in [0.05, 1e+05] (got 0)"},
+    {"enormous radius", R"({"obstacles": [{"radius": 2e6}]})", "obstacles[0].radius: must be in [0.05, 1e+05] (got 2e+06)"},
     {"zero mass", R"({"vehicle": {"mass": 0}})", "vehicle.mass: must be > 0 (got 0)"},
     {"zero inertia entry", R"({"vehicle": {"inertia": [0.3, 0.3, 0]}})", "vehicle.inertia[2]: must be > 0"},
     {"negative gravity", R"({"vehicle": {"gravity": -9.81}})", "vehicle.gravity: must be >= 0"},
@@ -256,7 +256,7 @@ const BadCase kBadCases[] = {
     {"negative obstacle Q", R"({"obstacles": [{"penalty": {"Q": [1, -1, 0]}}]})", "obstacles[0].penalty.Q[1]: must be >= 0"},
     {"all-zero P", R"({"obstacles": [{"constraint": {"P": [0, 0, 0]}}]})", "obstacles[0].constraint.P: needs an entry > 0"},
     {"zero epsilon", R"({"position_mpc": {"epsilon": 0}})", "position_mpc.epsilon: must be > 0"},
-    {"negative safety margin", R"({"position_mpc": {"safety_margin": -0.01}})", "position_mpc.safety_margin: must be >= 0"},
+    {"negative safety margin", R"({"position_mpc": {"safety_margin": -0.01}})", "position_mpc.safety_margin: must be in [0, 1e+06] (got -0.01)"},
     {"unknown contraction state", R"({"position_mpc": {"contraction_state": "both"}})", "position_mpc.contraction_state"},
     {"zero detection range", R"({"detection_range": 0})", "detection_range: must be > 0 (got 0)"},
     {"enormous waypoint coordinate", R"({"reference": {"waypoints": [[0, 0, 2], [2e6, 0, 2]]}})",
@@ -310,7 +310,7 @@ TEST(ScenarioValidation, PaperScenarioAndDefaultsAreValid) {
 TEST(ScenarioValidation, NamesTheFieldOfAnInMemoryScenario) {
   Scenario s = paperScenario();
   s.obstacles[1].radius = -0.5;
-  EXPECT_EQ(validateScenario(s), "obstacles[1].radius: must be > 0 (got -0.5)");
+  EXPECT_EQ(validateScenario(s), "obstacles[1].radius: must be in [0.05, 1e+05] (got -0.5)");
 
   s = paperScenario();
   s.vehicle.mass = std::nan("");

@@ -163,7 +163,7 @@ void RefusalsTest::editsTheFileFormatForbidsAreRefused() {
   mpc::Obstacle o = doc->scenario().obstacles[0];
   o.radius = -1.0;
   doc->setObstacle(0, o);
-  QVERIFY2(refused.back().front().toString().contains("obstacles[0].radius: must be > 0"),
+  QVERIFY2(refused.back().front().toString().contains("obstacles[0].radius: must be in [0.05, 1e+05]"),
            qPrintable(refused.back().front().toString()));
   mpc::PositionMpcParams p = doc->scenario().positionMpc;
   p.alpha = 1.0;
