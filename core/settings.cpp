@@ -125,11 +125,10 @@ class Table {
 Obstacle& obstacle(Scenario& s, std::size_t i) { return s.obstacles[i]; }
 const Obstacle& obstacle(const Scenario& s, std::size_t i) { return s.obstacles[i]; }
 
-// The table, in the order of the scenario file.
-std::vector<Setting> buildSettings() {
-  using G = SettingGroup;
-  Table t;
+using G = SettingGroup;
 
+// The table, in the order of the scenario file, one function per part of the file.
+void vehicleAndReference(Table& t) {
   t.group(G::Vehicle, SettingApply::Restart);
   t.number("vehicle.mass", "Mass", "kg", kPositive, {0.5, 50, 2, SettingScale::Log}, "Mass m of the vehicle.",
            [](auto& s, std::size_t) -> auto& { return s.vehicle.mass; });
@@ -150,7 +149,9 @@ std::vector<Setting> buildSettings() {
                           [](auto& s, std::size_t) -> auto& { return s.reference.yaw; });
   yaw.displayFactor = 180.0 / kPi;
   yaw.displayUnit = "°";
+}
 
+void obstaclesAndRun(Table& t) {
   t.group(G::Obstacles);
   t.choice("obstacles[i].shape", "Shape", std::array<ObstacleShape, 2>{ObstacleShape::Sphere, ObstacleShape::Cylinder},
            "A sphere, or an infinite vertical cylinder.", [](auto& s, std::size_t i) -> auto& { return obstacle(s, i).shape; });
@@ -183,7 +184,9 @@ std::vector<Setting> buildSettings() {
            "Obstacles whose surface is farther than this from the vehicle are unknown to the controller; "
            "infinite (null in the file): all are known from the start.",
            [](auto& s, std::size_t) -> auto& { return s.detectionRange; });
+}
 
+void positionMpc(Table& t) {
   t.group(G::PositionMpc);
   t.number("position_mpc.k1", "k₁", "kg/s", kPositive, {0.1, 50, 2, SettingScale::Log},
            "Gain of the error state δ₁ = (m/k₁)ε₂ + ε₁, eq. (5).",
@@ -218,7 +221,9 @@ std::vector<Setting> buildSettings() {
            "Whether the contraction constraint after a period's first sample starts from the nominal state of eq. (12) "
            "or from the measurement.",
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.contractionState; });
+}
 
+void attitudeMpc(Table& t) {
   t.group(G::AttitudeMpc);
   t.number("attitude_mpc.lambda", "λ", "", kPositive, {0.01, 50, 2, SettingScale::Log},
            "Weight λ of the attitude error, eq. (19).", [](auto& s, std::size_t) -> auto& { return s.attitudeMpc.lambda; });
@@ -240,6 +245,14 @@ std::vector<Setting> buildSettings() {
   t.vector("attitude_mpc.gamma_max", {"γ max x", "γ max y", "γ max z"}, "N m", kAny, kBound,
            "Upper bound of the attitude controller's input γ.",
            [](auto& s, std::size_t) -> auto& { return s.attitudeMpc.gammaMax; });
+}
+
+std::vector<Setting> buildSettings() {
+  Table t;
+  vehicleAndReference(t);
+  obstaclesAndRun(t);
+  positionMpc(t);
+  attitudeMpc(t);
   return t.take();
 }
 

@@ -5,6 +5,8 @@
 
 #include "attitude_mpc.hpp"
 #include "position_mpc.hpp"
+#include "scenario_io.hpp"
+#include "settings.hpp"
 
 namespace mpc {
 namespace {
@@ -18,6 +20,12 @@ double millisecondsSince(std::chrono::steady_clock::time_point start) {
 
 bool sameObstacle(const Obstacle& a, const Obstacle& b) {
   return a.shape == b.shape && a.center == b.center && a.radius == b.radius;
+}
+
+bool anyStartsWith(const std::vector<std::string>& paths, const char* prefix) {
+  for (const std::string& p : paths)
+    if (p.rfind(prefix, 0) == 0) return true;
+  return false;
 }
 
 }  // namespace
@@ -114,7 +122,8 @@ const SampleRecord& Simulation::step() {
   const double thrust = command.thrust;
   const Mat3& Rd = command.desiredAttitude;
 
-  // Omega_d and its derivative by backward differences of the applied Rd (notes, section 7).
+  // Omega_d and its derivative by backward differences of the applied Rd: the attitude MPC holds
+  // them over its horizon (docs/design.md, attitude MPC).
   Vec3 omegaD = Vec3::Zero(), omegaDotD = Vec3::Zero();
   if (haveRdHistory_) {
     omegaD = logSO3(previousRd_.transpose() * Rd) / Ts;
@@ -153,13 +162,57 @@ const SampleRecord& Simulation::step() {
   return records_.back();
 }
 
-void Simulation::setObstacles(const std::vector<Obstacle>& obstacles) {
+const char* toString(ApplyResult::Outcome outcome) {
+  switch (outcome) {
+    case ApplyResult::Outcome::Unchanged: return "unchanged";
+    case ApplyResult::Outcome::Live: return "live";
+    case ApplyResult::Outcome::Restarted: return "restarted";
+    case ApplyResult::Outcome::Refused: return "refused";
+  }
+  return "refused";
+}
+
+ApplyResult Simulation::applyScenario(const Scenario& next) {
+  ApplyResult result;
+  if (std::string invalid = validateScenario(next); !invalid.empty()) {
+    result.outcome = ApplyResult::Outcome::Refused;
+    result.error = std::move(invalid);
+    return result;
+  }
+  result.changed = changedSettings(scenario_, next);
+  if (result.changed.empty()) return result;
+  if (needsRestart(scenario_, next)) {
+    scenario_ = next;
+    reference_ = PolylineReference(scenario_.reference);
+    rebuildControllers();
+    reset();
+    result.outcome = ApplyResult::Outcome::Restarted;
+    return result;
+  }
+  // Live: every setting not flagged Restart. The controllers keep their warm starts (setParams
+  // resets one only when its problem size changes, which a live setting never does).
+  replaceObstacles(next.obstacles);
+  const bool reference = anyStartsWith(result.changed, "reference.");
+  const bool position = anyStartsWith(result.changed, "position_mpc.");
+  const bool attitude = anyStartsWith(result.changed, "attitude_mpc.");
+  scenario_ = next;
+  if (reference) reference_ = PolylineReference(scenario_.reference);
+  if (position) positionMpc_->setParams(scenario_.positionMpc);
+  if (attitude) attitudeMpc_->setParams(scenario_.attitudeMpc);
+  result.outcome = ApplyResult::Outcome::Live;
+  return result;
+}
+
+// An obstacle that did not move or change size stays detected; any other starts unknown.
+void Simulation::replaceObstacles(const std::vector<Obstacle>& obstacles) {
   std::vector<bool> detected(obstacles.size(), false);
   for (size_t i = 0; i < obstacles.size() && i < scenario_.obstacles.size(); ++i)
     detected[i] = detected_[i] && sameObstacle(obstacles[i], scenario_.obstacles[i]);
   scenario_.obstacles = obstacles;
   detected_ = detected;
 }
+
+void Simulation::setObstacles(const std::vector<Obstacle>& obstacles) { replaceObstacles(obstacles); }
 
 void Simulation::setAvoidance(AvoidanceMode mode) { scenario_.avoidance = mode; }
 void Simulation::setDetectionRange(double range) { scenario_.detectionRange = range; }

@@ -3,6 +3,7 @@
 // (eq. 15-21). Steps one control period at a time so that a GUI worker or the CLI can drive it,
 // pause it, and change parameters and obstacles between steps. Knows nothing of any UI.
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "reference.hpp"
@@ -14,6 +15,21 @@ namespace mpc {
 
 class PositionMpc;
 class AttitudeMpc;
+
+// What Simulation::applyScenario did with a scenario.
+struct ApplyResult {
+  enum class Outcome {
+    Unchanged,  // no setting differs: nothing happened
+    Live,       // the run goes on; the changes apply from the next control period
+    Restarted,  // a setting flagged SettingApply::Restart changed: back to t = 0 with the new scenario
+    Refused,    // validateScenario refused it: nothing happened, `error` says why
+  };
+  Outcome outcome = Outcome::Unchanged;
+  // The changed settings' paths (settings.hpp: changedSettings), e.g. {"position_mpc.k1"}.
+  std::vector<std::string> changed;
+  std::string error;
+};
+const char* toString(ApplyResult::Outcome outcome);
 
 class Simulation {
  public:
@@ -41,7 +57,15 @@ class Simulation {
   // Wall-clock seconds spent in step() since the last reset.
   double wallSeconds() const { return wallSeconds_; }
 
-  // Edits between steps take effect at the next control period.
+  // The one way to change a running simulation: diffs `next` against scenario() and decides from
+  // the settings description (settings.hpp) what applies live and what restarts the run. A live
+  // change keeps the time, the records, the warm starts and the detections of the obstacles that
+  // did not move; the new values apply from the next control period.
+  ApplyResult applyScenario(const Scenario& next);
+
+  // The former individual setters, kept for the GUI worker until it calls applyScenario; they do
+  // not validate (the worker's caller does) and decide nothing. Edits between steps take effect at
+  // the next control period.
   void setObstacles(const std::vector<Obstacle>& obstacles);
   void setAvoidance(AvoidanceMode mode);
   void setDetectionRange(double range);
@@ -59,6 +83,7 @@ class Simulation {
 
  private:
   void rebuildControllers();
+  void replaceObstacles(const std::vector<Obstacle>& obstacles);
   void updateDetections();
 
   Scenario scenario_;
