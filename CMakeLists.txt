@@ -22,6 +22,10 @@ target_compile_options(mpc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(NLopt 2.7 REQUIRED)
 find_package(Qt6 REQUIRED COMPONENTS Core)
+# Debian's libgeographiclib-dev ships a pkg-config file (its FindGeographicLib.cmake is not on
+# CMake's module path).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GeographicLib REQUIRED IMPORTED_TARGET geographiclib>=1.50)
 
 add_subdirectory(core)
 if(MPC_BUILD_GUI)

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/mission.hpp"
 #include "core/run_batch.hpp"
 #include "core/run_csv.hpp"
 #include "core/run_summary.hpp"
@@ -23,6 +24,8 @@ void printUsage(FILE* to) {
                "       mpc-sim SCENARIO.json --compare none,penalty,constraints [--out SUMMARY.csv]\n"
                "       mpc-sim SCENARIO.json --figure 2|3 [--out SUMMARY.csv]\n"
                "       mpc-sim SCENARIO.json --sweep PATH=FROM:TO:COUNT [--sweep PATH=FROM:TO:COUNT] [--out SWEEP.csv]\n"
+               "       mpc-sim SCENARIO.json|MISSION.plan|MISSION.waypoints [--out RUN.csv] [--origin LAT,LON,ALT]\n"
+               "               [--export-plan OUT.plan] [--export-waypoints OUT.waypoints] [--tolerance METRES]\n"
                "Runs the closed loop of SCENARIO.json to its end, writes one CSV row per control\n"
                "sample to RUN.csv and prints a summary. --compare runs the scenario in each avoidance\n"
                "mode and prints one summary row each; --sweep runs a grid over one or two numeric\n"
@@ -31,6 +34,10 @@ void printUsage(FILE* to) {
                "--figure runs the paper's figure 2 (penalty) or 3 (constraints) on the scenario's first\n"
                "two obstacles: the first only, then both. With --out, --compare, --figure and --sweep\n"
                "write one summary row per run as CSV.\n"
+               "A QGroundControl mission (.plan, or .waypoints / .txt in QGC WPL 110) is imported as a\n"
+               "scenario about its home position. --export-plan / --export-waypoints write the flown path,\n"
+               "decimated to --tolerance (default 0.05 m), as a mission; a scenario without geo_origin\n"
+               "needs --origin LAT,LON,ALT (degrees, degrees, metres AMSL).\n"
                "Exit 0 on finished runs, 2 on bad input, 1 when the output cannot be written.\n");
 }
 
@@ -60,6 +67,85 @@ bool parseSweep(const std::string& text, SweepAxis* axis, std::string* error) {
 }
 
 using Job = mpc::RunRequest;
+
+bool parseOrigin(const std::string& text, mpc::GeoPoint* origin, std::string* error) {
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &origin->latitude, &origin->longitude, &origin->altitude, &tail) != 3) {
+    *error = "--origin " + text + ": expected LAT,LON,ALT (degrees, degrees, metres AMSL), e.g. 47.3977,8.5456,488";
+    return false;
+  }
+  if (const std::string problem = mpc::geoPointProblem(*origin); !problem.empty()) {
+    *error = "--origin " + text + ": " + problem;
+    return false;
+  }
+  return true;
+}
+
+// The scenario from a scenario file or an imported mission; warnings go to stderr.
+bool loadInput(const std::string& path, mpc::Scenario* scenario, std::string* error) {
+  std::vector<std::string> warnings;
+  if (mpc::looksLikeMissionFile(path)) {
+    mpc::MissionImport imported = mpc::importMissionFile(path);
+    if (!imported.ok) {
+      *error = path + ": " + imported.error;
+      return false;
+    }
+    *scenario = imported.scenario;
+    warnings = imported.warnings;
+  } else {
+    mpc::ScenarioLoadResult loaded = mpc::loadScenarioFile(path);
+    if (!loaded.ok) {
+      *error = path + ": " + loaded.error;
+      return false;
+    }
+    *scenario = loaded.scenario;
+    warnings = loaded.warnings;
+  }
+  for (const std::string& w : warnings) std::fprintf(stderr, "mpc-sim: warning: %s: %s\n", path.c_str(), w.c_str());
+  return true;
+}
+
+struct MissionOutputs {
+  std::string planPath, waypointsPath;
+  double tolerance = 0.05;
+};
+
+// Writes the flown path as the requested missions; 1 when a file cannot be written.
+int exportMissions(const mpc::Scenario& scenario, const std::vector<mpc::SampleRecord>& records,
+                   const MissionOutputs& outputs, bool quiet) {
+  std::vector<mpc::Vec3> path;
+  for (const mpc::SampleRecord& r : records) path.push_back(r.state.position);
+  for (const bool plan : {true, false}) {
+    const std::string& out = plan ? outputs.planPath : outputs.waypointsPath;
+    if (out.empty()) continue;
+    const mpc::MissionExport e = plan ? mpc::exportPlan(scenario, path, *scenario.geoOrigin, outputs.tolerance)
+                                      : mpc::exportWaypoints(scenario, path, *scenario.geoOrigin, outputs.tolerance);
+    std::string error = e.error;
+    if (!e.ok || !mpc::writeTextFile(e.text, out, &error)) {
+      std::fprintf(stderr, "mpc-sim: %s: %s\n", out.c_str(), error.c_str());
+      return 1;
+    }
+    for (const std::string& n : e.notes) std::fprintf(stderr, "mpc-sim: note: %s: %s\n", out.c_str(), n.c_str());
+    if (!quiet) std::printf("mission of %zu waypoints written to %s\n", e.waypoints.size() - 1, out.c_str());
+  }
+  return 0;
+}
+
+void reportBoundaries(const mpc::Scenario& scenario, const std::vector<mpc::SampleRecord>& records) {
+  if (scenario.boundaries.empty()) return;
+  std::vector<double> times;
+  std::vector<mpc::Vec3> path;
+  for (const mpc::SampleRecord& r : records) {
+    times.push_back(r.t);
+    path.push_back(r.state.position);
+  }
+  const mpc::BoundaryExit exit = mpc::firstBoundaryExit(scenario.boundaries, times, path);
+  if (exit.boundary < 0) {
+    std::printf("inclusion fences: the flown path stays inside (not enforced by the controller)\n");
+  } else {
+    std::printf("inclusion fences: LEFT boundary %d at t = %.2f s (not enforced by the controller)\n", exit.boundary, exit.time);
+  }
+}
 
 
 void printTable(const std::string& firstColumn, const std::vector<mpc::FinishedRun>& jobs) {
@@ -110,6 +196,8 @@ int main(int argc, char** argv) {
   std::vector<SweepAxis> sweeps;
   double duration = -1.0;
   bool quiet = false;
+  MissionOutputs missionOutputs;
+  std::string originText;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&](const char* name) -> const char* {
@@ -151,6 +239,20 @@ int main(int argc, char** argv) {
       if (!parseSweep(v, &axis, &error)) return fail(error);
       if (sweeps.size() == 2) return fail("--sweep: at most two settings");
       sweeps.push_back(axis);
+    } else if (arg == "--export-plan" || arg == "--export-waypoints") {
+      const char* v = value(arg.c_str());
+      if (!v) return fail(arg + " needs a file name");
+      (arg == "--export-plan" ? missionOutputs.planPath : missionOutputs.waypointsPath) = v;
+    } else if (arg == "--tolerance") {
+      const char* v = value("--tolerance");
+      char* end = nullptr;
+      missionOutputs.tolerance = v ? std::strtod(v, &end) : -1.0;
+      if (!v || *end != '\0' || !(missionOutputs.tolerance > 0.0) || missionOutputs.tolerance > 1e6)
+        return fail("--tolerance needs a positive number of metres");
+    } else if (arg == "--origin") {
+      const char* v = value("--origin");
+      if (!v) return fail("--origin needs LAT,LON,ALT");
+      originText = v;
     } else if (arg == "--quiet") {
       quiet = true;
     } else if (!arg.empty() && arg[0] == '-') {
@@ -167,15 +269,26 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  mpc::ScenarioLoadResult loaded = mpc::loadScenarioFile(scenarioPath);
-  if (!loaded.ok) return fail(scenarioPath + ": " + loaded.error);
-  for (const std::string& w : loaded.warnings) std::fprintf(stderr, "mpc-sim: warning: %s: %s\n", scenarioPath.c_str(), w.c_str());
-  mpc::Scenario scenario = loaded.scenario;
+  mpc::Scenario scenario;
+  if (std::string error; !loadInput(scenarioPath, &scenario, &error)) return fail(error);
+  if (!originText.empty()) {
+    mpc::GeoPoint origin;
+    if (std::string error; !parseOrigin(originText, &origin, &error)) return fail(error);
+    scenario.geoOrigin = origin;
+  }
+  const bool exporting = !missionOutputs.planPath.empty() || !missionOutputs.waypointsPath.empty();
+  if (exporting && !scenario.geoOrigin) {
+    return fail((missionOutputs.planPath.empty() ? "--export-waypoints" : "--export-plan") +
+                std::string(": the scenario has no geo_origin, so its path has no place on the globe; give --origin "
+                            "LAT,LON,ALT (degrees, degrees, metres AMSL)"));
+  }
   if (!avoidance.empty() && !mpc::avoidanceModeFromString(avoidance.c_str(), &scenario.avoidance))
     return fail("--avoidance: unknown mode \"" + avoidance + "\" (expected none, penalty or constraints)");
   if (duration > 0.0) scenario.duration = duration;
   if ((!compare.empty()) + (!sweeps.empty()) + (figure != 0) > 1)
     return fail("--compare, --sweep and --figure do not go together");
+  if (exporting && (!compare.empty() || !sweeps.empty() || figure != 0))
+    return fail("--export-plan and --export-waypoints export one run: not with --compare, --sweep or --figure");
 
   if (figure != 0) {
     const std::vector<Job> jobs = mpc::paperFigureRuns(figure, scenario);
@@ -237,6 +350,8 @@ int main(int argc, char** argv) {
     const mpc::RunSummary summary = mpc::summarizeRun(scenario, simulation.records(), simulation.wallSeconds());
     std::fputs(mpc::formatSummary(scenario, summary).c_str(), stdout);
     if (!outPath.empty()) std::printf("run written to %s\n", outPath.c_str());
+    reportBoundaries(scenario, simulation.records());
   }
+  if (exporting) return exportMissions(scenario, simulation.records(), missionOutputs, quiet);
   return 0;
 }

@@ -1,4 +1,4 @@
-# The physics and control core: Eigen, NLopt and Qt6::Core (JSON, atomic files) only.
+# The physics and control core: Eigen, NLopt, GeographicLib and Qt6::Core (JSON, atomic files) only.
 add_library(mpc_core STATIC
   so3.cpp
   vehicle.cpp
@@ -15,6 +15,10 @@ add_library(mpc_core STATIC
   simulation.cpp
   run_summary.cpp
   run_batch.cpp
+  geodesy.cpp
+  mission_parse.cpp
+  mission_import.cpp
+  mission_export.cpp
 )
 target_include_directories(mpc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(mpc_core PUBLIC Eigen3::Eigen Qt6::Core PRIVATE NLopt::nlopt mpc_warnings)
+target_link_libraries(mpc_core PUBLIC Eigen3::Eigen Qt6::Core PRIVATE NLopt::nlopt PkgConfig::GeographicLib mpc_warnings)

@@ -6,10 +6,12 @@ namespace mpc {
 
 PolylineReference::PolylineReference(const ReferenceSpec& spec) : spec_(spec) {
   cumulativeTime_.reserve(spec_.waypoints.size());
+  departureTime_.reserve(spec_.waypoints.size());
   double t = 0.0;
   for (size_t i = 0; i < spec_.waypoints.size(); ++i) {
-    if (i > 0) t += (spec_.waypoints[i] - spec_.waypoints[i - 1]).norm() / spec_.speed;
+    if (i > 0) t = departureTime_.back() + (spec_.waypoints[i] - spec_.waypoints[i - 1]).norm() / spec_.segmentSpeed(i - 1);
     cumulativeTime_.push_back(t);
+    departureTime_.push_back(t + spec_.holdTime(i));
   }
 }
 
@@ -20,19 +22,24 @@ ReferenceSample PolylineReference::at(double t) const {
   if (w.empty()) return r;
   if (w.size() == 1 || t <= 0.0) {
     r.position = w.front();
-    if (w.size() > 1 && t == 0.0) r.velocity = (w[1] - w[0]).normalized() * spec_.speed;
+    if (w.size() > 1 && t == 0.0 && spec_.holdTime(0) <= 0.0) r.velocity = (w[1] - w[0]).normalized() * spec_.segmentSpeed(0);
     return r;
   }
   if (t >= cumulativeTime_.back()) {
     r.position = w.back();  // hold the last waypoint, at rest
     return r;
   }
-  // Segment i spans [cumulativeTime_[i], cumulativeTime_[i+1]).
+  // Waypoint i is reached at cumulativeTime_[i], held until departureTime_[i], and segment i
+  // spans [departureTime_[i], cumulativeTime_[i+1]).
   const size_t i = static_cast<size_t>(
       std::upper_bound(cumulativeTime_.begin(), cumulativeTime_.end(), t) - cumulativeTime_.begin() - 1);
+  if (t < departureTime_[i]) {
+    r.position = w[i];
+    return r;
+  }
   const Vec3 direction = (w[i + 1] - w[i]).normalized();
-  r.velocity = direction * spec_.speed;
-  r.position = w[i] + r.velocity * (t - cumulativeTime_[i]);
+  r.velocity = direction * spec_.segmentSpeed(i);
+  r.position = w[i] + r.velocity * (t - departureTime_[i]);
   return r;
 }
 

@@ -1,5 +1,7 @@
 #pragma once
 // The reference trajectory: a polyline of waypoints flown at constant speed, then held at the end.
+// An imported mission may also hold at a waypoint (loiter, waypoint hold time) and change the
+// speed from one segment on (DO_CHANGE_SPEED).
 #include <vector>
 
 #include "so3.hpp"
@@ -17,6 +19,14 @@ struct ReferenceSpec {
   std::vector<Vec3> waypoints{Vec3(0, 0, 2), Vec3(8, 8, 2)};
   double speed = 0.5;  // m/s
   double yaw = 0.0;    // rad, psi_d
+  // Seconds spent at rest at waypoint i before leaving it; missing entries are 0 (so a waypoint
+  // appended in the planner has no hold). A hold at the last waypoint changes nothing.
+  std::vector<double> holdTimes;
+  // Speed (m/s) of segment i, from waypoint i to i + 1; missing entries are `speed`.
+  std::vector<double> segmentSpeeds;
+
+  double holdTime(size_t i) const { return i < holdTimes.size() ? holdTimes[i] : 0.0; }
+  double segmentSpeed(size_t i) const { return i < segmentSpeeds.size() ? segmentSpeeds[i] : speed; }
 };
 
 class PolylineReference {
@@ -32,6 +42,7 @@ class PolylineReference {
  private:
   ReferenceSpec spec_;
   std::vector<double> cumulativeTime_;  // arrival time at each waypoint
+  std::vector<double> departureTime_;   // arrival plus its hold
 };
 
 }  // namespace mpc

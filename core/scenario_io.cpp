@@ -144,6 +144,9 @@ class Visitor {
   virtual bool choice(Key key, int& index, const std::vector<const char*>& names, const char* noun) = 0;
   // A rule beyond the range of one number; `problem` explains it at `key`.
   virtual void require(bool holds, Key key, const std::string& problem) = 0;
+  // Whether an optional member is there: in the file when reading, in memory otherwise
+  // (`inMemory`). An absent optional member is neither read nor written.
+  virtual bool present(Key key, bool inMemory) = 0;
 };
 
 template <int N>
@@ -214,8 +217,48 @@ void describeObstacle(Visitor& v, Obstacle& o) {
   });
 }
 
+constexpr Range kHoldTime{0, true, kMaxRunSamples, true};
+
+// The mission additions of a reference: optional, shorter lists mean "no hold" / "speed".
+void describeMissionTiming(Visitor& v, ReferenceSpec& r) {
+  if (v.present("hold_times", !r.holdTimes.empty())) {
+    list(v, "hold_times", r.holdTimes, [&](std::size_t i, double& hold) { v.number(i, hold, kHoldTime); });
+  }
+  v.require(r.holdTimes.size() <= r.waypoints.size(), "hold_times",
+            "has more entries (" + std::to_string(r.holdTimes.size()) + ") than waypoints (" +
+                std::to_string(r.waypoints.size()) + ")");
+  if (v.present("segment_speeds", !r.segmentSpeeds.empty())) {
+    list(v, "segment_speeds", r.segmentSpeeds, [&](std::size_t i, double& speed) { v.number(i, speed, kPositive); });
+  }
+  v.require(r.segmentSpeeds.size() < std::max<std::size_t>(r.waypoints.size(), 1), "segment_speeds",
+            "has more entries (" + std::to_string(r.segmentSpeeds.size()) + ") than segments (" +
+                std::to_string(r.waypoints.size() > 0 ? r.waypoints.size() - 1 : 0) + ")");
+}
+
+void describeGeoOrigin(Visitor& v, std::optional<GeoPoint>& origin) {
+  if (!v.present("geo_origin", origin.has_value())) return;
+  if (!origin) origin = GeoPoint{};
+  double values[3] = {origin->latitude, origin->longitude, origin->altitude};
+  v.numbers("geo_origin", values, 3, kAny);
+  *origin = GeoPoint{values[0], values[1], values[2]};
+  const std::string problem = geoPointProblem(*origin);
+  v.require(problem.empty(), "geo_origin", problem + " ([latitude deg, longitude deg, altitude m AMSL])");
+}
+
+void describeBoundaries(Visitor& v, std::vector<Boundary>& boundaries) {
+  if (!v.present("boundaries", !boundaries.empty())) return;
+  list(v, "boundaries", boundaries, [&](std::size_t i, Boundary& b) {
+    v.object(i, [&] {
+      list(v, "vertices", b.vertices, [&](std::size_t j, Eigen::Vector2d& p) { numbers(v, j, p, kCoordinate); });
+      v.require(b.vertices.size() >= 3, "vertices",
+                "need at least 3 vertices (got " + std::to_string(b.vertices.size()) + ")");
+    });
+  });
+}
+
 void describeScenario(Visitor& v, Scenario& s) {
   v.header();
+  describeGeoOrigin(v, s.geoOrigin);
   v.object("vehicle", [&] {
     v.number("mass", s.vehicle.mass, kPositive);
     numbers(v, "inertia", s.vehicle.inertia, kPositive);
@@ -234,8 +277,10 @@ void describeScenario(Visitor& v, Scenario& s) {
               "need at least 2 waypoints (got " + std::to_string(waypoints.size()) + ")");
     v.number("speed", s.reference.speed, kPositive);
     v.number("yaw", s.reference.yaw, kAny);
+    describeMissionTiming(v, s.reference);
   });
   list(v, "obstacles", s.obstacles, [&](std::size_t i, Obstacle& o) { v.object(i, [&] { describeObstacle(v, o); }); });
+  describeBoundaries(v, s.boundaries);
   choice(v, "avoidance", s.avoidance, kAvoidanceModes, "avoidance mode");
   v.number("sample_time", s.sampleTime, kPositive);
   v.number("duration", s.duration, kPositive);
@@ -299,6 +344,7 @@ class Checker : public Visitor {
   void require(bool holds, Key key, const std::string& problem) override {
     if (!holds) fail(key, problem);
   }
+  bool present(Key, bool inMemory) override { return inMemory; }
 
  protected:
   std::string pathTo(Key key) const {
@@ -407,6 +453,12 @@ class Reader : public Checker {
     fail(key, std::string("unknown ") + noun + " " + quoted(text) + " (expected " + expected + ")");
   }
 
+  bool present(Key key, bool) override {
+    const Frame& frame = frames_.back();
+    if (key.name == nullptr) return static_cast<qsizetype>(key.index) < frame.json.toArray().size();
+    return frame.json.toObject().contains(QString::fromLatin1(key.name));
+  }
+
   // Call once the whole scenario has been visited.
   std::vector<std::string> finish() {
     warnAboutUnknownKeys("");
@@ -482,6 +534,7 @@ class Writer : public Visitor {
     return false;
   }
   void require(bool, Key, const std::string&) override {}
+  bool present(Key, bool inMemory) override { return inMemory; }
 
  private:
   // JSON has no NaN or infinity. null is the format's infinity for detection_range; elsewhere it
@@ -623,6 +676,8 @@ ScenarioLoadResult parseBytesUnchecked(const QByteArray& text) {
   return result;
 }
 
+}  // namespace
+
 // Messages quote keys and text from the file, which may hold line breaks or other control
 // characters: escaped, so that every error and warning stays one line (the fuzzer found this).
 std::string oneLine(const std::string& message) {
@@ -643,6 +698,8 @@ std::string oneLine(const std::string& message) {
   }
   return out;
 }
+
+namespace {
 
 ScenarioLoadResult parseBytes(const QByteArray& text) {
   ScenarioLoadResult result = parseBytesUnchecked(text);

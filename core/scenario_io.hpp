@@ -23,6 +23,8 @@ ScenarioLoadResult loadScenarioFile(const std::string& path);
 std::string validateScenario(const Scenario& scenario);
 
 std::string scenarioToJson(const Scenario& scenario);
+// `message` with its control characters escaped (\n, \x01, ...): every error stays one line.
+std::string oneLine(const std::string& message);
 // Atomic: writes a temporary file and renames it, so a failure leaves any old file intact.
 bool saveScenarioFile(const Scenario& scenario, const std::string& path, std::string* error);
 

@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(
   cmake ninja-build g++ pkg-config
-  libeigen3-dev libnlopt-dev libnlopt-cxx-dev
+  libeigen3-dev libnlopt-dev libnlopt-cxx-dev libgeographiclib-dev
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev qt6-svg-dev
   libopenscenegraph-dev
   libgtest-dev libbenchmark-dev

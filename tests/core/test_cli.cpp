@@ -141,3 +141,45 @@ TEST(MpcSim, SweepRefusesValuesTheFileWouldRefuse) {
   r = run(scenario("paper-constraints.json") + " --sweep position_mpc.k1=1:2");
   EXPECT_EQ(r.exitCode, 2);
 }
+
+namespace {
+std::string mission(const char* name) { return std::string(MPC_TEST_FIXTURES) + "/missions/" + name; }
+}  // namespace
+
+TEST(MpcSim, FliesAQGroundControlPlanAndExportsTheFlownPath) {
+  const std::string out = testing::TempDir() + "/mission-run.csv";
+  const std::string plan = testing::TempDir() + "/mission-out.plan";
+  const std::string wpl = testing::TempDir() + "/mission-out.waypoints";
+  const Result r = run(mission("inclusion-polygon.plan") + " --out " + out + " --export-plan " + plan +
+                       " --export-waypoints " + wpl + " --tolerance 0.1");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("avoidance constraints"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("warning: " + mission("inclusion-polygon.plan") + ": geoFence.polygons[0]: inclusion fence"),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("inclusion fences: LEFT boundary 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("written to " + plan), std::string::npos) << r.output;
+  const Result back = run(plan + " --duration 1 --quiet");
+  EXPECT_EQ(back.exitCode, 0) << back.output;
+  const Result backWpl = run(wpl + " --duration 1 --quiet");
+  EXPECT_EQ(backWpl.exitCode, 0) << backWpl.output;
+}
+
+TEST(MpcSim, ExportNeedsAGeoOrigin) {
+  const std::string plan = testing::TempDir() + "/paper.plan";
+  Result r = run(scenario("paper-constraints.json") + " --duration 2 --export-plan " + plan);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("no geo_origin"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--origin LAT,LON,ALT"), std::string::npos) << r.output;
+  r = run(scenario("paper-constraints.json") + " --duration 2 --origin 91,8,400 --export-plan " + plan);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("--origin 91,8,400: latitude: must be in [-90, 90] (got 91)"), std::string::npos) << r.output;
+  r = run(scenario("paper-constraints.json") + " --duration 2 --origin 47.3977419,8.545594,487.989 --quiet --export-plan " + plan);
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("obstacles[0]: a sphere"), std::string::npos) << r.output;
+}
+
+TEST(MpcSim, RefusedMissionNamesTheItem) {
+  const Result r = run(mission("bad-terrain-frame.plan"));
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("mission.items[5]: altitude is terrain-relative (frame 10)"), std::string::npos) << r.output;
+}
