@@ -15,7 +15,7 @@
 #include <sstream>
 
 #include "mission.hpp"
-#include "scenario_io.hpp"
+#include "json_messages.hpp"
 
 namespace mpc {
 namespace {
