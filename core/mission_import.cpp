@@ -156,7 +156,7 @@ class Importer {
     }
     const Vec3 p = frame_.toLocal(g);
     if (!(p.cwiseAbs().maxCoeff() <= kMaxLocal)) {
-      throw Refusal{it.where + ": " + num(p.head<2>().norm() / 1000) + " km from home (at most " + num(kMaxLocal / 1000) + " km)"};
+      throw Refusal{it.where + ": " + num(p.norm() / 1000) + " km from home (at most " + num(kMaxLocal / 1000) + " km along an axis)"};
     }
     return p;
   }

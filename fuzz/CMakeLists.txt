@@ -14,3 +14,4 @@ endfunction()
 
 mpc_fuzz_target(fuzz_parse_scenario fuzz_parse_scenario.cpp)
 mpc_fuzz_target(fuzz_set_number fuzz_set_number.cpp)
+mpc_fuzz_target(fuzz_parse_mission fuzz_parse_mission.cpp)

@@ -8,12 +8,13 @@
 #         ui_test_sim_worker is not run under TSan: its MainWindow (Qt, glib, Mesa llvmpipe, none of
 #         them instrumented) gives ~27 reports all inside those libraries and, 10x slower, its
 #         timed steps time out (5 min). The worker code it exercises is what the stress test drives.
-#   fuzz  libFuzzer (clang) on parseScenarioJson and setScenarioNumber, bounded  -> build-fuzz/
+#   fuzz  libFuzzer (clang) on parseScenarioJson, setScenarioNumber and the mission readers
+#         (Plan, QGC WPL: import and export), bounded  -> build-fuzz/
 # Usage: scripts/run-sanitizers.sh [asan] [asan-gui] [tsan] [fuzz]   (default: all four, in that order)
 # Environment: MPC_FUZZ_SECONDS (per target, default 60), MPC_SANITIZER_JOBS (default nproc),
 #   MPC_ASAN_EXCLUDE (ctest -E regex of core tests left out under ASan; default below).
 # A fuzzer finding is left in build-fuzz/artifacts/<target>/ and fails the run: copy it to
-# tests/core/fixtures/fuzz/ (parse-* or set-*) so that test_fuzz_regressions replays it.
+# tests/core/fixtures/fuzz/ (parse-*, set-* or mission-*) so that test_fuzz_regressions replays it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 parts=("$@")
@@ -69,11 +70,13 @@ fi
 if want fuzz; then
   stamp "fuzz: build"
   cmake --preset fuzz >/dev/null
-  cmake --build --preset fuzz --parallel "$jobs" --target fuzz_parse_scenario fuzz_set_number
+  cmake --build --preset fuzz --parallel "$jobs" --target fuzz_parse_scenario fuzz_set_number fuzz_parse_mission
   root=build-fuzz
   # Seed corpora: the shipped scenarios, the loader's fixtures and the kept findings.
   rm -rf "$root/seeds"
-  mkdir -p "$root/seeds/parse" "$root/seeds/set"
+  mkdir -p "$root/seeds/parse" "$root/seeds/set" "$root/seeds/mission"
+  cp tests/core/fixtures/missions/* "$root/seeds/mission/"
+  cp tests/core/fixtures/fuzz/mission-* "$root/seeds/mission/" 2>/dev/null || true
   scenarios=(resources/scenarios/*.json tests/core/fixtures/*.json)
   cp "${scenarios[@]}" "$root/seeds/parse/"
   cp tests/core/fixtures/fuzz/parse-* "$root/seeds/parse/" 2>/dev/null || true
@@ -89,13 +92,15 @@ if want fuzz; then
     done
   done
   for p in "${paths[@]}"; do n=$((n + 1)); echo "$p" > "$root/seeds/set/seed-$n"; done
-  for t in parse set; do
-    target=fuzz_${t}_scenario; [ $t = set ] && target=fuzz_set_number
+  for t in parse set mission; do
+    target=fuzz_${t}_scenario; dict=fuzz/scenario.dict
+    [ $t = set ] && target=fuzz_set_number
+    [ $t = mission ] && target=fuzz_parse_mission && dict=fuzz/mission.dict
     corpus="$root/corpus/$t"; artifacts="$root/artifacts/$target"
     mkdir -p "$corpus" "$artifacts"
     stamp "fuzz: $target for ${fuzz_seconds}s"
     if ! ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-        "$root/fuzz/$target" "$corpus" "$root/seeds/$t" -dict=fuzz/scenario.dict \
+        "$root/fuzz/$target" "$corpus" "$root/seeds/$t" -dict="$dict" \
         -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
         -print_final_stats=1 -artifact_prefix="$artifacts/" 2>"$root/$target.log"; then
       status=1

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "core/scenario_edit.hpp"
+#include "fuzz/mission_checks.hpp"
 #include "fuzz/scenario_checks.hpp"
 
 namespace fs = std::filesystem;
@@ -52,6 +53,21 @@ TEST(FuzzRegressions, SetNumberInputsAreRefusedCleanlyOrGiveValidScenarios) {
     const auto t0 = std::chrono::steady_clock::now();
     EXPECT_EQ(mpcfuzz::checkSetNumber(readAll(f)), "") << f.filename();
     EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0) << f.filename();
+  }
+}
+
+// `mission-*` files go through both mission readers, the import and the export (fuzz/mission_checks.hpp).
+TEST(FuzzRegressions, MissionInputsAreRefusedCleanlyOrImportValid) {
+  const auto files = inputs("mission-");
+  ASSERT_FALSE(files.empty());
+  for (const fs::path& f : files) {
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(mpcfuzz::checkMission(readAll(f)), "") << f.filename();
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0) << f.filename();
+  }
+  // The fixtures of the mission tests, well-formed and refused alike.
+  for (const auto& e : fs::directory_iterator(MPC_TEST_FIXTURES "/missions")) {
+    EXPECT_EQ(mpcfuzz::checkMission(readAll(e.path())), "") << e.path().filename();
   }
 }
 
