@@ -47,28 +47,33 @@ const char* toString(StartState start) {
 PolylineReference::PolylineReference(const ReferenceSpec& spec) : spec_(spec) {
   const auto& w = spec_.waypoints;
   startTime_.reserve(w.size());
+  departureTime_.reserve(w.size());
+  const bool smooth = spec_.profile == ReferenceProfile::Smooth && spec_.acceleration > 0.0;
   double t = 0.0;
   for (size_t i = 0; i < w.size(); ++i) {
     if (i > 0) {
       const double L = (w[i] - w[i - 1]).norm();
+      const double speed = spec_.segmentSpeed(i - 1);
       length_ += L;
-      if (spec_.profile == ReferenceProfile::Smooth && spec_.acceleration > 0.0) {
+      t = departureTime_.back();
+      if (smooth) {
         // Rest to rest: ramps of V Ta / 2 each; a segment shorter than V Ta gets V = sqrt(L a / 2).
-        const double V = std::min(spec_.speed, std::sqrt(0.5 * L * spec_.acceleration));
+        const double V = std::min(speed, std::sqrt(0.5 * L * spec_.acceleration));
         cruise_.push_back(V);
         t += V > 0.0 ? L / V + 2.0 * V / spec_.acceleration : 0.0;
       } else {
-        cruise_.push_back(spec_.speed);
-        t += L / spec_.speed;
+        cruise_.push_back(speed);
+        t += L / speed;
       }
     }
     startTime_.push_back(t);
+    departureTime_.push_back(t + spec_.holdTime(i));
   }
 }
 
 bool PolylineReference::startsMoving() const {
-  if (spec_.start == StartState::Auto) return spec_.profile == ReferenceProfile::Constant;
-  return spec_.start == StartState::Moving;
+  if (spec_.start == StartState::Auto) return spec_.profile == ReferenceProfile::Constant && spec_.holdTime(0) <= 0.0;
+  return spec_.start == StartState::Moving && spec_.holdTime(0) <= 0.0;
 }
 
 ReferenceSample PolylineReference::at(double t) const {
@@ -79,26 +84,32 @@ ReferenceSample PolylineReference::at(double t) const {
   const bool smooth = spec_.profile == ReferenceProfile::Smooth && spec_.acceleration > 0.0;
   if (w.size() == 1 || t <= 0.0) {
     r.position = w.front();
-    if (!smooth && w.size() > 1 && t == 0.0) r.velocity = (w[1] - w[0]).normalized() * spec_.speed;
+    if (!smooth && w.size() > 1 && t == 0.0 && spec_.holdTime(0) <= 0.0)
+      r.velocity = (w[1] - w[0]).normalized() * spec_.segmentSpeed(0);
     return r;
   }
   if (t >= startTime_.back()) {
     r.position = w.back();  // hold the last waypoint, at rest
     return r;
   }
-  // Segment i spans [startTime_[i], startTime_[i+1]); a zero-length one spans no time.
+  // Waypoint i is reached at startTime_[i], held until departureTime_[i], and segment i spans
+  // [departureTime_[i], startTime_[i+1]); a zero-length one spans no time.
   const size_t i = static_cast<size_t>(std::upper_bound(startTime_.begin(), startTime_.end(), t) - startTime_.begin() - 1);
+  if (t < departureTime_[i]) {
+    r.position = w[i];
+    return r;
+  }
   const Vec3 delta = w[i + 1] - w[i];
   const double L = delta.norm();
   const Vec3 direction = delta / L;
-  const double tau = t - startTime_[i];
+  const double tau = t - departureTime_[i];
   if (!smooth) {
-    r.velocity = direction * spec_.speed;
+    r.velocity = direction * cruise_[i];
     r.position = w[i] + r.velocity * tau;
     return r;
   }
   const double V = cruise_[i];
-  const AlongTrack m = smoothSegment(tau, L, V, 2.0 * V / spec_.acceleration, startTime_[i + 1] - startTime_[i]);
+  const AlongTrack m = smoothSegment(tau, L, V, 2.0 * V / spec_.acceleration, startTime_[i + 1] - departureTime_[i]);
   r.position = w[i] + direction * m.s;
   r.velocity = direction * m.v;
   r.acceleration = direction * m.a;

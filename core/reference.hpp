@@ -1,6 +1,7 @@
 #pragma once
 // The reference trajectory: a polyline of waypoints, flown under one of two speed profiles, then
-// held at the last waypoint.
+// held at the last waypoint. An imported mission may also hold at a waypoint (loiter, waypoint
+// hold time) and change the speed from one segment on (DO_CHANGE_SPEED).
 #include <vector>
 
 #include "so3.hpp"
@@ -37,6 +38,14 @@ struct ReferenceSpec {
   ReferenceProfile profile = ReferenceProfile::Smooth;
   double acceleration = 0.5;  // m/s^2, the smooth profile's limit
   StartState start = StartState::Auto;
+  // Seconds spent at rest at waypoint i before leaving it; missing entries are 0 (so a waypoint
+  // appended in the planner has no hold). A hold at the last waypoint changes nothing.
+  std::vector<double> holdTimes;
+  // Speed (m/s) of segment i, from waypoint i to i + 1; missing entries are `speed`.
+  std::vector<double> segmentSpeeds;
+
+  double holdTime(size_t i) const { return i < holdTimes.size() ? holdTimes[i] : 0.0; }
+  double segmentSpeed(size_t i) const { return i < segmentSpeeds.size() ? segmentSpeeds[i] : speed; }
 };
 
 class PolylineReference {
@@ -55,8 +64,9 @@ class PolylineReference {
 
  private:
   ReferenceSpec spec_;
-  std::vector<double> startTime_;   // time at which each waypoint is reached
-  std::vector<double> cruise_;      // per segment: cruise speed (smooth profile)
+  std::vector<double> startTime_;      // time at which each waypoint is reached
+  std::vector<double> departureTime_;  // that plus its hold
+  std::vector<double> cruise_;         // per segment: its cruise speed
   double length_ = 0.0;
 };
 

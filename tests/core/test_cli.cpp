@@ -1,11 +1,15 @@
 // mpc-sim as a user runs it: exit codes, messages, the CSV it writes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "core/run_csv.hpp"
+#include "core/scenario_io.hpp"
+#include "core/settings.hpp"
 
 namespace {
 
@@ -140,4 +144,69 @@ TEST(MpcSim, SweepRefusesValuesTheFileWouldRefuse) {
   EXPECT_NE(r.output.find("position_mpc.nonsense"), std::string::npos) << r.output;
   r = run(scenario("paper-constraints.json") + " --sweep position_mpc.k1=1:2");
   EXPECT_EQ(r.exitCode, 2);
+}
+
+// Every numeric setting of the description (core/settings.hpp) is a --sweep axis: the paper's
+// file swept over its own value of each, two settings per run.
+TEST(MpcSim, SweepTakesEverySettingOfTheDescription) {
+  const mpc::ScenarioLoadResult loaded = mpc::loadScenarioFile(scenario("paper-constraints.json"));
+  ASSERT_TRUE(loaded.ok) << loaded.error;
+  std::vector<std::string> axes;
+  for (const mpc::SettingRef& ref : mpc::concreteSettings(loaded.scenario)) {
+    if (ref.setting->kind != mpc::SettingKind::Number) continue;
+    const std::string path = mpc::settingPath(ref);
+    double value = path == "duration" ? 0.2 : mpc::settingValue(loaded.scenario, ref);
+    if (std::isinf(value)) value = ref.setting->displayMax;  // detection_range: a sweep is of finite values
+    const std::string v = mpc::formatShortest(value);
+    axes.push_back("'" + path + "=" + v + ":" + v + ":1'");  // quoted: [0] is a shell pattern
+  }
+  ASSERT_GT(axes.size(), 60u);
+  for (std::size_t i = 0; i < axes.size(); i += 2) {
+    std::string arguments = scenario("paper-constraints.json") + " --duration 0.2 --quiet --sweep " + axes[i];
+    if (i + 1 < axes.size()) arguments += " --sweep " + axes[i + 1];
+    const Result r = run(arguments);
+    EXPECT_EQ(r.exitCode, 0) << arguments << "\n" << r.output;
+  }
+}
+
+namespace {
+std::string mission(const char* name) { return std::string(MPC_TEST_FIXTURES) + "/missions/" + name; }
+}  // namespace
+
+TEST(MpcSim, FliesAQGroundControlPlanAndExportsTheFlownPath) {
+  const std::string out = testing::TempDir() + "/mission-run.csv";
+  const std::string plan = testing::TempDir() + "/mission-out.plan";
+  const std::string wpl = testing::TempDir() + "/mission-out.waypoints";
+  const Result r = run(mission("inclusion-polygon.plan") + " --out " + out + " --export-plan " + plan +
+                       " --export-waypoints " + wpl + " --tolerance 0.1");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("avoidance constraints"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("warning: " + mission("inclusion-polygon.plan") + ": geoFence.polygons[0]: inclusion fence"),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("inclusion fences: LEFT boundary 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("written to " + plan), std::string::npos) << r.output;
+  const Result back = run(plan + " --duration 1 --quiet");
+  EXPECT_EQ(back.exitCode, 0) << back.output;
+  const Result backWpl = run(wpl + " --duration 1 --quiet");
+  EXPECT_EQ(backWpl.exitCode, 0) << backWpl.output;
+}
+
+TEST(MpcSim, ExportNeedsAGeoOrigin) {
+  const std::string plan = testing::TempDir() + "/paper.plan";
+  Result r = run(scenario("paper-constraints.json") + " --duration 2 --export-plan " + plan);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("no geo_origin"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--origin LAT,LON,ALT"), std::string::npos) << r.output;
+  r = run(scenario("paper-constraints.json") + " --duration 2 --origin 91,8,400 --export-plan " + plan);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("--origin 91,8,400: latitude: must be in [-90, 90] (got 91)"), std::string::npos) << r.output;
+  r = run(scenario("paper-constraints.json") + " --duration 2 --origin 47.3977419,8.545594,487.989 --quiet --export-plan " + plan);
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("obstacles[0]: a sphere"), std::string::npos) << r.output;
+}
+
+TEST(MpcSim, RefusedMissionNamesTheItem) {
+  const Result r = run(mission("bad-terrain-frame.plan"));
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("mission.items[5]: altitude is terrain-relative (frame 10)"), std::string::npos) << r.output;
 }
