@@ -1,6 +1,7 @@
 #pragma once
-// Tuning of the two contractive MPCs. Defaults are the paper's Table 1 plus the choices of
-// shared/design/mpc-notes.md (sample time, input bounds, epsilon) and a measured safety margin.
+// Tuning of the two contractive MPCs. Defaults are the paper's Table 1 plus the project's choices
+// where the paper gives none (sample time, input bounds, epsilon) and a safety margin found by
+// measurement (docs/design.md, deviations from the paper).
 #include <Eigen/Core>
 
 #include "so3.hpp"

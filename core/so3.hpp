@@ -28,8 +28,8 @@ Vec3 logSO3(const Mat3& R);
 Mat3 projectToSO3(const Mat3& M);
 double orthonormalityError(const Mat3& R);
 
-// The rotation whose third column is the unit thrust direction b3 = R e3, with heading `yaw`
-// (notes, section 2): b2 = b3 x [cos yaw, sin yaw, 0] normalised, b1 = b2 x b3.
+// The rotation whose third column is the unit thrust direction b3 = R e3 (eq. 14), with heading
+// `yaw`: b2 = b3 x [cos yaw, sin yaw, 0] normalised, b1 = b2 x b3.
 Mat3 attitudeFromThrustDirection(const Vec3& b3, double yaw);
 
 }  // namespace mpc

@@ -20,7 +20,7 @@ struct SolverOptions {
   // Position loop: use the closed-form and contraction-only exact solutions when they are feasible.
   bool exactShortcuts = true;
   // Position loop, constraint and no-avoidance modes: optimise over w = -b + Z y, Z spanning the
-  // gradients of the constraints in the problem, where every KKT point lies (README).
+  // gradients of the constraints in the problem, where every KKT point lies (docs/design.md).
   bool subspaceReduction = true;
   int maxEvaluations = 0;  // 0: the controller's own cap
 };

@@ -10,9 +10,10 @@
 
 namespace mpcfuzz {
 
-// Every refusal's error is one line (README). A switch, so that a future open finding can be
-// parked while the bounded fuzz run keeps going; the first finding (a key holding a raw newline,
-// quoted verbatim, fixtures parse-multiline-key*.json) is fixed in core/scenario_io.cpp.
+// Every refusal's error is one line (docs/design.md, error convention). A switch, so that a
+// future open finding can be parked while the bounded fuzz run keeps going; the first finding (a
+// key holding a raw newline, quoted verbatim, fixtures parse-multiline-key*.json) is fixed in
+// core/json_messages.cpp (oneLine).
 inline bool checkOneLineErrors = true;
 
 // parseScenarioJson: a refusal comes with a one-line error; an accepted scenario is valid and its

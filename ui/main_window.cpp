@@ -133,8 +133,9 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
   plotsDock_->setObjectName(QStringLiteral("plotsDock"));
   plotsDock_->setWidget(plotScroll);
   addDockWidget(Qt::LeftDockWidgetArea, plotsDock_);
-  // Redrawing eight charts costs the software renderer most of its frame budget (measured: 20-30 fps
-  // of the 3D view fall to 5-19 while orbiting), so the curves are opt-in: View > Plots.
+  // Every chart repaint makes Qt compose the whole window again with the GL view, which a software
+  // renderer pays for: the dock starts hidden (View > Plots), and its charts hold still while a
+  // mouse button is held in the view (docs/measurements.md, frame rate).
   plotsDock_->hide();
   plots_->setScenario(scenario);
   plots_->start(worker_.get());
@@ -192,7 +193,7 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
 }
 
 void MainWindow::configureSurfaceFormat() {
-  // OSG draws with fixed-function GL: a core profile renders nothing (ui-notes.md).
+  // OSG draws with fixed-function GL: a core profile renders nothing.
   QSurfaceFormat format;
   format.setRenderableType(QSurfaceFormat::OpenGL);
   format.setProfile(QSurfaceFormat::CompatibilityProfile);

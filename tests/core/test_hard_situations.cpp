@@ -1,5 +1,5 @@
-// Situations an operator creates by accident; each has a documented outcome (README,
-// "Infeasibility and solver failure"): no NaN, no hang, no silent entry into an obstacle.
+// Situations an operator creates by accident; each has a documented outcome (docs/design.md,
+// "Infeasibility policy"): no NaN, no hang, no silent entry into an obstacle.
 #include <gtest/gtest.h>
 
 #include "core/run_summary.hpp"

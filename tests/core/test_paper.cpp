@@ -1,4 +1,4 @@
-// The paper's results (section 4, figures 2 and 3; notes, section 6) on its scenario, end to end.
+// The paper's results (section 4, figures 2 and 3) on its scenario, end to end.
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -114,7 +114,7 @@ TEST(Paper, Figure2PenaltyDeflectsNearBothObstacles) {
 
 TEST(Paper, Figure2PenaltyGivesNoGuaranteeAndEntersObstacle1) {
   // Figure 2: the penalty path enters obstacle 1. With the exact integral of eq. (22), K = 15
-  // deflects this implementation by enough to clear the sphere (README, "Reproducing figure 2");
+  // deflects this implementation by enough to clear the sphere (docs/design.md, deviations from the paper);
   // a weaker penalty, K = 3, shows the paper's point: deflected, yet inside, where the constraint
   // formulation of the same scenario stays out.
   Scenario s = paperScenario();

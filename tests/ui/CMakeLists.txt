@@ -35,7 +35,7 @@ mpc_ui_test(test_replay test_replay.cpp)
 mpc_ui_test(test_unsaved_work test_unsaved_work.cpp)
 mpc_ui_test(test_refusals test_refusals.cpp)
 # The frame rate is a measurement, not a pass/fail test (timings vary with the machine's load): it
-# is built here and run by hand, see README "The planner".
+# is built here and run by hand; figures in docs/measurements.md.
 add_executable(measure_frame_rate test_frame_rate.cpp)
 set_target_properties(measure_frame_rate PROPERTIES AUTOMOC ON)
 target_link_libraries(measure_frame_rate PRIVATE mpc_ui_test_support mpc_warnings)

@@ -111,7 +111,6 @@ class SimulationWorker {
   void threadMain();
   template <typename F>
   void post(F&& edit);
-  void publish(bool appendedRecord);
 
   mutable std::mutex commandMutex_;
   std::condition_variable commandCv_;

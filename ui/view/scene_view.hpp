@@ -1,6 +1,6 @@
 #pragma once
 // The 3D view: OpenSceneGraph rendered inside a QOpenGLWidget (compatibility profile, one GL
-// thread, see shared/design/ui-notes.md), hosting the edit tools and the camera.
+// thread: OSG's fixed-function drawing needs it), hosting the edit tools and the camera.
 #include <memory>
 #include <optional>
 #include <vector>
