@@ -95,6 +95,13 @@ class Visitor {
   virtual bool choice(Key key, int& index, const std::vector<const char*>& names, const char* noun) = 0;
   // A rule beyond the range of one number; `problem` explains it at `key`.
   virtual void require(bool holds, Key key, const std::string& problem) = 0;
+  // Mission data (geo origin, holds, segment speeds, boundaries): numbers that are no setting of
+  // the description (not swept, not in the panel), each with its own legal range.
+  virtual void dataNumber(Key key, double& value, const LegalRange& range) = 0;
+  virtual void dataNumbers(Key key, double* values, int count, const LegalRange& range) = 0;
+  // Whether an optional member is there: in the file when reading, in memory otherwise
+  // (`inMemory`). An absent optional member is neither read nor written.
+  virtual bool present(Key key, bool inMemory) = 0;
 };
 
 template <int N>
@@ -159,8 +166,52 @@ void describeObstacle(Visitor& v, Obstacle& o) {
   });
 }
 
+// The mission additions of a reference: optional; shorter lists mean "no hold" / `speed`.
+void describeMissionTiming(Visitor& v, ReferenceSpec& r) {
+  const LegalRange holdRange{0, true, kMaxRunSamples, true};
+  const LegalRange speedRange{0, false};
+  if (v.present("hold_times", !r.holdTimes.empty())) {
+    list(v, "hold_times", r.holdTimes, [&](Key key, std::size_t, double& hold) { v.dataNumber(key, hold, holdRange); });
+  }
+  v.require(r.holdTimes.size() <= r.waypoints.size(), "hold_times",
+            "has more entries (" + std::to_string(r.holdTimes.size()) + ") than waypoints (" +
+                std::to_string(r.waypoints.size()) + ")");
+  if (v.present("segment_speeds", !r.segmentSpeeds.empty())) {
+    list(v, "segment_speeds", r.segmentSpeeds,
+         [&](Key key, std::size_t, double& speed) { v.dataNumber(key, speed, speedRange); });
+  }
+  const std::size_t segments = r.waypoints.empty() ? 0 : r.waypoints.size() - 1;
+  v.require(r.segmentSpeeds.size() <= segments, "segment_speeds",
+            "has more entries (" + std::to_string(r.segmentSpeeds.size()) + ") than segments (" +
+                std::to_string(segments) + ")");
+}
+
+void describeGeoOrigin(Visitor& v, std::optional<GeoPoint>& origin) {
+  if (!v.present("geo_origin", origin.has_value())) return;
+  if (!origin) origin = GeoPoint{};
+  double values[3] = {origin->latitude, origin->longitude, origin->altitude};
+  v.dataNumbers("geo_origin", values, 3, LegalRange{});
+  *origin = GeoPoint{values[0], values[1], values[2]};
+  const std::string problem = geoPointProblem(*origin);
+  v.require(problem.empty(), "geo_origin", problem + " ([latitude deg, longitude deg, altitude m AMSL])");
+}
+
+void describeBoundaries(Visitor& v, std::vector<Boundary>& boundaries) {
+  if (!v.present("boundaries", !boundaries.empty())) return;
+  const LegalRange coordinate{-kMaxCoordinate, true, kMaxCoordinate, true};
+  list(v, "boundaries", boundaries, [&](Key key, std::size_t, Boundary& b) {
+    v.object(key, [&] {
+      list(v, "vertices", b.vertices,
+           [&](Key vertex, std::size_t, Eigen::Vector2d& p) { v.dataNumbers(vertex, p.data(), 2, coordinate); });
+      v.require(b.vertices.size() >= 3, "vertices",
+                "need at least 3 vertices (got " + std::to_string(b.vertices.size()) + ")");
+    });
+  });
+}
+
 void describeScenario(Visitor& v, Scenario& s) {
   v.header();
+  describeGeoOrigin(v, s.geoOrigin);
   v.object("vehicle", [&] {
     v.number("mass", s.vehicle.mass);
     numbers(v, "inertia", s.vehicle.inertia);
@@ -179,9 +230,11 @@ void describeScenario(Visitor& v, Scenario& s) {
               "need at least 2 waypoints (got " + std::to_string(waypoints.size()) + ")");
     v.number("speed", s.reference.speed);
     v.number("yaw", s.reference.yaw);
+    describeMissionTiming(v, s.reference);
   });
   list(v, "obstacles", s.obstacles,
        [&](Key key, std::size_t, Obstacle& o) { v.object(key, [&] { describeObstacle(v, o); }); });
+  describeBoundaries(v, s.boundaries);
   choice(v, "avoidance", s.avoidance, kAvoidanceModes, "avoidance mode");
   v.number("sample_time", s.sampleTime);
   v.number("duration", s.duration);
@@ -247,6 +300,17 @@ class Checker : public Visitor {
   void require(bool holds, Key key, const std::string& problem) override {
     if (!holds) fail(key, problem);
   }
+  void dataNumber(Key key, double& value, const LegalRange& range) override {
+    if (const std::string problem = range.problem(value); !problem.empty()) fail(key, problem);
+  }
+  void dataNumbers(Key key, double* values, int count, const LegalRange& range) override {
+    for (int i = 0; i < count; ++i) {
+      if (const std::string problem = range.problem(values[i]); !problem.empty()) {
+        failElement(key, static_cast<std::size_t>(i), problem);
+      }
+    }
+  }
+  bool present(Key, bool inMemory) override { return inMemory; }
 
  protected:
   std::string pathTo(Key key) const {
@@ -327,7 +391,29 @@ class Reader : public Checker {
   }
 
   void number(Key key, double& value) override {
-    const bool infinityIsNull = legal(templateOf(key)).infinityAllowed;
+    read(key, value, legal(templateOf(key)).infinityAllowed);
+    Checker::number(key, value);
+  }
+  void dataNumber(Key key, double& value, const LegalRange& range) override {
+    read(key, value, range.infinityAllowed);
+    Checker::dataNumber(key, value, range);
+  }
+  void numbers(Key key, double* values, int count) override {
+    read(key, values, count);
+    Checker::numbers(key, values, count);
+  }
+  void dataNumbers(Key key, double* values, int count, const LegalRange& range) override {
+    read(key, values, count);
+    Checker::dataNumbers(key, values, count, range);
+  }
+  bool present(Key key, bool) override {
+    const Frame& frame = frames_.back();
+    if (key.name == nullptr) return static_cast<qsizetype>(key.index) < frame.json.toArray().size();
+    return frame.json.toObject().contains(QString::fromLatin1(key.name));
+  }
+
+ private:
+  void read(Key key, double& value, bool infinityIsNull) {
     const QJsonValue json = take(key);
     if (json.isDouble()) {
       value = json.toDouble();
@@ -336,10 +422,9 @@ class Reader : public Checker {
     } else if (!json.isUndefined()) {
       fail(key, std::string("expected a number") + (infinityIsNull ? " or null" : "") + got(json));
     }
-    Checker::number(key, value);
   }
 
-  void numbers(Key key, double* values, int count) override {
+  void read(Key key, double* values, int count) {
     const QJsonValue json = take(key);
     if (!json.isUndefined()) {
       const QJsonArray items = json.toArray();
@@ -351,9 +436,9 @@ class Reader : public Checker {
         values[i] = items[i].toDouble();
       }
     }
-    Checker::numbers(key, values, count);
   }
 
+ public:
   bool choice(Key key, int& index, const std::vector<const char*>& names, const char* noun) override {
     const QJsonValue json = take(key);
     if (json.isUndefined()) return false;
@@ -445,6 +530,9 @@ class Writer : public Visitor {
     return false;
   }
   void require(bool, Key, const std::string&) override {}
+  void dataNumber(Key key, double& value, const LegalRange&) override { number(key, value); }
+  void dataNumbers(Key key, double* values, int count, const LegalRange&) override { numbers(key, values, count); }
+  bool present(Key, bool inMemory) override { return inMemory; }
 
  private:
   // JSON has no NaN or infinity. null is the format's infinity for detection_range; elsewhere it
