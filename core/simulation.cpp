@@ -180,6 +180,13 @@ ApplyResult Simulation::applyScenario(const Scenario& next) {
     return result;
   }
   result.changed = changedSettings(scenario_, next);
+  // Data outside the settings description (an imported mission's holds, segment speeds, origin and
+  // boundaries) never change the problems' structure: they apply live like the reference.
+  if (scenario_.reference.holdTimes != next.reference.holdTimes) result.changed.push_back("reference.hold_times");
+  if (scenario_.reference.segmentSpeeds != next.reference.segmentSpeeds)
+    result.changed.push_back("reference.segment_speeds");
+  if (result.changed.empty() && scenarioToJson(scenario_) != scenarioToJson(next))
+    result.changed.push_back("mission data");
   if (result.changed.empty()) return result;
   if (needsRestart(scenario_, next)) {
     scenario_ = next;

@@ -133,3 +133,16 @@ TEST(ApplyScenario, ObstaclesThatDidNotMoveStayDetected) {
   EXPECT_EQ(sim.applyScenario(next).outcome, Outcome::Live);
   EXPECT_EQ(sim.detected().size(), 1u);
 }
+
+// An imported mission's holds are not settings of the description, yet they must reach the run.
+TEST(ApplyScenario, MissionHoldsApplyLive) {
+  Simulation sim(shortPaperScenario());
+  sim.step();
+  Scenario next = sim.scenario();
+  next.reference.holdTimes = {0.0, 2.0};
+  const ApplyResult r = sim.applyScenario(next);
+  EXPECT_EQ(r.outcome, Outcome::Live);
+  EXPECT_EQ(r.changed, std::vector<std::string>{"reference.hold_times"});
+  EXPECT_EQ(sim.scenario().reference.holdTimes, next.reference.holdTimes);
+  EXPECT_EQ(sim.records().size(), 1u);
+}
