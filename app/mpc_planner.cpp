@@ -10,6 +10,7 @@
 #include "core/scenario.hpp"
 #include "core/scenario_io.hpp"
 #include "ui/main_window.hpp"
+#include "ui/model/document_files.hpp"
 #include "ui/model/autosave.hpp"
 
 #ifndef MPC_SOURCE_DIR
@@ -66,6 +67,6 @@ int main(int argc, char** argv) {
   mpcui::MainWindow window(scenario, path, path.isEmpty() ? displayName : QString());
   window.show();
   // After show(): a restore offer appears over the window it concerns.
-  window.startAutosave(mpcui::Autosave::defaultDirectory());
+  window.files()->startAutosave(mpcui::Autosave::defaultDirectory());
   return app.exec();
 }

@@ -10,8 +10,20 @@ add_library(mpc_ui STATIC
   model/scenario_document.cpp
   model/autosave.hpp
   model/autosave.cpp
+  model/document_files.hpp
+  model/document_files.cpp
+  export/exports.hpp
+  export/exports.cpp
+  replay/replay_controller.hpp
+  replay/replay_controller.cpp
+  status/status_text.hpp
+  status/status_text.cpp
+  status/status_labels.hpp
+  status/status_labels.cpp
   sim/simulation_worker.hpp
   sim/simulation_worker.cpp
+  sim/record_feed.hpp
+  sim/record_feed.cpp
   view/scene_content.hpp
   view/scene_content.cpp
   view/scene_view.hpp
@@ -24,6 +36,8 @@ add_library(mpc_ui STATIC
   view/place_obstacle_mode.cpp
   view/select_move_mode.hpp
   view/select_move_mode.cpp
+  view/placement_controls.hpp
+  view/placement_controls.cpp
   panels/param_row.hpp
   panels/param_row.cpp
   panels/range_spin_box.hpp
@@ -38,6 +52,8 @@ add_library(mpc_ui STATIC
   compare/batch_runner.cpp
   compare/compare_panel.hpp
   compare/compare_panel.cpp
+  compare/compare_controller.hpp
+  compare/compare_controller.cpp
   view/timeline_bar.hpp
   view/timeline_bar.cpp
 )

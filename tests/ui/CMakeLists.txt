@@ -34,6 +34,17 @@ mpc_ui_test(test_compare test_compare.cpp)
 mpc_ui_test(test_replay test_replay.cpp)
 mpc_ui_test(test_unsaved_work test_unsaved_work.cpp)
 mpc_ui_test(test_refusals test_refusals.cpp)
+
+# Window-free tests: no GL, Qt's offscreen platform, no Xvfb.
+function(mpc_ui_offscreen_test name source)
+  add_executable(${name} ${source})
+  set_target_properties(${name} PROPERTIES AUTOMOC ON)
+  target_link_libraries(${name} PRIVATE mpc_ui Qt6::Test mpc_warnings)
+  add_test(NAME ui_${name} COMMAND $<TARGET_FILE:${name}>)
+  set_tests_properties(ui_${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 60)
+endfunction()
+mpc_ui_offscreen_test(test_document test_document.cpp)
+mpc_ui_offscreen_test(test_status_text test_status_text.cpp)
 # The frame rate is a measurement, not a pass/fail test (timings vary with the machine's load): it
 # is built here and run by hand, see README "The planner".
 add_executable(measure_frame_rate test_frame_rate.cpp)

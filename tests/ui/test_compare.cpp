@@ -101,7 +101,7 @@ void CompareTest::figure3FliesTheSphereOnlyThenBothCollisionFree() {
   QVERIFY(runs[0].colour != runs[1].colour);
   // The table as CSV: one row per kept run, the summary's figures, the labels quoted.
   const QString csvPath = QDir::temp().filePath(QStringLiteral("mpc-compare-test.csv"));
-  QVERIFY(window_->exportComparisonCsv(csvPath));
+  QVERIFY(window_->compare()->exportComparisonCsv(csvPath));
   QFile csv(csvPath);
   QVERIFY(csv.open(QIODevice::ReadOnly));
   const QStringList lines = QString::fromUtf8(csv.readAll()).split('\n', Qt::SkipEmptyParts);

@@ -40,7 +40,7 @@ void FilesTest::badScenarioNamesFieldAndKeepsCurrent() {
     ]
   })");
   bool ok = true;
-  const QString text = test::captureMessageBox([&] { ok = w->openScenarioFile(bad); });
+  const QString text = test::captureMessageBox([&] { ok = w->files()->openFile(bad); });
   QVERIFY(!ok);
   QVERIFY2(text.contains("obstacles[1].radius"), qPrintable(text));
   QVERIFY(text.contains("kept"));
@@ -54,13 +54,13 @@ void FilesTest::badScenarioNamesFieldAndKeepsCurrent() {
 
   // Not JSON at all: still a message naming the file, still nothing changed.
   const QString junk = write(dir, "junk.json", "{ this is not json");
-  const QString text2 = test::captureMessageBox([&] { ok = w->openScenarioFile(junk); });
+  const QString text2 = test::captureMessageBox([&] { ok = w->files()->openFile(junk); });
   QVERIFY(!ok);
   QVERIFY2(text2.contains("junk.json"), qPrintable(text2));
   QCOMPARE(w->document()->scenario().obstacles.size(), size_t(2));
 
   // A missing file, too.
-  const QString text3 = test::captureMessageBox([&] { ok = w->openScenarioFile(dir.filePath("missing.json")); });
+  const QString text3 = test::captureMessageBox([&] { ok = w->files()->openFile(dir.filePath("missing.json")); });
   QVERIFY(!ok);
   QVERIFY(!text3.isEmpty());
 }
@@ -72,13 +72,13 @@ void FilesTest::saveOpenRoundTripAndRecentFiles() {
   w->document()->addWaypoint(mpc::Vec3(9, 4, 1.5));
   QVERIFY(w->document()->isModified());
   const QString path = dir.filePath("edited.json");
-  QVERIFY(w->saveScenarioFile(path));
+  QVERIFY(w->files()->saveFile(path));
   QVERIFY(!w->document()->isModified());
   QVERIFY(w->windowTitle().contains("edited.json"));
 
   w->document()->replace(mpc::Scenario{}, QString());
   QCOMPARE(w->document()->scenario().obstacles.size(), size_t(0));
-  QVERIFY(w->openScenarioFile(path));
+  QVERIFY(w->files()->openFile(path));
   const mpc::Scenario& s = w->document()->scenario();
   QCOMPARE(s.obstacles.size(), size_t(3));
   QVERIFY((s.obstacles[2].center - mpc::Vec3(4, 1, 2)).norm() < 1e-12);
@@ -87,22 +87,22 @@ void FilesTest::saveOpenRoundTripAndRecentFiles() {
   QVERIFY((s.reference.waypoints[2] - mpc::Vec3(9, 4, 1.5)).norm() < 1e-12);
   w->worker()->waitUntilIdle(5000);
   QCOMPARE(w->worker()->snapshot().scenario.obstacles.size(), size_t(3));
-  QVERIFY(!w->recentFiles().isEmpty());
-  QCOMPARE(w->recentFiles().front(), QFileInfo(path).absoluteFilePath());
+  QVERIFY(!w->files()->recentFiles().isEmpty());
+  QCOMPARE(w->files()->recentFiles().front(), QFileInfo(path).absoluteFilePath());
 }
 
 void FilesTest::exportPngAndEmptyCsv() {
   auto w = test::openWindow(test::paperScenario());
   QTemporaryDir dir;
   const QString png = dir.filePath("view.png");
-  QVERIFY(w->exportViewPng(png));
+  QVERIFY(w->exports()->exportViewPng(png));
   QImage back(png);
   QVERIFY(!back.isNull());
   const double dpr = w->sceneView()->devicePixelRatioF();
   QCOMPARE(back.width(), static_cast<int>(std::lround(w->sceneView()->width() * dpr)));
 
   bool ok = true;
-  const QString text = test::captureMessageBox([&] { ok = w->exportRunCsv(dir.filePath("run.csv")); });
+  const QString text = test::captureMessageBox([&] { ok = w->exports()->exportRunCsv(dir.filePath("run.csv")); });
   QVERIFY(!ok);
   QVERIFY2(text.contains("no samples"), qPrintable(text));
   QVERIFY(!QFile::exists(dir.filePath("run.csv")));

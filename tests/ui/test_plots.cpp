@@ -128,7 +128,7 @@ void PlotsTest::exportWritesPng() {
   fly(1.0);
   const QString path = QDir::temp().filePath(QStringLiteral("mpc-plots-test.png"));
   QFile::remove(path);
-  QVERIFY(window_->exportPlotsPng(path));
+  QVERIFY(window_->exports()->exportPlotsPng(path));
   const QImage image(path);
   QVERIFY(!image.isNull());
   QVERIFY(image.height() > image.width());  // the charts, stacked
@@ -140,7 +140,7 @@ void PlotsTest::exportWritesSvg() {
   fly(1.0);
   const QString path = QDir::temp().filePath(QStringLiteral("mpc-plots-test.svg"));
   QFile::remove(path);
-  QVERIFY(window_->exportPlots(path));
+  QVERIFY(window_->exports()->exportPlots(path));
   QFile file(path);
   QVERIFY(file.open(QIODevice::ReadOnly));
   const QByteArray svg = file.readAll();

@@ -54,7 +54,7 @@ void ReplayTest::flyToTheEnd() {
   [&] { QTRY_VERIFY_WITH_TIMEOUT(window_->worker()->snapshot().finished, 60000); }();
   window_->worker()->waitUntilIdle(5000);
   const size_t n = window_->worker()->allRecords().size();
-  [&] { QTRY_COMPARE_WITH_TIMEOUT(window_->shownRecords().size(), n, 5000); }();
+  [&] { QTRY_COMPARE_WITH_TIMEOUT(window_->feed()->records().size(), n, 5000); }();
 }
 
 static bool sameMatrix(const osg::Matrixd& a, const osg::Matrixd& b) {
@@ -130,7 +130,7 @@ void ReplayTest::keptRunsMarkTheCursorTime() {
 void ReplayTest::draggingDuringAFlightPausesAndStartGoesLive() {
   setSpeed(SimSpeed::RealTime);
   window_->action("startPause")->trigger();
-  QTRY_VERIFY_WITH_TIMEOUT(window_->shownRecords().size() >= 10, 20000);
+  QTRY_VERIFY_WITH_TIMEOUT(window_->feed()->records().size() >= 10, 20000);
   slider()->setValue(5);
   QVERIFY(!window_->worker()->snapshot().running);  // the flight stopped where it was
   QVERIFY(window_->timeline()->replaying());
@@ -154,7 +154,7 @@ void ReplayTest::draggingDuringAFlightPausesAndStartGoesLive() {
 void ReplayTest::aFiguresRunsCanBeScrubbedBeforeAnyFlight() {
   window_->action("figure3")->trigger();  // the paper's scenario again, at its full 28 s
   QTRY_VERIFY_WITH_TIMEOUT(window_->runLibrary()->runs().size() == 2, 120000);
-  QVERIFY(window_->shownRecords().empty());
+  QVERIFY(window_->feed()->records().empty());
   const auto& runs = window_->runLibrary()->runs();
   QVERIFY(slider()->isEnabled());
   QCOMPARE(slider()->maximum(), static_cast<int>(runs[0].run.records.size()) - 1);

@@ -119,7 +119,7 @@ void SimWorkerTest::runPauseVehicleMatchesCoreAndCsvExport() {
   // Export: the core reads back as many rows as the run has samples.
   QTemporaryDir dir;
   const QString path = dir.filePath("run.csv");
-  QVERIFY(window_->exportRunCsv(path));
+  QVERIFY(window_->exports()->exportRunCsv(path));
   std::vector<mpc::SampleRecord> back;
   std::string error;
   QVERIFY2(mpc::readRunCsv(path.toStdString(), &back, &error), error.c_str());
@@ -222,7 +222,7 @@ void SimWorkerTest::collisionTurnsRedAndTrailShowsIt() {
 void SimWorkerTest::detectionRangeScenario() {
   const mpc::ScenarioLoadResult r = mpc::loadScenarioFile(MPC_SOURCE_DIR "/resources/scenarios/pop-up-obstacle.json");
   if (!r.ok) QSKIP("pop-up-obstacle.json not shipped");
-  QVERIFY(window_->openScenarioFile(MPC_SOURCE_DIR "/resources/scenarios/pop-up-obstacle.json"));
+  QVERIFY(window_->files()->openFile(MPC_SOURCE_DIR "/resources/scenarios/pop-up-obstacle.json"));
   const double range = window_->document()->scenario().detectionRange;
   QVERIFY(std::isfinite(range));
   window_->action("step")->trigger();

@@ -242,7 +242,7 @@ void UndoTest::modifiedFollowsCleanState() {
   QVERIFY(doc_->isModified());
   QVERIFY(window_->isWindowModified());
   const QString path = QDir::temp().filePath(QStringLiteral("mpc-undo-test.json"));
-  QVERIFY(window_->saveScenarioFile(path));
+  QVERIFY(window_->files()->saveFile(path));
   QVERIFY(!doc_->isModified());
   stack()->undo();  // away from the saved state
   QVERIFY(doc_->isModified());
@@ -257,7 +257,7 @@ void UndoTest::openClearsHistory() {
   doc_->addObstacle(mpc::Obstacle::sphere(mpc::Vec3(1, 1, 2), 0.3));
   QCOMPARE(stack()->count(), 2);
   const QString path = QStringLiteral(MPC_SOURCE_DIR "/resources/scenarios/slalom.json");
-  QVERIFY(window_->openScenarioFile(path));
+  QVERIFY(window_->files()->openFile(path));
   QCOMPARE(stack()->count(), 0);
   QVERIFY(!window_->action("undo")->isEnabled());
   QVERIFY(!doc_->isModified());

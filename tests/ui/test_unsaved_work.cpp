@@ -46,15 +46,15 @@ mpc::ScenarioLoadResult load(const QString& path) { return mpc::loadScenarioFile
 // A window autosaving into `dir` whose edits (edit()) are on disk; null if they never got there.
 std::unique_ptr<MainWindow> editedAndAutosaved(const QString& dir) {
   auto w = test::openWindow(test::paperScenario());
-  w->startAutosave(dir, kDelayMs);
+  w->files()->startAutosave(dir, kDelayMs);
   edit(*w);
-  if (!QTest::qWaitFor([&] { return QFile::exists(w->autosave()->filePath()); }, 5000)) return nullptr;
+  if (!QTest::qWaitFor([&] { return QFile::exists(w->files()->autosave()->filePath()); }, 5000)) return nullptr;
   return w;
 }
 
 bool save(MainWindow& w, const QString& path) {
   bool ok = false;
-  test::captureMessageBox([&] { ok = w.saveScenarioFile(path); });
+  test::captureMessageBox([&] { ok = w.files()->saveFile(path); });
   return ok;
 }
 }  // namespace
@@ -62,10 +62,10 @@ bool save(MainWindow& w, const QString& path) {
 void UnsavedWorkTest::editIsAutosaved() {
   QTemporaryDir dir;
   auto w = test::openWindow(test::paperScenario());
-  const QString none = test::captureMessageBox([&] { w->startAutosave(dir.path(), kDelayMs); });
+  const QString none = test::captureMessageBox([&] { w->files()->startAutosave(dir.path(), kDelayMs); });
   QVERIFY2(none.isEmpty(), qPrintable(none));  // a fresh folder has nothing to offer
-  QVERIFY(w->autosave()->active());
-  const QString copy = w->autosave()->filePath();
+  QVERIFY(w->files()->autosave()->active());
+  const QString copy = w->files()->autosave()->filePath();
   QTest::qWait(3 * kDelayMs);
   QVERIFY2(!QFile::exists(copy), "nothing unsaved, nothing to autosave");
 
@@ -90,16 +90,16 @@ void UnsavedWorkTest::crashedSessionIsOfferedBackAndRestored() {
   {
     auto w = test::openWindow(test::paperScenario());
     QVERIFY(save(*w, path));
-    w->startAutosave(dir.path(), kDelayMs);
+    w->files()->startAutosave(dir.path(), kDelayMs);
     edit(*w);
     edited = w->document()->scenario();
-    QTRY_VERIFY_WITH_TIMEOUT(load(w->autosave()->filePath()).ok, 5000);
+    QTRY_VERIFY_WITH_TIMEOUT(load(w->files()->autosave()->filePath()).ok, 5000);
     // The window goes without a close event: what a crash leaves behind.
   }
 
   auto w = test::openWindow(test::paperScenario());
   const QString text =
-      test::answerMessageBox([&] { w->startAutosave(dir.path(), kDelayMs); }, QStringLiteral("Restore"),
+      test::answerMessageBox([&] { w->files()->startAutosave(dir.path(), kDelayMs); }, QStringLiteral("Restore"),
                              QStringLiteral("autosave-restore-offer"));
   QVERIFY2(text.contains("did not exit cleanly"), qPrintable(text));
   QVERIFY2(text.contains("mission.json"), qPrintable(text));  // names what was being edited
@@ -111,7 +111,7 @@ void UnsavedWorkTest::crashedSessionIsOfferedBackAndRestored() {
   QCOMPARE(w->worker()->snapshot().scenario.obstacles.size(), size_t(3));
   QCOMPARE(w->worker()->snapshot().scenario.positionMpc.k1, 4.5);
   // Still protected: the restored edits stay on disk until saved or discarded.
-  QVERIFY(QFile::exists(w->autosave()->filePath()));
+  QVERIFY(QFile::exists(w->files()->autosave()->filePath()));
   QCOMPARE(load(path).scenario.obstacles.size(), size_t(2));  // the file itself was never touched
 }
 
@@ -120,11 +120,11 @@ void UnsavedWorkTest::discardingTheOfferDeletesTheCopy() {
   QVERIFY(editedAndAutosaved(dir.path()));  // and gone without a close event
   auto w = test::openWindow(test::paperScenario());
   const QString text =
-      test::answerMessageBox([&] { w->startAutosave(dir.path(), kDelayMs); }, QStringLiteral("Discard"));
+      test::answerMessageBox([&] { w->files()->startAutosave(dir.path(), kDelayMs); }, QStringLiteral("Discard"));
   QVERIFY2(text.contains("did not exit cleanly"), qPrintable(text));
   QCOMPARE(json(w->document()->scenario()), json(test::paperScenario()));
   QVERIFY(!w->document()->isModified());
-  QVERIFY(!QFile::exists(w->autosave()->filePath()));
+  QVERIFY(!QFile::exists(w->files()->autosave()->filePath()));
 }
 
 void UnsavedWorkTest::secondPlannerIsNotOfferedALiveCopy() {
@@ -133,15 +133,15 @@ void UnsavedWorkTest::secondPlannerIsNotOfferedALiveCopy() {
   QVERIFY(first);
 
   auto second = test::openWindow(test::paperScenario());
-  const QString text = test::captureMessageBox([&] { second->startAutosave(dir.path(), kDelayMs); });
+  const QString text = test::captureMessageBox([&] { second->files()->startAutosave(dir.path(), kDelayMs); });
   QVERIFY2(text.isEmpty(), qPrintable(text));
-  QVERIFY(second->autosave()->active());
-  QVERIFY(second->autosave()->filePath() != first->autosave()->filePath());
+  QVERIFY(second->files()->autosave()->active());
+  QVERIFY(second->files()->autosave()->filePath() != first->files()->autosave()->filePath());
   second->document()->addObstacle(mpc::Obstacle::cylinder(mpc::Vec3(1, 5, 2), 0.3));
-  QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(second->autosave()->filePath()), 5000);
-  QCOMPARE(load(first->autosave()->filePath()).scenario.obstacles.size(), size_t(3));
-  QCOMPARE(load(second->autosave()->filePath()).scenario.obstacles.size(), size_t(3));
-  QVERIFY(load(second->autosave()->filePath()).scenario.obstacles[2].shape == mpc::ObstacleShape::Cylinder);
+  QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(second->files()->autosave()->filePath()), 5000);
+  QCOMPARE(load(first->files()->autosave()->filePath()).scenario.obstacles.size(), size_t(3));
+  QCOMPARE(load(second->files()->autosave()->filePath()).scenario.obstacles.size(), size_t(3));
+  QVERIFY(load(second->files()->autosave()->filePath()).scenario.obstacles[2].shape == mpc::ObstacleShape::Cylinder);
 }
 
 void UnsavedWorkTest::cleanCloseAndSaveLeaveNoCopy() {
@@ -149,8 +149,8 @@ void UnsavedWorkTest::cleanCloseAndSaveLeaveNoCopy() {
   QTemporaryDir files;
   {
     auto w = test::openWindow(test::paperScenario());
-    w->startAutosave(dir.path(), kDelayMs);
-    const QString copy = w->autosave()->filePath();
+    w->files()->startAutosave(dir.path(), kDelayMs);
+    const QString copy = w->files()->autosave()->filePath();
     edit(*w);
     QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(copy), 5000);
     // Saving removes the copy at once: nothing is unsaved any more.
@@ -172,7 +172,7 @@ void UnsavedWorkTest::cleanCloseAndSaveLeaveNoCopy() {
     QVERIFY(QDir(dir.path()).entryList(QStringList{QStringLiteral("*.json")}, QDir::Files).isEmpty());
   }
   auto w = test::openWindow(test::paperScenario());
-  const QString text = test::captureMessageBox([&] { w->startAutosave(dir.path(), kDelayMs); });
+  const QString text = test::captureMessageBox([&] { w->files()->startAutosave(dir.path(), kDelayMs); });
   QVERIFY2(text.isEmpty(), qPrintable(text));
   QCOMPARE(json(w->document()->scenario()), json(test::paperScenario()));
 }
@@ -185,7 +185,7 @@ void UnsavedWorkTest::unreadableCopyIsReportedAndSetAside() {
     f.write("{\"format\": \"mpc-planner-scenario\", \"version\": 1, \"obstacles\": [{\"shape\": \"sph");  // cut short
   }
   auto w = test::openWindow(test::paperScenario());
-  const QString text = test::answerMessageBox([&] { w->startAutosave(dir.path(), kDelayMs); }, QStringLiteral("OK"),
+  const QString text = test::answerMessageBox([&] { w->files()->startAutosave(dir.path(), kDelayMs); }, QStringLiteral("OK"),
                                                QStringLiteral("autosave-unreadable"));
   QVERIFY2(text.contains("cannot be read"), qPrintable(text));
   QVERIFY2(text.contains("JSON syntax error"), qPrintable(text));  // the loader's own words
@@ -196,9 +196,9 @@ void UnsavedWorkTest::unreadableCopyIsReportedAndSetAside() {
   const QStringList aside = QDir(dir.path()).entryList(QStringList{QStringLiteral("slot-0.json.unreadable-*")});
   QCOMPARE(aside.size(), 1);
   QVERIFY(QFile(QDir(dir.path()).filePath(aside.front())).size() > 0);  // kept as it was, not deleted
-  QVERIFY(w->autosave()->active());
+  QVERIFY(w->files()->autosave()->active());
   edit(*w);
-  QTRY_VERIFY_WITH_TIMEOUT(load(w->autosave()->filePath()).ok, 5000);
+  QTRY_VERIFY_WITH_TIMEOUT(load(w->files()->autosave()->filePath()).ok, 5000);
 }
 
 void UnsavedWorkTest::closeAsksSaveDiscardCancel() {
@@ -228,7 +228,7 @@ void UnsavedWorkTest::closeAsksSaveDiscardCancel() {
 
   // Discard: closed, the file keeps what was saved before.
   auto w2 = test::openWindow(test::paperScenario());
-  QVERIFY(w2->openScenarioFile(path));
+  QVERIFY(w2->files()->openFile(path));
   w2->document()->removeObstacle(0);
   test::answerMessageBox([&] { closed = w2->close(); }, QStringLiteral("Discard"));
   QVERIFY(closed);

@@ -12,7 +12,11 @@
 #include <osg/Vec4>
 
 #include "core/scenario.hpp"
+#include "ui/compare/compare_controller.hpp"
+#include "ui/export/exports.hpp"
 #include "ui/main_window.hpp"
+#include "ui/model/document_files.hpp"
+#include "ui/sim/record_feed.hpp"
 
 namespace mpcui::test {
 

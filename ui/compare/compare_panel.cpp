@@ -35,7 +35,7 @@ QTableWidgetItem* cell(const QString& text, const QString& tip = QString()) {
   return item;
 }
 
-QString metres(double v) { return std::isfinite(v) ? QString::number(v, 'f', 3) : QStringLiteral("\xE2\x88\x9E"); }
+QString metres(double v) { return std::isfinite(v) ? QString::number(v, 'f', 3) : QString::fromUtf8("\xE2\x88\x9E"); }
 }  // namespace
 
 ComparePanel::ComparePanel(RunLibrary* library, QWidget* parent) : QWidget(parent), library_(library) {

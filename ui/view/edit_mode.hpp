@@ -40,6 +40,9 @@ class EditMode {
   virtual void click(const QPointF& pos, Qt::KeyboardModifiers modifiers) = 0;
   // Delete/Backspace and friends; returns whether the key was used.
   virtual bool keyPress(QKeyEvent* event);
+  // Deletes the selected waypoint or obstacle (Delete key, Edit > Delete Selected), reporting a
+  // refusal in the status bar; false when nothing was selected.
+  bool deleteSelection();
 
   bool dragging() const { return drag_.target.kind != PickTarget::Kind::None; }
 
@@ -49,8 +52,6 @@ class EditMode {
   // object from jumping to the cursor.
   void beginDrag(const PickTarget& target, const QPointF& pos);
   void endDrag();
-  // Deletes the selected waypoint or obstacle, reporting a refusal in the status bar.
-  bool deleteSelection();
 
   SceneView& view_;
   ScenarioDocument& document_;

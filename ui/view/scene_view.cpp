@@ -353,33 +353,20 @@ void SceneView::fitAll() {
   setCameraLookAt(center + dir * distance, center, up);
 }
 
-void SceneView::viewTop() {
+void SceneView::lookAlong(osg::Vec3d toEye, const osg::Vec3d& up, bool orthographic) {
   osg::Vec3d center;
   double distance = 10;
   fitCenterDistance(&center, &distance);
-  setOrthographic(true);
-  // Looking down; display +Y (paper -y) up the screen, so x runs right and y runs down.
-  setCameraLookAt(center + osg::Vec3d(0, 0, distance), center, osg::Vec3d(0, 1, 0));
+  setOrthographic(orthographic);
+  toEye.normalize();
+  setCameraLookAt(center + toEye * distance, center, up);
 }
 
-void SceneView::viewSide() {
-  osg::Vec3d center;
-  double distance = 10;
-  fitCenterDistance(&center, &distance);
-  setOrthographic(true);
-  // From the +y side of the paper's frame: x to the right, altitude up.
-  setCameraLookAt(center + osg::Vec3d(0, -distance, 0), center, osg::Vec3d(0, 0, 1));
-}
-
-void SceneView::viewIso() {
-  osg::Vec3d center;
-  double distance = 10;
-  fitCenterDistance(&center, &distance);
-  setOrthographic(false);
-  osg::Vec3d dir(0.35, -1.0, 0.75);
-  dir.normalize();
-  setCameraLookAt(center + dir * distance, center, osg::Vec3d(0, 0, 1));
-}
+// Looking down; display +Y (paper -y) up the screen, so x runs right and y runs down.
+void SceneView::viewTop() { lookAlong(osg::Vec3d(0, 0, 1), osg::Vec3d(0, 1, 0), true); }
+// From the +y side of the paper's frame: x to the right, altitude up.
+void SceneView::viewSide() { lookAlong(osg::Vec3d(0, -1, 0), osg::Vec3d(0, 0, 1), true); }
+void SceneView::viewIso() { lookAlong(osg::Vec3d(0.35, -1.0, 0.75), osg::Vec3d(0, 0, 1), false); }
 
 // ---------------------------------------------------------------------------------------------
 // Picking

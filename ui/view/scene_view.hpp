@@ -114,6 +114,8 @@ class SceneView : public QOpenGLWidget {
   void syncCameraMatrices() const;
   void updateProjection() const;
   void fitCenterDistance(osg::Vec3d* center, double* distance) const;
+  // Fits the scene and looks at it from direction `toEye` (any length) with `up` up the screen.
+  void lookAlong(osg::Vec3d toEye, const osg::Vec3d& up, bool orthographic);
   osg::Matrixd windowMatrix() const;  // view * projection * viewport, device pixels
   osg::Vec3d devicePoint(const QPointF& pos) const;
   bool rayAt(const QPointF& pos, osg::Vec3d* nearPoint, osg::Vec3d* farPoint) const;

@@ -1,0 +1,151 @@
+#include "compare_controller.hpp"
+
+#include <QDir>
+
+#include "core/run_summary.hpp"
+#include "core/scenario_io.hpp"
+#include "ui/compare/batch_runner.hpp"
+#include "ui/compare/compare_panel.hpp"
+#include "ui/compare/run_library.hpp"
+#include "ui/model/document_files.hpp"
+#include "ui/model/scenario_document.hpp"
+#include "ui/plots/plots_panel.hpp"
+#include "ui/sim/record_feed.hpp"
+
+namespace mpcui {
+
+namespace {
+// The same obstacles where the same path goes: runs of one are comparable with runs of the other.
+bool sameLayout(const mpc::Scenario& a, const mpc::Scenario& b) {
+  if (a.obstacles.size() != b.obstacles.size() || a.reference.waypoints != b.reference.waypoints) return false;
+  for (size_t i = 0; i < a.obstacles.size(); ++i) {
+    const mpc::Obstacle &p = a.obstacles[i], &q = b.obstacles[i];
+    if (p.shape != q.shape || p.center != q.center || p.radius != q.radius) return false;
+  }
+  return true;
+}
+}  // namespace
+
+CompareController::CompareController(ScenarioDocument* document, DocumentFiles* files, RecordFeed* feed,
+                                     RunLibrary* library, BatchRunner* runner, ComparePanel* panel, PlotsPanel* plots,
+                                     QWidget* dialogParent)
+    : QObject(dialogParent),
+      document_(document),
+      files_(files),
+      feed_(feed),
+      library_(library),
+      runner_(runner),
+      panel_(panel),
+      plots_(plots),
+      parent_(dialogParent) {
+  connect(panel_, &ComparePanel::keepCurrentRequested, this, &CompareController::keepCurrentRun);
+  connect(panel_, &ComparePanel::modesRequested, this, &CompareController::flyEveryMode);
+  connect(panel_, &ComparePanel::figureRequested, this, &CompareController::flyPaperFigure);
+  connect(panel_, &ComparePanel::exportRequested, this, &CompareController::exportComparisonCsvDialog);
+  connect(library_, &RunLibrary::changed, this, &CompareController::refreshPlotOverlays);
+  connect(runner_, &BatchRunner::batchStarted, this,
+          [this](int runs) { panel_->setProgress(tr("Flying %n run(s) to the end", nullptr, runs) + QChar(0x2026)); });
+  connect(runner_, &BatchRunner::batchFinished, this, &CompareController::acceptBatch);
+  connect(document_, &ScenarioDocument::scenarioReplaced, this, [this] {
+    ++scenarioGeneration_;
+    library_->clear();
+  });
+}
+
+void CompareController::keepCurrentRun() {
+  feed_->poll();  // everything published so far, not only what the last display
+                  // tick saw
+  std::vector<mpc::SampleRecord> records = feed_->records();
+  if (records.empty()) {
+    emit message(tr("Nothing to keep yet: start or step the simulation first."), 8000);
+    return;
+  }
+  const SimSnapshot& s = feed_->snapshot();
+  mpc::RunSummary summary = mpc::summarizeRun(s.scenario, records, 0.0);
+  const double end = records.back().t;
+  QString label = tr("run %1: %2").arg(++keptRuns_).arg(QLatin1String(mpc::toString(s.scenario.avoidance)));
+  if (!s.finished) label += tr(" (to t = %1 s)").arg(end, 0, 'f', 1);
+  library_->add(mpc::FinishedRun{label.toStdString(), s.scenario, std::move(records), std::move(summary)}, label);
+  emit showRequested();
+  emit message(tr("Kept %1 for comparison").arg(label), 8000);
+}
+
+void CompareController::flyEveryMode() {
+  const mpc::Scenario& scenario = document_->scenario();
+  const std::string invalid = mpc::validateScenario(scenario);
+  if (!invalid.empty()) {
+    showError(parent_, tr("Cannot fly the scenario"),
+              tr("The scenario is not valid: %1").arg(QString::fromStdString(invalid)));
+    return;
+  }
+  std::vector<mpc::RunRequest> requests;
+  for (mpc::AvoidanceMode mode :
+       {mpc::AvoidanceMode::None, mpc::AvoidanceMode::Penalty, mpc::AvoidanceMode::Constraints}) {
+    mpc::RunRequest r{std::string("mode: ") + mpc::toString(mode), scenario};
+    r.scenario.avoidance = mode;
+    requests.push_back(std::move(r));
+  }
+  startBatch(std::move(requests));
+}
+
+void CompareController::flyPaperFigure(int figure) {
+  const mpc::Scenario paper = mpc::paperScenario();
+  if (!sameLayout(document_->scenario(), paper)) {
+    // The figure is the paper's: its runs are compared on its scenario, which opens first.
+    if (!files_->maybeDiscardChanges()) return;
+    document_->replace(paper, QString(), tr("paper scenario"));
+    emit message(tr("Opened the paper's scenario for figure %1").arg(figure), 8000);
+  }
+  startBatch(mpc::paperFigureRuns(figure, paper));
+}
+
+void CompareController::startBatch(std::vector<mpc::RunRequest> requests) {
+  if (requests.empty()) return;
+  batchGenerations_.push_back(scenarioGeneration_);
+  emit showRequested();
+  runner_->start(std::move(requests));
+}
+
+void CompareController::acceptBatch(const std::vector<mpc::FinishedRun>& runs) {
+  const std::uint64_t generation = batchGenerations_.empty() ? 0 : batchGenerations_.front();
+  if (!batchGenerations_.empty()) batchGenerations_.pop_front();
+  if (runner_->pendingRuns() == 0) panel_->setProgress(QString());
+  if (generation != scenarioGeneration_) {
+    emit message(
+        tr("%n run(s) of the previous scenario left out of the comparison", nullptr, static_cast<int>(runs.size())),
+        8000);
+    return;
+  }
+  for (const mpc::FinishedRun& r : runs) library_->add(r, QString::fromStdString(r.label));
+}
+
+void CompareController::exportComparisonCsvDialog() {
+  const QString path = askSavePath(parent_, tr("Export comparison"), QString(), tr("CSV (*.csv)"));
+  if (!path.isEmpty()) exportComparisonCsv(path);
+}
+
+bool CompareController::exportComparisonCsv(const QString& path) {
+  if (library_->empty()) {
+    showError(parent_, tr("Nothing to export"), tr("No run is kept for comparison yet."));
+    return false;
+  }
+  std::vector<mpc::SummaryRow> rows;
+  for (const KeptRun& k : library_->runs()) rows.push_back({{k.label.toStdString()}, k.run.summary});
+  std::string error;
+  if (!mpc::writeSummaryCsv({"run"}, rows, path.toStdString(), &error)) {
+    showError(parent_, tr("Cannot export the comparison"), QString::fromStdString(error));
+    return false;
+  }
+  emit message(tr("Wrote %n run(s) to %1", nullptr, static_cast<int>(rows.size())).arg(QDir::toNativeSeparators(path)),
+               8000);
+  return true;
+}
+
+void CompareController::refreshPlotOverlays() {
+  std::vector<PlotsPanel::Overlay> overlays;
+  for (const KeptRun& k : library_->runs())
+    if (k.visible) overlays.push_back({k.label, k.colour, k.run.records});
+  plots_->setOverlays(overlays);
+}
+
+}  // namespace mpcui

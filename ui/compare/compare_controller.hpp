@@ -1,0 +1,66 @@
+#pragma once
+// The comparison's behaviour: keeping the current run, flying every avoidance
+// mode or one of the paper's figures in the background (BatchRunner), accepting
+// the finished runs into the RunLibrary only while the scenario they belong to
+// is still the open one, drawing the kept runs over the plots, and exporting the table as CSV.
+#include <QObject>
+#include <cstdint>
+#include <deque>
+#include <vector>
+
+#include "core/run_batch.hpp"
+
+class QWidget;
+
+namespace mpcui {
+
+class BatchRunner;
+class ComparePanel;
+class DocumentFiles;
+class PlotsPanel;
+class RecordFeed;
+class RunLibrary;
+class ScenarioDocument;
+
+class CompareController : public QObject {
+  Q_OBJECT
+
+ public:
+  CompareController(ScenarioDocument* document, DocumentFiles* files, RecordFeed* feed, RunLibrary* library,
+                    BatchRunner* runner, ComparePanel* panel, PlotsPanel* plots, QWidget* dialogParent);
+
+  // Keep the run in the view; fly every avoidance mode of the scenario; fly the
+  // paper's figure 2 or 3 (opening the paper's scenario first if another one is open).
+  void keepCurrentRun();
+  void flyEveryMode();
+  void flyPaperFigure(int figure);
+  // The comparison table as CSV (the columns of mpc-sim --compare --out), atomically.
+  bool exportComparisonCsv(const QString& path);
+  void exportComparisonCsvDialog();
+
+ signals:
+  void message(const QString& text, int timeoutMs);
+  // Something to compare is coming: the window shows the comparison and the plots.
+  void showRequested();
+
+ private:
+  void startBatch(std::vector<mpc::RunRequest> requests);
+  void acceptBatch(const std::vector<mpc::FinishedRun>& runs);
+  void refreshPlotOverlays();
+
+  ScenarioDocument* document_;
+  DocumentFiles* files_;
+  RecordFeed* feed_;
+  RunLibrary* library_;
+  BatchRunner* runner_;
+  ComparePanel* panel_;
+  PlotsPanel* plots_;
+  QWidget* parent_;
+  int keptRuns_ = 0;  // numbers the kept runs' labels
+  // Batches fly in order; each remembers the scenario it belongs to, so that
+  // the runs of a scenario since replaced (New, Open) are not compared with the new one.
+  std::uint64_t scenarioGeneration_ = 0;
+  std::deque<std::uint64_t> batchGenerations_;
+};
+
+}  // namespace mpcui

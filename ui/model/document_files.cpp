@@ -1,0 +1,210 @@
+#include "document_files.hpp"
+
+#include <QDir>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QLocale>
+#include <QMenu>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QRegularExpression>
+#include <QSettings>
+
+#include "core/scenario_io.hpp"
+#include "ui/model/autosave.hpp"
+#include "ui/model/scenario_document.hpp"
+
+namespace mpcui {
+
+namespace {
+constexpr int kMaxRecentFiles = 8;
+const char* const kRecentKey = "recentFiles";
+const char* const kScenarioFilter = "Scenarios (*.json);;All files (*)";
+}  // namespace
+
+QString askSavePath(QWidget* parent, const QString& title, const QString& start, const QString& filters) {
+  QString chosen;
+  QString path = QFileDialog::getSaveFileName(parent, title, start, filters, &chosen);
+  if (path.isEmpty() || !QFileInfo(path).suffix().isEmpty()) return path;
+  // No suffix typed: the chosen filter's ("All files (*)" has none: the first filter's).
+  static const QRegularExpression extension(QStringLiteral("\\*\\.(\\w+)"));
+  QRegularExpressionMatch m = extension.match(chosen);
+  if (!m.hasMatch()) m = extension.match(filters);
+  return m.hasMatch() ? path + QLatin1Char('.') + m.captured(1) : path;
+}
+
+void showError(QWidget* parent, const QString& title, const QString& text) {
+  QMessageBox::critical(parent, title, text);
+}
+
+DocumentFiles::DocumentFiles(ScenarioDocument* document, QWidget* dialogParent)
+    : QObject(dialogParent), document_(document), parent_(dialogParent) {}
+
+bool DocumentFiles::maybeDiscardChanges() {
+  if (!document_->isModified()) return true;
+  QMessageBox box(QMessageBox::Warning, tr("Unsaved changes"), tr("%1 has unsaved changes.").arg(documentName()),
+                  QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, parent_);
+  box.setInformativeText(tr("Save them before going on?"));
+  box.setDefaultButton(QMessageBox::Save);
+  box.setEscapeButton(QMessageBox::Cancel);
+  switch (box.exec()) {
+    case QMessageBox::Save:
+      return save();  // a failed or cancelled save keeps everything
+    case QMessageBox::Discard:
+      return true;
+    default:
+      return false;
+  }
+}
+
+void DocumentFiles::newScenario() {
+  if (!maybeDiscardChanges()) return;
+  mpc::Scenario blank;  // the reference's default straight segment, no obstacles
+  document_->replace(blank, QString());
+  emit message(tr("New scenario: add obstacles with the place tools (3, 4)."), 8000);
+}
+
+void DocumentFiles::openDialog() {
+  if (!maybeDiscardChanges()) return;
+  const QString path = QFileDialog::getOpenFileName(parent_, tr("Open scenario"),
+                                                    QFileInfo(document_->filePath()).path(), tr(kScenarioFilter));
+  if (!path.isEmpty()) openFile(path);
+}
+
+bool DocumentFiles::openFile(const QString& path) {
+  const mpc::ScenarioLoadResult result = mpc::loadScenarioFile(path.toStdString());
+  if (!result.ok) {
+    showError(parent_, tr("Cannot open scenario"),
+              tr("%1\n\n%2\n\nThe current scenario is kept.")
+                  .arg(QDir::toNativeSeparators(path), QString::fromStdString(result.error)));
+    return false;
+  }
+  document_->replace(result.scenario, path);
+  addRecentFile(path);
+  QString msg = tr("Opened %1").arg(QFileInfo(path).fileName());
+  if (!result.warnings.empty())
+    msg += tr(" (%1 warning(s): %2)").arg(result.warnings.size()).arg(QString::fromStdString(result.warnings.front()));
+  emit message(msg, 10000);
+  return true;
+}
+
+bool DocumentFiles::save() {
+  if (document_->filePath().isEmpty()) return saveAs();
+  return saveFile(document_->filePath());
+}
+
+bool DocumentFiles::saveAs() {
+  const QString path = askSavePath(parent_, tr("Save scenario"), document_->filePath(), tr(kScenarioFilter));
+  return !path.isEmpty() && saveFile(path);
+}
+
+bool DocumentFiles::saveFile(const QString& path) {
+  const std::string invalid = mpc::validateScenario(document_->scenario());
+  if (!invalid.empty()) {
+    showError(parent_, tr("Cannot save scenario"),
+              tr("The scenario is not valid: %1").arg(QString::fromStdString(invalid)));
+    return false;
+  }
+  std::string error;
+  if (!mpc::saveScenarioFile(document_->scenario(), path.toStdString(), &error)) {
+    showError(parent_, tr("Cannot save scenario"),
+              tr("%1\n\n%2").arg(QDir::toNativeSeparators(path), QString::fromStdString(error)));
+    return false;
+  }
+  document_->setFilePath(path);
+  document_->setModified(false);
+  addRecentFile(path);
+  emit titleChanged();
+  emit message(tr("Saved %1").arg(QDir::toNativeSeparators(path)), 8000);
+  return true;
+}
+
+QStringList DocumentFiles::recentFiles() const { return QSettings().value(kRecentKey).toStringList(); }
+
+void DocumentFiles::setRecentMenu(QMenu* menu) {
+  recentMenu_ = menu;
+  refreshRecentMenu();
+}
+
+void DocumentFiles::addRecentFile(const QString& path) {
+  QStringList files = recentFiles();
+  const QString absolute = QFileInfo(path).absoluteFilePath();
+  files.removeAll(absolute);
+  files.prepend(absolute);
+  while (files.size() > kMaxRecentFiles) files.removeLast();
+  QSettings().setValue(kRecentKey, files);
+  refreshRecentMenu();
+}
+
+void DocumentFiles::refreshRecentMenu() {
+  if (!recentMenu_) return;
+  recentMenu_->clear();
+  const QStringList files = recentFiles();
+  for (const QString& f : files) {
+    recentMenu_
+        ->addAction(QFileInfo(f).fileName(), this,
+                    [this, f] {
+                      if (maybeDiscardChanges()) openFile(f);
+                    })
+        ->setToolTip(f);
+  }
+  recentMenu_->setEnabled(!files.isEmpty());
+}
+
+QString DocumentFiles::documentName() const {
+  return !document_->filePath().isEmpty()      ? QFileInfo(document_->filePath()).fileName()
+         : !document_->displayName().isEmpty() ? document_->displayName()
+                                               : tr("untitled");
+}
+
+QString DocumentFiles::windowTitle() const { return tr("%1[*] \xE2\x80\x94 mpc-planner").arg(documentName()); }
+
+void DocumentFiles::finish() {
+  if (autosave_) autosave_->finish();
+}
+
+void DocumentFiles::startAutosave(const QString& directory, int delayMs) {
+  if (autosave_) return;
+  autosave_ = new Autosave(document_, directory, delayMs, this);
+  connect(autosave_, &Autosave::failed, this, [this](const QString& m) { emit message(m, 15000); });
+  if (!autosave_->active()) {
+    emit message(tr("Unsaved edits are not autosaved: %1").arg(autosave_->error()), 15000);
+    return;
+  }
+  const Autosave::Found found = autosave_->found();  // a copy: setting the copy aside clears it
+  if (found.kind == Autosave::Found::Kind::Unreadable) {
+    const QString aside = autosave_->setAsideUnreadable();
+    showError(parent_, tr("Cannot restore the autosave"),
+              tr("The planner did not exit cleanly last time, but its autosave cannot be read:\n%1\n\n%2\n\nThe "
+                 "planner starts with the scenario it was given.")
+                  .arg(found.error)
+                  .arg(aside.isEmpty() ? tr("It could not be moved aside and was left at %1; this session does not "
+                                            "autosave, so as not to overwrite it.")
+                                             .arg(QDir::toNativeSeparators(autosave_->filePath()))
+                                       : tr("It was moved to %1.").arg(QDir::toNativeSeparators(aside))));
+    if (aside.isEmpty()) return;
+  } else if (found.kind == Autosave::Found::Kind::Readable) {
+    const QString name = !found.documentPath.isEmpty()  ? QFileInfo(found.documentPath).fileName()
+                         : !found.displayName.isEmpty() ? found.displayName
+                                                        : tr("an untitled scenario");
+    QMessageBox box(QMessageBox::Question, tr("Restore unsaved changes?"),
+                    tr("The planner did not exit cleanly last time. Unsaved changes to %1 were autosaved at %2.")
+                        .arg(name, QLocale().toString(found.savedAt, QLocale::ShortFormat)),
+                    QMessageBox::NoButton, parent_);
+    box.setInformativeText(tr("Restore them, or discard them and keep the scenario this session opened?"));
+    QPushButton* restore = box.addButton(tr("Restore"), QMessageBox::AcceptRole);
+    box.addButton(QMessageBox::Discard);
+    box.setDefaultButton(restore);
+    box.exec();
+    if (box.clickedButton() == restore) {
+      document_->replace(found.scenario, found.documentPath, found.displayName);
+      document_->setModified(true);  // restored, not saved: Save still has work to do
+      emit message(tr("Restored the unsaved changes to %1.").arg(name), 10000);
+    } else {
+      autosave_->discardFound();
+    }
+  }
+  autosave_->start();
+}
+
+}  // namespace mpcui

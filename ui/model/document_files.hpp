@@ -1,0 +1,69 @@
+#pragma once
+// The document's file life-cycle: New, Open, Save, Save As, the recent files,
+// the Save / Discard / Cancel prompt over unsaved changes and the restore of an
+// autosaved copy. Dialogs open over `dialogParent`; what went well is said
+// through message() (the window's status bar), what went wrong in a message
+// box, and the scenario in the document is never touched by a failure.
+#include <QObject>
+#include <QStringList>
+
+class QMenu;
+class QWidget;
+
+namespace mpcui {
+
+class Autosave;
+class ScenarioDocument;
+
+// A save dialog; without a typed suffix the chosen filter's is added. Empty when cancelled.
+QString askSavePath(QWidget* parent, const QString& title, const QString& start, const QString& filters);
+void showError(QWidget* parent, const QString& title, const QString& text);
+
+class DocumentFiles : public QObject {
+  Q_OBJECT
+
+ public:
+  DocumentFiles(ScenarioDocument* document, QWidget* dialogParent);
+
+  // Save / Discard / Cancel over unsaved changes; true when the caller may go on.
+  bool maybeDiscardChanges();
+  void newScenario();
+  void openDialog();
+  bool save();
+  bool saveAs();
+  // Without a dialog for the path (errors still show a message box).
+  bool openFile(const QString& path);
+  bool saveFile(const QString& path);
+
+  QStringList recentFiles() const;
+  // `menu` lists the recent files from now on (each entry asks about unsaved changes first).
+  void setRecentMenu(QMenu* menu);
+  QMenu* recentMenu() const { return recentMenu_; }
+  // The file's name, the display name, or "untitled".
+  QString documentName() const;
+  QString windowTitle() const;  // with Qt's "[*]" placeholder for the modified mark
+
+  // Keeps a copy of unsaved edits in `directory` and, when the last session
+  // there did not end cleanly, first offers to restore its copy. Off unless
+  // called, so that a test's window never finds another test's copy.
+  void startAutosave(const QString& directory, int delayMs = 3000);
+  Autosave* autosave() const { return autosave_; }
+  // The window closes: a clean exit leaves nothing to restore.
+  void finish();
+
+ signals:
+  void message(const QString& text, int timeoutMs);
+  // The document's name may have changed (Save As): windowTitle() is worth reading again.
+  void titleChanged();
+
+ private:
+  void addRecentFile(const QString& path);
+  void refreshRecentMenu();
+
+  ScenarioDocument* document_;
+  QWidget* parent_;
+  QMenu* recentMenu_ = nullptr;
+  Autosave* autosave_ = nullptr;
+};
+
+}  // namespace mpcui

@@ -1,0 +1,123 @@
+#include "status_text.hpp"
+
+#include <cmath>
+
+namespace mpcui {
+
+namespace {
+bool bad(mpc::SolveStatus st) { return st == mpc::SolveStatus::Infeasible || st == mpc::SolveStatus::Fallback; }
+
+QString clearanceText(double minClearance) {
+  return std::isfinite(minClearance) ? StatusText::tr("%1 m").arg(minClearance, 0, 'f', 3)
+                                     : QString::fromUtf8("\xE2\x88\x9E");
+}
+}  // namespace
+
+QString StatusText::speedName(SimSpeed s) {
+  switch (s) {
+    case SimSpeed::RealTime:
+      return tr("real time");
+    case SimSpeed::Double:
+      return QString::fromUtf8("2\xC3\x97");
+    case SimSpeed::Five:
+      return QString::fromUtf8("5\xC3\x97");
+    case SimSpeed::AsFastAsPossible:
+      return tr("as fast as it goes");
+  }
+  return {};
+}
+
+StatusBadges StatusText::idleBadges() {
+  StatusBadges b;
+  b.time = {tr("t = 0.00 s"), {}};
+  b.position = {tr("position: \xE2\x80\x94"), {}};
+  b.attitude = {tr("attitude: \xE2\x80\x94"), {}};
+  b.contraction = {tr("contraction: \xE2\x80\x94"), {}};
+  b.clearance = {tr("clearance: \xE2\x80\x94"), {}};
+  return b;
+}
+
+StatusBadges StatusText::badges(const SimSnapshot& s) {
+  StatusBadges b = idleBadges();
+  b.time = {tr("t = %1 / %2 s").arg(s.time, 0, 'f', 2).arg(s.scenario.duration, 0, 'f', 1), {}};
+  if (!s.haveRecord) return b;
+  const mpc::SampleRecord& r = s.last;
+  const QString warning = QLatin1String(kWarning);
+  b.position = {
+      tr("position: %1 %2 ms").arg(QLatin1String(mpc::toString(r.positionStatus))).arg(r.positionSolveMs, 0, 'f', 1),
+      bad(r.positionStatus) ? warning : QString()};
+  b.attitude = {
+      tr("attitude: %1 %2 ms").arg(QLatin1String(mpc::toString(r.attitudeStatus))).arg(r.attitudeSolveMs, 0, 'f', 1),
+      bad(r.attitudeStatus) ? warning : QString()};
+  b.contraction = {r.contractionOk()
+                       ? tr("contraction held")
+                       : tr("contraction relaxed (%1%2)")
+                             .arg(r.positionContractionOk ? "" : "position")
+                             .arg(r.attitudeContractionOk ? "" : (r.positionContractionOk ? "attitude" : ", attitude")),
+                   r.contractionOk() ? QString() : warning};
+  const QString clearance = clearanceText(r.minClearance);
+  b.clearance =
+      s.collision
+          ? Badge{tr("COLLISION (min %1 m) \xC2\xB7 clearance %2").arg(s.minClearance, 0, 'f', 3).arg(clearance),
+                  QLatin1String(kCollision)}
+          : Badge{tr("clearance %1").arg(clearance), {}};
+  return b;
+}
+
+QString StatusText::rate(double realTimeFactor, double framesPerSecond) {
+  return tr("%1\xC3\x97 real time \xC2\xB7 %2 fps").arg(realTimeFactor, 0, 'f', 1).arg(framesPerSecond, 0, 'f', 0);
+}
+
+QString StatusText::liveHud(const SimSnapshot& s, SimSpeed speed) {
+  const QString state = !s.error.empty() ? tr("stopped on an error")
+                        : s.finished     ? tr("finished")
+                        : s.running      ? tr("running, %1").arg(speedName(speed))
+                                         : tr("paused");
+  int detected = 0;
+  for (bool b : s.detected) detected += b;
+  const QString known = std::isfinite(s.scenario.detectionRange)
+                            ? tr("obstacles detected: %1/%2 (range %3 m)")
+                                  .arg(detected)
+                                  .arg(s.detected.size())
+                                  .arg(s.scenario.detectionRange)
+                            : tr("%1 obstacle(s), all known").arg(s.scenario.obstacles.size());
+  return tr("t = %1 s  \xC2\xB7  %2  \xC2\xB7  avoidance: %3  \xC2\xB7  %4%5")
+      .arg(s.time, 0, 'f', 2)
+      .arg(state)
+      .arg(QLatin1String(mpc::toString(s.scenario.avoidance)))
+      .arg(known)
+      .arg(s.collision ? tr("  \xC2\xB7  COLLISION") : QString());
+}
+
+QString StatusText::replayHud(const mpc::SampleRecord& r) {
+  return tr("replay t = %1 s  \xC2\xB7  position error %2 m  \xC2\xB7  clearance %3  \xC2\xB7  %4  \xC2\xB7  Live: "
+            "back to the flight")
+      .arg(r.t, 0, 'f', 2)
+      .arg((r.state.position - r.referencePosition).norm(), 0, 'f', 3)
+      .arg(clearanceText(r.minClearance))
+      .arg(r.contractionOk() ? tr("contraction held") : tr("contraction relaxed"));
+}
+
+QString StatusText::replayPastEndHud(double t) {
+  return tr("replay t = %1 s  \xC2\xB7  kept runs at their dots  \xC2\xB7  Live: back to the flight").arg(t, 0, 'f', 2);
+}
+
+QString StatusText::finished(double t) {
+  return tr("Run finished at t = %1 s: Start runs it again from t = 0, File \xE2\x96\xB8 Export Run as CSV saves it.")
+      .arg(t, 0, 'f', 2);
+}
+
+QString StatusText::stopped(const std::string& error) {
+  return tr("Simulation stopped: %1").arg(QString::fromStdString(error));
+}
+
+QString StatusText::controlsHelp() {
+  return tr(
+      "<b>Camera</b>: left-drag on empty space orbits (Alt+left-drag in any tool), middle-drag pans, right-drag or the "
+      "wheel zooms. F fits, T/Shift+S/I are the top/side/iso views.<br><b>Tools</b> (1-4): select/move, edit path, "
+      "place sphere, place cylinder. Shift while dragging changes altitude. Delete removes the selection, Esc clears "
+      "it.<br><b>Simulation</b>: Space start/pause, S one step, R reset. Edits apply at the next control "
+      "period.<br><b>Frame</b>: the paper's x, y, z with z pointing down; altitude = \xE2\x88\x92z.");
+}
+
+}  // namespace mpcui
