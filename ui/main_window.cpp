@@ -121,7 +121,9 @@ void MainWindow::buildDocks(const mpc::Scenario& scenario) {
   plots_ = new PlotsPanel(this);
   plotsDock_ = makeDock(this, tr("Plots"), "plotsDock", plots_, true, 340);
   addDockWidget(Qt::LeftDockWidgetArea, plotsDock_);
-  // Redrawing eight charts costs the software renderer most of its frame budget (measured: 20-30 fps of the 3D view fall to 5-19 while orbiting), so the curves are opt-in: View > Plots.
+  // Every chart repaint makes Qt compose the whole window again with the GL view, which a software
+  // renderer pays for: the dock starts hidden (View > Plots), and its charts hold still while a
+  // mouse button is held in the view (docs/measurements.md, frame rate).
   plotsDock_->hide();
   plots_->setScenario(scenario);
   plots_->start(worker_.get());
