@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/output_file.hpp"
 #include "core/run_batch.hpp"
 #include "core/run_csv.hpp"
 #include "core/run_summary.hpp"
@@ -165,6 +166,15 @@ int main(int argc, char** argv) {
   if (scenarioPath.empty()) {
     printUsage(stderr);
     return 2;
+  }
+
+  // The output is checked before anything is computed: a long run must not be lost at its end.
+  if (!outPath.empty()) {
+    std::string error;
+    if (!mpc::checkWritable(outPath, &error)) {
+      std::fprintf(stderr, "mpc-sim: --out: %s\n", error.c_str());
+      return 1;
+    }
   }
 
   mpc::ScenarioLoadResult loaded = mpc::loadScenarioFile(scenarioPath);

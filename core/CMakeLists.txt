@@ -10,6 +10,7 @@ add_library(mpc_core STATIC
   scenario_io.cpp
   scenario_edit.cpp
   run_csv.cpp
+  output_file.cpp
   position_mpc.cpp
   attitude_mpc.cpp
   simulation.cpp

@@ -9,6 +9,7 @@
 #include <system_error>
 #include <utility>
 
+#include "output_file.hpp"
 #include "so3.hpp"
 
 namespace mpc {
@@ -194,8 +195,10 @@ std::string runCsvRow(const SampleRecord& record) {
 
 bool writeRunCsv(const std::vector<SampleRecord>& records, const std::string& path, std::string* error) {
   QSaveFile file(QString::fromStdString(path));
+  // Where no temporary file can be made but the file itself is writable, write it in place.
+  file.setDirectWriteFallback(true);
   const auto fail = [&]() {
-    if (error) *error = "cannot write \"" + path + "\": " + file.errorString().toStdString();
+    if (error) *error = writeFailure(path, file.errorString().toStdString());
     return false;
   };
   if (!file.open(QIODevice::WriteOnly)) return fail();

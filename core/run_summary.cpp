@@ -8,6 +8,8 @@
 #include <QSaveFile>
 #include <QString>
 
+#include "output_file.hpp"
+
 namespace mpc {
 namespace {
 
@@ -115,9 +117,10 @@ bool writeSummaryCsv(const std::vector<std::string>& labelColumns, const std::ve
     csv += cells;
   }
   QSaveFile file(QString::fromStdString(path));
+  file.setDirectWriteFallback(true);  // see writeRunCsv
   if (!file.open(QIODevice::WriteOnly) || file.write(csv.data(), static_cast<qint64>(csv.size())) != static_cast<qint64>(csv.size()) ||
       !file.commit()) {
-    if (error) *error = "cannot write \"" + path + "\": " + file.errorString().toStdString();
+    if (error) *error = writeFailure(path, file.errorString().toStdString());
     return false;
   }
   return true;

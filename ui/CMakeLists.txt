@@ -10,12 +10,18 @@ add_library(mpc_ui STATIC
   model/scenario_document.cpp
   model/autosave.hpp
   model/autosave.cpp
+  model/obstacle_limits.hpp
   sim/simulation_worker.hpp
   sim/simulation_worker.cpp
   view/scene_content.hpp
   view/scene_content.cpp
+  view/scene_style.hpp
+  view/scene_style.cpp
+  view/obstacle_layer.hpp
+  view/obstacle_layer.cpp
   view/scene_view.hpp
   view/scene_view.cpp
+  view/scene_view_picking.cpp
   view/edit_mode.hpp
   view/edit_mode.cpp
   view/reference_edit_mode.hpp

@@ -41,6 +41,7 @@
 #include "ui/display_frame.hpp"
 #include "ui/icons.hpp"
 #include "ui/model/autosave.hpp"
+#include "ui/model/obstacle_limits.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/range_spin_box.hpp"
 #include "ui/panels/side_panel.hpp"
@@ -399,7 +400,7 @@ void MainWindow::buildToolBars() {
   auto* planeAltitude = new RangeSpinBox(tr("Edit plane altitude"), tools);
   planeAltitude_ = planeAltitude;
   planeAltitude_->setObjectName(QStringLiteral("planeAltitude"));
-  planeAltitude_->setRange(-100.0, 100.0);
+  planeAltitude_->setRange(-limits::kCoordinateMax, limits::kCoordinateMax);
   planeAltitude_->setDecimals(2);
   planeAltitude_->setSingleStep(0.25);
   planeAltitude_->setSuffix(QStringLiteral(" m"));
@@ -418,7 +419,7 @@ void MainWindow::buildToolBars() {
   auto* placementRadius = new RangeSpinBox(tr("Placement radius"), tools);
   placementRadius_ = placementRadius;
   placementRadius_->setObjectName(QStringLiteral("placementRadius"));
-  placementRadius_->setRange(0.05, 10.0);
+  placementRadius_->setRange(limits::kObstacleRadiusMin, limits::kObstacleRadiusMax);
   placementRadius_->setDecimals(2);
   placementRadius_->setSingleStep(0.1);
   placementRadius_->setSuffix(QStringLiteral(" m"));

@@ -73,6 +73,49 @@ TEST(MpcSim, UnwritableOutputFailsWithExit1) {
   EXPECT_NE(r.output.find("/nonexistent-dir/run.csv"), std::string::npos) << r.output;
 }
 
+TEST(MpcSim, MissingOutputFolderFailsBeforeSimulatingAndNamesTheFolder) {
+  // A 10-hour flight: had it been simulated first, the run would print its summary (and take
+  // minutes); it must stop at once, naming the folder that is missing.
+  std::string folder = testing::TempDir();
+  if (!folder.empty() && folder.back() == '/') folder.pop_back();
+  folder += "/no-such-folder";
+  for (const std::string mode : {"", " --compare none,penalty", " --sweep position_mpc.k1=2:4:3", " --figure 2"}) {
+    const Result r = run(scenario("paper-constraints.json") + " --duration 36000" + mode + " --out " + folder + "/run.csv");
+    EXPECT_EQ(r.exitCode, 1) << mode << ": " << r.output;
+    EXPECT_NE(r.output.find("folder \"" + folder + "\" does not exist"), std::string::npos) << mode << ": " << r.output;
+    EXPECT_EQ(r.output.find("collision"), std::string::npos) << mode << ": simulated anyway: " << r.output;
+  }
+}
+
+TEST(MpcSim, UnwritableOutputNamesTheRealCause) {
+  // /proc/version exists: the temporary file that cannot be made beside it is not the cause.
+  Result r = run(scenario("paper-constraints.json") + " --duration 0.2 --quiet --out /proc/version");
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_NE(r.output.find("/proc/version"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("No such file or directory"), std::string::npos) << r.output;
+  // A folder given as the output file.
+  r = run(scenario("paper-constraints.json") + " --duration 0.2 --quiet --out " + testing::TempDir());
+  EXPECT_EQ(r.exitCode, 1) << r.output;
+  EXPECT_NE(r.output.find("is a folder"), std::string::npos) << r.output;
+}
+
+TEST(MpcSim, CheckingTheOutputLeavesAnExistingFileAlone) {
+  // The check opens without truncating; a run refused afterwards (bad option value) keeps it.
+  const std::string out = testing::TempDir() + "/keep.csv";
+  std::ofstream(out) << "keep\n";
+  const Result r = run(scenario("paper-constraints.json") + " --out " + out + " --avoidance sideways");
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  std::ifstream in(out);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "keep");
+  // And a new file's check leaves nothing behind.
+  const std::string fresh = testing::TempDir() + "/never-written.csv";
+  std::remove(fresh.c_str());
+  run(scenario("paper-constraints.json") + " --out " + fresh + " --avoidance sideways");
+  EXPECT_FALSE(std::ifstream(fresh).good());
+}
+
 TEST(MpcSim, CompareRunsEachModeAndPrintsOneRowEach) {
   const Result r = run(scenario("sphere-only-constraints.json") + " --duration 10 --compare none,constraints");
   ASSERT_EQ(r.exitCode, 0) << r.output;

@@ -34,6 +34,7 @@ mpc_ui_test(test_compare test_compare.cpp)
 mpc_ui_test(test_replay test_replay.cpp)
 mpc_ui_test(test_unsaved_work test_unsaved_work.cpp)
 mpc_ui_test(test_refusals test_refusals.cpp)
+mpc_ui_test(test_random_input test_random_input.cpp)
 # The frame rate is a measurement, not a pass/fail test (timings vary with the machine's load): it
 # is built here and run by hand, see README "The planner".
 add_executable(measure_frame_rate test_frame_rate.cpp)

@@ -1,12 +1,16 @@
 // Responsiveness: frames drawn per second by the 3D view while the camera orbits and the
 // simulation runs at real time on the paper's scene. Prints the measurement; the floor it
 // asserts is below the 60 fps target so that a loaded CI machine does not flake
-// (MPC_UI_MIN_FPS overrides it).
+// (MPC_UI_MIN_FPS overrides it). MPC_UI_DRAG_RADIUS=1 first drags out a sphere at the largest
+// legal radius.
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QEventLoop>
 #include <QTimer>
 
+#include "core/scenario_io.hpp"
+#include "ui/model/obstacle_limits.hpp"
+#include "ui/model/scenario_document.hpp"
 #include "ui/sim/simulation_worker.hpp"
 #include "ui/view/scene_view.hpp"
 #include "ui_test_support.hpp"
@@ -21,7 +25,14 @@ class FrameRateTest : public QObject {
 };
 
 void FrameRateTest::orbitWhileSimulatingAtRealTime() {
-  auto w = test::openWindow(test::paperScenario());
+  // MPC_UI_SCENARIO=FILE: on that scenario instead (large scenes: a 47 km sphere, 10,000 obstacles).
+  mpc::Scenario scenario = test::paperScenario();
+  if (qEnvironmentVariableIsSet("MPC_UI_SCENARIO")) {
+    const mpc::ScenarioLoadResult r = mpc::loadScenarioFile(qEnvironmentVariable("MPC_UI_SCENARIO").toStdString());
+    QVERIFY2(r.ok, r.error.c_str());
+    scenario = r.scenario;
+  }
+  auto w = test::openWindow(scenario);
   // MPC_UI_PLOTS=1: with the live plots dock open, as an operator watching the curves would.
   if (qEnvironmentVariableIntValue("MPC_UI_PLOTS") == 1) {
     w->findChild<QDockWidget*>("plotsDock")->show();
@@ -29,10 +40,27 @@ void FrameRateTest::orbitWhileSimulatingAtRealTime() {
     test::settle(*w, 200);
   }
   SceneView* view = w->sceneView();
+  if (qEnvironmentVariableIntValue("MPC_UI_DRAG_RADIUS") == 1) {
+    // As an operator would: drag a sphere from the centre to the corner, fit all, again, until
+    // the drag reaches the largest radius the tools allow.
+    view->setTool(SceneView::Tool::PlaceSphere);
+    double radius = 0.0;
+    for (int i = 0; i < 40 && radius < limits::kObstacleRadiusMax; ++i) {
+      const QPointF centre(view->width() / 2.0, view->height() / 2.0);
+      test::press(view, centre);
+      for (int s = 1; s <= 10; ++s) test::moveTo(view, centre + (QPointF(5, 5) - centre) * (s / 10.0));
+      test::release(view, QPointF(5, 5));
+      radius = w->document()->scenario().obstacles.back().radius;
+      view->fitAll();
+      test::settle(*w, 50);
+    }
+    qInfo("dragged out a sphere of radius %.1f m", radius);
+  }
   view->setTool(SceneView::Tool::SelectMove);
   view->setContinuousRendering(true);
   w->worker()->setSpeed(SimSpeed::RealTime);
-  w->worker()->start();
+  // MPC_UI_NO_SIM=1: orbit a paused scene (the rendering alone; a 10,000-obstacle run is slow).
+  if (qEnvironmentVariableIntValue("MPC_UI_NO_SIM") != 1) w->worker()->start();
   QTest::qWait(1000);  // warm-up: GL objects compiled, solver running
 
   const QPointF start(40, view->height() - 40.0);  // empty corner: a drag there orbits

@@ -72,7 +72,7 @@ void RefusalsTest::typedValuesOutOfRangeAreRefused_data() {
   QTest::newRow("weight past its maximum") << "Q1_eps_x" << "500" << QString::fromUtf8("Q1 \xCE\xB5x");
   QTest::newRow("negative penalty gain") << "obstacle_K" << "-3" << "Ki";
   QTest::newRow("zero speed") << "speed" << "0" << "Speed";
-  QTest::newRow("centre off the map") << "obstacle_x" << "250" << "Centre x";
+  QTest::newRow("centre off the map") << "obstacle_x" << "2000000" << "Centre x";
   QTest::newRow("negative detection range") << "detection_range" << "-2" << "Detection range";
 }
 

@@ -63,6 +63,13 @@ ParamRow::ParamRow(const QString& label, const QString& unit, double minimum, do
   });
 }
 
+void ParamRow::setSliderRange(double minimum, double maximum) {
+  minimum_ = minimum;
+  maximum_ = maximum;
+  const QSignalBlocker block(slider_);
+  slider_->setValue(sliderPosition(spin_->value()));
+}
+
 double ParamRow::value() const { return spin_->value(); }
 
 QDoubleSpinBox* ParamRow::spinBox() const { return spin_; }

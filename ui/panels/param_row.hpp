@@ -26,6 +26,9 @@ class ParamRow : public QWidget {
   QSlider* slider() const { return slider_; }
   QDoubleSpinBox* spinBox() const;
   QLabel* label() const { return label_; }
+  // The slider covers [minimum, maximum] (the display range) while the field accepts the whole
+  // legal range given to the constructor; a value outside it pins the slider to its end.
+  void setSliderRange(double minimum, double maximum);
 
  signals:
   // The operator changed the value (slider or field); not emitted by setValue().

@@ -1,5 +1,6 @@
 #include "range_spin_box.hpp"
 
+#include <QLocale>
 #include <QRegularExpression>
 #include <QTimer>
 
@@ -33,12 +34,13 @@ void RangeSpinBox::fixup(QString& input) const {
   const double v = locale().toDouble(stripped(input), &ok);
   if (!ok || (v >= minimum() && v <= maximum())) return;
   const QString unit = suffix().trimmed();
-  const auto show = [&](double x) {
-    return unit.isEmpty() ? locale().toString(x, 'g', 6) : locale().toString(x, 'g', 6) + QLatin1Char(' ') + unit;
-  };
+  // Plain digits: a legal range of +-1e6 m reads "1000000", and the typed value as typed.
+  QLocale plain = locale();
+  plain.setNumberOptions(plain.numberOptions() | QLocale::OmitGroupSeparator);
+  const auto number = [&](double x) { return plain.toString(x, 'g', 10); };
+  const auto show = [&](double x) { return unit.isEmpty() ? number(x) : number(x) + QLatin1Char(' ') + unit; };
   const QString message = tr("%1: must be between %2 and %3 (got %4); kept %5")
-                              .arg(field_, locale().toString(minimum(), 'g', 6), show(maximum()),
-                                   locale().toString(v, 'g', 10), show(value()));
+                              .arg(field_, number(minimum()), show(maximum()), number(v), show(value()));
   // Qt asks for a fixup more than once per Enter (the line edit, then the spin box): one message.
   if (reportPending_) return;
   reportPending_ = true;

@@ -16,6 +16,7 @@
 #include <QVBoxLayout>
 
 #include "ui/display_frame.hpp"
+#include "ui/model/obstacle_limits.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/param_row.hpp"
 #include "ui/panels/range_spin_box.hpp"
@@ -207,11 +208,15 @@ QGroupBox* SidePanel::buildObstacle() {
   for (int k = 0; k < 3; ++k) {
     const QString tip = k == 2 ? tr("Paper frame: z points down, so altitude = \xE2\x88\x92z. For a cylinder only x and y matter.")
                                : tr("Centre (sphere) or a point of the vertical axis (cylinder), paper frame.");
-    connect(addRow(obstacleFields_, QStringLiteral("obstacle_%1").arg(kAxes[k]), QStringLiteral("Centre %1").arg(kAxes[k]),
-                   "m", -100.0, 100.0, 2, false, tip),
-            &ParamRow::valueEdited, this, [this, k](double v) { editObstacle([v, k](auto& o) { o.center(k) = v; }); });
+    // The field takes any legal position (a geofence far from the origin shows its real one),
+    // the slider spans the neighbourhood of the paper's scene.
+    ParamRow* row = addRow(obstacleFields_, QStringLiteral("obstacle_%1").arg(kAxes[k]), QStringLiteral("Centre %1").arg(kAxes[k]),
+                           "m", -limits::kCoordinateMax, limits::kCoordinateMax, 2, false, tip);
+    row->setSliderRange(-100.0, 100.0);
+    connect(row, &ParamRow::valueEdited, this, [this, k](double v) { editObstacle([v, k](auto& o) { o.center(k) = v; }); });
   }
-  connect(addRow(obstacleFields_, "obstacle_radius", tr("Radius"), "m", 0.05, 10.0, 2, true, tr("True radius of the obstacle.")),
+  connect(addRow(obstacleFields_, "obstacle_radius", tr("Radius"), "m", limits::kObstacleRadiusMin, limits::kObstacleRadiusMax,
+                 2, true, tr("True radius of the obstacle.")),
           &ParamRow::valueEdited, this, [this](double v) { editObstacle([v](auto& o) { o.radius = v; }); });
   connect(addRow(obstacleFields_, "obstacle_K", tr("K<sub>i</sub>"), "", 0.01, 1000.0, 2, true,
                  tr("Penalty gain of this obstacle, eq. (22).")),

@@ -3,13 +3,13 @@
 #include <algorithm>
 
 #include "ui/display_frame.hpp"
+#include "ui/model/obstacle_limits.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/view/scene_view.hpp"
 
 namespace mpcui {
 
 namespace {
-constexpr double kMinRadius = 0.05;  // m
 constexpr double kDragThresholdPx = 5.0;
 }  // namespace
 
@@ -51,9 +51,13 @@ void PlaceObstacleMode::mouseDrag(const QPointF& pos, Qt::KeyboardModifiers /*mo
   const auto& obstacles = document_.scenario().obstacles;
   if (placing_ >= static_cast<int>(obstacles.size())) return;
   mpc::Obstacle o = obstacles[static_cast<size_t>(placing_)];
-  o.radius = std::max(kMinRadius, (hit->head<2>() - center_.head<2>()).norm());
+  // The drag sizes within the file format's range; past its ends the radius stays there.
+  const double dragged = (hit->head<2>() - center_.head<2>()).norm();
+  o.radius = std::clamp(dragged, limits::kObstacleRadiusMin, limits::kObstacleRadiusMax);
   document_.setObstacle(placing_, o);
-  view_.showMessage(QStringLiteral("Radius %1 m").arg(o.radius, 0, 'f', 2));
+  view_.showMessage(dragged > limits::kObstacleRadiusMax
+                        ? QStringLiteral("Radius %1 m (the largest allowed)").arg(o.radius, 0, 'f', 2)
+                        : QStringLiteral("Radius %1 m").arg(o.radius, 0, 'f', 2));
 }
 
 void PlaceObstacleMode::mouseRelease(const QPointF& pos, Qt::KeyboardModifiers modifiers) {

@@ -18,6 +18,8 @@
 #include <osgText/Font>
 
 #include "ui/display_frame.hpp"
+#include "ui/view/obstacle_layer.hpp"
+#include "ui/view/scene_style.hpp"
 
 namespace mpcui {
 
@@ -43,33 +45,6 @@ osg::Vec4 detection() { return {0.5f, 0.75f, 1.0f, 0.35f}; }
 }  // namespace colours
 
 namespace {
-
-osgText::Font* font() {
-  static osg::ref_ptr<osgText::Font> f = [] {
-    for (const char* path : {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-                             "/usr/share/fonts/TTF/DejaVuSans.ttf", "/usr/share/fonts/dejavu/DejaVuSans.ttf"}) {
-      if (QFile::exists(QString::fromLatin1(path))) {
-        osg::ref_ptr<osgText::Font> loaded = osgText::readRefFontFile(path);
-        if (loaded) return loaded;
-      }
-    }
-    return osgText::Font::getDefaultFont();  // built-in, ugly but always there
-  }();
-  return f.get();
-}
-
-void unlit(osg::StateSet* ss) { ss->setMode(GL_LIGHTING, osg::StateAttribute::OFF | osg::StateAttribute::OVERRIDE); }
-
-void translucent(osg::StateSet* ss) {
-  ss->setMode(GL_BLEND, osg::StateAttribute::ON);
-  ss->setAttributeAndModes(new osg::BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA));
-  ss->setAttributeAndModes(new osg::Depth(osg::Depth::LESS, 0.0, 1.0, false));
-  ss->setRenderingHint(osg::StateSet::TRANSPARENT_BIN);
-  ss->setMode(GL_CULL_FACE, osg::StateAttribute::OFF);
-  auto* lm = new osg::LightModel;
-  lm->setTwoSided(true);
-  ss->setAttributeAndModes(lm);
-}
 
 osg::ref_ptr<osg::Geometry> lines(const std::vector<osg::Vec3d>& vertices, const osg::Vec4& colour, GLenum mode,
                                   float width) {
@@ -107,40 +82,18 @@ osg::ref_ptr<osg::Geometry> dynamicStrip(float width, bool perVertexColour) {
   return g;
 }
 
-osg::ref_ptr<osgText::Text> label3d(const std::string& text, const osg::Vec3d& at, const osg::Vec4& colour,
-                                    float sizePx, osgText::Text::AlignmentType align) {
-  osg::ref_ptr<osgText::Text> t = new osgText::Text;
-  t->setFont(font());
-  t->setCharacterSizeMode(osgText::Text::SCREEN_COORDS);
-  t->setCharacterSize(sizePx);
-  t->setAxisAlignment(osgText::Text::SCREEN);
-  t->setAlignment(align);
-  t->setColor(colour);
-  t->setPosition(osg::Vec3(at));
-  t->setText(text, osgText::String::ENCODING_UTF8);
-  t->setDataVariance(osg::Object::STATIC);
-  // Labels go last and ignore depth: always readable, and never blended under a translucent
-  // obstacle, which tinted them.
-  osg::StateSet* ss = t->getOrCreateStateSet();
-  ss->setRenderBinDetails(20, "RenderBin");
-  ss->setMode(GL_DEPTH_TEST, osg::StateAttribute::OFF);
-  return t;
-}
-
-osg::ref_ptr<osg::Geode> shapeGeode(osg::Shape* shape, const osg::Vec4& colour, float detail) {
-  osg::ref_ptr<osg::TessellationHints> hints = new osg::TessellationHints;
-  hints->setDetailRatio(detail);
-  auto* d = new osg::ShapeDrawable(shape, hints.get());
-  d->setColor(colour);
-  osg::ref_ptr<osg::Geode> geode = new osg::Geode;
-  geode->addDrawable(d);
-  return geode;
-}
 
 std::string fmt(const char* format, double a) {
   char buf[64];
   std::snprintf(buf, sizeof buf, format, a);
   return buf;
+}
+
+// The smallest of 1, 2, 5, 10, 20, 50, ... that is at least `atLeast` (and at least 1).
+double niceStep(double atLeast) {
+  for (double decade = 1.0;; decade *= 10.0)
+    for (double m : {1.0, 2.0, 5.0})
+      if (m * decade >= atLeast || !std::isfinite(atLeast)) return m * decade;
 }
 
 // Unicode minus so that negative numbers read cleanly in labels.
@@ -157,7 +110,7 @@ SceneContent::SceneContent() {
   grid_ = new osg::Group;
   axes_ = new osg::Group;
   reference_ = new osg::Group;
-  obstacles_ = new osg::Group;
+  obstacles_ = std::make_unique<ObstacleLayer>();
   vehicle_ = new osg::MatrixTransform;
   detection_ = new osg::MatrixTransform;
 
@@ -166,7 +119,6 @@ SceneContent::SceneContent() {
   vehicle_->setNodeMask(kMaskDraw);
   detection_->setNodeMask(0);  // shown only when the range is finite
   reference_->setNodeMask(kMaskDraw | kMaskPick);
-  obstacles_->setNodeMask(kMaskDraw | kMaskPick);
 
   // The grid is drawn first and writes no depth: it reads as the ground under everything and
   // never hides the lower half of an obstacle or a path lying on the edit plane.
@@ -200,7 +152,7 @@ SceneContent::SceneContent() {
   root_->addChild(overlays_);
 
   // Translucent things last in the graph; the transparent bin sorts them anyway.
-  root_->addChild(obstacles_);
+  root_->addChild(obstacles_->root());
   root_->addChild(detection_);
 
   buildAxes();
@@ -226,6 +178,8 @@ SceneContent::SceneContent() {
   dg->addDrawable(lines(v, colours::detection(), GL_LINES, 1.0f));
   detection_->addChild(dg);
 }
+
+SceneContent::~SceneContent() = default;
 
 void SceneContent::buildAxes() {
   // The paper's axes at its origin, 1 m long; z is drawn pointing down, because it does.
@@ -314,8 +268,10 @@ void SceneContent::setGrid(double planeZ, const mpc::Vec3& lo, const mpc::Vec3& 
   contentHi_ = hi;
   grid_->removeChildren(0, grid_->getNumChildren());
 
+  // At most ~100 lines a side whatever the extent (a 5 km geofence, a 47 km sphere): 1 m up to
+  // 40 m, then 5, 10, 20, 50, 100, ... m.
   const double extent = std::max(hi.x() - lo.x(), hi.y() - lo.y());
-  const double step = extent > 40 ? 5.0 : 1.0;
+  const double step = extent > 40 ? std::max(5.0, niceStep(extent / 100.0)) : 1.0;
   const double x0 = std::floor(lo.x() / step) * step - 2 * step, x1 = std::ceil(hi.x() / step) * step + 2 * step;
   const double y0 = std::floor(lo.y() / step) * step - 2 * step, y1 = std::ceil(hi.y() / step) * step + 2 * step;
   std::vector<osg::Vec3d> minor, major;
@@ -357,18 +313,22 @@ void SceneContent::setGrid(double planeZ, const mpc::Vec3& lo, const mpc::Vec3& 
   // Altitude ruler at the far corner: the depth cue the flat grid lacks, and the scale of the
   // Side view, where the grid is seen edge-on.
   {
-    const double zHigh = std::floor(std::min({lo.z(), planeZ, 0.0}) - 1.0);  // paper z: smaller = higher
-    const double zLow = std::ceil(std::max(hi.z(), planeZ) + 1.0);
+    // 1 m ticks, coarser (2, 5, 10, 20 ... m) so that there are at most ~12 labels.
+    const double zSpan = std::max(hi.z(), planeZ) - std::min({lo.z(), planeZ, 0.0}) + 2.0;
+    const double zStep = niceStep(zSpan / 12.0);
+    // paper z: smaller = higher
+    const double zHigh = std::floor((std::min({lo.z(), planeZ, 0.0}) - zStep) / zStep) * zStep;
+    const double zLow = std::ceil((std::max(hi.z(), planeZ) + zStep) / zStep) * zStep;
     std::vector<osg::Vec3d> ruler{toDisplay(mpc::Vec3(x0, y0, zHigh)), toDisplay(mpc::Vec3(x0, y0, zLow))};
     const double tick = 0.15 * step;
-    for (double z = zHigh; z <= zLow + 1e-9; z += 1.0) {
+    for (double z = zHigh; z <= zLow + 1e-9 * zStep; z += zStep) {
       ruler.push_back(toDisplay(mpc::Vec3(x0, y0, z)));
       ruler.push_back(toDisplay(mpc::Vec3(x0 - tick, y0, z)));
       geode->addDrawable(label3d(metres(altitudeFromZ(z)) + " ", toDisplay(mpc::Vec3(x0 - tick, y0, z)), lc, labelPx,
                                  osgText::Text::RIGHT_CENTER));
     }
     geode->addDrawable(lines(ruler, {0.55f, 0.6f, 0.68f, 1.0f}, GL_LINES, px(1.5)));
-    geode->addDrawable(label3d("altitude [m]", toDisplay(mpc::Vec3(x0, y0, zHigh - 0.4)), lc, labelPx,
+    geode->addDrawable(label3d("altitude [m]", toDisplay(mpc::Vec3(x0, y0, zHigh - 0.4 * zStep)), lc, labelPx,
                                osgText::Text::CENTER_BOTTOM));
   }
   grid_->addChild(geode);
@@ -429,62 +389,10 @@ void SceneContent::setObstacles(const std::vector<mpc::Obstacle>& obstacles, int
 }
 
 void SceneContent::rebuildObstacleGeometry() {
-  obstacles_->removeChildren(0, obstacles_->getNumChildren());
-  obstacleNodes_.clear();
   // Infinite cylinders are drawn over the altitudes where anything happens, plus margins.
-  double zTop = std::min({contentLo_.z(), gridPlaneZ_, 0.0}) - 3.0;  // paper z: smaller = higher
-  double zBottom = std::max({contentHi_.z(), gridPlaneZ_}) + 2.0;
-  const float labelPx = px(13.0);
-  for (size_t i = 0; i < obstacleData_.size(); ++i) {
-    const mpc::Obstacle& o = obstacleData_[i];
-    const bool known = i >= detected_.size() || detected_[i];
-    const bool isSelected = static_cast<int>(i) == selectedObstacle_;
-    osg::Vec4 colour = colours::obstacle(static_cast<int>(i));
-    colour.a() = !known ? 0.15f : isSelected ? 0.6f : 0.45f;
-    osg::ref_ptr<osg::MatrixTransform> node = new osg::MatrixTransform;
-    osg::Shape* shape = nullptr;
-    osg::Shape* cage = nullptr;
-    const float r = static_cast<float>(o.radius);
-    mpc::Vec3 labelAt = o.center;
-    if (o.shape == mpc::ObstacleShape::Sphere) {
-      node->setMatrix(osg::Matrix::translate(toDisplay(o.center)));
-      shape = new osg::Sphere(osg::Vec3(), r);
-      if (isSelected) cage = new osg::Sphere(osg::Vec3(), r * 1.01f);
-      labelAt.z() -= o.radius;
-    } else {
-      const double zMid = 0.5 * (zTop + zBottom);
-      node->setMatrix(osg::Matrix::translate(toDisplay(mpc::Vec3(o.center.x(), o.center.y(), zMid))));
-      const float h = static_cast<float>(zBottom - zTop);
-      shape = new osg::Cylinder(osg::Vec3(), r, h);
-      if (isSelected) cage = new osg::Cylinder(osg::Vec3(), r * 1.01f, h);
-      labelAt.z() = zTop;
-    }
-    osg::ref_ptr<osg::Geode> body = shapeGeode(shape, colour, o.shape == mpc::ObstacleShape::Sphere ? 0.9f : 1.0f);
-    translucent(body->getOrCreateStateSet());
-    node->addChild(body);
-    if (cage) {
-      osg::ref_ptr<osg::Geode> wire = shapeGeode(cage, colours::selection(), 0.25f);
-      osg::StateSet* ws = wire->getOrCreateStateSet();
-      ws->setAttributeAndModes(new osg::PolygonMode(osg::PolygonMode::FRONT_AND_BACK, osg::PolygonMode::LINE));
-      unlit(ws);
-      wire->setNodeMask(kMaskDraw);  // picking hits the body, not the cage
-      node->addChild(wire);
-    }
-    node->setUserValue("obstacle", static_cast<int>(i));
-    node->setNodeMask(kMaskDraw | kMaskPick);
-    obstacles_->addChild(node);
-    obstacleNodes_.push_back(node);
-
-    char text[96];
-    std::snprintf(text, sizeof text, "#%zu %s r=%.2f m%s", i + 1, mpc::toString(o.shape), o.radius,
-                  known ? "" : " (not detected yet)");
-    auto* lg = new osg::Geode;
-    lg->setNodeMask(kMaskDraw);
-    osg::Vec4 lc = colours::obstacle(static_cast<int>(i));
-    if (isSelected) lc = colours::selection();
-    lg->addDrawable(label3d(text, toDisplay(labelAt) + osg::Vec3d(0, 0, 0.08), lc, labelPx, osgText::Text::CENTER_BOTTOM));
-    obstacles_->addChild(lg);
-  }
+  const double zTop = std::min({contentLo_.z(), gridPlaneZ_, 0.0}) - 3.0;  // paper z: smaller = higher
+  const double zBottom = std::max({contentHi_.z(), gridPlaneZ_}) + 2.0;
+  obstacles_->set(obstacleData_, selectedObstacle_, detected_, zTop, zBottom, px(13.0));
 }
 
 void SceneContent::setVehicle(const mpc::VehicleState& state) {
@@ -582,8 +490,10 @@ osg::Node* SceneContent::waypointNode(int i) const {
   return i >= 0 && i < static_cast<int>(handles_.size()) ? handles_[static_cast<size_t>(i)].get() : nullptr;
 }
 
-osg::Node* SceneContent::obstacleNode(int i) const {
-  return i >= 0 && i < static_cast<int>(obstacleNodes_.size()) ? obstacleNodes_[static_cast<size_t>(i)].get() : nullptr;
+osg::Node* SceneContent::obstacleNode(int i) const { return obstacles_->node(i); }
+
+int SceneContent::pickObstacle(const osg::Vec3d& from, const osg::Vec3d& to) const {
+  return obstacles_->pick(fromDisplay(from), fromDisplay(to));
 }
 
 PickTarget SceneContent::targetOf(const osg::NodePath& path) {

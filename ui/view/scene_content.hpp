@@ -2,6 +2,7 @@
 // The scene graph of the planner view and the code that builds and updates it. Owned and touched
 // only by the GUI thread (SceneView); it takes core data, maps it with display_frame.hpp, and
 // never reads the simulation itself.
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,8 @@
 #include "core/vehicle.hpp"
 
 namespace mpcui {
+
+class ObstacleLayer;
 
 // Node masks: the camera draws everything; the pick visitor only enters kMaskPick nodes.
 constexpr unsigned kMaskDraw = 0x1;
@@ -58,6 +61,7 @@ struct PickTarget {
 class SceneContent {
  public:
   SceneContent();
+  ~SceneContent();
 
   osg::Group* root() const { return root_.get(); }
 
@@ -85,6 +89,8 @@ class SceneContent {
   osg::Node* waypointNode(int i) const;
   osg::Node* obstacleNode(int i) const;
 
+  // The obstacle a ray between two display-frame points meets first as drawn, or -1.
+  int pickObstacle(const osg::Vec3d& from, const osg::Vec3d& to) const;
   // What a node path from an intersector belongs to.
   static PickTarget targetOf(const osg::NodePath& path);
 
@@ -99,7 +105,7 @@ class SceneContent {
   osg::ref_ptr<osg::Group> grid_;
   osg::ref_ptr<osg::Group> axes_;
   osg::ref_ptr<osg::Group> reference_;
-  osg::ref_ptr<osg::Group> obstacles_;
+  std::unique_ptr<ObstacleLayer> obstacles_;
   osg::ref_ptr<osg::MatrixTransform> vehicle_;
   osg::ref_ptr<osg::Geometry> vehicleMarker_;
   osg::ref_ptr<osg::Geometry> trail_;
@@ -109,7 +115,6 @@ class SceneContent {
   std::vector<OverlayPath> overlayData_;
   std::vector<osg::ref_ptr<osg::MatrixTransform>> handles_;
   std::vector<mpc::Vec3> handlePositions_;
-  std::vector<osg::ref_ptr<osg::Node>> obstacleNodes_;
 
   double gridPlaneZ_ = 2.0;
   mpc::Vec3 contentLo_ = mpc::Vec3::Zero(), contentHi_ = mpc::Vec3::Zero();

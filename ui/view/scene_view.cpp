@@ -11,7 +11,6 @@
 #include <QVBoxLayout>
 #include <QWheelEvent>
 #include <osgGA/OrbitManipulator>
-#include <osgUtil/LineSegmentIntersector>
 #include <osgViewer/Viewer>
 
 #include "ui/display_frame.hpp"
@@ -214,7 +213,17 @@ void SceneView::contentBounds(mpc::Vec3* lo, mpc::Vec3* hi) const {
   grow(mpc::Vec3::Zero(), 0.0);  // the origin and its axes stay in view
   for (const auto& w : s.reference.waypoints) grow(w, 0.0);
   grow(mpc::Vec3(a.x(), a.y(), editPlaneZ_), 0.0);
-  for (const auto& o : s.obstacles) grow(o.center, o.radius);
+  // A cylinder is infinite: only its footprint counts (its radius must not stretch the altitudes).
+  for (const auto& o : s.obstacles) {
+    if (o.shape == mpc::ObstacleShape::Sphere) {
+      grow(o.center, o.radius);
+    } else {
+      a.x() = std::min(a.x(), o.center.x() - o.radius);
+      a.y() = std::min(a.y(), o.center.y() - o.radius);
+      b.x() = std::max(b.x(), o.center.x() + o.radius);
+      b.y() = std::max(b.y(), o.center.y() + o.radius);
+    }
+  }
   *lo = a;
   *hi = b;
 }
@@ -313,7 +322,12 @@ void SceneView::updateProjection() const {
     const double depth = 10.0 * manipulator_->getDistance() + 1000.0;
     camera->setProjectionMatrixAsOrtho(-half * aspect, half * aspect, -half, half, -depth, depth);
   } else {
-    camera->setProjectionMatrixAsPerspective(kFovyDeg, aspect, 0.05, 5000.0);
+    // OSG fits near and far to the scene when it draws; these bound the picking ray, which must
+    // reach the far side of the scene however large it is.
+    const osg::BoundingSphere bound = content_->root()->getBound();
+    const double eyeToCentre = (manipulator_->getMatrix().getTrans() - bound.center()).length();
+    const double zFar = std::max(5000.0, eyeToCentre + 2.0 * bound.radius());
+    camera->setProjectionMatrixAsPerspective(kFovyDeg, aspect, std::max(0.05, zFar * 1e-7), zFar);
   }
 }
 
@@ -379,92 +393,6 @@ void SceneView::viewIso() {
   osg::Vec3d dir(0.35, -1.0, 0.75);
   dir.normalize();
   setCameraLookAt(center + dir * distance, center, osg::Vec3d(0, 0, 1));
-}
-
-// ---------------------------------------------------------------------------------------------
-// Picking
-
-osg::Matrixd SceneView::windowMatrix() const {
-  const osg::Camera* camera = viewer_->getCamera();
-  osg::Matrixd m = camera->getViewMatrix() * camera->getProjectionMatrix();
-  if (camera->getViewport()) m = m * camera->getViewport()->computeWindowMatrix();
-  return m;
-}
-
-// Device pixels with OSG's window convention (origin bottom-left, y up).
-osg::Vec3d SceneView::devicePoint(const QPointF& pos) const {
-  const double dpr = devicePixelRatioF();
-  const double heightPx = viewer_->getCamera()->getViewport() ? viewer_->getCamera()->getViewport()->height()
-                                                             : height() * dpr;
-  return osg::Vec3d(pos.x() * dpr, heightPx - pos.y() * dpr, 0.0);
-}
-
-bool SceneView::rayAt(const QPointF& pos, osg::Vec3d* nearPoint, osg::Vec3d* farPoint) const {
-  syncCameraMatrices();
-  osg::Matrixd inverse;
-  if (!inverse.invert(windowMatrix())) return false;
-  const osg::Vec3d d = devicePoint(pos);
-  *nearPoint = osg::Vec3d(d.x(), d.y(), 0.0) * inverse;
-  *farPoint = osg::Vec3d(d.x(), d.y(), 1.0) * inverse;
-  return true;
-}
-
-std::optional<mpc::Vec3> SceneView::pickOnHorizontalPlane(const QPointF& pos, double z) const {
-  osg::Vec3d n, f;
-  if (!rayAt(pos, &n, &f)) return std::nullopt;
-  const double planeZ = toDisplay(mpc::Vec3(0, 0, z)).z();
-  const osg::Vec3d dir = f - n;
-  if (std::abs(dir.z()) < 1e-12) return std::nullopt;  // ray parallel to the plane
-  const double t = (planeZ - n.z()) / dir.z();
-  if (t < 0.0) return std::nullopt;  // plane behind the eye
-  mpc::Vec3 p = fromDisplay(n + dir * t);
-  p.z() = z;  // exact, not rounded through the matrices
-  return p;
-}
-
-std::optional<mpc::Vec3> SceneView::pickOnVerticalPlane(const QPointF& pos, const mpc::Vec3& through) const {
-  osg::Vec3d n, f;
-  if (!rayAt(pos, &n, &f)) return std::nullopt;
-  osg::Vec3d eye, center, up;
-  viewer_->getCamera()->getViewMatrixAsLookAt(eye, center, up);
-  osg::Vec3d normal = center - eye;
-  normal.z() = 0.0;  // vertical plane facing the camera
-  if (normal.length2() < 1e-12) return std::nullopt;  // looking straight down: no altitude drag
-  normal.normalize();
-  const osg::Vec3d p0 = toDisplay(through);
-  const osg::Vec3d dir = f - n;
-  const double denom = dir * normal;
-  if (std::abs(denom) < 1e-12) return std::nullopt;
-  const double t = ((p0 - n) * normal) / denom;
-  if (t < 0.0) return std::nullopt;
-  return fromDisplay(n + dir * t);
-}
-
-PickTarget SceneView::pickObject(const QPointF& pos, bool waypointsOnly) const {
-  syncCameraMatrices();
-  const osg::Vec3d d = devicePoint(pos);
-  osgUtil::LineSegmentIntersector::Intersections hits;
-  if (!viewer_->computeIntersections(viewer_->getCamera(), osgUtil::Intersector::WINDOW, d.x(), d.y(), hits,
-                                     kMaskPick))
-    return {};
-  PickTarget obstacle;
-  for (const auto& hit : hits) {  // nearest first
-    const PickTarget t = SceneContent::targetOf(hit.nodePath);
-    if (t.kind == PickTarget::Kind::Waypoint) return t;  // handles are small: if hit, meant
-    if (t.kind == PickTarget::Kind::Obstacle && obstacle.kind == PickTarget::Kind::None) obstacle = t;
-  }
-  return waypointsOnly ? PickTarget{} : obstacle;
-}
-
-std::optional<QPointF> SceneView::project(const mpc::Vec3& p) const {
-  syncCameraMatrices();
-  const osg::Camera* camera = viewer_->getCamera();
-  const osg::Vec4d clip = osg::Vec4d(toDisplay(p), 1.0) * (camera->getViewMatrix() * camera->getProjectionMatrix());
-  if (clip.w() <= 0.0) return std::nullopt;
-  const osg::Vec3d w = toDisplay(p) * windowMatrix();
-  const double dpr = devicePixelRatioF();
-  const double heightPx = camera->getViewport() ? camera->getViewport()->height() : height() * dpr;
-  return QPointF(w.x() / dpr, (heightPx - w.y()) / dpr);
 }
 
 // ---------------------------------------------------------------------------------------------

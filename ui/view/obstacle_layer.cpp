@@ -1,0 +1,403 @@
+#include "obstacle_layer.hpp"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <cstdio>
+#include <string>
+#include <utility>
+
+#include <osg/Geometry>
+#include <osg/LOD>
+#include <osg/PolygonMode>
+#include <osg/ValueObject>
+
+#include "ui/display_frame.hpp"
+#include "ui/view/scene_content.hpp"
+#include "ui/view/scene_style.hpp"
+
+namespace mpcui {
+
+namespace {
+
+// Tessellation of the unit meshes per level (osg::TessellationHints detail ratio: a sphere has
+// 40 x 20 segments at 1.0) and the on-screen size, in the pixels osg::LOD measures, from which a
+// level is drawn. The finest level is what a view-filling obstacle needs, however large it is.
+constexpr float kDetail[ObstacleLayer::kLevels] = {0.3f, 0.9f, 1.6f};
+constexpr float kFromPx[ObstacleLayer::kLevels] = {0.0f, 40.0f, 400.0f};
+// A label is drawn once its obstacle is about this big on screen: smaller ones would be
+// covered by their own text, and a fitted view of thousands of them would be all text.
+constexpr float kLabelFromPx = 24.0f;
+
+osg::ref_ptr<osg::Shape> unitShape(mpc::ObstacleShape shape, float radius) {
+  if (shape == mpc::ObstacleShape::Sphere) return new osg::Sphere(osg::Vec3(), radius);
+  return new osg::Cylinder(osg::Vec3(), radius, 1.0f);  // height scaled to the drawn span
+}
+
+// Creates its geode's label the first time the geode is drawn: a text costs memory and GL
+// buffers, and most labels of a large scene are never big enough on screen to be shown.
+class LazyLabel : public osg::NodeCallback {
+ public:
+  LazyLabel(std::string text, const osg::Vec3d& at, const osg::Vec4& colour, float sizePx)
+      : text_(std::move(text)), at_(at), colour_(colour), sizePx_(sizePx) {}
+  void operator()(osg::Node* node, osg::NodeVisitor* nv) override {
+    osg::Geode* geode = node->asGeode();
+    if (geode && geode->getNumDrawables() == 0)
+      geode->addDrawable(label3d(text_, at_, colour_, sizePx_, osgText::Text::CENTER_BOTTOM));
+    traverse(node, nv);
+  }
+
+ private:
+  std::string text_;
+  osg::Vec3d at_;
+  osg::Vec4 colour_;
+  float sizePx_;
+};
+
+// Segments around of a chunk's meshes and the chunk's size on screen from which each is drawn.
+// Seen whole, a chunk's obstacles are a few pixels each: four segments (15 vertices a sphere,
+// 10 a cylinder) keep 10,000 of them within llvmpipe's vertex budget for a smooth orbit.
+constexpr int kChunkLevels = 3;
+constexpr int kChunkSegments[kChunkLevels] = {4, 10, 24};
+constexpr float kChunkFromPx[kChunkLevels] = {0.0f, 300.0f, 1200.0f};
+
+// One mesh for many obstacles, in the display frame, coloured per vertex.
+osg::ref_ptr<osg::Geode> mergedGeode(const std::vector<ObstacleLayer::Key>& keys, int segments) {
+  auto* v = new osg::Vec3Array;
+  auto* nrm = new osg::Vec3Array;
+  auto* col = new osg::Vec4ubArray;
+  col->setNormalize(true);
+  auto* idx = new osg::DrawElementsUInt(GL_TRIANGLES);
+  auto quad = [idx](unsigned a, unsigned b, unsigned c, unsigned d) {
+    for (unsigned i : {a, b, c, a, c, d}) idx->push_back(i);
+  };
+  for (const ObstacleLayer::Key& k : keys) {
+    osg::Vec4 colour = colours::obstacle(k.index);
+    colour.a() = k.alphaState == 0 ? 0.15f : k.alphaState == 2 ? 0.6f : 0.45f;
+    const osg::Vec4ub c(static_cast<unsigned char>(colour.r() * 255), static_cast<unsigned char>(colour.g() * 255),
+                        static_cast<unsigned char>(colour.b() * 255), static_cast<unsigned char>(colour.a() * 255));
+    const unsigned base = static_cast<unsigned>(v->size());
+    const auto seg = static_cast<unsigned>(segments);
+    if (k.shape == mpc::ObstacleShape::Sphere) {
+      const osg::Vec3d centre = toDisplay(mpc::Vec3(k.x, k.y, k.z));
+      const unsigned rings = seg / 2;
+      for (unsigned i = 0; i <= rings; ++i) {
+        const double phi = M_PI * i / rings;
+        for (unsigned j = 0; j <= seg; ++j) {
+          const double th = 2.0 * M_PI * j / seg;
+          const osg::Vec3d n(std::sin(phi) * std::cos(th), std::sin(phi) * std::sin(th), std::cos(phi));
+          v->push_back(osg::Vec3(centre + n * k.radius));
+          nrm->push_back(osg::Vec3(n));
+          col->push_back(c);
+        }
+      }
+      for (unsigned i = 0; i < rings; ++i)
+        for (unsigned j = 0; j < seg; ++j) {
+          const unsigned a = base + i * (seg + 1) + j;
+          quad(a, a + seg + 1, a + seg + 2, a + 1);
+        }
+    } else {
+      const double top = -k.zTop, bottom = -k.zBottom;  // display z
+      for (unsigned j = 0; j <= seg; ++j) {
+        const double th = 2.0 * M_PI * j / seg;
+        const osg::Vec3d n(std::cos(th), std::sin(th), 0.0);
+        for (double z : {bottom, top}) {
+          v->push_back(osg::Vec3(osg::Vec3d(k.x + k.radius * n.x(), -k.y + k.radius * n.y(), z)));
+          nrm->push_back(osg::Vec3(n));
+          col->push_back(c);
+        }
+      }
+      for (unsigned j = 0; j < seg; ++j) quad(base + 2 * j, base + 2 * j + 2, base + 2 * j + 3, base + 2 * j + 1);
+      for (double z : {bottom, top}) {  // caps (a fan around the axis), not on the coarsest
+        if (seg <= 4) break;
+        const unsigned centre = static_cast<unsigned>(v->size());
+        const osg::Vec3 up(0.0f, 0.0f, z == top ? 1.0f : -1.0f);
+        v->push_back(osg::Vec3(osg::Vec3d(k.x, -k.y, z)));
+        for (unsigned j = 0; j < seg; ++j) {
+          const double th = 2.0 * M_PI * j / seg;
+          v->push_back(osg::Vec3(osg::Vec3d(k.x + k.radius * std::cos(th), -k.y + k.radius * std::sin(th), z)));
+        }
+        for (unsigned j = 0; j <= seg; ++j) {
+          nrm->push_back(up);
+          col->push_back(c);
+        }
+        for (unsigned j = 0; j < seg; ++j) {
+          for (unsigned i : {centre, centre + 1 + j, centre + 1 + (j + 1) % seg}) idx->push_back(i);
+        }
+      }
+    }
+  }
+  osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+  g->setUseDisplayList(false);
+  g->setUseVertexBufferObjects(true);
+  g->setVertexArray(v);
+  g->setNormalArray(nrm, osg::Array::BIND_PER_VERTEX);
+  g->setColorArray(col, osg::Array::BIND_PER_VERTEX);
+  g->addPrimitiveSet(idx);
+  static const osg::ref_ptr<osg::StateSet> state = [] {
+    osg::ref_ptr<osg::StateSet> ss = new osg::StateSet;
+    translucent(ss.get());
+    return ss;
+  }();
+  osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+  geode->setStateSet(state.get());
+  geode->addDrawable(g);
+  return geode;
+}
+
+// Fills its geode with the chunk's finer mesh the first time the chunk is drawn that close.
+class LazyMerged : public osg::NodeCallback {
+ public:
+  LazyMerged(std::vector<ObstacleLayer::Key> keys, int segments) : keys_(std::move(keys)), segments_(segments) {}
+  void operator()(osg::Node* node, osg::NodeVisitor* nv) override {
+    osg::Geode* geode = node->asGeode();
+    if (geode && geode->getNumDrawables() == 0) {
+      osg::ref_ptr<osg::Geode> built = mergedGeode(keys_, segments_);
+      geode->setStateSet(built->getStateSet());
+      geode->addDrawable(built->getDrawable(0));
+    }
+    traverse(node, nv);
+  }
+
+ private:
+  std::vector<ObstacleLayer::Key> keys_;
+  int segments_;
+};
+
+}  // namespace
+
+bool ObstacleLayer::Key::operator==(const Key& o) const {
+  return shape == o.shape && x == o.x && y == o.y && z == o.z && radius == o.radius && zTop == o.zTop &&
+         zBottom == o.zBottom && index == o.index && alphaState == o.alphaState && labelPx == o.labelPx;
+}
+
+ObstacleLayer::ObstacleLayer() {
+  root_ = new osg::Group;
+  root_->setNodeMask(kMaskDraw);  // picked by ray tests (pick()), not by the scene graph
+  singles_ = new osg::Group;
+  chunks_ = new osg::Group;
+  root_->addChild(chunks_);
+  root_->addChild(singles_);
+  // The meshes are unit-sized and scaled (cylinders non-uniformly) by their transforms.
+  root_->getOrCreateStateSet()->setMode(GL_NORMALIZE, osg::StateAttribute::ON);
+}
+
+osg::Geode* ObstacleLayer::mesh(mpc::ObstacleShape shape, int level, int colourIndex, int alphaState) const {
+  const auto key = std::make_tuple(static_cast<int>(shape), level, colourIndex, alphaState);
+  osg::ref_ptr<osg::Geode>& slot = meshes_[key];
+  if (!slot) {
+    osg::Vec4 colour = colours::obstacle(colourIndex);
+    colour.a() = alphaState == 0 ? 0.15f : alphaState == 2 ? 0.6f : 0.45f;
+    slot = shapeGeode(unitShape(shape, 1.0f).get(), colour, kDetail[level]);
+    translucent(slot->getOrCreateStateSet());
+  }
+  return slot.get();
+}
+
+osg::Geode* ObstacleLayer::cage(mpc::ObstacleShape shape) const {
+  osg::ref_ptr<osg::Geode>& slot = cages_[static_cast<int>(shape)];
+  if (!slot) {
+    slot = shapeGeode(unitShape(shape, 1.01f).get(), colours::selection(), 0.25f);
+    osg::StateSet* ws = slot->getOrCreateStateSet();
+    ws->setAttributeAndModes(new osg::PolygonMode(osg::PolygonMode::FRONT_AND_BACK, osg::PolygonMode::LINE));
+    unlit(ws);
+    slot->setNodeMask(kMaskDraw);  // picking hits the body, not the cage
+  }
+  return slot.get();
+}
+
+osg::ref_ptr<osg::MatrixTransform> ObstacleLayer::build(const Key& k, bool body) const {
+  const bool sphere = k.shape == mpc::ObstacleShape::Sphere;
+  const double r = k.radius;
+  // Paper z of the drawn centre and display height: a cylinder spans the content's altitudes.
+  const double zMid = sphere ? k.z : 0.5 * (k.zTop + k.zBottom);
+  const double height = sphere ? 2.0 * r : k.zBottom - k.zTop;
+  osg::ref_ptr<osg::MatrixTransform> node = new osg::MatrixTransform;
+  node->setMatrix(osg::Matrix::translate(toDisplay(mpc::Vec3(k.x, k.y, zMid))));
+  node->setUserValue("obstacle", k.index);
+
+  auto* scale = new osg::MatrixTransform;
+  scale->setMatrix(osg::Matrix::scale(r, r, sphere ? r : height));
+  auto* lod = new osg::LOD;
+  lod->setRangeMode(osg::LOD::PIXEL_SIZE_ON_SCREEN);
+  const int colourIndex = ((k.index % 6) + 6) % 6;
+  for (int level = 0; level < kLevels && body; ++level)
+    lod->addChild(mesh(k.shape, level, colourIndex, k.alphaState), kFromPx[level],
+                  level + 1 < kLevels ? kFromPx[level + 1] : FLT_MAX);
+  if (body) scale->addChild(lod);
+  if (k.alphaState == 2) scale->addChild(cage(k.shape));
+  node->addChild(scale);
+
+  char text[96];
+  std::snprintf(text, sizeof text, "#%d %s r=%.2f m%s", k.index + 1, mpc::toString(k.shape), r,
+                k.alphaState == 0 ? " (not detected yet)" : "");
+  const osg::Vec4 lc = k.alphaState == 2 ? colours::selection() : colours::obstacle(k.index);
+  auto* labelGeode = new osg::Geode;
+  labelGeode->setCullCallback(new LazyLabel(text, osg::Vec3d(0, 0, 0.5 * height + 0.08), lc, k.labelPx));
+  auto* labelLod = new osg::LOD;
+  labelLod->setRangeMode(osg::LOD::PIXEL_SIZE_ON_SCREEN);
+  labelLod->setCenterMode(osg::LOD::USER_DEFINED_CENTER);  // measured on the obstacle, not the text
+  labelLod->setCenter(osg::Vec3());
+  labelLod->setRadius(r);
+  labelLod->addChild(labelGeode, k.alphaState == 2 ? 0.0f : kLabelFromPx, FLT_MAX);
+  node->addChild(labelLod);
+  return node;
+}
+
+void ObstacleLayer::set(const std::vector<mpc::Obstacle>& obstacles, int selected, const std::vector<bool>& detected,
+                        double zTop, double zBottom, float labelPx) {
+  std::vector<Key> keys;
+  keys.reserve(obstacles.size());
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    const mpc::Obstacle& o = obstacles[i];
+    const bool sphere = o.shape == mpc::ObstacleShape::Sphere;
+    const bool known = i >= detected.size() || detected[i];
+    // A sphere does not depend on the drawn altitudes: moving the grid rebuilds cylinders only.
+    keys.push_back(Key{o.shape, o.center.x(), o.center.y(), sphere ? o.center.z() : 0.0, o.radius, sphere ? 0 : zTop,
+                       sphere ? 0 : zBottom, static_cast<int>(i), !known ? 0 : static_cast<int>(i) == selected ? 2 : 1,
+                       labelPx});
+  }
+  const bool batch = keys.size() > kBatchAbove;
+  if (batch != batched_) {  // switching modes: start afresh
+    singles_->removeChildren(0, singles_->getNumChildren());
+    chunks_->removeChildren(0, chunks_->getNumChildren());
+    nodes_.clear();
+    keys_.clear();
+    chunkMembers_.clear();
+    chunkOf_.clear();
+    batched_ = batch;
+  }
+  if (batch)
+    setBatched(keys, selected);
+  else
+    setSingles(keys);
+}
+
+void ObstacleLayer::setSingles(const std::vector<Key>& keys) {
+  const size_t n = keys.size();
+  if (nodes_.size() > n) {
+    singles_->removeChildren(static_cast<unsigned>(n), static_cast<unsigned>(nodes_.size() - n));
+    nodes_.resize(n);
+    keys_.resize(n);
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (i < keys_.size()) {
+      if (keys_[i] == keys[i]) continue;
+      keys_[i] = keys[i];
+      nodes_[i] = build(keys[i], true);
+      singles_->setChild(static_cast<unsigned>(i), nodes_[i].get());
+    } else {
+      keys_.push_back(keys[i]);
+      nodes_.push_back(build(keys[i], true));
+      singles_->addChild(nodes_.back().get());
+    }
+  }
+}
+
+void ObstacleLayer::setBatched(const std::vector<Key>& keys, int selected) {
+  if (keys.size() != keys_.size()) {
+    // New chunks: obstacles in Morton (Z-curve) order of their centres, so that each chunk is
+    // a compact patch of the map and its size on screen says how closely it is looked at.
+    double x0 = keys[0].x, x1 = x0, y0 = keys[0].y, y1 = y0;
+    for (const Key& k : keys) {
+      x0 = std::min(x0, k.x), x1 = std::max(x1, k.x), y0 = std::min(y0, k.y), y1 = std::max(y1, k.y);
+    }
+    auto spread = [](std::uint32_t v) {  // 16 bits to the even bits of 32
+      v &= 0xFFFF;
+      v = (v | (v << 8)) & 0x00FF00FF;
+      v = (v | (v << 4)) & 0x0F0F0F0F;
+      v = (v | (v << 2)) & 0x33333333;
+      return (v | (v << 1)) & 0x55555555;
+    };
+    std::vector<std::pair<std::uint32_t, int>> order;
+    for (const Key& k : keys) {
+      const auto qx = static_cast<std::uint32_t>(65535.0 * (k.x - x0) / std::max(1e-9, x1 - x0));
+      const auto qy = static_cast<std::uint32_t>(65535.0 * (k.y - y0) / std::max(1e-9, y1 - y0));
+      order.emplace_back(spread(qx) | (spread(qy) << 1), k.index);
+    }
+    std::sort(order.begin(), order.end());
+    chunkMembers_.assign((keys.size() + kChunk - 1) / kChunk, {});
+    chunkOf_.assign(keys.size(), 0);
+    for (size_t i = 0; i < order.size(); ++i) {
+      chunkMembers_[i / kChunk].push_back(order[i].second);
+      chunkOf_[static_cast<size_t>(order[i].second)] = static_cast<int>(i / kChunk);
+    }
+    keys_ = keys;
+    chunks_->removeChildren(0, chunks_->getNumChildren());
+    for (const std::vector<int>& members : chunkMembers_) chunks_->addChild(buildChunk(members));
+  } else {
+    // An edit moves an obstacle within its chunk: only the chunks holding a change are rebuilt.
+    std::vector<bool> dirty(chunkMembers_.size(), false);
+    for (size_t i = 0; i < keys.size(); ++i)
+      if (!(keys[i] == keys_[i])) dirty[static_cast<size_t>(chunkOf_[i])] = true;
+    keys_ = keys;
+    for (size_t c = 0; c < dirty.size(); ++c)
+      if (dirty[c]) chunks_->setChild(static_cast<unsigned>(c), buildChunk(chunkMembers_[c]).get());
+  }
+  // The selected obstacle's cage and label, over its chunk's body.
+  singles_->removeChildren(0, singles_->getNumChildren());
+  if (selected >= 0 && selected < static_cast<int>(keys_.size()))
+    singles_->addChild(build(keys_[static_cast<size_t>(selected)], false));
+}
+
+osg::ref_ptr<osg::Node> ObstacleLayer::buildChunk(const std::vector<int>& members) const {
+  std::vector<Key> chunk;
+  for (int i : members) chunk.push_back(keys_[static_cast<size_t>(i)]);
+  osg::ref_ptr<osg::LOD> lod = new osg::LOD;
+  lod->setRangeMode(osg::LOD::PIXEL_SIZE_ON_SCREEN);
+  lod->addChild(mergedGeode(chunk, kChunkSegments[0]), kChunkFromPx[0], kChunkFromPx[1]);
+  for (int level = 1; level < kChunkLevels; ++level) {
+    auto* finer = new osg::Geode;  // filled the first time it is drawn
+    finer->setCullCallback(new LazyMerged(chunk, kChunkSegments[level]));
+    lod->addChild(finer, kChunkFromPx[level], level + 1 < kChunkLevels ? kChunkFromPx[level + 1] : FLT_MAX);
+  }
+  return lod;
+}
+
+osg::Node* ObstacleLayer::node(int i) const {
+  return i >= 0 && i < static_cast<int>(nodes_.size()) ? nodes_[static_cast<size_t>(i)].get() : nullptr;
+}
+
+int ObstacleLayer::pick(const mpc::Vec3& from, const mpc::Vec3& to) const {
+  const mpc::Vec3 d = to - from;
+  int best = -1;
+  double bestT = std::numeric_limits<double>::infinity();
+  for (const Key& k : keys_) {
+    // The ray's parameter interval inside the shape: a quadratic in t (3D for a sphere, in x-y
+    // for a cylinder), cut by the drawn altitudes for a cylinder.
+    const bool sphere = k.shape == mpc::ObstacleShape::Sphere;
+    const mpc::Vec3 f = from - mpc::Vec3(k.x, k.y, k.z);
+    const double a = sphere ? d.squaredNorm() : d.head<2>().squaredNorm();
+    const double b = 2.0 * (sphere ? f.dot(d) : f.head<2>().dot(d.head<2>()));
+    const double c = (sphere ? f.squaredNorm() : f.head<2>().squaredNorm()) - k.radius * k.radius;
+    double lo = -std::numeric_limits<double>::infinity(), hi = -lo;
+    if (a > 1e-18) {
+      const double disc = b * b - 4.0 * a * c;
+      if (disc < 0.0) continue;
+      lo = (-b - std::sqrt(disc)) / (2.0 * a);
+      hi = (-b + std::sqrt(disc)) / (2.0 * a);
+    } else if (c > 0.0) {
+      continue;  // parallel to a cylinder's axis, outside it
+    }
+    if (!sphere) {
+      if (std::abs(d.z()) > 1e-18) {
+        const double t0 = (k.zTop - from.z()) / d.z(), t1 = (k.zBottom - from.z()) / d.z();
+        lo = std::max(lo, std::min(t0, t1));
+        hi = std::min(hi, std::max(t0, t1));
+      } else if (from.z() < k.zTop || from.z() > k.zBottom) {
+        continue;
+      }
+    }
+    if (lo > hi) continue;
+    const double t = lo >= 0.0 ? lo : hi;  // from inside: where the ray leaves
+    if (t >= 0.0 && t <= 1.0 && t < bestT) {
+      bestT = t;
+      best = k.index;
+    }
+  }
+  return best;
+}
+
+}  // namespace mpcui

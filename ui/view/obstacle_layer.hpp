@@ -1,0 +1,76 @@
+#pragma once
+// The obstacles of the planner view. What a frame costs does not depend on how big the
+// obstacles are and grows only linearly (and cheaply) with how many there are:
+// - up to kBatchAbove obstacles, each is a transform over shared unit meshes (one per shape,
+//   colour and level of detail); more are merged, kChunk neighbours to a mesh, each chunk with
+//   a coarse mesh and a finer one built the first time the chunk is big on screen;
+// - the level of detail is chosen per frame by the obstacle's size on screen (coarse when a few
+//   pixels wide, fine when it fills the view), never by its radius in metres;
+// - labels are a few pixels high whatever the scale and are culled while their obstacle is
+//   smaller on screen than the label, and created only when first drawn (the selected
+//   obstacle's label is always drawn; in batched mode it is the only one);
+// - picking is a ray test against the obstacles' true shapes, not against the meshes;
+// - an update rebuilds only the obstacles whose drawing changed, so dragging one obstacle of
+//   thousands touches one node.
+#include <map>
+#include <tuple>
+#include <vector>
+
+#include <osg/Geode>
+#include <osg/Group>
+#include <osg/MatrixTransform>
+#include <osg/ref_ptr>
+
+#include "core/obstacle.hpp"
+
+namespace mpcui {
+
+class ObstacleLayer {
+ public:
+  ObstacleLayer();
+
+  osg::Group* root() const { return root_.get(); }
+  // Draws `obstacles`; infinite cylinders span paper z from `zTop` to `zBottom` (zTop < zBottom).
+  void set(const std::vector<mpc::Obstacle>& obstacles, int selected, const std::vector<bool>& detected, double zTop,
+           double zBottom, float labelPx);
+  // The node drawing obstacle i when obstacles are drawn one by one (at most kBatchAbove of
+  // them), else nullptr.
+  osg::Node* node(int i) const;
+  // The obstacle a ray (paper frame, from `from` at t = 0 to `to` at t = 1) meets first as drawn
+  // (cylinders cut at the drawn altitudes), or -1. From inside an obstacle, its far wall counts.
+  int pick(const mpc::Vec3& from, const mpc::Vec3& to) const;
+
+  static constexpr int kLevels = 3;
+  // More obstacles than this are drawn as merged meshes of kChunk spatially close obstacles
+  // each: a few dozen draw calls instead of thousands (what llvmpipe spends its time on).
+  static constexpr size_t kBatchAbove = 200;
+  static constexpr size_t kChunk = 128;
+
+  // Everything an obstacle's drawing depends on; equal keys draw the same thing.
+  struct Key {
+    mpc::ObstacleShape shape;
+    double x, y, z, radius, zTop, zBottom;
+    int index, alphaState;  // 0 undetected, 1 normal, 2 selected
+    float labelPx;
+    bool operator==(const Key& o) const;
+  };
+
+ private:
+  osg::ref_ptr<osg::MatrixTransform> build(const Key& key, bool body) const;
+  osg::Geode* mesh(mpc::ObstacleShape shape, int level, int colourIndex, int alphaState) const;
+  osg::Geode* cage(mpc::ObstacleShape shape) const;
+  void setSingles(const std::vector<Key>& keys);
+  void setBatched(const std::vector<Key>& keys, int selected);
+  osg::ref_ptr<osg::Node> buildChunk(const std::vector<int>& members) const;
+
+  osg::ref_ptr<osg::Group> root_, singles_, chunks_;
+  std::vector<Key> keys_;
+  std::vector<osg::ref_ptr<osg::MatrixTransform>> nodes_;  // one-by-one mode
+  bool batched_ = false;
+  std::vector<std::vector<int>> chunkMembers_;  // batched mode: obstacle indices per chunk
+  std::vector<int> chunkOf_;
+  mutable std::map<std::tuple<int, int, int, int>, osg::ref_ptr<osg::Geode>> meshes_;
+  mutable std::map<int, osg::ref_ptr<osg::Geode>> cages_;
+};
+
+}  // namespace mpcui

@@ -1,0 +1,98 @@
+// SceneView's picking: rays from the widget's pixels through the camera, onto the edit planes
+// and into the scene.
+#include <cmath>
+
+#include <osgUtil/LineSegmentIntersector>
+#include <osgViewer/Viewer>
+
+#include "ui/display_frame.hpp"
+#include "ui/view/scene_view.hpp"
+
+namespace mpcui {
+
+// ---------------------------------------------------------------------------------------------
+// Picking
+
+osg::Matrixd SceneView::windowMatrix() const {
+  const osg::Camera* camera = viewer_->getCamera();
+  osg::Matrixd m = camera->getViewMatrix() * camera->getProjectionMatrix();
+  if (camera->getViewport()) m = m * camera->getViewport()->computeWindowMatrix();
+  return m;
+}
+
+// Device pixels with OSG's window convention (origin bottom-left, y up).
+osg::Vec3d SceneView::devicePoint(const QPointF& pos) const {
+  const double dpr = devicePixelRatioF();
+  const double heightPx = viewer_->getCamera()->getViewport() ? viewer_->getCamera()->getViewport()->height()
+                                                             : height() * dpr;
+  return osg::Vec3d(pos.x() * dpr, heightPx - pos.y() * dpr, 0.0);
+}
+
+bool SceneView::rayAt(const QPointF& pos, osg::Vec3d* nearPoint, osg::Vec3d* farPoint) const {
+  syncCameraMatrices();
+  osg::Matrixd inverse;
+  if (!inverse.invert(windowMatrix())) return false;
+  const osg::Vec3d d = devicePoint(pos);
+  *nearPoint = osg::Vec3d(d.x(), d.y(), 0.0) * inverse;
+  *farPoint = osg::Vec3d(d.x(), d.y(), 1.0) * inverse;
+  return true;
+}
+
+std::optional<mpc::Vec3> SceneView::pickOnHorizontalPlane(const QPointF& pos, double z) const {
+  osg::Vec3d n, f;
+  if (!rayAt(pos, &n, &f)) return std::nullopt;
+  const double planeZ = toDisplay(mpc::Vec3(0, 0, z)).z();
+  const osg::Vec3d dir = f - n;
+  if (std::abs(dir.z()) < 1e-12) return std::nullopt;  // ray parallel to the plane
+  const double t = (planeZ - n.z()) / dir.z();
+  if (t < 0.0) return std::nullopt;  // plane behind the eye
+  mpc::Vec3 p = fromDisplay(n + dir * t);
+  p.z() = z;  // exact, not rounded through the matrices
+  return p;
+}
+
+std::optional<mpc::Vec3> SceneView::pickOnVerticalPlane(const QPointF& pos, const mpc::Vec3& through) const {
+  osg::Vec3d n, f;
+  if (!rayAt(pos, &n, &f)) return std::nullopt;
+  osg::Vec3d eye, center, up;
+  viewer_->getCamera()->getViewMatrixAsLookAt(eye, center, up);
+  osg::Vec3d normal = center - eye;
+  normal.z() = 0.0;  // vertical plane facing the camera
+  if (normal.length2() < 1e-12) return std::nullopt;  // looking straight down: no altitude drag
+  normal.normalize();
+  const osg::Vec3d p0 = toDisplay(through);
+  const osg::Vec3d dir = f - n;
+  const double denom = dir * normal;
+  if (std::abs(denom) < 1e-12) return std::nullopt;
+  const double t = ((p0 - n) * normal) / denom;
+  if (t < 0.0) return std::nullopt;
+  return fromDisplay(n + dir * t);
+}
+
+PickTarget SceneView::pickObject(const QPointF& pos, bool waypointsOnly) const {
+  syncCameraMatrices();
+  const osg::Vec3d d = devicePoint(pos);
+  // Handles are small: if one is hit, it was meant, whatever lies in front of it.
+  osgUtil::LineSegmentIntersector::Intersections hits;
+  if (viewer_->computeIntersections(viewer_->getCamera(), osgUtil::Intersector::WINDOW, d.x(), d.y(), hits, kMaskPick))
+    for (const auto& hit : hits)
+      if (const PickTarget t = SceneContent::targetOf(hit.nodePath); t.kind == PickTarget::Kind::Waypoint) return t;
+  if (waypointsOnly) return {};
+  osg::Vec3d n, f;
+  if (!rayAt(pos, &n, &f)) return {};
+  const int obstacle = content_->pickObstacle(n, f);
+  return obstacle >= 0 ? PickTarget{PickTarget::Kind::Obstacle, obstacle} : PickTarget{};
+}
+
+std::optional<QPointF> SceneView::project(const mpc::Vec3& p) const {
+  syncCameraMatrices();
+  const osg::Camera* camera = viewer_->getCamera();
+  const osg::Vec4d clip = osg::Vec4d(toDisplay(p), 1.0) * (camera->getViewMatrix() * camera->getProjectionMatrix());
+  if (clip.w() <= 0.0) return std::nullopt;
+  const osg::Vec3d w = toDisplay(p) * windowMatrix();
+  const double dpr = devicePixelRatioF();
+  const double heightPx = camera->getViewport() ? camera->getViewport()->height() : height() * dpr;
+  return QPointF(w.x() / dpr, (heightPx - w.y()) / dpr);
+}
+
+}  // namespace mpcui
