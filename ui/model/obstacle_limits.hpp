@@ -1,12 +1,12 @@
 #pragma once
-// The legal size and position of an obstacle as the planner's tools and fields enforce them, in
-// one place. The largest radius admits a 47 km sphere and the 5 km exclusion cylinders of
-// airfield geofences; the coordinates reach far past any mission a scenario holds. When the
-// core's description of every setting carries these ranges, this header forwards to it.
+// The legal size and position of an obstacle as the planner's tools and fields enforce them:
+// the file format's own ranges, from the core's description of every setting.
+#include "core/settings.hpp"
+
 namespace mpcui::limits {
 
-constexpr double kObstacleRadiusMin = 0.05;     // m
-constexpr double kObstacleRadiusMax = 50000.0;  // m
-constexpr double kCoordinateMax = 1.0e6;        // m, |x|, |y|, |z| of a centre or the edit plane
+constexpr double kObstacleRadiusMin = mpc::kMinObstacleRadius;  // m
+constexpr double kObstacleRadiusMax = mpc::kMaxObstacleRadius;  // m: a 47 km sphere, 5 km geofences
+constexpr double kCoordinateMax = mpc::kMaxCoordinate;          // m, |x|, |y|, |z| of a centre or the edit plane
 
 }  // namespace mpcui::limits
