@@ -155,7 +155,10 @@ MainWindow::~MainWindow() {
 
 QAction* MainWindow::action(const QString& objectName) const { return findChild<QAction*>(objectName); }
 
-void MainWindow::showMessage(const QString& text, int timeoutMs) { statusBar()->showMessage(text, timeoutMs); }
+void MainWindow::showMessage(const QString& text, int timeoutMs) {
+  statusBar()->showMessage(text, timeoutMs);
+  statusBar()->setToolTip(text);  // whole, where a long message is cut off by the window's width
+}
 
 void MainWindow::buildActions() {
   auto make = [this](const QString& name, const QString& text, const QKeySequence& key, const QString& tip, auto slot) {

@@ -51,8 +51,13 @@ class Autosave : public QObject {
     QString error;  // Unreadable: the loader's message
   };
   const Found& found() const { return found_; }
-  // The operator declined the found copy: delete it.
+  // The operator declined the found copy: delete it. A copy that cannot be deleted (a read-only
+  // folder) is marked discarded in the settings and never offered again; a later copy written
+  // in its place clears the mark.
   void discardFound();
+  // How files are removed; tests replace it to play a folder that refuses deletions (which root
+  // cannot otherwise be shown).
+  static bool (*removeFile)(const QString& path);
   // An unreadable copy is never deleted (it may still be repaired by hand): it is renamed to
   // <file>.unreadable-<time> and that path returned ("" if the rename failed).
   QString setAsideUnreadable();
@@ -67,6 +72,7 @@ class Autosave : public QObject {
 
  signals:
   // A copy could not be written (e.g. the disk is full); repeated only when the reason changes.
+  // The message is whole (file and system reason); it is also written to the log.
   void failed(const QString& message);
 
  private:

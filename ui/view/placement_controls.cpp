@@ -5,6 +5,7 @@
 #include <QToolBar>
 
 #include "ui/display_frame.hpp"
+#include "ui/model/obstacle_limits.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/range_spin_box.hpp"
 #include "ui/view/scene_view.hpp"
@@ -16,7 +17,7 @@ void addPlacementControls(QToolBar* bar, SceneView* view, ScenarioDocument* docu
   bar->addWidget(new QLabel(QObject::tr(" Edit plane altitude "), bar));
   auto* planeAltitude = new RangeSpinBox(QObject::tr("Edit plane altitude"), bar);
   planeAltitude->setObjectName(QStringLiteral("planeAltitude"));
-  planeAltitude->setRange(-100.0, 100.0);
+  planeAltitude->setRange(-limits::kCoordinateMax, limits::kCoordinateMax);
   planeAltitude->setDecimals(2);
   planeAltitude->setSingleStep(0.25);
   planeAltitude->setSuffix(QStringLiteral(" m"));
@@ -36,7 +37,7 @@ void addPlacementControls(QToolBar* bar, SceneView* view, ScenarioDocument* docu
   bar->addWidget(new QLabel(QObject::tr("  Radius "), bar));
   auto* placementRadius = new RangeSpinBox(QObject::tr("Placement radius"), bar);
   placementRadius->setObjectName(QStringLiteral("placementRadius"));
-  placementRadius->setRange(0.05, 10.0);
+  placementRadius->setRange(limits::kObstacleRadiusMin, limits::kObstacleRadiusMax);
   placementRadius->setDecimals(2);
   placementRadius->setSingleStep(0.1);
   placementRadius->setSuffix(QStringLiteral(" m"));
