@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/mission.hpp"
+#include "core/output_file.hpp"
 #include "core/run_batch.hpp"
 #include "core/run_csv.hpp"
 #include "core/run_summary.hpp"
@@ -271,6 +272,15 @@ int main(int argc, char** argv) {
   if (scenarioPath.empty()) {
     printUsage(stderr);
     return 2;
+  }
+
+  // The outputs are checked before anything is computed: a long run must not be lost at its end.
+  for (const std::string& out : {outPath, missionOutputs.planPath, missionOutputs.waypointsPath}) {
+    std::string error;
+    if (!out.empty() && !mpc::checkWritable(out, &error)) {
+      std::fprintf(stderr, "mpc-sim: output: %s\n", error.c_str());
+      return 1;
+    }
   }
 
   mpc::Scenario scenario;

@@ -12,6 +12,7 @@ add_library(mpc_core STATIC
   scenario_io.cpp
   scenario_edit.cpp
   run_csv.cpp
+  output_file.cpp
   position_mpc.cpp
   position_mpc_model.cpp
   position_mpc_problem.cpp

@@ -10,12 +10,30 @@ add_library(mpc_ui STATIC
   model/scenario_document.cpp
   model/autosave.hpp
   model/autosave.cpp
+  model/obstacle_limits.hpp
+  model/document_files.hpp
+  model/document_files.cpp
+  export/exports.hpp
+  export/exports.cpp
+  replay/replay_controller.hpp
+  replay/replay_controller.cpp
+  status/status_text.hpp
+  status/status_text.cpp
+  status/status_labels.hpp
+  status/status_labels.cpp
   sim/simulation_worker.hpp
   sim/simulation_worker.cpp
+  sim/record_feed.hpp
+  sim/record_feed.cpp
   view/scene_content.hpp
   view/scene_content.cpp
+  view/scene_style.hpp
+  view/scene_style.cpp
+  view/obstacle_layer.hpp
+  view/obstacle_layer.cpp
   view/scene_view.hpp
   view/scene_view.cpp
+  view/scene_view_picking.cpp
   view/edit_mode.hpp
   view/edit_mode.cpp
   view/reference_edit_mode.hpp
@@ -24,6 +42,8 @@ add_library(mpc_ui STATIC
   view/place_obstacle_mode.cpp
   view/select_move_mode.hpp
   view/select_move_mode.cpp
+  view/placement_controls.hpp
+  view/placement_controls.cpp
   panels/param_row.hpp
   panels/param_row.cpp
   panels/range_spin_box.hpp
@@ -38,6 +58,8 @@ add_library(mpc_ui STATIC
   compare/batch_runner.cpp
   compare/compare_panel.hpp
   compare/compare_panel.cpp
+  compare/compare_controller.hpp
+  compare/compare_controller.cpp
   view/timeline_bar.hpp
   view/timeline_bar.cpp
 )

@@ -126,7 +126,7 @@ TEST(Paper, Figure2PenaltyDeflectsNearBothObstacles) {
 
 TEST(Paper, Figure2PenaltyGivesNoGuaranteeAndEntersObstacle1) {
   // Figure 2: the penalty path enters obstacle 1. With the exact integral of eq. (22), K = 15
-  // deflects this implementation by enough to clear the sphere (README, "Reproducing figure 2");
+  // deflects this implementation by enough to clear the sphere (docs/design.md, deviations from the paper);
   // a weaker penalty, K = 3, shows the paper's point: deflected, yet inside, where the constraint
   // formulation of the same scenario stays out.
   Scenario s = literal();

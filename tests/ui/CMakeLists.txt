@@ -34,8 +34,26 @@ mpc_ui_test(test_compare test_compare.cpp)
 mpc_ui_test(test_replay test_replay.cpp)
 mpc_ui_test(test_unsaved_work test_unsaved_work.cpp)
 mpc_ui_test(test_refusals test_refusals.cpp)
+mpc_ui_test(test_random_input test_random_input.cpp)
+
+# Window-free tests: no GL, Qt's offscreen platform, no Xvfb.
+function(mpc_ui_offscreen_test name source)
+  add_executable(${name} ${source})
+  set_target_properties(${name} PROPERTIES AUTOMOC ON)
+  target_link_libraries(${name} PRIVATE mpc_ui Qt6::Test mpc_warnings)
+  add_test(NAME ui_${name} COMMAND $<TARGET_FILE:${name}>)
+  set_tests_properties(ui_${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 60)
+endfunction()
+mpc_ui_offscreen_test(test_document test_document.cpp)
+mpc_ui_offscreen_test(test_status_text test_status_text.cpp)
 # The frame rate is a measurement, not a pass/fail test (timings vary with the machine's load): it
-# is built here and run by hand, see README "The planner".
+# is built here and run by hand; figures in docs/measurements.md.
 add_executable(measure_frame_rate test_frame_rate.cpp)
 set_target_properties(measure_frame_rate PROPERTIES AUTOMOC ON)
 target_link_libraries(measure_frame_rate PRIVATE mpc_ui_test_support mpc_warnings)
+# The file life-cycle against outside changes, without GL (offscreen), with the shared helpers.
+add_executable(test_file_lifecycle test_file_lifecycle.cpp)
+set_target_properties(test_file_lifecycle PROPERTIES AUTOMOC ON)
+target_link_libraries(test_file_lifecycle PRIVATE mpc_ui_test_support mpc_warnings)
+add_test(NAME ui_test_file_lifecycle COMMAND $<TARGET_FILE:test_file_lifecycle>)
+set_tests_properties(ui_test_file_lifecycle PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 120)

@@ -7,6 +7,7 @@
 #include <QJsonObject>
 #include <QLockFile>
 #include <QSaveFile>
+#include <QSettings>
 #include <QStandardPaths>
 #include <QTimer>
 #include <QUndoStack>
@@ -78,8 +79,31 @@ QString Autosave::metaPath() const {
   return slot_ < 0 ? QString() : slotBase(directory_, slot_) + QStringLiteral(".meta.json");
 }
 
+namespace {
+bool removeWithQt(const QString& path) { return QFile::remove(path); }
+// The settings key marking a copy discarded: the copy's path, valued with its time stamp.
+QString discardedKey(const QString& copy) {
+  return QStringLiteral("autosave/discarded/") + QString::fromLatin1(copy.toUtf8().toHex());
+}
+QString stampOf(const QString& path) {
+  const QFileInfo info(path);
+  return info.lastModified().toString(Qt::ISODateWithMs) + QLatin1Char('/') + QString::number(info.size());
+}
+}  // namespace
+
+bool (*Autosave::removeFile)(const QString& path) = &removeWithQt;
+
 void Autosave::readFound() {
   if (!QFileInfo::exists(filePath())) return;
+  QSettings settings;
+  const QString mark = settings.value(discardedKey(filePath())).toString();
+  if (!mark.isEmpty()) {
+    if (mark == stampOf(filePath())) {  // declined before and still undeletable: not offered again
+      if (removeFile(filePath())) settings.remove(discardedKey(filePath()));
+      return;
+    }
+    settings.remove(discardedKey(filePath()));  // a newer copy took its place
+  }
   const mpc::ScenarioLoadResult r = mpc::loadScenarioFile(filePath().toStdString());
   found_.kind = r.ok ? Found::Kind::Readable : Found::Kind::Unreadable;
   found_.scenario = r.scenario;
@@ -97,6 +121,11 @@ void Autosave::readFound() {
 void Autosave::discardFound() {
   if (found_.kind == Found::Kind::None) return;
   removeCopy();
+  if (QFileInfo::exists(filePath())) {
+    QSettings().setValue(discardedKey(filePath()), stampOf(filePath()));
+    qWarning("mpc-planner: autosave: the discarded copy %s cannot be removed; it is marked discarded and will not be "
+             "offered again", qPrintable(QDir::toNativeSeparators(filePath())));
+  }
   found_ = Found();
 }
 
@@ -150,17 +179,21 @@ void Autosave::saveNow() {
   }
   if (error.empty()) {
     lastFailure_.clear();
+    QSettings().remove(discardedKey(filePath()));  // this session's copy is no discarded one
     return;
   }
   const QString message = tr("Autosave failed: %1").arg(QString::fromStdString(error));
-  if (message != lastFailure_) emit failed(message);
+  if (message != lastFailure_) {
+    qWarning("mpc-planner: %s", qPrintable(message));
+    emit failed(message);
+  }
   lastFailure_ = message;
 }
 
 void Autosave::removeCopy() {
   if (slot_ < 0) return;
-  QFile::remove(filePath());
-  QFile::remove(metaPath());
+  removeFile(filePath());
+  removeFile(metaPath());
 }
 
 void Autosave::finish() {
