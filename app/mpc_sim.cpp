@@ -21,12 +21,13 @@ namespace {
 void printUsage(FILE* to) {
   std::fprintf(to,
                "usage: mpc-sim SCENARIO.json [--out RUN.csv] [--avoidance none|penalty|constraints]\n"
-               "               [--duration SECONDS] [--quiet]\n"
+               "               [--duration SECONDS] [--paper-settings] [--quiet]\n"
                "       mpc-sim SCENARIO.json --compare none,penalty,constraints [--out SUMMARY.csv]\n"
                "       mpc-sim SCENARIO.json --figure 2|3 [--out SUMMARY.csv]\n"
                "       mpc-sim SCENARIO.json --sweep PATH=FROM:TO:COUNT [--sweep PATH=FROM:TO:COUNT] [--out SWEEP.csv]\n"
                "       mpc-sim SCENARIO.json|MISSION.plan|MISSION.waypoints [--out RUN.csv] [--origin LAT,LON,ALT]\n"
                "               [--export-plan OUT.plan] [--export-waypoints OUT.waypoints] [--tolerance METRES]\n"
+               "--paper-settings flies the paper's literal reading (constant-speed reference, eq. 12, no lag model).\n"
                "Runs the closed loop of SCENARIO.json to its end, writes one CSV row per control\n"
                "sample to RUN.csv and prints a summary. --compare runs the scenario in each avoidance\n"
                "mode and prints one summary row each; --sweep runs a grid over one or two numeric\n"
@@ -197,6 +198,7 @@ int main(int argc, char** argv) {
   std::vector<SweepAxis> sweeps;
   double duration = -1.0;
   bool quiet = false;
+  bool paperSettings = false;
   MissionOutputs missionOutputs;
   std::string originText;
   for (int i = 1; i < argc; ++i) {
@@ -254,6 +256,8 @@ int main(int argc, char** argv) {
       const char* v = value("--origin");
       if (!v) return fail("--origin needs LAT,LON,ALT");
       originText = v;
+    } else if (arg == "--paper-settings") {
+      paperSettings = true;
     } else if (arg == "--quiet") {
       quiet = true;
     } else if (!arg.empty() && arg[0] == '-') {
@@ -294,6 +298,8 @@ int main(int argc, char** argv) {
   }
   if (!avoidance.empty() && !mpc::avoidanceModeFromString(avoidance.c_str(), &scenario.avoidance))
     return fail("--avoidance: unknown mode \"" + avoidance + "\" (expected none, penalty or constraints)");
+  // The paper's literal reading (constant profile, eq. 12, no lag model) instead of the defaults.
+  if (paperSettings) scenario = mpc::withPaperSettings(scenario);
   if (duration > 0.0) scenario.duration = duration;
   if ((!compare.empty()) + (!sweeps.empty()) + (figure != 0) > 1)
     return fail("--compare, --sweep and --figure do not go together");

@@ -14,6 +14,8 @@ add_library(mpc_core STATIC
   run_csv.cpp
   output_file.cpp
   position_mpc.cpp
+  position_mpc_model.cpp
+  position_mpc_problem.cpp
   attitude_mpc.cpp
   simulation.cpp
   run_summary.cpp

@@ -38,6 +38,11 @@ constexpr std::array<ObstacleShape, 2> kShapes{ObstacleShape::Sphere, ObstacleSh
 constexpr std::array<AvoidanceMode, 3> kAvoidanceModes{AvoidanceMode::None, AvoidanceMode::Penalty,
                                                        AvoidanceMode::Constraints};
 constexpr std::array<ContractionState, 2> kContractionStates{ContractionState::Nominal, ContractionState::Measured};
+constexpr std::array<LagModel, 3> kLagModels{LagModel::None, LagModel::Held, LagModel::Decaying};
+constexpr std::array<ReferenceProfile, 2> kProfiles{ReferenceProfile::Smooth, ReferenceProfile::Constant};
+constexpr std::array<StartState, 3> kStartStates{StartState::Auto, StartState::Rest, StartState::Moving};
+// The file's word for a number the program derives (duration: "auto").
+constexpr const char* kAutoWord = "auto";
 
 const auto formatNumber = formatShortest;
 const auto quoted = quotedText;
@@ -91,6 +96,8 @@ class Visitor {
   virtual void number(Key key, double& value) = 0;
   // A fixed-length array of numbers.
   virtual void numbers(Key key, double* values, int count) = 0;
+  // A setting's number, or the word "auto" in the file, held as `autoValue` in memory.
+  virtual void autoNumber(Key key, double& value, double autoValue) = 0;
   // Returns true when it assigned `index` from a file.
   virtual bool choice(Key key, int& index, const std::vector<const char*>& names, const char* noun) = 0;
   // A rule beyond the range of one number; `problem` explains it at `key`.
@@ -230,6 +237,10 @@ void describeScenario(Visitor& v, Scenario& s) {
               "need at least 2 waypoints (got " + std::to_string(waypoints.size()) + ")");
     v.number("speed", s.reference.speed);
     v.number("yaw", s.reference.yaw);
+    // Absent in files saved before the profiles existed: those get the smooth default.
+    choice(v, "profile", s.reference.profile, kProfiles, "reference profile");
+    v.number("acceleration", s.reference.acceleration);
+    choice(v, "start", s.reference.start, kStartStates, "start state");
     describeMissionTiming(v, s.reference);
   });
   list(v, "obstacles", s.obstacles,
@@ -237,10 +248,14 @@ void describeScenario(Visitor& v, Scenario& s) {
   describeBoundaries(v, s.boundaries);
   choice(v, "avoidance", s.avoidance, kAvoidanceModes, "avoidance mode");
   v.number("sample_time", s.sampleTime);
-  v.number("duration", s.duration);
-  v.require(s.duration / s.sampleTime <= kMaxRunSamples, "duration",
-            "must be at most " + formatNumber(kMaxRunSamples) + " samples (got " + formatNumber(s.duration) +
-                " s at sample_time " + formatNumber(s.sampleTime) + ")");
+  v.autoNumber("duration", s.duration, kAutoDuration);
+  {
+    const double duration = runDuration(s);
+    v.require(duration / s.sampleTime <= kMaxRunSamples, "duration",
+              "must be at most " + formatNumber(kMaxRunSamples) + " samples (got " + formatNumber(duration) + " s" +
+                  (s.duration == kAutoDuration ? " from \"auto\"" : "") + " at sample_time " +
+                  formatNumber(s.sampleTime) + ")");
+  }
   v.number("detection_range", s.detectionRange);
   v.object("position_mpc", [&] {
     PositionMpcParams& p = s.positionMpc;
@@ -253,6 +268,7 @@ void describeScenario(Visitor& v, Scenario& s) {
     v.number("epsilon", p.epsilon);
     v.number("safety_margin", p.safetyMargin);
     choice(v, "contraction_state", p.contractionState, kContractionStates, "contraction state");
+    choice(v, "lag_model", p.lagModel, kLagModels, "lag model");
   });
   v.object("attitude_mpc", [&] {
     AttitudeMpcParams& p = s.attitudeMpc;
@@ -295,6 +311,11 @@ class Checker : public Visitor {
         failElement(key, static_cast<std::size_t>(i), problem);
       }
     }
+  }
+  void autoNumber(Key key, double& value, double autoValue) override {
+    if (value == autoValue) return;
+    if (const std::string problem = legal(templateOf(key)).problem(value); !problem.empty())
+      fail(key, problem + " or \"auto\"");
   }
   bool choice(Key, int&, const std::vector<const char*>&, const char*) override { return false; }
   void require(bool holds, Key key, const std::string& problem) override {
@@ -397,6 +418,19 @@ class Reader : public Checker {
   void dataNumber(Key key, double& value, const LegalRange& range) override {
     read(key, value, range.infinityAllowed);
     Checker::dataNumber(key, value, range);
+  }
+  void autoNumber(Key key, double& value, double autoValue) override {
+    const QJsonValue json = take(key);
+    if (json.isDouble()) {
+      value = json.toDouble();
+      // The in-memory spelling of "auto" is not a number the file may use.
+      if (value == autoValue) fail(key, legal(templateOf(key)).problem(value) + " or \"auto\"");
+    } else if (json.isString() && json.toString() == QLatin1String(kAutoWord)) {
+      value = autoValue;
+    } else if (!json.isUndefined()) {
+      fail(key, std::string("expected a number or \"auto\"") + got(json));
+    }
+    Checker::autoNumber(key, value, autoValue);
   }
   void numbers(Key key, double* values, int count) override {
     read(key, values, count);
@@ -513,6 +547,11 @@ class Writer : public Visitor {
   void number(Key key, double& value) override {
     item(key);
     appendNumber(value);
+  }
+  void autoNumber(Key key, double& value, double autoValue) override {
+    item(key);
+    if (value == autoValue) out_ += std::string("\"") + kAutoWord + "\"";
+    else appendNumber(value);
   }
   void numbers(Key key, double* values, int count) override {
     item(key);

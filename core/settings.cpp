@@ -149,6 +149,17 @@ void vehicleAndReference(Table& t) {
                           [](auto& s, std::size_t) -> auto& { return s.reference.yaw; });
   yaw.displayFactor = 180.0 / kPi;
   yaw.displayUnit = "°";
+  t.choice("reference.profile", "Profile", std::array<ReferenceProfile, 2>{ReferenceProfile::Smooth, ReferenceProfile::Constant},
+           "Smooth: every segment flown from rest to rest under the acceleration limit; constant: the paper's "
+           "constant speed from t = 0, with steps at the corners.",
+           [](auto& s, std::size_t) -> auto& { return s.reference.profile; });
+  t.number("reference.acceleration", "Acceleration", "m/s²", kPositive, {0.05, 5, 2, SettingScale::Log},
+           "Largest acceleration of the smooth profile.",
+           [](auto& s, std::size_t) -> auto& { return s.reference.acceleration; });
+  t.choice("reference.start", "Start", std::array<StartState, 3>{StartState::Auto, StartState::Rest, StartState::Moving},
+           "Where the vehicle starts: auto (at rest for the smooth profile, moving on the reference for the constant "
+           "one), at rest, or moving at the reference's velocity (takes effect at the next start).",
+           [](auto& s, std::size_t) -> auto& { return s.reference.start; });
 }
 
 void obstaclesAndRun(Table& t) {
@@ -177,7 +188,8 @@ void obstaclesAndRun(Table& t) {
   t.number("sample_time", "Sample time Ts", "s", kPositive, {0.01, 1, 3, SettingScale::Log},
            "Control period Ts of both MPCs.", [](auto& s, std::size_t) -> auto& { return s.sampleTime; });
   t.group(G::Run);
-  t.number("duration", "Duration", "s", kPositive, {1, 300, 1, SettingScale::Log}, "Length of the simulated run.",
+  t.number("duration", "Duration", "s", kPositive, {1, 300, 1, SettingScale::Log},
+           "Length of the simulated run; \"auto\" (0 here) is the reference's arrival time plus 5 s.",
            [](auto& s, std::size_t) -> auto& { return s.duration; });
   t.group(G::Obstacles);
   t.number("detection_range", "Detection range", "m", kPositiveOrInfinite, {0.1, 50, 2, SettingScale::Log},
@@ -221,6 +233,10 @@ void positionMpc(Table& t) {
            "Whether the contraction constraint after a period's first sample starts from the nominal state of eq. (12) "
            "or from the measurement.",
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.contractionState; });
+  t.choice("position_mpc.lag_model", "Lag model", std::array<LagModel, 3>{LagModel::None, LagModel::Held, LagModel::Decaying},
+           "How the predictions treat the measured attitude lag of eq. (7): left out (the paper), held over the "
+           "horizon, or decaying at the attitude loop's rate λ.",
+           [](auto& s, std::size_t) -> auto& { return s.positionMpc.lagModel; });
 }
 
 void attitudeMpc(Table& t) {

@@ -163,7 +163,13 @@ TEST(Settings, ScenarioWithZeroWeightsAndClosedEdgesLoadsAndSavesBackUnchanged) 
 // is accepted by the loader and by the checked setter, and survives a save and a load; one step
 // beyond it is refused with the setting's path.
 TEST(Settings, EveryEdgeOfEveryLegalRangeLoadsAndSavesBackUnchanged) {
-  const Scenario paper = paperScenario();
+  // An explicit duration, as before "auto": a waypoint at the edge of the map would give an
+  // "auto" run far beyond the sample limit.
+  const Scenario paper = [] {
+    Scenario s = paperScenario();
+    s.duration = 28;
+    return s;
+  }();
   std::size_t edges = 0;
   for (const SettingRef& ref : concreteSettings(paper)) {
     const Setting& s = *ref.setting;
@@ -189,6 +195,10 @@ TEST(Settings, EveryEdgeOfEveryLegalRangeLoadsAndSavesBackUnchanged) {
       if (std::isinf(edge)) continue;
       Scenario beyond = edited;
       setSettingValue(beyond, ref, outside);
+      if (path == "duration" && outside == kAutoDuration) {
+        EXPECT_EQ(validateScenario(beyond), "");  // below the smallest duration is "auto"
+        continue;
+      }
       EXPECT_EQ(validateScenario(beyond).rfind(path + ": must be", 0), 0u)
           << path << " = " << outside << ": " << validateScenario(beyond);
     }
