@@ -1,4 +1,4 @@
-add_executable(mpc-sim mpc_sim.cpp)
+add_executable(mpc-sim mpc_sim.cpp mpc_sim_study.cpp)
 target_link_libraries(mpc-sim PRIVATE mpc_core mpc_warnings)
 if(MPC_BUILD_GUI)
   add_executable(mpc-planner mpc_planner.cpp)

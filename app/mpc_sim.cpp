@@ -7,12 +7,14 @@
 #include <string>
 #include <vector>
 
+#include "core/monte_carlo.hpp"
 #include "core/run_batch.hpp"
 #include "core/run_csv.hpp"
 #include "core/run_summary.hpp"
 #include "core/scenario_edit.hpp"
 #include "core/scenario_io.hpp"
 #include "core/simulation.hpp"
+#include "mpc_sim_study.hpp"
 
 namespace {
 
@@ -23,6 +25,8 @@ void printUsage(FILE* to) {
                "       mpc-sim SCENARIO.json --compare none,penalty,constraints [--out SUMMARY.csv]\n"
                "       mpc-sim SCENARIO.json --figure 2|3 [--out SUMMARY.csv]\n"
                "       mpc-sim SCENARIO.json --sweep PATH=FROM:TO:COUNT [--sweep PATH=FROM:TO:COUNT] [--out SWEEP.csv]\n"
+               "       mpc-sim SCENARIO.json --monte-carlo N [--seed S] [--sweep ...] [--shard K/N] [--out RUNS.csv]\n"
+               "       mpc-sim --merge SHARD.csv... --out RUNS.csv\n"
                "Runs the closed loop of SCENARIO.json to its end, writes one CSV row per control\n"
                "sample to RUN.csv and prints a summary. --compare runs the scenario in each avoidance\n"
                "mode and prints one summary row each; --sweep runs a grid over one or two numeric\n"
@@ -31,6 +35,11 @@ void printUsage(FILE* to) {
                "--figure runs the paper's figure 2 (penalty) or 3 (constraints) on the scenario's first\n"
                "two obstacles: the first only, then both. With --out, --compare, --figure and --sweep\n"
                "write one summary row per run as CSV.\n"
+               "--monte-carlo flies N realisations of the scenario's uncertain world (seeds S, S+1, ...;\n"
+               "S from --seed or environment.seed) at each sweep point, on all cores, and prints the\n"
+               "collision probability with its 95%% Wilson interval and percentiles; --out writes one row\n"
+               "per realisation. --shard K/N flies the K-th of N slices of those runs; --merge joins the\n"
+               "shards' files into the one a single machine writes. --seed S alone sets a run's seed.\n"
                "Exit 0 on finished runs, 2 on bad input, 1 when the output cannot be written.\n");
 }
 
@@ -60,6 +69,29 @@ bool parseSweep(const std::string& text, SweepAxis* axis, std::string* error) {
 }
 
 using Job = mpc::RunRequest;
+
+// The grid of one or two swept settings: one point per combination, first setting outermost.
+bool sweepPoints(const mpc::Scenario& scenario, const std::vector<SweepAxis>& sweeps, std::vector<mpc::StudyPoint>* points,
+                 std::string* error) {
+  const std::vector<double> second = sweeps.size() > 1 ? sweeps[1].values : std::vector<double>{0.0};
+  for (double a : sweeps[0].values) {
+    for (double b : second) {
+      mpc::StudyPoint point{{}, scenario};
+      for (size_t axis = 0; axis < sweeps.size(); ++axis) {
+        const double value = axis == 0 ? a : b;
+        if (!mpc::setScenarioNumber(&point.scenario, sweeps[axis].path, value, error)) {
+          *error = "--sweep: " + *error;
+          return false;
+        }
+        char text[64];
+        std::snprintf(text, sizeof text, "%.6g", value);
+        point.values.push_back(text);
+      }
+      points->push_back(point);
+    }
+  }
+  return true;
+}
 
 
 void printTable(const std::string& firstColumn, const std::vector<mpc::FinishedRun>& jobs) {
@@ -110,6 +142,11 @@ int main(int argc, char** argv) {
   std::vector<SweepAxis> sweeps;
   double duration = -1.0;
   bool quiet = false;
+  int monteCarlo = 0;
+  StudyOptions study;
+  bool shardGiven = false;
+  bool merge = false;
+  std::vector<std::string> mergeInputs;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     auto value = [&](const char* name) -> const char* {
@@ -153,19 +190,51 @@ int main(int argc, char** argv) {
       sweeps.push_back(axis);
     } else if (arg == "--quiet") {
       quiet = true;
+    } else if (arg == "--monte-carlo") {
+      const char* v = value("--monte-carlo");
+      char* end = nullptr;
+      const long n = v ? std::strtol(v, &end, 10) : 0;
+      if (!v || *end != '\0' || n < 1 || n > 1000000) return fail("--monte-carlo needs a number of runs in 1..1000000");
+      monteCarlo = static_cast<int>(n);
+    } else if (arg == "--seed") {
+      const char* v = value("--seed");
+      char* end = nullptr;
+      const unsigned long long seed = v && v[0] != '-' ? std::strtoull(v, &end, 10) : 0;
+      if (!v || v[0] == '-' || *end != '\0' || seed > (1ull << 53)) return fail("--seed needs an integer in [0, 2^53]");
+      study.haveSeed = true;
+      study.seed = seed;
+    } else if (arg == "--shard") {
+      const char* v = value("--shard");
+      std::string error;
+      if (!v) return fail("--shard needs K/N, e.g. 2/4");
+      if (!mpc::parseShard(v, &study.shard, &study.shards, &error)) return fail(error);
+      shardGiven = true;
+    } else if (arg == "--merge") {
+      merge = true;
     } else if (!arg.empty() && arg[0] == '-') {
       printUsage(stderr);
       return fail("unknown option " + arg);
+    } else if (merge) {
+      mergeInputs.push_back(arg);
     } else if (scenarioPath.empty()) {
       scenarioPath = arg;
     } else {
       return fail("more than one scenario given (" + scenarioPath + ", " + arg + ")");
     }
   }
+  if (merge) {
+    if (!scenarioPath.empty()) return fail("--merge takes shard files, not a scenario (" + scenarioPath + ")");
+    if (mergeInputs.empty() || outPath.empty()) return fail("--merge needs shard files and --out ALL.csv");
+    std::string error;
+    if (!mpc::mergeStudyCsv(mergeInputs, outPath, &error)) return fail("--merge: " + error);
+    if (!quiet) std::printf("merged %zu files into %s\n", mergeInputs.size(), outPath.c_str());
+    return 0;
+  }
   if (scenarioPath.empty()) {
     printUsage(stderr);
     return 2;
   }
+  if (shardGiven && monteCarlo == 0) return fail("--shard slices a --monte-carlo study (a plain sweep is --monte-carlo 1)");
 
   mpc::ScenarioLoadResult loaded = mpc::loadScenarioFile(scenarioPath);
   if (!loaded.ok) return fail(scenarioPath + ": " + loaded.error);
@@ -174,8 +243,10 @@ int main(int argc, char** argv) {
   if (!avoidance.empty() && !mpc::avoidanceModeFromString(avoidance.c_str(), &scenario.avoidance))
     return fail("--avoidance: unknown mode \"" + avoidance + "\" (expected none, penalty or constraints)");
   if (duration > 0.0) scenario.duration = duration;
+  if (study.haveSeed) scenario.environment.seed = study.seed;
   if ((!compare.empty()) + (!sweeps.empty()) + (figure != 0) > 1)
     return fail("--compare, --sweep and --figure do not go together");
+  if (monteCarlo > 0 && (!compare.empty() || figure != 0)) return fail("--monte-carlo goes with --sweep only");
 
   if (figure != 0) {
     const std::vector<Job> jobs = mpc::paperFigureRuns(figure, scenario);
@@ -195,28 +266,27 @@ int main(int argc, char** argv) {
     return reportStudy({"mode"}, labelCells(jobs), mpc::runBatch(jobs), outPath, quiet);
   }
 
+  if (monteCarlo > 0) {
+    std::vector<mpc::StudyPoint> points;
+    std::string error;
+    if (sweeps.empty()) points.push_back({{}, scenario});
+    else if (!sweepPoints(scenario, sweeps, &points, &error)) return fail(error);
+    study.realisations = monteCarlo;
+    study.outPath = outPath;
+    study.quiet = quiet;
+    for (const SweepAxis& axis : sweeps) study.sweepColumns.push_back(axis.path);
+    return runMonteCarloStudy(points, scenario.obstacles.size(), study);
+  }
+
   if (!sweeps.empty()) {
+    std::vector<mpc::StudyPoint> points;
+    std::string error;
+    if (!sweepPoints(scenario, sweeps, &points, &error)) return fail(error);
     std::vector<Job> jobs;
     std::vector<std::vector<std::string>> values;  // the swept values of each job, one cell each
-    const std::vector<double> second = sweeps.size() > 1 ? sweeps[1].values : std::vector<double>{0.0};
-    for (double a : sweeps[0].values) {
-      for (double b : second) {
-        Job job{"", scenario};
-        std::vector<std::string> cells;
-        std::string error;
-        char text[64];
-        if (!mpc::setScenarioNumber(&job.scenario, sweeps[0].path, a, &error)) return fail("--sweep: " + error);
-        std::snprintf(text, sizeof text, "%.6g", a);
-        cells.push_back(text);
-        if (sweeps.size() > 1) {
-          if (!mpc::setScenarioNumber(&job.scenario, sweeps[1].path, b, &error)) return fail("--sweep: " + error);
-          std::snprintf(text, sizeof text, "%.6g", b);
-          cells.push_back(text);
-        }
-        job.label = cells.size() > 1 ? cells[0] + "," + cells[1] : cells[0];
-        jobs.push_back(job);
-        values.push_back(cells);
-      }
+    for (const mpc::StudyPoint& point : points) {
+      jobs.push_back(Job{point.values.size() > 1 ? point.values[0] + "," + point.values[1] : point.values[0], point.scenario});
+      values.push_back(point.values);
     }
     std::vector<std::string> columns{sweeps[0].path};
     if (sweeps.size() > 1) columns.push_back(sweeps[1].path);

@@ -2,6 +2,9 @@
 add_library(mpc_core STATIC
   so3.cpp
   vehicle.cpp
+  random.cpp
+  dryden.cpp
+  environment.cpp
   reference.cpp
   obstacle.cpp
   controller_params.cpp
@@ -15,6 +18,7 @@ add_library(mpc_core STATIC
   simulation.cpp
   run_summary.cpp
   run_batch.cpp
+  monte_carlo.cpp
 )
 target_include_directories(mpc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(mpc_core PUBLIC Eigen3::Eigen Qt6::Core PRIVATE NLopt::nlopt mpc_warnings)

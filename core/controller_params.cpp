@@ -28,6 +28,7 @@ bool avoidanceModeFromString(const char* text, AvoidanceMode* mode) {
 }
 
 const char* toString(ContractionState state) { return state == ContractionState::Nominal ? "nominal" : "measured"; }
+const char* toString(ObstacleMotion motion) { return motion == ObstacleMotion::Static ? "static" : "predicted"; }
 
 int horizonSteps(double horizon, double sampleTime) {
   return std::max(1, static_cast<int>(std::lround(horizon / sampleTime)));

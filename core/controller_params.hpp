@@ -20,6 +20,11 @@ bool avoidanceModeFromString(const char* text, AvoidanceMode* mode);
 enum class ContractionState { Nominal, Measured };
 const char* toString(ContractionState state);
 
+// How the position MPC predicts a known obstacle over its horizon: where it is now (the paper's
+// static assumption) or moving on with its current velocity.
+enum class ObstacleMotion { Static, Predicted };
+const char* toString(ObstacleMotion motion);
+
 struct PositionMpcParams {
   double k1 = 3.2;
   double horizon = 3.0;  // Pp * Ts, seconds
@@ -31,6 +36,7 @@ struct PositionMpcParams {
   double epsilon = 0.01;       // penalty singularity guard of eq. (22)
   double safetyMargin = 0.03;  // m added to every obstacle radius in constraint mode
   ContractionState contractionState = ContractionState::Nominal;
+  ObstacleMotion obstacleMotion = ObstacleMotion::Predicted;
 };
 
 struct AttitudeMpcParams {

@@ -39,4 +39,8 @@ double minSignedDistance(const std::vector<Obstacle>& obstacles, const Vec3& p) 
   return best;
 }
 
+bool anyMoves(const std::vector<Obstacle>& obstacles) {
+  return std::any_of(obstacles.begin(), obstacles.end(), [](const Obstacle& o) { return o.moves(); });
+}
+
 }  // namespace mpc

@@ -20,6 +20,16 @@ struct Obstacle {
   Vec3 penaltyQ = Vec3(1, 1, 4);
   // Constraint mode, eq. (23): (xi - c)^T P (xi - c) >= (radius + margin)^2, P diagonal.
   Vec3 constraintP = Vec3(1, 1, 1);
+  // Constant velocity (m/s): `center` is where the obstacle is at t = 0.
+  Vec3 velocity = Vec3::Zero();
+
+  bool moves() const { return velocity != Vec3::Zero(); }
+  // This obstacle where it is at time t.
+  Obstacle at(double t) const {
+    Obstacle o = *this;
+    o.center += t * velocity;
+    return o;
+  }
 
   // The paper's defaults for each shape (sphere: P = I, Q = diag(1,1,4); cylinder: P = Q = diag(1,1,0)).
   static Obstacle sphere(const Vec3& center, double radius);
@@ -31,5 +41,6 @@ struct Obstacle {
 
 // Signed distance to the nearest obstacle surface; +infinity when there are none.
 double minSignedDistance(const std::vector<Obstacle>& obstacles, const Vec3& p);
+bool anyMoves(const std::vector<Obstacle>& obstacles);
 
 }  // namespace mpc

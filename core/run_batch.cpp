@@ -1,6 +1,7 @@
 #include "run_batch.hpp"
 
 #include <algorithm>
+#include <mutex>
 #include <thread>
 
 #include "simulation.hpp"
@@ -8,16 +9,25 @@
 namespace mpc {
 
 std::vector<FinishedRun> runBatch(const std::vector<RunRequest>& requests, unsigned threads,
-                                  const std::atomic<bool>* cancel) {
+                                  const std::atomic<bool>* cancel, bool keepRecords,
+                                  const std::function<void(std::size_t)>& finished) {
   std::vector<FinishedRun> runs(requests.size());
   const auto cancelled = [cancel] { return cancel && cancel->load(std::memory_order_relaxed); };
   std::atomic<size_t> next{0};
+  std::mutex progressMutex;
+  size_t done = 0;
   auto work = [&] {
     for (size_t i = next++; i < requests.size() && !cancelled(); i = next++) {
       Simulation simulation(requests[i].scenario);
       while (!simulation.finished() && !cancelled()) simulation.step();
-      runs[i] = FinishedRun{requests[i].label, requests[i].scenario, simulation.records(),
+      if (cancelled()) break;
+      runs[i] = FinishedRun{requests[i].label, requests[i].scenario, {},
                             summarizeRun(requests[i].scenario, simulation.records(), simulation.wallSeconds())};
+      if (keepRecords) runs[i].records = simulation.records();
+      if (finished) {
+        const std::lock_guard<std::mutex> lock(progressMutex);
+        finished(++done);
+      }
     }
   };
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());

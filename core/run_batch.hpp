@@ -2,6 +2,8 @@
 // Several independent closed loops of one study (modes, settings, the paper's figures), run to
 // the end side by side: what `mpc-sim --compare/--sweep` prints and what the planner overlays.
 #include <atomic>
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,8 +28,12 @@ struct FinishedRun {
 // Runs every request to its end on up to `threads` threads (0: one per core), results in the
 // order of the requests. When `cancel` turns true the runs stop between two control periods and
 // the result is empty: a half-flown run would compare as if it were whole.
+// Without `keepRecords` each result keeps its summary only (a Monte Carlo of thousands of runs
+// would otherwise hold every sample of every run). `finished`, when set, is called (from the
+// worker threads, serialised) with the count of runs finished so far.
 std::vector<FinishedRun> runBatch(const std::vector<RunRequest>& requests, unsigned threads = 0,
-                                  const std::atomic<bool>* cancel = nullptr);
+                                  const std::atomic<bool>* cancel = nullptr, bool keepRecords = true,
+                                  const std::function<void(std::size_t)>& finished = {});
 
 // The runs behind the paper's figure 2 (penalty terms, eq. 22) or figure 3 (state constraints,
 // eq. 23): the first obstacle only, then both, on `base` (the paper's scenario: obstacle 0 the

@@ -4,7 +4,9 @@
 #include <QSaveFile>
 #include <QString>
 
+#include <algorithm>
 #include <charconv>
+#include <limits>
 #include <string_view>
 #include <system_error>
 #include <utility>
@@ -17,12 +19,14 @@ namespace {
 // A record as the file sees it: attitude as Euler angles, and the derived contraction_ok column.
 struct Row {
   SampleRecord record;
-  Vec3 euler = Vec3::Zero();  // roll, pitch, yaw
+  Vec3 euler = Vec3::Zero();          // roll, pitch, yaw
+  Vec3 measuredEuler = Vec3::Zero();  // of the measured attitude
   bool contractionOk = true;
 };
 
 Row rowOf(const SampleRecord& record) {
-  return Row{record, eulerFromRotation(record.state.attitude), record.contractionOk()};
+  return Row{record, eulerFromRotation(record.state.attitude), eulerFromRotation(record.measured.attitude),
+             record.contractionOk()};
 }
 
 // The one list of columns, in file order; the header, the writer and the reader all walk it.
@@ -67,6 +71,31 @@ void forEachColumn(Row& row, Column&& column) {
   column("att_solve_ms", r.attitudeSolveMs);
   column("min_clearance", r.minClearance);
   column("detected", r.detected);
+  column("thrust_saturated", r.thrustSaturated);
+  column("torque_saturated", r.torqueSaturated);
+  column("wind_x", r.wind.x());
+  column("wind_y", r.wind.y());
+  column("wind_z", r.wind.z());
+  column("x_meas", r.measured.position.x());
+  column("y_meas", r.measured.position.y());
+  column("z_meas", r.measured.position.z());
+  column("vx_meas", r.measured.velocity.x());
+  column("vy_meas", r.measured.velocity.y());
+  column("vz_meas", r.measured.velocity.z());
+  column("roll_meas", row.measuredEuler.x());
+  column("pitch_meas", row.measuredEuler.y());
+  column("yaw_meas", row.measuredEuler.z());
+  column("p_meas", r.measured.angularVelocity.x());
+  column("q_meas", r.measured.angularVelocity.y());
+  column("r_meas", r.measured.angularVelocity.z());
+}
+
+// When any obstacle moves, each one's centre follows the columns above: obs1_x, obs1_y, obs1_z, ...
+std::vector<std::string> obstacleColumnNames(std::size_t obstacles) {
+  std::vector<std::string> names;
+  for (std::size_t i = 1; i <= obstacles; ++i)
+    for (const char* axis : {"_x", "_y", "_z"}) names.push_back("obs" + std::to_string(i) + axis);
+  return names;
 }
 
 std::vector<const char*> columnNames() {
@@ -124,8 +153,9 @@ std::vector<std::string_view> splitCells(std::string_view line) {
 
 std::string linePrefix(int line) { return "line " + std::to_string(line); }
 
-// Empty when `line` is the header.
-std::string headerProblem(std::string_view line, const std::vector<const char*>& names) {
+// Empty when `line` is the header, whose trailing obstacle centre columns (if any) are counted
+// into *obstacles.
+std::string headerProblem(std::string_view line, const std::vector<const char*>& names, std::size_t* obstacles) {
   const std::vector<std::string_view> cells = splitCells(line);
   for (std::size_t i = 0; i < names.size(); ++i) {
     if (i >= cells.size()) return linePrefix(1) + ": not a run file: the header ends before column \"" + names[i] + "\"";
@@ -134,16 +164,23 @@ std::string headerProblem(std::string_view line, const std::vector<const char*>&
              "\" in the header (got \"" + std::string(cells[i]) + "\")";
     }
   }
-  if (cells.size() > names.size()) {
+  const std::size_t extra = cells.size() - names.size();
+  const std::vector<std::string> centres = obstacleColumnNames(extra / 3);
+  bool centresMatch = extra % 3 == 0;
+  for (std::size_t i = 0; centresMatch && i < extra; ++i) centresMatch = cells[names.size() + i] == centres[i];
+  if (!centresMatch) {
     return linePrefix(1) + ": not a run file: the header has " + std::to_string(cells.size()) + " columns, expected " +
-           std::to_string(names.size());
+           std::to_string(names.size()) + " (or obstacle centres obs1_x, obs1_y, obs1_z, ... after them)";
   }
+  *obstacles = extra / 3;
   return {};
 }
 
 // Empty when `line` holds a valid record, which is then stored in `record`.
-std::string parseRow(std::string_view line, int lineNumber, std::size_t columnCount, SampleRecord& record) {
+std::string parseRow(std::string_view line, int lineNumber, std::size_t fixedColumns, std::size_t obstacles,
+                     SampleRecord& record) {
   const std::vector<std::string_view> cells = splitCells(line);
+  const std::size_t columnCount = fixedColumns + 3 * obstacles;
   if (cells.size() != columnCount) {
     return linePrefix(lineNumber) + ": expected " + std::to_string(columnCount) + " columns, found " +
            std::to_string(cells.size());
@@ -159,6 +196,16 @@ std::string parseRow(std::string_view line, int lineNumber, std::size_t columnCo
     }
     ++i;
   });
+  for (std::size_t o = 0; o < obstacles && problem.empty(); ++o) {
+    Vec3 centre;
+    for (int axis = 0; axis < 3 && problem.empty(); ++axis, ++i) {
+      if (const char* wrong = parseCell(cells[i], centre[axis])) {
+        problem = linePrefix(lineNumber) + ", column " + std::to_string(i + 1) + ": " + wrong + " (\"" +
+                  std::string(cells[i]) + "\")";
+      }
+    }
+    row.record.obstacleCenters.push_back(centre);
+  }
   if (!problem.empty()) return problem;
   // A derived column that disagrees with its sources means the file was edited inconsistently.
   if (row.contractionOk != row.record.contractionOk()) {
@@ -166,21 +213,23 @@ std::string parseRow(std::string_view line, int lineNumber, std::size_t columnCo
   }
   record = std::move(row.record);
   record.state.attitude = rotationFromEuler(row.euler.x(), row.euler.y(), row.euler.z());
+  record.measured.attitude = rotationFromEuler(row.measuredEuler.x(), row.measuredEuler.y(), row.measuredEuler.z());
   return {};
 }
 
 }  // namespace
 
-std::string runCsvHeader() {
+std::string runCsvHeader(std::size_t obstacleColumns) {
   std::string header;
   for (const char* name : columnNames()) {
     if (!header.empty()) header += ',';
     header += name;
   }
+  for (const std::string& name : obstacleColumnNames(obstacleColumns)) header += ',' + name;
   return header;
 }
 
-std::string runCsvRow(const SampleRecord& record) {
+std::string runCsvRow(const SampleRecord& record, std::size_t obstacleColumns) {
   Row row = rowOf(record);
   std::string out;
   bool first = true;
@@ -189,6 +238,15 @@ std::string runCsvRow(const SampleRecord& record) {
     first = false;
     appendCell(out, value);
   });
+  for (std::size_t o = 0; o < obstacleColumns; ++o) {
+    // An obstacle added during the run has no centre in the rows before it: nan.
+    const Vec3 centre = o < record.obstacleCenters.size() ? record.obstacleCenters[o]
+                                                          : Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+    for (int axis = 0; axis < 3; ++axis) {
+      out += ',';
+      appendCell(out, centre[axis]);
+    }
+  }
   return out;
 }
 
@@ -201,13 +259,15 @@ bool writeRunCsv(const std::vector<SampleRecord>& records, const std::string& pa
   if (!file.open(QIODevice::WriteOnly)) return fail();
   // Written in chunks: a long run does not need a second copy of itself in memory.
   constexpr std::size_t kChunkBytes = 1 << 20;
-  std::string chunk = runCsvHeader() + '\n';
+  std::size_t obstacleColumns = 0;
+  for (const SampleRecord& record : records) obstacleColumns = std::max(obstacleColumns, record.obstacleCenters.size());
+  std::string chunk = runCsvHeader(obstacleColumns) + '\n';
   const auto flush = [&]() {
     file.write(chunk.data(), static_cast<qint64>(chunk.size()));
     chunk.clear();
   };
   for (const SampleRecord& record : records) {
-    chunk += runCsvRow(record);
+    chunk += runCsvRow(record, obstacleColumns);
     chunk += '\n';
     if (chunk.size() >= kChunkBytes) flush();
   }
@@ -226,6 +286,7 @@ bool readRunCsv(const std::string& path, std::vector<SampleRecord>* records, std
   const std::vector<const char*> names = columnNames();
   std::vector<SampleRecord> result;
   int lineNumber = 0;
+  std::size_t obstacles = 0;
   while (!file.atEnd()) {
     const QByteArray bytes = file.readLine();
     if (file.error() != QFileDevice::NoError) return fail(file.errorString().toStdString());
@@ -234,11 +295,11 @@ bool readRunCsv(const std::string& path, std::vector<SampleRecord>* records, std
     if (!line.empty() && line.back() == '\n') line.remove_suffix(1);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     if (lineNumber == 1) {
-      if (const std::string problem = headerProblem(line, names); !problem.empty()) return fail(problem);
+      if (const std::string problem = headerProblem(line, names, &obstacles); !problem.empty()) return fail(problem);
       continue;
     }
     SampleRecord record;
-    if (const std::string problem = parseRow(line, lineNumber, names.size(), record); !problem.empty()) {
+    if (const std::string problem = parseRow(line, lineNumber, names.size(), obstacles, record); !problem.empty()) {
       return fail(problem);
     }
     result.push_back(record);

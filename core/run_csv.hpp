@@ -1,5 +1,6 @@
 #pragma once
 // Run files: CSV, one header row, one row per control sample; the paper's frame (e3 down).
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -7,9 +8,11 @@
 
 namespace mpc {
 
-// The header row, comma separated, without newline.
-std::string runCsvHeader();
-std::string runCsvRow(const SampleRecord& record);
+// The header row, comma separated, without newline. The true state is in x..r, the measured one
+// in x_meas..r_meas; with `obstacleColumns` > 0 (a run in which an obstacle moves) each
+// obstacle's centre follows as obs1_x, obs1_y, obs1_z, ...
+std::string runCsvHeader(std::size_t obstacleColumns = 0);
+std::string runCsvRow(const SampleRecord& record, std::size_t obstacleColumns = 0);
 
 // Atomic write (temporary file + rename).
 bool writeRunCsv(const std::vector<SampleRecord>& records, const std::string& path, std::string* error);

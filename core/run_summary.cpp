@@ -37,13 +37,15 @@ RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord
   attitudeTimes.reserve(records.size());
   for (const SampleRecord& r : records) {
     for (size_t i = 0; i < scenario.obstacles.size(); ++i)
-      s.minClearancePerObstacle[i] = std::min(s.minClearancePerObstacle[i], scenario.obstacles[i].signedDistance(r.state.position));
+      s.minClearancePerObstacle[i] =
+          std::min(s.minClearancePerObstacle[i], scenario.obstacles[i].at(r.t).signedDistance(r.state.position));
     const double error = (r.state.position - r.referencePosition).norm();
     s.maxTrackingError = std::max(s.maxTrackingError, error);
     s.finalTrackingError = error;
     if (!r.contractionOk()) ++s.contractionViolations;
     if (isFailure(r.positionStatus)) ++s.positionFailures;
     if (isFailure(r.attitudeStatus)) ++s.attitudeFailures;
+    if (r.thrustSaturated || r.torqueSaturated) ++s.saturatedSamples;
     positionTimes.push_back(r.positionSolveMs);
     attitudeTimes.push_back(r.attitudeSolveMs);
   }
@@ -78,6 +80,10 @@ std::string formatSummary(const Scenario& scenario, const RunSummary& s) {
   add(line);
   std::snprintf(line, sizeof line, "solver failures: position %d, attitude %d\n", s.positionFailures, s.attitudeFailures);
   add(line);
+  if (s.saturatedSamples > 0) {
+    std::snprintf(line, sizeof line, "actuator saturation: %d of %d samples\n", s.saturatedSamples, s.samples);
+    add(line);
+  }
   std::snprintf(line, sizeof line, "solve time: position median %.3f ms, p99 %.3f ms; attitude median %.3f ms, p99 %.3f ms\n",
                 s.positionSolveMedianMs, s.positionSolveP99Ms, s.attitudeSolveMedianMs, s.attitudeSolveP99Ms);
   add(line);

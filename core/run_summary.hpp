@@ -17,6 +17,7 @@ struct RunSummary {
   int contractionViolations = 0;                // samples whose contraction did not hold
   int positionFailures = 0;                     // samples with status Infeasible or Fallback
   int attitudeFailures = 0;
+  int saturatedSamples = 0;                     // samples whose thrust or a torque hit its limit
   double positionSolveMedianMs = 0.0, positionSolveP99Ms = 0.0;
   double attitudeSolveMedianMs = 0.0, attitudeSolveP99Ms = 0.0;
   double realTimeFactor = 0.0;                  // simulated seconds per wall-clock second

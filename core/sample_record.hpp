@@ -1,5 +1,7 @@
 #pragma once
 // One row of a run: the state at a control instant and what the controllers decided there.
+#include <vector>
+
 #include "solver_status.hpp"
 #include "vehicle.hpp"
 
@@ -7,10 +9,14 @@ namespace mpc {
 
 struct SampleRecord {
   double t = 0.0;
-  VehicleState state;              // at t, before the inputs below are applied
+  VehicleState state;              // true state at t, before the inputs below are applied
+  VehicleState measured;           // what the controllers saw at t (state plus sensor noise)
+  Vec3 wind = Vec3::Zero();        // inertial wind held over [t, t + Ts], m/s
   Vec3 referencePosition = Vec3::Zero();
-  double thrust = 0.0;             // T applied over [t, t + Ts]
-  Vec3 torque = Vec3::Zero();      // Gamma applied over [t, t + Ts]
+  double thrust = 0.0;             // T applied over [t, t + Ts] (after the actuator limits)
+  Vec3 torque = Vec3::Zero();      // Gamma applied over [t, t + Ts] (after the actuator limits)
+  bool thrustSaturated = false;    // the commanded thrust was outside [0, thrust_max]
+  bool torqueSaturated = false;    // a commanded torque was outside +-torque_max
   Vec3 u = Vec3::Zero();           // first control of the position MPC, eq. (7)
   double L1 = 0.0;                 // L1 of the measured position error, eq. (10)
   double L1Bound = 0.0;            // right-hand side alpha1 * L1(X_k) of the contraction
@@ -26,6 +32,8 @@ struct SampleRecord {
   double attitudeSolveMs = 0.0;
   double minClearance = 0.0;       // signed distance to the nearest obstacle surface, m
   int detected = 0;                // obstacles known to the controller
+  // Each obstacle's centre at t, when any obstacle moves (empty otherwise).
+  std::vector<Vec3> obstacleCenters;
 
   bool contractionOk() const { return positionContractionOk && attitudeContractionOk; }
 };

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "controller_params.hpp"
+#include "environment.hpp"
 #include "obstacle.hpp"
 #include "reference.hpp"
 #include "vehicle.hpp"
@@ -21,6 +22,10 @@ struct Scenario {
   double detectionRange = std::numeric_limits<double>::infinity();
   PositionMpcParams positionMpc;
   AttitudeMpcParams attitudeMpc;
+  // The uncertain world (environment.hpp); the defaults are the ideal one.
+  EnvironmentParams environment;
+  SensorParams sensors;
+  ModelErrorParams modelError;
 };
 
 // The paper's scenario (section 4 and Table 1): sphere at [2,2,2] and cylinder through [6,6,2].

@@ -1,5 +1,6 @@
 #include "scenario_io.hpp"
 
+#include <cstdint>
 #include <cstdio>
 
 #include <QByteArray>
@@ -59,6 +60,18 @@ constexpr std::array<ObstacleShape, 2> kShapes{ObstacleShape::Sphere, ObstacleSh
 constexpr std::array<AvoidanceMode, 3> kAvoidanceModes{AvoidanceMode::None, AvoidanceMode::Penalty,
                                                        AvoidanceMode::Constraints};
 constexpr std::array<ContractionState, 2> kContractionStates{ContractionState::Nominal, ContractionState::Measured};
+constexpr std::array<ObstacleMotion, 2> kObstacleMotions{ObstacleMotion::Predicted, ObstacleMotion::Static};
+constexpr std::array<TurbulenceLevel, 5> kTurbulenceLevels{TurbulenceLevel::None, TurbulenceLevel::Light,
+                                                           TurbulenceLevel::Moderate, TurbulenceLevel::Severe,
+                                                           TurbulenceLevel::Explicit};
+// A model error's fraction keeps the controllers' mass and inertia positive.
+constexpr Range kModelError{-1, false, 1, false};
+// Seeds are integers a double holds exactly.
+constexpr double kMaxSeed = 9007199254740992.0;  // 2^53
+
+enum class ErrorSign { Random, Fixed };
+const char* toString(ErrorSign sign) { return sign == ErrorSign::Random ? "random" : "fixed"; }
+constexpr std::array<ErrorSign, 2> kErrorSigns{ErrorSign::Random, ErrorSign::Fixed};
 
 std::string formatNumber(double value) {
   return QByteArray::number(value, 'g', QLocale::FloatingPointShortest).toStdString();
@@ -204,6 +217,7 @@ void describeObstacle(Visitor& v, Obstacle& o) {
   }
   numbers(v, "center", o.center, kCoordinate);
   length(v, "radius", o.radius, kPositive);
+  numbers(v, "velocity", o.velocity, kCoordinate);
   v.object("penalty", [&] {
     v.number("K", o.penaltyK, kNonNegative);
     numbers(v, "Q", o.penaltyQ, kNonNegative);
@@ -214,12 +228,61 @@ void describeObstacle(Visitor& v, Obstacle& o) {
   });
 }
 
+void describeWind(Visitor& v, WindParams& w) {
+  numbers(v, "mean", w.mean, kCoordinate);
+  choice(v, "turbulence", w.turbulence, kTurbulenceLevels, "turbulence level");
+  numbers(v, "sigma", w.sigma, kNonNegative);
+  numbers(v, "length", w.length, kPositive);
+  for (int i = 0; i < 3; ++i) {
+    v.require(w.length[i] <= kMaxLength, "length",
+              "must be <= " + formatNumber(kMaxLength) + " m (got " + formatNumber(w.length[i]) + ")");
+  }
+  length(v, "altitude", w.altitude, kNonNegative);
+  list(v, "gusts", w.gusts, [&](std::size_t i, Gust& g) {
+    v.object(i, [&] {
+      v.number("start", g.start, kNonNegative);
+      v.number("duration", g.duration, kPositive);
+      numbers(v, "amplitude", g.amplitude, kCoordinate);
+    });
+  });
+}
+
+// The uncertain world (environment.hpp); every key absent is the ideal world.
+void describeUncertainty(Visitor& v, Scenario& s) {
+  v.object("environment", [&] {
+    double seed = static_cast<double>(s.environment.seed);
+    v.number("seed", seed, kNonNegative);
+    v.require(seed == std::floor(seed) && seed <= kMaxSeed, "seed",
+              "must be an integer in [0, 2^53] (got " + formatNumber(seed) + ")");
+    s.environment.seed = static_cast<std::uint64_t>(seed);
+    v.object("wind", [&] { describeWind(v, s.environment.wind); });
+  });
+  v.object("sensors", [&] {
+    v.number("position_sigma", s.sensors.positionSigma, kNonNegative);
+    v.number("velocity_sigma", s.sensors.velocitySigma, kNonNegative);
+    v.number("attitude_sigma", s.sensors.attitudeSigma, kNonNegative);
+    v.number("rate_sigma", s.sensors.rateSigma, kNonNegative);
+  });
+  v.object("model_error", [&] {
+    ModelErrorParams& e = s.modelError;
+    ErrorSign sign = e.randomSign ? ErrorSign::Random : ErrorSign::Fixed;
+    choice(v, "sign", sign, kErrorSigns, "sign");
+    e.randomSign = sign == ErrorSign::Random;
+    const Range magnitude = e.randomSign ? Range{0, true, 1, false} : kModelError;
+    v.number("mass", e.mass, magnitude);
+    numbers(v, "inertia", e.inertia, magnitude);
+  });
+}
+
 void describeScenario(Visitor& v, Scenario& s) {
   v.header();
   v.object("vehicle", [&] {
     v.number("mass", s.vehicle.mass, kPositive);
     numbers(v, "inertia", s.vehicle.inertia, kPositive);
     v.number("gravity", s.vehicle.gravity, kNonNegative);
+    numbers(v, "drag", s.vehicle.drag, kNonNegative);
+    v.number("thrust_max", s.vehicle.thrustMax, kPositiveOrInfinite);
+    numbers(v, "torque_max", s.vehicle.torqueMax, kPositiveOrInfinite);
   });
   v.object("reference", [&] {
     std::vector<Vec3>& waypoints = s.reference.waypoints;
@@ -254,6 +317,7 @@ void describeScenario(Visitor& v, Scenario& s) {
     v.number("epsilon", p.epsilon, kPositive);
     length(v, "safety_margin", p.safetyMargin, kNonNegative);
     choice(v, "contraction_state", p.contractionState, kContractionStates, "contraction state");
+    choice(v, "obstacle_motion", p.obstacleMotion, kObstacleMotions, "obstacle motion");
   });
   v.object("attitude_mpc", [&] {
     AttitudeMpcParams& p = s.attitudeMpc;
@@ -264,6 +328,7 @@ void describeScenario(Visitor& v, Scenario& s) {
     v.number("alpha", p.alpha, kFraction);
     bounds(v, "gamma_min", p.gammaMin, "gamma_max", p.gammaMax);
   });
+  describeUncertainty(v, s);
 }
 
 struct FieldError {
@@ -384,7 +449,14 @@ class Reader : public Checker {
         fail(key, "expected an array of " + std::to_string(count) + " numbers" + got(json));
       }
       for (int i = 0; i < count; ++i) {
-        if (!items[i].isDouble()) failElement(key, static_cast<std::size_t>(i), "expected a number" + got(items[i]));
+        if (items[i].isNull() && range.infinityIsNull) {
+          values[i] = kInf;
+          continue;
+        }
+        if (!items[i].isDouble()) {
+          failElement(key, static_cast<std::size_t>(i),
+                      std::string("expected a number") + (range.infinityIsNull ? " or null" : "") + got(items[i]));
+        }
         values[i] = items[i].toDouble();
       }
     }

@@ -17,7 +17,7 @@ double millisecondsSince(std::chrono::steady_clock::time_point start) {
 }
 
 bool sameObstacle(const Obstacle& a, const Obstacle& b) {
-  return a.shape == b.shape && a.center == b.center && a.radius == b.radius;
+  return a.shape == b.shape && a.center == b.center && a.radius == b.radius && a.velocity == b.velocity;
 }
 
 }  // namespace
@@ -30,8 +30,11 @@ Simulation::Simulation(const Scenario& scenario) : scenario_(scenario), referenc
 Simulation::~Simulation() = default;
 
 void Simulation::rebuildControllers() {
-  positionMpc_ = std::make_unique<PositionMpc>(scenario_.vehicle, scenario_.positionMpc, scenario_.sampleTime);
-  attitudeMpc_ = std::make_unique<AttitudeMpc>(scenario_.vehicle, scenario_.attitudeMpc, scenario_.sampleTime);
+  // Model error reaches the controllers only; the plant integrates scenario_.vehicle.
+  Rng modelRng(scenario_.environment.seed, RandomStream::ModelError);
+  controllerVehicle_ = mpc::controllerVehicle(scenario_.vehicle, scenario_.modelError, modelRng);
+  positionMpc_ = std::make_unique<PositionMpc>(controllerVehicle_, scenario_.positionMpc, scenario_.sampleTime);
+  attitudeMpc_ = std::make_unique<AttitudeMpc>(controllerVehicle_, scenario_.attitudeMpc, scenario_.sampleTime);
   positionMpc_->setSolverOptions(positionOptions_);
   attitudeMpc_->setSolverOptions(attitudeOptions_);
 }
@@ -56,6 +59,11 @@ void Simulation::reset() {
   previousRd_ = Mat3::Identity();
   previousOmegaD_ = Vec3::Zero();
   wallSeconds_ = 0.0;
+  // The same seed gives the same wind and noise from every reset.
+  const double airspeed = scenario_.environment.wind.mean.norm() + scenario_.reference.speed;
+  wind_ = std::make_unique<WindField>(scenario_.environment.wind, airspeed, scenario_.sampleTime, scenario_.environment.seed);
+  sensorRng_ = std::make_unique<Rng>(scenario_.environment.seed, RandomStream::Sensors);
+  moveObstacles();
   positionMpc_->reset();
   attitudeMpc_->reset();
 }
@@ -68,35 +76,48 @@ void Simulation::runToEnd() {
   while (!finished()) step();
 }
 
+void Simulation::moveObstacles() {
+  obstacles_.resize(scenario_.obstacles.size());
+  for (size_t i = 0; i < obstacles_.size(); ++i) obstacles_[i] = scenario_.obstacles[i].at(time_);
+}
+
 void Simulation::updateDetections() {
-  for (size_t i = 0; i < scenario_.obstacles.size(); ++i)
-    if (!detected_[i] && scenario_.obstacles[i].signedDistance(state_.position) <= scenario_.detectionRange)
-      detected_[i] = true;  // a detected obstacle stays in the controller's map
+  // Range to the obstacle's surface where it is now; a detected obstacle stays in the
+  // controller's map (with its velocity, for obstacle_motion "predicted").
+  for (size_t i = 0; i < obstacles_.size(); ++i)
+    if (!detected_[i] && obstacles_[i].signedDistance(state_.position) <= scenario_.detectionRange) detected_[i] = true;
 }
 
 const SampleRecord& Simulation::step() {
   const auto wallStart = std::chrono::steady_clock::now();
-  const VehicleParams& vehicle = scenario_.vehicle;
+  const VehicleParams& believed = controllerVehicle_;
   const double Ts = scenario_.sampleTime;
-  const double m = vehicle.mass;
+  const double m = believed.mass;
   const double k1 = scenario_.positionMpc.k1;
   const ReferenceSample ref = reference_.at(time_);
 
+  moveObstacles();
   updateDetections();
   std::vector<Obstacle> known;
-  for (size_t i = 0; i < scenario_.obstacles.size(); ++i)
-    if (detected_[i]) known.push_back(scenario_.obstacles[i]);
+  for (size_t i = 0; i < obstacles_.size(); ++i)
+    if (detected_[i]) known.push_back(obstacles_[i]);
 
   SampleRecord rec;
   rec.t = time_;
   rec.state = state_;
+  // The controllers see only the measurement; the record and the collision check keep the truth.
+  const VehicleState measured = measureState(state_, scenario_.sensors, *sensorRng_);
+  rec.measured = measured;
+  rec.wind = wind_->next(time_);
   rec.referencePosition = ref.position;
   rec.detected = static_cast<int>(known.size());
-  rec.minClearance = minSignedDistance(scenario_.obstacles, state_.position);
+  rec.minClearance = minSignedDistance(obstacles_, state_.position);
+  if (anyMoves(obstacles_))
+    for (const Obstacle& o : obstacles_) rec.obstacleCenters.push_back(o.center);
 
   // Position loop, eq. (5), (9)-(14).
-  const Vec3 eps1 = state_.position - ref.position;
-  const Vec3 eps2 = state_.velocity - ref.velocity;
+  const Vec3 eps1 = measured.position - ref.position;
+  const Vec3 eps2 = measured.velocity - ref.velocity;
   Vec6 X;
   X << eps1, (m / k1) * eps2 + eps1;
   auto t0 = std::chrono::steady_clock::now();
@@ -109,9 +130,8 @@ const SampleRecord& Simulation::step() {
   rec.positionStatus = pos.status;
   rec.positionEvaluations = pos.evaluations;
 
-  const ThrustCommand command = thrustCommand(vehicle, k1, pos.u, ref.acceleration, ref.yaw);
+  const ThrustCommand command = thrustCommand(believed, k1, pos.u, ref.acceleration, ref.yaw);
   if (command.fallback) rec.positionStatus = SolveStatus::Fallback;
-  const double thrust = command.thrust;
   const Mat3& Rd = command.desiredAttitude;
 
   // Omega_d and its derivative by backward differences of the applied Rd (notes, section 7).
@@ -126,29 +146,33 @@ const SampleRecord& Simulation::step() {
 
   // Attitude loop, eq. (15)-(21).
   t0 = std::chrono::steady_clock::now();
-  const AttitudeMpcResult att = attitudeMpc_->solve(state_.attitude, state_.angularVelocity, Rd, omegaD, omegaDotD);
+  const AttitudeMpcResult att = attitudeMpc_->solve(measured.attitude, measured.angularVelocity, Rd, omegaD, omegaDotD);
   rec.attitudeSolveMs = millisecondsSince(t0);
   rec.L2 = att.L2;
   rec.L2Bound = att.L2Bound;
   rec.attitudeContractionOk = att.contractionOk;
   rec.attitudeStatus = att.status;
   rec.attitudeEvaluations = att.evaluations;
-  const Vec3 inertiaOmegaD = vehicle.inertia.cwiseProduct(omegaD);
-  Vec3 torque = att.gamma + omegaD.cross(inertiaOmegaD) + vehicle.inertia.cwiseProduct(omegaDotD);
+  const Vec3 inertiaOmegaD = believed.inertia.cwiseProduct(omegaD);
+  Vec3 torque = att.gamma + omegaD.cross(inertiaOmegaD) + believed.inertia.cwiseProduct(omegaDotD);
   if (!torque.allFinite()) {
     torque.setZero();
     rec.attitudeStatus = SolveStatus::Fallback;
   }
-  rec.thrust = thrust;
-  rec.torque = torque;
+  const ActuatorCommand applied = saturate(scenario_.vehicle, command.thrust, torque);
+  rec.thrust = applied.thrust;
+  rec.torque = applied.torque;
+  rec.thrustSaturated = applied.thrustSaturated;
+  rec.torqueSaturated = applied.torqueSaturated;
 
   const auto& plan = positionMpc_->predictedPositions();
   predictedPath_.assign(plan.begin(), plan.end());
 
-  state_ = integratePlant(vehicle, state_, thrust, torque, Ts, kPlantSubsteps);
+  state_ = integratePlant(scenario_.vehicle, state_, applied.thrust, applied.torque, Ts, kPlantSubsteps, rec.wind);
   ++stepIndex_;
   time_ = stepIndex_ * Ts;
-  records_.push_back(rec);
+  moveObstacles();  // obstacles() is where they are at time()
+  records_.push_back(std::move(rec));
   wallSeconds_ += millisecondsSince(wallStart) / 1000.0;
   return records_.back();
 }
@@ -159,6 +183,7 @@ void Simulation::setObstacles(const std::vector<Obstacle>& obstacles) {
     detected[i] = detected_[i] && sameObstacle(obstacles[i], scenario_.obstacles[i]);
   scenario_.obstacles = obstacles;
   detected_ = detected;
+  moveObstacles();
 }
 
 void Simulation::setAvoidance(AvoidanceMode mode) { scenario_.avoidance = mode; }

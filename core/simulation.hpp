@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "environment.hpp"
 #include "reference.hpp"
 #include "sample_record.hpp"
 #include "scenario.hpp"
@@ -36,6 +37,10 @@ class Simulation {
   const std::vector<SampleRecord>& records() const { return records_; }
   // Predicted positions of the position MPC at the last step, one per horizon sample (inertial).
   const std::vector<Vec3>& predictedPath() const { return predictedPath_; }
+  // The obstacles where they are at time() (moving ones have moved since t = 0).
+  const std::vector<Obstacle>& obstacles() const { return obstacles_; }
+  // The vehicle the controllers believe in (the scenario's with the run's model error).
+  const VehicleParams& controllerVehicle() const { return controllerVehicle_; }
   // Per obstacle: whether the controller knows it.
   const std::vector<bool>& detected() const { return detected_; }
   // Wall-clock seconds spent in step() since the last reset.
@@ -60,6 +65,7 @@ class Simulation {
  private:
   void rebuildControllers();
   void updateDetections();
+  void moveObstacles();
 
   Scenario scenario_;
   PolylineReference reference_;
@@ -76,6 +82,11 @@ class Simulation {
   bool haveRdHistory_ = false;
   double wallSeconds_ = 0.0;
   SolverOptions positionOptions_, attitudeOptions_;
+  // The run's realisation of the uncertain world, all drawn from scenario_.environment.seed.
+  VehicleParams controllerVehicle_;
+  std::unique_ptr<WindField> wind_;
+  std::unique_ptr<Rng> sensorRng_;
+  std::vector<Obstacle> obstacles_;
 };
 
 }  // namespace mpc

@@ -9,6 +9,7 @@ packages=(
   libopenscenegraph-dev
   libgtest-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri
+  parallel
 )
 if [ "${1:-}" = "--fuzz" ]; then
   packages+=(clang-14 libclang-rt-14-dev clang)

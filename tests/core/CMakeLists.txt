@@ -4,6 +4,7 @@ mpc_core_test(test_attitude_mpc test_attitude_mpc.cpp)
 mpc_core_test(test_scenario_io test_scenario_io.cpp test_run_csv.cpp test_scenario_edit.cpp)
 mpc_core_test(test_paper test_paper.cpp test_run_batch.cpp)
 mpc_core_test(test_hard_situations test_hard_situations.cpp)
+mpc_core_test(test_uncertain_world test_uncertain_world.cpp)
 mpc_core_test(test_fuzz_regressions test_fuzz_regressions.cpp)
 mpc_core_test(test_cli test_cli.cpp)
 add_dependencies(test_cli mpc-sim)
@@ -21,3 +22,8 @@ target_link_libraries(mpc_core_no_malloc PUBLIC Eigen3::Eigen Qt6::Core PRIVATE 
 add_executable(test_no_allocation test_no_allocation.cpp)
 target_link_libraries(test_no_allocation PRIVATE mpc_core_no_malloc GTest::gtest_main mpc_warnings)
 gtest_discover_tests(test_no_allocation DISCOVERY_TIMEOUT 60)
+
+# scripts/monte-carlo-parallel.sh, run locally on a windy scenario with GNU parallel.
+add_test(NAME monte_carlo_parallel_script
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/scripts/test-monte-carlo-parallel.sh $<TARGET_FILE:mpc-sim>
+                 ${PROJECT_SOURCE_DIR}/tests/core/fixtures/windy-paper.json)

@@ -1,9 +1,13 @@
 // mpc-sim as a user runs it: exit codes, messages, the CSV it writes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/run_csv.hpp"
 
@@ -139,5 +143,105 @@ TEST(MpcSim, SweepRefusesValuesTheFileWouldRefuse) {
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.output.find("position_mpc.nonsense"), std::string::npos) << r.output;
   r = run(scenario("paper-constraints.json") + " --sweep position_mpc.k1=1:2");
+  EXPECT_EQ(r.exitCode, 2);
+}
+
+namespace {
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+std::string windy() { return std::string(MPC_SOURCE_DIR) + "/tests/core/fixtures/windy-paper.json"; }
+
+// The run CSV without the solve-time columns, which are the only ones a seed does not fix.
+std::string withoutSolveTimes(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line, out;
+  std::vector<size_t> skip;
+  for (int row = 0; std::getline(in, line); ++row) {
+    std::istringstream cells(line);
+    std::string cell;
+    for (size_t column = 0; std::getline(cells, cell, ','); ++column) {
+      if (row == 0 && (cell == "pos_solve_ms" || cell == "att_solve_ms")) skip.push_back(column);
+      if (std::find(skip.begin(), skip.end(), column) == skip.end()) out += cell + ",";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(MpcSimUncertainWorld, SameSeedSameCsvAnotherSeedAnother) {
+  const std::string dir = testing::TempDir();
+  for (const char* name : {"/seed5a.csv", "/seed5b.csv"})
+    ASSERT_EQ(run(windy() + " --duration 4 --seed 5 --quiet --out " + dir + name).exitCode, 0);
+  ASSERT_EQ(run(windy() + " --duration 4 --seed 6 --quiet --out " + dir + "/seed6.csv").exitCode, 0);
+  const std::string a = withoutSolveTimes(readText(dir + "/seed5a.csv"));
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, withoutSolveTimes(readText(dir + "/seed5b.csv")));
+  EXPECT_NE(a, withoutSolveTimes(readText(dir + "/seed6.csv")));
+}
+
+TEST(MpcSimUncertainWorld, MonteCarloPrintsTheOddsAndWritesOneRowPerRealisation) {
+  const std::string out = testing::TempDir() + "/mc.csv";
+  const Result r = run(windy() + " --duration 3 --monte-carlo 4 --seed 10 --out " + out);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("collision probability: 0.0 % (0 of 4), 95 % Wilson interval [0.0 %, 49.0 %]"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("min clearance: p1"), std::string::npos);
+  EXPECT_NE(r.output.find("final error: median"), std::string::npos);
+  std::istringstream csv(readText(out));
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("run,runs,seed,collision,min_clearance,obs1_clearance,obs2_clearance,max_error,", 0), 0u) << header;
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_TRUE(std::getline(csv, line));
+    EXPECT_EQ(line.rfind(std::to_string(i) + ",4," + std::to_string(10 + i) + ",0,", 0), 0u) << line;
+  }
+  EXPECT_FALSE(std::getline(csv, line));
+}
+
+TEST(MpcSimUncertainWorld, ShardsMergedEqualTheSingleMachineStudyRowForRow) {
+  const std::string dir = testing::TempDir();
+  const std::string study = windy() + " --duration 3 --monte-carlo 3 --sweep position_mpc.safety_margin=0.03:0.1:2 --quiet";
+  ASSERT_EQ(run(study + " --out " + dir + "/all.csv").exitCode, 0);
+  for (int k = 1; k <= 4; ++k) {
+    const Result r = run(study + " --shard " + std::to_string(k) + "/4 --out " + dir + "/part" + std::to_string(k) + ".csv");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+  }
+  // Any order of the files.
+  Result r = run("--merge " + dir + "/part3.csv " + dir + "/part1.csv " + dir + "/part4.csv " + dir + "/part2.csv --out " +
+                 dir + "/merged.csv");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const std::string all = readText(dir + "/all.csv");
+  EXPECT_EQ(readText(dir + "/merged.csv"), all);
+  EXPECT_EQ(all.rfind("run,runs,position_mpc.safety_margin,seed,", 0), 0u) << all;
+  EXPECT_EQ(std::count(all.begin(), all.end(), '\n'), 7);
+  // A shard missing, or given twice, is an error naming the run.
+  r = run("--merge " + dir + "/part1.csv " + dir + "/part2.csv " + dir + "/part4.csv --out " + dir + "/bad.csv");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("is missing"), std::string::npos) << r.output;
+  r = run("--merge " + dir + "/part1.csv " + dir + "/part1.csv --out " + dir + "/bad.csv");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("appears twice"), std::string::npos) << r.output;
+}
+
+TEST(MpcSimUncertainWorld, BadStudyOptionsAreRefusedWithTheirName) {
+  Result r = run(windy() + " --monte-carlo 4 --shard 3/2");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("--shard 3/2: expected K/N with 1 <= K <= N"), std::string::npos) << r.output;
+  r = run(windy() + " --shard 1/2");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("--shard slices a --monte-carlo study"), std::string::npos) << r.output;
+  r = run(windy() + " --monte-carlo 0");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("--monte-carlo needs"), std::string::npos) << r.output;
+  r = run(windy() + " --seed -3");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.output.find("--seed needs"), std::string::npos) << r.output;
+  r = run(windy() + " --monte-carlo 2 --compare none,penalty");
   EXPECT_EQ(r.exitCode, 2);
 }

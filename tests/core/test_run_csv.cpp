@@ -21,7 +21,8 @@ namespace {
 const char* const kHeader =
     "t,x,y,z,vx,vy,vz,roll,pitch,yaw,p,q,r,xd,yd,zd,thrust,tau1,tau2,tau3,ux,uy,uz,L1,L1_bound,L2,L2_bound,"
     "contraction_ok,pos_contraction_ok,att_contraction_ok,pos_status,att_status,pos_evals,att_evals,"
-    "pos_solve_ms,att_solve_ms,min_clearance,detected";
+    "pos_solve_ms,att_solve_ms,min_clearance,detected,thrust_saturated,torque_saturated,wind_x,wind_y,wind_z,"
+    "x_meas,y_meas,z_meas,vx_meas,vy_meas,vz_meas,roll_meas,pitch_meas,yaw_meas,p_meas,q_meas,r_meas";
 
 const SolveStatus kStatuses[] = {SolveStatus::ClosedForm, SolveStatus::Converged, SolveStatus::IterationCap,
                                  SolveStatus::Infeasible, SolveStatus::Fallback};
@@ -56,6 +57,13 @@ std::vector<SampleRecord> distinctiveRecords() {
     r.attitudeSolveMs = 2.5 / s;
     r.minClearance = k == 0 ? std::numeric_limits<double>::infinity() : k == 1 ? -0.07 : 0.25 * s;
     r.detected = k;
+    r.thrustSaturated = k % 2 == 1;
+    r.torqueSaturated = k % 3 == 2;
+    r.wind = Vec3(2 + s, -s / 9, 0.125 * s);
+    r.measured.position = r.state.position + Vec3(1e-3 * s, -2e-3, 1.0 / 3.0);
+    r.measured.velocity = r.state.velocity - Vec3(s / 17, 0, 1e-5);
+    r.measured.attitude = rotationFromEuler(eulers[k][0] + 0.01, eulers[k][1] - 0.02, 0.3);
+    r.measured.angularVelocity = Vec3(-0.5 * s, 0.25, s / 19);
     records.push_back(r);
   }
   return records;
@@ -85,6 +93,15 @@ void expectSameRecord(const SampleRecord& a, const SampleRecord& b) {
   EXPECT_EQ(a.attitudeSolveMs, b.attitudeSolveMs);
   EXPECT_EQ(a.minClearance, b.minClearance);
   EXPECT_EQ(a.detected, b.detected);
+  EXPECT_EQ(a.thrustSaturated, b.thrustSaturated);
+  EXPECT_EQ(a.torqueSaturated, b.torqueSaturated);
+  EXPECT_EQ(a.wind, b.wind);
+  EXPECT_EQ(a.measured.position, b.measured.position);
+  EXPECT_EQ(a.measured.velocity, b.measured.velocity);
+  EXPECT_LE((a.measured.attitude - b.measured.attitude).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(a.measured.angularVelocity, b.measured.angularVelocity);
+  ASSERT_EQ(a.obstacleCenters.size(), b.obstacleCenters.size());
+  for (std::size_t i = 0; i < a.obstacleCenters.size(); ++i) EXPECT_EQ(a.obstacleCenters[i], b.obstacleCenters[i]);
 }
 
 std::vector<std::string> split(const std::string& text, char separator) {
@@ -190,6 +207,26 @@ TEST_F(RunCsv, RecordsRoundTripFieldByField) {
   EXPECT_EQ(split(text, '\n').size(), records.size() + 1);
 }
 
+TEST_F(RunCsv, MovingObstacleCentresFollowTheFixedColumnsAndRoundTrip) {
+  std::vector<SampleRecord> records = distinctiveRecords();
+  for (std::size_t k = 0; k < records.size(); ++k)
+    records[k].obstacleCenters = {Vec3(4, 0.3 * k, 2), Vec3(6, 6, -1.0 / 3.0 - k)};
+  std::string error;
+  ASSERT_TRUE(writeRunCsv(records, path("run.csv"), &error)) << error;
+  const std::string text = readText(path("run.csv"));
+  EXPECT_EQ(text.rfind(std::string(kHeader) + ",obs1_x,obs1_y,obs1_z,obs2_x,obs2_y,obs2_z\n", 0), 0u) << text.substr(0, 600);
+  std::vector<SampleRecord> read;
+  ASSERT_TRUE(readRunCsv(path("run.csv"), &read, &error)) << error;
+  ASSERT_EQ(read.size(), records.size());
+  for (std::size_t i = 0; i < records.size(); ++i) expectSameRecord(read[i], records[i]);
+  // Columns after the fixed ones that are not obstacle centres are refused.
+  std::string renamed = text;
+  renamed.replace(renamed.find("obs2_y"), 6, "banana");
+  writeText(path("run.csv"), renamed);
+  EXPECT_FALSE(readRunCsv(path("run.csv"), &read, &error));
+  EXPECT_NE(error.find("obstacle centres"), std::string::npos) << error;
+}
+
 TEST_F(RunCsv, EmptyRunIsJustTheHeader) {
   std::string error;
   ASSERT_TRUE(writeRunCsv({}, path("run.csv"), &error)) << error;
@@ -238,7 +275,7 @@ TEST_F(RunCsv, BadStructureNamesTheLine) {
   writeText(path("run.csv"), join(lines, '\n'));
   std::vector<SampleRecord> read;
   EXPECT_FALSE(readRunCsv(path("run.csv"), &read, &error));
-  EXPECT_NE(error.find("line 4: expected 38 columns, found 39"), std::string::npos) << error;
+  EXPECT_NE(error.find("line 4: expected 55 columns, found 56"), std::string::npos) << error;
 
   lines = good;
   lines[0].replace(lines[0].find(",vx,"), 4, ",VX,");
@@ -251,7 +288,7 @@ TEST_F(RunCsv, BadStructureNamesTheLine) {
   lines.insert(lines.begin() + 2, "");
   writeText(path("run.csv"), join(lines, '\n'));
   EXPECT_FALSE(readRunCsv(path("run.csv"), &read, &error));
-  EXPECT_NE(error.find("line 3: expected 38 columns, found 1"), std::string::npos) << error;
+  EXPECT_NE(error.find("line 3: expected 55 columns, found 1"), std::string::npos) << error;
 
   writeText(path("run.csv"), "");
   EXPECT_FALSE(readRunCsv(path("run.csv"), &read, &error));

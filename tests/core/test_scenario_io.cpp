@@ -28,6 +28,7 @@ void expectSameObstacle(const Obstacle& a, const Obstacle& b, const std::string&
   EXPECT_EQ(a.penaltyK, b.penaltyK);
   EXPECT_EQ(a.penaltyQ, b.penaltyQ);
   EXPECT_EQ(a.constraintP, b.constraintP);
+  EXPECT_EQ(a.velocity, b.velocity);
 }
 
 // Exact comparison: the file must carry every double bit for bit.
@@ -64,6 +65,30 @@ void expectSameScenario(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(r.alpha, t.alpha);
   EXPECT_EQ(r.gammaMin, t.gammaMin);
   EXPECT_EQ(r.gammaMax, t.gammaMax);
+  EXPECT_EQ(a.vehicle.drag, b.vehicle.drag);
+  EXPECT_EQ(a.vehicle.thrustMax, b.vehicle.thrustMax);
+  EXPECT_EQ(a.vehicle.torqueMax, b.vehicle.torqueMax);
+  EXPECT_EQ(p.obstacleMotion, q.obstacleMotion);
+  const EnvironmentParams &e = a.environment, &f = b.environment;
+  EXPECT_EQ(e.seed, f.seed);
+  EXPECT_EQ(e.wind.mean, f.wind.mean);
+  EXPECT_EQ(e.wind.turbulence, f.wind.turbulence);
+  EXPECT_EQ(e.wind.sigma, f.wind.sigma);
+  EXPECT_EQ(e.wind.length, f.wind.length);
+  EXPECT_EQ(e.wind.altitude, f.wind.altitude);
+  ASSERT_EQ(e.wind.gusts.size(), f.wind.gusts.size());
+  for (std::size_t i = 0; i < e.wind.gusts.size(); ++i) {
+    EXPECT_EQ(e.wind.gusts[i].start, f.wind.gusts[i].start);
+    EXPECT_EQ(e.wind.gusts[i].duration, f.wind.gusts[i].duration);
+    EXPECT_EQ(e.wind.gusts[i].amplitude, f.wind.gusts[i].amplitude);
+  }
+  EXPECT_EQ(a.sensors.positionSigma, b.sensors.positionSigma);
+  EXPECT_EQ(a.sensors.velocitySigma, b.sensors.velocitySigma);
+  EXPECT_EQ(a.sensors.attitudeSigma, b.sensors.attitudeSigma);
+  EXPECT_EQ(a.sensors.rateSigma, b.sensors.rateSigma);
+  EXPECT_EQ(a.modelError.mass, b.modelError.mass);
+  EXPECT_EQ(a.modelError.inertia, b.modelError.inertia);
+  EXPECT_EQ(a.modelError.randomSign, b.modelError.randomSign);
 }
 
 ScenarioLoadResult parseOk(const std::string& json) {
@@ -91,6 +116,22 @@ Scenario awkwardScenario() {
   s.positionMpc.uMax = Vec3(-1, 2, 3);
   s.attitudeMpc.horizon = 0.05;
   s.attitudeMpc.gammaMin = Vec3(-0.5, -2, -2);
+  s.vehicle.drag = Vec3(0.3, 1.0 / 3.0, 0.5);
+  s.vehicle.thrustMax = 160.25;
+  s.vehicle.torqueMax = Vec3(2, kInf, 1.0 / 7.0);
+  s.obstacles[1].velocity = Vec3(0, 0.3, -1e-9);
+  s.positionMpc.obstacleMotion = ObstacleMotion::Static;
+  s.environment.seed = 9007199254740991ull;
+  s.environment.wind.mean = Vec3(2, -1.0 / 3.0, 0);
+  s.environment.wind.turbulence = TurbulenceLevel::Explicit;
+  s.environment.wind.sigma = Vec3(1.5, 0.1 + 0.2, 0);
+  s.environment.wind.length = Vec3(200, 1e-3, 50.5);
+  s.environment.wind.altitude = 120;
+  s.environment.wind.gusts = {Gust{6.0, 2.0, Vec3(0, 3, 0)}, Gust{0, 1.0 / 3.0, Vec3(-1, 0, 0.25)}};
+  s.sensors = SensorParams{0.02, 0.05, 0.005, 1.0 / 3.0};
+  s.modelError.mass = -0.1;
+  s.modelError.inertia = Vec3(0.2, -0.2, 0);
+  s.modelError.randomSign = false;
   return s;
 }
 
@@ -155,6 +196,29 @@ TEST(ScenarioJson, GivenWeightsOverrideShapeDefaultsWhateverTheKeyOrder) {
   EXPECT_EQ(o.constraintP, Vec3(2, 2, 0));
   EXPECT_EQ(o.penaltyK, 3.0);
   EXPECT_EQ(o.penaltyQ, Vec3(1, 1, 0));
+}
+
+TEST(ScenarioJson, TheIssuesUncertainWorldExampleLoads) {
+  const ScenarioLoadResult r = parseOk(R"({
+    "environment": {"seed": 1, "wind": {"mean": [2, 0, 0], "turbulence": "light",
+                    "gusts": [{"start": 6.0, "duration": 2.0, "amplitude": [0, 3, 0]}]}},
+    "vehicle": {"drag": [0.3, 0.3, 0.5], "thrust_max": 160, "torque_max": [2, 2, 1]},
+    "sensors": {"position_sigma": 0.02, "velocity_sigma": 0.05, "attitude_sigma": 0.005, "rate_sigma": 0.01},
+    "model_error": {"mass": 0.1, "inertia": [0.2, 0.2, 0.2]},
+    "obstacles": [{"shape": "sphere", "center": [4, 0, 2], "radius": 0.5, "velocity": [0, 0.3, 0]}]})");
+  const Scenario& s = r.scenario;
+  EXPECT_EQ(s.environment.wind.turbulence, TurbulenceLevel::Light);
+  EXPECT_EQ(s.environment.wind.gusts.size(), 1u);
+  EXPECT_EQ(s.vehicle.thrustMax, 160);
+  EXPECT_EQ(s.vehicle.torqueMax, Vec3(2, 2, 1));
+  EXPECT_EQ(s.obstacles[0].velocity, Vec3(0, 0.3, 0));
+  EXPECT_TRUE(s.modelError.randomSign);
+  // Absent: the ideal world, unlimited actuators written as null.
+  const Scenario ideal = parseOk("{}").scenario;
+  EXPECT_EQ(ideal.vehicle.thrustMax, kInf);
+  EXPECT_FALSE(ideal.sensors.any() || ideal.modelError.any());
+  EXPECT_EQ(ideal.environment.wind.turbulence, TurbulenceLevel::None);
+  EXPECT_NE(scenarioToJson(ideal).find("\"torque_max\": [null, null, null]"), std::string::npos);
 }
 
 TEST(ScenarioJson, DetectionRangeNullIsInfinity) {
@@ -269,6 +333,32 @@ const BadCase kBadCases[] = {
     // names
     {"unknown shape", R"({"obstacles": [{"shape": "cube"}]})",
      R"(obstacles[0].shape: unknown shape "cube" (expected "sphere" or "cylinder"))"},
+    // the uncertain world
+    {"negative drag", R"({"vehicle": {"drag": [0.3, -0.3, 0.5]}})", "vehicle.drag[1]: must be >= 0 (got -0.3)"},
+    {"zero thrust limit", R"({"vehicle": {"thrust_max": 0}})", "vehicle.thrust_max: must be > 0 (got 0)"},
+    {"negative torque limit", R"({"vehicle": {"torque_max": [2, 2, -1]}})", "vehicle.torque_max[2]: must be > 0 (got -1)"},
+    {"negative position sigma", R"({"sensors": {"position_sigma": -0.02}})", "sensors.position_sigma: must be >= 0 (got -0.02)"},
+    {"negative rate sigma", R"({"sensors": {"rate_sigma": -1}})", "sensors.rate_sigma: must be >= 0"},
+    {"negative turbulence sigma", R"({"environment": {"wind": {"turbulence": "explicit", "sigma": [1, -1, 1]}}})",
+     "environment.wind.sigma[1]: must be >= 0 (got -1)"},
+    {"unknown turbulence level", R"({"environment": {"wind": {"turbulence": "stormy"}}})",
+     R"(environment.wind.turbulence: unknown turbulence level "stormy" (expected "none", "light", "moderate", "severe" or "explicit"))"},
+    {"negative gust duration", R"({"environment": {"wind": {"gusts": [{"start": 6, "duration": -2, "amplitude": [0, 3, 0]}]}}})",
+     "environment.wind.gusts[0].duration: must be > 0 (got -2)"},
+    {"gust amplitude of 2 numbers", R"({"environment": {"wind": {"gusts": [{"amplitude": [0, 3]}]}}})",
+     "environment.wind.gusts[0].amplitude: expected an array of 3 numbers"},
+    {"wind mean is a number", R"({"environment": {"wind": {"mean": 2}}})", "environment.wind.mean: expected an array of 3 numbers (got 2)"},
+    {"fractional seed", R"({"environment": {"seed": 1.5}})", "environment.seed: must be an integer"},
+    {"negative seed", R"({"environment": {"seed": -1}})", "environment.seed: must be >= 0"},
+    {"velocity of 2 numbers", R"({"obstacles": [{"velocity": [0, 0.3]}]})",
+     "obstacles[0].velocity: expected an array of 3 numbers (got an array of 2)"},
+    {"velocity is a string", R"({"obstacles": [{"velocity": "fast"}]})", "obstacles[0].velocity: expected an array of 3 numbers"},
+    {"unknown obstacle motion", R"({"position_mpc": {"obstacle_motion": "guessed"}})",
+     R"(position_mpc.obstacle_motion: unknown obstacle motion "guessed" (expected "predicted" or "static"))"},
+    {"negative random model error", R"({"model_error": {"mass": -0.1}})", "model_error.mass: must be in [0, 1) (got -0.1)"},
+    {"model error of -100 %", R"({"model_error": {"sign": "fixed", "inertia": [0, -1, 0]}})",
+     "model_error.inertia[1]: must be in (-1, 1) (got -1)"},
+    {"unknown model error sign", R"({"model_error": {"sign": "both"}})", "model_error.sign: unknown sign"},
     {"unknown avoidance mode", R"({"avoidance": "walls"})",
      R"(avoidance: unknown avoidance mode "walls" (expected "none", "penalty" or "constraints"))"},
     // the reference
