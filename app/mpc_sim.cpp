@@ -243,7 +243,7 @@ int main(int argc, char** argv) {
   if (!avoidance.empty() && !mpc::avoidanceModeFromString(avoidance.c_str(), &scenario.avoidance))
     return fail("--avoidance: unknown mode \"" + avoidance + "\" (expected none, penalty or constraints)");
   if (duration > 0.0) scenario.duration = duration;
-  if (study.haveSeed) scenario.environment.seed = study.seed;
+  if (study.haveSeed) scenario.environment.seed = static_cast<double>(study.seed);
   if ((!compare.empty()) + (!sweeps.empty()) + (figure != 0) > 1)
     return fail("--compare, --sweep and --figure do not go together");
   if (monteCarlo > 0 && (!compare.empty() || figure != 0)) return fail("--monte-carlo goes with --sweep only");

@@ -4,7 +4,7 @@
 #include <cstdio>
 
 int runMonteCarloStudy(const std::vector<mpc::StudyPoint>& points, std::size_t obstacles, const StudyOptions& o) {
-  const std::uint64_t base = o.haveSeed ? o.seed : points.front().scenario.environment.seed;
+  const std::uint64_t base = o.haveSeed ? o.seed : points.front().scenario.environment.seedValue();
   const std::vector<mpc::StudyRun> all = mpc::monteCarloRuns(points, o.realisations, base);
   const mpc::Slice slice = mpc::shardSlice(all.size(), o.shard, o.shards);
   std::vector<mpc::RunRequest> requests;

@@ -16,6 +16,8 @@ const char* toString(TurbulenceLevel level) {
   return "none";
 }
 
+const char* toString(ModelErrorSign sign) { return sign == ModelErrorSign::Random ? "random" : "fixed"; }
+
 Vec3 Gust::at(double t) const {
   if (!(duration > 0.0) || t < start || t > start + duration) return Vec3::Zero();
   constexpr double kTwoPi = 6.283185307179586476925;
@@ -88,12 +90,12 @@ VehicleParams controllerVehicle(const VehicleParams& plant, const ModelErrorPara
   VehicleParams believed = plant;
   const double massSign = rng.sign();
   const Vec3 inertiaSign(rng.sign(), rng.sign(), rng.sign());
-  if (!e.randomSign) {
+  if (e.sign == ModelErrorSign::Fixed) {
     believed.mass = plant.mass * (1.0 + e.mass);
     believed.inertia = plant.inertia.cwiseProduct(Vec3::Ones() + e.inertia);
   } else {
-    believed.mass = plant.mass * (1.0 + massSign * e.mass);
-    believed.inertia = plant.inertia.cwiseProduct(Vec3::Ones() + inertiaSign.cwiseProduct(e.inertia));
+    believed.mass = plant.mass * (1.0 + massSign * std::abs(e.mass));
+    believed.inertia = plant.inertia.cwiseProduct(Vec3::Ones() + inertiaSign.cwiseProduct(e.inertia.cwiseAbs()));
   }
   return believed;
 }

@@ -37,7 +37,10 @@ struct WindParams {
 };
 
 struct EnvironmentParams {
-  std::uint64_t seed = 1;
+  // An integer in [0, 2^53], kept as a double like every setting (settings.hpp); seedValue() is
+  // what the generators take.
+  double seed = 1;
+  std::uint64_t seedValue() const { return static_cast<std::uint64_t>(seed); }
   WindParams wind;
 };
 
@@ -50,13 +53,16 @@ struct SensorParams {
   bool any() const { return positionSigma > 0 || velocitySigma > 0 || attitudeSigma > 0 || rateSigma > 0; }
 };
 
-// The controllers' mass and inertia are the plant's times (1 + error). With `randomSign` the
-// given magnitudes get a sign drawn per run (per axis for the inertia); otherwise they apply as
+// The controllers' mass and inertia are the plant's times (1 + error), each error in (-1, 1).
+// With a Random sign the given magnitudes (|error|) get a sign drawn per run (per axis for the inertia); Fixed applies them as
 // signed.
+enum class ModelErrorSign { Random, Fixed };
+const char* toString(ModelErrorSign sign);
+
 struct ModelErrorParams {
   double mass = 0.0;
   Vec3 inertia = Vec3::Zero();
-  bool randomSign = true;
+  ModelErrorSign sign = ModelErrorSign::Random;
   bool any() const { return mass != 0.0 || inertia != Vec3::Zero(); }
 };
 

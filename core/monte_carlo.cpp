@@ -21,7 +21,7 @@ std::vector<StudyRun> monteCarloRuns(const std::vector<StudyPoint>& points, int 
       run.point = p;
       run.seed = baseSeed + static_cast<std::uint64_t>(i);
       run.request.scenario = points[p].scenario;
-      run.request.scenario.environment.seed = run.seed;
+      run.request.scenario.environment.seed = static_cast<double>(run.seed);
       std::string label;
       for (const std::string& v : points[p].values) label += v + ",";
       run.request.label = label + "seed " + std::to_string(run.seed);

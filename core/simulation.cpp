@@ -5,6 +5,8 @@
 
 #include "attitude_mpc.hpp"
 #include "position_mpc.hpp"
+#include "scenario_io.hpp"
+#include "settings.hpp"
 
 namespace mpc {
 namespace {
@@ -20,6 +22,12 @@ bool sameObstacle(const Obstacle& a, const Obstacle& b) {
   return a.shape == b.shape && a.center == b.center && a.radius == b.radius && a.velocity == b.velocity;
 }
 
+bool anyStartsWith(const std::vector<std::string>& paths, const char* prefix) {
+  for (const std::string& p : paths)
+    if (p.rfind(prefix, 0) == 0) return true;
+  return false;
+}
+
 }  // namespace
 
 Simulation::Simulation(const Scenario& scenario) : scenario_(scenario), reference_(scenario.reference) {
@@ -31,7 +39,7 @@ Simulation::~Simulation() = default;
 
 void Simulation::rebuildControllers() {
   // Model error reaches the controllers only; the plant integrates scenario_.vehicle.
-  Rng modelRng(scenario_.environment.seed, RandomStream::ModelError);
+  Rng modelRng(scenario_.environment.seedValue(), RandomStream::ModelError);
   controllerVehicle_ = mpc::controllerVehicle(scenario_.vehicle, scenario_.modelError, modelRng);
   positionMpc_ = std::make_unique<PositionMpc>(controllerVehicle_, scenario_.positionMpc, scenario_.sampleTime);
   attitudeMpc_ = std::make_unique<AttitudeMpc>(controllerVehicle_, scenario_.attitudeMpc, scenario_.sampleTime);
@@ -61,8 +69,8 @@ void Simulation::reset() {
   wallSeconds_ = 0.0;
   // The same seed gives the same wind and noise from every reset.
   const double airspeed = scenario_.environment.wind.mean.norm() + scenario_.reference.speed;
-  wind_ = std::make_unique<WindField>(scenario_.environment.wind, airspeed, scenario_.sampleTime, scenario_.environment.seed);
-  sensorRng_ = std::make_unique<Rng>(scenario_.environment.seed, RandomStream::Sensors);
+  wind_ = std::make_unique<WindField>(scenario_.environment.wind, airspeed, scenario_.sampleTime, scenario_.environment.seedValue());
+  sensorRng_ = std::make_unique<Rng>(scenario_.environment.seedValue(), RandomStream::Sensors);
   moveObstacles();
   positionMpc_->reset();
   attitudeMpc_->reset();
@@ -134,7 +142,8 @@ const SampleRecord& Simulation::step() {
   if (command.fallback) rec.positionStatus = SolveStatus::Fallback;
   const Mat3& Rd = command.desiredAttitude;
 
-  // Omega_d and its derivative by backward differences of the applied Rd (notes, section 7).
+  // Omega_d and its derivative by backward differences of the applied Rd: the attitude MPC holds
+  // them over its horizon (docs/design.md, attitude MPC).
   Vec3 omegaD = Vec3::Zero(), omegaDotD = Vec3::Zero();
   if (haveRdHistory_) {
     omegaD = logSO3(previousRd_.transpose() * Rd) / Ts;
@@ -177,7 +186,49 @@ const SampleRecord& Simulation::step() {
   return records_.back();
 }
 
-void Simulation::setObstacles(const std::vector<Obstacle>& obstacles) {
+const char* toString(ApplyResult::Outcome outcome) {
+  switch (outcome) {
+    case ApplyResult::Outcome::Unchanged: return "unchanged";
+    case ApplyResult::Outcome::Live: return "live";
+    case ApplyResult::Outcome::Restarted: return "restarted";
+    case ApplyResult::Outcome::Refused: return "refused";
+  }
+  return "refused";
+}
+
+ApplyResult Simulation::applyScenario(const Scenario& next) {
+  ApplyResult result;
+  if (std::string invalid = validateScenario(next); !invalid.empty()) {
+    result.outcome = ApplyResult::Outcome::Refused;
+    result.error = std::move(invalid);
+    return result;
+  }
+  result.changed = changedSettings(scenario_, next);
+  if (result.changed.empty()) return result;
+  if (needsRestart(scenario_, next)) {
+    scenario_ = next;
+    reference_ = PolylineReference(scenario_.reference);
+    rebuildControllers();
+    reset();
+    result.outcome = ApplyResult::Outcome::Restarted;
+    return result;
+  }
+  // Live: every setting not flagged Restart. The controllers keep their warm starts (setParams
+  // resets one only when its problem size changes, which a live setting never does).
+  replaceObstacles(next.obstacles);
+  const bool reference = anyStartsWith(result.changed, "reference.");
+  const bool position = anyStartsWith(result.changed, "position_mpc.");
+  const bool attitude = anyStartsWith(result.changed, "attitude_mpc.");
+  scenario_ = next;
+  if (reference) reference_ = PolylineReference(scenario_.reference);
+  if (position) positionMpc_->setParams(scenario_.positionMpc);
+  if (attitude) attitudeMpc_->setParams(scenario_.attitudeMpc);
+  result.outcome = ApplyResult::Outcome::Live;
+  return result;
+}
+
+// An obstacle that did not move or change size stays detected; any other starts unknown.
+void Simulation::replaceObstacles(const std::vector<Obstacle>& obstacles) {
   std::vector<bool> detected(obstacles.size(), false);
   for (size_t i = 0; i < obstacles.size() && i < scenario_.obstacles.size(); ++i)
     detected[i] = detected_[i] && sameObstacle(obstacles[i], scenario_.obstacles[i]);
@@ -185,6 +236,8 @@ void Simulation::setObstacles(const std::vector<Obstacle>& obstacles) {
   detected_ = detected;
   moveObstacles();
 }
+
+void Simulation::setObstacles(const std::vector<Obstacle>& obstacles) { replaceObstacles(obstacles); }
 
 void Simulation::setAvoidance(AvoidanceMode mode) { scenario_.avoidance = mode; }
 void Simulation::setDetectionRange(double range) { scenario_.detectionRange = range; }

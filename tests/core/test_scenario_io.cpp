@@ -88,7 +88,7 @@ void expectSameScenario(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.sensors.rateSigma, b.sensors.rateSigma);
   EXPECT_EQ(a.modelError.mass, b.modelError.mass);
   EXPECT_EQ(a.modelError.inertia, b.modelError.inertia);
-  EXPECT_EQ(a.modelError.randomSign, b.modelError.randomSign);
+  EXPECT_EQ(a.modelError.sign, b.modelError.sign);
 }
 
 ScenarioLoadResult parseOk(const std::string& json) {
@@ -121,7 +121,7 @@ Scenario awkwardScenario() {
   s.vehicle.torqueMax = Vec3(2, kInf, 1.0 / 7.0);
   s.obstacles[1].velocity = Vec3(0, 0.3, -1e-9);
   s.positionMpc.obstacleMotion = ObstacleMotion::Static;
-  s.environment.seed = 9007199254740991ull;
+  s.environment.seed = 9007199254740991.0;
   s.environment.wind.mean = Vec3(2, -1.0 / 3.0, 0);
   s.environment.wind.turbulence = TurbulenceLevel::Explicit;
   s.environment.wind.sigma = Vec3(1.5, 0.1 + 0.2, 0);
@@ -131,7 +131,7 @@ Scenario awkwardScenario() {
   s.sensors = SensorParams{0.02, 0.05, 0.005, 1.0 / 3.0};
   s.modelError.mass = -0.1;
   s.modelError.inertia = Vec3(0.2, -0.2, 0);
-  s.modelError.randomSign = false;
+  s.modelError.sign = ModelErrorSign::Fixed;
   return s;
 }
 
@@ -212,7 +212,7 @@ TEST(ScenarioJson, TheIssuesUncertainWorldExampleLoads) {
   EXPECT_EQ(s.vehicle.thrustMax, 160);
   EXPECT_EQ(s.vehicle.torqueMax, Vec3(2, 2, 1));
   EXPECT_EQ(s.obstacles[0].velocity, Vec3(0, 0.3, 0));
-  EXPECT_TRUE(s.modelError.randomSign);
+  EXPECT_EQ(s.modelError.sign, ModelErrorSign::Random);
   // Absent: the ideal world, unlimited actuators written as null.
   const Scenario ideal = parseOk("{}").scenario;
   EXPECT_EQ(ideal.vehicle.thrustMax, kInf);
@@ -290,9 +290,9 @@ const BadCase kBadCases[] = {
     // ranges
     {"negative radius",
      R"({"obstacles": [{"shape": "sphere"}, {"shape": "cylinder", "center": [6, 6, 2], "radius": -0.5}]})",
-     "obstacles[1].radius: must be > 0 (got -0.5)"},
-    {"zero radius", R"({"obstacles": [{"radius": 0}]})", "obstacles[0].radius: must be > 0"},
-    {"enormous radius", R"({"obstacles": [{"radius": 2e6}]})", "obstacles[0].radius: must be <= 1e+06 m"},
+     "obstacles[1].radius: must be in [0.05, 1e+05] (got -0.5)"},
+    {"zero radius", R"({"obstacles": [{"radius": 0}]})", "obstacles[0].radius: must be in [0.05, 1e+05] (got 0)"},
+    {"enormous radius", R"({"obstacles": [{"radius": 2e6}]})", "obstacles[0].radius: must be in [0.05, 1e+05] (got 2e+06)"},
     {"zero mass", R"({"vehicle": {"mass": 0}})", "vehicle.mass: must be > 0 (got 0)"},
     {"zero inertia entry", R"({"vehicle": {"inertia": [0.3, 0.3, 0]}})", "vehicle.inertia[2]: must be > 0"},
     {"negative gravity", R"({"vehicle": {"gravity": -9.81}})", "vehicle.gravity: must be >= 0"},
@@ -320,7 +320,7 @@ const BadCase kBadCases[] = {
     {"negative obstacle Q", R"({"obstacles": [{"penalty": {"Q": [1, -1, 0]}}]})", "obstacles[0].penalty.Q[1]: must be >= 0"},
     {"all-zero P", R"({"obstacles": [{"constraint": {"P": [0, 0, 0]}}]})", "obstacles[0].constraint.P: needs an entry > 0"},
     {"zero epsilon", R"({"position_mpc": {"epsilon": 0}})", "position_mpc.epsilon: must be > 0"},
-    {"negative safety margin", R"({"position_mpc": {"safety_margin": -0.01}})", "position_mpc.safety_margin: must be >= 0"},
+    {"negative safety margin", R"({"position_mpc": {"safety_margin": -0.01}})", "position_mpc.safety_margin: must be in [0, 1e+06] (got -0.01)"},
     {"unknown contraction state", R"({"position_mpc": {"contraction_state": "both"}})", "position_mpc.contraction_state"},
     {"zero detection range", R"({"detection_range": 0})", "detection_range: must be > 0 (got 0)"},
     {"enormous waypoint coordinate", R"({"reference": {"waypoints": [[0, 0, 2], [2e6, 0, 2]]}})",
@@ -349,14 +349,14 @@ const BadCase kBadCases[] = {
      "environment.wind.gusts[0].amplitude: expected an array of 3 numbers"},
     {"wind mean is a number", R"({"environment": {"wind": {"mean": 2}}})", "environment.wind.mean: expected an array of 3 numbers (got 2)"},
     {"fractional seed", R"({"environment": {"seed": 1.5}})", "environment.seed: must be an integer"},
-    {"negative seed", R"({"environment": {"seed": -1}})", "environment.seed: must be >= 0"},
+    {"negative seed", R"({"environment": {"seed": -1}})", "environment.seed: must be in [0, 9007199254740992] (got -1)"},
     {"velocity of 2 numbers", R"({"obstacles": [{"velocity": [0, 0.3]}]})",
      "obstacles[0].velocity: expected an array of 3 numbers (got an array of 2)"},
     {"velocity is a string", R"({"obstacles": [{"velocity": "fast"}]})", "obstacles[0].velocity: expected an array of 3 numbers"},
     {"unknown obstacle motion", R"({"position_mpc": {"obstacle_motion": "guessed"}})",
      R"(position_mpc.obstacle_motion: unknown obstacle motion "guessed" (expected "predicted" or "static"))"},
-    {"negative random model error", R"({"model_error": {"mass": -0.1}})", "model_error.mass: must be in [0, 1) (got -0.1)"},
-    {"model error of -100 %", R"({"model_error": {"sign": "fixed", "inertia": [0, -1, 0]}})",
+    {"model error of plus 100 %", R"({"model_error": {"mass": 1}})", "model_error.mass: must be in (-1, 1) (got 1)"},
+    {"model error of minus 100 %", R"({"model_error": {"sign": "fixed", "inertia": [0, -1, 0]}})",
      "model_error.inertia[1]: must be in (-1, 1) (got -1)"},
     {"unknown model error sign", R"({"model_error": {"sign": "both"}})", "model_error.sign: unknown sign"},
     {"unknown avoidance mode", R"({"avoidance": "walls"})",
@@ -400,7 +400,7 @@ TEST(ScenarioValidation, PaperScenarioAndDefaultsAreValid) {
 TEST(ScenarioValidation, NamesTheFieldOfAnInMemoryScenario) {
   Scenario s = paperScenario();
   s.obstacles[1].radius = -0.5;
-  EXPECT_EQ(validateScenario(s), "obstacles[1].radius: must be > 0 (got -0.5)");
+  EXPECT_EQ(validateScenario(s), "obstacles[1].radius: must be in [0.05, 1e+05] (got -0.5)");
 
   s = paperScenario();
   s.vehicle.mass = std::nan("");

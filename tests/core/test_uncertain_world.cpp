@@ -232,7 +232,7 @@ TEST(ModelError, AppliesToTheControllersOnly) {
   Scenario s = shortPaper(3.0);
   s.modelError.mass = 0.1;
   s.modelError.inertia = Vec3(0.2, -0.1, 0.0);
-  s.modelError.randomSign = false;
+  s.modelError.sign = ModelErrorSign::Fixed;
   Simulation sim(s);
   EXPECT_DOUBLE_EQ(sim.controllerVehicle().mass, 8.8);
   EXPECT_TRUE(sim.controllerVehicle().inertia.isApprox(Vec3(0.384, 0.288, 0.52), 1e-12));
@@ -247,7 +247,7 @@ TEST(ModelError, AppliesToTheControllersOnly) {
     ASSERT_LE((state.position - rec[i + 1].state.position).norm(), 1e-9) << "sample " << i;
   }
   // A random sign: both signs over seeds, always of the given magnitude.
-  s.modelError.randomSign = true;
+  s.modelError.sign = ModelErrorSign::Random;
   std::set<double> masses;
   for (std::uint64_t seed = 1; seed <= 16; ++seed) {
     s.environment.seed = seed;
