@@ -448,11 +448,12 @@ class Reader : public Checker {
     Checker::dataNumber(key, value, range);
   }
   void numbers(Key key, double* values, int count) override {
-    read(key, values, count);
+    const std::string base = templateOf(key);
+    read(key, values, count, [&](int i) { return legal(base + "[" + std::to_string(i) + "]").infinityAllowed; });
     Checker::numbers(key, values, count);
   }
   void dataNumbers(Key key, double* values, int count, const LegalRange& range) override {
-    read(key, values, count);
+    read(key, values, count, [&](int) { return range.infinityAllowed; });
     Checker::dataNumbers(key, values, count, range);
   }
   bool present(Key key, bool) override {
@@ -473,23 +474,23 @@ class Reader : public Checker {
     }
   }
 
-  void read(Key key, double* values, int count) {
+  // `infinityIsNull(i)`: whether element i may be null (+infinity).
+  void read(Key key, double* values, int count, const std::function<bool(int)>& infinityIsNull) {
     const QJsonValue json = take(key);
     if (!json.isUndefined()) {
       const QJsonArray items = json.toArray();
       if (!json.isArray() || items.size() != count) {
         fail(key, "expected an array of " + std::to_string(count) + " numbers" + got(json));
       }
-      const std::string base = templateOf(key);
       for (int i = 0; i < count; ++i) {
-        const bool infinityIsNull = legal(base + "[" + std::to_string(i) + "]").infinityAllowed;
-        if (items[i].isNull() && infinityIsNull) {
+        const bool nullAllowed = infinityIsNull(i);
+        if (items[i].isNull() && nullAllowed) {
           values[i] = kInf;
           continue;
         }
         if (!items[i].isDouble()) {
           failElement(key, static_cast<std::size_t>(i),
-                      std::string("expected a number") + (infinityIsNull ? " or null" : "") + got(items[i]));
+                      std::string("expected a number") + (nullAllowed ? " or null" : "") + got(items[i]));
         }
         values[i] = items[i].toDouble();
       }
