@@ -9,6 +9,7 @@
 
 #include "core/mission.hpp"
 #include "core/monte_carlo.hpp"
+#include "core/output_file.hpp"
 #include "core/run_batch.hpp"
 #include "core/run_csv.hpp"
 #include "core/run_summary.hpp"
@@ -337,6 +338,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (shardGiven && monteCarlo == 0) return fail("--shard slices a --monte-carlo study (a plain sweep is --monte-carlo 1)");
+
+  // The outputs are checked before anything is computed: a long run must not be lost at its end.
+  for (const std::string& out : {outPath, missionOutputs.planPath, missionOutputs.waypointsPath}) {
+    std::string error;
+    if (!out.empty() && !mpc::checkWritable(out, &error)) {
+      std::fprintf(stderr, "mpc-sim: output: %s\n", error.c_str());
+      return 1;
+    }
+  }
 
   mpc::Scenario scenario;
   if (std::string error; !loadInput(scenarioPath, &scenario, &error)) return fail(error);

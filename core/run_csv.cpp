@@ -11,6 +11,7 @@
 #include <system_error>
 #include <utility>
 
+#include "output_file.hpp"
 #include "so3.hpp"
 
 namespace mpc {
@@ -252,8 +253,10 @@ std::string runCsvRow(const SampleRecord& record, std::size_t obstacleColumns) {
 
 bool writeRunCsv(const std::vector<SampleRecord>& records, const std::string& path, std::string* error) {
   QSaveFile file(QString::fromStdString(path));
+  // Where no temporary file can be made but the file itself is writable, write it in place.
+  file.setDirectWriteFallback(true);
   const auto fail = [&]() {
-    if (error) *error = "cannot write \"" + path + "\": " + file.errorString().toStdString();
+    if (error) *error = writeFailure(path, file.errorString().toStdString());
     return false;
   };
   if (!file.open(QIODevice::WriteOnly)) return fail();
