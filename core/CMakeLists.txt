@@ -2,6 +2,9 @@
 add_library(mpc_core STATIC
   so3.cpp
   vehicle.cpp
+  random.cpp
+  dryden.cpp
+  environment.cpp
   reference.cpp
   obstacle.cpp
   controller_params.cpp
@@ -20,6 +23,7 @@ add_library(mpc_core STATIC
   simulation.cpp
   run_summary.cpp
   run_batch.cpp
+  monte_carlo.cpp
   geodesy.cpp
   mission_parse.cpp
   mission_import.cpp

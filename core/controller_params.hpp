@@ -39,6 +39,11 @@ constexpr int kContractionReleaseCount = 5;
 const char* toString(ContractionRelease reason);  // "" for Held
 bool contractionReleaseFromString(const char* text, ContractionRelease* reason);
 
+// How the position MPC predicts a known obstacle over its horizon: where it is now (the paper's
+// static assumption) or moving on with its current velocity.
+enum class ObstacleMotion { Static, Predicted };
+const char* toString(ObstacleMotion motion);
+
 struct PositionMpcParams {
   double k1 = 3.2;
   double horizon = 3.0;  // Pp * Ts, seconds
@@ -51,6 +56,7 @@ struct PositionMpcParams {
   double safetyMargin = 0.035;  // m added to every obstacle radius in constraint mode
   ContractionState contractionState = ContractionState::Measured;
   LagModel lagModel = LagModel::Decaying;
+  ObstacleMotion obstacleMotion = ObstacleMotion::Predicted;
 };
 
 struct AttitudeMpcParams {

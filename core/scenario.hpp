@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "controller_params.hpp"
+#include "environment.hpp"
 #include "geodesy.hpp"
 #include "obstacle.hpp"
 #include "reference.hpp"
@@ -37,6 +38,10 @@ struct Scenario {
   double detectionRange = std::numeric_limits<double>::infinity();
   PositionMpcParams positionMpc;
   AttitudeMpcParams attitudeMpc;
+  // The uncertain world (environment.hpp); the defaults are the ideal one.
+  EnvironmentParams environment;
+  SensorParams sensors;
+  ModelErrorParams modelError;
   // Where the local frame (north-east-down) sits on the globe; absent for a local-only scenario.
   std::optional<GeoPoint> geoOrigin;
   std::vector<Boundary> boundaries;

@@ -43,6 +43,12 @@ constexpr std::array<ReferenceProfile, 2> kProfiles{ReferenceProfile::Smooth, Re
 constexpr std::array<StartState, 3> kStartStates{StartState::Auto, StartState::Rest, StartState::Moving};
 // The file's word for a number the program derives (duration: "auto").
 constexpr const char* kAutoWord = "auto";
+constexpr std::array<ModelErrorSign, 2> kModelErrorSigns{ModelErrorSign::Random, ModelErrorSign::Fixed};
+constexpr std::array<ObstacleMotion, 2> kObstacleMotions{ObstacleMotion::Predicted, ObstacleMotion::Static};
+constexpr std::array<TurbulenceLevel, 5> kTurbulenceLevels{TurbulenceLevel::None, TurbulenceLevel::Light,
+                                                           TurbulenceLevel::Moderate, TurbulenceLevel::Severe,
+                                                           TurbulenceLevel::Explicit};
+
 
 const auto formatNumber = formatShortest;
 const auto quoted = quotedText;
@@ -163,6 +169,7 @@ void describeObstacle(Visitor& v, Obstacle& o) {
   }
   numbers(v, "center", o.center);
   v.number("radius", o.radius);
+  numbers(v, "velocity", o.velocity);
   v.object("penalty", [&] {
     v.number("K", o.penaltyK);
     numbers(v, "Q", o.penaltyQ);
@@ -170,6 +177,21 @@ void describeObstacle(Visitor& v, Obstacle& o) {
   v.object("constraint", [&] {
     numbers(v, "P", o.constraintP);
     v.require(o.constraintP.maxCoeff() > 0, "P", "needs an entry > 0 (with P = 0 the constraint can never hold)");
+  });
+}
+
+void describeWind(Visitor& v, WindParams& w) {
+  numbers(v, "mean", w.mean);
+  choice(v, "turbulence", w.turbulence, kTurbulenceLevels, "turbulence level");
+  numbers(v, "sigma", w.sigma);
+  numbers(v, "length", w.length);
+  v.number("altitude", w.altitude);
+  list(v, "gusts", w.gusts, [&](Key key, std::size_t, Gust& g) {
+    v.object(key, [&] {
+      v.number("start", g.start);
+      v.number("duration", g.duration);
+      numbers(v, "amplitude", g.amplitude);
+    });
   });
 }
 
@@ -216,6 +238,28 @@ void describeBoundaries(Visitor& v, std::vector<Boundary>& boundaries) {
   });
 }
 
+// The uncertain world (environment.hpp); every key absent is the ideal world.
+void describeUncertainty(Visitor& v, Scenario& s) {
+  v.object("environment", [&] {
+    v.number("seed", s.environment.seed);
+    v.require(s.environment.seed == std::floor(s.environment.seed), "seed",
+              "must be an integer (got " + formatNumber(s.environment.seed) + ")");
+    v.object("wind", [&] { describeWind(v, s.environment.wind); });
+  });
+  v.object("sensors", [&] {
+    v.number("position_sigma", s.sensors.positionSigma);
+    v.number("velocity_sigma", s.sensors.velocitySigma);
+    v.number("attitude_sigma", s.sensors.attitudeSigma);
+    v.number("rate_sigma", s.sensors.rateSigma);
+  });
+  v.object("model_error", [&] {
+    ModelErrorParams& e = s.modelError;
+    choice(v, "sign", e.sign, kModelErrorSigns, "sign");
+    v.number("mass", e.mass);
+    numbers(v, "inertia", e.inertia);
+  });
+}
+
 void describeScenario(Visitor& v, Scenario& s) {
   v.header();
   describeGeoOrigin(v, s.geoOrigin);
@@ -223,6 +267,9 @@ void describeScenario(Visitor& v, Scenario& s) {
     v.number("mass", s.vehicle.mass);
     numbers(v, "inertia", s.vehicle.inertia);
     v.number("gravity", s.vehicle.gravity);
+    numbers(v, "drag", s.vehicle.drag);
+    v.number("thrust_max", s.vehicle.thrustMax);
+    numbers(v, "torque_max", s.vehicle.torqueMax);
   });
   v.object("reference", [&] {
     std::vector<Vec3>& waypoints = s.reference.waypoints;
@@ -269,6 +316,7 @@ void describeScenario(Visitor& v, Scenario& s) {
     v.number("safety_margin", p.safetyMargin);
     choice(v, "contraction_state", p.contractionState, kContractionStates, "contraction state");
     choice(v, "lag_model", p.lagModel, kLagModels, "lag model");
+    choice(v, "obstacle_motion", p.obstacleMotion, kObstacleMotions, "obstacle motion");
   });
   v.object("attitude_mpc", [&] {
     AttitudeMpcParams& p = s.attitudeMpc;
@@ -279,6 +327,7 @@ void describeScenario(Visitor& v, Scenario& s) {
     v.number("alpha", p.alpha);
     bounds(v, "gamma_min", p.gammaMin, "gamma_max", p.gammaMax);
   });
+  describeUncertainty(v, s);
 }
 
 struct FieldError {
@@ -433,11 +482,12 @@ class Reader : public Checker {
     Checker::autoNumber(key, value, autoValue);
   }
   void numbers(Key key, double* values, int count) override {
-    read(key, values, count);
+    const std::string base = templateOf(key);
+    read(key, values, count, [&](int i) { return legal(base + "[" + std::to_string(i) + "]").infinityAllowed; });
     Checker::numbers(key, values, count);
   }
   void dataNumbers(Key key, double* values, int count, const LegalRange& range) override {
-    read(key, values, count);
+    read(key, values, count, [&](int) { return range.infinityAllowed; });
     Checker::dataNumbers(key, values, count, range);
   }
   bool present(Key key, bool) override {
@@ -458,7 +508,8 @@ class Reader : public Checker {
     }
   }
 
-  void read(Key key, double* values, int count) {
+  // `infinityIsNull(i)`: whether element i may be null (+infinity).
+  void read(Key key, double* values, int count, const std::function<bool(int)>& infinityIsNull) {
     const QJsonValue json = take(key);
     if (!json.isUndefined()) {
       const QJsonArray items = json.toArray();
@@ -466,7 +517,15 @@ class Reader : public Checker {
         fail(key, "expected an array of " + std::to_string(count) + " numbers" + got(json));
       }
       for (int i = 0; i < count; ++i) {
-        if (!items[i].isDouble()) failElement(key, static_cast<std::size_t>(i), "expected a number" + got(items[i]));
+        const bool nullAllowed = infinityIsNull(i);
+        if (items[i].isNull() && nullAllowed) {
+          values[i] = kInf;
+          continue;
+        }
+        if (!items[i].isDouble()) {
+          failElement(key, static_cast<std::size_t>(i),
+                      std::string("expected a number") + (nullAllowed ? " or null" : "") + got(items[i]));
+        }
         values[i] = items[i].toDouble();
       }
     }

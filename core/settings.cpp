@@ -27,6 +27,11 @@ constexpr LegalRange kCoordinate{-kMaxCoordinate, true, kMaxCoordinate, true};
 constexpr LegalRange kRadius{kMinObstacleRadius, true, kMaxObstacleRadius, true};
 constexpr LegalRange kMargin{0, true, kMaxCoordinate, true};
 constexpr LegalRange kPositiveOrInfinite{0, false, kInf, true, true};
+constexpr LegalRange kLength{0, false, kMaxCoordinate, true};
+constexpr LegalRange kSpeed{-1e3, true, 1e3, true};  // m/s: beyond, a unit mistake
+// Model error: the controllers' mass and inertia stay positive (the sign rule is the loader's).
+constexpr LegalRange kModelError{-1, false, 1, false};
+constexpr LegalRange kSeed{0, true, 9007199254740992.0, true};  // integers a double holds exactly
 
 struct Display {
   double min, max;
@@ -42,6 +47,7 @@ constexpr Display kContraction{0.01, 0.99, 2, SettingScale::Linear};
 SettingList listOf(const std::string& path) {
   if (path.rfind("obstacles[i]", 0) == 0) return SettingList::Obstacles;
   if (path.rfind("reference.waypoints[i]", 0) == 0) return SettingList::Waypoints;
+  if (path.rfind("environment.wind.gusts[i]", 0) == 0) return SettingList::Gusts;
   return SettingList::None;
 }
 
@@ -137,6 +143,16 @@ void vehicleAndReference(Table& t) {
            [](auto& s, std::size_t) -> auto& { return s.vehicle.inertia; });
   t.number("vehicle.gravity", "Gravity", "m/s²", kNonNegative, {0, 20, 2, SettingScale::Linear},
            "Gravitational acceleration g, along +z (down).", [](auto& s, std::size_t) -> auto& { return s.vehicle.gravity; });
+  t.group(SettingGroup::Vehicle, SettingApply::Live);  // the plant's own: no controller depends on them
+  t.vector("vehicle.drag", {"Drag x", "Drag y", "Drag z"}, "N s/m", kNonNegative, {0, 2, 2, SettingScale::Linear},
+           "Aerodynamic drag on the air-relative velocity, inertial axes; 0: the wind has no effect.",
+           [](auto& s, std::size_t) -> auto& { return s.vehicle.drag; });
+  t.number("vehicle.thrust_max", "Thrust limit", "N", kPositiveOrInfinite, {10, 1000, 0, SettingScale::Log},
+           "Largest thrust the plant produces; infinite (null in the file): unlimited.",
+           [](auto& s, std::size_t) -> auto& { return s.vehicle.thrustMax; });
+  t.vector("vehicle.torque_max", {"Torque limit x", "Torque limit y", "Torque limit z"}, "N m", kPositiveOrInfinite,
+           {0.1, 20, 2, SettingScale::Log}, "Largest torque magnitude the plant produces per axis; infinite: unlimited.",
+           [](auto& s, std::size_t) -> auto& { return s.vehicle.torqueMax; });
 
   t.group(G::Reference);
   t.vector("reference.waypoints[i]", {"Waypoint x", "Waypoint y", "Waypoint z"}, "m", kCoordinate, kPosition,
@@ -171,6 +187,9 @@ void obstaclesAndRun(Table& t) {
            [](auto& s, std::size_t i) -> auto& { return obstacle(s, i).center; });
   t.number("obstacles[i].radius", "Radius", "m", kRadius, {kMinObstacleRadius, 10, 2, SettingScale::Log},
            "True radius of the obstacle.", [](auto& s, std::size_t i) -> auto& { return obstacle(s, i).radius; });
+  t.vector("obstacles[i].velocity", {"Velocity x", "Velocity y", "Velocity z"}, "m/s", kSpeed,
+           {-5, 5, 2, SettingScale::Linear}, "Constant velocity of the obstacle; its centre is where it is at t = 0.",
+           [](auto& s, std::size_t i) -> auto& { return obstacle(s, i).velocity; });
   t.number("obstacles[i].penalty.K", "Kᵢ", "", kNonNegative, {0.01, 1000, 2, SettingScale::Log},
            "Penalty gain of this obstacle, eq. (22).", [](auto& s, std::size_t i) -> auto& { return obstacle(s, i).penaltyK; });
   t.vector("obstacles[i].penalty.Q", {"Qᵢ x", "Qᵢ y", "Qᵢ z"}, "", kNonNegative, kMetric,
@@ -237,6 +256,13 @@ void positionMpc(Table& t) {
            "How the predictions treat the measured attitude lag of eq. (7): left out (the paper), held over the "
            "horizon, or decaying at the attitude loop's rate λ.",
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.lagModel; });
+  t.group(G::Obstacles);
+  t.choice("position_mpc.obstacle_motion", "Obstacle motion",
+           std::array<ObstacleMotion, 2>{ObstacleMotion::Predicted, ObstacleMotion::Static},
+           "Whether the position MPC predicts a known obstacle moving on with its velocity, or where it is now "
+           "(the paper's assumption).",
+           [](auto& s, std::size_t) -> auto& { return s.positionMpc.obstacleMotion; });
+  t.group(G::Advanced);
 }
 
 void attitudeMpc(Table& t) {
@@ -263,12 +289,74 @@ void attitudeMpc(Table& t) {
            [](auto& s, std::size_t) -> auto& { return s.attitudeMpc.gammaMax; });
 }
 
+// environment, sensors and model_error (environment.hpp). The sensors' sigmas apply live (the
+// noise of each sample is drawn then); the wind and the model error are drawn when a run starts.
+void uncertainWorld(Table& t) {
+  // Realisations are drawn at t = 0: a change restarts the run.
+  t.group(SettingGroup::Environment, SettingApply::Restart);
+  Setting& seed = t.number("environment.seed", "Seed", "", kSeed, {0, 1000, 0, SettingScale::Linear},
+                           "Seed of every random draw of a run (wind, noise, model error): same seed, same run.",
+                           [](auto& s, std::size_t) -> auto& { return s.environment.seed; });
+  seed.decimals = 0;
+  t.vector("environment.wind.mean", {"Wind x", "Wind y", "Wind z"}, "m/s", kSpeed, {-10, 10, 1, SettingScale::Linear},
+           "Mean wind, paper frame (z down); it acts through the vehicle's drag.",
+           [](auto& s, std::size_t) -> auto& { return s.environment.wind.mean; });
+  t.choice("environment.wind.turbulence", "Turbulence",
+           std::array<TurbulenceLevel, 5>{TurbulenceLevel::None, TurbulenceLevel::Light, TurbulenceLevel::Moderate,
+                                          TurbulenceLevel::Severe, TurbulenceLevel::Explicit},
+           "Dryden turbulence: MIL-HDBK-1797 low-altitude levels, or the explicit sigma and scale length.",
+           [](auto& s, std::size_t) -> auto& { return s.environment.wind.turbulence; });
+  t.vector("environment.wind.sigma", {"Turbulence σ u", "Turbulence σ v", "Turbulence σ w"}, "m/s", kNonNegative,
+           {0, 5, 2, SettingScale::Linear}, "Explicit turbulence intensity: longitudinal, lateral, vertical.",
+           [](auto& s, std::size_t) -> auto& { return s.environment.wind.sigma; });
+  t.vector("environment.wind.length", {"Scale length L u", "Scale length L v", "Scale length L w"}, "m", kLength,
+           {1, 1000, 0, SettingScale::Log}, "Explicit Dryden scale lengths: longitudinal, lateral, vertical.",
+           [](auto& s, std::size_t) -> auto& { return s.environment.wind.length; });
+  t.number("environment.wind.altitude", "Altitude", "m", kMargin, {0, 300, 0, SettingScale::Linear},
+           "Height above ground for the turbulence levels' scale lengths (10 ft at the least).",
+           [](auto& s, std::size_t) -> auto& { return s.environment.wind.altitude; });
+  t.number("environment.wind.gusts[i].start", "Gust start", "s", kNonNegative, {0, 60, 1, SettingScale::Linear},
+           "When the 1 − cosine gust begins.",
+           [](auto& s, std::size_t i) -> auto& { return s.environment.wind.gusts[i].start; });
+  t.number("environment.wind.gusts[i].duration", "Gust duration", "s", kPositive, {0.1, 20, 1, SettingScale::Log},
+           "Length of the gust; it peaks half-way.",
+           [](auto& s, std::size_t i) -> auto& { return s.environment.wind.gusts[i].duration; });
+  t.vector("environment.wind.gusts[i].amplitude", {"Gust x", "Gust y", "Gust z"}, "m/s", kSpeed,
+           {-10, 10, 1, SettingScale::Linear}, "Peak wind of the gust, paper frame.",
+           [](auto& s, std::size_t i) -> auto& { return s.environment.wind.gusts[i].amplitude; });
+  t.group(SettingGroup::Environment, SettingApply::Live);
+  t.number("sensors.position_sigma", "Position noise σ", "m", kNonNegative, {0, 0.5, 3, SettingScale::Linear},
+           "Standard deviation of the measured position, per axis.",
+           [](auto& s, std::size_t) -> auto& { return s.sensors.positionSigma; });
+  t.number("sensors.velocity_sigma", "Velocity noise σ", "m/s", kNonNegative, {0, 0.5, 3, SettingScale::Linear},
+           "Standard deviation of the measured velocity, per axis.",
+           [](auto& s, std::size_t) -> auto& { return s.sensors.velocitySigma; });
+  t.number("sensors.attitude_sigma", "Attitude noise σ", "rad", kNonNegative, {0, 0.1, 4, SettingScale::Linear},
+           "Standard deviation of the measured attitude's rotation-vector error, per axis.",
+           [](auto& s, std::size_t) -> auto& { return s.sensors.attitudeSigma; });
+  t.number("sensors.rate_sigma", "Rate noise σ", "rad/s", kNonNegative, {0, 0.5, 3, SettingScale::Linear},
+           "Standard deviation of the measured angular velocity, per axis.",
+           [](auto& s, std::size_t) -> auto& { return s.sensors.rateSigma; });
+  t.group(SettingGroup::Environment, SettingApply::Restart);
+  t.choice("model_error.sign", "Model error sign",
+           std::array<ModelErrorSign, 2>{ModelErrorSign::Random, ModelErrorSign::Fixed},
+           "Random: each magnitude gets a sign drawn per run; fixed: the signed values apply.",
+           [](auto& s, std::size_t) -> auto& { return s.modelError.sign; });
+  t.number("model_error.mass", "Mass error", "", kModelError, {-0.5, 0.5, 2, SettingScale::Linear},
+           "Fraction by which the controllers' mass is off (the plant keeps the vehicle's).",
+           [](auto& s, std::size_t) -> auto& { return s.modelError.mass; });
+  t.vector("model_error.inertia", {"Inertia error x", "Inertia error y", "Inertia error z"}, "", kModelError,
+           {-0.5, 0.5, 2, SettingScale::Linear}, "Fraction by which the controllers' inertia is off, per axis.",
+           [](auto& s, std::size_t) -> auto& { return s.modelError.inertia; });
+}
+
 std::vector<Setting> buildSettings() {
   Table t;
   vehicleAndReference(t);
   obstaclesAndRun(t);
   positionMpc(t);
   attitudeMpc(t);
+  uncertainWorld(t);
   return t.take();
 }
 
@@ -297,6 +385,7 @@ const char* toString(SettingGroup group) {
     case SettingGroup::AttitudeMpc: return "attitude_mpc";
     case SettingGroup::Obstacles: return "obstacles";
     case SettingGroup::Run: return "run";
+    case SettingGroup::Environment: return "environment";
     case SettingGroup::Advanced: return "advanced";
   }
   return "advanced";
@@ -310,6 +399,7 @@ const char* groupLabel(SettingGroup group) {
     case SettingGroup::AttitudeMpc: return "Attitude MPC";
     case SettingGroup::Obstacles: return "Obstacles";
     case SettingGroup::Run: return "Run";
+    case SettingGroup::Environment: return "Environment";
     case SettingGroup::Advanced: return "Advanced";
   }
   return "Advanced";
@@ -373,6 +463,7 @@ std::size_t itemCount(const Scenario& scenario, SettingList list) {
     case SettingList::None: return 1;
     case SettingList::Obstacles: return scenario.obstacles.size();
     case SettingList::Waypoints: return scenario.reference.waypoints.size();
+    case SettingList::Gusts: return scenario.environment.wind.gusts.size();
   }
   return 0;
 }
@@ -381,7 +472,7 @@ bool resolveSetting(const Scenario& scenario, const std::string& path, SettingRe
   std::string templatePath = path;
   std::size_t item = 0;
   bool indexed = false;
-  for (const char* prefix : {"obstacles[", "reference.waypoints["}) {
+  for (const char* prefix : {"obstacles[", "reference.waypoints[", "environment.wind.gusts["}) {
     const std::string p = prefix;
     if (path.rfind(p, 0) != 0) continue;
     const std::size_t close = path.find(']', p.size());
@@ -451,6 +542,7 @@ std::vector<std::string> changedSettings(const Scenario& a, const Scenario& b) {
   std::vector<std::string> changed;
   if (a.obstacles.size() != b.obstacles.size()) changed.push_back("obstacles");
   if (a.reference.waypoints.size() != b.reference.waypoints.size()) changed.push_back("reference.waypoints");
+  if (a.environment.wind.gusts.size() != b.environment.wind.gusts.size()) changed.push_back("environment.wind.gusts");
   for (const Setting& s : settings()) {
     const std::size_t n = std::min(itemCount(a, s.list), itemCount(b, s.list));
     for (std::size_t i = 0; i < n; ++i)
@@ -460,6 +552,8 @@ std::vector<std::string> changedSettings(const Scenario& a, const Scenario& b) {
 }
 
 bool needsRestart(const Scenario& a, const Scenario& b) {
+  // The wind of a run is drawn at its start, gusts included.
+  if (a.environment.wind.gusts.size() != b.environment.wind.gusts.size()) return true;
   for (const Setting& s : settings()) {
     if (s.apply != SettingApply::Restart) continue;
     const std::size_t n = std::min(itemCount(a, s.list), itemCount(b, s.list));

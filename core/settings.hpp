@@ -20,7 +20,7 @@
 
 namespace mpc {
 
-enum class SettingGroup { Vehicle, Reference, PositionMpc, AttitudeMpc, Obstacles, Run, Advanced };
+enum class SettingGroup { Vehicle, Reference, PositionMpc, AttitudeMpc, Obstacles, Run, Environment, Advanced };
 const char* toString(SettingGroup group);  // "vehicle", "reference", "position_mpc", ...
 const char* groupLabel(SettingGroup group);  // "Vehicle", "Position MPC", ...
 
@@ -30,7 +30,7 @@ enum class SettingScale { Linear, Log };
 enum class SettingApply { Live, Restart };
 enum class SettingKind { Number, Choice };
 // The list whose items a template setting describes ("[i]" in its path).
-enum class SettingList { None, Obstacles, Waypoints };
+enum class SettingList { None, Obstacles, Waypoints, Gusts };
 
 // The legal values of a number, as the loader checks them. Non-finite values are illegal, except
 // +infinity when `infinityAllowed` (the file writes it as null).
@@ -104,7 +104,8 @@ void setSettingValue(Scenario& scenario, const SettingRef& ref, double value);
 bool setSetting(Scenario* scenario, const std::string& path, double value, std::string* error);
 
 // The paths of the settings whose values differ between `a` and `b`, in description order; a
-// change in the number of obstacles or waypoints is reported as "obstacles" / "reference.waypoints".
+// change in the number of obstacles, waypoints or gusts is reported as "obstacles" /
+// "reference.waypoints" / "environment.wind.gusts".
 std::vector<std::string> changedSettings(const Scenario& a, const Scenario& b);
 // Whether going from `a` to `b` changes a setting flagged SettingApply::Restart.
 bool needsRestart(const Scenario& a, const Scenario& b);

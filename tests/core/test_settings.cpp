@@ -78,7 +78,15 @@ TEST(Settings, RestartFlagsAreTheProblemStructure) {
   const std::set<std::string> expected{"vehicle.mass",         "vehicle.inertia[0]",  "vehicle.inertia[1]",
                                        "vehicle.inertia[2]",   "vehicle.gravity",     "sample_time",
                                        "position_mpc.horizon", "attitude_mpc.horizon"};
-  EXPECT_EQ(restart, expected);
+  // Beyond the problem structure, the realisation of the uncertain world is drawn when a run
+  // starts: the seed, the wind and the controllers' model error restart it.
+  std::set<std::string> structure;
+  for (const std::string& path : restart)
+    if (path.rfind("environment.", 0) != 0 && path.rfind("model_error.", 0) != 0) structure.insert(path);
+  EXPECT_EQ(structure, expected);
+  EXPECT_TRUE(restart.count("environment.seed") && restart.count("environment.wind.mean[0]") &&
+              restart.count("model_error.mass"));
+  EXPECT_FALSE(restart.count("sensors.position_sigma") || restart.count("vehicle.drag[0]"));
 }
 
 TEST(Settings, ConcretePathsResolveAndUnknownOnesAreRefused) {
