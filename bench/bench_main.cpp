@@ -63,6 +63,12 @@ SolverOptions withoutShortcuts() {
   return o;
 }
 
+SolverOptions withoutGaussNewton() {
+  SolverOptions o;
+  o.gaussNewton = false;
+  return o;
+}
+
 SolverOptions withoutSubspace() {
   SolverOptions o;
   o.subspaceReduction = false;
@@ -70,6 +76,10 @@ SolverOptions withoutSubspace() {
 }
 
 const Config kOurs{"slsqp_analytic", "SLSQP, analytic gradients (ours)", options(NloptAlgorithm::Slsqp)};
+// The attitude loop's configuration under the same key, so that "ours" names both loops' product
+// defaults everywhere (the closed loops pair the configurations by key).
+const Config kOursAttitude{"slsqp_analytic", "Gauss-Newton SQP, SLSQP fallback (ours)", options(NloptAlgorithm::Slsqp)};
+const Config kPreviousAttitude{"slsqp_alone", "SLSQP alone, analytic gradients (previous round)", withoutGaussNewton()};
 
 std::vector<Config> configs(bool positionLoop) {
   std::vector<Config> c{kOurs};
@@ -78,11 +88,19 @@ std::vector<Config> configs(bool positionLoop) {
     // and the reduction of the NLopt problem to the span of the constraint gradients.
     c.push_back({"slsqp_no_shortcuts", "SLSQP, analytic, without exact shortcuts", withoutShortcuts()});
     c.push_back({"slsqp_no_subspace", "SLSQP, analytic, without subspace reduction", withoutSubspace()});
+  } else {
+    // The attitude loop's fast path against the previous round's solver, SLSQP alone.
+    c.front() = kOursAttitude;
+    c.push_back(kPreviousAttitude);
   }
   c.push_back({"slsqp_fd", "SLSQP, finite-difference gradients", options(NloptAlgorithm::Slsqp, true)});
   c.push_back({"mma", "MMA, analytic gradients", options(NloptAlgorithm::Mma)});
   c.push_back({"ccsaq", "CCSAQ, analytic gradients", options(NloptAlgorithm::Ccsaq)});
   c.push_back({"auglag_lbfgs", "AUGLAG + L-BFGS, analytic gradients", options(NloptAlgorithm::AugLag)});
+  // The NLopt alternatives of the attitude loop run alone, as the previous round measured them.
+  if (!positionLoop)
+    for (Config& config : c)
+      if (config.key != kOursAttitude.key) config.options.gaussNewton = false;
   return c;
 }
 
@@ -155,6 +173,7 @@ struct Outcome {
   double obstacleViolation = 0.0;  // m inside (radius + margin), position loop
   double contractionExcess = 0.0;  // L2 at the period end minus its bound, attitude loop
   int constraints = 0;             // rows in the last NLopt problem, position loop (0: closed form)
+  bool fastPath = false;           // attitude loop: solved by the Gauss-Newton step, NLopt not called
 };
 
 double elapsedSeconds(std::chrono::steady_clock::time_point start) {
@@ -238,6 +257,7 @@ class AttitudeReplay {
     out.contractionOk = r.contractionOk;
     out.status = r.status;
     out.evaluations = r.evaluations;
+    out.fastPath = r.fastPath;
     // The model still holds this sample's problem; the period's end is `remaining` samples ahead.
     Eigen::VectorXd plan = mpc_->plan();
     mpc::AttitudeMpcModel& model = mpc_->model();
@@ -271,7 +291,7 @@ const std::vector<Outcome>& reference(bool positionLoop) {
   }();
   static const std::vector<Outcome> attitude = [] {
     const Recording& r = paperRecording();
-    return untimedReplay(AttitudeReplay(r, kOurs.options), static_cast<int>(r.attitude.size()));
+    return untimedReplay(AttitudeReplay(r, kOursAttitude.options), static_cast<int>(r.attitude.size()));
   }();
   return positionLoop ? position : attitude;
 }
@@ -337,7 +357,7 @@ void runReplay(benchmark::State& state, Replay& replay, int samples, bool compar
   // solves that long were cut off by that cap, not by the solver.
   c["at_time_cap"] = static_cast<double>(std::count_if(t.best.begin(), t.best.end(), [](double us) { return us >= 245e3; }));
   std::vector<bool> ranNlopt;
-  for (const Outcome& o : last) ranNlopt.push_back(o.status != mpc::SolveStatus::ClosedForm);
+  for (const Outcome& o : last) ranNlopt.push_back(o.status != mpc::SolveStatus::ClosedForm && !o.fastPath);
   const std::vector<double> nlopt = select(t.best, ranNlopt);
   if (!nlopt.empty()) c["nlopt_median_us"] = percentile(nlopt, 0.5);
 
@@ -346,7 +366,7 @@ void runReplay(benchmark::State& state, Replay& replay, int samples, bool compar
   double obstacleViolation = 0.0, contractionExcess = 0.0;
   for (const Outcome& o : last) {
     evaluations.push_back(o.evaluations);
-    closedForm += o.status == mpc::SolveStatus::ClosedForm;
+    closedForm += o.status == mpc::SolveStatus::ClosedForm || o.fastPath;
     capped += o.status == mpc::SolveStatus::IterationCap;
     failed += o.status == mpc::SolveStatus::Infeasible || o.status == mpc::SolveStatus::Fallback;
     contractionLost += !o.contractionOk;
@@ -432,7 +452,7 @@ void registerReplays(bool positionLoop) {
       const int all = static_cast<int>(r.position.size());
       const int samples = budget.samples > 0 ? std::min(budget.samples, all) : all;
       reference(positionLoop);  // computed before the timed loop
-      const bool ours = config.key == kOurs.key;
+      const bool ours = config.key == (positionLoop ? kOurs.key : kOursAttitude.key);
       state.SetLabel(config.label);
       if (positionLoop) {
         PositionReplay replay(r, r.scenario.positionMpc, config.options);
@@ -509,11 +529,14 @@ std::string runClosedLoopIsolated(const mpc::Scenario& scenario, const SolverOpt
 }
 
 void registerClosedLoops() {
-  const std::vector<Config> position = configs(true), attitude = configs(false);
+  std::vector<Config> position = configs(true);
+  const std::vector<Config> attitude = configs(false);
+  // The previous round's product: our position loop with SLSQP alone in the attitude loop.
+  position.insert(position.begin() + 1, Config{kPreviousAttitude.key, kPreviousAttitude.label, kOurs.options});
   for (mpc::ContractionState contraction : {mpc::ContractionState::Nominal, mpc::ContractionState::Measured}) {
     for (const Config& p : position) {
       // Both loops use the configuration; the position-only variants keep our attitude solver.
-      Config a = kOurs;
+      Config a = kOursAttitude;
       for (const Config& candidate : attitude)
         if (candidate.key == p.key) a = candidate;
       const std::string name = std::string("closed_loop/") + mpc::toString(contraction) + "/" + p.key;
@@ -547,7 +570,7 @@ void registerClosedLoops() {
         c["contraction_lost"] = r.contractionLost;
         c["failures"] = r.failures;
       })
-          ->Iterations(gQuick || p.key != kOurs.key ? 1 : 3)
+          ->Iterations(gQuick || (p.key != kOurs.key && p.key != kPreviousAttitude.key) ? 1 : 3)
           ->UseManualTime()
           ->Unit(benchmark::kMillisecond);
     }

@@ -12,6 +12,7 @@ add_library(mpc_core STATIC
   run_csv.cpp
   position_mpc.cpp
   attitude_mpc.cpp
+  attitude_gauss_newton.cpp
   simulation.cpp
   run_summary.cpp
   run_batch.cpp

@@ -236,13 +236,18 @@ double attitudeContraction(unsigned n, const double* x, double* grad, void* data
 }  // namespace
 
 AttitudeMpc::AttitudeMpc(const VehicleParams& vehicle, const AttitudeMpcParams& params, double sampleTime)
-    : vehicle_(vehicle), params_(params), sampleTime_(sampleTime), model_(vehicle, params, sampleTime) {
+    : vehicle_(vehicle),
+      params_(params),
+      sampleTime_(sampleTime),
+      model_(vehicle, params, sampleTime),
+      gaussNewton_(model_.size()) {
   reset();
 }
 
 void AttitudeMpc::setParams(const AttitudeMpcParams& params) {
   params_ = params;
   model_ = AttitudeMpcModel(vehicle_, params_, sampleTime_);
+  gaussNewton_ = AttitudeGaussNewton(model_.size());
   if (plan_.size() != model_.size()) reset();
 }
 
@@ -255,7 +260,6 @@ void AttitudeMpc::reset() {
 
 AttitudeMpcResult AttitudeMpc::solve(const Mat3& R, const Vec3& omega, const Mat3& Rd, const Vec3& omegaD,
                                      const Vec3& omegaDotD) {
-  const int n = model_.size();
   const int Pr = model_.steps();
   AttitudeError error;
   error.R = Rd.transpose() * R;
@@ -276,12 +280,43 @@ AttitudeMpcResult AttitudeMpc::solve(const Mat3& R, const Vec3& omega, const Mat
   AttitudeMpcResult result;
   result.L2 = model_.lyapunov(error);
   result.L2Bound = std::max(params_.alpha * model_.lyapunov(start), kL2Floor);
-  AttitudeProblem problem{&model_, Pr - periodStep_, result.L2Bound, options_.finiteDifferenceGradients, 0, {}};
-  problem.fdPoint.reserve(n);  // so that the callbacks never allocate
+  const int remaining = Pr - periodStep_;
 
   const Eigen::VectorXd lower = stackedBound(params_.gammaMin, Pr), upper = stackedBound(params_.gammaMax, Pr);
   Eigen::VectorXd warm = shiftedPlan(plan_, havePlan_);
   warm = warm.cwiseMax(lower).cwiseMin(upper);
+  Eigen::VectorXd x = warm;
+  bool solved = false;
+  if (options_.gaussNewton && !options_.finiteDifferenceGradients) {
+    // The fast path: verified on the nonlinear prediction or not used. When it fails, SLSQP starts
+    // from the warm start as it always did, so the fallback is the previous solver unchanged.
+    const GaussNewtonOutcome fast = gaussNewton_.solve(model_, x, lower, upper, !contractionReleased_, remaining,
+                                                       result.L2Bound, kConstraintTolerance);
+    result.evaluations += fast.evaluations;
+    solved = fast.solved;
+    if (!solved) x = warm;
+  }
+  if (solved) {
+    result.status = SolveStatus::Converged;
+    result.fastPath = true;
+  } else {
+    result.status = solveWithNlopt(x, warm, lower, upper, remaining, result.L2Bound, &result.evaluations);
+  }
+  x = x.cwiseMax(lower).cwiseMin(upper);
+  result.contractionOk = !contractionReleased_ &&
+                         model_.lyapunovAtStep(x.data(), remaining, nullptr) <= result.L2Bound + kConstraintTolerance;
+  result.gamma = x.head<3>();
+  plan_ = x;
+  havePlan_ = true;
+  periodStep_ = (periodStep_ + 1) % Pr;
+  return result;
+}
+
+SolveStatus AttitudeMpc::solveWithNlopt(Eigen::VectorXd& x, const Eigen::VectorXd& warm, const Eigen::VectorXd& lower,
+                                        const Eigen::VectorXd& upper, int remaining, double bound, int* evaluations) {
+  const int n = model_.size();
+  AttitudeProblem problem{&model_, remaining, bound, options_.finiteDifferenceGradients, 0, {}};
+  problem.fdPoint.reserve(n);  // so that the callbacks never allocate
 
   nlopt_opt opt = createOptimizer(options_, static_cast<unsigned>(n));
   nlopt_set_lower_bounds(opt, lower.data());
@@ -290,11 +325,10 @@ AttitudeMpcResult AttitudeMpc::solve(const Mat3& R, const Vec3& omega, const Mat
   nlopt_set_xtol_abs1(opt, 1e-4);  // 0.1 mN m of torque
   nlopt_set_ftol_rel(opt, 1e-7);
   nlopt_set_maxeval(opt, options_.maxEvaluations > 0 ? options_.maxEvaluations : kMaxEvaluations);
-  auto holds = [&](Eigen::VectorXd& x) {
-    return model_.lyapunovAtStep(x.data(), problem.remaining, nullptr) <= problem.bound + kConstraintTolerance;
+  auto holds = [&](Eigen::VectorXd& y) {
+    return model_.lyapunovAtStep(y.data(), problem.remaining, nullptr) <= problem.bound + kConstraintTolerance;
   };
 
-  Eigen::VectorXd x = warm;
   double f = 0.0;
   nlopt_result code = NLOPT_FAILURE;
   if (!contractionReleased_) {
@@ -309,21 +343,13 @@ AttitudeMpcResult AttitudeMpc::solve(const Mat3& R, const Vec3& omega, const Mat
   }
   if (contractionReleased_) code = nlopt_optimize(opt, x.data(), &f);
   nlopt_destroy(opt);
+  *evaluations += problem.evaluations;
 
   if (!x.allFinite() || code == NLOPT_INVALID_ARGS || code == NLOPT_OUT_OF_MEMORY) {
     x = warm;
-    result.status = SolveStatus::Fallback;
-  } else {
-    result.status = code == NLOPT_MAXEVAL_REACHED ? SolveStatus::IterationCap : SolveStatus::Converged;
+    return SolveStatus::Fallback;
   }
-  x = x.cwiseMax(lower).cwiseMin(upper);
-  result.contractionOk = !contractionReleased_ && holds(x);
-  result.gamma = x.head<3>();
-  result.evaluations = problem.evaluations;
-  plan_ = x;
-  havePlan_ = true;
-  periodStep_ = (periodStep_ + 1) % Pr;
-  return result;
+  return code == NLOPT_MAXEVAL_REACHED ? SolveStatus::IterationCap : SolveStatus::Converged;
 }
 
 }  // namespace mpc

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "attitude_gauss_newton.hpp"
 #include "controller_params.hpp"
 #include "solver_options.hpp"
 #include "solver_status.hpp"
@@ -48,6 +49,12 @@ class AttitudeMpcModel {
   double lyapunovAtStep(const double* x, int remaining, double* grad);
   // Predicted error after `sample` samples (0..steps).
   AttitudeError predicted(const double* x, int sample);
+  // The prediction of the last evaluation at substep boundary n (0..steps * kSubsteps), and the
+  // signals it was made with: what the Gauss-Newton step linearises around.
+  const Vec12& boundary(int n) const { return boundaries_[static_cast<size_t>(n)]; }
+  const Vec3& omegaD() const { return omegaD_; }
+  const Vec3& omegaDotD() const { return omegaDotD_; }
+  const Vec3& inertia() const { return vehicle_.inertia; }
 
  private:
   void forward(const double* x);
@@ -75,6 +82,7 @@ struct AttitudeMpcResult {
   double L2 = 0.0;
   double L2Bound = 0.0;
   int evaluations = 0;
+  bool fastPath = false;  // solved and verified by the Gauss-Newton step, NLopt not called
 };
 
 class AttitudeMpc {
@@ -97,11 +105,16 @@ class AttitudeMpc {
   const Eigen::VectorXd& plan() const { return plan_; }
 
  private:
+  // The general solver (and the fast path's fallback): x in: start, out: solution.
+  SolveStatus solveWithNlopt(Eigen::VectorXd& x, const Eigen::VectorXd& warm, const Eigen::VectorXd& lower,
+                             const Eigen::VectorXd& upper, int remaining, double bound, int* evaluations);
+
   VehicleParams vehicle_;
   AttitudeMpcParams params_;
   SolverOptions options_;
   double sampleTime_;
   AttitudeMpcModel model_;
+  AttitudeGaussNewton gaussNewton_;
   Eigen::VectorXd plan_;
   bool havePlan_ = false;
   int periodStep_ = 0;

@@ -22,6 +22,9 @@ struct SolverOptions {
   // Position loop, constraint and no-avoidance modes: optimise over w = -b + Z y, Z spanning the
   // gradients of the constraints in the problem, where every KKT point lies (README).
   bool subspaceReduction = true;
+  // Attitude loop: try the Gauss-Newton SQP step (core/attitude_gauss_newton.hpp) first; NLopt
+  // runs only when it does not end at a verified KKT point.
+  bool gaussNewton = true;
   int maxEvaluations = 0;  // 0: the controller's own cap
 };
 

@@ -73,3 +73,86 @@ TEST(AttitudeModel, EquilibriumHoldsForZeroGammaWhateverTheDesiredRate) {
   EXPECT_LT((end.R - Mat3::Identity()).norm(), 1e-9);
   EXPECT_LT(end.omega.norm(), 1e-9);
 }
+
+namespace {
+
+struct RandomAttitudeProblem {
+  Mat3 R, Rd;
+  Vec3 omega, omegaD, omegaDotD;
+};
+
+RandomAttitudeProblem randomProblem(std::mt19937& rng, double maxAngle) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  RandomAttitudeProblem p;
+  p.Rd = rotationFromEuler(0.3 * u(rng), 0.3 * u(rng), M_PI * u(rng));
+  p.R = p.Rd * expSO3(maxAngle * Vec3(u(rng), u(rng), u(rng)) / std::sqrt(3.0));
+  p.omega = 0.5 * Vec3(u(rng), u(rng), u(rng));
+  p.omegaD = 0.3 * Vec3(u(rng), u(rng), u(rng));
+  p.omegaDotD = 0.3 * Vec3(u(rng), u(rng), u(rng));
+  return p;
+}
+
+double planCost(AttitudeMpc& mpc) {
+  Eigen::VectorXd plan = mpc.plan();
+  return mpc.model().cost(plan.data(), nullptr);
+}
+
+}  // namespace
+
+// The fast path must find the problem's optimum, not merely a feasible plan: on random first
+// samples of a period (contraction by alpha2 over the whole horizon, often active, and bounds
+// active for the larger errors) its plan costs no more than SLSQP's and keeps the contraction
+// wherever SLSQP does; and it takes most of them, or it would not be a fast path.
+TEST(AttitudeGaussNewton, FindsSlsqpsOptimumOnRandomProblems) {
+  const VehicleParams vehicle;
+  AttitudeMpcParams params;
+  params.gammaMin = Vec3::Constant(-0.8);
+  params.gammaMax = Vec3::Constant(0.8);
+  SolverOptions slsqpOnly;
+  slsqpOnly.gaussNewton = false;
+  std::mt19937 rng(11);
+  int fast = 0, active = 0, atBound = 0;
+  const int problems = 60;
+  for (int k = 0; k < problems; ++k) {
+    const RandomAttitudeProblem p = randomProblem(rng, k < 30 ? 0.3 : 1.0);
+    AttitudeMpc withFastPath(vehicle, params, 0.1), reference(vehicle, params, 0.1);
+    reference.setSolverOptions(slsqpOnly);
+    const AttitudeMpcResult a = withFastPath.solve(p.R, p.omega, p.Rd, p.omegaD, p.omegaDotD);
+    const AttitudeMpcResult b = reference.solve(p.R, p.omega, p.Rd, p.omegaD, p.omegaDotD);
+    ASSERT_FALSE(b.fastPath);
+    fast += a.fastPath;
+    EXPECT_TRUE(a.contractionOk || !b.contractionOk) << "problem " << k;
+    const double ca = planCost(withFastPath), cb = planCost(reference);
+    if (a.contractionOk == b.contractionOk) {
+      EXPECT_LE(ca, cb + 1e-6 * (1.0 + cb)) << "problem " << k;
+    }
+    EXPECT_TRUE((withFastPath.plan().array() <= params.gammaMax(0) + 1e-12).all() &&
+                (withFastPath.plan().array() >= params.gammaMin(0) - 1e-12).all());
+    Eigen::VectorXd plan = withFastPath.plan();
+    const double end = withFastPath.model().lyapunovAtStep(plan.data(), withFastPath.model().steps(), nullptr);
+    active += a.contractionOk && end > a.L2Bound - 1e-6;
+    atBound += (plan.array().abs() >= params.gammaMax(0) - 1e-9).any();
+  }
+  EXPECT_GE(fast, problems * 8 / 10);
+  EXPECT_GE(active, 10);  // the test exercises the constrained case ...
+  EXPECT_GE(atBound, 5);  // ... and active bounds
+}
+
+// A contraction that cannot be met is never claimed by the fast path: SLSQP runs, releases it for
+// the rest of the period, and the following samples are solved without it.
+TEST(AttitudeGaussNewton, LeavesAnUnreachableContractionToTheFallback) {
+  const VehicleParams vehicle;
+  AttitudeMpcParams params;
+  params.alpha = 1e-4;
+  params.gammaMin = Vec3::Constant(-0.05);
+  params.gammaMax = Vec3::Constant(0.05);
+  AttitudeMpc mpc(vehicle, params, 0.1);
+  const Mat3 R = rotationFromEuler(0.5, 0.0, 0.0);
+  const AttitudeMpcResult first = mpc.solve(R, Vec3::Zero(), Mat3::Identity(), Vec3::Zero(), Vec3::Zero());
+  EXPECT_FALSE(first.fastPath);
+  EXPECT_FALSE(first.contractionOk);
+  EXPECT_LE(first.gamma.cwiseAbs().maxCoeff(), 0.05 + 1e-12);
+  const AttitudeMpcResult second = mpc.solve(R, Vec3::Zero(), Mat3::Identity(), Vec3::Zero(), Vec3::Zero());
+  EXPECT_TRUE(second.fastPath);  // the released problem has bounds only
+  EXPECT_FALSE(second.contractionOk);
+}
