@@ -10,9 +10,9 @@ namespace mpc {
 namespace {
 
 using Mat6 = Eigen::Matrix<double, 6, 6>;
-using Mat9 = Eigen::Matrix<double, 9, 9>;
+using Mat69 = Eigen::Matrix<double, 6, 9>;
 
-constexpr int kMaxIterations = 12;           // quadratic programmes per solve
+constexpr int kMaxIterations = 20;           // quadratic programmes per solve
 constexpr int kMaxHalvings = 4;             // backtracking steps on the merit function
 constexpr int kMaxActiveSetIterations = 12;
 // Converged when the step the model still asks for is below a hundredth of a mN m of torque (SLSQP
@@ -20,12 +20,15 @@ constexpr int kMaxActiveSetIterations = 12;
 constexpr double kStepTolerance = 1e-5;
 constexpr double kKktTolerance = 1e-4;
 constexpr double kArmijo = 1e-4;
+// A contraction multiplier beyond this means the linearised contraction can barely be met (it is
+// typically out of reach): SLSQP decides, and releases it if it cannot meet it either.
+constexpr double kMaxMultiplier = 2e3;
 
 // Eq. (18) linearised at the error z in the tangent coordinates (dtheta, dW), R~ = R~bar
 // exp([dtheta]x), with the input: d/dt (dtheta, dW) = A (dtheta, dW) + B dgamma, as the 9 x 9
-// matrix [A B; 0 0]. dtheta' = dW - W x dtheta; a = R~' Wd moves by a x dtheta (likewise b), so
+// matrix's top rows [A B]. dtheta' = dW - W x dtheta; a = R~' Wd moves by a x dtheta (likewise b), so
 // the torque terms follow from the same partial derivatives as the model's stage Jacobian.
-Mat9 tangentLinearisation(const Vec12& z, const Vec3& inertia, const Vec3& omegaD, const Vec3& omegaDotD) {
+Mat69 tangentLinearisation(const Vec12& z, const Vec3& inertia, const Vec3& omegaD, const Vec3& omegaDotD) {
   const Eigen::Map<const Mat3> R(z.data());
   const Vec3 W = z.tail<3>();
   const Vec3 a = R.transpose() * omegaD;
@@ -35,7 +38,7 @@ Mat9 tangentLinearisation(const Vec12& z, const Vec3& inertia, const Vec3& omega
   const Mat3 dTorqueDW = D - inertia.asDiagonal() * skew(a);
   const Mat3 dTorqueDa = D + inertia.asDiagonal() * skew(W);
   const Vec3 inverse = inertia.cwiseInverse();
-  Mat9 M = Mat9::Zero();
+  Mat69 M = Mat69::Zero();
   M.block<3, 3>(0, 0) = -skew(W);
   M.block<3, 3>(0, 3).setIdentity();
   M.block<3, 3>(3, 0) = inverse.asDiagonal() * (dTorqueDa * skew(a) - inertia.asDiagonal() * skew(b));
@@ -54,14 +57,19 @@ Mat3 rotationCurvature(const Mat3& R) {
   return eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() * eigen.eigenvectors().transpose();
 }
 
-// exp(h M) to fourth order (Horner): top-left 6 x 6 the sample's transition, top-right 6 x 3 its
-// input matrix under the zero-order hold.
-Mat9 sampleTransition(const Mat9& M, double h) {
-  const Mat9 A = h * M;
-  Mat9 E = Mat9::Identity() + A / 4.0;
-  E = Mat9::Identity() + (A * E) / 3.0;
-  E = Mat9::Identity() + (A * E) / 2.0;
-  return Mat9::Identity() + A * E;
+// The top six rows of exp(h M), M = [A B; 0 0], to fourth order (Horner): [phi gamma], the
+// sample's transition and its input matrix under the zero-order hold. The bottom rows of every
+// Horner factor stay [0 I], so each factor costs one 6 x 6 by 6 x 9 product.
+Eigen::Matrix<double, 6, 9> sampleTransition(const Eigen::Matrix<double, 6, 9>& M, double h) {
+  Eigen::Matrix<double, 6, 9> unit = Eigen::Matrix<double, 6, 9>::Zero();
+  unit.leftCols<6>().setIdentity();
+  Eigen::Matrix<double, 6, 9> E = unit + (h / 4.0) * M;
+  for (double k : {3.0, 2.0, 1.0}) {
+    Eigen::Matrix<double, 6, 9> ME = M.leftCols<6>().lazyProduct(E);
+    ME.rightCols<3>() += M.rightCols<3>();
+    E = unit + (h / k) * ME;
+  }
+  return E;
 }
 
 }  // namespace
@@ -106,10 +114,10 @@ bool AttitudeGaussNewton::linearise(const AttitudeMpcModel& model, int remaining
   const AttitudeMpcParams& p = model.params();
   bool finite = true;
   for (int k = 0; k < steps; ++k) {
-    const Mat9 E = sampleTransition(
+    const Mat69 E = sampleTransition(
         tangentLinearisation(model.boundary(k * sub + sub / 2), model.inertia(), model.omegaD(), model.omegaDotD()), Ts);
-    phi_[k] = E.topLeftCorner<6, 6>();
-    input_[k] = E.topRightCorner<6, 3>();
+    phi_[k] = E.leftCols<6>();
+    input_[k] = E.rightCols<3>();
     const Vec12& z = model.boundary((k + 1) * sub);
     const Mat3 curvature = rotationCurvature(Eigen::Map<const Mat3>(z.data()));
     const double weight = k + 1 == steps ? 0.5 * Ts : Ts;
@@ -248,6 +256,7 @@ GaussNewtonOutcome AttitudeGaussNewton::solve(AttitudeMpcModel& model, Eigen::Ve
       out.solved = true;
       return out;
     }
+    if (multiplier_ > kMaxMultiplier) return out;
     rho = std::max(rho, 2.0 * multiplier_);
     const double violation = std::max(0.0, current.c);
     const double merit = current.f + rho * violation;

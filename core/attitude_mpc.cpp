@@ -286,22 +286,33 @@ AttitudeMpcResult AttitudeMpc::solve(const Mat3& R, const Vec3& omega, const Mat
   Eigen::VectorXd warm = shiftedPlan(plan_, havePlan_);
   warm = warm.cwiseMax(lower).cwiseMin(upper);
   Eigen::VectorXd x = warm;
-  bool solved = false;
-  if (options_.gaussNewton && !options_.finiteDifferenceGradients) {
-    // The fast path: verified on the nonlinear prediction or not used. When it fails, SLSQP starts
-    // from the warm start as it always did, so the fallback is the previous solver unchanged.
+  const bool fastPath = options_.gaussNewton && !options_.finiteDifferenceGradients;
+  // The fast path is verified on the nonlinear prediction or not used; when it fails, SLSQP starts
+  // from the warm start as it always did. A contraction SLSQP cannot meet either is released, as
+  // before, and the released problem (bounds only) goes to the fast path again.
+  auto tryFastPath = [&]() {
+    if (!fastPath) return false;
+    x = warm;
     const GaussNewtonOutcome fast = gaussNewton_.solve(model_, x, lower, upper, !contractionReleased_, remaining,
                                                        result.L2Bound, kConstraintTolerance);
     result.evaluations += fast.evaluations;
-    solved = fast.solved;
-    if (!solved) x = warm;
-  }
-  if (solved) {
+    if (!fast.solved) x = warm;
+    return fast.solved;
+  };
+  bool solved = tryFastPath();
+  if (!solved && !contractionReleased_) {
+    result.status = solveWithNlopt(x, warm, lower, upper, remaining, result.L2Bound, true, &result.evaluations);
+    solved = !contractionReleased_;
+    if (contractionReleased_ && tryFastPath()) {
+      result.status = SolveStatus::Converged;
+      result.fastPath = true;
+      solved = true;
+    }
+  } else if (solved) {
     result.status = SolveStatus::Converged;
     result.fastPath = true;
-  } else {
-    result.status = solveWithNlopt(x, warm, lower, upper, remaining, result.L2Bound, &result.evaluations);
   }
+  if (!solved) result.status = solveWithNlopt(x, warm, lower, upper, remaining, result.L2Bound, false, &result.evaluations);
   x = x.cwiseMax(lower).cwiseMin(upper);
   result.contractionOk = !contractionReleased_ &&
                          model_.lyapunovAtStep(x.data(), remaining, nullptr) <= result.L2Bound + kConstraintTolerance;
@@ -313,7 +324,8 @@ AttitudeMpcResult AttitudeMpc::solve(const Mat3& R, const Vec3& omega, const Mat
 }
 
 SolveStatus AttitudeMpc::solveWithNlopt(Eigen::VectorXd& x, const Eigen::VectorXd& warm, const Eigen::VectorXd& lower,
-                                        const Eigen::VectorXd& upper, int remaining, double bound, int* evaluations) {
+                                        const Eigen::VectorXd& upper, int remaining, double bound, bool contraction,
+                                        int* evaluations) {
   const int n = model_.size();
   AttitudeProblem problem{&model_, remaining, bound, options_.finiteDifferenceGradients, 0, {}};
   problem.fdPoint.reserve(n);  // so that the callbacks never allocate
@@ -325,26 +337,19 @@ SolveStatus AttitudeMpc::solveWithNlopt(Eigen::VectorXd& x, const Eigen::VectorX
   nlopt_set_xtol_abs1(opt, 1e-4);  // 0.1 mN m of torque
   nlopt_set_ftol_rel(opt, 1e-7);
   nlopt_set_maxeval(opt, options_.maxEvaluations > 0 ? options_.maxEvaluations : kMaxEvaluations);
-  auto holds = [&](Eigen::VectorXd& y) {
-    return model_.lyapunovAtStep(y.data(), problem.remaining, nullptr) <= problem.bound + kConstraintTolerance;
-  };
-
+  if (contraction) nlopt_add_inequality_constraint(opt, attitudeContraction, &problem, kConstraintTolerance);
   double f = 0.0;
-  nlopt_result code = NLOPT_FAILURE;
-  if (!contractionReleased_) {
-    nlopt_add_inequality_constraint(opt, attitudeContraction, &problem, kConstraintTolerance);
-    code = nlopt_optimize(opt, x.data(), &f);
-    if (!x.allFinite() || !holds(x)) {
-      // Same policy as the position loop: release the contraction for the rest of the period.
-      contractionReleased_ = true;
-      nlopt_remove_inequality_constraints(opt);
-      if (!x.allFinite()) x = warm;
-    }
-  }
-  if (contractionReleased_) code = nlopt_optimize(opt, x.data(), &f);
+  const nlopt_result code = nlopt_optimize(opt, x.data(), &f);
   nlopt_destroy(opt);
   *evaluations += problem.evaluations;
-
+  if (contraction && (!x.allFinite() ||
+                      model_.lyapunovAtStep(x.data(), remaining, nullptr) > bound + kConstraintTolerance)) {
+    // Same policy as the position loop: release the contraction for the rest of the period; the
+    // caller solves the released problem from here.
+    contractionReleased_ = true;
+    if (!x.allFinite()) x = warm;
+    return SolveStatus::Converged;
+  }
   if (!x.allFinite() || code == NLOPT_INVALID_ARGS || code == NLOPT_OUT_OF_MEMORY) {
     x = warm;
     return SolveStatus::Fallback;

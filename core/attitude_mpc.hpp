@@ -105,9 +105,12 @@ class AttitudeMpc {
   const Eigen::VectorXd& plan() const { return plan_; }
 
  private:
-  // The general solver (and the fast path's fallback): x in: start, out: solution.
+  // The general solver (and the fast path's fallback), with or without the contraction: x in:
+  // start, out: solution. With it, releases the contraction (contractionReleased_) when the
+  // solution does not meet it; x is then the start for the released problem.
   SolveStatus solveWithNlopt(Eigen::VectorXd& x, const Eigen::VectorXd& warm, const Eigen::VectorXd& lower,
-                             const Eigen::VectorXd& upper, int remaining, double bound, int* evaluations);
+                             const Eigen::VectorXd& upper, int remaining, double bound, bool contraction,
+                             int* evaluations);
 
   VehicleParams vehicle_;
   AttitudeMpcParams params_;

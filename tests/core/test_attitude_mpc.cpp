@@ -138,8 +138,9 @@ TEST(AttitudeGaussNewton, FindsSlsqpsOptimumOnRandomProblems) {
   EXPECT_GE(atBound, 5);  // ... and active bounds
 }
 
-// A contraction that cannot be met is never claimed by the fast path: SLSQP runs, releases it for
-// the rest of the period, and the following samples are solved without it.
+// A contraction that cannot be met is never claimed: the fast path gives up, SLSQP cannot meet it
+// either and releases it for the rest of the period, and the released problem (bounds only) is the
+// fast path's again, in this sample and the following ones.
 TEST(AttitudeGaussNewton, LeavesAnUnreachableContractionToTheFallback) {
   const VehicleParams vehicle;
   AttitudeMpcParams params;
@@ -149,8 +150,8 @@ TEST(AttitudeGaussNewton, LeavesAnUnreachableContractionToTheFallback) {
   AttitudeMpc mpc(vehicle, params, 0.1);
   const Mat3 R = rotationFromEuler(0.5, 0.0, 0.0);
   const AttitudeMpcResult first = mpc.solve(R, Vec3::Zero(), Mat3::Identity(), Vec3::Zero(), Vec3::Zero());
-  EXPECT_FALSE(first.fastPath);
   EXPECT_FALSE(first.contractionOk);
+  EXPECT_TRUE(first.fastPath);
   EXPECT_LE(first.gamma.cwiseAbs().maxCoeff(), 0.05 + 1e-12);
   const AttitudeMpcResult second = mpc.solve(R, Vec3::Zero(), Mat3::Identity(), Vec3::Zero(), Vec3::Zero());
   EXPECT_TRUE(second.fastPath);  // the released problem has bounds only
