@@ -63,9 +63,9 @@ SolverOptions withoutShortcuts() {
   return o;
 }
 
-SolverOptions withoutGaussNewton() {
+SolverOptions withGaussNewton() {
   SolverOptions o;
-  o.gaussNewton = false;
+  o.gaussNewton = true;
   return o;
 }
 
@@ -78,8 +78,8 @@ SolverOptions withoutSubspace() {
 const Config kOurs{"slsqp_analytic", "SLSQP, analytic gradients (ours)", options(NloptAlgorithm::Slsqp)};
 // The attitude loop's configuration under the same key, so that "ours" names both loops' product
 // defaults everywhere (the closed loops pair the configurations by key).
-const Config kOursAttitude{"slsqp_analytic", "Gauss-Newton SQP, SLSQP fallback (ours)", options(NloptAlgorithm::Slsqp)};
-const Config kPreviousAttitude{"slsqp_alone", "SLSQP alone, analytic gradients (previous round)", withoutGaussNewton()};
+const Config kOursAttitude{"slsqp_analytic", "Gauss-Newton SQP, SLSQP fallback (fast path)", withGaussNewton()};
+const Config kPreviousAttitude{"slsqp_alone", "SLSQP alone, analytic gradients (previous round, default)", options(NloptAlgorithm::Slsqp)};
 
 std::vector<Config> configs(bool positionLoop) {
   std::vector<Config> c{kOurs};

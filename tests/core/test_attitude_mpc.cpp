@@ -108,8 +108,9 @@ TEST(AttitudeGaussNewton, FindsSlsqpsOptimumOnRandomProblems) {
   AttitudeMpcParams params;
   params.gammaMin = Vec3::Constant(-0.8);
   params.gammaMax = Vec3::Constant(0.8);
-  SolverOptions slsqpOnly;
+  SolverOptions slsqpOnly, fastPath;
   slsqpOnly.gaussNewton = false;
+  fastPath.gaussNewton = true;
   std::mt19937 rng(11);
   int fast = 0, active = 0, atBound = 0;
   const int problems = 60;
@@ -117,6 +118,7 @@ TEST(AttitudeGaussNewton, FindsSlsqpsOptimumOnRandomProblems) {
     const RandomAttitudeProblem p = randomProblem(rng, k < 30 ? 0.3 : 1.0);
     AttitudeMpc withFastPath(vehicle, params, 0.1), reference(vehicle, params, 0.1);
     reference.setSolverOptions(slsqpOnly);
+    withFastPath.setSolverOptions(fastPath);
     const AttitudeMpcResult a = withFastPath.solve(p.R, p.omega, p.Rd, p.omegaD, p.omegaDotD);
     const AttitudeMpcResult b = reference.solve(p.R, p.omega, p.Rd, p.omegaD, p.omegaDotD);
     ASSERT_FALSE(b.fastPath);
@@ -148,6 +150,9 @@ TEST(AttitudeGaussNewton, LeavesAnUnreachableContractionToTheFallback) {
   params.gammaMin = Vec3::Constant(-0.05);
   params.gammaMax = Vec3::Constant(0.05);
   AttitudeMpc mpc(vehicle, params, 0.1);
+  SolverOptions fastPath;
+  fastPath.gaussNewton = true;
+  mpc.setSolverOptions(fastPath);
   const Mat3 R = rotationFromEuler(0.5, 0.0, 0.0);
   const AttitudeMpcResult first = mpc.solve(R, Vec3::Zero(), Mat3::Identity(), Vec3::Zero(), Vec3::Zero());
   EXPECT_FALSE(first.contractionOk);
