@@ -20,6 +20,7 @@ add_library(mpc_core STATIC
   position_mpc_model.cpp
   position_mpc_problem.cpp
   attitude_mpc.cpp
+  attitude_gauss_newton.cpp
   simulation.cpp
   run_summary.cpp
   run_batch.cpp
