@@ -122,13 +122,14 @@ TEST(Paper, Figure2PenaltyDeflectsNearBothObstacles) {
   EXPECT_GT(sphere.vertical, 0.2);     // Q1obs = diag(1,1,4): vertical evasion
   EXPECT_GT(sphere.vertical, 3.0 * sphere.horizontal);
   EXPECT_GT(cylinder.horizontal, 0.2);  // Q2obs = diag(1,1,0): in the plane
+  // Figure 2 at the paper's K = 15: flown as the paper reads (constant speed, started on the
+  // reference and moving), the penalty path still enters obstacle 1, by about a centimetre.
+  EXPECT_LT(run.summary.minClearancePerObstacle[0], 0.0);
 }
 
 TEST(Paper, Figure2PenaltyGivesNoGuaranteeAndEntersObstacle1) {
-  // Figure 2: the penalty path enters obstacle 1. With the exact integral of eq. (22), K = 15
-  // deflects this implementation by enough to clear the sphere (docs/design.md, deviations from the paper);
-  // a weaker penalty, K = 3, shows the paper's point: deflected, yet inside, where the constraint
-  // formulation of the same scenario stays out.
+  // Figure 2: the penalty path enters obstacle 1, and a weaker penalty, K = 3, enters it deeper:
+  // deflected, yet inside, where the constraint formulation of the same scenario stays out.
   Scenario s = literal();
   for (Obstacle& o : s.obstacles) o.penaltyK = 3.0;
   const FlownRun penalty = fly(s, AvoidanceMode::Penalty, 1);
