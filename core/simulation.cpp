@@ -219,18 +219,6 @@ void Simulation::replaceObstacles(const std::vector<Obstacle>& obstacles) {
   detected_ = detected;
 }
 
-void Simulation::setObstacles(const std::vector<Obstacle>& obstacles) { replaceObstacles(obstacles); }
-
-void Simulation::setAvoidance(AvoidanceMode mode) { scenario_.avoidance = mode; }
-void Simulation::setDetectionRange(double range) { scenario_.detectionRange = range; }
-
-void Simulation::setReference(const ReferenceSpec& reference) {
-  scenario_.reference = reference;
-  reference_ = PolylineReference(reference);
-}
-
-void Simulation::setDuration(double duration) { scenario_.duration = duration; }
-
 void Simulation::setPositionParams(const PositionMpcParams& params) {
   scenario_.positionMpc = params;
   positionMpc_->setParams(params);
@@ -239,18 +227,6 @@ void Simulation::setPositionParams(const PositionMpcParams& params) {
 void Simulation::setAttitudeParams(const AttitudeMpcParams& params) {
   scenario_.attitudeMpc = params;
   attitudeMpc_->setParams(params);
-}
-
-void Simulation::setSampleTimeAndRestart(double sampleTime) {
-  scenario_.sampleTime = sampleTime;
-  rebuildControllers();
-  reset();
-}
-
-void Simulation::setVehicleAndRestart(const VehicleParams& vehicle) {
-  scenario_.vehicle = vehicle;
-  rebuildControllers();
-  reset();
 }
 
 }  // namespace mpc

@@ -63,25 +63,17 @@ class Simulation {
   // did not move; the new values apply from the next control period.
   ApplyResult applyScenario(const Scenario& next);
 
-  // The former individual setters, kept for the GUI worker until it calls applyScenario; they do
-  // not validate (the worker's caller does) and decide nothing. Edits between steps take effect at
-  // the next control period.
-  void setObstacles(const std::vector<Obstacle>& obstacles);
-  void setAvoidance(AvoidanceMode mode);
-  void setDetectionRange(double range);
-  void setReference(const ReferenceSpec& reference);
-  void setDuration(double duration);
-  // Weight changes apply at the next step; a change of horizon rebuilds the controller and
-  // restarts the contraction period.
-  void setPositionParams(const PositionMpcParams& params);
-  void setAttitudeParams(const AttitudeMpcParams& params);
-  // A new sample time or vehicle changes the problem's structure: the run restarts (reset()).
-  void setSampleTimeAndRestart(double sampleTime);
-  void setVehicleAndRestart(const VehicleParams& vehicle);
   // NLopt algorithm and gradients of each controller (for benchmarks); apply from the next step.
   void setSolverOptions(const SolverOptions& position, const SolverOptions& attitude);
 
  private:
+  // The individual parameter setters applyScenario replaced, private: they neither validate nor
+  // decide live or restart. Kept only so that a test can check that a live applyScenario flies
+  // exactly as a direct parameter change (tests/core/test_apply_scenario.cpp).
+  friend struct SimulationTestAccess;
+  void setPositionParams(const PositionMpcParams& params);
+  void setAttitudeParams(const AttitudeMpcParams& params);
+
   void rebuildControllers();
   void replaceObstacles(const std::vector<Obstacle>& obstacles);
   void updateDetections();

@@ -90,7 +90,9 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
   buildMenus();
   buildToolBars();
   status_ = new StatusLabels(statusBar());
-  connectDocumentToWorker();
+  // The one path from the document to the simulation.
+  connect(document_, &ScenarioDocument::changed, this,
+          [this](const ChangeSet& changes) { worker_->applyScenario(document_->scenario(), changes); });
 
   connect(view_, &SceneView::interactionChanged, plots_, &PlotsPanel::setHeld);
   connect(view_, &SceneView::statusMessage, this, [this](const QString& m) { showMessage(m, 8000); });
@@ -126,7 +128,7 @@ void MainWindow::buildDocks(const mpc::Scenario& scenario) {
   // mouse button is held in the view (docs/measurements.md, frame rate).
   plotsDock_->hide();
   plots_->setScenario(scenario);
-  plots_->start(worker_.get());
+  plots_->start(feed_);
 
   // Kept runs to compare, under the view: a table wants width more than height.
   library_ = new RunLibrary(this);
@@ -333,26 +335,6 @@ void MainWindow::buildToolBars() {
   QToolBar* camera = addToolBar(tr("View"));
   camera->setObjectName(QStringLiteral("viewBar"));
   camera->addActions({action("fit"), action("viewTop"), action("viewSide"), action("viewIso")});
-}
-
-void MainWindow::connectDocumentToWorker() {
-  ScenarioDocument* d = document_;
-  SimulationWorker* w = worker_.get();
-  connect(d, &ScenarioDocument::obstaclesChanged, this, [d, w] { w->setObstacles(d->scenario().obstacles); });
-  connect(d, &ScenarioDocument::referenceChanged, this, [d, w] { w->setReference(d->scenario().reference); });
-  connect(d, &ScenarioDocument::avoidanceChanged, this, [d, w] { w->setAvoidance(d->scenario().avoidance); });
-  connect(d, &ScenarioDocument::positionParamsChanged, this,
-          [d, w] { w->setPositionParams(d->scenario().positionMpc); });
-  connect(d, &ScenarioDocument::attitudeParamsChanged, this,
-          [d, w] { w->setAttitudeParams(d->scenario().attitudeMpc); });
-  connect(d, &ScenarioDocument::detectionRangeChanged, this,
-          [d, w] { w->setDetectionRange(d->scenario().detectionRange); });
-  connect(d, &ScenarioDocument::durationChanged, this, [d, w] { w->setDuration(d->scenario().duration); });
-  connect(d, &ScenarioDocument::structureChanged, this, [d, w] {
-    const mpc::Scenario& s = d->scenario();
-    w->restartWithStructure(s.sampleTime, s.positionMpc.horizon, s.attitudeMpc.horizon);
-  });
-  connect(d, &ScenarioDocument::scenarioReplaced, this, [d, w] { w->replaceScenario(d->scenario()); });
 }
 
 void MainWindow::pollSimulation() { feed_->poll(); }

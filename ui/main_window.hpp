@@ -73,7 +73,6 @@ class MainWindow : public QMainWindow {
   void buildActions();
   void buildMenus();
   void buildToolBars();
-  void connectDocumentToWorker();
   void showSnapshot(const SimSnapshot& s, const std::vector<mpc::SampleRecord>& fresh);
   void showComparison();
   void refreshTitle();

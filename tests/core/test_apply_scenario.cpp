@@ -7,8 +7,17 @@
 #include "core/settings.hpp"
 #include "core/simulation.hpp"
 
+using Outcome = mpc::ApplyResult::Outcome;
+
+// The private parameter setters applyScenario replaced, as the reference a live apply must match.
+namespace mpc {
+struct SimulationTestAccess {
+  static void setPositionParams(Simulation& s, const PositionMpcParams& p) { s.setPositionParams(p); }
+  static void setAttitudeParams(Simulation& s, const AttitudeMpcParams& p) { s.setAttitudeParams(p); }
+};
+}  // namespace mpc
+
 using namespace mpc;
-using Outcome = ApplyResult::Outcome;
 
 namespace {
 
@@ -47,8 +56,8 @@ TEST(ApplyScenario, LiveChangeKeepsTheRunAndFliesAsTheSetterDid) {
   EXPECT_EQ(viaApply.records().size(), 10u);
   EXPECT_EQ(viaApply.scenario().positionMpc.k1, 4.0);
 
-  viaSetter.setPositionParams(next.positionMpc);
-  viaSetter.setAttitudeParams(next.attitudeMpc);
+  SimulationTestAccess::setPositionParams(viaSetter, next.positionMpc);
+  SimulationTestAccess::setAttitudeParams(viaSetter, next.attitudeMpc);
   viaApply.runToEnd();
   viaSetter.runToEnd();
   expectSameRecords(viaApply.records(), viaSetter.records());

@@ -110,7 +110,8 @@ void PlotsTest::seriesEqualTheRecords() {
   QCOMPARE(x->max() - x->min(), PlotsPanel::kWindow);
 
   // Polling again without new records appends nothing.
-  plots_->poll(*window_->worker());
+  window_->pollSimulation();
+  plots_->poll(*window_->feed());
   QCOMPARE(plots_->series("thrust")->count(), static_cast<int>(records.size()));
   test::saveShot(window_->grab().toImage(), "plots-window");
 }

@@ -74,39 +74,58 @@ void thousandsOfCommandsFromAnotherThread() {
   std::thread commander([&] {
     std::mt19937 rng(12345);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
+    // The document's side: the scenario edited so far, sent whole with what changed.
+    mpc::Scenario current = base;
+    const auto edit = [&](mpcui::ChangeSet::Kind kind) { worker.applyScenario(current, mpcui::ChangeSet{kind, false}); };
     for (int i = 0; i < kMaxCommands && Clock::now() < deadline; ++i) {
       switch (rng() % 14) {
         case 0: case 1: case 2: {
           mpc::PositionMpcParams p = base.positionMpc;
+          p.horizon = current.positionMpc.horizon;
           p.k1 = 2.0 + 2.0 * unit(rng);
           p.safetyMargin = 0.06 * unit(rng);
-          worker.setPositionParams(p);
+          current.positionMpc = p;
+          edit(mpcui::ChangeSet::PositionParams);
           break;
         }
         case 3: case 4: {
           mpc::AttitudeMpcParams a = base.attitudeMpc;
+          a.horizon = current.attitudeMpc.horizon;
           a.lambda = 0.5 + 2.0 * unit(rng);
-          worker.setAttitudeParams(a);
+          current.attitudeMpc = a;
+          edit(mpcui::ChangeSet::AttitudeParams);
           break;
         }
         case 5: case 6: {
           std::vector<mpc::Obstacle> obstacles;
           const int n = static_cast<int>(rng() % 4);
           for (int k = 0; k < n; ++k) obstacles.push_back(sphereAt(1.0 + 6.0 * unit(rng), 1.0 + 6.0 * unit(rng), 0.2 + 0.5 * unit(rng)));
-          worker.setObstacles(obstacles);
+          current.obstacles = obstacles;
+          edit(mpcui::ChangeSet::Obstacles);
           break;
         }
-        case 7: worker.setAvoidance(static_cast<mpc::AvoidanceMode>(rng() % 3)); break;
-        case 8: worker.setDetectionRange(unit(rng) < 0.5 ? std::numeric_limits<double>::infinity() : 0.5 + 3.0 * unit(rng)); break;
+        case 7:
+          current.avoidance = static_cast<mpc::AvoidanceMode>(rng() % 3);
+          edit(mpcui::ChangeSet::Avoidance);
+          break;
+        case 8:
+          current.detectionRange = unit(rng) < 0.5 ? std::numeric_limits<double>::infinity() : 0.5 + 3.0 * unit(rng);
+          edit(mpcui::ChangeSet::DetectionRange);
+          break;
         case 9: worker.start(); break;
         case 10: worker.pause(); break;
         case 11: (rng() % 2) ? worker.toggleRun() : worker.stepOnce(); break;
         case 12: worker.reset(); break;
         case 13:
-          if (rng() % 50 == 0)
-            worker.restartWithStructure(unit(rng) < 0.5 ? 0.1 : 0.05, 3.0, 1.0);
-          else if (rng() % 50 == 1)
-            worker.replaceScenario(base);
+          if (rng() % 50 == 0) {
+            current.sampleTime = unit(rng) < 0.5 ? 0.1 : 0.05;
+            current.positionMpc.horizon = 3.0;
+            current.attitudeMpc.horizon = 1.0;
+            edit(mpcui::ChangeSet::Structure);
+          } else if (rng() % 50 == 1) {
+            current = base;
+            worker.applyScenario(current, mpcui::ChangeSet{0, true});
+          }
           else
             worker.setSpeed(static_cast<SimSpeed>(rng() % 4));
           break;
@@ -154,11 +173,18 @@ void thousandsOfCommandsFromAnotherThread() {
   mpc::AttitudeMpcParams a = base.attitudeMpc;
   a.lambda = 1.25;
   const std::vector<mpc::Obstacle> obstacles{sphereAt(3.0, 3.5, 0.4), sphereAt(5.5, 5.0, 0.3)};
-  worker.setPositionParams(p);
-  worker.setAttitudeParams(a);
-  worker.setObstacles(obstacles);
-  worker.setAvoidance(mpc::AvoidanceMode::Penalty);
-  worker.setDetectionRange(std::numeric_limits<double>::infinity());
+  mpc::Scenario last = worker.snapshot().scenario;  // sample time and horizons as the storm left them
+  last.positionMpc = p;
+  last.positionMpc.horizon = worker.snapshot().scenario.positionMpc.horizon;
+  last.attitudeMpc = a;
+  last.attitudeMpc.horizon = worker.snapshot().scenario.attitudeMpc.horizon;
+  last.obstacles = obstacles;
+  last.avoidance = mpc::AvoidanceMode::Penalty;
+  last.detectionRange = std::numeric_limits<double>::infinity();
+  worker.applyScenario(last, mpcui::ChangeSet{mpcui::ChangeSet::PositionParams | mpcui::ChangeSet::AttitudeParams |
+                                                  mpcui::ChangeSet::Obstacles | mpcui::ChangeSet::Avoidance |
+                                                  mpcui::ChangeSet::DetectionRange,
+                                              false});
   worker.setSpeed(SimSpeed::AsFastAsPossible);
   worker.start();
   CHECK(worker.waitUntilIdle(60000));
@@ -210,11 +236,14 @@ void destroyWhileRunning() {
     SimulationWorker worker(base);
     worker.setSpeed(SimSpeed::AsFastAsPossible);
     worker.start();
-    mpc::PositionMpcParams p = base.positionMpc;
+    mpc::Scenario current = base;
     for (int i = 0; i < 100; ++i) {
-      p.k1 = 3.0 + 0.001 * i;
-      worker.setPositionParams(p);
-      if (i % 10 == 0) worker.setObstacles({sphereAt(2.0, 2.0 + 0.01 * i, 0.5)});
+      current.positionMpc.k1 = 3.0 + 0.001 * i;
+      worker.applyScenario(current, mpcui::ChangeSet{mpcui::ChangeSet::PositionParams, false});
+      if (i % 10 == 0) {
+        current.obstacles = {sphereAt(2.0, 2.0 + 0.01 * i, 0.5)};
+        worker.applyScenario(current, mpcui::ChangeSet{mpcui::ChangeSet::Obstacles, false});
+      }
     }
     if (made % 3 == 0) worker.reset();
     std::this_thread::sleep_for(std::chrono::milliseconds(made % 5));

@@ -102,6 +102,7 @@ void ScenarioDocument::apply(const mpc::Scenario& scenario, Selection selection,
   const bool selectionMoved = selection.obstacle != selectedObstacle_ || selection.waypoint != selectedWaypoint_;
   selectedObstacle_ = selection.obstacle;
   selectedWaypoint_ = selection.waypoint;
+  emit changed(ChangeSet{changes, false});
   if (changes & Structure) emit structureChanged();
   if (changes & Reference) emit referenceChanged();
   if (changes & Obstacles) emit obstaclesChanged();
@@ -136,6 +137,7 @@ void ScenarioDocument::replace(const mpc::Scenario& scenario, const QString& fil
   displayName_ = displayName;
   selectedObstacle_ = -1;
   selectedWaypoint_ = -1;
+  emit changed(ChangeSet{0, true});
   emit scenarioReplaced();
   emit selectionChanged();
   modified_ = true;  // force the signal so that titles refresh

@@ -8,6 +8,7 @@
 #include <QString>
 
 #include "core/scenario.hpp"
+#include "ui/model/change_set.hpp"
 
 class QUndoStack;
 
@@ -77,6 +78,10 @@ class ScenarioDocument : public QObject {
   void clearSelection();
 
  signals:
+  // Every change of the scenario (an edit, its undo or redo, a replacement), with what changed:
+  // the one signal the simulation worker follows. The signals below say the same per kind, for
+  // the views that redraw one part.
+  void changed(const mpcui::ChangeSet& changes);
   void scenarioReplaced();
   void referenceChanged();
   void obstaclesChanged();
@@ -97,17 +102,12 @@ class ScenarioDocument : public QObject {
 
  private:
   friend class ScenarioEditCommand;
-  // Which signals an edit announces (on redo and on undo alike).
-  enum Change : unsigned {
-    Reference = 1u << 0,
-    Obstacles = 1u << 1,
-    Avoidance = 1u << 2,
-    PositionParams = 1u << 3,
-    AttitudeParams = 1u << 4,
-    DetectionRange = 1u << 5,
-    Duration = 1u << 6,
-    Structure = 1u << 7,
-  };
+  // What an edit announces (on redo and on undo alike).
+  using Change = ChangeSet::Kind;
+  static constexpr Change Reference = ChangeSet::Reference, Obstacles = ChangeSet::Obstacles,
+                          Avoidance = ChangeSet::Avoidance, PositionParams = ChangeSet::PositionParams,
+                          AttitudeParams = ChangeSet::AttitudeParams, DetectionRange = ChangeSet::DetectionRange,
+                          Duration = ChangeSet::Duration, Structure = ChangeSet::Structure;
   struct Selection {
     int obstacle = -1;
     int waypoint = -1;

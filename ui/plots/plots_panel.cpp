@@ -21,7 +21,7 @@
 #include <QVBoxLayout>
 #include <QValueAxis>
 
-#include "ui/sim/simulation_worker.hpp"
+#include "ui/sim/record_feed.hpp"
 
 namespace mpcui {
 
@@ -100,7 +100,7 @@ PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
   timer_ = new QTimer(this);
   timer_->setInterval(kPollMs);
   connect(timer_, &QTimer::timeout, this, [this] {
-    if (worker_ && isVisible() && !held_) poll(*worker_);
+    if (feed_ && isVisible() && !held_) poll(*feed_);
   });
   updateAxes();
 }
@@ -174,16 +174,16 @@ QChartView* PlotsPanel::chartView(const QString& name) const {
 void PlotsPanel::setHeld(bool held) {
   if (held == held_) return;
   held_ = held;
-  if (!held_ && worker_ && isVisible()) poll(*worker_);
+  if (!held_ && feed_ && isVisible()) poll(*feed_);
 }
 
-void PlotsPanel::start(const SimulationWorker* worker) {
-  worker_ = worker;
+void PlotsPanel::start(const RecordFeed* feed) {
+  feed_ = feed;
   timer_->start();
 }
 
-void PlotsPanel::poll(const SimulationWorker& worker) {
-  const SimSnapshot s = worker.snapshot();
+void PlotsPanel::poll(const RecordFeed& feed) {
+  const SimSnapshot& s = feed.snapshot();
   if (s.runId != runId_) {
     runId_ = s.runId;
     clear();
@@ -191,7 +191,9 @@ void PlotsPanel::poll(const SimulationWorker& worker) {
   if (s.scenario.positionMpc.uMin != scenario_.positionMpc.uMin ||
       s.scenario.positionMpc.uMax != scenario_.positionMpc.uMax)
     setScenario(s.scenario);
-  appendRecords(worker.recordsSince(s.runId, samples_));
+  const std::vector<mpc::SampleRecord>& records = feed.records();
+  if (records.size() > samples_)
+    appendRecords(std::vector<mpc::SampleRecord>(records.begin() + static_cast<std::ptrdiff_t>(samples_), records.end()));
   setFinished(s.finished);
 }
 

@@ -25,7 +25,7 @@ class QTimer;
 
 namespace mpcui {
 
-class SimulationWorker;
+class RecordFeed;
 
 class PlotsPanel : public QWidget {
   Q_OBJECT
@@ -33,10 +33,10 @@ class PlotsPanel : public QWidget {
  public:
   explicit PlotsPanel(QWidget* parent = nullptr);
 
-  // Reads the worker's new records (of a new run: starts over). The panel's own timer calls it at
-  // 10 Hz once start() was called; tests call it directly.
-  void poll(const SimulationWorker& worker);
-  void start(const SimulationWorker* worker);
+  // Reads the feed's records it has not shown yet (of a new run: starts over). The panel's own
+  // timer calls it at 10 Hz once start() was called; tests call it directly.
+  void poll(const RecordFeed& feed);
+  void start(const RecordFeed* feed);
   // While held, the timer leaves the charts as they are; they catch up when released. Each chart
   // repaint makes Qt compose the whole window with the GL view again, which on a software GL
   // stack costs the 3D view half its frame rate while the operator moves the camera.
@@ -111,7 +111,7 @@ class PlotsPanel : public QWidget {
   mpc::Scenario scenario_;
   QTimer* timer_ = nullptr;
   QLabel* key_ = nullptr;
-  const SimulationWorker* worker_ = nullptr;
+  const RecordFeed* feed_ = nullptr;
   std::uint64_t runId_ = 0;
   size_t samples_ = 0;
   double tFirst_ = 0.0, tLast_ = 0.0;

@@ -23,8 +23,7 @@ double speedFactor(SimSpeed speed) {
 }
 
 bool SimulationWorker::Commands::any() const {
-  return replace || structure || obstacles || reference || avoidance || detectionRange || duration ||
-         position || attitude || reset || run || toggle || steps > 0 || speed;
+  return replace || scenario || reset || run || toggle || steps > 0 || speed;
 }
 
 SimulationWorker::SimulationWorker(const mpc::Scenario& scenario) : initial_(scenario) {
@@ -87,29 +86,15 @@ void SimulationWorker::reset() {
   });
 }
 void SimulationWorker::setSpeed(SimSpeed speed) { post([speed](Commands& c) { c.speed = speed; }); }
-void SimulationWorker::setObstacles(const std::vector<mpc::Obstacle>& obstacles) {
-  post([&obstacles](Commands& c) { c.obstacles = obstacles; });
-}
-void SimulationWorker::setReference(const mpc::ReferenceSpec& reference) {
-  post([&reference](Commands& c) { c.reference = reference; });
-}
-void SimulationWorker::setAvoidance(mpc::AvoidanceMode mode) { post([mode](Commands& c) { c.avoidance = mode; }); }
-void SimulationWorker::setDetectionRange(double range) { post([range](Commands& c) { c.detectionRange = range; }); }
-void SimulationWorker::setDuration(double duration) { post([duration](Commands& c) { c.duration = duration; }); }
-void SimulationWorker::setPositionParams(const mpc::PositionMpcParams& params) {
-  post([&params](Commands& c) { c.position = params; });
-}
-void SimulationWorker::setAttitudeParams(const mpc::AttitudeMpcParams& params) {
-  post([&params](Commands& c) { c.attitude = params; });
-}
-void SimulationWorker::restartWithStructure(double sampleTime, double positionHorizon, double attitudeHorizon) {
-  post([=](Commands& c) { c.structure = Commands::Structure{sampleTime, positionHorizon, attitudeHorizon}; });
-}
-void SimulationWorker::replaceScenario(const mpc::Scenario& scenario) {
-  post([&scenario](Commands& c) {
-    // A new scenario supersedes every edit still waiting for the old one.
-    c = Commands{};
-    c.replace = scenario;
+void SimulationWorker::applyScenario(const mpc::Scenario& scenario, const ChangeSet& changes) {
+  if (changes.empty()) return;
+  post([&scenario, &changes](Commands& c) {
+    if (changes.replaced) {
+      c = Commands{};  // a new scenario supersedes every edit still waiting for the old one
+      c.replace = scenario;
+    } else {
+      c.scenario = scenario;
+    }
   });
 }
 
@@ -255,24 +240,14 @@ void SimulationWorker::threadMain() {
           ++runId;
         }
         if (sim) {
-          if (cmd.structure) {
-            mpc::PositionMpcParams p = sim->scenario().positionMpc;
-            p.horizon = cmd.structure->positionHorizon;
-            mpc::AttitudeMpcParams a = sim->scenario().attitudeMpc;
-            a.horizon = cmd.structure->attitudeHorizon;
-            sim->setPositionParams(p);
-            sim->setAttitudeParams(a);
-            sim->setSampleTimeAndRestart(cmd.structure->sampleTime);
-            sim->reset();  // a clean restart also when only a horizon changed
-            ++runId;
+          bool restarted = false;
+          if (cmd.scenario) {
+            const mpc::ApplyResult applied = sim->applyScenario(*cmd.scenario);
+            if (applied.outcome == mpc::ApplyResult::Outcome::Refused)
+              error = "applying an edit: " + applied.error;  // the document validates: a bug if seen
+            restarted = applied.outcome == mpc::ApplyResult::Outcome::Restarted;
+            if (restarted) ++runId;
           }
-          if (cmd.obstacles) sim->setObstacles(*cmd.obstacles);
-          if (cmd.reference) sim->setReference(*cmd.reference);
-          if (cmd.avoidance) sim->setAvoidance(*cmd.avoidance);
-          if (cmd.detectionRange) sim->setDetectionRange(*cmd.detectionRange);
-          if (cmd.duration) sim->setDuration(*cmd.duration);
-          if (cmd.position) sim->setPositionParams(*cmd.position);
-          if (cmd.attitude) sim->setAttitudeParams(*cmd.attitude);
           if (cmd.reset) {
             sim->reset();
             error.clear();
@@ -288,10 +263,11 @@ void SimulationWorker::threadMain() {
           }
           stepsToDo = std::min(stepsToDo + cmd.steps, kMaxQueuedSteps);
           if (cmd.run && !*cmd.run && cmd.steps == 0) stepsToDo = 0;
-          if (cmd.reset || cmd.structure || cmd.replace) stepsToDo = 0;
+          if (cmd.reset || restarted || cmd.replace) stepsToDo = 0;
+          if (restarted) reanchor();
         }
         if (cmd.speed) speed = *cmd.speed;
-        if (cmd.run || cmd.speed || cmd.reset || cmd.structure || cmd.replace) reanchor();
+        if (cmd.run || cmd.speed || cmd.reset || cmd.replace) reanchor();
       } catch (const std::exception& e) {
         error = std::string("applying an edit: ") + e.what();
         running = false;

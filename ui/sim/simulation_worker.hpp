@@ -1,9 +1,9 @@
 #pragma once
 // The closed loop in its own thread. The worker owns the mpc::Simulation; nothing else touches
 // it. The GUI talks to it in two bounded ways:
-//   - commands: one latest-value slot per parameter group (a newer edit overwrites an older one
-//     that has not been applied yet) plus run flags and a capped step counter, all drained
-//     between two control periods, so a slider dragged at 1 kHz costs one copy per period;
+//   - commands: one latest-value slot for the scenario (a newer edit overwrites an older one that
+//     has not been applied yet) plus run flags and a capped step counter, all drained between two
+//     control periods, so a slider dragged at 1 kHz costs one copy per period;
 //   - a published snapshot of plain Eigen data that the GUI copies at the display rate, and the
 //     run's records so far (bounded by duration / Ts; cleared on every reset).
 // Neither grows with how long the window stays open or how fast the operator edits.
@@ -18,6 +18,7 @@
 
 #include "core/sample_record.hpp"
 #include "core/scenario.hpp"
+#include "ui/model/change_set.hpp"
 
 namespace mpcui {
 
@@ -60,18 +61,11 @@ class SimulationWorker {
   void reset();
   void setSpeed(SimSpeed speed);
 
-  // Applied between control periods, so they reach the controller at the next one.
-  void setObstacles(const std::vector<mpc::Obstacle>& obstacles);
-  void setReference(const mpc::ReferenceSpec& reference);
-  void setAvoidance(mpc::AvoidanceMode mode);
-  void setDetectionRange(double range);
-  void setDuration(double duration);
-  void setPositionParams(const mpc::PositionMpcParams& params);
-  void setAttitudeParams(const mpc::AttitudeMpcParams& params);
-  // Sample time and horizons change the problem's structure: the run restarts at t = 0.
-  void restartWithStructure(double sampleTime, double positionHorizon, double attitudeHorizon);
-  // New or opened scenario: a fresh Simulation, paused at t = 0.
-  void replaceScenario(const mpc::Scenario& scenario);
+  // The document's scenario after a change (`changes` says what changed), applied between control
+  // periods; the latest scenario wins. A replacement (New, Open) starts a fresh Simulation, paused
+  // at t = 0, and supersedes every edit still waiting; any other change goes to
+  // Simulation::applyScenario, which decides what applies live and what restarts the run.
+  void applyScenario(const mpc::Scenario& scenario, const ChangeSet& changes);
 
   // Copies the snapshot if it is newer than `*version`; returns whether it did.
   bool snapshotIfNewer(std::uint64_t* version, SimSnapshot* out) const;
@@ -88,17 +82,7 @@ class SimulationWorker {
  private:
   struct Commands {
     std::optional<mpc::Scenario> replace;
-    struct Structure {
-      double sampleTime, positionHorizon, attitudeHorizon;
-    };
-    std::optional<Structure> structure;
-    std::optional<std::vector<mpc::Obstacle>> obstacles;
-    std::optional<mpc::ReferenceSpec> reference;
-    std::optional<mpc::AvoidanceMode> avoidance;
-    std::optional<double> detectionRange;
-    std::optional<double> duration;
-    std::optional<mpc::PositionMpcParams> position;
-    std::optional<mpc::AttitudeMpcParams> attitude;
+    std::optional<mpc::Scenario> scenario;
     bool reset = false;
     std::optional<bool> run;
     bool toggle = false;  // flip the run state once (two flips cancel)
