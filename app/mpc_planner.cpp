@@ -41,16 +41,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mpc-planner: expected at most one scenario file, got %lld\n", static_cast<long long>(args.size()));
     return 2;
   }
-  if (!args.isEmpty()) {
-    path = args.front();
-    const mpc::ScenarioLoadResult result = mpc::loadScenarioFile(path.toStdString());
-    if (!result.ok) {
-      std::fprintf(stderr, "mpc-planner: %s: %s\n", path.toLocal8Bit().constData(), result.error.c_str());
-      return 1;
-    }
-    for (const std::string& w : result.warnings) std::fprintf(stderr, "mpc-planner: %s: warning: %s\n", path.toLocal8Bit().constData(), w.c_str());
-    scenario = result.scenario;
-  } else {
+  if (!args.isEmpty()) path = args.front();
+  {
     const QString shipped = QStringLiteral(MPC_SOURCE_DIR "/resources/scenarios/paper-constraints.json");
     if (QStringLiteral(MPC_SOURCE_DIR).size() > 0 && QFileInfo::exists(shipped)) {
       const mpc::ScenarioLoadResult result = mpc::loadScenarioFile(shipped.toStdString());
@@ -64,8 +56,13 @@ int main(int argc, char** argv) {
     }
   }
 
-  mpcui::MainWindow window(scenario, path, path.isEmpty() ? displayName : QString());
+  // The window opens on the default scenario and then the file given: one that cannot be opened
+  // (missing, broken; started from a file manager, with no terminal to read) is reported in a
+  // dialog with the loader's message, and the planner goes on with the default.
+  mpcui::MainWindow window(scenario, QString(), displayName);
   window.show();
+  if (!path.isEmpty() && !window.files()->openAtStart(path))
+    std::fprintf(stderr, "mpc-planner: %s: cannot open; started with the default scenario\n", path.toLocal8Bit().constData());
   // After show(): a restore offer appears over the window it concerns.
   window.files()->startAutosave(mpcui::Autosave::defaultDirectory());
   return app.exec();

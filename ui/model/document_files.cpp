@@ -3,12 +3,15 @@
 #include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QFileSystemWatcher>
 #include <QLocale>
 #include <QMenu>
 #include <QMessageBox>
 #include <QPushButton>
 #include <QRegularExpression>
 #include <QSettings>
+#include <QTimer>
+#include <sys/stat.h>
 
 #include "core/scenario_io.hpp"
 #include "ui/model/autosave.hpp"
@@ -38,7 +41,66 @@ void showError(QWidget* parent, const QString& title, const QString& text) {
 }
 
 DocumentFiles::DocumentFiles(ScenarioDocument* document, QWidget* dialogParent)
-    : QObject(dialogParent), document_(document), parent_(dialogParent) {}
+    : QObject(dialogParent), document_(document), parent_(dialogParent) {
+  watcher_ = new QFileSystemWatcher(this);
+  // Editors write in steps (truncate, write, rename): one look once the file has settled.
+  changeDelay_ = new QTimer(this);
+  changeDelay_->setSingleShot(true);
+  changeDelay_->setInterval(300);
+  connect(watcher_, &QFileSystemWatcher::fileChanged, changeDelay_, qOverload<>(&QTimer::start));
+  connect(changeDelay_, &QTimer::timeout, this, &DocumentFiles::fileChangedOnDisk);
+  connect(document_, &ScenarioDocument::scenarioReplaced, this, &DocumentFiles::noteDiskState);
+  noteDiskState();
+}
+
+DocumentFiles::DiskState DocumentFiles::diskState(const QString& path) {
+  DiskState d;
+  struct stat st {};
+  if (path.isEmpty() || ::stat(QFile::encodeName(path).constData(), &st) != 0) return d;
+  d.exists = true;
+  d.modifiedMs = static_cast<qint64>(st.st_mtim.tv_sec) * 1000 + st.st_mtim.tv_nsec / 1000000;
+  d.size = static_cast<qint64>(st.st_size);
+  d.inode = static_cast<quint64>(st.st_ino);
+  return d;
+}
+
+void DocumentFiles::noteDiskState() {
+  const QString path = document_->filePath();
+  known_ = diskState(path);
+  if (!watcher_->files().isEmpty()) watcher_->removePaths(watcher_->files());
+  if (known_.exists) watcher_->addPath(path);
+}
+
+bool DocumentFiles::changedOnDisk() const {
+  return !document_->filePath().isEmpty() && !(diskState(document_->filePath()) == known_);
+}
+
+void DocumentFiles::fileChangedOnDisk() {
+  const QString path = document_->filePath();
+  if (path.isEmpty()) return;
+  // A file replaced by a rename is a new inode: watch that one from now on.
+  if (!watcher_->files().isEmpty()) watcher_->removePaths(watcher_->files());
+  if (QFileInfo::exists(path)) watcher_->addPath(path);
+  if (!changedOnDisk() || asking_ || diskState(path) == acknowledged_) return;
+  if (!QFileInfo::exists(path)) {
+    emit message(tr("%1 was removed or renamed on disk; Save writes it again.").arg(QDir::toNativeSeparators(path)), 15000);
+    return;
+  }
+  asking_ = true;
+  QMessageBox box(QMessageBox::Question, tr("File changed on disk"),
+                  tr("%1 was changed on disk by another program.").arg(QDir::toNativeSeparators(path)),
+                  QMessageBox::NoButton, parent_);
+  box.setInformativeText(document_->isModified() ? tr("Reload it? Your unsaved changes here would be lost.")
+                                                 : tr("Reload it?"));
+  QPushButton* reload = box.addButton(tr("Reload"), QMessageBox::AcceptRole);
+  box.addButton(tr("Keep Mine"), QMessageBox::RejectRole);
+  box.setDefaultButton(reload);
+  acknowledged_ = diskState(path);
+  box.exec();
+  asking_ = false;
+  if (box.clickedButton() == reload) openFile(path);
+  // Kept: the file on disk is still not what this window holds, so Save asks before overwriting.
+}
 
 bool DocumentFiles::maybeDiscardChanges() {
   if (!document_->isModified()) return true;
@@ -88,6 +150,17 @@ bool DocumentFiles::openFile(const QString& path) {
   return true;
 }
 
+bool DocumentFiles::openAtStart(const QString& path) {
+  const mpc::ScenarioLoadResult result = mpc::loadScenarioFile(path.toStdString());
+  if (!result.ok) {
+    showError(parent_, tr("Cannot open scenario"),
+              tr("%1\n\n%2\n\nThe planner starts with %3 instead.")
+                  .arg(QDir::toNativeSeparators(path), QString::fromStdString(result.error), documentName()));
+    return false;
+  }
+  return openFile(path);
+}
+
 bool DocumentFiles::save() {
   if (document_->filePath().isEmpty()) return saveAs();
   return saveFile(document_->filePath());
@@ -99,6 +172,26 @@ bool DocumentFiles::saveAs() {
 }
 
 bool DocumentFiles::saveFile(const QString& path) {
+  if (!path.isEmpty() && QFileInfo(path) == QFileInfo(document_->filePath()) && changedOnDisk()) {
+    const bool gone = !QFileInfo::exists(path);
+    QMessageBox box(QMessageBox::Warning, tr("File changed on disk"),
+                    gone ? tr("%1 was removed or renamed on disk since it was opened.").arg(QDir::toNativeSeparators(path))
+                         : tr("%1 was changed on disk since it was opened or saved here.").arg(QDir::toNativeSeparators(path)),
+                    QMessageBox::NoButton, parent_);
+    box.setInformativeText(tr("Overwrite it with this scenario, save this one under another name, or cancel?"));
+    QPushButton* overwrite = box.addButton(tr("Overwrite"), QMessageBox::DestructiveRole);
+    QPushButton* saveAsButton = box.addButton(tr("Save As\xE2\x80\xA6"), QMessageBox::ActionRole);
+    QPushButton* cancel = box.addButton(QMessageBox::Cancel);
+    box.setDefaultButton(cancel);
+    box.setEscapeButton(cancel);
+    // Answered here, the change needs no second question from the watcher.
+    acknowledged_ = diskState(path);
+    asking_ = true;
+    box.exec();
+    asking_ = false;
+    if (box.clickedButton() == saveAsButton) return saveAs();
+    if (box.clickedButton() != overwrite) return false;
+  }
   const std::string invalid = mpc::validateScenario(document_->scenario());
   if (!invalid.empty()) {
     showError(parent_, tr("Cannot save scenario"),
@@ -113,6 +206,7 @@ bool DocumentFiles::saveFile(const QString& path) {
   }
   document_->setFilePath(path);
   document_->setModified(false);
+  noteDiskState();  // what is on disk now is this window's
   addRecentFile(path);
   emit titleChanged();
   emit message(tr("Saved %1").arg(QDir::toNativeSeparators(path)), 8000);

@@ -7,7 +7,9 @@
 #include <QObject>
 #include <QStringList>
 
+class QFileSystemWatcher;
 class QMenu;
+class QTimer;
 class QWidget;
 
 namespace mpcui {
@@ -33,7 +35,12 @@ class DocumentFiles : public QObject {
   bool saveAs();
   // Without a dialog for the path (errors still show a message box).
   bool openFile(const QString& path);
+  // Saving over the opened file when it changed on disk since it was opened or saved (another
+  // program wrote, replaced or removed it) first asks: Overwrite, Save As or Cancel.
   bool saveFile(const QString& path);
+  // The file given on the command line: a file that cannot be opened (missing, broken) is
+  // reported in a dialog with the loader's message and the window keeps its scenario.
+  bool openAtStart(const QString& path);
 
   QStringList recentFiles() const;
   // `menu` lists the recent files from now on (each entry asks about unsaved changes first).
@@ -59,11 +66,30 @@ class DocumentFiles : public QObject {
  private:
   void addRecentFile(const QString& path);
   void refreshRecentMenu();
+  // What the open file on disk was when last read or written: a change of either means
+  // another program changed it. Empty path: no file.
+  struct DiskState {
+    bool exists = false;
+    qint64 modifiedMs = 0, size = 0;
+    quint64 inode = 0;  // a replaced file (written beside and renamed) has a new one
+    bool operator==(const DiskState& o) const {
+      return exists == o.exists && modifiedMs == o.modifiedMs && size == o.size && inode == o.inode;
+    }
+  };
+  static DiskState diskState(const QString& path);
+  void noteDiskState();  // the document's file as it is now is "ours"; watched for changes
+  void fileChangedOnDisk();
+  bool changedOnDisk() const;
 
   ScenarioDocument* document_;
   QWidget* parent_;
   QMenu* recentMenu_ = nullptr;
   Autosave* autosave_ = nullptr;
+  DiskState known_;
+  QFileSystemWatcher* watcher_ = nullptr;
+  QTimer* changeDelay_ = nullptr;
+  DiskState acknowledged_;  // a change the operator was already asked about
+  bool asking_ = false;     // a question about the file on disk is open
 };
 
 }  // namespace mpcui
