@@ -259,18 +259,6 @@ void Simulation::replaceObstacles(const std::vector<Obstacle>& obstacles) {
   moveObstacles();
 }
 
-void Simulation::setObstacles(const std::vector<Obstacle>& obstacles) { replaceObstacles(obstacles); }
-
-void Simulation::setAvoidance(AvoidanceMode mode) { scenario_.avoidance = mode; }
-void Simulation::setDetectionRange(double range) { scenario_.detectionRange = range; }
-
-void Simulation::setReference(const ReferenceSpec& reference) {
-  scenario_.reference = reference;
-  reference_ = PolylineReference(reference);
-}
-
-void Simulation::setDuration(double duration) { scenario_.duration = duration; }
-
 void Simulation::setPositionParams(const PositionMpcParams& params) {
   scenario_.positionMpc = params;
   positionMpc_->setParams(params);
@@ -280,18 +268,6 @@ void Simulation::setAttitudeParams(const AttitudeMpcParams& params) {
   scenario_.attitudeMpc = params;
   attitudeMpc_->setParams(params);
   positionMpc_->setLagDecayRate(params.lambda);
-}
-
-void Simulation::setSampleTimeAndRestart(double sampleTime) {
-  scenario_.sampleTime = sampleTime;
-  rebuildControllers();
-  reset();
-}
-
-void Simulation::setVehicleAndRestart(const VehicleParams& vehicle) {
-  scenario_.vehicle = vehicle;
-  rebuildControllers();
-  reset();
 }
 
 }  // namespace mpc
