@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <optional>
 
+#include "core/scenario.hpp"
 #include "ui/compare/run_library.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/plots/plots_panel.hpp"
@@ -62,7 +63,7 @@ void ReplayController::refreshTimeline() {
     if (kept.visible) length = std::max(length, kept.run.records.size());
   const int n = static_cast<int>(length);
   const mpc::SampleRecord* last = timelineSample(n - 1);
-  timeline_->setRunLength(n, last ? last->t : 0.0, document_->scenario().duration);
+  timeline_->setRunLength(n, last ? last->t : 0.0, mpc::runDuration(document_->scenario()));
 }
 
 void ReplayController::scrubTo(int sample) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/scenario.hpp"
+
 namespace mpcui {
 
 namespace {
@@ -39,7 +41,7 @@ StatusBadges StatusText::idleBadges() {
 
 StatusBadges StatusText::badges(const SimSnapshot& s) {
   StatusBadges b = idleBadges();
-  b.time = {tr("t = %1 / %2 s").arg(s.time, 0, 'f', 2).arg(s.scenario.duration, 0, 'f', 1), {}};
+  b.time = {tr("t = %1 / %2 s").arg(s.time, 0, 'f', 2).arg(mpc::runDuration(s.scenario), 0, 'f', 1), {}};
   if (!s.haveRecord) return b;
   const mpc::SampleRecord& r = s.last;
   const QString warning = QLatin1String(kWarning);
