@@ -1,4 +1,6 @@
-// mpc-planner [SCENARIO.json]: the operator's window. Without an argument it opens the paper's
+// mpc-planner [SCENARIO.json | MISSION.plan | MISSION.waypoints]: the operator's window; a
+// QGroundControl mission opens as an imported scenario through the same path as File > Open (see
+// README, "Missions from QGroundControl"). Without an argument it opens the paper's
 // scenario (the shipped JSON when the source tree has it, else the built-in mpc::paperScenario()).
 #include <cstdio>
 
@@ -29,7 +31,7 @@ int main(int argc, char** argv) {
       "Mission planner: draw a path, drop obstacles, watch the contractive MPC of Bertrand et al. (2008) fly it."));
   parser.addHelpOption();
   parser.addVersionOption();
-  parser.addPositionalArgument(QStringLiteral("scenario"), QStringLiteral("Scenario file (JSON) to open; default: the paper's."));
+  parser.addPositionalArgument(QStringLiteral("scenario"), QStringLiteral("Scenario file (JSON) or QGroundControl mission (.plan, .waypoints) to open; default: the paper's."));
   parser.process(app);
 
   mpc::Scenario scenario = mpc::paperScenario();

@@ -15,6 +15,24 @@ PolylineReference::PolylineReference(const ReferenceSpec& spec) : spec_(spec) {
   }
 }
 
+void insertWaypoint(ReferenceSpec& spec, std::size_t index, const Vec3& point) {
+  index = std::min(index, spec.waypoints.size());
+  spec.waypoints.insert(spec.waypoints.begin() + static_cast<std::ptrdiff_t>(index), point);
+  if (index < spec.holdTimes.size()) spec.holdTimes.insert(spec.holdTimes.begin() + static_cast<std::ptrdiff_t>(index), 0.0);
+  auto& speeds = spec.segmentSpeeds;
+  const std::size_t split = index > 0 ? index - 1 : 0;  // the segment the new point cuts (or the new first one)
+  if (split < speeds.size()) speeds.insert(speeds.begin() + static_cast<std::ptrdiff_t>(split), speeds[split]);
+}
+
+void removeWaypoint(ReferenceSpec& spec, std::size_t index) {
+  if (index >= spec.waypoints.size()) return;
+  spec.waypoints.erase(spec.waypoints.begin() + static_cast<std::ptrdiff_t>(index));
+  if (index < spec.holdTimes.size()) spec.holdTimes.erase(spec.holdTimes.begin() + static_cast<std::ptrdiff_t>(index));
+  auto& speeds = spec.segmentSpeeds;
+  const std::size_t gone = std::min(index, spec.waypoints.empty() ? 0 : spec.waypoints.size() - 1);
+  if (gone < speeds.size()) speeds.erase(speeds.begin() + static_cast<std::ptrdiff_t>(gone));
+}
+
 ReferenceSample PolylineReference::at(double t) const {
   ReferenceSample r;
   r.yaw = spec_.yaw;

@@ -29,6 +29,11 @@ struct ReferenceSpec {
   double segmentSpeed(size_t i) const { return i < segmentSpeeds.size() ? segmentSpeeds[i] : speed; }
 };
 
+// Waypoint edits that keep each hold with its waypoint and each segment's speed with its segment
+// (a split segment keeps its speed on both halves; merged segments keep the first one's).
+void insertWaypoint(ReferenceSpec& spec, std::size_t index, const Vec3& point);
+void removeWaypoint(ReferenceSpec& spec, std::size_t index);
+
 class PolylineReference {
  public:
   PolylineReference() : PolylineReference(ReferenceSpec{}) {}

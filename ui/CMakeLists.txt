@@ -60,6 +60,10 @@ add_library(mpc_ui STATIC
   compare/compare_panel.cpp
   compare/compare_controller.hpp
   compare/compare_controller.cpp
+  mission/mission_actions.hpp
+  mission/mission_actions.cpp
+  mission/mission_controls.hpp
+  mission/mission_controls.cpp
   view/timeline_bar.hpp
   view/timeline_bar.cpp
 )

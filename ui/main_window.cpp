@@ -22,6 +22,7 @@
 #include "ui/compare/run_library.hpp"
 #include "ui/export/exports.hpp"
 #include "ui/icons.hpp"
+#include "ui/mission/mission_controls.hpp"
 #include "ui/model/document_files.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/side_panel.hpp"
@@ -85,6 +86,8 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
   connect(exports_, &Exports::message, this, &MainWindow::showMessage);
   connect(compareController_, &CompareController::message, this, &MainWindow::showMessage);
   connect(compareController_, &CompareController::showRequested, this, &MainWindow::showComparison);
+  missions_ = new MissionControls(document_, files_, view_, statusBar(), [this] { return worker_->allRecords(); }, this);
+  connect(missions_, &MissionControls::message, this, &MainWindow::showMessage);
 
   buildActions();
   buildMenus();
@@ -291,13 +294,16 @@ void MainWindow::buildMenus() {
     }
     return m;
   };
-  QMenu* file = menu(tr("&File"), {"new", "open", "save", "saveAs", "-", "exportCsv", "exportPng", "exportPlots", "-", "quit"});
+  QMenu* file = menu(tr("&File"), {"new", "open", "importMission", "save", "saveAs", "-", "exportCsv", "exportPng",
+                                   "exportPlots", "exportMission", "-", "quit"});
   files_->setRecentMenu(new QMenu(tr("Open &Recent"), file));
   file->insertMenu(action("save"), files_->recentMenu());
   QMenu* edit = menu(tr("&Edit"), {"undo", "redo", "-"});
   edit->addActions(tools_->actions());
   edit->addSeparator();
   edit->addAction(action("delete"));
+  edit->addSeparator();
+  edit->addAction(action("geoOrigin"));
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(plotsDock_->toggleViewAction());
   view->addAction(compareDock_->toggleViewAction());

@@ -27,6 +27,7 @@ class RecordFeed;
 class ReplayController;
 class RunLibrary;
 class ScenarioDocument;
+class MissionControls;
 class SceneView;
 class SidePanel;
 class SimulationWorker;
@@ -53,6 +54,7 @@ class MainWindow : public QMainWindow {
   Exports* exports() const { return exports_; }
   ReplayController* replay() const { return replay_; }
   CompareController* compare() const { return compareController_; }
+  MissionControls* missionControls() const { return missions_; }
   SceneView* sceneView() const { return view_; }
   SidePanel* sidePanel() const { return panel_; }
   PlotsPanel* plotsPanel() const { return plots_; }
@@ -87,6 +89,7 @@ class MainWindow : public QMainWindow {
   ReplayController* replay_ = nullptr;
   CompareController* compareController_ = nullptr;
   SceneView* view_ = nullptr;
+  MissionControls* missions_ = nullptr;
   SidePanel* panel_ = nullptr;
   PlotsPanel* plots_ = nullptr;
   QDockWidget* plotsDock_ = nullptr;

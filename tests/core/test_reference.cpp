@@ -46,3 +46,19 @@ TEST(Reference, HoldsAndSegmentSpeeds) {
   EXPECT_LT((ref.at(7.0).velocity - Vec3(0, 0, -0.5)).norm(), 1e-12);
   EXPECT_EQ(ref.at(9.0).position, Vec3(2, 3, -1));
 }
+
+TEST(Reference, WaypointEditsKeepHoldsAndSpeedsWithTheirPlaces) {
+  ReferenceSpec spec;
+  spec.waypoints = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)};
+  spec.holdTimes = {0, 5, 0};
+  spec.segmentSpeeds = {1, 2};
+  insertWaypoint(spec, 2, Vec3(1.5, 1, 0));  // cuts the 2 m/s segment
+  EXPECT_EQ(spec.holdTimes, (std::vector<double>{0, 5, 0, 0}));
+  EXPECT_EQ(spec.segmentSpeeds, (std::vector<double>{1, 2, 2}));
+  removeWaypoint(spec, 1);  // the held waypoint: its hold goes, segments 0 and 1 merge
+  EXPECT_EQ(spec.holdTimes, (std::vector<double>{0, 0, 0}));
+  EXPECT_EQ(spec.segmentSpeeds, (std::vector<double>{1, 2}));
+  removeWaypoint(spec, 2);  // the last one
+  EXPECT_EQ(spec.waypoints.size(), 2u);
+  EXPECT_EQ(spec.segmentSpeeds, (std::vector<double>{1}));
+}

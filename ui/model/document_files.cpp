@@ -13,7 +13,9 @@
 #include <QTimer>
 #include <sys/stat.h>
 
+#include "core/mission.hpp"
 #include "core/scenario_io.hpp"
+#include "ui/mission/mission_actions.hpp"
 #include "ui/model/autosave.hpp"
 #include "ui/model/scenario_document.hpp"
 
@@ -23,6 +25,9 @@ namespace {
 constexpr int kMaxRecentFiles = 8;
 const char* const kRecentKey = "recentFiles";
 const char* const kScenarioFilter = "Scenarios (*.json);;All files (*)";
+// Open also takes a mission: it goes through importMission like File > Import Mission.
+const char* const kOpenFilter = "Scenarios and missions (*.json *.plan *.waypoints);;Scenarios (*.json);;"
+                                "QGroundControl missions (*.plan *.waypoints);;All files (*)";
 }  // namespace
 
 QString askSavePath(QWidget* parent, const QString& title, const QString& start, const QString& filters) {
@@ -129,11 +134,35 @@ void DocumentFiles::newScenario() {
 void DocumentFiles::openDialog() {
   if (!maybeDiscardChanges()) return;
   const QString path = QFileDialog::getOpenFileName(parent_, tr("Open scenario"),
-                                                    QFileInfo(document_->filePath()).path(), tr(kScenarioFilter));
+                                                    QFileInfo(document_->filePath()).path(), tr(kOpenFilter));
   if (!path.isEmpty()) openFile(path);
 }
 
+bool DocumentFiles::importMission(const QString& path, QString* error) {
+  const OpenedMission m = openMission(path);
+  if (!m.ok) {
+    if (error) *error = m.error;
+    return false;
+  }
+  // No file of its own: Save asks where the scenario goes instead of writing JSON over the mission.
+  document_->replace(m.scenario, QString(), m.title);
+  addRecentFile(path);
+  const QString name = QFileInfo(path).fileName();
+  emit missionImported(name, m.skipped);
+  emit message(m.skipped.isEmpty() ? tr("Imported %1").arg(name)
+                                   : tr("Imported %1: %2").arg(name, m.skipped.join(QStringLiteral("; "))),
+               15000);
+  return true;
+}
+
 bool DocumentFiles::openFile(const QString& path) {
+  if (mpc::looksLikeMissionFile(path.toStdString())) {
+    QString error;
+    if (importMission(path, &error)) return true;
+    showError(parent_, tr("Cannot import mission"),
+              tr("%1\n\n%2\n\nThe current scenario is kept.").arg(QDir::toNativeSeparators(path), error));
+    return false;
+  }
   const mpc::ScenarioLoadResult result = mpc::loadScenarioFile(path.toStdString());
   if (!result.ok) {
     showError(parent_, tr("Cannot open scenario"),
@@ -151,6 +180,14 @@ bool DocumentFiles::openFile(const QString& path) {
 }
 
 bool DocumentFiles::openAtStart(const QString& path) {
+  if (mpc::looksLikeMissionFile(path.toStdString())) {
+    QString error;
+    if (importMission(path, &error)) return true;
+    showError(parent_, tr("Cannot import mission"),
+              tr("%1\n\n%2\n\nThe planner starts with %3 instead.")
+                  .arg(QDir::toNativeSeparators(path), error, documentName()));
+    return false;
+  }
   const mpc::ScenarioLoadResult result = mpc::loadScenarioFile(path.toStdString());
   if (!result.ok) {
     showError(parent_, tr("Cannot open scenario"),

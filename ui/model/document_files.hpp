@@ -38,6 +38,11 @@ class DocumentFiles : public QObject {
   // Saving over the opened file when it changed on disk since it was opened or saved (another
   // program wrote, replaced or removed it) first asks: Overwrite, Save As or Cancel.
   bool saveFile(const QString& path);
+  // A QGroundControl mission (.plan, QGC WPL .waypoints; mpc::looksLikeMissionFile) as a new
+  // document without a file of its own, so that Save asks where the scenario goes. openFile and
+  // openAtStart come here for a mission. A refusal leaves the document untouched and puts the
+  // importer's message (naming the item and field) in `*error`; no dialog.
+  bool importMission(const QString& path, QString* error);
   // The file given on the command line: a file that cannot be opened (missing, broken) is
   // reported in a dialog with the loader's message and the window keeps its scenario.
   bool openAtStart(const QString& path);
@@ -62,6 +67,9 @@ class DocumentFiles : public QObject {
   void message(const QString& text, int timeoutMs);
   // The document's name may have changed (Save As): windowTitle() is worth reading again.
   void titleChanged();
+  // A mission was imported: its file's name and the importer's notes (items skipped, fences not
+  // enforced), one line each.
+  void missionImported(const QString& fileName, const QStringList& notes);
 
  private:
   void addRecentFile(const QString& path);

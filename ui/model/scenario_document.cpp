@@ -110,6 +110,7 @@ void ScenarioDocument::apply(const mpc::Scenario& scenario, Selection selection,
   if (changes & AttitudeParams) emit attitudeParamsChanged();
   if (changes & DetectionRange) emit detectionRangeChanged();
   if (changes & Duration) emit durationChanged();
+  if (changes & GeoOrigin) emit geoOriginChanged();
   if (selectionMoved) emit selectionChanged();
 }
 
@@ -162,7 +163,7 @@ bool ScenarioDocument::insertWaypoint(int index, const mpc::Vec3& p) {
   mpc::Scenario next = scenario_;
   auto& w = next.reference.waypoints;
   index = std::clamp(index, 0, static_cast<int>(w.size()));
-  w.insert(w.begin() + index, p);
+  mpc::insertWaypoint(next.reference, static_cast<size_t>(index), p);  // its hold and speed stay in step
   if (!segmentsOk(w, static_cast<size_t>(index))) return false;
   Selection selection{selectedObstacle_, selectedWaypoint_};
   if (selection.waypoint >= index) ++selection.waypoint;
@@ -182,7 +183,7 @@ bool ScenarioDocument::moveWaypoint(int index, const mpc::Vec3& p) {
 bool ScenarioDocument::removeWaypoint(int index) {
   if (!validWaypoint(index) || static_cast<int>(scenario_.reference.waypoints.size()) <= kMinWaypoints) return false;
   mpc::Scenario next = scenario_;
-  next.reference.waypoints.erase(next.reference.waypoints.begin() + index);
+  mpc::removeWaypoint(next.reference, static_cast<size_t>(index));
   Selection selection{selectedObstacle_, selectedWaypoint_};
   if (selection.waypoint == index)
     selection.waypoint = -1;
@@ -283,6 +284,13 @@ void ScenarioDocument::setDuration(double duration) {
   mpc::Scenario next = scenario_;
   next.duration = duration;
   commit(QStringLiteral("Change duration"), Duration, next);
+}
+
+void ScenarioDocument::setGeoOrigin(const std::optional<mpc::GeoPoint>& origin) {
+  if (origin == scenario_.geoOrigin) return;
+  mpc::Scenario next = scenario_;
+  next.geoOrigin = origin;
+  commit(origin ? QStringLiteral("Change geo origin") : QStringLiteral("Remove geo origin"), GeoOrigin, next);
 }
 
 bool ScenarioDocument::setStructure(double sampleTime, double positionHorizon, double attitudeHorizon) {

@@ -65,6 +65,8 @@ class ScenarioDocument : public QObject {
   void setAttitudeParams(const mpc::AttitudeMpcParams& params, const QString& what = QString());
   void setDetectionRange(double range);
   void setDuration(double duration);
+  // Where the local frame sits on the globe (nullopt: a local-only scenario). No effect on a run.
+  void setGeoOrigin(const std::optional<mpc::GeoPoint>& origin);
   // Settings that change the problem's structure: the run restarts.
   // false when refused (e.g. a horizon shorter than the sample time; editRefused says why).
   bool setStructure(double sampleTime, double positionHorizon, double attitudeHorizon);
@@ -85,6 +87,7 @@ class ScenarioDocument : public QObject {
   void attitudeParamsChanged();
   void detectionRangeChanged();
   void durationChanged();
+  void geoOriginChanged();
   void structureChanged();
   void selectionChanged();
   void modifiedChanged(bool modified);
@@ -107,6 +110,7 @@ class ScenarioDocument : public QObject {
     DetectionRange = 1u << 5,
     Duration = 1u << 6,
     Structure = 1u << 7,
+    GeoOrigin = 1u << 8,
   };
   struct Selection {
     int obstacle = -1;

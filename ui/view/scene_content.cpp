@@ -153,6 +153,9 @@ SceneContent::SceneContent() {
 
   // Translucent things last in the graph; the transparent bin sorts them anyway.
   root_->addChild(obstacles_->root());
+  boundaries_ = new osg::Group;
+  boundaries_->setNodeMask(kMaskDraw);
+  root_->addChild(boundaries_);
   root_->addChild(detection_);
 
   buildAxes();
@@ -333,6 +336,20 @@ void SceneContent::setGrid(double planeZ, const mpc::Vec3& lo, const mpc::Vec3& 
   }
   grid_->addChild(geode);
   rebuildObstacleGeometry();  // cylinders span the content's altitudes
+}
+
+void SceneContent::setBoundaries(const std::vector<mpc::Boundary>& boundaries) {
+  boundaries_->removeChildren(0, boundaries_->getNumChildren());
+  if (boundaries.empty()) return;
+  auto* geode = new osg::Geode;
+  for (const mpc::Boundary& b : boundaries) {
+    std::vector<osg::Vec3d> loop;
+    for (const Eigen::Vector2d& v : b.vertices) loop.push_back(toDisplay(mpc::Vec3(v.x(), v.y(), gridPlaneZ_)));
+    osg::ref_ptr<osg::Geometry> g = lines(loop, {0.35f, 0.9f, 0.45f, 0.9f}, GL_LINE_LOOP, px(2.0));
+    g->getOrCreateStateSet()->setAttributeAndModes(new osg::LineStipple(3, 0xF0F0));
+    geode->addDrawable(g);
+  }
+  boundaries_->addChild(geode);
 }
 
 void SceneContent::setReference(const mpc::ReferenceSpec& reference, int selectedWaypoint) {

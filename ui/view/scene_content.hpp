@@ -16,6 +16,7 @@
 
 #include "core/obstacle.hpp"
 #include "core/reference.hpp"
+#include "core/scenario.hpp"
 #include "core/vehicle.hpp"
 
 namespace mpcui {
@@ -70,6 +71,8 @@ class SceneContent {
   double gridPlaneZ() const { return gridPlaneZ_; }
   void setReference(const mpc::ReferenceSpec& reference, int selectedWaypoint);
   void setObstacles(const std::vector<mpc::Obstacle>& obstacles, int selected, const std::vector<bool>& detected);
+  // Inclusion geofences of an imported mission, drawn as closed lines at the grid plane.
+  void setBoundaries(const std::vector<mpc::Boundary>& boundaries);
   void setVehicle(const mpc::VehicleState& state);
   void setTrail(const std::vector<TrailPoint>& points, const std::optional<mpc::Vec3>& current);
   void setPrediction(const mpc::Vec3& from, const std::vector<mpc::Vec3>& path);
@@ -106,6 +109,7 @@ class SceneContent {
   osg::ref_ptr<osg::Group> axes_;
   osg::ref_ptr<osg::Group> reference_;
   std::unique_ptr<ObstacleLayer> obstacles_;
+  osg::ref_ptr<osg::Group> boundaries_;
   osg::ref_ptr<osg::MatrixTransform> vehicle_;
   osg::ref_ptr<osg::Geometry> vehicleMarker_;
   osg::ref_ptr<osg::Geometry> trail_;

@@ -52,7 +52,7 @@ SceneView::SceneView(ScenarioDocument* document, QWidget* parent)
   // would then compose the view semi-transparently over the window (tinted, purple labels).
   setTextureFormat(0x8051 /* GL_RGB8 */);
   setFocusPolicy(Qt::StrongFocus);
-  setMouseTracking(false);
+  setMouseTracking(true);  // the pointer on the edit plane, for the status bar
   setMinimumSize(320, 240);
 
   // One viewer for this widget, rendering into Qt's context from paintGL (single GL thread).
@@ -237,6 +237,7 @@ void SceneView::rebuildGrid() {
 
 void SceneView::rebuildReference() {
   content_->setReference(document_->scenario().reference, document_->selectedWaypoint());
+  content_->setBoundaries(document_->scenario().boundaries);
   requestFrame();
 }
 
@@ -468,6 +469,9 @@ void SceneView::mousePressEvent(QMouseEvent* event) {
 }
 
 void SceneView::mouseMoveEvent(QMouseEvent* event) {
+  emit pointerMoved(pickOnHorizontalPlane(event->position(), editPlaneZ_));
+  // Hover (tracking is on for the pointer's position): nothing to drag, orbit or redraw.
+  if (event->buttons() == Qt::NoButton) return;
   if (leftDown_ && modeOwnsLeft_) {
     activeMode()->mouseDrag(event->position(), event->modifiers());
     update();

@@ -94,6 +94,8 @@ class SceneView : public QOpenGLWidget {
   void toolChanged(Tool tool);
   void projectionChanged(bool orthographic);
   void interactionChanged(bool interacting);
+  // Where the pointer is on the edit plane (paper frame); nullopt off the plane.
+  void pointerMoved(const std::optional<mpc::Vec3>& point);
 
  protected:
   void initializeGL() override;

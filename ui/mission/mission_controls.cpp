@@ -1,0 +1,126 @@
+#include "mission_controls.hpp"
+
+#include <utility>
+
+#include <QAction>
+#include <QDir>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QLabel>
+#include <QMessageBox>
+#include <QStatusBar>
+
+#include "ui/mission/mission_actions.hpp"
+#include "ui/model/document_files.hpp"
+#include "ui/model/scenario_document.hpp"
+#include "ui/view/scene_view.hpp"
+
+namespace mpcui {
+
+MissionControls::MissionControls(ScenarioDocument* document, DocumentFiles* files, SceneView* view, QStatusBar* bar,
+                                 RecordsFn flownRecords, QWidget* dialogParent)
+    : QObject(dialogParent), document_(document), files_(files), parent_(dialogParent),
+      flownRecords_(std::move(flownRecords)) {
+  import_ = new QAction(tr("Import &Mission\xE2\x80\xA6"), this);
+  import_->setStatusTip(tr("Open a QGroundControl mission (.plan or QGC WPL .waypoints) as a new scenario"));
+  import_->setObjectName(QStringLiteral("importMission"));
+  connect(import_, &QAction::triggered, this, &MissionControls::importDialog);
+  export_ = new QAction(tr("Export Flown Path as M&ission\xE2\x80\xA6"), this);
+  export_->setStatusTip(tr("Write the path the vehicle flew as a QGroundControl mission, obstacles as geofence circles"));
+  export_->setObjectName(QStringLiteral("exportMission"));
+  connect(export_, &QAction::triggered, this, &MissionControls::exportDialog);
+  geoOrigin_ = new QAction(tr("&Geo Origin\xE2\x80\xA6"), this);
+  geoOrigin_->setStatusTip(tr("Where the scenario's origin is on the globe (latitude, longitude, altitude AMSL)"));
+  geoOrigin_->setObjectName(QStringLiteral("geoOrigin"));
+  connect(geoOrigin_, &QAction::triggered, this, &MissionControls::editGeoOrigin);
+
+  mission_ = new QLabel(bar);
+  mission_->setObjectName(QStringLiteral("missionLabel"));
+  mission_->hide();
+  origin_ = new QLabel(bar);
+  origin_->setObjectName(QStringLiteral("geoOriginLabel"));
+  origin_->setToolTip(tr("Geo origin of the local frame (x north, y east, z down); Edit \xE2\x96\xB8 Geo Origin\xE2\x80\xA6 changes it"));
+  pointer_ = new QLabel(bar);
+  pointer_->setObjectName(QStringLiteral("pointerLabel"));
+  pointer_->setToolTip(tr("The pointer on the edit plane"));
+  bar->addPermanentWidget(mission_);
+  bar->addPermanentWidget(origin_);
+  bar->addPermanentWidget(pointer_);
+
+  connect(view, &SceneView::pointerMoved, this, [this](const std::optional<mpc::Vec3>& p) {
+    pointer_->setText(pointerText(document_->scenario(), p));
+  });
+  connect(document_, &ScenarioDocument::geoOriginChanged, this, &MissionControls::refreshOrigin);
+  connect(document_, &ScenarioDocument::scenarioReplaced, this, [this] {
+    refreshOrigin();
+    // Any new document is not the imported mission any more; an import says so right after.
+    notes_.clear();
+    mission_->hide();
+  });
+  connect(files_, &DocumentFiles::missionImported, this, &MissionControls::showImported);
+  refreshOrigin();
+}
+
+void MissionControls::refreshOrigin() {
+  origin_->setText(tr("origin %1").arg(geoOriginText(document_->scenario().geoOrigin)));
+}
+
+bool MissionControls::importFile(const QString& path) {
+  QString error;
+  if (files_->importMission(path, &error)) return true;
+  emit message(tr("Mission not imported: %1").arg(error), 15000);
+  return false;
+}
+
+void MissionControls::showImported(const QString& fileName, const QStringList& notes) {
+  notes_ = notes;
+  mission_->setText(missionSummary(fileName, notes_));
+  mission_->setToolTip(notes_.isEmpty() ? tr("Every item was imported") : notes_.join(QLatin1Char('\n')));
+  mission_->show();
+}
+
+void MissionControls::importDialog() {
+  if (!files_->maybeDiscardChanges()) return;
+  const QString path = QFileDialog::getOpenFileName(parent_, tr("Import mission"), QString(),
+                                                    tr("Missions (*.plan *.waypoints *.txt);;All files (*)"));
+  if (path.isEmpty()) return;
+  QString error;
+  if (!files_->importMission(path, &error)) {
+    QMessageBox::warning(parent_, tr("Cannot import mission"),
+                         tr("%1\n\n%2\n\nThe current scenario is kept.").arg(QDir::toNativeSeparators(path), error));
+  }
+}
+
+bool MissionControls::exportTo(const QString& path, double tolerance) {
+  const mpc::Scenario& s = document_->scenario();
+  if (!s.geoOrigin) {
+    emit message(tr("Export refused: the scenario has no geo origin (Edit \xE2\x96\xB8 Geo Origin\xE2\x80\xA6)"), 12000);
+    return false;
+  }
+  bool ok = false;
+  const QString text = exportFlownPath(s, flownRecords_ ? flownRecords_() : std::vector<mpc::SampleRecord>{},
+                                       *s.geoOrigin, path, tolerance, &ok);
+  emit message(text, 15000);
+  return ok;
+}
+
+void MissionControls::exportDialog() {
+  if (!document_->scenario().geoOrigin) {
+    std::optional<mpc::GeoPoint> origin;
+    if (!askGeoOrigin(parent_, tr("Geo origin for the export"), std::nullopt, false, &origin) || !origin) return;
+    document_->setGeoOrigin(origin);
+  }
+  QString chosen;
+  QString path = QFileDialog::getSaveFileName(parent_, tr("Export flown path as mission"), QStringLiteral("flown.plan"),
+                                              tr("QGroundControl plan (*.plan);;QGC WPL waypoints (*.waypoints)"), &chosen);
+  if (path.isEmpty()) return;
+  if (QFileInfo(path).suffix().isEmpty()) path += chosen.contains(QStringLiteral("waypoints")) ? ".waypoints" : ".plan";
+  if (!exportTo(path)) QMessageBox::warning(parent_, tr("Cannot export mission"), tr("The flown path was not written: see the status bar."));
+}
+
+void MissionControls::editGeoOrigin() {
+  std::optional<mpc::GeoPoint> origin;
+  if (askGeoOrigin(parent_, tr("Geo origin"), document_->scenario().geoOrigin, true, &origin)) document_->setGeoOrigin(origin);
+}
+
+}  // namespace mpcui
