@@ -47,7 +47,7 @@ void MissionsTest::importShowsTheMissionAndThePointerOnTheGlobe() {
   QVERIFY2(m->missionLabel()->isVisible() && m->missionLabel()->text().contains("inclusion-polygon.plan"),
            qPrintable(m->missionLabel()->text()));
   QVERIFY(m->missionLabel()->toolTip().contains("NOT enforced"));
-  QVERIFY(m->originLabel()->text().contains("47.3977419"));
+  QVERIFY(m->originLabel()->text().contains("47.397742"));
 
   // The view fits the mission; the pointer over the view's centre reads as a place near home.
   w->sceneView()->viewTop();
@@ -57,13 +57,13 @@ void MissionsTest::importShowsTheMissionAndThePointerOnTheGlobe() {
   test::moveTo(view, centre);
   test::moveTo(view, centre + QPointF(3, 3));
   const QString text = m->pointerLabel()->text();
-  QVERIFY2(text.startsWith("lat 47.39"), qPrintable(text));
-  QVERIFY2(text.contains("lon 8.54"), qPrintable(text));
+  QVERIFY2(text.startsWith("47.39"), qPrintable(text));
+  QVERIFY2(text.contains(", 8.54"), qPrintable(text));
   const auto p = view->pickOnHorizontalPlane(centre + QPointF(3, 3), view->editPlaneZ());
   QVERIFY(p.has_value());
   const mpc::GeoPoint g = mpc::LocalFrame(*s.geoOrigin).toGeo(*p);
-  QVERIFY2(text.contains(QString::number(g.latitude, 'f', 7)), qPrintable(text));
-  QVERIFY2(text.contains(QStringLiteral("alt %1 m").arg(g.altitude, 0, 'f', 2)), qPrintable(text));
+  QVERIFY2(text.contains(QString::number(g.latitude, 'f', 6)), qPrintable(text));
+  QVERIFY2(text.contains(QStringLiteral(", %1 m").arg(g.altitude, 0, 'f', 2)), qPrintable(text));
   test::saveShot(w->grab().toImage(), "mission-imported");
 }
 
@@ -109,7 +109,7 @@ void MissionsTest::refusedImportKeepsTheScenario() {
 void MissionsTest::geoOriginIsEditableAndUndoable() {
   auto w = test::openWindow(test::paperScenario());
   w->document()->setGeoOrigin(mpc::GeoPoint{46.5, 6.6, 372});
-  QVERIFY(w->missionControls()->originLabel()->text().contains("46.5000000"));
+  QVERIFY(w->missionControls()->originLabel()->text().contains("46.500000"));
   QVERIFY(w->document()->isModified());
   w->action("undo")->trigger();
   QVERIFY(!w->document()->scenario().geoOrigin);

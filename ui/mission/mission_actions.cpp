@@ -25,19 +25,18 @@ OpenedMission openMission(const QString& path) {
 }
 
 QString missionSummary(const QString& fileName, const QStringList& notes) {
-  if (notes.isEmpty()) return QStringLiteral("Mission %1: every item imported").arg(fileName);
-  return QStringLiteral("Mission %1: %2 note%3 (items skipped, fences not enforced)")
-      .arg(fileName)
-      .arg(notes.size())
-      .arg(notes.size() == 1 ? "" : "s");
+  if (notes.isEmpty()) return QStringLiteral("%1: every item imported").arg(fileName);
+  return QStringLiteral("%1: %2 note%3").arg(fileName).arg(notes.size()).arg(notes.size() == 1 ? "" : "s");
 }
 
+// Six decimals of a degree are 0.1 m or less: finer than a pixel of the view at any usual zoom,
+// and short enough to leave the status bar room for its messages.
 QString geoOriginText(const std::optional<mpc::GeoPoint>& origin) {
   if (!origin) return QStringLiteral("none (local scenario)");
-  return QStringLiteral("%1\u00b0, %2\u00b0, %3 m AMSL")
-      .arg(origin->latitude, 0, 'f', 7)
-      .arg(origin->longitude, 0, 'f', 7)
-      .arg(origin->altitude, 0, 'f', 2);
+  return QStringLiteral("%1\u00b0, %2\u00b0, %3 m")
+      .arg(origin->latitude, 0, 'f', 6)
+      .arg(origin->longitude, 0, 'f', 6)
+      .arg(origin->altitude, 0, 'f', 1);
 }
 
 QString pointerText(const mpc::Scenario& scenario, const std::optional<mpc::Vec3>& point) {
@@ -46,9 +45,9 @@ QString pointerText(const mpc::Scenario& scenario, const std::optional<mpc::Vec3
     return QStringLiteral("x %1  y %2  z %3 m").arg(point->x(), 0, 'f', 2).arg(point->y(), 0, 'f', 2).arg(point->z(), 0, 'f', 2);
   }
   const mpc::GeoPoint g = mpc::LocalFrame(*scenario.geoOrigin).toGeo(*point);
-  return QStringLiteral("lat %1\u00b0  lon %2\u00b0  alt %3 m")
-      .arg(g.latitude, 0, 'f', 7)
-      .arg(g.longitude, 0, 'f', 7)
+  return QStringLiteral("%1\u00b0, %2\u00b0, %3 m")
+      .arg(g.latitude, 0, 'f', 6)
+      .arg(g.longitude, 0, 'f', 6)
       .arg(g.altitude, 0, 'f', 2);
 }
 

@@ -22,13 +22,13 @@ struct OpenedMission {
   QString error;
 };
 OpenedMission openMission(const QString& path);
-// What the status bar says about an imported mission ("Mission site.plan: 2 notes ...").
+// What the status bar says about an imported mission ("site.plan: 2 notes"; the notes are its tooltip).
 QString missionSummary(const QString& fileName, const QStringList& notes);
 
-// "47.3977419°, 8.545594°, 487.99 m AMSL", or "none (local scenario)".
+// "47.397742°, 8.545594°, 488.0 m" (AMSL), or "none (local scenario)".
 QString geoOriginText(const std::optional<mpc::GeoPoint>& origin);
-// The pointer on the edit plane: latitude / longitude / altitude with a geo origin, local
-// coordinates without; empty off the plane.
+// The pointer on the edit plane: "47.397892°, 8.545755°, 489.99 m" (latitude, longitude, altitude
+// AMSL) with a geo origin, local coordinates without; empty off the plane.
 QString pointerText(const mpc::Scenario& scenario, const std::optional<mpc::Vec3>& point);
 
 // Asks for latitude, longitude and altitude (AMSL), starting at `initial`. Returns false on

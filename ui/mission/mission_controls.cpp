@@ -39,10 +39,10 @@ MissionControls::MissionControls(ScenarioDocument* document, DocumentFiles* file
   mission_->hide();
   origin_ = new QLabel(bar);
   origin_->setObjectName(QStringLiteral("geoOriginLabel"));
-  origin_->setToolTip(tr("Geo origin of the local frame (x north, y east, z down); Edit \xE2\x96\xB8 Geo Origin\xE2\x80\xA6 changes it"));
   pointer_ = new QLabel(bar);
   pointer_->setObjectName(QStringLiteral("pointerLabel"));
-  pointer_->setToolTip(tr("The pointer on the edit plane"));
+  pointer_->setToolTip(tr("The pointer on the edit plane: latitude, longitude, altitude AMSL (x, y, z without a geo origin)"));
+  mission_->setMaximumWidth(260);  // a long file name is cut; the tooltip has the notes
   bar->addPermanentWidget(mission_);
   bar->addPermanentWidget(origin_);
   bar->addPermanentWidget(pointer_);
@@ -62,7 +62,15 @@ MissionControls::MissionControls(ScenarioDocument* document, DocumentFiles* file
 }
 
 void MissionControls::refreshOrigin() {
-  origin_->setText(tr("origin %1").arg(geoOriginText(document_->scenario().geoOrigin)));
+  const std::optional<mpc::GeoPoint>& o = document_->scenario().geoOrigin;
+  origin_->setText(tr("origin %1").arg(geoOriginText(o)));
+  origin_->setToolTip(
+      (o ? tr("Geo origin of the local frame (x north, y east, z down): %1\u00b0, %2\u00b0, %3 m AMSL")
+               .arg(o->latitude, 0, 'f', 8)
+               .arg(o->longitude, 0, 'f', 8)
+               .arg(o->altitude, 0, 'f', 3)
+         : tr("No geo origin: a local-only scenario")) +
+      tr("; Edit \xE2\x96\xB8 Geo Origin\xE2\x80\xA6 changes it"));
 }
 
 bool MissionControls::importFile(const QString& path) {
@@ -75,7 +83,8 @@ bool MissionControls::importFile(const QString& path) {
 void MissionControls::showImported(const QString& fileName, const QStringList& notes) {
   notes_ = notes;
   mission_->setText(missionSummary(fileName, notes_));
-  mission_->setToolTip(notes_.isEmpty() ? tr("Every item was imported") : notes_.join(QLatin1Char('\n')));
+  mission_->setToolTip(tr("Imported mission %1 (not saved: Save asks for a scenario file)\n%2")
+                           .arg(fileName, notes_.isEmpty() ? tr("Every item was imported") : notes_.join(QLatin1Char('\n'))));
   mission_->show();
 }
 
