@@ -15,6 +15,7 @@ struct ChangeSet {
     DetectionRange = 1u << 5,
     Duration = 1u << 6,
     Structure = 1u << 7,  // sample time, horizons
+    GeoOrigin = 1u << 8,  // mission data: applies live
   };
   unsigned kinds = 0;
   // A new document (New, Open, a restored autosave): everything changed and a new run begins,

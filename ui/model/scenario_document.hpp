@@ -66,6 +66,8 @@ class ScenarioDocument : public QObject {
   void setAttitudeParams(const mpc::AttitudeMpcParams& params, const QString& what = QString());
   void setDetectionRange(double range);
   void setDuration(double duration);
+  // Where the local frame sits on the globe (nullopt: a local-only scenario). No effect on a run.
+  void setGeoOrigin(const std::optional<mpc::GeoPoint>& origin);
   // Settings that change the problem's structure: the run restarts.
   // false when refused (e.g. a horizon shorter than the sample time; editRefused says why).
   bool setStructure(double sampleTime, double positionHorizon, double attitudeHorizon);
@@ -90,6 +92,7 @@ class ScenarioDocument : public QObject {
   void attitudeParamsChanged();
   void detectionRangeChanged();
   void durationChanged();
+  void geoOriginChanged();
   void structureChanged();
   void selectionChanged();
   void modifiedChanged(bool modified);
@@ -107,7 +110,8 @@ class ScenarioDocument : public QObject {
   static constexpr Change Reference = ChangeSet::Reference, Obstacles = ChangeSet::Obstacles,
                           Avoidance = ChangeSet::Avoidance, PositionParams = ChangeSet::PositionParams,
                           AttitudeParams = ChangeSet::AttitudeParams, DetectionRange = ChangeSet::DetectionRange,
-                          Duration = ChangeSet::Duration, Structure = ChangeSet::Structure;
+                          Duration = ChangeSet::Duration, Structure = ChangeSet::Structure,
+                          GeoOrigin = ChangeSet::GeoOrigin;
   struct Selection {
     int obstacle = -1;
     int waypoint = -1;
