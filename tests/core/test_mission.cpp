@@ -117,7 +117,10 @@ TEST(MissionImport, CurrentPlanFormPlacesEveryItemInBothAltitudeFrames) {
 TEST(MissionImport, HoldsKeepTheReferenceAtTheWaypoint) {
   const MissionImport m = importMissionFile(fixture("current-form.plan"));
   ASSERT_TRUE(m.ok) << m.error;
-  const PolylineReference ref(m.scenario.reference);
+  // At constant speed the reference reaches the loiter point exactly, so "at it" is unambiguous.
+  ReferenceSpec spec = m.scenario.reference;
+  spec.profile = ReferenceProfile::Constant;
+  const PolylineReference ref(spec);
   const Vec3 loiter = expected(47.3977419, 8.545894, kHome.altitude + 10);
   double atLoiter = 0;
   for (double t = 0; t < ref.travelTime(); t += 0.01) {

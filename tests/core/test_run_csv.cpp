@@ -200,7 +200,9 @@ TEST(RunCsvFormat, RowHasOneCellPerColumnInTheHeadersOrder) {
   EXPECT_EQ(cell("detected"), "2");
   EXPECT_EQ(cell("contraction_release"), "");  // held
   r.contractionRelease = ContractionRelease::Obstacle;
-  EXPECT_EQ(split(runCsvRow(r), ',').back(), "obstacle");
+  const std::vector<std::string> released = split(runCsvRow(r), ',');
+  EXPECT_EQ(released[static_cast<std::size_t>(std::find(names.begin(), names.end(), "contraction_release") - names.begin())],
+            "obstacle");
 }
 
 TEST_F(RunCsv, RecordsRoundTripFieldByField) {
@@ -326,8 +328,17 @@ TEST_F(RunCsv, ReleaseReasonIsReadAndCheckedAgainstTheContractionFlags) {
 TEST_F(RunCsv, RunFilesWrittenBeforeTheReleaseColumnStillLoad) {
   std::string error;
   ASSERT_TRUE(writeRunCsv(distinctiveRecords(), path("run.csv"), &error)) << error;
+  // Such a file ends at "detected": cut every line before the contraction_release column.
+  const std::string text = readText(path("run.csv"));
+  const std::vector<std::string> header = split(text.substr(0, text.find('\n')), ',');
+  const std::size_t kept =
+      static_cast<std::size_t>(std::find(header.begin(), header.end(), "contraction_release") - header.begin());
   std::string older;
-  for (const std::string& line : split(readText(path("run.csv")), '\n')) older += line.substr(0, line.rfind(',')) + "\n";
+  for (const std::string& line : split(text, '\n')) {
+    if (line.empty()) continue;
+    const std::vector<std::string> cells = split(line, ',');
+    for (std::size_t i = 0; i < kept; ++i) older += cells[i] + (i + 1 < kept ? "," : "\n");
+  }
   writeText(path("run.csv"), older);
   std::vector<SampleRecord> read;
   ASSERT_TRUE(readRunCsv(path("run.csv"), &read, &error)) << error;

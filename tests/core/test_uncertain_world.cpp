@@ -124,6 +124,9 @@ Scenario shortPaper(double duration = 8.0) {
 
 TEST(Saturation, LimitsAreAppliedAndRecorded) {
   Scenario s = shortPaper(4.0);
+  // A reference that leaves at full speed while the vehicle is at rest asks for more than hover.
+  s.reference.profile = ReferenceProfile::Constant;
+  s.reference.start = StartState::Rest;
   s.vehicle.thrustMax = 80.0;           // hover is 78.48 N
   s.vehicle.torqueMax = Vec3(0.05, 0.05, 0.05);
   Simulation sim(s);
