@@ -94,7 +94,12 @@ AttitudeGaussNewton::AttitudeGaussNewton(int variables)
       hi_(Eigen::VectorXd::Zero(variables)),
       trial_(Eigen::VectorXd::Zero(variables)),
       fixedStep_(Eigen::VectorXd::Zero(variables)),
-      state_(Eigen::VectorXi::Zero(variables)) {}
+      state_(Eigen::VectorXi::Zero(variables)) {
+  // Eigen's LLT leaves its status unset until the first factorisation, and copying or moving the
+  // workspace (AttitudeMpc::setParams rebuilds it) reads that status: factorise once so that the
+  // workspace is fully defined from construction on.
+  llt_.compute(Eigen::MatrixXd::Identity(variables, variables));
+}
 
 AttitudeGaussNewton::Point AttitudeGaussNewton::evaluate(AttitudeMpcModel& model, const Eigen::VectorXd& x,
                                                           bool contraction, int remaining, double bound) {

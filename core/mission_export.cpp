@@ -1,5 +1,5 @@
 // The flown path back to QGroundControl: decimated, as NAV_WAYPOINTs relative to home after a
-// takeoff and a DO_CHANGE_SPEED, with every obstacle as an exclusion circle (Plan files only).
+// takeoff, with the reference's speeds as DO_CHANGE_SPEEDs, with every obstacle as an exclusion circle (Plan files only).
 #include <QByteArray>
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "mission.hpp"
 
@@ -31,17 +32,47 @@ struct PlanItem {
   std::array<double, 7> params;  // NaN is written as null
 };
 
+// The speed of each exported leg d[i-1] -> d[i] (index i, entry 0 unused): the speed of the
+// reference segment nearest the leg's midpoint. The search only moves forward along the reference
+// (the flown path follows it in order), and a tie goes to the earlier segment, so that exporting
+// the reference's own waypoints gives back every segment's speed.
+std::vector<double> legSpeeds(const ReferenceSpec& r, const std::vector<Vec3>& d) {
+  std::vector<double> speeds(d.size(), r.segmentSpeed(0));
+  const std::size_t segments = r.waypoints.size() > 1 ? r.waypoints.size() - 1 : 0;
+  std::size_t cursor = 0;
+  for (std::size_t i = 1; i < d.size() && segments > 0; ++i) {
+    const Vec3 mid = 0.5 * (d[i - 1] + d[i]);
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t k = cursor; k < segments; ++k) {
+      const double dist = distanceToSegment(mid, r.waypoints[k], r.waypoints[k + 1]);
+      if (dist < best) {
+        best = dist;
+        cursor = k;
+      }
+    }
+    speeds[i] = r.segmentSpeed(cursor);
+  }
+  return speeds;
+}
+
 // Items shared by both formats: takeoff at the start to the first waypoint's altitude, the speed,
-// then one waypoint per decimated point; altitudes relative to home (frame 3).
+// then one waypoint per decimated point, with a DO_CHANGE_SPEED before each leg whose speed
+// differs from the one before; altitudes relative to home (frame 3).
 std::vector<PlanItem> missionItems(const Scenario& s, const std::vector<Vec3>& d, const LocalFrame& frame) {
   const double nan = std::nan("");
   const double home = frame.origin().altitude;
+  const std::vector<double> speeds = legSpeeds(s.reference, d);
   std::vector<PlanItem> items;
   const GeoPoint start = frame.toGeo(d.front());
   const GeoPoint first = frame.toGeo(d.size() > 1 ? d[1] : d.front());
   items.push_back({kNavTakeoff, 3, {0, 0, 0, nan, start.latitude, start.longitude, first.altitude - home}});
-  items.push_back({kDoChangeSpeed, 2, {1, s.reference.segmentSpeed(0), -1, 0, 0, 0, 0}});
+  double current = speeds.size() > 1 ? speeds[1] : speeds.front();
+  items.push_back({kDoChangeSpeed, 2, {1, current, -1, 0, 0, 0, 0}});
   for (std::size_t i = 1; i < d.size(); ++i) {
+    if (speeds[i] != current) {
+      current = speeds[i];
+      items.push_back({kDoChangeSpeed, 2, {1, current, -1, 0, 0, 0, 0}});
+    }
     const GeoPoint g = frame.toGeo(d[i]);
     items.push_back({kNavWaypoint, 3, {0, 0, 0, nan, g.latitude, g.longitude, g.altitude - home}});
   }

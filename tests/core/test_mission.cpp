@@ -344,6 +344,29 @@ TEST(MissionExport, WaypointFileRoundTrip) {
   }
 }
 
+// A mission with several speeds comes back with each leg at its own speed: exported with one
+// speed, a slow first leg would slow every later leg (and a long mission would overrun its length).
+TEST(MissionExport, EveryLegKeepsItsReferenceSpeed) {
+  Scenario s;
+  s.geoOrigin = kHome;
+  s.reference.waypoints = {Vec3(0, 0, -2), Vec3(10, 0, -2), Vec3(10, 10, -2), Vec3(0, 10, -2)};
+  s.reference.segmentSpeeds = {0.5, 1.5, 0.8};
+  for (const bool plan : {true, false}) {
+    const MissionExport e = plan ? exportPlan(s, s.reference.waypoints, kHome, 0.05)
+                                 : exportWaypoints(s, s.reference.waypoints, kHome, 0.05);
+    ASSERT_TRUE(e.ok) << e.error;
+    const MissionImport back = importMissionText(e.text);
+    ASSERT_TRUE(back.ok) << back.error;
+    const ReferenceSpec& r = back.scenario.reference;
+    ASSERT_GE(r.waypoints.size(), 4u);
+    const std::size_t last = r.waypoints.size() - 1;
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_LT((r.waypoints[last - k] - s.reference.waypoints[3 - k]).norm(), 1e-3) << "plan " << plan << " waypoint " << k;
+      EXPECT_NEAR(r.segmentSpeed(last - 1 - k), s.reference.segmentSpeed(2 - k), 1e-9) << "plan " << plan << " leg " << k;
+    }
+  }
+}
+
 TEST(MissionExport, RefusesWithoutAPathOrWithABadOrigin) {
   const Scenario s;
   EXPECT_NE(exportPlan(s, {}, kHome, 0.05).error.find("no flown path"), std::string::npos);
