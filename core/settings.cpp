@@ -58,7 +58,10 @@ class Table {
   void group(SettingGroup g, SettingApply apply = SettingApply::Live) {
     group_ = g;
     apply_ = apply;
+    advanced_ = false;
   }
+  // Marks the settings that follow (until the next group() call) as rarely changed.
+  void advanced() { advanced_ = true; }
 
   // `field(scenario, item)` returns a reference to the stored double.
   template <class Field>
@@ -113,6 +116,7 @@ class Table {
     s.help = help;
     s.group = group_;
     s.apply = apply_;
+    s.advanced = advanced_;
     s.list = listOf(path);
     s.legal = legal;
     s.displayMin = display.min;
@@ -125,6 +129,7 @@ class Table {
 
   SettingGroup group_ = SettingGroup::Advanced;
   SettingApply apply_ = SettingApply::Live;
+  bool advanced_ = false;
   std::vector<Setting> settings_;
 };
 
@@ -141,9 +146,11 @@ void vehicleAndReference(Table& t) {
   t.vector("vehicle.inertia", {"Inertia x", "Inertia y", "Inertia z"}, "kg m²", kPositive,
            {0.01, 5, 3, SettingScale::Log}, "Diagonal of the inertia matrix I, body axes.",
            [](auto& s, std::size_t) -> auto& { return s.vehicle.inertia; });
+  t.advanced();
   t.number("vehicle.gravity", "Gravity", "m/s²", kNonNegative, {0, 20, 2, SettingScale::Linear},
            "Gravitational acceleration g, along +z (down).", [](auto& s, std::size_t) -> auto& { return s.vehicle.gravity; });
   t.group(SettingGroup::Vehicle, SettingApply::Live);  // the plant's own: no controller depends on them
+  t.advanced();
   t.vector("vehicle.drag", {"Drag x", "Drag y", "Drag z"}, "N s/m", kNonNegative, {0, 2, 2, SettingScale::Linear},
            "Aerodynamic drag on the air-relative velocity, inertial axes; 0: the wind has no effect.",
            [](auto& s, std::size_t) -> auto& { return s.vehicle.drag; });
@@ -172,6 +179,7 @@ void vehicleAndReference(Table& t) {
   t.number("reference.acceleration", "Acceleration", "m/s²", kPositive, {0.05, 5, 2, SettingScale::Log},
            "Largest acceleration of the smooth profile.",
            [](auto& s, std::size_t) -> auto& { return s.reference.acceleration; });
+  t.advanced();
   t.choice("reference.start", "Start", std::array<StartState, 3>{StartState::Auto, StartState::Rest, StartState::Moving},
            "Where the vehicle starts: auto (at rest for the smooth profile, moving on the reference for the constant "
            "one), at rest, or moving at the reference's velocity (takes effect at the next start).",
@@ -234,7 +242,7 @@ void positionMpc(Table& t) {
   t.number("position_mpc.alpha", "α₁", "", kFraction, kContraction,
            "Contraction factor: L₁ at the period's end ≤ α₁ L₁ at its start.",
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.alpha; });
-  t.group(G::Advanced);
+  t.advanced();
   t.vector("position_mpc.u_min", {"u min x", "u min y", "u min z"}, "", kAny, kBound,
            "Lower bound of the position controller's input u.", [](auto& s, std::size_t) -> auto& { return s.positionMpc.uMin; });
   t.vector("position_mpc.u_max", {"u max x", "u max y", "u max z"}, "", kAny, kBound,
@@ -246,7 +254,8 @@ void positionMpc(Table& t) {
   t.number("position_mpc.safety_margin", "Safety margin", "m", kMargin, {0, 0.5, 3, SettingScale::Linear},
            "Added to every obstacle radius in constraint mode, to absorb the attitude loop's lag.",
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.safetyMargin; });
-  t.group(G::Advanced);
+  t.group(G::PositionMpc);
+  t.advanced();
   t.choice("position_mpc.contraction_state", "Contraction state",
            std::array<ContractionState, 2>{ContractionState::Nominal, ContractionState::Measured},
            "Whether the contraction constraint after a period's first sample starts from the nominal state of eq. (12) "
@@ -257,12 +266,12 @@ void positionMpc(Table& t) {
            "horizon, or decaying at the attitude loop's rate λ.",
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.lagModel; });
   t.group(G::Obstacles);
+  t.advanced();
   t.choice("position_mpc.obstacle_motion", "Obstacle motion",
            std::array<ObstacleMotion, 2>{ObstacleMotion::Predicted, ObstacleMotion::Static},
            "Whether the position MPC predicts a known obstacle moving on with its velocity, or where it is now "
            "(the paper's assumption).",
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.obstacleMotion; });
-  t.group(G::Advanced);
 }
 
 void attitudeMpc(Table& t) {
@@ -280,7 +289,7 @@ void attitudeMpc(Table& t) {
            [](auto& s, std::size_t) -> auto& { return s.attitudeMpc.S; });
   t.number("attitude_mpc.alpha", "α₂", "", kFraction, kContraction, "Contraction factor of the attitude loop.",
            [](auto& s, std::size_t) -> auto& { return s.attitudeMpc.alpha; });
-  t.group(G::Advanced);
+  t.advanced();
   t.vector("attitude_mpc.gamma_min", {"γ min x", "γ min y", "γ min z"}, "N m", kAny, kBound,
            "Lower bound of the attitude controller's input γ.",
            [](auto& s, std::size_t) -> auto& { return s.attitudeMpc.gammaMin; });
@@ -306,6 +315,7 @@ void uncertainWorld(Table& t) {
                                           TurbulenceLevel::Severe, TurbulenceLevel::Explicit},
            "Dryden turbulence: MIL-HDBK-1797 low-altitude levels, or the explicit sigma and scale length.",
            [](auto& s, std::size_t) -> auto& { return s.environment.wind.turbulence; });
+  t.advanced();
   t.vector("environment.wind.sigma", {"Turbulence σ u", "Turbulence σ v", "Turbulence σ w"}, "m/s", kNonNegative,
            {0, 5, 2, SettingScale::Linear}, "Explicit turbulence intensity: longitudinal, lateral, vertical.",
            [](auto& s, std::size_t) -> auto& { return s.environment.wind.sigma; });
@@ -338,6 +348,7 @@ void uncertainWorld(Table& t) {
            "Standard deviation of the measured angular velocity, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.rateSigma; });
   t.group(SettingGroup::Environment, SettingApply::Restart);
+  t.advanced();
   t.choice("model_error.sign", "Model error sign",
            std::array<ModelErrorSign, 2>{ModelErrorSign::Random, ModelErrorSign::Fixed},
            "Random: each magnitude gets a sign drawn per run; fixed: the signed values apply.",

@@ -20,6 +20,8 @@
 
 namespace mpc {
 
+// Advanced is kept for old code only: every setting now belongs to the group of the part of the
+// file it configures, and Setting::advanced marks the rarely changed ones.
 enum class SettingGroup { Vehicle, Reference, PositionMpc, AttitudeMpc, Obstacles, Run, Environment, Advanced };
 const char* toString(SettingGroup group);  // "vehicle", "reference", "position_mpc", ...
 const char* groupLabel(SettingGroup group);  // "Vehicle", "Position MPC", ...
@@ -68,6 +70,8 @@ struct Setting {
   std::string displayUnit;
   SettingApply apply = SettingApply::Live;
   std::vector<std::string> choices;  // Choice settings: the file's names; the value is the index
+  // Rarely changed: the planner's side panel shows it under its group's collapsed "Advanced".
+  bool advanced = false;
 
   // Typed access to the scenario's field; `item` is the list index (ignored when list == None).
   // A Choice's value is the index of its name in `choices`.

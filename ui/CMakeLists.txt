@@ -50,6 +50,10 @@ add_library(mpc_ui STATIC
   panels/range_spin_box.cpp
   panels/side_panel.hpp
   panels/side_panel.cpp
+  panels/setting_field.hpp
+  panels/setting_field.cpp
+  panels/wheel_guard.hpp
+  panels/wheel_guard.cpp
   plots/plots_panel.hpp
   plots/plots_panel.cpp
   compare/run_library.hpp

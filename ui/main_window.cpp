@@ -100,6 +100,7 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
   connect(view_, &SceneView::interactionChanged, plots_, &PlotsPanel::setHeld);
   connect(view_, &SceneView::statusMessage, this, [this](const QString& m) { showMessage(m, 8000); });
   connect(panel_, &SidePanel::message, this, [this](const QString& m) { showMessage(m, 8000); });
+  connect(panel_, &SidePanel::restartApplied, this, [this] { worker_->start(); });  // a restarted run plays
   connect(document_, &ScenarioDocument::editRefused, this, [this](const QString& m) { showMessage(m, 12000); });
   connect(document_, &ScenarioDocument::modifiedChanged, this, &MainWindow::refreshTitle);
   connect(document_, &ScenarioDocument::scenarioReplaced, this, &MainWindow::refreshTitle);
@@ -118,7 +119,7 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
 
 void MainWindow::buildDocks(const mpc::Scenario& scenario) {
   panel_ = new SidePanel(document_, this);
-  QDockWidget* settings = makeDock(this, tr("Settings"), "settingsDock", panel_, true, panel_->sizeHint().width() + 24);
+  QDockWidget* settings = makeDock(this, tr("Settings"), "settingsDock", panel_, false, 0);  // it scrolls itself
   settings->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
   addDockWidget(Qt::RightDockWidgetArea, settings);
 

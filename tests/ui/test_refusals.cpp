@@ -55,9 +55,9 @@ void RefusalsTest::type(QDoubleSpinBox* box, const QString& text) {
 void RefusalsTest::typedValueInRangeIsApplied() {
   // The control for the refusals below: typing reaches the scenario when the value is valid.
   QSignalSpy messages(window_->sidePanel(), &SidePanel::message);
-  type(window_->sidePanel()->row("obstacle_radius")->spinBox(), QStringLiteral("0.8"));
+  type(window_->sidePanel()->row("obstacles[i].radius")->spinBox(), QStringLiteral("0.8"));
   QCOMPARE(window_->document()->scenario().obstacles[0].radius, 0.8);
-  type(window_->sidePanel()->row("alpha1")->spinBox(), QStringLiteral("0.3"));
+  type(window_->sidePanel()->row("position_mpc.alpha")->spinBox(), QStringLiteral("0.3"));
   QCOMPARE(window_->document()->scenario().positionMpc.alpha, 0.3);
   QCOMPARE(messages.count(), 0);
 }
@@ -66,13 +66,14 @@ void RefusalsTest::typedValuesOutOfRangeAreRefused_data() {
   QTest::addColumn<QString>("row");
   QTest::addColumn<QString>("typed");
   QTest::addColumn<QString>("field");
-  QTest::newRow("negative radius") << "obstacle_radius" << "-0.7" << "Radius";
-  QTest::newRow("alpha1 = 1") << "alpha1" << "1" << QString::fromUtf8("\xCE\xB1" "1");
-  QTest::newRow("alpha2 > 1") << "alpha2" << "1.5" << QString::fromUtf8("\xCE\xB1" "2");
-  QTest::newRow("weight past its maximum") << "Q1_eps_x" << "500" << QString::fromUtf8("Q1 \xCE\xB5x");
-  QTest::newRow("negative penalty gain") << "obstacle_K" << "-3" << "Ki";
-  QTest::newRow("zero speed") << "speed" << "0" << "Speed";
-  QTest::newRow("centre off the map") << "obstacle_x" << "2000000" << "Centre x";
+  QTest::newRow("negative radius") << "obstacles[i].radius" << "-0.7" << "Radius";
+  QTest::newRow("alpha1 = 1") << "position_mpc.alpha" << "1" << QString::fromUtf8("\xCE\xB1\xE2\x82\x81");  // α₁
+  QTest::newRow("alpha2 > 1") << "attitude_mpc.alpha" << "1.5" << QString::fromUtf8("\xCE\xB1\xE2\x82\x82");  // α₂
+  // Q >= 0 is the file's rule (Q = 500 is legal and accepted since the panel uses it).
+  QTest::newRow("negative weight") << "position_mpc.Q[0]" << "-1" << QString::fromUtf8("Q\xE2\x82\x81 \xCE\xB5x");
+  QTest::newRow("negative penalty gain") << "obstacles[i].penalty.K" << "-3" << QString::fromUtf8("K\xE1\xB5\xA2");  // Kᵢ
+  QTest::newRow("zero speed") << "reference.speed" << "0" << "Speed";
+  QTest::newRow("centre off the map") << "obstacles[i].center[0]" << "2000000" << "Centre x";
   QTest::newRow("negative detection range") << "detection_range" << "-2" << "Detection range";
 }
 
@@ -83,7 +84,7 @@ void RefusalsTest::typedValuesOutOfRangeAreRefused() {
   ScenarioDocument* doc = window_->document();
   if (row == "detection_range") {
     // The field is enabled only for a finite range.
-    window_->sidePanel()->findChild<QCheckBox*>()->setChecked(false);
+    window_->sidePanel()->findChild<QCheckBox*>("detection_range.infinite")->setChecked(false);
     QVERIFY(window_->sidePanel()->row(row)->isEnabled());
   }
   const std::string before = mpc::scenarioToJson(doc->scenario());
@@ -110,17 +111,17 @@ void RefusalsTest::typedValuesOutOfRangeAreRefused() {
 void RefusalsTest::structureAndToolbarFieldsRefuseToo() {
   ScenarioDocument* doc = window_->document();
   QSignalSpy panelMessages(window_->sidePanel(), &SidePanel::message);
-  auto* sampleTime = window_->findChild<QDoubleSpinBox*>("sample_time");
+  QDoubleSpinBox* sampleTime = window_->sidePanel()->row("sample_time")->spinBox();
   QVERIFY(sampleTime);
   type(sampleTime, QStringLiteral("0"));
   QTRY_COMPARE(panelMessages.count(), 1);
-  QVERIFY2(panelMessages.front().front().toString().startsWith("Sample time: must be between"),
+  QVERIFY2(panelMessages.front().front().toString().startsWith("Sample time Ts: must be between"),
            qPrintable(panelMessages.front().front().toString()));
   QCOMPARE(sampleTime->value(), doc->scenario().sampleTime);
   QVERIFY(!window_->sidePanel()->applyStructureButton()->isEnabled());  // nothing pending to apply
 
   // Each field in range, the combination not: an attitude horizon shorter than the sample time.
-  auto* attitudeHorizon = window_->findChild<QDoubleSpinBox*>("attitude_horizon");
+  QDoubleSpinBox* attitudeHorizon = window_->sidePanel()->row("attitude_mpc.horizon")->spinBox();
   QVERIFY(attitudeHorizon);
   const std::string before = mpc::scenarioToJson(doc->scenario());
   type(sampleTime, QStringLiteral("0.5"));
@@ -145,19 +146,19 @@ void RefusalsTest::editsTheFileFormatForbidsAreRefused() {
   ScenarioDocument* doc = window_->document();
   QSignalSpy refused(doc, &ScenarioDocument::editRefused);
   // Each field allows 0, but with P = 0 the constraint can never hold: the last one is refused.
-  type(window_->sidePanel()->row("obstacle_P_x")->spinBox(), QStringLiteral("0"));
-  type(window_->sidePanel()->row("obstacle_P_y")->spinBox(), QStringLiteral("0"));
+  type(window_->sidePanel()->row("obstacles[i].constraint.P[0]")->spinBox(), QStringLiteral("0"));
+  type(window_->sidePanel()->row("obstacles[i].constraint.P[1]")->spinBox(), QStringLiteral("0"));
   QCOMPARE(refused.count(), 0);
   const std::string before = mpc::scenarioToJson(doc->scenario());
   const int history = doc->undoStack()->count();
-  type(window_->sidePanel()->row("obstacle_P_z")->spinBox(), QStringLiteral("0"));
+  type(window_->sidePanel()->row("obstacles[i].constraint.P[2]")->spinBox(), QStringLiteral("0"));
   QCOMPARE(refused.count(), 1);
   const QString message = refused.front().front().toString();
   QVERIFY2(message.contains("obstacles[0].constraint.P: needs an entry > 0"), qPrintable(message));
   QCOMPARE(window_->statusBar()->currentMessage(), message);
   QCOMPARE(mpc::scenarioToJson(doc->scenario()), before);
   QCOMPARE(doc->undoStack()->count(), history);
-  QCOMPARE(window_->sidePanel()->row("obstacle_P_z")->value(), 1.0);  // the field shows the kept value
+  QCOMPARE(window_->sidePanel()->row("obstacles[i].constraint.P[2]")->value(), 1.0);  // the field shows the kept value
 
   // The same backstop holds for every caller of the document, not only the panel's fields.
   mpc::Obstacle o = doc->scenario().obstacles[0];

@@ -50,7 +50,7 @@ void SimWorkerTest::slidersChangeWhatTheWorkerUses() {
   QCOMPARE(idleSnapshot().scenario.positionMpc.k1, 3.2);
 
   // k1 by the slider's keyboard (what a user does with PageUp on a focused slider).
-  ParamRow* k1 = panel->row("k1");
+  ParamRow* k1 = panel->row("position_mpc.k1");
   QVERIFY(k1);
   k1->slider()->setFocus();
   QTest::keyClick(k1->slider(), Qt::Key_PageUp);
@@ -60,20 +60,20 @@ void SimWorkerTest::slidersChangeWhatTheWorkerUses() {
   QCOMPARE(idleSnapshot().scenario.positionMpc.k1, shown);
 
   // lambda dragged to the end of its slider.
-  ParamRow* lambda = panel->row("lambda");
+  ParamRow* lambda = panel->row("attitude_mpc.lambda");
   QTest::keyClick(lambda->slider(), Qt::Key_End);
   QCOMPARE(idleSnapshot().scenario.attitudeMpc.lambda, 50.0);
 
   // A diagonal entry of Q1 typed into its field.
-  ParamRow* q = panel->row("Q1_delta_z");
+  ParamRow* q = panel->row("position_mpc.Q[5]");
   q->spinBox()->setValue(7.5);
   QCOMPARE(idleSnapshot().scenario.positionMpc.Q(5), 7.5);
   QCOMPARE(idleSnapshot().scenario.positionMpc.Q(0), 2.0);
 
   // The selected obstacle's penalty gain and constraint metric.
   window_->document()->selectObstacle(1);
-  panel->row("obstacle_K")->spinBox()->setValue(30.0);
-  panel->row("obstacle_P_x")->spinBox()->setValue(2.0);
+  panel->row("obstacles[i].penalty.K")->spinBox()->setValue(30.0);
+  panel->row("obstacles[i].constraint.P[0]")->spinBox()->setValue(2.0);
   const SimSnapshot s = idleSnapshot();
   QCOMPARE(s.scenario.obstacles[1].penaltyK, 30.0);
   QCOMPARE(s.scenario.obstacles[1].constraintP.x(), 2.0);
@@ -172,21 +172,26 @@ void SimWorkerTest::liveObstacleEntersAtNextPeriod() {
 void SimWorkerTest::structureChangeRestarts() {
   window_->action("step")->trigger();
   QTRY_COMPARE_WITH_TIMEOUT(worker()->snapshot().recordCount, 1, 10000);
-  auto* ts = window_->sidePanel()->findChild<QDoubleSpinBox*>("sample_time");
+  QDoubleSpinBox* ts = window_->sidePanel()->row("sample_time")->spinBox();
   QVERIFY(ts);
   ts->setValue(0.05);
   QVERIFY(window_->sidePanel()->applyStructureButton()->isEnabled());
   QCOMPARE(idleSnapshot().scenario.sampleTime, 0.1);  // not before Apply
   QTest::mouseClick(window_->sidePanel()->applyStructureButton(), Qt::LeftButton);
+  QVERIFY(!window_->sidePanel()->applyStructureButton()->isEnabled());
+  // Issue 14: the restarted run plays (it used to be left paused at t = 0).
+  QTRY_VERIFY_WITH_TIMEOUT(worker()->snapshot().running && worker()->snapshot().recordCount >= 2, 10000);
+  window_->action("startPause")->trigger();
+  QTRY_VERIFY_WITH_TIMEOUT(!worker()->snapshot().running, 5000);
   const SimSnapshot s = idleSnapshot();
   QCOMPARE(s.scenario.sampleTime, 0.05);
   QCOMPARE(s.scenario.positionMpc.horizon, 3.0);
-  QCOMPARE(s.time, 0.0);
-  QCOMPARE(s.recordCount, 0);
-  QVERIFY(!window_->sidePanel()->applyStructureButton()->isEnabled());
-  window_->action("step")->trigger();
-  QTRY_COMPARE_WITH_TIMEOUT(worker()->snapshot().recordCount, 1, 10000);
-  QVERIFY(std::abs(idleSnapshot().time - 0.05) < 1e-9);
+  // Restarted at t = 0 with the new period: n records, n periods of 0.05 s (the first run's
+  // record at 0.1 s is gone).
+  QVERIFY2(std::abs(s.time - 0.05 * s.recordCount) < 1e-9, qPrintable(QString::number(s.time)));
+  const std::vector<mpc::SampleRecord> records = worker()->allRecords();
+  QCOMPARE(static_cast<int>(records.size()), s.recordCount);
+  for (std::size_t i = 1; i < records.size(); ++i) QVERIFY(std::abs(records[i].t - records[i - 1].t - 0.05) < 1e-9);
 }
 
 void SimWorkerTest::collisionTurnsRedAndTrailShowsIt() {

@@ -188,14 +188,14 @@ void UndoTest::waypointDragIsOneStep() {
 
 void UndoTest::parameterUndoReachesSimulation() {
   SimulationWorker* worker = window_->worker();
-  ParamRow* k1 = window_->sidePanel()->row("k1");
+  ParamRow* k1 = window_->sidePanel()->row("position_mpc.k1");
   QVERIFY(k1);
   window_->action("step")->trigger();
   QTRY_COMPARE_WITH_TIMEOUT(worker->snapshot().recordCount, 1, 10000);
 
   k1->spinBox()->setValue(7.5);
   QCOMPARE(doc_->scenario().positionMpc.k1, 7.5);
-  QCOMPARE(stack()->undoText(), QStringLiteral("Change k1"));
+  QCOMPARE(stack()->undoText(), QString::fromUtf8("Change k\xE2\x82\x81"));  // the description's label, k₁
   QVERIFY(worker->waitUntilIdle(5000));
   QCOMPARE(worker->snapshot().scenario.positionMpc.k1, 7.5);
 
@@ -221,7 +221,7 @@ void UndoTest::parameterUndoReachesSimulation() {
 }
 
 void UndoTest::sliderGestureIsOneStep() {
-  ParamRow* alpha = window_->sidePanel()->row("alpha1");
+  ParamRow* alpha = window_->sidePanel()->row("position_mpc.alpha");
   QVERIFY(alpha);
   QSlider* slider = alpha->slider();
   const double before = doc_->scenario().positionMpc.alpha;

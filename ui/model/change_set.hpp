@@ -16,6 +16,7 @@ struct ChangeSet {
     Duration = 1u << 6,
     Structure = 1u << 7,  // sample time, horizons
     GeoOrigin = 1u << 8,  // mission data: applies live
+    Settings = 1u << 9,   // vehicle, environment, sensors, model error (ScenarioDocument::setSettings)
   };
   unsigned kinds = 0;
   // A new document (New, Open, a restored autosave): everything changed and a new run begins,

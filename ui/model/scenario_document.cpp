@@ -7,6 +7,7 @@
 #include <QUndoStack>
 
 #include "core/scenario_io.hpp"
+#include "core/settings.hpp"
 
 namespace mpcui {
 
@@ -293,6 +294,42 @@ void ScenarioDocument::setGeoOrigin(const std::optional<mpc::GeoPoint>& origin) 
   mpc::Scenario next = scenario_;
   next.geoOrigin = origin;
   commit(origin ? QStringLiteral("Change geo origin") : QStringLiteral("Remove geo origin"), GeoOrigin, next);
+}
+
+namespace {
+// What an edit of the setting at `path` announces; the simulation decides live or restart itself.
+ChangeSet::Kind changeOf(const std::string& path) {
+  const auto starts = [&path](const char* prefix) { return path.rfind(prefix, 0) == 0; };
+  if (path == "sample_time" || path == "position_mpc.horizon" || path == "attitude_mpc.horizon")
+    return ChangeSet::Structure;
+  if (starts("reference.")) return ChangeSet::Reference;
+  if (starts("obstacles[")) return ChangeSet::Obstacles;
+  if (path == "avoidance") return ChangeSet::Avoidance;
+  if (path == "detection_range") return ChangeSet::DetectionRange;
+  if (path == "duration") return ChangeSet::Duration;
+  if (starts("position_mpc.")) return ChangeSet::PositionParams;
+  if (starts("attitude_mpc.")) return ChangeSet::AttitudeParams;
+  return ChangeSet::Settings;
+}
+}  // namespace
+
+bool ScenarioDocument::setSettings(const std::vector<std::pair<std::string, double>>& values, const QString& what) {
+  mpc::Scenario next = scenario_;
+  unsigned changes = 0;
+  for (const auto& [path, value] : values) {
+    mpc::SettingRef ref;
+    std::string error;
+    if (!mpc::resolveSetting(next, path, &ref, &error)) {
+      emit editRefused(QStringLiteral("Change %1 refused: %2").arg(what, QString::fromStdString(error)));
+      return false;
+    }
+    const double old = mpc::settingValue(next, ref);
+    if (old == value || (std::isnan(old) && std::isnan(value))) continue;
+    mpc::setSettingValue(next, ref, value);
+    changes |= changeOf(path);
+  }
+  if (changes == 0) return true;
+  return commit(QStringLiteral("Change %1").arg(what), changes, next);
 }
 
 bool ScenarioDocument::setStructure(double sampleTime, double positionHorizon, double attitudeHorizon) {

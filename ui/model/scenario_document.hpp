@@ -7,6 +7,10 @@
 #include <QObject>
 #include <QString>
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "core/scenario.hpp"
 #include "ui/model/change_set.hpp"
 
@@ -66,6 +70,12 @@ class ScenarioDocument : public QObject {
   void setAttitudeParams(const mpc::AttitudeMpcParams& params, const QString& what = QString());
   void setDetectionRange(double range);
   void setDuration(double duration);
+  // Any settings of the description (core/settings.hpp) by concrete path, as one undo step named
+  // "Change `what`" (the panel passes the description's label). Values equal to the current ones
+  // are no edit (true, nothing recorded); an unknown path or a scenario the loader would refuse is
+  // refused (false, editRefused). The change set follows the paths: "position_mpc.k1" announces
+  // PositionParams, "sample_time" and the horizons Structure, "vehicle.mass" Settings, ...
+  bool setSettings(const std::vector<std::pair<std::string, double>>& values, const QString& what);
   // Where the local frame sits on the globe (nullopt: a local-only scenario). No effect on a run.
   void setGeoOrigin(const std::optional<mpc::GeoPoint>& origin);
   // Settings that change the problem's structure: the run restarts.
@@ -111,7 +121,7 @@ class ScenarioDocument : public QObject {
                           Avoidance = ChangeSet::Avoidance, PositionParams = ChangeSet::PositionParams,
                           AttitudeParams = ChangeSet::AttitudeParams, DetectionRange = ChangeSet::DetectionRange,
                           Duration = ChangeSet::Duration, Structure = ChangeSet::Structure,
-                          GeoOrigin = ChangeSet::GeoOrigin;
+                          GeoOrigin = ChangeSet::GeoOrigin, Settings = ChangeSet::Settings;
   struct Selection {
     int obstacle = -1;
     int waypoint = -1;

@@ -6,7 +6,6 @@
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QLabel>
-#include <QRegularExpression>
 #include <QSignalBlocker>
 #include <QSlider>
 
@@ -26,19 +25,20 @@ ParamRow::ParamRow(const QString& label, const QString& unit, double minimum, do
   layout->setSpacing(6);
   label_ = new QLabel(label, this);
   label_->setMinimumWidth(92);
-  label_->setTextFormat(Qt::RichText);
+  label_->setTextFormat(Qt::PlainText);  // the description's labels are Unicode ("k₁")
   slider_ = new QSlider(Qt::Horizontal, this);
   slider_->setRange(0, kSteps);
   slider_->setMinimumWidth(90);
-  // The label is rich text ("k<sub>1</sub>"); messages are not.
-  spin_ = new RangeSpinBox(QString(label).remove(QRegularExpression(QStringLiteral("<[^>]*>"))), this);
+  spin_ = new RangeSpinBox(label, this);
   connect(spin_, &RangeSpinBox::refused, this, &ParamRow::refused);
-  spin_->setRange(minimum, maximum);
+  // Decimals first: QDoubleSpinBox rounds its range to the current decimals (0.0001 at 2: 0).
   spin_->setDecimals(decimals);
+  spin_->setRange(minimum, maximum);
   spin_->setSingleStep(std::pow(10.0, -std::min(decimals, 2)));
   spin_->setKeyboardTracking(false);  // apply typed numbers when complete, not digit by digit
   spin_->setAccelerated(true);
-  spin_->setMinimumWidth(88);
+  // One width for every row (the legal range may be 1e9 wide; the sizeHint would follow it).
+  spin_->setFixedWidth(spin_->fontMetrics().horizontalAdvance(QStringLiteral("-10000.000 kg m\u00B2")) + 28);
   if (!unit.isEmpty()) spin_->setSuffix(QStringLiteral(" ") + unit);
   layout->addWidget(label_);
   layout->addWidget(slider_, 1);

@@ -1,6 +1,7 @@
 #pragma once
 // A labelled setting: slider + numeric field + unit, kept in sync. Weights span decades, so
-// their sliders are logarithmic; the field always shows (and accepts) the exact value.
+// their sliders are logarithmic; the field shows the value at the row's decimals and accepts
+// anything in its range (the setting's legal range, see SettingField).
 #include <QString>
 #include <QWidget>
 

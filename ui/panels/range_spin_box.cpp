@@ -19,6 +19,9 @@ QValidator::State RangeSpinBox::validate(QString& text, int& pos) const {
   const QValidator::State stock = QDoubleSpinBox::validate(text, pos);
   if (stock == QValidator::Acceptable) return stock;
   const QString t = stripped(text);
+  // The special value's text ("auto", typed between the prefix and the suffix), or its start.
+  if (!specialValueText().isEmpty() && specialValueText().startsWith(t, Qt::CaseInsensitive))
+    return t.compare(specialValueText(), Qt::CaseInsensitive) == 0 ? QValidator::Acceptable : QValidator::Intermediate;
   bool ok = false;
   locale().toDouble(t, &ok);
   // A number outside the range, or the start of one ("-", "1e"): let it be typed, so that fixup()
@@ -26,6 +29,12 @@ QValidator::State RangeSpinBox::validate(QString& text, int& pos) const {
   static const QRegularExpression partial(QStringLiteral("^[+-]?[0-9]*([.,][0-9]*)?([eE][+-]?[0-9]*)?$"));
   if (ok || partial.match(t).hasMatch()) return QValidator::Intermediate;
   return stock;
+}
+
+double RangeSpinBox::valueFromText(const QString& text) const {
+  if (!specialValueText().isEmpty() && stripped(text).compare(specialValueText(), Qt::CaseInsensitive) == 0)
+    return minimum();
+  return QDoubleSpinBox::valueFromText(text);
 }
 
 void RangeSpinBox::fixup(QString& input) const {

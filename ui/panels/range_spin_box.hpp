@@ -25,6 +25,8 @@ class RangeSpinBox : public QDoubleSpinBox {
  protected:
   QValidator::State validate(QString& text, int& pos) const override;
   void fixup(QString& input) const override;
+  // The special value text (e.g. "auto") typed with the suffix still reads as the minimum.
+  double valueFromText(const QString& text) const override;
 
  private:
   QString stripped(const QString& text) const;

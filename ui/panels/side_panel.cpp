@@ -1,365 +1,277 @@
 #include "side_panel.hpp"
 
 #include <cmath>
-#include <limits>
 
-#include <QCheckBox>
 #include <QComboBox>
-#include <QDoubleSpinBox>
-#include <QFormLayout>
+#include <QFrame>
 #include <QGroupBox>
 #include <QLabel>
 #include <QPushButton>
-#include <QRegularExpression>
-#include <QSlider>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QSignalBlocker>
+#include <QStringList>
+#include <QToolButton>
 #include <QVBoxLayout>
 
+#include "core/controller_params.hpp"
 #include "ui/display_frame.hpp"
-#include "ui/model/obstacle_limits.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/param_row.hpp"
-#include "ui/panels/range_spin_box.hpp"
+#include "ui/panels/setting_field.hpp"
 
 namespace mpcui {
 
 namespace {
-const char* const kAxes[] = {"x", "y", "z"};
-constexpr double kDegrees = 180.0 / M_PI;
+
+using mpc::SettingGroup;
+
+// The panel's order: what an operator changes while watching a flight first.
+constexpr SettingGroup kOrder[] = {SettingGroup::Obstacles, SettingGroup::PositionMpc, SettingGroup::AttitudeMpc,
+                                   SettingGroup::Reference, SettingGroup::Run,         SettingGroup::Vehicle,
+                                   SettingGroup::Environment};
+
+QString pathOf(const mpc::Setting& s) { return QString::fromStdString(s.path); }
+
 }  // namespace
 
 SidePanel::SidePanel(ScenarioDocument* document, QWidget* parent) : QWidget(parent), document_(document) {
-  auto* layout = new QVBoxLayout(this);
+  auto* outer = new QVBoxLayout(this);
+  outer->setContentsMargins(0, 0, 0, 0);
+  outer->setSpacing(4);
+
+  // The groups scroll; the Apply and restart footer stays in sight below them.
+  auto* content = new QWidget;
+  auto* layout = new QVBoxLayout(content);
   layout->setContentsMargins(6, 6, 6, 6);
-  for (QGroupBox* g : {buildAvoidance(), buildObstacle(), buildPosition(), buildAttitude(), buildReference(),
-                       buildStructure()}) {
-    // Groups keep their natural height; spare room goes to the stretch below, not into a
-    // group whose fields were just hidden.
-    g->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Maximum);
-    layout->addWidget(g);
+  for (SettingGroup g : kOrder) {
+    layout->addWidget(buildGroup(g, content));
+    if (g == SettingGroup::Obstacles) layout->addWidget(buildSelectedObstacle(content));
   }
   layout->addStretch(1);
+  scroll_ = new QScrollArea(this);
+  scroll_->setObjectName(QStringLiteral("settingsScroll"));
+  scroll_->setWidget(content);
+  scroll_->setWidgetResizable(true);
+  scroll_->setFrameShape(QFrame::NoFrame);
+  scroll_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  scroll_->setMinimumWidth(content->sizeHint().width() + scroll_->verticalScrollBar()->sizeHint().width() + 4);
+  outer->addWidget(scroll_, 1);
 
-  connect(document_, &ScenarioDocument::scenarioReplaced, this, &SidePanel::refreshAll);
-  connect(document_, &ScenarioDocument::obstaclesChanged, this, &SidePanel::refreshObstacle);
-  connect(document_, &ScenarioDocument::selectionChanged, this, &SidePanel::refreshObstacle);
-  connect(document_, &ScenarioDocument::structureChanged, this, &SidePanel::refreshStructure);
-  connect(document_, &ScenarioDocument::historyApplied, this, &SidePanel::refreshAll);
+  auto* footer = new QWidget(this);
+  auto* fl = new QVBoxLayout(footer);
+  fl->setContentsMargins(6, 0, 6, 6);
+  apply_ = new QPushButton(tr("Apply and restart"), footer);
+  apply_->setObjectName(QStringLiteral("applyRestart"));
+  apply_->setToolTip(tr("The settings in italics change the size or the timing of the problems, or what a run draws "
+                        "at its start: applying them restarts the simulation at t = 0."));
+  fl->addWidget(apply_);
+  // Three lines are reserved: the note appearing or growing never moves the button (the first
+  // click must land where the operator aimed).
+  note_ = new QLabel(footer);
+  note_->setObjectName(QStringLiteral("pendingNote"));
+  note_->setWordWrap(true);
+  note_->setTextFormat(Qt::RichText);
+  note_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+  note_->setFixedHeight(3 * note_->fontMetrics().lineSpacing() + 4);
+  fl->addWidget(note_);
+  outer->addWidget(footer);
+  connect(apply_, &QPushButton::clicked, this, &SidePanel::applyPending);
+
+  connect(document_, &ScenarioDocument::changed, this, &SidePanel::refresh);
+  connect(document_, &ScenarioDocument::selectionChanged, this, &SidePanel::refresh);
+  // Undo, redo and a new document make pending edits of the old state meaningless.
+  connect(document_, &ScenarioDocument::scenarioReplaced, this, &SidePanel::clearPending);
+  connect(document_, &ScenarioDocument::historyApplied, this, &SidePanel::clearPending);
   // A refused edit leaves the document as it was: show its values again, not the refused one.
-  connect(document_, &ScenarioDocument::editRefused, this, &SidePanel::refreshAll);
-  refreshAll();
+  connect(document_, &ScenarioDocument::editRefused, this, &SidePanel::refresh);
+  refresh();
 }
 
-ParamRow* SidePanel::row(const QString& name) const {
-  for (ParamRow* r : rows_)
-    if (r->objectName() == name) return r;
-  return nullptr;
-}
-
-ParamRow* SidePanel::addRow(QWidget* group, const QString& name, const QString& label, const QString& unit,
-                            double lo, double hi, int decimals, bool log, const QString& tip) {
-  auto* r = new ParamRow(label, unit, lo, hi, decimals, log ? ParamRow::Scale::Log : ParamRow::Scale::Linear, tip,
-                         group);
-  r->setObjectName(name);
+SettingField* SidePanel::addField(const mpc::Setting& setting, QWidget* parent, QVBoxLayout* layout) {
+  auto* f = new SettingField(setting, parent);
+  layout->addWidget(f->widget());
+  fields_.push_back(f);
+  connect(f, &SettingField::edited, this, [this, f](double v) { edited(f, v); });
+  connect(f, &SettingField::refused, this, &SidePanel::message);
   // One undo step per slider gesture, however many values the drag went through.
-  connect(r->slider(), &QSlider::sliderPressed, document_, &ScenarioDocument::beginGesture);
-  connect(r->slider(), &QSlider::sliderReleased, document_, &ScenarioDocument::endGesture);
-  connect(r, &ParamRow::refused, this, &SidePanel::message);
-  group->layout()->addWidget(r);
-  rows_.push_back(r);
-  return r;
+  connect(f, &SettingField::gestureBegan, document_, &ScenarioDocument::beginGesture);
+  connect(f, &SettingField::gestureEnded, document_, &ScenarioDocument::endGesture);
+  return f;
 }
 
-void SidePanel::editPosition(const std::function<void(mpc::PositionMpcParams&)>& edit) {
-  mpc::PositionMpcParams p = document_->scenario().positionMpc;
-  edit(p);
-  document_->setPositionParams(p, editedName());
-}
-
-void SidePanel::editAttitude(const std::function<void(mpc::AttitudeMpcParams&)>& edit) {
-  mpc::AttitudeMpcParams p = document_->scenario().attitudeMpc;
-  edit(p);
-  document_->setAttitudeParams(p, editedName());
-}
-
-void SidePanel::editObstacle(const std::function<void(mpc::Obstacle&)>& edit) {
-  const int i = document_->selectedObstacle();
-  if (i < 0) return;
-  mpc::Obstacle o = document_->scenario().obstacles[static_cast<size_t>(i)];
-  edit(o);
-  document_->setObstacle(i, o, editedName());
-}
-
-QString SidePanel::editedName() const {
-  // The rows' labels are rich text ("k<sub>1</sub>"); the undo menu shows plain text.
-  const auto* r = qobject_cast<const ParamRow*>(sender());
-  if (!r) return QString();
-  return QString(r->label()->text()).remove(QRegularExpression(QStringLiteral("<[^>]*>")));
-}
-
-QGroupBox* SidePanel::buildAvoidance() {
-  auto* g = new QGroupBox(tr("Obstacle avoidance"), this);
-  auto* l = new QVBoxLayout(g);
-  avoidance_ = new QComboBox(g);
-  avoidance_->addItem(tr("None: track the path, ignore obstacles"), static_cast<int>(mpc::AvoidanceMode::None));
-  avoidance_->addItem(tr("Penalty (eq. 22): soft, may enter"), static_cast<int>(mpc::AvoidanceMode::Penalty));
-  avoidance_->addItem(tr("Constraints (eq. 23): hard"), static_cast<int>(mpc::AvoidanceMode::Constraints));
-  avoidance_->setObjectName(QStringLiteral("avoidance"));
-  avoidance_->setToolTip(tr("How the position MPC treats the detected obstacles. Applies at the next control period."));
-  l->addWidget(avoidance_);
-  connect(avoidance_, &QComboBox::currentIndexChanged, this, [this](int) {
-    document_->setAvoidance(static_cast<mpc::AvoidanceMode>(avoidance_->currentData().toInt()));
-  });
-
-  unlimitedRange_ = new QCheckBox(tr("Every obstacle known from the start (infinite range)"), g);
-  unlimitedRange_->setToolTip(tr("The paper's case. Untick to let the vehicle detect obstacles only within a range."));
-  l->addWidget(unlimitedRange_);
-  ParamRow* range = addRow(g, "detection_range", tr("Detection range"), "m", 0.1, 50.0, 2, true,
-                           tr("Obstacles whose surface is farther than this from the vehicle are unknown to the "
-                              "controller; they enter the problem online when detected."));
-  connect(unlimitedRange_, &QCheckBox::toggled, this, [this, range](bool unlimited) {
-    range->setEnabled(!unlimited);
-    document_->setDetectionRange(unlimited ? std::numeric_limits<double>::infinity() : range->value());
-  });
-  connect(range, &ParamRow::valueEdited, this, [this](double v) {
-    if (!unlimitedRange_->isChecked()) document_->setDetectionRange(v);
-  });
-  connect(addRow(g, "safety_margin", tr("Safety margin"), "m", 0.0, 0.5, 3, false,
-                 tr("Added to every obstacle radius in constraint mode, to absorb the attitude loop's lag.")),
-          &ParamRow::valueEdited, this, [this](double v) { editPosition([v](auto& p) { p.safetyMargin = v; }); });
-  connect(addRow(g, "penalty_epsilon", tr("Penalty \xCE\xB5"), "", 0.0001, 1.0, 4, true,
-                 tr("Singularity guard of the penalty term K / (\xCE\xB5 + \xE2\x80\x96\xCE\xBE \xE2\x88\x92 c\xE2\x80\x96\xC2\xB2_Q), eq. (22).")),
-          &ParamRow::valueEdited, this, [this](double v) { editPosition([v](auto& p) { p.epsilon = v; }); });
-  return g;
-}
-
-QGroupBox* SidePanel::buildReference() {
-  auto* g = new QGroupBox(tr("Reference"), this);
-  new QVBoxLayout(g);
-  connect(addRow(g, "speed", tr("Speed"), "m/s", 0.05, 5.0, 2, true, tr("Speed along the reference polyline.")),
-          &ParamRow::valueEdited, this, [this](double v) { document_->setReferenceSpeed(v); });
-  connect(addRow(g, "yaw", tr("Yaw \xCF\x88<sub>d</sub>"), "\xC2\xB0", -180.0, 180.0, 1, false,
-                 tr("Reference heading (rotation about z, which points down).")),
-          &ParamRow::valueEdited, this, [this](double v) { document_->setReferenceYaw(v / kDegrees); });
-  connect(addRow(g, "duration", tr("Duration"), "s", 1.0, 300.0, 1, true, tr("Length of the simulated run.")),
-          &ParamRow::valueEdited, this, [this](double v) { document_->setDuration(v); });
-  return g;
-}
-
-QGroupBox* SidePanel::buildPosition() {
-  auto* g = new QGroupBox(tr("Position MPC (applies at the next period)"), this);
-  new QVBoxLayout(g);
-  connect(addRow(g, "k1", tr("k<sub>1</sub>"), "kg/s", 0.1, 50.0, 2, true, tr("Gain of the error state \xCE\xB4\xE2\x82\x81 = (m/k\xE2\x82\x81)\xCE\xB5\xE2\x82\x82 + \xCE\xB5\xE2\x82\x81, eq. (5).")),
-          &ParamRow::valueEdited, this, [this](double v) { editPosition([v](auto& p) { p.k1 = v; }); });
-  connect(addRow(g, "alpha1", tr("\xCE\xB1<sub>1</sub>"), "", 0.01, 0.99, 2, false,
-                 tr("Contraction factor: L\xE2\x82\x81 at the period's end \xE2\x89\xA4 \xCE\xB1\xE2\x82\x81 L\xE2\x82\x81 at its start.")),
-          &ParamRow::valueEdited, this, [this](double v) { editPosition([v](auto& p) { p.alpha = v; }); });
-  for (int block = 0; block < 2; ++block) {
-    for (int k = 0; k < 3; ++k) {
-      const QString name = QStringLiteral("Q1_%1_%2").arg(block == 0 ? "eps" : "delta").arg(kAxes[k]);
-      const QString label = QStringLiteral("Q<sub>1</sub> %1<sub>%2</sub>")
-                                .arg(block == 0 ? QString::fromUtf8("\xCE\xB5") : QString::fromUtf8("\xCE\xB4"))
-                                .arg(kAxes[k]);
-      const int index = 3 * block + k;
-      connect(addRow(g, name, label, "", 0.01, 100.0, 2, true,
-                     tr("Diagonal entry of the state weight Q\xE2\x82\x81 on [\xCE\xB5\xE2\x82\x81; \xCE\xB4\xE2\x82\x81], eq. (9).")),
-              &ParamRow::valueEdited, this, [this, index](double v) { editPosition([v, index](auto& p) { p.Q(index) = v; }); });
+QGroupBox* SidePanel::buildGroup(SettingGroup group, QWidget* parent) {
+  auto* box = new QGroupBox(QString::fromLatin1(mpc::groupLabel(group)), parent);
+  box->setObjectName(QStringLiteral("group.") + QString::fromLatin1(mpc::toString(group)));
+  box->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Maximum);
+  auto* layout = new QVBoxLayout(box);
+  layout->setSpacing(3);
+  QWidget* advanced = nullptr;
+  QVBoxLayout* advancedLayout = nullptr;
+  for (const mpc::Setting& s : mpc::settings()) {
+    if (s.group != group || s.list != mpc::SettingList::None || s.advanced) continue;
+    addField(s, box, layout);
+  }
+  for (const mpc::Setting& s : mpc::settings()) {
+    if (s.group != group || s.list != mpc::SettingList::None || !s.advanced) continue;
+    if (advanced == nullptr) {
+      auto* toggle = new QToolButton(box);
+      toggle->setObjectName(QStringLiteral("advanced.") + QString::fromLatin1(mpc::toString(group)));
+      toggle->setText(tr("Advanced"));
+      toggle->setCheckable(true);
+      toggle->setChecked(false);
+      toggle->setArrowType(Qt::RightArrow);
+      toggle->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+      toggle->setAutoRaise(true);
+      layout->addWidget(toggle);
+      advanced = new QWidget(box);
+      advanced->setObjectName(toggle->objectName() + QStringLiteral(".content"));
+      advancedLayout = new QVBoxLayout(advanced);
+      advancedLayout->setContentsMargins(0, 0, 0, 0);
+      advancedLayout->setSpacing(3);
+      layout->addWidget(advanced);
+      advanced->setVisible(false);  // collapsed until asked for
+      connect(toggle, &QToolButton::toggled, advanced, [toggle, advanced](bool open) {
+        toggle->setArrowType(open ? Qt::DownArrow : Qt::RightArrow);
+        advanced->setVisible(open);
+      });
     }
+    addField(s, advanced, advancedLayout);
   }
-  for (int k = 0; k < 3; ++k) {
-    connect(addRow(g, QStringLiteral("S1_%1").arg(kAxes[k]), QStringLiteral("S<sub>1</sub> %1").arg(kAxes[k]), "", 0.01,
-                   100.0, 2, true, tr("Diagonal entry of the control weight S\xE2\x82\x81, eq. (9).")),
-            &ParamRow::valueEdited, this, [this, k](double v) { editPosition([v, k](auto& p) { p.S(k) = v; }); });
-  }
-  return g;
+  return box;
 }
 
-QGroupBox* SidePanel::buildAttitude() {
-  auto* g = new QGroupBox(tr("Attitude MPC (applies at the next period)"), this);
-  new QVBoxLayout(g);
-  connect(addRow(g, "lambda", tr("\xCE\xBB"), "", 0.01, 50.0, 2, true, tr("Weight \xCE\xBB of the attitude error, eq. (19).")),
-          &ParamRow::valueEdited, this, [this](double v) { editAttitude([v](auto& p) { p.lambda = v; }); });
-  connect(addRow(g, "alpha2", tr("\xCE\xB1<sub>2</sub>"), "", 0.01, 0.99, 2, false,
-                 tr("Contraction factor of the attitude loop.")),
-          &ParamRow::valueEdited, this, [this](double v) { editAttitude([v](auto& p) { p.alpha = v; }); });
-  for (int k = 0; k < 3; ++k) {
-    connect(addRow(g, QStringLiteral("Q2_%1").arg(kAxes[k]), QStringLiteral("Q<sub>2</sub> %1").arg(kAxes[k]), "", 0.01,
-                   100.0, 2, true, tr("Diagonal entry of the angular-velocity-error weight Q\xE2\x82\x82.")),
-            &ParamRow::valueEdited, this, [this, k](double v) { editAttitude([v, k](auto& p) { p.Q(k) = v; }); });
-  }
-  for (int k = 0; k < 3; ++k) {
-    connect(addRow(g, QStringLiteral("S2_%1").arg(kAxes[k]), QStringLiteral("S<sub>2</sub> %1").arg(kAxes[k]), "", 0.01,
-                   100.0, 2, true, tr("Diagonal entry of the torque weight S\xE2\x82\x82.")),
-            &ParamRow::valueEdited, this, [this, k](double v) { editAttitude([v, k](auto& p) { p.S(k) = v; }); });
-  }
-  return g;
-}
-
-QGroupBox* SidePanel::buildObstacle() {
-  obstacleGroup_ = new QGroupBox(tr("Selected obstacle"), this);
-  auto* l = new QVBoxLayout(obstacleGroup_);
-  obstacleTitle_ = new QLabel(obstacleGroup_);
+QGroupBox* SidePanel::buildSelectedObstacle(QWidget* parent) {
+  auto* box = new QGroupBox(tr("Selected obstacle"), parent);
+  box->setObjectName(QStringLiteral("group.selected_obstacle"));
+  box->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Maximum);
+  auto* layout = new QVBoxLayout(box);
+  obstacleTitle_ = new QLabel(box);
   obstacleTitle_->setWordWrap(true);
-  l->addWidget(obstacleTitle_);
-  obstacleFields_ = new QWidget(obstacleGroup_);
+  layout->addWidget(obstacleTitle_);
+  obstacleFields_ = new QWidget(box);
   auto* fl = new QVBoxLayout(obstacleFields_);
   fl->setContentsMargins(0, 0, 0, 0);
-  l->addWidget(obstacleFields_);
-  for (int k = 0; k < 3; ++k) {
-    const QString tip = k == 2 ? tr("Paper frame: z points down, so altitude = \xE2\x88\x92z. For a cylinder only x and y matter.")
-                               : tr("Centre (sphere) or a point of the vertical axis (cylinder), paper frame.");
-    // The field takes any legal position (a geofence far from the origin shows its real one),
-    // the slider spans the neighbourhood of the paper's scene.
-    ParamRow* row = addRow(obstacleFields_, QStringLiteral("obstacle_%1").arg(kAxes[k]), QStringLiteral("Centre %1").arg(kAxes[k]),
-                           "m", -limits::kCoordinateMax, limits::kCoordinateMax, 2, false, tip);
-    row->setSliderRange(-100.0, 100.0);
-    connect(row, &ParamRow::valueEdited, this, [this, k](double v) { editObstacle([v, k](auto& o) { o.center(k) = v; }); });
-  }
-  connect(addRow(obstacleFields_, "obstacle_radius", tr("Radius"), "m", limits::kObstacleRadiusMin, limits::kObstacleRadiusMax,
-                 2, true, tr("True radius of the obstacle.")),
-          &ParamRow::valueEdited, this, [this](double v) { editObstacle([v](auto& o) { o.radius = v; }); });
-  connect(addRow(obstacleFields_, "obstacle_K", tr("K<sub>i</sub>"), "", 0.01, 1000.0, 2, true,
-                 tr("Penalty gain of this obstacle, eq. (22).")),
-          &ParamRow::valueEdited, this, [this](double v) { editObstacle([v](auto& o) { o.penaltyK = v; }); });
-  for (int k = 0; k < 3; ++k) {
-    connect(addRow(obstacleFields_, QStringLiteral("obstacle_Q_%1").arg(kAxes[k]),
-                   QStringLiteral("Q<sub>i</sub><sup>obs</sup> %1").arg(kAxes[k]), "", 0.0, 20.0, 2, false,
-                   tr("Diagonal of the penalty metric Q_i of eq. (22); 0 ignores that axis.")),
-            &ParamRow::valueEdited, this, [this, k](double v) { editObstacle([v, k](auto& o) { o.penaltyQ(k) = v; }); });
-  }
-  for (int k = 0; k < 3; ++k) {
-    connect(addRow(obstacleFields_, QStringLiteral("obstacle_P_%1").arg(kAxes[k]),
-                   QStringLiteral("P<sub>i</sub><sup>obs</sup> %1").arg(kAxes[k]), "", 0.0, 20.0, 2, false,
-                   tr("Diagonal of the constraint metric P_i of eq. (23); a cylinder has P_z = 0.")),
-            &ParamRow::valueEdited, this, [this, k](double v) { editObstacle([v, k](auto& o) { o.constraintP(k) = v; }); });
-  }
+  fl->setSpacing(3);
+  layout->addWidget(obstacleFields_);
+  for (const mpc::Setting& s : mpc::settings())
+    if (s.list == mpc::SettingList::Obstacles) addField(s, obstacleFields_, fl);
   auto* remove = new QPushButton(tr("Delete obstacle"), obstacleFields_);
   remove->setToolTip(tr("Removes the selected obstacle (Delete key in the view)."));
   fl->addWidget(remove);
   connect(remove, &QPushButton::clicked, this, [this] {
     if (document_->selectedObstacle() >= 0) document_->removeObstacle(document_->selectedObstacle());
   });
-  return obstacleGroup_;
+  return box;
 }
 
-QGroupBox* SidePanel::buildStructure() {
-  auto* g = new QGroupBox(tr("Structure (changing it restarts the run)"), this);
-  auto* form = new QFormLayout(g);
-  auto spin = [this, g](const QString& field, double lo, double hi, int decimals, const QString& tip) {
-    auto* s = new RangeSpinBox(field, g);
-    connect(s, &RangeSpinBox::refused, this, &SidePanel::message);
-    s->setRange(lo, hi);
-    s->setDecimals(decimals);
-    s->setSingleStep(decimals >= 2 ? 0.01 : 0.1);
-    s->setSuffix(QStringLiteral(" s"));
-    s->setKeyboardTracking(false);
-    s->setToolTip(tip);
-    return s;
-  };
-  sampleTime_ = spin(tr("Sample time"), 0.01, 1.0, 3, tr("Control period Ts of both MPCs."));
-  sampleTime_->setObjectName(QStringLiteral("sample_time"));
-  positionHorizon_ = spin(tr("Position horizon"), 0.1, 10.0, 2, tr("Prediction horizon Pp\xC2\xB7Ts of the position MPC (the paper: 3 s)."));
-  positionHorizon_->setObjectName(QStringLiteral("position_horizon"));
-  attitudeHorizon_ = spin(tr("Attitude horizon"), 0.05, 5.0, 2, tr("Prediction horizon Pr\xC2\xB7Ts of the attitude MPC (the paper: 1 s)."));
-  attitudeHorizon_->setObjectName(QStringLiteral("attitude_horizon"));
-  form->addRow(tr("Sample time T<sub>s</sub>"), sampleTime_);
-  form->addRow(tr("P<sub>p</sub>\xC2\xB7T<sub>s</sub>"), positionHorizon_);
-  form->addRow(tr("P<sub>r</sub>\xC2\xB7T<sub>s</sub>"), attitudeHorizon_);
-  structureInfo_ = new QLabel(g);
-  structureInfo_->setWordWrap(true);
-  form->addRow(structureInfo_);
-  applyStructure_ = new QPushButton(tr("Apply and restart"), g);
-  applyStructure_->setToolTip(tr("These change the size of the optimisation problems: the simulation restarts at t = 0."));
-  form->addRow(applyStructure_);
-  auto pending = [this] {
-    const mpc::Scenario& s = document_->scenario();
-    const bool changed = sampleTime_->value() != s.sampleTime || positionHorizon_->value() != s.positionMpc.horizon ||
-                         attitudeHorizon_->value() != s.attitudeMpc.horizon;
-    applyStructure_->setEnabled(changed);
-    const int pp = mpc::horizonSteps(positionHorizon_->value(), sampleTime_->value());
-    const int pr = mpc::horizonSteps(attitudeHorizon_->value(), sampleTime_->value());
-    structureInfo_->setText(tr("P<sub>p</sub> = %1, P<sub>r</sub> = %2 samples.%3")
-                                .arg(pp)
-                                .arg(pr)
-                                .arg(changed ? tr(" <b>Not applied yet: needs a restart.</b>") : QString()));
-  };
-  for (QDoubleSpinBox* s : {sampleTime_, positionHorizon_, attitudeHorizon_})
-    connect(s, &QDoubleSpinBox::valueChanged, this, pending);
-  connect(applyStructure_, &QPushButton::clicked, this, [this] {
-    // A refused combination has already said why (editRefused): claiming a restart would hide it.
-    if (document_->setStructure(sampleTime_->value(), positionHorizon_->value(), attitudeHorizon_->value()))
-      emit message(tr("Sample time and horizons applied: the simulation restarted at t = 0."));
-  });
-  connect(document_, &ScenarioDocument::structureChanged, this, pending);
-  connect(document_, &ScenarioDocument::scenarioReplaced, this, pending);
-  return g;
+ParamRow* SidePanel::row(const QString& path) const {
+  const SettingField* f = field(path);
+  return f ? f->row() : nullptr;
 }
 
-void SidePanel::refreshStructure() {
-  const mpc::Scenario& s = document_->scenario();
-  const QSignalBlocker a(sampleTime_), b(positionHorizon_), c(attitudeHorizon_);
-  sampleTime_->setValue(s.sampleTime);
-  positionHorizon_->setValue(s.positionMpc.horizon);
-  attitudeHorizon_->setValue(s.attitudeMpc.horizon);
-  applyStructure_->setEnabled(false);
-  structureInfo_->setText(tr("P<sub>p</sub> = %1, P<sub>r</sub> = %2 samples.")
-                              .arg(mpc::horizonSteps(s.positionMpc.horizon, s.sampleTime))
-                              .arg(mpc::horizonSteps(s.attitudeMpc.horizon, s.sampleTime)));
+QComboBox* SidePanel::choiceBox(const QString& path) const {
+  const SettingField* f = field(path);
+  return f ? f->combo() : nullptr;
 }
 
-void SidePanel::refreshAll() {
-  const mpc::Scenario& s = document_->scenario();
-  {
-    const QSignalBlocker block(avoidance_);
-    avoidance_->setCurrentIndex(avoidance_->findData(static_cast<int>(s.avoidance)));
-  }
-  {
-    const QSignalBlocker block(unlimitedRange_);
-    unlimitedRange_->setChecked(!std::isfinite(s.detectionRange));
-  }
-  row("detection_range")->setEnabled(std::isfinite(s.detectionRange));
-  row("detection_range")->setValue(std::isfinite(s.detectionRange) ? s.detectionRange : 3.0);
-  row("safety_margin")->setValue(s.positionMpc.safetyMargin);
-  row("penalty_epsilon")->setValue(s.positionMpc.epsilon);
-  row("speed")->setValue(s.reference.speed);
-  row("yaw")->setValue(s.reference.yaw * kDegrees);
-  row("duration")->setValue(s.duration);
-  row("k1")->setValue(s.positionMpc.k1);
-  row("alpha1")->setValue(s.positionMpc.alpha);
-  for (int k = 0; k < 3; ++k) {
-    row(QStringLiteral("Q1_eps_%1").arg(kAxes[k]))->setValue(s.positionMpc.Q(k));
-    row(QStringLiteral("Q1_delta_%1").arg(kAxes[k]))->setValue(s.positionMpc.Q(3 + k));
-    row(QStringLiteral("S1_%1").arg(kAxes[k]))->setValue(s.positionMpc.S(k));
-    row(QStringLiteral("Q2_%1").arg(kAxes[k]))->setValue(s.attitudeMpc.Q(k));
-    row(QStringLiteral("S2_%1").arg(kAxes[k]))->setValue(s.attitudeMpc.S(k));
-  }
-  row("lambda")->setValue(s.attitudeMpc.lambda);
-  row("alpha2")->setValue(s.attitudeMpc.alpha);
-  refreshStructure();
-  refreshObstacle();
+SettingField* SidePanel::field(const QString& path) const {
+  for (SettingField* f : fields_)
+    if (pathOf(f->setting()) == path) return f;
+  return nullptr;
 }
 
-void SidePanel::refreshObstacle() {
-  const int i = document_->selectedObstacle();
-  const auto& obstacles = document_->scenario().obstacles;
-  if (i < 0 || i >= static_cast<int>(obstacles.size())) {
-    obstacleTitle_->setText(tr("None selected. Click an obstacle in <i>Select / move</i>, or place one."));
-    obstacleFields_->setVisible(false);
+void SidePanel::edited(SettingField* field, double value) {
+  const mpc::Setting& s = field->setting();
+  const mpc::Scenario& scenario = document_->scenario();
+  if (s.list == mpc::SettingList::Obstacles) {
+    const int i = document_->selectedObstacle();
+    if (i < 0 || i >= static_cast<int>(scenario.obstacles.size())) return;
+    const auto item = static_cast<std::size_t>(i);
+    const QString name = QStringLiteral("%1 #%2")
+                             .arg(QString::fromLatin1(mpc::toString(scenario.obstacles[item].shape)))
+                             .arg(i + 1);
+    document_->setSettings({{mpc::settingPath(s, item), value}},
+                           QStringLiteral("%1 of %2").arg(settingLabel(s), name));
     return;
   }
-  const mpc::Obstacle& o = obstacles[static_cast<size_t>(i)];
-  obstacleTitle_->setText(tr("#%1 %2, altitude %3 m")
-                              .arg(i + 1)
-                              .arg(QString::fromLatin1(mpc::toString(o.shape)))
-                              .arg(altitudeFromZ(o.center.z()), 0, 'f', 2));
-  obstacleFields_->setVisible(true);
-  for (int k = 0; k < 3; ++k) {
-    row(QStringLiteral("obstacle_%1").arg(kAxes[k]))->setValue(o.center(k));
-    row(QStringLiteral("obstacle_Q_%1").arg(kAxes[k]))->setValue(o.penaltyQ(k));
-    row(QStringLiteral("obstacle_P_%1").arg(kAxes[k]))->setValue(o.constraintP(k));
+  if (s.apply == mpc::SettingApply::Restart) {
+    if (value == s.get(scenario, 0))
+      pending_.erase(s.path);
+    else
+      pending_[s.path] = value;
+    refresh();
+    return;
   }
-  row("obstacle_radius")->setValue(o.radius);
-  row("obstacle_K")->setValue(o.penaltyK);
+  document_->setSettings({{s.path, value}}, settingLabel(s));
+}
+
+void SidePanel::applyPending() {
+  if (pending_.empty()) return;
+  std::vector<std::pair<std::string, double>> values(pending_.begin(), pending_.end());
+  QStringList labels;  // in the description's (the file's) order
+  for (const mpc::Setting& s : mpc::settings())
+    if (pending_.count(s.path)) labels << settingLabel(s);
+  pending_.clear();
+  // A refused combination has already said why (editRefused): claiming a restart would hide it.
+  if (document_->setSettings(values, labels.join(QStringLiteral(", ")))) {
+    emit message(tr("%1 applied: the simulation restarted at t = 0.").arg(labels.join(QStringLiteral(", "))));
+    emit restartApplied();
+  }
+  refresh();
+}
+
+void SidePanel::clearPending() {
+  pending_.clear();
+  refresh();
+}
+
+void SidePanel::refresh() {
+  const mpc::Scenario& sc = document_->scenario();
+  const int selected = document_->selectedObstacle();
+  const bool haveObstacle = selected >= 0 && selected < static_cast<int>(sc.obstacles.size());
+  for (SettingField* f : fields_) {
+    const mpc::Setting& s = f->setting();
+    double v = 0.0;
+    if (s.list == mpc::SettingList::Obstacles) {
+      if (!haveObstacle) continue;
+      v = s.get(sc, static_cast<std::size_t>(selected));
+    } else {
+      const auto it = pending_.find(s.path);
+      v = it != pending_.end() ? it->second : s.get(sc, 0);
+    }
+    // Only a row that shows something else is set: a field being typed in keeps its text.
+    if (f->value() != v) f->setValue(v);
+    f->setPending(pending_.count(s.path) != 0);
+  }
+  if (haveObstacle) {
+    const mpc::Obstacle& o = sc.obstacles[static_cast<std::size_t>(selected)];
+    obstacleTitle_->setText(tr("#%1 %2, altitude %3 m")
+                                .arg(selected + 1)
+                                .arg(QString::fromLatin1(mpc::toString(o.shape)))
+                                .arg(altitudeFromZ(o.center.z()), 0, 'f', 2));
+  } else {
+    obstacleTitle_->setText(tr("None selected. Click an obstacle in <i>Select / move</i>, or place one."));
+  }
+  obstacleFields_->setVisible(haveObstacle);
+  refreshFooter();
+}
+
+void SidePanel::refreshFooter() {
+  mpc::Scenario next = document_->scenario();
+  QStringList labels;
+  for (const mpc::Setting& s : mpc::settings()) {
+    const auto it = pending_.find(s.path);
+    if (it == pending_.end()) continue;
+    s.set(next, 0, it->second);
+    labels << settingLabel(s).toHtmlEscaped();
+  }
+  apply_->setEnabled(!pending_.empty());
+  QString text = tr("P<sub>p</sub> = %1, P<sub>r</sub> = %2 samples.")
+                     .arg(mpc::horizonSteps(next.positionMpc.horizon, next.sampleTime))
+                     .arg(mpc::horizonSteps(next.attitudeMpc.horizon, next.sampleTime));
+  if (!labels.empty()) text += tr(" <b>Not applied yet (needs a restart):</b> %1.").arg(labels.join(QStringLiteral(", ")));
+  note_->setText(text);
 }
 
 }  // namespace mpcui

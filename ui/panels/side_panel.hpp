@@ -1,24 +1,38 @@
 #pragma once
-// The side panel: avoidance mode, the paper's weights, the reference, the selected obstacle and
-// the structural settings. It edits through ScenarioDocument and refreshes from its signals.
-#include <functional>
+// The side panel: every scenario setting of the description (core/settings.hpp), one group box per
+// description group and one row per setting, the rarely changed ones (Setting::advanced) under a
+// collapsed "Advanced" part of their group. It edits through ScenarioDocument::setSettings (one
+// undo step per edit, named by the setting's label) and refreshes every row from the document.
+//
+// Live settings apply at once (the worker takes them at its next control period). Restart
+// settings are held as pending edits (the row in italics, a note under "Apply and restart") until
+// the button applies them together as one undo step; the run then starts again from t = 0 and
+// plays (restartApplied).
+//
+// Left out: list items. The waypoints (reference.waypoints[i]) and the wind's gusts
+// (environment.wind.gusts[i]) are edited in the view and the file (a mission table is to hold them
+// as rows, issue 14): one row per item does not fit a panel of settings. Of the
+// obstacles (obstacles[i].*) the panel shows the one selected in the view, in "Selected obstacle".
+#include <map>
+#include <string>
 #include <vector>
 
 #include <QWidget>
 
-#include "core/scenario.hpp"
+#include "core/settings.hpp"
 
 class QComboBox;
-class QCheckBox;
-class QDoubleSpinBox;
 class QGroupBox;
 class QLabel;
 class QPushButton;
+class QScrollArea;
+class QVBoxLayout;
 
 namespace mpcui {
 
 class ScenarioDocument;
 class ParamRow;
+class SettingField;
 
 class SidePanel : public QWidget {
   Q_OBJECT
@@ -26,44 +40,43 @@ class SidePanel : public QWidget {
  public:
   explicit SidePanel(ScenarioDocument* document, QWidget* parent = nullptr);
 
-  // Rows are also reachable by objectName (e.g. "k1", "Q1_eps_x", "obstacle_K"), for tests.
-  ParamRow* row(const QString& name) const;
-  QComboBox* avoidanceBox() const { return avoidance_; }
-  QPushButton* applyStructureButton() const { return applyStructure_; }
+  // A row by the objectName rule of SettingField: the setting's path ("position_mpc.k1",
+  // "position_mpc.Q[5]"), the selected obstacle's by template ("obstacles[i].radius").
+  ParamRow* row(const QString& path) const;
+  QComboBox* choiceBox(const QString& path) const;
+  QComboBox* avoidanceBox() const { return choiceBox(QStringLiteral("avoidance")); }
+  SettingField* field(const QString& path) const;
+  const std::vector<SettingField*>& fields() const { return fields_; }
+  // Applies the pending restart settings; enabled while there are some.
+  QPushButton* applyStructureButton() const { return apply_; }
+  QLabel* pendingNote() const { return note_; }
+  QScrollArea* scrollArea() const { return scroll_; }
+  // Restart settings edited and not applied yet, by path.
+  const std::map<std::string, double>& pending() const { return pending_; }
 
  signals:
   void message(const QString& text);
+  // The pending restart settings were applied: the run restarted at t = 0 and should play.
+  void restartApplied();
 
  private:
-  QGroupBox* buildAvoidance();
-  QGroupBox* buildReference();
-  QGroupBox* buildPosition();
-  QGroupBox* buildAttitude();
-  QGroupBox* buildObstacle();
-  QGroupBox* buildStructure();
-  ParamRow* addRow(QWidget* group, const QString& name, const QString& label, const QString& unit, double lo,
-                   double hi, int decimals, bool log, const QString& tip);
-  void refreshAll();
-  void refreshObstacle();
-  void refreshStructure();
-  void editPosition(const std::function<void(mpc::PositionMpcParams&)>& edit);
-  void editAttitude(const std::function<void(mpc::AttitudeMpcParams&)>& edit);
-  void editObstacle(const std::function<void(mpc::Obstacle&)>& edit);
-  // Plain-text label of the ParamRow whose signal is being handled, for the undo text.
-  QString editedName() const;
+  QGroupBox* buildGroup(mpc::SettingGroup group, QWidget* parent);
+  QGroupBox* buildSelectedObstacle(QWidget* parent);
+  SettingField* addField(const mpc::Setting& setting, QWidget* parent, QVBoxLayout* layout);
+  void edited(SettingField* field, double value);
+  void applyPending();
+  void clearPending();
+  void refresh();
+  void refreshFooter();
 
   ScenarioDocument* document_;
-  std::vector<ParamRow*> rows_;
-  QComboBox* avoidance_ = nullptr;
-  QCheckBox* unlimitedRange_ = nullptr;
-  QGroupBox* obstacleGroup_ = nullptr;
+  std::vector<SettingField*> fields_;
+  std::map<std::string, double> pending_;
+  QScrollArea* scroll_ = nullptr;
   QLabel* obstacleTitle_ = nullptr;
   QWidget* obstacleFields_ = nullptr;
-  QDoubleSpinBox* sampleTime_ = nullptr;
-  QDoubleSpinBox* positionHorizon_ = nullptr;
-  QDoubleSpinBox* attitudeHorizon_ = nullptr;
-  QLabel* structureInfo_ = nullptr;
-  QPushButton* applyStructure_ = nullptr;
+  QLabel* note_ = nullptr;
+  QPushButton* apply_ = nullptr;
 };
 
 }  // namespace mpcui

@@ -1,0 +1,161 @@
+#include "setting_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLayout>
+#include <QSignalBlocker>
+#include <QSlider>
+
+#include "core/scenario.hpp"
+#include "ui/panels/param_row.hpp"
+#include "ui/panels/wheel_guard.hpp"
+
+namespace mpcui {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kLabelWidth = 118;
+
+bool autoDuration(const mpc::Setting& s) { return s.path == "duration"; }
+
+// The legal range's ends as the field can show them: rounded inwards to `decimals` (an open end is
+// replaced by the last value the field can show inside it), unbounded sides at +-kUnboundedField.
+double fieldLow(const mpc::Setting& s) {
+  const double scale = std::pow(10.0, s.decimals);
+  const double lo = s.legal.lowestLegal() * s.displayFactor;
+  if (!std::isfinite(lo) || lo < -SettingField::kUnboundedField) return -SettingField::kUnboundedField;
+  double v = std::ceil(lo * scale - 1e-6) / scale;
+  if (!s.legal.contains(v / s.displayFactor)) v = (std::round(v * scale) + 1.0) / scale;
+  return v;
+}
+
+double fieldHigh(const mpc::Setting& s) {
+  const double scale = std::pow(10.0, s.decimals);
+  const double hi = s.legal.highestLegal() * s.displayFactor;
+  if (!std::isfinite(hi) || hi > SettingField::kUnboundedField) return SettingField::kUnboundedField;
+  double v = std::floor(hi * scale + 1e-6) / scale;
+  if (!s.legal.contains(v / s.displayFactor)) v = (std::round(v * scale) - 1.0) / scale;
+  return v;
+}
+
+QString tip(const mpc::Setting& s) {
+  QString t = QString::fromStdString(s.help);
+  t += QStringLiteral("\n%1 · ").arg(QString::fromStdString(s.path));
+  t += s.apply == mpc::SettingApply::Live ? SettingField::tr("applies at the next control period")
+                                          : SettingField::tr("changing it restarts the run (Apply and restart)");
+  return t;
+}
+
+}  // namespace
+
+QString settingLabel(const mpc::Setting& setting) { return QString::fromStdString(setting.label); }
+
+SettingField::SettingField(const mpc::Setting& setting, QWidget* parent) : QObject(parent), setting_(&setting) {
+  if (setting.kind == mpc::SettingKind::Choice)
+    buildChoice(parent);
+  else
+    buildNumber(parent);
+}
+
+void SettingField::buildNumber(QWidget* parent) {
+  const mpc::Setting& s = *setting_;
+  const bool autoValue = autoDuration(s);
+  row_ = new ParamRow(settingLabel(s), QString::fromStdString(s.displayUnit), autoValue ? 0.0 : fieldLow(s), fieldHigh(s),
+                      s.decimals, s.scale == mpc::SettingScale::Log ? ParamRow::Scale::Log : ParamRow::Scale::Linear,
+                      tip(s), parent);
+  row_->setObjectName(QString::fromStdString(s.path));
+  row_->setSliderRange(s.displayMin * s.displayFactor, s.displayMax * s.displayFactor);
+  row_->label()->setFixedWidth(kLabelWidth);
+  row_->label()->setWordWrap(true);
+  // kAutoDuration: the field's lowest value reads "auto"; stepping down to it (or typing "auto" or
+  // 0) chooses auto again.
+  if (autoValue) row_->spinBox()->setSpecialValueText(tr("auto"));
+  guardWheel(row_->slider());
+  guardWheel(row_->spinBox());
+  widget_ = row_;
+  lastFinite_ = s.scale == mpc::SettingScale::Log && s.displayMin > 0 ? std::sqrt(s.displayMin * s.displayMax)
+                                                                        : 0.5 * (s.displayMin + s.displayMax);
+  row_->setValue(lastFinite_ * s.displayFactor);
+  lastFinite_ = row_->value() / s.displayFactor;  // what the field shows, at its decimals
+  connect(row_, &ParamRow::refused, this, &SettingField::refused);
+  connect(row_->slider(), &QSlider::sliderPressed, this, &SettingField::gestureBegan);
+  connect(row_->slider(), &QSlider::sliderReleased, this, &SettingField::gestureEnded);
+  connect(row_, &ParamRow::valueEdited, this, [this](double shown) {
+    if (infinite_ && infinite_->isChecked()) return;
+    lastFinite_ = shown / setting_->displayFactor;
+    emit edited(lastFinite_);
+  });
+  if (!s.legal.infinityAllowed) return;
+  infinite_ = new QCheckBox(QStringLiteral("\xE2\x88\x9E"), row_);  // ∞
+  infinite_->setObjectName(QString::fromStdString(s.path) + QStringLiteral(".infinite"));
+  infinite_->setToolTip(tr("No limit (null in the file)"));
+  row_->layout()->addWidget(infinite_);
+  connect(infinite_, &QCheckBox::toggled, this, [this](bool unlimited) {
+    row_->slider()->setEnabled(!unlimited);
+    row_->spinBox()->setEnabled(!unlimited);
+    emit edited(unlimited ? kInf : lastFinite_);
+  });
+}
+
+void SettingField::buildChoice(QWidget* parent) {
+  const mpc::Setting& s = *setting_;
+  widget_ = new QWidget(parent);
+  auto* layout = new QHBoxLayout(widget_);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->setSpacing(6);
+  auto* label = new QLabel(settingLabel(s), widget_);
+  label->setTextFormat(Qt::PlainText);
+  label->setFixedWidth(kLabelWidth);
+  label->setWordWrap(true);
+  combo_ = new QComboBox(widget_);
+  combo_->setObjectName(QString::fromStdString(s.path));
+  for (std::size_t k = 0; k < s.choices.size(); ++k)
+    combo_->addItem(QString::fromStdString(s.choices[k]), static_cast<int>(k));
+  guardWheel(combo_);
+  for (QWidget* w : {static_cast<QWidget*>(label), static_cast<QWidget*>(combo_)}) w->setToolTip(tip(s));
+  layout->addWidget(label);
+  layout->addWidget(combo_, 1);
+  connect(combo_, &QComboBox::currentIndexChanged, this,
+          [this](int) { emit edited(static_cast<double>(combo_->currentData().toInt())); });
+}
+
+double SettingField::value() const {
+  if (combo_) return combo_->currentData().toInt();
+  if (infinite_ && infinite_->isChecked()) return kInf;
+  return row_->value() / setting_->displayFactor;
+}
+
+void SettingField::setValue(double stored) {
+  if (combo_) {
+    const QSignalBlocker block(combo_);
+    combo_->setCurrentIndex(combo_->findData(static_cast<int>(std::lround(stored))));
+    return;
+  }
+  const bool unlimited = stored == kInf;
+  if (infinite_) {
+    const QSignalBlocker block(infinite_);
+    infinite_->setChecked(unlimited);
+    row_->slider()->setEnabled(!unlimited);
+    row_->spinBox()->setEnabled(!unlimited);
+  }
+  if (unlimited) return;  // the row keeps the finite value that unticking restores
+  lastFinite_ = stored;
+  row_->setValue(stored * setting_->displayFactor);
+}
+
+void SettingField::setPending(bool pending) {
+  QWidget* label = row_ ? static_cast<QWidget*>(row_->label()) : widget_;
+  QFont f = label->font();
+  f.setItalic(pending);
+  label->setFont(f);
+}
+
+}  // namespace mpcui
