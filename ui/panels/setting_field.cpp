@@ -94,7 +94,7 @@ void SettingField::buildNumber(QWidget* parent) {
     emit edited(lastFinite_);
   });
   if (!s.legal.infinityAllowed) return;
-  infinite_ = new QCheckBox(QStringLiteral("\xE2\x88\x9E"), row_);  // ∞
+  infinite_ = new QCheckBox(QString::fromUtf8("\xE2\x88\x9E"), row_);  // ∞
   infinite_->setObjectName(QString::fromStdString(s.path) + QStringLiteral(".infinite"));
   infinite_->setToolTip(tr("No limit (null in the file)"));
   row_->layout()->addWidget(infinite_);

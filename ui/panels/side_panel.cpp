@@ -63,6 +63,9 @@ SidePanel::SidePanel(ScenarioDocument* document, QWidget* parent) : QWidget(pare
   fl->setContentsMargins(6, 0, 6, 6);
   apply_ = new QPushButton(tr("Apply and restart"), footer);
   apply_->setObjectName(QStringLiteral("applyRestart"));
+  // A click leaves the keyboard focus where it was: the button disables itself once applied, and
+  // a focused disabled button would hand the focus on to an unrelated field.
+  apply_->setFocusPolicy(Qt::TabFocus);
   apply_->setToolTip(tr("The settings in italics change the size or the timing of the problems, or what a run draws "
                         "at its start: applying them restarts the simulation at t = 0."));
   fl->addWidget(apply_);
