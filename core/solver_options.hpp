@@ -23,11 +23,10 @@ struct SolverOptions {
   // gradients of the constraints in the problem, where every KKT point lies (docs/design.md).
   bool subspaceReduction = true;
   // Attitude loop: try the Gauss-Newton SQP step (core/attitude_gauss_newton.hpp) first; NLopt
-  // runs only when it does not end at a verified KKT point. Off by default: it keeps the
-  // contraction on samples where SLSQP released it, and with the nominal contraction state of the
-  // position loop that flight ends in a 0.25 m limit cycle when started inside a sphere
-  // (HardSituations.StartInsideASphereLeavesItAndSaysSo); see docs/design.md.
-  bool gaussNewton = false;
+  // runs only when it does not end at a verified KKT point. On by default since the position loop
+  // takes its contraction from the measured state (the nominal state's limit cycle it exposed is
+  // gone); false is SLSQP alone, the previous solver, kept for comparison (docs/design.md).
+  bool gaussNewton = true;
   int maxEvaluations = 0;  // 0: the controller's own cap
 };
 
