@@ -11,7 +11,11 @@ add_library(mpc_ui STATIC
   model/autosave.hpp
   model/autosave.cpp
   model/obstacle_limits.hpp
+  files/file_dialogs.hpp
+  files/file_dialogs.cpp
   model/document_files.hpp
+  model/undo_key_filter.hpp
+  model/undo_key_filter.cpp
   model/document_files.cpp
   export/exports.hpp
   export/exports.cpp
@@ -66,8 +70,15 @@ add_library(mpc_ui STATIC
   mission/mission_controls.cpp
   view/timeline_bar.hpp
   view/timeline_bar.cpp
+  status/mission_status.hpp
+  status/mission_status.cpp
+  help/about.hpp
+  help/about.cpp
 )
 set_target_properties(mpc_ui PROPERTIES AUTOMOC ON)
+# Help > About: the project's version and the manual's place.
+set_source_files_properties(help/about.cpp PROPERTIES COMPILE_DEFINITIONS
+  "MPC_VERSION=\"${PROJECT_VERSION}\";MPC_README_PATH=\"${PROJECT_SOURCE_DIR}/README.md\"")
 target_include_directories(mpc_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # OSG's headers are not -Wshadow/-Wpedantic clean: SYSTEM keeps their warnings out of ours.
 target_include_directories(mpc_ui SYSTEM PUBLIC ${OPENSCENEGRAPH_INCLUDE_DIRS})

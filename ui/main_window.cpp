@@ -13,7 +13,6 @@
 #include <QStyle>
 #include <QSurfaceFormat>
 #include <QToolBar>
-#include <QUndoStack>
 #include <QVBoxLayout>
 
 #include "ui/compare/batch_runner.hpp"
@@ -21,15 +20,18 @@
 #include "ui/compare/compare_panel.hpp"
 #include "ui/compare/run_library.hpp"
 #include "ui/export/exports.hpp"
+#include "ui/help/about.hpp"
 #include "ui/icons.hpp"
 #include "ui/mission/mission_controls.hpp"
 #include "ui/model/document_files.hpp"
 #include "ui/model/scenario_document.hpp"
+#include "ui/model/undo_key_filter.hpp"
 #include "ui/panels/side_panel.hpp"
 #include "ui/plots/plots_panel.hpp"
 #include "ui/replay/replay_controller.hpp"
 #include "ui/sim/record_feed.hpp"
 #include "ui/sim/simulation_worker.hpp"
+#include "ui/status/mission_status.hpp"
 #include "ui/status/status_labels.hpp"
 #include "ui/status/status_text.hpp"
 #include "ui/view/edit_mode.hpp"
@@ -66,6 +68,7 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
   worker_ = std::make_unique<SimulationWorker>(scenario);
   feed_ = new RecordFeed(worker_.get(), this);
   files_ = new DocumentFiles(document_, this);
+  setDialogDocument(this, files_);  // the save dialogs suggest its name
 
   // The view with the replay timeline under it.
   auto* centre = new QWidget(this);
@@ -93,9 +96,12 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
   buildMenus();
   buildToolBars();
   status_ = new StatusLabels(statusBar());
+  new MissionStatus(document_, feed_, statusBar());
   // The one path from the document to the simulation.
   connect(document_, &ScenarioDocument::changed, this,
           [this](const ChangeSet& changes) { worker_->applyScenario(document_->scenario(), changes); });
+  // A finished run flew the old path: after a path edit its trail would belong to no path on screen.
+  connect(document_, &ScenarioDocument::referenceChanged, this, [this] { if (feed_->snapshot().finished) worker_->reset(); });
 
   connect(view_, &SceneView::interactionChanged, plots_, &PlotsPanel::setHeld);
   connect(view_, &SceneView::statusMessage, this, [this](const QString& m) { showMessage(m, 8000); });
@@ -160,7 +166,8 @@ MainWindow::~MainWindow() {
 
 QAction* MainWindow::action(const QString& objectName) const { return findChild<QAction*>(objectName); }
 
-void MainWindow::showMessage(const QString& text, int timeoutMs) {
+void MainWindow::showMessage(const QString& rich, int timeoutMs) {
+  const QString text = StatusText::plainText(rich);
   statusBar()->showMessage(text, timeoutMs);
   statusBar()->setToolTip(text);  // whole, where a long message is cut off by the window's width
 }
@@ -200,6 +207,9 @@ void MainWindow::buildActions() {
   make("figure3", tr("Paper Figure &3"), QKeySequence(),
        tr("The paper's figure 3: state constraints, the sphere only, then both obstacles"),
        [this] { compareController_->flyPaperFigure(3); });
+  make("paperVsDefaults", tr("Paper Settings vs &Defaults"), QKeySequence(),
+       tr("Fly the open scenario with the paper's literal settings and with the defaults, and compare"),
+       [this] { compareController_->flyPaperSettingsVsDefaults(); });
   make("exportComparison", tr("&Export Comparison as CSV\xE2\x80\xA6"), QKeySequence(),
        tr("Write the comparison table, one row per kept run"),
        [this] { compareController_->exportComparisonCsvDialog(); });
@@ -211,7 +221,7 @@ void MainWindow::buildActions() {
         worker_->toggleRun();
       });
   startPause_->setIcon(style()->standardIcon(QStyle::SP_MediaPlay));
-  auto* step = make("step", tr("Step"), QKeySequence(Qt::Key_S), tr("Advance one control period and pause"), [this] {
+  auto* step = make("step", tr("Step"), QKeySequence(Qt::Key_S), tr("Advance one control period (the sample time Ts, 0.1 s by default) and pause"), [this] {
     replay_->goLive();
     worker_->stepOnce();
   });
@@ -222,7 +232,7 @@ void MainWindow::buildActions() {
 
   SceneView* v = view_;
   make("fit", tr("&Fit All"), Qt::Key_F, tr("Frame the whole scene"), [v] { v->fitAll(); })->setIcon(icons::fitView());
-  make("viewTop", tr("&Top"), Qt::Key_T, tr("Look down: x right, y down the screen"), [v] { v->viewTop(); })
+  make("viewTop", tr("&Top"), Qt::Key_T, tr("Look down as on a map: x (north) up, y (east) right"), [v] { v->viewTop(); })
       ->setIcon(icons::topView());
   make("viewSide", tr("&Side"), Qt::SHIFT | Qt::Key_S, tr("From the side: x right, altitude up"), [v] { v->viewSide(); })
       ->setIcon(icons::sideView());
@@ -239,22 +249,7 @@ void MainWindow::buildActions() {
   make("delete", tr("&Delete Selected"), QKeySequence(Qt::Key_Delete), tr("Remove the selected obstacle or waypoint"),
        [this] { view_->activeMode()->deleteSelection(); });
 
-  // The stack's own actions keep their text ("Undo Move sphere #1") and enabled state current.
-  QUndoStack* history = document_->undoStack();
-  QAction* undo = history->createUndoAction(this, tr("&Undo"));
-  undo->setObjectName(QStringLiteral("undo"));
-  undo->setShortcuts(QKeySequence::Undo);
-  undo->setStatusTip(tr("Undo the last edit of the scenario"));
-  addAction(undo);
-  QAction* redo = history->createRedoAction(this, tr("&Redo"));
-  redo->setObjectName(QStringLiteral("redo"));
-  // Both conventions: Ctrl+Shift+Z (and whatever the platform adds) and Ctrl+Y.
-  QList<QKeySequence> redoKeys = QKeySequence::keyBindings(QKeySequence::Redo);
-  for (const QKeySequence& k : {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)})
-    if (!redoKeys.contains(k)) redoKeys.append(k);
-  redo->setShortcuts(redoKeys);
-  redo->setStatusTip(tr("Redo the last undone edit"));
-  addAction(redo);
+  addUndoActions(this, document_->undoStack());  // with the fields' Ctrl+Z handed over (UndoKeyFilter)
 
   tools_ = new QActionGroup(this);
   tools_->setExclusive(true);
@@ -314,10 +309,11 @@ void MainWindow::buildMenus() {
   view->addSeparator();
   view->addAction(action("ortho"));
   menu(tr("&Simulation"), {"startPause", "step", "reset"});
-  menu(tr("&Compare"), {"keepRun", "flyModes", "-", "figure2", "figure3", "-", "exportComparison"});
+  menu(tr("&Compare"), {"keepRun", "flyModes", "paperVsDefaults", "-", "figure2", "figure3", "-", "exportComparison"});
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("&Controls"), this,
                   [this] { QMessageBox::information(this, tr("Controls"), StatusText::controlsHelp()); });
+  help->addAction(tr("&About mpc-planner"), this, [this] { showAbout(this); })->setObjectName(QStringLiteral("about"));
 }
 
 void MainWindow::buildToolBars() {
@@ -350,7 +346,8 @@ void MainWindow::pollSimulation() { feed_->poll(); }
 
 void MainWindow::showSnapshot(const SimSnapshot& s, const std::vector<mpc::SampleRecord>& fresh) {
   realTimeFactor_ = s.running ? s.realTimeFactor : 0.0;
-  if (s.finished && !finished_) showMessage(StatusText::finished(s.time), 15000);
+  if (s.finished && !finished_)
+    showMessage(StatusText::finished(s.time, MissionStatus::distanceToGoal(s.scenario, s.state.position)), 15000);
   finished_ = s.finished;
   view_->applySnapshot(s, fresh);
   if (s.running != running_) {

@@ -62,6 +62,8 @@ class MainWindow : public QMainWindow {
   ComparePanel* comparePanel() const { return compare_; }
   BatchRunner* batchRunner() const { return runner_; }
   TimelineBar* timeline() const { return timeline_; }
+  // A message in the status bar for `timeoutMs`, rich text (a label's indices) made plain.
+  void showMessage(const QString& text, int timeoutMs);
   QAction* action(const QString& objectName) const;
 
   // The display tick: applies the newest simulation snapshot to the view and the status bar.
@@ -78,7 +80,6 @@ class MainWindow : public QMainWindow {
   void showSnapshot(const SimSnapshot& s, const std::vector<mpc::SampleRecord>& fresh);
   void showComparison();
   void refreshTitle();
-  void showMessage(const QString& text, int timeoutMs);
 
   ScenarioDocument* document_ = nullptr;
   std::unique_ptr<SimulationWorker> worker_;

@@ -72,15 +72,16 @@ void MainWindowTest::displayFrameDrawsDownAsDown() {
   QVERIFY(origin && below && east);
   QVERIFY2(below->y() > origin->y() + 5, "z (down) must be drawn below on the screen");
   QVERIFY2(east->x() > origin->x() + 5, "x must point right in the side view");
-  // Top view: x right, y down the screen (a z-down frame seen from above).
+  // Top view, as on a map (issue 14 changed it from x right, y down): x (north) up the screen, y
+  // (east) to the right, which is a z-down frame seen from above.
   view->viewTop();
   test::settle(*w);
   const auto o2 = view->project(mpc::Vec3(4, 4, 2));
   const auto xDir = view->project(mpc::Vec3(5, 4, 2));
   const auto yDir = view->project(mpc::Vec3(4, 5, 2));
   QVERIFY(o2 && xDir && yDir);
-  QVERIFY(xDir->x() > o2->x() + 5 && std::abs(xDir->y() - o2->y()) < 1);
-  QVERIFY(yDir->y() > o2->y() + 5 && std::abs(yDir->x() - o2->x()) < 1);
+  QVERIFY(xDir->y() < o2->y() - 5 && std::abs(xDir->x() - o2->x()) < 1);
+  QVERIFY(yDir->x() > o2->x() + 5 && std::abs(yDir->y() - o2->y()) < 1);
   // The mapping round-trips and keeps handedness.
   const mpc::Vec3 p(1.5, -2.0, 3.25);
   QVERIFY((fromDisplay(toDisplay(p)) - p).norm() < 1e-12);

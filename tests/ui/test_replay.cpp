@@ -30,6 +30,7 @@ class ReplayTest : public QObject {
   void keptRunsMarkTheCursorTime();
   void draggingDuringAFlightPausesAndStartGoesLive();
   void aFiguresRunsCanBeScrubbedBeforeAnyFlight();
+  void liveHandleFollowsTheLiveRunBesideKeptRuns();
 
  private:
   void flyToTheEnd();
@@ -171,6 +172,29 @@ void ReplayTest::aFiguresRunsCanBeScrubbedBeforeAnyFlight() {
   }
   test::settle(*window_, 100);
   test::saveShot(window_->grab().toImage(), "replay-figure3");
+}
+
+// Issue 14, defect 2: with a longer kept run, the handle and the label used to sit at the kept
+// run's end ("t = 6.00 / 6.0 s") while the live run was at its first steps.
+void ReplayTest::liveHandleFollowsTheLiveRunBesideKeptRuns() {
+  flyToTheEnd();
+  window_->action("keepRun")->trigger();
+  window_->action("reset")->trigger();
+  QTRY_VERIFY_WITH_TIMEOUT(window_->feed()->records().size() <= 1, 5000);
+  for (int i = 0; i < 5; ++i) {
+    window_->action("step")->trigger();
+    window_->worker()->waitUntilIdle(2000);
+  }
+  const size_t n = window_->worker()->allRecords().size();
+  QVERIFY(n >= 2 && n < 20);
+  QTRY_COMPARE_WITH_TIMEOUT(window_->feed()->records().size(), n, 5000);
+  test::settle(*window_, 50);
+  QVERIFY(!window_->timeline()->replaying());
+  QVERIFY(slider()->maximum() > 50);  // the kept run's length: it can still be scrubbed
+  QCOMPARE(slider()->value(), static_cast<int>(n) - 1);
+  const QString liveTime = QString::number(window_->feed()->records().back().t, 'f', 2);
+  auto* label = window_->findChild<QLabel*>("timelineLabel");
+  QVERIFY2(label->text().startsWith(QStringLiteral("t = ") + liveTime + QStringLiteral(" /")), qPrintable(label->text()));
 }
 
 MPC_UI_TEST_MAIN(ReplayTest)

@@ -214,10 +214,9 @@ void SimWorkerTest::collisionTurnsRedAndTrailShowsIt() {
   const auto centre = window_->sceneView()->project(mpc::Vec3(2, 2, 2));
   QVERIFY(centre);
   test::saveShot(image, "view_collision_top");
-  // Known regression of the merge of the flight-quality defaults with the record feed (2026-12-15):
-  // the collision is detected and reported, but the top view shows no red trail inside the sphere.
-  // Marked so that the suite flags it the moment it is fixed (an unexpected pass fails).
-  QEXPECT_FAIL("", "red trail inside the sphere missing since the flight/record-feed merge", Continue);
+  // The vehicle tracks the smooth reference within millimetres, on either side of the path line as
+  // seen from above: the path must not hide the trail (it writes no depth), or the red stretch
+  // inside the sphere is lost under the orange line.
   QVERIFY2(test::hueFraction(image, *centre * dpr, 12.0 * dpr, colours::trailInside(), 12.0, 0.5) > 0.01,
            "no red trail inside the sphere");
   test::saveShot(window_->grab().toImage(), "window_collision_top");

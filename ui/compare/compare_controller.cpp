@@ -88,6 +88,29 @@ void CompareController::flyEveryMode() {
   startBatch(std::move(requests));
 }
 
+mpc::Scenario CompareController::withDefaultFlightSettings(mpc::Scenario scenario) {
+  const mpc::Scenario defaults;
+  scenario.reference.profile = defaults.reference.profile;
+  scenario.reference.start = defaults.reference.start;
+  scenario.positionMpc.contractionState = defaults.positionMpc.contractionState;
+  scenario.positionMpc.lagModel = defaults.positionMpc.lagModel;
+  return scenario;
+}
+
+void CompareController::flyPaperSettingsVsDefaults() {
+  const mpc::Scenario& scenario = document_->scenario();
+  const std::string invalid = mpc::validateScenario(scenario);
+  if (!invalid.empty()) {
+    showError(parent_, tr("Cannot fly the scenario"),
+              tr("The scenario is not valid: %1").arg(QString::fromStdString(invalid)));
+    return;
+  }
+  std::vector<mpc::RunRequest> requests;
+  requests.push_back({"paper settings", mpc::withPaperSettings(scenario)});
+  requests.push_back({"defaults", withDefaultFlightSettings(scenario)});
+  startBatch(std::move(requests));
+}
+
 void CompareController::flyPaperFigure(int figure) {
   const mpc::Scenario paper = mpc::paperScenario();
   if (!sameLayout(document_->scenario(), paper)) {
@@ -120,7 +143,8 @@ void CompareController::acceptBatch(const std::vector<mpc::FinishedRun>& runs) {
 }
 
 void CompareController::exportComparisonCsvDialog() {
-  const QString path = askSavePath(parent_, tr("Export comparison"), QString(), tr("CSV (*.csv)"));
+  const QString path = askSavePath(parent_, tr("Export comparison"),
+                                   suggestedSavePath(parent_, QStringLiteral("comparison"), QStringLiteral("csv")), tr("CSV (*.csv)"));
   if (!path.isEmpty()) exportComparisonCsv(path);
 }
 

@@ -17,7 +17,7 @@ Exports::Exports(RecordFeed* feed, SceneView* view, PlotsPanel* plots, QWidget* 
     : QObject(dialogParent), feed_(feed), view_(view), plots_(plots), parent_(dialogParent) {}
 
 void Exports::exportRunCsvDialog() {
-  const QString path = askSavePath(parent_, tr("Export run"), QString(), tr("CSV (*.csv)"));
+  const QString path = askSavePath(parent_, tr("Export run"), suggestedSavePath(parent_, QStringLiteral("run"), QStringLiteral("csv")), tr("CSV (*.csv)"));
   if (!path.isEmpty()) exportRunCsv(path);
 }
 
@@ -41,13 +41,13 @@ bool Exports::exportRunCsv(const QString& path) {
 }
 
 void Exports::exportViewPngDialog() {
-  const QString path = askSavePath(parent_, tr("Export view"), QString(), tr("PNG images (*.png)"));
+  const QString path = askSavePath(parent_, tr("Export view"), suggestedSavePath(parent_, QStringLiteral("view"), QStringLiteral("png")), tr("PNG images (*.png)"));
   if (!path.isEmpty()) exportViewPng(path);
 }
 
 void Exports::exportPlotsDialog() {
   const QString path =
-      askSavePath(parent_, tr("Export plots"), QString(), tr("PNG images (*.png);;SVG drawings (*.svg)"));
+      askSavePath(parent_, tr("Export plots"), suggestedSavePath(parent_, QStringLiteral("plots"), QStringLiteral("png")), tr("PNG images (*.png);;SVG drawings (*.svg)"));
   if (!path.isEmpty()) exportPlots(path);
 }
 

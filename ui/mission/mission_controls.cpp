@@ -4,7 +4,6 @@
 
 #include <QAction>
 #include <QDir>
-#include <QFileDialog>
 #include <QFileInfo>
 #include <QLabel>
 #include <QMessageBox>
@@ -90,8 +89,7 @@ void MissionControls::showImported(const QString& fileName, const QStringList& n
 
 void MissionControls::importDialog() {
   if (!files_->maybeDiscardChanges()) return;
-  const QString path = QFileDialog::getOpenFileName(parent_, tr("Import mission"), QString(),
-                                                    tr("Missions (*.plan *.waypoints *.txt);;All files (*)"));
+  const QString path = askOpenPath(parent_, tr("Import mission"), tr("Missions (*.plan *.waypoints *.txt);;All files (*)"));
   if (path.isEmpty()) return;
   QString error;
   if (!files_->importMission(path, &error)) {
@@ -119,11 +117,10 @@ void MissionControls::exportDialog() {
     if (!askGeoOrigin(parent_, tr("Geo origin for the export"), std::nullopt, false, &origin) || !origin) return;
     document_->setGeoOrigin(origin);
   }
-  QString chosen;
-  QString path = QFileDialog::getSaveFileName(parent_, tr("Export flown path as mission"), QStringLiteral("flown.plan"),
-                                              tr("QGroundControl plan (*.plan);;QGC WPL waypoints (*.waypoints)"), &chosen);
+  const QString path = askSavePath(parent_, tr("Export flown path as mission"),
+                                   suggestedSavePath(parent_, QStringLiteral("flown"), QStringLiteral("plan")),
+                                   tr("QGroundControl plan (*.plan);;QGC WPL waypoints (*.waypoints)"));
   if (path.isEmpty()) return;
-  if (QFileInfo(path).suffix().isEmpty()) path += chosen.contains(QStringLiteral("waypoints")) ? ".waypoints" : ".plan";
   if (!exportTo(path)) QMessageBox::warning(parent_, tr("Cannot export mission"), tr("The flown path was not written: see the status bar."));
 }
 

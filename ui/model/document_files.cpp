@@ -17,6 +17,7 @@
 #include "core/scenario_io.hpp"
 #include "ui/mission/mission_actions.hpp"
 #include "ui/model/autosave.hpp"
+#include "ui/files/file_dialogs.hpp"
 #include "ui/model/scenario_document.hpp"
 
 namespace mpcui {
@@ -29,17 +30,6 @@ const char* const kScenarioFilter = "Scenarios (*.json);;All files (*)";
 const char* const kOpenFilter = "Scenarios and missions (*.json *.plan *.waypoints);;Scenarios (*.json);;"
                                 "QGroundControl missions (*.plan *.waypoints);;All files (*)";
 }  // namespace
-
-QString askSavePath(QWidget* parent, const QString& title, const QString& start, const QString& filters) {
-  QString chosen;
-  QString path = QFileDialog::getSaveFileName(parent, title, start, filters, &chosen);
-  if (path.isEmpty() || !QFileInfo(path).suffix().isEmpty()) return path;
-  // No suffix typed: the chosen filter's ("All files (*)" has none: the first filter's).
-  static const QRegularExpression extension(QStringLiteral("\\*\\.(\\w+)"));
-  QRegularExpressionMatch m = extension.match(chosen);
-  if (!m.hasMatch()) m = extension.match(filters);
-  return m.hasMatch() ? path + QLatin1Char('.') + m.captured(1) : path;
-}
 
 void showError(QWidget* parent, const QString& title, const QString& text) {
   QMessageBox::critical(parent, title, text);
@@ -133,8 +123,7 @@ void DocumentFiles::newScenario() {
 
 void DocumentFiles::openDialog() {
   if (!maybeDiscardChanges()) return;
-  const QString path = QFileDialog::getOpenFileName(parent_, tr("Open scenario"),
-                                                    QFileInfo(document_->filePath()).path(), tr(kOpenFilter));
+  const QString path = askOpenPath(parent_, tr("Open scenario"), tr(kOpenFilter));
   if (!path.isEmpty()) openFile(path);
 }
 
@@ -204,7 +193,8 @@ bool DocumentFiles::save() {
 }
 
 bool DocumentFiles::saveAs() {
-  const QString path = askSavePath(parent_, tr("Save scenario"), document_->filePath(), tr(kScenarioFilter));
+  const QString path = askSavePath(parent_, tr("Save scenario"), suggestedSavePath(parent_, QString(), QStringLiteral("json")),
+                                   tr(kScenarioFilter));
   return !path.isEmpty() && saveFile(path);
 }
 
@@ -273,13 +263,39 @@ void DocumentFiles::refreshRecentMenu() {
   const QStringList files = recentFiles();
   for (const QString& f : files) {
     recentMenu_
-        ->addAction(QFileInfo(f).fileName(), this,
+        ->addAction(recentLabel(files, f), this,
                     [this, f] {
+                      // A file gone since it was listed is dropped and said so, before any question.
+                      if (!QFileInfo::exists(f)) {
+                        forgetRecentFile(f);
+                        emit message(tr("%1 no longer exists: removed from Open Recent").arg(QDir::toNativeSeparators(f)),
+                                     12000);
+                        return;
+                      }
                       if (maybeDiscardChanges()) openFile(f);
                     })
-        ->setToolTip(f);
+        ->setToolTip(QDir::toNativeSeparators(f));
   }
   recentMenu_->setEnabled(!files.isEmpty());
+}
+
+QString DocumentFiles::recentLabel(const QStringList& files, const QString& file) {
+  const QFileInfo info(file);
+  int same = 0;
+  for (const QString& f : files) same += QFileInfo(f).fileName() == info.fileName();
+  if (same < 2) return info.fileName();
+  // Two entries with one name: the folder tells them apart (the home folder as "~").
+  QString folder = QDir::toNativeSeparators(info.absolutePath());
+  const QString home = QDir::toNativeSeparators(QDir::homePath());
+  if (folder.startsWith(home)) folder = QStringLiteral("~") + folder.mid(home.size());
+  return tr("%1 (%2)").arg(info.fileName(), folder);
+}
+
+void DocumentFiles::forgetRecentFile(const QString& path) {
+  QStringList files = recentFiles();
+  files.removeAll(path);
+  QSettings().setValue(kRecentKey, files);
+  refreshRecentMenu();
 }
 
 QString DocumentFiles::documentName() const {

@@ -7,6 +7,8 @@
 #include <QObject>
 #include <QStringList>
 
+#include "ui/files/file_dialogs.hpp"
+
 class QFileSystemWatcher;
 class QMenu;
 class QTimer;
@@ -17,8 +19,6 @@ namespace mpcui {
 class Autosave;
 class ScenarioDocument;
 
-// A save dialog; without a typed suffix the chosen filter's is added. Empty when cancelled.
-QString askSavePath(QWidget* parent, const QString& title, const QString& start, const QString& filters);
 void showError(QWidget* parent, const QString& title, const QString& text);
 
 class DocumentFiles : public QObject {
@@ -74,6 +74,9 @@ class DocumentFiles : public QObject {
  private:
   void addRecentFile(const QString& path);
   void refreshRecentMenu();
+  void forgetRecentFile(const QString& path);
+  // The menu's text for `file`: its name, and its folder when another entry has the same name.
+  static QString recentLabel(const QStringList& files, const QString& file);
   // What the open file on disk was when last read or written: a change of either means
   // another program changed it. Empty path: no file.
   struct DiskState {

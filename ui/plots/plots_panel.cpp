@@ -346,13 +346,23 @@ void PlotsPanel::setOverlays(const std::vector<Overlay>& overlays) {
       s->attachAxis(c.x);
       s->attachAxis(c.y);
       s->replace(points);
-      for (QLegendMarker* m : c.view->chart()->legend()->markers(s)) m->setVisible(false);
+      // The legend names the runs in their colours ("#1", "#2": the key above spells them out),
+      // not the live run's x / y / z.
+      for (QLegendMarker* m : c.view->chart()->legend()->markers(s)) m->setLabel(QStringLiteral("#%1").arg(c.overlays.size() + 1));
       c.overlays.push_back(s);
     }
   }
+  // The live run's markers only without kept runs (their swatches would name the runs' curves x / y / z).
+  for (QLineSeries* s : series_)
+    if (!s->name().isEmpty())
+      for (QLegendMarker* m : s->chart()->legend()->markers(s)) m->setVisible(overlays.empty());
   QStringList key;
+  int number = 0;
   for (const Overlay& o : overlays)
-    key << QStringLiteral("<span style='color:%1'>&#9632;</span>&nbsp;%2").arg(o.colour.name(), o.label.toHtmlEscaped());
+    key << QStringLiteral("<span style='color:%1'>&#9632;</span>&nbsp;#%2 %3")
+               .arg(o.colour.name())
+               .arg(++number)
+               .arg(o.label.toHtmlEscaped());
   key_->setText(tr("Kept runs (|e|, T, |\u0393|, |u|, clearance, L\u2081, L\u2082, position solve): %1")
                     .arg(key.join(QStringLiteral(" &nbsp; "))));
   key_->setVisible(!overlays.empty());

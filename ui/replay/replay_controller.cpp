@@ -63,7 +63,9 @@ void ReplayController::refreshTimeline() {
     if (kept.visible) length = std::max(length, kept.run.records.size());
   const int n = static_cast<int>(length);
   const mpc::SampleRecord* last = timelineSample(n - 1);
-  timeline_->setRunLength(n, last ? last->t : 0.0, mpc::runDuration(document_->scenario()));
+  const int live = static_cast<int>(feed_->records().size()) - 1;
+  const double liveTime = live >= 0 ? feed_->records().back().t : 0.0;
+  timeline_->setRunLength(n, last ? last->t : 0.0, mpc::runDuration(document_->scenario()), live, liveTime);
 }
 
 void ReplayController::scrubTo(int sample) {
@@ -104,10 +106,12 @@ void ReplayController::refreshOverlays() {
   std::vector<OverlayPath> paths;
   for (const KeptRun& k : library_->runs()) {
     if (!k.visible) continue;
-    OverlayPath path{toOsg(k.colour), {}, std::nullopt};
+    OverlayPath path{toOsg(k.colour), {}, {}, std::nullopt};
     path.points.reserve(k.run.records.size());
+    path.inside.reserve(k.run.records.size());
     for (const mpc::SampleRecord& r : k.run.records) {
       path.points.push_back(r.state.position);
+      path.inside.push_back(r.minClearance < 0.0);
       if (cursor && r.t <= *cursor + 1e-9) path.marker = r.state.position;
     }
     paths.push_back(std::move(path));

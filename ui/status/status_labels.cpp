@@ -1,6 +1,7 @@
 #include "status_labels.hpp"
 
 #include <QLabel>
+#include <QPointer>
 #include <QStatusBar>
 
 namespace mpcui {
@@ -26,6 +27,33 @@ StatusLabels::StatusLabels(QStatusBar* bar) : QObject(bar) {
               tr("Simulated seconds per wall second while running, and frames drawn in the last second (the view "
                  "redraws only when something changes)"));
   setBadge(time_, StatusText::idleBadges().time);
+  connect(bar, &QStatusBar::messageChanged, this, [this, bar](const QString& m) { fitMessage(bar, m); });
+}
+
+void StatusLabels::fitMessage(QStatusBar* bar, const QString& message) {
+  // The bar's permanent labels give way, least needed first, until the message fits beside the
+  // rest; the contraction and the clearance (a collision) stay. Without a message they come back.
+  for (const QPointer<QLabel>& l : yielded_)
+    if (l) l->setVisible(true);
+  yielded_.clear();
+  if (message.isEmpty()) return;
+  const int need = bar->fontMetrics().horizontalAdvance(message) + 24;
+  QList<QLabel*> order{rate_, attitude_, position_};
+  for (QLabel* l : bar->findChildren<QLabel*>(Qt::FindDirectChildrenOnly))  // the others' labels (mission, pointer)
+    if (!order.contains(l) && l != time_ && l != contraction_ && l != clearance_) order.prepend(l);
+  order.append(time_);
+  auto shown = [&] {
+    int w = 0;
+    for (QLabel* l : bar->findChildren<QLabel*>(Qt::FindDirectChildrenOnly))
+      if (!l->isHidden()) w += l->sizeHint().width() + 8;
+    return w;
+  };
+  for (QLabel* l : order) {
+    if (bar->width() - shown() >= need) break;
+    if (l->isHidden()) continue;
+    l->setVisible(false);
+    yielded_.append(l);
+  }
 }
 
 QLabel* StatusLabels::add(QStatusBar* bar, const char* name, const QString& tip) {

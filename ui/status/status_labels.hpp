@@ -1,7 +1,9 @@
 #pragma once
 // The permanent labels of the status bar (time, both solves, contraction, clearance, rate) and how
 // a badge of StatusText is drawn on them.
+#include <QList>
 #include <QObject>
+#include <QPointer>
 
 #include "ui/status/status_text.hpp"
 
@@ -22,6 +24,7 @@ class StatusLabels : public QObject {
 
  private:
   QLabel* add(QStatusBar* bar, const char* name, const QString& tip);
+  void fitMessage(QStatusBar* bar, const QString& message);
 
   QLabel* time_ = nullptr;
   QLabel* position_ = nullptr;
@@ -29,6 +32,7 @@ class StatusLabels : public QObject {
   QLabel* contraction_ = nullptr;
   QLabel* clearance_ = nullptr;
   QLabel* rate_ = nullptr;
+  QList<QPointer<QLabel>> yielded_;  // hidden for the message shown now
 };
 
 }  // namespace mpcui

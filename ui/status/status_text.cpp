@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <QRegularExpression>
+
 #include "core/scenario.hpp"
 
 namespace mpcui {
@@ -83,12 +85,26 @@ QString StatusText::liveHud(const SimSnapshot& s, SimSpeed speed) {
                                   .arg(s.detected.size())
                                   .arg(s.scenario.detectionRange)
                             : tr("%1 obstacle(s), all known").arg(s.scenario.obstacles.size());
-  return tr("t = %1 s  \xC2\xB7  %2  \xC2\xB7  avoidance: %3  \xC2\xB7  %4%5")
+  // The collision note leads: the line wraps in a narrow view, and the note is what must be seen.
+  return tr("%5t = %1 s  \xC2\xB7  %2  \xC2\xB7  avoidance: %3  \xC2\xB7  %4")
       .arg(s.time, 0, 'f', 2)
       .arg(state)
       .arg(QLatin1String(mpc::toString(s.scenario.avoidance)))
       .arg(known)
-      .arg(s.collision ? tr("  \xC2\xB7  COLLISION") : QString());
+      .arg(s.collision ? tr("COLLISION  \xC2\xB7  ") : QString());
+}
+
+QString StatusText::plainText(const QString& text) {
+  if (!text.contains(QLatin1Char('<'))) return text;
+  // "P<sub>i</sub><sup>obs</sup>" reads "P_i^obs": the indices stay apart from the name.
+  QString plain = text;
+  static const QRegularExpression sub(QStringLiteral("<sub>(.*?)</sub>"));
+  static const QRegularExpression sup(QStringLiteral("<sup>(.*?)</sup>"));
+  static const QRegularExpression tag(QStringLiteral("<[^>]*>"));
+  plain.replace(sub, QStringLiteral("_\\1")).replace(sup, QStringLiteral("^\\1")).remove(tag);
+  return plain.replace(QLatin1String("&lt;"), QLatin1String("<"))
+      .replace(QLatin1String("&gt;"), QLatin1String(">"))
+      .replace(QLatin1String("&amp;"), QLatin1String("&"));
 }
 
 QString StatusText::replayHud(const mpc::SampleRecord& r) {
@@ -104,7 +120,12 @@ QString StatusText::replayPastEndHud(double t) {
   return tr("replay t = %1 s  \xC2\xB7  kept runs at their dots  \xC2\xB7  Live: back to the flight").arg(t, 0, 'f', 2);
 }
 
-QString StatusText::finished(double t) {
+QString StatusText::finished(double t, double shortBy) {
+  if (shortBy > mpc::kArrivalTolerance)
+    return tr("Run finished at t = %1 s, NOT ARRIVED: the vehicle ended %2 m from the last waypoint (a longer "
+              "duration, or \"auto\", lets it get there).")
+        .arg(t, 0, 'f', 2)
+        .arg(shortBy, 0, 'f', 2);
   return tr("Run finished at t = %1 s: Start runs it again from t = 0, File \xE2\x96\xB8 Export Run as CSV saves it.")
       .arg(t, 0, 'f', 2);
 }

@@ -41,7 +41,12 @@ class StatusText {
   static QString replayHud(const mpc::SampleRecord& r);
   // The HUD past the current run's end, where only kept runs have samples.
   static QString replayPastEndHud(double t);
-  static QString finished(double t);
+  // `shortBy`: the vehicle's distance to the last waypoint at the end (m); beyond
+  // mpc::kArrivalTolerance the message says the mission was not completed.
+  static QString finished(double t, double shortBy = 0.0);
+  // A message for the status bar in plain text: rich-text labels' indices kept readable
+  // ("P<sub>i</sub><sup>obs</sup> z" -> "P_i^obs z"), every other tag dropped.
+  static QString plainText(const QString& text);
   static QString stopped(const std::string& error);
   // Help > Controls: the mouse, the keys and the frame, in rich text.
   static QString controlsHelp();

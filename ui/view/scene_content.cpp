@@ -367,7 +367,13 @@ void SceneContent::setReference(const mpc::ReferenceSpec& reference, int selecte
   }
   auto* geode = new osg::Geode;
   geode->setNodeMask(kMaskDraw);  // only the handles are pickable
-  geode->addDrawable(lines(polyline, colours::path(), GL_LINE_STRIP, px(3.0)));
+  osg::ref_ptr<osg::Geometry> pathLine = lines(polyline, colours::path(), GL_LINE_STRIP, px(3.0));
+  // The path writes no depth: the trail and the plan (bin 15) that fly along it are drawn over it
+  // even where the vehicle runs a few millimetres behind it as seen from the camera. With depth
+  // written, a trail tracking within 1 cm lay under the path in the top view, its red stretch
+  // inside an obstacle hidden (ui_test_sim_worker, collisionTurnsRedAndTrailShowsIt).
+  pathLine->getOrCreateStateSet()->setAttributeAndModes(new osg::Depth(osg::Depth::LESS, 0.0, 1.0, false));
+  geode->addDrawable(pathLine);
   if (!drops.empty()) {
     osg::ref_ptr<osg::Geometry> d = lines(drops, {1.0f, 0.62f, 0.10f, 0.6f}, GL_LINES, px(1.0));
     d->getOrCreateStateSet()->setAttributeAndModes(new osg::LineStipple(2, 0x00FF));
@@ -462,6 +468,13 @@ void SceneContent::setOverlays(const std::vector<OverlayPath>& overlays) {
     strip.reserve(o.points.size());
     for (const mpc::Vec3& p : o.points) strip.push_back(toDisplay(p));
     osg::ref_ptr<osg::Geometry> line = lines(strip, o.colour, GL_LINE_STRIP, px(2.0));
+    if (o.inside.size() == o.points.size() && std::find(o.inside.begin(), o.inside.end(), true) != o.inside.end()) {
+      // A kept run that collided shows where, as the live trail does: red inside the obstacle.
+      auto* perVertex = new osg::Vec4Array;
+      perVertex->reserve(o.inside.size());
+      for (bool in : o.inside) perVertex->push_back(in ? colours::trailInside() : o.colour);
+      line->setColorArray(perVertex, osg::Array::BIND_PER_VERTEX);
+    }
     // Like the trail: on the path they follow they win the depth tie, after the obstacles.
     line->getOrCreateStateSet()->setAttributeAndModes(new osg::Depth(osg::Depth::LEQUAL));
     line->getOrCreateStateSet()->setRenderBinDetails(15, "RenderBin");

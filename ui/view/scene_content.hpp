@@ -50,6 +50,7 @@ struct TrailPoint {
 struct OverlayPath {
   osg::Vec4 colour;
   std::vector<mpc::Vec3> points;
+  std::vector<bool> inside;         // per point (or empty): inside an obstacle, drawn red like the live trail
   std::optional<mpc::Vec3> marker;  // where that run was at the replay cursor's time
 };
 

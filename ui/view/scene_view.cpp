@@ -127,7 +127,9 @@ SceneView::SceneView(ScenarioDocument* document, QWidget* parent)
     return l;
   };
   hudStatus_ = makeLabel("QLabel { color: #f2f2f2; background: transparent; font-weight: bold; }");
+  hudStatus_->setObjectName(QStringLiteral("hudStatus"));
   hudStatus_->setTextFormat(Qt::PlainText);
+  hudStatus_->setWordWrap(true);  // a narrow view wraps the line: the collision note (first) stays in sight
   hudTool_ = makeLabel("QLabel { color: #c0c8d0; background: transparent; }");
   hudLegend_ = makeLabel("QLabel { color: #c0c8d0; background: transparent; }");
   auto css = [](const osg::Vec4& c) { return QColor::fromRgbF(c.r(), c.g(), c.b()).name(); };
@@ -377,8 +379,9 @@ void SceneView::lookAlong(osg::Vec3d toEye, const osg::Vec3d& up, bool orthograp
   setCameraLookAt(center + toEye * distance, center, up);
 }
 
-// Looking down; display +Y (paper -y) up the screen, so x runs right and y runs down.
-void SceneView::viewTop() { lookAlong(osg::Vec3d(0, 0, 1), osg::Vec3d(0, 1, 0), true); }
+// Looking down as on a map: paper x (north) up the screen and paper y (east) to the right, which
+// is how a z-down (north-east-down) frame looks from above.
+void SceneView::viewTop() { lookAlong(osg::Vec3d(0, 0, 1), osg::Vec3d(1, 0, 0), true); }
 // From the +y side of the paper's frame: x to the right, altitude up.
 void SceneView::viewSide() { lookAlong(osg::Vec3d(0, -1, 0), osg::Vec3d(0, 0, 1), true); }
 void SceneView::viewIso() { lookAlong(osg::Vec3d(0.35, -1.0, 0.75), osg::Vec3d(0, 0, 1), false); }
@@ -505,8 +508,10 @@ void SceneView::mouseReleaseEvent(QMouseEvent* event) {
 void SceneView::wheelEvent(QWheelEvent* event) {
   const int delta = event->angleDelta().y();
   if (delta == 0) return;
-  window_->getEventQueue()->mouseScroll(delta > 0 ? osgGA::GUIEventAdapter::SCROLL_UP
-                                                  : osgGA::GUIEventAdapter::SCROLL_DOWN);
+  // OSG's orbit manipulator moves away on SCROLL_UP; every map and CAD program zooms in when the
+  // wheel turns away from the operator (delta > 0), so the directions are swapped here.
+  window_->getEventQueue()->mouseScroll(delta > 0 ? osgGA::GUIEventAdapter::SCROLL_DOWN
+                                                  : osgGA::GUIEventAdapter::SCROLL_UP);
   update();
   event->accept();
 }

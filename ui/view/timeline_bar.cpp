@@ -43,15 +43,17 @@ TimelineBar::TimelineBar(QWidget* parent) : QWidget(parent) {
 
 int TimelineBar::cursor() const { return slider_->value(); }
 
-void TimelineBar::setRunLength(int samples, double lastTime, double duration) {
+void TimelineBar::setRunLength(int samples, double lastTime, double duration, int liveSample, double liveTime) {
   lastTime_ = lastTime;
   duration_ = duration;
+  liveSample_ = std::clamp(liveSample, 0, std::max(0, samples - 1));
+  liveTime_ = liveTime;
   programmatic_ = true;
   slider_->setRange(0, std::max(0, samples - 1));
   slider_->setEnabled(samples > 0);
-  if (!replaying_) slider_->setValue(slider_->maximum());
+  if (!replaying_) slider_->setValue(liveSample_);
   programmatic_ = false;
-  if (!replaying_) updateLabel(lastTime_);
+  if (!replaying_) updateLabel(liveTime_);
 }
 
 void TimelineBar::showSample(int sample, double time) {
@@ -67,9 +69,9 @@ void TimelineBar::showLive() {
   replaying_ = false;
   live_->setEnabled(false);
   programmatic_ = true;
-  slider_->setValue(slider_->maximum());
+  slider_->setValue(liveSample_);
   programmatic_ = false;
-  updateLabel(lastTime_);
+  updateLabel(liveTime_);
 }
 
 void TimelineBar::updateLabel(double time) {

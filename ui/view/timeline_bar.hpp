@@ -16,8 +16,10 @@ class TimelineBar : public QWidget {
  public:
   explicit TimelineBar(QWidget* parent = nullptr);
 
-  // The run now has `samples` records, the last at `lastTime`, of a run `duration` long.
-  void setRunLength(int samples, double lastTime, double duration);
+  // The timeline now holds `samples` records (the current run's and the shown kept runs'), the last
+  // at `lastTime`, of a run `duration` long; the live run is at sample `liveSample` (-1: none yet),
+  // time `liveTime`. Live, the handle and the label follow the live run, not the longest kept one.
+  void setRunLength(int samples, double lastTime, double duration, int liveSample, double liveTime);
   // Puts the cursor on `sample` (replay) without emitting scrubbed().
   void showSample(int sample, double time);
   // Back to the newest sample, replay off.
@@ -38,7 +40,8 @@ class TimelineBar : public QWidget {
   QToolButton* live_ = nullptr;
   bool replaying_ = false;
   bool programmatic_ = false;
-  double lastTime_ = 0.0, duration_ = 0.0;
+  double lastTime_ = 0.0, duration_ = 0.0, liveTime_ = 0.0;
+  int liveSample_ = 0;
 };
 
 }  // namespace mpcui
