@@ -11,6 +11,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
+#include <QPointer>
 #include <QStatusBar>
 #include <QTemporaryDir>
 #include <QUndoStack>
@@ -38,21 +39,33 @@ struct DialogStart {
 };
 DialogStart answerFileDialog(const std::function<void()>& action, const QString& choose = QString()) {
   DialogStart start;
-  bool seen = false;
+  QPointer<QFileDialog> seen;
+  int ticksSinceSelect = 0;
   QTimer poll;
   poll.setInterval(20);
   QObject::connect(&poll, &QTimer::timeout, [&] {
     auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
-    if (!dialog || !dialog->isVisible() || seen) return;
-    seen = true;
-    start.folder = QFileInfo(dialog->directory().absolutePath()).canonicalFilePath();
-    const QStringList selected = dialog->selectedFiles();
-    start.fileName = selected.isEmpty() ? QString() : QFileInfo(selected.front()).fileName();
-    if (choose.isEmpty()) {
-      dialog->reject();
-    } else {
-      dialog->selectFile(choose);
-      QMetaObject::invokeMethod(dialog, "accept");
+    if (!dialog || !dialog->isVisible()) return;
+    if (seen != dialog) {
+      seen = dialog;
+      start.folder = QFileInfo(dialog->directory().absolutePath()).canonicalFilePath();
+      const QStringList selected = dialog->selectedFiles();
+      start.fileName = selected.isEmpty() ? QString() : QFileInfo(selected.front()).fileName();
+      if (choose.isEmpty()) {
+        dialog->reject();
+        return;
+      }
+      // Into the chosen folder first; accepted once the dialog has listed it (it loads folders
+      // asynchronously, and an accept before that can be taken for a folder change).
+      ticksSinceSelect = 0;
+      return;
+    }
+    // As an operator would: the whole path typed into the name field, then Enter.
+    if (++ticksSinceSelect == 10) {
+      auto* name = dialog->findChild<QLineEdit*>(QStringLiteral("fileNameEdit"));
+      if (!name) return;
+      name->setText(choose);
+      QTest::keyClick(name, Qt::Key_Return);
     }
   });
   poll.start();
@@ -83,6 +96,8 @@ class OperatorTest : public QObject {
   void aRunEndingShortOfTheGoalSaysNotArrived();
   void paperSettingsVsDefaultsFliesBoth();
   void aKeptRunThatCollidedIsRedInsideTheObstacle();
+  void shiftDragShowsADropLineAndTheCoordinates();
+  void obstaclesInRangeAtTheStartAreNotUndetected();
 
  private:
   std::unique_ptr<MainWindow> window_;
@@ -214,16 +229,14 @@ void OperatorTest::everyFileDialogStartsInOneRememberedFolder() {
 
   // A file chosen in one dialog moves every other one to its folder.
   QTemporaryDir chosen;
-  window_->action("step")->trigger();
-  window_->worker()->waitUntilIdle(2000);
-  s = answerFileDialog([&] { window_->action("exportCsv")->trigger(); }, QDir(chosen.path()).filePath("a.csv"));
-  QTRY_VERIFY(QFileInfo::exists(QDir(chosen.path()).filePath("a.csv")));
-  for (const char* name : {"exportPlots", "exportPng", "open", "saveAs", "importMission", "exportComparison"}) {
+  s = answerFileDialog([&] { window_->action("saveAs")->trigger(); }, QDir(chosen.path()).filePath("a.json"));
+  QTRY_VERIFY2(QFileInfo::exists(QDir(chosen.path()).filePath("a.json")), qPrintable(window_->statusBar()->currentMessage()));
+  for (const char* name : {"exportCsv", "exportPlots", "exportPng", "open", "saveAs", "importMission", "exportComparison"}) {
     s = answerFileDialog([&] { window_->action(QLatin1String(name))->trigger(); });
     QVERIFY2(s.folder == canonical(chosen.path()), qPrintable(QString::fromLatin1(name) + ": " + s.folder));
   }
   s = answerFileDialog([&] { window_->action("exportPlots")->trigger(); });
-  QCOMPARE(s.fileName, QStringLiteral("paper-constraints-plots.png"));
+  QCOMPARE(s.fileName, QStringLiteral("a-plots.png"));  // the document is a.json now
 }
 
 void OperatorTest::aboutShowsTheVersionAndTheManual() {
@@ -293,6 +306,8 @@ void OperatorTest::paperSettingsVsDefaultsFliesBoth() {
   // Defect 9: the charts' legends name the kept runs in their colours, no x / y / z swatch.
   QList<QColor> colours;
   for (const KeptRun& k : runs) colours << k.colour;
+  QVERIFY(window_->plotsPanel()->isVisible());  // the comparison shows the plots
+  test::settle(*window_, 300);                  // the legends laid out
   const auto charts = window_->plotsPanel()->findChildren<QChartView*>();
   QVERIFY(!charts.isEmpty());
   for (QChartView* view : charts) {
@@ -330,6 +345,42 @@ void OperatorTest::aKeptRunThatCollidedIsRedInsideTheObstacle() {
   window_->sceneView()->viewTop();
   test::settle(*window_, 100);
   test::saveShot(window_->grab().toImage(), "operator-kept-collision");
+}
+
+// Defect 10: raising a sphere with Shift+drag looked like a sideways move; a selected waypoint
+// showed no coordinates.
+void OperatorTest::shiftDragShowsADropLineAndTheCoordinates() {
+  SceneView* view = window_->sceneView();
+  test::settle(*window_, 100);
+  osg::Group* drop = view->content().selectionDropNode();
+  const mpc::Vec3 centre = window_->document()->scenario().obstacles[0].center;
+  const auto at = view->project(centre);
+  QVERIFY(at);
+  test::drag(view, *at, *at - QPointF(0, 60), 8, Qt::ShiftModifier);
+  const mpc::Vec3 raised = window_->document()->scenario().obstacles[0].center;
+  QVERIFY2(raised.z() < centre.z() - 0.3, "Shift+drag up raises it (z down)");
+  QCOMPARE(window_->document()->selectedObstacle(), 0);
+  QCOMPARE(drop->getNumChildren(), 1u);
+  QVERIFY2(window_->statusBar()->currentMessage().startsWith(QLatin1String("Obstacle #1 centre: x 2.00, y 2.00")),
+           qPrintable(window_->statusBar()->currentMessage()));
+  QVERIFY(window_->statusBar()->currentMessage().contains(
+      QStringLiteral("altitude %1 m").arg(-raised.z(), 0, 'f', 2)));
+  test::settle(*window_, 50);
+  test::saveShot(window_->grab().toImage(), "operator-raised-sphere");
+  window_->document()->selectWaypoint(1);
+  QCOMPARE(drop->getNumChildren(), 0u);
+  const mpc::Vec3 w = window_->document()->scenario().reference.waypoints[1];
+  QVERIFY2(window_->statusBar()->currentMessage().startsWith(
+               QStringLiteral("Waypoint 2: x %1, y %2, z %3 m").arg(w.x(), 0, 'f', 2).arg(w.y(), 0, 'f', 2).arg(w.z(), 0, 'f', 2)),
+           qPrintable(window_->statusBar()->currentMessage()));
+}
+
+// Confusion: with a detection range, an obstacle already within it at t = 0 read "not detected yet".
+void OperatorTest::obstaclesInRangeAtTheStartAreNotUndetected() {
+  mpc::Scenario s = test::paperScenario();
+  s.detectionRange = 3.0;  // the sphere's surface is 2.3 m from the start, the cylinder's 8 m
+  window_ = test::openWindow(s);
+  QTRY_COMPARE(window_->sceneView()->shownDetected(), (std::vector<bool>{true, false}));
 }
 
 MPC_UI_TEST_MAIN(OperatorTest)

@@ -153,6 +153,9 @@ SceneContent::SceneContent() {
 
   // Translucent things last in the graph; the transparent bin sorts them anyway.
   root_->addChild(obstacles_->root());
+  selectionDrop_ = new osg::Group;
+  selectionDrop_->setNodeMask(kMaskDraw);
+  root_->addChild(selectionDrop_);
   boundaries_ = new osg::Group;
   boundaries_->setNodeMask(kMaskDraw);
   root_->addChild(boundaries_);
@@ -416,6 +419,31 @@ void SceneContent::rebuildObstacleGeometry() {
   const double zTop = std::min({contentLo_.z(), gridPlaneZ_, 0.0}) - 3.0;  // paper z: smaller = higher
   const double zBottom = std::max({contentHi_.z(), gridPlaneZ_}) + 2.0;
   obstacles_->set(obstacleData_, selectedObstacle_, detected_, zTop, zBottom, px(13.0));
+  rebuildSelectionDrop();
+}
+
+void SceneContent::rebuildSelectionDrop() {
+  // A selected sphere off the edit plane gets a dashed line down (or up) to the plane and its
+  // shadow there, so that Shift+drag (altitude) reads as a vertical move in every view.
+  selectionDrop_->removeChildren(0, selectionDrop_->getNumChildren());
+  const auto i = static_cast<size_t>(selectedObstacle_);
+  if (selectedObstacle_ < 0 || i >= obstacleData_.size()) return;
+  const mpc::Obstacle& o = obstacleData_[i];
+  if (o.shape != mpc::ObstacleShape::Sphere || std::abs(o.center.z() - gridPlaneZ_) < 0.01) return;
+  const mpc::Vec3 foot(o.center.x(), o.center.y(), gridPlaneZ_);
+  const osg::Vec4 colour = colours::selection();
+  auto* geode = new osg::Geode;
+  osg::ref_ptr<osg::Geometry> drop = lines({toDisplay(o.center), toDisplay(foot)}, colour, GL_LINES, px(1.5));
+  drop->getOrCreateStateSet()->setAttributeAndModes(new osg::LineStipple(2, 0x00FF));
+  geode->addDrawable(drop);
+  std::vector<osg::Vec3d> ring;
+  constexpr int kSegments = 48;
+  for (int k = 0; k <= kSegments; ++k) {
+    const double a = 2.0 * M_PI * k / kSegments;
+    ring.push_back(toDisplay(foot + mpc::Vec3(o.radius * std::cos(a), o.radius * std::sin(a), 0.0)));
+  }
+  geode->addDrawable(lines(ring, colour, GL_LINE_STRIP, px(1.5)));
+  selectionDrop_->addChild(geode);
 }
 
 void SceneContent::setVehicle(const mpc::VehicleState& state) {

@@ -80,6 +80,8 @@ class SceneContent {
   void setDetectionRange(double range, const mpc::Vec3& center);
   void setOverlays(const std::vector<OverlayPath>& overlays);
   osg::Group* overlaysNode() const { return overlays_.get(); }
+  // The selected obstacle's drop line to the edit plane and its shadow there (empty without one).
+  osg::Group* selectionDropNode() const { return selectionDrop_.get(); }
   // Label sizes are in device pixels: scaled by this (HiDPI).
   void setDevicePixelRatio(double devicePixelRatio);
 
@@ -102,6 +104,7 @@ class SceneContent {
   void buildAxes();
   void buildVehicle();
   void rebuildObstacleGeometry();
+  void rebuildSelectionDrop();
   // Device pixels for a size given in logical pixels (line widths, point sizes).
   float px(double logical) const { return static_cast<float>(logical * dpr_); }
 
@@ -117,6 +120,7 @@ class SceneContent {
   osg::ref_ptr<osg::Geometry> prediction_;
   osg::ref_ptr<osg::MatrixTransform> detection_;
   osg::ref_ptr<osg::Group> overlays_;
+  osg::ref_ptr<osg::Group> selectionDrop_;
   std::vector<OverlayPath> overlayData_;
   std::vector<osg::ref_ptr<osg::MatrixTransform>> handles_;
   std::vector<mpc::Vec3> handlePositions_;

@@ -87,14 +87,17 @@ SceneView::SceneView(ScenarioDocument* document, QWidget* parent)
   connect(document_, &ScenarioDocument::referenceChanged, this, [this] {
     rebuildGrid();
     rebuildReference();
+    showSelectionPosition();
   });
   connect(document_, &ScenarioDocument::obstaclesChanged, this, [this] {
     rebuildGrid();
     rebuildObstacles();
+    showSelectionPosition();
   });
   connect(document_, &ScenarioDocument::selectionChanged, this, [this] {
     rebuildReference();
     rebuildObstacles();
+    showSelectionPosition();
   });
   connect(document_, &ScenarioDocument::scenarioReplaced, this, [this] {
     const auto& w = document_->scenario().reference.waypoints;
@@ -199,6 +202,22 @@ void SceneView::setEditPlaneZ(double z) {
 
 void SceneView::showMessage(const QString& message) { emit statusMessage(message); }
 
+void SceneView::showSelectionPosition() {
+  const mpc::Scenario& s = document_->scenario();
+  const auto coordinates = [](const mpc::Vec3& p) {
+    return QStringLiteral("x %1, y %2, z %3 m (altitude %4 m)")
+        .arg(p.x(), 0, 'f', 2)
+        .arg(p.y(), 0, 'f', 2)
+        .arg(p.z(), 0, 'f', 2)
+        .arg(altitudeFromZ(p.z()), 0, 'f', 2);
+  };
+  const int w = document_->selectedWaypoint(), o = document_->selectedObstacle();
+  if (w >= 0 && static_cast<size_t>(w) < s.reference.waypoints.size())
+    emit statusMessage(QStringLiteral("Waypoint %1: %2").arg(w + 1).arg(coordinates(s.reference.waypoints[static_cast<size_t>(w)])));
+  else if (o >= 0 && static_cast<size_t>(o) < s.obstacles.size())
+    emit statusMessage(QStringLiteral("Obstacle #%1 centre: %2").arg(o + 1).arg(coordinates(s.obstacles[static_cast<size_t>(o)].center)));
+}
+
 void SceneView::requestFrame() { update(); }
 
 // ---------------------------------------------------------------------------------------------
@@ -265,6 +284,12 @@ void SceneView::applySnapshot(const SimSnapshot& snapshot, const std::vector<mpc
   // trail the document's by at most one control period.
   std::vector<bool> detected = snapshot.detected;
   if (!std::isfinite(snapshot.scenario.detectionRange)) detected.assign(detected.size(), true);
+  // Before the first step (t = 0) the simulation has not looked yet; the first step detects what
+  // is within range of the vehicle now, so that is what the view shows (not "not detected yet").
+  if (!snapshot.haveRecord)
+    for (size_t i = 0; i < detected.size() && i < snapshot.scenario.obstacles.size(); ++i)
+      if (snapshot.scenario.obstacles[i].signedDistance(snapshot.state.position) <= snapshot.scenario.detectionRange)
+        detected[i] = true;
   if (detected != detected_) {
     detected_ = detected;
     rebuildObstacles();

@@ -86,6 +86,10 @@ class SceneView : public QOpenGLWidget {
   void setContinuousRendering(bool on) { continuous_ = on; }
 
   void showMessage(const QString& message);
+  // The selected waypoint's or obstacle's coordinates (and altitude) in the status bar.
+  void showSelectionPosition();
+  // Per obstacle: drawn as known to the controller (or about to be, at t = 0).
+  const std::vector<bool>& shownDetected() const { return detected_; }
   // A mouse button is held in the view: the operator is orbiting, panning or dragging.
   bool interacting() const { return interacting_; }
 
