@@ -185,9 +185,10 @@ void ReplayTest::liveHandleFollowsTheLiveRunBesideKeptRuns() {
     window_->action("step")->trigger();
     window_->worker()->waitUntilIdle(2000);
   }
-  const size_t n = window_->worker()->allRecords().size();
+  window_->worker()->waitUntilIdle(2000);
+  QTRY_COMPARE_WITH_TIMEOUT(window_->feed()->records().size(), window_->worker()->allRecords().size(), 5000);
+  const size_t n = window_->feed()->records().size();
   QVERIFY(n >= 2 && n < 20);
-  QTRY_COMPARE_WITH_TIMEOUT(window_->feed()->records().size(), n, 5000);
   test::settle(*window_, 50);
   QVERIFY(!window_->timeline()->replaying());
   QVERIFY(slider()->maximum() > 50);  // the kept run's length: it can still be scrubbed

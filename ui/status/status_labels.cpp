@@ -40,7 +40,10 @@ void StatusLabels::fitMessage(QStatusBar* bar, const QString& message) {
   const int need = bar->fontMetrics().horizontalAdvance(message) + 24;
   QList<QLabel*> order{rate_, attitude_, position_};
   for (QLabel* l : bar->findChildren<QLabel*>(Qt::FindDirectChildrenOnly))  // the others' labels (mission, pointer)
-    if (!order.contains(l) && l != time_ && l != contraction_ && l != clearance_) order.prepend(l);
+    // The imported mission's name stays too: it is what the import message is about.
+    if (!order.contains(l) && l != time_ && l != contraction_ && l != clearance_ &&
+        l->objectName() != QLatin1String("missionLabel"))
+      order.prepend(l);
   order.append(time_);
   auto shown = [&] {
     int w = 0;
