@@ -87,14 +87,17 @@ SceneView::SceneView(ScenarioDocument* document, QWidget* parent)
   connect(document_, &ScenarioDocument::referenceChanged, this, [this] {
     rebuildGrid();
     rebuildReference();
+    showSelectionPosition();
   });
   connect(document_, &ScenarioDocument::obstaclesChanged, this, [this] {
     rebuildGrid();
     rebuildObstacles();
+    showSelectionPosition();
   });
   connect(document_, &ScenarioDocument::selectionChanged, this, [this] {
     rebuildReference();
     rebuildObstacles();
+    showSelectionPosition();
   });
   connect(document_, &ScenarioDocument::scenarioReplaced, this, [this] {
     const auto& w = document_->scenario().reference.waypoints;
@@ -127,7 +130,9 @@ SceneView::SceneView(ScenarioDocument* document, QWidget* parent)
     return l;
   };
   hudStatus_ = makeLabel("QLabel { color: #f2f2f2; background: transparent; font-weight: bold; }");
+  hudStatus_->setObjectName(QStringLiteral("hudStatus"));
   hudStatus_->setTextFormat(Qt::PlainText);
+  hudStatus_->setWordWrap(true);  // a narrow view wraps the line: the collision note (first) stays in sight
   hudTool_ = makeLabel("QLabel { color: #c0c8d0; background: transparent; }");
   hudLegend_ = makeLabel("QLabel { color: #c0c8d0; background: transparent; }");
   auto css = [](const osg::Vec4& c) { return QColor::fromRgbF(c.r(), c.g(), c.b()).name(); };
@@ -197,6 +202,22 @@ void SceneView::setEditPlaneZ(double z) {
 
 void SceneView::showMessage(const QString& message) { emit statusMessage(message); }
 
+void SceneView::showSelectionPosition() {
+  const mpc::Scenario& s = document_->scenario();
+  const auto coordinates = [](const mpc::Vec3& p) {
+    return QStringLiteral("x %1, y %2, z %3 m (altitude %4 m)")
+        .arg(p.x(), 0, 'f', 2)
+        .arg(p.y(), 0, 'f', 2)
+        .arg(p.z(), 0, 'f', 2)
+        .arg(altitudeFromZ(p.z()), 0, 'f', 2);
+  };
+  const int w = document_->selectedWaypoint(), o = document_->selectedObstacle();
+  if (w >= 0 && static_cast<size_t>(w) < s.reference.waypoints.size())
+    emit statusMessage(QStringLiteral("Waypoint %1: %2").arg(w + 1).arg(coordinates(s.reference.waypoints[static_cast<size_t>(w)])));
+  else if (o >= 0 && static_cast<size_t>(o) < s.obstacles.size())
+    emit statusMessage(QStringLiteral("Obstacle #%1 centre: %2").arg(o + 1).arg(coordinates(s.obstacles[static_cast<size_t>(o)].center)));
+}
+
 void SceneView::requestFrame() { update(); }
 
 // ---------------------------------------------------------------------------------------------
@@ -263,6 +284,12 @@ void SceneView::applySnapshot(const SimSnapshot& snapshot, const std::vector<mpc
   // trail the document's by at most one control period.
   std::vector<bool> detected = snapshot.detected;
   if (!std::isfinite(snapshot.scenario.detectionRange)) detected.assign(detected.size(), true);
+  // Before the first step (t = 0) the simulation has not looked yet; the first step detects what
+  // is within range of the vehicle now, so that is what the view shows (not "not detected yet").
+  if (!snapshot.haveRecord)
+    for (size_t i = 0; i < detected.size() && i < snapshot.scenario.obstacles.size(); ++i)
+      if (snapshot.scenario.obstacles[i].signedDistance(snapshot.state.position) <= snapshot.scenario.detectionRange)
+        detected[i] = true;
   if (detected != detected_) {
     detected_ = detected;
     rebuildObstacles();
@@ -377,8 +404,9 @@ void SceneView::lookAlong(osg::Vec3d toEye, const osg::Vec3d& up, bool orthograp
   setCameraLookAt(center + toEye * distance, center, up);
 }
 
-// Looking down; display +Y (paper -y) up the screen, so x runs right and y runs down.
-void SceneView::viewTop() { lookAlong(osg::Vec3d(0, 0, 1), osg::Vec3d(0, 1, 0), true); }
+// Looking down as on a map: paper x (north) up the screen and paper y (east) to the right, which
+// is how a z-down (north-east-down) frame looks from above.
+void SceneView::viewTop() { lookAlong(osg::Vec3d(0, 0, 1), osg::Vec3d(1, 0, 0), true); }
 // From the +y side of the paper's frame: x to the right, altitude up.
 void SceneView::viewSide() { lookAlong(osg::Vec3d(0, -1, 0), osg::Vec3d(0, 0, 1), true); }
 void SceneView::viewIso() { lookAlong(osg::Vec3d(0.35, -1.0, 0.75), osg::Vec3d(0, 0, 1), false); }
@@ -505,8 +533,10 @@ void SceneView::mouseReleaseEvent(QMouseEvent* event) {
 void SceneView::wheelEvent(QWheelEvent* event) {
   const int delta = event->angleDelta().y();
   if (delta == 0) return;
-  window_->getEventQueue()->mouseScroll(delta > 0 ? osgGA::GUIEventAdapter::SCROLL_UP
-                                                  : osgGA::GUIEventAdapter::SCROLL_DOWN);
+  // OSG's orbit manipulator moves away on SCROLL_UP; every map and CAD program zooms in when the
+  // wheel turns away from the operator (delta > 0), so the directions are swapped here.
+  window_->getEventQueue()->mouseScroll(delta > 0 ? osgGA::GUIEventAdapter::SCROLL_DOWN
+                                                  : osgGA::GUIEventAdapter::SCROLL_UP);
   update();
   event->accept();
 }
