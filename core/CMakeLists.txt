@@ -13,6 +13,8 @@ add_library(mpc_core STATIC
   settings.cpp
   json_messages.cpp
   scenario_io.cpp
+  scenario_layout.cpp
+  scenario_layout_world.cpp
   scenario_edit.cpp
   run_csv.cpp
   output_file.cpp

@@ -280,6 +280,7 @@ void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const 
   pb.referenceEnd.resize(3 * Pp);
   for (int i = 0; i < Pp; ++i) pb.referenceEnd.segment<3>(3 * i) = reference.at(t + (i + 1) * sampleTime_).position;
   pb.obstacles.clear();
+  pb.stepTime = sampleTime_;
   const ReferenceSample now = reference.at(t);
   const Vec3 vehiclePosition = X.head<3>() + now.position;
   if (mode != AvoidanceMode::None) {
@@ -295,6 +296,7 @@ void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const 
         preferred = h.norm() > 1e-9 ? Vec3(-h.y(), h.x(), 0.0).normalized() : Vec3::UnitX();
       }
       c.center = o.center - kTieBreakShift * preferred;
+      c.velocity = params_.obstacleMotion == ObstacleMotion::Predicted ? o.velocity : Vec3::Zero();
       double radius = o.radius + (mode == AvoidanceMode::Constraints ? params_.safetyMargin : 0.0) + kTieBreakShift;
       // A vehicle already inside the (inflated) obstacle cannot meet the constraint at the first
       // check points; dropping it would let the reference pull the vehicle deeper in. Instead the

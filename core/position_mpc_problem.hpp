@@ -19,7 +19,8 @@ namespace position_detail {
 constexpr double kConstraintTolerance = 1e-7;
 
 struct ControllerObstacle {
-  Vec3 center;
+  Vec3 center;    // where it is at the sample's time (t)
+  Vec3 velocity;  // m/s; zero under obstacle_motion "static"
   double squaredRadius;  // (r + margin + tie-break)^2 in the P-metric
   Vec3 P, Q;
   double K;
@@ -48,6 +49,7 @@ struct PositionMpc::Problem {
   const PositionMpcModel* model = nullptr;
   AvoidanceMode mode = AvoidanceMode::None;
   double epsilon = 0.01;
+  double stepTime = 0.0;  // s between the horizon's end points (end point i is at t + (i + 1) stepTime)
   Vec6 X0 = Vec6::Zero();
   bool contractionActive = false;
   int remaining = 0;
@@ -73,6 +75,11 @@ struct PositionMpc::Problem {
   Eigen::MatrixXd reducedMap;
   Eigen::VectorXd reducedOffset, reducedValues;
   double reducedConstant = 0.0;
+
+  // The obstacle's centre at end point `step` and at time t + tau: constant-velocity motion,
+  // fixed-size arithmetic (called inside the solver's callbacks).
+  Vec3 centreAtStep(const ControllerObstacle& o, int step) const { return centreAt(o, (step + 1) * stepTime); }
+  static Vec3 centreAt(const ControllerObstacle& o, double tau) { return o.center + tau * o.velocity; }
 
   // Orthonormal basis of the gradients' span of every constraint now in the problem.
   void buildSubspace() {
@@ -124,7 +131,7 @@ struct PositionMpc::Problem {
     for (const CheckPoint& c : checks) {
       const Vec3 free = model->endPositionFree().middleRows<3>(3 * c.step) * X0 +
                         referenceEnd.segment<3>(3 * c.step) + endOffsets.segment<3>(3 * c.step) -
-                        obstacles[c.obstacle].center;
+                        centreAtStep(obstacles[c.obstacle], c.step);
       append(model->endPositionMapWhite().middleRows<3>(3 * c.step), free);
     }
     for (const BoundRow& b : boundRows) append(model->whitening().row(b.index), Eigen::Matrix<double, 1, 1>::Zero());
@@ -195,10 +202,11 @@ struct PositionMpc::Problem {
     nodePositions.noalias() += model->nodePositionFree() * X0;
     nodePositions += referenceNodes + nodeOffsets;
     const auto& weights = model->nodeWeights();
+    const auto& times = model->nodeTimes();
     const int nodes = static_cast<int>(weights.size());
     for (const ControllerObstacle& o : obstacles) {
       for (int q = 0; q < nodes; ++q) {
-        const Vec3 d = nodePositions.segment<3>(3 * q) - o.center;
+        const Vec3 d = nodePositions.segment<3>(3 * q) - centreAt(o, times[q]);
         const double denominator = epsilon + d.dot(o.Q.cwiseProduct(d));
         value += 0.5 * weights[q] * o.K / denominator;
         if (grad) {
@@ -235,7 +243,7 @@ struct PositionMpc::Problem {
     for (const CheckPoint& c : checks) {
       if (k >= m) break;
       const ControllerObstacle& o = obstacles[c.obstacle];
-      const Vec3 d = endPositions.segment<3>(3 * c.step) - o.center;
+      const Vec3 d = endPositions.segment<3>(3 * c.step) - centreAtStep(o, c.step);
       const Vec3 Pd = o.P.cwiseProduct(d);
       result[k] = o.squaredRadius - d.dot(Pd);
       if (grad) gradRow(k).noalias() = -2.0 * model->endPositionMapWhite().middleRows<3>(3 * c.step).transpose() * Pd;
@@ -268,7 +276,7 @@ struct PositionMpc::Problem {
                         (model->contractionFree(remaining) * (X0 - nominal)).head<3>();
     const double reach = std::sqrt(2.0 * bound);
     for (const ControllerObstacle& o : obstacles) {
-      const Vec3 d = centre - o.center;
+      const Vec3 d = centre - centreAtStep(o, step);
       if (std::sqrt(d.dot(o.P.cwiseProduct(d))) + std::sqrt(o.P.maxCoeff()) * reach < std::sqrt(o.squaredRadius)) return true;
     }
     return false;
@@ -282,7 +290,7 @@ struct PositionMpc::Problem {
 
   double checkValue(int o, int step) const {
     const ControllerObstacle& ob = obstacles[o];
-    const Vec3 d = endPositions.segment<3>(3 * step) - ob.center;
+    const Vec3 d = endPositions.segment<3>(3 * step) - centreAtStep(ob, step);
     return ob.squaredRadius - d.dot(ob.P.cwiseProduct(d));
   }
 
@@ -318,7 +326,7 @@ struct PositionMpc::Problem {
   // Gap (m, in the P-metric) of check point (o, i) for the end positions last computed.
   double gap(int o, int i) const {
     const ControllerObstacle& ob = obstacles[o];
-    const Vec3 d = endPositions.segment<3>(3 * i) - ob.center;
+    const Vec3 d = endPositions.segment<3>(3 * i) - centreAtStep(ob, i);
     return std::sqrt(d.dot(ob.P.cwiseProduct(d))) - std::sqrt(ob.squaredRadius);
   }
 };

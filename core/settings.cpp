@@ -259,8 +259,8 @@ void positionMpc(Table& t) {
   t.group(G::Obstacles);
   t.choice("position_mpc.obstacle_motion", "Obstacle motion",
            std::array<ObstacleMotion, 2>{ObstacleMotion::Predicted, ObstacleMotion::Static},
-           "Whether the position MPC predicts a known obstacle moving on with its velocity, or where it is now "
-           "(the paper's assumption).",
+           "Whether the position MPC predicts a known obstacle moving on at its velocity over the horizon, or sees it "
+           "where it is now (the paper's assumption).",
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.obstacleMotion; });
   t.group(G::Advanced);
 }

@@ -8,8 +8,10 @@ using namespace mpc;
 
 namespace {
 
-void flyWithoutCallbackAllocations(AvoidanceMode mode, ContractionState state) {
+void flyWithoutCallbackAllocations(AvoidanceMode mode, ContractionState state, bool moving = false) {
   Scenario s = paperScenario();
+  // Predicted obstacle motion evaluates each obstacle's centre per prediction point in the callbacks.
+  if (moving) s.obstacles[0].velocity = Vec3(0.05, -0.1, 0);
   s.avoidance = mode;
   s.positionMpc.contractionState = state;
   s.duration = 18;  // past both obstacles
@@ -25,4 +27,6 @@ TEST(NoAllocation, SolverCallbacksNeverAllocate) {
   for (AvoidanceMode mode : {AvoidanceMode::None, AvoidanceMode::Penalty, AvoidanceMode::Constraints})
     flyWithoutCallbackAllocations(mode, ContractionState::Nominal);
   flyWithoutCallbackAllocations(AvoidanceMode::Constraints, ContractionState::Measured);
+  for (AvoidanceMode mode : {AvoidanceMode::Penalty, AvoidanceMode::Constraints})
+    flyWithoutCallbackAllocations(mode, ContractionState::Measured, /*moving=*/true);
 }

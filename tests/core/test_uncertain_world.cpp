@@ -2,6 +2,7 @@
 // model error, moving obstacles, seeded reproducibility, and the Monte Carlo statistics.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <vector>
@@ -366,6 +367,48 @@ TEST(MonteCarlo, RealisationsGetConsecutiveSeedsAtEveryPoint) {
     EXPECT_EQ(runs[i].request.scenario.environment.seed, runs[i].seed);
   }
   EXPECT_EQ(runs[4].request.scenario.positionMpc.safetyMargin, 0.1);
+}
+
+// A sphere crossing the path at right angles, timed to reach the path when the vehicle does:
+// straight reference (0,0,2) -> (8,0,2), sphere of 0.5 m from (4, -y0, 2) at 0.4 m/s along +y,
+// on the path at the reference's half-way time.
+Scenario crossingSphere(ObstacleMotion motion, AvoidanceMode mode = AvoidanceMode::Constraints) {
+  Scenario s;
+  s.avoidance = mode;
+  s.reference.waypoints = {Vec3(0, 0, 2), Vec3(8, 0, 2)};
+  const double meet = arrivalTime(s) / 2.0;
+  s.obstacles = {Obstacle::sphere(Vec3(4, -0.4 * meet, 2), 0.5)};
+  s.obstacles[0].velocity = Vec3(0, 0.4, 0);
+  s.positionMpc.obstacleMotion = motion;
+  return s;
+}
+
+double minimumClearance(const Scenario& s) {
+  Simulation sim(s);
+  sim.runToEnd();
+  double least = INFINITY;
+  for (const SampleRecord& r : sim.records()) least = std::min(least, r.minClearance);
+  return least;
+}
+
+TEST(MovingObstacles, PredictionAvoidsACrossingSphere) {
+  // Measured (2026-12-15): predicted 0.035 m, the safety margin exactly (the constraint is active
+  // while the sphere passes); static -0.120 m, a collision: the plan dodges where the sphere is
+  // now, and the sphere moves into the dodge.
+  const Scenario s = crossingSphere(ObstacleMotion::Predicted);
+  const double predicted = minimumClearance(s);
+  const double still = minimumClearance(crossingSphere(ObstacleMotion::Static));
+  EXPECT_GT(predicted, s.positionMpc.safetyMargin - 0.005);
+  EXPECT_LT(still, 0.0);
+}
+
+TEST(MovingObstacles, PredictionWidensThePenaltyModesClearance) {
+  // Measured (2026-12-15): predicted 0.190 m, static 0.099 m. Penalty terms keep no margin of
+  // their own: without the prediction the plan sees the sphere late and passes closer.
+  const double predicted = minimumClearance(crossingSphere(ObstacleMotion::Predicted, AvoidanceMode::Penalty));
+  const double still = minimumClearance(crossingSphere(ObstacleMotion::Static, AvoidanceMode::Penalty));
+  EXPECT_GT(predicted, 0.0);
+  EXPECT_GT(predicted, still + 0.05);
 }
 
 }  // namespace
