@@ -31,6 +31,8 @@ add_library(mpc_ui STATIC
   view/scene_style.cpp
   view/obstacle_layer.hpp
   view/obstacle_layer.cpp
+  view/motion_layer.hpp
+  view/motion_layer.cpp
   view/scene_view.hpp
   view/scene_view.cpp
   view/scene_view_picking.cpp
@@ -60,6 +62,8 @@ add_library(mpc_ui STATIC
   compare/compare_panel.cpp
   compare/compare_controller.hpp
   compare/compare_controller.cpp
+  compare/monte_carlo_dialog.hpp
+  compare/monte_carlo_dialog.cpp
   mission/mission_actions.hpp
   mission/mission_actions.cpp
   mission/mission_controls.hpp

@@ -203,6 +203,8 @@ void MainWindow::buildActions() {
   make("exportComparison", tr("&Export Comparison as CSV\xE2\x80\xA6"), QKeySequence(),
        tr("Write the comparison table, one row per kept run"),
        [this] { compareController_->exportComparisonCsvDialog(); });
+  make("monteCarlo", tr("Monte &Carlo\xE2\x80\xA6"), QKeySequence(), tr("Fly N realisations of the uncertain world: "
+       "collision odds and clearances"), [this] { compareController_->openMonteCarlo(); });
   make("quit", tr("&Quit"), QKeySequence::Quit, tr("Close the planner"), [this] { close(); });
 
   startPause_ =
@@ -314,7 +316,7 @@ void MainWindow::buildMenus() {
   view->addSeparator();
   view->addAction(action("ortho"));
   menu(tr("&Simulation"), {"startPause", "step", "reset"});
-  menu(tr("&Compare"), {"keepRun", "flyModes", "-", "figure2", "figure3", "-", "exportComparison"});
+  menu(tr("&Compare"), {"keepRun", "flyModes", "-", "figure2", "figure3", "-", "monteCarlo", "-", "exportComparison"});
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("&Controls"), this,
                   [this] { QMessageBox::information(this, tr("Controls"), StatusText::controlsHelp()); });

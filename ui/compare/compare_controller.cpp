@@ -6,6 +6,7 @@
 #include "core/scenario_io.hpp"
 #include "ui/compare/batch_runner.hpp"
 #include "ui/compare/compare_panel.hpp"
+#include "ui/compare/monte_carlo_dialog.hpp"
 #include "ui/compare/run_library.hpp"
 #include "ui/model/document_files.hpp"
 #include "ui/model/scenario_document.hpp"
@@ -146,6 +147,16 @@ void CompareController::refreshPlotOverlays() {
   for (const KeptRun& k : library_->runs())
     if (k.visible) overlays.push_back({k.label, k.colour, k.run.records});
   plots_->setOverlays(overlays);
+}
+
+MonteCarloDialog* CompareController::openMonteCarlo() {
+  // Not modal: the operator keeps editing and watching the live run while a study flies; a study
+  // flies the scenario as it was when Run was pressed.
+  if (!monteCarlo_) monteCarlo_ = new MonteCarloDialog(document_, parent_);
+  monteCarlo_->show();
+  monteCarlo_->raise();
+  monteCarlo_->activateWindow();
+  return monteCarlo_;
 }
 
 }  // namespace mpcui

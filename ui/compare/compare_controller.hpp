@@ -17,6 +17,7 @@ namespace mpcui {
 class BatchRunner;
 class ComparePanel;
 class DocumentFiles;
+class MonteCarloDialog;
 class PlotsPanel;
 class RecordFeed;
 class RunLibrary;
@@ -37,6 +38,8 @@ class CompareController : public QObject {
   // The comparison table as CSV (the columns of mpc-sim --compare --out), atomically.
   bool exportComparisonCsv(const QString& path);
   void exportComparisonCsvDialog();
+  // Compare > Monte Carlo...: the study dialog (made on first use, kept with its last result).
+  MonteCarloDialog* openMonteCarlo();
 
  signals:
   void message(const QString& text, int timeoutMs);
@@ -56,6 +59,7 @@ class CompareController : public QObject {
   ComparePanel* panel_;
   PlotsPanel* plots_;
   QWidget* parent_;
+  MonteCarloDialog* monteCarlo_ = nullptr;
   int keptRuns_ = 0;  // numbers the kept runs' labels
   // Batches fly in order; each remembers the scenario it belongs to, so that
   // the runs of a scenario since replaced (New, Open) are not compared with the new one.

@@ -3,6 +3,7 @@
 #include <QKeyEvent>
 
 #include "ui/model/scenario_document.hpp"
+#include "ui/view/motion_layer.hpp"
 #include "ui/view/scene_view.hpp"
 
 namespace mpcui {
@@ -12,6 +13,8 @@ mpc::Vec3 EditMode::targetPosition(const PickTarget& target) const {
   const auto i = static_cast<size_t>(target.index);
   if (target.kind == PickTarget::Kind::Waypoint && i < s.reference.waypoints.size()) return s.reference.waypoints[i];
   if (target.kind == PickTarget::Kind::Obstacle && i < s.obstacles.size()) return s.obstacles[i].center;
+  if (target.kind == PickTarget::Kind::Velocity && i < s.obstacles.size())
+    return MotionLayer::handle(s.obstacles[i], view_.content().drawnTop());
   return mpc::Vec3::Zero();
 }
 
@@ -49,10 +52,20 @@ void EditMode::mouseDrag(const QPointF& pos, Qt::KeyboardModifiers modifiers) {
     next.x() = hit->x() + drag_.grabOffset.x();
     next.y() = hit->y() + drag_.grabOffset.y();
   }
-  if (drag_.target.kind == PickTarget::Kind::Waypoint)
+  if (drag_.target.kind == PickTarget::Kind::Waypoint) {
     document_.moveWaypoint(drag_.target.index, next);
-  else
+  } else if (drag_.target.kind == PickTarget::Kind::Velocity) {
+    // The handle is where the obstacle will be in MotionLayer::kArrowSeconds.
+    const auto i = static_cast<size_t>(drag_.target.index);
+    if (i >= document_.scenario().obstacles.size()) return;
+    mpc::Obstacle o = document_.scenario().obstacles[i];
+    const mpc::Vec3 velocity = MotionLayer::velocityForHandle(o, view_.content().drawnTop(), next);
+    if (velocity == o.velocity) return;
+    o.velocity = velocity;
+    document_.setObstacle(drag_.target.index, o, QStringLiteral("velocity"));
+  } else {
     document_.moveObstacle(drag_.target.index, next);
+  }
 }
 
 void EditMode::mouseRelease(const QPointF& pos, Qt::KeyboardModifiers modifiers) {

@@ -18,6 +18,7 @@
 #include <osgText/Font>
 
 #include "ui/display_frame.hpp"
+#include "ui/view/motion_layer.hpp"
 #include "ui/view/obstacle_layer.hpp"
 #include "ui/view/scene_style.hpp"
 
@@ -153,6 +154,8 @@ SceneContent::SceneContent() {
 
   // Translucent things last in the graph; the transparent bin sorts them anyway.
   root_->addChild(obstacles_->root());
+  motion_ = std::make_unique<MotionLayer>();
+  root_->addChild(motion_->root());
   boundaries_ = new osg::Group;
   boundaries_->setNodeMask(kMaskDraw);
   root_->addChild(boundaries_);
@@ -405,11 +408,24 @@ void SceneContent::setObstacles(const std::vector<mpc::Obstacle>& obstacles, int
   rebuildObstacleGeometry();
 }
 
+// Infinite cylinders are drawn over the altitudes where anything happens, plus margins.
+double SceneContent::drawnTop() const { return std::min({contentLo_.z(), gridPlaneZ_, 0.0}) - 3.0; }
+
 void SceneContent::rebuildObstacleGeometry() {
-  // Infinite cylinders are drawn over the altitudes where anything happens, plus margins.
-  const double zTop = std::min({contentLo_.z(), gridPlaneZ_, 0.0}) - 3.0;  // paper z: smaller = higher
   const double zBottom = std::max({contentHi_.z(), gridPlaneZ_}) + 2.0;
-  obstacles_->set(obstacleData_, selectedObstacle_, detected_, zTop, zBottom, px(13.0));
+  obstacles_->set(obstacleData_, selectedObstacle_, detected_, drawnTop(), zBottom, px(13.0));
+  rebuildMotion();
+}
+
+void SceneContent::setWind(const mpc::WindParams& wind) {
+  wind_ = wind;
+  rebuildMotion();
+}
+
+void SceneContent::rebuildMotion() {
+  // The wind arrow starts 1 m over the path's last waypoint (the first is often at the axes).
+  const mpc::Vec3 start = handlePositions_.empty() ? mpc::Vec3::Zero() : handlePositions_.back();
+  motion_->set(obstacleData_, selectedObstacle_, drawnTop(), wind_, start - mpc::Vec3::UnitZ(), dpr_);
 }
 
 void SceneContent::setVehicle(const mpc::VehicleState& state) {

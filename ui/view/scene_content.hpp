@@ -14,6 +14,7 @@
 #include <osg/ref_ptr>
 #include <osgText/Text>
 
+#include "core/environment.hpp"
 #include "core/obstacle.hpp"
 #include "core/reference.hpp"
 #include "core/scenario.hpp"
@@ -21,6 +22,7 @@
 
 namespace mpcui {
 
+class MotionLayer;
 class ObstacleLayer;
 
 // Node masks: the camera draws everything; the pick visitor only enters kMaskPick nodes.
@@ -54,7 +56,7 @@ struct OverlayPath {
 };
 
 struct PickTarget {
-  enum class Kind { None, Waypoint, Obstacle };
+  enum class Kind { None, Waypoint, Obstacle, Velocity };  // Velocity: obstacle `index`'s arrow handle
   Kind kind = Kind::None;
   int index = -1;
 };
@@ -71,6 +73,12 @@ class SceneContent {
   double gridPlaneZ() const { return gridPlaneZ_; }
   void setReference(const mpc::ReferenceSpec& reference, int selectedWaypoint);
   void setObstacles(const std::vector<mpc::Obstacle>& obstacles, int selected, const std::vector<bool>& detected);
+  // The mean wind's arrow (with its label) at the start of the path, when there is wind.
+  void setWind(const mpc::WindParams& wind);
+  // Velocity arrows and their handles (motion_layer.hpp).
+  const MotionLayer& motion() const { return *motion_; }
+  // Paper z of the top of the drawn cylinders (smaller is higher).
+  double drawnTop() const;
   // Inclusion geofences of an imported mission, drawn as closed lines at the grid plane.
   void setBoundaries(const std::vector<mpc::Boundary>& boundaries);
   void setVehicle(const mpc::VehicleState& state);
@@ -101,6 +109,7 @@ class SceneContent {
   void buildAxes();
   void buildVehicle();
   void rebuildObstacleGeometry();
+  void rebuildMotion();
   // Device pixels for a size given in logical pixels (line widths, point sizes).
   float px(double logical) const { return static_cast<float>(logical * dpr_); }
 
@@ -109,6 +118,8 @@ class SceneContent {
   osg::ref_ptr<osg::Group> axes_;
   osg::ref_ptr<osg::Group> reference_;
   std::unique_ptr<ObstacleLayer> obstacles_;
+  std::unique_ptr<MotionLayer> motion_;
+  mpc::WindParams wind_;
   osg::ref_ptr<osg::Group> boundaries_;
   osg::ref_ptr<osg::MatrixTransform> vehicle_;
   osg::ref_ptr<osg::Geometry> vehicleMarker_;

@@ -92,6 +92,11 @@ SceneView::SceneView(ScenarioDocument* document, QWidget* parent)
     rebuildGrid();
     rebuildObstacles();
   });
+  // Wind settings have no signal of their own: any change may be one.
+  connect(document_, &ScenarioDocument::changed, this, [this] {
+    content_->setWind(document_->scenario().environment.wind);
+    requestFrame();
+  });
   connect(document_, &ScenarioDocument::selectionChanged, this, [this] {
     rebuildReference();
     rebuildObstacles();
@@ -243,6 +248,7 @@ void SceneView::rebuildReference() {
 
 void SceneView::rebuildObstacles() {
   content_->setObstacles(document_->scenario().obstacles, document_->selectedObstacle(), detected_);
+  content_->setWind(document_->scenario().environment.wind);
   requestFrame();
 }
 

@@ -6,6 +6,7 @@
 #include <osgViewer/Viewer>
 
 #include "ui/display_frame.hpp"
+#include "ui/view/motion_layer.hpp"
 #include "ui/view/scene_view.hpp"
 
 namespace mpcui {
@@ -71,6 +72,23 @@ std::optional<mpc::Vec3> SceneView::pickOnVerticalPlane(const QPointF& pos, cons
 
 PickTarget SceneView::pickObject(const QPointF& pos, bool waypointsOnly) const {
   syncCameraMatrices();
+  // Velocity handles (points of a fixed size on screen) first: within kGrabPx of one, it was
+  // meant, even over its own obstacle's body.
+  if (!waypointsOnly) {
+    constexpr double kGrabPx = 9.0;
+    double best = kGrabPx;
+    PickTarget velocity;
+    for (const MotionLayer::Handle& h : content_->motion().handles()) {
+      const std::optional<QPointF> at = project(h.position);
+      if (!at) continue;
+      const double distance = std::hypot(at->x() - pos.x(), at->y() - pos.y());
+      if (distance <= best) {
+        best = distance;
+        velocity = PickTarget{PickTarget::Kind::Velocity, h.obstacle};
+      }
+    }
+    if (velocity.kind != PickTarget::Kind::None) return velocity;
+  }
   const osg::Vec3d d = devicePoint(pos);
   // Handles are small: if one is hit, it was meant, whatever lies in front of it.
   osgUtil::LineSegmentIntersector::Intersections hits;
