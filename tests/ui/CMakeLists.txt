@@ -36,6 +36,8 @@ mpc_ui_test(test_unsaved_work test_unsaved_work.cpp)
 mpc_ui_test(test_refusals test_refusals.cpp)
 mpc_ui_test(test_random_input test_random_input.cpp)
 mpc_ui_test(test_missions test_missions.cpp)
+mpc_ui_test(test_motion test_motion.cpp)
+mpc_ui_test(test_monte_carlo test_monte_carlo.cpp)
 
 # Window-free tests: no GL, Qt's offscreen platform, no Xvfb.
 function(mpc_ui_offscreen_test name source)
