@@ -243,8 +243,13 @@ void MonteCarloDialog::showHistogram() {
   x->setTitleText(tr("minimum clearance, bin centre (m)"));
   x->setLabelsAngle(-90);
   auto* y = new QValueAxis;
-  y->setRange(0, most);
-  y->applyNiceNumbers();
+  // Whole runs on the axis: ticks every 1, 2, 5, 10, ... runs, about five of them.
+  int step = 1;
+  while (most / step > 5) step = step == 1 ? 2 : step == 2 ? 5 : step * 2;
+  y->setTickType(QValueAxis::TicksDynamic);
+  y->setTickAnchor(0);
+  y->setTickInterval(step);
+  y->setRange(0, (most + step - 1) / step * step);
   y->setLabelFormat(QStringLiteral("%d"));
   y->setTitleText(tr("runs"));
   chart->addAxis(x, Qt::AlignBottom);
