@@ -6,6 +6,7 @@
 #include <osgViewer/Viewer>
 
 #include "ui/display_frame.hpp"
+#include "ui/model/scenario_document.hpp"
 #include "ui/view/motion_layer.hpp"
 #include "ui/view/scene_view.hpp"
 
@@ -73,7 +74,8 @@ std::optional<mpc::Vec3> SceneView::pickOnVerticalPlane(const QPointF& pos, cons
 PickTarget SceneView::pickObject(const QPointF& pos, bool waypointsOnly) const {
   syncCameraMatrices();
   // Velocity handles (points of a fixed size on screen) first: within kGrabPx of one, it was
-  // meant, even over its own obstacle's body.
+  // meant, even over its own obstacle's body. Except the knob of a still obstacle seen over that
+  // obstacle (a sphere from above): there a press means the body, which is what it always meant.
   if (!waypointsOnly) {
     constexpr double kGrabPx = 9.0;
     double best = kGrabPx;
@@ -87,7 +89,12 @@ PickTarget SceneView::pickObject(const QPointF& pos, bool waypointsOnly) const {
         velocity = PickTarget{PickTarget::Kind::Velocity, h.obstacle};
       }
     }
-    if (velocity.kind != PickTarget::Kind::None) return velocity;
+    if (velocity.kind != PickTarget::Kind::None) {
+      const auto i = static_cast<size_t>(velocity.index);
+      const bool still = i < document_->scenario().obstacles.size() && !document_->scenario().obstacles[i].moves();
+      osg::Vec3d n, f;
+      if (!still || !rayAt(pos, &n, &f) || content_->pickObstacle(n, f) != velocity.index) return velocity;
+    }
   }
   const osg::Vec3d d = devicePoint(pos);
   // Handles are small: if one is hit, it was meant, whatever lies in front of it.
