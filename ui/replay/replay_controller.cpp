@@ -84,7 +84,9 @@ void ReplayController::scrubTo(int sample) {
                       feed_->snapshot().scenario.detectionRange);
     view_->setHudText(StatusText::replayHud(*at));
   } else {
-    // Past the current run's end only the kept runs' markers move; the vehicle stays where it is.
+    // Past the current run's end only the kept runs' markers and the moving obstacles move; the
+    // vehicle stays where it is.
+    view_->showObstaclesAt(at->t);
     view_->setHudText(StatusText::replayPastEndHud(at->t));
   }
 }

@@ -88,27 +88,42 @@ void MotionLayer::set(const std::vector<mpc::Obstacle>& obstacles, int selected,
                       const mpc::WindParams& wind, const mpc::Vec3& windAnchor, double dpr) {
   root_->removeChildren(0, root_->getNumChildren());
   handles_.clear();
+  moving_.clear();
   windText_.clear();
-  auto* geode = new osg::Geode;
-  auto* shafts = new osg::Vec3Array;
-  auto* tips = new osg::Vec3Array;
+  zTop_ = zTop;
+  osg::ref_ptr<osg::Geode> geode = new osg::Geode;  // what does not move: still obstacles' knobs, the wind
+  osg::ref_ptr<osg::Vec3Array> tips = new osg::Vec3Array;
   for (size_t i = 0; i < obstacles.size(); ++i) {
     const mpc::Obstacle& o = obstacles[i];
     const bool isSelected = static_cast<int>(i) == selected;
     if (!o.moves() && !isSelected) continue;
     const mpc::Vec3 from = anchor(o, zTop), to = handle(o, zTop);
-    if (o.moves()) arrow(shafts, from, to);
-    tips->push_back(osg::Vec3(toDisplay(to)));
     handles_.push_back({static_cast<int>(i), to});
-    if (o.moves() && isSelected) {
+    if (!o.moves()) {
+      tips->push_back(osg::Vec3(toDisplay(to)));
+      continue;
+    }
+    // Built at t = 0 in the display frame; the transform adds the obstacle's shift at the time.
+    auto* own = new osg::Geode;
+    auto* shaft = new osg::Vec3Array;
+    arrow(shaft, from, to);
+    own->addDrawable(lines(shaft, kVelocityColour, static_cast<float>(2.5 * dpr)));
+    auto* tip = new osg::Vec3Array;
+    tip->push_back(osg::Vec3(toDisplay(to)));
+    own->addDrawable(points(tip, kVelocityColour, static_cast<float>(10.0 * dpr)));
+    if (isSelected) {
       char text[64];
       std::snprintf(text, sizeof text, "%.2f m/s", o.velocity.norm());
-      geode->addDrawable(label3d(text, toDisplay(to) + osg::Vec3d(0, 0, 0.08), kVelocityColour,
-                                 static_cast<float>(12.0 * dpr), osgText::Text::LEFT_BOTTOM));
+      own->addDrawable(label3d(text, toDisplay(to) + osg::Vec3d(0, 0, 0.08), kVelocityColour,
+                               static_cast<float>(12.0 * dpr), osgText::Text::LEFT_BOTTOM));
     }
+    osg::ref_ptr<osg::MatrixTransform> node = new osg::MatrixTransform;
+    node->addChild(own);
+    root_->addChild(node.get());
+    moving_.push_back({o, node, handles_.size() - 1});
   }
-  if (!shafts->empty()) geode->addDrawable(lines(shafts, kVelocityColour, static_cast<float>(2.5 * dpr)));
-  if (!tips->empty()) geode->addDrawable(points(tips, kVelocityColour, static_cast<float>(10.0 * dpr)));
+  placeMoving();
+  if (!tips->empty()) geode->addDrawable(points(tips.get(), kVelocityColour, static_cast<float>(10.0 * dpr)));
 
   const bool windy = wind.mean != mpc::Vec3::Zero() || wind.turbulence != mpc::TurbulenceLevel::None ||
                      !wind.gusts.empty();
@@ -127,7 +142,23 @@ void MotionLayer::set(const std::vector<mpc::Obstacle>& obstacles, int selected,
     geode->addDrawable(label3d(windText_, toDisplay(windAnchor) + osg::Vec3d(0, 0, 0.1), kWindColour,
                                static_cast<float>(12.0 * dpr), osgText::Text::LEFT_BOTTOM));
   }
-  if (geode->getNumDrawables() > 0) root_->addChild(geode);
+  if (geode->getNumDrawables() > 0) root_->addChild(geode.get());
+}
+
+void MotionLayer::setTime(double t) {
+  if (t == time_) return;
+  time_ = t;
+  placeMoving();
+}
+
+void MotionLayer::placeMoving() {
+  for (Moving& m : moving_) {
+    const mpc::Obstacle now = m.obstacle.at(time_);
+    // A cylinder's arrow stays over the drawn span: only the axis's horizontal shift moves it.
+    const mpc::Vec3 shift = anchor(now, zTop_) - anchor(m.obstacle, zTop_);
+    m.node->setMatrix(osg::Matrix::translate(toDisplay(shift)));
+    handles_[m.handle].position = handle(now, zTop_);
+  }
 }
 
 }  // namespace mpcui

@@ -74,6 +74,7 @@ osg::ref_ptr<osg::Geode> mergedGeode(const std::vector<ObstacleLayer::Key>& keys
     for (unsigned i : {a, b, c, a, c, d}) idx->push_back(i);
   };
   for (const ObstacleLayer::Key& k : keys) {
+    if (k.moving) continue;  // drawn by its own transform, which setTime moves
     osg::Vec4 colour = colours::obstacle(k.index);
     colour.a() = k.alphaState == 0 ? 0.15f : k.alphaState == 2 ? 0.6f : 0.45f;
     const osg::Vec4ub c(static_cast<unsigned char>(colour.r() * 255), static_cast<unsigned char>(colour.g() * 255),
@@ -170,7 +171,8 @@ class LazyMerged : public osg::NodeCallback {
 
 bool ObstacleLayer::Key::operator==(const Key& o) const {
   return shape == o.shape && x == o.x && y == o.y && z == o.z && radius == o.radius && zTop == o.zTop &&
-         zBottom == o.zBottom && index == o.index && alphaState == o.alphaState && labelPx == o.labelPx;
+         zBottom == o.zBottom && index == o.index && alphaState == o.alphaState && labelPx == o.labelPx &&
+         moving == o.moving;
 }
 
 ObstacleLayer::ObstacleLayer() {
@@ -257,7 +259,7 @@ void ObstacleLayer::set(const std::vector<mpc::Obstacle>& obstacles, int selecte
     // A sphere does not depend on the drawn altitudes: moving the grid rebuilds cylinders only.
     keys.push_back(Key{o.shape, o.center.x(), o.center.y(), sphere ? o.center.z() : 0.0, o.radius, sphere ? 0 : zTop,
                        sphere ? 0 : zBottom, static_cast<int>(i), !known ? 0 : static_cast<int>(i) == selected ? 2 : 1,
-                       labelPx});
+                       labelPx, o.moves()});
   }
   const bool batch = keys.size() > kBatchAbove;
   if (batch != batched_) {  // switching modes: start afresh
@@ -273,6 +275,39 @@ void ObstacleLayer::set(const std::vector<mpc::Obstacle>& obstacles, int selecte
     setBatched(keys, selected);
   else
     setSingles(keys);
+  moving_.clear();
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    if (!obstacles[i].moves()) continue;
+    osg::ref_ptr<osg::MatrixTransform> node;
+    if (batch) {
+      // Batched mode: the chunks leave moving obstacles out; each is drawn here, one by one.
+      node = build(keys[i], true);
+      singles_->addChild(node.get());
+    } else {
+      node = nodes_[i];
+    }
+    moving_.push_back({obstacles[i], i, node});
+  }
+  shift_.assign(obstacles.size(), mpc::Vec3::Zero());
+  placeMoving();
+}
+
+void ObstacleLayer::setTime(double t) {
+  if (t == time_) return;
+  time_ = t;
+  placeMoving();
+}
+
+void ObstacleLayer::placeMoving() {
+  for (Moving& m : moving_) {
+    const Key& k = keys_[m.index];
+    const mpc::Vec3 at = m.obstacle.at(time_).center;
+    // A cylinder is infinite: only its axis moves; it keeps the drawn span's altitudes.
+    mpc::Vec3 drawn = at;
+    if (k.shape == mpc::ObstacleShape::Cylinder) drawn.z() = 0.5 * (k.zTop + k.zBottom);
+    m.node->setMatrix(osg::Matrix::translate(toDisplay(drawn)));
+    shift_[m.index] = at - m.obstacle.center;
+  }
 }
 
 void ObstacleLayer::setSingles(const std::vector<Key>& keys) {
@@ -336,9 +371,10 @@ void ObstacleLayer::setBatched(const std::vector<Key>& keys, int selected) {
     for (size_t c = 0; c < dirty.size(); ++c)
       if (dirty[c]) chunks_->setChild(static_cast<unsigned>(c), buildChunk(chunkMembers_[c]).get());
   }
-  // The selected obstacle's cage and label, over its chunk's body.
+  // The selected obstacle's cage and label, over its chunk's body (a moving one has its own
+  // node with its cage, added by set()).
   singles_->removeChildren(0, singles_->getNumChildren());
-  if (selected >= 0 && selected < static_cast<int>(keys_.size()))
+  if (selected >= 0 && selected < static_cast<int>(keys_.size()) && !keys_[static_cast<size_t>(selected)].moving)
     singles_->addChild(build(keys_[static_cast<size_t>(selected)], false));
 }
 
@@ -368,7 +404,7 @@ int ObstacleLayer::pick(const mpc::Vec3& from, const mpc::Vec3& to) const {
     // The ray's parameter interval inside the shape: a quadratic in t (3D for a sphere, in x-y
     // for a cylinder), cut by the drawn altitudes for a cylinder.
     const bool sphere = k.shape == mpc::ObstacleShape::Sphere;
-    const mpc::Vec3 f = from - mpc::Vec3(k.x, k.y, k.z);
+    const mpc::Vec3 f = from - mpc::Vec3(k.x, k.y, k.z) - shift_[static_cast<size_t>(k.index)];
     const double a = sphere ? d.squaredNorm() : d.head<2>().squaredNorm();
     const double b = 2.0 * (sphere ? f.dot(d) : f.head<2>().dot(d.head<2>()));
     const double c = (sphere ? f.squaredNorm() : f.head<2>().squaredNorm()) - k.radius * k.radius;

@@ -11,7 +11,10 @@
 //   obstacle's label is always drawn; in batched mode it is the only one);
 // - picking is a ray test against the obstacles' true shapes, not against the meshes;
 // - an update rebuilds only the obstacles whose drawing changed, so dragging one obstacle of
-//   thousands touches one node.
+//   thousands touches one node;
+// - moving obstacles are drawn where they are at the displayed time (setTime): each is a
+//   transform of its own (in batched mode too, outside the merged chunks), and a new time only
+//   moves those transforms, so a scene of still obstacles pays nothing per frame.
 #include <map>
 #include <tuple>
 #include <vector>
@@ -36,8 +39,13 @@ class ObstacleLayer {
   // The node drawing obstacle i when obstacles are drawn one by one (at most kBatchAbove of
   // them), else nullptr.
   osg::Node* node(int i) const;
+  // Draws each moving obstacle at mpc::Obstacle::at(t) (the core's motion, the one the plant,
+  // detection and controller use) from now on, including after later set() calls; t = 0 is the
+  // scenario's own centres (editing, reset). Only transforms change: no geometry is rebuilt.
+  void setTime(double t);
+  double time() const { return time_; }
   // The obstacle a ray (paper frame, from `from` at t = 0 to `to` at t = 1) meets first as drawn
-  // (cylinders cut at the drawn altitudes), or -1. From inside an obstacle, its far wall counts.
+  // (cylinders cut at the drawn altitudes, moving ones where setTime drew them), or -1. From inside an obstacle, its far wall counts.
   int pick(const mpc::Vec3& from, const mpc::Vec3& to) const;
 
   static constexpr int kLevels = 3;
@@ -52,6 +60,7 @@ class ObstacleLayer {
     double x, y, z, radius, zTop, zBottom;
     int index, alphaState;  // 0 undetected, 1 normal, 2 selected
     float labelPx;
+    bool moving;  // drawn by its own transform even in batched mode
     bool operator==(const Key& o) const;
   };
 
@@ -62,6 +71,14 @@ class ObstacleLayer {
   void setSingles(const std::vector<Key>& keys);
   void setBatched(const std::vector<Key>& keys, int selected);
   osg::ref_ptr<osg::Node> buildChunk(const std::vector<int>& members) const;
+  void placeMoving();
+
+  // A moving obstacle: its t = 0 data (for Obstacle::at) and the transform that draws it.
+  struct Moving {
+    mpc::Obstacle obstacle;
+    size_t index;
+    osg::ref_ptr<osg::MatrixTransform> node;
+  };
 
   osg::ref_ptr<osg::Group> root_, singles_, chunks_;
   std::vector<Key> keys_;
@@ -71,6 +88,9 @@ class ObstacleLayer {
   std::vector<int> chunkOf_;
   mutable std::map<std::tuple<int, int, int, int>, osg::ref_ptr<osg::Geode>> meshes_;
   mutable std::map<int, osg::ref_ptr<osg::Geode>> cages_;
+  std::vector<Moving> moving_;
+  std::vector<mpc::Vec3> shift_;  // per obstacle: where it is drawn minus its t = 0 centre
+  double time_ = 0.0;
 };
 
 }  // namespace mpcui

@@ -417,6 +417,11 @@ void SceneContent::rebuildObstacleGeometry() {
   rebuildMotion();
 }
 
+void SceneContent::setObstacleTime(double t) {
+  obstacles_->setTime(t);
+  motion_->setTime(t);
+}
+
 void SceneContent::setWind(const mpc::WindParams& wind) {
   wind_ = wind;
   rebuildMotion();

@@ -75,6 +75,9 @@ class SceneContent {
   void setObstacles(const std::vector<mpc::Obstacle>& obstacles, int selected, const std::vector<bool>& detected);
   // The mean wind's arrow (with its label) at the start of the path, when there is wind.
   void setWind(const mpc::WindParams& wind);
+  // Draws moving obstacles and their arrows where they are at time t of the run shown (live or
+  // replayed); 0 while editing or after a reset. Moves transforms only (obstacle_layer.hpp).
+  void setObstacleTime(double t);
   // Velocity arrows and their handles (motion_layer.hpp).
   const MotionLayer& motion() const { return *motion_; }
   // Paper z of the top of the drawn cylinders (smaller is higher).

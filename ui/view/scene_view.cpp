@@ -263,6 +263,7 @@ void SceneView::applySnapshot(const SimSnapshot& snapshot, const std::vector<mpc
   for (const auto& r : newRecords) trail_.push_back({r.state.position, r.minClearance < 0.0});
   content_->setTrail(trail_, snapshot.state.position);
   content_->setVehicle(snapshot.state);
+  content_->setObstacleTime(snapshot.time);  // 0 after a reset: the scenario's centres
   content_->setPrediction(snapshot.state.position, snapshot.predictedPath);
   content_->setDetectionRange(snapshot.scenario.detectionRange, snapshot.state.position);
   // Undetected obstacles are drawn faint; the list follows the simulation's obstacles, which
@@ -278,8 +279,14 @@ void SceneView::applySnapshot(const SimSnapshot& snapshot, const std::vector<mpc
 
 void SceneView::showReplay(const mpc::SampleRecord& record, const std::vector<mpc::Vec3>& plan, double detectionRange) {
   content_->setVehicle(record.state);
+  content_->setObstacleTime(record.t);
   content_->setPrediction(record.state.position, plan);
   content_->setDetectionRange(detectionRange, record.state.position);
+  requestFrame();
+}
+
+void SceneView::showObstaclesAt(double t) {
+  content_->setObstacleTime(t);
   requestFrame();
 }
 

@@ -73,6 +73,9 @@ class SceneView : public QOpenGLWidget {
   void applySnapshot(const SimSnapshot& snapshot, const std::vector<mpc::SampleRecord>& newRecords);
   // Replay: the vehicle and plan of a recorded sample; the trail stays the whole run's.
   void showReplay(const mpc::SampleRecord& record, const std::vector<mpc::Vec3>& plan, double detectionRange);
+  // Moving obstacles drawn where they are at time t (s): the snapshot's and the replayed
+  // sample's time do it; this is for replay times past the current run (kept runs only).
+  void showObstaclesAt(double t);
   // Kept runs of the comparison, drawn beside the live one.
   void setOverlays(const std::vector<OverlayPath>& overlays);
   void setHudText(const QString& status);
