@@ -1,7 +1,16 @@
 // Moving obstacles and wind in the planner: the velocity handle dragged with the mouse through
 // the real event path (one undo step per drag, the document changed), a handle dropped back on its
-// anchor stops the obstacle, and the wind arrow appears when the scenario has wind.
+// anchor stops the obstacle, and the wind arrow appears when the scenario has wind. A moving
+// obstacle and its arrow are drawn where the obstacle is at the run's time, the replayed time, and
+// back at the scenario's centre after a reset.
+#include <QSlider>
 #include <QUndoStack>
+
+#include <osg/MatrixTransform>
+
+#include "ui/display_frame.hpp"
+#include "ui/sim/simulation_worker.hpp"
+#include "ui/view/timeline_bar.hpp"
 
 #include "ui/model/scenario_document.hpp"
 #include "ui/view/motion_layer.hpp"
@@ -19,12 +28,18 @@ class MotionTest : public QObject {
   void draggingTheHandleSetsTheVelocityInOneUndoStep();
   void droppingTheHandleOnItsAnchorStopsTheObstacle();
   void windArrowFollowsTheWindSetting();
+  void movingObstacleIsDrawnWhereItIsAtTheShownTime();
 
  private:
   mpc::Vec3 handleOf(int obstacle) const {
     for (const MotionLayer::Handle& h : view_->content().motion().handles())
       if (h.obstacle == obstacle) return h.position;
     return mpc::Vec3::Constant(std::nan(""));
+  }
+  // Paper-frame centre of obstacle i's drawn body (its transform's translation).
+  mpc::Vec3 drawnCentre(int i) const {
+    const auto* node = dynamic_cast<const osg::MatrixTransform*>(view_->content().obstacleNode(i));
+    return node ? fromDisplay(node->getMatrix().getTrans()) : mpc::Vec3::Constant(std::nan(""));
   }
   std::unique_ptr<MainWindow> window_;
   SceneView* view_ = nullptr;
@@ -95,6 +110,60 @@ void MotionTest::windArrowFollowsTheWindSetting() {
   doc_->replace(s, QString());
   test::settle(*window_);
   QVERIFY(view_->content().motion().windText().empty());
+}
+
+void MotionTest::movingObstacleIsDrawnWhereItIsAtTheShownTime() {
+  // Obstacle 0 becomes a sphere crossing at 0.4 m/s in x and -0.3 m/s in y (0.5 m/s).
+  mpc::Scenario s = doc_->scenario();
+  const mpc::Obstacle still = s.obstacles[0];
+  s.obstacles[0] = mpc::Obstacle::sphere(still.center, still.radius);
+  s.obstacles[0].velocity = mpc::Vec3(0.4, -0.3, 0.0);
+  doc_->replace(s, QString());
+  test::settle(*window_);
+  const mpc::Obstacle o = doc_->scenario().obstacles[0];
+  const double zTop = view_->content().drawnTop();
+  auto near = [](const mpc::Vec3& a, const mpc::Vec3& b) { return (a - b).norm() < 1e-6; };
+  auto describe = [](const char* what, const mpc::Vec3& a, const mpc::Vec3& b) {
+    return QStringLiteral("%1: drawn (%2 %3 %4), expected (%5 %6 %7)").arg(QLatin1String(what))
+        .arg(a.x()).arg(a.y()).arg(a.z()).arg(b.x()).arg(b.y()).arg(b.z());
+  };
+  QVERIFY2(near(drawnCentre(0), o.center), qPrintable(describe("t = 0", drawnCentre(0), o.center)));
+
+  // Step the run (paused, one control period per step) to about 2 s.
+  SimulationWorker* worker = window_->worker();
+  while (worker->snapshot().time < 2.0 - 1e-9) {
+    window_->action("step")->trigger();
+    QVERIFY(worker->waitUntilIdle(5000));
+  }
+  test::settle(*window_);
+  const double t = worker->snapshot().time;
+  QVERIFY(t > 1.9 && t < 2.2);
+  const mpc::Vec3 expected = o.center + t * o.velocity;
+  QVERIFY2(near(drawnCentre(0), expected), qPrintable(describe("live", drawnCentre(0), expected)));
+  QVERIFY(near(handleOf(0), MotionLayer::handle(o, zTop) + t * o.velocity));  // the arrow follows
+  // The obstacle is picked where it is drawn, not where it stood at t = 0.
+  const mpc::Vec3 above = expected - 10.0 * mpc::Vec3::UnitZ(), below = expected + 10.0 * mpc::Vec3::UnitZ();
+  QCOMPARE(view_->content().pickObstacle(toDisplay(above), toDisplay(below)), 0);
+  test::saveShot(view_->renderImage(), QStringLiteral("motion-obstacle-at-2s"));
+
+  // Replay: scrubbing to a sample draws the obstacle at that sample's time.
+  const std::vector<mpc::SampleRecord> records = worker->allRecords();
+  QVERIFY(records.size() > 8);
+  window_->timeline()->slider()->setValue(5);
+  test::settle(*window_);
+  QVERIFY(window_->timeline()->replaying());
+  const mpc::Vec3 replayed = o.center + records[5].t * o.velocity;
+  QVERIFY(records[5].t > 0.0 && records[5].t < t);
+  QVERIFY2(near(drawnCentre(0), replayed), qPrintable(describe("replay", drawnCentre(0), replayed)));
+  QVERIFY(near(handleOf(0), MotionLayer::handle(o, zTop) + records[5].t * o.velocity));
+
+  // Reset: back at the scenario's centre, arrow included.
+  window_->action("reset")->trigger();
+  QVERIFY(worker->waitUntilIdle(5000));
+  test::settle(*window_, 200);
+  QCOMPARE(worker->snapshot().time, 0.0);
+  QVERIFY2(near(drawnCentre(0), o.center), qPrintable(describe("reset", drawnCentre(0), o.center)));
+  QVERIFY(near(handleOf(0), MotionLayer::handle(o, zTop)));
 }
 
 MPC_UI_TEST_MAIN(MotionTest)
