@@ -38,6 +38,8 @@ mpc_ui_test(test_random_input test_random_input.cpp)
 mpc_ui_test(test_missions test_missions.cpp)
 mpc_ui_test(test_side_panel test_side_panel.cpp)
 mpc_ui_test(test_operator test_operator.cpp)
+mpc_ui_test(test_motion test_motion.cpp)
+mpc_ui_test(test_monte_carlo test_monte_carlo.cpp)
 
 # Window-free tests: no GL, Qt's offscreen platform, no Xvfb.
 function(mpc_ui_offscreen_test name source)

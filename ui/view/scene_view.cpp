@@ -94,6 +94,11 @@ SceneView::SceneView(ScenarioDocument* document, QWidget* parent)
     rebuildObstacles();
     showSelectionPosition();
   });
+  // Wind settings have no signal of their own: any change may be one.
+  connect(document_, &ScenarioDocument::changed, this, [this] {
+    content_->setWind(document_->scenario().environment.wind);
+    requestFrame();
+  });
   connect(document_, &ScenarioDocument::selectionChanged, this, [this] {
     rebuildReference();
     rebuildObstacles();
@@ -264,6 +269,7 @@ void SceneView::rebuildReference() {
 
 void SceneView::rebuildObstacles() {
   content_->setObstacles(document_->scenario().obstacles, document_->selectedObstacle(), detected_);
+  content_->setWind(document_->scenario().environment.wind);
   requestFrame();
 }
 
@@ -278,6 +284,7 @@ void SceneView::applySnapshot(const SimSnapshot& snapshot, const std::vector<mpc
   for (const auto& r : newRecords) trail_.push_back({r.state.position, r.minClearance < 0.0});
   content_->setTrail(trail_, snapshot.state.position);
   content_->setVehicle(snapshot.state);
+  content_->setObstacleTime(snapshot.time);  // 0 after a reset: the scenario's centres
   content_->setPrediction(snapshot.state.position, snapshot.predictedPath);
   content_->setDetectionRange(snapshot.scenario.detectionRange, snapshot.state.position);
   // Undetected obstacles are drawn faint; the list follows the simulation's obstacles, which
@@ -299,8 +306,14 @@ void SceneView::applySnapshot(const SimSnapshot& snapshot, const std::vector<mpc
 
 void SceneView::showReplay(const mpc::SampleRecord& record, const std::vector<mpc::Vec3>& plan, double detectionRange) {
   content_->setVehicle(record.state);
+  content_->setObstacleTime(record.t);
   content_->setPrediction(record.state.position, plan);
   content_->setDetectionRange(detectionRange, record.state.position);
+  requestFrame();
+}
+
+void SceneView::showObstaclesAt(double t) {
+  content_->setObstacleTime(t);
   requestFrame();
 }
 
