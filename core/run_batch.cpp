@@ -10,7 +10,8 @@ namespace mpc {
 
 std::vector<FinishedRun> runBatch(const std::vector<RunRequest>& requests, unsigned threads,
                                   const std::atomic<bool>* cancel, bool keepRecords,
-                                  const std::function<void(std::size_t)>& finished) {
+                                  const std::function<void(std::size_t)>& finished,
+                                  const RunRecordsCallback& eachRun) {
   std::vector<FinishedRun> runs(requests.size());
   const auto cancelled = [cancel] { return cancel && cancel->load(std::memory_order_relaxed); };
   std::atomic<size_t> next{0};
@@ -23,6 +24,7 @@ std::vector<FinishedRun> runBatch(const std::vector<RunRequest>& requests, unsig
       if (cancelled()) break;
       runs[i] = FinishedRun{requests[i].label, requests[i].scenario, {},
                             summarizeRun(requests[i].scenario, simulation.records(), simulation.wallSeconds())};
+      if (eachRun) eachRun(i, simulation.records());
       if (keepRecords) runs[i].records = simulation.records();
       if (finished) {
         const std::lock_guard<std::mutex> lock(progressMutex);

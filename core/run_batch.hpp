@@ -31,9 +31,16 @@ struct FinishedRun {
 // Without `keepRecords` each result keeps its summary only (a Monte Carlo of thousands of runs
 // would otherwise hold every sample of every run). `finished`, when set, is called (from the
 // worker threads, serialised) with the count of runs finished so far.
+// `eachRun`, when set, is handed every finished run's records (with the run's index in
+// `requests`) before they are dropped, so a caller can keep a reduced copy (the planner's Monte
+// Carlo envelope keeps a decimated path) without holding every sample of every run. It is called
+// on the worker thread that flew the run, after the run and outside any solver callback, and
+// calls for different runs may overlap: it must be safe to call concurrently for distinct indices.
+using RunRecordsCallback = std::function<void(std::size_t index, const std::vector<SampleRecord>& records)>;
 std::vector<FinishedRun> runBatch(const std::vector<RunRequest>& requests, unsigned threads = 0,
                                   const std::atomic<bool>* cancel = nullptr, bool keepRecords = true,
-                                  const std::function<void(std::size_t)>& finished = {});
+                                  const std::function<void(std::size_t)>& finished = {},
+                                  const RunRecordsCallback& eachRun = {});
 
 // The runs behind the paper's figure 2 (penalty terms, eq. 22) or figure 3 (state constraints,
 // eq. 23): the first obstacle only, then both, on `base` (the paper's scenario: obstacle 0 the

@@ -61,3 +61,26 @@ TEST(RunBatch, ACancelledBatchStopsAtOnceAndReturnsNothing) {
   EXPECT_TRUE(runBatch(requests, 2, &cancel).empty());
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
 }
+
+TEST(RunBatch, HandsEachRunsRecordsToTheCallbackOnceEvenWithoutKeepingThem) {
+  std::vector<RunRequest> requests(4, RunRequest{"short", paperScenario()});
+  for (size_t i = 0; i < requests.size(); ++i) requests[i].scenario.duration = 1.0 + 0.5 * static_cast<double>(i);
+  // Distinct slots per run: the callback runs concurrently on the workers for distinct indices.
+  std::vector<std::vector<Vec3>> paths(requests.size());
+  std::vector<std::atomic<int>> calls(requests.size());
+  const std::vector<FinishedRun> runs =
+      runBatch(requests, 2, nullptr, /*keepRecords=*/false, {}, [&](size_t i, const std::vector<SampleRecord>& records) {
+        ++calls[i];
+        for (const SampleRecord& r : records) paths[i].push_back(r.state.position);
+      });
+  ASSERT_EQ(runs.size(), requests.size());
+  for (size_t i = 0; i < requests.size(); ++i) {
+    EXPECT_EQ(calls[i].load(), 1) << i;
+    EXPECT_TRUE(runs[i].records.empty()) << i;
+    Simulation alone(requests[i].scenario);
+    alone.runToEnd();
+    ASSERT_EQ(paths[i].size(), alone.records().size()) << i;
+    EXPECT_EQ(static_cast<int>(paths[i].size()), runs[i].summary.samples) << i;
+    EXPECT_NEAR((paths[i].back() - alone.records().back().state.position).norm(), 0.0, 1e-9) << i;
+  }
+}
