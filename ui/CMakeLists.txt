@@ -35,6 +35,8 @@ add_library(mpc_ui STATIC
   view/scene_style.cpp
   view/obstacle_layer.hpp
   view/obstacle_layer.cpp
+  view/envelope_layer.hpp
+  view/envelope_layer.cpp
   view/motion_layer.hpp
   view/motion_layer.cpp
   view/scene_view.hpp
@@ -50,6 +52,8 @@ add_library(mpc_ui STATIC
   view/select_move_mode.cpp
   view/placement_controls.hpp
   view/placement_controls.cpp
+  panels/gust_editor.hpp
+  panels/gust_editor.cpp
   panels/param_row.hpp
   panels/param_row.cpp
   panels/range_spin_box.hpp

@@ -84,7 +84,7 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
   buildDocks(scenario);
   exports_ = new Exports(feed_, view_, plots_, this);
   replay_ = new ReplayController(feed_, document_, timeline_, view_, plots_, library_, this);
-  compareController_ = new CompareController(document_, files_, feed_, library_, runner_, compare_, plots_, this);
+  compareController_ = new CompareController(document_, files_, feed_, library_, runner_, compare_, plots_, view_, this);
   connect(files_, &DocumentFiles::message, this, &MainWindow::showMessage);
   connect(exports_, &Exports::message, this, &MainWindow::showMessage);
   connect(compareController_, &CompareController::message, this, &MainWindow::showMessage);

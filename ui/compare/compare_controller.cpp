@@ -29,7 +29,7 @@ bool sameLayout(const mpc::Scenario& a, const mpc::Scenario& b) {
 
 CompareController::CompareController(ScenarioDocument* document, DocumentFiles* files, RecordFeed* feed,
                                      RunLibrary* library, BatchRunner* runner, ComparePanel* panel, PlotsPanel* plots,
-                                     QWidget* dialogParent)
+                                     SceneView* view, QWidget* dialogParent)
     : QObject(dialogParent),
       document_(document),
       files_(files),
@@ -38,6 +38,7 @@ CompareController::CompareController(ScenarioDocument* document, DocumentFiles* 
       runner_(runner),
       panel_(panel),
       plots_(plots),
+      view_(view),
       parent_(dialogParent) {
   connect(panel_, &ComparePanel::keepCurrentRequested, this, &CompareController::keepCurrentRun);
   connect(panel_, &ComparePanel::modesRequested, this, &CompareController::flyEveryMode);
@@ -176,7 +177,7 @@ void CompareController::refreshPlotOverlays() {
 MonteCarloDialog* CompareController::openMonteCarlo() {
   // Not modal: the operator keeps editing and watching the live run while a study flies; a study
   // flies the scenario as it was when Run was pressed.
-  if (!monteCarlo_) monteCarlo_ = new MonteCarloDialog(document_, parent_);
+  if (!monteCarlo_) monteCarlo_ = new MonteCarloDialog(document_, parent_, view_);
   monteCarlo_->show();
   monteCarlo_->raise();
   monteCarlo_->activateWindow();

@@ -22,13 +22,15 @@ class PlotsPanel;
 class RecordFeed;
 class RunLibrary;
 class ScenarioDocument;
+class SceneView;
 
 class CompareController : public QObject {
   Q_OBJECT
 
  public:
   CompareController(ScenarioDocument* document, DocumentFiles* files, RecordFeed* feed, RunLibrary* library,
-                    BatchRunner* runner, ComparePanel* panel, PlotsPanel* plots, QWidget* dialogParent);
+                    BatchRunner* runner, ComparePanel* panel, PlotsPanel* plots, SceneView* view,
+                    QWidget* dialogParent);
 
   // Keep the run in the view; fly every avoidance mode of the scenario; fly the
   // paper's figure 2 or 3 (opening the paper's scenario first if another one is open).
@@ -63,6 +65,7 @@ class CompareController : public QObject {
   BatchRunner* runner_;
   ComparePanel* panel_;
   PlotsPanel* plots_;
+  SceneView* view_;  // shows the Monte Carlo envelope
   QWidget* parent_;
   MonteCarloDialog* monteCarlo_ = nullptr;
   int keptRuns_ = 0;  // numbers the kept runs' labels

@@ -5,6 +5,7 @@
 
 #include <QChart>
 #include <QChartView>
+#include <QCheckBox>
 #include <QBarCategoryAxis>
 #include <QBarSet>
 #include <QDialogButtonBox>
@@ -19,7 +20,9 @@
 #include <QValueAxis>
 #include <QVBoxLayout>
 
+#include "core/mission.hpp"
 #include "ui/model/scenario_document.hpp"
+#include "ui/view/scene_view.hpp"
 
 namespace mpcui {
 
@@ -38,8 +41,8 @@ QString metres(double m) { return QString::asprintf("%+.3f", m); }
 
 }  // namespace
 
-MonteCarloDialog::MonteCarloDialog(ScenarioDocument* document, QWidget* parent)
-    : QDialog(parent), document_(document) {
+MonteCarloDialog::MonteCarloDialog(ScenarioDocument* document, QWidget* parent, SceneView* view)
+    : QDialog(parent), document_(document), view_(view) {
   setWindowTitle(tr("Monte Carlo"));
   setObjectName(QStringLiteral("monteCarloDialog"));
   auto* layout = new QVBoxLayout(this);
@@ -56,6 +59,12 @@ MonteCarloDialog::MonteCarloDialog(ScenarioDocument* document, QWidget* parent)
   seed_->setToolTip(tr("Seed of the first realisation; the same N and seed give the same study"));
   form->addRow(tr("Realisations N"), runs_);
   form->addRow(tr("First seed S"), seed_);
+  showPaths_ = new QCheckBox(tr("Show paths in the view"), this);
+  showPaths_->setObjectName(QStringLiteral("monteCarloShowPaths"));
+  showPaths_->setChecked(true);
+  showPaths_->setToolTip(tr("Draw every realisation's flown path in the 3D view, faint (red: entered an obstacle)"));
+  showPaths_->setEnabled(view_ != nullptr);
+  form->addRow(QString(), showPaths_);
   layout->addLayout(form);
 
   auto* row = new QHBoxLayout;
@@ -96,6 +105,13 @@ MonteCarloDialog::MonteCarloDialog(ScenarioDocument* document, QWidget* parent)
   connect(poll_, &QTimer::timeout, this, [this] { progress_->setValue(finishedRuns()); });
   connect(runButton_, &QPushButton::clicked, this, &MonteCarloDialog::run);
   connect(cancelButton_, &QPushButton::clicked, this, &MonteCarloDialog::cancel);
+  connect(showPaths_, &QCheckBox::toggled, this, &MonteCarloDialog::showPaths);
+  // The view drops its envelope on any change (SceneView); the dialog drops its copy too, so that
+  // the checkbox cannot bring back the paths of a scenario that is no longer the open one.
+  connect(document_, &ScenarioDocument::changed, this, [this] {
+    paths_.clear();
+    if (running()) edited_ = true;
+  });
 }
 
 MonteCarloDialog::~MonteCarloDialog() {
@@ -132,6 +148,9 @@ void MonteCarloDialog::run() {
     requests.push_back(r.request);
   cancel_ = false;
   done_ = 0;
+  edited_ = false;
+  paths_.clear();
+  showPaths();  // a new study clears the last one's envelope
   progress_->setRange(0, total_);
   progress_->setValue(0);
   result_->setText(tr("Flying %1 realisations (seeds %2 to %3)\xE2\x80\xA6").arg(total_).arg(seed).arg(seed + total_ - 1));
@@ -139,11 +158,24 @@ void MonteCarloDialog::run() {
   // The batch runner flies on every core; this thread only waits for it and hands the summaries
   // to the GUI thread through its event queue (no state shared but the two atomics).
   thread_ = std::thread([this, requests = std::move(requests)] {
-    const std::vector<mpc::FinishedRun> runs =
-        mpc::runBatch(requests, 0, &cancel_, /*keepRecords=*/false, [this](std::size_t n) { done_ = n; });
+    // Each worker writes only its own run's slot of the pre-sized `paths` (runBatch calls eachRun
+    // concurrently for distinct indices), after the run, outside the solvers.
+    std::vector<EnvelopePath> paths(requests.size());
+    const auto keepPath = [&paths](std::size_t i, const std::vector<mpc::SampleRecord>& records) {
+      std::vector<mpc::Vec3> flown;
+      flown.reserve(records.size());
+      for (const mpc::SampleRecord& r : records) flown.push_back(r.state.position);
+      paths[i].points = mpc::decimatePath(flown, kEnvelopeTolerance);
+    };
+    const std::vector<mpc::FinishedRun> runs = mpc::runBatch(
+        requests, 0, &cancel_, /*keepRecords=*/false, [this](std::size_t n) { done_ = n; }, keepPath);
     Outcome outcome;
     outcome.cancelled = runs.size() != requests.size();
     for (const mpc::FinishedRun& r : runs) outcome.summaries.push_back(r.summary);
+    if (!outcome.cancelled) {
+      for (std::size_t i = 0; i < paths.size(); ++i) paths[i].collided = runs[i].summary.collision;
+      outcome.paths = std::move(paths);
+    }
     QMetaObject::invokeMethod(this, [this, outcome = std::move(outcome)] { finish(outcome); }, Qt::QueuedConnection);
   });
 }
@@ -173,9 +205,16 @@ void MonteCarloDialog::finish(const Outcome& outcome) {
   stats_ = mpc::monteCarloStats(outcome.summaries);
   clearances_.clear();
   for (const mpc::RunSummary& s : outcome.summaries) clearances_.push_back(s.minClearance());
+  if (!edited_) paths_ = outcome.paths;
   result_->setText(resultText());
   showHistogram();
+  showPaths();
   emit studyFinished();
+}
+
+void MonteCarloDialog::showPaths() {
+  if (!view_) return;
+  view_->setEnvelope(showPaths_->isChecked() ? paths_ : std::vector<EnvelopePath>{});
 }
 
 QString MonteCarloDialog::resultText() const {
@@ -195,6 +234,8 @@ QString MonteCarloDialog::resultText() const {
   if (!randomWorld_)
     text += tr("<br><i>This scenario draws nothing at random (no turbulence, sensor noise or random-sign model "
                "error): every realisation is the same flight. Set them in the Environment settings.</i>");
+  if (edited_)
+    text += tr("<br><i>The scenario changed while the study flew it: its paths are not drawn in the view.</i>");
   return text;
 }
 

@@ -4,7 +4,11 @@
 // the same as `mpc-sim --monte-carlo N --seed S`), with a progress bar and a Cancel that stops
 // the runs between two control periods. The result is what the operator asks first: the collision
 // probability with its 95 % Wilson interval, the minimum clearance's percentiles, and a histogram
-// of each run's minimum clearance (collisions in red).
+// of each run's minimum clearance (collisions in red). With "Show paths in the view" on, the
+// study's realisations are drawn in the 3D view as a faint envelope (envelope_layer.hpp): each
+// run's true flown positions, decimated during the study (Ramer-Douglas-Peucker at kEnvelopeTolerance)
+// so that N = 2000 runs hold a few hundred points each, not every sample. The envelope goes when a
+// new study starts or the scenario changes (it flew the scenario as it was).
 #include <atomic>
 #include <cstdint>
 #include <thread>
@@ -13,8 +17,10 @@
 #include <QDialog>
 
 #include "core/monte_carlo.hpp"
+#include "ui/view/envelope_layer.hpp"
 
 class QChartView;
+class QCheckBox;
 class QLabel;
 class QProgressBar;
 class QPushButton;
@@ -24,12 +30,14 @@ class QTimer;
 namespace mpcui {
 
 class ScenarioDocument;
+class SceneView;
 
 class MonteCarloDialog : public QDialog {
   Q_OBJECT
 
  public:
-  explicit MonteCarloDialog(ScenarioDocument* document, QWidget* parent = nullptr);
+  // `view`, when given, shows the envelope of the last study.
+  explicit MonteCarloDialog(ScenarioDocument* document, QWidget* parent = nullptr, SceneView* view = nullptr);
   ~MonteCarloDialog() override;  // cancels and joins a running study
 
   void setRealisations(int n);
@@ -44,6 +52,11 @@ class MonteCarloDialog : public QDialog {
   const mpc::MonteCarloStats& stats() const { return stats_; }
   const std::vector<double>& clearances() const { return clearances_; }
   QString resultText() const;
+  // The last finished study's decimated paths, one per realisation in seed order; emptied when the
+  // scenario changes (or when the study flew a scenario edited meanwhile).
+  const std::vector<EnvelopePath>& paths() const { return paths_; }
+  // Tolerance of the paths' decimation, m.
+  static constexpr double kEnvelopeTolerance = 0.02;
 
  signals:
   void studyFinished();
@@ -56,13 +69,17 @@ class MonteCarloDialog : public QDialog {
   struct Outcome {
     bool cancelled = false;
     std::vector<mpc::RunSummary> summaries;
+    std::vector<EnvelopePath> paths;
   };
   void finish(const Outcome& outcome);
   void join();
   void showHistogram();
   void setRunning(bool on);
+  void showPaths();
 
   ScenarioDocument* document_;
+  SceneView* view_;
+  QCheckBox* showPaths_ = nullptr;
   QSpinBox* runs_ = nullptr;
   QSpinBox* seed_ = nullptr;
   QPushButton* runButton_ = nullptr;
@@ -79,6 +96,8 @@ class MonteCarloDialog : public QDialog {
   bool randomWorld_ = false;
   mpc::MonteCarloStats stats_;
   std::vector<double> clearances_;
+  std::vector<EnvelopePath> paths_;
+  bool edited_ = false;  // the scenario changed while the running study flew it
 };
 
 }  // namespace mpcui

@@ -18,6 +18,7 @@
 #include <osgText/Font>
 
 #include "ui/display_frame.hpp"
+#include "ui/view/envelope_layer.hpp"
 #include "ui/view/motion_layer.hpp"
 #include "ui/view/obstacle_layer.hpp"
 #include "ui/view/scene_style.hpp"
@@ -151,6 +152,8 @@ SceneContent::SceneContent() {
   overlays_ = new osg::Group;
   overlays_->setNodeMask(kMaskDraw);
   root_->addChild(overlays_);
+  envelope_ = std::make_unique<EnvelopeLayer>();
+  root_->addChild(envelope_->root());
 
   // Translucent things last in the graph; the transparent bin sorts them anyway.
   root_->addChild(obstacles_->root());

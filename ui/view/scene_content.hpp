@@ -22,6 +22,7 @@
 
 namespace mpcui {
 
+class EnvelopeLayer;
 class MotionLayer;
 class ObstacleLayer;
 
@@ -81,6 +82,9 @@ class SceneContent {
   void setObstacleTime(double t);
   // Velocity arrows and their handles (motion_layer.hpp).
   const MotionLayer& motion() const { return *motion_; }
+  // The last Monte Carlo study's paths (envelope_layer.hpp).
+  EnvelopeLayer& envelope() { return *envelope_; }
+  const EnvelopeLayer& envelope() const { return *envelope_; }
   // Paper z of the top of the drawn cylinders (smaller is higher).
   double drawnTop() const;
   // Inclusion geofences of an imported mission, drawn as closed lines at the grid plane.
@@ -126,6 +130,7 @@ class SceneContent {
   osg::ref_ptr<osg::Group> reference_;
   std::unique_ptr<ObstacleLayer> obstacles_;
   std::unique_ptr<MotionLayer> motion_;
+  std::unique_ptr<EnvelopeLayer> envelope_;
   mpc::WindParams wind_;
   osg::ref_ptr<osg::Group> boundaries_;
   osg::ref_ptr<osg::MatrixTransform> vehicle_;

@@ -97,6 +97,7 @@ SceneView::SceneView(ScenarioDocument* document, QWidget* parent)
   // Wind settings have no signal of their own: any change may be one.
   connect(document_, &ScenarioDocument::changed, this, [this] {
     content_->setWind(document_->scenario().environment.wind);
+    content_->envelope().clear();
     requestFrame();
   });
   connect(document_, &ScenarioDocument::selectionChanged, this, [this] {
@@ -319,6 +320,11 @@ void SceneView::showObstaclesAt(double t) {
 
 void SceneView::setOverlays(const std::vector<OverlayPath>& overlays) {
   content_->setOverlays(overlays);
+  requestFrame();
+}
+
+void SceneView::setEnvelope(const std::vector<EnvelopePath>& paths) {
+  content_->envelope().set(paths);
   requestFrame();
 }
 

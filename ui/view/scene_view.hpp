@@ -12,6 +12,7 @@
 #include <osg/ref_ptr>
 
 #include "core/sample_record.hpp"
+#include "ui/view/envelope_layer.hpp"
 #include "ui/view/scene_content.hpp"
 
 class QLabel;
@@ -78,6 +79,9 @@ class SceneView : public QOpenGLWidget {
   void showObstaclesAt(double t);
   // Kept runs of the comparison, drawn beside the live one.
   void setOverlays(const std::vector<OverlayPath>& overlays);
+  // The Monte Carlo envelope (envelope_layer.hpp); any change of the scenario clears it, since
+  // the runs it shows flew the scenario as it was.
+  void setEnvelope(const std::vector<EnvelopePath>& paths);
   void setHudText(const QString& status);
   // The 3D view as the operator sees it: the GL image with the text overlay painted on it.
   QImage renderImage();
