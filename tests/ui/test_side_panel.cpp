@@ -8,8 +8,10 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QGroupBox>
 #include <QLabel>
 #include <QLineEdit>
+#include <QListWidget>
 #include <QPushButton>
 #include <QScrollArea>
 #include <QScrollBar>
@@ -23,6 +25,7 @@
 #include "core/scenario_io.hpp"
 #include "core/settings.hpp"
 #include "ui/model/scenario_document.hpp"
+#include "ui/panels/gust_editor.hpp"
 #include "ui/panels/param_row.hpp"
 #include "ui/panels/setting_field.hpp"
 #include "ui/panels/side_panel.hpp"
@@ -45,6 +48,7 @@ class SidePanelTest : public QObject {
   void liveAndRestartSettings();
   void wheelScrollsThePanelNotTheFields();
   void applyAndRestartStaysPutAndPlays();
+  void gustsAreEditedOneUndoStepAtATime();
 
  private:
   // Wheel notches (positive: away from the operator, the panel scrolls up) at `w`'s centre, as
@@ -318,6 +322,73 @@ void SidePanelTest::applyAndRestartStaysPutAndPlays() {
   QTRY_VERIFY_WITH_TIMEOUT(worker->snapshot().running && worker->snapshot().recordCount > 3, 20000);
   QVERIFY(worker->snapshot().time < 5.0);
   window->action("startPause")->trigger();
+}
+
+void SidePanelTest::gustsAreEditedOneUndoStepAtATime() {
+  GustEditor* gusts = panel_->gusts();
+  QVERIFY(gusts);
+  QCOMPARE(panel_->findChild<QGroupBox*>(QStringLiteral("group.environment")), gusts->parentWidget());
+  QVERIFY(doc_->scenario().environment.wind.gusts.empty());
+  QCOMPARE(gusts->list()->count(), 0);
+  QVERIFY(!gusts->removeButton()->isEnabled());
+  QSignalSpy restarted(panel_.get(), &SidePanel::restartApplied);
+
+  // Add: one undo step, the scenario has the gust (and writes it to the file), the run restarts.
+  gusts->addButton()->click();
+  const auto& list = doc_->scenario().environment.wind.gusts;
+  QCOMPARE(list.size(), size_t(1));
+  QCOMPARE(list[0].start, GustEditor::kNewFirstStart);
+  QCOMPARE(list[0].duration, GustEditor::kNewDuration);
+  QCOMPARE(list[0].amplitude, mpc::Vec3(0, GustEditor::kNewAmplitudeY, 0));
+  QCOMPARE(doc_->undoStack()->count(), 1);
+  QCOMPARE(doc_->undoStack()->undoText(), QStringLiteral("Add gust #1"));
+  QCOMPARE(restarted.count(), 1);
+  const mpc::ScenarioLoadResult parsed = mpc::parseScenarioJson(mpc::scenarioToJson(doc_->scenario()));
+  QVERIFY2(parsed.ok, parsed.error.c_str());
+  QCOMPARE(parsed.scenario.environment.wind.gusts.size(), size_t(1));
+  QCOMPARE(gusts->list()->count(), 1);
+  QCOMPARE(gusts->selected(), 0);
+  QVERIFY(gusts->removeButton()->isEnabled());
+
+  // A field of the selected gust: one undo step named after the setting and the gust.
+  SettingField* duration = gusts->field(QStringLiteral("environment.wind.gusts[i].duration"));
+  SettingField* y = gusts->field(QStringLiteral("environment.wind.gusts[i].amplitude[1]"));
+  QVERIFY(duration && duration->row() && y && y->row());
+  QVERIFY(duration->row()->isVisibleTo(panel_.get()));
+  QCOMPARE(y->value(), GustEditor::kNewAmplitudeY);
+  duration->row()->spinBox()->setValue(3.0);
+  QCOMPARE(list[0].duration, 3.0);
+  QCOMPARE(doc_->undoStack()->count(), 2);
+  QCOMPARE(doc_->undoStack()->undoText(), QStringLiteral("Change Gust duration of gust #1"));
+  QCOMPARE(restarted.count(), 2);
+  // A second gust goes after the first.
+  gusts->addButton()->click();
+  QCOMPARE(list.size(), size_t(2));
+  QCOMPARE(list[1].start, list[0].start + list[0].duration + 1.0);
+  QCOMPARE(gusts->selected(), 1);
+
+  // Remove the first, then undo back step by step to no gust at all.
+  gusts->list()->setCurrentRow(0);
+  gusts->removeButton()->click();
+  QCOMPARE(list.size(), size_t(1));
+  QCOMPARE(list[0].start, GustEditor::kNewFirstStart + 3.0 + 1.0);
+  QCOMPARE(doc_->undoStack()->undoText(), QStringLiteral("Remove gust #1"));
+  QCOMPARE(gusts->list()->count(), 1);
+  doc_->undoStack()->undo();  // the removal
+  QCOMPARE(list.size(), size_t(2));
+  QCOMPARE(list[0].duration, 3.0);
+  QCOMPARE(gusts->list()->count(), 2);
+  doc_->undoStack()->undo();  // the second gust
+  doc_->undoStack()->undo();  // the duration
+  QCOMPARE(list.size(), size_t(1));
+  QCOMPARE(list[0].duration, GustEditor::kNewDuration);
+  gusts->list()->setCurrentRow(0);
+  QCOMPARE(duration->value(), GustEditor::kNewDuration);
+  doc_->undoStack()->undo();  // the first gust
+  QVERIFY(list.empty());
+  QCOMPARE(gusts->list()->count(), 0);
+  QVERIFY(!gusts->removeButton()->isEnabled());
+  QCOMPARE(doc_->undoStack()->index(), 0);
 }
 
 MPC_UI_TEST_MAIN(SidePanelTest)

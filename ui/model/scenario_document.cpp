@@ -254,6 +254,20 @@ bool ScenarioDocument::removeObstacle(int index) {
   return commit(text, Obstacles, next, selection);
 }
 
+int ScenarioDocument::addGust(const mpc::Gust& gust) {
+  mpc::Scenario next = scenario_;
+  next.environment.wind.gusts.push_back(gust);
+  const int index = static_cast<int>(next.environment.wind.gusts.size()) - 1;
+  return commit(QStringLiteral("Add gust #%1").arg(index + 1), Settings, next) ? index : -1;
+}
+
+bool ScenarioDocument::removeGust(int index) {
+  if (index < 0 || index >= static_cast<int>(scenario_.environment.wind.gusts.size())) return false;
+  mpc::Scenario next = scenario_;
+  next.environment.wind.gusts.erase(next.environment.wind.gusts.begin() + index);
+  return commit(QStringLiteral("Remove gust #%1").arg(index + 1), Settings, next);
+}
+
 void ScenarioDocument::setAvoidance(mpc::AvoidanceMode mode) {
   if (mode == scenario_.avoidance) return;
   mpc::Scenario next = scenario_;

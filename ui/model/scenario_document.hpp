@@ -63,6 +63,10 @@ class ScenarioDocument : public QObject {
   void moveObstacle(int index, const mpc::Vec3& center);
   bool removeObstacle(int index);
 
+  // The wind's gusts (environment.wind.gusts), one undo step each; a change restarts the run.
+  int addGust(const mpc::Gust& gust);  // appended; returns its index, or -1 when refused
+  bool removeGust(int index);
+
   // Settings that the worker applies live.
   void setAvoidance(mpc::AvoidanceMode mode);
   // `what` names the changed setting in the undo text (e.g. "k1"); empty = the group's name.

@@ -17,6 +17,7 @@
 #include "core/controller_params.hpp"
 #include "ui/display_frame.hpp"
 #include "ui/model/scenario_document.hpp"
+#include "ui/panels/gust_editor.hpp"
 #include "ui/panels/param_row.hpp"
 #include "ui/panels/setting_field.hpp"
 
@@ -140,6 +141,12 @@ QGroupBox* SidePanel::buildGroup(SettingGroup group, QWidget* parent) {
       });
     }
     addField(s, advanced, advancedLayout);
+  }
+  if (group == SettingGroup::Environment) {
+    gusts_ = new GustEditor(document_, box);
+    layout->insertWidget(advanced ? layout->indexOf(advanced) - 1 : layout->count(), gusts_);
+    connect(gusts_, &GustEditor::message, this, &SidePanel::message);
+    connect(gusts_, &GustEditor::restartApplied, this, &SidePanel::restartApplied);
   }
   return box;
 }

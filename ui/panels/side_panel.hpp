@@ -9,10 +9,11 @@
 // the button applies them together as one undo step; the run then starts again from t = 0 and
 // plays (restartApplied).
 //
-// Left out: list items. The waypoints (reference.waypoints[i]) and the wind's gusts
-// (environment.wind.gusts[i]) are edited in the view and the file (a mission table is to hold them
-// as rows, issue 14): one row per item does not fit a panel of settings. Of the
-// obstacles (obstacles[i].*) the panel shows the one selected in the view, in "Selected obstacle".
+// List items: the waypoints (reference.waypoints[i]) are edited in the view and the file (a
+// mission table is to hold them as rows, issue 14). Of the obstacles (obstacles[i].*) the panel
+// shows the one selected in the view, in "Selected obstacle"; the wind's gusts
+// (environment.wind.gusts[i]) have a list with the selected gust's fields in the Environment
+// group (gust_editor.hpp), whose edits restart the run at once.
 #include <map>
 #include <string>
 #include <vector>
@@ -30,6 +31,7 @@ class QVBoxLayout;
 
 namespace mpcui {
 
+class GustEditor;
 class ScenarioDocument;
 class ParamRow;
 class SettingField;
@@ -51,6 +53,7 @@ class SidePanel : public QWidget {
   QPushButton* applyStructureButton() const { return apply_; }
   QLabel* pendingNote() const { return note_; }
   QScrollArea* scrollArea() const { return scroll_; }
+  GustEditor* gusts() const { return gusts_; }
   // Restart settings edited and not applied yet, by path.
   const std::map<std::string, double>& pending() const { return pending_; }
 
@@ -77,6 +80,7 @@ class SidePanel : public QWidget {
   QWidget* obstacleFields_ = nullptr;
   QLabel* note_ = nullptr;
   QPushButton* apply_ = nullptr;
+  GustEditor* gusts_ = nullptr;
 };
 
 }  // namespace mpcui
