@@ -366,6 +366,7 @@ void SidePanelTest::gustsAreEditedOneUndoStepAtATime() {
   QCOMPARE(list.size(), size_t(2));
   QCOMPARE(list[1].start, list[0].start + list[0].duration + 1.0);
   QCOMPARE(gusts->selected(), 1);
+  test::saveShot(gusts->grab().toImage(), QStringLiteral("gust-editor"));
 
   // Remove the first, then undo back step by step to no gust at all.
   gusts->list()->setCurrentRow(0);
