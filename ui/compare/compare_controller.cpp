@@ -72,14 +72,16 @@ void CompareController::keepCurrentRun() {
   emit message(tr("Kept %1 for comparison").arg(label), 8000);
 }
 
+bool CompareController::flyable(const mpc::Scenario& scenario) const {
+  const std::string invalid = mpc::validateScenario(scenario);
+  if (invalid.empty()) return true;
+  showError(parent_, tr("Cannot fly the scenario"), tr("The scenario is not valid: %1").arg(QString::fromStdString(invalid)));
+  return false;
+}
+
 void CompareController::flyEveryMode() {
   const mpc::Scenario& scenario = document_->scenario();
-  const std::string invalid = mpc::validateScenario(scenario);
-  if (!invalid.empty()) {
-    showError(parent_, tr("Cannot fly the scenario"),
-              tr("The scenario is not valid: %1").arg(QString::fromStdString(invalid)));
-    return;
-  }
+  if (!flyable(scenario)) return;
   std::vector<mpc::RunRequest> requests;
   for (mpc::AvoidanceMode mode :
        {mpc::AvoidanceMode::None, mpc::AvoidanceMode::Penalty, mpc::AvoidanceMode::Constraints}) {
@@ -101,12 +103,7 @@ mpc::Scenario CompareController::withDefaultFlightSettings(mpc::Scenario scenari
 
 void CompareController::flyPaperSettingsVsDefaults() {
   const mpc::Scenario& scenario = document_->scenario();
-  const std::string invalid = mpc::validateScenario(scenario);
-  if (!invalid.empty()) {
-    showError(parent_, tr("Cannot fly the scenario"),
-              tr("The scenario is not valid: %1").arg(QString::fromStdString(invalid)));
-    return;
-  }
+  if (!flyable(scenario)) return;
   std::vector<mpc::RunRequest> requests;
   requests.push_back({"paper settings", mpc::withPaperSettings(scenario)});
   requests.push_back({"defaults", withDefaultFlightSettings(scenario)});

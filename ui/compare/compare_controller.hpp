@@ -54,6 +54,8 @@ class CompareController : public QObject {
   void showRequested();
 
  private:
+  // True when the scenario validates; otherwise says why in a dialog.
+  bool flyable(const mpc::Scenario& scenario) const;
   void startBatch(std::vector<mpc::RunRequest> requests);
   void acceptBatch(const std::vector<mpc::FinishedRun>& runs);
   void refreshPlotOverlays();
