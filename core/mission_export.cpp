@@ -79,6 +79,8 @@ std::vector<PlanItem> missionItems(const Scenario& s, const std::vector<Vec3>& d
   return items;
 }
 
+std::string shortest(double v) { return QByteArray::number(v, 'g', QLocale::FloatingPointShortest).toStdString(); }
+
 MissionExport prepare(const Scenario& s, const std::vector<Vec3>& path, const GeoPoint& origin, double tolerance) {
   MissionExport out;
   if (const std::string problem = geoPointProblem(origin); !problem.empty()) {
@@ -91,7 +93,14 @@ MissionExport prepare(const Scenario& s, const std::vector<Vec3>& path, const Ge
     out.error = "the scenario has no reference";
   } else {
     out.waypoints = decimatePath(path, tolerance);
-    out.ok = true;
+    // A path that comes back to its start without ever leaving it by more than the tolerance
+    // decimates to that one point: there is no leg to fly.
+    if (out.waypoints.size() < 2) {
+      out.error = "the flown path never leaves its start by more than the tolerance (" + shortest(tolerance) +
+                  " m): nothing to export";
+    } else {
+      out.ok = true;
+    }
   }
   return out;
 }
@@ -131,7 +140,6 @@ QJsonObject fenceJson(const Scenario& s, const LocalFrame& frame, std::vector<st
   return QJsonObject{{"circles", circles}, {"polygons", polygons}, {"version", 2}};
 }
 
-std::string shortest(double v) { return QByteArray::number(v, 'g', QLocale::FloatingPointShortest).toStdString(); }
 
 }  // namespace
 

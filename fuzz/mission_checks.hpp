@@ -1,6 +1,7 @@
 #pragma once
 // The property the mission fuzz target checks, shared with the regression test that replays its
 // findings (tests/core/test_fuzz_regressions.cpp, files mission-*). "" when it holds.
+#include <algorithm>
 #include <string>
 
 #include "core/mission.hpp"
@@ -37,7 +38,13 @@ inline std::string checkMission(const std::string& text) {
     for (const bool asPlan : {true, false}) {
       const mpc::MissionExport e = asPlan ? mpc::exportPlan(m.scenario, path, *m.scenario.geoOrigin, 0.05)
                                           : mpc::exportWaypoints(m.scenario, path, *m.scenario.geoOrigin, 0.05);
-      if (!e.ok) return std::string(format) + "export refused: " + e.error;
+      if (!e.ok) {
+        // Refused rightly when the path never leaves its start by more than the tolerance.
+        double reach = 0.0;
+        for (const mpc::Vec3& p : path) reach = std::max(reach, (p - path.front()).norm());
+        if (reach <= 0.05 && !e.error.empty()) continue;
+        return std::string(format) + "export refused: " + e.error;
+      }
       const mpc::MissionImport again = mpc::importMissionText(e.text);
       if (!again.ok) return std::string(format) + "exported mission does not import: " + again.error;
     }

@@ -372,6 +372,10 @@ TEST(MissionExport, RefusesWithoutAPathOrWithABadOrigin) {
   EXPECT_NE(exportPlan(s, {}, kHome, 0.05).error.find("no flown path"), std::string::npos);
   EXPECT_NE(exportPlan(s, {Vec3::Zero(), Vec3::Ones()}, GeoPoint{91, 0, 0}, 0.05).error.find("latitude"), std::string::npos);
   EXPECT_NE(exportPlan(s, {Vec3::Zero(), Vec3::Ones()}, kHome, 0).error.find("tolerance"), std::string::npos);
+  // Out 1 cm and back: within the tolerance of its start, no leg to fly (a fuzz finding).
+  const MissionExport still = exportWaypoints(s, {Vec3::Zero(), Vec3(0, 0, -0.01), Vec3::Zero()}, kHome, 0.05);
+  EXPECT_FALSE(still.ok);
+  EXPECT_NE(still.error.find("never leaves its start"), std::string::npos) << still.error;
 }
 
 TEST(MissionScenarioKeys, GeoOriginHoldsSpeedsAndBoundariesRoundTrip) {
