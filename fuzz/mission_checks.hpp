@@ -46,7 +46,14 @@ inline std::string checkMission(const std::string& text) {
         return std::string(format) + "export refused: " + e.error;
       }
       const mpc::MissionImport again = mpc::importMissionText(e.text);
-      if (!again.ok) return std::string(format) + "exported mission does not import: " + again.error;
+      if (!again.ok) {
+        // The export starts with a takeoff climb to the first waypoint's altitude (as QGroundControl
+        // plans do), a detour of up to sqrt(2) on the first leg: a mission within a factor 2 of the
+        // run-length limit may come back over it, and is then refused for its duration, by name.
+        const double samples = m.scenario.duration / m.scenario.sampleTime;
+        if (samples > 0.5e6 && again.error.find("duration: must be at most") != std::string::npos) continue;
+        return std::string(format) + "exported mission does not import: " + again.error;
+      }
     }
   }
   return {};
