@@ -32,31 +32,69 @@ struct PlanItem {
   std::array<double, 7> params;  // NaN is written as null
 };
 
-// The speed of each exported leg d[i-1] -> d[i] (index i, entry 0 unused): the speed of the
-// reference segment nearest the leg's midpoint. The search only moves forward along the reference
-// (the flown path follows it in order), and a tie goes to the earlier segment, so that exporting
-// the reference's own waypoints gives back every segment's speed.
+// Where a point of the exported path falls on the reference: segment and fraction along it.
+struct ReferencePlace {
+  std::size_t segment = 0;
+  double fraction = 0.0;
+};
+
+// The nearest place on the reference at or after `from` (the flown path follows the reference in
+// order, so a path that crosses itself does not jump back); a tie goes to the earlier place.
+ReferencePlace placeOnReference(const ReferenceSpec& r, const Vec3& p, const ReferencePlace& from) {
+  ReferencePlace best = from;
+  double bestDistance = std::numeric_limits<double>::infinity();
+  for (std::size_t k = from.segment; k + 1 < r.waypoints.size(); ++k) {
+    const Vec3& a = r.waypoints[k];
+    const Vec3 ab = r.waypoints[k + 1] - a;
+    const double len2 = ab.squaredNorm();
+    const double lowest = k == from.segment ? from.fraction : 0.0;
+    const double f = len2 == 0.0 ? lowest : std::clamp((p - a).dot(ab) / len2, lowest, 1.0);
+    const double d = (p - (a + f * ab)).norm();
+    if (d < bestDistance) {
+      bestDistance = d;
+      best = {k, f};
+    }
+  }
+  return best;
+}
+
+// The speed of each exported leg d[i-1] -> d[i] (index i, entry 0 unused): the leg's length over
+// the time the reference takes, moving, between the places the two ends fall on, so that the
+// exported mission takes as long as the reference (a leg that merges a long fast segment with a
+// short slow one is neither stretched by the slow speed nor hurried by the fast one). The speed
+// stays within the speeds of the segments the leg spans; a leg whose ends fall on one place takes
+// that segment's speed. Exporting the reference's own waypoints gives back every segment's speed.
 std::vector<double> legSpeeds(const ReferenceSpec& r, const std::vector<Vec3>& d) {
   std::vector<double> speeds(d.size(), r.segmentSpeed(0));
-  const std::size_t segments = r.waypoints.size() > 1 ? r.waypoints.size() - 1 : 0;
-  std::size_t cursor = 0;
-  for (std::size_t i = 1; i < d.size() && segments > 0; ++i) {
-    const Vec3 mid = 0.5 * (d[i - 1] + d[i]);
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t k = cursor; k < segments; ++k) {
-      const double dist = distanceToSegment(mid, r.waypoints[k], r.waypoints[k + 1]);
-      if (dist < best) {
-        best = dist;
-        cursor = k;
-      }
+  if (r.waypoints.size() < 2 || d.empty()) return speeds;
+  const auto segmentLength = [&](std::size_t k) { return (r.waypoints[k + 1] - r.waypoints[k]).norm(); };
+  ReferencePlace previous = placeOnReference(r, d.front(), ReferencePlace{});
+  for (std::size_t i = 1; i < d.size(); ++i) {
+    const ReferencePlace here = placeOnReference(r, d[i], previous);
+    double time = 0.0;
+    double slowest = r.segmentSpeed(previous.segment), fastest = slowest;
+    for (std::size_t k = previous.segment; k <= here.segment; ++k) {
+      const double from = k == previous.segment ? previous.fraction : 0.0;
+      const double to = k == here.segment ? here.fraction : 1.0;
+      const double v = r.segmentSpeed(k);
+      slowest = std::min(slowest, v);
+      fastest = std::max(fastest, v);
+      time += (to - from) * segmentLength(k) / v;
     }
-    speeds[i] = r.segmentSpeed(cursor);
+    const double length = (d[i] - d[i - 1]).norm();
+    double speed = time > 0.0 ? std::clamp(length / time, slowest, fastest) : r.segmentSpeed(here.segment);
+    // Within rounding of a segment's own speed: write that speed, not a neighbour of it.
+    for (std::size_t k = previous.segment; k <= here.segment; ++k) {
+      if (std::abs(speed - r.segmentSpeed(k)) <= 1e-9 * speed) speed = r.segmentSpeed(k);
+    }
+    speeds[i] = speed;
+    previous = here;
   }
   return speeds;
 }
 
-// Items shared by both formats: takeoff at the start to the first waypoint's altitude, the speed,
-// then one waypoint per decimated point, with a DO_CHANGE_SPEED before each leg whose speed
+// Items shared by both formats: the first leg's speed, takeoff at the start to the first
+// waypoint's altitude, then one waypoint per decimated point, with a DO_CHANGE_SPEED before each leg whose speed
 // differs from the one before; altitudes relative to home (frame 3).
 std::vector<PlanItem> missionItems(const Scenario& s, const std::vector<Vec3>& d, const LocalFrame& frame) {
   const double nan = std::nan("");
@@ -65,9 +103,11 @@ std::vector<PlanItem> missionItems(const Scenario& s, const std::vector<Vec3>& d
   std::vector<PlanItem> items;
   const GeoPoint start = frame.toGeo(d.front());
   const GeoPoint first = frame.toGeo(d.size() > 1 ? d[1] : d.front());
-  items.push_back({kNavTakeoff, 3, {0, 0, 0, nan, start.latitude, start.longitude, first.altitude - home}});
+  // The speed comes before the takeoff, so that the climb is flown at the first leg's speed and
+  // not at whatever default the reader has (a long climb at a slow default overran the run length).
   double current = speeds.size() > 1 ? speeds[1] : speeds.front();
   items.push_back({kDoChangeSpeed, 2, {1, current, -1, 0, 0, 0, 0}});
+  items.push_back({kNavTakeoff, 3, {0, 0, 0, nan, start.latitude, start.longitude, first.altitude - home}});
   for (std::size_t i = 1; i < d.size(); ++i) {
     if (speeds[i] != current) {
       current = speeds[i];

@@ -291,9 +291,10 @@ TEST(MissionExport, PlanRoundTripKeepsThePathAndTheObstacles) {
     EXPECT_TRUE(mission.value(key).isDouble()) << key;
   const QJsonArray items = mission.value("items").toArray();
   ASSERT_GE(items.size(), 3);
-  EXPECT_EQ(items[0].toObject().value("command").toInt(), kNavTakeoff);
-  EXPECT_EQ(items[1].toObject().value("command").toInt(), kDoChangeSpeed);
-  EXPECT_EQ(items[1].toObject().value("params").toArray()[1].toDouble(), s.reference.segmentSpeed(0));
+  // The speed first, so that the takeoff climb is flown at it too.
+  EXPECT_EQ(items[0].toObject().value("command").toInt(), kDoChangeSpeed);
+  EXPECT_EQ(items[0].toObject().value("params").toArray()[1].toDouble(), s.reference.segmentSpeed(0));
+  EXPECT_EQ(items[1].toObject().value("command").toInt(), kNavTakeoff);
   for (const QJsonValue& v : items) {
     const QJsonObject it = v.toObject();
     EXPECT_EQ(it.value("type").toString(), "SimpleItem");
@@ -315,7 +316,7 @@ TEST(MissionExport, PlanRoundTripKeepsThePathAndTheObstacles) {
   for (const MissionTarget& t : back.targets) {
     double best = 1e9;
     for (const Vec3& p : path) best = std::min(best, (p - t.position).norm());
-    if (t.where == "mission.items[0]") continue;  // the takeoff's vertical climb from home
+    if (t.where == "mission.items[1]") continue;  // the takeoff's vertical climb from home
     ++waypoints;
     EXPECT_LE(best, tolerance) << t.where;
   }
@@ -364,6 +365,29 @@ TEST(MissionExport, EveryLegKeepsItsReferenceSpeed) {
       EXPECT_LT((r.waypoints[last - k] - s.reference.waypoints[3 - k]).norm(), 1e-3) << "plan " << plan << " waypoint " << k;
       EXPECT_NEAR(r.segmentSpeed(last - 1 - k), s.reference.segmentSpeed(2 - k), 1e-9) << "plan " << plan << " leg " << k;
     }
+  }
+}
+
+// Decimation merges collinear segments into one leg; the leg's speed keeps the reference's time
+// over it. Here a 1 m stretch at 1 cm/s sits at the middle of a 100 m line flown at 10 m/s: the
+// speed of the segment under the leg's midpoint would take 10,000 s, the fast one 10 s.
+TEST(MissionExport, AMergedLegKeepsTheReferenceTime) {
+  Scenario s;
+  s.geoOrigin = kHome;
+  s.reference.waypoints = {Vec3(0, 0, -2), Vec3(49.5, 0, -2), Vec3(50.5, 0, -2), Vec3(100, 0, -2)};
+  s.reference.segmentSpeeds = {10, 0.01, 10};
+  const double referenceTime = 49.5 / 10 + 1 / 0.01 + 49.5 / 10;
+  for (const bool plan : {true, false}) {
+    const MissionExport e = plan ? exportPlan(s, s.reference.waypoints, kHome, 0.05)
+                                 : exportWaypoints(s, s.reference.waypoints, kHome, 0.05);
+    ASSERT_TRUE(e.ok) << e.error;
+    ASSERT_EQ(e.waypoints.size(), 2u) << "the collinear points are merged";
+    const MissionImport back = importMissionText(e.text);
+    ASSERT_TRUE(back.ok) << back.error;
+    const ReferenceSpec& r = back.scenario.reference;
+    const std::size_t last = r.waypoints.size() - 1;
+    const double legTime = (r.waypoints[last] - r.waypoints[last - 1]).norm() / r.segmentSpeed(last - 1);
+    EXPECT_NEAR(legTime, referenceTime, 1e-6 * referenceTime) << "plan " << plan;
   }
 }
 
