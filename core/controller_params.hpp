@@ -47,7 +47,10 @@ const char* toString(ObstacleMotion motion);
 struct PositionMpcParams {
   double k1 = 3.2;
   double horizon = 3.0;  // Pp * Ts, seconds
-  Vec6 Q = (Vec6() << 2, 2, 2, 5, 5, 5).finished();  // diagonal of Q1 over [eps1; delta1]
+  // Diagonal of Q1 over [eps1; delta1]. The position weights are 4, not Table 1's 2: with 2 the
+  // vehicle returns from an evasion with a 2 s time constant and is not within 1 cm 3 s after the
+  // reference stops (docs/design.md, "Flight quality"); withPaperSettings() restores Table 1.
+  Vec6 Q = (Vec6() << 4, 4, 4, 5, 5, 5).finished();
   Vec3 S = Vec3(1, 1, 1);                              // diagonal of S1
   double alpha = 0.5;                                  // contraction factor alpha1
   Vec3 uMin = Vec3(-6, -6, -6);

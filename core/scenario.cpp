@@ -19,6 +19,17 @@ Scenario withPaperSettings(Scenario scenario) {
   scenario.reference.start = StartState::Auto;
   scenario.positionMpc.contractionState = ContractionState::Nominal;
   scenario.positionMpc.lagModel = LagModel::None;
+  scenario.positionMpc.Q.head<3>() = Vec3(2, 2, 2);
+  return scenario;
+}
+
+Scenario withDefaultFlightSettings(Scenario scenario) {
+  const Scenario defaults;
+  scenario.reference.profile = defaults.reference.profile;
+  scenario.reference.start = defaults.reference.start;
+  scenario.positionMpc.contractionState = defaults.positionMpc.contractionState;
+  scenario.positionMpc.lagModel = defaults.positionMpc.lagModel;
+  scenario.positionMpc.Q.head<3>() = defaults.positionMpc.Q.head<3>();
   return scenario;
 }
 

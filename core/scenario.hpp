@@ -57,8 +57,12 @@ double arrivalTime(const Scenario& scenario);
 double runDuration(const Scenario& scenario);
 
 // The paper's literal reading, one call away from the defaults: the constant-speed reference
-// (steps at the corners, started on the reference at its velocity), the nominal state of eq. (12)
-// and predictions without the attitude lag. Everything else is kept. Paper Figure 2 / 3 fly this.
+// (steps at the corners, started on the reference at its velocity), the nominal state of eq. (12),
+// predictions without the attitude lag and Table 1's position weights Q1. Everything else is kept.
+// Paper Figure 2 / 3 fly this.
 Scenario withPaperSettings(Scenario scenario);
+
+// The other way: the same flight settings (those withPaperSettings changes) at their defaults.
+Scenario withDefaultFlightSettings(Scenario scenario);
 
 }  // namespace mpc

@@ -68,6 +68,7 @@ TEST(Flight, ShippedScenariosKeepTheDefaults) {
     EXPECT_EQ(s.duration, kAutoDuration) << file;
     EXPECT_EQ(s.positionMpc.lagModel, PositionMpcParams{}.lagModel) << file;
     EXPECT_EQ(s.positionMpc.contractionState, PositionMpcParams{}.contractionState) << file;
+    EXPECT_EQ(s.positionMpc.Q, PositionMpcParams{}.Q) << file;
   }
 }
 
@@ -102,9 +103,8 @@ TEST(Flight, TracksWithinFifteenCentimetresWithoutObstaclesAndSettlesToOneCentim
   EXPECT_EQ(free.records.front().state.position, Vec3(0, 0, 2));
   for (const Flight& f : constraintFlights()) {
     // With obstacles the vehicle is still returning from the cylinder's evasion when the
-    // reference comes to rest (about 7 cm off on the paper's scenario): it is within 1 cm 4 s
-    // later, not 3 s (1.2 cm then; docs/design.md, "Flight quality").
-    EXPECT_LT(maxErrorFrom(f, arrivalTime(f.scenario) + 4.0), 0.01) << f.name;
+    // reference comes to rest; it is within 1 cm 3 s later.
+    EXPECT_LT(maxErrorFrom(f, arrivalTime(f.scenario) + 3.0), 0.01) << f.name;
     EXPECT_TRUE(f.summary.arrived) << f.name << ": " << f.summary.finalDistanceToGoal << " m off";
     // The run ends on the sample nearest the arrival plus the settling time.
     EXPECT_NEAR(f.records.back().t + f.scenario.sampleTime, arrivalTime(f.scenario) + kSettlingTime,

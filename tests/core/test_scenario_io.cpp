@@ -238,6 +238,7 @@ TEST(ScenarioJson, PaperSettingsAreOneCallAway) {
   EXPECT_EQ(literal.reference.profile, ReferenceProfile::Constant);
   EXPECT_EQ(literal.positionMpc.lagModel, LagModel::None);
   EXPECT_EQ(literal.positionMpc.contractionState, ContractionState::Nominal);
+  EXPECT_EQ(literal.positionMpc.Q, (Vec6() << 2, 2, 2, 5, 5, 5).finished());  // Table 1's Q1
   EXPECT_TRUE(PolylineReference(literal.reference).startsMoving());
   EXPECT_FALSE(PolylineReference(paperScenario().reference).startsMoving());
   // Everything else is the scenario's own.
@@ -245,7 +246,12 @@ TEST(ScenarioJson, PaperSettingsAreOneCallAway) {
   back.reference.profile = paperScenario().reference.profile;
   back.positionMpc.lagModel = paperScenario().positionMpc.lagModel;
   back.positionMpc.contractionState = paperScenario().positionMpc.contractionState;
+  back.positionMpc.Q = paperScenario().positionMpc.Q;
   EXPECT_EQ(scenarioToJson(back), scenarioToJson(paperScenario()));
+  // And back again: the defaults for exactly those settings, the rest kept.
+  Scenario tuned = paperScenario();
+  tuned.positionMpc.k1 = 2.5;
+  EXPECT_EQ(scenarioToJson(withDefaultFlightSettings(withPaperSettings(tuned))), scenarioToJson(tuned));
 }
 
 TEST(ScenarioJson, TheIssuesUncertainWorldExampleLoads) {

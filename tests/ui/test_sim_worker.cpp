@@ -68,7 +68,7 @@ void SimWorkerTest::slidersChangeWhatTheWorkerUses() {
   ParamRow* q = panel->row("position_mpc.Q[5]");
   q->spinBox()->setValue(7.5);
   QCOMPARE(idleSnapshot().scenario.positionMpc.Q(5), 7.5);
-  QCOMPARE(idleSnapshot().scenario.positionMpc.Q(0), 2.0);
+  QCOMPARE(idleSnapshot().scenario.positionMpc.Q(0), mpc::PositionMpcParams{}.Q(0));  // the others untouched
 
   // The selected obstacle's penalty gain and constraint metric.
   window_->document()->selectObstacle(1);

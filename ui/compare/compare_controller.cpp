@@ -92,21 +92,12 @@ void CompareController::flyEveryMode() {
   startBatch(std::move(requests));
 }
 
-mpc::Scenario CompareController::withDefaultFlightSettings(mpc::Scenario scenario) {
-  const mpc::Scenario defaults;
-  scenario.reference.profile = defaults.reference.profile;
-  scenario.reference.start = defaults.reference.start;
-  scenario.positionMpc.contractionState = defaults.positionMpc.contractionState;
-  scenario.positionMpc.lagModel = defaults.positionMpc.lagModel;
-  return scenario;
-}
-
 void CompareController::flyPaperSettingsVsDefaults() {
   const mpc::Scenario& scenario = document_->scenario();
   if (!flyable(scenario)) return;
   std::vector<mpc::RunRequest> requests;
   requests.push_back({"paper settings", mpc::withPaperSettings(scenario)});
-  requests.push_back({"defaults", withDefaultFlightSettings(scenario)});
+  requests.push_back({"defaults", mpc::withDefaultFlightSettings(scenario)});
   startBatch(std::move(requests));
 }
 

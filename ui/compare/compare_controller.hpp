@@ -38,10 +38,8 @@ class CompareController : public QObject {
   void flyEveryMode();
   void flyPaperFigure(int figure);
   // The open scenario twice: with the paper's literal settings (mpc::withPaperSettings) and with
-  // this program's defaults for the same settings (paperSettingsDefaults).
+  // this program's defaults for the same settings (mpc::withDefaultFlightSettings).
   void flyPaperSettingsVsDefaults();
-  // `scenario` with the settings withPaperSettings changes put back to a new scenario's defaults.
-  static mpc::Scenario withDefaultFlightSettings(mpc::Scenario scenario);
   // The comparison table as CSV (the columns of mpc-sim --compare --out), atomically.
   bool exportComparisonCsv(const QString& path);
   void exportComparisonCsvDialog();
