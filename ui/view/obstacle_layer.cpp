@@ -44,8 +44,15 @@ class LazyLabel : public osg::NodeCallback {
       : text_(std::move(text)), at_(at), colour_(colour), sizePx_(sizePx) {}
   void operator()(osg::Node* node, osg::NodeVisitor* nv) override {
     osg::Geode* geode = node->asGeode();
-    if (geode && geode->getNumDrawables() == 0)
-      geode->addDrawable(label3d(text_, at_, colour_, sizePx_, osgText::Text::CENTER_BOTTOM));
+    if (geode && geode->getNumDrawables() == 0) {
+      osg::ref_ptr<osgText::Text> t = label3d(text_, at_, colour_, sizePx_, osgText::Text::CENTER_BOTTOM);
+      // Outlined in the background's colour: the path passes through the obstacles, and so
+      // across their labels. (A filled bounding box is not drawn under the fixed-function
+      // pipeline: it samples the glyph texture outside its glyphs.)
+      t->setBackdropType(osgText::Text::OUTLINE);
+      t->setBackdropColor(osg::Vec4(0.08f, 0.09f, 0.11f, 1.0f));
+      geode->addDrawable(t);
+    }
     traverse(node, nv);
   }
 

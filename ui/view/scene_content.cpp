@@ -202,7 +202,7 @@ void SceneContent::buildAxes() {
     const char* name;
   } axes[] = {{mpc::Vec3::UnitX(), {1.0f, 0.3f, 0.3f, 1.0f}, "x"},
               {mpc::Vec3::UnitY(), {0.4f, 1.0f, 0.4f, 1.0f}, "y"},
-              {mpc::Vec3::UnitZ(), {0.45f, 0.6f, 1.0f, 1.0f}, "z (down)"}};
+              {mpc::Vec3::UnitZ(), {0.45f, 0.6f, 1.0f, 1.0f}, "z"}};  // its arrow points down; the legend says so
   auto* geode = new osg::Geode;
   for (const auto& a : axes) {
     const osg::Vec3d tip = toDisplay(a.dir);
@@ -215,7 +215,14 @@ void SceneContent::buildAxes() {
     osg::ref_ptr<osg::Geode> head = shapeGeode(cone, a.colour, 0.5f);
     unlit(head->getOrCreateStateSet());
     axes_->addChild(head);
-    geode->addDrawable(label3d(a.name, tip * 1.15, a.colour, static_cast<float>(15.0 * dpr_), osgText::Text::LEFT_CENTER));
+    // Each name on its own, hidden while its axis points at the viewer: the Top view's z name
+    // printed on the origin, over the start label.
+    auto* name = new osg::Geode;
+    name->addDrawable(label3d(a.name, tip * 1.15, a.colour, static_cast<float>(15.0 * dpr_), osgText::Text::LEFT_CENTER));
+    osg::Vec3 axis(tip - o);
+    axis.normalize();
+    name->setCullCallback(new ShownWhenFacing({{axis, 0.0f, kEndOn}}));
+    axes_->addChild(name);
   }
   axes_->addChild(geode);
 }
@@ -243,7 +250,10 @@ void SceneContent::buildVehicle() {
   auto* nose = new osg::Cone(osg::Vec3(0.16f, 0, 0), 0.04f, 0.14f);
   nose->setRotation(osg::Quat(M_PI / 2, osg::Vec3(0, 1, 0)));
   model->addChild(shapeGeode(nose, front, 0.6f));
-  vehicle_->addChild(model);
+  // Scaled up in updateHandleScale when it would be smaller on screen than a marker.
+  vehicleSize_ = new osg::MatrixTransform;
+  vehicleSize_->addChild(model);
+  vehicle_->addChild(vehicleSize_);
   // A screen-sized dot drawn through everything, so the (0.6 m) vehicle is found at any zoom.
   {
     osg::ref_ptr<osg::Geometry> dot = lines({osg::Vec3d()}, {1.0f, 1.0f, 1.0f, 0.55f}, GL_POINTS, 1.0f);
@@ -301,6 +311,19 @@ void SceneContent::setGrid(double planeZ, const mpc::Vec3& lo, const mpc::Vec3& 
   auto* geode = new osg::Geode;
   geode->addDrawable(lines(minor, {0.32f, 0.34f, 0.38f, 1.0f}, GL_LINES, px(1.0)));
   geode->addDrawable(lines(major, {0.48f, 0.5f, 0.56f, 1.0f}, GL_LINES, px(1.5)));
+  grid_->addChild(geode);
+  // Each group of labels is drawn only where it can be read (ShownWhenFacing): the plane's labels
+  // not while the plane is seen edge-on (the Side view put them on one line with the path), the
+  // ruler's not from straight above (the Top view stacked its ticks on one spot), and the side
+  // scale (x and y along the ruler's foot) only while the plane is edge-on.
+  const osg::Vec3 up(0, 0, 1);
+  const auto labelGroup = [&](std::vector<ShownWhenFacing::Condition> when) {
+    auto* g = new osg::Geode;
+    g->setCullCallback(new ShownWhenFacing(std::move(when)));
+    grid_->addChild(g);
+    return g;
+  };
+  osg::Geode* planeLabels = labelGroup({{up, kEdgeOn, 1.0f}});
   // Metric labels: x along the far-y edge (the bottom of the Top view), y along the low-x edge.
   const float labelPx = px(13.0);
   const osg::Vec4 lc(0.7f, 0.72f, 0.78f, 1.0f);
@@ -309,19 +332,22 @@ void SceneContent::setGrid(double planeZ, const mpc::Vec3& lo, const mpc::Vec3& 
   int k = 0;
   for (double x = x0; x <= x1 + 1e-9; x += step, ++k) {
     if (k % labelEvery) continue;
-    geode->addDrawable(label3d(metres(x), at(x, y1 + 0.35 * step), lc, labelPx, osgText::Text::CENTER_CENTER));
+    planeLabels->addDrawable(label3d(metres(x), at(x, y1 + 0.35 * step), lc, labelPx, osgText::Text::CENTER_CENTER));
   }
   k = 0;
   for (double y = y0; y <= y1 + 1e-9; y += step, ++k) {
     // Not at y0: the altitude ruler stands in that corner, and its label at the edit plane's
     // altitude would print over this one.
     if (k % labelEvery || k == 0) continue;
-    geode->addDrawable(label3d(metres(y), at(x0 - 0.35 * step, y), lc, labelPx, osgText::Text::CENTER_CENTER));
+    planeLabels->addDrawable(label3d(metres(y), at(x0 - 0.35 * step, y), lc, labelPx, osgText::Text::CENTER_CENTER));
   }
-  geode->addDrawable(label3d("x [m]", at(x1 + 0.6 * step, y1 + 0.35 * step), lc, labelPx, osgText::Text::LEFT_CENTER));
-  geode->addDrawable(label3d("y [m]", at(x0 - 0.35 * step, y1 + 0.9 * step), lc, labelPx, osgText::Text::CENTER_CENTER));
-  geode->addDrawable(label3d("edit plane: altitude " + metres(altitudeFromZ(planeZ)) + " m  (z = " + metres(planeZ) + " m)",
-                             at(x1, y0 - 0.5 * step), lc, labelPx, osgText::Text::RIGHT_CENTER));
+  planeLabels->addDrawable(label3d("x [m]", at(x1 + 0.6 * step, y1 + 0.35 * step), lc, labelPx, osgText::Text::LEFT_CENTER));
+  planeLabels->addDrawable(label3d("y [m]", at(x0 - 0.35 * step, y1 + 0.9 * step), lc, labelPx, osgText::Text::CENTER_CENTER));
+  // Not from above either: in the Top view it ran off the view's left edge, and the toolbar
+  // shows the edit plane's altitude anyway.
+  labelGroup({{up, kEdgeOn, kEndOn}})
+      ->addDrawable(label3d("edit plane: altitude " + metres(altitudeFromZ(planeZ)) + " m  (z = " + metres(planeZ) + " m)",
+                            at(x1, y0 - 0.5 * step), lc, labelPx, osgText::Text::RIGHT_CENTER));
   // Altitude ruler at the far corner: the depth cue the flat grid lacks, and the scale of the
   // Side view, where the grid is seen edge-on.
   {
@@ -331,19 +357,35 @@ void SceneContent::setGrid(double planeZ, const mpc::Vec3& lo, const mpc::Vec3& 
     // paper z: smaller = higher
     const double zHigh = std::floor((std::min({lo.z(), planeZ, 0.0}) - zStep) / zStep) * zStep;
     const double zLow = std::ceil((std::max(hi.z(), planeZ) + zStep) / zStep) * zStep;
+    osg::Geode* rulerGroup = labelGroup({{up, 0.0f, kEndOn}});
     std::vector<osg::Vec3d> ruler{toDisplay(mpc::Vec3(x0, y0, zHigh)), toDisplay(mpc::Vec3(x0, y0, zLow))};
     const double tick = 0.15 * step;
     for (double z = zHigh; z <= zLow + 1e-9 * zStep; z += zStep) {
       ruler.push_back(toDisplay(mpc::Vec3(x0, y0, z)));
       ruler.push_back(toDisplay(mpc::Vec3(x0 - tick, y0, z)));
-      geode->addDrawable(label3d(metres(altitudeFromZ(z)) + " ", toDisplay(mpc::Vec3(x0 - tick, y0, z)), lc, labelPx,
-                                 osgText::Text::RIGHT_CENTER));
+      rulerGroup->addDrawable(label3d(metres(altitudeFromZ(z)) + " ", toDisplay(mpc::Vec3(x0 - tick, y0, z)), lc, labelPx,
+                                      osgText::Text::RIGHT_CENTER));
     }
-    geode->addDrawable(lines(ruler, {0.55f, 0.6f, 0.68f, 1.0f}, GL_LINES, px(1.5)));
-    geode->addDrawable(label3d("altitude [m]", toDisplay(mpc::Vec3(x0, y0, zHigh - 0.4 * zStep)), lc, labelPx,
-                               osgText::Text::CENTER_BOTTOM));
+    rulerGroup->addDrawable(lines(ruler, {0.55f, 0.6f, 0.68f, 1.0f}, GL_LINES, px(1.5)));
+    rulerGroup->addDrawable(label3d("altitude [m]", toDisplay(mpc::Vec3(x0, y0, zHigh - 0.4 * zStep)), lc, labelPx,
+                                    osgText::Text::CENTER_BOTTOM));
+    // The side scale: the horizontal distances of the Side view, under the ruler's foot, x ticks
+    // while x runs across the screen and y ticks while y does.
+    const osg::Vec3 east(0, -1, 0);  // display y of the paper's +y (diag(1, -1, -1))
+    osg::Geode* sideX = labelGroup({{up, 0.0f, kEdgeOn}, {osg::Vec3(1, 0, 0), 0.0f, kEndOn}});
+    osg::Geode* sideY = labelGroup({{up, 0.0f, kEdgeOn}, {east, 0.0f, kEndOn}});
+    const double foot = zLow + 0.6 * zStep;  // below the lowest tick (paper z grows downwards)
+    k = 0;
+    for (double x = x0; x <= x1 + 1e-9; x += step, ++k) {
+      if (k % labelEvery == 0) sideX->addDrawable(label3d(metres(x), toDisplay(mpc::Vec3(x, y0, foot)), lc, labelPx, osgText::Text::CENTER_CENTER));
+    }
+    sideX->addDrawable(label3d("x [m]", toDisplay(mpc::Vec3(x1 + 0.6 * step, y0, foot)), lc, labelPx, osgText::Text::LEFT_CENTER));
+    k = 0;
+    for (double y = y0; y <= y1 + 1e-9; y += step, ++k) {
+      if (k % labelEvery == 0) sideY->addDrawable(label3d(metres(y), toDisplay(mpc::Vec3(x0, y, foot)), lc, labelPx, osgText::Text::CENTER_CENTER));
+    }
+    sideY->addDrawable(label3d("y [m]", toDisplay(mpc::Vec3(x0, y1 + 0.6 * step, foot)), lc, labelPx, osgText::Text::LEFT_CENTER));
   }
-  grid_->addChild(geode);
   rebuildObstacleGeometry();  // cylinders span the content's altitudes
 }
 
@@ -566,6 +608,14 @@ void SceneContent::updateHandleScale(const osg::Camera& camera, double radiusPx)
     const double s = std::max(1e-3, (perspective ? (p - eye).length() : 1.0) * perPixel * radiusPx);
     handles_[i]->setMatrix(osg::Matrix::scale(s, s, s) * osg::Matrix::translate(p));
   }
+  // The vehicle is never smaller on screen than five handle radii rotor tip to rotor tip (at
+  // true size it was a few pixels in flight and hidden under the start handle at t = 0); closer
+  // in, it is drawn at its true size.
+  constexpr double kVehicleSpan = 0.82;  // m, rotor tip to rotor tip across the diagonal
+  const osg::Vec3d v = vehicle_->getMatrix().getTrans();
+  const double wanted = (perspective ? (v - eye).length() : 1.0) * perPixel * 5.0 * radiusPx;
+  const double vs = std::max(1.0, wanted / kVehicleSpan);
+  vehicleSize_->setMatrix(osg::Matrix::scale(vs, vs, vs));
 }
 
 osg::Node* SceneContent::waypointNode(int i) const {

@@ -101,7 +101,8 @@ class SceneContent {
   void setDevicePixelRatio(double devicePixelRatio);
 
   // Keeps waypoint handles about `radiusPx` device pixels wide whatever the zoom, so that they
-  // stay grabbable; called before every frame with the main camera.
+  // stay grabbable, and the vehicle at least five of them; called before every frame with the
+  // main camera.
   void updateHandleScale(const osg::Camera& camera, double radiusPx);
 
   osg::MatrixTransform* vehicleNode() const { return vehicle_.get(); }
@@ -134,6 +135,7 @@ class SceneContent {
   mpc::WindParams wind_;
   osg::ref_ptr<osg::Group> boundaries_;
   osg::ref_ptr<osg::MatrixTransform> vehicle_;
+  osg::ref_ptr<osg::MatrixTransform> vehicleSize_;  // the model's on-screen minimum size
   osg::ref_ptr<osg::Geometry> vehicleMarker_;
   osg::ref_ptr<osg::Geometry> trail_;
   osg::ref_ptr<osg::Geometry> prediction_;

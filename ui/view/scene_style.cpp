@@ -1,11 +1,13 @@
 #include "scene_style.hpp"
 
 #include <QFile>
+#include <cmath>
 #include <osg/BlendFunc>
 #include <osg/Depth>
 #include <osg/LightModel>
 #include <osg/ShapeDrawable>
 #include <osgText/Font>
+#include <osgUtil/CullVisitor>
 
 namespace mpcui {
 
@@ -64,6 +66,18 @@ osg::ref_ptr<osg::Geode> shapeGeode(osg::Shape* shape, const osg::Vec4& colour, 
   osg::ref_ptr<osg::Geode> geode = new osg::Geode;
   geode->addDrawable(d);
   return geode;
+}
+
+void ShownWhenFacing::operator()(osg::Node* node, osg::NodeVisitor* nv) {
+  if (auto* cv = nv->asCullVisitor()) {
+    osg::Vec3 look = cv->getLookVectorLocal();
+    look.normalize();
+    for (const Condition& c : conditions_) {
+      const float d = std::abs(look * c.axis);
+      if (d < c.minAbs || d > c.maxAbs) return;
+    }
+  }
+  traverse(node, nv);
 }
 
 }  // namespace mpcui
