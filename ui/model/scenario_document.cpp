@@ -195,6 +195,90 @@ bool ScenarioDocument::removeWaypoint(int index) {
   return commit(QStringLiteral("Delete waypoint #%1").arg(index + 1), Reference, next, selection);
 }
 
+namespace {
+// `indices` sorted, without repeats and without any outside [0, count).
+std::vector<int> validIndices(std::vector<int> indices, int count) {
+  std::sort(indices.begin(), indices.end());
+  indices.erase(std::unique(indices.begin(), indices.end()), indices.end());
+  indices.erase(std::remove_if(indices.begin(), indices.end(), [count](int i) { return i < 0 || i >= count; }),
+                indices.end());
+  return indices;
+}
+
+// "waypoint #3" or "3 waypoints".
+QString countedName(const std::vector<int>& indices, const QString& one, const QString& many) {
+  return indices.size() == 1 ? QStringLiteral("%1 #%2").arg(one).arg(indices.front() + 1)
+                             : QStringLiteral("%1 %2").arg(indices.size()).arg(many);
+}
+
+// The selected index after the items at `removed` (sorted) are gone: -1 when it was one of them.
+int indexAfterRemoval(int selected, const std::vector<int>& removed) {
+  if (selected < 0 || std::binary_search(removed.begin(), removed.end(), selected)) return -1;
+  return selected - static_cast<int>(std::lower_bound(removed.begin(), removed.end(), selected) - removed.begin());
+}
+}  // namespace
+
+QString ScenarioDocument::tooFewWaypointsMessage() {
+  return QStringLiteral("A path needs at least %1 waypoints: add one before deleting this one.").arg(kMinWaypoints);
+}
+
+bool ScenarioDocument::removeWaypoints(std::vector<int> indices) {
+  const auto& current = scenario_.reference.waypoints;
+  indices = validIndices(std::move(indices), static_cast<int>(current.size()));
+  if (indices.empty() || static_cast<int>(current.size() - indices.size()) < kMinWaypoints) return false;
+  mpc::Scenario next = scenario_;
+  for (auto i = indices.rbegin(); i != indices.rend(); ++i) mpc::removeWaypoint(next.reference, static_cast<size_t>(*i));
+  const auto& w = next.reference.waypoints;
+  for (size_t i = 0; i < w.size(); ++i)
+    if (!segmentsOk(w, i)) return false;
+  const Selection selection{selectedObstacle_, indexAfterRemoval(selectedWaypoint_, indices)};
+  return commit(QStringLiteral("Delete %1").arg(countedName(indices, QStringLiteral("waypoint"), QStringLiteral("waypoints"))),
+                Reference, next, selection);
+}
+
+std::vector<int> ScenarioDocument::duplicateWaypoints(std::vector<int> indices) {
+  const auto& w = scenario_.reference.waypoints;
+  const int n = static_cast<int>(w.size());
+  indices = validIndices(std::move(indices), n);
+  if (indices.empty() || n < 2) return {};
+  mpc::Scenario next = scenario_;
+  std::vector<bool> copy(w.size(), false);  // parallel to next's waypoints: which ones are the copies
+  // From the back, so that the original indices still hold for the insertions left to make.
+  for (auto it = indices.rbegin(); it != indices.rend(); ++it) {
+    const auto i = static_cast<size_t>(*it);
+    const bool last = *it == n - 1;
+    const mpc::Vec3 p = last ? mpc::Vec3(w[i - 1] + 0.75 * (w[i] - w[i - 1])) : mpc::Vec3(0.5 * (w[i] + w[i + 1]));
+    const size_t at = last ? i : i + 1;
+    mpc::insertWaypoint(next.reference, at, p);
+    copy.insert(copy.begin() + static_cast<std::ptrdiff_t>(at), true);
+  }
+  std::vector<int> copies;
+  for (size_t i = 0; i < copy.size(); ++i) {
+    if (!segmentsOk(next.reference.waypoints, i)) return {};
+    if (copy[i]) copies.push_back(static_cast<int>(i));
+  }
+  Selection selection{selectedObstacle_, selectedWaypoint_};
+  if (selection.waypoint >= 0)  // the same waypoint, wherever the copies pushed it
+    for (size_t i = 0, original = 0; i < copy.size(); ++i)
+      if (!copy[i] && static_cast<int>(original++) == selectedWaypoint_) {
+        selection.waypoint = static_cast<int>(i);
+        break;
+      }
+  const QString name = countedName(indices, QStringLiteral("waypoint"), QStringLiteral("waypoints"));
+  return commit(QStringLiteral("Duplicate %1").arg(name), Reference, next, selection) ? copies : std::vector<int>{};
+}
+
+bool ScenarioDocument::setSegmentSpeed(int index, double speed) {
+  if (index < 0 || index + 1 >= static_cast<int>(scenario_.reference.waypoints.size())) return false;
+  const auto i = static_cast<size_t>(index);
+  if (scenario_.reference.segmentSpeed(i) == speed) return true;
+  mpc::Scenario next = scenario_;
+  auto& speeds = next.reference.segmentSpeeds;
+  if (speeds.size() <= i) speeds.resize(i + 1, next.reference.speed);  // missing entries fly `speed`
+  speeds[i] = speed;
+  return commit(QStringLiteral("Change speed of segment #%1").arg(index + 1), Reference, next);
+}
+
 void ScenarioDocument::setReferenceSpeed(double speed) {
   if (speed == scenario_.reference.speed) return;
   mpc::Scenario next = scenario_;
@@ -252,6 +336,33 @@ bool ScenarioDocument::removeObstacle(int index) {
   else if (selection.obstacle > index)
     --selection.obstacle;
   return commit(text, Obstacles, next, selection);
+}
+
+bool ScenarioDocument::removeObstacles(std::vector<int> indices) {
+  indices = validIndices(std::move(indices), static_cast<int>(scenario_.obstacles.size()));
+  if (indices.empty()) return false;
+  const QString text = indices.size() == 1 ? QStringLiteral("Delete %1").arg(obstacleName(indices.front()))
+                                           : QStringLiteral("Delete %1 obstacles").arg(indices.size());
+  mpc::Scenario next = scenario_;
+  for (auto i = indices.rbegin(); i != indices.rend(); ++i) next.obstacles.erase(next.obstacles.begin() + *i);
+  const Selection selection{indexAfterRemoval(selectedObstacle_, indices), selectedWaypoint_};
+  return commit(text, Obstacles, next, selection);
+}
+
+std::vector<int> ScenarioDocument::duplicateObstacles(std::vector<int> indices) {
+  indices = validIndices(std::move(indices), static_cast<int>(scenario_.obstacles.size()));
+  if (indices.empty()) return {};
+  const QString text = indices.size() == 1 ? QStringLiteral("Duplicate %1").arg(obstacleName(indices.front()))
+                                           : QStringLiteral("Duplicate %1 obstacles").arg(indices.size());
+  mpc::Scenario next = scenario_;
+  std::vector<int> copies;
+  for (int i : indices) {
+    mpc::Obstacle o = scenario_.obstacles[static_cast<size_t>(i)];
+    o.center.y() += 2.0 * o.radius;
+    copies.push_back(static_cast<int>(next.obstacles.size()));
+    next.obstacles.push_back(o);
+  }
+  return commit(text, Obstacles, next) ? copies : std::vector<int>{};
 }
 
 int ScenarioDocument::addGust(const mpc::Gust& gust) {

@@ -54,6 +54,19 @@ class ScenarioDocument : public QObject {
   bool insertWaypoint(int index, const mpc::Vec3& p);
   bool moveWaypoint(int index, const mpc::Vec3& p);
   bool removeWaypoint(int index);
+  // Several waypoints at once (the mission table's rows), one undo step. Refused (false) when
+  // fewer than kMinWaypoints would remain or a remaining segment would be shorter than kMinSegment.
+  bool removeWaypoints(std::vector<int> indices);
+  // Inserts a copy of each waypoint halfway along the segment that leaves it (for the last one,
+  // three quarters along the segment that reaches it: a copy on the spot would be a zero-length
+  // segment), keeping the split segment's speed on both halves; one undo step. Returns the copies'
+  // indices, empty when refused.
+  std::vector<int> duplicateWaypoints(std::vector<int> indices);
+  // What a refused removal tells the operator.
+  static QString tooFewWaypointsMessage();
+  // Speed (m/s) of segment `index`, from waypoint `index` to `index + 1` (reference.segment_speeds);
+  // false when refused (editRefused says why, e.g. a speed <= 0).
+  bool setSegmentSpeed(int index, double speed);
   void setReferenceSpeed(double speed);
   void setReferenceYaw(double yaw);
 
@@ -62,6 +75,11 @@ class ScenarioDocument : public QObject {
   void setObstacle(int index, const mpc::Obstacle& obstacle, const QString& what = QString());
   void moveObstacle(int index, const mpc::Vec3& center);
   bool removeObstacle(int index);
+  // Several obstacles at once, one undo step.
+  bool removeObstacles(std::vector<int> indices);
+  // Appends a copy of each, beside it (east by two radii: a copy on the spot could not be told
+  // apart or picked), one undo step. Returns the copies' indices, empty when refused.
+  std::vector<int> duplicateObstacles(std::vector<int> indices);
 
   // The wind's gusts (environment.wind.gusts), one undo step each; a change restarts the run.
   int addGust(const mpc::Gust& gust);  // appended; returns its index, or -1 when refused

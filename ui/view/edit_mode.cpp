@@ -76,8 +76,7 @@ void EditMode::mouseRelease(const QPointF& pos, Qt::KeyboardModifiers modifiers)
 bool EditMode::deleteSelection() {
   if (document_.selectedWaypoint() >= 0) {
     if (!document_.removeWaypoint(document_.selectedWaypoint())) {
-      view_.showMessage(QStringLiteral("A path needs at least %1 waypoints: add one before deleting this one.")
-                            .arg(ScenarioDocument::kMinWaypoints));
+      view_.showMessage(ScenarioDocument::tooFewWaypointsMessage());
       return true;
     }
     view_.showMessage(QStringLiteral("Waypoint deleted."));
