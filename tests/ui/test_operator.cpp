@@ -371,7 +371,8 @@ void OperatorTest::shiftDragShowsADropLineAndTheCoordinates() {
   QCOMPARE(drop->getNumChildren(), 0u);
   const mpc::Vec3 w = window_->document()->scenario().reference.waypoints[1];
   QVERIFY2(window_->statusBar()->currentMessage().startsWith(
-               QStringLiteral("Waypoint 2: x %1, y %2, z %3 m").arg(w.x(), 0, 'f', 2).arg(w.y(), 0, 'f', 2).arg(w.z(), 0, 'f', 2)),
+               QStringLiteral("Waypoint 2: x %1, y %2 m, altitude %3 m (z %4 m, down)")
+                   .arg(w.x(), 0, 'f', 2).arg(w.y(), 0, 'f', 2).arg(-w.z(), 0, 'f', 2).arg(w.z(), 0, 'f', 2)),
            qPrintable(window_->statusBar()->currentMessage()));
 }
 

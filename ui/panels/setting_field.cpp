@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <string>
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -26,26 +28,6 @@ constexpr int kLabelWidth = 118;
 
 bool autoDuration(const mpc::Setting& s) { return s.path == "duration"; }
 
-// The legal range's ends as the field can show them: rounded inwards to `decimals` (an open end is
-// replaced by the last value the field can show inside it), unbounded sides at +-kUnboundedField.
-double fieldLow(const mpc::Setting& s) {
-  const double scale = std::pow(10.0, s.decimals);
-  const double lo = s.legal.lowestLegal() * s.displayFactor;
-  if (!std::isfinite(lo) || lo < -SettingField::kUnboundedField) return -SettingField::kUnboundedField;
-  double v = std::ceil(lo * scale - 1e-6) / scale;
-  if (!s.legal.contains(v / s.displayFactor)) v = (std::round(v * scale) + 1.0) / scale;
-  return v;
-}
-
-double fieldHigh(const mpc::Setting& s) {
-  const double scale = std::pow(10.0, s.decimals);
-  const double hi = s.legal.highestLegal() * s.displayFactor;
-  if (!std::isfinite(hi) || hi > SettingField::kUnboundedField) return SettingField::kUnboundedField;
-  double v = std::floor(hi * scale + 1e-6) / scale;
-  if (!s.legal.contains(v / s.displayFactor)) v = (std::round(v * scale) - 1.0) / scale;
-  return v;
-}
-
 QString tip(const mpc::Setting& s) {
   QString t = QString::fromStdString(s.help);
   t += QStringLiteral("\n%1 · ").arg(QString::fromStdString(s.path));
@@ -57,6 +39,41 @@ QString tip(const mpc::Setting& s) {
 }  // namespace
 
 QString settingLabel(const mpc::Setting& setting) { return QString::fromStdString(setting.label); }
+
+// The legal range's ends as the field can show them: rounded inwards to `decimals` (an open end is
+// replaced by the last value the field can show inside it), unbounded sides at +-kUnboundedField.
+// A negative display factor (altitude = -z) swaps the ends.
+double fieldLow(const mpc::Setting& s) {
+  const double scale = std::pow(10.0, s.decimals);
+  const double lo = (s.displayFactor > 0 ? s.legal.lowestLegal() : s.legal.highestLegal()) * s.displayFactor;
+  if (!std::isfinite(lo) || lo < -SettingField::kUnboundedField) return -SettingField::kUnboundedField;
+  double v = std::ceil(lo * scale - 1e-6) / scale;
+  if (!s.legal.contains(v / s.displayFactor)) v = (std::round(v * scale) + 1.0) / scale;
+  return v;
+}
+
+double fieldHigh(const mpc::Setting& s) {
+  const double scale = std::pow(10.0, s.decimals);
+  const double hi = (s.displayFactor > 0 ? s.legal.highestLegal() : s.legal.lowestLegal()) * s.displayFactor;
+  if (!std::isfinite(hi) || hi > SettingField::kUnboundedField) return SettingField::kUnboundedField;
+  double v = std::floor(hi * scale + 1e-6) / scale;
+  if (!s.legal.contains(v / s.displayFactor)) v = (std::round(v * scale) - 1.0) / scale;
+  return v;
+}
+
+const mpc::Setting& altitudeSetting(const mpc::Setting& z) {
+  // Stable addresses: fields and table columns keep a pointer to their setting.
+  static std::map<std::string, mpc::Setting> variants;
+  auto [it, fresh] = variants.try_emplace(z.path, z);
+  if (fresh) {
+    mpc::Setting& a = it->second;
+    a.label = "Altitude";
+    a.displayFactor = -z.displayFactor;
+    a.displayUnit = z.displayUnit.empty() ? z.unit : z.displayUnit;
+    a.help = "Height above the origin: altitude = \u2212z, the frame's z pointing down (north-east-down). " + z.help;
+  }
+  return it->second;
+}
 
 SettingField::SettingField(const mpc::Setting& setting, QWidget* parent) : QObject(parent), setting_(&setting) {
   if (setting.kind == mpc::SettingKind::Choice)
@@ -72,7 +89,8 @@ void SettingField::buildNumber(QWidget* parent) {
                       s.decimals, s.scale == mpc::SettingScale::Log ? ParamRow::Scale::Log : ParamRow::Scale::Linear,
                       tip(s), parent);
   row_->setObjectName(QString::fromStdString(s.path));
-  row_->setSliderRange(s.displayMin * s.displayFactor, s.displayMax * s.displayFactor);
+  const double sliderA = s.displayMin * s.displayFactor, sliderB = s.displayMax * s.displayFactor;
+  row_->setSliderRange(std::min(sliderA, sliderB), std::max(sliderA, sliderB));
   row_->label()->setFixedWidth(kLabelWidth);
   row_->label()->setWordWrap(true);
   // kAutoDuration: the field's lowest value reads "auto"; stepping down to it (or typing "auto" or

@@ -68,5 +68,12 @@ class SettingField : public QObject {
 
 // The panel's row text for a setting: the description's label (plain Unicode, e.g. "k₁").
 QString settingLabel(const mpc::Setting& setting);
+// The lowest and highest values a field of `setting` accepts, in displayed units (see above).
+double fieldLow(const mpc::Setting& setting);
+double fieldHigh(const mpc::Setting& setting);
+// The altitude (-z, shown in the frame's z setting's place: "Altitude") of a z setting such as
+// "obstacles[i].center[2]": the same path and stored value, shown with the opposite sign, so that
+// an operator reads heights as heights (the frame's z points down). Lives as long as the program.
+const mpc::Setting& altitudeSetting(const mpc::Setting& z);
 
 }  // namespace mpcui

@@ -15,7 +15,6 @@
 #include <QVBoxLayout>
 
 #include "core/controller_params.hpp"
-#include "ui/display_frame.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/gust_editor.hpp"
 #include "ui/panels/param_row.hpp"
@@ -164,8 +163,11 @@ QGroupBox* SidePanel::buildSelectedObstacle(QWidget* parent) {
   fl->setContentsMargins(0, 0, 0, 0);
   fl->setSpacing(3);
   layout->addWidget(obstacleFields_);
+  // Heights read as altitudes (the frame's z points down: z = 2 is 2 m below the origin): the
+  // centre's z is shown as its altitude, in its place.
   for (const mpc::Setting& s : mpc::settings())
-    if (s.list == mpc::SettingList::Obstacles) addField(s, obstacleFields_, fl);
+    if (s.list == mpc::SettingList::Obstacles)
+      addField(s.path == "obstacles[i].center[2]" ? altitudeSetting(s) : s, obstacleFields_, fl);
   auto* remove = new QPushButton(tr("Delete obstacle"), obstacleFields_);
   remove->setToolTip(tr("Removes the selected obstacle (Delete key in the view)."));
   fl->addWidget(remove);
@@ -256,10 +258,9 @@ void SidePanel::refresh() {
   }
   if (haveObstacle) {
     const mpc::Obstacle& o = sc.obstacles[static_cast<std::size_t>(selected)];
-    obstacleTitle_->setText(tr("#%1 %2, altitude %3 m")
+    obstacleTitle_->setText(tr("#%1 %2. Altitude = \u2212z: the frame's z points down.")
                                 .arg(selected + 1)
-                                .arg(QString::fromLatin1(mpc::toString(o.shape)))
-                                .arg(altitudeFromZ(o.center.z()), 0, 'f', 2));
+                                .arg(QString::fromLatin1(mpc::toString(o.shape))));
   } else {
     obstacleTitle_->setText(tr("None selected. Click an obstacle in <i>Select / move</i>, or place one."));
   }

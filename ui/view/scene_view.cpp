@@ -211,11 +211,12 @@ void SceneView::showMessage(const QString& message) { emit statusMessage(message
 void SceneView::showSelectionPosition() {
   const mpc::Scenario& s = document_->scenario();
   const auto coordinates = [](const mpc::Vec3& p) {
-    return QStringLiteral("x %1, y %2, z %3 m (altitude %4 m)")
+    // The altitude is the height an operator reads; z (pointing down) is the file's.
+    return QStringLiteral("x %1, y %2 m, altitude %3 m (z %4 m, down)")
         .arg(p.x(), 0, 'f', 2)
         .arg(p.y(), 0, 'f', 2)
-        .arg(p.z(), 0, 'f', 2)
-        .arg(altitudeFromZ(p.z()), 0, 'f', 2);
+        .arg(altitudeFromZ(p.z()) + 0.0, 0, 'f', 2)
+        .arg(p.z(), 0, 'f', 2);
   };
   const int w = document_->selectedWaypoint(), o = document_->selectedObstacle();
   if (w >= 0 && static_cast<size_t>(w) < s.reference.waypoints.size())
