@@ -86,6 +86,10 @@ add_library(mpc_ui STATIC
   status/mission_status.cpp
   help/about.hpp
   help/about.cpp
+  table/mission_table_model.hpp
+  table/mission_table_model.cpp
+  table/mission_table.hpp
+  table/mission_table.cpp
 )
 set_target_properties(mpc_ui PROPERTIES AUTOMOC ON)
 # Help > About: the project's version and the manual's place.

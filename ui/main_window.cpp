@@ -8,6 +8,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QScrollArea>
+#include <QSettings>
 #include <QSignalBlocker>
 #include <QStatusBar>
 #include <QStyle>
@@ -34,6 +35,7 @@
 #include "ui/status/mission_status.hpp"
 #include "ui/status/status_labels.hpp"
 #include "ui/status/status_text.hpp"
+#include "ui/table/mission_table.hpp"
 #include "ui/view/edit_mode.hpp"
 #include "ui/view/placement_controls.hpp"
 #include "ui/view/scene_view.hpp"
@@ -147,6 +149,18 @@ void MainWindow::buildDocks(const mpc::Scenario& scenario) {
   compareDock_ = makeDock(this, tr("Compare runs"), "compareDock", compare_, false, 0);
   addDockWidget(Qt::BottomDockWidgetArea, compareDock_);
   compareDock_->hide();
+
+  // The waypoints and obstacles as rows, under the view (the rows want width). Closed at first,
+  // so the view keeps its size; then as the operator left it (the dock's toggle, its close button).
+  table_ = new MissionTable(document_, this);
+  tableDock_ = makeDock(this, tr("Mission table"), "missionTableDock", table_, false, 0);
+  addDockWidget(Qt::BottomDockWidgetArea, tableDock_);
+  tableDock_->setVisible(QSettings().value(QLatin1String(kTableDockKey), false).toBool());
+  // Only what the operator does in a shown window: closing or destroying the window hides the dock too.
+  connect(tableDock_->toggleViewAction(), &QAction::toggled, this, [this](bool open) {
+    if (isVisible()) QSettings().setValue(QLatin1String(kTableDockKey), open);
+  });
+  connect(table_, &MissionTable::message, this, [this](const QString& m) { showMessage(m, 8000); });
 }
 
 void MainWindow::configureSurfaceFormat() {
@@ -307,6 +321,8 @@ void MainWindow::buildMenus() {
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(plotsDock_->toggleViewAction());
   view->addAction(compareDock_->toggleViewAction());
+  view->addAction(tableDock_->toggleViewAction());
+  tableDock_->toggleViewAction()->setObjectName(QStringLiteral("toggleMissionTable"));
   view->addSeparator();
   view->addActions({action("fit"), action("viewTop"), action("viewSide"), action("viewIso")});
   view->addSeparator();

@@ -28,6 +28,7 @@ class ReplayController;
 class RunLibrary;
 class ScenarioDocument;
 class MissionControls;
+class MissionTable;
 class SceneView;
 class SidePanel;
 class SimulationWorker;
@@ -62,6 +63,10 @@ class MainWindow : public QMainWindow {
   ComparePanel* comparePanel() const { return compare_; }
   BatchRunner* batchRunner() const { return runner_; }
   TimelineBar* timeline() const { return timeline_; }
+  MissionTable* missionTable() const { return table_; }
+  QDockWidget* missionTableDock() const { return tableDock_; }
+  // Where the mission table's open / closed state is kept (QSettings).
+  static constexpr const char* kTableDockKey = "docks/missionTable";
   // A message in the status bar for `timeoutMs`, rich text (a label's indices) made plain.
   void showMessage(const QString& text, int timeoutMs);
   QAction* action(const QString& objectName) const;
@@ -98,6 +103,8 @@ class MainWindow : public QMainWindow {
   ComparePanel* compare_ = nullptr;
   QDockWidget* compareDock_ = nullptr;
   TimelineBar* timeline_ = nullptr;
+  MissionTable* table_ = nullptr;
+  QDockWidget* tableDock_ = nullptr;
   StatusLabels* status_ = nullptr;
 
   QAction* startPause_ = nullptr;
