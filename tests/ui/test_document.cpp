@@ -18,6 +18,7 @@ class DocumentTest : public QObject {
   void refusedEditChangesNothingAndNamesTheField();
   void gestureMergesIntoOneStepNamedAfterItsFirstEdit();
   void pathKeepsTwoWaypoints();
+  void severalRowsAreOneStepAndTheSelectionFollows();
   void replaceClearsHistorySelectionAndModified();
   void saveMarksCleanAndAnEditAfterItModifies();
 };
@@ -92,6 +93,53 @@ void DocumentTest::pathKeepsTwoWaypoints() {
   QCOMPARE(doc.addWaypoint(mpc::Vec3(6, 2, 2)), 2);
   QVERIFY(doc.removeWaypoint(0));
   QCOMPARE(doc.scenario().reference.waypoints.front(), mpc::Vec3(4, 0, 2));
+}
+
+// The mission table's Duplicate / Delete of several rows: one step each, the selected item kept
+// wherever the edit moved it (or dropped when it was deleted), the path's rules kept.
+void DocumentTest::severalRowsAreOneStepAndTheSelectionFollows() {
+  ScenarioDocument doc;
+  mpc::Scenario s = twoObstacles();
+  s.obstacles.push_back(mpc::Obstacle::sphere(mpc::Vec3(5, 5, 2), 0.3));
+  s.reference.waypoints = {mpc::Vec3(0, 0, 2), mpc::Vec3(4, 0, 2), mpc::Vec3(4, 4, 2)};
+  s.reference.segmentSpeeds = {0.5, 1.0};
+  doc.replace(s, QString());
+  doc.selectObstacle(2);
+  QVERIFY(doc.removeObstacles({0, 1, 1}));  // repeats are one
+  QCOMPARE(doc.scenario().obstacles.size(), size_t(1));
+  QCOMPARE(doc.selectedObstacle(), 0);  // the same sphere, now first
+  doc.undoStack()->undo();
+  QCOMPARE(doc.scenario().obstacles.size(), size_t(3));
+  QCOMPARE(doc.selectedObstacle(), 2);
+  QVERIFY(doc.removeObstacles({2}));
+  QCOMPARE(doc.selectedObstacle(), -1);  // it was deleted
+  doc.undoStack()->undo();
+
+  // Duplicating the middle and the last waypoint: halfway along the next segment (its speed on
+  // both halves), three quarters along the last one; the selected waypoint follows its row.
+  doc.selectWaypoint(2);
+  QCOMPARE(doc.duplicateWaypoints({2, 1}), (std::vector<int>{2, 3}));
+  const auto& w = doc.scenario().reference.waypoints;
+  QCOMPARE(w.size(), size_t(5));
+  QCOMPARE(w[2], mpc::Vec3(4, 2, 2));
+  QCOMPARE(w[3], mpc::Vec3(4, 3, 2));
+  QCOMPARE(doc.selectedWaypoint(), 4);
+  QCOMPARE(doc.scenario().reference.segmentSpeed(1), 1.0);
+  QCOMPARE(doc.scenario().reference.segmentSpeed(2), 1.0);
+  QCOMPARE(doc.undoStack()->undoText(), QStringLiteral("Duplicate 2 waypoints"));
+  QVERIFY(doc.removeWaypoints({2, 3}));
+  QCOMPARE(doc.scenario().reference.waypoints, s.reference.waypoints);
+  QCOMPARE(doc.scenario().reference.segmentSpeeds, s.reference.segmentSpeeds);
+  // A path keeps two waypoints; a segment speed must be > 0 (refused by the file's rule, by name).
+  QVERIFY(!doc.removeWaypoints({0, 1}));
+  QSignalSpy refused(&doc, &ScenarioDocument::editRefused);
+  QVERIFY(!doc.setSegmentSpeed(0, 0.0));
+  QCOMPARE(refused.count(), 1);
+  QVERIFY2(refused.at(0).at(0).toString().contains(QLatin1String("segment_speeds")), qPrintable(refused.at(0).at(0).toString()));
+  const int steps = doc.undoStack()->count();
+  QVERIFY(doc.setSegmentSpeed(1, 2.0));
+  QCOMPARE(doc.undoStack()->count(), steps + 1);
+  QCOMPARE(doc.scenario().reference.segmentSpeed(1), 2.0);
 }
 
 void DocumentTest::replaceClearsHistorySelectionAndModified() {
