@@ -175,6 +175,8 @@ void MainWindow::configureSurfaceFormat() {
 }
 
 MainWindow::~MainWindow() {
+  // The docks are hidden as they go: that is no operator closing the mission table.
+  disconnect(tableDock_->toggleViewAction(), nullptr, this, nullptr);
   feed_->stop();
   worker_.reset();  // joins the simulation thread before the widgets go
 }

@@ -78,7 +78,12 @@ class MissionTableTest : public QObject {
   std::unique_ptr<MainWindow> window_;
 };
 
-void MissionTableTest::initTestCase() { QSettings().remove(QLatin1String(MainWindow::kTableDockKey)); }
+void MissionTableTest::initTestCase() {
+  // Settings of its own: GUI tests run in parallel, and another one's settings file is not this
+  // test's to race with.
+  QCoreApplication::setApplicationName(QStringLiteral("mpc-planner-test-mission-table"));
+  QSettings().remove(QLatin1String(MainWindow::kTableDockKey));
+}
 void MissionTableTest::cleanupTestCase() { QSettings().remove(QLatin1String(MainWindow::kTableDockKey)); }
 
 void MissionTableTest::init() {

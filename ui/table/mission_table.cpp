@@ -277,12 +277,15 @@ void MissionTable::documentSelectionChanged() {
   follow(obstacles_, o);
 }
 
-void MissionTable::duplicateSelected() {
+QTableView* MissionTable::tableToActOn(const QString& verb) {
   QTableView* table = activeTable();
-  if (!table) {
-    emit message(tr("Select rows of the mission table to duplicate."));
-    return;
-  }
+  if (!table) emit message(tr("Select rows of the mission table to %1.").arg(verb));
+  return table;
+}
+
+void MissionTable::duplicateSelected() {
+  QTableView* table = tableToActOn(tr("duplicate"));
+  if (!table) return;
   const std::vector<int> rows = selectedRows(table);
   const bool waypoints = table == waypoints_;
   const std::vector<int> copies = waypoints ? document_->duplicateWaypoints(rows) : document_->duplicateObstacles(rows);
@@ -296,11 +299,8 @@ void MissionTable::duplicateSelected() {
 }
 
 void MissionTable::deleteSelected() {
-  QTableView* table = activeTable();
-  if (!table) {
-    emit message(tr("Select rows of the mission table to delete."));
-    return;
-  }
+  QTableView* table = tableToActOn(tr("delete"));
+  if (!table) return;
   const std::vector<int> rows = selectedRows(table);
   const bool waypoints = table == waypoints_;
   if (waypoints ? !document_->removeWaypoints(rows) : !document_->removeObstacles(rows)) {

@@ -68,6 +68,8 @@ class MissionTable : public QWidget {
  private:
   QTableView* makeTable(MissionTableModel* model);
   QTableView* activeTable() const;  // the one with selected rows, else nullptr
+  // The active table, or nullptr after telling the operator to select rows to `verb`.
+  QTableView* tableToActOn(const QString& verb);
   void selectRows(QTableView* table, const std::vector<int>& rows);
   void tableSelectionChanged(QTableView* table);
   void documentSelectionChanged();
