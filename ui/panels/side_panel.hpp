@@ -9,9 +9,9 @@
 // the button applies them together as one undo step; the run then starts again from t = 0 and
 // plays (restartApplied).
 //
-// List items: the waypoints (reference.waypoints[i]) are edited in the view and the file (a
-// mission table is to hold them as rows, issue 14). Of the obstacles (obstacles[i].*) the panel
-// shows the one selected in the view, in "Selected obstacle"; the wind's gusts
+// List items: the waypoints (reference.waypoints[i]) are edited in the view and the mission table
+// (ui/table). Of the obstacles (obstacles[i].*) the panel shows the one selected in the view, in
+// "Selected obstacle", its centre's height as its altitude (-z); the wind's gusts
 // (environment.wind.gusts[i]) have a list with the selected gust's fields in the Environment
 // group (gust_editor.hpp), whose edits restart the run at once.
 #include <map>
