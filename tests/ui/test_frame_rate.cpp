@@ -1,7 +1,7 @@
 // Responsiveness: frames drawn per second by the 3D view while the camera orbits and the
 // simulation runs at real time on the paper's scene. Prints the measurement; the floor it
 // asserts is below the 60 fps target so that a loaded CI machine does not flake
-// (MPC_UI_MIN_FPS overrides it). MPC_UI_DRAG_RADIUS=1 first drags out a sphere at the largest
+// (MPC_UI_MIN_FPS overrides it). MPC_UI_TABLE=1 opens the mission table. MPC_UI_DRAG_RADIUS=1 first drags out a sphere at the largest
 // legal radius.
 #include <QDockWidget>
 #include <QElapsedTimer>
@@ -37,6 +37,11 @@ void FrameRateTest::orbitWhileSimulatingAtRealTime() {
   if (qEnvironmentVariableIntValue("MPC_UI_PLOTS") == 1) {
     w->findChild<QDockWidget*>("plotsDock")->show();
     if (qEnvironmentVariableIntValue("MPC_UI_FLOAT") == 1) w->findChild<QDockWidget*>("plotsDock")->setFloating(true);
+    test::settle(*w, 200);
+  }
+  // MPC_UI_TABLE=1: with the mission table open (it follows the document, not the run).
+  if (qEnvironmentVariableIntValue("MPC_UI_TABLE") == 1) {
+    w->findChild<QDockWidget*>("missionTableDock")->show();
     test::settle(*w, 200);
   }
   SceneView* view = w->sceneView();
