@@ -164,6 +164,14 @@ void MissionTableTest::editingACellIsOneUndoStep() {
   typeInto(obstacles(), 1, column(obstacles(), Kind::Triple, "obstacles[i].penalty.Q[0]"), QStringLiteral("2, 3, 0"));
   QCOMPARE(doc()->scenario().obstacles[1].penaltyQ, mpc::Vec3(2, 3, 0));
   QCOMPARE(history->index(), 3);
+  // The shape, as its box sets it (the choice's index): the side panel's command and name.
+  const int shape = column(obstacles(), Kind::Shape);
+  QVERIFY(obstacles()->model()->setData(obstacles()->model()->index(0, shape), 1));
+  QCOMPARE(doc()->scenario().obstacles[0].shape, mpc::ObstacleShape::Cylinder);
+  QCOMPARE(history->undoText(), QStringLiteral("Change Shape of sphere #1"));
+  QCOMPARE(cell(obstacles(), 0, shape), QStringLiteral("cylinder"));
+  history->undo();
+  QCOMPARE(cell(obstacles(), 0, shape), QStringLiteral("sphere"));
   doc()->undoStack()->undo();
   QCOMPARE(cell(obstacles(), 1, column(obstacles(), Kind::Triple, "obstacles[i].penalty.Q[0]")), QStringLiteral("1, 1, 0"));
 }
