@@ -69,13 +69,19 @@ SolverOptions withGaussNewton() {
   return o;
 }
 
+SolverOptions withoutPositionSqp() {
+  SolverOptions o;
+  o.positionSqp = false;
+  return o;
+}
+
 SolverOptions withoutSubspace() {
   SolverOptions o;
   o.subspaceReduction = false;
   return o;
 }
 
-const Config kOurs{"slsqp_analytic", "SLSQP, analytic gradients (ours)", options(NloptAlgorithm::Slsqp)};
+const Config kOurs{"slsqp_analytic", "SQP fast path, SLSQP fallback (ours)", options(NloptAlgorithm::Slsqp)};
 // The attitude loop's configuration under the same key, so that "ours" names both loops' product
 // defaults everywhere (the closed loops pair the configurations by key).
 const Config kOursAttitude{"slsqp_analytic", "Gauss-Newton SQP, SLSQP fallback (fast path)", withGaussNewton()};
@@ -86,6 +92,7 @@ std::vector<Config> configs(bool positionLoop) {
   if (positionLoop) {
     // What our two position-loop devices buy: the closed-form / contraction-only exact solutions,
     // and the reduction of the NLopt problem to the span of the constraint gradients.
+    c.push_back({"slsqp_alone", "SLSQP alone on the hard samples (previous round)", withoutPositionSqp()});
     c.push_back({"slsqp_no_shortcuts", "SLSQP, analytic, without exact shortcuts", withoutShortcuts()});
     c.push_back({"slsqp_no_subspace", "SLSQP, analytic, without subspace reduction", withoutSubspace()});
   } else {
@@ -97,10 +104,11 @@ std::vector<Config> configs(bool positionLoop) {
   c.push_back({"mma", "MMA, analytic gradients", options(NloptAlgorithm::Mma)});
   c.push_back({"ccsaq", "CCSAQ, analytic gradients", options(NloptAlgorithm::Ccsaq)});
   c.push_back({"auglag_lbfgs", "AUGLAG + L-BFGS, analytic gradients", options(NloptAlgorithm::AugLag)});
-  // The NLopt alternatives of the attitude loop run alone, as the previous round measured them.
-  if (!positionLoop)
-    for (Config& config : c)
-      if (config.key != kOursAttitude.key) config.options.gaussNewton = false;
+  // The NLopt alternatives run alone, as the previous rounds measured them.
+  for (Config& config : c) {
+    if (!positionLoop && config.key != kOursAttitude.key) config.options.gaussNewton = false;
+    if (positionLoop && config.key != kOurs.key) config.options.positionSqp = false;
+  }
   return c;
 }
 
@@ -173,7 +181,7 @@ struct Outcome {
   double obstacleViolation = 0.0;  // m inside (radius + margin), position loop
   double contractionExcess = 0.0;  // L2 at the period end minus its bound, attitude loop
   int constraints = 0;             // rows in the last NLopt problem, position loop (0: closed form)
-  bool fastPath = false;           // attitude loop: solved by the Gauss-Newton step, NLopt not called
+  bool fastPath = false;           // solved by the fast path (attitude: Gauss-Newton, position: SQP), NLopt not called
 };
 
 double elapsedSeconds(std::chrono::steady_clock::time_point start) {
@@ -210,6 +218,7 @@ class PositionReplay {
     out.contractionOk = r.contractionOk;
     out.status = r.status;
     out.evaluations = r.evaluations;
+    out.fastPath = r.fastPath;
     if (r.status != mpc::SolveStatus::ClosedForm) out.constraints = mpc_->lastConstraintCount();
     // The NLopt objective of this sample (whitened variables) at the applied plan: it depends on
     // X, t and the reference only, so it is the same function for every configuration.

@@ -21,6 +21,7 @@ add_library(mpc_core STATIC
   position_mpc.cpp
   position_mpc_model.cpp
   position_mpc_problem.cpp
+  position_sqp.cpp
   attitude_mpc.cpp
   attitude_gauss_newton.cpp
   simulation.cpp

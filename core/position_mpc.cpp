@@ -1,6 +1,7 @@
 #include "position_mpc.hpp"
 #include "nlopt_support.hpp"
 #include "position_mpc_problem.hpp"
+#include "position_sqp.hpp"
 #include "receding_horizon.hpp"
 
 #include <algorithm>
@@ -57,7 +58,8 @@ PositionMpc::PositionMpc(const VehicleParams& vehicle, const PositionMpcParams& 
       params_(params),
       sampleTime_(sampleTime),
       model_(vehicle.mass, params, sampleTime),
-      problem_(std::make_unique<Problem>()) {
+      problem_(std::make_unique<Problem>()),
+      sqp_(std::make_unique<PositionSqp>()) {
   reset();
 }
 
@@ -111,6 +113,7 @@ struct PositionMpc::Sample {
   Eigen::VectorXd warm, closedForm, relaxed, U;
   bool solved = false;
   nlopt_result code = NLOPT_SUCCESS;
+  int nloptRuns = 0;  // runs the SQP fast path left to NLopt
 };
 
 namespace {
@@ -148,6 +151,7 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
     chooseActiveSet(s);
     slsqpRounds(s);
     classify(s);
+    s.result.fastPath = s.nloptRuns == 0 && s.result.status == SolveStatus::Converged;
   }
   PositionMpcResult& result = s.result;
   const Eigen::VectorXd& U = s.U;
@@ -220,7 +224,7 @@ void PositionMpc::exogenousOffsets(Sample& s, double t, const PolylineReference&
     for (int i = 0; i < Pp; ++i) {
       s.linear.noalias() += model_.periodLinear(i) * s.offsets[i];
       pb.endOffsets.segment<3>(3 * i) = s.offsets[i + 1].head<3>();
-      for (int q = 0; q < 3; ++q) {
+      for (int q = 0; q < 3 && pb.mode == AvoidanceMode::Penalty; ++q) {
         const double tau = model_.nodeTimes()[3 * i + q] - i * Ts;
         pb.nodeOffsets.segment<3>(3 * (3 * i + q)) = ((Mat6::Identity() + model_.A() * tau) * s.offsets[i]).head<3>();
       }
@@ -243,12 +247,13 @@ void PositionMpc::exogenousOffsets(Sample& s, double t, const PolylineReference&
     }
     s.linear.noalias() += model_.inputCostCoupling() * s.lagInputs;
     pb.endOffsets.noalias() += model_.endPositionMap() * s.lagInputs;
-    pb.nodeOffsets.noalias() += model_.nodePositionMap() * s.lagInputs;
+    // The quadrature nodes' positions enter the penalty terms only.
+    if (pb.mode == AvoidanceMode::Penalty) pb.nodeOffsets.noalias() += model_.nodePositionMap() * s.lagInputs;
     s.firstOffset.noalias() += model_.Bd() * s.lagInputs.head<3>();
     s.anyOffset = true;
   }
   pb.linearTerm.noalias() = model_.whiteLinear() * pb.X0;
-  if (s.anyOffset) pb.linearTerm.noalias() += model_.whitening().transpose() * s.linear;
+  if (s.anyOffset) pb.linearTerm.noalias() += model_.whitening().transpose().triangularView<Eigen::Lower>() * s.linear;
 }
 
 void PositionMpc::contractionBookkeeping(Sample& s, const Vec6& X) {
@@ -399,17 +404,9 @@ void PositionMpc::slsqpRounds(Sample& s) {
   const bool reduce = options_.subspaceReduction && !s.penalty;
   std::vector<double> tolerances;
 
-  // One NLopt run from plan x (in U), over all of w or over the subspace of the constraints.
-  auto runOnce = [&](Eigen::VectorXd& x) {
-    Eigen::VectorXd w = model_.choleskyFactorTransposed() * x;
-    const int m = pb.constraintCount();
-    tolerances.assign(m, kConstraintTolerance);
-    pb.jacobianFull.resize(static_cast<size_t>(m) * n);
-    pb.fdUp.reserve(m);
-    pb.fdDown.reserve(m);
-    if (reduce) pb.buildSubspace();
-    const bool useSubspace = reduce && pb.Z.cols() > 0 && pb.Z.cols() < n;
-    Eigen::VectorXd variables = useSubspace ? Eigen::VectorXd(pb.Z.transpose() * (w + pb.linearTerm)) : w;
+  // One NLopt run on `variables` (y over the subspace, else w) for the problem's m constraints.
+  auto runNlopt = [&](Eigen::VectorXd& variables, bool useSubspace, int m) {
+    ++s.nloptRuns;
     const auto size = static_cast<unsigned>(variables.size());
     nlopt_opt opt = createOptimizer(options_, size);
     nlopt_set_min_objective(opt, useSubspace ? reducedObjectiveThunk : objectiveThunk, &pb);
@@ -427,6 +424,33 @@ void PositionMpc::slsqpRounds(Sample& s) {
     double f = 0.0;
     s.code = nlopt_optimize(opt, variables.data(), &f);
     nlopt_destroy(opt);
+  };
+
+  // One run from plan x (in U), over all of w or over the subspace of the constraints.
+  auto runOnce = [&](Eigen::VectorXd& x) {
+    Eigen::VectorXd w = model_.choleskyFactorTransposed() * x;
+    const int m = pb.constraintCount();
+    tolerances.assign(m, kConstraintTolerance);
+    pb.jacobianFull.resize(static_cast<size_t>(m) * n);
+    pb.fdUp.reserve(m);
+    pb.fdDown.reserve(m);
+    if (reduce) pb.buildSubspace();
+    const bool useSubspace = reduce && pb.Z.cols() > 0 && pb.Z.cols() < n;
+    Eigen::VectorXd variables = useSubspace ? Eigen::VectorXd(pb.Z.transpose() * (w + pb.linearTerm)) : w;
+    // The fast path on the reduced problem; SLSQP from the same start when it is not verified.
+    bool fast = false;
+    if (useSubspace && options_.positionSqp && !options_.finiteDifferenceGradients &&
+        options_.algorithm == NloptAlgorithm::Slsqp) {
+      Eigen::VectorXd y = variables;
+      const PositionSqpOutcome outcome = sqp_->solve(pb, y);
+      pb.evaluations += outcome.evaluations;
+      if (outcome.solved) {
+        variables = y;
+        s.code = NLOPT_SUCCESS;
+        fast = true;
+      }
+    }
+    if (!fast) runNlopt(variables, useSubspace, m);
     if (useSubspace) w = pb.Z * variables - pb.linearTerm;
     else w = variables;
     x = model_.whitening() * w;

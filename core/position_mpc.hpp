@@ -108,7 +108,10 @@ struct PositionMpcResult {
   // Why the contraction is released at this sample (Held when it is not): the reason of the
   // release in this contraction period, or Solver when the applied plan misses it unreleased.
   ContractionRelease release = ContractionRelease::Held;
+  bool fastPath = false;  // solved and verified by the SQP step (core/position_sqp.hpp), NLopt not called
 };
+
+class PositionSqp;
 
 class PositionMpc {
  public:
@@ -175,6 +178,7 @@ class PositionMpc {
   double lagDecayRate_ = 1.0;
   std::vector<Vec3> predicted_;
   std::unique_ptr<Problem> problem_;
+  std::unique_ptr<PositionSqp> sqp_;
 };
 
 }  // namespace mpc

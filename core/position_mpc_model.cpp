@@ -39,31 +39,38 @@ PositionMpcModel::PositionMpcModel(double mass, const PositionMpcParams& params,
   contractionMap_.assign(steps_ + 1, Eigen::MatrixXd::Zero(6, n));
 
   periodLinear_.assign(steps_, Eigen::MatrixXd::Zero(n, 6));
-  Mat6 Phi = Mat6::Identity();                           // X_i = Phi X0 + Gamma U
+  // X_i = Phi X0 + Gamma U. Controls of later periods do not act on period i, so only the first
+  // 3 (i + 1) columns of Gamma and G are nonzero there: every product below runs on those,
+  // a third of the dense work over the horizon (this is most of a short run's start-up).
+  Mat6 Phi = Mat6::Identity();
   Eigen::MatrixXd Gamma = Eigen::MatrixXd::Zero(6, n);
-  Eigen::MatrixXd G(6, n);
+  Eigen::MatrixXd G(6, n), QG(6, n);
   for (int i = 0; i < steps_; ++i) {
+    const int cols = 3 * (i + 1);
     for (int q = 0; q < 3; ++q) {
       const double s = 0.5 * Ts * (1.0 + kGaussNodes[q]);
       const double w = 0.5 * Ts * kGaussWeights[q];
       const Mat6 flow = Mat6::Identity() + A_ * s;
       const Mat6 P = flow * Phi;
-      G.noalias() = flow * Gamma;
-      G.middleCols<3>(3 * i) += (s * Mat6::Identity() + 0.5 * s * s * A_) * B;
-      H_.noalias() += w * G.transpose() * Q * G;
-      F_.noalias() += w * G.transpose() * Q * P;
+      auto Gc = G.leftCols(cols);
+      Gc.noalias() = flow * Gamma.leftCols(cols);
+      Gc.middleCols<3>(3 * i) += (s * Mat6::Identity() + 0.5 * s * s * A_) * B;
+      auto QGc = QG.leftCols(cols);
+      QGc.noalias() = w * Q * Gc;
+      H_.topLeftCorner(cols, cols).noalias() += Gc.transpose() * QGc;
+      F_.topRows(cols).noalias() += QGc.transpose() * P;
       C0_.noalias() += w * P.transpose() * Q * P;
-      periodLinear_[i].noalias() += w * G.transpose() * Q * flow;
+      periodLinear_[i].topRows(cols).noalias() += QGc.transpose() * flow;
       const int node = 3 * i + q;
-      nodeMap_.middleRows<3>(3 * node) = G.topRows<3>();
+      nodeMap_.block(3 * node, 0, 3, cols) = Gc.topRows<3>();
       nodeFree_.middleRows<3>(3 * node) = P.topRows<3>();
       nodeTimes_.push_back(i * Ts + s);
       nodeWeights_.push_back(w);
     }
     Phi = Ad_ * Phi;
-    Gamma = Ad_ * Gamma;
+    Gamma.leftCols(cols) = (Ad_ * Gamma.leftCols(cols)).eval();
     Gamma.middleCols<3>(3 * i) += Bd_;
-    endMap_.middleRows<3>(3 * i) = Gamma.topRows<3>();
+    endMap_.block(3 * i, 0, 3, cols) = Gamma.topLeftCorner(3, cols);
     endFree_.middleRows<3>(3 * i) = Phi.topRows<3>();
     contractionFree_[i + 1] = Phi;
     contractionMap_[i + 1] = Gamma;
@@ -74,11 +81,13 @@ PositionMpcModel::PositionMpcModel(double mass, const PositionMpcParams& params,
   K_ = -llt_.solve(F_);
   Lt_ = llt_.matrixU();
   T_ = llt_.matrixU().solve(Eigen::MatrixXd::Identity(n, n));
-  whiteLinear_ = T_.transpose() * F_;
-  endMapWhite_ = endMap_ * T_;
-  nodeMapWhite_ = nodeMap_ * T_;
+  // T is upper triangular: its products need only its upper half.
+  const auto Tu = T_.triangularView<Eigen::Upper>();  // a view of T
+  whiteLinear_ = T_.transpose().triangularView<Eigen::Lower>() * F_;
+  endMapWhite_ = endMap_ * Tu;
+  nodeMapWhite_ = nodeMap_ * Tu;
   contractionMapWhite_.resize(contractionMap_.size());
-  for (size_t r = 0; r < contractionMap_.size(); ++r) contractionMapWhite_[r] = contractionMap_[r] * T_;
+  for (size_t r = 0; r < contractionMap_.size(); ++r) contractionMapWhite_[r] = contractionMap_[r] * Tu;
 }
 
 Vec6 PositionMpcModel::predictState(const Vec6& X0, const Eigen::VectorXd& U, double tau) const {

@@ -27,6 +27,10 @@ struct SolverOptions {
   // takes its contraction from the measured state (the nominal state's limit cycle it exposed is
   // gone); false is SLSQP alone, the previous solver, kept for comparison (docs/design.md).
   bool gaussNewton = true;
+  // Position loop, constraint and no-avoidance modes: solve the reduced problem (subspaceReduction)
+  // by the exact-Hessian SQP step (core/position_sqp.hpp) first; NLopt runs only when it does not
+  // end at a verified KKT point. false is SLSQP alone there, the previous round's solver.
+  bool positionSqp = true;
   int maxEvaluations = 0;  // 0: the controller's own cap
 };
 

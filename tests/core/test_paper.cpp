@@ -18,11 +18,12 @@ struct FlownRun {
   RunSummary summary;
 };
 
-FlownRun fly(Scenario s, AvoidanceMode mode, size_t obstacleCount = 2, const SolverOptions& attitude = {}) {
+FlownRun fly(Scenario s, AvoidanceMode mode, size_t obstacleCount = 2, const SolverOptions& attitude = {},
+             const SolverOptions& position = {}) {
   s.avoidance = mode;
   s.obstacles.resize(std::min(obstacleCount, s.obstacles.size()));
   Simulation sim(s);
-  sim.setSolverOptions(SolverOptions{}, attitude);
+  sim.setSolverOptions(position, attitude);
   sim.runToEnd();
   FlownRun run{s, sim.records(), {}};
   run.summary = summarizeRun(s, run.records, sim.wallSeconds());
@@ -164,11 +165,14 @@ TEST(Paper, MeasuredContractionStateReturnsToTheReference) {
   const FlownRun nominal = fly(literal(), AvoidanceMode::Constraints);
   EXPECT_LT(run.summary.finalTrackingError, 1.5 * nominal.summary.finalTrackingError);
   // With SLSQP alone in the attitude loop, which releases the attitude contraction on the hard
-  // samples, the lag the nominal state does not see leaves the nominal run twice as far off.
+  // samples, the lag the nominal state does not see leaves the nominal run twice as far off. (SLSQP
+  // alone in both loops, the previous rounds' solvers: where the nominal run ends depends on where
+  // the position solver stops within its tolerance, 0.03 to 0.07 m.)
   SolverOptions slsqpOnly;
   slsqpOnly.gaussNewton = false;
-  const FlownRun measuredSlsqp = fly(s, AvoidanceMode::Constraints, 2, slsqpOnly);
-  const FlownRun nominalSlsqp = fly(literal(), AvoidanceMode::Constraints, 2, slsqpOnly);
+  slsqpOnly.positionSqp = false;
+  const FlownRun measuredSlsqp = fly(s, AvoidanceMode::Constraints, 2, slsqpOnly, slsqpOnly);
+  const FlownRun nominalSlsqp = fly(literal(), AvoidanceMode::Constraints, 2, slsqpOnly, slsqpOnly);
   EXPECT_LT(measuredSlsqp.summary.finalTrackingError, 0.05);
   EXPECT_LT(measuredSlsqp.summary.finalTrackingError, 0.5 * nominalSlsqp.summary.finalTrackingError);
 }

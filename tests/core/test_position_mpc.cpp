@@ -222,3 +222,37 @@ TEST(PositionMpc, ContractionThatCanOnlyEndInsideAnObstacleIsReleasedBeforeAnySo
     }
   }
 }
+
+TEST(PositionMpc, SqpFastPathReachesSlsqpsSolutionOnTheConstrainedSamples) {
+  // The fast path (core/position_sqp.hpp) must solve the samples that need an iterative solver,
+  // and where it does, end where SLSQP alone ends (both stop within about 1e-6 of the optimum in
+  // whitened units), with the constraints met. The error is propagated with the fast path's
+  // controls past the sphere, and both controllers see the same states.
+  const Scenario s = paperScenario();
+  const PolylineReference ref(s.reference);
+  PositionMpc fast(s.vehicle, s.positionMpc, s.sampleTime), alone(s.vehicle, s.positionMpc, s.sampleTime);
+  SolverOptions slsqpAlone;
+  slsqpAlone.positionSqp = false;
+  alone.setSolverOptions(slsqpAlone);
+  const PositionMpcModel& model = fast.model();
+  Vec6 X = someError();
+  int iterative = 0, solvedFast = 0;
+  for (int k = 0; k < 80; ++k) {
+    const double t = 2.0 + 0.1 * k;
+    const PositionMpcResult a = fast.solve(X, t, ref, s.obstacles, AvoidanceMode::Constraints);
+    const PositionMpcResult b = alone.solve(X, t, ref, s.obstacles, AvoidanceMode::Constraints);
+    EXPECT_FALSE(b.fastPath);
+    EXPECT_NE(a.status, SolveStatus::Infeasible) << "t = " << t;
+    EXPECT_EQ(a.maxObstacleViolation, 0.0) << "t = " << t;
+    if (a.status != SolveStatus::ClosedForm) ++iterative;
+    if (a.fastPath) {
+      ++solvedFast;
+      EXPECT_EQ(a.status, SolveStatus::Converged);
+      EXPECT_EQ(a.contractionOk, b.contractionOk) << "t = " << t;
+      EXPECT_LT((a.u - b.u).norm(), 2e-3) << "t = " << t;
+    }
+    X = model.Ad() * X + model.Bd() * a.u;
+  }
+  EXPECT_GE(iterative, 10);
+  EXPECT_GE(solvedFast, 0.8 * iterative);
+}
