@@ -7,7 +7,6 @@
 #include <cmath>
 #include <vector>
 
-#include <Eigen/QR>
 
 #include "position_mpc.hpp"
 
@@ -17,6 +16,9 @@ namespace position_detail {
 // A constraint counts as met within this (m^2 in the P-metric for an obstacle, L1 units for the
 // contraction).
 constexpr double kConstraintTolerance = 1e-7;
+// A constraint gradient with less than this fraction of its norm outside the span of those before
+// it adds no direction to the subspace.
+constexpr double kDependent = 1e-12;
 
 struct ControllerObstacle {
   Vec3 center;    // where it is at the sample's time (t)
@@ -42,6 +44,7 @@ using position_detail::BoundRow;
 using position_detail::CheckPoint;
 using position_detail::ControllerObstacle;
 using position_detail::kConstraintTolerance;
+using position_detail::kDependent;
 
 // The NLopt problem in whitened variables w (U = T w). The objective is half the tracking cost
 // (Hessian exactly I) plus half the penalty terms.
@@ -70,7 +73,7 @@ struct PositionMpc::Problem {
   std::vector<double> fdPoint, fdUp, fdDown;  // scratch of the finite-difference gradients
   // Subspace reduction: w = -b + Z y (Z orthonormal, n x k), with scratch for the mapping.
   Eigen::MatrixXd Z;
-  Eigen::VectorXd wFull, gFull;
+  Eigen::VectorXd wFull, gFull, coefficients;
   std::vector<double> jacobianFull;
   Eigen::MatrixXd reducedMap;
   Eigen::VectorXd reducedOffset, reducedValues;
@@ -81,46 +84,74 @@ struct PositionMpc::Problem {
   Vec3 centreAtStep(const ControllerObstacle& o, int step) const { return centreAt(o, (step + 1) * stepTime); }
   static Vec3 centreAt(const ControllerObstacle& o, double tau) { return o.center + tau * o.velocity; }
 
-  // Orthonormal basis of the gradients' span of every constraint now in the problem.
+  Eigen::Index reducedRows() const {
+    return (contractionActive ? 6 : 0) + 3 * static_cast<Eigen::Index>(checks.size()) +
+           static_cast<Eigen::Index>(boundRows.size());
+  }
+
+  // Orthonormal basis of the gradients' span of every constraint now in the problem: Gram-Schmidt
+  // with one reorthogonalisation (as stable as Householder here, and without forming Q), a
+  // generator dropped when less than kDependent of it is left outside the span so far. The
+  // generators are the rows of the reduced problem's maps, so their coefficients in the basis are
+  // those maps' rows in y (later basis vectors are orthogonal to them): the maps come for free.
   void buildSubspace() {
     const int n = model->size();
-    std::vector<Eigen::VectorXd> generators;
+    Eigen::Index generators = static_cast<Eigen::Index>(boundRows.size()) + (contractionActive ? 6 : 0);
+    for (const CheckPoint& c : checks) generators += (obstacles[c.obstacle].P.array() != 0.0).count();
+    Z.resize(n, std::min<Eigen::Index>(generators, n));
+    reducedMap.setZero(reducedRows(), Z.cols());
+    Eigen::Index rank = 0, row = 0;
+    bool mapsComplete = true;
+    auto add = [&](const auto& generator) {
+      const Eigen::Index r = row++;
+      if (rank == Z.cols()) {
+        mapsComplete = false;
+        return;
+      }
+      wFull = generator.transpose();
+      const double original = wFull.norm();
+      if (!(original > 0.0)) return;
+      for (int pass = 0; pass < 2 && rank > 0; ++pass) {
+        coefficients.noalias() = Z.leftCols(rank).transpose() * wFull;
+        wFull.noalias() -= Z.leftCols(rank) * coefficients;
+        reducedMap.row(r).head(rank) += coefficients.transpose();
+      }
+      const double left = wFull.norm();
+      if (left <= kDependent * original) return;
+      reducedMap(r, rank) = left;
+      Z.col(rank++) = wFull / left;
+    };
     if (contractionActive) {
       const Eigen::MatrixXd& C = model->contractionMapWhite(remaining);
-      for (int r = 0; r < 6; ++r) generators.push_back(C.row(r).transpose());
+      for (int r = 0; r < 6; ++r) add(C.row(r));
     }
     for (const CheckPoint& c : checks)
-      for (int axis = 0; axis < 3; ++axis)
-        if (obstacles[c.obstacle].P(axis) != 0.0)
-          generators.push_back(model->endPositionMapWhite().row(3 * c.step + axis).transpose());
-    for (const BoundRow& b : boundRows) generators.push_back(model->whitening().row(b.index).transpose());
-    if (generators.empty()) {
-      Z.resize(n, 0);  // no constraint: the caller runs over all of w
-      return;
-    }
-    Eigen::MatrixXd A(n, static_cast<Eigen::Index>(generators.size()));
-    for (size_t j = 0; j < generators.size(); ++j) A.col(static_cast<Eigen::Index>(j)) = generators[j];
-    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
-    const Eigen::Index rank = qr.rank();
-    Z = (qr.householderQ() * Eigen::MatrixXd::Identity(n, rank));
-    buildReducedMaps();
+      for (int axis = 0; axis < 3; ++axis) {
+        if (obstacles[c.obstacle].P(axis) != 0.0) add(model->endPositionMapWhite().row(3 * c.step + axis));
+        else ++row;  // filled below
+      }
+    for (const BoundRow& b : boundRows) add(model->whitening().row(b.index));
+    Z.conservativeResize(n, rank);
+    if (rank == 0) return;  // no constraint: the caller runs over all of w
+    reducedMap.conservativeResize(Eigen::NoChange, rank);
+    buildReducedMaps(mapsComplete);
   }
 
   // Every constraint of the reduced problem is a function of an affine image of y: the contraction
   // of the period's end state (6 rows), a check point of its position minus the obstacle's centre
-  // (3 rows), a bound row of one control (1 row). Composed with Z once per problem, so that an
-  // evaluation costs O(rows k) instead of the O(n^2) of the maps in w. And since Z'Z = I, the
-  // objective 1/2 |w|^2 + b'w is 1/2 |y|^2 - 1/2 |b|^2 (+ the constant of the cost).
-  void buildReducedMaps() {
-    const Eigen::Index rows = (contractionActive ? 6 : 0) + 3 * static_cast<Eigen::Index>(checks.size()) +
-                              static_cast<Eigen::Index>(boundRows.size());
-    reducedMap.resize(rows, Z.cols());
+  // (3 rows), a bound row of one control (1 row). Composed with Z once per problem (by
+  // buildSubspace, unless `mapsKnown` is false), so that an evaluation costs O(rows k) instead of
+  // the O(n^2) of the maps in w. And since Z'Z = I, the objective 1/2 |w|^2 + b'w is
+  // 1/2 |y|^2 - 1/2 |b|^2 (+ the constant of the cost).
+  void buildReducedMaps(bool mapsKnown) {
+    const Eigen::Index rows = reducedRows();
+    if (!mapsKnown) reducedMap.resize(rows, Z.cols());
     reducedOffset.resize(rows);
     reducedValues.resize(rows);
     Eigen::Index r = 0;
     auto append = [&](const auto& map, const auto& offset) {
       const Eigen::Index count = map.rows();
-      reducedMap.middleRows(r, count).noalias() = map * Z;
+      if (!mapsKnown) reducedMap.middleRows(r, count).noalias() = map * Z;
       reducedOffset.segment(r, count) = offset;
       reducedOffset.segment(r, count).noalias() -= map * linearTerm;
       r += count;
@@ -132,6 +163,10 @@ struct PositionMpc::Problem {
       const Vec3 free = model->endPositionFree().middleRows<3>(3 * c.step) * X0 +
                         referenceEnd.segment<3>(3 * c.step) + endOffsets.segment<3>(3 * c.step) -
                         centreAtStep(obstacles[c.obstacle], c.step);
+      // An axis the obstacle's metric ignores (a cylinder's vertical) was no generator.
+      for (int axis = 0; axis < 3 && mapsKnown; ++axis)
+        if (obstacles[c.obstacle].P(axis) == 0.0)
+          reducedMap.row(r + axis).noalias() = model->endPositionMapWhite().row(3 * c.step + axis) * Z;
       append(model->endPositionMapWhite().middleRows<3>(3 * c.step), free);
     }
     for (const BoundRow& b : boundRows) append(model->whitening().row(b.index), Eigen::Matrix<double, 1, 1>::Zero());
