@@ -136,7 +136,8 @@ Budget replayBudget() {
   return {kReplays, 0};
 }
 
-int scenarioSamples() { return static_cast<int>(std::lround(benchScenario().duration / benchScenario().sampleTime)); }
+// The run's length, resolved ("auto": the arrival plus the settling time).
+int scenarioSamples() { return static_cast<int>(std::lround(mpc::runDuration(benchScenario()) / benchScenario().sampleTime)); }
 
 // ---- recorded run ---------------------------------------------------------------------------
 

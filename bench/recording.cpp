@@ -36,7 +36,7 @@ Recording recordClosedLoop(const mpc::Scenario& scenario) {
   Mat3 previousRd = Mat3::Identity();
   Vec3 previousOmegaD = Vec3::Zero();
   bool haveRdHistory = false;
-  const int samples = static_cast<int>(std::lround(scenario.duration / Ts));
+  const int samples = static_cast<int>(std::lround(mpc::runDuration(scenario) / Ts));
   std::vector<Vec3> positions;
   for (int k = 0; k < samples; ++k) {
     const double t = k * Ts;
