@@ -222,7 +222,9 @@ void PositionMpc::exogenousOffsets(Sample& s, double t, const PolylineReference&
   pb.nodeOffsets = Eigen::VectorXd::Zero(9 * Pp);
   if (s.anyOffset) {
     for (int i = 0; i < Pp; ++i) {
-      s.linear.noalias() += model_.periodLinear(i) * s.offsets[i];
+      // Period i's offset acts on the controls of periods 0..i only (the rows below are zero).
+      if (!s.offsets[i].isZero(0.0))
+        s.linear.head(3 * (i + 1)).noalias() += model_.periodLinear(i).topRows(3 * (i + 1)) * s.offsets[i];
       pb.endOffsets.segment<3>(3 * i) = s.offsets[i + 1].head<3>();
       for (int q = 0; q < 3 && pb.mode == AvoidanceMode::Penalty; ++q) {
         const double tau = model_.nodeTimes()[3 * i + q] - i * Ts;

@@ -220,9 +220,14 @@ struct PositionMpc::Problem {
     endPositions.noalias() += model->endPositionFree() * X0;
     endPositions += referenceEnd + endOffsets;
   }
+  // By the recursion X_{i+1} = Ad X_i + Bd u_i from X0 (the stacked maps' own construction):
+  // O(Pp) fixed-size products instead of the O(Pp^2) of endPositionMap() * plan.
   void endPositionsFromPlan(const Eigen::VectorXd& plan) {
-    endPositions.noalias() = model->endPositionMap() * plan;
-    endPositions.noalias() += model->endPositionFree() * X0;
+    Vec6 X = X0;
+    for (int i = 0; i < model->steps(); ++i) {
+      X = model->Ad() * X + model->Bd() * plan.segment<3>(3 * i);
+      endPositions.segment<3>(3 * i) = X.head<3>();
+    }
     endPositions += referenceEnd + endOffsets;
   }
 
