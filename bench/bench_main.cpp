@@ -92,7 +92,7 @@ std::vector<Config> configs(bool positionLoop) {
   if (positionLoop) {
     // What our two position-loop devices buy: the closed-form / contraction-only exact solutions,
     // and the reduction of the NLopt problem to the span of the constraint gradients.
-    c.push_back({"slsqp_alone", "SLSQP alone on the hard samples (previous round)", withoutPositionSqp()});
+    c.push_back({"slsqp_no_sqp", "SLSQP alone on the hard samples (previous round)", withoutPositionSqp()});
     c.push_back({"slsqp_no_shortcuts", "SLSQP, analytic, without exact shortcuts", withoutShortcuts()});
     c.push_back({"slsqp_no_subspace", "SLSQP, analytic, without subspace reduction", withoutSubspace()});
   } else {
