@@ -134,8 +134,11 @@ MissionExport prepare(const Scenario& s, const std::vector<Vec3>& path, const Ge
   } else {
     out.waypoints = decimatePath(path, tolerance);
     // A path that comes back to its start without ever leaving it by more than the tolerance
-    // decimates to that one point: there is no leg to fly.
-    if (out.waypoints.size() < 2) {
+    // decimates to its start (once or twice): there is no leg to fly. Farther out, the farthest
+    // point is kept, so the mission has a leg.
+    double reach = 0.0;
+    for (const Vec3& p : path) reach = std::max(reach, (p - path.front()).norm());
+    if (out.waypoints.size() < 2 || !(reach > tolerance)) {
       out.error = "the flown path never leaves its start by more than the tolerance (" + shortest(tolerance) +
                   " m): nothing to export";
     } else {

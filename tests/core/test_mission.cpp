@@ -400,6 +400,11 @@ TEST(MissionExport, RefusesWithoutAPathOrWithABadOrigin) {
   const MissionExport still = exportWaypoints(s, {Vec3::Zero(), Vec3(0, 0, -0.01), Vec3::Zero()}, kHome, 0.05);
   EXPECT_FALSE(still.ok);
   EXPECT_NE(still.error.find("never leaves its start"), std::string::npos) << still.error;
+  // Out 3 cm and back decimates to the start twice, a leg of no length (a fuzz finding: the
+  // exported mission had no position to fly to).
+  const MissionExport back = exportPlan(s, {Vec3::Zero(), Vec3(0.03, 0, 0), Vec3::Zero()}, kHome, 0.05);
+  EXPECT_FALSE(back.ok);
+  EXPECT_NE(back.error.find("never leaves its start"), std::string::npos) << back.error;
 }
 
 TEST(MissionScenarioKeys, GeoOriginHoldsSpeedsAndBoundariesRoundTrip) {
