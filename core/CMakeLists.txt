@@ -16,6 +16,7 @@ add_library(mpc_core STATIC
   scenario_layout.cpp
   scenario_layout_world.cpp
   scenario_edit.cpp
+  comparison_io.cpp
   run_csv.cpp
   output_file.cpp
   position_mpc.cpp

@@ -230,6 +230,12 @@ void MainWindow::buildActions() {
   make("exportComparison", tr("&Export Comparison as CSV\xE2\x80\xA6"), QKeySequence(),
        tr("Write the comparison table, one row per kept run"),
        [this] { compareController_->exportComparisonCsvDialog(); });
+  make("saveComparison", tr("&Save Comparison\xE2\x80\xA6"), QKeySequence(),
+       tr("Keep the kept runs in a file: their names and every setting (opening flies them again)"),
+       [this] { compareController_->saveComparisonDialog(); });
+  make("openComparison", tr("&Open Comparison\xE2\x80\xA6"), QKeySequence(),
+       tr("Fly the runs of a saved comparison again and keep them"),
+       [this] { compareController_->openComparisonDialog(); });
   make("monteCarlo", tr("Monte &Carlo\xE2\x80\xA6"), QKeySequence(), tr("Fly N realisations of the uncertain world: "
        "collision odds and clearances"), [this] { compareController_->openMonteCarlo(); });
   make("quit", tr("&Quit"), QKeySequence::Quit, tr("Close the planner"), [this] { close(); });
@@ -330,7 +336,7 @@ void MainWindow::buildMenus() {
   view->addSeparator();
   view->addAction(action("ortho"));
   menu(tr("&Simulation"), {"startPause", "step", "reset"});
-  menu(tr("&Compare"), {"keepRun", "flyModes", "paperVsDefaults", "-", "figure2", "figure3", "-", "monteCarlo", "-", "exportComparison"});
+  menu(tr("&Compare"), {"keepRun", "flyModes", "paperVsDefaults", "-", "figure2", "figure3", "-", "monteCarlo", "-", "saveComparison", "openComparison", "exportComparison"});
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("&Controls"), this,
                   [this] { QMessageBox::information(this, tr("Controls"), StatusText::controlsHelp()); });

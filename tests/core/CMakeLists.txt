@@ -1,7 +1,7 @@
 mpc_core_test(test_model test_so3.cpp test_vehicle.cpp test_reference.cpp)
 mpc_core_test(test_position_mpc test_position_mpc.cpp)
 mpc_core_test(test_attitude_mpc test_attitude_mpc.cpp)
-mpc_core_test(test_scenario_io test_scenario_io.cpp test_run_csv.cpp test_scenario_edit.cpp test_settings.cpp)
+mpc_core_test(test_scenario_io test_scenario_io.cpp test_run_csv.cpp test_scenario_edit.cpp test_settings.cpp test_comparison_io.cpp)
 mpc_core_test(test_paper test_paper.cpp test_run_batch.cpp)
 mpc_core_test(test_hard_situations test_hard_situations.cpp)
 mpc_core_test(test_flight test_flight.cpp)

@@ -9,11 +9,15 @@
 #include <QLineSeries>
 #include <QPushButton>
 #include <QTableWidget>
+#include <QTemporaryDir>
 #include <osg/Geode>
 #include <osg/Geometry>
 
 #include "core/run_summary.hpp"
+#include "core/comparison_io.hpp"
+#include "core/scenario_io.hpp"
 #include "ui/compare/batch_runner.hpp"
+#include "ui/compare/compare_controller.hpp"
 #include "ui/compare/compare_panel.hpp"
 #include "ui/compare/run_library.hpp"
 #include "ui/model/scenario_document.hpp"
@@ -33,6 +37,7 @@ class CompareTest : public QObject {
   void figure2OnAnotherScenarioOpensThePapersFirst();
   void everyModeAndKeptRunShowTheirSummaries();
   void hidingRemovingAndReplacingTheScenario();
+  void aSavedComparisonOpensAsItWasSaved();
 
  private:
   void waitForBatches();
@@ -218,6 +223,54 @@ void CompareTest::hidingRemovingAndReplacingTheScenario() {
   QCOMPARE(library->runs().size(), size_t(0));
   QCOMPARE(window_->plotsPanel()->overlayCount(), size_t(0));
   QCOMPARE(window_->sceneView()->content().overlaysNode()->getNumChildren(), 0u);
+}
+
+// Save Comparison writes every kept run's name, visibility and settings; Open Comparison flies
+// them again, to the same summaries (the closed loop is deterministic), shown as they were.
+void CompareTest::aSavedComparisonOpensAsItWasSaved() {
+  mpc::Scenario s = test::paperScenario();
+  s.duration = 6.0;
+  window_ = test::openWindow(s);
+  window_->action("flyModes")->trigger();
+  waitForBatches();
+  RunLibrary* library = window_->runLibrary();
+  QCOMPARE(library->runs().size(), size_t(3));
+  library->rename(library->runs()[1].id, QStringLiteral("penalty, as the paper"));
+  library->setVisible(library->runs()[0].id, false);
+  const std::vector<KeptRun> before = library->runs();
+
+  QTemporaryDir dir;
+  const QString path = dir.filePath("study.json");
+  QVERIFY(window_->compare()->saveComparison(path));
+  const mpc::ComparisonLoadResult file = mpc::loadComparisonFile(path.toStdString());
+  QVERIFY2(file.ok, file.error.c_str());
+  QCOMPARE(file.runs.size(), size_t(3));
+
+  library->clear();
+  QVERIFY(window_->compare()->openComparison(path));
+  waitForBatches();
+  const std::vector<KeptRun>& after = library->runs();
+  QCOMPARE(after.size(), before.size());
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    QCOMPARE(after[i].label, before[i].label);
+    QCOMPARE(after[i].visible, before[i].visible);
+    QCOMPARE(mpc::scenarioToJson(after[i].run.scenario), mpc::scenarioToJson(before[i].run.scenario));
+    QCOMPARE(after[i].run.summary.maxTrackingError, before[i].run.summary.maxTrackingError);
+    QCOMPARE(after[i].run.summary.collision, before[i].run.summary.collision);
+  }
+  QCOMPARE(window_->plotsPanel()->overlayCount(), size_t(2));  // the hidden one stays hidden
+
+  // A scenario file is not a comparison: refused with the loader's words, nothing kept.
+  const QString scenarioPath = dir.filePath("scenario.json");
+  std::string error;
+  QVERIFY(mpc::saveScenarioFile(s, scenarioPath.toStdString(), &error));
+  library->clear();
+  bool opened = true;
+  const QString shown = test::captureMessageBox([&] { opened = window_->compare()->openComparison(scenarioPath); });
+  QVERIFY(!opened);
+  QVERIFY2(shown.contains("format: expected \"mpc-planner-comparison\""), qPrintable(shown));
+  waitForBatches();
+  QCOMPARE(library->runs().size(), size_t(0));
 }
 
 MPC_UI_TEST_MAIN(CompareTest)

@@ -2,6 +2,7 @@
 
 #include <QDir>
 
+#include "core/comparison_io.hpp"
 #include "core/run_summary.hpp"
 #include "core/scenario_io.hpp"
 #include "ui/compare/batch_runner.hpp"
@@ -112,16 +113,20 @@ void CompareController::flyPaperFigure(int figure) {
   startBatch(mpc::paperFigureRuns(figure, paper));
 }
 
-void CompareController::startBatch(std::vector<mpc::RunRequest> requests) {
+void CompareController::startBatch(std::vector<mpc::RunRequest> requests, std::vector<bool> shown) {
   if (requests.empty()) return;
-  batchGenerations_.push_back(scenarioGeneration_);
+  pendingBatches_.push_back({scenarioGeneration_, std::move(shown)});
   emit showRequested();
   runner_->start(std::move(requests));
 }
 
 void CompareController::acceptBatch(const std::vector<mpc::FinishedRun>& runs) {
-  const std::uint64_t generation = batchGenerations_.empty() ? 0 : batchGenerations_.front();
-  if (!batchGenerations_.empty()) batchGenerations_.pop_front();
+  PendingBatch batch{0, {}};
+  if (!pendingBatches_.empty()) {
+    batch = std::move(pendingBatches_.front());
+    pendingBatches_.pop_front();
+  }
+  const std::uint64_t generation = batch.generation;
   if (runner_->pendingRuns() == 0) panel_->setProgress(QString());
   if (generation != scenarioGeneration_) {
     emit message(
@@ -129,7 +134,62 @@ void CompareController::acceptBatch(const std::vector<mpc::FinishedRun>& runs) {
         8000);
     return;
   }
-  for (const mpc::FinishedRun& r : runs) library_->add(r, QString::fromStdString(r.label));
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const int id = library_->add(runs[i], QString::fromStdString(runs[i].label));
+    if (i < batch.shown.size() && !batch.shown[i]) library_->setVisible(id, false);
+  }
+}
+
+bool CompareController::saveComparison(const QString& path) {
+  if (library_->empty()) {
+    showError(parent_, tr("Nothing to save"), tr("No run is kept for comparison yet."));
+    return false;
+  }
+  std::vector<mpc::ComparisonRun> runs;
+  for (const KeptRun& k : library_->runs()) {
+    mpc::ComparisonRun r{k.label.toStdString(), k.visible, k.run.scenario};
+    const double flown = static_cast<double>(k.run.records.size()) * r.scenario.sampleTime;
+    if (flown < mpc::runDuration(r.scenario) - 0.5 * r.scenario.sampleTime) r.scenario.duration = flown;
+    runs.push_back(std::move(r));
+  }
+  std::string error;
+  if (!mpc::saveComparisonFile(runs, path.toStdString(), &error)) {
+    showError(parent_, tr("Cannot save the comparison"), QString::fromStdString(error));
+    return false;
+  }
+  emit message(tr("Saved %n run(s) to %1", nullptr, static_cast<int>(runs.size())).arg(QDir::toNativeSeparators(path)), 8000);
+  return true;
+}
+
+void CompareController::saveComparisonDialog() {
+  const QString path = askSavePath(parent_, tr("Save comparison"),
+                                   suggestedSavePath(parent_, QStringLiteral("comparison"), QStringLiteral("json")),
+                                   tr("Comparison (*.json)"));
+  if (!path.isEmpty()) saveComparison(path);
+}
+
+bool CompareController::openComparison(const QString& path) {
+  const mpc::ComparisonLoadResult loaded = mpc::loadComparisonFile(path.toStdString());
+  if (!loaded.ok) {
+    showError(parent_, tr("Cannot open the comparison"), QString::fromStdString(loaded.error));
+    return false;
+  }
+  std::vector<mpc::RunRequest> requests;
+  std::vector<bool> shown;
+  for (const mpc::ComparisonRun& r : loaded.runs) {
+    requests.push_back({r.label, r.scenario});
+    shown.push_back(r.visible);
+  }
+  startBatch(std::move(requests), std::move(shown));
+  emit message(tr("Flying the %n run(s) of %1 again", nullptr, static_cast<int>(loaded.runs.size()))
+                   .arg(QDir::toNativeSeparators(path)),
+               8000);
+  return true;
+}
+
+void CompareController::openComparisonDialog() {
+  const QString path = askOpenPath(parent_, tr("Open comparison"), tr("Comparison (*.json);;All files (*)"));
+  if (!path.isEmpty()) openComparison(path);
 }
 
 void CompareController::exportComparisonCsvDialog() {

@@ -43,6 +43,14 @@ class CompareController : public QObject {
   // The comparison table as CSV (the columns of mpc-sim --compare --out), atomically.
   bool exportComparisonCsv(const QString& path);
   void exportComparisonCsvDialog();
+  // Compare > Save / Open Comparison: the kept runs as a comparison file (labels, visibility and
+  // every setting, core/comparison_io.hpp). Opening flies them again (the closed loop is
+  // deterministic) and they join the kept runs, shown as they were saved. A run kept before its
+  // end is saved with its duration cut to what it had flown.
+  bool saveComparison(const QString& path);
+  void saveComparisonDialog();
+  bool openComparison(const QString& path);
+  void openComparisonDialog();
   // Compare > Monte Carlo...: the study dialog (made on first use, kept with its last result).
   MonteCarloDialog* openMonteCarlo();
 
@@ -54,7 +62,8 @@ class CompareController : public QObject {
  private:
   // True when the scenario validates; otherwise says why in a dialog.
   bool flyable(const mpc::Scenario& scenario) const;
-  void startBatch(std::vector<mpc::RunRequest> requests);
+  // `shown`: each run's visibility once kept (empty: all shown).
+  void startBatch(std::vector<mpc::RunRequest> requests, std::vector<bool> shown = {});
   void acceptBatch(const std::vector<mpc::FinishedRun>& runs);
   void refreshPlotOverlays();
 
@@ -72,7 +81,11 @@ class CompareController : public QObject {
   // Batches fly in order; each remembers the scenario it belongs to, so that
   // the runs of a scenario since replaced (New, Open) are not compared with the new one.
   std::uint64_t scenarioGeneration_ = 0;
-  std::deque<std::uint64_t> batchGenerations_;
+  struct PendingBatch {
+    std::uint64_t generation;
+    std::vector<bool> shown;
+  };
+  std::deque<PendingBatch> pendingBatches_;
 };
 
 }  // namespace mpcui
