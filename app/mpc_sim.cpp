@@ -16,6 +16,7 @@
 #include "core/scenario_edit.hpp"
 #include "core/scenario_io.hpp"
 #include "core/simulation.hpp"
+#include "core/sweep.hpp"
 #include "mpc_sim_study.hpp"
 
 namespace {
@@ -57,50 +58,7 @@ int fail(const std::string& message) {
   return 2;
 }
 
-struct SweepAxis {
-  std::string path;
-  std::vector<double> values;
-};
-
-bool parseSweep(const std::string& text, SweepAxis* axis, std::string* error) {
-  const size_t eq = text.find('=');
-  double from = 0, to = 0;
-  int count = 0;
-  char tail = 0;
-  if (eq == std::string::npos || std::sscanf(text.c_str() + eq + 1, "%lf:%lf:%d%c", &from, &to, &count, &tail) != 3 ||
-      !std::isfinite(from) || !std::isfinite(to) || count < 1 || count > 1000) {
-    *error = "--sweep " + text + ": expected PATH=FROM:TO:COUNT with 1 <= COUNT <= 1000";
-    return false;
-  }
-  axis->path = text.substr(0, eq);
-  for (int i = 0; i < count; ++i) axis->values.push_back(count == 1 ? from : from + (to - from) * i / (count - 1));
-  return true;
-}
-
 using Job = mpc::RunRequest;
-
-// The grid of one or two swept settings: one point per combination, first setting outermost.
-bool sweepPoints(const mpc::Scenario& scenario, const std::vector<SweepAxis>& sweeps, std::vector<mpc::StudyPoint>* points,
-                 std::string* error) {
-  const std::vector<double> second = sweeps.size() > 1 ? sweeps[1].values : std::vector<double>{0.0};
-  for (double a : sweeps[0].values) {
-    for (double b : second) {
-      mpc::StudyPoint point{{}, scenario};
-      for (size_t axis = 0; axis < sweeps.size(); ++axis) {
-        const double value = axis == 0 ? a : b;
-        if (!mpc::setScenarioNumber(&point.scenario, sweeps[axis].path, value, error)) {
-          *error = "--sweep: " + *error;
-          return false;
-        }
-        char text[64];
-        std::snprintf(text, sizeof text, "%.6g", value);
-        point.values.push_back(text);
-      }
-      points->push_back(point);
-    }
-  }
-  return true;
-}
 
 bool parseOrigin(const std::string& text, mpc::GeoPoint* origin, std::string* error) {
   char tail = 0;
@@ -227,7 +185,7 @@ std::vector<std::vector<std::string>> labelCells(const std::vector<mpc::RunReque
 int main(int argc, char** argv) {
   std::string scenarioPath, outPath, avoidance, compare;
   int figure = 0;
-  std::vector<SweepAxis> sweeps;
+  std::vector<mpc::SweepAxis> sweeps;
   double duration = -1.0;
   bool quiet = false;
   bool paperSettings = false;
@@ -273,10 +231,10 @@ int main(int argc, char** argv) {
       figure = std::atoi(v);
     } else if (arg == "--sweep") {
       const char* v = value("--sweep");
-      SweepAxis axis;
+      mpc::SweepAxis axis;
       std::string error;
       if (!v) return fail("--sweep needs PATH=FROM:TO:COUNT");
-      if (!parseSweep(v, &axis, &error)) return fail(error);
+      if (!mpc::parseSweepAxis(v, &axis, &error)) return fail("--sweep " + error);
       if (sweeps.size() == 2) return fail("--sweep: at most two settings");
       sweeps.push_back(axis);
     } else if (arg == "--export-plan" || arg == "--export-waypoints") {
@@ -399,19 +357,18 @@ int main(int argc, char** argv) {
   if (monteCarlo > 0) {
     std::vector<mpc::StudyPoint> points;
     std::string error;
-    if (sweeps.empty()) points.push_back({{}, scenario});
-    else if (!sweepPoints(scenario, sweeps, &points, &error)) return fail(error);
+    if (!mpc::sweepPoints(scenario, sweeps, &points, &error)) return fail("--sweep: " + error);
     study.realisations = monteCarlo;
     study.outPath = outPath;
     study.quiet = quiet;
-    for (const SweepAxis& axis : sweeps) study.sweepColumns.push_back(axis.path);
+    for (const mpc::SweepAxis& axis : sweeps) study.sweepColumns.push_back(axis.path);
     return runMonteCarloStudy(points, scenario.obstacles.size(), study);
   }
 
   if (!sweeps.empty()) {
     std::vector<mpc::StudyPoint> points;
     std::string error;
-    if (!sweepPoints(scenario, sweeps, &points, &error)) return fail(error);
+    if (!mpc::sweepPoints(scenario, sweeps, &points, &error)) return fail("--sweep: " + error);
     std::vector<Job> jobs;
     std::vector<std::vector<std::string>> values;  // the swept values of each job, one cell each
     for (const mpc::StudyPoint& point : points) {

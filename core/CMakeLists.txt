@@ -29,6 +29,7 @@ add_library(mpc_core STATIC
   run_summary.cpp
   run_batch.cpp
   monte_carlo.cpp
+  sweep.cpp
   geodesy.cpp
   mission_parse.cpp
   mission_import.cpp
