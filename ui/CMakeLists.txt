@@ -76,6 +76,8 @@ add_library(mpc_ui STATIC
   compare/compare_controller.cpp
   compare/monte_carlo_dialog.hpp
   compare/monte_carlo_dialog.cpp
+  compare/sweep_dialog.hpp
+  compare/sweep_dialog.cpp
   mission/mission_actions.hpp
   mission/mission_actions.cpp
   mission/mission_controls.hpp

@@ -230,6 +230,9 @@ void MainWindow::buildActions() {
   make("exportComparison", tr("&Export Comparison as CSV\xE2\x80\xA6"), QKeySequence(),
        tr("Write the comparison table, one row per kept run"),
        [this] { compareController_->exportComparisonCsvDialog(); });
+  make("sweep", tr("S&weep\xE2\x80\xA6"), QKeySequence(),
+       tr("Fly a grid over one or two settings of the open scenario and tabulate the outcomes (as mpc-sim --sweep)"),
+       [this] { compareController_->openSweep(); });
   make("saveComparison", tr("&Save Comparison\xE2\x80\xA6"), QKeySequence(),
        tr("Keep the kept runs in a file: their names and every setting (opening flies them again)"),
        [this] { compareController_->saveComparisonDialog(); });
@@ -336,7 +339,7 @@ void MainWindow::buildMenus() {
   view->addSeparator();
   view->addAction(action("ortho"));
   menu(tr("&Simulation"), {"startPause", "step", "reset"});
-  menu(tr("&Compare"), {"keepRun", "flyModes", "paperVsDefaults", "-", "figure2", "figure3", "-", "monteCarlo", "-", "saveComparison", "openComparison", "exportComparison"});
+  menu(tr("&Compare"), {"keepRun", "flyModes", "paperVsDefaults", "-", "figure2", "figure3", "-", "monteCarlo", "sweep", "-", "saveComparison", "openComparison", "exportComparison"});
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("&Controls"), this,
                   [this] { QMessageBox::information(this, tr("Controls"), StatusText::controlsHelp()); });

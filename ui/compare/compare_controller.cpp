@@ -9,6 +9,7 @@
 #include "ui/compare/compare_panel.hpp"
 #include "ui/compare/monte_carlo_dialog.hpp"
 #include "ui/compare/run_library.hpp"
+#include "ui/compare/sweep_dialog.hpp"
 #include "ui/model/document_files.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/plots/plots_panel.hpp"
@@ -230,6 +231,15 @@ MonteCarloDialog* CompareController::openMonteCarlo() {
   monteCarlo_->raise();
   monteCarlo_->activateWindow();
   return monteCarlo_;
+}
+
+SweepDialog* CompareController::openSweep() {
+  // Not modal, like the Monte Carlo study: a sweep flies the scenario as it was when Run was pressed.
+  if (!sweep_) sweep_ = new SweepDialog(document_, parent_);
+  sweep_->show();
+  sweep_->raise();
+  sweep_->activateWindow();
+  return sweep_;
 }
 
 }  // namespace mpcui

@@ -23,6 +23,7 @@ class RecordFeed;
 class RunLibrary;
 class ScenarioDocument;
 class SceneView;
+class SweepDialog;
 
 class CompareController : public QObject {
   Q_OBJECT
@@ -53,6 +54,8 @@ class CompareController : public QObject {
   void openComparisonDialog();
   // Compare > Monte Carlo...: the study dialog (made on first use, kept with its last result).
   MonteCarloDialog* openMonteCarlo();
+  // Compare > Sweep...: the sweep dialog (made on first use, kept with its last table).
+  SweepDialog* openSweep();
 
  signals:
   void message(const QString& text, int timeoutMs);
@@ -77,6 +80,7 @@ class CompareController : public QObject {
   SceneView* view_;  // shows the Monte Carlo envelope
   QWidget* parent_;
   MonteCarloDialog* monteCarlo_ = nullptr;
+  SweepDialog* sweep_ = nullptr;
   int keptRuns_ = 0;  // numbers the kept runs' labels
   // Batches fly in order; each remembers the scenario it belongs to, so that
   // the runs of a scenario since replaced (New, Open) are not compared with the new one.
