@@ -16,6 +16,7 @@ class MainWindowTest : public QObject {
   void opensOnPaperScenarioAndShowsIt();
   void displayFrameDrawsDownAsDown();
   void screenshotsOfEveryTool();
+  void theVehicleStaysVisibleWhenTheViewIsZoomedOut();
 };
 
 void MainWindowTest::opensOnPaperScenarioAndShowsIt() {
@@ -124,4 +125,23 @@ void MainWindowTest::screenshotsOfEveryTool() {
 }
 
 MPC_UI_TEST_MAIN(MainWindowTest)
+// At its true 0.8 m the vehicle was a few pixels in a large scene and hid under the start
+// handle at t = 0: it is drawn at least five handle radii (35 px) across.
+void MainWindowTest::theVehicleStaysVisibleWhenTheViewIsZoomedOut() {
+  mpc::Scenario s = test::paperScenario();
+  s.obstacles.push_back(mpc::Obstacle::sphere(mpc::Vec3(300, 300, 2), 1.0));  // fit all: ~300 m across
+  auto w = test::openWindow(s);
+  SceneView* view = w->sceneView();
+  view->viewTop();
+  test::settle(*w, 300);
+  const osg::BoundingSphere bound = view->content().vehicleNode()->getBound();
+  const mpc::Vec3 at = s.reference.waypoints.front();
+  const auto centre = view->project(at);
+  const auto side = view->project(at + mpc::Vec3(0, bound.radius(), 0));  // east: across the Top view
+  QVERIFY(centre && side);
+  const double acrossPx = 2 * std::hypot(side->x() - centre->x(), side->y() - centre->y());
+  QVERIFY2(acrossPx >= 34.0, qPrintable(QStringLiteral("vehicle %1 px across").arg(acrossPx)));
+  QVERIFY2(acrossPx < 120.0, qPrintable(QStringLiteral("vehicle %1 px across").arg(acrossPx)));
+}
+
 #include "test_main_window.moc"
