@@ -94,8 +94,8 @@ std::vector<double> legSpeeds(const ReferenceSpec& r, const std::vector<Vec3>& d
 }
 
 // Items shared by both formats: the first leg's speed, takeoff at the start to the first
-// waypoint's altitude, then one waypoint per decimated point, with a DO_CHANGE_SPEED before each leg whose speed
-// differs from the one before; altitudes relative to home (frame 3).
+// waypoint's altitude, then one waypoint per decimated point, with a DO_CHANGE_SPEED before each
+// leg whose speed differs from the one before; altitudes relative to home (frame 3).
 std::vector<PlanItem> missionItems(const Scenario& s, const std::vector<Vec3>& d, const LocalFrame& frame) {
   const double nan = std::nan("");
   const double home = frame.origin().altitude;
