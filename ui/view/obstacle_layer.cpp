@@ -46,10 +46,11 @@ class LazyLabel : public osg::NodeCallback {
     osg::Geode* geode = node->asGeode();
     if (geode && geode->getNumDrawables() == 0) {
       osg::ref_ptr<osgText::Text> t = label3d(text_, at_, colour_, sizePx_, osgText::Text::CENTER_BOTTOM);
-      // Outlined in the background's colour: the path passes through the obstacles, and so
+      // A shadow in the background's colour: the path passes through the obstacles, and so
       // across their labels. (A filled bounding box is not drawn under the fixed-function
-      // pipeline: it samples the glyph texture outside its glyphs.)
-      t->setBackdropType(osgText::Text::OUTLINE);
+      // pipeline: it samples the glyph texture outside its glyphs; a full outline draws the
+      // glyphs eight more times and cost 9 % of the frame rate while orbiting.)
+      t->setBackdropType(osgText::Text::DROP_SHADOW_BOTTOM_RIGHT);
       t->setBackdropColor(osg::Vec4(0.08f, 0.09f, 0.11f, 1.0f));
       geode->addDrawable(t);
     }
