@@ -31,6 +31,7 @@ add_library(mpc_ui STATIC
   sim/record_feed.cpp
   view/scene_content.hpp
   view/scene_content.cpp
+  view/scene_grid.cpp
   view/scene_style.hpp
   view/scene_style.cpp
   view/obstacle_layer.hpp

@@ -2,9 +2,11 @@
 
 #include <QFile>
 #include <cmath>
+#include <cstdio>
 #include <osg/BlendFunc>
 #include <osg/Depth>
 #include <osg/LightModel>
+#include <osg/LineWidth>
 #include <osg/ShapeDrawable>
 #include <osgText/Font>
 #include <osgUtil/CullVisitor>
@@ -78,6 +80,45 @@ void ShownWhenFacing::operator()(osg::Node* node, osg::NodeVisitor* nv) {
     }
   }
   traverse(node, nv);
+}
+
+osg::ref_ptr<osg::Geometry> lines(const std::vector<osg::Vec3d>& vertices, const osg::Vec4& colour, GLenum mode,
+                                  float width) {
+  osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+  auto* v = new osg::Vec3Array;
+  for (const auto& p : vertices) v->push_back(osg::Vec3(p));
+  auto* c = new osg::Vec4Array;
+  c->push_back(colour);
+  g->setVertexArray(v);
+  g->setColorArray(c, osg::Array::BIND_OVERALL);
+  g->addPrimitiveSet(new osg::DrawArrays(mode, 0, static_cast<GLsizei>(v->size())));
+  osg::StateSet* ss = g->getOrCreateStateSet();
+  unlit(ss);
+  ss->setAttributeAndModes(new osg::LineWidth(width));
+  if (colour.a() < 1.0f) translucent(ss);
+  return g;
+}
+
+namespace {
+std::string fmt(const char* format, double a) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, a);
+  return buf;
+}
+
+}  // namespace
+
+// The smallest of 1, 2, 5, 10, 20, 50, ... that is at least `atLeast` (and at least 1).
+double niceStep(double atLeast) {
+  for (double decade = 1.0;; decade *= 10.0)
+    for (double m : {1.0, 2.0, 5.0})
+      if (m * decade >= atLeast || !std::isfinite(atLeast)) return m * decade;
+}
+
+std::string metres(double v) {
+  std::string s = fmt("%g", std::abs(v) < 1e-9 ? 0.0 : v);
+  if (!s.empty() && s[0] == '-') s = "\xE2\x88\x92" + s.substr(1);
+  return s;
 }
 
 }  // namespace mpcui

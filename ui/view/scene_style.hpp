@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <osg/Geode>
+#include <osg/Geometry>
 #include <osg/NodeCallback>
 #include <osg/Shape>
 #include <osg/StateSet>
@@ -21,6 +22,14 @@ void translucent(osg::StateSet* ss);
 osg::ref_ptr<osgText::Text> label3d(const std::string& text, const osg::Vec3d& at, const osg::Vec4& colour,
                                     float sizePx, osgText::Text::AlignmentType align);
 osg::ref_ptr<osg::Geode> shapeGeode(osg::Shape* shape, const osg::Vec4& colour, float detail);
+// Unlit lines (or points) through `vertices` in one colour, `width` device pixels wide; blended
+// when the colour is translucent.
+osg::ref_ptr<osg::Geometry> lines(const std::vector<osg::Vec3d>& vertices, const osg::Vec4& colour, GLenum mode,
+                                  float width);
+// The smallest of 1, 2, 5, 10, 20, 50, ... that is at least `atLeast` (and at least 1).
+double niceStep(double atLeast);
+// A length for a label ("%g"), with a Unicode minus so that negative numbers read cleanly.
+std::string metres(double v);
 
 // A cull callback that draws its node only while the camera looks at it from the side it is
 // meant to be read from: for each condition, |look . axis| (look and axis in the node's frame)
