@@ -145,12 +145,13 @@ bool AttitudeGaussNewton::linearise(const AttitudeMpcModel& model, int remaining
 // sum of the stage Hessians propagated through the transitions (P_Pr = Q_Pr, P_m = Q_m +
 // phi_m' P_m+1 phi_m), block (i, j), i >= j, is gamma_i' P_i+1 phi_i ... phi_j+1 gamma_j; plus
 // 2 Ts S on the diagonal. Fixed-size 6 x 6 and 6 x 3 products only, O(Pr^2).
-void AttitudeGaussNewton::assembleHessian(int steps, double sampleTime, const Vec3& S, double multiplier) {
+void AttitudeGaussNewton::assembleHessian(int steps, double sampleTime, const Vec3& S, double multiplier,
+                                          double costWeight) {
   Mat6 P = Mat6::Zero();
   for (int i = steps - 1; i >= 0; --i) {
     // P becomes P_i+1: the stage at boundary i + 1 plus everything after it.
-    if (i + 1 == steps) P = stageHessian_[i];
-    else P = stageHessian_[i] + phi_[i + 1].transpose() * P * phi_[i + 1];
+    if (i + 1 == steps) P = costWeight * stageHessian_[i];
+    else P = costWeight * stageHessian_[i] + phi_[i + 1].transpose() * P * phi_[i + 1];
     if (i == contractionSample_ && multiplier > 0.0) P += multiplier * contractionHessian_;
     projected_[i] = input_[i].transpose() * P;
   }
@@ -162,7 +163,7 @@ void AttitudeGaussNewton::assembleHessian(int steps, double sampleTime, const Ve
       H_.block<3, 3>(3 * i, 3 * j) = block;
       if (i > j) H_.block<3, 3>(3 * j, 3 * i) = block.transpose();
     }
-    H_.block<3, 3>(3 * j, 3 * j) += (2.0 * sampleTime) * S.asDiagonal();
+    H_.block<3, 3>(3 * j, 3 * j) += (2.0 * costWeight * sampleTime) * S.asDiagonal();
   }
 }
 
@@ -171,9 +172,9 @@ void AttitudeGaussNewton::assembleHessian(int steps, double sampleTime, const Ve
 // optimum or held as an equality with multiplier mu > 0 (Schur complement of one row). Exact for
 // the final active set; false if the set does not settle or H is not positive definite.
 bool AttitudeGaussNewton::solveQp(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, bool useConstraint,
-                                  double constraintRhs) {
+                                  double constraintRhs, int maxIterations) {
   constexpr double eps = 1e-12;
-  for (int iteration = 0; iteration < kMaxActiveSetIterations; ++iteration) {
+  for (int iteration = 0; iteration < maxIterations; ++iteration) {
     for (int i = 0; i < n_; ++i) fixedStep_(i) = state_(i) < 0 ? lo(i) : state_(i) > 0 ? hi(i) : 0.0;
     rhs_ = -g_;
     rhs_.noalias() -= H_ * fixedStep_;
@@ -242,7 +243,7 @@ GaussNewtonOutcome AttitudeGaussNewton::solve(AttitudeMpcModel& model, Eigen::Ve
     if (!linearise(model, remaining)) return out;
     for (int pass = 0; pass < 2; ++pass) {
       assembleHessian(steps, model.sampleTime(), model.params().S, enforceContraction ? mu : 0.0);
-      if (!solveQp(lo_, hi_, enforceContraction, -current.c)) return out;
+      if (!solveQp(lo_, hi_, enforceContraction, -current.c, kMaxActiveSetIterations)) return out;
       const bool estimated = mu > 0.0 || multiplier_ == 0.0;
       mu = multiplier_;
       if (estimated) break;
@@ -283,6 +284,53 @@ GaussNewtonOutcome AttitudeGaussNewton::solve(AttitudeMpcModel& model, Eigen::Ve
     x = trial_;
   }
   return out;
+}
+
+bool AttitudeGaussNewton::contractionOutOfReach(AttitudeMpcModel& model, const Eigen::VectorXd& x,
+                                                const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                                                int remaining, double bound, double tolerance,
+                                                int* evaluations) {
+  const int steps = model.steps();
+  trial_ = x;
+  double value = model.lyapunovAtStep(trial_.data(), remaining, a_.data());
+  ++*evaluations;
+  for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
+    if (!std::isfinite(value) || value <= bound + tolerance) return false;
+    g_ = a_;
+    lo_ = lower - trial_;
+    hi_ = upper - trial_;
+    // The certificate: on the box, L2's Gauss-Newton model (convex) is at least value + g'd, whose
+    // minimum over the box is the sum below. Above the bound, no step the model knows of meets it.
+    double lowest = value;
+    for (int i = 0; i < n_; ++i) lowest += std::min(g_(i) * lo_(i), g_(i) * hi_(i));
+    if (lowest > bound + tolerance) return true;
+    for (int i = 0; i < n_; ++i)
+      state_(i) = trial_(i) <= lower(i) && g_(i) > 0.0 ? -1 : trial_(i) >= upper(i) && g_(i) < 0.0 ? 1 : 0;
+    if (!linearise(model, remaining)) return false;
+    assembleHessian(steps, model.sampleTime(), model.params().S, 1.0, 0.0);
+    // L2 at one sample has curvature in six directions of the 3 Pr controls only: a proximal
+    // weight makes the programme strictly convex and its active set settle. It shortens the steps
+    // towards L2's minimum on the box; the certificate above does not depend on it.
+    H_.diagonal().array() += 1e-12 + 1e-1 * H_.diagonal().maxCoeff();
+    if (!solveQp(lo_, hi_, false, 0.0, kMaxActiveSetIterations)) return false;
+    v_.noalias() = H_ * d_;
+    const double decrease = -(g_.dot(d_) + 0.5 * d_.dot(v_));
+    if (!(decrease > 0.0)) return false;
+    bool accepted = false;
+    double t = 1.0;
+    for (int halving = 0; halving <= kMaxHalvings && !accepted; ++halving, t *= 0.5) {
+      fixedStep_ = (trial_ + t * d_).cwiseMax(lower).cwiseMin(upper);
+      const double next = model.lyapunovAtStep(fixedStep_.data(), remaining, a_.data());
+      ++*evaluations;
+      if (std::isfinite(next) && next <= value - kArmijo * t * decrease) {
+        accepted = true;
+        value = next;
+      }
+    }
+    if (!accepted) return false;
+    trial_ = fixedStep_;
+  }
+  return false;
 }
 
 }  // namespace mpc

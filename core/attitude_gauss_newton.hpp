@@ -41,6 +41,16 @@ class AttitudeGaussNewton {
                            const Eigen::VectorXd& upper, bool enforceContraction, int remaining, double bound,
                            double tolerance);
 
+  // Whether the contraction L2(remaining) <= bound is out of reach from x within the bounds: true
+  // only when the minimisation of L2 alone (Gauss-Newton steps on the bounded problem, each
+  // accepted on the nonlinear prediction) settles at a point whose L2 is above bound + tolerance
+  // and from which the quadratic model of L2 over the whole box cannot get within a hundredth of
+  // the gap. False when a point meeting the bound is found, or when the minimisation does not
+  // settle: the caller then asks the general solver. Adds its model evaluations to *evaluations.
+  bool contractionOutOfReach(AttitudeMpcModel& model, const Eigen::VectorXd& x, const Eigen::VectorXd& lower,
+                             const Eigen::VectorXd& upper, int remaining, double bound, double tolerance,
+                             int* evaluations);
+
  private:
   struct Point {
     double f = 0.0, c = 0.0;  // cost; contraction value L2 - bound
@@ -48,8 +58,11 @@ class AttitudeGaussNewton {
   Point evaluate(AttitudeMpcModel& model, const Eigen::VectorXd& x, bool contraction, int remaining,
                  double bound);
   bool linearise(const AttitudeMpcModel& model, int remaining);
-  void assembleHessian(int steps, double sampleTime, const Eigen::Vector3d& S, double multiplier);
-  bool solveQp(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, bool useConstraint, double constraintRhs);
+  // costWeight 1: the Hessian of the cost plus multiplier times that of L2; 0: of L2 alone.
+  void assembleHessian(int steps, double sampleTime, const Eigen::Vector3d& S, double multiplier,
+                       double costWeight = 1.0);
+  bool solveQp(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, bool useConstraint, double constraintRhs,
+               int maxIterations);
 
   int n_;
   Eigen::VectorXd g_, a_;           // exact gradients of cost and contraction at the current point

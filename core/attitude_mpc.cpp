@@ -302,6 +302,15 @@ AttitudeMpcResult AttitudeMpc::solve(const Mat3& R, const Vec3& omega, const Mat
     return fast.solved;
   };
   bool solved = tryFastPath();
+  // A contraction whose minimum over the bounds is above its bound cannot be met by any solver:
+  // released here, without SLSQP's hundred evaluations (which ended in the same release on every
+  // such sample of the paper's run).
+  if (!solved && !contractionReleased_ && fastPath &&
+      gaussNewton_.contractionOutOfReach(model_, x, lower, upper, remaining, result.L2Bound, kConstraintTolerance,
+                                         &result.evaluations)) {
+    contractionReleased_ = true;
+    solved = tryFastPath();
+  }
   if (!solved && !contractionReleased_) {
     result.status = solveWithNlopt(x, warm, lower, upper, remaining, result.L2Bound, true, &result.evaluations);
     solved = !contractionReleased_;

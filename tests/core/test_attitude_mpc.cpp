@@ -92,6 +92,19 @@ RandomAttitudeProblem randomProblem(std::mt19937& rng, double maxAngle) {
   return p;
 }
 
+AttitudeMpcParams withGammaBound(double bound) {
+  AttitudeMpcParams params;
+  params.gammaMin = Vec3::Constant(-bound);
+  params.gammaMax = Vec3::Constant(bound);
+  return params;
+}
+
+SolverOptions withGaussNewton(bool on) {
+  SolverOptions options;
+  options.gaussNewton = on;
+  return options;
+}
+
 double planCost(AttitudeMpc& mpc) {
   Eigen::VectorXd plan = mpc.plan();
   return mpc.model().cost(plan.data(), nullptr);
@@ -105,12 +118,8 @@ double planCost(AttitudeMpc& mpc) {
 // wherever SLSQP does; and it takes most of them, or it would not be a fast path.
 TEST(AttitudeGaussNewton, FindsSlsqpsOptimumOnRandomProblems) {
   const VehicleParams vehicle;
-  AttitudeMpcParams params;
-  params.gammaMin = Vec3::Constant(-0.8);
-  params.gammaMax = Vec3::Constant(0.8);
-  SolverOptions slsqpOnly, fastPath;
-  slsqpOnly.gaussNewton = false;
-  fastPath.gaussNewton = true;
+  const AttitudeMpcParams params = withGammaBound(0.8);
+  const SolverOptions slsqpOnly = withGaussNewton(false), fastPath = withGaussNewton(true);
   std::mt19937 rng(11);
   int fast = 0, active = 0, atBound = 0;
   const int problems = 60;
@@ -161,4 +170,43 @@ TEST(AttitudeGaussNewton, LeavesAnUnreachableContractionToTheFallback) {
   const AttitudeMpcResult second = mpc.solve(R, Vec3::Zero(), Mat3::Identity(), Vec3::Zero(), Vec3::Zero());
   EXPECT_TRUE(second.fastPath);  // the released problem has bounds only
   EXPECT_FALSE(second.contractionOk);
+}
+
+// Late in a period the contraction's bound (alpha2 times L2 at the period's start) can be out of
+// any control's reach after a jolt. The fast path then releases it by minimising L2 alone, without
+// SLSQP; it must release exactly what SLSQP cannot meet (never a contraction SLSQP holds), and do
+// so for a fraction of SLSQP's evaluations.
+TEST(AttitudeGaussNewton, ReleasesOnlyWhatSlsqpCannotMeet) {
+  const VehicleParams vehicle;
+  const AttitudeMpcParams params = withGammaBound(0.5);
+  const SolverOptions slsqpOnly = withGaussNewton(false), fastPath = withGaussNewton(true);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int bothReleased = 0, fastEvaluations = 0, slsqpEvaluations = 0;
+  for (int period = 0; period < 12; ++period) {
+    AttitudeMpc fast(vehicle, params, 0.1), reference(vehicle, params, 0.1);
+    fast.setSolverOptions(fastPath);
+    reference.setSolverOptions(slsqpOnly);
+    const RandomAttitudeProblem start = randomProblem(rng, 0.4);
+    bool fastReleased = false, referenceReleased = false;
+    for (int k = 0; k < fast.model().steps(); ++k) {
+      // The period starts calm; from its middle on, the vehicle is knocked further off each sample.
+      RandomAttitudeProblem p = start;
+      if (k >= 4) p.R = start.R * expSO3(0.15 * (k - 3) * Vec3(u(rng), u(rng), u(rng)));
+      const AttitudeMpcResult a = fast.solve(p.R, p.omega, p.Rd, p.omegaD, p.omegaDotD);
+      const AttitudeMpcResult b = reference.solve(p.R, p.omega, p.Rd, p.omegaD, p.omegaDotD);
+      const bool newlyReleased = !a.contractionOk && !fastReleased;
+      EXPECT_TRUE(a.contractionOk || !b.contractionOk) << "period " << period << ", sample " << k;
+      if (newlyReleased && !referenceReleased && !b.contractionOk) {
+        ++bothReleased;
+        fastEvaluations += a.evaluations;
+        slsqpEvaluations += b.evaluations;
+        EXPECT_TRUE(a.fastPath) << "period " << period << ", sample " << k;
+      }
+      fastReleased = fastReleased || !a.contractionOk;
+      referenceReleased = referenceReleased || !b.contractionOk;
+    }
+  }
+  EXPECT_GE(bothReleased, 4);  // the test exercises releases ...
+  EXPECT_LT(fastEvaluations * 3, slsqpEvaluations) << fastEvaluations << " against " << slsqpEvaluations;
 }
