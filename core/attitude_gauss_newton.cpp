@@ -269,6 +269,7 @@ GaussNewtonOutcome AttitudeGaussNewton::solve(AttitudeMpcModel& model, Eigen::Ve
     const double slope = g_.dot(d_) - rho * violation;
     if (!(slope < 0.0)) return out;
     bool accepted = false;
+    bool fullStep = false;
     double t = 1.0;
     for (int halving = 0; halving <= kMaxHalvings && !accepted; ++halving, t *= 0.5) {
       trial_ = (x + t * d_).cwiseMax(lower).cwiseMin(upper);
@@ -277,13 +278,48 @@ GaussNewtonOutcome AttitudeGaussNewton::solve(AttitudeMpcModel& model, Eigen::Ve
       if (!std::isfinite(p.f) || !std::isfinite(p.c)) continue;
       if (p.f + rho * std::max(0.0, p.c) <= merit + kArmijo * t * slope) {
         accepted = true;
+        fullStep = halving == 0;
         current = p;
       }
     }
     if (!accepted) return out;
     x = trial_;
+    // After a full step, the programme just solved usually holds at x as well: with its active set
+    // and multiplier, the exact gradient at x and the model Hessian already factorised, the step
+    // the next programme would take is two triangular solves away. When that step and the KKT
+    // residual are within tolerance, x is verified without linearising again.
+    if (fullStep && (!enforceContraction || current.c <= tolerance) && verifiedWithoutAnotherStep(current.c, &out)) {
+      out.solved = true;
+      return out;
+    }
   }
   return out;
+}
+
+bool AttitudeGaussNewton::verifiedWithoutAnotherStep(double constraintValue, GaussNewtonOutcome* out) {
+  double residual = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    const double r = g_(i) + multiplier_ * a_(i);
+    residual = std::max(residual, state_(i) < 0 ? std::max(0.0, -r) : state_(i) > 0 ? std::max(0.0, r) : std::abs(r));
+    masked_(i) = state_(i) == 0 ? a_(i) : 0.0;
+    rhs_(i) = state_(i) == 0 ? -g_(i) : 0.0;
+  }
+  if (residual > kKktTolerance) return false;
+  d_ = rhs_;
+  llt_.solveInPlace(d_);
+  if (multiplier_ > 0.0) {
+    // The contraction stays active: the step keeps its linearisation at zero.
+    v_ = masked_;
+    llt_.solveInPlace(v_);
+    const double curvature = masked_.dot(v_);
+    if (!(curvature > 1e-300)) return false;
+    const double next = (masked_.dot(d_) + constraintValue) / curvature;
+    if (!(next >= 0.0)) return false;  // the contraction would leave the active set: not this step's set
+    d_ -= next * v_;
+  }
+  if (!(d_.lpNorm<Eigen::Infinity>() <= kStepTolerance)) return false;
+  out->kktResidual = residual;
+  return true;
 }
 
 bool AttitudeGaussNewton::contractionOutOfReach(AttitudeMpcModel& model, const Eigen::VectorXd& x,

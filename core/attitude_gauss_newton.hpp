@@ -61,6 +61,9 @@ class AttitudeGaussNewton {
   // costWeight 1: the Hessian of the cost plus multiplier times that of L2; 0: of L2 alone.
   void assembleHessian(int steps, double sampleTime, const Eigen::Vector3d& S, double multiplier,
                        double costWeight = 1.0);
+  // At a point reached by a full step: whether the last programme's active set, multiplier and
+  // factorised Hessian verify it (KKT residual and the step still asked for within tolerance).
+  bool verifiedWithoutAnotherStep(double constraintValue, GaussNewtonOutcome* out);
   bool solveQp(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, bool useConstraint, double constraintRhs,
                int maxIterations);
 
