@@ -10,57 +10,59 @@
 namespace mpc {
 namespace {
 
-using Stage = Eigen::Matrix<double, 12, 15>;
 
 constexpr double kL2Floor = 1e-6;  // about a milliradian: below the solver tolerances
 constexpr int kMaxEvaluations = 120;
 constexpr double kConstraintTolerance = 1e-8;
 
 // Right-hand side of eq. (18), with gamma = Gamma - Wd x I Wd - I dWd substituted, so that the
-// equilibrium (R~ = I, W~ = 0) holds for gamma = 0 whatever Omega_d and its derivative; and its
-// Jacobian with respect to (vec(R~) column-major, W~, gamma). With a = R~' Wd, b = R~' dWd,
-// w = W~ + a:  I dW~/dt = -w x I w + Wd x I Wd + gamma + I dWd + I (W~ x a) - I b.
+// equilibrium (R~ = I, W~ = 0) holds for gamma = 0 whatever Omega_d and its derivative. With
+// a = R~' Wd, b = R~' dWd, w = W~ + a:  I dW~/dt = -w x I w + Wd x I Wd + gamma + I dWd + I (W~ x a) - I b.
 Vec12 evaluateStage(const Vec12& z, const Vec3& gamma, const Vec3& inertia, const Vec3& omegaD,
-                    const Vec3& omegaDotD, Stage* J) {
+                    const Vec3& omegaDotD) {
   const Eigen::Map<const Mat3> R(z.data());
   const Vec3 W = z.tail<3>();
   const Vec3 a = R.transpose() * omegaD;
   const Vec3 b = R.transpose() * omegaDotD;
   const Vec3 w = W + a;
-  const Vec3 Iw = inertia.cwiseProduct(w);
-  const Vec3 torque = -w.cross(Iw) + omegaD.cross(inertia.cwiseProduct(omegaD)) + gamma +
+  const Vec3 torque = -w.cross(inertia.cwiseProduct(w)) + omegaD.cross(inertia.cwiseProduct(omegaD)) + gamma +
                       inertia.cwiseProduct(omegaDotD) + inertia.cwiseProduct(W.cross(a)) - inertia.cwiseProduct(b);
-  const Mat3 Wx = skew(W);
   Vec12 dz;
-  Eigen::Map<Mat3>(dz.data()) = R * Wx;
+  Eigen::Map<Mat3>(dz.data()) = R * skew(W);
   dz.tail<3>() = torque.cwiseQuotient(inertia);
-
-  J->setZero();
-  // d(R Wx): dR Wx, and R [e_l]x for each component of W.
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) (*J)(i + 3 * j, i + 3 * k) = Wx(k, j);
-  // R [e_l]x e_j = R (e_l x e_j): column j of it is +-R's third column, or zero.
-  for (int l = 0; l < 3; ++l) {
-    const int next = (l + 1) % 3, previous = (l + 2) % 3;
-    J->block<3, 1>(3 * next, 9 + l) = R.col(previous);
-    J->block<3, 1>(3 * previous, 9 + l) = -R.col(next);
-  }
-  // d(-w x I w)/dw = (I w)x - wx I.
-  const Vec3 inverseInertia = inertia.cwiseInverse();
-  const Mat3 D = skew(Iw) - skew(w) * inertia.asDiagonal();
-  const Mat3 dTorqueDW = D - inertia.asDiagonal() * skew(a);
-  const Mat3 dTorqueDa = D + inertia.asDiagonal() * Wx;
-  J->block<3, 3>(9, 9) = inverseInertia.asDiagonal() * dTorqueDW;
-  J->block<3, 3>(9, 12) = inverseInertia.asDiagonal();
-  // a_j = sum_i R_ij Wd_i, so da/dR_ij = e_j Wd_i (and likewise b with dWd).
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      Vec3 column = inverseInertia.cwiseProduct(dTorqueDa.col(j) * omegaD(i));
-      column(j) -= omegaDotD(i);
-      J->block<3, 1>(9, i + 3 * j) = column;
-    }
   return dz;
+}
+
+// The adjoint of evaluateStage at z: for the adjoint v of its result, v' df/dz (returned) and
+// v' df/dgamma (added to *gammaAdjoint). Written out from the partial derivatives instead of
+// storing the 12 x 15 Jacobian per stage (a tenth of the memory traffic of the sweep):
+//  d(R Wx): dR Wx, and R [dW]x;  d(-w x I w)/dw = (I w)x - wx I;  a_j = sum_i R_ij Wd_i, so
+//  da/dR_ij = e_j Wd_i (likewise b with dWd);  torque / I is linear in gamma.
+Vec12 stageAdjoint(const Vec12& z, const Vec12& v, const Vec3& inertia, const Vec3& omegaD, const Vec3& omegaDotD,
+                   Vec3* gammaAdjoint) {
+  const Eigen::Map<const Mat3> R(z.data());
+  const Eigen::Map<const Mat3> V(v.data());  // adjoint of R Wx
+  const Vec3 W = z.tail<3>();
+  const Vec3 a = R.transpose() * omegaD;
+  const Vec3 w = W + a;
+  const Vec3 c = v.tail<3>().cwiseQuotient(inertia);  // adjoint of the torque
+  *gammaAdjoint += c;
+  // The torque's partials D = d(-w x I w)/dw = (I w)x - wx I, dTorque/dW = D - I ax and
+  // dTorque/da = D + I Wx, applied transposed to c as cross products (ux' c = c x u).
+  const Vec3 viaB = inertia.cwiseProduct(c);
+  const Vec3 viaD = c.cross(inertia.cwiseProduct(w)) - inertia.cwiseProduct(c.cross(w));
+  const Vec3 viaA = viaD + viaB.cross(W);
+  Vec12 out;
+  // R: tr(V' dR Wx) gives V Wx' = -V Wx, whose row r is (W x V_r)'; through a and b,
+  // Wd viaA' - dWd viaB'.
+  Eigen::Map<Mat3> outR(out.data());
+  for (int r = 0; r < 3; ++r) outR.row(r) = W.cross(Vec3(V.row(r).transpose())).transpose();
+  outR.noalias() += omegaD * viaA.transpose();
+  outR.noalias() -= omegaDotD * viaB.transpose();
+  // W: tr(V' R [e_l]x) = <R'V, [e_l]x>, the axial part of R'V; and dTorque/dW' c.
+  const Mat3 M = R.transpose().lazyProduct(V);
+  out.tail<3>() = Vec3(M(2, 1) - M(1, 2), M(0, 2) - M(2, 0), M(1, 0) - M(0, 1)) + viaD - viaB.cross(a);
+  return out;
 }
 
 Vec12 pack(const AttitudeError& e) {
@@ -84,7 +86,7 @@ AttitudeMpcModel::AttitudeMpcModel(const VehicleParams& vehicle, const AttitudeM
   const int boundaries = steps_ * kSubsteps + 1;
   lastX_.assign(size(), 0.0);
   boundaries_.assign(boundaries, Vec12::Zero());
-  stageJacobians_.assign(4 * (boundaries - 1), Stage::Zero());
+  stageInputs_.assign(4 * (boundaries - 1), Vec12::Zero());
   seeds_.assign(boundaries, Vec12::Zero());
 }
 
@@ -112,11 +114,15 @@ void AttitudeMpcModel::forward(const double* x) {
   for (int i = 0; i < steps_; ++i) {
     const Vec3 gamma(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
     for (int s = 0; s < kSubsteps; ++s, ++n) {
-      Stage* J = &stageJacobians_[4 * n];
-      const Vec12 k1 = evaluateStage(z, gamma, I, omegaD_, omegaDotD_, J + 0);
-      const Vec12 k2 = evaluateStage(z + 0.5 * h * k1, gamma, I, omegaD_, omegaDotD_, J + 1);
-      const Vec12 k3 = evaluateStage(z + 0.5 * h * k2, gamma, I, omegaD_, omegaDotD_, J + 2);
-      const Vec12 k4 = evaluateStage(z + h * k3, gamma, I, omegaD_, omegaDotD_, J + 3);
+      Vec12* stage = &stageInputs_[4 * n];
+      stage[0] = z;
+      const Vec12 k1 = evaluateStage(stage[0], gamma, I, omegaD_, omegaDotD_);
+      stage[1] = z + 0.5 * h * k1;
+      const Vec12 k2 = evaluateStage(stage[1], gamma, I, omegaD_, omegaDotD_);
+      stage[2] = z + 0.5 * h * k2;
+      const Vec12 k3 = evaluateStage(stage[2], gamma, I, omegaD_, omegaDotD_);
+      stage[3] = z + h * k3;
+      const Vec12 k4 = evaluateStage(stage[3], gamma, I, omegaD_, omegaDotD_);
       z += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
       boundaries_[n + 1] = z;
     }
@@ -125,29 +131,25 @@ void AttitudeMpcModel::forward(const double* x) {
 
 void AttitudeMpcModel::backward(const std::vector<Vec12>& seeds, int lastBoundary, double* grad) const {
   const double h = sampleTime_ / kSubsteps;
+  const Vec3& I = vehicle_.inertia;
   Vec12 a = seeds[lastBoundary];
   for (int n = lastBoundary - 1; n >= 0; --n) {
-    // Reverse sweep through z_{n+1} = z_n + h/6 (k1 + 2 k2 + 2 k3 + k4). lazyProduct keeps the
-    // transposed fixed-size blocks out of Eigen's generic matrix-vector kernel.
-    const Stage* J = &stageJacobians_[4 * n];
+    // Reverse sweep through z_{n+1} = z_n + h/6 (k1 + 2 k2 + 2 k3 + k4), k_s = f(stage_s).
+    const Vec12* stage = &stageInputs_[4 * n];
     Vec12 ak1 = (h / 6.0) * a, ak2 = (h / 3.0) * a, ak3 = (h / 3.0) * a;
     const Vec12 ak4 = (h / 6.0) * a;
     Vec12 az = a;
     Vec3 ag = Vec3::Zero();
-    const Vec12 t4 = J[3].leftCols<12>().transpose().lazyProduct(ak4);
+    const Vec12 t4 = stageAdjoint(stage[3], ak4, I, omegaD_, omegaDotD_, &ag);
     az += t4;
     ak3 += h * t4;
-    ag += J[3].rightCols<3>().transpose().lazyProduct(ak4);
-    const Vec12 t3 = J[2].leftCols<12>().transpose().lazyProduct(ak3);
+    const Vec12 t3 = stageAdjoint(stage[2], ak3, I, omegaD_, omegaDotD_, &ag);
     az += t3;
     ak2 += 0.5 * h * t3;
-    ag += J[2].rightCols<3>().transpose().lazyProduct(ak3);
-    const Vec12 t2 = J[1].leftCols<12>().transpose().lazyProduct(ak2);
+    const Vec12 t2 = stageAdjoint(stage[1], ak2, I, omegaD_, omegaDotD_, &ag);
     az += t2;
     ak1 += 0.5 * h * t2;
-    ag += J[1].rightCols<3>().transpose().lazyProduct(ak2);
-    az += J[0].leftCols<12>().transpose().lazyProduct(ak1);
-    ag += J[0].rightCols<3>().transpose().lazyProduct(ak1);
+    az += stageAdjoint(stage[0], ak1, I, omegaD_, omegaDotD_, &ag);
     const int sample = n / kSubsteps;
     for (int k = 0; k < 3; ++k) grad[3 * sample + k] += ag(k);
     a = az + seeds[n];

@@ -6,7 +6,7 @@
 // them by backward differences of the applied Rd). The prediction is RK4 on R^3x3 x R^3 with
 // `substeps` steps per sample; the cost integral of (19) is the trapezoidal rule on those steps.
 // Gradients are exact for that discretisation: a reverse (adjoint) sweep through the RK4 stages,
-// with the right-hand side's Jacobian written out by hand (checked against finite differences).
+// with the right-hand side's adjoint written out by hand (checked against finite differences).
 #include <memory>
 #include <vector>
 
@@ -71,7 +71,7 @@ class AttitudeMpcModel {
   std::vector<double> lastX_;
   bool forwardValid_ = false;
   std::vector<Vec12> boundaries_;                       // z at each substep boundary
-  std::vector<Eigen::Matrix<double, 12, 15>> stageJacobians_;  // d f / d(z, gamma) at each stage
+  std::vector<Vec12> stageInputs_;                      // z at each RK4 stage, for the adjoint
   std::vector<Vec12> seeds_;
 };
 
