@@ -59,6 +59,13 @@ Mat3 projectToSO3(const Mat3& M) {
   return svd.matrixU() * D * svd.matrixV().transpose();
 }
 
+Mat3 reorthonormalise(const Mat3& nearlyRotation) {
+  if (!(orthonormalityError(nearlyRotation) < 1e-3)) return projectToSO3(nearlyRotation);
+  Mat3 R = nearlyRotation;
+  for (int i = 0; i < 2; ++i) R = 0.5 * (R + R.inverse().transpose());
+  return R;
+}
+
 double orthonormalityError(const Mat3& R) { return (R.transpose() * R - Mat3::Identity()).norm(); }
 
 Mat3 attitudeFromThrustDirection(const Vec3& b3, double yaw) {

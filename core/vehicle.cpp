@@ -80,7 +80,7 @@ VehicleState integratePlant(const VehicleParams& vehicle, const VehicleState& st
     s.attitude += (h / 6.0) * (k1.dAttitude + 2.0 * k2.dAttitude + 2.0 * k3.dAttitude + k4.dAttitude);
     s.angularVelocity += (h / 6.0) * (k1.dAngularVelocity + 2.0 * k2.dAngularVelocity +
                                       2.0 * k3.dAngularVelocity + k4.dAngularVelocity);
-    s.attitude = projectToSO3(s.attitude);
+    s.attitude = reorthonormalise(s.attitude);
   }
   return s;
 }

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include <Eigen/Geometry>
 
 #include "core/so3.hpp"
@@ -39,4 +41,20 @@ TEST(So3, ProjectionRestoresOrthonormality) {
   EXPECT_LT(orthonormalityError(R), 1e-14);
   EXPECT_NEAR(R.determinant(), 1.0, 1e-14);
   EXPECT_LT((R - M).norm(), 2e-3);
+}
+
+// The plant's per-step projection: the same nearest rotation as the SVD for an integrator's
+// drift, and the SVD's answer for a matrix too far off for Newton's iteration.
+TEST(So3, ReorthonormaliseIsTheNearestRotation) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (double drift : {1e-9, 1e-6, 1e-4, 0.3}) {
+    for (int k = 0; k < 20; ++k) {
+      Mat3 M = expSO3(Vec3(u(rng), u(rng), u(rng)));
+      for (int i = 0; i < 9; ++i) M.data()[i] += drift * u(rng);
+      const Mat3 R = reorthonormalise(M);
+      EXPECT_LT((R - projectToSO3(M)).norm(), 1e-14) << "drift " << drift;
+      EXPECT_LT(orthonormalityError(R), 1e-14) << "drift " << drift;
+    }
+  }
 }
