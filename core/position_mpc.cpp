@@ -85,7 +85,32 @@ Eigen::VectorXd PositionMpc::lastConstraints(const Eigen::VectorXd& w, Eigen::Ma
 void PositionMpc::setParams(const PositionMpcParams& params) {
   params_ = params;
   model_ = PositionMpcModel(vehicle_.mass, params_, sampleTime_);
+  lagMaps_.valid = false;
   if (plan_.size() != model_.size()) reset();
+}
+
+const PositionMpc::LagMaps& PositionMpc::lagMaps() {
+  if (lagMaps_.valid) return lagMaps_;
+  const int Pp = model_.steps();
+  const double r = lagDecayRate_ * sampleTime_;
+  lagMaps_.factors.resize(Pp);
+  // Decaying: the mean of d exp(-lambda tau) over period i.
+  for (int i = 0; i < Pp; ++i)
+    lagMaps_.factors(i) = params_.lagModel == LagModel::Held || r <= 0.0 ? 1.0
+                                                                        : (std::exp(-r * i) - std::exp(-r * (i + 1))) / r;
+  const auto composed = [&](const Eigen::MatrixXd& map) {
+    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(map.rows(), 3);
+    for (int i = 0; i < Pp; ++i) out.noalias() += lagMaps_.factors(i) * map.middleCols<3>(3 * i);
+    return out;
+  };
+  lagMaps_.cost = composed(model_.inputCostCoupling());
+  lagMaps_.end = composed(model_.endPositionMap());
+  lagMaps_.node = composed(model_.nodePositionMap());
+  lagMaps_.contraction.resize(Pp + 1);
+  for (int remaining = 0; remaining <= Pp; ++remaining)
+    lagMaps_.contraction[remaining] = composed(model_.contractionMap(remaining));
+  lagMaps_.valid = true;
+  return lagMaps_;
 }
 
 void PositionMpc::reset() {
@@ -104,7 +129,7 @@ struct PositionMpc::Sample {
   // velocity jumps), the lag as an input sequence D added to U, and their share of the cost's
   // linear term (unwhitened).
   std::vector<Vec6> offsets;
-  Eigen::VectorXd lagInputs;
+  Vec3 lag = Vec3::Zero();  // the measured lag d, when haveLag
   bool haveLag = false;
   bool anyOffset = false;
   Eigen::VectorXd linear;
@@ -238,20 +263,13 @@ void PositionMpc::exogenousOffsets(Sample& s, double t, const PolylineReference&
   s.firstOffset = firstJump;
   s.haveLag = params_.lagModel != LagModel::None && lag.allFinite() && !lag.isZero(0.0);
   if (s.haveLag) {
-    s.lagInputs.resize(n);
-    const double r = lagDecayRate_ * Ts;
-    for (int i = 0; i < Pp; ++i) {
-      // Decaying: the mean of d exp(-lambda tau) over period i.
-      const double factor = params_.lagModel == LagModel::Held || r <= 0.0
-                                ? 1.0
-                                : (std::exp(-r * i) - std::exp(-r * (i + 1))) / r;
-      s.lagInputs.segment<3>(3 * i) = factor * lag;
-    }
-    s.linear.noalias() += model_.inputCostCoupling() * s.lagInputs;
-    pb.endOffsets.noalias() += model_.endPositionMap() * s.lagInputs;
+    const LagMaps& maps = lagMaps();
+    s.lag = lag;
+    s.linear.noalias() += maps.cost * lag;
+    pb.endOffsets.noalias() += maps.end * lag;
     // The quadrature nodes' positions enter the penalty terms only.
-    if (pb.mode == AvoidanceMode::Penalty) pb.nodeOffsets.noalias() += model_.nodePositionMap() * s.lagInputs;
-    s.firstOffset.noalias() += model_.Bd() * s.lagInputs.head<3>();
+    if (pb.mode == AvoidanceMode::Penalty) pb.nodeOffsets.noalias() += maps.node * lag;
+    s.firstOffset.noalias() += maps.factors(0) * (model_.Bd() * lag);
     s.anyOffset = true;
   }
   pb.linearTerm.noalias() = model_.whiteLinear() * pb.X0;
@@ -276,7 +294,7 @@ void PositionMpc::contractionBookkeeping(Sample& s, const Vec6& X) {
   pb.bound = s.result.L1Bound;
   pb.contractionActive = released_ == ContractionRelease::Held;
   pb.contractionOffset = s.offsets[pb.remaining];
-  if (s.haveLag) pb.contractionOffset.noalias() += model_.contractionMap(pb.remaining) * s.lagInputs;
+  if (s.haveLag) pb.contractionOffset.noalias() += lagMaps().contraction[pb.remaining] * s.lag;
 }
 
 void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const PolylineReference& reference,

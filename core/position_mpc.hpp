@@ -135,7 +135,10 @@ class PositionMpc {
                           const std::vector<Obstacle>& obstacles, AvoidanceMode mode,
                           const Vec3& lag = Vec3::Zero());
   // Rate (1/s) at which the Decaying lag model lets the lag fade: the attitude loop's lambda.
-  void setLagDecayRate(double rate) { lagDecayRate_ = rate; }
+  void setLagDecayRate(double rate) {
+    lagDecayRate_ = rate;
+    lagMaps_.valid = false;
+  }
 
   // Inertial positions predicted by the last solve at the end of each period of the horizon.
   const std::vector<Vec3>& predictedPositions() const { return predicted_; }
@@ -176,6 +179,16 @@ class PositionMpc {
   Vec6 nominalError_ = Vec6::Zero();  // X-check of eq. (12)
   ContractionRelease released_ = ContractionRelease::Held;  // this period's release, if any
   double lagDecayRate_ = 1.0;
+  // The lag model's input sequence is D = (f_0 d, ..., f_Pp-1 d): the maps of D, applied at every
+  // sample, are those of d alone composed with the factors f_i, formed once for the rate.
+  struct LagMaps {
+    bool valid = false;
+    Eigen::VectorXd factors;                                // f_i
+    Eigen::MatrixXd cost, end, node;                        // inputCostCoupling, endPositionMap, nodePositionMap
+    std::vector<Eigen::Matrix<double, 6, 3>> contraction;   // contractionMap(remaining)
+  };
+  const LagMaps& lagMaps();
+  LagMaps lagMaps_;
   std::vector<Vec3> predicted_;
   std::unique_ptr<Problem> problem_;
   std::unique_ptr<PositionSqp> sqp_;
