@@ -203,6 +203,7 @@ void PositionMpc::prepareProblem(const Vec6& X, AvoidanceMode mode) {
   const int n = model_.size();
   const int Pp = model_.steps();
   Problem& pb = *problem_;
+  if (mode == AvoidanceMode::Penalty) model_.prepareQuadratureNodes();
   pb.model = &model_;
   pb.mode = mode;
   pb.epsilon = params_.epsilon;

@@ -51,6 +51,9 @@ class PositionMpcModel {
   const Eigen::MatrixXd& choleskyFactorTransposed() const { return Lt_; }
   const Eigen::MatrixXd& whiteLinear() const { return whiteLinear_; }  // T^T F
   const Eigen::MatrixXd& endPositionMapWhite() const { return endMapWhite_; }
+  // Only the penalty terms use the nodes' whitened map: prepareQuadratureNodes() forms it (a
+  // quarter of the construction's work and memory) the first time a penalty problem is set up.
+  void prepareQuadratureNodes();
   const Eigen::MatrixXd& nodePositionMapWhite() const { return nodeMapWhite_; }
   const Eigen::MatrixXd& contractionMapWhite(int remaining) const { return contractionMapWhite_[remaining]; }
   const Mat6& constantCost() const { return C0_; }

@@ -85,9 +85,13 @@ PositionMpcModel::PositionMpcModel(double mass, const PositionMpcParams& params,
   const auto Tu = T_.triangularView<Eigen::Upper>();  // a view of T
   whiteLinear_ = T_.transpose().triangularView<Eigen::Lower>() * F_;
   endMapWhite_ = endMap_ * Tu;
-  nodeMapWhite_ = nodeMap_ * Tu;
   contractionMapWhite_.resize(contractionMap_.size());
   for (size_t r = 0; r < contractionMap_.size(); ++r) contractionMapWhite_[r] = contractionMap_[r] * Tu;
+}
+
+void PositionMpcModel::prepareQuadratureNodes() {
+  if (nodeMapWhite_.rows() == nodeMap_.rows()) return;
+  nodeMapWhite_ = nodeMap_ * T_.triangularView<Eigen::Upper>();
 }
 
 Vec6 PositionMpcModel::predictState(const Vec6& X0, const Eigen::VectorXd& U, double tau) const {

@@ -250,9 +250,10 @@ std::string runCsvHeader(std::size_t obstacleColumns) {
   return header;
 }
 
-std::string runCsvRow(const SampleRecord& record, std::size_t obstacleColumns) {
+namespace {
+
+void appendRow(std::string& out, const SampleRecord& record, std::size_t obstacleColumns) {
   Row row = rowOf(record);
-  std::string out;
   bool first = true;
   forEachColumn(row, [&](const char*, const auto& value) {
     if (!first) out += ',';
@@ -268,6 +269,13 @@ std::string runCsvRow(const SampleRecord& record, std::size_t obstacleColumns) {
       appendCell(out, centre[axis]);
     }
   }
+}
+
+}  // namespace
+
+std::string runCsvRow(const SampleRecord& record, std::size_t obstacleColumns) {
+  std::string out;
+  appendRow(out, record, obstacleColumns);
   return out;
 }
 
@@ -285,12 +293,13 @@ bool writeRunCsv(const std::vector<SampleRecord>& records, const std::string& pa
   std::size_t obstacleColumns = 0;
   for (const SampleRecord& record : records) obstacleColumns = std::max(obstacleColumns, record.obstacleCenters.size());
   std::string chunk = runCsvHeader(obstacleColumns) + '\n';
+  chunk.reserve(kChunkBytes + (1 << 14));  // a row is well under 16 kB: one allocation per file
   const auto flush = [&]() {
     file.write(chunk.data(), static_cast<qint64>(chunk.size()));
     chunk.clear();
   };
   for (const SampleRecord& record : records) {
-    chunk += runCsvRow(record, obstacleColumns);
+    appendRow(chunk, record, obstacleColumns);
     chunk += '\n';
     if (chunk.size() >= kChunkBytes) flush();
   }
