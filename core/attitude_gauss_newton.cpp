@@ -175,18 +175,22 @@ bool AttitudeGaussNewton::solveQp(const Eigen::VectorXd& lo, const Eigen::Vector
                                   double constraintRhs, int maxIterations) {
   constexpr double eps = 1e-12;
   for (int iteration = 0; iteration < maxIterations; ++iteration) {
-    for (int i = 0; i < n_; ++i) fixedStep_(i) = state_(i) < 0 ? lo(i) : state_(i) > 0 ? hi(i) : 0.0;
     rhs_ = -g_;
-    rhs_.noalias() -= H_ * fixedStep_;
-    K_ = H_;
-    for (int i = 0; i < n_; ++i) {
-      if (state_(i) == 0) continue;
-      K_.row(i).setZero();
-      K_.col(i).setZero();
-      K_(i, i) = 1.0;
-      rhs_(i) = fixedStep_(i);
+    if (state_.isZero()) {
+      llt_.compute(H_);  // no bound active: the reduced Hessian is H itself
+    } else {
+      for (int i = 0; i < n_; ++i) fixedStep_(i) = state_(i) < 0 ? lo(i) : state_(i) > 0 ? hi(i) : 0.0;
+      rhs_.noalias() -= H_ * fixedStep_;
+      K_ = H_;
+      for (int i = 0; i < n_; ++i) {
+        if (state_(i) == 0) continue;
+        K_.row(i).setZero();
+        K_.col(i).setZero();
+        K_(i, i) = 1.0;
+        rhs_(i) = fixedStep_(i);
+      }
+      llt_.compute(K_);
     }
-    llt_.compute(K_);
     if (llt_.info() != Eigen::Success) return false;
     d_ = rhs_;
     llt_.solveInPlace(d_);
