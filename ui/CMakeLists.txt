@@ -71,6 +71,8 @@ add_library(mpc_ui STATIC
   compare/run_library.cpp
   compare/batch_runner.hpp
   compare/batch_runner.cpp
+  compare/batch_controls.hpp
+  compare/batch_controls.cpp
   compare/compare_panel.hpp
   compare/compare_panel.cpp
   compare/compare_controller.hpp

@@ -1,4 +1,5 @@
 #include "monte_carlo_dialog.hpp"
+#include "batch_controls.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -16,7 +17,6 @@
 #include <QPushButton>
 #include <QSpinBox>
 #include <QStackedBarSeries>
-#include <QTimer>
 #include <QValueAxis>
 #include <QVBoxLayout>
 
@@ -67,18 +67,8 @@ MonteCarloDialog::MonteCarloDialog(ScenarioDocument* document, QWidget* parent, 
   form->addRow(QString(), showPaths_);
   layout->addLayout(form);
 
-  auto* row = new QHBoxLayout;
-  progress_ = new QProgressBar(this);
-  progress_->setObjectName(QStringLiteral("monteCarloProgress"));
-  runButton_ = new QPushButton(tr("&Run"), this);
-  runButton_->setObjectName(QStringLiteral("monteCarloRun"));
-  cancelButton_ = new QPushButton(tr("&Cancel"), this);
-  cancelButton_->setObjectName(QStringLiteral("monteCarloCancel"));
-  cancelButton_->setEnabled(false);
-  row->addWidget(progress_, 1);
-  row->addWidget(runButton_);
-  row->addWidget(cancelButton_);
-  layout->addLayout(row);
+  controls_ = std::make_unique<BatchControls>(this, QStringLiteral("monteCarlo"), [this] { return finishedRuns(); });
+  layout->addLayout(controls_->row());
 
   result_ = new QLabel(tr("Flies N realisations of the open scenario on every core; the view and the editor "
                           "stay usable meanwhile."),
@@ -100,11 +90,8 @@ MonteCarloDialog::MonteCarloDialog(ScenarioDocument* document, QWidget* parent, 
   connect(buttons, &QDialogButtonBox::rejected, this, &MonteCarloDialog::reject);
   layout->addWidget(buttons);
 
-  poll_ = new QTimer(this);
-  poll_->setInterval(100);
-  connect(poll_, &QTimer::timeout, this, [this] { progress_->setValue(finishedRuns()); });
-  connect(runButton_, &QPushButton::clicked, this, &MonteCarloDialog::run);
-  connect(cancelButton_, &QPushButton::clicked, this, &MonteCarloDialog::cancel);
+  connect(controls_->runButton(), &QPushButton::clicked, this, &MonteCarloDialog::run);
+  connect(controls_->cancelButton(), &QPushButton::clicked, this, &MonteCarloDialog::cancel);
   connect(showPaths_, &QCheckBox::toggled, this, &MonteCarloDialog::showPaths);
   // The view drops its envelope on any change (SceneView); the dialog drops its copy too, so that
   // the checkbox cannot bring back the paths of a scenario that is no longer the open one.
@@ -127,14 +114,9 @@ void MonteCarloDialog::join() {
 }
 
 void MonteCarloDialog::setRunning(bool on) {
-  runButton_->setEnabled(!on);
-  cancelButton_->setEnabled(on);
+  controls_->setRunning(on);
   runs_->setEnabled(!on);
   seed_->setEnabled(!on);
-  if (on)
-    poll_->start();
-  else
-    poll_->stop();
 }
 
 void MonteCarloDialog::run() {
@@ -151,8 +133,7 @@ void MonteCarloDialog::run() {
   edited_ = false;
   paths_.clear();
   showPaths();  // a new study clears the last one's envelope
-  progress_->setRange(0, total_);
-  progress_->setValue(0);
+  controls_->start(total_);
   result_->setText(tr("Flying %1 realisations (seeds %2 to %3)\xE2\x80\xA6").arg(total_).arg(seed).arg(seed + total_ - 1));
   setRunning(true);
   // The batch runner flies on every core; this thread only waits for it and hands the summaries
@@ -193,7 +174,7 @@ void MonteCarloDialog::finish(const Outcome& outcome) {
   join();
   setRunning(false);
   if (outcome.cancelled) {
-    progress_->setValue(finishedRuns());
+    controls_->progress()->setValue(finishedRuns());
     result_->setText(tr("Cancelled after %1 of %2 runs: nothing to report (a partial study would understate the "
                         "spread).")
                          .arg(finishedRuns())
@@ -201,7 +182,7 @@ void MonteCarloDialog::finish(const Outcome& outcome) {
     emit studyCancelled();
     return;
   }
-  progress_->setValue(total_);
+  controls_->progress()->setValue(total_);
   stats_ = mpc::monteCarloStats(outcome.summaries);
   clearances_.clear();
   for (const mpc::RunSummary& s : outcome.summaries) clearances_.push_back(s.minClearance());

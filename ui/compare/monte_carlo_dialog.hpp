@@ -10,6 +10,7 @@
 // so that N = 2000 runs hold a few hundred points each, not every sample. The envelope goes when a
 // new study starts or the scenario changes (it flew the scenario as it was).
 #include <atomic>
+#include <memory>
 #include <cstdint>
 #include <thread>
 #include <vector>
@@ -22,13 +23,12 @@
 class QChartView;
 class QCheckBox;
 class QLabel;
-class QProgressBar;
 class QPushButton;
 class QSpinBox;
-class QTimer;
 
 namespace mpcui {
 
+class BatchControls;
 class ScenarioDocument;
 class SceneView;
 
@@ -82,12 +82,9 @@ class MonteCarloDialog : public QDialog {
   QCheckBox* showPaths_ = nullptr;
   QSpinBox* runs_ = nullptr;
   QSpinBox* seed_ = nullptr;
-  QPushButton* runButton_ = nullptr;
-  QPushButton* cancelButton_ = nullptr;
-  QProgressBar* progress_ = nullptr;
+  std::unique_ptr<BatchControls> controls_;
   QLabel* result_ = nullptr;
   QChartView* chart_ = nullptr;
-  QTimer* poll_ = nullptr;
 
   std::thread thread_;
   std::atomic<bool> cancel_{false};

@@ -1,4 +1,5 @@
 #include "sweep_dialog.hpp"
+#include "batch_controls.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -16,7 +17,6 @@
 #include <QPushButton>
 #include <QSpinBox>
 #include <QTableWidget>
-#include <QTimer>
 #include <QVBoxLayout>
 
 #include "core/run_batch.hpp"
@@ -96,22 +96,13 @@ SweepDialog::SweepDialog(ScenarioDocument* document, QWidget* parent) : QDialog(
   connect(second_, &QCheckBox::toggled, this, enableSecond);
   enableSecond(false);
 
-  auto* row = new QHBoxLayout;
-  progress_ = new QProgressBar(this);
-  progress_->setObjectName(QStringLiteral("sweepProgress"));
-  runButton_ = new QPushButton(tr("&Run"), this);
-  runButton_->setObjectName(QStringLiteral("sweepRun"));
-  cancelButton_ = new QPushButton(tr("&Cancel"), this);
-  cancelButton_->setObjectName(QStringLiteral("sweepCancel"));
-  cancelButton_->setEnabled(false);
+  controls_ = std::make_unique<BatchControls>(this, QStringLiteral("sweep"),
+                                              [this] { return static_cast<int>(done_.load()); });
   exportButton_ = new QPushButton(tr("&Export CSV\xE2\x80\xA6"), this);
   exportButton_->setObjectName(QStringLiteral("sweepExport"));
   exportButton_->setEnabled(false);
-  row->addWidget(progress_, 1);
-  row->addWidget(runButton_);
-  row->addWidget(cancelButton_);
-  row->addWidget(exportButton_);
-  layout->addLayout(row);
+  controls_->row()->addWidget(exportButton_);
+  layout->addLayout(controls_->row());
 
   status_ = new QLabel(tr("Flies every point of the grid on the open scenario, on every core (as mpc-sim --sweep); "
                           "the view and the editor stay usable meanwhile."),
@@ -132,11 +123,8 @@ SweepDialog::SweepDialog(ScenarioDocument* document, QWidget* parent) : QDialog(
   connect(buttons, &QDialogButtonBox::rejected, this, &SweepDialog::reject);
   layout->addWidget(buttons);
 
-  poll_ = new QTimer(this);
-  poll_->setInterval(100);
-  connect(poll_, &QTimer::timeout, this, [this] { progress_->setValue(static_cast<int>(done_.load())); });
-  connect(runButton_, &QPushButton::clicked, this, &SweepDialog::run);
-  connect(cancelButton_, &QPushButton::clicked, this, &SweepDialog::cancel);
+  connect(controls_->runButton(), &QPushButton::clicked, this, &SweepDialog::run);
+  connect(controls_->cancelButton(), &QPushButton::clicked, this, &SweepDialog::cancel);
   connect(exportButton_, &QPushButton::clicked, this, [this] {
     const QString path = askSavePath(this, tr("Export sweep"), suggestedSavePath(this, QStringLiteral("sweep"), QStringLiteral("csv")),
                                      tr("CSV (*.csv)"));
@@ -193,8 +181,7 @@ bool SweepDialog::setAxis(int axis, const QString& path, double from, double to,
 }
 
 void SweepDialog::setRunning(bool on) {
-  runButton_->setEnabled(!on);
-  cancelButton_->setEnabled(on);
+  controls_->setRunning(on);
   exportButton_->setEnabled(!on && !rows_.empty());
   for (int a = 0; a < 2; ++a) {
     const bool enabled = !on && (a == 0 || second_->isChecked());
@@ -203,10 +190,6 @@ void SweepDialog::setRunning(bool on) {
       w->setEnabled(enabled);
   }
   second_->setEnabled(!on);
-  if (on)
-    poll_->start();
-  else
-    poll_->stop();
 }
 
 void SweepDialog::run() {
@@ -237,8 +220,7 @@ void SweepDialog::run() {
   }
   cancel_ = false;
   done_ = 0;
-  progress_->setRange(0, static_cast<int>(requests.size()));
-  progress_->setValue(0);
+  controls_->start(static_cast<int>(requests.size()));
   status_->setText(tr("Flying %n point(s)\xE2\x80\xA6", nullptr, static_cast<int>(requests.size())));
   setRunning(true);
   // The batch runner flies on every core; this thread waits for it and hands the runs (summaries
@@ -276,7 +258,7 @@ void SweepDialog::finish(bool cancelled, std::vector<mpc::FinishedRun> runs) {
   for (std::size_t i = 0; i < runs.size(); ++i) rows_.push_back({pendingValues_[i], runs[i].summary});
   columns_ = pendingColumns_;
   setRunning(false);
-  progress_->setValue(static_cast<int>(runs.size()));
+  controls_->progress()->setValue(static_cast<int>(runs.size()));
   int collisions = 0;
   for (const mpc::SummaryRow& r : rows_) collisions += r.summary.collision ? 1 : 0;
   status_->setText(tr("%n point(s) flown", nullptr, static_cast<int>(rows_.size())) + QStringLiteral("; ") +

@@ -5,6 +5,7 @@
 // table with one row per point (the swept values, collision, minimum clearance, tracking errors,
 // arrival, contraction lost) that exports as CSV with the columns of `mpc-sim --sweep --out`.
 #include <atomic>
+#include <memory>
 #include <thread>
 #include <vector>
 
@@ -17,14 +18,13 @@ class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
-class QProgressBar;
 class QPushButton;
 class QSpinBox;
 class QTableWidget;
-class QTimer;
 
 namespace mpcui {
 
+class BatchControls;
 class ScenarioDocument;
 
 class SweepDialog : public QDialog {
@@ -71,13 +71,10 @@ class SweepDialog : public QDialog {
   ScenarioDocument* document_;
   AxisRow axes_[2];
   QCheckBox* second_ = nullptr;
-  QPushButton* runButton_ = nullptr;
-  QPushButton* cancelButton_ = nullptr;
+  std::unique_ptr<BatchControls> controls_;
   QPushButton* exportButton_ = nullptr;
-  QProgressBar* progress_ = nullptr;
   QLabel* status_ = nullptr;
   QTableWidget* table_ = nullptr;
-  QTimer* poll_ = nullptr;
 
   std::thread thread_;
   std::atomic<bool> cancel_{false};
