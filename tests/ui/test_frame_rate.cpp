@@ -2,11 +2,13 @@
 // simulation runs at real time on the paper's scene. Prints the measurement; the floor it
 // asserts is below the 60 fps target so that a loaded CI machine does not flake
 // (MPC_UI_MIN_FPS overrides it). MPC_UI_TABLE=1 opens the mission table. MPC_UI_DRAG_RADIUS=1 first drags out a sphere at the largest
-// legal radius.
+// legal radius. MPC_UI_ZOOM=N turns the wheel N notches towards the scene first (a near view);
+// MPC_UI_SHOT=NAME saves the view as NAME.png (saveShot) before the orbit.
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QEventLoop>
 #include <QTimer>
+#include <QWheelEvent>
 
 #include "core/scenario_io.hpp"
 #include "ui/model/obstacle_limits.hpp"
@@ -66,7 +68,15 @@ void FrameRateTest::orbitWhileSimulatingAtRealTime() {
   w->worker()->setSpeed(SimSpeed::RealTime);
   // MPC_UI_NO_SIM=1: orbit a paused scene (the rendering alone; a 10,000-obstacle run is slow).
   if (qEnvironmentVariableIntValue("MPC_UI_NO_SIM") != 1) w->worker()->start();
+  for (int i = 0; i < qEnvironmentVariableIntValue("MPC_UI_ZOOM"); ++i) {
+    const QPointF at(view->width() / 2.0, view->height() / 2.0);
+    QWheelEvent e(at, view->mapToGlobal(at), QPoint(), QPoint(0, 120), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase,
+                  false);
+    QApplication::sendEvent(view, &e);
+    test::settle(*w, 20);
+  }
   QTest::qWait(1000);  // warm-up: GL objects compiled, solver running
+  if (qEnvironmentVariableIsSet("MPC_UI_SHOT")) test::saveShot(view->renderImage(), qEnvironmentVariable("MPC_UI_SHOT"));
 
   const QPointF start(40, view->height() - 40.0);  // empty corner: a drag there orbits
   test::press(view, start);
