@@ -2,8 +2,10 @@
 // The obstacles of the planner view. What a frame costs does not depend on how big the
 // obstacles are and grows only linearly (and cheaply) with how many there are:
 // - up to kBatchAbove obstacles, each is a transform over shared unit meshes (one per shape,
-//   colour and level of detail); more are merged, kChunk neighbours to a mesh, each chunk with
-//   a coarse mesh and a finer one built the first time the chunk is big on screen;
+//   colour and level of detail); more are merged, kChunk neighbours to a mesh, each chunk drawn
+//   as marks (a point per sphere, a line per cylinder, as wide as the obstacle on screen) while
+//   its obstacles are a few pixels across and as meshes built the first time they are larger;
+//   the few obstacles much larger than the others are drawn one by one there too;
 // - the level of detail is chosen per frame by the obstacle's size on screen (coarse when a few
 //   pixels wide, fine when it fills the view), never by its radius in metres;
 // - labels are a few pixels high whatever the scale and are culled while their obstacle is
@@ -53,6 +55,10 @@ class ObstacleLayer {
   // each: a few dozen draw calls instead of thousands (what llvmpipe spends its time on).
   static constexpr size_t kBatchAbove = 200;
   static constexpr size_t kChunk = 128;
+  // In batched mode, obstacles more than kOwnAboveTypical times the median radius (the
+  // kOwnLargest largest of them) are drawn one by one, as in the one-by-one mode.
+  static constexpr double kOwnAboveTypical = 8.0;
+  static constexpr size_t kOwnLargest = 32;
 
   // Everything an obstacle's drawing depends on; equal keys draw the same thing.
   struct Key {
@@ -60,7 +66,8 @@ class ObstacleLayer {
     double x, y, z, radius, zTop, zBottom;
     int index, alphaState;  // 0 undetected, 1 normal, 2 selected
     float labelPx;
-    bool moving;  // drawn by its own transform even in batched mode
+    bool moving;  // moved by setTime
+    bool own;     // drawn by its own node even in batched mode: moving, or large (kOwnAboveTypical)
     bool operator==(const Key& o) const;
   };
 
