@@ -4,7 +4,8 @@
 // - up to kBatchAbove obstacles, each is a transform over shared unit meshes (one per shape,
 //   colour and level of detail); more are merged, kChunk neighbours to a mesh, each chunk drawn
 //   as marks (a point per sphere, a line per cylinder, as wide as the obstacle on screen) while
-//   its obstacles are a few pixels across and as meshes built the first time they are larger;
+//   its obstacles are a few pixels across (one point and one line when the whole chunk is) and
+//   as meshes built the first time they are larger;
 //   the few obstacles much larger than the others are drawn one by one there too;
 // - the level of detail is chosen per frame by the obstacle's size on screen (coarse when a few
 //   pixels wide, fine when it fills the view), never by its radius in metres;
