@@ -3,7 +3,7 @@
 // asserts is below the 60 fps target so that a loaded CI machine does not flake
 // (MPC_UI_MIN_FPS overrides it). MPC_UI_TABLE=1 opens the mission table. MPC_UI_DRAG_RADIUS=1 first drags out a sphere at the largest
 // legal radius. MPC_UI_ZOOM=N turns the wheel N notches towards the scene first (a near view);
-// MPC_UI_SHOT=NAME saves the view as NAME.png (saveShot) before the orbit.
+// MPC_UI_SHOT=NAME saves the view as NAME.png (saveShot) before the orbit. MPC_UI_SPEED=5 flies at 5x real time.
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QEventLoop>
@@ -65,7 +65,9 @@ void FrameRateTest::orbitWhileSimulatingAtRealTime() {
   }
   view->setTool(SceneView::Tool::SelectMove);
   view->setContinuousRendering(true);
-  w->worker()->setSpeed(SimSpeed::RealTime);
+  // MPC_UI_SPEED=5: fly at five times real time (2: twice), as an operator watching a long run would.
+  const int speed = qEnvironmentVariableIntValue("MPC_UI_SPEED");
+  w->worker()->setSpeed(speed == 5 ? SimSpeed::Five : speed == 2 ? SimSpeed::Double : SimSpeed::RealTime);
   // MPC_UI_NO_SIM=1: orbit a paused scene (the rendering alone; a 10,000-obstacle run is slow).
   if (qEnvironmentVariableIntValue("MPC_UI_NO_SIM") != 1) w->worker()->start();
   for (int i = 0; i < qEnvironmentVariableIntValue("MPC_UI_ZOOM"); ++i) {
