@@ -172,9 +172,9 @@ void AttitudeGaussNewton::assembleHessian(int steps, double sampleTime, const Ve
 // optimum or held as an equality with multiplier mu > 0 (Schur complement of one row). Exact for
 // the final active set; false if the set does not settle or H is not positive definite.
 bool AttitudeGaussNewton::solveQp(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, bool useConstraint,
-                                  double constraintRhs, int maxIterations) {
+                                  double constraintRhs) {
   constexpr double eps = 1e-12;
-  for (int iteration = 0; iteration < maxIterations; ++iteration) {
+  for (int iteration = 0; iteration < kMaxActiveSetIterations; ++iteration) {
     rhs_ = -g_;
     if (state_.isZero()) {
       llt_.compute(H_);  // no bound active: the reduced Hessian is H itself
@@ -247,7 +247,7 @@ GaussNewtonOutcome AttitudeGaussNewton::solve(AttitudeMpcModel& model, Eigen::Ve
     if (!linearise(model, remaining)) return out;
     for (int pass = 0; pass < 2; ++pass) {
       assembleHessian(steps, model.sampleTime(), model.params().S, enforceContraction ? mu : 0.0);
-      if (!solveQp(lo_, hi_, enforceContraction, -current.c, kMaxActiveSetIterations)) return out;
+      if (!solveQp(lo_, hi_, enforceContraction, -current.c)) return out;
       const bool estimated = mu > 0.0 || multiplier_ == 0.0;
       mu = multiplier_;
       if (estimated) break;
@@ -352,7 +352,7 @@ bool AttitudeGaussNewton::contractionOutOfReach(AttitudeMpcModel& model, const E
     // weight makes the programme strictly convex and its active set settle. It shortens the steps
     // towards L2's minimum on the box; the certificate above does not depend on it.
     H_.diagonal().array() += 1e-12 + 1e-1 * H_.diagonal().maxCoeff();
-    if (!solveQp(lo_, hi_, false, 0.0, kMaxActiveSetIterations)) return false;
+    if (!solveQp(lo_, hi_, false, 0.0)) return false;
     v_.noalias() = H_ * d_;
     const double decrease = -(g_.dot(d_) + 0.5 * d_.dot(v_));
     if (!(decrease > 0.0)) return false;

@@ -41,12 +41,12 @@ class AttitudeGaussNewton {
                            const Eigen::VectorXd& upper, bool enforceContraction, int remaining, double bound,
                            double tolerance);
 
-  // Whether the contraction L2(remaining) <= bound is out of reach from x within the bounds: true
-  // only when the minimisation of L2 alone (Gauss-Newton steps on the bounded problem, each
-  // accepted on the nonlinear prediction) settles at a point whose L2 is above bound + tolerance
-  // and from which the quadratic model of L2 over the whole box cannot get within a hundredth of
-  // the gap. False when a point meeting the bound is found, or when the minimisation does not
-  // settle: the caller then asks the general solver. Adds its model evaluations to *evaluations.
+  // Whether the contraction L2(remaining) <= bound is out of reach from x within the bounds. L2
+  // alone is minimised from x (Gauss-Newton steps with a proximal weight, each accepted on the
+  // nonlinear prediction); true as soon as, at one of its points, L2's linearisation minimised
+  // over the whole box stays above bound + tolerance (its convex Gauss-Newton model cannot go
+  // lower). False when a point meets the bound, or when no such certificate comes within 20
+  // steps: the caller then asks the general solver. Adds its model evaluations to *evaluations.
   bool contractionOutOfReach(AttitudeMpcModel& model, const Eigen::VectorXd& x, const Eigen::VectorXd& lower,
                              const Eigen::VectorXd& upper, int remaining, double bound, double tolerance,
                              int* evaluations);
@@ -64,8 +64,7 @@ class AttitudeGaussNewton {
   // At a point reached by a full step: whether the last programme's active set, multiplier and
   // factorised Hessian verify it (KKT residual and the step still asked for within tolerance).
   bool verifiedWithoutAnotherStep(double constraintValue, GaussNewtonOutcome* out);
-  bool solveQp(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, bool useConstraint, double constraintRhs,
-               int maxIterations);
+  bool solveQp(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, bool useConstraint, double constraintRhs);
 
   int n_;
   Eigen::VectorXd g_, a_;           // exact gradients of cost and contraction at the current point
