@@ -27,7 +27,7 @@ constexpr double kMaxMultiplier = 2e3;
 // Eq. (18) linearised at the error z in the tangent coordinates (dtheta, dW), R~ = R~bar
 // exp([dtheta]x), with the input: d/dt (dtheta, dW) = A (dtheta, dW) + B dgamma, as the 9 x 9
 // matrix's top rows [A B]. dtheta' = dW - W x dtheta; a = R~' Wd moves by a x dtheta (likewise b), so
-// the torque terms follow from the same partial derivatives as the model's stage Jacobian.
+// the torque terms follow from the same partial derivatives as the model's stage adjoint.
 Mat69 tangentLinearisation(const Vec12& z, const Vec3& inertia, const Vec3& omegaD, const Vec3& omegaDotD) {
   const Eigen::Map<const Mat3> R(z.data());
   const Vec3 W = z.tail<3>();

@@ -10,7 +10,6 @@
 namespace mpc {
 namespace {
 
-
 constexpr double kL2Floor = 1e-6;  // about a milliradian: below the solver tolerances
 constexpr int kMaxEvaluations = 120;
 constexpr double kConstraintTolerance = 1e-8;
@@ -35,7 +34,7 @@ Vec12 evaluateStage(const Vec12& z, const Vec3& gamma, const Vec3& inertia, cons
 
 // The adjoint of evaluateStage at z: for the adjoint v of its result, v' df/dz (returned) and
 // v' df/dgamma (added to *gammaAdjoint). Written out from the partial derivatives instead of
-// storing the 12 x 15 Jacobian per stage (a tenth of the memory traffic of the sweep):
+// storing the 12 x 15 Jacobian per stage (the sweep reads 12 numbers a stage instead of 180):
 //  d(R Wx): dR Wx, and R [dW]x;  d(-w x I w)/dw = (I w)x - wx I;  a_j = sum_i R_ij Wd_i, so
 //  da/dR_ij = e_j Wd_i (likewise b with dWd);  torque / I is linear in gamma.
 Vec12 stageAdjoint(const Vec12& z, const Vec12& v, const Vec3& inertia, const Vec3& omegaD, const Vec3& omegaDotD,

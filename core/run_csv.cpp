@@ -293,7 +293,7 @@ bool writeRunCsv(const std::vector<SampleRecord>& records, const std::string& pa
   std::size_t obstacleColumns = 0;
   for (const SampleRecord& record : records) obstacleColumns = std::max(obstacleColumns, record.obstacleCenters.size());
   std::string chunk = runCsvHeader(obstacleColumns) + '\n';
-  chunk.reserve(kChunkBytes + (1 << 14));  // a row is well under 16 kB: one allocation per file
+  chunk.reserve(kChunkBytes + (1 << 14));  // the chunk and a row of the usual width past it
   const auto flush = [&]() {
     file.write(chunk.data(), static_cast<qint64>(chunk.size()));
     chunk.clear();

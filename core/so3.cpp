@@ -60,7 +60,7 @@ Mat3 projectToSO3(const Mat3& M) {
 }
 
 Mat3 reorthonormalise(const Mat3& nearlyRotation) {
-  if (!(orthonormalityError(nearlyRotation) < 1e-3)) return projectToSO3(nearlyRotation);
+  if (!(orthonormalityError(nearlyRotation) < 1e-4)) return projectToSO3(nearlyRotation);
   Mat3 R = nearlyRotation;
   for (int i = 0; i < 2; ++i) R = 0.5 * (R + R.inverse().transpose());
   return R;

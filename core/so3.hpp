@@ -26,8 +26,9 @@ Mat3 expSO3(const Vec3& rotationVector);
 Vec3 logSO3(const Mat3& R);
 // Nearest rotation matrix in the Frobenius norm.
 Mat3 projectToSO3(const Mat3& M);
-// The same for a matrix already within 1e-3 of a rotation (an integrator's step), by Newton's
-// iteration for the polar factor (quadratic: two steps reach rounding); farther off, projectToSO3.
+// The same for a matrix within 1e-4 of a rotation (an integrator's step drifts by far less), by
+// Newton's iteration for the polar factor (quadratic: two steps reach rounding); farther off,
+// projectToSO3.
 Mat3 reorthonormalise(const Mat3& nearlyRotation);
 double orthonormalityError(const Mat3& R);
 
