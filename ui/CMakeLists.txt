@@ -36,6 +36,8 @@ add_library(mpc_ui STATIC
   view/scene_style.cpp
   view/obstacle_layer.hpp
   view/obstacle_layer.cpp
+  view/obstacle_chunk.hpp
+  view/obstacle_chunk.cpp
   view/envelope_layer.hpp
   view/envelope_layer.cpp
   view/motion_layer.hpp
