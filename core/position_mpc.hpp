@@ -66,7 +66,7 @@ class PositionMpcModel {
   // (the attitude lag) adds inputCostCoupling() D to the linear term F X0.
   const Eigen::MatrixXd& inputCostCoupling() const { return Hq_; }
   // H^{-1} v, for the closed-form plan with offsets.
-  Eigen::VectorXd solveHessian(const Eigen::VectorXd& v) const { return llt_.solve(v); }
+  Eigen::VectorXd solveHessian(const Eigen::VectorXd& v) const;
 
   // Position error eps1 at the end of period i (i = 0..Pp-1) is endFree_[i] X0 + endMap_[i] U;
   // rows 3i..3i+2 of these stacked matrices.
@@ -95,7 +95,6 @@ class PositionMpcModel {
   std::vector<Mat6> contractionFree_;
   std::vector<Eigen::MatrixXd> contractionMap_;
   std::vector<Eigen::MatrixXd> periodLinear_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::MatrixXd T_, Lt_, whiteLinear_, endMapWhite_, nodeMapWhite_;
   std::vector<Eigen::MatrixXd> contractionMapWhite_;
 };

@@ -1,10 +1,95 @@
 #include "position_mpc.hpp"
 
+#include <utility>
+
 namespace mpc {
 namespace {
 
 constexpr double kGaussNodes[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};  // sqrt(3/5)
 constexpr double kGaussWeights[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+
+using Mat2 = Eigen::Matrix2d;
+using Vec2 = Eigen::Vector2d;
+using AxisEntries = Eigen::Map<Eigen::MatrixXd, 0, Eigen::Stride<Eigen::Dynamic, 3>>;
+
+// States (x, y, z, vx, vy, vz) and controls (u0x, u0y, u0z, u1x, ...) both interleave the three
+// axes with stride 3, and so do the rows of the stacked position maps. The entries of `full` that
+// couple axis `axis` with itself are therefore rows and columns axis, axis + 3, axis + 6, ...
+AxisEntries axisEntries(Eigen::MatrixXd& full, int axis) {
+  const Eigen::Index rows = full.rows();
+  return AxisEntries(full.data() + axis * (rows + 1), rows / 3, full.cols() / 3,
+                     Eigen::Stride<Eigen::Dynamic, 3>(3 * rows, 3));
+}
+
+// One axis of the model: its states (p, v), its controls u_0..u_{P-1}, and every map of
+// PositionMpcModel restricted to them, with the same meaning and the same construction.
+struct AxisModel {
+  Eigen::MatrixXd H, Hq, F, K, Lt, T, whiteLinear, endMap, endFree, nodeMap, nodeFree, endMapWhite;
+  std::vector<Eigen::MatrixXd> contractionMap, contractionMapWhite, periodLinear;
+
+  AxisModel(int steps, double c, double Ts, double positionWeight, double velocityWeight, double inputWeight) {
+    const int n = steps;
+    Mat2 A;
+    A << -c, c, -c, c;
+    const Vec2 B(0.0, 1.0);
+    const Mat2 I2 = Mat2::Identity();
+    // A^2 = 0, so exp(A s) = I + A s and the ZOH input map is (s I + A s^2 / 2) B, exactly.
+    const Mat2 Ad = I2 + A * Ts;
+    const Vec2 Bd = (Ts * I2 + 0.5 * Ts * Ts * A) * B;
+    const Eigen::DiagonalMatrix<double, 2> Q(positionWeight, velocityWeight);
+    H = Eigen::MatrixXd::Zero(n, n);
+    F = Eigen::MatrixXd::Zero(n, 2);
+    endMap = Eigen::MatrixXd::Zero(steps, n);
+    endFree = Eigen::MatrixXd::Zero(steps, 2);
+    nodeMap = Eigen::MatrixXd::Zero(3 * steps, n);
+    nodeFree = Eigen::MatrixXd::Zero(3 * steps, 2);
+    contractionMap.assign(steps + 1, Eigen::MatrixXd::Zero(2, n));
+    periodLinear.assign(steps, Eigen::MatrixXd::Zero(n, 2));
+    // X_i = Phi X0 + Gamma U. Controls of later periods do not act on period i, so only the
+    // first i + 1 columns of Gamma and G are nonzero there, and every product runs on those.
+    Mat2 Phi = I2;
+    Eigen::MatrixXd Gamma = Eigen::MatrixXd::Zero(2, n);
+    Eigen::MatrixXd G(2, n), QG(2, n);
+    for (int i = 0; i < steps; ++i) {
+      const int cols = i + 1;
+      for (int q = 0; q < 3; ++q) {
+        const double s = 0.5 * Ts * (1.0 + kGaussNodes[q]);
+        const double w = 0.5 * Ts * kGaussWeights[q];
+        const Mat2 flow = I2 + A * s;
+        const Mat2 P = flow * Phi;
+        auto Gc = G.leftCols(cols);
+        Gc.noalias() = flow * Gamma.leftCols(cols);
+        Gc.col(i) += (s * I2 + 0.5 * s * s * A) * B;
+        auto QGc = QG.leftCols(cols);
+        QGc.noalias() = w * (Q * Gc);
+        H.topLeftCorner(cols, cols).noalias() += Gc.transpose() * QGc;
+        F.topRows(cols).noalias() += QGc.transpose() * P;
+        periodLinear[i].topRows(cols).noalias() += QGc.transpose() * flow;
+        const int node = 3 * i + q;
+        nodeMap.row(node).head(cols) = Gc.row(0);
+        nodeFree.row(node) = P.row(0);
+      }
+      Phi = Ad * Phi;
+      Gamma.leftCols(cols) = (Ad * Gamma.leftCols(cols)).eval();
+      Gamma.col(i) += Bd;
+      endMap.row(i).head(cols) = Gamma.row(0).head(cols);
+      endFree.row(i) = Phi.row(0);
+      contractionMap[i + 1] = Gamma;
+    }
+    Hq = H;
+    H.diagonal().array() += Ts * inputWeight;
+    const Eigen::LLT<Eigen::MatrixXd> llt(H);
+    K = -llt.solve(F);
+    Lt = llt.matrixU();
+    T = llt.matrixU().solve(Eigen::MatrixXd::Identity(n, n));
+    // T is upper triangular: its products need only its upper half.
+    const auto Tu = T.triangularView<Eigen::Upper>();
+    whiteLinear = T.transpose().triangularView<Eigen::Lower>() * F;
+    endMapWhite = endMap * Tu;
+    contractionMapWhite.resize(contractionMap.size());
+    for (size_t r = 0; r < contractionMap.size(); ++r) contractionMapWhite[r] = contractionMap[r] * Tu;
+  }
+};
 
 }  // namespace
 
@@ -21,77 +106,76 @@ PositionMpcModel::PositionMpcModel(double mass, const PositionMpcParams& params,
   Eigen::Matrix<double, 6, 3> B = Eigen::Matrix<double, 6, 3>::Zero();
   B.bottomRows<3>() = I3;
   const double Ts = sampleTime;
-  // A^2 = 0, so exp(A s) = I + A s and the ZOH input map is (s I + A s^2 / 2) B, exactly.
   Ad_ = Mat6::Identity() + A_ * Ts;
   Bd_ = (Ts * Mat6::Identity() + 0.5 * Ts * Ts * A_) * B;
 
+  // The free response and the constant cost need no controls: built on the whole state.
   const Mat6 Q = params.Q.asDiagonal();
-  H_ = Eigen::MatrixXd::Zero(n, n);
-  F_ = Eigen::MatrixXd::Zero(n, 6);
   C0_.setZero();
-  endMap_ = Eigen::MatrixXd::Zero(3 * steps_, n);
-  endFree_ = Eigen::MatrixXd::Zero(3 * steps_, 6);
-  nodeMap_ = Eigen::MatrixXd::Zero(9 * steps_, n);
-  nodeFree_ = Eigen::MatrixXd::Zero(9 * steps_, 6);
+  contractionFree_.assign(steps_ + 1, Mat6::Identity());
   nodeTimes_.clear();
   nodeWeights_.clear();
-  contractionFree_.assign(steps_ + 1, Mat6::Identity());
-  contractionMap_.assign(steps_ + 1, Eigen::MatrixXd::Zero(6, n));
-
-  periodLinear_.assign(steps_, Eigen::MatrixXd::Zero(n, 6));
-  // X_i = Phi X0 + Gamma U. Controls of later periods do not act on period i, so only the first
-  // 3 (i + 1) columns of Gamma and G are nonzero there: every product below runs on those,
-  // a third of the dense work over the horizon (this is most of a short run's start-up).
   Mat6 Phi = Mat6::Identity();
-  Eigen::MatrixXd Gamma = Eigen::MatrixXd::Zero(6, n);
-  Eigen::MatrixXd G(6, n), QG(6, n);
   for (int i = 0; i < steps_; ++i) {
-    const int cols = 3 * (i + 1);
     for (int q = 0; q < 3; ++q) {
       const double s = 0.5 * Ts * (1.0 + kGaussNodes[q]);
       const double w = 0.5 * Ts * kGaussWeights[q];
-      const Mat6 flow = Mat6::Identity() + A_ * s;
-      const Mat6 P = flow * Phi;
-      auto Gc = G.leftCols(cols);
-      Gc.noalias() = flow * Gamma.leftCols(cols);
-      Gc.middleCols<3>(3 * i) += (s * Mat6::Identity() + 0.5 * s * s * A_) * B;
-      auto QGc = QG.leftCols(cols);
-      QGc.noalias() = w * Q * Gc;
-      H_.topLeftCorner(cols, cols).noalias() += Gc.transpose() * QGc;
-      F_.topRows(cols).noalias() += QGc.transpose() * P;
+      const Mat6 P = (Mat6::Identity() + A_ * s) * Phi;
       C0_.noalias() += w * P.transpose() * Q * P;
-      periodLinear_[i].topRows(cols).noalias() += QGc.transpose() * flow;
-      const int node = 3 * i + q;
-      nodeMap_.block(3 * node, 0, 3, cols) = Gc.topRows<3>();
-      nodeFree_.middleRows<3>(3 * node) = P.topRows<3>();
       nodeTimes_.push_back(i * Ts + s);
       nodeWeights_.push_back(w);
     }
     Phi = Ad_ * Phi;
-    Gamma.leftCols(cols) = (Ad_ * Gamma.leftCols(cols)).eval();
-    Gamma.middleCols<3>(3 * i) += Bd_;
-    endMap_.block(3 * i, 0, 3, cols) = Gamma.topLeftCorner(3, cols);
-    endFree_.middleRows<3>(3 * i) = Phi.topRows<3>();
     contractionFree_[i + 1] = Phi;
-    contractionMap_[i + 1] = Gamma;
   }
-  Hq_ = H_;
-  for (int i = 0; i < steps_; ++i) H_.diagonal().segment<3>(3 * i) += Ts * params.S;
-  llt_.compute(H_);
-  K_ = -llt_.solve(F_);
-  Lt_ = llt_.matrixU();
-  T_ = llt_.matrixU().solve(Eigen::MatrixXd::Identity(n, n));
-  // T is upper triangular: its products need only its upper half.
-  const auto Tu = T_.triangularView<Eigen::Upper>();  // a view of T
-  whiteLinear_ = T_.transpose().triangularView<Eigen::Lower>() * F_;
-  endMapWhite_ = endMap_ * Tu;
-  contractionMapWhite_.resize(contractionMap_.size());
-  for (size_t r = 0; r < contractionMap_.size(); ++r) contractionMapWhite_[r] = contractionMap_[r] * Tu;
+
+  // The axes do not interact: A and B act on each axis alike and Q1 and S1 are diagonal, so every
+  // map below is block-diagonal in the axes. Each axis is built on its own 2 states and Pp controls
+  // (a ninth of the dense work of the whole, most of a short run's start-up) and its entries are
+  // placed into the interleaved matrices; the entries coupling two axes are exactly zero.
+  H_ = Eigen::MatrixXd::Zero(n, n);
+  Hq_ = Eigen::MatrixXd::Zero(n, n);
+  F_ = Eigen::MatrixXd::Zero(n, 6);
+  K_ = Eigen::MatrixXd::Zero(n, 6);
+  Lt_ = Eigen::MatrixXd::Zero(n, n);
+  T_ = Eigen::MatrixXd::Zero(n, n);
+  whiteLinear_ = Eigen::MatrixXd::Zero(n, 6);
+  endMap_ = Eigen::MatrixXd::Zero(3 * steps_, n);
+  endFree_ = Eigen::MatrixXd::Zero(3 * steps_, 6);
+  endMapWhite_ = Eigen::MatrixXd::Zero(3 * steps_, n);
+  nodeMap_ = Eigen::MatrixXd::Zero(9 * steps_, n);
+  nodeFree_ = Eigen::MatrixXd::Zero(9 * steps_, 6);
+  contractionMap_.assign(steps_ + 1, Eigen::MatrixXd::Zero(6, n));
+  contractionMapWhite_.assign(steps_ + 1, Eigen::MatrixXd::Zero(6, n));
+  periodLinear_.assign(steps_, Eigen::MatrixXd::Zero(n, 6));
+  for (int axis = 0; axis < 3; ++axis) {
+    const AxisModel part(steps_, c, Ts, params.Q(axis), params.Q(3 + axis), params.S(axis));
+    const std::pair<Eigen::MatrixXd*, const Eigen::MatrixXd*> maps[] = {
+        {&H_, &part.H},           {&Hq_, &part.Hq},           {&F_, &part.F},
+        {&K_, &part.K},           {&Lt_, &part.Lt},           {&T_, &part.T},
+        {&whiteLinear_, &part.whiteLinear}, {&endMap_, &part.endMap}, {&endFree_, &part.endFree},
+        {&endMapWhite_, &part.endMapWhite}, {&nodeMap_, &part.nodeMap}, {&nodeFree_, &part.nodeFree}};
+    for (const auto& [whole, own] : maps) axisEntries(*whole, axis) = *own;
+    for (int r = 0; r <= steps_; ++r) {
+      axisEntries(contractionMap_[r], axis) = part.contractionMap[r];
+      axisEntries(contractionMapWhite_[r], axis) = part.contractionMapWhite[r];
+    }
+    for (int i = 0; i < steps_; ++i) axisEntries(periodLinear_[i], axis) = part.periodLinear[i];
+  }
 }
 
 void PositionMpcModel::prepareQuadratureNodes() {
   if (nodeMapWhite_.rows() == nodeMap_.rows()) return;
-  nodeMapWhite_ = nodeMap_ * T_.triangularView<Eigen::Upper>();
+  nodeMapWhite_ = Eigen::MatrixXd::Zero(nodeMap_.rows(), nodeMap_.cols());
+  for (int axis = 0; axis < 3; ++axis) {
+    const Eigen::MatrixXd T = axisEntries(T_, axis);
+    axisEntries(nodeMapWhite_, axis) = Eigen::MatrixXd(axisEntries(nodeMap_, axis)) * T.triangularView<Eigen::Upper>();
+  }
+}
+
+Eigen::VectorXd PositionMpcModel::solveHessian(const Eigen::VectorXd& v) const {
+  // H = Lt' Lt.
+  return Lt_.triangularView<Eigen::Upper>().solve(Lt_.transpose().triangularView<Eigen::Lower>().solve(v));
 }
 
 Vec6 PositionMpcModel::predictState(const Vec6& X0, const Eigen::VectorXd& U, double tau) const {

@@ -93,6 +93,82 @@ TEST(PositionModel, EndPositionMapsAgreeWithPrediction) {
   EXPECT_LT((model.whitening() * w - U).norm(), 1e-9);
 }
 
+// Each axis is built on its own (docs/design.md): with a different weight on every state and
+// input every map must still be the whole model's, checked here against the exact prediction.
+TEST(PositionModel, EveryMapHoldsWithADifferentWeightOnEachAxis) {
+  PositionMpcParams params;
+  params.Q << 1, 2, 3, 4, 5, 6;
+  params.S << 0.5, 0.7, 0.9;
+  PositionMpcModel model(8.0, params, 0.1);
+  model.prepareQuadratureNodes();
+  const int n = model.size();
+  const Vec6 X0 = someError();
+  const Eigen::VectorXd U = randomPlan(n, 5);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+
+  // The cost is the integral of eq. (9), by composite Simpson on the exact trajectory.
+  const int N = 6000;
+  const double h = model.steps() * 0.1 / N;
+  double integral = 0.0;
+  for (int k = 0; k <= N; ++k) {
+    const Vec6 X = model.predictState(X0, U, k * h);
+    integral += ((k == 0 || k == N) ? 1.0 : (k % 2 ? 4.0 : 2.0)) * X.dot(params.Q.cwiseProduct(X));
+  }
+  integral *= h / 3.0;
+  for (int i = 0; i < model.steps(); ++i) integral += 0.1 * U.segment<3>(3 * i).dot(params.S.cwiseProduct(U.segment<3>(3 * i)));
+  EXPECT_NEAR(model.trackingCost(U, X0, nullptr), integral, 1e-6 * integral);
+
+  // Positions at the ends of the periods and at the quadrature nodes, and the contraction state.
+  const Eigen::VectorXd ends = model.endPositionMap() * U + model.endPositionFree() * X0;
+  const Eigen::VectorXd nodes = model.nodePositionMap() * U + model.nodePositionFree() * X0;
+  for (int i = 0; i < model.steps(); ++i) {
+    EXPECT_LT((ends.segment<3>(3 * i) - model.predictState(X0, U, (i + 1) * 0.1).head<3>()).norm(), 1e-12) << i;
+    const Vec6 contraction = model.contractionFree(i + 1) * X0 + model.contractionMap(i + 1) * U;
+    EXPECT_LT((contraction - model.predictState(X0, U, (i + 1) * 0.1)).norm(), 1e-12) << i;
+  }
+  for (int node = 0; node < 3 * model.steps(); ++node) {
+    const double tau = model.nodeTimes()[static_cast<size_t>(node)];
+    EXPECT_LT((nodes.segment<3>(3 * node) - model.predictState(X0, U, tau).head<3>()).norm(), 1e-12) << node;
+  }
+
+  // The whitened maps: T = Lt^-1, and each *White map is its map times T.
+  const Eigen::MatrixXd& T = model.whitening();
+  EXPECT_LT((T * model.choleskyFactorTransposed() - Eigen::MatrixXd::Identity(n, n)).norm(), 1e-9);
+  EXPECT_LT((model.endPositionMapWhite() - model.endPositionMap() * T).norm(), 1e-9);
+  EXPECT_LT((model.nodePositionMapWhite() - model.nodePositionMap() * T).norm(), 1e-9);
+  EXPECT_LT((model.contractionMapWhite(7) - model.contractionMap(7) * T).norm(), 1e-9);
+
+  // The cost's Hessian is 2 H = 2 Lt' Lt, solveHessian inverts H, and the unconstrained gain
+  // zeroes the gradient.
+  Eigen::VectorXd g(n), g0(n);
+  model.trackingCost(U, X0, g.data());
+  model.trackingCost(zero, X0, g0.data());
+  const Eigen::VectorXd HU = 0.5 * (g - g0);
+  EXPECT_LT((model.choleskyFactorTransposed().transpose() * (model.choleskyFactorTransposed() * U) - HU).norm(), 1e-9);
+  EXPECT_LT((model.solveHessian(HU) - U).norm(), 1e-9);
+  model.trackingCost(model.unconstrainedGain() * X0, X0, g.data());
+  EXPECT_LT(g.norm(), 1e-9);
+  // The gradient at U = 0 is 2 F X0, and whiteLinear is T' F.
+  EXPECT_LT((model.whiteLinear() * X0 - T.transpose() * (0.5 * g0)).norm(), 1e-9);
+
+  // Period i's offset D moves its nodes by (I + A s) D; the cost's gradient then grows by
+  // 2 periodLinear(i) D, whose entry j is 2 sum over the period's nodes of w (G e_j)' Q (I + A s) D.
+  const Vec6 D = (Vec6() << 0.2, -0.1, 0.3, 0.05, -0.4, 0.1).finished();
+  for (int i : {0, 11, model.steps() - 1}) {
+    Eigen::VectorXd expected = Eigen::VectorXd::Zero(n);
+    for (int q = 0; q < 3; ++q) {
+      const size_t node = static_cast<size_t>(3 * i + q);
+      const double tau = model.nodeTimes()[node], s = tau - i * 0.1;
+      const Vec6 offset = (Mat6::Identity() + model.A() * s) * D;
+      for (int j = 0; j < n; ++j) {
+        const Vec6 response = model.predictState(Vec6::Zero(), Eigen::VectorXd::Unit(n, j), tau);
+        expected(j) += 2.0 * model.nodeWeights()[node] * response.dot(params.Q.cwiseProduct(offset));
+      }
+    }
+    EXPECT_LT((2.0 * model.periodLinear(i) * D - expected).norm(), 1e-9 * (1.0 + expected.norm())) << i;
+  }
+}
+
 namespace {
 
 // Checks every analytic gradient of the last solve's NLopt problem against central differences.
