@@ -74,6 +74,9 @@ struct PositionMpc::Problem {
   // Subspace reduction: w = -b + Z y (Z orthonormal, n x k), with scratch for the mapping.
   Eigen::MatrixXd Z;
   Eigen::VectorXd wFull, gFull, coefficients;
+  Eigen::MatrixXd axisBasis[3];                  // each axis's basis vectors, on its entries alone
+  std::vector<Eigen::Index> axisColumns[3];      // their columns in Z
+  Eigen::VectorXd wAxis;
   std::vector<double> jacobianFull;
   Eigen::MatrixXd reducedMap;
   Eigen::VectorXd reducedOffset, reducedValues;
@@ -98,40 +101,59 @@ struct PositionMpc::Problem {
     const int n = model->size();
     Eigen::Index generators = static_cast<Eigen::Index>(boundRows.size()) + (contractionActive ? 6 : 0);
     for (const CheckPoint& c : checks) generators += (obstacles[c.obstacle].P.array() != 0.0).count();
-    Z.resize(n, std::min<Eigen::Index>(generators, n));
-    reducedMap.setZero(reducedRows(), Z.cols());
+    const Eigen::Index capacity = std::min<Eigen::Index>(generators, n);
+    reducedMap.setZero(reducedRows(), capacity);
     Eigen::Index rank = 0, row = 0;
     bool mapsComplete = true;
-    auto add = [&](const auto& generator) {
+    // Every generator is a row of a whitened map, and those are block-diagonal in the axes (the
+    // model's axes do not interact): a generator lies on the entries of one axis (axis, axis + 3,
+    // ...), and so does every basis vector made from it. Basis vectors of the other axes are
+    // exactly orthogonal to it, so each axis's Gram-Schmidt runs on its own entries alone, a third
+    // of the work, and Z is assembled from the axes' bases at the end.
+    const int perAxis = n / 3;
+    wAxis.resize(perAxis);
+    for (int axis = 0; axis < 3; ++axis) {
+      axisBasis[axis].resize(perAxis, perAxis);
+      axisColumns[axis].clear();
+    }
+    auto add = [&](const Eigen::MatrixXd& map, Eigen::Index mapRow, int axis) {
       const Eigen::Index r = row++;
-      if (rank == Z.cols()) {
+      if (rank == capacity) {
         mapsComplete = false;
         return;
       }
-      wFull = generator.transpose();
-      const double original = wFull.norm();
+      for (int c = 0; c < perAxis; ++c) wAxis(c) = map(mapRow, 3 * c + axis);
+      const double original = wAxis.norm();
       if (!(original > 0.0)) return;
-      for (int pass = 0; pass < 2 && rank > 0; ++pass) {
-        coefficients.noalias() = Z.leftCols(rank).transpose() * wFull;
-        wFull.noalias() -= Z.leftCols(rank) * coefficients;
-        reducedMap.row(r).head(rank) += coefficients.transpose();
+      const Eigen::MatrixXd& basis = axisBasis[axis];
+      const std::vector<Eigen::Index>& columns = axisColumns[axis];
+      const Eigen::Index k = static_cast<Eigen::Index>(columns.size());
+      for (int pass = 0; pass < 2 && k > 0; ++pass) {
+        coefficients.head(k).noalias() = basis.leftCols(k).transpose() * wAxis;
+        wAxis.noalias() -= basis.leftCols(k) * coefficients.head(k);
+        for (Eigen::Index j = 0; j < k; ++j) reducedMap(r, columns[static_cast<size_t>(j)]) += coefficients(j);
       }
-      const double left = wFull.norm();
-      if (left <= kDependent * original) return;
+      const double left = wAxis.norm();
+      if (left <= kDependent * original || k == perAxis) return;
       reducedMap(r, rank) = left;
-      Z.col(rank++) = wFull / left;
+      axisBasis[axis].col(k) = wAxis / left;
+      axisColumns[axis].push_back(rank++);
     };
+    coefficients.resize(perAxis);
     if (contractionActive) {
       const Eigen::MatrixXd& C = model->contractionMapWhite(remaining);
-      for (int r = 0; r < 6; ++r) add(C.row(r));
+      for (int r = 0; r < 6; ++r) add(C, r, r % 3);  // rows x, y, z, vx, vy, vz
     }
     for (const CheckPoint& c : checks)
       for (int axis = 0; axis < 3; ++axis) {
-        if (obstacles[c.obstacle].P(axis) != 0.0) add(model->endPositionMapWhite().row(3 * c.step + axis));
+        if (obstacles[c.obstacle].P(axis) != 0.0) add(model->endPositionMapWhite(), 3 * c.step + axis, axis);
         else ++row;  // filled below
       }
-    for (const BoundRow& b : boundRows) add(model->whitening().row(b.index));
-    Z.conservativeResize(n, rank);
+    for (const BoundRow& b : boundRows) add(model->whitening(), b.index, b.index % 3);
+    Z.setZero(n, rank);
+    for (int axis = 0; axis < 3; ++axis)
+      for (size_t j = 0; j < axisColumns[axis].size(); ++j)
+        for (int c = 0; c < perAxis; ++c) Z(3 * c + axis, axisColumns[axis][j]) = axisBasis[axis](c, static_cast<Eigen::Index>(j));
     if (rank == 0) return;  // no constraint: the caller runs over all of w
     reducedMap.conservativeResize(Eigen::NoChange, rank);
     buildReducedMaps(mapsComplete);

@@ -288,8 +288,9 @@ bool writeRunCsv(const std::vector<SampleRecord>& records, const std::string& pa
     return false;
   };
   if (!file.open(QIODevice::WriteOnly)) return fail();
-  // Written in chunks: a long run does not need a second copy of itself in memory.
-  constexpr std::size_t kChunkBytes = 1 << 20;
+  // Written in chunks: a long run does not need a second copy of itself in memory, and a small
+  // chunk reuses its pages (every page touched for the first time is a fault, costly on a VM).
+  constexpr std::size_t kChunkBytes = 1 << 16;
   std::size_t obstacleColumns = 0;
   for (const SampleRecord& record : records) obstacleColumns = std::max(obstacleColumns, record.obstacleCenters.size());
   std::string chunk = runCsvHeader(obstacleColumns) + '\n';
