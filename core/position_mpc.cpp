@@ -274,7 +274,7 @@ void PositionMpc::exogenousOffsets(Sample& s, double t, const PolylineReference&
     s.anyOffset = true;
   }
   pb.linearTerm.noalias() = model_.whiteLinear() * pb.X0;
-  if (s.anyOffset) pb.linearTerm.noalias() += model_.whitening().transpose().triangularView<Eigen::Lower>() * s.linear;
+  if (s.anyOffset) pb.linearTerm += model_.whiteningTransposedTimes(s.linear);
 }
 
 void PositionMpc::contractionBookkeeping(Sample& s, const Vec6& X) {

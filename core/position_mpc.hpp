@@ -65,8 +65,10 @@ class PositionMpcModel {
   // The tracking part of the Hessian, H minus the S-term: a known input sequence D added to U
   // (the attitude lag) adds inputCostCoupling() D to the linear term F X0.
   const Eigen::MatrixXd& inputCostCoupling() const { return Hq_; }
-  // H^{-1} v, for the closed-form plan with offsets.
+  // H^{-1} v = T T' v, for the closed-form plan with offsets, and T' v; each axis on its own
+  // entries (T is block-diagonal in the axes), a third of the dense products' work.
   Eigen::VectorXd solveHessian(const Eigen::VectorXd& v) const;
+  Eigen::VectorXd whiteningTransposedTimes(const Eigen::VectorXd& v) const;
 
   // Position error eps1 at the end of period i (i = 0..Pp-1) is endFree_[i] X0 + endMap_[i] U;
   // rows 3i..3i+2 of these stacked matrices.
@@ -96,6 +98,7 @@ class PositionMpcModel {
   std::vector<Eigen::MatrixXd> contractionMap_;
   std::vector<Eigen::MatrixXd> periodLinear_;
   Eigen::MatrixXd T_, Lt_, whiteLinear_, endMapWhite_, nodeMapWhite_;
+  Eigen::MatrixXd axisWhitening_[3];  // T's entries of each axis (Pp x Pp, upper triangular)
   std::vector<Eigen::MatrixXd> contractionMapWhite_;
 };
 

@@ -161,6 +161,7 @@ PositionMpcModel::PositionMpcModel(double mass, const PositionMpcParams& params,
       axisEntries(contractionMapWhite_[r], axis) = part.contractionMapWhite[r];
     }
     for (int i = 0; i < steps_; ++i) axisEntries(periodLinear_[i], axis) = part.periodLinear[i];
+    axisWhitening_[axis] = part.T;
   }
 }
 
@@ -173,9 +174,32 @@ void PositionMpcModel::prepareQuadratureNodes() {
   }
 }
 
+namespace {
+
+// out = T' v, or T T' v, where T is block-diagonal in the axes with the given blocks.
+Eigen::VectorXd axisWiseWhitening(const Eigen::MatrixXd (&blocks)[3], const Eigen::VectorXd& v, bool andBack) {
+  const Eigen::Index steps = blocks[0].rows();
+  Eigen::VectorXd out(v.size()), part(steps), image(steps);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (Eigen::Index c = 0; c < steps; ++c) part(c) = v(3 * c + axis);
+    // Dense products over the triangular blocks: at this size Eigen's triangular kernels cost
+    // more in set-up than the zeros they skip.
+    image.noalias() = blocks[axis].transpose() * part;
+    if (andBack) part.noalias() = blocks[axis] * image;
+    const Eigen::VectorXd& result = andBack ? part : image;
+    for (Eigen::Index c = 0; c < steps; ++c) out(3 * c + axis) = result(c);
+  }
+  return out;
+}
+
+}  // namespace
+
 Eigen::VectorXd PositionMpcModel::solveHessian(const Eigen::VectorXd& v) const {
-  // H = Lt' Lt.
-  return Lt_.triangularView<Eigen::Upper>().solve(Lt_.transpose().triangularView<Eigen::Lower>().solve(v));
+  return axisWiseWhitening(axisWhitening_, v, true);  // H = Lt' Lt, T = Lt^-1
+}
+
+Eigen::VectorXd PositionMpcModel::whiteningTransposedTimes(const Eigen::VectorXd& v) const {
+  return axisWiseWhitening(axisWhitening_, v, false);
 }
 
 Vec6 PositionMpcModel::predictState(const Vec6& X0, const Eigen::VectorXd& U, double tau) const {
