@@ -385,7 +385,9 @@ int main(int argc, char** argv) {
 
   if (!outPath.empty()) {
     std::string error;
-    if (!mpc::writeRunCsv(simulation.records(), outPath, &error)) {
+    // Running the same command again reproduces the run (the seed is in the scenario): the file
+    // is not forced to the disk, which costs more than the flight itself on a busy disk.
+    if (!mpc::writeRunCsv(simulation.records(), outPath, &error, mpc::FileSync::Reproducible)) {
       std::fprintf(stderr, "mpc-sim: %s\n", error.c_str());
       return 1;
     }

@@ -1,7 +1,6 @@
 #include "run_csv.hpp"
 
 #include <QFile>
-#include <QSaveFile>
 #include <QString>
 
 #include <algorithm>
@@ -279,15 +278,10 @@ std::string runCsvRow(const SampleRecord& record, std::size_t obstacleColumns) {
   return out;
 }
 
-bool writeRunCsv(const std::vector<SampleRecord>& records, const std::string& path, std::string* error) {
-  QSaveFile file(QString::fromStdString(path));
-  // Where no temporary file can be made but the file itself is writable, write it in place.
-  file.setDirectWriteFallback(true);
-  const auto fail = [&]() {
-    if (error) *error = writeFailure(path, file.errorString().toStdString());
-    return false;
-  };
-  if (!file.open(QIODevice::WriteOnly)) return fail();
+bool writeRunCsv(const std::vector<SampleRecord>& records, const std::string& path, std::string* error,
+                 FileSync sync) {
+  AtomicFile file(path, sync);
+  if (!file.open(error)) return false;
   // Written in chunks: a long run does not need a second copy of itself in memory, and a small
   // chunk reuses its pages (every page touched for the first time is a fault, costly on a VM).
   constexpr std::size_t kChunkBytes = 1 << 16;
@@ -295,18 +289,16 @@ bool writeRunCsv(const std::vector<SampleRecord>& records, const std::string& pa
   for (const SampleRecord& record : records) obstacleColumns = std::max(obstacleColumns, record.obstacleCenters.size());
   std::string chunk = runCsvHeader(obstacleColumns) + '\n';
   chunk.reserve(kChunkBytes + (1 << 14));  // the chunk and a row of the usual width past it
-  const auto flush = [&]() {
-    file.write(chunk.data(), static_cast<qint64>(chunk.size()));
-    chunk.clear();
-  };
   for (const SampleRecord& record : records) {
     appendRow(chunk, record, obstacleColumns);
     chunk += '\n';
-    if (chunk.size() >= kChunkBytes) flush();
+    if (chunk.size() >= kChunkBytes) {
+      file.write(chunk.data(), chunk.size());
+      chunk.clear();
+    }
   }
-  flush();
-  if (!file.commit()) return fail();  // also reports a failed write
-  return true;
+  file.write(chunk.data(), chunk.size());
+  return file.commit(error);  // also reports a failed write
 }
 
 bool readRunCsv(const std::string& path, std::vector<SampleRecord>* records, std::string* error) {

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "output_file.hpp"
 #include "sample_record.hpp"
 
 namespace mpc {
@@ -14,8 +15,10 @@ namespace mpc {
 std::string runCsvHeader(std::size_t obstacleColumns = 0);
 std::string runCsvRow(const SampleRecord& record, std::size_t obstacleColumns = 0);
 
-// Atomic write (temporary file + rename).
-bool writeRunCsv(const std::vector<SampleRecord>& records, const std::string& path, std::string* error);
+// Atomic write (temporary file + rename, output_file.hpp); `sync` says whether the file is forced
+// to the disk first.
+bool writeRunCsv(const std::vector<SampleRecord>& records, const std::string& path, std::string* error,
+                 FileSync sync = FileSync::Durable);
 // Reads a file written by writeRunCsv. On failure returns false and names the line and column.
 bool readRunCsv(const std::string& path, std::vector<SampleRecord>* records, std::string* error);
 

@@ -4,7 +4,10 @@
 
 #include <QDir>
 #include <QFile>
+#include <QFileInfo>
 #include <QTemporaryDir>
+
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cmath>
@@ -377,6 +380,53 @@ TEST_F(RunCsv, OverwriteReplacesTheOldRunAtomically) {
   ASSERT_EQ(read.size(), 1u);
   expectSameRecord(read[0], distinctiveRecords()[2]);
   EXPECT_EQ(QDir(dir_.path()).entryList(QDir::Files), QStringList{"run.csv"});
+}
+
+
+// The writer without a forced sync (mpc-sim's runs) keeps every other guarantee of the durable one.
+TEST_F(RunCsv, UnsyncedWriteIsTheSameFileWrittenAsAtomically) {
+  std::string error;
+  ASSERT_TRUE(writeRunCsv(distinctiveRecords(), path("durable.csv"), &error)) << error;
+  ASSERT_TRUE(writeRunCsv(distinctiveRecords(), path("run.csv"), &error, FileSync::Reproducible)) << error;
+  EXPECT_EQ(readText(path("run.csv")), readText(path("durable.csv")));
+  ASSERT_TRUE(writeRunCsv({distinctiveRecords()[2]}, path("run.csv"), &error, FileSync::Reproducible)) << error;
+  std::vector<SampleRecord> read;
+  ASSERT_TRUE(readRunCsv(path("run.csv"), &read, &error)) << error;
+  ASSERT_EQ(read.size(), 1u);
+  EXPECT_EQ(QDir(dir_.path()).entryList(QDir::Files), (QStringList{"durable.csv", "run.csv"}));  // no temporary left
+}
+
+TEST_F(RunCsv, ReplacingKeepsTheFilesPermissionsAndWritesThroughALink) {
+  std::string error;
+  ASSERT_TRUE(writeRunCsv(distinctiveRecords(), path("run.csv"), &error, FileSync::Reproducible)) << error;
+  const QFileDevice::Permissions own = QFileDevice::ReadOwner | QFileDevice::WriteOwner;
+  ASSERT_TRUE(QFile::setPermissions(QString::fromStdString(path("run.csv")), own));
+  ASSERT_TRUE(QFile::link(QString::fromStdString(path("run.csv")), QString::fromStdString(path("latest.csv"))));
+  ASSERT_TRUE(writeRunCsv({distinctiveRecords()[3]}, path("latest.csv"), &error, FileSync::Reproducible)) << error;
+  EXPECT_TRUE(QFileInfo(QString::fromStdString(path("latest.csv"))).isSymLink());  // still a link
+  std::vector<SampleRecord> read;
+  ASSERT_TRUE(readRunCsv(path("run.csv"), &read, &error)) << error;  // the target was replaced
+  ASSERT_EQ(read.size(), 1u);
+  expectSameRecord(read[0], distinctiveRecords()[3]);
+  struct stat st {};
+  ASSERT_EQ(::stat(path("run.csv").c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0600u);
+}
+
+TEST_F(RunCsv, AbandonedWriteLeavesTheOldFileAndNothingElse) {
+  std::string error;
+  ASSERT_TRUE(writeRunCsv(distinctiveRecords(), path("run.csv"), &error)) << error;
+  const std::string before = readText(path("run.csv"));
+  {
+    AtomicFile file(path("run.csv"), FileSync::Reproducible);
+    ASSERT_TRUE(file.open(&error)) << error;
+    EXPECT_TRUE(file.write("t\n", 2));
+  }  // destroyed before commit()
+  EXPECT_EQ(readText(path("run.csv")), before);
+  EXPECT_EQ(QDir(dir_.path()).entryList(QDir::Files), QStringList{"run.csv"});
+  AtomicFile folder(dir_.path().toStdString(), FileSync::Reproducible);
+  EXPECT_FALSE(folder.open(&error));
+  EXPECT_NE(error.find("it is a folder"), std::string::npos) << error;
 }
 
 }  // namespace
