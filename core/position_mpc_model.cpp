@@ -182,8 +182,10 @@ Eigen::VectorXd axisWiseWhitening(const Eigen::MatrixXd (&blocks)[3], const Eige
   Eigen::VectorXd out(v.size()), part(steps), image(steps);
   for (int axis = 0; axis < 3; ++axis) {
     for (Eigen::Index c = 0; c < steps; ++c) part(c) = v(3 * c + axis);
-    image.noalias() = blocks[axis].transpose().triangularView<Eigen::Lower>() * part;
-    if (andBack) part.noalias() = blocks[axis].triangularView<Eigen::Upper>() * image;
+    // Dense products over the triangular blocks: at this size Eigen's triangular kernels cost
+    // more in set-up than the zeros they skip.
+    image.noalias() = blocks[axis].transpose() * part;
+    if (andBack) part.noalias() = blocks[axis] * image;
     const Eigen::VectorXd& result = andBack ? part : image;
     for (Eigen::Index c = 0; c < steps; ++c) out(3 * c + axis) = result(c);
   }

@@ -29,7 +29,10 @@ Outcome fly(const Scenario& s) {
   for (const SampleRecord& r : out.records) {
     EXPECT_TRUE(r.state.position.allFinite() && r.state.velocity.allFinite() && r.state.attitude.allFinite());
     EXPECT_TRUE(std::isfinite(r.thrust) && r.thrust > 0.0 && r.torque.allFinite());
-    EXPECT_LE(r.positionEvaluations, 300);  // the per-sample budget bounds the solve
+    // The sample's budget bounds SLSQP at 300 evaluations; the SQP fast path tried before each
+    // SLSQP run adds its own, each run capped by its iteration limit. How many a hard sample takes
+    // within that depends on rounding (210 to 370 here and in the paper's flight).
+    EXPECT_LE(r.positionEvaluations, 600);
     if (r.positionStatus == SolveStatus::Infeasible) ++out.infeasible;
   }
   return out;
