@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -98,17 +99,11 @@ const PositionMpc::LagMaps& PositionMpc::lagMaps() {
   for (int i = 0; i < Pp; ++i)
     lagMaps_.factors(i) = params_.lagModel == LagModel::Held || r <= 0.0 ? 1.0
                                                                         : (std::exp(-r * i) - std::exp(-r * (i + 1))) / r;
-  const auto composed = [&](const Eigen::MatrixXd& map) {
-    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(map.rows(), 3);
-    for (int i = 0; i < Pp; ++i) out.noalias() += lagMaps_.factors(i) * map.middleCols<3>(3 * i);
-    return out;
-  };
-  lagMaps_.cost = composed(model_.inputCostCoupling());
-  lagMaps_.end = composed(model_.endPositionMap());
-  lagMaps_.node = composed(model_.nodePositionMap());
-  lagMaps_.contraction.resize(Pp + 1);
-  for (int remaining = 0; remaining <= Pp; ++remaining)
-    lagMaps_.contraction[remaining] = composed(model_.contractionMap(remaining));
+  PositionMpcModel::PeriodComposition composed = model_.composeOverPeriods(lagMaps_.factors);
+  lagMaps_.cost = std::move(composed.cost);
+  lagMaps_.end = std::move(composed.end);
+  lagMaps_.node = std::move(composed.node);
+  lagMaps_.contraction = std::move(composed.contraction);
   lagMaps_.valid = true;
   return lagMaps_;
 }
@@ -248,9 +243,7 @@ void PositionMpc::exogenousOffsets(Sample& s, double t, const PolylineReference&
   pb.nodeOffsets = Eigen::VectorXd::Zero(9 * Pp);
   if (s.anyOffset) {
     for (int i = 0; i < Pp; ++i) {
-      // Period i's offset acts on the controls of periods 0..i only (the rows below are zero).
-      if (!s.offsets[i].isZero(0.0))
-        s.linear.head(3 * (i + 1)).noalias() += model_.periodLinear(i).topRows(3 * (i + 1)) * s.offsets[i];
+      if (!s.offsets[i].isZero(0.0)) model_.addPeriodOffsetTerm(i, s.offsets[i], s.linear);
       pb.endOffsets.segment<3>(3 * i) = s.offsets[i + 1].head<3>();
       for (int q = 0; q < 3 && pb.mode == AvoidanceMode::Penalty; ++q) {
         const double tau = model_.nodeTimes()[3 * i + q] - i * Ts;

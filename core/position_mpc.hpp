@@ -60,45 +60,61 @@ class PositionMpcModel {
 
   // Known exogenous offsets D_i of the predicted state (the error jumps where the reference
   // velocity changes) add sum_i periodLinear(i) D_i to the linear term F X0 of the cost
-  // (period i's nodes are offset by (I + A s) D_i).
-  const Eigen::MatrixXd& periodLinear(int period) const { return periodLinear_[period]; }
-  // The tracking part of the Hessian, H minus the S-term: a known input sequence D added to U
-  // (the attitude lag) adds inputCostCoupling() D to the linear term F X0.
-  const Eigen::MatrixXd& inputCostCoupling() const { return Hq_; }
+  // (period i's nodes are offset by (I + A s) D_i); addPeriodOffsetTerm adds one such term.
+  Eigen::MatrixXd periodLinear(int period) const;
+  void addPeriodOffsetTerm(int period, const Vec6& offset, Eigen::VectorXd& linear) const;
   // H^{-1} v = T T' v, for the closed-form plan with offsets, and T' v; each axis on its own
   // entries (T is block-diagonal in the axes), a third of the dense products' work.
   Eigen::VectorXd solveHessian(const Eigen::VectorXd& v) const;
   Eigen::VectorXd whiteningTransposedTimes(const Eigen::VectorXd& v) const;
 
-  // Position error eps1 at the end of period i (i = 0..Pp-1) is endFree_[i] X0 + endMap_[i] U;
-  // rows 3i..3i+2 of these stacked matrices.
-  const Eigen::MatrixXd& endPositionMap() const { return endMap_; }
+  // Position error eps1 at the end of period i (i = 0..Pp-1) is endPositionFree X0 +
+  // endPositionMap U, rows 3i..3i+2 of these stacked matrices.
+  Eigen::MatrixXd endPositionMap() const;
   const Eigen::MatrixXd& endPositionFree() const { return endFree_; }
   // The same at the Gauss-Legendre nodes (3 per period), with their times and weights.
-  const Eigen::MatrixXd& nodePositionMap() const { return nodeMap_; }
+  Eigen::MatrixXd nodePositionMap() const;
   const Eigen::MatrixXd& nodePositionFree() const { return nodeFree_; }
   const std::vector<double>& nodeTimes() const { return nodeTimes_; }
   const std::vector<double>& nodeWeights() const { return nodeWeights_; }
 
   // Nominal state at the end of the contraction period when `remaining` controls are left:
-  // X(t_{k+1}) = Ad^remaining X + contractionMap(remaining) U (only the first 3*remaining columns).
+  // X(t_{k+1}) = Ad^remaining X + contractionMap(remaining) U (only the first 3*remaining
+  // columns); contractionResponse is that second term, by the recursion.
   const Mat6& contractionFree(int remaining) const { return contractionFree_[remaining]; }
-  const Eigen::MatrixXd& contractionMap(int remaining) const { return contractionMap_[remaining]; }
+  Eigen::MatrixXd contractionMap(int remaining) const;
+  Vec6 contractionResponse(int remaining, const Eigen::VectorXd& U) const;
+
+  // A known input sequence D added to U whose period i is f_i d (the attitude lag of the lag
+  // model) enters through these maps applied to D, each a (rows x 3) matrix times d: the tracking
+  // part of the Hessian (H minus the S-term; its product with D adds to the linear term F X0),
+  // the end positions, the nodes' positions and the contraction's end state for each remaining.
+  struct PeriodComposition {
+    Eigen::MatrixXd cost, end, node;
+    std::vector<Eigen::Matrix<double, 6, 3>> contraction;
+  };
+  PeriodComposition composeOverPeriods(const Eigen::VectorXd& factors) const;
+
+  // The maps not needed at every sample are kept per axis only (a third of the memory, every
+  // page of which is a fault on first touch) and the interleaved ones above are formed on demand.
+  // The maps of one axis: its Pp controls, its states (p, v), its rows of the stacked maps.
+  struct AxisMaps {
+    Eigen::MatrixXd H, Hq, F, T, endMap, nodeMap;
+    std::vector<Eigen::MatrixXd> contractionMap, periodLinear;
+  };
 
  private:
   int steps_;
   double sampleTime_;
   Mat6 A_, Ad_;
   Eigen::Matrix<double, 6, 3> Bd_;
-  Eigen::MatrixXd H_, Hq_, F_, K_;
+  Eigen::MatrixXd F_, K_;
   Mat6 C0_;
-  Eigen::MatrixXd endMap_, endFree_, nodeMap_, nodeFree_;
+  Eigen::MatrixXd endFree_, nodeFree_;
   std::vector<double> nodeTimes_, nodeWeights_;
   std::vector<Mat6> contractionFree_;
-  std::vector<Eigen::MatrixXd> contractionMap_;
-  std::vector<Eigen::MatrixXd> periodLinear_;
   Eigen::MatrixXd T_, Lt_, whiteLinear_, endMapWhite_, nodeMapWhite_;
-  Eigen::MatrixXd axisWhitening_[3];  // T's entries of each axis (Pp x Pp, upper triangular)
+  AxisMaps axes_[3];
   std::vector<Eigen::MatrixXd> contractionMapWhite_;
 };
 
@@ -189,8 +205,8 @@ class PositionMpc {
   struct LagMaps {
     bool valid = false;
     Eigen::VectorXd factors;                                // f_i
-    Eigen::MatrixXd cost, end, node;                        // inputCostCoupling, endPositionMap, nodePositionMap
-    std::vector<Eigen::Matrix<double, 6, 3>> contraction;   // contractionMap(remaining)
+    Eigen::MatrixXd cost, end, node;                        // PositionMpcModel::composeOverPeriods
+    std::vector<Eigen::Matrix<double, 6, 3>> contraction;   // for each remaining
   };
   const LagMaps& lagMaps();
   LagMaps lagMaps_;

@@ -131,61 +131,121 @@ PositionMpcModel::PositionMpcModel(double mass, const PositionMpcParams& params,
 
   // The axes do not interact: A and B act on each axis alike and Q1 and S1 are diagonal, so every
   // map below is block-diagonal in the axes. Each axis is built on its own 2 states and Pp controls
-  // (a ninth of the dense work of the whole, most of a short run's start-up) and its entries are
-  // placed into the interleaved matrices; the entries coupling two axes are exactly zero.
-  H_ = Eigen::MatrixXd::Zero(n, n);
-  Hq_ = Eigen::MatrixXd::Zero(n, n);
+  // (a ninth of the dense work of the whole, most of a short run's start-up); the maps used at
+  // every sample are placed into interleaved matrices, whose entries coupling two axes are exactly
+  // zero, and the others stay with their axis.
   F_ = Eigen::MatrixXd::Zero(n, 6);
   K_ = Eigen::MatrixXd::Zero(n, 6);
   Lt_ = Eigen::MatrixXd::Zero(n, n);
   T_ = Eigen::MatrixXd::Zero(n, n);
   whiteLinear_ = Eigen::MatrixXd::Zero(n, 6);
-  endMap_ = Eigen::MatrixXd::Zero(3 * steps_, n);
   endFree_ = Eigen::MatrixXd::Zero(3 * steps_, 6);
   endMapWhite_ = Eigen::MatrixXd::Zero(3 * steps_, n);
-  nodeMap_ = Eigen::MatrixXd::Zero(9 * steps_, n);
   nodeFree_ = Eigen::MatrixXd::Zero(9 * steps_, 6);
-  contractionMap_.assign(steps_ + 1, Eigen::MatrixXd::Zero(6, n));
   contractionMapWhite_.assign(steps_ + 1, Eigen::MatrixXd::Zero(6, n));
-  periodLinear_.assign(steps_, Eigen::MatrixXd::Zero(n, 6));
   for (int axis = 0; axis < 3; ++axis) {
-    const AxisModel part(steps_, c, Ts, params.Q(axis), params.Q(3 + axis), params.S(axis));
+    AxisModel part(steps_, c, Ts, params.Q(axis), params.Q(3 + axis), params.S(axis));
     const std::pair<Eigen::MatrixXd*, const Eigen::MatrixXd*> maps[] = {
-        {&H_, &part.H},           {&Hq_, &part.Hq},           {&F_, &part.F},
-        {&K_, &part.K},           {&Lt_, &part.Lt},           {&T_, &part.T},
-        {&whiteLinear_, &part.whiteLinear}, {&endMap_, &part.endMap}, {&endFree_, &part.endFree},
-        {&endMapWhite_, &part.endMapWhite}, {&nodeMap_, &part.nodeMap}, {&nodeFree_, &part.nodeFree}};
+        {&F_, &part.F},           {&K_, &part.K},           {&Lt_, &part.Lt},
+        {&T_, &part.T},           {&whiteLinear_, &part.whiteLinear}, {&endFree_, &part.endFree},
+        {&endMapWhite_, &part.endMapWhite}, {&nodeFree_, &part.nodeFree}};
     for (const auto& [whole, own] : maps) axisEntries(*whole, axis) = *own;
-    for (int r = 0; r <= steps_; ++r) {
-      axisEntries(contractionMap_[r], axis) = part.contractionMap[r];
-      axisEntries(contractionMapWhite_[r], axis) = part.contractionMapWhite[r];
-    }
-    for (int i = 0; i < steps_; ++i) axisEntries(periodLinear_[i], axis) = part.periodLinear[i];
-    axisWhitening_[axis] = part.T;
+    for (int r = 0; r <= steps_; ++r) axisEntries(contractionMapWhite_[r], axis) = part.contractionMapWhite[r];
+    AxisMaps& kept = axes_[axis];
+    kept.H = std::move(part.H);
+    kept.Hq = std::move(part.Hq);
+    kept.F = std::move(part.F);
+    kept.T = std::move(part.T);
+    kept.endMap = std::move(part.endMap);
+    kept.nodeMap = std::move(part.nodeMap);
+    kept.contractionMap = std::move(part.contractionMap);
+    kept.periodLinear = std::move(part.periodLinear);
   }
 }
 
 void PositionMpcModel::prepareQuadratureNodes() {
-  if (nodeMapWhite_.rows() == nodeMap_.rows()) return;
-  nodeMapWhite_ = Eigen::MatrixXd::Zero(nodeMap_.rows(), nodeMap_.cols());
+  if (nodeMapWhite_.rows() == 9 * steps_) return;
+  nodeMapWhite_ = Eigen::MatrixXd::Zero(9 * steps_, size());
+  for (int axis = 0; axis < 3; ++axis)
+    axisEntries(nodeMapWhite_, axis) = axes_[axis].nodeMap * axes_[axis].T.triangularView<Eigen::Upper>();
+}
+
+namespace {
+
+// The interleaved matrix (rows x cols) whose entries of each axis are `part(axis)`.
+template <class Part>
+Eigen::MatrixXd interleaved(Eigen::Index rows, Eigen::Index cols, Part&& part) {
+  Eigen::MatrixXd whole = Eigen::MatrixXd::Zero(rows, cols);
+  for (int axis = 0; axis < 3; ++axis) axisEntries(whole, axis) = part(axis);
+  return whole;
+}
+
+}  // namespace
+
+Eigen::MatrixXd PositionMpcModel::endPositionMap() const {
+  return interleaved(3 * steps_, size(), [&](int axis) -> const Eigen::MatrixXd& { return axes_[axis].endMap; });
+}
+
+Eigen::MatrixXd PositionMpcModel::nodePositionMap() const {
+  return interleaved(9 * steps_, size(), [&](int axis) -> const Eigen::MatrixXd& { return axes_[axis].nodeMap; });
+}
+
+Eigen::MatrixXd PositionMpcModel::contractionMap(int remaining) const {
+  return interleaved(6, size(), [&](int axis) -> const Eigen::MatrixXd& { return axes_[axis].contractionMap[remaining]; });
+}
+
+Eigen::MatrixXd PositionMpcModel::periodLinear(int period) const {
+  return interleaved(size(), 6, [&](int axis) -> const Eigen::MatrixXd& { return axes_[axis].periodLinear[period]; });
+}
+
+void PositionMpcModel::addPeriodOffsetTerm(int period, const Vec6& offset, Eigen::VectorXd& linear) const {
+  // Period i's offset acts on the controls of periods 0..i only (the rows below are zero).
   for (int axis = 0; axis < 3; ++axis) {
-    const Eigen::MatrixXd T = axisEntries(T_, axis);
-    axisEntries(nodeMapWhite_, axis) = Eigen::MatrixXd(axisEntries(nodeMap_, axis)) * T.triangularView<Eigen::Upper>();
+    const Eigen::Vector2d d(offset(axis), offset(3 + axis));
+    const Eigen::MatrixXd& map = axes_[axis].periodLinear[period];
+    for (int c = 0; c <= period; ++c) linear(3 * c + axis) += map.row(c).dot(d);
   }
+}
+
+Vec6 PositionMpcModel::contractionResponse(int remaining, const Eigen::VectorXd& U) const {
+  Vec6 X = Vec6::Zero();
+  for (int i = 0; i < remaining; ++i) X = Ad_ * X + Bd_ * U.segment<3>(3 * i);
+  return X;
+}
+
+PositionMpcModel::PeriodComposition PositionMpcModel::composeOverPeriods(const Eigen::VectorXd& factors) const {
+  // Composed, a map M of the interleaved controls gives sum_i f_i M(:, 3i..3i+2); on each axis's
+  // entries that is the axis's map times f, in that axis's column.
+  PeriodComposition out;
+  out.cost = Eigen::MatrixXd::Zero(size(), 3);
+  out.end = Eigen::MatrixXd::Zero(3 * steps_, 3);
+  out.node = Eigen::MatrixXd::Zero(9 * steps_, 3);
+  out.contraction.assign(steps_ + 1, Eigen::Matrix<double, 6, 3>::Zero());
+  const auto place = [](const Eigen::VectorXd& values, int axis, auto& whole) {
+    for (Eigen::Index r = 0; r < values.size(); ++r) whole(3 * r + axis, axis) = values(r);
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    const AxisMaps& part = axes_[axis];
+    place(part.Hq * factors, axis, out.cost);
+    place(part.endMap * factors, axis, out.end);
+    place(part.nodeMap * factors, axis, out.node);
+    for (int r = 0; r <= steps_; ++r) place(part.contractionMap[r] * factors, axis, out.contraction[r]);
+  }
+  return out;
 }
 
 namespace {
 
 // out = T' v, or T T' v, where T is block-diagonal in the axes with the given blocks.
-Eigen::VectorXd axisWiseWhitening(const Eigen::MatrixXd (&blocks)[3], const Eigen::VectorXd& v, bool andBack) {
-  const Eigen::Index steps = blocks[0].rows();
+Eigen::VectorXd axisWiseWhitening(const PositionMpcModel::AxisMaps (&axes)[3], const Eigen::VectorXd& v, bool andBack) {
+  const Eigen::Index steps = axes[0].T.rows();
   Eigen::VectorXd out(v.size()), part(steps), image(steps);
   for (int axis = 0; axis < 3; ++axis) {
     for (Eigen::Index c = 0; c < steps; ++c) part(c) = v(3 * c + axis);
     // Dense products over the triangular blocks: at this size Eigen's triangular kernels cost
     // more in set-up than the zeros they skip.
-    image.noalias() = blocks[axis].transpose() * part;
-    if (andBack) part.noalias() = blocks[axis] * image;
+    image.noalias() = axes[axis].T.transpose() * part;
+    if (andBack) part.noalias() = axes[axis].T * image;
     const Eigen::VectorXd& result = andBack ? part : image;
     for (Eigen::Index c = 0; c < steps; ++c) out(3 * c + axis) = result(c);
   }
@@ -195,11 +255,11 @@ Eigen::VectorXd axisWiseWhitening(const Eigen::MatrixXd (&blocks)[3], const Eige
 }  // namespace
 
 Eigen::VectorXd PositionMpcModel::solveHessian(const Eigen::VectorXd& v) const {
-  return axisWiseWhitening(axisWhitening_, v, true);  // H = Lt' Lt, T = Lt^-1
+  return axisWiseWhitening(axes_, v, true);  // H = Lt' Lt, T = Lt^-1
 }
 
 Eigen::VectorXd PositionMpcModel::whiteningTransposedTimes(const Eigen::VectorXd& v) const {
-  return axisWiseWhitening(axisWhitening_, v, false);
+  return axisWiseWhitening(axes_, v, false);
 }
 
 Vec6 PositionMpcModel::predictState(const Vec6& X0, const Eigen::VectorXd& U, double tau) const {
@@ -216,17 +276,19 @@ Vec6 PositionMpcModel::predictState(const Vec6& X0, const Eigen::VectorXd& U, do
 
 double PositionMpcModel::trackingCost(const Eigen::Ref<const Eigen::VectorXd>& U, const Vec6& X0,
                                       double* gradient) const {
-  const int n = size();
-  Eigen::Map<Eigen::VectorXd> g(gradient, gradient ? n : 0);
-  // g doubles as scratch for H U + F X0 when the caller wants the gradient.
-  if (gradient) {
-    g.noalias() = H_ * U;
-    g.noalias() += F_ * X0;
-    const double value = U.dot(g) + U.dot(F_ * X0) + X0.dot(C0_ * X0);
-    g *= 2.0;
-    return value;
+  // U' H U + 2 U' F X0 + X0' C0 X0, axis by axis for the first two terms.
+  double value = X0.dot(C0_ * X0);
+  Eigen::VectorXd u(steps_);
+  for (int axis = 0; axis < 3; ++axis) {
+    const AxisMaps& part = axes_[axis];
+    for (int c = 0; c < steps_; ++c) u(c) = U(3 * c + axis);
+    const Eigen::VectorXd linear = part.F * Eigen::Vector2d(X0(axis), X0(3 + axis));
+    const Eigen::VectorXd half = part.H * u + linear;  // half the gradient
+    value += u.dot(half) + u.dot(linear);
+    if (gradient)
+      for (int c = 0; c < steps_; ++c) gradient[3 * c + axis] = 2.0 * half(c);
   }
-  return U.dot(H_ * U) + 2.0 * U.dot(F_ * X0) + X0.dot(C0_ * X0);
+  return value;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -346,7 +346,7 @@ struct PositionMpc::Problem {
 
   double contractionExcess(const Eigen::VectorXd& plan) const {
     if (!contractionActive) return 0.0;
-    const Vec6 end = model->contractionFree(remaining) * nominal + model->contractionMap(remaining) * plan + contractionOffset;
+    const Vec6 end = model->contractionFree(remaining) * nominal + model->contractionResponse(remaining, plan) + contractionOffset;
     return 0.5 * end.squaredNorm() - bound;
   }
 

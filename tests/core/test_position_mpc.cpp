@@ -151,6 +151,21 @@ TEST(PositionModel, EveryMapHoldsWithADifferentWeightOnEachAxis) {
   // The gradient at U = 0 is 2 F X0, and whiteLinear is T' F.
   EXPECT_LT((model.whiteLinear() * X0 - T.transpose() * (0.5 * g0)).norm(), 1e-9);
 
+  // A sequence whose period i is f_i d, composed: each map times that sequence.
+  const Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(model.steps(), 1.0, 0.1);
+  const Vec3 lag(0.3, -0.7, 0.2);
+  Eigen::VectorXd sequence(n);
+  for (int i = 0; i < model.steps(); ++i) sequence.segment<3>(3 * i) = f(i) * lag;
+  const PositionMpcModel::PeriodComposition composed = model.composeOverPeriods(f);
+  EXPECT_LT((composed.end * lag - model.endPositionMap() * sequence).norm(), 1e-12);
+  EXPECT_LT((composed.node * lag - model.nodePositionMap() * sequence).norm(), 1e-12);
+  EXPECT_LT((composed.contraction[9] * lag - model.contractionMap(9) * sequence).norm(), 1e-12);
+  EXPECT_LT((model.contractionResponse(9, sequence) - model.contractionMap(9) * sequence).norm(), 1e-12);
+  // The tracking part of the cost's Hessian: the gradient's change without the S-term.
+  model.trackingCost(sequence, Vec6::Zero(), g.data());
+  for (int i = 0; i < model.steps(); ++i) g.segment<3>(3 * i) -= 2.0 * 0.1 * params.S.cwiseProduct(sequence.segment<3>(3 * i));
+  EXPECT_LT((2.0 * composed.cost * lag - g).norm(), 1e-9);
+
   // Period i's offset D moves its nodes by (I + A s) D; the cost's gradient then grows by
   // 2 periodLinear(i) D, whose entry j is 2 sum over the period's nodes of w (G e_j)' Q (I + A s) D.
   const Vec6 D = (Vec6() << 0.2, -0.1, 0.3, 0.05, -0.4, 0.1).finished();
@@ -166,6 +181,9 @@ TEST(PositionModel, EveryMapHoldsWithADifferentWeightOnEachAxis) {
       }
     }
     EXPECT_LT((2.0 * model.periodLinear(i) * D - expected).norm(), 1e-9 * (1.0 + expected.norm())) << i;
+    Eigen::VectorXd added = Eigen::VectorXd::Zero(n);
+    model.addPeriodOffsetTerm(i, D, added);
+    EXPECT_LT((added - model.periodLinear(i) * D).norm(), 1e-12) << i;
   }
 }
 
