@@ -142,14 +142,7 @@ int scenarioSamples() { return static_cast<int>(std::lround(mpc::runDuration(ben
 // ---- recorded run ---------------------------------------------------------------------------
 
 const Recording& paperRecording() {
-  static const Recording recording = [] {
-    Recording r = mpc_bench::recordClosedLoop(benchScenario());
-    // Both loops are deterministic unless a solve reaches the core's wall-clock cap.
-    if (!(r.maxDeviationFromSimulation <= 1e-9))
-      std::fprintf(stderr, "mpc-bench: warning: the recorded loop departs from mpc::Simulation by %g m\n",
-                   r.maxDeviationFromSimulation);
-    return r;
-  }();
+  static const Recording recording = mpc_bench::recordClosedLoop(benchScenario());
   return recording;
 }
 
@@ -204,6 +197,7 @@ class PositionReplay {
   void restart() {
     mpc_ = std::make_unique<mpc::PositionMpc>(recording_.scenario.vehicle, params_, recording_.scenario.sampleTime);
     mpc_->setSolverOptions(options_);
+    mpc_->setLagDecayRate(recording_.scenario.attitudeMpc.lambda);  // as mpc::Simulation sets it
   }
 
   Outcome solve(int k) {
@@ -211,7 +205,8 @@ class PositionReplay {
     const std::vector<mpc::Obstacle>& obstacles = obstacles_ ? *obstacles_ : in.known;
     const double cpuStart = threadCpuSeconds();
     const auto start = std::chrono::steady_clock::now();
-    const mpc::PositionMpcResult r = mpc_->solve(in.X, in.t, recording_.reference, obstacles, recording_.scenario.avoidance);
+    const mpc::PositionMpcResult r =
+        mpc_->solve(in.X, in.t, recording_.reference, obstacles, recording_.scenario.avoidance, in.lag);
     Outcome out;
     out.seconds = elapsedSeconds(start);
     out.cpuSeconds = threadCpuSeconds() - cpuStart;
@@ -648,9 +643,7 @@ int main(int argc, char** argv) {
   registerScaling();
   benchmark::Initialize(&count, args.data());
   if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 1;
-  char deviation[64];
-  std::snprintf(deviation, sizeof deviation, "%.3g", paperRecording().maxDeviationFromSimulation);
-  benchmark::AddCustomContext("recorded_loop_vs_simulation_m", deviation);
+  benchmark::AddCustomContext("recorded_through", "mpc::Simulation");
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

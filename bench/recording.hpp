@@ -14,6 +14,7 @@ struct PositionInput {
   mpc::Vec6 X = mpc::Vec6::Zero();  // measured error [eps1; delta1]
   double t = 0.0;
   std::vector<mpc::Obstacle> known;  // the obstacles detected at that sample
+  mpc::Vec3 lag = mpc::Vec3::Zero();  // the attitude lag the lag model was given
 };
 
 struct AttitudeInput {
@@ -29,13 +30,10 @@ struct Recording {
   mpc::PolylineReference reference;
   std::vector<PositionInput> position;
   std::vector<AttitudeInput> attitude;
-  // Largest difference (position, m) between this loop and mpc::Simulation on the same scenario:
-  // the bench's copy of the loop must reproduce the product's exactly.
-  double maxDeviationFromSimulation = 0.0;
 };
 
-// Runs the closed loop of `scenario` with the default solver options, recording every input,
-// and checks it against mpc::Simulation.
+// Runs `scenario` in mpc::Simulation with the default solver options, recording what its
+// controllers are asked at every sample.
 Recording recordClosedLoop(const mpc::Scenario& scenario);
 
 // The paper's scenario with `extra` more obstacles (spheres and vertical cylinders alternately)

@@ -327,8 +327,7 @@ def main(argv):
            f"| commit | {commit} |",
            f"| load average at start / end | {' '.join(f'{x:.2f}' for x in context.get('load_avg', [])) or '?'} / "
            f"{load_average()} |",
-           f"| recorded loop vs `mpc::Simulation` (max position difference) | "
-           f"{context.get('recorded_loop_vs_simulation_m', '?')} m |",
+           f"| problems recorded through | `{context.get('recorded_through', '?')}` |",
            f"| Google Benchmark | {context.get('library_build_type', '?')} build of the library (Debian package) |",
            ""]
     headline(runs, out)

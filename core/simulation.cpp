@@ -172,6 +172,8 @@ const SampleRecord& Simulation::step() {
   rec.attitudeContractionOk = att.contractionOk;
   rec.attitudeStatus = att.status;
   rec.attitudeEvaluations = att.evaluations;
+  if (inputObserver_)
+    inputObserver_(ControllerInputs{time_, X, known, lag, measured.attitude, Rd, measured.angularVelocity, omegaD, omegaDotD});
   rec.contractionRelease = pos.release != ContractionRelease::Held ? pos.release
                            : att.contractionOk                     ? ContractionRelease::Held
                                                                    : ContractionRelease::Attitude;

@@ -2,8 +2,10 @@
 // The closed loop of the paper: plant (eq. 2), position MPC (eq. 9-14, 22, 23), attitude MPC
 // (eq. 15-21). Steps one control period at a time so that a GUI worker or the CLI can drive it,
 // pause it, and change parameters and obstacles between steps. Knows nothing of any UI.
+#include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "environment.hpp"
@@ -32,6 +34,17 @@ struct ApplyResult {
 };
 const char* toString(ApplyResult::Outcome outcome);
 
+// What the controllers are asked at one sample: the position MPC's arguments and the attitude
+// MPC's, for a caller that replays exactly the same problems (the benchmark).
+struct ControllerInputs {
+  double t = 0.0;
+  Eigen::Matrix<double, 6, 1> X = Eigen::Matrix<double, 6, 1>::Zero();  // measured [eps1; delta1]
+  std::vector<Obstacle> known;                                           // the detected obstacles
+  Vec3 lag = Vec3::Zero();                                               // the attitude lag d
+  Mat3 R = Mat3::Identity(), Rd = Mat3::Identity();
+  Vec3 omega = Vec3::Zero(), omegaD = Vec3::Zero(), omegaDotD = Vec3::Zero();
+};
+
 class Simulation {
  public:
   explicit Simulation(const Scenario& scenario);
@@ -55,6 +68,8 @@ class Simulation {
   const VehicleState& state() const { return state_; }
   const Scenario& scenario() const { return scenario_; }
   const std::vector<SampleRecord>& records() const { return records_; }
+  // Called at every step with what the controllers were asked (after both solved).
+  void setInputObserver(std::function<void(const ControllerInputs&)> observer) { inputObserver_ = std::move(observer); }
   // Predicted positions of the position MPC at the last step, one per horizon sample (inertial).
   const std::vector<Vec3>& predictedPath() const { return predictedPath_; }
   // The obstacles where they are at time() (moving ones have moved since t = 0).
@@ -96,6 +111,7 @@ class Simulation {
   int stepIndex_ = 0;
   VehicleState state_;
   std::vector<SampleRecord> records_;
+  std::function<void(const ControllerInputs&)> inputObserver_;
   std::vector<Vec3> predictedPath_;
   std::vector<bool> detected_;
   Mat3 previousRd_ = Mat3::Identity();
