@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Eigenvalues>
 
@@ -78,28 +79,25 @@ AttitudeGaussNewton::AttitudeGaussNewton(int variables)
     : n_(variables),
       g_(Eigen::VectorXd::Zero(variables)),
       a_(Eigen::VectorXd::Zero(variables)),
-      H_(Eigen::MatrixXd::Zero(variables, variables)),
       phi_(static_cast<size_t>(variables / 3)),
       stageHessian_(static_cast<size_t>(variables / 3)),
       input_(static_cast<size_t>(variables / 3)),
-      projected_(static_cast<size_t>(variables / 3)),
-      K_(Eigen::MatrixXd::Zero(variables, variables)),
-      llt_(variables),
+      costToGoInput_(static_cast<size_t>(variables / 3)),
+      inputHessian_(static_cast<size_t>(variables / 3)),
+      inputFactor_(static_cast<size_t>(variables / 3), Eigen::LLT<Eigen::Matrix3d>(Eigen::Matrix3d::Identity())),
+      coupling_(static_cast<size_t>(variables / 3)),
+      gain_(static_cast<size_t>(variables / 3)),
+      feedForward_(static_cast<size_t>(variables / 3)),
+      states_(static_cast<size_t>(variables / 3)),
       d_(Eigen::VectorXd::Zero(variables)),
-      rhs_(Eigen::VectorXd::Zero(variables)),
       v_(Eigen::VectorXd::Zero(variables)),
       masked_(Eigen::VectorXd::Zero(variables)),
-      boundMultipliers_(Eigen::VectorXd::Zero(variables)),
       lo_(Eigen::VectorXd::Zero(variables)),
       hi_(Eigen::VectorXd::Zero(variables)),
       trial_(Eigen::VectorXd::Zero(variables)),
       fixedStep_(Eigen::VectorXd::Zero(variables)),
-      state_(Eigen::VectorXi::Zero(variables)) {
-  // Eigen's LLT leaves its status unset until the first factorisation, and copying or moving the
-  // workspace (AttitudeMpc::setParams rebuilds it) reads that status: factorise once so that the
-  // workspace is fully defined from construction on.
-  llt_.compute(Eigen::MatrixXd::Identity(variables, variables));
-}
+      product_(Eigen::VectorXd::Zero(variables)),
+      state_(Eigen::VectorXi::Zero(variables)) {}
 
 AttitudeGaussNewton::Point AttitudeGaussNewton::evaluate(AttitudeMpcModel& model, const Eigen::VectorXd& x,
                                                           bool contraction, int remaining, double bound) {
@@ -141,30 +139,123 @@ bool AttitudeGaussNewton::linearise(const AttitudeMpcModel& model, int remaining
   return finite;
 }
 
-// The condensed Hessian of f + mu L2 without forming the sensitivities: with P_m the backward
-// sum of the stage Hessians propagated through the transitions (P_Pr = Q_Pr, P_m = Q_m +
-// phi_m' P_m+1 phi_m), block (i, j), i >= j, is gamma_i' P_i+1 phi_i ... phi_j+1 gamma_j; plus
-// 2 Ts S on the diagonal. Fixed-size 6 x 6 and 6 x 3 products only, O(Pr^2).
-void AttitudeGaussNewton::assembleHessian(int steps, double sampleTime, const Vec3& S, double multiplier,
-                                          double costWeight) {
-  Mat6 P = Mat6::Zero();
-  for (int i = steps - 1; i >= 0; --i) {
-    // P becomes P_i+1: the stage at boundary i + 1 plus everything after it.
-    if (i + 1 == steps) P = costWeight * stageHessian_[i];
-    else P = costWeight * stageHessian_[i] + phi_[i + 1].transpose() * P * phi_[i + 1];
-    if (i == contractionSample_ && multiplier > 0.0) P += multiplier * contractionHessian_;
-    projected_[i] = input_[i].transpose() * P;
-  }
-  for (int j = 0; j < steps; ++j) {
-    Eigen::Matrix<double, 6, 3> G = input_[j];
-    for (int i = j; i < steps; ++i) {
-      if (i > j) G = phi_[i] * G;
-      const Mat3 block = projected_[i] * G;
-      H_.block<3, 3>(3 * i, 3 * j) = block;
-      if (i > j) H_.block<3, 3>(3 * j, 3 * i) = block.transpose();
+// The Hessian of f + mu L2 in the controls is that of the linear-quadratic problem with states
+// x_k+1 = phi_k x_k + gamma_k u_k (x_0 = 0), stage weights Q_k = costWeight stageHessian_k (+ mu
+// the Hessian of L2 at the contraction's sample) on x_k+1 and 2 Ts S costWeight on u_k. It is kept
+// in that form: the programmes factorise it by a Riccati recursion over the samples (fixed-size
+// 6 x 6 and 6 x 3 products, O(Pr)) instead of condensing it into a dense 3 Pr x 3 Pr matrix and
+// factorising that (O(Pr^3)).
+void AttitudeGaussNewton::setHessian(double sampleTime, const Vec3& S, double multiplier, double costWeight) {
+  costWeight_ = costWeight;
+  contractionWeight_ = multiplier > 0.0 ? multiplier : 0.0;
+  inputWeight_ = (2.0 * costWeight * sampleTime) * S;
+  proximal_ = 0.0;
+}
+
+Mat6 AttitudeGaussNewton::stageWeight(int k) const {
+  Mat6 Q = costWeight_ * stageHessian_[k];
+  if (k == contractionSample_ && contractionWeight_ > 0.0) Q += contractionWeight_ * contractionHessian_;
+  return Q;
+}
+
+// Backward over the samples: with P the Hessian of the cost-to-go at boundary k + 1 (its stage
+// weight plus the later samples, their free inputs eliminated), the inputs of sample k have the
+// Hessian R + gamma' P gamma and couple to x_k through M = gamma' P phi; eliminating the free ones
+// leaves phi' P phi - M' (R + gamma' P gamma)_FF^-1 M for boundary k. These are the block pivots
+// of the reduced condensed Hessian (last sample first), so it is positive definite exactly when
+// every input Hessian is on its free inputs.
+bool AttitudeGaussNewton::factorise() {
+  const int steps = n_ / 3;
+  Mat6 eliminated = Mat6::Zero();  // what the later samples add to P
+  for (int k = steps - 1; k >= 0; --k) {
+    Mat6 P = stageWeight(k);
+    if (k + 1 < steps) P += eliminated;
+    costToGoInput_[k].noalias() = P * input_[k];
+    Eigen::Matrix3d& inputs = inputHessian_[k];
+    inputs.noalias() = input_[k].transpose() * costToGoInput_[k];
+    inputs.diagonal() += inputWeight_ + Vec3::Constant(proximal_);
+    Eigen::Matrix3d reduced = inputs;
+    for (int r = 0; r < 3; ++r) {
+      if (state_(3 * k + r) == 0) continue;
+      reduced.row(r).setZero();
+      reduced.col(r).setZero();
+      reduced(r, r) = 1.0;
     }
-    H_.block<3, 3>(3 * j, 3 * j) += (2.0 * costWeight * sampleTime) * S.asDiagonal();
+    inputFactor_[k].compute(reduced);
+    if (inputFactor_[k].info() != Eigen::Success) return false;
+    if (k == 0) break;  // x_0 is given: nothing couples to it
+    const Mat6 costToGoState = P * phi_[k];
+    Mat36& coupling = coupling_[k];
+    coupling.noalias() = input_[k].transpose() * costToGoState;
+    for (int r = 0; r < 3; ++r)
+      if (state_(3 * k + r) != 0) coupling.row(r).setZero();
+    gain_[k] = -inputFactor_[k].solve(coupling);
+    eliminated.noalias() = phi_[k].transpose() * costToGoState;
+    eliminated.noalias() += coupling.transpose() * gain_[k];
   }
+  return true;
+}
+
+// The linear term -b goes backward as the cost-to-go's gradient p (zero at the horizon's end)
+// and gives each sample its feed-forward input; forward from x_0 = 0 each input is its
+// feed-forward plus gain times state, the fixed ones their values.
+void AttitudeGaussNewton::solveFactorised(const Eigen::VectorXd& b, const Eigen::VectorXd& fixed,
+                                          Eigen::VectorXd& out) {
+  const int steps = n_ / 3;
+  Vec6 p = Vec6::Zero();
+  for (int k = steps - 1; k >= 0; --k) {
+    Vec3 fixedInputs = Vec3::Zero();
+    for (int r = 0; r < 3; ++r)
+      if (state_(3 * k + r) != 0) fixedInputs(r) = fixed(3 * k + r);
+    Vec3 c = inputHessian_[k] * fixedInputs + input_[k].transpose() * p - b.segment<3>(3 * k);
+    for (int r = 0; r < 3; ++r)
+      if (state_(3 * k + r) != 0) c(r) = 0.0;
+    feedForward_[k] = -inputFactor_[k].solve(c);
+    if (k == 0) break;
+    p = phi_[k].transpose() * (costToGoInput_[k] * fixedInputs + p) + coupling_[k].transpose() * feedForward_[k];
+  }
+  Vec6 x = Vec6::Zero();
+  for (int k = 0; k < steps; ++k) {
+    Vec3 u = feedForward_[k];
+    if (k > 0) u.noalias() += gain_[k] * x;
+    for (int r = 0; r < 3; ++r)
+      if (state_(3 * k + r) != 0) u(r) = fixed(3 * k + r);
+    out.segment<3>(3 * k) = u;
+    if (k + 1 < steps) x = phi_[k] * x + input_[k] * u;
+  }
+}
+
+// H d without condensing: the states d drives forward, their weighted adjoint backward.
+void AttitudeGaussNewton::applyHessian(const Eigen::VectorXd& d, Eigen::VectorXd& out) {
+  const int steps = n_ / 3;
+  Vec6 x = Vec6::Zero();
+  for (int k = 0; k < steps; ++k) {
+    x = phi_[k] * x + input_[k] * d.segment<3>(3 * k);
+    states_[k] = x;  // x_k+1
+  }
+  Vec6 adjoint = Vec6::Zero();
+  for (int k = steps - 1; k >= 0; --k) {
+    if (k + 1 < steps) adjoint = phi_[k + 1].transpose() * adjoint;
+    adjoint.noalias() += stageWeight(k) * states_[k];
+    out.segment<3>(3 * k) = (inputWeight_ + Vec3::Constant(proximal_)).cwiseProduct(d.segment<3>(3 * k)) +
+                            input_[k].transpose() * adjoint;
+  }
+}
+
+// The condensed Hessian's diagonal blocks are gamma_k' P_k+1 gamma_k + R, with P the cost-to-go
+// Hessian of fixed later inputs: P_k+1 = Q_k + phi_k+1' P_k+2 phi_k+1.
+double AttitudeGaussNewton::largestHessianDiagonal() const {
+  const int steps = n_ / 3;
+  double largest = -std::numeric_limits<double>::infinity();
+  Mat6 P = Mat6::Zero();
+  for (int k = steps - 1; k >= 0; --k) {
+    if (k + 1 < steps) P = stageWeight(k) + phi_[k + 1].transpose() * P * phi_[k + 1];
+    else P = stageWeight(k);
+    const Mat63 PG = P * input_[k];
+    for (int r = 0; r < 3; ++r)
+      largest = std::max(largest, input_[k].col(r).dot(PG.col(r)) + inputWeight_(r) + proximal_);
+  }
+  return largest;
 }
 
 // min 1/2 d'Hd + g'd subject to lo <= d <= hi and, if useConstraint, a'd <= rhs: primal-dual
@@ -175,47 +266,37 @@ bool AttitudeGaussNewton::solveQp(const Eigen::VectorXd& lo, const Eigen::Vector
                                   double constraintRhs) {
   constexpr double eps = 1e-12;
   for (int iteration = 0; iteration < kMaxActiveSetIterations; ++iteration) {
-    rhs_ = -g_;
-    if (state_.isZero()) {
-      llt_.compute(H_);  // no bound active: the reduced Hessian is H itself
-    } else {
-      for (int i = 0; i < n_; ++i) fixedStep_(i) = state_(i) < 0 ? lo(i) : state_(i) > 0 ? hi(i) : 0.0;
-      rhs_.noalias() -= H_ * fixedStep_;
-      K_ = H_;
-      for (int i = 0; i < n_; ++i) {
-        if (state_(i) == 0) continue;
-        K_.row(i).setZero();
-        K_.col(i).setZero();
-        K_(i, i) = 1.0;
-        rhs_(i) = fixedStep_(i);
-      }
-      llt_.compute(K_);
-    }
-    if (llt_.info() != Eigen::Success) return false;
-    d_ = rhs_;
-    llt_.solveInPlace(d_);
+    // The fixed variables sit at their bounds; the free ones solve H_FF d_F = -g_F - H_F,fixed d_fixed.
+    for (int i = 0; i < n_; ++i) fixedStep_(i) = state_(i) < 0 ? lo(i) : state_(i) > 0 ? hi(i) : 0.0;
+    if (!factorise()) return false;
+    v_ = -g_;
+    solveFactorised(v_, fixedStep_, d_);
     multiplier_ = 0.0;
     if (useConstraint) {
       const double excess = a_.dot(d_) - constraintRhs;
       if (excess > 0.0) {
         for (int i = 0; i < n_; ++i) masked_(i) = state_(i) == 0 ? a_(i) : 0.0;
-        v_ = masked_;
-        llt_.solveInPlace(v_);
+        fixedStep_.setZero();
+        solveFactorised(masked_, fixedStep_, v_);
         const double curvature = masked_.dot(v_);
         if (!(curvature > 1e-300)) return false;  // the free variables cannot move the constraint
         multiplier_ = excess / curvature;
         d_ -= multiplier_ * v_;
       }
     }
-    boundMultipliers_ = g_ + multiplier_ * a_;
-    boundMultipliers_.noalias() += H_ * d_;
     bool changed = false;
+    if (!state_.isZero()) applyHessian(d_, product_);
     for (int i = 0; i < n_; ++i) {
       int next = state_(i);
-      if (state_(i) == 0 && d_(i) < lo(i) - eps) next = -1;
-      else if (state_(i) == 0 && d_(i) > hi(i) + eps) next = 1;
-      else if (state_(i) < 0 && boundMultipliers_(i) < 0.0) next = 0;
-      else if (state_(i) > 0 && boundMultipliers_(i) > 0.0) next = 0;
+      if (state_(i) == 0) {
+        if (d_(i) < lo(i) - eps) next = -1;
+        else if (d_(i) > hi(i) + eps) next = 1;
+      } else {
+        // The bound's multiplier: the programme's gradient there.
+        const double boundMultiplier = g_(i) + multiplier_ * a_(i) + product_(i);
+        if (state_(i) < 0 && boundMultiplier < 0.0) next = 0;
+        else if (state_(i) > 0 && boundMultiplier > 0.0) next = 0;
+      }
       changed = changed || next != state_(i);
       state_(i) = next;
     }
@@ -231,7 +312,6 @@ GaussNewtonOutcome AttitudeGaussNewton::solve(AttitudeMpcModel& model, Eigen::Ve
                                               const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                                               bool enforceContraction, int remaining, double bound, double tolerance) {
   GaussNewtonOutcome out;
-  const int steps = model.steps();
   Point current = evaluate(model, x, enforceContraction, remaining, bound);
   ++out.evaluations;
   if (!std::isfinite(current.f) || !std::isfinite(current.c)) return out;
@@ -246,7 +326,7 @@ GaussNewtonOutcome AttitudeGaussNewton::solve(AttitudeMpcModel& model, Eigen::Ve
     // taken on the Hessian of the Lagrangian f + mu L2.
     if (!linearise(model, remaining)) return out;
     for (int pass = 0; pass < 2; ++pass) {
-      assembleHessian(steps, model.sampleTime(), model.params().S, enforceContraction ? mu : 0.0);
+      setHessian(model.sampleTime(), model.params().S, enforceContraction ? mu : 0.0);
       if (!solveQp(lo_, hi_, enforceContraction, -current.c)) return out;
       const bool estimated = mu > 0.0 || multiplier_ == 0.0;
       mu = multiplier_;
@@ -306,15 +386,14 @@ bool AttitudeGaussNewton::verifiedWithoutAnotherStep(double constraintValue, Gau
     const double r = g_(i) + multiplier_ * a_(i);
     residual = std::max(residual, state_(i) < 0 ? std::max(0.0, -r) : state_(i) > 0 ? std::max(0.0, r) : std::abs(r));
     masked_(i) = state_(i) == 0 ? a_(i) : 0.0;
-    rhs_(i) = state_(i) == 0 ? -g_(i) : 0.0;
+    v_(i) = state_(i) == 0 ? -g_(i) : 0.0;
   }
   if (residual > kKktTolerance) return false;
-  d_ = rhs_;
-  llt_.solveInPlace(d_);
+  fixedStep_.setZero();
+  solveFactorised(v_, fixedStep_, d_);
   if (multiplier_ > 0.0) {
     // The contraction stays active: the step keeps its linearisation at zero.
-    v_ = masked_;
-    llt_.solveInPlace(v_);
+    solveFactorised(masked_, fixedStep_, v_);
     const double curvature = masked_.dot(v_);
     if (!(curvature > 1e-300)) return false;
     const double next = (masked_.dot(d_) + constraintValue) / curvature;
@@ -330,7 +409,6 @@ bool AttitudeGaussNewton::contractionOutOfReach(AttitudeMpcModel& model, const E
                                                 const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                                                 int remaining, double bound, double tolerance,
                                                 int* evaluations) {
-  const int steps = model.steps();
   trial_ = x;
   double value = model.lyapunovAtStep(trial_.data(), remaining, a_.data());
   ++*evaluations;
@@ -347,13 +425,13 @@ bool AttitudeGaussNewton::contractionOutOfReach(AttitudeMpcModel& model, const E
     for (int i = 0; i < n_; ++i)
       state_(i) = trial_(i) <= lower(i) && g_(i) > 0.0 ? -1 : trial_(i) >= upper(i) && g_(i) < 0.0 ? 1 : 0;
     if (!linearise(model, remaining)) return false;
-    assembleHessian(steps, model.sampleTime(), model.params().S, 1.0, 0.0);
+    setHessian(model.sampleTime(), model.params().S, 1.0, 0.0);
     // L2 at one sample has curvature in six directions of the 3 Pr controls only: a proximal
     // weight makes the programme strictly convex and its active set settle. It shortens the steps
     // towards L2's minimum on the box; the certificate above does not depend on it.
-    H_.diagonal().array() += 1e-12 + 1e-1 * H_.diagonal().maxCoeff();
+    proximal_ = 1e-12 + 1e-1 * largestHessianDiagonal();
     if (!solveQp(lo_, hi_, false, 0.0)) return false;
-    v_.noalias() = H_ * d_;
+    applyHessian(d_, v_);
     const double decrease = -(g_.dot(d_) + 0.5 * d_.dot(v_));
     if (!(decrease > 0.0)) return false;
     bool accepted = false;

@@ -5,17 +5,18 @@
 // (the stage cost is a sum of squares in the tangent coordinates of R~ and in W~), with bounds and
 // one contraction constraint. Around the current prediction the error dynamics (18) are linearised
 // in the tangent coordinates (dtheta, dW) of R~ = R~bar exp([dtheta]x), W~ = W~bar + dW, discretised
-// per sample and condensed into the dense Hessian of the horizon; the gradient of the cost and of
-// the contraction are the model's exact adjoint gradients. Each step is the quadratic programme
-// with the bounds and the linearised contraction, solved by a primal-dual active set method.
+// per sample; the Hessian of the horizon is kept in that stage-wise form and factorised by a
+// Riccati recursion. The gradient of the cost and of the contraction are the model's exact adjoint
+// gradients. Each step is the quadratic programme with the bounds and the linearised contraction,
+// solved by a primal-dual active set method.
 //
 // A point is accepted only when it is verified on the nonlinear RK4 prediction: the contraction
 // holds there, the bounds hold, and the KKT residual (the step the exact gradient and the model
 // Hessian still ask for) is below tolerance. Anything else (no descent, too many iterations, a
 // Hessian that is not positive definite, an active set that does not settle) returns false and the
 // caller runs SLSQP instead.
-#include <Eigen/Core>
 #include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <vector>
 
 namespace mpc {
@@ -58,27 +59,50 @@ class AttitudeGaussNewton {
   Point evaluate(AttitudeMpcModel& model, const Eigen::VectorXd& x, bool contraction, int remaining,
                  double bound);
   bool linearise(const AttitudeMpcModel& model, int remaining);
+  // The Hessian of the Lagrangian the programmes use, kept in its stage-wise form (see .cpp):
   // costWeight 1: the Hessian of the cost plus multiplier times that of L2; 0: of L2 alone.
-  void assembleHessian(int steps, double sampleTime, const Eigen::Vector3d& S, double multiplier,
-                       double costWeight = 1.0);
+  void setHessian(double sampleTime, const Eigen::Vector3d& S, double multiplier, double costWeight = 1.0);
   // At a point reached by a full step: whether the last programme's active set, multiplier and
   // factorised Hessian verify it (KKT residual and the step still asked for within tolerance).
   bool verifiedWithoutAnotherStep(double constraintValue, GaussNewtonOutcome* out);
   bool solveQp(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, bool useConstraint, double constraintRhs);
+  // The Riccati factorisation of the Hessian reduced to the free variables of state_ (false unless
+  // positive definite); then out = the step with out_fixed = fixed (the fixed variables' entries
+  // of `fixed`) and out_free = H_FF^-1 (b - H_F,fixed fixed)_free.
+  bool factorise();
+  void solveFactorised(const Eigen::VectorXd& b, const Eigen::VectorXd& fixed, Eigen::VectorXd& out);
+  // out = H d, and the largest diagonal entry of H, both from the stage-wise form.
+  void applyHessian(const Eigen::VectorXd& d, Eigen::VectorXd& out);
+  double largestHessianDiagonal() const;
+  Eigen::Matrix<double, 6, 6> stageWeight(int k) const;
 
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  using Mat63 = Eigen::Matrix<double, 6, 3>;
+  using Mat36 = Eigen::Matrix<double, 3, 6>;
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
   int n_;
   Eigen::VectorXd g_, a_;           // exact gradients of cost and contraction at the current point
-  Eigen::MatrixXd H_;               // Gauss-Newton Hessian of the Lagrangian
-  // Per sample: transition, stage cost Hessian at its end, input matrix, input' P (see .cpp).
-  std::vector<Eigen::Matrix<double, 6, 6>> phi_, stageHessian_;
-  std::vector<Eigen::Matrix<double, 6, 3>> input_;
-  std::vector<Eigen::Matrix<double, 3, 6>> projected_;
-  Eigen::Matrix<double, 6, 6> contractionHessian_ = Eigen::Matrix<double, 6, 6>::Zero();
+  // Per sample: transition, stage cost Hessian at its end, input matrix (see .cpp).
+  std::vector<Mat6> phi_, stageHessian_;
+  std::vector<Mat63> input_;
+  Mat6 contractionHessian_ = Mat6::Zero();
   int contractionSample_ = 0;
+  // The Hessian's weights: on the stage Hessians, on L2's, on the inputs (2 Ts S), and a proximal
+  // weight on every control.
+  double costWeight_ = 1.0, contractionWeight_ = 0.0, proximal_ = 0.0;
+  Eigen::Vector3d inputWeight_ = Eigen::Vector3d::Zero();
+  // Riccati factors per sample k (P the cost-to-go Hessian at boundary k + 1, with the free inputs
+  // of the later samples eliminated): P gamma, the inputs' Hessian R + gamma' P gamma, its Cholesky
+  // factor on the free inputs (the identity on the fixed ones), gamma' P phi on the free inputs and
+  // the feedback gain; the solve's feed-forward terms and the states of a product's trajectory.
+  std::vector<Mat63> costToGoInput_;
+  std::vector<Eigen::Matrix3d> inputHessian_;
+  std::vector<Eigen::LLT<Eigen::Matrix3d>> inputFactor_;
+  std::vector<Mat36> coupling_, gain_;
+  std::vector<Eigen::Vector3d> feedForward_;
+  std::vector<Vec6> states_;
   // Quadratic programme workspace.
-  Eigen::MatrixXd K_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
-  Eigen::VectorXd d_, rhs_, v_, masked_, boundMultipliers_, lo_, hi_, trial_, fixedStep_;
+  Eigen::VectorXd d_, v_, masked_, lo_, hi_, trial_, fixedStep_, product_;
   Eigen::VectorXi state_;  // per variable: 0 free, -1 at its lower bound, +1 at its upper bound
   double multiplier_ = 0.0;
 };
