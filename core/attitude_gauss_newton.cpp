@@ -102,8 +102,13 @@ AttitudeGaussNewton::AttitudeGaussNewton(int variables)
 AttitudeGaussNewton::Point AttitudeGaussNewton::evaluate(AttitudeMpcModel& model, const Eigen::VectorXd& x,
                                                           bool contraction, int remaining, double bound) {
   Point p;
-  p.f = model.cost(x.data(), g_.data());
-  p.c = contraction ? model.lyapunovAtStep(x.data(), remaining, a_.data()) - bound : 0.0;
+  if (!contraction) {
+    p.f = model.cost(x.data(), g_.data());
+    return p;
+  }
+  double lyapunov = 0.0;
+  p.f = model.costAndLyapunov(x.data(), g_.data(), remaining, a_.data(), &lyapunov);
+  p.c = lyapunov - bound;
   return p;
 }
 

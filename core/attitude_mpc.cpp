@@ -3,6 +3,7 @@
 #include "receding_horizon.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -17,51 +18,108 @@ constexpr double kConstraintTolerance = 1e-8;
 // Right-hand side of eq. (18), with gamma = Gamma - Wd x I Wd - I dWd substituted, so that the
 // equilibrium (R~ = I, W~ = 0) holds for gamma = 0 whatever Omega_d and its derivative. With
 // a = R~' Wd, b = R~' dWd, w = W~ + a:  I dW~/dt = -w x I w + Wd x I Wd + gamma + I dWd + I (W~ x a) - I b.
+// `constantTorque` is Wd x I Wd + I dWd, the same at every stage of a problem.
 Vec12 evaluateStage(const Vec12& z, const Vec3& gamma, const Vec3& inertia, const Vec3& omegaD,
-                    const Vec3& omegaDotD) {
+                    const Vec3& omegaDotD, const Vec3& constantTorque) {
   const Eigen::Map<const Mat3> R(z.data());
   const Vec3 W = z.tail<3>();
   const Vec3 a = R.transpose() * omegaD;
   const Vec3 b = R.transpose() * omegaDotD;
   const Vec3 w = W + a;
-  const Vec3 torque = -w.cross(inertia.cwiseProduct(w)) + omegaD.cross(inertia.cwiseProduct(omegaD)) + gamma +
-                      inertia.cwiseProduct(omegaDotD) + inertia.cwiseProduct(W.cross(a)) - inertia.cwiseProduct(b);
+  const Vec3 torque = -w.cross(inertia.cwiseProduct(w)) + constantTorque + gamma +
+                      inertia.cwiseProduct(W.cross(a)) - inertia.cwiseProduct(b);
   Vec12 dz;
-  Eigen::Map<Mat3>(dz.data()) = R * skew(W);
+  // R Wx, row by row: row r of R times Wx is (R_r x W)'.
+  for (int r = 0; r < 3; ++r) {
+    dz(r) = R(r, 1) * W(2) - R(r, 2) * W(1);
+    dz(r + 3) = R(r, 2) * W(0) - R(r, 0) * W(2);
+    dz(r + 6) = R(r, 0) * W(1) - R(r, 1) * W(0);
+  }
   dz.tail<3>() = torque.cwiseQuotient(inertia);
   return dz;
 }
 
-// The adjoint of evaluateStage at z: for the adjoint v of its result, v' df/dz (returned) and
-// v' df/dgamma (added to *gammaAdjoint). Written out from the partial derivatives instead of
+// An adjoint vector of the 12 states, in lanes: T = double for one adjoint, Eigen::Array2d for the
+// cost's and L2's side by side (one SIMD register holds both, and the stage's own terms are computed
+// once for the two).
+template <typename T>
+using Adjoint = std::array<T, 12>;
+
+// The adjoint of evaluateStage at z: for the adjoint v of its result, v' df/dz (out) and
+// v' df/dgamma (added to gammaAdjoint). Written out from the partial derivatives instead of
 // storing the 12 x 15 Jacobian per stage (the sweep reads 12 numbers a stage instead of 180):
 //  d(R Wx): dR Wx, and R [dW]x;  d(-w x I w)/dw = (I w)x - wx I;  a_j = sum_i R_ij Wd_i, so
 //  da/dR_ij = e_j Wd_i (likewise b with dWd);  torque / I is linear in gamma.
-Vec12 stageAdjoint(const Vec12& z, const Vec12& v, const Vec3& inertia, const Vec3& omegaD, const Vec3& omegaDotD,
-                   Vec3* gammaAdjoint) {
+template <typename T>
+void stageAdjoint(const Vec12& z, const Adjoint<T>& v, const Vec3& inertia, const Vec3& omegaD,
+                  const Vec3& omegaDotD, Adjoint<T>& out, T* gammaAdjoint) {
   const Eigen::Map<const Mat3> R(z.data());
-  const Eigen::Map<const Mat3> V(v.data());  // adjoint of R Wx
   const Vec3 W = z.tail<3>();
   const Vec3 a = R.transpose() * omegaD;
   const Vec3 w = W + a;
-  const Vec3 c = v.tail<3>().cwiseQuotient(inertia);  // adjoint of the torque
-  *gammaAdjoint += c;
+  const Vec3 Iw = inertia.cwiseProduct(w);
+  // c: the adjoint of the torque.
+  const T c0 = v[9] / inertia(0), c1 = v[10] / inertia(1), c2 = v[11] / inertia(2);
+  gammaAdjoint[0] += c0;
+  gammaAdjoint[1] += c1;
+  gammaAdjoint[2] += c2;
   // The torque's partials D = d(-w x I w)/dw = (I w)x - wx I, dTorque/dW = D - I ax and
   // dTorque/da = D + I Wx, applied transposed to c as cross products (ux' c = c x u).
-  const Vec3 viaB = inertia.cwiseProduct(c);
-  const Vec3 viaD = c.cross(inertia.cwiseProduct(w)) - inertia.cwiseProduct(c.cross(w));
-  const Vec3 viaA = viaD + viaB.cross(W);
-  Vec12 out;
+  const T viaB0 = inertia(0) * c0, viaB1 = inertia(1) * c1, viaB2 = inertia(2) * c2;
+  const T viaD0 = (c1 * Iw(2) - c2 * Iw(1)) - inertia(0) * (c1 * w(2) - c2 * w(1));
+  const T viaD1 = (c2 * Iw(0) - c0 * Iw(2)) - inertia(1) * (c2 * w(0) - c0 * w(2));
+  const T viaD2 = (c0 * Iw(1) - c1 * Iw(0)) - inertia(2) * (c0 * w(1) - c1 * w(0));
+  const T viaA0 = viaD0 + (viaB1 * W(2) - viaB2 * W(1));
+  const T viaA1 = viaD1 + (viaB2 * W(0) - viaB0 * W(2));
+  const T viaA2 = viaD2 + (viaB0 * W(1) - viaB1 * W(0));
   // R: tr(V' dR Wx) gives V Wx' = -V Wx, whose row r is (W x V_r)'; through a and b,
-  // Wd viaA' - dWd viaB'.
-  Eigen::Map<Mat3> outR(out.data());
-  for (int r = 0; r < 3; ++r) outR.row(r) = W.cross(Vec3(V.row(r).transpose())).transpose();
-  outR.noalias() += omegaD * viaA.transpose();
-  outR.noalias() -= omegaDotD * viaB.transpose();
-  // W: tr(V' R [e_l]x) = <R'V, [e_l]x>, the axial part of R'V; and dTorque/dW' c.
-  const Mat3 M = R.transpose().lazyProduct(V);
-  out.tail<3>() = Vec3(M(2, 1) - M(1, 2), M(0, 2) - M(2, 0), M(1, 0) - M(0, 1)) + viaD - viaB.cross(a);
-  return out;
+  // Wd viaA' - dWd viaB'. V(r, j) is v[r + 3 j].
+  for (int r = 0; r < 3; ++r) {
+    const T& V0 = v[r];
+    const T& V1 = v[r + 3];
+    const T& V2 = v[r + 6];
+    out[r] = (W(1) * V2 - W(2) * V1) + (omegaD(r) * viaA0 - omegaDotD(r) * viaB0);
+    out[r + 3] = (W(2) * V0 - W(0) * V2) + (omegaD(r) * viaA1 - omegaDotD(r) * viaB1);
+    out[r + 6] = (W(0) * V1 - W(1) * V0) + (omegaD(r) * viaA2 - omegaDotD(r) * viaB2);
+  }
+  // W: tr(V' R [e_l]x) = <R'V, [e_l]x>, the axial part of M = R'V (M_ij = R_i . V_j, columns), and
+  // dTorque/dW' c.
+  auto M = [&](int i, int j) { return R(0, i) * v[3 * j] + R(1, i) * v[3 * j + 1] + R(2, i) * v[3 * j + 2]; };
+  out[9] = (M(2, 1) - M(1, 2)) + viaD0 - (viaB1 * a(2) - viaB2 * a(1));
+  out[10] = (M(0, 2) - M(2, 0)) + viaD1 - (viaB2 * a(0) - viaB0 * a(2));
+  out[11] = (M(1, 0) - M(0, 1)) + viaD2 - (viaB0 * a(1) - viaB1 * a(0));
+}
+
+// One boundary of the reverse sweep through z_{n+1} = z_n + h/6 (k1 + 2 k2 + 2 k3 + k4),
+// k_s = f(stage_s): from the adjoint a of z_{n+1} to that of z_n (before z_n's own seed), adding
+// the sample's input adjoint to gammaAdjoint.
+template <typename T>
+void sweepBoundary(const Vec12* stage, double h, const Vec3& inertia, const Vec3& omegaD, const Vec3& omegaDotD,
+                   Adjoint<T>& a, T* gammaAdjoint) {
+  Adjoint<T> ak1, ak2, ak3, ak4, t;
+  for (int i = 0; i < 12; ++i) {
+    ak1[i] = (h / 6.0) * a[i];
+    ak2[i] = (h / 3.0) * a[i];
+    ak3[i] = (h / 3.0) * a[i];
+    ak4[i] = (h / 6.0) * a[i];
+  }
+  stageAdjoint(stage[3], ak4, inertia, omegaD, omegaDotD, t, gammaAdjoint);
+  for (int i = 0; i < 12; ++i) {
+    a[i] += t[i];
+    ak3[i] += h * t[i];
+  }
+  stageAdjoint(stage[2], ak3, inertia, omegaD, omegaDotD, t, gammaAdjoint);
+  for (int i = 0; i < 12; ++i) {
+    a[i] += t[i];
+    ak2[i] += (0.5 * h) * t[i];
+  }
+  stageAdjoint(stage[1], ak2, inertia, omegaD, omegaDotD, t, gammaAdjoint);
+  for (int i = 0; i < 12; ++i) {
+    a[i] += t[i];
+    ak1[i] += (0.5 * h) * t[i];
+  }
+  stageAdjoint(stage[0], ak1, inertia, omegaD, omegaDotD, t, gammaAdjoint);
+  for (int i = 0; i < 12; ++i) a[i] += t[i];
 }
 
 Vec12 pack(const AttitudeError& e) {
@@ -97,6 +155,7 @@ void AttitudeMpcModel::setProblem(const AttitudeError& initial, const Vec3& omeg
   initial_ = initial;
   omegaD_ = omegaD;
   omegaDotD_ = omegaDotD;
+  constantTorque_ = omegaD.cross(vehicle_.inertia.cwiseProduct(omegaD)) + vehicle_.inertia.cwiseProduct(omegaDotD);
   forwardValid_ = false;
 }
 
@@ -115,13 +174,13 @@ void AttitudeMpcModel::forward(const double* x) {
     for (int s = 0; s < kSubsteps; ++s, ++n) {
       Vec12* stage = &stageInputs_[4 * n];
       stage[0] = z;
-      const Vec12 k1 = evaluateStage(stage[0], gamma, I, omegaD_, omegaDotD_);
+      const Vec12 k1 = evaluateStage(stage[0], gamma, I, omegaD_, omegaDotD_, constantTorque_);
       stage[1] = z + 0.5 * h * k1;
-      const Vec12 k2 = evaluateStage(stage[1], gamma, I, omegaD_, omegaDotD_);
+      const Vec12 k2 = evaluateStage(stage[1], gamma, I, omegaD_, omegaDotD_, constantTorque_);
       stage[2] = z + 0.5 * h * k2;
-      const Vec12 k3 = evaluateStage(stage[2], gamma, I, omegaD_, omegaDotD_);
+      const Vec12 k3 = evaluateStage(stage[2], gamma, I, omegaD_, omegaDotD_, constantTorque_);
       stage[3] = z + h * k3;
-      const Vec12 k4 = evaluateStage(stage[3], gamma, I, omegaD_, omegaDotD_);
+      const Vec12 k4 = evaluateStage(stage[3], gamma, I, omegaD_, omegaDotD_, constantTorque_);
       z += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
       boundaries_[n + 1] = z;
     }
@@ -130,32 +189,18 @@ void AttitudeMpcModel::forward(const double* x) {
 
 void AttitudeMpcModel::backward(const std::vector<Vec12>& seeds, int lastBoundary, double* grad) const {
   const double h = sampleTime_ / kSubsteps;
-  const Vec3& I = vehicle_.inertia;
-  Vec12 a = seeds[lastBoundary];
+  Adjoint<double> a;
+  for (int i = 0; i < 12; ++i) a[i] = seeds[lastBoundary](i);
   for (int n = lastBoundary - 1; n >= 0; --n) {
-    // Reverse sweep through z_{n+1} = z_n + h/6 (k1 + 2 k2 + 2 k3 + k4), k_s = f(stage_s).
-    const Vec12* stage = &stageInputs_[4 * n];
-    Vec12 ak1 = (h / 6.0) * a, ak2 = (h / 3.0) * a, ak3 = (h / 3.0) * a;
-    const Vec12 ak4 = (h / 6.0) * a;
-    Vec12 az = a;
-    Vec3 ag = Vec3::Zero();
-    const Vec12 t4 = stageAdjoint(stage[3], ak4, I, omegaD_, omegaDotD_, &ag);
-    az += t4;
-    ak3 += h * t4;
-    const Vec12 t3 = stageAdjoint(stage[2], ak3, I, omegaD_, omegaDotD_, &ag);
-    az += t3;
-    ak2 += 0.5 * h * t3;
-    const Vec12 t2 = stageAdjoint(stage[1], ak2, I, omegaD_, omegaDotD_, &ag);
-    az += t2;
-    ak1 += 0.5 * h * t2;
-    az += stageAdjoint(stage[0], ak1, I, omegaD_, omegaDotD_, &ag);
+    double ag[3] = {0.0, 0.0, 0.0};
+    sweepBoundary(&stageInputs_[4 * n], h, vehicle_.inertia, omegaD_, omegaDotD_, a, ag);
     const int sample = n / kSubsteps;
-    for (int k = 0; k < 3; ++k) grad[3 * sample + k] += ag(k);
-    a = az + seeds[n];
+    for (int k = 0; k < 3; ++k) grad[3 * sample + k] += ag[k];
+    for (int i = 0; i < 12; ++i) a[i] += seeds[n](i);
   }
 }
 
-double AttitudeMpcModel::cost(const double* x, double* grad) {
+double AttitudeMpcModel::costAndSeeds(const double* x, double* grad) {
   forward(x);
   const double h = sampleTime_ / kSubsteps;
   const int last = steps_ * kSubsteps;
@@ -177,7 +222,50 @@ double AttitudeMpcModel::cost(const double* x, double* grad) {
     value += sampleTime_ * gamma.dot(params_.S.cwiseProduct(gamma));
     if (grad) Eigen::Map<Vec3>(grad + 3 * i) = 2.0 * sampleTime_ * params_.S.cwiseProduct(gamma);
   }
-  if (grad) backward(seeds_, last, grad);
+  return value;
+}
+
+double AttitudeMpcModel::cost(const double* x, double* grad) {
+  const double value = costAndSeeds(x, grad);
+  if (grad) backward(seeds_, steps_ * kSubsteps, grad);
+  return value;
+}
+
+double AttitudeMpcModel::costAndLyapunov(const double* x, double* grad, int remaining, double* lyapunovGrad,
+                                         double* lyapunovValue) {
+  const double value = costAndSeeds(x, grad);
+  const int boundary = remaining * kSubsteps;
+  const Vec12& end = boundaries_[boundary];
+  *lyapunovValue = lyapunov(unpack(end));
+  std::fill(lyapunovGrad, lyapunovGrad + size(), 0.0);
+  // The cost's adjoint alone down to the contraction's boundary, then both side by side: the
+  // same arithmetic, lane by lane, as cost() and lyapunovAtStep() each, in one sweep.
+  const double h = sampleTime_ / kSubsteps;
+  const int last = steps_ * kSubsteps;
+  Adjoint<double> single;
+  for (int i = 0; i < 12; ++i) single[i] = seeds_[last](i);
+  for (int n = last - 1; n >= boundary; --n) {
+    double ag[3] = {0.0, 0.0, 0.0};
+    sweepBoundary(&stageInputs_[4 * n], h, vehicle_.inertia, omegaD_, omegaDotD_, single, ag);
+    const int sample = n / kSubsteps;
+    for (int k = 0; k < 3; ++k) grad[3 * sample + k] += ag[k];
+    for (int i = 0; i < 12; ++i) single[i] += seeds_[n](i);
+  }
+  Vec12 endSeed = Vec12::Zero();
+  endSeed(0) = endSeed(4) = endSeed(8) = -0.5;
+  endSeed.tail<3>() = vehicle_.inertia.cwiseProduct(end.tail<3>());
+  Adjoint<Eigen::Array2d> both;
+  for (int i = 0; i < 12; ++i) both[i] = Eigen::Array2d(single[i], endSeed(i));
+  for (int n = boundary - 1; n >= 0; --n) {
+    Eigen::Array2d ag[3] = {Eigen::Array2d::Zero(), Eigen::Array2d::Zero(), Eigen::Array2d::Zero()};
+    sweepBoundary(&stageInputs_[4 * n], h, vehicle_.inertia, omegaD_, omegaDotD_, both, ag);
+    const int sample = n / kSubsteps;
+    for (int k = 0; k < 3; ++k) {
+      grad[3 * sample + k] += ag[k](0);
+      lyapunovGrad[3 * sample + k] += ag[k](1);
+    }
+    for (int i = 0; i < 12; ++i) both[i](0) += seeds_[n](i);
+  }
   return value;
 }
 

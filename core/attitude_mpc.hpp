@@ -45,6 +45,9 @@ class AttitudeMpcModel {
   void setProblem(const AttitudeError& initial, const Vec3& omegaD, const Vec3& omegaDotD);
   // Cost of eq. (19) for gamma sequence x (3 * steps values); fills grad when non-null.
   double cost(const double* x, double* grad);
+  // Both at once, with both gradients (one forward pass and one backward sweep carrying the two
+  // adjoints): returns the cost, sets *lyapunovValue to L2 at the end of sample `remaining`.
+  double costAndLyapunov(const double* x, double* grad, int remaining, double* lyapunovGrad, double* lyapunovValue);
   // L2 at the end of sample `remaining` (1..steps) of the prediction; fills grad when non-null.
   double lyapunovAtStep(const double* x, int remaining, double* grad);
   // Predicted error after `sample` samples (0..steps).
@@ -58,6 +61,8 @@ class AttitudeMpcModel {
 
  private:
   void forward(const double* x);
+  // The cost after a forward pass; with grad, also its input part in grad and the states' seeds.
+  double costAndSeeds(const double* x, double* grad);
   // Adjoint sweep: seeds[n] is dJ/dz_n for every substep boundary n; writes dJ/dgamma.
   void backward(const std::vector<Vec12>& seeds, int lastBoundary, double* grad) const;
 
@@ -67,6 +72,7 @@ class AttitudeMpcModel {
   int steps_;
   AttitudeError initial_;
   Vec3 omegaD_ = Vec3::Zero(), omegaDotD_ = Vec3::Zero();
+  Vec3 constantTorque_ = Vec3::Zero();  // Wd x I Wd + I dWd
   // Forward-pass storage, sized once per model.
   std::vector<double> lastX_;
   bool forwardValid_ = false;

@@ -32,19 +32,34 @@ TEST(AttitudeMpc, ConvergesFromA30DegreeTilt) {
   EXPECT_LT(s.angularVelocity.norm(), 0.02);
 }
 
-TEST(AttitudeModel, GradientsMatchFiniteDifferences) {
-  const VehicleParams vehicle;
+namespace {
+
+// A model with unequal weights on W~, set to the error (R, omega) and desired rates Wd, dWd.
+AttitudeMpcModel modelWithProblem(const Mat3& R, const Vec3& omega, const Vec3& omegaD, const Vec3& omegaDotD) {
   AttitudeMpcParams params;
   params.Q = Vec3(1.0, 2.0, 0.5);
-  AttitudeMpcModel model(vehicle, params, 0.1);
+  AttitudeMpcModel model(VehicleParams{}, params, 0.1);
   AttitudeError e;
-  e.R = rotationFromEuler(0.3, -0.2, 0.5);
-  e.omega = Vec3(0.2, -0.1, 0.3);
-  model.setProblem(e, Vec3(0.1, 0.05, -0.2), Vec3(0.3, -0.2, 0.1));
-  std::mt19937 rng(7);
+  e.R = R;
+  e.omega = omega;
+  model.setProblem(e, omegaD, omegaDotD);
+  return model;
+}
+
+std::vector<double> randomControls(const AttitudeMpcModel& model, unsigned seed) {
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.5, 1.5);
   std::vector<double> x(model.size());
   for (double& v : x) v = u(rng);
+  return x;
+}
+
+}  // namespace
+
+TEST(AttitudeModel, GradientsMatchFiniteDifferences) {
+  AttitudeMpcModel model = modelWithProblem(rotationFromEuler(0.3, -0.2, 0.5), Vec3(0.2, -0.1, 0.3),
+                                            Vec3(0.1, 0.05, -0.2), Vec3(0.3, -0.2, 0.1));
+  const std::vector<double> x = randomControls(model, 7);
   std::vector<double> g(model.size()), gc(model.size());
   model.cost(x.data(), g.data());
   const int remaining = 6;
@@ -60,6 +75,28 @@ TEST(AttitudeModel, GradientsMatchFiniteDifferences) {
     EXPECT_NEAR(gc[i], fdc, 1e-6 * std::max(1.0, std::abs(fdc))) << "L2, variable " << i;
     if (i >= 3 * remaining) {
       EXPECT_EQ(gc[i], 0.0);  // controls after the period's end cannot matter
+    }
+  }
+}
+
+// The fast path evaluates the cost and L2 with both gradients in one sweep (two adjoints side by
+// side): it must be the same arithmetic as the separate evaluations the finite differences check,
+// to the last bit, at every contraction boundary including the horizon's end.
+TEST(AttitudeModel, FusedSweepEqualsTheSeparateOnes) {
+  AttitudeMpcModel model = modelWithProblem(rotationFromEuler(-0.4, 0.6, 1.1), Vec3(-0.3, 0.2, 0.1),
+                                            Vec3(0.2, -0.1, 0.3), Vec3(-0.1, 0.4, 0.2));
+  const std::vector<double> x = randomControls(model, 3);
+  for (int remaining = 1; remaining <= model.steps(); ++remaining) {
+    std::vector<double> g(model.size()), gc(model.size()), fusedG(model.size()), fusedGc(model.size(), 1.0);
+    const double cost = model.cost(x.data(), g.data());
+    const double l2 = model.lyapunovAtStep(x.data(), remaining, gc.data());
+    double fusedL2 = 0.0;
+    const double fusedCost = model.costAndLyapunov(x.data(), fusedG.data(), remaining, fusedGc.data(), &fusedL2);
+    EXPECT_EQ(fusedCost, cost);
+    EXPECT_EQ(fusedL2, l2);
+    for (int i = 0; i < model.size(); ++i) {
+      EXPECT_EQ(fusedG[i], g[i]) << "cost, remaining " << remaining << ", variable " << i;
+      EXPECT_EQ(fusedGc[i], gc[i]) << "L2, remaining " << remaining << ", variable " << i;
     }
   }
 }
