@@ -58,19 +58,62 @@ Mat3 rotationCurvature(const Mat3& R) {
   return eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() * eigen.eigenvectors().transpose();
 }
 
-// The top six rows of exp(h M), M = [A B; 0 0], to fourth order (Horner): [phi gamma], the
-// sample's transition and its input matrix under the zero-order hold. The bottom rows of every
-// Horner factor stay [0 I], so each factor costs one 6 x 6 by 6 x 9 product.
-Eigen::Matrix<double, 6, 9> sampleTransition(const Eigen::Matrix<double, 6, 9>& M, double h) {
-  Eigen::Matrix<double, 6, 9> unit = Eigen::Matrix<double, 6, 9>::Zero();
-  unit.leftCols<6>().setIdentity();
-  Eigen::Matrix<double, 6, 9> E = unit + (h / 4.0) * M;
-  for (double k : {3.0, 2.0, 1.0}) {
-    Eigen::Matrix<double, 6, 9> ME = M.leftCols<6>().lazyProduct(E);
-    ME.rightCols<3>() += M.rightCols<3>();
-    E = unit + (h / k) * ME;
-  }
+// A X for A the left 6 x 6 block of a tangentLinearisation, whose top rows are [-Wx I]: the top
+// rows of the product are -Wx X_top + X_bottom (a third of the general product's work saved).
+Mat6 applyTangentDynamics(const Mat69& M, const Mat6& X) {
+  Mat6 Y;
+  Y.topRows<3>() = X.bottomRows<3>();
+  Y.topRows<3>().noalias() += M.topLeftCorner<3, 3>() * X.topRows<3>();
+  Y.bottomRows<3>().noalias() = M.block<3, 6>(3, 0) * X;
+  return Y;
+}
+
+// The top six rows of exp(h M), M = [A B; 0 0], to fourth order: [phi gamma], the sample's
+// transition and its input matrix under the zero-order hold. With Psi = I + h/2 A (I + h/3 A (I +
+// h/4 A)) (Horner), phi = I + h A Psi and gamma = h Psi B: three products of A with 6 x 6 factors.
+Mat69 sampleTransition(const Mat69& M, double h) {
+  Mat6 factor = Mat6::Identity() + (h / 4.0) * M.leftCols<6>();
+  factor = Mat6::Identity() + (h / 3.0) * applyTangentDynamics(M, factor);
+  const Mat6 psi = Mat6::Identity() + (h / 2.0) * applyTangentDynamics(M, factor);
+  Mat69 E;
+  E.leftCols<6>() = Mat6::Identity() + h * applyTangentDynamics(M, psi);
+  // B is zero but for its bottom 3 x 3 block.
+  E.rightCols<3>().noalias() = h * (psi.rightCols<3>() * M.block<3, 3>(3, 6));
   return E;
+}
+
+// The Cholesky factor L of a symmetric positive definite 3 x 3 matrix (its lower triangle), written
+// out: Eigen's fixed-size LLT solves a 3 x 6 right-hand side through its general blocked triangular
+// solver, about 1300 instructions a stage. False unless positive definite.
+bool choleskyFactor3(const Mat3& A, Mat3& L) {
+  L.setZero();
+  if (!(A(0, 0) > 0.0)) return false;
+  L(0, 0) = std::sqrt(A(0, 0));
+  L(1, 0) = A(1, 0) / L(0, 0);
+  L(2, 0) = A(2, 0) / L(0, 0);
+  const double pivot1 = A(1, 1) - L(1, 0) * L(1, 0);
+  if (!(pivot1 > 0.0)) return false;
+  L(1, 1) = std::sqrt(pivot1);
+  L(2, 1) = (A(2, 1) - L(2, 0) * L(1, 0)) / L(1, 1);
+  const double pivot2 = A(2, 2) - L(2, 0) * L(2, 0) - L(2, 1) * L(2, 1);
+  if (!(pivot2 > 0.0)) return false;
+  L(2, 2) = std::sqrt(pivot2);
+  return true;
+}
+
+// (L L')^-1 B, column by column.
+template <int Cols>
+Eigen::Matrix<double, 3, Cols> choleskySolve3(const Mat3& L, const Eigen::Matrix<double, 3, Cols>& B) {
+  Eigen::Matrix<double, 3, Cols> X;
+  for (int j = 0; j < Cols; ++j) {
+    const double y0 = B(0, j) / L(0, 0);
+    const double y1 = (B(1, j) - L(1, 0) * y0) / L(1, 1);
+    const double y2 = (B(2, j) - L(2, 0) * y0 - L(2, 1) * y1) / L(2, 2);
+    X(2, j) = y2 / L(2, 2);
+    X(1, j) = (y1 - L(2, 1) * X(2, j)) / L(1, 1);
+    X(0, j) = (y0 - L(1, 0) * X(1, j) - L(2, 0) * X(2, j)) / L(0, 0);
+  }
+  return X;
 }
 
 }  // namespace
@@ -84,7 +127,7 @@ AttitudeGaussNewton::AttitudeGaussNewton(int variables)
       input_(static_cast<size_t>(variables / 3)),
       costToGoInput_(static_cast<size_t>(variables / 3)),
       inputHessian_(static_cast<size_t>(variables / 3)),
-      inputFactor_(static_cast<size_t>(variables / 3), Eigen::LLT<Eigen::Matrix3d>(Eigen::Matrix3d::Identity())),
+      inputFactor_(static_cast<size_t>(variables / 3), Eigen::Matrix3d::Identity()),
       coupling_(static_cast<size_t>(variables / 3)),
       gain_(static_cast<size_t>(variables / 3)),
       feedForward_(static_cast<size_t>(variables / 3)),
@@ -186,15 +229,14 @@ bool AttitudeGaussNewton::factorise() {
       reduced.col(r).setZero();
       reduced(r, r) = 1.0;
     }
-    inputFactor_[k].compute(reduced);
-    if (inputFactor_[k].info() != Eigen::Success) return false;
+    if (!choleskyFactor3(reduced, inputFactor_[k])) return false;
     if (k == 0) break;  // x_0 is given: nothing couples to it
     const Mat6 costToGoState = P * phi_[k];
     Mat36& coupling = coupling_[k];
     coupling.noalias() = input_[k].transpose() * costToGoState;
     for (int r = 0; r < 3; ++r)
       if (state_(3 * k + r) != 0) coupling.row(r).setZero();
-    gain_[k] = -inputFactor_[k].solve(coupling);
+    gain_[k] = -choleskySolve3<6>(inputFactor_[k], coupling);
     eliminated.noalias() = phi_[k].transpose() * costToGoState;
     eliminated.noalias() += coupling.transpose() * gain_[k];
   }
@@ -215,7 +257,7 @@ void AttitudeGaussNewton::solveFactorised(const Eigen::VectorXd& b, const Eigen:
     Vec3 c = inputHessian_[k] * fixedInputs + input_[k].transpose() * p - b.segment<3>(3 * k);
     for (int r = 0; r < 3; ++r)
       if (state_(3 * k + r) != 0) c(r) = 0.0;
-    feedForward_[k] = -inputFactor_[k].solve(c);
+    feedForward_[k] = -choleskySolve3<1>(inputFactor_[k], c);
     if (k == 0) break;
     p = phi_[k].transpose() * (costToGoInput_[k] * fixedInputs + p) + coupling_[k].transpose() * feedForward_[k];
   }

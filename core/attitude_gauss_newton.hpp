@@ -15,7 +15,6 @@
 // Hessian still ask for) is below tolerance. Anything else (no descent, too many iterations, a
 // Hessian that is not positive definite, an active set that does not settle) returns false and the
 // caller runs SLSQP instead.
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <vector>
 
@@ -97,7 +96,7 @@ class AttitudeGaussNewton {
   // the feedback gain; the solve's feed-forward terms and the states of a product's trajectory.
   std::vector<Mat63> costToGoInput_;
   std::vector<Eigen::Matrix3d> inputHessian_;
-  std::vector<Eigen::LLT<Eigen::Matrix3d>> inputFactor_;
+  std::vector<Eigen::Matrix3d> inputFactor_;  // lower triangular
   std::vector<Mat36> coupling_, gain_;
   std::vector<Eigen::Vector3d> feedForward_;
   std::vector<Vec6> states_;
