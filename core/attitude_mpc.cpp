@@ -21,21 +21,31 @@ constexpr double kConstraintTolerance = 1e-8;
 // `constantTorque` is Wd x I Wd + I dWd, the same at every stage of a problem.
 Vec12 evaluateStage(const Vec12& z, const Vec3& gamma, const Vec3& inertia, const Vec3& omegaD,
                     const Vec3& omegaDotD, const Vec3& constantTorque) {
-  const Eigen::Map<const Mat3> R(z.data());
-  const Vec3 W = z.tail<3>();
-  const Vec3 a = R.transpose() * omegaD;
-  const Vec3 b = R.transpose() * omegaDotD;
-  const Vec3 w = W + a;
-  const Vec3 torque = -w.cross(inertia.cwiseProduct(w)) + constantTorque + gamma +
-                      inertia.cwiseProduct(W.cross(a)) - inertia.cwiseProduct(b);
+  // Written out on scalars (R(i, j) is z[i + 3 j]): Eigen's 3-vector expressions do not vectorise
+  // and cost twice the arithmetic in instructions here.
+  const double W0 = z(9), W1 = z(10), W2 = z(11);
+  double a[3], b[3];
+  for (int j = 0; j < 3; ++j) {
+    a[j] = z(3 * j) * omegaD(0) + z(3 * j + 1) * omegaD(1) + z(3 * j + 2) * omegaD(2);
+    b[j] = z(3 * j) * omegaDotD(0) + z(3 * j + 1) * omegaDotD(1) + z(3 * j + 2) * omegaDotD(2);
+  }
+  const double w0 = W0 + a[0], w1 = W1 + a[1], w2 = W2 + a[2];
+  const double Iw0 = inertia(0) * w0, Iw1 = inertia(1) * w1, Iw2 = inertia(2) * w2;
   Vec12 dz;
+  // I dW~/dt = -w x I w + (Wd x I Wd + I dWd) + gamma + I (W~ x a) - I b.
+  dz(9) = (-(w1 * Iw2 - w2 * Iw1) + constantTorque(0) + gamma(0) + inertia(0) * (W1 * a[2] - W2 * a[1]) -
+           inertia(0) * b[0]) / inertia(0);
+  dz(10) = (-(w2 * Iw0 - w0 * Iw2) + constantTorque(1) + gamma(1) + inertia(1) * (W2 * a[0] - W0 * a[2]) -
+            inertia(1) * b[1]) / inertia(1);
+  dz(11) = (-(w0 * Iw1 - w1 * Iw0) + constantTorque(2) + gamma(2) + inertia(2) * (W0 * a[1] - W1 * a[0]) -
+            inertia(2) * b[2]) / inertia(2);
   // R Wx, row by row: row r of R times Wx is (R_r x W)'.
   for (int r = 0; r < 3; ++r) {
-    dz(r) = R(r, 1) * W(2) - R(r, 2) * W(1);
-    dz(r + 3) = R(r, 2) * W(0) - R(r, 0) * W(2);
-    dz(r + 6) = R(r, 0) * W(1) - R(r, 1) * W(0);
+    const double R0 = z(r), R1 = z(r + 3), R2 = z(r + 6);
+    dz(r) = R1 * W2 - R2 * W1;
+    dz(r + 3) = R2 * W0 - R0 * W2;
+    dz(r + 6) = R0 * W1 - R1 * W0;
   }
-  dz.tail<3>() = torque.cwiseQuotient(inertia);
   return dz;
 }
 
@@ -174,14 +184,13 @@ void AttitudeMpcModel::forward(const double* x) {
     for (int s = 0; s < kSubsteps; ++s, ++n) {
       Vec12* stage = &stageInputs_[4 * n];
       stage[0] = z;
-      const Vec12 k1 = evaluateStage(stage[0], gamma, I, omegaD_, omegaDotD_, constantTorque_);
-      stage[1] = z + 0.5 * h * k1;
-      const Vec12 k2 = evaluateStage(stage[1], gamma, I, omegaD_, omegaDotD_, constantTorque_);
-      stage[2] = z + 0.5 * h * k2;
-      const Vec12 k3 = evaluateStage(stage[2], gamma, I, omegaD_, omegaDotD_, constantTorque_);
-      stage[3] = z + h * k3;
-      const Vec12 k4 = evaluateStage(stage[3], gamma, I, omegaD_, omegaDotD_, constantTorque_);
-      z += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      // One call site, so that the stage is inlined.
+      Vec12 k[4];
+      for (int r = 0; r < 4; ++r) {
+        k[r] = evaluateStage(stage[r], gamma, I, omegaD_, omegaDotD_, constantTorque_);
+        if (r < 3) stage[r + 1] = z + (r < 2 ? 0.5 * h : h) * k[r];
+      }
+      z += (h / 6.0) * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3]);
       boundaries_[n + 1] = z;
     }
   }
