@@ -35,34 +35,47 @@ void PositionSqp::evaluate(PositionMpc::Problem& problem, const Eigen::VectorXd&
 
 bool PositionSqp::factorise(const PositionMpc::Problem& problem) {
   const Eigen::MatrixXd& M = problem.reducedMap;
+  // The constraints' Hessians are low-rank: 1/2 |e|^2 with e affine in y has M' M (convex), a check
+  // point r^2 - d'Pd has -2 M' P M (concave). Their rows, scaled by the square roots of the
+  // multipliers (and of P >= 0), are stacked so that each sum is one matrix product.
+  Eigen::Index convexRows = 0, concaveRows = 0;
+  int c = 0;
+  Eigen::Index r = 0;
+  if (problem.contractionActive) {
+    if (multipliers_(c) > 0.0) {
+      stackedRows_.resize(6 + 3 * static_cast<Eigen::Index>(problem.checks.size()), k_);
+      stackedRows_.topRows<6>() = std::sqrt(multipliers_(c)) * M.middleRows<6>(r);
+      convexRows = 6;
+    }
+    ++c;
+    r += 6;
+  }
+  if (convexRows == 0) stackedRows_.resize(3 * static_cast<Eigen::Index>(problem.checks.size()), k_);
+  for (const CheckPoint& check : problem.checks) {
+    const double weight = multipliers_(c);
+    if (weight > 0.0) {
+      const Vec3 scale = (2.0 * weight * problem.obstacles[check.obstacle].P).cwiseSqrt();
+      stackedRows_.middleRows<3>(convexRows + concaveRows) = scale.asDiagonal() * M.middleRows<3>(r);
+      concaveRows += 3;
+    }
+    ++c;
+    r += 3;
+  }
+  convexHessian_.setIdentity(k_, k_);
+  if (convexRows > 0) convexHessian_.noalias() += stackedRows_.topRows(convexRows).transpose() * stackedRows_.topRows(convexRows);
   // First the exact Hessian of the Lagrangian, then that made convex (see below), then without the
   // concave obstacle terms (the step stays a descent direction of the merit function, only the
   // convergence is slower).
-  // Attempt 0: exact; 1: augmented (below); 2: without the obstacle terms.
   for (int attempt = 0; attempt < 3; ++attempt) {
-    H_.setIdentity(k_, k_);
-    int c = 0;
-    Eigen::Index r = 0;
-    bool concave = false;
-    if (problem.contractionActive) {
-      // 1/2 |e|^2 with e affine in y: Hessian M' M.
-      if (multipliers_(c) > 0.0) H_.noalias() += multipliers_(c) * (M.middleRows<6>(r).transpose() * M.middleRows<6>(r));
-      ++c;
-      r += 6;
-    }
-    for (const CheckPoint& check : problem.checks) {
-      // r^2 - d'Pd with d affine in y: Hessian -2 M' P M, concave.
-      const double weight = multipliers_(c);
-      if (attempt < 2 && weight > 0.0) {
-        const Vec3 P = problem.obstacles[check.obstacle].P;
-        H_.noalias() -= (2.0 * weight) * (M.middleRows<3>(r).transpose() * P.asDiagonal() * M.middleRows<3>(r));
-        concave = true;
-      }
-      ++c;
-      r += 3;
+    const bool concave = attempt < 2 && concaveRows > 0;
+    if (attempt == 1 && !concave) continue;
+    if (attempt == 2 && concaveRows == 0) return false;  // the same matrix as attempt 0
+    H_ = convexHessian_;
+    if (concave) {
+      const auto rows = stackedRows_.middleRows(convexRows, concaveRows);
+      H_.noalias() -= rows.transpose() * rows;
     }
     if (attempt == 1) {
-      if (!concave) continue;
       // Adding sigma a a' for the constraints active at the last programme leaves its solution
       // unchanged while they stay active (a'd is fixed there), and makes H positive definite when
       // the Hessian of the Lagrangian is so on their null space (second-order sufficiency).
@@ -76,13 +89,22 @@ bool PositionSqp::factorise(const PositionMpc::Problem& problem) {
   return false;
 }
 
+const Eigen::VectorXd& PositionSqp::activeStep(const Eigen::VectorXd& lambda) {
+  step_.setZero(k_);
+  for (size_t a = 0; a < active_.size(); ++a) step_.noalias() += lambda(static_cast<Eigen::Index>(a)) * E_.col(active_[a]);
+  llt_.matrixU().solveInPlace(step_);
+  return step_;
+}
+
 bool PositionSqp::solveQp(const Eigen::VectorXd& y) {
   // With V = H^-1 A' and G = A V, an active set W gives the multipliers from G_WW l = c_W - (A p)_W
   // (p = H^-1 y), the step d = -p - V_W l and the linearised constraints c - A p - G_:W l: the
-  // whole active-set search runs on m-sized data.
+  // whole active-set search runs on m-sized data. With H = L L', G = E'E for E = L^-1 A', and V_W l
+  // = L^-T (E_W l) is formed for the final l only: one triangular solve with m columns, not two.
   p_ = llt_.solve(y);
-  V_ = llt_.solve(A_.transpose());
-  G_.noalias() = A_ * V_;
+  E_ = A_.transpose();
+  llt_.matrixL().solveInPlace(E_);
+  G_.noalias() = E_.transpose() * E_;
   q_.noalias() = A_ * p_;
   slack_ = c_ - q_;  // the linearised constraints at the unconstrained step
   inActive_.assign(m_, 0);
@@ -129,12 +151,9 @@ bool PositionSqp::solveQp(const Eigen::VectorXd& y) {
       inActive_[add] = 1;
       continue;
     }
-    d_ = -p_;
     multipliers_.setZero(m_);
-    for (int a = 0; a < w; ++a) {
-      d_.noalias() -= lambdaW_(a) * V_.col(active_[a]);
-      multipliers_(active_[a]) = lambdaW_(a);
-    }
+    for (int a = 0; a < w; ++a) multipliers_(active_[a]) = lambdaW_(a);
+    d_ = -p_ - activeStep(lambdaW_);
     return d_.allFinite() && multipliers_.maxCoeff() <= kMaxMultiplier;
   }
   return false;
@@ -188,7 +207,7 @@ PositionSqpOutcome PositionSqp::solve(PositionMpc::Problem& problem, Eigen::Vect
       // final Schur complement.
       for (size_t a = 0; a < active_.size(); ++a) rhsW_(static_cast<Eigen::Index>(a)) = trialValues_(active_[a]);
       lambdaW_ = schur_.solve(rhsW_);
-      for (size_t a = 0; a < active_.size(); ++a) trial_.noalias() -= lambdaW_(static_cast<Eigen::Index>(a)) * V_.col(active_[a]);
+      trial_ -= activeStep(lambdaW_);
       accepted = acceptable(1.0);
     }
     if (!accepted) return out;

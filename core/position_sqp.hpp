@@ -44,15 +44,18 @@ class PositionSqp {
   bool factorise(const PositionMpc::Problem& problem);
   // min 1/2 d'Hd + y'd s.t. c + A d <= 0, by a dual active set on the Schur complement A H^-1 A'.
   bool solveQp(const Eigen::VectorXd& y);
+  // V_W l = H^-1 A_W' l for the active set's multipliers l.
+  const Eigen::VectorXd& activeStep(const Eigen::VectorXd& lambda);
 
   int m_ = 0, k_ = 0;
   Eigen::VectorXd c_, multipliers_, trialValues_;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> A_;
   std::vector<double> jacobian_;
-  Eigen::MatrixXd H_, V_, G_, Gw_;
+  Eigen::MatrixXd H_, E_, G_, Gw_;  // E = L^-1 A' with H = L L'; G = E'E
+  Eigen::MatrixXd stackedRows_, convexHessian_;  // see factorise()
   Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::LDLT<Eigen::MatrixXd> schur_;
-  Eigen::VectorXd p_, q_, d_, lambdaW_, rhsW_, slack_, trial_;
+  Eigen::VectorXd p_, q_, d_, lambdaW_, rhsW_, slack_, trial_, step_;
   std::vector<int> active_;
   std::vector<char> inActive_;
 };
