@@ -166,7 +166,7 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
   controllerObstacles(s, X, t, reference, obstacles, mode);
   Problem& pb = *problem_;
   s.warm = clampToBounds(pb, shiftedPlan(plan_, havePlan_));  // the previous plan shifted by one sample
-  s.solved = exactShortcuts(s, X);
+  s.solved = exactShortcuts(s);
   if (!s.solved) {
     chooseActiveSet(s);
     slsqpRounds(s);
@@ -347,11 +347,11 @@ void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const 
   pb.upper = stackedBound(params_.uMax, Pp);
 }
 
-bool PositionMpc::exactShortcuts(Sample& s, const Vec6& X) {
+bool PositionMpc::exactShortcuts(Sample& s) {
   Problem& pb = *problem_;
   // The unconstrained minimiser of the tracking cost is the exact optimum whenever it is feasible.
-  s.closedForm = model_.unconstrainedGain() * X;
-  if (s.anyOffset) s.closedForm -= model_.solveHessian(s.linear);
+  // U = -H^-1 (F X + linear offsets) = -T T' (F X + ...) = -T b, b the whitened linear term.
+  s.closedForm = -model_.unwhiten(pb.linearTerm);
   s.U = s.closedForm;
   // The solution of a relaxation is the exact optimum whenever it is feasible: the unconstrained
   // minimiser, or, when it misses the contraction, the minimiser under the contraction alone
@@ -362,7 +362,7 @@ bool PositionMpc::exactShortcuts(Sample& s, const Vec6& X) {
     Eigen::VectorXd w;
     const Vec6 e = model_.contractionFree(pb.remaining) * pb.nominal + pb.contractionOffset;
     if (solveContractionOnly(pb.linearTerm, e, model_.contractionMapWhite(pb.remaining), pb.bound, &w))
-      s.relaxed = model_.whitening() * w;
+      s.relaxed = model_.unwhiten(w);
     else
       release(ContractionRelease::NoControl);  // now, rather than after a failed solve
   }
@@ -467,7 +467,7 @@ void PositionMpc::slsqpRounds(Sample& s) {
     if (!fast) runNlopt(variables, useSubspace, m);
     if (useSubspace) w = pb.Z * variables - pb.linearTerm;
     else w = variables;
-    x = model_.whitening() * w;
+    x = model_.unwhiten(w);
   };
 
   // Solves from plan `x` (in U), growing the problem by whatever the solution violates that was

@@ -63,10 +63,10 @@ class PositionMpcModel {
   // (period i's nodes are offset by (I + A s) D_i); addPeriodOffsetTerm adds one such term.
   Eigen::MatrixXd periodLinear(int period) const;
   void addPeriodOffsetTerm(int period, const Vec6& offset, Eigen::VectorXd& linear) const;
-  // H^{-1} v = T T' v, for the closed-form plan with offsets, and T' v; each axis on its own
-  // entries (T is block-diagonal in the axes), a third of the dense products' work.
-  Eigen::VectorXd solveHessian(const Eigen::VectorXd& v) const;
+  // T' v and T w, each axis on its own entries (T is block-diagonal in the axes), a third of the
+  // dense products' work. H^-1 = T T': the unconstrained plan is -T b for the linear term b.
   Eigen::VectorXd whiteningTransposedTimes(const Eigen::VectorXd& v) const;
+  Eigen::VectorXd unwhiten(const Eigen::VectorXd& w) const;  // U = T w
 
   // Position error eps1 at the end of period i (i = 0..Pp-1) is endPositionFree X0 +
   // endPositionMap U, rows 3i..3i+2 of these stacked matrices.
@@ -182,7 +182,7 @@ class PositionMpc {
   void contractionBookkeeping(Sample& s, const Vec6& X);
   void controllerObstacles(Sample& s, const Vec6& X, double t, const PolylineReference& reference,
                            const std::vector<Obstacle>& obstacles, AvoidanceMode mode);
-  bool exactShortcuts(Sample& s, const Vec6& X);
+  bool exactShortcuts(Sample& s);
   void chooseActiveSet(Sample& s);
   void slsqpRounds(Sample& s);
   void classify(Sample& s);

@@ -236,30 +236,31 @@ PositionMpcModel::PeriodComposition PositionMpcModel::composeOverPeriods(const E
 
 namespace {
 
-// out = T' v, or T T' v, where T is block-diagonal in the axes with the given blocks.
-Eigen::VectorXd axisWiseWhitening(const PositionMpcModel::AxisMaps (&axes)[3], const Eigen::VectorXd& v, bool andBack) {
+enum class Whitening { Transposed, Forward };  // T' v, T v
+
+// T is block-diagonal in the axes with the axes' blocks T.
+Eigen::VectorXd axisWiseWhitening(const PositionMpcModel::AxisMaps (&axes)[3], const Eigen::VectorXd& v, Whitening which) {
   const Eigen::Index steps = axes[0].T.rows();
   Eigen::VectorXd out(v.size()), part(steps), image(steps);
   for (int axis = 0; axis < 3; ++axis) {
     for (Eigen::Index c = 0; c < steps; ++c) part(c) = v(3 * c + axis);
     // Dense products over the triangular blocks: at this size Eigen's triangular kernels cost
     // more in set-up than the zeros they skip.
-    image.noalias() = axes[axis].T.transpose() * part;
-    if (andBack) part.noalias() = axes[axis].T * image;
-    const Eigen::VectorXd& result = andBack ? part : image;
-    for (Eigen::Index c = 0; c < steps; ++c) out(3 * c + axis) = result(c);
+    if (which == Whitening::Forward) image.noalias() = axes[axis].T * part;
+    else image.noalias() = axes[axis].T.transpose() * part;
+    for (Eigen::Index c = 0; c < steps; ++c) out(3 * c + axis) = image(c);
   }
   return out;
 }
 
 }  // namespace
 
-Eigen::VectorXd PositionMpcModel::solveHessian(const Eigen::VectorXd& v) const {
-  return axisWiseWhitening(axes_, v, true);  // H = Lt' Lt, T = Lt^-1
+Eigen::VectorXd PositionMpcModel::whiteningTransposedTimes(const Eigen::VectorXd& v) const {
+  return axisWiseWhitening(axes_, v, Whitening::Transposed);
 }
 
-Eigen::VectorXd PositionMpcModel::whiteningTransposedTimes(const Eigen::VectorXd& v) const {
-  return axisWiseWhitening(axes_, v, false);
+Eigen::VectorXd PositionMpcModel::unwhiten(const Eigen::VectorXd& w) const {
+  return axisWiseWhitening(axes_, w, Whitening::Forward);
 }
 
 Vec6 PositionMpcModel::predictState(const Vec6& X0, const Eigen::VectorXd& U, double tau) const {

@@ -138,14 +138,16 @@ TEST(PositionModel, EveryMapHoldsWithADifferentWeightOnEachAxis) {
   EXPECT_LT((model.nodePositionMapWhite() - model.nodePositionMap() * T).norm(), 1e-9);
   EXPECT_LT((model.contractionMapWhite(7) - model.contractionMap(7) * T).norm(), 1e-9);
 
-  // The cost's Hessian is 2 H = 2 Lt' Lt, solveHessian inverts H, and the unconstrained gain
-  // zeroes the gradient.
+  // The cost's Hessian is 2 H = 2 Lt' Lt, T T' inverts H, T w is the whitening, and the
+  // unconstrained gain zeroes the gradient.
   Eigen::VectorXd g(n), g0(n);
   model.trackingCost(U, X0, g.data());
   model.trackingCost(zero, X0, g0.data());
   const Eigen::VectorXd HU = 0.5 * (g - g0);
   EXPECT_LT((model.choleskyFactorTransposed().transpose() * (model.choleskyFactorTransposed() * U) - HU).norm(), 1e-9);
-  EXPECT_LT((model.solveHessian(HU) - U).norm(), 1e-9);
+  EXPECT_LT((model.unwhiten(model.whiteningTransposedTimes(HU)) - U).norm(), 1e-9);
+  EXPECT_LT((model.unwhiten(U) - T * U).norm(), 1e-12);
+  EXPECT_LT((model.whiteningTransposedTimes(U) - T.transpose() * U).norm(), 1e-12);
   model.trackingCost(model.unconstrainedGain() * X0, X0, g.data());
   EXPECT_LT(g.norm(), 1e-9);
   // The gradient at U = 0 is 2 F X0, and whiteLinear is T' F.
