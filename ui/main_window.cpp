@@ -135,10 +135,10 @@ void MainWindow::buildDocks(const mpc::Scenario& scenario) {
   plots_ = new PlotsPanel(this);
   plotsDock_ = makeDock(this, tr("Plots"), "plotsDock", plots_, true, 340);
   addDockWidget(Qt::LeftDockWidgetArea, plotsDock_);
-  // Every chart repaint makes Qt compose the whole window again with the GL view, which a software
-  // renderer pays for: the dock starts hidden (View > Plots), and its charts hold still while a
-  // mouse button is held in the view (docs/measurements.md, frame rate).
-  plotsDock_->hide();
+  // Open from the start: every chart repaint makes Qt compose the whole window again with the GL
+  // view, and with the dock open the view still orbits at 60 fps or more flying at 5x on a
+  // software renderer (docs/measurements.md, frame rate). Its charts hold still while a mouse
+  // button is held in the view.
   plots_->setScenario(scenario);
   plots_->start(feed_);
 

@@ -39,9 +39,12 @@ void PlotsTest::init() {
   window_ = test::openWindow(test::paperScenario());
   plots_ = window_->plotsPanel();
   QVERIFY(plots_);
-  // The dock starts hidden (it costs the 3D view frame rate); the operator opens it from View.
+  // The dock starts open (the 3D view keeps its frame rate with it, docs/measurements.md); the
+  // operator closes and opens it from View.
   auto* dock = window_->findChild<QDockWidget*>("plotsDock");
-  QVERIFY(dock && !dock->isVisible());
+  QVERIFY(dock && dock->isVisible());
+  dock->toggleViewAction()->trigger();
+  QVERIFY(!dock->isVisible());
   dock->toggleViewAction()->trigger();
   QVERIFY(dock->isVisible());
 }
