@@ -4,6 +4,7 @@
 // (MPC_UI_MIN_FPS overrides it). MPC_UI_TABLE=1 opens the mission table. MPC_UI_DRAG_RADIUS=1 first drags out a sphere at the largest
 // legal radius. MPC_UI_ZOOM=N turns the wheel N notches towards the scene first (a near view);
 // MPC_UI_SHOT=NAME saves the view as NAME.png (saveShot) before the orbit. MPC_UI_SPEED=5 flies at 5x real time.
+// MPC_UI_PLOTS=0 closes the plots dock (open by default).
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QEventLoop>
@@ -35,12 +36,12 @@ void FrameRateTest::orbitWhileSimulatingAtRealTime() {
     scenario = r.scenario;
   }
   auto w = test::openWindow(scenario);
-  // MPC_UI_PLOTS=1: with the live plots dock open, as an operator watching the curves would.
-  if (qEnvironmentVariableIntValue("MPC_UI_PLOTS") == 1) {
-    w->findChild<QDockWidget*>("plotsDock")->show();
-    if (qEnvironmentVariableIntValue("MPC_UI_FLOAT") == 1) w->findChild<QDockWidget*>("plotsDock")->setFloating(true);
-    test::settle(*w, 200);
-  }
+  // The live plots dock starts open, as an operator watching the curves has it; MPC_UI_PLOTS=0
+  // closes it, MPC_UI_FLOAT=1 floats it.
+  auto* plotsDock = w->findChild<QDockWidget*>("plotsDock");
+  if (qEnvironmentVariableIsSet("MPC_UI_PLOTS") && qEnvironmentVariableIntValue("MPC_UI_PLOTS") == 0) plotsDock->hide();
+  if (qEnvironmentVariableIntValue("MPC_UI_FLOAT") == 1) plotsDock->setFloating(true);
+  test::settle(*w, 200);
   // MPC_UI_TABLE=1: with the mission table open (it follows the document, not the run).
   if (qEnvironmentVariableIntValue("MPC_UI_TABLE") == 1) {
     w->findChild<QDockWidget*>("missionTableDock")->show();
