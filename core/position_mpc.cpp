@@ -442,7 +442,7 @@ void PositionMpc::slsqpRounds(Sample& s) {
 
   // One run from plan x (in U), over all of w or over the subspace of the constraints.
   auto runOnce = [&](Eigen::VectorXd& x) {
-    Eigen::VectorXd w = model_.choleskyFactorTransposed() * x;
+    Eigen::VectorXd w = model_.whiten(x);
     const int m = pb.constraintCount();
     tolerances.assign(m, kConstraintTolerance);
     pb.jacobianFull.resize(static_cast<size_t>(m) * n);

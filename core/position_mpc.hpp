@@ -63,10 +63,11 @@ class PositionMpcModel {
   // (period i's nodes are offset by (I + A s) D_i); addPeriodOffsetTerm adds one such term.
   Eigen::MatrixXd periodLinear(int period) const;
   void addPeriodOffsetTerm(int period, const Vec6& offset, Eigen::VectorXd& linear) const;
-  // T' v and T w, each axis on its own entries (T is block-diagonal in the axes), a third of the
+  // T' v, T w and Lt U, each axis on its own entries (T is block-diagonal in the axes), a third of the
   // dense products' work. H^-1 = T T': the unconstrained plan is -T b for the linear term b.
   Eigen::VectorXd whiteningTransposedTimes(const Eigen::VectorXd& v) const;
   Eigen::VectorXd unwhiten(const Eigen::VectorXd& w) const;  // U = T w
+  Eigen::VectorXd whiten(const Eigen::VectorXd& U) const;    // w = Lt U
 
   // Position error eps1 at the end of period i (i = 0..Pp-1) is endPositionFree X0 +
   // endPositionMap U, rows 3i..3i+2 of these stacked matrices.
@@ -96,10 +97,11 @@ class PositionMpcModel {
   PeriodComposition composeOverPeriods(const Eigen::VectorXd& factors) const;
 
   // The maps not needed at every sample are kept per axis only (a third of the memory, every
-  // page of which is a fault on first touch) and the interleaved ones above are formed on demand.
+  // page of which is a fault on first touch) and the interleaved ones above are formed on demand;
+  // the whitening's blocks T and Lt are kept too, for the products axis by axis.
   // The maps of one axis: its Pp controls, its states (p, v), its rows of the stacked maps.
   struct AxisMaps {
-    Eigen::MatrixXd H, Hq, F, T, endMap, nodeMap;
+    Eigen::MatrixXd H, Hq, F, T, Lt, endMap, nodeMap;
     std::vector<Eigen::MatrixXd> contractionMap, periodLinear;
   };
 

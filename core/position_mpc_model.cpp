@@ -156,6 +156,7 @@ PositionMpcModel::PositionMpcModel(double mass, const PositionMpcParams& params,
     kept.Hq = std::move(part.Hq);
     kept.F = std::move(part.F);
     kept.T = std::move(part.T);
+    kept.Lt = std::move(part.Lt);
     kept.endMap = std::move(part.endMap);
     kept.nodeMap = std::move(part.nodeMap);
     kept.contractionMap = std::move(part.contractionMap);
@@ -236,7 +237,7 @@ PositionMpcModel::PeriodComposition PositionMpcModel::composeOverPeriods(const E
 
 namespace {
 
-enum class Whitening { Transposed, Forward };  // T' v, T v
+enum class Whitening { Transposed, Forward, Inverse };  // T' v, T v, T^-1 v = Lt v
 
 // T is block-diagonal in the axes with the axes' blocks T.
 Eigen::VectorXd axisWiseWhitening(const PositionMpcModel::AxisMaps (&axes)[3], const Eigen::VectorXd& v, Whitening which) {
@@ -247,6 +248,7 @@ Eigen::VectorXd axisWiseWhitening(const PositionMpcModel::AxisMaps (&axes)[3], c
     // Dense products over the triangular blocks: at this size Eigen's triangular kernels cost
     // more in set-up than the zeros they skip.
     if (which == Whitening::Forward) image.noalias() = axes[axis].T * part;
+    else if (which == Whitening::Inverse) image.noalias() = axes[axis].Lt * part;
     else image.noalias() = axes[axis].T.transpose() * part;
     for (Eigen::Index c = 0; c < steps; ++c) out(3 * c + axis) = image(c);
   }
@@ -261,6 +263,10 @@ Eigen::VectorXd PositionMpcModel::whiteningTransposedTimes(const Eigen::VectorXd
 
 Eigen::VectorXd PositionMpcModel::unwhiten(const Eigen::VectorXd& w) const {
   return axisWiseWhitening(axes_, w, Whitening::Forward);
+}
+
+Eigen::VectorXd PositionMpcModel::whiten(const Eigen::VectorXd& U) const {
+  return axisWiseWhitening(axes_, U, Whitening::Inverse);
 }
 
 Vec6 PositionMpcModel::predictState(const Vec6& X0, const Eigen::VectorXd& U, double tau) const {

@@ -147,6 +147,7 @@ TEST(PositionModel, EveryMapHoldsWithADifferentWeightOnEachAxis) {
   EXPECT_LT((model.choleskyFactorTransposed().transpose() * (model.choleskyFactorTransposed() * U) - HU).norm(), 1e-9);
   EXPECT_LT((model.unwhiten(model.whiteningTransposedTimes(HU)) - U).norm(), 1e-9);
   EXPECT_LT((model.unwhiten(U) - T * U).norm(), 1e-12);
+  EXPECT_LT((model.whiten(U) - model.choleskyFactorTransposed() * U).norm(), 1e-12);
   EXPECT_LT((model.whiteningTransposedTimes(U) - T.transpose() * U).norm(), 1e-12);
   model.trackingCost(model.unconstrainedGain() * X0, X0, g.data());
   EXPECT_LT(g.norm(), 1e-9);
