@@ -218,7 +218,7 @@ class PositionReplay {
     if (r.status != mpc::SolveStatus::ClosedForm) out.constraints = mpc_->lastConstraintCount();
     // The NLopt objective of this sample (whitened variables) at the applied plan: it depends on
     // X, t and the reference only, so it is the same function for every configuration.
-    const Eigen::VectorXd w = mpc_->model().choleskyFactorTransposed() * mpc_->plan();
+    const Eigen::VectorXd w = mpc_->model().whiten(mpc_->plan());
     out.cost = mpc_->lastObjective(w, nullptr);
     // Every obstacle at every predicted end point, against the true obstacle plus the margin.
     const double margin = params_.safetyMargin;

@@ -41,14 +41,14 @@ class PositionMpcModel {
 
   // Quadratic tracking cost of eq. (9) (with the S-term), and optionally its gradient.
   double trackingCost(const Eigen::Ref<const Eigen::VectorXd>& U, const Vec6& X0, double* gradient) const;
-  // The unconstrained minimiser of trackingCost: U = K X0.
-  const Eigen::MatrixXd& unconstrainedGain() const { return K_; }
+  // The unconstrained minimiser of trackingCost: U = K X0, K = -H^-1 F = -T T' F.
+  Eigen::MatrixXd unconstrainedGain() const { return -T_ * whiteLinear_; }
 
   // Whitened variables w = L^T U with H = L L^T: the tracking cost becomes w'w + 2 w' (b X0) + c,
   // whose Hessian is the identity SLSQP starts from, so its first step is already Newton's.
   // U = whitening() w; the *White maps are the maps above composed with whitening().
   const Eigen::MatrixXd& whitening() const { return T_; }
-  const Eigen::MatrixXd& choleskyFactorTransposed() const { return Lt_; }
+  Eigen::MatrixXd choleskyFactorTransposed() const;  // Lt = T^-1, formed from the axes' blocks
   const Eigen::MatrixXd& whiteLinear() const { return whiteLinear_; }  // T^T F
   const Eigen::MatrixXd& endPositionMapWhite() const { return endMapWhite_; }
   // Only the penalty terms use the nodes' whitened map: prepareQuadratureNodes() forms it (a
@@ -110,12 +110,11 @@ class PositionMpcModel {
   double sampleTime_;
   Mat6 A_, Ad_;
   Eigen::Matrix<double, 6, 3> Bd_;
-  Eigen::MatrixXd F_, K_;
   Mat6 C0_;
   Eigen::MatrixXd endFree_, nodeFree_;
   std::vector<double> nodeTimes_, nodeWeights_;
   std::vector<Mat6> contractionFree_;
-  Eigen::MatrixXd T_, Lt_, whiteLinear_, endMapWhite_, nodeMapWhite_;
+  Eigen::MatrixXd T_, whiteLinear_, endMapWhite_, nodeMapWhite_;
   AxisMaps axes_[3];
   std::vector<Eigen::MatrixXd> contractionMapWhite_;
 };

@@ -24,7 +24,7 @@ AxisEntries axisEntries(Eigen::MatrixXd& full, int axis) {
 // One axis of the model: its states (p, v), its controls u_0..u_{P-1}, and every map of
 // PositionMpcModel restricted to them, with the same meaning and the same construction.
 struct AxisModel {
-  Eigen::MatrixXd H, Hq, F, K, Lt, T, whiteLinear, endMap, endFree, nodeMap, nodeFree, endMapWhite;
+  Eigen::MatrixXd H, Hq, F, Lt, T, whiteLinear, endMap, endFree, nodeMap, nodeFree, endMapWhite;
   std::vector<Eigen::MatrixXd> contractionMap, contractionMapWhite, periodLinear;
 
   AxisModel(int steps, double c, double Ts, double positionWeight, double velocityWeight, double inputWeight) {
@@ -79,7 +79,6 @@ struct AxisModel {
     Hq = H;
     H.diagonal().array() += Ts * inputWeight;
     const Eigen::LLT<Eigen::MatrixXd> llt(H);
-    K = -llt.solve(F);
     Lt = llt.matrixU();
     T = llt.matrixU().solve(Eigen::MatrixXd::Identity(n, n));
     // T is upper triangular: its products need only its upper half.
@@ -134,9 +133,6 @@ PositionMpcModel::PositionMpcModel(double mass, const PositionMpcParams& params,
   // (a ninth of the dense work of the whole, most of a short run's start-up); the maps used at
   // every sample are placed into interleaved matrices, whose entries coupling two axes are exactly
   // zero, and the others stay with their axis.
-  F_ = Eigen::MatrixXd::Zero(n, 6);
-  K_ = Eigen::MatrixXd::Zero(n, 6);
-  Lt_ = Eigen::MatrixXd::Zero(n, n);
   T_ = Eigen::MatrixXd::Zero(n, n);
   whiteLinear_ = Eigen::MatrixXd::Zero(n, 6);
   endFree_ = Eigen::MatrixXd::Zero(3 * steps_, 6);
@@ -146,7 +142,6 @@ PositionMpcModel::PositionMpcModel(double mass, const PositionMpcParams& params,
   for (int axis = 0; axis < 3; ++axis) {
     AxisModel part(steps_, c, Ts, params.Q(axis), params.Q(3 + axis), params.S(axis));
     const std::pair<Eigen::MatrixXd*, const Eigen::MatrixXd*> maps[] = {
-        {&F_, &part.F},           {&K_, &part.K},           {&Lt_, &part.Lt},
         {&T_, &part.T},           {&whiteLinear_, &part.whiteLinear}, {&endFree_, &part.endFree},
         {&endMapWhite_, &part.endMapWhite}, {&nodeFree_, &part.nodeFree}};
     for (const auto& [whole, own] : maps) axisEntries(*whole, axis) = *own;
@@ -189,6 +184,10 @@ Eigen::MatrixXd PositionMpcModel::endPositionMap() const {
 
 Eigen::MatrixXd PositionMpcModel::nodePositionMap() const {
   return interleaved(9 * steps_, size(), [&](int axis) -> const Eigen::MatrixXd& { return axes_[axis].nodeMap; });
+}
+
+Eigen::MatrixXd PositionMpcModel::choleskyFactorTransposed() const {
+  return interleaved(size(), size(), [&](int axis) -> const Eigen::MatrixXd& { return axes_[axis].Lt; });
 }
 
 Eigen::MatrixXd PositionMpcModel::contractionMap(int remaining) const {

@@ -41,16 +41,15 @@ bool PositionSqp::factorise(const PositionMpc::Problem& problem) {
   Eigen::Index convexRows = 0, concaveRows = 0;
   int c = 0;
   Eigen::Index r = 0;
+  stackedRows_.resize(6 + 3 * static_cast<Eigen::Index>(problem.checks.size()), k_);
   if (problem.contractionActive) {
     if (multipliers_(c) > 0.0) {
-      stackedRows_.resize(6 + 3 * static_cast<Eigen::Index>(problem.checks.size()), k_);
       stackedRows_.topRows<6>() = std::sqrt(multipliers_(c)) * M.middleRows<6>(r);
       convexRows = 6;
     }
     ++c;
     r += 6;
   }
-  if (convexRows == 0) stackedRows_.resize(3 * static_cast<Eigen::Index>(problem.checks.size()), k_);
   for (const CheckPoint& check : problem.checks) {
     const double weight = multipliers_(c);
     if (weight > 0.0) {
