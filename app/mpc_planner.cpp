@@ -9,8 +9,8 @@
 #include <QFileInfo>
 #include <QMessageBox>
 
-#include "core/scenario.hpp"
-#include "core/scenario_io.hpp"
+#include "core/io/scenario.hpp"
+#include "core/io/scenario_io.hpp"
 #include "ui/main_window.hpp"
 #include "ui/model/document_files.hpp"
 #include "ui/model/autosave.hpp"

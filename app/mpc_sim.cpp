@@ -7,16 +7,16 @@
 #include <string>
 #include <vector>
 
-#include "core/mission.hpp"
-#include "core/monte_carlo.hpp"
-#include "core/output_file.hpp"
-#include "core/run_batch.hpp"
-#include "core/run_csv.hpp"
-#include "core/run_summary.hpp"
-#include "core/scenario_edit.hpp"
-#include "core/scenario_io.hpp"
-#include "core/simulation.hpp"
-#include "core/sweep.hpp"
+#include "core/io/mission.hpp"
+#include "core/sim/monte_carlo.hpp"
+#include "core/io/output_file.hpp"
+#include "core/sim/run_batch.hpp"
+#include "core/sim/run_csv.hpp"
+#include "core/sim/run_summary.hpp"
+#include "core/io/scenario_edit.hpp"
+#include "core/io/scenario_io.hpp"
+#include "core/sim/simulation.hpp"
+#include "core/sim/sweep.hpp"
 #include "mpc_sim_study.hpp"
 
 namespace {

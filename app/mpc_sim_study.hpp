@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "core/monte_carlo.hpp"
+#include "core/sim/monte_carlo.hpp"
 
 struct StudyOptions {
   int realisations = 0;               // --monte-carlo N

@@ -28,11 +28,11 @@
 #include <utility>
 #include <vector>
 
-#include "core/attitude_mpc.hpp"
-#include "core/position_mpc.hpp"
-#include "core/run_summary.hpp"
-#include "core/scenario.hpp"
-#include "core/simulation.hpp"
+#include "core/control/attitude_mpc.hpp"
+#include "core/control/position_mpc.hpp"
+#include "core/sim/run_summary.hpp"
+#include "core/io/scenario.hpp"
+#include "core/sim/simulation.hpp"
 #include "recording.hpp"
 
 namespace {

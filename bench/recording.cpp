@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/simulation.hpp"
+#include "core/sim/simulation.hpp"
 
 namespace mpc_bench {
 using mpc::Vec3;

@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "core/position_mpc.hpp"
-#include "core/reference.hpp"
-#include "core/scenario.hpp"
+#include "core/control/position_mpc.hpp"
+#include "core/control/reference.hpp"
+#include "core/io/scenario.hpp"
 
 namespace mpc_bench {
 

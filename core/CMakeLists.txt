@@ -1,39 +1,31 @@
-# The physics and control core: Eigen, NLopt, GeographicLib and Qt6::Core (JSON, atomic files) only.
-add_library(mpc_core STATIC
-  so3.cpp
-  vehicle.cpp
-  random.cpp
-  dryden.cpp
-  environment.cpp
-  reference.cpp
-  obstacle.cpp
-  controller_params.cpp
-  nlopt_support.cpp
-  scenario.cpp
-  settings.cpp
-  json_messages.cpp
-  scenario_io.cpp
-  scenario_layout.cpp
-  scenario_layout_world.cpp
-  scenario_edit.cpp
-  comparison_io.cpp
-  run_csv.cpp
-  output_file.cpp
-  position_mpc.cpp
-  position_mpc_model.cpp
-  position_mpc_problem.cpp
-  position_sqp.cpp
-  attitude_mpc.cpp
-  attitude_gauss_newton.cpp
-  simulation.cpp
-  run_summary.cpp
-  run_batch.cpp
-  monte_carlo.cpp
-  sweep.cpp
-  geodesy.cpp
-  mission_parse.cpp
-  mission_import.cpp
-  mission_export.cpp
-)
-target_include_directories(mpc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(mpc_core PUBLIC Eigen3::Eigen Qt6::Core PRIVATE NLopt::nlopt PkgConfig::GeographicLib mpc_warnings)
+# The core, as rooms with walls (core/README.md): each room a static library that links only the
+# rooms below it. plant and control are plain C++ (Eigen, NLopt); only io and sim see Qt, for files.
+#   plant   <- control <- io <- sim
+function(mpc_core_room name)
+  cmake_parse_arguments(ROOM "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  list(TRANSFORM ROOM_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/${name}/)
+  add_library(mpc_${name} STATIC ${ROOM_SOURCES})
+  target_include_directories(mpc_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(mpc_${name} PUBLIC ${ROOM_PUBLIC} PRIVATE ${ROOM_PRIVATE} mpc_warnings)
+  set_property(GLOBAL APPEND PROPERTY MPC_CORE_SOURCES ${ROOM_SOURCES})
+endfunction()
+
+mpc_core_room(plant
+  SOURCES so3.cpp random.cpp vehicle.cpp dryden.cpp environment.cpp obstacle.cpp
+  PUBLIC Eigen3::Eigen)
+mpc_core_room(control
+  SOURCES controller_params.cpp reference.cpp nlopt_support.cpp position_mpc.cpp position_mpc_model.cpp
+          position_mpc_problem.cpp position_sqp.cpp attitude_mpc.cpp attitude_gauss_newton.cpp
+  PUBLIC mpc_plant PRIVATE NLopt::nlopt)
+mpc_core_room(io
+  SOURCES scenario.cpp geodesy.cpp settings.cpp json_messages.cpp scenario_io.cpp scenario_layout.cpp
+          scenario_layout_world.cpp scenario_edit.cpp output_file.cpp mission_parse.cpp mission_import.cpp
+          mission_export.cpp comparison_io.cpp
+  PUBLIC mpc_control Qt6::Core PRIVATE PkgConfig::GeographicLib)
+mpc_core_room(sim
+  SOURCES simulation.cpp run_summary.cpp run_batch.cpp monte_carlo.cpp sweep.cpp run_csv.cpp
+  PUBLIC mpc_io PRIVATE Qt6::Core)
+
+# Everything, for the executables and the tests.
+add_library(mpc_core INTERFACE)
+target_link_libraries(mpc_core INTERFACE mpc_sim)

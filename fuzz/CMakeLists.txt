@@ -1,7 +1,7 @@
 # libFuzzer targets (clang only; preset `fuzz`, run by scripts/run-sanitizers.sh). The core is
 # compiled with -fsanitize=fuzzer-no-link,address,undefined by the preset; each target links the
 # libFuzzer driver. Inputs that crashed once are kept in tests/core/fixtures/fuzz/ and replayed by
-# tests/core/test_fuzz_regressions.cpp in every normal build.
+# tests/core/io/test_fuzz_regressions.cpp in every normal build.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "MPC_BUILD_FUZZ needs clang (libFuzzer): use the `fuzz` preset")
 endif()

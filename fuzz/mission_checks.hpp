@@ -1,11 +1,11 @@
 #pragma once
 // The property the mission fuzz target checks, shared with the regression test that replays its
-// findings (tests/core/test_fuzz_regressions.cpp, files mission-*). "" when it holds.
+// findings (tests/core/io/test_fuzz_regressions.cpp, files mission-*). "" when it holds.
 #include <algorithm>
 #include <string>
 
-#include "core/mission.hpp"
-#include "core/scenario_io.hpp"
+#include "core/io/mission.hpp"
+#include "core/io/scenario_io.hpp"
 
 namespace mpcfuzz {
 

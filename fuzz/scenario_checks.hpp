@@ -1,19 +1,19 @@
 #pragma once
 // The properties the fuzz targets check, shared with the regression test that replays their
-// findings (tests/core/test_fuzz_regressions.cpp). Each returns "" when the property holds, else
+// findings (tests/core/io/test_fuzz_regressions.cpp). Each returns "" when the property holds, else
 // what went wrong. Header-only so that the normal build needs nothing from fuzz/ but this file.
 #include <cstdlib>
 #include <string>
 
-#include "core/scenario_edit.hpp"
-#include "core/scenario_io.hpp"
+#include "core/io/scenario_edit.hpp"
+#include "core/io/scenario_io.hpp"
 
 namespace mpcfuzz {
 
 // Every refusal's error is one line (docs/design.md, error convention). A switch, so that a
 // future open finding can be parked while the bounded fuzz run keeps going; the first finding (a
 // key holding a raw newline, quoted verbatim, fixtures parse-multiline-key*.json) is fixed in
-// core/json_messages.cpp (oneLine).
+// core/io/json_messages.cpp (oneLine).
 inline bool checkOneLineErrors = true;
 
 // parseScenarioJson: a refusal comes with a one-line error; an accepted scenario is valid and its

@@ -36,7 +36,7 @@ if want asan; then
   cmake --build --preset asan --parallel "$jobs"
   stamp "asan: core tests"
   # The finite-difference solve compares against the analytic one, but the position MPC stops at
-  # a wall-clock budget (0.25 s, core/position_mpc.cpp): 5-10x slower under ASan it is cut short
+  # a wall-clock budget (0.25 s, core/control/position_mpc.cpp): 5-10x slower under ASan it is cut short
   # and differs by ~2e-2 > 1e-3. A timing effect, not a memory error, hence left out here.
   exclude=(-E "${MPC_ASAN_EXCLUDE-FiniteDifferenceOptionComputesTheSameSolutionTheSlowWay}")
   [ -z "${MPC_ASAN_EXCLUDE-x}" ] && exclude=()

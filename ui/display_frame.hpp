@@ -16,7 +16,7 @@
 #include <osg/Matrixd>
 #include <osg/Vec3d>
 
-#include "core/so3.hpp"
+#include "core/plant/so3.hpp"
 
 namespace mpcui {
 

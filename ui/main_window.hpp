@@ -7,8 +7,8 @@
 #include <memory>
 #include <vector>
 
-#include "core/sample_record.hpp"
-#include "core/scenario.hpp"
+#include "core/sim/sample_record.hpp"
+#include "core/io/scenario.hpp"
 
 class QAction;
 class QActionGroup;

@@ -13,9 +13,9 @@
 #include <osg/Geode>
 #include <osg/Geometry>
 
-#include "core/run_summary.hpp"
-#include "core/comparison_io.hpp"
-#include "core/scenario_io.hpp"
+#include "core/sim/run_summary.hpp"
+#include "core/io/comparison_io.hpp"
+#include "core/io/scenario_io.hpp"
 #include "ui/compare/batch_runner.hpp"
 #include "ui/compare/compare_controller.hpp"
 #include "ui/compare/compare_panel.hpp"

@@ -5,7 +5,7 @@
 #include <QUndoStack>
 #include <QtTest/QtTest>
 
-#include "core/scenario.hpp"
+#include "core/io/scenario.hpp"
 #include "ui/model/scenario_document.hpp"
 
 using mpcui::ScenarioDocument;

@@ -7,7 +7,7 @@
 #include <QTemporaryDir>
 #include <QWidget>
 
-#include "core/scenario_io.hpp"
+#include "core/io/scenario_io.hpp"
 #include "ui/model/autosave.hpp"
 #include "ui/model/document_files.hpp"
 #include "ui/model/scenario_document.hpp"

@@ -11,7 +11,7 @@
 #include <QTimer>
 #include <QWheelEvent>
 
-#include "core/scenario_io.hpp"
+#include "core/io/scenario_io.hpp"
 #include "ui/model/obstacle_limits.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/sim/simulation_worker.hpp"

@@ -16,7 +16,7 @@
 #include <QTableView>
 #include <QUndoStack>
 
-#include "core/reference.hpp"
+#include "core/control/reference.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/param_row.hpp"
 #include "ui/panels/range_spin_box.hpp"

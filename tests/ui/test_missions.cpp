@@ -7,7 +7,7 @@
 #include <QLabel>
 #include <QTemporaryDir>
 
-#include "core/mission.hpp"
+#include "core/io/mission.hpp"
 #include "ui/model/document_files.hpp"
 #include "ui/mission/mission_controls.hpp"
 #include "ui/model/scenario_document.hpp"

@@ -7,7 +7,7 @@
 #include <QProgressBar>
 #include <QPushButton>
 
-#include "core/monte_carlo.hpp"
+#include "core/sim/monte_carlo.hpp"
 #include "ui/compare/monte_carlo_dialog.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/view/scene_view.hpp"

@@ -16,8 +16,8 @@
 #include <QTemporaryDir>
 #include <QUndoStack>
 
-#include "core/reference.hpp"
-#include "core/scenario_io.hpp"
+#include "core/control/reference.hpp"
+#include "core/io/scenario_io.hpp"
 #include "ui/compare/run_library.hpp"
 #include "ui/files/file_dialogs.hpp"
 #include "ui/model/scenario_document.hpp"

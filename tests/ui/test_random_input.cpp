@@ -16,7 +16,7 @@
 #include <cmath>
 #include <deque>
 
-#include "core/scenario_io.hpp"
+#include "core/io/scenario_io.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/param_row.hpp"
 #include "ui/panels/side_panel.hpp"

@@ -22,8 +22,8 @@
 #include <QWheelEvent>
 #include <QtTest/qtestspontaneevent.h>
 
-#include "core/scenario_io.hpp"
-#include "core/settings.hpp"
+#include "core/io/scenario_io.hpp"
+#include "core/io/settings.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/gust_editor.hpp"
 #include "ui/panels/param_row.hpp"

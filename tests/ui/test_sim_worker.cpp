@@ -9,8 +9,8 @@
 #include <QSlider>
 #include <QTemporaryDir>
 
-#include "core/run_csv.hpp"
-#include "core/scenario_io.hpp"
+#include "core/sim/run_csv.hpp"
+#include "core/io/scenario_io.hpp"
 #include "ui/display_frame.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/param_row.hpp"

@@ -8,8 +8,8 @@
 #include <QTableWidget>
 #include <QTemporaryDir>
 
-#include "core/run_batch.hpp"
-#include "core/simulation.hpp"
+#include "core/sim/run_batch.hpp"
+#include "core/sim/simulation.hpp"
 #include "ui/compare/compare_controller.hpp"
 #include "ui/compare/sweep_dialog.hpp"
 #include "ui/model/scenario_document.hpp"

@@ -12,7 +12,7 @@
 #include <QSlider>
 #include <QUndoStack>
 
-#include "core/scenario_io.hpp"
+#include "core/io/scenario_io.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/param_row.hpp"
 #include "ui/panels/side_panel.hpp"

@@ -6,7 +6,7 @@
 #include <QTemporaryDir>
 #include <QUndoStack>
 
-#include "core/scenario_io.hpp"
+#include "core/io/scenario_io.hpp"
 #include "ui/model/autosave.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/sim/simulation_worker.hpp"

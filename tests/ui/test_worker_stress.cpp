@@ -16,7 +16,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "core/scenario.hpp"
+#include "core/io/scenario.hpp"
 #include "ui/sim/simulation_worker.hpp"
 
 using namespace mpcui;

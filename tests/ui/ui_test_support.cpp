@@ -9,7 +9,7 @@
 #include <QMouseEvent>
 #include <QTimer>
 
-#include "core/scenario_io.hpp"
+#include "core/io/scenario_io.hpp"
 #include "ui/view/scene_view.hpp"
 
 namespace mpcui::test {

@@ -11,7 +11,7 @@
 #include <QtTest/QtTest>
 #include <osg/Vec4>
 
-#include "core/scenario.hpp"
+#include "core/io/scenario.hpp"
 #include "ui/compare/compare_controller.hpp"
 #include "ui/export/exports.hpp"
 #include "ui/main_window.hpp"

@@ -9,7 +9,7 @@
 
 #include <QObject>
 
-#include "core/run_batch.hpp"
+#include "core/sim/run_batch.hpp"
 
 namespace mpcui {
 

@@ -2,9 +2,9 @@
 
 #include <QDir>
 
-#include "core/comparison_io.hpp"
-#include "core/run_summary.hpp"
-#include "core/scenario_io.hpp"
+#include "core/io/comparison_io.hpp"
+#include "core/sim/run_summary.hpp"
+#include "core/io/scenario_io.hpp"
 #include "ui/compare/batch_runner.hpp"
 #include "ui/compare/compare_panel.hpp"
 #include "ui/compare/monte_carlo_dialog.hpp"

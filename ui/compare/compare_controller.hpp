@@ -8,7 +8,7 @@
 #include <deque>
 #include <vector>
 
-#include "core/run_batch.hpp"
+#include "core/sim/run_batch.hpp"
 
 class QWidget;
 
@@ -45,7 +45,7 @@ class CompareController : public QObject {
   bool exportComparisonCsv(const QString& path);
   void exportComparisonCsvDialog();
   // Compare > Save / Open Comparison: the kept runs as a comparison file (labels, visibility and
-  // every setting, core/comparison_io.hpp). Opening flies them again (the closed loop is
+  // every setting, core/io/comparison_io.hpp). Opening flies them again (the closed loop is
   // deterministic) and they join the kept runs, shown as they were saved. A run kept before its
   // end is saved with its duration cut to what it had flown.
   bool saveComparison(const QString& path);

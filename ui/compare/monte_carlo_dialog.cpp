@@ -20,7 +20,7 @@
 #include <QValueAxis>
 #include <QVBoxLayout>
 
-#include "core/mission.hpp"
+#include "core/io/mission.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/view/scene_view.hpp"
 

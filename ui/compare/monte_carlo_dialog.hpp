@@ -17,7 +17,7 @@
 
 #include <QDialog>
 
-#include "core/monte_carlo.hpp"
+#include "core/sim/monte_carlo.hpp"
 #include "ui/view/envelope_layer.hpp"
 
 class QChartView;

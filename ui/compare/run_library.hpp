@@ -8,7 +8,7 @@
 #include <QObject>
 #include <QString>
 
-#include "core/run_batch.hpp"
+#include "core/sim/run_batch.hpp"
 
 namespace mpcui {
 

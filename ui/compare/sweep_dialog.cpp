@@ -19,8 +19,8 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
-#include "core/run_batch.hpp"
-#include "core/settings.hpp"
+#include "core/sim/run_batch.hpp"
+#include "core/io/settings.hpp"
 #include "ui/files/file_dialogs.hpp"
 #include "ui/model/document_files.hpp"
 #include "ui/model/scenario_document.hpp"

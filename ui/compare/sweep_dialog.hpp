@@ -1,6 +1,6 @@
 #pragma once
 // Compare > Sweep...: a grid over one or two numeric settings of the open scenario, flown off the
-// GUI thread with the core's sweep (core/sweep.hpp, runBatch: what `mpc-sim --sweep` flies), with
+// GUI thread with the core's sweep (core/sim/sweep.hpp, runBatch: what `mpc-sim --sweep` flies), with
 // a progress bar and a Cancel that stops the runs between two control periods. The result is a
 // table with one row per point (the swept values, collision, minimum clearance, tracking errors,
 // arrival, contraction lost) that exports as CSV with the columns of `mpc-sim --sweep --out`.
@@ -11,8 +11,8 @@
 
 #include <QDialog>
 
-#include "core/run_summary.hpp"
-#include "core/sweep.hpp"
+#include "core/sim/run_summary.hpp"
+#include "core/sim/sweep.hpp"
 
 class QCheckBox;
 class QComboBox;

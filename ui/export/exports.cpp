@@ -5,7 +5,7 @@
 #include <QImage>
 #include <QWidget>
 
-#include "core/run_csv.hpp"
+#include "core/sim/run_csv.hpp"
 #include "ui/model/document_files.hpp"
 #include "ui/plots/plots_panel.hpp"
 #include "ui/sim/record_feed.hpp"

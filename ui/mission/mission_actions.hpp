@@ -1,5 +1,5 @@
 #pragma once
-// The planner's side of missions from QGroundControl (core/mission.hpp): opening a mission as a
+// The planner's side of missions from QGroundControl (core/io/mission.hpp): opening a mission as a
 // document, exporting the flown path, the geo origin dialog and the pointer's place on the globe.
 #include <optional>
 #include <vector>
@@ -7,8 +7,8 @@
 #include <QString>
 #include <QStringList>
 
-#include "core/mission.hpp"
-#include "core/sample_record.hpp"
+#include "core/io/mission.hpp"
+#include "core/sim/sample_record.hpp"
 
 class QWidget;
 

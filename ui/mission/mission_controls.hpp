@@ -11,7 +11,7 @@
 #include <QObject>
 #include <QStringList>
 
-#include "core/sample_record.hpp"
+#include "core/sim/sample_record.hpp"
 
 class QAction;
 class QLabel;

@@ -12,7 +12,7 @@
 #include <QTimer>
 #include <QUndoStack>
 
-#include "core/scenario_io.hpp"
+#include "core/io/scenario_io.hpp"
 #include "ui/model/scenario_document.hpp"
 
 namespace mpcui {

@@ -13,7 +13,7 @@
 #include <QObject>
 #include <QString>
 
-#include "core/scenario.hpp"
+#include "core/io/scenario.hpp"
 
 class QLockFile;
 class QTimer;

@@ -2,7 +2,7 @@
 // What an edit of the document changed, as the document announces it (ScenarioDocument::changed)
 // and as the worker receives it with the scenario. What a change does to a running simulation
 // (live or restart) is not decided here: Simulation::applyScenario decides it from the settings
-// description (core/settings.hpp).
+// description (core/io/settings.hpp).
 namespace mpcui {
 
 struct ChangeSet {

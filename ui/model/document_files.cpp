@@ -13,8 +13,8 @@
 #include <QTimer>
 #include <sys/stat.h>
 
-#include "core/mission.hpp"
-#include "core/scenario_io.hpp"
+#include "core/io/mission.hpp"
+#include "core/io/scenario_io.hpp"
 #include "ui/mission/mission_actions.hpp"
 #include "ui/model/autosave.hpp"
 #include "ui/files/file_dialogs.hpp"

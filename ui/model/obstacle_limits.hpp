@@ -1,7 +1,7 @@
 #pragma once
 // The legal size and position of an obstacle as the planner's tools and fields enforce them:
 // the file format's own ranges, from the core's description of every setting.
-#include "core/settings.hpp"
+#include "core/io/settings.hpp"
 
 namespace mpcui::limits {
 

@@ -6,8 +6,8 @@
 #include <QUndoCommand>
 #include <QUndoStack>
 
-#include "core/scenario_io.hpp"
-#include "core/settings.hpp"
+#include "core/io/scenario_io.hpp"
+#include "core/io/settings.hpp"
 
 namespace mpcui {
 

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/scenario.hpp"
+#include "core/io/scenario.hpp"
 #include "ui/model/change_set.hpp"
 
 class QUndoStack;
@@ -92,7 +92,7 @@ class ScenarioDocument : public QObject {
   void setAttitudeParams(const mpc::AttitudeMpcParams& params, const QString& what = QString());
   void setDetectionRange(double range);
   void setDuration(double duration);
-  // Any settings of the description (core/settings.hpp) by concrete path, as one undo step named
+  // Any settings of the description (core/io/settings.hpp) by concrete path, as one undo step named
   // "Change `what`" (the panel passes the description's label). Values equal to the current ones
   // are no edit (true, nothing recorded); an unknown path or a scenario the loader would refuse is
   // refused (false, editRefused). The change set follows the paths: "position_mpc.k1" announces

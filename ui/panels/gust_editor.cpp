@@ -9,7 +9,7 @@
 #include <QSignalBlocker>
 #include <QVBoxLayout>
 
-#include "core/settings.hpp"
+#include "core/io/settings.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/setting_field.hpp"
 

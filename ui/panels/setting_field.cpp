@@ -15,7 +15,7 @@
 #include <QSignalBlocker>
 #include <QSlider>
 
-#include "core/scenario.hpp"
+#include "core/io/scenario.hpp"
 #include "ui/panels/param_row.hpp"
 #include "ui/panels/wheel_guard.hpp"
 

@@ -1,5 +1,5 @@
 #pragma once
-// The widgets of one setting in the side panel, built from its description (core/settings.hpp):
+// The widgets of one setting in the side panel, built from its description (core/io/settings.hpp):
 // a number is a slider + field row (ParamRow), a choice a combo box, and a number whose file may
 // hold null (infinity: no limit) gets a check box "∞" beside its row. Values are in the stored
 // units; the display factor (yaw: degrees) and the ranges come from the description:
@@ -14,7 +14,7 @@
 #include <QObject>
 #include <QString>
 
-#include "core/settings.hpp"
+#include "core/io/settings.hpp"
 
 class QCheckBox;
 class QComboBox;

@@ -14,7 +14,7 @@
 #include <QToolButton>
 #include <QVBoxLayout>
 
-#include "core/controller_params.hpp"
+#include "core/control/controller_params.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/gust_editor.hpp"
 #include "ui/panels/param_row.hpp"

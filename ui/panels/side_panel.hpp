@@ -1,5 +1,5 @@
 #pragma once
-// The side panel: every scenario setting of the description (core/settings.hpp), one group box per
+// The side panel: every scenario setting of the description (core/io/settings.hpp), one group box per
 // description group and one row per setting, the rarely changed ones (Setting::advanced) under a
 // collapsed "Advanced" part of their group. It edits through ScenarioDocument::setSettings (one
 // undo step per edit, named by the setting's label) and refreshes every row from the document.
@@ -20,7 +20,7 @@
 
 #include <QWidget>
 
-#include "core/settings.hpp"
+#include "core/io/settings.hpp"
 
 class QComboBox;
 class QGroupBox;

@@ -12,8 +12,8 @@
 #include <QString>
 #include <QWidget>
 
-#include "core/sample_record.hpp"
-#include "core/scenario.hpp"
+#include "core/sim/sample_record.hpp"
+#include "core/io/scenario.hpp"
 
 class QChart;
 class QPainter;

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <optional>
 
-#include "core/scenario.hpp"
+#include "core/io/scenario.hpp"
 #include "ui/compare/run_library.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/plots/plots_panel.hpp"

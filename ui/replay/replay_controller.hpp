@@ -5,7 +5,7 @@
 // its time, the kept runs' paths a dot each. Going live hands the view back to the newest snapshot.
 #include <QObject>
 
-#include "core/sample_record.hpp"
+#include "core/sim/sample_record.hpp"
 
 namespace mpcui {
 

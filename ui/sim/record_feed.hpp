@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/sample_record.hpp"
+#include "core/sim/sample_record.hpp"
 #include "ui/sim/simulation_worker.hpp"
 
 class QTimer;

@@ -6,7 +6,7 @@
 #include <limits>
 #include <memory>
 
-#include "core/simulation.hpp"
+#include "core/sim/simulation.hpp"
 
 namespace mpcui {
 

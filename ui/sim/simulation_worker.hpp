@@ -16,8 +16,8 @@
 #include <thread>
 #include <vector>
 
-#include "core/sample_record.hpp"
-#include "core/scenario.hpp"
+#include "core/sim/sample_record.hpp"
+#include "core/io/scenario.hpp"
 #include "ui/model/change_set.hpp"
 
 namespace mpcui {

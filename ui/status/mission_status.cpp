@@ -3,7 +3,7 @@
 #include <QLabel>
 #include <QStatusBar>
 
-#include "core/reference.hpp"
+#include "core/control/reference.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/sim/record_feed.hpp"
 #include "ui/status/status_text.hpp"

@@ -4,7 +4,7 @@
 // (farther than mpc::kArrivalTolerance) a "not arrived" note until the next run starts.
 #include <QObject>
 
-#include "core/scenario.hpp"
+#include "core/io/scenario.hpp"
 
 class QLabel;
 class QStatusBar;

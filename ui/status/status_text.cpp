@@ -4,7 +4,7 @@
 
 #include <QRegularExpression>
 
-#include "core/scenario.hpp"
+#include "core/io/scenario.hpp"
 
 namespace mpcui {
 

@@ -4,7 +4,7 @@
 #include <QCoreApplication>
 #include <QString>
 
-#include "core/sample_record.hpp"
+#include "core/sim/sample_record.hpp"
 #include "ui/sim/simulation_worker.hpp"
 
 namespace mpcui {

@@ -13,7 +13,7 @@
 
 #include <vector>
 
-#include "core/settings.hpp"
+#include "core/io/settings.hpp"
 
 namespace mpcui {
 

@@ -10,7 +10,7 @@
 #include <QString>
 #include <Qt>
 
-#include "core/so3.hpp"
+#include "core/plant/so3.hpp"
 #include "ui/view/scene_content.hpp"
 
 class QKeyEvent;

@@ -12,7 +12,7 @@
 #include <osg/Group>
 #include <osg/ref_ptr>
 
-#include "core/vehicle.hpp"
+#include "core/plant/vehicle.hpp"
 
 namespace mpcui {
 

@@ -13,8 +13,8 @@
 #include <osg/MatrixTransform>
 #include <osg/ref_ptr>
 
-#include "core/environment.hpp"
-#include "core/obstacle.hpp"
+#include "core/plant/environment.hpp"
+#include "core/plant/obstacle.hpp"
 
 namespace mpcui {
 

@@ -27,7 +27,7 @@
 #include <osg/MatrixTransform>
 #include <osg/ref_ptr>
 
-#include "core/obstacle.hpp"
+#include "core/plant/obstacle.hpp"
 
 namespace mpcui {
 

@@ -1,5 +1,5 @@
 #pragma once
-#include "core/obstacle.hpp"
+#include "core/plant/obstacle.hpp"
 #include "ui/view/edit_mode.hpp"
 
 namespace mpcui {

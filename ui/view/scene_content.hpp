@@ -14,11 +14,11 @@
 #include <osg/ref_ptr>
 #include <osgText/Text>
 
-#include "core/environment.hpp"
-#include "core/obstacle.hpp"
-#include "core/reference.hpp"
-#include "core/scenario.hpp"
-#include "core/vehicle.hpp"
+#include "core/plant/environment.hpp"
+#include "core/plant/obstacle.hpp"
+#include "core/control/reference.hpp"
+#include "core/io/scenario.hpp"
+#include "core/plant/vehicle.hpp"
 
 namespace mpcui {
 

@@ -11,7 +11,7 @@
 #include <QPointF>
 #include <osg/ref_ptr>
 
-#include "core/sample_record.hpp"
+#include "core/sim/sample_record.hpp"
 #include "ui/view/envelope_layer.hpp"
 #include "ui/view/scene_content.hpp"
 

@@ -1,0 +1,78 @@
+#pragma once
+// Tuning of the two contractive MPCs. Defaults are the paper's Table 1 plus the project's choices
+// where the paper gives none (sample time, input bounds, epsilon) and a safety margin found by
+// measurement (docs/design.md, deviations from the paper).
+#include <Eigen/Core>
+
+#include "core/plant/so3.hpp"
+
+namespace mpc {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+enum class AvoidanceMode { None, Penalty, Constraints };
+const char* toString(AvoidanceMode mode);
+// Returns false when `text` names no mode.
+bool avoidanceModeFromString(const char* text, AvoidanceMode* mode);
+
+// Which state the position loop's contraction constraint starts from at samples after a
+// period's first: the paper's nominal state of eq. (12), propagated with the applied controls, or
+// the measurement (which sees the attitude-lag disturbance the nominal state ignores).
+enum class ContractionState { Nominal, Measured };
+const char* toString(ContractionState state);
+
+// How the position loop's predictions (11) and nominal state (12) treat the attitude lag
+// d = -(T/k1)(R - Rd) e3 of eq. (7), which enters the error model exactly as an input, X' = A X +
+// B (u + d), and is measured at every sample: left out (the paper), held at the measured value
+// over the horizon, or decaying from it at the attitude loop's rate lambda.
+enum class LagModel { None, Held, Decaying };
+const char* toString(LagModel model);
+
+// Why a sample's contraction was not held (the run CSV's contraction_release column).
+//  NoControl: no control sequence can meet the position contraction (its exact relaxation is empty).
+//  Obstacle:  every end point the contraction allows lies inside an obstacle.
+//  Solver:    the position solver ended without meeting it (the cascade's lag included).
+//  Attitude:  the position contraction held, the attitude loop's did not.
+// A release lasts to the end of its contraction period, and so does its reason.
+enum class ContractionRelease { Held, NoControl, Obstacle, Solver, Attitude };
+constexpr int kContractionReleaseCount = 5;
+const char* toString(ContractionRelease reason);  // "" for Held
+bool contractionReleaseFromString(const char* text, ContractionRelease* reason);
+
+// How the position MPC predicts a known obstacle over its horizon: where it is now (the paper's
+// static assumption) or moving on with its current velocity.
+enum class ObstacleMotion { Static, Predicted };
+const char* toString(ObstacleMotion motion);
+
+struct PositionMpcParams {
+  double k1 = 3.2;
+  double horizon = 3.0;  // Pp * Ts, seconds
+  // Diagonal of Q1 over [eps1; delta1]. The position weights are 4, not Table 1's 2: with 2 the
+  // vehicle returns from an evasion with a 2 s time constant and is not within 1 cm 3 s after the
+  // reference stops (docs/design.md, "Flight quality"); withPaperSettings() restores Table 1.
+  Vec6 Q = (Vec6() << 4, 4, 4, 5, 5, 5).finished();
+  Vec3 S = Vec3(1, 1, 1);                              // diagonal of S1
+  double alpha = 0.5;                                  // contraction factor alpha1
+  Vec3 uMin = Vec3(-6, -6, -6);
+  Vec3 uMax = Vec3(6, 6, 6);
+  double epsilon = 0.01;       // penalty singularity guard of eq. (22)
+  double safetyMargin = 0.035;  // m added to every obstacle radius in constraint mode
+  ContractionState contractionState = ContractionState::Measured;
+  LagModel lagModel = LagModel::Decaying;
+  ObstacleMotion obstacleMotion = ObstacleMotion::Predicted;
+};
+
+struct AttitudeMpcParams {
+  double lambda = 1.0;
+  double horizon = 1.0;  // Pr * Ts, seconds
+  Vec3 Q = Vec3(1, 1, 1);  // diagonal of Q2
+  Vec3 S = Vec3(1, 1, 1);  // diagonal of S2
+  double alpha = 0.1;      // contraction factor alpha2
+  Vec3 gammaMin = Vec3(-2, -2, -2);
+  Vec3 gammaMax = Vec3(2, 2, 2);
+};
+
+// Horizon length in samples (at least 1).
+int horizonSteps(double horizon, double sampleTime);
+
+}  // namespace mpc

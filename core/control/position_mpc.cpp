@@ -1,0 +1,520 @@
+#include "core/control/position_mpc.hpp"
+#include "core/control/nlopt_support.hpp"
+#include "core/control/position_mpc_problem.hpp"
+#include "core/control/position_sqp.hpp"
+#include "core/control/receding_horizon.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+
+namespace mpc {
+
+using namespace position_detail;
+
+namespace {
+
+// A contraction bound below this (1 mm / 1 mm/s scale in L1) is treated as this: it is the
+// resolution of the solver tolerances, not a physical requirement.
+constexpr double kL1Floor = 1e-6;
+// Obstacle check points whose gap exceeds this band (m) in the warm start and in the relaxation's
+// plan are left out of the problem; the solution is verified against all of them afterwards and
+// the problem grown by any it violates. At the solutions of the paper's run one to a few check
+// points of an obstacle are active out of the 30 within 0.6 m, so a narrow band keeps the span of
+// the constraint gradients, and with it SLSQP's dense subproblem, small (from up to 90 variables
+// to 10-45); a missed one costs a second, warm-started round.
+constexpr double kConstraintBand = 0.01;
+// The controller's copy of each obstacle is moved this far away from the preferred side of
+// evasion and inflated by as much, so it still contains the true obstacle. It breaks the tie of a
+// reference through the obstacle's centre, where the constraint's gradient vanishes.
+constexpr double kTieBreakShift = 1e-3;
+// Budgets of one sample's NLopt runs together (the first try, the problem grown by missed check
+// points, the run without contraction): evaluations, which keep runs deterministic, and a
+// wall-clock safety net far above what they take, for machines much slower than this one.
+constexpr int kMaxEvaluations = 300;
+constexpr double kMaxSolveSeconds = 1.0;
+// One SLSQP run stops here. It converges on these problems within about 60 evaluations when it
+// converges at all; past that it creeps along an obstacle's surface by less than 1e-4 in u per
+// step (its quasi-Newton model of the constraints' curvature has gone bad), and the best feasible
+// point it has found is kept. So the sample's budget always leaves room for the verification
+// rounds and for the run without the contraction.
+constexpr int kMaxEvaluationsPerRun = 100;
+// Verification rounds of one solve: each adds the check points and bounds the last one violated.
+constexpr int kMaxRounds = 8;
+// Deeper than this inside the inflated obstacle, a sample is reported infeasible (best effort).
+constexpr double kInsideTolerance = 0.005;
+// Bounds within this distance of being active in a candidate plan enter the problem.
+constexpr double kBoundBand = 1.0;
+
+}  // namespace
+
+PositionMpc::PositionMpc(const VehicleParams& vehicle, const PositionMpcParams& params, double sampleTime)
+    : vehicle_(vehicle),
+      params_(params),
+      sampleTime_(sampleTime),
+      model_(vehicle.mass, params, sampleTime),
+      problem_(std::make_unique<Problem>()),
+      sqp_(std::make_unique<PositionSqp>()) {
+  reset();
+}
+
+PositionMpc::~PositionMpc() = default;
+
+int PositionMpc::lastConstraintCount() const { return problem_->constraintCount(); }
+
+double PositionMpc::lastObjective(const Eigen::VectorXd& w, Eigen::VectorXd* gradient) {
+  if (gradient) gradient->resize(w.size());
+  return problem_->objective(w.data(), gradient ? gradient->data() : nullptr);
+}
+
+Eigen::VectorXd PositionMpc::lastConstraints(const Eigen::VectorXd& w, Eigen::MatrixXd* jacobian) {
+  const int m = problem_->constraintCount();
+  Eigen::VectorXd values(m);
+  // NLopt's Jacobian is row-major (m x n); Eigen's default is column-major, hence n x m here.
+  Eigen::MatrixXd gradients(w.size(), m);
+  problem_->constraints(static_cast<unsigned>(m), values.data(), w.data(), jacobian ? gradients.data() : nullptr);
+  if (jacobian) *jacobian = gradients.transpose();
+  return values;
+}
+
+void PositionMpc::setParams(const PositionMpcParams& params) {
+  params_ = params;
+  model_ = PositionMpcModel(vehicle_.mass, params_, sampleTime_);
+  lagMaps_.valid = false;
+  if (plan_.size() != model_.size()) reset();
+}
+
+const PositionMpc::LagMaps& PositionMpc::lagMaps() {
+  if (lagMaps_.valid) return lagMaps_;
+  const int Pp = model_.steps();
+  const double r = lagDecayRate_ * sampleTime_;
+  lagMaps_.factors.resize(Pp);
+  // Decaying: the mean of d exp(-lambda tau) over period i.
+  for (int i = 0; i < Pp; ++i)
+    lagMaps_.factors(i) = params_.lagModel == LagModel::Held || r <= 0.0 ? 1.0
+                                                                        : (std::exp(-r * i) - std::exp(-r * (i + 1))) / r;
+  PositionMpcModel::PeriodComposition composed = model_.composeOverPeriods(lagMaps_.factors);
+  lagMaps_.cost = std::move(composed.cost);
+  lagMaps_.end = std::move(composed.end);
+  lagMaps_.node = std::move(composed.node);
+  lagMaps_.contraction = std::move(composed.contraction);
+  lagMaps_.valid = true;
+  return lagMaps_;
+}
+
+void PositionMpc::reset() {
+  plan_ = Eigen::VectorXd::Zero(model_.size());
+  havePlan_ = false;
+  periodStep_ = 0;
+  released_ = ContractionRelease::Held;
+  predicted_.assign(model_.steps(), Vec3::Zero());
+}
+
+// One solve's working data, passed from step to step.
+struct PositionMpc::Sample {
+  int n = 0, Pp = 0;
+  PositionMpcResult result;
+  // Exogenous offsets of the predicted error state at each sample of the horizon (the reference's
+  // velocity jumps), the lag as an input sequence D added to U, and their share of the cost's
+  // linear term (unwhitened).
+  std::vector<Vec6> offsets;
+  Vec3 lag = Vec3::Zero();  // the measured lag d, when haveLag
+  bool haveLag = false;
+  bool anyOffset = false;
+  Eigen::VectorXd linear;
+  Vec6 firstOffset = Vec6::Zero();  // what the nominal state gains besides Bd u over the first period
+  bool penalty = false, constrained = false, insideObstacle = false;
+  Eigen::VectorXd warm, closedForm, relaxed, U;
+  bool solved = false;
+  nlopt_result code = NLOPT_SUCCESS;
+  int nloptRuns = 0;  // runs the SQP fast path left to NLopt
+};
+
+namespace {
+
+Eigen::VectorXd clampToBounds(const PositionMpc::Problem& pb, const Eigen::VectorXd& plan) {
+  return plan.cwiseMax(pb.lower).cwiseMin(pb.upper);
+}
+bool contractionHolds(const PositionMpc::Problem& pb, const Eigen::VectorXd& plan) {
+  return pb.contractionExcess(plan) <= kConstraintTolerance;
+}
+bool obstaclesHold(PositionMpc::Problem& pb, bool constrained, const Eigen::VectorXd& plan) {
+  return !constrained || pb.maxObstacleViolation(plan, nullptr) == 0.0;
+}
+
+}  // namespace
+
+void PositionMpc::release(ContractionRelease reason) {
+  if (released_ == ContractionRelease::Held) released_ = reason;
+  problem_->contractionActive = false;
+}
+
+PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineReference& reference,
+                                     const std::vector<Obstacle>& obstacles, AvoidanceMode mode, const Vec3& lag) {
+  Sample s;
+  s.n = model_.size();
+  s.Pp = model_.steps();
+  prepareProblem(X, mode);
+  exogenousOffsets(s, t, reference, lag);
+  contractionBookkeeping(s, X);
+  controllerObstacles(s, X, t, reference, obstacles, mode);
+  Problem& pb = *problem_;
+  s.warm = clampToBounds(pb, shiftedPlan(plan_, havePlan_));  // the previous plan shifted by one sample
+  s.solved = exactShortcuts(s);
+  if (!s.solved) {
+    chooseActiveSet(s);
+    slsqpRounds(s);
+    classify(s);
+    s.result.fastPath = s.nloptRuns == 0 && s.result.status == SolveStatus::Converged;
+  }
+  PositionMpcResult& result = s.result;
+  const Eigen::VectorXd& U = s.U;
+  // Inside an obstacle the plan only keeps the vehicle from going deeper: best effort, reported.
+  if (s.insideObstacle && result.status != SolveStatus::Fallback) result.status = SolveStatus::Infeasible;
+  result.contractionOk = released_ == ContractionRelease::Held && contractionHolds(pb, U);
+  result.release = result.contractionOk ? ContractionRelease::Held
+                   : released_ != ContractionRelease::Held ? released_ : ContractionRelease::Solver;
+  result.evaluations = pb.evaluations;
+  result.u = U.head<3>();
+
+  plan_ = U;
+  havePlan_ = true;
+  pb.endPositionsFromPlan(U);
+  predicted_.resize(s.Pp);
+  for (int i = 0; i < s.Pp; ++i) predicted_[i] = pb.endPositions.segment<3>(3 * i);
+
+  nominalError_ = model_.Ad() * nominalError_ + model_.Bd() * result.u + s.firstOffset;
+  periodStep_ = (periodStep_ + 1) % s.Pp;
+  return result;
+}
+
+void PositionMpc::prepareProblem(const Vec6& X, AvoidanceMode mode) {
+  const int n = model_.size();
+  const int Pp = model_.steps();
+  Problem& pb = *problem_;
+  if (mode == AvoidanceMode::Penalty) model_.prepareQuadratureNodes();
+  pb.model = &model_;
+  pb.mode = mode;
+  pb.epsilon = params_.epsilon;
+  pb.X0 = X;
+  pb.evaluations = 0;
+  pb.solverCalls = 0;
+  pb.finiteDifferences = options_.finiteDifferenceGradients;
+  // Scratch sized here, so that the solver's callbacks never allocate.
+  pb.endPositions.resize(3 * Pp);
+  pb.nodePositions.resize(9 * Pp);
+  pb.wFull.resize(n);
+  pb.gFull.resize(n);
+  pb.fdPoint.reserve(n);
+}
+
+void PositionMpc::exogenousOffsets(Sample& s, double t, const PolylineReference& reference, const Vec3& lag) {
+  const int n = s.n, Pp = s.Pp;
+  const double Ts = sampleTime_;
+  Problem& pb = *problem_;
+  // Where the reference velocity changes within the horizon by more than the feed-forward m a_d
+  // (taken at each sample and held over its period) accounts for, the error state jumps by
+  // [0; -(m/k1) dvd]: a known exogenous input of the model (the v-dot-d of eq. 7), so the plan
+  // anticipates it. Jumps are placed at the sample that follows them. For the constant profile
+  // these are its corners and its stop; for the smooth one they are the feed-forward's
+  // second-order residual.
+  s.offsets.assign(Pp + 1, Vec6::Zero());
+  Vec6 firstJump = Vec6::Zero();
+  {
+    ReferenceSample previous = reference.at(t);
+    for (int i = 1; i <= Pp; ++i) {
+      const ReferenceSample next = reference.at(t + i * Ts);
+      Vec6 jump = Vec6::Zero();
+      jump.tail<3>() = -(vehicle_.mass / params_.k1) * (next.velocity - previous.velocity - Ts * previous.acceleration);
+      s.anyOffset = s.anyOffset || !jump.isZero(0.0);
+      if (i == 1) firstJump = jump;
+      s.offsets[i] = model_.Ad() * s.offsets[i - 1] + jump;
+      previous = next;
+    }
+  }
+  s.linear = Eigen::VectorXd::Zero(n);
+  pb.endOffsets = Eigen::VectorXd::Zero(3 * Pp);
+  pb.nodeOffsets = Eigen::VectorXd::Zero(9 * Pp);
+  if (s.anyOffset) {
+    for (int i = 0; i < Pp; ++i) {
+      if (!s.offsets[i].isZero(0.0)) model_.addPeriodOffsetTerm(i, s.offsets[i], s.linear);
+      pb.endOffsets.segment<3>(3 * i) = s.offsets[i + 1].head<3>();
+      for (int q = 0; q < 3 && pb.mode == AvoidanceMode::Penalty; ++q) {
+        const double tau = model_.nodeTimes()[3 * i + q] - i * Ts;
+        pb.nodeOffsets.segment<3>(3 * (3 * i + q)) = ((Mat6::Identity() + model_.A() * tau) * s.offsets[i]).head<3>();
+      }
+    }
+  }
+  // The attitude lag enters the error model as an input beside u: X' = A X + B (u + d). As a known
+  // sequence D it shifts every predicted state by the maps of U applied to D, and the tracking
+  // part of the cost (not the S-term, which weighs u alone) couples U to it.
+  s.firstOffset = firstJump;
+  s.haveLag = params_.lagModel != LagModel::None && lag.allFinite() && !lag.isZero(0.0);
+  if (s.haveLag) {
+    const LagMaps& maps = lagMaps();
+    s.lag = lag;
+    s.linear.noalias() += maps.cost * lag;
+    pb.endOffsets.noalias() += maps.end * lag;
+    // The quadrature nodes' positions enter the penalty terms only.
+    if (pb.mode == AvoidanceMode::Penalty) pb.nodeOffsets.noalias() += maps.node * lag;
+    s.firstOffset.noalias() += maps.factors(0) * (model_.Bd() * lag);
+    s.anyOffset = true;
+  }
+  pb.linearTerm.noalias() = model_.whiteLinear() * pb.X0;
+  if (s.anyOffset) pb.linearTerm += model_.whiteningTransposedTimes(s.linear);
+}
+
+void PositionMpc::contractionBookkeeping(Sample& s, const Vec6& X) {
+  Problem& pb = *problem_;
+  // Eq. (12): at a period start the nominal state is the measurement; afterwards it is propagated
+  // with the controls actually applied (and the lag model's lag), or, on request, it is the
+  // measurement at every sample.
+  if (params_.contractionState == ContractionState::Measured) nominalError_ = X;
+  if (periodStep_ == 0) {
+    periodStartError_ = X;
+    nominalError_ = X;
+    released_ = ContractionRelease::Held;
+  }
+  s.result.L1 = 0.5 * X.squaredNorm();
+  s.result.L1Bound = std::max(params_.alpha * 0.5 * periodStartError_.squaredNorm(), kL1Floor);
+  pb.nominal = nominalError_;
+  pb.remaining = s.Pp - periodStep_;
+  pb.bound = s.result.L1Bound;
+  pb.contractionActive = released_ == ContractionRelease::Held;
+  pb.contractionOffset = s.offsets[pb.remaining];
+  if (s.haveLag) pb.contractionOffset.noalias() += lagMaps().contraction[pb.remaining] * s.lag;
+}
+
+void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const PolylineReference& reference,
+                                      const std::vector<Obstacle>& obstacles, AvoidanceMode mode) {
+  const int Pp = s.Pp;
+  Problem& pb = *problem_;
+  // Reference at the end points and at the quadrature nodes of the horizon.
+  pb.referenceEnd.resize(3 * Pp);
+  for (int i = 0; i < Pp; ++i) pb.referenceEnd.segment<3>(3 * i) = reference.at(t + (i + 1) * sampleTime_).position;
+  pb.obstacles.clear();
+  pb.stepTime = sampleTime_;
+  const ReferenceSample now = reference.at(t);
+  const Vec3 vehiclePosition = X.head<3>() + now.position;
+  if (mode != AvoidanceMode::None) {
+    for (const Obstacle& o : obstacles) {
+      ControllerObstacle c;
+      // Preferred side of evasion: over a sphere (-e3 is up), to the left of the reference
+      // around a cylinder. The copy moves away from that side, so a symmetric start leans to it.
+      // At rest (the smooth profile's start) the reference's heading is that of its next motion.
+      Vec3 preferred = -Vec3::UnitZ();
+      if (o.shape == ObstacleShape::Cylinder) {
+        Eigen::Vector2d h = now.velocity.head<2>();
+        if (h.norm() <= 1e-9) h = reference.at(t + sampleTime_).velocity.head<2>();
+        preferred = h.norm() > 1e-9 ? Vec3(-h.y(), h.x(), 0.0).normalized() : Vec3::UnitX();
+      }
+      c.center = o.center - kTieBreakShift * preferred;
+      c.velocity = params_.obstacleMotion == ObstacleMotion::Predicted ? o.velocity : Vec3::Zero();
+      double radius = o.radius + (mode == AvoidanceMode::Constraints ? params_.safetyMargin : 0.0) + kTieBreakShift;
+      // A vehicle already inside the (inflated) obstacle cannot meet the constraint at the first
+      // check points; dropping it would let the reference pull the vehicle deeper in. Instead the
+      // obstacle is enforced at the vehicle's current P-distance: no closer than now, always
+      // feasible, and growing back to the full radius as the vehicle leaves.
+      const Vec3 d = vehiclePosition - c.center;
+      const double current = std::sqrt(d.dot(o.constraintP.cwiseProduct(d)));
+      if (mode == AvoidanceMode::Constraints && current < radius) {
+        if (current < radius - kInsideTolerance) s.insideObstacle = true;
+        radius = current;
+      }
+      c.squaredRadius = radius * radius;
+      c.P = o.constraintP;
+      c.Q = o.penaltyQ;
+      c.K = o.penaltyK;
+      pb.obstacles.push_back(c);
+    }
+  }
+  s.penalty = mode == AvoidanceMode::Penalty && !pb.obstacles.empty();
+  s.constrained = mode == AvoidanceMode::Constraints && !pb.obstacles.empty();
+  // Released at once rather than after a long failed solve (the infeasibility policy).
+  if (s.constrained && pb.contractionActive && pb.contractionEndsInsideAnObstacle()) release(ContractionRelease::Obstacle);
+  if (s.penalty) {
+    const auto& times = model_.nodeTimes();
+    pb.referenceNodes.resize(3 * static_cast<int>(times.size()));
+    for (size_t q = 0; q < times.size(); ++q) pb.referenceNodes.segment<3>(3 * q) = reference.at(t + times[q]).position;
+  }
+  pb.lower = stackedBound(params_.uMin, Pp);
+  pb.upper = stackedBound(params_.uMax, Pp);
+}
+
+bool PositionMpc::exactShortcuts(Sample& s) {
+  Problem& pb = *problem_;
+  // The unconstrained minimiser of the tracking cost is the exact optimum whenever it is feasible.
+  // U = -H^-1 (F X + linear offsets) = -T T' (F X + ...) = -T b, b the whitened linear term.
+  s.closedForm = -model_.unwhiten(pb.linearTerm);
+  s.U = s.closedForm;
+  // The solution of a relaxation is the exact optimum whenever it is feasible: the unconstrained
+  // minimiser, or, when it misses the contraction, the minimiser under the contraction alone
+  // (whatever the obstacles and bounds did to the unconstrained one).
+  s.relaxed = s.closedForm;
+  if (!options_.exactShortcuts || s.penalty) return false;
+  if (!contractionHolds(pb, s.closedForm)) {
+    Eigen::VectorXd w;
+    const Vec6 e = model_.contractionFree(pb.remaining) * pb.nominal + pb.contractionOffset;
+    if (solveContractionOnly(pb.linearTerm, e, model_.contractionMapWhite(pb.remaining), pb.bound, &w))
+      s.relaxed = model_.unwhiten(w);
+    else
+      release(ContractionRelease::NoControl);  // now, rather than after a failed solve
+  }
+  if (s.relaxed == clampToBounds(pb, s.relaxed) && contractionHolds(pb, s.relaxed) &&
+      obstaclesHold(pb, s.constrained, s.relaxed)) {
+    s.U = s.relaxed;
+    s.result.status = SolveStatus::ClosedForm;
+    return true;
+  }
+  return false;
+}
+
+void PositionMpc::chooseActiveSet(Sample& s) {
+  const int n = s.n, Pp = s.Pp;
+  Problem& pb = *problem_;
+  // Check points and bounds near the warm start or the relaxation's plan enter the problem; the
+  // solution is verified against all of them and the problem grown when one is missed.
+  pb.checks.clear();
+  pb.boundRows.clear();
+  // Of a run of check points deep inside an obstacle only the deepest enters: pushing the path
+  // out there moves its neighbours out with it, and those still inside are added by the
+  // verification. Check points near the surface all enter.
+  std::vector<char> chosen(pb.obstacles.size() * Pp, 0);
+  std::vector<double> gaps(Pp);
+  const Eigen::VectorXd* candidates[] = {&s.warm, &s.relaxed};
+  for (const Eigen::VectorXd* candidate : candidates) {
+    if (!s.constrained) break;
+    pb.endPositionsFromPlan(*candidate);
+    for (int o = 0; o < static_cast<int>(pb.obstacles.size()); ++o) {
+      for (int i = 0; i < Pp; ++i) gaps[i] = pb.gap(o, i);
+      for (int i = 0; i < Pp; ++i) {
+        const bool deepest = (i == 0 || gaps[i] <= gaps[i - 1]) && (i + 1 == Pp || gaps[i] <= gaps[i + 1]);
+        if (gaps[i] < kConstraintBand && (gaps[i] > -kConstraintBand || deepest)) chosen[o * Pp + i] = 1;
+      }
+    }
+  }
+  for (int o = 0; s.constrained && o < static_cast<int>(pb.obstacles.size()); ++o)
+    for (int i = 0; i < Pp; ++i)
+      if (chosen[o * Pp + i]) pb.checks.push_back({o, i});
+  for (int i = 0; i < n; ++i) {
+    const double high = std::max(s.warm(i), s.relaxed(i)), low = std::min(s.warm(i), s.relaxed(i));
+    if (high > pb.upper(i) - kBoundBand) pb.boundRows.push_back({i, true});
+    if (low < pb.lower(i) + kBoundBand) pb.boundRows.push_back({i, false});
+  }
+}
+
+void PositionMpc::slsqpRounds(Sample& s) {
+  const int n = s.n;
+  Problem& pb = *problem_;
+  const int maxEvaluations = options_.maxEvaluations > 0 ? options_.maxEvaluations : kMaxEvaluations;
+  const int runCap = options_.algorithm == NloptAlgorithm::Slsqp ? kMaxEvaluationsPerRun : maxEvaluations;
+  const auto solveStart = std::chrono::steady_clock::now();
+  const bool reduce = options_.subspaceReduction && !s.penalty;
+  std::vector<double> tolerances;
+
+  // One NLopt run on `variables` (y over the subspace, else w) for the problem's m constraints.
+  auto runNlopt = [&](Eigen::VectorXd& variables, bool useSubspace, int m) {
+    ++s.nloptRuns;
+    const auto size = static_cast<unsigned>(variables.size());
+    nlopt_opt opt = createOptimizer(options_, size);
+    nlopt_set_min_objective(opt, useSubspace ? reducedObjectiveThunk : objectiveThunk, &pb);
+    // Stopping tests: w is in sqrt(cost) units (Z is orthonormal, so y has the same scale). Looser
+    // tests (1e-4) stop SLSQP a few 1e-3 short of the optimum in u, about 10 mN, and the closed
+    // loop then depends on where it stopped; these leave well under a millinewton. The penalty
+    // terms' steep, nonconvex landscape would take many more iterations for the same.
+    nlopt_set_xtol_abs1(opt, s.penalty ? 1e-5 : 1e-6);
+    nlopt_set_ftol_rel(opt, s.penalty ? 1e-8 : 1e-10);
+    nlopt_set_maxeval(opt, std::max(1, std::min(runCap, maxEvaluations - pb.solverCalls)));
+    nlopt_set_maxtime(opt, std::max(kMaxSolveSeconds - secondsSince(solveStart), 1e-4));
+    if (m > 0)
+      nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(m), useSubspace ? reducedConstraintsThunk : constraintsThunk,
+                                       &pb, tolerances.data());
+    double f = 0.0;
+    s.code = nlopt_optimize(opt, variables.data(), &f);
+    nlopt_destroy(opt);
+  };
+
+  // One run from plan x (in U), over all of w or over the subspace of the constraints.
+  auto runOnce = [&](Eigen::VectorXd& x) {
+    Eigen::VectorXd w = model_.whiten(x);
+    const int m = pb.constraintCount();
+    tolerances.assign(m, kConstraintTolerance);
+    pb.jacobianFull.resize(static_cast<size_t>(m) * n);
+    pb.fdUp.reserve(m);
+    pb.fdDown.reserve(m);
+    if (reduce) pb.buildSubspace();
+    const bool useSubspace = reduce && pb.Z.cols() > 0 && pb.Z.cols() < n;
+    Eigen::VectorXd variables = useSubspace ? Eigen::VectorXd(pb.Z.transpose() * (w + pb.linearTerm)) : w;
+    // The fast path on the reduced problem; SLSQP from the same start when it is not verified.
+    bool fast = false;
+    if (useSubspace && options_.positionSqp && !options_.finiteDifferenceGradients &&
+        options_.algorithm == NloptAlgorithm::Slsqp) {
+      Eigen::VectorXd y = variables;
+      const PositionSqpOutcome outcome = sqp_->solve(pb, y);
+      pb.evaluations += outcome.evaluations;
+      if (outcome.solved) {
+        variables = y;
+        s.code = NLOPT_SUCCESS;
+        fast = true;
+      }
+    }
+    if (!fast) runNlopt(variables, useSubspace, m);
+    if (useSubspace) w = pb.Z * variables - pb.linearTerm;
+    else w = variables;
+    x = model_.unwhiten(w);
+  };
+
+  // Solves from plan `x` (in U), growing the problem by whatever the solution violates that was
+  // left out, at most kMaxRounds times.
+  auto solveFrom = [&](Eigen::VectorXd& x) {
+    for (int round = 0; round < kMaxRounds && pb.solverCalls < maxEvaluations; ++round) {
+      runOnce(x);
+      if (!x.allFinite()) return;
+      std::vector<CheckPoint> missedChecks;
+      std::vector<BoundRow> missedBounds;
+      if (s.constrained) pb.maxObstacleViolation(x, &missedChecks);
+      pb.missingBounds(x, &missedBounds);
+      if (missedChecks.empty() && missedBounds.empty()) return;
+      pb.checks.insert(pb.checks.end(), missedChecks.begin(), missedChecks.end());
+      pb.boundRows.insert(pb.boundRows.end(), missedBounds.begin(), missedBounds.end());
+    }
+  };
+
+  Eigen::VectorXd& U = s.U;
+  U = s.warm;
+  solveFrom(U);
+  // Infeasibility policy (docs/design.md): if the contraction cannot hold together with the
+  // obstacle constraints and the bounds, it is released for the rest of this period; obstacles
+  // stay hard.
+  if (pb.contractionActive && (!U.allFinite() || !contractionHolds(pb, clampToBounds(pb, U)) ||
+                               !obstaclesHold(pb, s.constrained, clampToBounds(pb, U)))) {
+    release(ContractionRelease::Solver);
+    if (!U.allFinite()) U = s.warm;
+    solveFrom(U);
+  }
+}
+
+void PositionMpc::classify(Sample& s) {
+  Problem& pb = *problem_;
+  PositionMpcResult& result = s.result;
+  if (!s.U.allFinite() || s.code == NLOPT_INVALID_ARGS || s.code == NLOPT_OUT_OF_MEMORY) {
+    s.U = s.warm;
+    result.status = SolveStatus::Fallback;
+    return;
+  }
+  s.U = clampToBounds(pb, s.U);  // SLSQP may end a rounding error outside a bound row
+  result.maxObstacleViolation = s.constrained ? pb.maxObstacleViolation(s.U, nullptr) : 0.0;
+  if (result.maxObstacleViolation > 0.0)
+    result.status = SolveStatus::Infeasible;
+  else
+    result.status = s.code == NLOPT_MAXEVAL_REACHED || s.code == NLOPT_MAXTIME_REACHED ? SolveStatus::IterationCap
+                                                                                     : SolveStatus::Converged;
+}
+
+}  // namespace mpc

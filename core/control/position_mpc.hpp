@@ -1,0 +1,219 @@
+#pragma once
+// The position contractive MPC of the paper's eq. (5)-(14), with obstacle avoidance by penalty
+// terms (eq. 22) or state constraints (eq. 23).
+//
+// The error model (6) is linear, X' = A X + B u, and its 2x2 block squares to zero, so the
+// zero-order-hold discretisation is exact and closed form (notes, section 2). The cost of (9) is
+// therefore a fixed quadratic form U'HU + 2U'F X0 + X0'C0 X0, integrated exactly with 3-point
+// Gauss-Legendre per period, and every predicted position is an affine map of the control
+// sequence U = [u_0; ...; u_{Pp-1}] (3 Pp variables). All of that is precomputed here.
+#include <memory>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include "core/control/controller_params.hpp"
+#include "core/plant/obstacle.hpp"
+#include "core/control/reference.hpp"
+#include "core/control/solver_options.hpp"
+#include "core/control/solver_status.hpp"
+#include "core/plant/vehicle.hpp"
+
+namespace mpc {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+class PositionMpcModel {
+ public:
+  PositionMpcModel(double mass, const PositionMpcParams& params, double sampleTime);
+
+  int steps() const { return steps_; }
+  int size() const { return 3 * steps_; }
+  double sampleTime() const { return sampleTime_; }
+  const Mat6& A() const { return A_; }
+  const Mat6& Ad() const { return Ad_; }
+  const Eigen::Matrix<double, 6, 3>& Bd() const { return Bd_; }
+
+  // X at time tau in [0, Pp*Ts] after X0 under the piecewise-constant sequence U (exact).
+  Vec6 predictState(const Vec6& X0, const Eigen::VectorXd& U, double tau) const;
+
+  // Quadratic tracking cost of eq. (9) (with the S-term), and optionally its gradient.
+  double trackingCost(const Eigen::Ref<const Eigen::VectorXd>& U, const Vec6& X0, double* gradient) const;
+  // The unconstrained minimiser of trackingCost: U = K X0, K = -H^-1 F = -T T' F.
+  Eigen::MatrixXd unconstrainedGain() const { return -T_ * whiteLinear_; }
+
+  // Whitened variables w = L^T U with H = L L^T: the tracking cost becomes w'w + 2 w' (b X0) + c,
+  // whose Hessian is the identity SLSQP starts from, so its first step is already Newton's.
+  // U = whitening() w; the *White maps are the maps above composed with whitening().
+  const Eigen::MatrixXd& whitening() const { return T_; }
+  Eigen::MatrixXd choleskyFactorTransposed() const;  // Lt = T^-1, formed from the axes' blocks
+  const Eigen::MatrixXd& whiteLinear() const { return whiteLinear_; }  // T^T F
+  const Eigen::MatrixXd& endPositionMapWhite() const { return endMapWhite_; }
+  // Only the penalty terms use the nodes' whitened map: prepareQuadratureNodes() forms it (a
+  // quarter of the construction's work and memory) the first time a penalty problem is set up.
+  void prepareQuadratureNodes();
+  const Eigen::MatrixXd& nodePositionMapWhite() const { return nodeMapWhite_; }
+  const Eigen::MatrixXd& contractionMapWhite(int remaining) const { return contractionMapWhite_[remaining]; }
+  const Mat6& constantCost() const { return C0_; }
+
+  // Known exogenous offsets D_i of the predicted state (the error jumps where the reference
+  // velocity changes) add sum_i periodLinear(i) D_i to the linear term F X0 of the cost
+  // (period i's nodes are offset by (I + A s) D_i); addPeriodOffsetTerm adds one such term.
+  Eigen::MatrixXd periodLinear(int period) const;
+  void addPeriodOffsetTerm(int period, const Vec6& offset, Eigen::VectorXd& linear) const;
+  // T' v, T w and Lt U, each axis on its own entries (T is block-diagonal in the axes), a third of the
+  // dense products' work. H^-1 = T T': the unconstrained plan is -T b for the linear term b.
+  Eigen::VectorXd whiteningTransposedTimes(const Eigen::VectorXd& v) const;
+  Eigen::VectorXd unwhiten(const Eigen::VectorXd& w) const;  // U = T w
+  Eigen::VectorXd whiten(const Eigen::VectorXd& U) const;    // w = Lt U
+
+  // Position error eps1 at the end of period i (i = 0..Pp-1) is endPositionFree X0 +
+  // endPositionMap U, rows 3i..3i+2 of these stacked matrices.
+  Eigen::MatrixXd endPositionMap() const;
+  const Eigen::MatrixXd& endPositionFree() const { return endFree_; }
+  // The same at the Gauss-Legendre nodes (3 per period), with their times and weights.
+  Eigen::MatrixXd nodePositionMap() const;
+  const Eigen::MatrixXd& nodePositionFree() const { return nodeFree_; }
+  const std::vector<double>& nodeTimes() const { return nodeTimes_; }
+  const std::vector<double>& nodeWeights() const { return nodeWeights_; }
+
+  // Nominal state at the end of the contraction period when `remaining` controls are left:
+  // X(t_{k+1}) = Ad^remaining X + contractionMap(remaining) U (only the first 3*remaining
+  // columns); contractionResponse is that second term, by the recursion.
+  const Mat6& contractionFree(int remaining) const { return contractionFree_[remaining]; }
+  Eigen::MatrixXd contractionMap(int remaining) const;
+  Vec6 contractionResponse(int remaining, const Eigen::VectorXd& U) const;
+
+  // A known input sequence D added to U whose period i is f_i d (the attitude lag of the lag
+  // model) enters through these maps applied to D, each a (rows x 3) matrix times d: the tracking
+  // part of the Hessian (H minus the S-term; its product with D adds to the linear term F X0),
+  // the end positions, the nodes' positions and the contraction's end state for each remaining.
+  struct PeriodComposition {
+    Eigen::MatrixXd cost, end, node;
+    std::vector<Eigen::Matrix<double, 6, 3>> contraction;
+  };
+  PeriodComposition composeOverPeriods(const Eigen::VectorXd& factors) const;
+
+  // The maps not needed at every sample are kept per axis only (a third of the memory, every
+  // page of which is a fault on first touch) and the interleaved ones above are formed on demand;
+  // the whitening's blocks T and Lt are kept too, for the products axis by axis.
+  // The maps of one axis: its Pp controls, its states (p, v), its rows of the stacked maps.
+  struct AxisMaps {
+    Eigen::MatrixXd H, Hq, F, T, Lt, endMap, nodeMap;
+    std::vector<Eigen::MatrixXd> contractionMap, periodLinear;
+  };
+
+ private:
+  int steps_;
+  double sampleTime_;
+  Mat6 A_, Ad_;
+  Eigen::Matrix<double, 6, 3> Bd_;
+  Mat6 C0_;
+  Eigen::MatrixXd endFree_, nodeFree_;
+  std::vector<double> nodeTimes_, nodeWeights_;
+  std::vector<Mat6> contractionFree_;
+  Eigen::MatrixXd T_, whiteLinear_, endMapWhite_, nodeMapWhite_;
+  AxisMaps axes_[3];
+  std::vector<Eigen::MatrixXd> contractionMapWhite_;
+};
+
+struct PositionMpcResult {
+  Vec3 u = Vec3::Zero();
+  SolveStatus status = SolveStatus::ClosedForm;
+  bool contractionOk = true;  // the contraction of eq. (9) holds for the applied plan
+  double L1 = 0.0;            // of the measured error
+  double L1Bound = 0.0;       // alpha1 * L1(X_k), floored (docs/design.md)
+  int evaluations = 0;
+  double maxObstacleViolation = 0.0;  // m^2 in the P-metric, 0 when all constraints hold
+  // Why the contraction is released at this sample (Held when it is not): the reason of the
+  // release in this contraction period, or Solver when the applied plan misses it unreleased.
+  ContractionRelease release = ContractionRelease::Held;
+  bool fastPath = false;  // solved and verified by the SQP step (core/control/position_sqp.hpp), NLopt not called
+};
+
+class PositionSqp;
+
+class PositionMpc {
+ public:
+  PositionMpc(const VehicleParams& vehicle, const PositionMpcParams& params, double sampleTime);
+  ~PositionMpc();
+
+  // Weights, bounds, alpha and margins apply from the next solve; a new horizon or k1 rebuilds
+  // the model and restarts the contraction period.
+  void setParams(const PositionMpcParams& params);
+  const PositionMpcParams& params() const { return params_; }
+  const PositionMpcModel& model() const { return model_; }
+  // Algorithm and gradients for NLopt (the benchmark's alternatives); apply from the next solve.
+  void setSolverOptions(const SolverOptions& options) { options_ = options; }
+  const SolverOptions& solverOptions() const { return options_; }
+  // Forget the warm start and start a new contraction period at the next solve.
+  void reset();
+
+  // One sample: X is the measured error [eps1; delta1] at time t. `obstacles` are the detected ones.
+  // `lag` is the measured attitude lag d of eq. (7), used as params().lagModel says.
+  PositionMpcResult solve(const Vec6& X, double t, const PolylineReference& reference,
+                          const std::vector<Obstacle>& obstacles, AvoidanceMode mode,
+                          const Vec3& lag = Vec3::Zero());
+  // Rate (1/s) at which the Decaying lag model lets the lag fade: the attitude loop's lambda.
+  void setLagDecayRate(double rate) {
+    lagDecayRate_ = rate;
+    lagMaps_.valid = false;
+  }
+
+  // Inertial positions predicted by the last solve at the end of each period of the horizon.
+  const std::vector<Vec3>& predictedPositions() const { return predicted_; }
+  // The full plan of the last solve.
+  const Eigen::VectorXd& plan() const { return plan_; }
+
+  // The NLopt problem of the last solve, in whitened variables w (U = model().whitening() w),
+  // with the constraints that solve used: for tests of the gradients and for benchmarks.
+  int lastConstraintCount() const;
+  double lastObjective(const Eigen::VectorXd& w, Eigen::VectorXd* gradient);
+  Eigen::VectorXd lastConstraints(const Eigen::VectorXd& w, Eigen::MatrixXd* jacobian);
+
+  struct Problem;  // solver-callback data, defined in position_mpc_problem.hpp
+
+ private:
+  struct Sample;  // one solve's working data, defined in the .cpp
+  // The steps of solve(), in order.
+  void prepareProblem(const Vec6& X, AvoidanceMode mode);
+  void exogenousOffsets(Sample& s, double t, const PolylineReference& reference, const Vec3& lag);
+  void contractionBookkeeping(Sample& s, const Vec6& X);
+  void controllerObstacles(Sample& s, const Vec6& X, double t, const PolylineReference& reference,
+                           const std::vector<Obstacle>& obstacles, AvoidanceMode mode);
+  bool exactShortcuts(Sample& s);
+  void chooseActiveSet(Sample& s);
+  void slsqpRounds(Sample& s);
+  void classify(Sample& s);
+  void release(ContractionRelease reason);
+
+  VehicleParams vehicle_;
+  PositionMpcParams params_;
+  SolverOptions options_;
+  double sampleTime_;
+  PositionMpcModel model_;
+  Eigen::VectorXd plan_;
+  bool havePlan_ = false;
+  int periodStep_ = 0;          // j: samples elapsed in the current contraction period
+  Vec6 periodStartError_ = Vec6::Zero();
+  Vec6 nominalError_ = Vec6::Zero();  // X-check of eq. (12)
+  ContractionRelease released_ = ContractionRelease::Held;  // this period's release, if any
+  double lagDecayRate_ = 1.0;
+  // The lag model's input sequence is D = (f_0 d, ..., f_Pp-1 d): the maps of D, applied at every
+  // sample, are those of d alone composed with the factors f_i, formed once for the rate.
+  struct LagMaps {
+    bool valid = false;
+    Eigen::VectorXd factors;                                // f_i
+    Eigen::MatrixXd cost, end, node;                        // PositionMpcModel::composeOverPeriods
+    std::vector<Eigen::Matrix<double, 6, 3>> contraction;   // for each remaining
+  };
+  const LagMaps& lagMaps();
+  LagMaps lagMaps_;
+  std::vector<Vec3> predicted_;
+  std::unique_ptr<Problem> problem_;
+  std::unique_ptr<PositionSqp> sqp_;
+};
+
+}  // namespace mpc

@@ -1,0 +1,220 @@
+#include "core/control/position_sqp.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/control/position_mpc_problem.hpp"
+
+namespace mpc {
+namespace {
+
+constexpr int kMaxIterations = 20;
+constexpr int kMaxHalvings = 12;
+constexpr double kArmijo = 1e-4;
+// Acceptance: the remaining step (y is in sqrt(cost) units, like SLSQP's 1e-6 xtol), the KKT
+// residual (gradient of the Lagrangian, same units) and every constraint of the problem, tighter
+// than the 1e-7 the controller verifies afterwards so the verification never sees a borderline plan.
+constexpr double kStepTolerance = 1e-8;
+constexpr double kKktTolerance = 1e-7;
+constexpr double kFeasibilityTolerance = 0.1 * kConstraintTolerance;
+// A linearised constraint counts as met by the programme within this (constraint units).
+constexpr double kQpTolerance = 1e-12;
+// Pivots of the Schur complement below this fraction of its largest: dependent active constraints.
+constexpr double kSingularPivot = 1e-12;
+// A multiplier this large means the linearised constraints are barely compatible: SLSQP decides.
+constexpr double kMaxMultiplier = 1e8;
+// Weight of the active constraints' gradients added to an indefinite Hessian (relative to |a|^2,
+// so in the units of the identity of the objective's Hessian).
+constexpr double kAugmentation = 10.0;
+
+}  // namespace
+
+void PositionSqp::evaluate(PositionMpc::Problem& problem, const Eigen::VectorXd& y) {
+  problem.reducedConstraints(static_cast<unsigned>(m_), c_.data(), y.data(), A_.data());
+}
+
+bool PositionSqp::factorise(const PositionMpc::Problem& problem) {
+  const Eigen::MatrixXd& M = problem.reducedMap;
+  // The constraints' Hessians are low-rank: 1/2 |e|^2 with e affine in y has M' M (convex), a check
+  // point r^2 - d'Pd has -2 M' P M (concave). Their rows, scaled by the square roots of the
+  // multipliers (and of P >= 0), are stacked so that each sum is one matrix product.
+  Eigen::Index convexRows = 0, concaveRows = 0;
+  int c = 0;
+  Eigen::Index r = 0;
+  stackedRows_.resize(6 + 3 * static_cast<Eigen::Index>(problem.checks.size()), k_);
+  if (problem.contractionActive) {
+    if (multipliers_(c) > 0.0) {
+      stackedRows_.topRows<6>() = std::sqrt(multipliers_(c)) * M.middleRows<6>(r);
+      convexRows = 6;
+    }
+    ++c;
+    r += 6;
+  }
+  for (const CheckPoint& check : problem.checks) {
+    const double weight = multipliers_(c);
+    if (weight > 0.0) {
+      const Vec3 scale = (2.0 * weight * problem.obstacles[check.obstacle].P).cwiseSqrt();
+      stackedRows_.middleRows<3>(convexRows + concaveRows) = scale.asDiagonal() * M.middleRows<3>(r);
+      concaveRows += 3;
+    }
+    ++c;
+    r += 3;
+  }
+  convexHessian_.setIdentity(k_, k_);
+  if (convexRows > 0) convexHessian_.noalias() += stackedRows_.topRows(convexRows).transpose() * stackedRows_.topRows(convexRows);
+  // First the exact Hessian of the Lagrangian, then that made convex (see below), then without the
+  // concave obstacle terms (the step stays a descent direction of the merit function, only the
+  // convergence is slower).
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    const bool concave = attempt < 2 && concaveRows > 0;
+    if (attempt == 1 && !concave) continue;
+    if (attempt == 2 && concaveRows == 0) return false;  // the same matrix as attempt 0
+    H_ = convexHessian_;
+    if (concave) {
+      const auto rows = stackedRows_.middleRows(convexRows, concaveRows);
+      H_.noalias() -= rows.transpose() * rows;
+    }
+    if (attempt == 1) {
+      // Adding sigma a a' for the constraints active at the last programme leaves its solution
+      // unchanged while they stay active (a'd is fixed there), and makes H positive definite when
+      // the Hessian of the Lagrangian is so on their null space (second-order sufficiency).
+      for (int j = 0; j < m_; ++j)
+        if (multipliers_(j) > 0.0)
+          H_.noalias() += (kAugmentation / std::max(A_.row(j).squaredNorm(), 1e-300)) * (A_.row(j).transpose() * A_.row(j));
+    }
+    llt_.compute(H_);
+    if (llt_.info() == Eigen::Success) return true;
+  }
+  return false;
+}
+
+const Eigen::VectorXd& PositionSqp::activeStep(const Eigen::VectorXd& lambda) {
+  step_.setZero(k_);
+  for (size_t a = 0; a < active_.size(); ++a) step_.noalias() += lambda(static_cast<Eigen::Index>(a)) * E_.col(active_[a]);
+  llt_.matrixU().solveInPlace(step_);
+  return step_;
+}
+
+bool PositionSqp::solveQp(const Eigen::VectorXd& y) {
+  // With V = H^-1 A' and G = A V, an active set W gives the multipliers from G_WW l = c_W - (A p)_W
+  // (p = H^-1 y), the step d = -p - V_W l and the linearised constraints c - A p - G_:W l: the
+  // whole active-set search runs on m-sized data. With H = L L', G = E'E for E = L^-1 A', and V_W l
+  // = L^-T (E_W l) is formed for the final l only: one triangular solve with m columns, not two.
+  p_ = llt_.solve(y);
+  E_ = A_.transpose();
+  llt_.matrixL().solveInPlace(E_);
+  G_.noalias() = E_.transpose() * E_;
+  q_.noalias() = A_ * p_;
+  slack_ = c_ - q_;  // the linearised constraints at the unconstrained step
+  inActive_.assign(m_, 0);
+  for (int j : active_) inActive_[j] = 1;
+  const int maxChanges = 4 * m_ + 10;
+  for (int change = 0; change <= maxChanges; ++change) {
+    const int w = static_cast<int>(active_.size());
+    lambdaW_.resize(w);
+    if (w > 0) {
+      Gw_.resize(w, w);
+      rhsW_.resize(w);
+      for (int a = 0; a < w; ++a) {
+        rhsW_(a) = slack_(active_[a]);
+        for (int b = 0; b < w; ++b) Gw_(a, b) = G_(active_[a], active_[b]);
+      }
+      schur_.compute(Gw_);
+      const Eigen::VectorXd pivots = schur_.vectorD();
+      if (schur_.info() != Eigen::Success || !(pivots.minCoeff() > kSingularPivot * std::max(1.0, pivots.maxCoeff())))
+        return false;
+      lambdaW_ = schur_.solve(rhsW_);
+    }
+    // Drop the most negative multiplier first, then add the most violated constraint.
+    int drop = -1;
+    for (int a = 0; a < w; ++a)
+      if (lambdaW_(a) < 0.0 && (drop < 0 || lambdaW_(a) < lambdaW_(drop))) drop = a;
+    if (drop >= 0) {
+      inActive_[active_[drop]] = 0;
+      active_.erase(active_.begin() + drop);
+      continue;
+    }
+    int add = -1;
+    double worst = kQpTolerance;
+    for (int j = 0; j < m_; ++j) {
+      if (inActive_[j]) continue;
+      double value = slack_(j);
+      for (int a = 0; a < w; ++a) value -= G_(j, active_[a]) * lambdaW_(a);
+      if (value > worst) {
+        worst = value;
+        add = j;
+      }
+    }
+    if (add >= 0) {
+      active_.push_back(add);
+      inActive_[add] = 1;
+      continue;
+    }
+    multipliers_.setZero(m_);
+    for (int a = 0; a < w; ++a) multipliers_(active_[a]) = lambdaW_(a);
+    d_ = -p_ - activeStep(lambdaW_);
+    return d_.allFinite() && multipliers_.maxCoeff() <= kMaxMultiplier;
+  }
+  return false;
+}
+
+PositionSqpOutcome PositionSqp::solve(PositionMpc::Problem& problem, Eigen::VectorXd& y) {
+  PositionSqpOutcome out;
+  k_ = static_cast<int>(y.size());
+  m_ = problem.constraintCount();
+  c_.resize(m_);
+  trialValues_.resize(m_);
+  A_.resize(m_, k_);
+  multipliers_.setZero(m_);
+  active_.clear();
+  evaluate(problem, y);
+  ++out.evaluations;
+  if (!c_.allFinite() || !A_.allFinite()) return out;
+  double rho = 0.0;  // weight of the l1 merit function 1/2 |y|^2 + rho sum max(0, c)
+  for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
+    if (!factorise(problem) || !solveQp(y)) return out;
+    ++out.iterations;
+    // Gradient of the Lagrangian at y with the programme's multipliers (all >= 0).
+    const double residual = (y + A_.transpose() * multipliers_).lpNorm<Eigen::Infinity>();
+    out.kktResidual = residual;
+    const double violation = c_.cwiseMax(0.0).sum();
+    if (c_.maxCoeff() <= kFeasibilityTolerance && d_.lpNorm<Eigen::Infinity>() <= kStepTolerance &&
+        residual <= kKktTolerance) {
+      out.solved = true;
+      return out;
+    }
+    rho = std::max(rho, 2.0 * multipliers_.maxCoeff());
+    const double f = 0.5 * y.squaredNorm();
+    const double merit = f + rho * violation;
+    const double slope = y.dot(d_) - rho * violation;
+    if (!(slope < 0.0)) return out;
+    bool accepted = false;
+    double t = 1.0;
+    auto acceptable = [&](double step) {
+      problem.reducedConstraints(static_cast<unsigned>(m_), trialValues_.data(), trial_.data(), nullptr);
+      ++out.evaluations;
+      return trialValues_.allFinite() &&
+             0.5 * trial_.squaredNorm() + rho * trialValues_.cwiseMax(0.0).sum() <= merit + kArmijo * step * slope;
+    };
+    for (int halving = 0; halving <= kMaxHalvings && !accepted; ++halving, t *= 0.5) {
+      trial_ = y + t * d_;
+      accepted = acceptable(t);
+      if (accepted || halving > 0 || active_.empty() || !trialValues_.allFinite()) continue;
+      // Second-order correction of a rejected full step (the Maratos effect: along a curved
+      // obstacle surface the full step's O(|d|^2) violation outweighs its decrease): the
+      // minimum-norm step in the H metric back onto the active constraints, on the programme's
+      // final Schur complement.
+      for (size_t a = 0; a < active_.size(); ++a) rhsW_(static_cast<Eigen::Index>(a)) = trialValues_(active_[a]);
+      lambdaW_ = schur_.solve(rhsW_);
+      trial_ -= activeStep(lambdaW_);
+      accepted = acceptable(1.0);
+    }
+    if (!accepted) return out;
+    y = trial_;
+    evaluate(problem, y);
+    ++out.evaluations;
+  }
+  return out;
+}
+
+}  // namespace mpc

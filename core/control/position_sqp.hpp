@@ -1,0 +1,63 @@
+#pragma once
+// The position MPC's fast path: SQP with the exact Hessian of the Lagrangian on the reduced problem.
+//
+// In constraint and no-avoidance modes the position MPC's NLopt problem, over the subspace y of the
+// constraints' gradients (w = -b + Z y), is min 1/2 |y|^2 subject to constraints that are each a
+// simple function of an affine image of y (position_mpc_problem.hpp, Problem::buildReducedMaps):
+// the contraction 1/2 |e|^2 <= beta (convex quadratic), a check point r^2 - d'Pd <= 0 (concave
+// quadratic), a bound row (linear). Their Hessians are therefore known exactly and constant, and
+// each SQP step is a small dense quadratic programme: the Hessian of the Lagrangian (I plus low-rank
+// terms) is factorised once per step and the programme's active set is found on its Schur
+// complement, a matrix of the size of the constraint count (a few to a few tens).
+//
+// A point is accepted only when it meets every constraint of the problem (same tolerance as SLSQP),
+// its remaining step is below tolerance and the KKT residual, with nonnegative multipliers, is
+// below tolerance. Anything else (an indefinite Hessian that convexification cannot fix, a
+// programme whose active set does not settle or whose Schur complement is singular, no descent,
+// too many iterations) returns false and the caller runs SLSQP from the same start.
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/control/position_mpc.hpp"
+
+namespace mpc {
+
+struct PositionSqpOutcome {
+  bool solved = false;  // y is a verified KKT point of the reduced problem
+  int iterations = 0;   // quadratic programmes solved
+  int evaluations = 0;  // constraint evaluations (values and gradients)
+  double kktResidual = 0.0;
+};
+
+class PositionSqp {
+ public:
+  // Minimises 1/2 |y|^2 over the problem's reduced constraints from y (in: the start; out: the
+  // verified solution when solved, unspecified otherwise).
+  PositionSqpOutcome solve(PositionMpc::Problem& problem, Eigen::VectorXd& y);
+
+ private:
+  // Values and gradients (rows of A_) of the problem's m constraints at y.
+  void evaluate(PositionMpc::Problem& problem, const Eigen::VectorXd& y);
+  // H = I + sum of the constraints' Hessians weighted by the multipliers; false if not positive
+  // definite even without the (concave) obstacle terms.
+  bool factorise(const PositionMpc::Problem& problem);
+  // min 1/2 d'Hd + y'd s.t. c + A d <= 0, by a dual active set on the Schur complement A H^-1 A'.
+  bool solveQp(const Eigen::VectorXd& y);
+  // V_W l = H^-1 A_W' l for the active set's multipliers l.
+  const Eigen::VectorXd& activeStep(const Eigen::VectorXd& lambda);
+
+  int m_ = 0, k_ = 0;
+  Eigen::VectorXd c_, multipliers_, trialValues_;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> A_;
+  std::vector<double> jacobian_;
+  Eigen::MatrixXd H_, E_, G_, Gw_;  // E = L^-1 A' with H = L L'; G = E'E
+  Eigen::MatrixXd stackedRows_, convexHessian_;  // see factorise()
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::LDLT<Eigen::MatrixXd> schur_;
+  Eigen::VectorXd p_, q_, d_, lambdaW_, rhsW_, slack_, trial_, step_;
+  std::vector<int> active_;
+  std::vector<char> inActive_;
+};
+
+}  // namespace mpc

@@ -1,0 +1,102 @@
+// The scenario file's layout, continued: the mission additions of a reference (holds, segment
+// speeds), the geo origin and boundaries of an imported mission, and the uncertain world
+// (environment, sensors, model error).
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "core/io/geodesy.hpp"
+#include "core/io/scenario_format.hpp"
+
+namespace mpc {
+namespace scenario_format {
+namespace {
+
+constexpr std::array<ModelErrorSign, 2> kModelErrorSigns{ModelErrorSign::Random, ModelErrorSign::Fixed};
+constexpr std::array<TurbulenceLevel, 5> kTurbulenceLevels{TurbulenceLevel::None, TurbulenceLevel::Light,
+                                                           TurbulenceLevel::Moderate, TurbulenceLevel::Severe,
+                                                           TurbulenceLevel::Explicit};
+
+void describeWind(Visitor& v, WindParams& w) {
+  numbers(v, "mean", w.mean);
+  choice(v, "turbulence", w.turbulence, kTurbulenceLevels, "turbulence level");
+  numbers(v, "sigma", w.sigma);
+  numbers(v, "length", w.length);
+  v.number("altitude", w.altitude);
+  list(v, "gusts", w.gusts, [&](Key key, std::size_t, Gust& g) {
+    v.object(key, [&] {
+      v.number("start", g.start);
+      v.number("duration", g.duration);
+      numbers(v, "amplitude", g.amplitude);
+    });
+  });
+}
+
+}  // namespace
+
+// The mission additions of a reference: optional; shorter lists mean "no hold" / `speed`.
+void describeMissionTiming(Visitor& v, ReferenceSpec& r) {
+  const LegalRange holdRange{0, true, kMaxRunSamples, true};
+  const LegalRange speedRange{0, false};
+  if (v.present("hold_times", !r.holdTimes.empty())) {
+    list(v, "hold_times", r.holdTimes, [&](Key key, std::size_t, double& hold) { v.dataNumber(key, hold, holdRange); });
+  }
+  v.require(r.holdTimes.size() <= r.waypoints.size(), "hold_times",
+            "has more entries (" + std::to_string(r.holdTimes.size()) + ") than waypoints (" +
+                std::to_string(r.waypoints.size()) + ")");
+  if (v.present("segment_speeds", !r.segmentSpeeds.empty())) {
+    list(v, "segment_speeds", r.segmentSpeeds,
+         [&](Key key, std::size_t, double& speed) { v.dataNumber(key, speed, speedRange); });
+  }
+  const std::size_t segments = r.waypoints.empty() ? 0 : r.waypoints.size() - 1;
+  v.require(r.segmentSpeeds.size() <= segments, "segment_speeds",
+            "has more entries (" + std::to_string(r.segmentSpeeds.size()) + ") than segments (" +
+                std::to_string(segments) + ")");
+}
+
+void describeGeoOrigin(Visitor& v, std::optional<GeoPoint>& origin) {
+  if (!v.present("geo_origin", origin.has_value())) return;
+  if (!origin) origin = GeoPoint{};
+  double values[3] = {origin->latitude, origin->longitude, origin->altitude};
+  v.dataNumbers("geo_origin", values, 3, LegalRange{});
+  *origin = GeoPoint{values[0], values[1], values[2]};
+  const std::string problem = geoPointProblem(*origin);
+  v.require(problem.empty(), "geo_origin", problem + " ([latitude deg, longitude deg, altitude m AMSL])");
+}
+
+void describeBoundaries(Visitor& v, std::vector<Boundary>& boundaries) {
+  if (!v.present("boundaries", !boundaries.empty())) return;
+  const LegalRange coordinate{-kMaxCoordinate, true, kMaxCoordinate, true};
+  list(v, "boundaries", boundaries, [&](Key key, std::size_t, Boundary& b) {
+    v.object(key, [&] {
+      list(v, "vertices", b.vertices,
+           [&](Key vertex, std::size_t, Eigen::Vector2d& p) { v.dataNumbers(vertex, p.data(), 2, coordinate); });
+      v.require(b.vertices.size() >= 3, "vertices",
+                "need at least 3 vertices (got " + std::to_string(b.vertices.size()) + ")");
+    });
+  });
+}
+
+void describeUncertainty(Visitor& v, Scenario& s) {
+  v.object("environment", [&] {
+    v.number("seed", s.environment.seed);
+    v.require(s.environment.seed == std::floor(s.environment.seed), "seed",
+              "must be an integer (got " + formatNumber(s.environment.seed) + ")");
+    v.object("wind", [&] { describeWind(v, s.environment.wind); });
+  });
+  v.object("sensors", [&] {
+    v.number("position_sigma", s.sensors.positionSigma);
+    v.number("velocity_sigma", s.sensors.velocitySigma);
+    v.number("attitude_sigma", s.sensors.attitudeSigma);
+    v.number("rate_sigma", s.sensors.rateSigma);
+  });
+  v.object("model_error", [&] {
+    ModelErrorParams& e = s.modelError;
+    choice(v, "sign", e.sign, kModelErrorSigns, "sign");
+    v.number("mass", e.mass);
+    numbers(v, "inertia", e.inertia);
+  });
+}
+
+}  // namespace scenario_format
+}  // namespace mpc

@@ -1,0 +1,182 @@
+#include "core/sim/run_summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <QSaveFile>
+#include <QString>
+
+#include "core/io/output_file.hpp"
+
+namespace mpc {
+namespace {
+
+double percentile(std::vector<double> values, double fraction) {
+  if (values.empty()) return 0.0;
+  const size_t k = std::min(values.size() - 1, static_cast<size_t>(std::ceil(fraction * values.size())) - (fraction > 0 ? 1 : 0));
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
+  return values[k];
+}
+
+bool isFailure(SolveStatus s) { return s == SolveStatus::Infeasible || s == SolveStatus::Fallback; }
+
+}  // namespace
+
+double progressAlong(const std::vector<Vec3>& waypoints, const Vec3& p) {
+  double best = std::numeric_limits<double>::infinity(), progress = 0.0, start = 0.0;
+  for (size_t i = 1; i < waypoints.size(); ++i) {
+    const Vec3 a = waypoints[i - 1], d = waypoints[i] - a;
+    const double length = d.norm();
+    const double along = length > 0.0 ? std::clamp((p - a).dot(d) / length, 0.0, length) : 0.0;
+    const Vec3 direction = length > 0.0 ? Vec3(d / length) : Vec3::Zero();
+    const double distance = (a + direction * along - p).norm();
+    if (distance < best) {
+      best = distance;
+      progress = start + along;
+    }
+    start += length;
+  }
+  return progress;
+}
+
+double RunSummary::minClearance() const {
+  double c = std::numeric_limits<double>::infinity();
+  for (double v : minClearancePerObstacle) c = std::min(c, v);
+  return c;
+}
+
+RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord>& records, double wallSeconds) {
+  RunSummary s;
+  s.samples = static_cast<int>(records.size());
+  s.minClearancePerObstacle.assign(scenario.obstacles.size(), std::numeric_limits<double>::infinity());
+  std::vector<double> positionTimes, attitudeTimes;
+  positionTimes.reserve(records.size());
+  attitudeTimes.reserve(records.size());
+  const std::vector<Vec3>& waypoints = scenario.reference.waypoints;
+  double mostProgress = -std::numeric_limits<double>::infinity();
+  for (const SampleRecord& r : records) {
+    const double progress = progressAlong(waypoints, r.state.position);
+    mostProgress = std::max(mostProgress, progress);
+    s.maxBackwardMotion = std::max(s.maxBackwardMotion, mostProgress - progress);
+    ++s.releases[static_cast<size_t>(r.contractionRelease)];
+    for (size_t i = 0; i < scenario.obstacles.size(); ++i)
+      s.minClearancePerObstacle[i] =
+          std::min(s.minClearancePerObstacle[i], scenario.obstacles[i].at(r.t).signedDistance(r.state.position));
+    const double error = (r.state.position - r.referencePosition).norm();
+    s.maxTrackingError = std::max(s.maxTrackingError, error);
+    s.finalTrackingError = error;
+    if (!r.contractionOk()) ++s.contractionViolations;
+    if (isFailure(r.positionStatus)) ++s.positionFailures;
+    if (isFailure(r.attitudeStatus)) ++s.attitudeFailures;
+    if (r.thrustSaturated || r.torqueSaturated) ++s.saturatedSamples;
+    positionTimes.push_back(r.positionSolveMs);
+    attitudeTimes.push_back(r.attitudeSolveMs);
+  }
+  s.releases[0] = 0;
+  for (double c : s.minClearancePerObstacle) s.collision = s.collision || c < 0.0;
+  if (!records.empty() && !waypoints.empty()) s.finalDistanceToGoal = (records.back().state.position - waypoints.back()).norm();
+  s.arrived = s.finalDistanceToGoal <= kArrivalTolerance;
+  s.positionSolveMedianMs = percentile(positionTimes, 0.5);
+  s.positionSolveP99Ms = percentile(positionTimes, 0.99);
+  s.attitudeSolveMedianMs = percentile(attitudeTimes, 0.5);
+  s.attitudeSolveP99Ms = percentile(attitudeTimes, 0.99);
+  const double simulated = records.size() * scenario.sampleTime;
+  s.realTimeFactor = wallSeconds > 0.0 ? simulated / wallSeconds : 0.0;
+  return s;
+}
+
+std::string formatSummary(const Scenario& scenario, const RunSummary& s) {
+  std::string out;
+  char line[256];
+  auto add = [&](const char* text) { out += text; };
+  std::snprintf(line, sizeof line, "samples: %d (%.2f s simulated, avoidance %s)\n", s.samples,
+                s.samples * scenario.sampleTime, toString(scenario.avoidance));
+  add(line);
+  std::snprintf(line, sizeof line, "collision: %s\n", s.collision ? "YES" : "no");
+  add(line);
+  for (size_t i = 0; i < s.minClearancePerObstacle.size(); ++i) {
+    std::snprintf(line, sizeof line, "  obstacle %zu (%s): min clearance %+.4f m%s\n", i + 1,
+                  toString(scenario.obstacles[i].shape), s.minClearancePerObstacle[i],
+                  s.minClearancePerObstacle[i] < 0.0 ? "  (entered)" : "");
+    add(line);
+  }
+  std::snprintf(line, sizeof line, "tracking error: final %.4f m, max %.4f m\n", s.finalTrackingError, s.maxTrackingError);
+  add(line);
+  std::snprintf(line, sizeof line, "backward motion: max %.4f m\n", s.maxBackwardMotion);
+  add(line);
+  if (s.arrived) {
+    std::snprintf(line, sizeof line, "arrived: yes (%.4f m from the last waypoint)\n", s.finalDistanceToGoal);
+  } else {
+    std::snprintf(line, sizeof line, "arrived: NO, %.4f m from the last waypoint at the end (more than %.2f m)\n",
+                  s.finalDistanceToGoal, kArrivalTolerance);
+  }
+  add(line);
+  std::snprintf(line, sizeof line, "contraction not held: %d of %d samples", s.contractionViolations, s.samples);
+  add(line);
+  if (s.contractionViolations > 0) {
+    out += " (";
+    for (int i = 1; i < kContractionReleaseCount; ++i) {
+      std::snprintf(line, sizeof line, "%s%s %d", i > 1 ? ", " : "", toString(static_cast<ContractionRelease>(i)),
+                    s.releases[static_cast<size_t>(i)]);
+      add(line);
+    }
+    out += ")";
+  }
+  out += "\n";
+  std::snprintf(line, sizeof line, "solver failures: position %d, attitude %d\n", s.positionFailures, s.attitudeFailures);
+  add(line);
+  if (s.saturatedSamples > 0) {
+    std::snprintf(line, sizeof line, "actuator saturation: %d of %d samples\n", s.saturatedSamples, s.samples);
+    add(line);
+  }
+  std::snprintf(line, sizeof line, "solve time: position median %.3f ms, p99 %.3f ms; attitude median %.3f ms, p99 %.3f ms\n",
+                s.positionSolveMedianMs, s.positionSolveP99Ms, s.attitudeSolveMedianMs, s.attitudeSolveP99Ms);
+  add(line);
+  std::snprintf(line, sizeof line, "real-time factor: %.1fx\n", s.realTimeFactor);
+  add(line);
+  return out;
+}
+
+namespace {
+std::string csvCell(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + '"';
+}
+}  // namespace
+
+bool writeSummaryCsv(const std::vector<std::string>& labelColumns, const std::vector<SummaryRow>& rows,
+                     const std::string& path, std::string* error) {
+  std::string csv;
+  for (const std::string& column : labelColumns) csv += csvCell(column) + ",";
+  csv += "collision,min_clearance,max_error,final_error,contraction_violations,pos_failures,att_failures,"
+         "pos_median_ms,pos_p99_ms,att_median_ms,att_p99_ms,real_time_factor,arrived,final_distance_to_goal,"
+         "max_backward_motion,releases_no_control,releases_obstacle,releases_solver,releases_attitude\n";
+  for (const SummaryRow& row : rows) {
+    for (const std::string& label : row.labels) csv += csvCell(label) + ",";
+    const RunSummary& s = row.summary;
+    char cells[512];
+    std::snprintf(cells, sizeof cells, "%d,%.6g,%.6g,%.6g,%d,%d,%d,%.4g,%.4g,%.4g,%.4g,%.4g,%d,%.6g,%.6g,%d,%d,%d,%d\n",
+                  s.collision ? 1 : 0, s.minClearance(), s.maxTrackingError, s.finalTrackingError, s.contractionViolations,
+                  s.positionFailures, s.attitudeFailures, s.positionSolveMedianMs, s.positionSolveP99Ms,
+                  s.attitudeSolveMedianMs, s.attitudeSolveP99Ms, s.realTimeFactor, s.arrived ? 1 : 0,
+                  s.finalDistanceToGoal, s.maxBackwardMotion, s.releases[1], s.releases[2], s.releases[3], s.releases[4]);
+    csv += cells;
+  }
+  QSaveFile file(QString::fromStdString(path));
+  file.setDirectWriteFallback(true);  // see writeRunCsv
+  if (!file.open(QIODevice::WriteOnly) || file.write(csv.data(), static_cast<qint64>(csv.size())) != static_cast<qint64>(csv.size()) ||
+      !file.commit()) {
+    if (error) *error = writeFailure(path, file.errorString().toStdString());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace mpc

@@ -1,0 +1,57 @@
+#pragma once
+// The figures an operator reads after a run: collisions, tracking, contraction, solver health, speed.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/sim/sample_record.hpp"
+#include "core/io/scenario.hpp"
+
+namespace mpc {
+
+struct RunSummary {
+  int samples = 0;
+  bool collision = false;
+  std::vector<double> minClearancePerObstacle;  // m, per scenario obstacle, negative = entered
+  double finalTrackingError = 0.0;              // ||xi - xi_d|| at the last sample, m
+  double maxTrackingError = 0.0;
+  int contractionViolations = 0;                // samples whose contraction did not hold
+  // Those samples by reason, indexed by ContractionRelease (index 0, Held, stays 0).
+  std::array<int, kContractionReleaseCount> releases{};
+  // The largest fall of the vehicle's progress along the polyline (arc length of its nearest
+  // point) below the most it had made before: how far it ever moved backwards, m.
+  double maxBackwardMotion = 0.0;
+  double finalDistanceToGoal = 0.0;             // from the last waypoint at the last sample, m
+  bool arrived = true;                          // finalDistanceToGoal <= kArrivalTolerance
+  int positionFailures = 0;                     // samples with status Infeasible or Fallback
+  int attitudeFailures = 0;
+  int saturatedSamples = 0;                     // samples whose thrust or a torque hit its limit
+  double positionSolveMedianMs = 0.0, positionSolveP99Ms = 0.0;
+  double attitudeSolveMedianMs = 0.0, attitudeSolveP99Ms = 0.0;
+  double realTimeFactor = 0.0;                  // simulated seconds per wall-clock second
+
+  // Over every obstacle; +inf without obstacles.
+  double minClearance() const;
+};
+
+// Arc length along `waypoints` of the point of the polyline nearest to `p`.
+double progressAlong(const std::vector<Vec3>& waypoints, const Vec3& p);
+
+RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord>& records,
+                        double wallSeconds);
+std::string formatSummary(const Scenario& scenario, const RunSummary& summary);
+
+// A study's summaries as CSV, one row per run: the label columns (a run's name, or the values of
+// the swept settings), then collision, min_clearance, max_error, final_error,
+// contraction_violations, pos_failures, att_failures, pos_median_ms, pos_p99_ms, att_median_ms,
+// att_p99_ms, real_time_factor, arrived, final_distance_to_goal, max_backward_motion,
+// releases_no_control, releases_obstacle, releases_solver, releases_attitude. Labels are quoted when they hold a comma, a quote or a line break.
+// Atomic (temporary file + rename); on failure false, with the path and the reason in *error.
+struct SummaryRow {
+  std::vector<std::string> labels;
+  RunSummary summary;
+};
+bool writeSummaryCsv(const std::vector<std::string>& labelColumns, const std::vector<SummaryRow>& rows,
+                     const std::string& path, std::string* error);
+
+}  // namespace mpc

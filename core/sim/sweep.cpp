@@ -1,0 +1,57 @@
+#include "core/sim/sweep.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/io/scenario_edit.hpp"
+
+namespace mpc {
+
+bool makeSweepAxis(const std::string& path, double from, double to, int count, SweepAxis* axis, std::string* error) {
+  if (!std::isfinite(from) || !std::isfinite(to) || count < 1 || count > kMaxSweepCount) {
+    *error = path + ": expected finite FROM and TO and 1 <= COUNT <= " + std::to_string(kMaxSweepCount);
+    return false;
+  }
+  axis->path = path;
+  axis->values.clear();
+  for (int i = 0; i < count; ++i) axis->values.push_back(count == 1 ? from : from + (to - from) * i / (count - 1));
+  return true;
+}
+
+bool parseSweepAxis(const std::string& text, SweepAxis* axis, std::string* error) {
+  const size_t eq = text.find('=');
+  double from = 0, to = 0;
+  int count = 0;
+  char tail = 0;
+  if (eq == std::string::npos || std::sscanf(text.c_str() + eq + 1, "%lf:%lf:%d%c", &from, &to, &count, &tail) != 3 ||
+      !makeSweepAxis(text.substr(0, eq), from, to, count, axis, error)) {
+    *error = text + ": expected PATH=FROM:TO:COUNT with 1 <= COUNT <= " + std::to_string(kMaxSweepCount);
+    return false;
+  }
+  return true;
+}
+
+bool sweepPoints(const Scenario& scenario, const std::vector<SweepAxis>& axes, std::vector<StudyPoint>* points,
+                 std::string* error) {
+  if (axes.empty()) {
+    points->push_back({{}, scenario});
+    return true;
+  }
+  const std::vector<double> second = axes.size() > 1 ? axes[1].values : std::vector<double>{0.0};
+  for (double a : axes[0].values) {
+    for (double b : second) {
+      StudyPoint point{{}, scenario};
+      for (size_t axis = 0; axis < axes.size() && axis < 2; ++axis) {
+        const double value = axis == 0 ? a : b;
+        if (!setScenarioNumber(&point.scenario, axes[axis].path, value, error)) return false;
+        char text[64];
+        std::snprintf(text, sizeof text, "%.6g", value);
+        point.values.push_back(text);
+      }
+      points->push_back(point);
+    }
+  }
+  return true;
+}
+
+}  // namespace mpc

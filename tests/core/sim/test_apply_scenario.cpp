@@ -1,0 +1,157 @@
+// Simulation::applyScenario: the one path from an edited scenario to a running simulation. It
+// must decide live or restart from the settings description and, either way, fly exactly as the
+// individual setters it replaces (or a fresh simulation) would.
+#include <gtest/gtest.h>
+
+#include "core/io/scenario_io.hpp"
+#include "core/io/settings.hpp"
+#include "core/sim/simulation.hpp"
+
+using Outcome = mpc::ApplyResult::Outcome;
+
+// The private parameter setters applyScenario replaced, as the reference a live apply must match.
+namespace mpc {
+struct SimulationTestAccess {
+  static void setPositionParams(Simulation& s, const PositionMpcParams& p) { s.setPositionParams(p); }
+  static void setAttitudeParams(Simulation& s, const AttitudeMpcParams& p) { s.setAttitudeParams(p); }
+};
+}  // namespace mpc
+
+using namespace mpc;
+
+namespace {
+
+Scenario shortPaperScenario() {
+  Scenario s = paperScenario();
+  s.duration = 4.0;
+  return s;
+}
+
+void expectSameRecords(const std::vector<SampleRecord>& a, const std::vector<SampleRecord>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].t, b[i].t) << i;
+    EXPECT_EQ(a[i].state.position, b[i].state.position) << "sample " << i;
+    EXPECT_EQ(a[i].u, b[i].u) << "sample " << i;
+    EXPECT_EQ(a[i].torque, b[i].torque) << "sample " << i;
+  }
+}
+
+}  // namespace
+
+TEST(ApplyScenario, LiveChangeKeepsTheRunAndFliesAsTheSetterDid) {
+  Simulation viaApply(shortPaperScenario()), viaSetter(shortPaperScenario());
+  for (int i = 0; i < 10; ++i) {
+    viaApply.step();
+    viaSetter.step();
+  }
+  Scenario next = viaApply.scenario();
+  next.positionMpc.k1 = 4.0;
+  next.positionMpc.Q[0] = 0.0;
+  next.attitudeMpc.alpha = 0.2;
+  const ApplyResult r = viaApply.applyScenario(next);
+  EXPECT_EQ(r.outcome, Outcome::Live) << toString(r.outcome);
+  EXPECT_EQ(r.changed, (std::vector<std::string>{"position_mpc.k1", "position_mpc.Q[0]", "attitude_mpc.alpha"}));
+  EXPECT_DOUBLE_EQ(viaApply.time(), 1.0);
+  EXPECT_EQ(viaApply.records().size(), 10u);
+  EXPECT_EQ(viaApply.scenario().positionMpc.k1, 4.0);
+
+  SimulationTestAccess::setPositionParams(viaSetter, next.positionMpc);
+  SimulationTestAccess::setAttitudeParams(viaSetter, next.attitudeMpc);
+  viaApply.runToEnd();
+  viaSetter.runToEnd();
+  expectSameRecords(viaApply.records(), viaSetter.records());
+}
+
+TEST(ApplyScenario, StructureChangeRestartsAsAFreshSimulation) {
+  for (const char* what : {"sample_time", "position_mpc.horizon", "attitude_mpc.horizon", "vehicle.mass"}) {
+    Simulation sim(shortPaperScenario());
+    for (int i = 0; i < 5; ++i) sim.step();
+    Scenario next = sim.scenario();
+    std::string error;
+    const double value = std::string(what) == "sample_time" ? 0.05 : std::string(what) == "vehicle.mass" ? 9.0 : 0.5;
+    ASSERT_TRUE(setSetting(&next, what, value, &error)) << error;
+    next.positionMpc.k1 = 3.0;  // a live change in the same edit goes along
+    const ApplyResult r = sim.applyScenario(next);
+    EXPECT_EQ(r.outcome, Outcome::Restarted) << what;
+    EXPECT_EQ(sim.time(), 0.0) << what;
+    EXPECT_TRUE(sim.records().empty()) << what;
+    EXPECT_EQ(scenarioToJson(sim.scenario()), scenarioToJson(next)) << what;
+    Simulation fresh(next);
+    for (int i = 0; i < 8; ++i) {
+      sim.step();
+      fresh.step();
+    }
+    expectSameRecords(sim.records(), fresh.records());
+  }
+}
+
+TEST(ApplyScenario, TheDescriptionsFlagDecidesForEverySetting) {
+  const Scenario base = shortPaperScenario();
+  for (const SettingRef& ref : concreteSettings(base)) {
+    const Setting& s = *ref.setting;
+    if (s.kind != SettingKind::Number) continue;
+    const std::string path = settingPath(ref);
+    Scenario next = base;
+    const double old = settingValue(base, ref);
+    // A small legal change: towards the middle of the display span.
+    const double value = old + 0.25 * (0.5 * (s.displayMin + s.displayMax) - old);
+    setSettingValue(next, ref, std::isfinite(value) && value != old ? value : s.displayMax);
+    if (!validateScenario(next).empty()) continue;  // e.g. a bound crossing its partner
+    Simulation sim(base);
+    sim.step();
+    const ApplyResult r = sim.applyScenario(next);
+    const Outcome expected = s.apply == SettingApply::Restart ? Outcome::Restarted : Outcome::Live;
+    EXPECT_EQ(r.outcome, expected) << path << ": " << toString(r.outcome);
+    EXPECT_EQ(r.changed, std::vector<std::string>{path});
+    EXPECT_EQ(settingValue(sim.scenario(), ref), settingValue(next, ref)) << path;
+  }
+}
+
+TEST(ApplyScenario, UnchangedAndRefusedScenariosChangeNothing) {
+  Simulation sim(shortPaperScenario());
+  for (int i = 0; i < 3; ++i) sim.step();
+  ApplyResult r = sim.applyScenario(sim.scenario());
+  EXPECT_EQ(r.outcome, Outcome::Unchanged);
+  EXPECT_TRUE(r.changed.empty());
+  Scenario bad = sim.scenario();
+  bad.positionMpc.alpha = 1.0;
+  bad.sampleTime = 0.05;  // would restart, if it were legal
+  r = sim.applyScenario(bad);
+  EXPECT_EQ(r.outcome, Outcome::Refused);
+  EXPECT_EQ(r.error, "position_mpc.alpha: must be in [0, 1) (got 1)");
+  EXPECT_EQ(sim.records().size(), 3u);
+  EXPECT_EQ(sim.scenario().positionMpc.alpha, 0.5);
+  EXPECT_EQ(sim.scenario().sampleTime, 0.1);
+}
+
+TEST(ApplyScenario, ObstaclesThatDidNotMoveStayDetected) {
+  Scenario s = paperScenario();
+  s.detectionRange = 2.5;
+  Simulation sim(s);
+  while (!(sim.detected()[0] && sim.detected()[1]) && !sim.finished()) sim.step();
+  ASSERT_TRUE(sim.detected()[0] && sim.detected()[1]);
+  Scenario next = sim.scenario();
+  next.obstacles[1].center.x() += 1.0;
+  next.obstacles[0].penaltyK = 20.0;  // a weight is not a move
+  const ApplyResult r = sim.applyScenario(next);
+  EXPECT_EQ(r.outcome, Outcome::Live);
+  EXPECT_TRUE(sim.detected()[0]);
+  EXPECT_FALSE(sim.detected()[1]);
+  next.obstacles.pop_back();
+  EXPECT_EQ(sim.applyScenario(next).outcome, Outcome::Live);
+  EXPECT_EQ(sim.detected().size(), 1u);
+}
+
+// An imported mission's holds are not settings of the description, yet they must reach the run.
+TEST(ApplyScenario, MissionHoldsApplyLive) {
+  Simulation sim(shortPaperScenario());
+  sim.step();
+  Scenario next = sim.scenario();
+  next.reference.holdTimes = {0.0, 2.0};
+  const ApplyResult r = sim.applyScenario(next);
+  EXPECT_EQ(r.outcome, Outcome::Live);
+  EXPECT_EQ(r.changed, std::vector<std::string>{"reference.hold_times"});
+  EXPECT_EQ(sim.scenario().reference.holdTimes, next.reference.holdTimes);
+  EXPECT_EQ(sim.records().size(), 1u);
+}
