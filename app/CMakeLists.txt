@@ -1,5 +1,5 @@
 add_executable(mpc-sim mpc_sim.cpp mpc_sim_study.cpp)
-target_link_libraries(mpc-sim PRIVATE mpc_core mpc_warnings)
+target_link_libraries(mpc-sim PRIVATE mpc_core Qt6::Core mpc_warnings)
 if(MPC_BUILD_GUI)
   add_executable(mpc-planner mpc_planner.cpp)
   target_link_libraries(mpc-planner PRIVATE mpc_ui mpc_warnings)

@@ -7,6 +7,10 @@
 #include <string>
 #include <vector>
 
+#include <QCommandLineOption>
+#include <QCommandLineParser>
+#include <QStringList>
+
 #include "core/io/mission.hpp"
 #include "core/sim/monte_carlo.hpp"
 #include "core/io/output_file.hpp"
@@ -180,224 +184,302 @@ std::vector<std::vector<std::string>> labelCells(const std::vector<mpc::RunReque
   return cells;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  std::string scenarioPath, outPath, avoidance, compare;
+// Everything the command line asks for, checked.
+struct Options {
+  std::string scenarioPath, outPath, avoidance, compare, originText;
   int figure = 0;
   std::vector<mpc::SweepAxis> sweeps;
   double duration = -1.0;
-  bool quiet = false;
-  bool paperSettings = false;
+  bool quiet = false, paperSettings = false, merge = false, shardGiven = false;
   MissionOutputs missionOutputs;
-  std::string originText;
   int monteCarlo = 0;
   StudyOptions study;
-  bool shardGiven = false;
-  bool merge = false;
   std::vector<std::string> mergeInputs;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&](const char* name) -> const char* {
-      if (i + 1 >= argc) return nullptr;
-      (void)name;
-      return argv[++i];
-    };
-    if (arg == "-h" || arg == "--help") {
-      printUsage(stdout);
-      return 0;
-    } else if (arg == "--out") {
-      const char* v = value("--out");
-      if (!v) return fail("--out needs a file name");
-      outPath = v;
-    } else if (arg == "--avoidance") {
-      const char* v = value("--avoidance");
-      if (!v) return fail("--avoidance needs one of none, penalty, constraints");
-      avoidance = v;
-    } else if (arg == "--duration") {
-      const char* v = value("--duration");
-      char* end = nullptr;
-      duration = v ? std::strtod(v, &end) : -1.0;
-      if (!v || *end != '\0' || !(duration > 0.0) || duration > 1e6)
-        return fail("--duration needs a positive number of seconds");
-    } else if (arg == "--compare") {
-      const char* v = value("--compare");
-      if (!v) return fail("--compare needs a comma-separated list of modes, e.g. none,penalty,constraints");
-      compare = v;
-    } else if (arg == "--figure") {
-      const char* v = value("--figure");
-      if (!v || (std::strcmp(v, "2") != 0 && std::strcmp(v, "3") != 0))
-        return fail("--figure needs 2 (penalty) or 3 (constraints)");
-      figure = std::atoi(v);
-    } else if (arg == "--sweep") {
-      const char* v = value("--sweep");
-      mpc::SweepAxis axis;
-      std::string error;
-      if (!v) return fail("--sweep needs PATH=FROM:TO:COUNT");
-      if (!mpc::parseSweepAxis(v, &axis, &error)) return fail("--sweep " + error);
-      if (sweeps.size() == 2) return fail("--sweep: at most two settings");
-      sweeps.push_back(axis);
-    } else if (arg == "--export-plan" || arg == "--export-waypoints") {
-      const char* v = value(arg.c_str());
-      if (!v) return fail(arg + " needs a file name");
-      (arg == "--export-plan" ? missionOutputs.planPath : missionOutputs.waypointsPath) = v;
-    } else if (arg == "--tolerance") {
-      const char* v = value("--tolerance");
-      char* end = nullptr;
-      missionOutputs.tolerance = v ? std::strtod(v, &end) : -1.0;
-      if (!v || *end != '\0' || !(missionOutputs.tolerance > 0.0) || missionOutputs.tolerance > 1e6)
-        return fail("--tolerance needs a positive number of metres");
-    } else if (arg == "--origin") {
-      const char* v = value("--origin");
-      if (!v) return fail("--origin needs LAT,LON,ALT");
-      originText = v;
-    } else if (arg == "--paper-settings") {
-      paperSettings = true;
-    } else if (arg == "--quiet") {
-      quiet = true;
-    } else if (arg == "--monte-carlo") {
-      const char* v = value("--monte-carlo");
-      char* end = nullptr;
-      const long n = v ? std::strtol(v, &end, 10) : 0;
-      if (!v || *end != '\0' || n < 1 || n > 1000000) return fail("--monte-carlo needs a number of runs in 1..1000000");
-      monteCarlo = static_cast<int>(n);
-    } else if (arg == "--seed") {
-      const char* v = value("--seed");
-      char* end = nullptr;
-      const unsigned long long seed = v && v[0] != '-' ? std::strtoull(v, &end, 10) : 0;
-      if (!v || v[0] == '-' || *end != '\0' || seed > (1ull << 53)) return fail("--seed needs an integer in [0, 2^53]");
-      study.haveSeed = true;
-      study.seed = seed;
-    } else if (arg == "--shard") {
-      const char* v = value("--shard");
-      std::string error;
-      if (!v) return fail("--shard needs K/N, e.g. 2/4");
-      if (!mpc::parseShard(v, &study.shard, &study.shards, &error)) return fail(error);
-      shardGiven = true;
-    } else if (arg == "--merge") {
-      merge = true;
-    } else if (!arg.empty() && arg[0] == '-') {
-      printUsage(stderr);
-      return fail("unknown option " + arg);
-    } else if (merge) {
-      mergeInputs.push_back(arg);
-    } else if (scenarioPath.empty()) {
-      scenarioPath = arg;
-    } else {
-      return fail("more than one scenario given (" + scenarioPath + ", " + arg + ")");
-    }
+};
+
+// An option and what mpc-sim says when its value is missing (options without a value have none).
+struct OptionSpec {
+  const char* name;
+  const char* valueName;
+  const char* missing;
+};
+
+constexpr OptionSpec kOptions[] = {
+    {"out", "FILE", "--out needs a file name"},
+    {"avoidance", "MODE", "--avoidance needs one of none, penalty, constraints"},
+    {"duration", "SECONDS", "--duration needs a positive number of seconds"},
+    {"compare", "MODES", "--compare needs a comma-separated list of modes, e.g. none,penalty,constraints"},
+    {"figure", "N", "--figure needs 2 (penalty) or 3 (constraints)"},
+    {"sweep", "PATH=FROM:TO:COUNT", "--sweep needs PATH=FROM:TO:COUNT"},
+    {"export-plan", "FILE", "--export-plan needs a file name"},
+    {"export-waypoints", "FILE", "--export-waypoints needs a file name"},
+    {"tolerance", "METRES", "--tolerance needs a positive number of metres"},
+    {"origin", "LAT,LON,ALT", "--origin needs LAT,LON,ALT"},
+    {"monte-carlo", "N", "--monte-carlo needs a number of runs in 1..1000000"},
+    {"seed", "S", "--seed needs an integer in [0, 2^53]"},
+    {"shard", "K/N", "--shard needs K/N, e.g. 2/4"},
+    {"paper-settings", nullptr, nullptr},
+    {"quiet", nullptr, nullptr},
+    {"merge", nullptr, nullptr},
+    {"help", nullptr, nullptr},
+};
+
+// The arguments' bytes one to one as Latin-1 code points, so that a file name that is not UTF-8
+// comes back unchanged.
+QString fromArgument(const char* argument) { return QString::fromLatin1(argument); }
+std::string toArgument(const QString& text) { return text.toLatin1().toStdString(); }
+
+// "--name", "-name" or "--name=value" -> "name"; empty for a positional argument.
+QString optionName(const QString& argument) {
+  if (!argument.startsWith('-') || argument == "-" || argument == "--") return {};
+  QString name = argument.mid(argument.startsWith("--") ? 2 : 1);
+  return name.left(name.indexOf('='));
+}
+
+void addOptions(QCommandLineParser* parser) {
+  // "-out" is "--out": no option has a one-letter short form to compact, but for -h.
+  parser->setSingleDashWordOptionMode(QCommandLineParser::ParseAsLongOptions);
+  for (const OptionSpec& spec : kOptions) {
+    const QStringList names = spec.name == std::string("help") ? QStringList{"h", "help"} : QStringList{spec.name};
+    parser->addOption(spec.valueName ? QCommandLineOption(names, QString(), spec.valueName) : QCommandLineOption(names));
   }
-  if (merge) {
-    if (!scenarioPath.empty()) return fail("--merge takes shard files, not a scenario (" + scenarioPath + ")");
-    if (mergeInputs.empty() || outPath.empty()) return fail("--merge needs shard files and --out ALL.csv");
+}
+
+// The parser's refusal in mpc-sim's words: an unknown option with the usage, or a value missing
+// (which can only be after the last argument).
+int parseFailure(const QCommandLineParser& parser, const QStringList& arguments) {
+  if (!parser.unknownOptionNames().isEmpty()) {
+    const QString unknown = parser.unknownOptionNames().first();
+    QString spelled = "--" + unknown;
+    for (const QString& a : arguments.mid(1))
+      if (optionName(a) == unknown) {
+        spelled = a;
+        break;
+      }
+    printUsage(stderr);
+    return fail("unknown option " + toArgument(spelled));
+  }
+  for (const OptionSpec& spec : kOptions)
+    if (spec.missing && optionName(arguments.last()) == spec.name) return fail(spec.missing);
+  return fail(toArgument(parser.errorText()));
+}
+
+bool positiveBelowMillion(const std::string& text, double* value) {
+  char* end = nullptr;
+  *value = std::strtod(text.c_str(), &end);
+  return *end == '\0' && *value > 0.0 && *value <= 1e6;
+}
+
+// The options' values checked, each refusal naming its option; kParsed when all are good.
+constexpr int kParsed = -1;
+int readValues(const QCommandLineParser& parser, Options* o) {
+  const auto value = [&](const char* name) { return toArgument(parser.value(name)); };
+  o->outPath = value("out");
+  o->avoidance = value("avoidance");
+  if (parser.isSet("duration") && !positiveBelowMillion(value("duration"), &o->duration))
+    return fail("--duration needs a positive number of seconds");
+  o->compare = value("compare");
+  if (parser.isSet("figure")) {
+    const std::string figure = value("figure");
+    if (figure != "2" && figure != "3") return fail("--figure needs 2 (penalty) or 3 (constraints)");
+    o->figure = figure[0] - '0';
+  }
+  for (const QString& text : parser.values("sweep")) {
+    mpc::SweepAxis axis;
     std::string error;
-    if (!mpc::mergeStudyCsv(mergeInputs, outPath, &error)) return fail("--merge: " + error);
-    if (!quiet) std::printf("merged %zu files into %s\n", mergeInputs.size(), outPath.c_str());
+    if (!mpc::parseSweepAxis(toArgument(text), &axis, &error)) return fail("--sweep " + error);
+    if (o->sweeps.size() == 2) return fail("--sweep: at most two settings");
+    o->sweeps.push_back(axis);
+  }
+  o->missionOutputs.planPath = value("export-plan");
+  o->missionOutputs.waypointsPath = value("export-waypoints");
+  if (parser.isSet("tolerance") && !positiveBelowMillion(value("tolerance"), &o->missionOutputs.tolerance))
+    return fail("--tolerance needs a positive number of metres");
+  o->originText = value("origin");
+  if (parser.isSet("monte-carlo")) {
+    const std::string text = value("monte-carlo");
+    char* end = nullptr;
+    const long n = std::strtol(text.c_str(), &end, 10);
+    if (*end != '\0' || n < 1 || n > 1000000) return fail("--monte-carlo needs a number of runs in 1..1000000");
+    o->monteCarlo = static_cast<int>(n);
+  }
+  if (parser.isSet("seed")) {
+    const std::string text = value("seed");
+    char* end = nullptr;
+    const unsigned long long seed = text[0] != '-' ? std::strtoull(text.c_str(), &end, 10) : 0;
+    if (text[0] == '-' || *end != '\0' || seed > (1ull << 53)) return fail("--seed needs an integer in [0, 2^53]");
+    o->study.haveSeed = true;
+    o->study.seed = seed;
+  }
+  if (parser.isSet("shard")) {
+    std::string error;
+    if (!mpc::parseShard(value("shard"), &o->study.shard, &o->study.shards, &error)) return fail(error);
+    o->shardGiven = true;
+  }
+  o->paperSettings = parser.isSet("paper-settings");
+  o->quiet = parser.isSet("quiet");
+  o->merge = parser.isSet("merge");
+  return kParsed;
+}
+
+// The scenario is the one positional argument before --merge; the ones after it are the shards.
+int readPositionals(const QCommandLineParser& parser, const QStringList& arguments, Options* o) {
+  const QStringList positional = parser.positionalArguments();
+  QStringList scenarios = positional;
+  if (o->merge) {
+    qsizetype at = 1;
+    while (at < arguments.size() && optionName(arguments[at]) != "merge") ++at;
+    QCommandLineParser before;
+    addOptions(&before);
+    before.parse(arguments.mid(0, at));
+    scenarios = before.positionalArguments();
+  }
+  if (scenarios.size() > 1)
+    return fail("more than one scenario given (" + toArgument(scenarios[0]) + ", " + toArgument(scenarios[1]) + ")");
+  if (!scenarios.isEmpty()) o->scenarioPath = toArgument(scenarios[0]);
+  for (qsizetype i = scenarios.size(); i < positional.size(); ++i) o->mergeInputs.push_back(toArgument(positional[i]));
+  return kParsed;
+}
+
+// kParsed, or the exit code: 0 after --help, 2 on bad options.
+int parseOptions(int argc, char** argv, Options* o) {
+  QStringList arguments;
+  for (int i = 0; i < argc; ++i) arguments << fromArgument(argv[i]);
+  QCommandLineParser parser;
+  addOptions(&parser);
+  if (!parser.parse(arguments)) return parseFailure(parser, arguments);
+  if (parser.isSet("help")) {
+    printUsage(stdout);
     return 0;
   }
-  if (scenarioPath.empty()) {
-    printUsage(stderr);
-    return 2;
-  }
-  if (shardGiven && monteCarlo == 0) return fail("--shard slices a --monte-carlo study (a plain sweep is --monte-carlo 1)");
+  if (const int code = readValues(parser, o); code != kParsed) return code;
+  return readPositionals(parser, arguments, o);
+}
 
-  // The outputs are checked before anything is computed: a long run must not be lost at its end.
-  for (const std::string& out : {outPath, missionOutputs.planPath, missionOutputs.waypointsPath}) {
-    std::string error;
-    if (!out.empty() && !mpc::checkWritable(out, &error)) {
-      std::fprintf(stderr, "mpc-sim: output: %s\n", error.c_str());
-      return 1;
-    }
-  }
+int runMerge(const Options& o) {
+  if (!o.scenarioPath.empty()) return fail("--merge takes shard files, not a scenario (" + o.scenarioPath + ")");
+  if (o.mergeInputs.empty() || o.outPath.empty()) return fail("--merge needs shard files and --out ALL.csv");
+  std::string error;
+  if (!mpc::mergeStudyCsv(o.mergeInputs, o.outPath, &error)) return fail("--merge: " + error);
+  if (!o.quiet) std::printf("merged %zu files into %s\n", o.mergeInputs.size(), o.outPath.c_str());
+  return 0;
+}
 
-  mpc::Scenario scenario;
-  if (std::string error; !loadInput(scenarioPath, &scenario, &error)) return fail(error);
-  if (!originText.empty()) {
+bool exporting(const Options& o) { return !o.missionOutputs.planPath.empty() || !o.missionOutputs.waypointsPath.empty(); }
+
+// The scenario to fly: the input with the options applied, and the options' combination checked.
+int prepareScenario(const Options& o, mpc::Scenario* scenario) {
+  if (std::string error; !loadInput(o.scenarioPath, scenario, &error)) return fail(error);
+  if (!o.originText.empty()) {
     mpc::GeoPoint origin;
-    if (std::string error; !parseOrigin(originText, &origin, &error)) return fail(error);
-    scenario.geoOrigin = origin;
+    if (std::string error; !parseOrigin(o.originText, &origin, &error)) return fail(error);
+    scenario->geoOrigin = origin;
   }
-  const bool exporting = !missionOutputs.planPath.empty() || !missionOutputs.waypointsPath.empty();
-  if (exporting && !scenario.geoOrigin) {
-    return fail((missionOutputs.planPath.empty() ? "--export-waypoints" : "--export-plan") +
+  if (exporting(o) && !scenario->geoOrigin) {
+    return fail((o.missionOutputs.planPath.empty() ? "--export-waypoints" : "--export-plan") +
                 std::string(": the scenario has no geo_origin, so its path has no place on the globe; give --origin "
                             "LAT,LON,ALT (degrees, degrees, metres AMSL)"));
   }
-  if (!avoidance.empty() && !mpc::avoidanceModeFromString(avoidance.c_str(), &scenario.avoidance))
-    return fail("--avoidance: unknown mode \"" + avoidance + "\" (expected none, penalty or constraints)");
+  if (!o.avoidance.empty() && !mpc::avoidanceModeFromString(o.avoidance.c_str(), &scenario->avoidance))
+    return fail("--avoidance: unknown mode \"" + o.avoidance + "\" (expected none, penalty or constraints)");
   // The paper's literal reading (constant profile, eq. 12, no lag model) instead of the defaults.
-  if (paperSettings) scenario = mpc::withPaperSettings(scenario);
-  if (duration > 0.0) scenario.duration = duration;
-  if (study.haveSeed) scenario.environment.seed = static_cast<double>(study.seed);
-  if ((!compare.empty()) + (!sweeps.empty()) + (figure != 0) > 1)
+  if (o.paperSettings) *scenario = mpc::withPaperSettings(*scenario);
+  if (o.duration > 0.0) scenario->duration = o.duration;
+  if (o.study.haveSeed) scenario->environment.seed = static_cast<double>(o.study.seed);
+  if ((!o.compare.empty()) + (!o.sweeps.empty()) + (o.figure != 0) > 1)
     return fail("--compare, --sweep and --figure do not go together");
-  if (monteCarlo > 0 && (!compare.empty() || figure != 0)) return fail("--monte-carlo goes with --sweep only");
-  if (exporting && monteCarlo > 0) return fail("--export-plan and --export-waypoints export one run: not with --monte-carlo");
-  if (exporting && (!compare.empty() || !sweeps.empty() || figure != 0))
+  if (o.monteCarlo > 0 && (!o.compare.empty() || o.figure != 0)) return fail("--monte-carlo goes with --sweep only");
+  if (exporting(o) && o.monteCarlo > 0)
+    return fail("--export-plan and --export-waypoints export one run: not with --monte-carlo");
+  if (exporting(o) && (!o.compare.empty() || !o.sweeps.empty() || o.figure != 0))
     return fail("--export-plan and --export-waypoints export one run: not with --compare, --sweep or --figure");
+  return kParsed;
+}
 
-  if (figure != 0) {
-    const std::vector<Job> jobs = mpc::paperFigureRuns(figure, scenario);
+// --figure, --compare, --monte-carlo or --sweep: many runs, one summary row each.
+int runStudy(Options o, const mpc::Scenario& scenario) {
+  if (o.figure != 0) {
+    const std::vector<Job> jobs = mpc::paperFigureRuns(o.figure, scenario);
     if (jobs.empty()) return fail("--figure needs a scenario with at least two obstacles (the paper's sphere and cylinder)");
-    return reportStudy({"run"}, labelCells(jobs), mpc::runBatch(jobs), outPath, quiet);
+    return reportStudy({"run"}, labelCells(jobs), mpc::runBatch(jobs), o.outPath, o.quiet);
   }
-
-  if (!compare.empty()) {
+  if (!o.compare.empty()) {
     std::vector<Job> jobs;
-    std::stringstream list(compare);
+    std::stringstream list(o.compare);
     for (std::string mode; std::getline(list, mode, ',');) {
       Job job{mode, scenario};
       if (!mpc::avoidanceModeFromString(mode.c_str(), &job.scenario.avoidance))
         return fail("--compare: unknown mode \"" + mode + "\" (expected none, penalty or constraints)");
       jobs.push_back(job);
     }
-    return reportStudy({"mode"}, labelCells(jobs), mpc::runBatch(jobs), outPath, quiet);
+    return reportStudy({"mode"}, labelCells(jobs), mpc::runBatch(jobs), o.outPath, o.quiet);
   }
-
-  if (monteCarlo > 0) {
-    std::vector<mpc::StudyPoint> points;
-    std::string error;
-    if (!mpc::sweepPoints(scenario, sweeps, &points, &error)) return fail("--sweep: " + error);
-    study.realisations = monteCarlo;
-    study.outPath = outPath;
-    study.quiet = quiet;
-    for (const mpc::SweepAxis& axis : sweeps) study.sweepColumns.push_back(axis.path);
-    return runMonteCarloStudy(points, scenario.obstacles.size(), study);
+  std::vector<mpc::StudyPoint> points;
+  std::string error;
+  if (!mpc::sweepPoints(scenario, o.sweeps, &points, &error)) return fail("--sweep: " + error);
+  if (o.monteCarlo > 0) {
+    o.study.realisations = o.monteCarlo;
+    o.study.outPath = o.outPath;
+    o.study.quiet = o.quiet;
+    for (const mpc::SweepAxis& axis : o.sweeps) o.study.sweepColumns.push_back(axis.path);
+    return runMonteCarloStudy(points, scenario.obstacles.size(), o.study);
   }
-
-  if (!sweeps.empty()) {
-    std::vector<mpc::StudyPoint> points;
-    std::string error;
-    if (!mpc::sweepPoints(scenario, sweeps, &points, &error)) return fail("--sweep: " + error);
-    std::vector<Job> jobs;
-    std::vector<std::vector<std::string>> values;  // the swept values of each job, one cell each
-    for (const mpc::StudyPoint& point : points) {
-      jobs.push_back(Job{point.values.size() > 1 ? point.values[0] + "," + point.values[1] : point.values[0], point.scenario});
-      values.push_back(point.values);
-    }
-    std::vector<std::string> columns{sweeps[0].path};
-    if (sweeps.size() > 1) columns.push_back(sweeps[1].path);
-    return reportStudy(columns, values, mpc::runBatch(jobs), outPath, quiet);
+  std::vector<Job> jobs;
+  std::vector<std::vector<std::string>> values;  // the swept values of each job, one cell each
+  for (const mpc::StudyPoint& point : points) {
+    jobs.push_back(Job{point.values.size() > 1 ? point.values[0] + "," + point.values[1] : point.values[0], point.scenario});
+    values.push_back(point.values);
   }
+  std::vector<std::string> columns{o.sweeps[0].path};
+  if (o.sweeps.size() > 1) columns.push_back(o.sweeps[1].path);
+  return reportStudy(columns, values, mpc::runBatch(jobs), o.outPath, o.quiet);
+}
 
+// One run: its CSV, its summary, the missions exported from its path.
+int runSingle(const Options& o, const mpc::Scenario& scenario) {
   mpc::Simulation simulation(scenario);
   simulation.runToEnd();
-
-  if (!outPath.empty()) {
+  if (!o.outPath.empty()) {
     std::string error;
     // Running the same command again reproduces the run (the seed is in the scenario): the file
     // is not forced to the disk, which costs more than the flight itself on a busy disk.
-    if (!mpc::writeRunCsv(simulation.records(), outPath, &error, mpc::FileSync::Reproducible)) {
+    if (!mpc::writeRunCsv(simulation.records(), o.outPath, &error, mpc::FileSync::Reproducible)) {
       std::fprintf(stderr, "mpc-sim: %s\n", error.c_str());
       return 1;
     }
   }
-  if (!quiet) {
+  if (!o.quiet) {
     const mpc::RunSummary summary = mpc::summarizeRun(scenario, simulation.records(), simulation.wallSeconds());
     std::fputs(mpc::formatSummary(scenario, summary).c_str(), stdout);
-    if (!outPath.empty()) std::printf("run written to %s\n", outPath.c_str());
+    if (!o.outPath.empty()) std::printf("run written to %s\n", o.outPath.c_str());
     reportBoundaries(scenario, simulation.records());
   }
-  if (exporting) return exportMissions(scenario, simulation.records(), missionOutputs, quiet);
+  if (exporting(o)) return exportMissions(scenario, simulation.records(), o.missionOutputs, o.quiet);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  if (const int code = parseOptions(argc, argv, &options); code != kParsed) return code;
+  if (options.merge) return runMerge(options);
+  if (options.scenarioPath.empty()) {
+    printUsage(stderr);
+    return 2;
+  }
+  if (options.shardGiven && options.monteCarlo == 0)
+    return fail("--shard slices a --monte-carlo study (a plain sweep is --monte-carlo 1)");
+  // The outputs are checked before anything is computed: a long run must not be lost at its end.
+  for (const std::string& out : {options.outPath, options.missionOutputs.planPath, options.missionOutputs.waypointsPath}) {
+    std::string error;
+    if (!out.empty() && !mpc::checkWritable(out, &error)) {
+      std::fprintf(stderr, "mpc-sim: output: %s\n", error.c_str());
+      return 1;
+    }
+  }
+  mpc::Scenario scenario;
+  if (const int code = prepareScenario(options, &scenario); code != kParsed) return code;
+  const bool study = options.figure != 0 || !options.compare.empty() || options.monteCarlo > 0 || !options.sweeps.empty();
+  return study ? runStudy(options, scenario) : runSingle(options, scenario);
 }

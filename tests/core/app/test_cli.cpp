@@ -8,6 +8,7 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/sim/run_csv.hpp"
@@ -72,6 +73,63 @@ TEST(MpcSim, BadInputGivesOneClearLineAndExit2) {
   EXPECT_NE(r.output.find("--avoidance"), std::string::npos) << r.output;
   r = run(scenario("paper-constraints.json") + " --duration -3");
   EXPECT_EQ(r.exitCode, 2);
+}
+
+// Each option's refusal, word for word, with exit 2 and nothing flown (the parser is Qt's; the
+// messages and codes are mpc-sim's own and stay as they were).
+TEST(MpcSim, EveryOptionsRefusalIsItsOwnLineAndExit2) {
+  const std::string sc = scenario("paper-constraints.json");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {sc + " --out", "mpc-sim: --out needs a file name\n"},
+      {sc + " --avoidance", "mpc-sim: --avoidance needs one of none, penalty, constraints\n"},
+      {sc + " --duration", "mpc-sim: --duration needs a positive number of seconds\n"},
+      {sc + " --duration 2s", "mpc-sim: --duration needs a positive number of seconds\n"},
+      {sc + " --duration 1e7", "mpc-sim: --duration needs a positive number of seconds\n"},
+      {sc + " --compare", "mpc-sim: --compare needs a comma-separated list of modes, e.g. none,penalty,constraints\n"},
+      {sc + " --compare none,sideways", "mpc-sim: --compare: unknown mode \"sideways\" (expected none, penalty or constraints)\n"},
+      {sc + " --figure 2x", "mpc-sim: --figure needs 2 (penalty) or 3 (constraints)\n"},
+      {sc + " --sweep", "mpc-sim: --sweep needs PATH=FROM:TO:COUNT\n"},
+      {sc + " --sweep position_mpc.k1=1:2:2 --sweep position_mpc.k2=1:2:2 --sweep position_mpc.alpha=0.1:0.2:2",
+       "mpc-sim: --sweep: at most two settings\n"},
+      {sc + " --export-plan", "mpc-sim: --export-plan needs a file name\n"},
+      {sc + " --export-waypoints", "mpc-sim: --export-waypoints needs a file name\n"},
+      {sc + " --tolerance 0", "mpc-sim: --tolerance needs a positive number of metres\n"},
+      {sc + " --origin", "mpc-sim: --origin needs LAT,LON,ALT\n"},
+      {sc + " --origin 1,2",
+       "mpc-sim: --origin 1,2: expected LAT,LON,ALT (degrees, degrees, metres AMSL), e.g. 47.3977,8.5456,488\n"},
+      {sc + " --monte-carlo 1000001", "mpc-sim: --monte-carlo needs a number of runs in 1..1000000\n"},
+      {sc + " --monte-carlo 2x", "mpc-sim: --monte-carlo needs a number of runs in 1..1000000\n"},
+      {sc + " --seed 1.5", "mpc-sim: --seed needs an integer in [0, 2^53]\n"},
+      {sc + " --seed 9007199254740993", "mpc-sim: --seed needs an integer in [0, 2^53]\n"},
+      {sc + " --shard", "mpc-sim: --shard needs K/N, e.g. 2/4\n"},
+      {sc + " " + sc, "mpc-sim: more than one scenario given (" + sc + ", " + sc + ")\n"},
+      {sc + " --merge a.csv", "mpc-sim: --merge takes shard files, not a scenario (" + sc + ")\n"},
+      {"--merge a.csv", "mpc-sim: --merge needs shard files and --out ALL.csv\n"},
+      {sc + " --compare none --figure 2", "mpc-sim: --compare, --sweep and --figure do not go together\n"},
+      {sc + " --monte-carlo 2 --figure 2", "mpc-sim: --monte-carlo goes with --sweep only\n"},
+  };
+  for (const auto& [arguments, message] : cases) {
+    const Result r = run(arguments);
+    EXPECT_EQ(r.exitCode, 2) << arguments;
+    EXPECT_EQ(r.output, message) << arguments;
+  }
+  // An unknown option: the usage on stderr, then the option as it was typed.
+  for (const std::string option : {"--bogus", "-x"}) {
+    const Result r = run(sc + " " + option);
+    EXPECT_EQ(r.exitCode, 2) << option;
+    EXPECT_EQ(r.output.rfind("usage: mpc-sim SCENARIO.json", 0), 0u) << r.output;
+    EXPECT_NE(r.output.find("\nmpc-sim: unknown option " + option + "\n"), std::string::npos) << r.output;
+  }
+  // No scenario: the usage and exit 2; --help and -h: the usage and exit 0.
+  Result r = run("");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_EQ(r.output.rfind("usage: mpc-sim", 0), 0u) << r.output;
+  for (const std::string help : {"--help", "-h"}) {
+    r = run(help);
+    EXPECT_EQ(r.exitCode, 0) << help;
+    EXPECT_NE(r.output.find("Exit 0 on finished runs, 2 on bad input, 1 when the output cannot be written."), std::string::npos)
+        << help << ": " << r.output;
+  }
 }
 
 TEST(MpcSim, UnwritableOutputFailsWithExit1) {
