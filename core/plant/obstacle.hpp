@@ -1,5 +1,6 @@
 #pragma once
 // Convex obstacles of the paper's section 4: spheres and infinite vertical cylinders.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,34 @@ struct Obstacle {
 
   // Signed distance (m) from p to the true surface, negative inside.
   double signedDistance(const Vec3& p) const;
+
+  // The least signed distance over the straight segment flown from a (at time ta) to b (at time
+  // tb), this obstacle moving at its velocity meanwhile: the exact closest approach of the
+  // relative motion, negative when the segment enters, however short its stay inside.
+  double signedDistanceAlong(const Vec3& a, double ta, const Vec3& b, double tb) const;
+  // A cheap lower bound of signedDistanceAlong for any path that stays within `reach` of `centre`
+  // over [ta, tb] (the broad phase): the signed distance is 1-Lipschitz in the point and in the
+  // obstacle's translation, so this holds for every convex shape.
+  double lowerBoundNear(const Vec3& centre, double reach, double ta, double tb) const;
 };
+
+// A path flown as straight segments between `points`, point j at time t0 + j * dt (a plant
+// sub-step's chord: over 10 ms its curvature moves it well under a millimetre off the chord).
+struct FlownPath {
+  const Vec3* points = nullptr;
+  int count = 0;  // >= 1; one point is the instant alone
+  double t0 = 0.0, dt = 0.0;
+
+  double endTime() const { return t0 + (count - 1) * dt; }
+  // How far the path strays from its first point: its bounding sphere, for the broad phase.
+  double reach() const;
+};
+// The least signed distance of the obstacle over the path's segments (exact per segment).
+double signedDistanceAlong(const Obstacle& obstacle, const FlownPath& path);
+// The least of `below` and that over every obstacle, skipping those whose broad-phase bound
+// cannot beat the best so far; +infinity without obstacles (and `below` left at its default).
+double minSignedDistanceAlong(const std::vector<Obstacle>& obstacles, const FlownPath& path,
+                              double below = std::numeric_limits<double>::infinity());
 
 // Signed distance to the nearest obstacle surface; +infinity when there are none.
 double minSignedDistance(const std::vector<Obstacle>& obstacles, const Vec3& p);

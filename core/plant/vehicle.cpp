@@ -65,7 +65,8 @@ ActuatorCommand saturate(const VehicleParams& vehicle, double thrust, const Vec3
 }
 
 VehicleState integratePlant(const VehicleParams& vehicle, const VehicleState& state, double thrust,
-                            const Vec3& torque, double duration, int substeps, const Vec3& wind) {
+                            const Vec3& torque, double duration, int substeps, const Vec3& wind,
+                            std::vector<Vec3>* positions) {
   const double h = duration / substeps;
   VehicleState s = state;
   for (int i = 0; i < substeps; ++i) {
@@ -81,6 +82,7 @@ VehicleState integratePlant(const VehicleParams& vehicle, const VehicleState& st
     s.angularVelocity += (h / 6.0) * (k1.dAngularVelocity + 2.0 * k2.dAngularVelocity +
                                       2.0 * k3.dAngularVelocity + k4.dAngularVelocity);
     s.attitude = reorthonormalise(s.attitude);
+    if (positions) positions->push_back(s.position);
   }
   return s;
 }

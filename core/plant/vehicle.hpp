@@ -1,6 +1,7 @@
 #pragma once
 // The 6-DOF VTOL plant of the paper's eq. (2).
 #include <limits>
+#include <vector>
 
 #include "core/plant/so3.hpp"
 
@@ -48,7 +49,9 @@ ThrustCommand thrustCommand(const VehicleParams& vehicle, double k1, const Vec3&
 // Integrates eq. (2) over `duration` with thrust and torque held constant (zero-order hold of one
 // control period), using `substeps` RK4 steps and projecting R back onto SO(3) after each step.
 // `wind` (inertial, m/s) is held over the period too; it acts through vehicle.drag only.
+// `positions`, when given, receives the position at the end of every sub-step (the flown path).
 VehicleState integratePlant(const VehicleParams& vehicle, const VehicleState& state, double thrust,
-                            const Vec3& torque, double duration, int substeps, const Vec3& wind = Vec3::Zero());
+                            const Vec3& torque, double duration, int substeps, const Vec3& wind = Vec3::Zero(),
+                            std::vector<Vec3>* positions = nullptr);
 
 }  // namespace mpc

@@ -1,6 +1,7 @@
 #include "core/sim/run_summary.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -21,6 +22,24 @@ double percentile(std::vector<double> values, double fraction) {
 }
 
 bool isFailure(SolveStatus s) { return s == SolveStatus::Infeasible || s == SolveStatus::Fallback; }
+
+// Sample k's period as flown: its record's sub-step path, or for a run read back from a CSV the
+// chord to the next sample (the instant alone for the last).
+FlownPath periodPath(const std::vector<SampleRecord>& records, size_t k, double Ts, std::array<Vec3, 2>& chord) {
+  const SampleRecord& r = records[k];
+  if (r.path.size() >= 2) return {r.path.data(), static_cast<int>(r.path.size()), r.t, Ts / static_cast<double>(r.path.size() - 1)};
+  chord = {r.state.position, k + 1 < records.size() ? records[k + 1].state.position : r.state.position};
+  return {chord.data(), k + 1 < records.size() ? 2 : 1, r.t, Ts};
+}
+
+// Each obstacle's least clearance over the period, lowered into `least`, the broad phase skipping
+// the obstacles that cannot beat their own best so far.
+void lowerClearances(const std::vector<Obstacle>& obstacles, const FlownPath& path, std::vector<double>& least) {
+  const double reach = path.reach(), t1 = path.endTime();
+  for (size_t i = 0; i < obstacles.size(); ++i)
+    if (obstacles[i].lowerBoundNear(path.points[0], reach, path.t0, t1) < least[i])
+      least[i] = std::min(least[i], signedDistanceAlong(obstacles[i], path));
+}
 
 }  // namespace
 
@@ -56,14 +75,14 @@ RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord
   attitudeTimes.reserve(records.size());
   const std::vector<Vec3>& waypoints = scenario.reference.waypoints;
   double mostProgress = -std::numeric_limits<double>::infinity();
-  for (const SampleRecord& r : records) {
+  std::array<Vec3, 2> chord;
+  for (size_t k = 0; k < records.size(); ++k) {
+    const SampleRecord& r = records[k];
     const double progress = progressAlong(waypoints, r.state.position);
     mostProgress = std::max(mostProgress, progress);
     s.maxBackwardMotion = std::max(s.maxBackwardMotion, mostProgress - progress);
     ++s.releases[static_cast<size_t>(r.contractionRelease)];
-    for (size_t i = 0; i < scenario.obstacles.size(); ++i)
-      s.minClearancePerObstacle[i] =
-          std::min(s.minClearancePerObstacle[i], scenario.obstacles[i].at(r.t).signedDistance(r.state.position));
+    lowerClearances(scenario.obstacles, periodPath(records, k, scenario.sampleTime, chord), s.minClearancePerObstacle);
     const double error = (r.state.position - r.referencePosition).norm();
     s.maxTrackingError = std::max(s.maxTrackingError, error);
     s.finalTrackingError = error;

@@ -31,12 +31,17 @@ struct SampleRecord {
   int attitudeEvaluations = 0;
   double positionSolveMs = 0.0;
   double attitudeSolveMs = 0.0;
-  double minClearance = 0.0;       // signed distance to the nearest obstacle surface, m
+  // Least signed distance to any obstacle surface (m) over the period [t, t + Ts] this sample
+  // starts, on the continuous path: the sample's position and every plant sub-step's chord.
+  double minClearance = 0.0;
   int detected = 0;                // obstacles known to the controller
   // Why the contraction was not held at this sample (Held when both loops held it).
   ContractionRelease contractionRelease = ContractionRelease::Held;
   // Each obstacle's centre at t, when any obstacle moves (empty otherwise).
   std::vector<Vec3> obstacleCenters;
+  // The flown path over [t, t + Ts]: the position at t and at the end of each plant sub-step
+  // (equally spaced in time, the last the next sample's). Empty in a record read from a run CSV.
+  std::vector<Vec3> path;
 
   bool contractionOk() const { return positionContractionOk && attitudeContractionOk; }
 };

@@ -125,7 +125,6 @@ const SampleRecord& Simulation::step() {
   rec.wind = wind_->next(time_);
   rec.referencePosition = ref.position;
   rec.detected = static_cast<int>(known.size());
-  rec.minClearance = minSignedDistance(obstacles_, state_.position);
   if (anyMoves(obstacles_))
     for (const Obstacle& o : obstacles_) rec.obstacleCenters.push_back(o.center);
 
@@ -193,7 +192,11 @@ const SampleRecord& Simulation::step() {
   const auto& plan = positionMpc_->predictedPositions();
   predictedPath_.assign(plan.begin(), plan.end());
 
-  state_ = integratePlant(scenario_.vehicle, state_, applied.thrust, applied.torque, Ts, kPlantSubsteps, rec.wind);
+  rec.path.reserve(kPlantSubsteps + 1);
+  rec.path.push_back(state_.position);
+  state_ = integratePlant(scenario_.vehicle, state_, applied.thrust, applied.torque, Ts, kPlantSubsteps, rec.wind, &rec.path);
+  // Clearance on the continuous path: the obstacles of the scenario from the period's start.
+  rec.minClearance = minSignedDistanceAlong(scenario_.obstacles, FlownPath{rec.path.data(), kPlantSubsteps + 1, time_, Ts / kPlantSubsteps});
   ++stepIndex_;
   time_ = stepIndex_ * Ts;
   moveObstacles();  // obstacles() is where they are at time()

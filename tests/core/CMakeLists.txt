@@ -1,5 +1,5 @@
 # Tests mirror the core's rooms: plant/, control/, io/, sim/ and app/ (the mpc-sim executable).
-mpc_core_test(test_plant unit 60 plant/test_so3.cpp plant/test_vehicle.cpp)
+mpc_core_test(test_plant unit 60 plant/test_so3.cpp plant/test_vehicle.cpp plant/test_obstacle.cpp)
 mpc_core_test(test_reference unit 60 control/test_reference.cpp)
 mpc_core_test(test_position_mpc unit 120 control/test_position_mpc.cpp)
 mpc_core_test(test_attitude_mpc unit 120 control/test_attitude_mpc.cpp)
@@ -7,7 +7,7 @@ mpc_core_test(test_scenario_io unit 60 io/test_scenario_io.cpp io/test_scenario_
 mpc_core_test(test_run_csv unit 60 sim/test_run_csv.cpp)
 mpc_core_test(test_paper flight 240 sim/test_paper.cpp sim/test_run_batch.cpp)
 mpc_core_test(test_hard_situations flight 240 sim/test_hard_situations.cpp)
-mpc_core_test(test_flight flight 240 sim/test_flight.cpp)
+mpc_core_test(test_flight flight 240 sim/test_flight.cpp sim/test_continuous_path.cpp)
 mpc_core_test(test_uncertain_world flight 240 sim/test_uncertain_world.cpp)
 mpc_core_test(test_apply_scenario flight 240 sim/test_apply_scenario.cpp)
 mpc_core_test(test_fuzz_regressions unit 120 io/test_fuzz_regressions.cpp)

@@ -269,7 +269,15 @@ TEST(MovingObstacles, CentresMoveAndTheCollisionCheckUsesThem) {
   for (const SampleRecord& r : sim.records()) {
     ASSERT_EQ(r.obstacleCenters.size(), 1u);
     EXPECT_NEAR((r.obstacleCenters[0] - Vec3(4, 0.3 * r.t, 2)).norm(), 0.0, 1e-12);
-    EXPECT_NEAR(r.minClearance, (r.state.position - r.obstacleCenters[0]).norm() - 0.5, 1e-12);
+    // The period's clearance: the least over the flown sub-step positions against the centre
+    // where it is at each, within what the straight chords between them can add (< 0.1 mm here).
+    ASSERT_EQ(r.path.size(), 11u);
+    double sampled = 1e300;
+    for (std::size_t j = 0; j < r.path.size(); ++j)
+      sampled = std::min(sampled, (r.path[j] - Vec3(4, 0.3 * (r.t + 0.01 * static_cast<double>(j)), 2)).norm() - 0.5);
+    EXPECT_LE(r.minClearance, sampled + 1e-12);
+    EXPECT_GE(r.minClearance, sampled - 1e-4);
+    EXPECT_LE(r.minClearance, (r.state.position - r.obstacleCenters[0]).norm() - 0.5 + 1e-12);
   }
   EXPECT_NEAR((sim.obstacles()[0].center - Vec3(4, 1.2, 2)).norm(), 0.0, 1e-9);
   // Static obstacles record no centres.
@@ -292,8 +300,10 @@ TEST(MovingObstacles, DetectionRangeAppliesToTheMovingSurface) {
     if (sim.records()[i].detected > 0) detectedAt = static_cast<int>(i);
   ASSERT_GT(detectedAt, 0);
   const SampleRecord& r = sim.records()[static_cast<std::size_t>(detectedAt)];
-  EXPECT_LE(r.minClearance, 1.0);
-  EXPECT_GT(sim.records()[static_cast<std::size_t>(detectedAt - 1)].minClearance, 1.0);
+  // Detected at the sample instant (minClearance is the least over the period that follows).
+  const auto rangeAt = [&](const SampleRecord& k) { return s.obstacles[0].at(k.t).signedDistance(k.state.position); };
+  EXPECT_LE(rangeAt(r), 1.0);
+  EXPECT_GT(rangeAt(sim.records()[static_cast<std::size_t>(detectedAt - 1)]), 1.0);
   s.obstacles[0].velocity.setZero();
   Simulation still(s);
   still.runToEnd();
