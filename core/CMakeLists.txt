@@ -11,14 +11,14 @@ function(mpc_core_room name)
 endfunction()
 
 mpc_core_room(plant
-  SOURCES so3.cpp random.cpp vehicle.cpp dryden.cpp environment.cpp obstacle.cpp
+  SOURCES so3.cpp random.cpp vehicle.cpp dryden.cpp environment.cpp obstacle.cpp imu.cpp estimator.cpp
   PUBLIC Eigen3::Eigen)
 mpc_core_room(control
   SOURCES controller_params.cpp reference.cpp nlopt_support.cpp position_mpc.cpp position_mpc_model.cpp
           position_mpc_problem.cpp position_sqp.cpp attitude_mpc.cpp attitude_gauss_newton.cpp
   PUBLIC mpc_plant PRIVATE NLopt::nlopt)
 mpc_core_room(io
-  SOURCES scenario.cpp geodesy.cpp settings.cpp json_messages.cpp scenario_io.cpp scenario_layout.cpp
+  SOURCES scenario.cpp geodesy.cpp settings.cpp settings_estimation.cpp json_messages.cpp scenario_io.cpp scenario_layout.cpp
           scenario_layout_world.cpp scenario_edit.cpp output_file.cpp mission_parse.cpp mission_import.cpp
           mission_export.cpp comparison_io.cpp
   PUBLIC mpc_control Qt6::Core PRIVATE PkgConfig::GeographicLib)

@@ -60,6 +60,9 @@ struct PositionMpcParams {
   ContractionState contractionState = ContractionState::Measured;
   LagModel lagModel = LagModel::Decaying;
   ObstacleMotion obstacleMotion = ObstacleMotion::Predicted;
+  // Probability per flight that the obstacle margins drawn from the state estimate's covariance
+  // allow (docs/estimation.md); +infinity (null in the file): off, only safetyMargin.
+  double collisionRisk = 0.001;
 };
 
 struct AttitudeMpcParams {

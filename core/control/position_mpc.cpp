@@ -87,7 +87,24 @@ void PositionMpc::setParams(const PositionMpcParams& params) {
   params_ = params;
   model_ = PositionMpcModel(vehicle_.mass, params_, sampleTime_);
   lagMaps_.valid = false;
+  disturbanceMaps_.valid = false;
   if (plan_.size() != model_.size()) reset();
+}
+
+const PositionMpc::LagMaps& PositionMpc::disturbanceMaps() {
+  if (disturbanceMaps_.valid) return disturbanceMaps_;
+  disturbanceMaps_.factors = Eigen::VectorXd::Ones(model_.steps());
+  composeMaps(disturbanceMaps_, true);
+  return disturbanceMaps_;
+}
+
+void PositionMpc::composeMaps(LagMaps& maps, bool inputWeight) const {
+  PositionMpcModel::PeriodComposition composed = model_.composeOverPeriods(maps.factors, inputWeight);
+  maps.cost = std::move(composed.cost);
+  maps.end = std::move(composed.end);
+  maps.node = std::move(composed.node);
+  maps.contraction = std::move(composed.contraction);
+  maps.valid = true;
 }
 
 const PositionMpc::LagMaps& PositionMpc::lagMaps() {
@@ -99,12 +116,7 @@ const PositionMpc::LagMaps& PositionMpc::lagMaps() {
   for (int i = 0; i < Pp; ++i)
     lagMaps_.factors(i) = params_.lagModel == LagModel::Held || r <= 0.0 ? 1.0
                                                                         : (std::exp(-r * i) - std::exp(-r * (i + 1))) / r;
-  PositionMpcModel::PeriodComposition composed = model_.composeOverPeriods(lagMaps_.factors);
-  lagMaps_.cost = std::move(composed.cost);
-  lagMaps_.end = std::move(composed.end);
-  lagMaps_.node = std::move(composed.node);
-  lagMaps_.contraction = std::move(composed.contraction);
-  lagMaps_.valid = true;
+  composeMaps(lagMaps_, false);
   return lagMaps_;
 }
 
@@ -126,6 +138,8 @@ struct PositionMpc::Sample {
   std::vector<Vec6> offsets;
   Vec3 lag = Vec3::Zero();  // the measured lag d, when haveLag
   bool haveLag = false;
+  Vec3 disturbance = Vec3::Zero();  // the estimated disturbance over k1, when haveDisturbance
+  bool haveDisturbance = false;
   bool anyOffset = false;
   Eigen::VectorXd linear;
   Vec6 firstOffset = Vec6::Zero();  // what the nominal state gains besides Bd u over the first period
@@ -156,11 +170,14 @@ void PositionMpc::release(ContractionRelease reason) {
 }
 
 PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineReference& reference,
-                                     const std::vector<Obstacle>& obstacles, AvoidanceMode mode, const Vec3& lag) {
+                                     const std::vector<Obstacle>& obstacles, AvoidanceMode mode, const Vec3& lag,
+                                     const Vec3& disturbance) {
   Sample s;
   s.n = model_.size();
   s.Pp = model_.steps();
   prepareProblem(X, mode);
+  s.haveDisturbance = disturbance.allFinite() && !disturbance.isZero(0.0);
+  if (s.haveDisturbance) s.disturbance = disturbance;
   exogenousOffsets(s, t, reference, lag);
   contractionBookkeeping(s, X);
   controllerObstacles(s, X, t, reference, obstacles, mode);
@@ -266,6 +283,15 @@ void PositionMpc::exogenousOffsets(Sample& s, double t, const PolylineReference&
     s.firstOffset.noalias() += maps.factors(0) * (model_.Bd() * lag);
     s.anyOffset = true;
   }
+  // A disturbance estimate enters the same way, held over the horizon.
+  if (s.haveDisturbance) {
+    const LagMaps& maps = disturbanceMaps();
+    s.linear.noalias() += maps.cost * s.disturbance;
+    pb.endOffsets.noalias() += maps.end * s.disturbance;
+    if (pb.mode == AvoidanceMode::Penalty) pb.nodeOffsets.noalias() += maps.node * s.disturbance;
+    s.firstOffset.noalias() += model_.Bd() * s.disturbance;
+    s.anyOffset = true;
+  }
   pb.linearTerm.noalias() = model_.whiteLinear() * pb.X0;
   if (s.anyOffset) pb.linearTerm += model_.whiteningTransposedTimes(s.linear);
 }
@@ -289,6 +315,7 @@ void PositionMpc::contractionBookkeeping(Sample& s, const Vec6& X) {
   pb.contractionActive = released_ == ContractionRelease::Held;
   pb.contractionOffset = s.offsets[pb.remaining];
   if (s.haveLag) pb.contractionOffset.noalias() += lagMaps().contraction[pb.remaining] * s.lag;
+  if (s.haveDisturbance) pb.contractionOffset.noalias() += disturbanceMaps().contraction[pb.remaining] * s.disturbance;
 }
 
 void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const PolylineReference& reference,

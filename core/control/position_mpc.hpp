@@ -94,7 +94,9 @@ class PositionMpcModel {
     Eigen::MatrixXd cost, end, node;
     std::vector<Eigen::Matrix<double, 6, 3>> contraction;
   };
-  PeriodComposition composeOverPeriods(const Eigen::VectorXd& factors) const;
+  // With `inputWeight` the cost map is the whole Hessian's: for a disturbance the S-term weighs
+  // u + d, the total force asked of the thrust, so that a held d is countered exactly (u = -d).
+  PeriodComposition composeOverPeriods(const Eigen::VectorXd& factors, bool inputWeight = false) const;
 
   // The maps not needed at every sample are kept per axis only (a third of the memory, every
   // page of which is a fault on first touch) and the interleaved ones above are formed on demand;
@@ -153,9 +155,11 @@ class PositionMpc {
 
   // One sample: X is the measured error [eps1; delta1] at time t. `obstacles` are the detected ones.
   // `lag` is the measured attitude lag d of eq. (7), used as params().lagModel says.
+  // `disturbance` is an estimated force disturbance over k1 (the same input channel as the lag),
+  // held over the horizon: offset-free MPC (docs/estimation.md).
   PositionMpcResult solve(const Vec6& X, double t, const PolylineReference& reference,
                           const std::vector<Obstacle>& obstacles, AvoidanceMode mode,
-                          const Vec3& lag = Vec3::Zero());
+                          const Vec3& lag = Vec3::Zero(), const Vec3& disturbance = Vec3::Zero());
   // Rate (1/s) at which the Decaying lag model lets the lag fade: the attitude loop's lambda.
   void setLagDecayRate(double rate) {
     lagDecayRate_ = rate;
@@ -211,6 +215,10 @@ class PositionMpc {
   };
   const LagMaps& lagMaps();
   LagMaps lagMaps_;
+  // The held disturbance's maps (factors 1, the S-term in the cost map), formed on first use.
+  const LagMaps& disturbanceMaps();
+  void composeMaps(LagMaps& maps, bool inputWeight) const;  // from maps.factors
+  LagMaps disturbanceMaps_;
   std::vector<Vec3> predicted_;
   std::unique_ptr<Problem> problem_;
   std::unique_ptr<PositionSqp> sqp_;

@@ -213,7 +213,8 @@ Vec6 PositionMpcModel::contractionResponse(int remaining, const Eigen::VectorXd&
   return X;
 }
 
-PositionMpcModel::PeriodComposition PositionMpcModel::composeOverPeriods(const Eigen::VectorXd& factors) const {
+PositionMpcModel::PeriodComposition PositionMpcModel::composeOverPeriods(const Eigen::VectorXd& factors,
+                                                                         bool inputWeight) const {
   // Composed, a map M of the interleaved controls gives sum_i f_i M(:, 3i..3i+2); on each axis's
   // entries that is the axis's map times f, in that axis's column.
   PeriodComposition out;
@@ -226,7 +227,7 @@ PositionMpcModel::PeriodComposition PositionMpcModel::composeOverPeriods(const E
   };
   for (int axis = 0; axis < 3; ++axis) {
     const AxisMaps& part = axes_[axis];
-    place(part.Hq * factors, axis, out.cost);
+    place((inputWeight ? part.H : part.Hq) * factors, axis, out.cost);
     place(part.endMap * factors, axis, out.end);
     place(part.nodeMap * factors, axis, out.node);
     for (int r = 0; r <= steps_; ++r) place(part.contractionMap[r] * factors, axis, out.contraction[r]);

@@ -20,6 +20,8 @@ Scenario withPaperSettings(Scenario scenario) {
   scenario.positionMpc.contractionState = ContractionState::Nominal;
   scenario.positionMpc.lagModel = LagModel::None;
   scenario.positionMpc.Q.head<3>() = Vec3(2, 2, 2);
+  scenario.estimator.kind = EstimatorKind::None;
+  scenario.positionMpc.collisionRisk = std::numeric_limits<double>::infinity();
   return scenario;
 }
 
@@ -30,6 +32,8 @@ Scenario withDefaultFlightSettings(Scenario scenario) {
   scenario.positionMpc.contractionState = defaults.positionMpc.contractionState;
   scenario.positionMpc.lagModel = defaults.positionMpc.lagModel;
   scenario.positionMpc.Q.head<3>() = defaults.positionMpc.Q.head<3>();
+  scenario.estimator.kind = defaults.estimator.kind;
+  scenario.positionMpc.collisionRisk = defaults.positionMpc.collisionRisk;
   return scenario;
 }
 

@@ -6,6 +6,7 @@
 
 #include "core/control/controller_params.hpp"
 #include "core/plant/environment.hpp"
+#include "core/plant/estimator.hpp"
 #include "core/io/geodesy.hpp"
 #include "core/plant/obstacle.hpp"
 #include "core/control/reference.hpp"
@@ -42,6 +43,7 @@ struct Scenario {
   EnvironmentParams environment;
   SensorParams sensors;
   ModelErrorParams modelError;
+  EstimatorParams estimator;
   // Where the local frame (north-east-down) sits on the globe; absent for a local-only scenario.
   std::optional<GeoPoint> geoOrigin;
   std::vector<Boundary> boundaries;

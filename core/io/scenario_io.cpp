@@ -25,6 +25,11 @@
 namespace mpc {
 namespace {
 
+bool isBooleanChoice(const std::vector<const char*>& names) {
+  return names.size() == 2 && ((std::string(names[0]) == "true" && std::string(names[1]) == "false") ||
+                               (std::string(names[0]) == "false" && std::string(names[1]) == "true"));
+}
+
 constexpr const char* kFormatName = "mpc-planner-scenario";
 constexpr int kFormatVersion = 1;
 // A scenario is a few KiB; anything this big is a wrong file, and Qt would hold it in memory twice.
@@ -245,8 +250,11 @@ class Reader : public Checker {
   bool choice(Key key, int& index, const std::vector<const char*>& names, const char* noun) override {
     const QJsonValue json = take(key);
     if (json.isUndefined()) return false;
-    if (!json.isString()) fail(key, "expected a string" + got(json));
-    const QString text = json.toString();
+    // A choice between "true" and "false" is a JSON boolean (estimator.disturbance).
+    const bool boolean = isBooleanChoice(names);
+    if (boolean && !json.isBool()) fail(key, "expected true or false" + got(json));
+    if (!boolean && !json.isString()) fail(key, "expected a string" + got(json));
+    const QString text = boolean ? QString::fromLatin1(json.toBool() ? "true" : "false") : json.toString();
     std::string expected;
     for (std::size_t i = 0; i < names.size(); ++i) {
       if (text == QLatin1String(names[i])) {
@@ -334,7 +342,8 @@ class Writer : public Visitor {
   bool choice(Key key, int& index, const std::vector<const char*>& names, const char*) override {
     item(key);
     // The names are the program's own identifiers: nothing to escape.
-    out_ += std::string("\"") + names[static_cast<std::size_t>(index)] + "\"";
+    const char* name = names[static_cast<std::size_t>(index)];
+    out_ += isBooleanChoice(names) ? std::string(name) : std::string("\"") + name + "\"";
     return false;
   }
   void require(bool, Key, const std::string&) override {}

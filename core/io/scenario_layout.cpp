@@ -112,6 +112,7 @@ void describeScenario(Visitor& v, Scenario& s) {
     bounds(v, "u_min", p.uMin, "u_max", p.uMax);
     v.number("epsilon", p.epsilon);
     v.number("safety_margin", p.safetyMargin);
+    v.number("collision_risk", p.collisionRisk);
     choice(v, "contraction_state", p.contractionState, kContractionStates, "contraction state");
     choice(v, "lag_model", p.lagModel, kLagModels, "lag model");
     choice(v, "obstacle_motion", p.obstacleMotion, kObstacleMotions, "obstacle motion");

@@ -12,6 +12,11 @@ namespace mpc {
 namespace scenario_format {
 namespace {
 
+constexpr std::array<SensorPreset, 4> kSensorPresets{SensorPreset::Custom, SensorPreset::Ideal, SensorPreset::Rtk,
+                                                    SensorPreset::Gnss};
+constexpr std::array<EstimatorKind, 2> kEstimatorKinds{EstimatorKind::Kalman, EstimatorKind::None};
+constexpr std::array<DisturbanceEstimate, 2> kDisturbanceEstimates{DisturbanceEstimate::On, DisturbanceEstimate::Off};
+
 constexpr std::array<ModelErrorSign, 2> kModelErrorSigns{ModelErrorSign::Random, ModelErrorSign::Fixed};
 constexpr std::array<TurbulenceLevel, 5> kTurbulenceLevels{TurbulenceLevel::None, TurbulenceLevel::Light,
                                                            TurbulenceLevel::Moderate, TurbulenceLevel::Severe,
@@ -85,16 +90,32 @@ void describeUncertainty(Visitor& v, Scenario& s) {
     v.object("wind", [&] { describeWind(v, s.environment.wind); });
   });
   v.object("sensors", [&] {
+    // Read first: a preset sets every figure, and the file's figures after it override its own.
+    if (choice(v, "preset", s.sensors.preset, kSensorPresets, "sensor preset"))
+      applySensorPreset(s.sensors, s.sensors.preset);
     v.number("position_sigma", s.sensors.positionSigma);
     v.number("velocity_sigma", s.sensors.velocitySigma);
     v.number("attitude_sigma", s.sensors.attitudeSigma);
     v.number("rate_sigma", s.sensors.rateSigma);
+    v.number("accel_sigma", s.sensors.accelSigma);
+    v.number("accel_bias_sigma", s.sensors.accelBiasSigma);
+    v.number("accel_bias_walk", s.sensors.accelBiasWalk);
+    v.number("gyro_bias_sigma", s.sensors.gyroBiasSigma);
+    v.number("fix_rate", s.sensors.fixRate);
   });
   v.object("model_error", [&] {
     ModelErrorParams& e = s.modelError;
     choice(v, "sign", e.sign, kModelErrorSigns, "sign");
     v.number("mass", e.mass);
     numbers(v, "inertia", e.inertia);
+  });
+  // Absent in files saved before the estimator existed: those get the defaults (the Kalman filter).
+  v.object("estimator", [&] {
+    EstimatorParams& e = s.estimator;
+    choice(v, "kind", e.kind, kEstimatorKinds, "estimator kind");
+    choice(v, "disturbance", e.disturbance, kDisturbanceEstimates, "disturbance estimate");
+    v.number("noise_scale", e.noiseScale);
+    v.number("disturbance_walk", e.disturbanceWalk);
   });
 }
 

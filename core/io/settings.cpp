@@ -12,126 +12,12 @@
 #include <utility>
 
 #include "core/io/scenario_io.hpp"
+#include "core/io/settings_table.hpp"
 
 namespace mpc {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = 3.14159265358979323846;
-
-constexpr LegalRange kAny{};
-constexpr LegalRange kPositive{0, false};
-constexpr LegalRange kNonNegative{0, true};
-constexpr LegalRange kFraction{0, true, 1, false};
-constexpr LegalRange kCoordinate{-kMaxCoordinate, true, kMaxCoordinate, true};
-constexpr LegalRange kRadius{kMinObstacleRadius, true, kMaxObstacleRadius, true};
-constexpr LegalRange kMargin{0, true, kMaxCoordinate, true};
-constexpr LegalRange kPositiveOrInfinite{0, false, kInf, true, true};
-constexpr LegalRange kLength{0, false, kMaxCoordinate, true};
-constexpr LegalRange kSpeed{-1e3, true, 1e3, true};  // m/s: beyond, a unit mistake
-// Model error: the controllers' mass and inertia stay positive (the sign rule is the loader's).
-constexpr LegalRange kModelError{-1, false, 1, false};
-constexpr LegalRange kSeed{0, true, 9007199254740992.0, true};  // integers a double holds exactly
-
-struct Display {
-  double min, max;
-  int decimals;
-  SettingScale scale;
-};
-constexpr Display kWeight{0.01, 100.0, 2, SettingScale::Log};
-constexpr Display kPosition{-100.0, 100.0, 2, SettingScale::Linear};
-constexpr Display kBound{-20.0, 20.0, 2, SettingScale::Linear};
-constexpr Display kMetric{0.0, 20.0, 2, SettingScale::Linear};
-constexpr Display kContraction{0.01, 0.99, 2, SettingScale::Linear};
-
-SettingList listOf(const std::string& path) {
-  if (path.rfind("obstacles[i]", 0) == 0) return SettingList::Obstacles;
-  if (path.rfind("reference.waypoints[i]", 0) == 0) return SettingList::Waypoints;
-  if (path.rfind("environment.wind.gusts[i]", 0) == 0) return SettingList::Gusts;
-  return SettingList::None;
-}
-
-// Builds the table: each call is one setting (a vector: one per component). `group` and `apply`
-// hold for the calls that follow them.
-class Table {
- public:
-  void group(SettingGroup g, SettingApply apply = SettingApply::Live) {
-    group_ = g;
-    apply_ = apply;
-    advanced_ = false;
-  }
-  // Marks the settings that follow (until the next group() call) as rarely changed.
-  void advanced() { advanced_ = true; }
-
-  // `field(scenario, item)` returns a reference to the stored double.
-  template <class Field>
-  Setting& number(const char* path, const char* label, const char* unit, const LegalRange& legal, const Display& display,
-                  const char* help, Field field) {
-    Setting& s = add(path, label, unit, legal, display, help);
-    s.get = [field](const Scenario& sc, std::size_t i) { return field(sc, i); };
-    s.set = [field](Scenario& sc, std::size_t i, double v) { field(sc, i) = v; };
-    return s;
-  }
-
-  // `field(scenario, item)` returns a reference to a fixed-size Eigen vector of labels.size() entries.
-  template <class Field>
-  void vector(const char* path, const std::vector<const char*>& labels, const char* unit, const LegalRange& legal,
-              const Display& display, const char* help, Field field) {
-    for (std::size_t k = 0; k < labels.size(); ++k) {
-      const std::string p = std::string(path) + "[" + std::to_string(k) + "]";
-      const Eigen::Index c = static_cast<Eigen::Index>(k);
-      Setting& s = add(p, labels[k], unit, legal, display, help);
-      s.get = [field, c](const Scenario& sc, std::size_t i) { return field(sc, i)[c]; };
-      s.set = [field, c](Scenario& sc, std::size_t i, double v) { field(sc, i)[c] = v; };
-    }
-  }
-
-  // `options` lists an enum's values in the file's order; `field` returns a reference to the enum.
-  template <class Enum, std::size_t N, class Field>
-  void choice(const char* path, const char* label, const std::array<Enum, N>& options, const char* help, Field field) {
-    Setting& s = add(path, label, "", kAny, Display{0, static_cast<double>(N - 1), 0, SettingScale::Linear}, help);
-    s.kind = SettingKind::Choice;
-    s.legal = LegalRange{0, true, static_cast<double>(N - 1), true};
-    for (Enum e : options) s.choices.push_back(toString(e));
-    s.get = [field, options](const Scenario& sc, std::size_t i) {
-      for (std::size_t k = 0; k < N; ++k)
-        if (options[k] == field(sc, i)) return static_cast<double>(k);
-      return 0.0;
-    };
-    s.set = [field, options](Scenario& sc, std::size_t i, double v) {
-      field(sc, i) = options[static_cast<std::size_t>(std::lround(v))];
-    };
-  }
-
-  std::vector<Setting> take() { return std::move(settings_); }
-
- private:
-  Setting& add(const std::string& path, const char* label, const char* unit, const LegalRange& legal,
-               const Display& display, const char* help) {
-    Setting s;
-    s.path = path;
-    s.label = label;
-    s.unit = unit;
-    s.displayUnit = unit;
-    s.help = help;
-    s.group = group_;
-    s.apply = apply_;
-    s.advanced = advanced_;
-    s.list = listOf(path);
-    s.legal = legal;
-    s.displayMin = display.min;
-    s.displayMax = display.max;
-    s.decimals = display.decimals;
-    s.scale = display.scale;
-    settings_.push_back(std::move(s));
-    return settings_.back();
-  }
-
-  SettingGroup group_ = SettingGroup::Advanced;
-  SettingApply apply_ = SettingApply::Live;
-  bool advanced_ = false;
-  std::vector<Setting> settings_;
-};
+using namespace settings_table;
 
 Obstacle& obstacle(Scenario& s, std::size_t i) { return s.obstacles[i]; }
 const Obstacle& obstacle(const Scenario& s, std::size_t i) { return s.obstacles[i]; }
@@ -368,6 +254,7 @@ std::vector<Setting> buildSettings() {
   positionMpc(t);
   attitudeMpc(t);
   uncertainWorld(t);
+  estimation(t);
   return t.take();
 }
 

@@ -16,6 +16,45 @@ const char* toString(TurbulenceLevel level) {
   return "none";
 }
 
+const char* toString(SensorPreset preset) {
+  switch (preset) {
+    case SensorPreset::Custom: return "custom";
+    case SensorPreset::Ideal: return "ideal";
+    case SensorPreset::Rtk: return "rtk";
+    case SensorPreset::Gnss: return "gnss";
+  }
+  return "custom";
+}
+
+void applySensorPreset(SensorParams& s, SensorPreset preset) {
+  s.preset = preset;
+  if (preset == SensorPreset::Custom) return;
+  s = SensorParams{};
+  s.preset = preset;
+  if (preset == SensorPreset::Ideal) return;
+  // Both: PX4 EKF2's inertial noise figures (EKF2_ACC_NOISE 0.35 m/s^2, EKF2_ACC_B_NOISE
+  // 0.003 m/s^3) and a calibrated IMU's residual turn-on biases (docs/estimation.md).
+  s.accelSigma = 0.35;
+  s.accelBiasSigma = 0.05;
+  s.accelBiasWalk = 0.003;
+  s.gyroBiasSigma = 0.005;
+  if (preset == SensorPreset::Rtk) {
+    // RTK-grade fixes every sample, an attitude reference of 5 mrad, a tactical gyro.
+    s.positionSigma = 0.02;
+    s.velocitySigma = 0.05;
+    s.attitudeSigma = 0.005;
+    s.rateSigma = 0.01;
+  } else {
+    // PX4 EKF2's defaults: EKF2_GPS_P_NOISE 0.5 m, EKF2_GPS_V_NOISE 0.3 m/s, EKF2_GYR_NOISE
+    // 0.015 rad/s; a 10 mrad attitude reference; fixes at a GNSS receiver's usual 5 Hz.
+    s.positionSigma = 0.5;
+    s.velocitySigma = 0.3;
+    s.attitudeSigma = 0.01;
+    s.rateSigma = 0.015;
+    s.fixRate = 5.0;
+  }
+}
+
 const char* toString(ModelErrorSign sign) { return sign == ModelErrorSign::Random ? "random" : "fixed"; }
 
 Vec3 Gust::at(double t) const {

@@ -44,14 +44,31 @@ struct EnvironmentParams {
   WindParams wind;
 };
 
-// Gaussian noise on what the controllers measure, one sigma per component.
+// Named sets of sensor figures (applySensorPreset; docs/estimation.md gives their sources).
+// Custom: the figures as given.
+enum class SensorPreset { Custom, Ideal, Rtk, Gnss };
+const char* toString(SensorPreset preset);
+
+// Gaussian noise on what the controllers measure, one sigma per component, and the inertial
+// sensors an estimator fuses (core/plant/imu.hpp).
 struct SensorParams {
   double positionSigma = 0.0;  // m
   double velocitySigma = 0.0;  // m/s
   double attitudeSigma = 0.0;  // rad, a rotation vector R_measured = R exp(sigma n)
-  double rateSigma = 0.0;      // rad/s
+  double rateSigma = 0.0;      // rad/s, the gyro's white noise
   bool any() const { return positionSigma > 0 || velocitySigma > 0 || attitudeSigma > 0 || rateSigma > 0; }
+  SensorPreset preset = SensorPreset::Custom;
+  double accelSigma = 0.0;      // m/s^2, the accelerometer's white noise per sample
+  double accelBiasSigma = 0.0;  // m/s^2, its turn-on bias per body axis
+  double accelBiasWalk = 0.0;   // m/s^2/sqrt(s), the bias's random walk
+  double gyroBiasSigma = 0.0;   // rad/s, the gyro's turn-on bias per body axis
+  // Hz at which position and velocity fixes arrive; 0: one at every control sample. The inertial
+  // sensors and the attitude report at every sample.
+  double fixRate = 0.0;
+  bool anyInertial() const { return accelSigma > 0 || accelBiasSigma > 0 || accelBiasWalk > 0 || gyroBiasSigma > 0; }
 };
+// The preset's figures into `sensors` (Custom leaves them), the preset recorded.
+void applySensorPreset(SensorParams& sensors, SensorPreset preset);
 
 // The controllers' mass and inertia are the plant's times (1 + error), each error in (-1, 1).
 // With a Random sign the given magnitudes (|error|) get a sign drawn per run (per axis for the inertia); Fixed applies them as

@@ -12,7 +12,7 @@
 
 namespace mpc {
 
-enum class RandomStream : std::uint32_t { Turbulence = 1, Sensors = 2, ModelError = 3 };
+enum class RandomStream : std::uint32_t { Turbulence = 1, Sensors = 2, ModelError = 3, Inertial = 4 };
 
 class Rng {
  public:

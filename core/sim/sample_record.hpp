@@ -11,7 +11,7 @@ namespace mpc {
 struct SampleRecord {
   double t = 0.0;
   VehicleState state;              // true state at t, before the inputs below are applied
-  VehicleState measured;           // what the controllers saw at t (state plus sensor noise)
+  VehicleState measured;           // what the sensors reported at t (state plus sensor noise)
   Vec3 wind = Vec3::Zero();        // inertial wind held over [t, t + Ts], m/s
   Vec3 referencePosition = Vec3::Zero();
   double thrust = 0.0;             // T applied over [t, t + Ts] (after the actuator limits)
@@ -37,6 +37,13 @@ struct SampleRecord {
   ContractionRelease contractionRelease = ContractionRelease::Held;
   // Each obstacle's centre at t, when any obstacle moves (empty otherwise).
   std::vector<Vec3> obstacleCenters;
+  // What the controllers flew on at t (docs/estimation.md): the estimate (the measurement under
+  // estimator "none"), the disturbance estimate (m/s^2), the covariance of [position; velocity],
+  // and the metres the chance constraint added to the obstacles' radii (the largest of them).
+  VehicleState estimated;
+  Vec3 disturbanceEstimate = Vec3::Zero();
+  Eigen::Matrix<double, 6, 6> estimateCovariance = Eigen::Matrix<double, 6, 6>::Zero();
+  double margin = 0.0;
 
   bool contractionOk() const { return positionContractionOk && attitudeContractionOk; }
 };

@@ -1,5 +1,6 @@
 #include "core/sim/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -7,6 +8,7 @@
 #include "core/control/position_mpc.hpp"
 #include "core/io/scenario_io.hpp"
 #include "core/io/settings.hpp"
+#include "core/plant/estimator.hpp"
 
 namespace mpc {
 namespace {
@@ -75,6 +77,14 @@ void Simulation::reset() {
   const double airspeed = scenario_.environment.wind.mean.norm() + scenario_.reference.speed;
   wind_ = std::make_unique<WindField>(scenario_.environment.wind, airspeed, scenario_.sampleTime, scenario_.environment.seedValue());
   sensorRng_ = std::make_unique<Rng>(scenario_.environment.seedValue(), RandomStream::Sensors);
+  imu_ = std::make_unique<ImuModel>(scenario_.sensors, scenario_.sampleTime, scenario_.environment.seedValue());
+  lastImu_ = ImuSample{};
+  estimator_.reset();
+  if (scenario_.estimator.kind == EstimatorKind::Kalman)
+    estimator_ = std::make_unique<StateEstimator>(scenario_.estimator, scenario_.sensors, controllerVehicle_.mass,
+                                                  controllerVehicle_.gravity, scenario_.sampleTime);
+  const double fixRate = scenario_.sensors.fixRate;
+  fixEvery_ = fixRate > 0.0 ? std::max(1, static_cast<int>(std::lround(1.0 / (fixRate * scenario_.sampleTime)))) : 1;
   moveObstacles();
   positionMpc_->reset();
   attitudeMpc_->reset();
@@ -119,9 +129,13 @@ const SampleRecord& Simulation::step() {
   SampleRecord rec;
   rec.t = time_;
   rec.state = state_;
-  // The controllers see only the measurement; the record and the collision check keep the truth.
-  const VehicleState measured = measureState(state_, scenario_.sensors, *sensorRng_);
-  rec.measured = measured;
+  // The controllers see only the estimate (or the measurement); the record and the collision
+  // check keep the truth.
+  VehicleState sensed = measureState(state_, scenario_.sensors, *sensorRng_);
+  sensed.angularVelocity += imu_->gyroBias();
+  rec.measured = sensed;
+  const VehicleState measured = controllerView(rec, sensed);
+  addChanceMargins(rec, known);
   rec.wind = wind_->next(time_);
   rec.referencePosition = ref.position;
   rec.detected = static_cast<int>(known.size());
@@ -139,7 +153,8 @@ const SampleRecord& Simulation::step() {
   Vec3 lag = Vec3::Zero();
   if (haveRdHistory_) lag = -(previousThrust_ / k1) * (measured.attitude - previousRd_) * Vec3::UnitZ();
   auto t0 = std::chrono::steady_clock::now();
-  const PositionMpcResult pos = positionMpc_->solve(X, time_, reference_, known, scenario_.avoidance, lag);
+  const Vec3 disturbance = (m / k1) * rec.disturbanceEstimate;
+  const PositionMpcResult pos = positionMpc_->solve(X, time_, reference_, known, scenario_.avoidance, lag, disturbance);
   rec.positionSolveMs = millisecondsSince(t0);
   rec.u = pos.u;
   rec.L1 = pos.L1;
@@ -173,7 +188,8 @@ const SampleRecord& Simulation::step() {
   rec.attitudeStatus = att.status;
   rec.attitudeEvaluations = att.evaluations;
   if (inputObserver_)
-    inputObserver_(ControllerInputs{time_, X, known, lag, measured.attitude, Rd, measured.angularVelocity, omegaD, omegaDotD});
+    inputObserver_(ControllerInputs{time_, X, known, lag, measured.attitude, Rd, measured.angularVelocity, omegaD,
+                                    omegaDotD, disturbance});
   rec.contractionRelease = pos.release != ContractionRelease::Held ? pos.release
                            : att.contractionOk                     ? ContractionRelease::Held
                                                                    : ContractionRelease::Attitude;
@@ -194,12 +210,47 @@ const SampleRecord& Simulation::step() {
   predictedPath_.assign(plan.begin(), plan.end());
 
   state_ = integratePlant(scenario_.vehicle, state_, applied.thrust, applied.torque, Ts, kPlantSubsteps, rec.wind);
+  lastImu_ = imu_->sample(scenario_.vehicle, rec.state, state_, applied.thrust, rec.wind);
+  if (estimator_) estimator_->predict(applied.thrust, lastImu_);
   ++stepIndex_;
   time_ = stepIndex_ * Ts;
   moveObstacles();  // obstacles() is where they are at time()
   records_.push_back(std::move(rec));
   wallSeconds_ += millisecondsSince(wallStart) / 1000.0;
   return records_.back();
+}
+
+VehicleState Simulation::controllerView(SampleRecord& rec, const VehicleState& measured) {
+  if (!estimator_) {
+    rec.estimated = measured;
+    const double p2 = std::pow(scenario_.sensors.positionSigma, 2), v2 = std::pow(scenario_.sensors.velocitySigma, 2);
+    rec.estimateCovariance.diagonal() << p2, p2, p2, v2, v2, v2;
+    return measured;
+  }
+  if (stepIndex_ == 0) estimator_->start(measured);
+  else estimator_->update(measured, stepIndex_ % fixEvery_ == 0, lastImu_, previousThrust_);
+  rec.estimated = estimator_->estimate();
+  if (scenario_.estimator.disturbance == DisturbanceEstimate::On) rec.disturbanceEstimate = estimator_->disturbance();
+  rec.estimateCovariance = estimator_->positionVelocityCovariance();
+  return rec.estimated;
+}
+
+void Simulation::addChanceMargins(SampleRecord& rec, std::vector<Obstacle>& known) const {
+  const double risk = scenario_.positionMpc.collisionRisk;
+  if (!(risk > 0.0 && risk < 1.0) || known.empty() || scenario_.avoidance != AvoidanceMode::Constraints) return;
+  // The flight's risk split evenly over the known obstacles, each passage one event: the
+  // estimate's error is correlated over far more samples than a passage lasts (docs/estimation.md).
+  const double quantile = normalQuantile(1.0 - risk / static_cast<double>(known.size()));
+  const Mat3 covariance = rec.estimateCovariance.topLeftCorner<3, 3>();
+  for (Obstacle& o : known) {
+    // The obstacle's normal at the estimate: the gradient of its P-metric distance.
+    Vec3 normal = o.constraintP.cwiseProduct(rec.estimated.position - o.center);
+    const double sigma2 = normal.norm() > 1e-9 ? normal.normalized().dot(covariance * normal.normalized())
+                                               : covariance.diagonal().maxCoeff();
+    const double margin = quantile * std::sqrt(std::max(0.0, sigma2));
+    o.radius += margin;
+    rec.margin = std::max(rec.margin, margin);
+  }
 }
 
 const char* toString(ApplyResult::Outcome outcome) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/plant/environment.hpp"
+#include "core/plant/imu.hpp"
 #include "core/control/reference.hpp"
 #include "core/sim/sample_record.hpp"
 #include "core/io/scenario.hpp"
@@ -18,6 +19,8 @@ namespace mpc {
 
 class PositionMpc;
 class AttitudeMpc;
+class StateEstimator;
+class ImuModel;
 
 // What Simulation::applyScenario did with a scenario.
 struct ApplyResult {
@@ -43,6 +46,7 @@ struct ControllerInputs {
   Vec3 lag = Vec3::Zero();                                               // the attitude lag d
   Mat3 R = Mat3::Identity(), Rd = Mat3::Identity();
   Vec3 omega = Vec3::Zero(), omegaD = Vec3::Zero(), omegaDotD = Vec3::Zero();
+  Vec3 disturbance = Vec3::Zero();  // the disturbance estimate over k1, the position MPC's held d
 };
 
 class Simulation {
@@ -78,6 +82,8 @@ class Simulation {
   const VehicleParams& controllerVehicle() const { return controllerVehicle_; }
   // Per obstacle: whether the controller knows it.
   const std::vector<bool>& detected() const { return detected_; }
+  // The state estimator (nullptr under estimator "none").
+  const StateEstimator* estimator() const { return estimator_.get(); }
   // Wall-clock seconds spent in step() since the last reset.
   double wallSeconds() const { return wallSeconds_; }
 
@@ -102,6 +108,10 @@ class Simulation {
   void replaceObstacles(const std::vector<Obstacle>& obstacles);
   void updateDetections();
   void moveObstacles();
+  // What the controllers fly on at this sample (the estimate, or the measurement), into `rec`.
+  VehicleState controllerView(SampleRecord& rec, const VehicleState& measured);
+  // The chance constraint's margin on each known obstacle's radius (docs/estimation.md).
+  void addChanceMargins(SampleRecord& rec, std::vector<Obstacle>& known) const;
 
   Scenario scenario_;
   PolylineReference reference_;
@@ -124,6 +134,10 @@ class Simulation {
   VehicleParams controllerVehicle_;
   std::unique_ptr<WindField> wind_;
   std::unique_ptr<Rng> sensorRng_;
+  std::unique_ptr<ImuModel> imu_;
+  std::unique_ptr<StateEstimator> estimator_;
+  ImuSample lastImu_;  // over the period just flown
+  int fixEvery_ = 1;   // samples between position/velocity fixes
   std::vector<Obstacle> obstacles_;
 };
 

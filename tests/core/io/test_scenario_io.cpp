@@ -1,4 +1,5 @@
 #include "core/io/scenario_io.hpp"
+#include "core/io/settings.hpp"
 
 #include <gtest/gtest.h>
 
@@ -233,6 +234,38 @@ TEST(ScenarioJson, FilesWithoutTheFlightSettingsGetTheNewDefaults) {
   EXPECT_EQ(r.scenario.duration, 28.0);
 }
 
+TEST(ScenarioJson, FilesWithoutTheEstimatorGetTheKalmanFilter) {
+  const ScenarioLoadResult r = parseOk(R"({"sensors": {"position_sigma": 0.02}})");
+  EXPECT_EQ(r.scenario.estimator.kind, EstimatorKind::Kalman);
+  EXPECT_EQ(r.scenario.estimator.disturbance, DisturbanceEstimate::On);
+  EXPECT_EQ(r.scenario.positionMpc.collisionRisk, 0.001);
+  EXPECT_EQ(r.scenario.sensors.preset, SensorPreset::Custom);
+  EXPECT_EQ(r.scenario.sensors.positionSigma, 0.02);
+  EXPECT_EQ(r.scenario.sensors.fixRate, 0.0);
+  // null: the chance margins off; false: no disturbance estimate.
+  const ScenarioLoadResult off =
+      parseOk(R"({"position_mpc": {"collision_risk": null}, "estimator": {"kind": "none", "disturbance": false}})");
+  EXPECT_FALSE(off.scenario.positionMpc.collisionRisk < 1.0);
+  EXPECT_EQ(off.scenario.estimator.kind, EstimatorKind::None);
+  EXPECT_EQ(off.scenario.estimator.disturbance, DisturbanceEstimate::Off);
+  EXPECT_NE(scenarioToJson(off.scenario).find(R"("disturbance": false)"), std::string::npos);
+}
+
+TEST(ScenarioJson, APresetSetsTheSensorsAndTheFileOverridesIt) {
+  const ScenarioLoadResult r = parseOk(R"({"sensors": {"velocity_sigma": 0.1, "preset": "gnss"}})");
+  EXPECT_EQ(r.scenario.sensors.preset, SensorPreset::Gnss);
+  EXPECT_EQ(r.scenario.sensors.positionSigma, 0.5);  // PX4 EKF2_GPS_P_NOISE
+  EXPECT_EQ(r.scenario.sensors.velocitySigma, 0.1);  // the file's, whatever the key order
+  EXPECT_EQ(r.scenario.sensors.fixRate, 5.0);
+  const ScenarioLoadResult back = parseOk(scenarioToJson(r.scenario));
+  EXPECT_EQ(scenarioToJson(back.scenario), scenarioToJson(r.scenario));
+  std::string error;
+  Scenario s = paperScenario();
+  ASSERT_TRUE(setSetting(&s, "sensors.preset", 2, &error)) << error;  // rtk, as the panel sets it
+  EXPECT_EQ(s.sensors.positionSigma, 0.02);
+  EXPECT_EQ(s.sensors.accelSigma, 0.35);
+}
+
 TEST(ScenarioJson, PaperSettingsAreOneCallAway) {
   const Scenario literal = withPaperSettings(paperScenario());
   EXPECT_EQ(literal.reference.profile, ReferenceProfile::Constant);
@@ -247,6 +280,10 @@ TEST(ScenarioJson, PaperSettingsAreOneCallAway) {
   back.positionMpc.lagModel = paperScenario().positionMpc.lagModel;
   back.positionMpc.contractionState = paperScenario().positionMpc.contractionState;
   back.positionMpc.Q = paperScenario().positionMpc.Q;
+  EXPECT_EQ(literal.estimator.kind, EstimatorKind::None);  // the paper's full-state assumption
+  EXPECT_FALSE(literal.positionMpc.collisionRisk < 1.0);   // off: only the safety margin
+  back.estimator.kind = paperScenario().estimator.kind;
+  back.positionMpc.collisionRisk = paperScenario().positionMpc.collisionRisk;
   EXPECT_EQ(scenarioToJson(back), scenarioToJson(paperScenario()));
   // And back again: the defaults for exactly those settings, the rest kept.
   Scenario tuned = paperScenario();
@@ -442,6 +479,18 @@ const BadCase kBadCases[] = {
      R"(reference.start: unknown start state "running" (expected "auto", "rest" or "moving"))"},
     {"unknown lag model", R"({"position_mpc": {"lag_model": "guess"}})",
      R"(position_mpc.lag_model: unknown lag model "guess" (expected "none", "held" or "decaying"))"},
+    // the estimator, its sensors and the chance margins
+    {"negative accelerometer sigma", R"({"sensors": {"accel_sigma": -0.1}})", "sensors.accel_sigma: must be >= 0 (got -0.1)"},
+    {"negative fix rate", R"({"sensors": {"fix_rate": -5}})", "sensors.fix_rate: must be >= 0 (got -5)"},
+    {"unknown sensor preset", R"({"sensors": {"preset": "rtk2"}})",
+     R"(sensors.preset: unknown sensor preset "rtk2" (expected "custom", "ideal", "rtk" or "gnss"))"},
+    {"unknown estimator kind", R"({"estimator": {"kind": "ekf"}})",
+     R"(estimator.kind: unknown estimator kind "ekf" (expected "kalman" or "none"))"},
+    {"disturbance as a string", R"({"estimator": {"disturbance": "true"}})",
+     R"(estimator.disturbance: expected true or false (got the string "true"))"},
+    {"zero noise scale", R"({"estimator": {"noise_scale": 0}})", "estimator.noise_scale: must be > 0 (got 0)"},
+    {"risk of one", R"({"position_mpc": {"collision_risk": 1}})", "position_mpc.collision_risk: must be in (0, 1) (got 1)"},
+    {"risk of zero", R"({"position_mpc": {"collision_risk": 0}})", "position_mpc.collision_risk: must be in (0, 1) (got 0)"},
     // syntax and encoding
     {"truncated", "{\"reference\": {\"waypoints\": [[0, 0, 2], [8, 8", "reference.waypoints[1][1]: JSON syntax error"},
     {"truncated after a key", R"({"vehicle": {"mass")", "vehicle.mass: JSON syntax error"},

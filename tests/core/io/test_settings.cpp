@@ -82,7 +82,9 @@ TEST(Settings, RestartFlagsAreTheProblemStructure) {
   // starts: the seed, the wind and the controllers' model error restart it.
   std::set<std::string> structure;
   for (const std::string& path : restart)
-    if (path.rfind("environment.", 0) != 0 && path.rfind("model_error.", 0) != 0) structure.insert(path);
+    if (path.rfind("environment.", 0) != 0 && path.rfind("model_error.", 0) != 0 && path.rfind("estimator.", 0) != 0 &&
+        path.rfind("sensors.", 0) != 0)
+      structure.insert(path);
   EXPECT_EQ(structure, expected);
   EXPECT_TRUE(restart.count("environment.seed") && restart.count("environment.wind.mean[0]") &&
               restart.count("model_error.mass"));
