@@ -123,6 +123,7 @@ class Table {
     s.displayMax = display.max;
     s.decimals = display.decimals;
     s.scale = display.scale;
+    s.sliderGain = display.scale == SettingScale::Log ? 4.0 : (display.max - display.min) / 8.0;
     settings_.push_back(std::move(s));
     return settings_.back();
   }

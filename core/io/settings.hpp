@@ -64,6 +64,11 @@ struct Setting {
   // A slider's span, inside the legal range; a field shows any legal value. In stored units.
   double displayMin = 0.0, displayMax = 1.0;
   SettingScale scale = SettingScale::Linear;
+  // A slider drag of 100 px (the travel a hand controls): a Log setting's value is multiplied by
+  // this factor (> 1), a Linear one's moved by this many stored units; a modifier divides the
+  // travel by 10. The table's default: a factor 4 for Log (25 px: x1.41), an eighth of the display
+  // range for Linear.
+  double sliderGain = 0.0;
   int decimals = 2;  // shown after the display factor
   // What the panel shows is value * displayFactor in displayUnit (yaw: radians shown in degrees).
   double displayFactor = 1.0;

@@ -17,6 +17,8 @@
 #include <QScrollBar>
 #include <QSignalSpy>
 #include <QSlider>
+#include <QStyle>
+#include <QMouseEvent>
 #include <QToolButton>
 #include <QUndoStack>
 #include <QWheelEvent>
@@ -49,6 +51,7 @@ class SidePanelTest : public QObject {
   void wheelScrollsThePanelNotTheFields();
   void applyAndRestartStaysPutAndPlays();
   void gustsAreEditedOneUndoStepAtATime();
+  void slidersHaveAFeelForTheValue();
 
  private:
   // Wheel notches (positive: away from the operator, the panel scrolls up) at `w`'s centre, as
@@ -394,3 +397,63 @@ void SidePanelTest::gustsAreEditedOneUndoStepAtATime() {
 
 MPC_UI_TEST_MAIN(SidePanelTest)
 #include "test_side_panel.moc"
+
+namespace {
+// A left-button drag of the slider of `row` by `dx` px from its handle, in small moves as a hand
+// makes them, `mods` held throughout.
+void dragSlider(ParamRow* row, int dx, Qt::KeyboardModifiers mods = Qt::NoModifier) {
+  QSlider* s = row->slider();
+  const QPointF from(QStyle::sliderPositionFromValue(s->minimum(), s->maximum(), s->value(), s->width()),
+                     s->height() / 2.0);
+  auto send = [&](QEvent::Type type, const QPointF& at, Qt::MouseButtons buttons) {
+    QMouseEvent e(type, at, s->mapToGlobal(at), Qt::LeftButton, buttons, mods);
+    QApplication::sendEvent(s, &e);
+  };
+  send(QEvent::MouseButtonPress, from, Qt::LeftButton);
+  for (int k = 1; k <= std::abs(dx); ++k) send(QEvent::MouseMove, from + QPointF(dx > 0 ? k : -k, 0), Qt::LeftButton);
+  send(QEvent::MouseButtonRelease, from + QPointF(dx, 0), Qt::NoButton);
+}
+}  // namespace
+
+// Issue 25: a 25 px drag on Q1 went from 4.00 to 27.04. Every number's slider now has a drag gain
+// from the settings table; a weight moves by at most a factor 1.5 over 25 px (Shift: finer), a
+// click alone changes nothing, and the drag is one undo step.
+void SidePanelTest::slidersHaveAFeelForTheValue() {
+  for (const mpc::Setting& s : mpc::settings())
+    if (s.kind == mpc::SettingKind::Number)
+      QVERIFY2(s.scale == mpc::SettingScale::Log ? s.sliderGain > 1.0 : s.sliderGain > 0.0, s.path.c_str());
+  ParamRow* row = panel_->row(QStringLiteral("position_mpc.Q[0]"));
+  QVERIFY(row);
+  row->window()->activateWindow();
+  const double before = doc_->scenario().positionMpc.Q[0];
+  QVERIFY(before > 0.0);
+  const int steps = doc_->undoStack()->count();
+
+  dragSlider(row, 0);  // a click on the handle
+  QCOMPARE(doc_->scenario().positionMpc.Q[0], before);
+
+  dragSlider(row, 25);
+  const double up = doc_->scenario().positionMpc.Q[0];
+  QVERIFY2(up > before && up <= 1.5 * before, qPrintable(QStringLiteral("%1 -> %2").arg(before).arg(up)));
+  QCOMPARE(doc_->undoStack()->count(), steps + 1);  // the release closed one step
+
+  dragSlider(row, -25);
+  const double down = doc_->scenario().positionMpc.Q[0];
+  QVERIFY(down < up && down >= up / 1.5);
+  QCOMPARE(doc_->undoStack()->count(), steps + 2);
+
+  dragSlider(row, 25, Qt::ShiftModifier);  // fine
+  const double fine = doc_->scenario().positionMpc.Q[0];
+  QVERIFY2(fine > down && fine <= 1.05 * down, qPrintable(QStringLiteral("%1 -> %2").arg(down).arg(fine)));
+
+  // A radius (Log, metres): 24 px moved 0.50 m to 1.43 m.
+  doc_->selectObstacle(0);
+  auto* radius = panel_->row(QStringLiteral("obstacles[i].radius"));
+  QVERIFY(radius && radius->isVisible());
+  const double r0 = radius->value();
+  dragSlider(radius, 24);
+  QVERIFY(radius->value() > r0 && radius->value() <= 1.5 * r0);
+
+  doc_->undoStack()->undo();
+  QCOMPARE(radius->value(), r0);
+}

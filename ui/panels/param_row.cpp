@@ -6,8 +6,11 @@
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QMouseEvent>
 #include <QSignalBlocker>
 #include <QSlider>
+
+#include <functional>
 
 #include "ui/panels/range_spin_box.hpp"
 
@@ -15,7 +18,42 @@ namespace mpcui {
 
 namespace {
 constexpr int kSteps = 1000;
-}
+
+// A slider whose drags are reported as pixel offsets (ParamRow decides what they are worth) and
+// whose clicks do not jump; keys and the wheel keep QSlider's steps. setSliderDown() emits
+// sliderPressed / sliderReleased, which bracket one undo step.
+class DragSlider : public QSlider {
+ public:
+  DragSlider(QWidget* parent, std::function<bool()> relative, std::function<void(double, bool)> dragged)
+      : QSlider(Qt::Horizontal, parent), relative_(std::move(relative)), dragged_(std::move(dragged)) {}
+
+ protected:
+  void mousePressEvent(QMouseEvent* e) override {
+    if (!relative_() || e->button() != Qt::LeftButton) return QSlider::mousePressEvent(e);
+    lastX_ = e->position().x();
+    setSliderDown(true);
+    e->accept();
+  }
+  void mouseMoveEvent(QMouseEvent* e) override {
+    if (!relative_() || !isSliderDown()) return QSlider::mouseMoveEvent(e);
+    const double x = e->position().x();
+    const bool fine = e->modifiers() & (Qt::ShiftModifier | Qt::ControlModifier);
+    dragged_(x - lastX_, fine);
+    lastX_ = x;
+    e->accept();
+  }
+  void mouseReleaseEvent(QMouseEvent* e) override {
+    if (!relative_() || e->button() != Qt::LeftButton) return QSlider::mouseReleaseEvent(e);
+    setSliderDown(false);
+    e->accept();
+  }
+
+ private:
+  std::function<bool()> relative_;
+  std::function<void(double, bool)> dragged_;
+  double lastX_ = 0.0;
+};
+}  // namespace
 
 ParamRow::ParamRow(const QString& label, const QString& unit, double minimum, double maximum, int decimals,
                    Scale scale, const QString& toolTip, QWidget* parent)
@@ -26,9 +64,10 @@ ParamRow::ParamRow(const QString& label, const QString& unit, double minimum, do
   label_ = new QLabel(label, this);
   label_->setMinimumWidth(92);
   label_->setTextFormat(Qt::PlainText);  // the description's labels are Unicode ("k₁")
-  slider_ = new QSlider(Qt::Horizontal, this);
+  slider_ = new DragSlider(
+      this, [this] { return dragGain_ > 0.0; }, [this](double dx, bool fine) { dragBy(dx, fine); });
   slider_->setRange(0, kSteps);
-  slider_->setMinimumWidth(90);
+  slider_->setMinimumWidth(48);  // the window fits 1024 px with both side docks
   spin_ = new RangeSpinBox(label, this);
   connect(spin_, &RangeSpinBox::refused, this, &ParamRow::refused);
   // Decimals first: QDoubleSpinBox rounds its range to the current decimals (0.0001 at 2: 0).
@@ -78,6 +117,26 @@ void ParamRow::setValue(double value) {
   const QSignalBlocker a(spin_), b(slider_);
   spin_->setValue(value);
   slider_->setValue(sliderPosition(spin_->value()));
+}
+
+void ParamRow::dragBy(double dx, bool fine) {
+  if (dx == 0.0) return;
+  const double shown = spin_->value();
+  // A drag continues from where it got to, unrounded: at two decimals a slow fine drag would
+  // otherwise stall on the rounding.
+  if (std::abs(dragValue_ - shown) > std::pow(10.0, -spin_->decimals())) dragValue_ = shown;
+  const double travel = dx / 100.0 * (fine ? 0.1 : 1.0);
+  const double lo = std::min(minimum_, shown), hi = std::max(maximum_, shown);
+  double v = scale_ == Scale::Log && minimum_ > 0.0 ? std::max(dragValue_, minimum_) * std::pow(dragGain_, travel)
+                                                    : dragValue_ + travel * dragGain_;
+  v = std::clamp(v, lo, hi);
+  dragValue_ = v;
+  {
+    const QSignalBlocker a(spin_), b(slider_);
+    spin_->setValue(v);
+    slider_->setValue(sliderPosition(v));
+  }
+  if (spin_->value() != shown) emit valueEdited(spin_->value());
 }
 
 int ParamRow::sliderPosition(double value) const {

@@ -2,6 +2,11 @@
 // A labelled setting: slider + numeric field + unit, kept in sync. Weights span decades, so
 // their sliders are logarithmic; the field shows the value at the row's decimals and accepts
 // anything in its range (the setting's legal range, see SettingField).
+//
+// The slider's handle follows a drag at the row's drag gain, not at the groove's scale: a drag of
+// 100 px multiplies a Log value by the gain (adds it to a Linear one), Shift or Ctrl held makes it
+// ten times finer, and a click without a move changes nothing. A short groove over four decades
+// would otherwise turn a 25 px twitch into a factor 7. The field takes exact values.
 #include <QString>
 #include <QWidget>
 
@@ -30,6 +35,9 @@ class ParamRow : public QWidget {
   // The slider covers [minimum, maximum] (the display range) while the field accepts the whole
   // legal range given to the constructor; a value outside it pins the slider to its end.
   void setSliderRange(double minimum, double maximum);
+  // Per 100 px of drag: a factor (> 1) for Log, displayed units for Linear (Setting::sliderGain).
+  void setDragGain(double gain) { dragGain_ = gain; }
+  double dragGain() const { return dragGain_; }
 
  signals:
   // The operator changed the value (slider or field); not emitted by setValue().
@@ -40,12 +48,16 @@ class ParamRow : public QWidget {
  private:
   int sliderPosition(double value) const;
   double sliderValue(int position) const;
+  // The slider was dragged by `dx` px since the last call (`fine`: a modifier is held).
+  void dragBy(double dx, bool fine);
 
   QLabel* label_;
   QSlider* slider_;
   RangeSpinBox* spin_;
   double minimum_, maximum_;
   Scale scale_;
+  double dragGain_ = 0.0;   // 0: the groove's own scale
+  double dragValue_ = 0.0;  // the value a drag has reached, before the field rounds it
 };
 
 }  // namespace mpcui

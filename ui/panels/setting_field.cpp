@@ -91,6 +91,7 @@ void SettingField::buildNumber(QWidget* parent) {
   row_->setObjectName(QString::fromStdString(s.path));
   const double sliderA = s.displayMin * s.displayFactor, sliderB = s.displayMax * s.displayFactor;
   row_->setSliderRange(std::min(sliderA, sliderB), std::max(sliderA, sliderB));
+  row_->setDragGain(s.scale == mpc::SettingScale::Log ? s.sliderGain : s.sliderGain * std::abs(s.displayFactor));
   row_->label()->setFixedWidth(kLabelWidth);
   row_->label()->setWordWrap(true);
   // kAutoDuration: the field's lowest value reads "auto"; stepping down to it (or typing "auto" or
