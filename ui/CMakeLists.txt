@@ -4,6 +4,9 @@ add_library(mpc_ui STATIC
   display_frame.cpp
   main_window.hpp
   main_window.cpp
+  main_window_actions.cpp
+  window_layout.hpp
+  window_layout.cpp
   icons.hpp
   icons.cpp
   model/scenario_document.hpp
@@ -25,6 +28,10 @@ add_library(mpc_ui STATIC
   status/status_text.cpp
   status/status_labels.hpp
   status/status_labels.cpp
+  status/fit_label.hpp
+  status/fit_label.cpp
+  status/number_format.hpp
+  status/number_format.cpp
   sim/simulation_worker.hpp
   sim/simulation_worker.cpp
   sim/record_feed.hpp
@@ -34,6 +41,8 @@ add_library(mpc_ui STATIC
   view/scene_grid.cpp
   view/scene_style.hpp
   view/scene_style.cpp
+  view/label_placer.hpp
+  view/label_placer.cpp
   view/obstacle_layer.hpp
   view/obstacle_layer.cpp
   view/obstacle_chunk.hpp

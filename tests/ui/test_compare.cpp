@@ -213,11 +213,15 @@ void CompareTest::hidingRemovingAndReplacingTheScenario() {
   QCOMPARE(library->runs().size(), size_t(1));
   QCOMPARE(library->runs()[0].label, QStringLiteral("both, tuned"));
 
-  // A new scenario empties the comparison, and a batch still flying for the old one is left out.
+  // File > New asks first (issue 25): Cancel keeps everything, Discard empties the comparison, and
+  // a batch still flying for the old scenario is left out.
   window_->action("figure3")->trigger();
   QVERIFY(window_->batchRunner()->busy());
-  mpc::Scenario other;
-  window_->document()->replace(other, QString());
+  const QString asked = test::answerMessageBox([&] { window_->action("new")->trigger(); }, QStringLiteral("Cancel"));
+  QVERIFY2(asked.contains("1 kept run"), qPrintable(asked));
+  QCOMPARE(library->runs().size(), size_t(1));
+  test::answerMessageBox([&] { window_->action("new")->trigger(); }, QStringLiteral("Discard"));
+  QCOMPARE(window_->document()->scenario().obstacles.size(), size_t(0));  // the new, empty scenario
   QCOMPARE(library->runs().size(), size_t(0));
   waitForBatches();
   QCOMPARE(library->runs().size(), size_t(0));

@@ -25,6 +25,7 @@
 #include "ui/table/mission_table.hpp"
 #include "ui/table/mission_table_model.hpp"
 #include "ui/view/scene_view.hpp"
+#include "ui/status/number_format.hpp"
 #include "ui_test_support.hpp"
 
 using namespace mpcui;
@@ -293,9 +294,8 @@ void MissionTableTest::duplicateAndDeleteSeveralRows() {
 void MissionTableTest::footerShowsLengthAndArrival() {
   const auto expected = [this] {
     const mpc::Scenario& s = doc()->scenario();
-    return QStringLiteral("mission %1 m \u00B7 arrives at %2 s")
-        .arg(mpc::PolylineReference(s.reference).length(), 0, 'f', 1)
-        .arg(mpc::arrivalTime(s), 0, 'f', 1);
+    return QStringLiteral("mission %1 \u00B7 arrives at %2")
+        .arg(fmt::metres(mpc::PolylineReference(s.reference).length()), fmt::seconds(mpc::arrivalTime(s)));
   };
   QLabel* footer = window_->missionTable()->footer();
   QVERIFY2(footer->text().startsWith(expected()), qPrintable(footer->text() + " / " + expected()));

@@ -23,6 +23,7 @@
 #include "ui/model/scenario_document.hpp"
 #include "ui/plots/plots_panel.hpp"
 #include "ui/status/mission_status.hpp"
+#include "ui/status/number_format.hpp"
 #include "ui/status/status_text.hpp"
 #include "ui/view/scene_content.hpp"
 #include "ui/view/scene_view.hpp"
@@ -251,7 +252,7 @@ void OperatorTest::missionLengthAndArrivalFollowEdits() {
   QVERIFY(label);
   const auto expected = [&] {
     const mpc::Scenario& s = window_->document()->scenario();
-    return QStringLiteral("mission %1 m").arg(mpc::PolylineReference(s.reference).length(), 0, 'f', 1);
+    return QStringLiteral("mission %1").arg(fmt::metres(mpc::PolylineReference(s.reference).length()));
   };
   QVERIFY2(label->text().startsWith(expected()), qPrintable(label->text()));
   const QString before = label->text();
@@ -260,7 +261,7 @@ void OperatorTest::missionLengthAndArrivalFollowEdits() {
   QVERIFY(window_->document()->moveWaypoint(n - 1, last + mpc::Vec3(3, 0, 0)));
   QVERIFY2(label->text() != before, qPrintable(label->text()));
   QVERIFY2(label->text().startsWith(expected()), qPrintable(label->text()));
-  const QString arrival = QString::number(mpc::arrivalTime(window_->document()->scenario()), 'f', 1);
+  const QString arrival = fmt::time(mpc::arrivalTime(window_->document()->scenario()));
   QVERIFY2(label->text().contains(arrival + QStringLiteral(" s")), qPrintable(label->text()));
 }
 

@@ -58,10 +58,16 @@ QString saveShot(const QImage& image, const QString& name);
 }  // namespace mpcui::test
 
 // main() for the GUI tests: GL surface format, settings isolated from the user's, then QtTest.
+#include <QSettings>
+#include <QTemporaryDir>
+// The settings live in a temporary folder removed at exit: a test run neither reads what an
+// earlier one left (window geometry, speed, recent files) nor leaves anything behind.
 #define MPC_UI_TEST_MAIN(TestClass)                              \
   int main(int argc, char** argv) {                              \
     mpcui::MainWindow::configureSurfaceFormat();                 \
     QStandardPaths::setTestModeEnabled(true);                    \
+    QTemporaryDir settingsDir;                                   \
+    QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settingsDir.path()); \
     QApplication app(argc, argv);                                \
     QApplication::setOrganizationName(QStringLiteral("mpc-planner-test")); \
     QApplication::setApplicationName(QStringLiteral("mpc-planner-test"));  \

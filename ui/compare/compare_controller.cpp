@@ -1,5 +1,8 @@
 #include "compare_controller.hpp"
 
+#include <QMessageBox>
+#include <QPushButton>
+
 #include <QDir>
 
 #include "core/io/comparison_io.hpp"
@@ -52,8 +55,36 @@ CompareController::CompareController(ScenarioDocument* document, DocumentFiles* 
   connect(runner_, &BatchRunner::batchFinished, this, &CompareController::acceptBatch);
   connect(document_, &ScenarioDocument::scenarioReplaced, this, [this] {
     ++scenarioGeneration_;
-    library_->clear();
+    if (discardOnReplace_) library_->clear();
+    discardOnReplace_ = false;
   });
+  files_->setReplaceGuard([this] { return askBeforeReplacing(); });
+}
+
+bool CompareController::askBeforeReplacing() {
+  discardOnReplace_ = false;
+  const int runs = static_cast<int>(library_->runs().size());
+  const int paths = monteCarlo_ ? static_cast<int>(monteCarlo_->paths().size()) : 0;
+  if (!ask_ || (runs == 0 && paths == 0)) return true;
+  QMessageBox box(QMessageBox::Question, tr("Kept runs"), QString(), QMessageBox::NoButton, parent_);
+  box.setObjectName(QStringLiteral("keepRunsQuestion"));
+  QStringList what;
+  if (runs > 0) what << tr("%n kept run(s)", nullptr, runs);
+  if (paths > 0) what << tr("%n Monte Carlo path(s)", nullptr, paths);
+  box.setText(tr("The comparison holds %1.").arg(what.join(tr(" and "))));
+  box.setInformativeText(tr("Keep the kept runs beside the next scenario (each keeps its own settings), or discard "
+                            "them? Monte Carlo paths belong to the open scenario and close with it."));
+  QPushButton* keep = box.addButton(tr("Keep"), QMessageBox::AcceptRole);
+  QPushButton* discard = box.addButton(tr("Discard"), QMessageBox::DestructiveRole);
+  QPushButton* cancel = box.addButton(QMessageBox::Cancel);
+  box.setDefaultButton(keep);
+  box.setEscapeButton(cancel);
+  box.exec();
+  if (box.clickedButton() == discard) {
+    discardOnReplace_ = true;
+    return true;
+  }
+  return box.clickedButton() == keep;
 }
 
 void CompareController::keepCurrentRun() {

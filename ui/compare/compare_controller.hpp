@@ -54,6 +54,11 @@ class CompareController : public QObject {
   void openComparisonDialog();
   // Compare > Monte Carlo...: the study dialog (made on first use, kept with its last result).
   MonteCarloDialog* openMonteCarlo();
+  // Before the document is replaced (DocumentFiles' replace guard): with kept runs or Monte Carlo
+  // paths, asks Keep / Discard / Cancel; false: Cancel. Kept runs survive a replacement unless
+  // Discard was chosen (they carry their own scenario). Off while the window closes.
+  bool askBeforeReplacing();
+  void setAskBeforeReplacing(bool on) { ask_ = on; }
   // Compare > Sweep...: the sweep dialog (made on first use, kept with its last table).
   SweepDialog* openSweep();
 
@@ -82,6 +87,8 @@ class CompareController : public QObject {
   MonteCarloDialog* monteCarlo_ = nullptr;
   SweepDialog* sweep_ = nullptr;
   int keptRuns_ = 0;  // numbers the kept runs' labels
+  bool ask_ = true;
+  bool discardOnReplace_ = false;  // the last question's answer, for the replacement that follows
   // Batches fly in order; each remembers the scenario it belongs to, so that
   // the runs of a scenario since replaced (New, Open) are not compared with the new one.
   std::uint64_t scenarioGeneration_ = 0;

@@ -1,5 +1,7 @@
 #include "compare_panel.hpp"
 
+#include "ui/status/number_format.hpp"
+
 #include <cmath>
 
 #include <QHBoxLayout>
@@ -35,7 +37,7 @@ QTableWidgetItem* cell(const QString& text, const QString& tip = QString()) {
   return item;
 }
 
-QString metres(double v) { return std::isfinite(v) ? QString::number(v, 'f', 3) : QString::fromUtf8("\xE2\x88\x9E"); }
+QString metres(double v) { return fmt::fixed(v, fmt::kClearanceDecimals); }
 }  // namespace
 
 ComparePanel::ComparePanel(RunLibrary* library, QWidget* parent) : QWidget(parent), library_(library) {
@@ -80,9 +82,11 @@ ComparePanel::ComparePanel(RunLibrary* library, QWidget* parent) : QWidget(paren
 
   table_ = new QTableWidget(0, Columns, this);
   table_->setObjectName(QStringLiteral("compareTable"));
-  table_->setHorizontalHeaderLabels({tr("Run"), tr("Collision"), tr("Min clearance (m)"), tr("Max deviation (m)"),
-                                     tr("Final error (m)"), tr("Contraction lost"), tr("Position solve med / p99 (ms)"),
-                                     tr("Attitude solve med / p99 (ms)")});
+  // Two-line headers: the numbers' columns stay narrow and the run names get the width (issue 25:
+  // "fig. 2, penalt…"); the tooltips say the whole.
+  table_->setHorizontalHeaderLabels({tr("Run"), tr("Collision"), tr("Min\nclearance (m)"), tr("Max\ndeviation (m)"),
+                                     tr("Final\nerror (m)"), tr("Contraction\nlost"), tr("Position solve\nmed / p99 (ms)"),
+                                     tr("Attitude solve\nmed / p99 (ms)")});
   const QString tips[Columns] = {
       tr("Tick to show the run in the 3D view and the plots; double-click to rename"),
       tr("Whether the vehicle entered an obstacle"),
@@ -96,8 +100,9 @@ ComparePanel::ComparePanel(RunLibrary* library, QWidget* parent) : QWidget(paren
   table_->verticalHeader()->hide();
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed);
-  table_->horizontalHeader()->setSectionResizeMode(Run, QHeaderView::Stretch);
-  for (int c = Collision; c < Columns; ++c) table_->horizontalHeader()->setSectionResizeMode(c, QHeaderView::ResizeToContents);
+  for (int c = Run; c < Columns; ++c) table_->horizontalHeader()->setSectionResizeMode(c, QHeaderView::ResizeToContents);
+  table_->horizontalHeader()->setStretchLastSection(true);
+  table_->setTextElideMode(Qt::ElideRight);  // narrower than a name, the cell elides; its tooltip is whole
   layout->addWidget(table_, 1);
 
   connect(table_, &QTableWidget::itemChanged, this, [this](QTableWidgetItem* item) {
@@ -139,7 +144,10 @@ void ComparePanel::refresh() {
     name->setData(Qt::UserRole, k.id);
     name->setFlags(Qt::ItemIsEnabled | Qt::ItemIsSelectable | Qt::ItemIsUserCheckable | Qt::ItemIsEditable);
     name->setCheckState(k.visible ? Qt::Checked : Qt::Unchecked);
-    name->setToolTip(tr("%1 samples, avoidance %2").arg(s.samples).arg(QLatin1String(mpc::toString(k.run.scenario.avoidance))));
+    name->setToolTip(tr("%1\n%2 samples, avoidance %3")
+                         .arg(k.label)
+                         .arg(s.samples)
+                         .arg(QLatin1String(mpc::toString(k.run.scenario.avoidance))));
     table_->setItem(row, Run, name);
     QTableWidgetItem* collision = cell(s.collision ? tr("YES") : tr("no"));
     if (s.collision) collision->setForeground(QColor(0xc0, 0x39, 0x2b));
@@ -152,9 +160,9 @@ void ComparePanel::refresh() {
     table_->setItem(row, FinalError, cell(metres(s.finalTrackingError)));
     table_->setItem(row, ContractionLost, cell(tr("%1 / %2").arg(s.contractionViolations).arg(s.samples)));
     table_->setItem(row, PositionSolve,
-                    cell(QStringLiteral("%1 / %2").arg(s.positionSolveMedianMs, 0, 'f', 3).arg(s.positionSolveP99Ms, 0, 'f', 2)));
+                    cell(QStringLiteral("%1 / %2").arg(fmt::fixed(s.positionSolveMedianMs, fmt::kSolveDecimals), fmt::fixed(s.positionSolveP99Ms, fmt::kSolveDecimals))));
     table_->setItem(row, AttitudeSolve,
-                    cell(QStringLiteral("%1 / %2").arg(s.attitudeSolveMedianMs, 0, 'f', 3).arg(s.attitudeSolveP99Ms, 0, 'f', 2)));
+                    cell(QStringLiteral("%1 / %2").arg(fmt::fixed(s.attitudeSolveMedianMs, fmt::kSolveDecimals), fmt::fixed(s.attitudeSolveP99Ms, fmt::kSolveDecimals))));
   }
   remove_->setEnabled(!table_->selectionModel()->selectedRows().isEmpty());
   clear_->setEnabled(!runs.empty());

@@ -1,4 +1,6 @@
 #include "sweep_dialog.hpp"
+
+#include "ui/status/number_format.hpp"
 #include "batch_controls.hpp"
 
 #include <algorithm>
@@ -288,9 +290,11 @@ void SweepDialog::showTable() {
     const mpc::RunSummary& s = row.summary;
     put(r, labels + 0, s.collision ? tr("YES") : tr("no"), s.collision);
     const double clearance = s.minClearance();
-    put(r, labels + 1, std::isfinite(clearance) ? QString::asprintf("%+.3f", clearance) : QStringLiteral("—"), clearance < 0);
-    put(r, labels + 2, QString::number(s.maxTrackingError, 'f', 3));
-    put(r, labels + 3, QString::number(s.finalTrackingError, 'f', 3));
+    // The colour follows the collision flag, the text the rounded number: "-0.000" was read as one.
+    put(r, labels + 1, std::isfinite(clearance) ? fmt::fixed(clearance, fmt::kClearanceDecimals) : QStringLiteral("—"),
+        s.collision);
+    put(r, labels + 2, fmt::fixed(s.maxTrackingError, fmt::kClearanceDecimals));
+    put(r, labels + 3, fmt::fixed(s.finalTrackingError, fmt::kClearanceDecimals));
     put(r, labels + 4, s.arrived ? tr("yes") : tr("NO"), !s.arrived);
     put(r, labels + 5, QStringLiteral("%1 / %2").arg(s.contractionViolations).arg(s.samples));
   }

@@ -1,11 +1,12 @@
 #include "mission_controls.hpp"
 
+#include "ui/status/fit_label.hpp"
+
 #include <utility>
 
 #include <QAction>
 #include <QDir>
 #include <QFileInfo>
-#include <QLabel>
 #include <QMessageBox>
 #include <QStatusBar>
 
@@ -33,28 +34,30 @@ MissionControls::MissionControls(ScenarioDocument* document, DocumentFiles* file
   geoOrigin_->setObjectName(QStringLiteral("geoOrigin"));
   connect(geoOrigin_, &QAction::triggered, this, &MissionControls::editGeoOrigin);
 
-  mission_ = new QLabel(bar);
+  mission_ = new FitLabel(QString(), bar);
   mission_->setObjectName(QStringLiteral("missionLabel"));
-  mission_->hide();
-  origin_ = new QLabel(bar);
+  origin_ = new FitLabel(QString(), bar);
   origin_->setObjectName(QStringLiteral("geoOriginLabel"));
-  pointer_ = new QLabel(bar);
+  pointer_ = new FitLabel(
+      tr("The pointer on the edit plane: latitude, longitude, altitude AMSL (x, y, z without a geo origin)"), bar);
   pointer_->setObjectName(QStringLiteral("pointerLabel"));
-  pointer_->setToolTip(tr("The pointer on the edit plane: latitude, longitude, altitude AMSL (x, y, z without a geo origin)"));
-  mission_->setMaximumWidth(260);  // a long file name is cut; the tooltip has the notes
   bar->addPermanentWidget(mission_);
   bar->addPermanentWidget(origin_);
   bar->addPermanentWidget(pointer_);
 
   connect(view, &SceneView::pointerMoved, this, [this](const std::optional<mpc::Vec3>& p) {
-    pointer_->setText(pointerText(document_->scenario(), p));
+    pointer_->setFullText(pointerText(document_->scenario(), p));  // empty (hidden) off the view
   });
   connect(document_, &ScenarioDocument::geoOriginChanged, this, &MissionControls::refreshOrigin);
   connect(document_, &ScenarioDocument::scenarioReplaced, this, [this] {
     refreshOrigin();
     // Any new document is not the imported mission any more; an import says so right after.
     notes_.clear();
-    mission_->hide();
+    mission_->setFullText(QString());
+  });
+  // Saved as a scenario file, the document is that file now, not the imported mission.
+  connect(files_, &DocumentFiles::titleChanged, this, [this] {
+    if (!document_->filePath().isEmpty()) mission_->setFullText(QString());
   });
   connect(files_, &DocumentFiles::missionImported, this, &MissionControls::showImported);
   refreshOrigin();
@@ -62,8 +65,8 @@ MissionControls::MissionControls(ScenarioDocument* document, DocumentFiles* file
 
 void MissionControls::refreshOrigin() {
   const std::optional<mpc::GeoPoint>& o = document_->scenario().geoOrigin;
-  origin_->setText(tr("origin %1").arg(geoOriginText(o)));
-  origin_->setToolTip(
+  origin_->setFullText(tr("origin %1").arg(geoOriginText(o)));
+  origin_->setMeaning(
       (o ? tr("Geo origin of the local frame (x north, y east, z down): %1\u00b0, %2\u00b0, %3 m AMSL")
                .arg(o->latitude, 0, 'f', 8)
                .arg(o->longitude, 0, 'f', 8)
@@ -81,10 +84,9 @@ bool MissionControls::importFile(const QString& path) {
 
 void MissionControls::showImported(const QString& fileName, const QStringList& notes) {
   notes_ = notes;
-  mission_->setText(missionSummary(fileName, notes_));
-  mission_->setToolTip(tr("Imported mission %1 (not saved: Save asks for a scenario file)\n%2")
+  mission_->setMeaning(tr("Imported mission %1 (not saved: Save asks for a scenario file)\n%2")
                            .arg(fileName, notes_.isEmpty() ? tr("Every item was imported") : notes_.join(QLatin1Char('\n'))));
-  mission_->show();
+  mission_->setFullText(missionSummary(fileName, notes_));
 }
 
 void MissionControls::importDialog() {

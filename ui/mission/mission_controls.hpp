@@ -14,11 +14,12 @@
 #include "core/sim/sample_record.hpp"
 
 class QAction;
-class QLabel;
 class QStatusBar;
 class QWidget;
 
 namespace mpcui {
+
+class FitLabel;
 
 class DocumentFiles;
 class ScenarioDocument;
@@ -42,9 +43,9 @@ class MissionControls : public QObject {
   // The notes of the last import (items skipped, fences not enforced), one line each.
   const QStringList& notes() const { return notes_; }
 
-  QLabel* pointerLabel() const { return pointer_; }
-  QLabel* originLabel() const { return origin_; }
-  QLabel* missionLabel() const { return mission_; }
+  FitLabel* pointerLabel() const { return pointer_; }
+  FitLabel* originLabel() const { return origin_; }
+  FitLabel* missionLabel() const { return mission_; }
 
  signals:
   void message(const QString& text, int timeoutMs);
@@ -63,9 +64,9 @@ class MissionControls : public QObject {
   QAction* import_ = nullptr;
   QAction* export_ = nullptr;
   QAction* geoOrigin_ = nullptr;
-  QLabel* pointer_ = nullptr;
-  QLabel* origin_ = nullptr;
-  QLabel* mission_ = nullptr;
+  FitLabel* pointer_ = nullptr;
+  FitLabel* origin_ = nullptr;
+  FitLabel* mission_ = nullptr;
   QStringList notes_;
 };
 

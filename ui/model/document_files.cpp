@@ -98,6 +98,7 @@ void DocumentFiles::fileChangedOnDisk() {
 }
 
 bool DocumentFiles::maybeDiscardChanges() {
+  if (replaceGuard_ && !replaceGuard_()) return false;
   if (!document_->isModified()) return true;
   QMessageBox box(QMessageBox::Warning, tr("Unsaved changes"), tr("%1 has unsaved changes.").arg(documentName()),
                   QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, parent_);

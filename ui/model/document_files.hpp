@@ -5,6 +5,7 @@
 // through message() (the window's status bar), what went wrong in a message
 // box, and the scenario in the document is never touched by a failure.
 #include <QObject>
+#include <functional>
 #include <QStringList>
 
 #include "ui/files/file_dialogs.hpp"
@@ -29,6 +30,9 @@ class DocumentFiles : public QObject {
 
   // Save / Discard / Cancel over unsaved changes; true when the caller may go on.
   bool maybeDiscardChanges();
+  // Asked first by maybeDiscardChanges (before every replacement of the document: New, Open, Open
+  // Recent, Import Mission, a paper figure): false cancels. The comparison's Keep / Discard / Cancel.
+  void setReplaceGuard(std::function<bool()> guard) { replaceGuard_ = std::move(guard); }
   void newScenario();
   void openDialog();
   bool save();
@@ -94,6 +98,7 @@ class DocumentFiles : public QObject {
 
   ScenarioDocument* document_;
   QWidget* parent_;
+  std::function<bool()> replaceGuard_;
   QMenu* recentMenu_ = nullptr;
   Autosave* autosave_ = nullptr;
   DiskState known_;

@@ -1,5 +1,7 @@
 #include "plots_panel.hpp"
 
+#include "ui/status/number_format.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -125,7 +127,17 @@ PlotsPanel::Chart& PlotsPanel::addChart(const QString& name, const QString& titl
   }
   x->setTickType(QValueAxis::TicksDynamic);
   x->setLabelFormat("%.0f");
-  y->setLabelFormat("%.3g");
+  // Round steps anchored at 0 (a tick at exactly 0, never "-0.00"), one format for the whole axis
+  // (fmt::tickFormat), whatever range a rescale or a rubber-band zoom gives it.
+  y->setTickType(QValueAxis::TicksDynamic);
+  y->setTickAnchor(0.0);
+  const auto retick = [y](qreal lo, qreal hi) {
+    const double step = fmt::tickStep(lo, hi, 5);
+    y->setTickInterval(step);
+    y->setLabelFormat(fmt::tickFormat(step));
+  };
+  connect(y, &QValueAxis::rangeChanged, this, retick);
+  retick(y->min(), y->max());
   chart->addAxis(x, Qt::AlignBottom);
   chart->addAxis(y, Qt::AlignLeft);
   auto* view = new QChartView(chart, this);

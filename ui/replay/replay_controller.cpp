@@ -64,7 +64,9 @@ void ReplayController::refreshTimeline() {
   const int n = static_cast<int>(length);
   const mpc::SampleRecord* last = timelineSample(n - 1);
   const int live = static_cast<int>(feed_->records().size()) - 1;
-  const double liveTime = live >= 0 ? feed_->records().back().t : 0.0;
+  // Live, the label shows the time of the state in the view and the status bar (the snapshot's),
+  // not the last record's (one control period earlier).
+  const double liveTime = live >= 0 ? feed_->snapshot().time : 0.0;
   timeline_->setRunLength(n, last ? last->t : 0.0, mpc::runDuration(document_->scenario()), live, liveTime);
 }
 

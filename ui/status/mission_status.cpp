@@ -1,22 +1,22 @@
 #include "mission_status.hpp"
 
-#include <QLabel>
 #include <QStatusBar>
 
 #include "core/control/reference.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/sim/record_feed.hpp"
+#include "ui/status/fit_label.hpp"
+#include "ui/status/number_format.hpp"
 #include "ui/status/status_text.hpp"
 
 namespace mpcui {
 
 MissionStatus::MissionStatus(ScenarioDocument* document, RecordFeed* feed, QStatusBar* bar)
     : QObject(bar), document_(document), feed_(feed) {
-  label_ = new QLabel(bar);
-  label_->setObjectName(QStringLiteral("missionLengthLabel"));
-  label_->setToolTip(tr("Length of the reference path and the time its reference reaches the last waypoint; "
+  label_ = new FitLabel(tr("Length of the reference path and the time its reference reaches the last waypoint; "
                         "a run that ends farther than %1 m from it has not arrived")
-                         .arg(mpc::kArrivalTolerance, 0, 'f', 2));
+                         .arg(mpc::kArrivalTolerance, 0, 'f', 2), bar);
+  label_->setObjectName(QStringLiteral("missionLengthLabel"));
   bar->addPermanentWidget(label_);
   connect(document_, &ScenarioDocument::changed, this, &MissionStatus::refresh);
   connect(document_, &ScenarioDocument::scenarioReplaced, this, &MissionStatus::refresh);
@@ -35,7 +35,7 @@ MissionStatus::MissionStatus(ScenarioDocument* document, RecordFeed* feed, QStat
 
 QString MissionStatus::missionText(const mpc::Scenario& scenario) {
   const mpc::PolylineReference reference(scenario.reference);
-  return tr("mission %1 m \xC2\xB7 arrives at %2 s").arg(reference.length(), 0, 'f', 1).arg(mpc::arrivalTime(scenario), 0, 'f', 1);
+  return tr("mission %1 \xC2\xB7 arrives at %2").arg(fmt::metres(reference.length()), fmt::seconds(mpc::arrivalTime(scenario)));
 }
 
 double MissionStatus::distanceToGoal(const mpc::Scenario& scenario, const mpc::Vec3& position) {
@@ -45,8 +45,10 @@ double MissionStatus::distanceToGoal(const mpc::Scenario& scenario, const mpc::V
 
 void MissionStatus::refresh() {
   QString text = missionText(document_->scenario());
-  if (shortBy_ > 0.0) text += tr(" \xC2\xB7 NOT ARRIVED (%1 m off)").arg(shortBy_, 0, 'f', 2);
-  label_->setText(text);
+  // First, so that an elided field still says it.
+  if (shortBy_ > 0.0) text = tr("NOT ARRIVED (%1 off) \xC2\xB7 ").arg(fmt::metres(shortBy_)) + text;
+  label_->setFullText(text);
+  label_->setAlarm(shortBy_ > 0.0);
   label_->setStyleSheet(shortBy_ > 0.0
                             ? QStringLiteral("QLabel { background: %1; color: white; padding: 0 4px; }").arg(QLatin1String(StatusText::kWarning))
                             : QStringLiteral("QLabel { padding: 0 4px; }"));

@@ -6,11 +6,11 @@
 
 #include "core/io/scenario.hpp"
 
-class QLabel;
 class QStatusBar;
 
 namespace mpcui {
 
+class FitLabel;
 class RecordFeed;
 class ScenarioDocument;
 
@@ -24,14 +24,14 @@ class MissionStatus : public QObject {
   static QString missionText(const mpc::Scenario& scenario);
   // The distance from the vehicle's last position to the last waypoint, m.
   static double distanceToGoal(const mpc::Scenario& scenario, const mpc::Vec3& position);
-  QLabel* label() const { return label_; }
+  FitLabel* label() const { return label_; }
 
  private:
   void refresh();
 
   ScenarioDocument* document_;
   RecordFeed* feed_;
-  QLabel* label_ = nullptr;
+  FitLabel* label_ = nullptr;
   double shortBy_ = -1.0;  // > 0: the finished run ended this far off the last waypoint
 };
 

@@ -1,16 +1,15 @@
 #pragma once
 // The permanent labels of the status bar (time, both solves, contraction, clearance, rate) and how
 // a badge of StatusText is drawn on them.
-#include <QList>
 #include <QObject>
-#include <QPointer>
 
 #include "ui/status/status_text.hpp"
 
-class QLabel;
 class QStatusBar;
 
 namespace mpcui {
+
+class FitLabel;
 
 class StatusLabels : public QObject {
   Q_OBJECT
@@ -23,16 +22,14 @@ class StatusLabels : public QObject {
   void showRate(const QString& text);
 
  private:
-  QLabel* add(QStatusBar* bar, const char* name, const QString& tip);
-  void fitMessage(QStatusBar* bar, const QString& message);
+  FitLabel* add(QStatusBar* bar, const char* name, const QString& tip);
 
-  QLabel* time_ = nullptr;
-  QLabel* position_ = nullptr;
-  QLabel* attitude_ = nullptr;
-  QLabel* contraction_ = nullptr;
-  QLabel* clearance_ = nullptr;
-  QLabel* rate_ = nullptr;
-  QList<QPointer<QLabel>> yielded_;  // hidden for the message shown now
+  FitLabel* time_ = nullptr;
+  FitLabel* position_ = nullptr;
+  FitLabel* attitude_ = nullptr;
+  FitLabel* contraction_ = nullptr;
+  FitLabel* clearance_ = nullptr;
+  FitLabel* rate_ = nullptr;
 };
 
 }  // namespace mpcui

@@ -1,5 +1,7 @@
 #include "status_text.hpp"
 
+#include "ui/status/number_format.hpp"
+
 #include <cmath>
 
 #include <QRegularExpression>
@@ -12,8 +14,7 @@ namespace {
 bool bad(mpc::SolveStatus st) { return st == mpc::SolveStatus::Infeasible || st == mpc::SolveStatus::Fallback; }
 
 QString clearanceText(double minClearance) {
-  return std::isfinite(minClearance) ? StatusText::tr("%1 m").arg(minClearance, 0, 'f', 3)
-                                     : QString::fromUtf8("\xE2\x88\x9E");
+  return fmt::clearance(minClearance);
 }
 }  // namespace
 
@@ -43,7 +44,7 @@ StatusBadges StatusText::idleBadges() {
 
 StatusBadges StatusText::badges(const SimSnapshot& s) {
   StatusBadges b = idleBadges();
-  b.time = {tr("t = %1 / %2 s").arg(s.time, 0, 'f', 2).arg(mpc::runDuration(s.scenario), 0, 'f', 1), {}};
+  b.time = {tr("t = %1 / %2 s").arg(fmt::time(s.time), fmt::time(mpc::runDuration(s.scenario))), {}};
   if (!s.haveRecord) return b;
   const mpc::SampleRecord& r = s.last;
   const QString warning = QLatin1String(kWarning);
@@ -62,7 +63,7 @@ StatusBadges StatusText::badges(const SimSnapshot& s) {
   const QString clearance = clearanceText(r.minClearance);
   b.clearance =
       s.collision
-          ? Badge{tr("COLLISION (min %1 m) \xC2\xB7 clearance %2").arg(s.minClearance, 0, 'f', 3).arg(clearance),
+          ? Badge{tr("COLLISION (min %1) \xC2\xB7 clearance %2").arg(fmt::clearance(s.minClearance), clearance),
                   QLatin1String(kCollision)}
           : Badge{tr("clearance %1").arg(clearance), {}};
   return b;
@@ -87,7 +88,7 @@ QString StatusText::liveHud(const SimSnapshot& s, SimSpeed speed) {
                             : tr("%1 obstacle(s), all known").arg(s.scenario.obstacles.size());
   // The collision note leads: the line wraps in a narrow view, and the note is what must be seen.
   return tr("%5t = %1 s  \xC2\xB7  %2  \xC2\xB7  avoidance: %3  \xC2\xB7  %4")
-      .arg(s.time, 0, 'f', 2)
+      .arg(fmt::time(s.time))
       .arg(state)
       .arg(QLatin1String(mpc::toString(s.scenario.avoidance)))
       .arg(known)
@@ -110,24 +111,24 @@ QString StatusText::plainText(const QString& text) {
 QString StatusText::replayHud(const mpc::SampleRecord& r) {
   return tr("replay t = %1 s  \xC2\xB7  position error %2 m  \xC2\xB7  clearance %3  \xC2\xB7  %4  \xC2\xB7  Live: "
             "back to the flight")
-      .arg(r.t, 0, 'f', 2)
-      .arg((r.state.position - r.referencePosition).norm(), 0, 'f', 3)
+      .arg(fmt::time(r.t))
+      .arg(fmt::fixed((r.state.position - r.referencePosition).norm(), fmt::kClearanceDecimals))
       .arg(clearanceText(r.minClearance))
       .arg(r.contractionOk() ? tr("contraction held") : tr("contraction relaxed"));
 }
 
 QString StatusText::replayPastEndHud(double t) {
-  return tr("replay t = %1 s  \xC2\xB7  kept runs at their dots  \xC2\xB7  Live: back to the flight").arg(t, 0, 'f', 2);
+  return tr("replay t = %1 s  \xC2\xB7  kept runs at their dots  \xC2\xB7  Live: back to the flight").arg(fmt::time(t));
 }
 
 QString StatusText::finished(double t, double shortBy) {
   if (shortBy > mpc::kArrivalTolerance)
     return tr("Run finished at t = %1 s, NOT ARRIVED: the vehicle ended %2 m from the last waypoint (a longer "
               "duration, or \"auto\", lets it get there).")
-        .arg(t, 0, 'f', 2)
-        .arg(shortBy, 0, 'f', 2);
+        .arg(fmt::time(t))
+        .arg(fmt::fixed(shortBy, fmt::kLengthDecimals));
   return tr("Run finished at t = %1 s: Start runs it again from t = 0, File \xE2\x96\xB8 Export Run as CSV saves it.")
-      .arg(t, 0, 'f', 2);
+      .arg(fmt::time(t));
 }
 
 QString StatusText::stopped(const std::string& error) {

@@ -1,5 +1,7 @@
 #include "mission_table_model.hpp"
 
+#include "ui/status/number_format.hpp"
+
 #include <cmath>
 
 #include <QBrush>
@@ -21,9 +23,12 @@ const mpc::Setting* setting(const char* path) {
   return s;
 }
 
-QString triple(const mpc::Vec3& v) {
-  return QStringLiteral("%1, %2, %3")
-      .arg(QString::number(v.x() + 0.0, 'g', 6), QString::number(v.y() + 0.0, 'g', 6), QString::number(v.z() + 0.0, 'g', 6));
+// Shown at the column's decimals, as the number columns beside it; edited exactly (a value typed
+// or kept unchanged is not rounded by the cell's own text).
+QString triple(const mpc::Vec3& v, int decimals, bool edit) {
+  if (!edit) return fmt::vector(v, decimals);
+  auto exact = [](double x) { return QString::fromStdString(mpc::formatShortest(x + 0.0)); };
+  return QStringLiteral("%1, %2, %3").arg(exact(v.x()), exact(v.y()), exact(v.z()));
 }
 
 // The template path of component k of the vector whose x component is `x` ("...Q[0]" -> "...Q[2]").
@@ -44,11 +49,7 @@ constexpr const char* kDownNote = "The frame is north-east-down: z points down, 
 
 }  // namespace
 
-QString formatNumber(double value, int decimals) {
-  const double scale = std::pow(10.0, decimals);
-  if (std::round(value * scale) == 0.0) value = 0.0;  // no "-0.00"
-  return QString::number(value, 'f', decimals);
-}
+QString formatNumber(double value, int decimals) { return fmt::fixed(value, decimals); }
 
 MissionTableModel::MissionTableModel(ScenarioDocument* document, List list, QObject* parent)
     : QAbstractTableModel(parent), document_(document), list_(list) {
@@ -182,7 +183,7 @@ QVariant MissionTableModel::data(const QModelIndex& index, int role) const {
                         mpc::findSetting(componentPath(*c.setting, 2))->get(s, static_cast<size_t>(row)));
       if (role == Qt::DisplayRole && c.setting->path == "obstacles[i].velocity[0]" && v == mpc::Vec3::Zero())
         return tr("still");
-      return triple(v);
+      return triple(v, c.setting->decimals, role == Qt::EditRole);
     }
   }
   return {};

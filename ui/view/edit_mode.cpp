@@ -44,7 +44,14 @@ void EditMode::mouseDrag(const QPointF& pos, Qt::KeyboardModifiers modifiers) {
   if (modifiers & Qt::ShiftModifier) {
     // Altitude only: intersect with the vertical plane through the object facing the camera.
     auto hit = view_.pickOnVerticalPlane(pos, current);
-    if (!hit) return;
+    if (!hit) {
+      // The Top view looks straight down: there is no vertical plane to drag on. Said once a drag.
+      if (!drag_.toldNoAltitude)
+        view_.showMessage(QStringLiteral("Shift+drag sets the altitude in the Side or Iso view (Top looks straight "
+                                         "down); or type it in the panel's Altitude field."));
+      drag_.toldNoAltitude = true;
+      return;
+    }
     next.z() = hit->z();
   } else {
     auto hit = view_.pickOnHorizontalPlane(pos, current.z());

@@ -62,6 +62,7 @@ class EditMode {
     mpc::Vec3 start = mpc::Vec3::Zero();       // object position at the press
     mpc::Vec3 grabOffset = mpc::Vec3::Zero();  // object - picked point, in the horizontal plane
     QPointF pressPos;
+    bool toldNoAltitude = false;  // a Shift+drag in the Top view said why nothing moves
   };
   mpc::Vec3 targetPosition(const PickTarget& target) const;
   Drag drag_;

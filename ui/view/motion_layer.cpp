@@ -11,6 +11,7 @@
 
 #include "ui/display_frame.hpp"
 #include "ui/view/scene_content.hpp"
+#include "ui/view/label_placer.hpp"
 #include "ui/view/scene_style.hpp"
 
 namespace mpcui {
@@ -18,6 +19,7 @@ namespace mpcui {
 namespace {
 
 constexpr double kAbove = 0.45;       // m between a sphere's top and its arrow: over its label
+constexpr double kBeside = 0.15;      // m between the rim and the knob, horizontally
 constexpr double kStopBelow = 0.02;   // m/s per component: a handle dropped on its anchor stops
 const osg::Vec4 kVelocityColour(1.0f, 0.95f, 0.25f, 1.0f);  // yellow: not a path, trail or plan hue
 const osg::Vec4 kWindColour(0.45f, 0.75f, 1.0f, 1.0f);
@@ -73,8 +75,13 @@ MotionLayer::MotionLayer() {
 }
 
 mpc::Vec3 MotionLayer::anchor(const mpc::Obstacle& o, double zTop) {
-  if (o.shape == mpc::ObstacleShape::Sphere) return o.center - (o.radius + kAbove) * mpc::Vec3::UnitZ();
-  return mpc::Vec3(o.center.x(), o.center.y(), zTop - kAbove);
+  // Beside the body as well as above it: from the Top view a knob over the centre hid under the
+  // obstacle, and grabbing it moved the obstacle (issue 25). North-east of the rim, so that it is
+  // off the body in the Top, Side and Iso views alike.
+  const double beside = (o.radius + kBeside) / std::sqrt(2.0);
+  const mpc::Vec3 offset(beside, beside, 0.0);
+  if (o.shape == mpc::ObstacleShape::Sphere) return o.center - (o.radius + kAbove) * mpc::Vec3::UnitZ() + offset;
+  return mpc::Vec3(o.center.x(), o.center.y(), zTop - kAbove) + offset;
 }
 
 mpc::Vec3 MotionLayer::velocityForHandle(const mpc::Obstacle& o, double zTop, const mpc::Vec3& tip) {
@@ -114,8 +121,9 @@ void MotionLayer::set(const std::vector<mpc::Obstacle>& obstacles, int selected,
     if (isSelected) {
       char text[64];
       std::snprintf(text, sizeof text, "%.2f m/s", o.velocity.norm());
-      own->addDrawable(label3d(text, toDisplay(to) + osg::Vec3d(0, 0, 0.08), kVelocityColour,
-                               static_cast<float>(12.0 * dpr), osgText::Text::LEFT_BOTTOM));
+      own->addDrawable(prioritised(label3d(text, toDisplay(to) + osg::Vec3d(0, 0, 0.08), kVelocityColour,
+                                           static_cast<float>(12.0 * dpr), osgText::Text::LEFT_BOTTOM),
+                                   LabelPriority::Velocity));
     }
     osg::ref_ptr<osg::MatrixTransform> node = new osg::MatrixTransform;
     node->addChild(own);
@@ -139,8 +147,9 @@ void MotionLayer::set(const std::vector<mpc::Obstacle>& obstacles, int selected,
     auto* w = new osg::Vec3Array;
     arrow(w, windAnchor, to);
     geode->addDrawable(lines(w, kWindColour, static_cast<float>(3.0 * dpr)));
-    geode->addDrawable(label3d(windText_, toDisplay(windAnchor) + osg::Vec3d(0, 0, 0.1), kWindColour,
-                               static_cast<float>(12.0 * dpr), osgText::Text::LEFT_BOTTOM));
+    geode->addDrawable(prioritised(label3d(windText_, toDisplay(windAnchor) + osg::Vec3d(0, 0, 0.1), kWindColour,
+                                           static_cast<float>(12.0 * dpr), osgText::Text::LEFT_BOTTOM),
+                                   LabelPriority::Wind));
   }
   if (geode->getNumDrawables() > 0) root_->addChild(geode.get());
 }

@@ -17,6 +17,7 @@
 #include "ui/display_frame.hpp"
 #include "ui/view/obstacle_chunk.hpp"
 #include "ui/view/scene_content.hpp"
+#include "ui/view/label_placer.hpp"
 #include "ui/view/scene_style.hpp"
 
 namespace mpcui {
@@ -46,7 +47,8 @@ class LazyLabel : public osg::NodeCallback {
   void operator()(osg::Node* node, osg::NodeVisitor* nv) override {
     osg::Geode* geode = node->asGeode();
     if (geode && geode->getNumDrawables() == 0) {
-      osg::ref_ptr<osgText::Text> t = label3d(text_, at_, colour_, sizePx_, osgText::Text::CENTER_BOTTOM);
+      osg::ref_ptr<osgText::Text> t =
+          prioritised(label3d(text_, at_, colour_, sizePx_, osgText::Text::CENTER_BOTTOM), LabelPriority::Obstacle);
       // A shadow in the background's colour: the path passes through the obstacles, and so
       // across their labels. (A filled bounding box is not drawn under the fixed-function
       // pipeline: it samples the glyph texture outside its glyphs; a full outline draws the

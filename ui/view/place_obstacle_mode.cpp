@@ -19,11 +19,60 @@ QString PlaceObstacleMode::name() const {
 
 QString PlaceObstacleMode::hint() const {
   return QStringLiteral("%1: click the grid to drop one (radius from the toolbar), or press and drag outwards to "
-                        "set its radius; Delete removes the selected obstacle; Alt+drag orbits.")
+                        "set its radius; drag on an existing sphere or cylinder to resize it; Delete removes the "
+                        "selected obstacle; Alt+drag orbits.")
       .arg(name());
 }
 
+std::optional<double> PlaceObstacleMode::distanceFromCentre(const QPointF& pos) const {
+  const auto& obstacles = document_.scenario().obstacles;
+  const bool sphere = placing_ >= 0 && placing_ < static_cast<int>(obstacles.size()) &&
+                      obstacles[static_cast<size_t>(placing_)].shape == mpc::ObstacleShape::Sphere;
+  // The horizontal plane through the centre, unless the view looks along it (Side): then the
+  // vertical plane facing the camera.
+  auto hit = view_.pickOnHorizontalPlane(pos, center_.z());
+  if (!hit || (*hit - center_).norm() > 1e4) hit = view_.pickOnVerticalPlane(pos, center_);
+  if (!hit) return std::nullopt;
+  const mpc::Vec3 d = *hit - center_;
+  return sphere ? d.norm() : d.head<2>().norm();
+}
+
+void PlaceObstacleMode::resizeTo(const QPointF& pos) {
+  const auto& obstacles = document_.scenario().obstacles;
+  const std::optional<double> distance = distanceFromCentre(pos);
+  if (!distance || placing_ >= static_cast<int>(obstacles.size())) return;
+  mpc::Obstacle o = obstacles[static_cast<size_t>(placing_)];
+  const double wanted = pressRadius_ + (*distance - pressDistance_);
+  o.radius = std::clamp(wanted, limits::kObstacleRadiusMin, limits::kObstacleRadiusMax);
+  if (o.radius == obstacles[static_cast<size_t>(placing_)].radius) return;
+  document_.setObstacle(placing_, o);
+  view_.showMessage(QStringLiteral("Resize %1 #%2: radius %3 m%4")
+                        .arg(QLatin1String(mpc::toString(o.shape)))
+                        .arg(placing_ + 1)
+                        .arg(o.radius, 0, 'f', 2)
+                        .arg(wanted > limits::kObstacleRadiusMax   ? QStringLiteral(" (the largest allowed)")
+                             : wanted < limits::kObstacleRadiusMin ? QStringLiteral(" (the smallest allowed)")
+                                                                   : QString()));
+}
+
 bool PlaceObstacleMode::mousePress(const QPointF& pos, Qt::KeyboardModifiers /*modifiers*/) {
+  const PickTarget target = view_.pickObject(pos, /*waypointsOnly=*/false);
+  const auto& obstacles = document_.scenario().obstacles;
+  if (target.kind == PickTarget::Kind::Obstacle && target.index < static_cast<int>(obstacles.size())) {
+    const mpc::Obstacle& o = obstacles[static_cast<size_t>(target.index)];
+    if (o.shape == mpc::ObstacleShape::Sphere || o.shape == mpc::ObstacleShape::Cylinder) {
+      placing_ = target.index;
+      resizing_ = true;
+      center_ = o.center;
+      pressPos_ = pos;
+      pressRadius_ = o.radius;
+      pressDistance_ = distanceFromCentre(pos).value_or(o.radius);
+      document_.selectObstacle(placing_);
+      document_.beginGesture();  // the resize is one undo step
+      return true;
+    }
+  }
+  resizing_ = false;
   auto hit = view_.pickOnHorizontalPlane(pos, view_.editPlaneZ());
   if (!hit) return false;  // sky: let the camera have it
   center_ = *hit;
@@ -46,6 +95,7 @@ void PlaceObstacleMode::mouseDrag(const QPointF& pos, Qt::KeyboardModifiers /*mo
   if (placing_ < 0) return;
   const QPointF d = pos - pressPos_;
   if (std::hypot(d.x(), d.y()) < kDragThresholdPx) return;
+  if (resizing_) return resizeTo(pos);
   auto hit = view_.pickOnHorizontalPlane(pos, center_.z());
   if (!hit) return;
   const auto& obstacles = document_.scenario().obstacles;
@@ -64,7 +114,7 @@ void PlaceObstacleMode::mouseRelease(const QPointF& pos, Qt::KeyboardModifiers m
   if (placing_ < 0) return;
   mouseDrag(pos, modifiers);
   const auto& obstacles = document_.scenario().obstacles;
-  if (placing_ < static_cast<int>(obstacles.size())) {
+  if (!resizing_ && placing_ < static_cast<int>(obstacles.size())) {
     const mpc::Obstacle& o = obstacles[static_cast<size_t>(placing_)];
     view_.showMessage(QStringLiteral("%1 #%2 at x = %3, y = %4, altitude %5 m, radius %6 m.")
                           .arg(shape_ == mpc::ObstacleShape::Sphere ? "Sphere" : "Cylinder")
@@ -75,6 +125,7 @@ void PlaceObstacleMode::mouseRelease(const QPointF& pos, Qt::KeyboardModifiers m
                           .arg(o.radius, 0, 'f', 2));
   }
   placing_ = -1;
+  resizing_ = false;
   document_.endGesture();
 }
 
@@ -87,6 +138,7 @@ void PlaceObstacleMode::click(const QPointF& /*pos*/, Qt::KeyboardModifiers /*mo
 void PlaceObstacleMode::deactivate() {
   if (placing_ >= 0) document_.endGesture();
   placing_ = -1;
+  resizing_ = false;
   EditMode::deactivate();
 }
 

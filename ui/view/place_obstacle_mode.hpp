@@ -1,4 +1,6 @@
 #pragma once
+#include <optional>
+
 #include "core/plant/obstacle.hpp"
 #include "ui/view/edit_mode.hpp"
 
@@ -6,6 +8,9 @@ namespace mpcui {
 
 // Places a sphere or a vertical cylinder: a click puts one at the clicked point of the edit
 // plane with the default radius; pressing and dragging sets its radius to the drag distance.
+// A press on an existing sphere or cylinder resizes that one instead (no second obstacle over
+// it): the radius grows by the drag's distance outwards from the centre, refused edits as any
+// other, one undo step.
 class PlaceObstacleMode final : public EditMode {
  public:
   PlaceObstacleMode(SceneView& view, ScenarioDocument& document, mpc::ObstacleShape shape)
@@ -19,7 +24,14 @@ class PlaceObstacleMode final : public EditMode {
   void deactivate() override;
 
  private:
+  // The pointer's distance from centre_ (horizontal for a cylinder), on the plane the view shows best.
+  std::optional<double> distanceFromCentre(const QPointF& pos) const;
+  void resizeTo(const QPointF& pos);
+
   mpc::ObstacleShape shape_;
+  bool resizing_ = false;     // the press was on an existing obstacle
+  double pressRadius_ = 0.0;  // its radius at the press
+  double pressDistance_ = 0.0;
   int placing_ = -1;  // index of the obstacle being sized, -1 when not
   mpc::Vec3 center_ = mpc::Vec3::Zero();
   QPointF pressPos_;

@@ -14,7 +14,8 @@ namespace mpcui {
 
 void addPlacementControls(QToolBar* bar, SceneView* view, ScenarioDocument* document,
                           const std::function<void(const QString&)>& refused) {
-  bar->addWidget(new QLabel(QObject::tr(" Edit plane altitude "), bar));
+  auto* planeLabel = new QLabel(QObject::tr(" Plane "), bar);
+  bar->addWidget(planeLabel);
   auto* planeAltitude = new RangeSpinBox(QObject::tr("Edit plane altitude"), bar);
   planeAltitude->setObjectName(QStringLiteral("planeAltitude"));
   planeAltitude->setRange(-limits::kCoordinateMax, limits::kCoordinateMax);
@@ -33,8 +34,9 @@ void addPlacementControls(QToolBar* bar, SceneView* view, ScenarioDocument* docu
     const QSignalBlocker block(planeAltitude);
     planeAltitude->setValue(altitudeFromZ(view->editPlaneZ()));
   });
+  planeLabel->setToolTip(planeAltitude->toolTip());
   bar->addWidget(planeAltitude);
-  bar->addWidget(new QLabel(QObject::tr("  Radius "), bar));
+  bar->addWidget(new QLabel(QObject::tr(" Radius "), bar));
   auto* placementRadius = new RangeSpinBox(QObject::tr("Placement radius"), bar);
   placementRadius->setObjectName(QStringLiteral("placementRadius"));
   placementRadius->setRange(limits::kObstacleRadiusMin, limits::kObstacleRadiusMax);
@@ -46,8 +48,11 @@ void addPlacementControls(QToolBar* bar, SceneView* view, ScenarioDocument* docu
   QObject::connect(placementRadius, &QDoubleSpinBox::valueChanged, view,
                    [view](double r) { view->setPlacementRadius(r); });
   bar->addWidget(placementRadius);
-  for (RangeSpinBox* box : {planeAltitude, placementRadius})
+  for (RangeSpinBox* box : {planeAltitude, placementRadius}) {
     QObject::connect(box, &RangeSpinBox::refused, box, refused);
+    // The range (a million metres) would size the field; the values an operator types are short.
+    box->setMaximumWidth(box->fontMetrics().horizontalAdvance(QStringLiteral("-10000.00 m")) + 36);
+  }
 }
 
 }  // namespace mpcui

@@ -21,6 +21,7 @@
 #include "ui/view/envelope_layer.hpp"
 #include "ui/view/motion_layer.hpp"
 #include "ui/view/obstacle_layer.hpp"
+#include "ui/view/label_placer.hpp"
 #include "ui/view/scene_style.hpp"
 
 namespace mpcui {
@@ -181,7 +182,8 @@ void SceneContent::buildAxes() {
     // Each name on its own, hidden while its axis points at the viewer: the Top view's z name
     // printed on the origin, over the start label.
     auto* name = new osg::Geode;
-    name->addDrawable(label3d(a.name, tip * 1.15, a.colour, static_cast<float>(15.0 * dpr_), osgText::Text::LEFT_CENTER));
+    name->addDrawable(prioritised(label3d(a.name, tip * 1.15, a.colour, static_cast<float>(15.0 * dpr_), osgText::Text::LEFT_CENTER),
+                                  LabelPriority::Axis));
     osg::Vec3 axis(tip - o);
     axis.normalize();
     name->setCullCallback(new ShownWhenFacing({{axis, 0.0f, kEndOn}}));
@@ -291,9 +293,11 @@ void SceneContent::setReference(const mpc::ReferenceSpec& reference, int selecte
   if (!reference.waypoints.empty()) {
     const osg::Vec4 lc(1.0f, 0.8f, 0.55f, 1.0f);
     const float labelPx = px(13.0);
-    geode->addDrawable(label3d("  start", toDisplay(reference.waypoints.front()), lc, labelPx, osgText::Text::LEFT_BOTTOM));
+    geode->addDrawable(prioritised(label3d("  start", toDisplay(reference.waypoints.front()), lc, labelPx, osgText::Text::LEFT_BOTTOM),
+                                   LabelPriority::Waypoint));
     if (reference.waypoints.size() > 1)
-      geode->addDrawable(label3d("  end", toDisplay(reference.waypoints.back()), lc, labelPx, osgText::Text::LEFT_BOTTOM));
+      geode->addDrawable(prioritised(label3d("  end", toDisplay(reference.waypoints.back()), lc, labelPx, osgText::Text::LEFT_BOTTOM),
+                                     LabelPriority::Waypoint));
   }
   reference_->addChild(geode);
 

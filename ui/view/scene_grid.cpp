@@ -5,6 +5,7 @@
 
 #include "ui/display_frame.hpp"
 #include "ui/view/scene_content.hpp"
+#include "ui/view/label_placer.hpp"
 #include "ui/view/scene_style.hpp"
 
 namespace mpcui {
@@ -71,8 +72,8 @@ void SceneContent::setGrid(double planeZ, const mpc::Vec3& lo, const mpc::Vec3& 
   // Not from above either: in the Top view it ran off the view's left edge, and the toolbar
   // shows the edit plane's altitude anyway.
   labelGroup({{up, kEdgeOn, kEndOn}})
-      ->addDrawable(label3d("edit plane: altitude " + metres(altitudeFromZ(planeZ)) + " m  (z = " + metres(planeZ) + " m)",
-                            at(x1, y0 - 0.5 * step), lc, labelPx, osgText::Text::RIGHT_CENTER));
+      ->addDrawable(prioritised(label3d("edit plane: altitude " + metres(altitudeFromZ(planeZ)) + " m  (z = " + metres(planeZ) + " m)",
+                            at(x1, y0 - 0.5 * step), lc, labelPx, osgText::Text::RIGHT_CENTER), LabelPriority::PlaneNote));
   // Altitude ruler at the far corner: the depth cue the flat grid lacks, and the scale of the
   // Side view, where the grid is seen edge-on.
   {
@@ -88,12 +89,14 @@ void SceneContent::setGrid(double planeZ, const mpc::Vec3& lo, const mpc::Vec3& 
     for (double z = zHigh; z <= zLow + 1e-9 * zStep; z += zStep) {
       ruler.push_back(toDisplay(mpc::Vec3(x0, y0, z)));
       ruler.push_back(toDisplay(mpc::Vec3(x0 - tick, y0, z)));
-      rulerGroup->addDrawable(label3d(metres(altitudeFromZ(z)) + " ", toDisplay(mpc::Vec3(x0 - tick, y0, z)), lc, labelPx,
-                                      osgText::Text::RIGHT_CENTER));
+      rulerGroup->addDrawable(prioritised(label3d(metres(altitudeFromZ(z)) + " ", toDisplay(mpc::Vec3(x0 - tick, y0, z)),
+                                                  lc, labelPx, osgText::Text::RIGHT_CENTER),
+                                          LabelPriority::Ruler));
     }
     rulerGroup->addDrawable(lines(ruler, {0.55f, 0.6f, 0.68f, 1.0f}, GL_LINES, px(1.5)));
-    rulerGroup->addDrawable(label3d("altitude [m]", toDisplay(mpc::Vec3(x0, y0, zHigh - 0.4 * zStep)), lc, labelPx,
-                                    osgText::Text::CENTER_BOTTOM));
+    rulerGroup->addDrawable(prioritised(label3d("altitude [m]", toDisplay(mpc::Vec3(x0, y0, zHigh - 0.4 * zStep)), lc,
+                                                labelPx, osgText::Text::CENTER_BOTTOM),
+                                        LabelPriority::Axis));
     // The side scale: the horizontal distances of the Side view, under the ruler's foot, x ticks
     // while x runs across the screen and y ticks while y does.
     const osg::Vec3 east(0, -1, 0);  // display y of the paper's +y (diag(1, -1, -1))

@@ -1,5 +1,7 @@
 #include "scene_style.hpp"
 
+#include "ui/view/label_placer.hpp"
+
 #include <QFile>
 #include <cmath>
 #include <cstdio>
@@ -57,6 +59,7 @@ osg::ref_ptr<osgText::Text> label3d(const std::string& text, const osg::Vec3d& a
   osg::StateSet* ss = t->getOrCreateStateSet();  // osgText 3.6 shares it through the font
   ss->setRenderBinDetails(20, "RenderBin");
   ss->setMode(GL_DEPTH_TEST, osg::StateAttribute::OFF);
+  setLabelPriority(t.get(), LabelPriority::Grid);  // the builders raise their own (label_placer.hpp)
   return t;
 }
 

@@ -67,6 +67,8 @@ SceneView::SceneView(ScenarioDocument* document, QWidget* parent)
   camera->setSmallFeatureCullingPixelSize(-1.0f);  // never cull thin trails or far handles
   viewer_->setLightingMode(osg::View::HEADLIGHT);
   viewer_->setSceneData(content_->root());
+  labels_ = new LabelPlacer;
+  LabelPlacer::attach(camera, labels_.get());
 
   manipulator_ = new osgGA::OrbitManipulator;
   manipulator_->setAllowThrow(false);  // a released drag must not keep the scene spinning
@@ -467,6 +469,8 @@ void SceneView::paintGL() {
   updateProjection();  // after the manipulator moved: the parallel view's size follows zoom
   content_->updateHandleScale(*viewer_->getCamera(), kHandleRadiusPx * devicePixelRatioF());
   viewer_->renderingTraversals();
+  // A new placement of the labels shows from the next frame: ask for it (label_placer.hpp).
+  if (labels_->resolve()) update();
 
   ++frames_;
   const qint64 ms = fpsClock_.elapsed();
@@ -514,6 +518,11 @@ void SceneView::mousePressEvent(QMouseEvent* event) {
     }
   }
   forwardButton(event, true);
+}
+
+void SceneView::leaveEvent(QEvent* event) {
+  emit pointerMoved(std::nullopt);  // no stale coordinates once the pointer is elsewhere
+  QOpenGLWidget::leaveEvent(event);
 }
 
 void SceneView::mouseMoveEvent(QMouseEvent* event) {

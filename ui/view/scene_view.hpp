@@ -13,6 +13,7 @@
 
 #include "core/sim/sample_record.hpp"
 #include "ui/view/envelope_layer.hpp"
+#include "ui/view/label_placer.hpp"
 #include "ui/view/scene_content.hpp"
 
 class QLabel;
@@ -69,6 +70,8 @@ class SceneView : public QOpenGLWidget {
   PickTarget pickObject(const QPointF& pos, bool waypointsOnly) const;
   // Where a paper-frame point appears, in logical widget coordinates; nullopt when behind.
   std::optional<QPointF> project(const mpc::Vec3& p) const;
+  // The labels of the last frame drawn and which of them the placement hid (label_placer.hpp).
+  const LabelPlacer& labels() const { return *labels_; }
 
   // The newest simulation state (GUI thread). New records extend the trail.
   void applySnapshot(const SimSnapshot& snapshot, const std::vector<mpc::SampleRecord>& newRecords);
@@ -114,6 +117,7 @@ class SceneView : public QOpenGLWidget {
   void paintGL() override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
+  void leaveEvent(QEvent* event) override;
   void mouseReleaseEvent(QMouseEvent* event) override;
   void wheelEvent(QWheelEvent* event) override;
   void keyPressEvent(QKeyEvent* event) override;
@@ -139,6 +143,7 @@ class SceneView : public QOpenGLWidget {
   ScenarioDocument* document_;
   std::unique_ptr<SceneContent> content_;
   osg::ref_ptr<osgViewer::Viewer> viewer_;
+  osg::ref_ptr<LabelPlacer> labels_;
   osg::ref_ptr<osgViewer::GraphicsWindowEmbedded> window_;
   osg::ref_ptr<osgGA::OrbitManipulator> manipulator_;
   std::vector<std::unique_ptr<EditMode>> modes_;

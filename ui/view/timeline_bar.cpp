@@ -1,5 +1,7 @@
 #include "timeline_bar.hpp"
 
+#include "ui/status/number_format.hpp"
+
 #include <algorithm>
 
 #include <QHBoxLayout>
@@ -75,8 +77,9 @@ void TimelineBar::showLive() {
 }
 
 void TimelineBar::updateLabel(double time) {
-  label_->setText(replaying_ ? tr("t = %1 / %2 s (replay)").arg(time, 0, 'f', 2).arg(lastTime_, 0, 'f', 2)
-                             : tr("t = %1 / %2 s").arg(time, 0, 'f', 2).arg(duration_, 0, 'f', 1));
+  // The status bar's words and numbers for the same sample (fmt::time).
+  label_->setText(replaying_ ? tr("t = %1 / %2 s (replay)").arg(fmt::time(time), fmt::time(lastTime_))
+                             : tr("t = %1 / %2 s").arg(fmt::time(time), fmt::time(duration_)));
 }
 
 }  // namespace mpcui

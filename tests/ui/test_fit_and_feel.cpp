@@ -1,0 +1,244 @@
+// The planner in an operator's hands, second round (issue 25): a status bar that always fits (the
+// collision and NOT ARRIVED in sight at 1024 px, nothing cut), a toolbar that fits at 1024 px,
+// nothing discarded without asking (Paper Figure 2 over kept runs), obstacles resized in the view.
+#include <QComboBox>
+#include <QDir>
+#include <QDockWidget>
+#include <QSettings>
+#include <QLabel>
+#include <QStatusBar>
+#include <QToolBar>
+#include <QToolButton>
+#include <QUndoStack>
+
+#include "core/io/scenario_io.hpp"
+#include "ui/compare/run_library.hpp"
+#include "ui/model/scenario_document.hpp"
+#include "ui/panels/side_panel.hpp"
+#include "ui/status/fit_label.hpp"
+#include "ui/view/label_placer.hpp"
+#include "ui/view/scene_view.hpp"
+#include "ui_test_support.hpp"
+
+using namespace mpcui;
+
+class FitAndFeelTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void cleanup() {
+    window_.reset();
+    QSettings().clear();  // each test starts from a first start
+  }
+  void statusFitsAt1024WithCollisionAndNotArrived();
+  void toolbarsFitAt1024();
+  void paperFigureAsksBeforeDroppingKeptRuns();
+  void placeToolDragOnASphereResizesIt();
+  void windowLayoutAndSpeedComeBack();
+  void noTwoVisibleLabelsOverlap();
+
+ private:
+  // Every field of the bar shows its whole text or an elided one ending in "…", inside its width.
+  static void verifyNothingCut(QStatusBar* bar);
+  std::unique_ptr<MainWindow> window_;
+};
+
+void FitAndFeelTest::verifyNothingCut(QStatusBar* bar) {
+  for (FitLabel* l : bar->findChildren<FitLabel*>()) {
+    if (!l->isVisible()) continue;
+    const int need = l->fontMetrics().horizontalAdvance(l->text());
+    QVERIFY2(need <= l->contentsRect().width(),
+             qPrintable(QStringLiteral("%1: \"%2\" needs %3 px in %4").arg(l->objectName(), l->text()).arg(need).arg(l->width())));
+    QVERIFY2(l->whole() || l->text().endsWith(QChar(0x2026)), qPrintable(l->objectName()));
+    QVERIFY(l->toolTip().contains(l->fullText()));
+    QVERIFY(l->geometry().right() <= bar->width());
+  }
+  const QString message = bar->currentMessage();
+  QVERIFY2(bar->fontMetrics().horizontalAdvance(message) <= bar->width(), qPrintable(message));
+}
+
+// Issue 25: at 1600 px "arrives at …" was cut and NOT ARRIVED could be off-screen.
+void FitAndFeelTest::statusFitsAt1024WithCollisionAndNotArrived() {
+  window_ = test::openWindow(test::paperScenario());
+  window_->resize(1024, 768);
+  test::settle(*window_, 100);
+  QCOMPARE(window_->width(), 1024);
+  // Without avoidance the paper's path goes through the sphere; 9.5 s is far short of the goal.
+  QComboBox* mode = window_->sidePanel()->avoidanceBox();
+  mode->setCurrentIndex(mode->findData(static_cast<int>(mpc::AvoidanceMode::None)));
+  window_->document()->setDuration(9.5);
+  window_->worker()->setSpeed(SimSpeed::AsFastAsPossible);
+  window_->action("startPause")->trigger();
+  QTRY_VERIFY_WITH_TIMEOUT(window_->worker()->snapshot().finished, 60000);
+  QStatusBar* bar = window_->statusBar();
+  auto* clearance = bar->findChild<FitLabel*>("clearanceLabel");
+  auto* mission = bar->findChild<FitLabel*>("missionLengthLabel");
+  QTRY_VERIFY_WITH_TIMEOUT(clearance->fullText().contains("COLLISION") && mission->fullText().contains("NOT ARRIVED"),
+                           5000);
+  // A long message on top: the alarms stay whole, the message and the rest give way.
+  window_->showMessage(QStringLiteral("A long hint that would not fit beside every field of the status bar at this "
+                                      "width: it is elided, and the whole text is in the tooltip of the bar."),
+                       20000);
+  test::settle(*window_, 100);
+  QVERIFY(clearance->isVisible() && clearance->whole());
+  QVERIFY2(mission->isVisible() && mission->text().contains("NOT ARRIVED"), qPrintable(mission->text()));
+  QVERIFY(clearance->alarm() && mission->alarm());
+  verifyNothingCut(bar);
+  QVERIFY(bar->toolTip().startsWith(QLatin1String("A long hint")));
+  test::saveShot(window_->grab().toImage(), "fit-status-1024");
+  // Wider again, every field comes back whole.
+  bar->clearMessage();
+  window_->resize(1600, 1000);
+  test::settle(*window_, 100);
+  verifyNothingCut(bar);
+  QVERIFY(bar->findChild<FitLabel*>("timeLabel")->isVisible());
+  QVERIFY(bar->findChild<FitLabel*>("timeLabel")->whole());
+  QVERIFY(mission->whole());
+  test::saveShot(window_->grab().toImage(), "fit-status-1600");
+  // Narrower than anyone should go: still nothing cut.
+  window_->resize(700, 600);
+  test::settle(*window_, 100);
+  verifyNothingCut(bar);
+}
+
+// Issue 25: at 1400 px the toolbar spilled into "»".
+void FitAndFeelTest::toolbarsFitAt1024() {
+  window_ = test::openWindow(test::paperScenario());
+  window_->resize(1024, 768);
+  test::settle(*window_, 100);
+  for (QToolBar* bar : window_->findChildren<QToolBar*>()) {
+    if (!bar->isVisible()) continue;
+    auto* more = bar->findChild<QToolButton*>(QStringLiteral("qt_toolbar_ext_button"));
+    QVERIFY2(!more || !more->isVisible(), qPrintable(bar->objectName()));
+    QVERIFY2(bar->geometry().right() < window_->width(), qPrintable(bar->objectName()));
+  }
+  test::saveShot(window_->grab().toImage(), "fit-toolbar-1024");
+}
+
+// Issue 25: Paper Figure 2 asked only about saving, then dropped 4 kept runs.
+void FitAndFeelTest::paperFigureAsksBeforeDroppingKeptRuns() {
+  mpc::Scenario other;  // not the paper's layout: the figure opens the paper's scenario first
+  other.duration = 3.0;
+  window_ = test::openWindow(other);
+  window_->action("step")->trigger();
+  QTRY_VERIFY_WITH_TIMEOUT(window_->worker()->snapshot().recordCount > 0, 10000);
+  window_->action("keepRun")->trigger();
+  RunLibrary* library = window_->runLibrary();
+  QCOMPARE(library->runs().size(), std::size_t(1));
+
+  const QString asked =
+      test::answerMessageBox([&] { window_->action("figure2")->trigger(); }, QStringLiteral("Cancel"), "fit-keep-runs");
+  QVERIFY2(asked.contains("1 kept run") && asked.contains("Keep"), qPrintable(asked));
+  QCOMPARE(library->runs().size(), std::size_t(1));
+  QCOMPARE(window_->document()->scenario().obstacles.size(), std::size_t(0));  // nothing opened
+
+  test::answerMessageBox([&] { window_->action("figure2")->trigger(); }, QStringLiteral("Keep"));
+  QCOMPARE(window_->document()->scenario().obstacles.size(), mpc::paperScenario().obstacles.size());
+  QVERIFY(library->runs().size() >= 1);
+  QCOMPARE(library->runs().front().label.left(6), QStringLiteral("run 1:"));  // the kept run is still there
+}
+
+// Issue 25: a Place-tool drag starting on a sphere made a second sphere over it.
+void FitAndFeelTest::placeToolDragOnASphereResizesIt() {
+  window_ = test::openWindow(test::paperScenario());
+  SceneView* view = window_->sceneView();
+  view->viewTop();
+  view->setTool(SceneView::Tool::PlaceSphere);
+  test::settle(*window_, 100);
+  const auto& obstacles = window_->document()->scenario().obstacles;
+  int sphere = -1;
+  for (std::size_t i = 0; i < obstacles.size(); ++i)
+    if (obstacles[i].shape == mpc::ObstacleShape::Sphere) sphere = static_cast<int>(i);
+  QVERIFY(sphere >= 0);
+  const mpc::Obstacle before = obstacles[static_cast<std::size_t>(sphere)];
+  const std::size_t count = obstacles.size();
+  const int steps = window_->document()->undoStack()->count();
+  const auto centre = view->project(before.center);
+  const auto rim = view->project(before.center + mpc::Vec3(before.radius, 0.0, 0.0));
+  QVERIFY(centre && rim);
+  const QPointF outwards = (*rim - *centre) * 0.5;  // half a radius further out
+  test::drag(view, *centre + outwards * 0.5, *centre + outwards * 1.5, 10);
+  test::settle(*window_);
+  QCOMPARE(window_->document()->scenario().obstacles.size(), count);  // no second sphere
+  const mpc::Obstacle& after = window_->document()->scenario().obstacles[static_cast<std::size_t>(sphere)];
+  QVERIFY2(std::abs(after.radius - 1.5 * before.radius) < 0.1 * before.radius,
+           qPrintable(QStringLiteral("%1 -> %2").arg(before.radius).arg(after.radius)));
+  QVERIFY((after.center - before.center).norm() < 1e-12);
+  QCOMPARE(window_->document()->undoStack()->count(), steps + 1);
+  test::saveShot(window_->grab().toImage(), "fit-resize-sphere");
+  window_->document()->undoStack()->undo();
+  QCOMPARE(window_->document()->scenario().obstacles[static_cast<std::size_t>(sphere)].radius, before.radius);
+  // A drag on empty ground still places a new one.
+  const auto empty = view->project(before.center + mpc::Vec3(0.0, before.radius * 4.0 + 1.0, 0.0));
+  QVERIFY(empty);
+  test::drag(view, *empty, *empty + QPointF(20, 0), 6);
+  QCOMPARE(window_->document()->scenario().obstacles.size(), count + 1);
+}
+
+// Issue 25: window geometry and the speed were not restored on the next start.
+void FitAndFeelTest::windowLayoutAndSpeedComeBack() {
+  // The tests' settings are a temporary folder's (MPC_UI_TEST_MAIN), never the user's.
+  QVERIFY2(!QSettings().fileName().startsWith(QDir::homePath() + QStringLiteral("/.config")),
+           qPrintable(QSettings().fileName()));
+  window_ = test::openWindow(test::paperScenario());
+  window_->resize(1100, 760);
+  window_->findChild<QDockWidget*>("plotsDock")->hide();
+  auto* speed = window_->findChild<QComboBox*>("speed");
+  speed->setCurrentIndex(speed->findData(static_cast<int>(SimSpeed::Five)));
+  test::settle(*window_, 50);
+  QVERIFY(window_->close());
+  window_.reset();
+
+  window_ = std::make_unique<MainWindow>(test::paperScenario());
+  window_->show();
+  QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+  QCOMPARE(window_->size(), QSize(1100, 760));
+  QVERIFY(!window_->findChild<QDockWidget*>("plotsDock")->isVisible());
+  QVERIFY(window_->findChild<QDockWidget*>("settingsDock")->isVisible());
+  QCOMPARE(window_->findChild<QComboBox*>("speed")->currentData().toInt(), static_cast<int>(SimSpeed::Five));
+}
+
+// Issue 25: "#3 cylinder" over "end", ruler ticks on top of each other, the speed and wind labels
+// over the sphere labels. In the default views of every shipped scenario, the labels drawn (their
+// glyph boxes on screen, as the last frame placed them) meet nowhere, and some are drawn.
+void FitAndFeelTest::noTwoVisibleLabelsOverlap() {
+  const QStringList files = QDir(QStringLiteral(MPC_SOURCE_DIR "/resources/scenarios")).entryList({"*.json"});
+  QVERIFY(files.size() >= 6);
+  int hiddenSomewhere = 0;
+  for (const QString& file : files) {
+    const mpc::ScenarioLoadResult loaded =
+        mpc::loadScenarioFile((QStringLiteral(MPC_SOURCE_DIR "/resources/scenarios/") + file).toStdString());
+    QVERIFY2(loaded.ok, loaded.error.c_str());
+    window_ = test::openWindow(loaded.scenario);
+    window_->document()->selectObstacle(0);  // with its velocity knob and label
+    SceneView* view = window_->sceneView();
+    const std::function<void()> views[] = {[] {}, [view] { view->viewTop(); }, [view] { view->viewSide(); },
+                                           [view] { view->viewIso(); }};
+    for (int v = 0; v < 4; ++v) {
+      views[v]();
+      for (int k = 0; k < 3; ++k) test::settle(*window_, 30);  // placed, then drawn as placed
+      std::vector<QRectF> shown;
+      for (const LabelPlacer::Label& l : view->labels().lastFrame()) {
+        if (!l.shown) {
+          ++hiddenSomewhere;
+          continue;
+        }
+        if (l.rect.isEmpty()) continue;
+        for (const QRectF& other : shown)
+          QVERIFY2(!other.intersects(l.rect),
+                   qPrintable(QStringLiteral("%1, view %2: \"%3\" overlaps a label drawn before it")
+                                  .arg(file)
+                                  .arg(v)
+                                  .arg(QString::fromStdString(l.text->getText().createUTF8EncodedString()))));
+        shown.push_back(l.rect);
+      }
+      QVERIFY2(shown.size() >= 3, qPrintable(file));
+    }
+    if (file == QLatin1String("paper-constraints.json")) test::saveShot(window_->grab().toImage(), "fit-labels-paper-iso");
+    window_.reset();
+  }
+  QVERIFY(hiddenSomewhere > 0);  // the placement had something to do
+}
+
+MPC_UI_TEST_MAIN(FitAndFeelTest)
+#include "test_fit_and_feel.moc"
