@@ -27,7 +27,7 @@ struct EstimatorParams {
   // knows its sensors; other values study a mismatch.
   double noiseScale = 1.0;
   // m/s^2/sqrt(s): the random walk the filter allows the disturbance acceleration.
-  double disturbanceWalk = 0.1;
+  double disturbanceWalk = 0.03;
 };
 
 using Mat6 = Eigen::Matrix<double, 6, 6>;

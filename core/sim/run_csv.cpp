@@ -22,11 +22,12 @@ struct Row {
   Vec3 euler = Vec3::Zero();          // roll, pitch, yaw
   Vec3 measuredEuler = Vec3::Zero();  // of the measured attitude
   bool contractionOk = true;
+  Vec3 estimatedEuler = Vec3::Zero();  // of the estimated attitude
 };
 
 Row rowOf(const SampleRecord& record) {
   return Row{record, eulerFromRotation(record.state.attitude), eulerFromRotation(record.measured.attitude),
-             record.contractionOk()};
+             record.contractionOk(), eulerFromRotation(record.estimated.attitude)};
 }
 
 // The one list of columns, in file order; the header, the writer and the reader all walk it.
@@ -89,6 +90,19 @@ void forEachColumn(Row& row, Column&& column) {
   column("p_meas", r.measured.angularVelocity.x());
   column("q_meas", r.measured.angularVelocity.y());
   column("r_meas", r.measured.angularVelocity.z());
+  column("x_est", r.estimated.position.x());
+  column("y_est", r.estimated.position.y());
+  column("z_est", r.estimated.position.z());
+  column("vx_est", r.estimated.velocity.x());
+  column("vy_est", r.estimated.velocity.y());
+  column("vz_est", r.estimated.velocity.z());
+  column("roll_est", row.estimatedEuler.x());
+  column("pitch_est", row.estimatedEuler.y());
+  column("yaw_est", row.estimatedEuler.z());
+  column("dx_est", r.disturbanceEstimate.x());
+  column("dy_est", r.disturbanceEstimate.y());
+  column("dz_est", r.disturbanceEstimate.z());
+  column("margin", r.margin);
 }
 
 // When any obstacle moves, each one's centre follows the columns above: obs1_x, obs1_y, obs1_z, ...
@@ -103,6 +117,8 @@ std::vector<std::string> obstacleColumnNames(std::size_t obstacles) {
 // the reason derived from the contraction flags (Solver or Attitude, as it cannot be told better)
 // and the uncertain world's columns at their ideal-world defaults.
 constexpr const char* kFirstColumnAdded = "contraction_release";
+// Files written before the estimator end at "r_meas": they load with the estimate at zero.
+constexpr const char* kFirstEstimatorColumn = "x_est";
 
 std::vector<const char*> columnNames() {
   std::vector<const char*> names;
@@ -200,13 +216,14 @@ std::string parseRow(std::string_view line, int lineNumber, std::size_t fixedCol
   std::string problem;
   std::size_t i = 0;
   forEachColumn(row, [&](const char* name, auto& value) {
-    if (problem.empty() && i < cells.size()) {
+    if (problem.empty() && i < fixedColumns) {
       if (const char* wrong = parseCell(cells[i], value)) {
         problem = linePrefix(lineNumber) + ", column \"" + name + "\": " + wrong + " (\"" + std::string(cells[i]) + "\")";
       }
     }
     ++i;
   });
+  i = fixedColumns;  // an older file's obstacle centres follow its last column
   for (std::size_t o = 0; o < obstacles && problem.empty(); ++o) {
     Vec3 centre;
     for (int axis = 0; axis < 3 && problem.empty(); ++axis, ++i) {
@@ -234,6 +251,7 @@ std::string parseRow(std::string_view line, int lineNumber, std::size_t fixedCol
   record = std::move(row.record);
   record.state.attitude = rotationFromEuler(row.euler.x(), row.euler.y(), row.euler.z());
   record.measured.attitude = rotationFromEuler(row.measuredEuler.x(), row.measuredEuler.y(), row.measuredEuler.z());
+  record.estimated.attitude = rotationFromEuler(row.estimatedEuler.x(), row.estimatedEuler.y(), row.estimatedEuler.z());
   return {};
 }
 
@@ -321,6 +339,14 @@ bool readRunCsv(const std::string& path, std::vector<SampleRecord>* records, std
     if (!line.empty() && line.back() == '\n') line.remove_suffix(1);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     if (lineNumber == 1) {
+      const auto estimator = std::find_if(names.begin(), names.end(), [](const char* name) {
+        return std::string_view(name) == kFirstEstimatorColumn;
+      });
+      const std::vector<const char*> beforeEstimator(names.begin(), estimator);
+      if (!headerProblem(line, names, &obstacles).empty() && headerProblem(line, beforeEstimator, &obstacles).empty()) {
+        names = beforeEstimator;
+        continue;
+      }
       if (const std::string problem = headerProblem(line, names, &obstacles); !problem.empty()) {
         const auto added = std::find_if(names.begin(), names.end(),
                                         [](const char* name) { return std::string_view(name) == kFirstColumnAdded; });

@@ -73,7 +73,7 @@ void expectConsistent(const SensorParams& sensors, double walk, bool twoSided) {
   w.sensors = sensors;
   // The disturbance state's walk also absorbs the thrust direction's error from the attitude
   // estimate's, which is correlated over samples where the filter's model takes it as white: at
-  // this loop's excitation 0.5 m/s^2/sqrt(s) covers it (the default 0.1 is slightly conservative
+  // this loop's excitation 0.5 m/s^2/sqrt(s) covers it (the default 0.03 is conservative
   // here, mean NEES 5.2 of 6; with no walk at all the filter is overconfident, 8.6).
   w.params.disturbanceWalk = walk;
   constexpr int kSeeds = 100, kSteps = 150;

@@ -25,7 +25,8 @@ const char* const kHeader =
     "t,x,y,z,vx,vy,vz,roll,pitch,yaw,p,q,r,xd,yd,zd,thrust,tau1,tau2,tau3,ux,uy,uz,L1,L1_bound,L2,L2_bound,"
     "contraction_ok,pos_contraction_ok,att_contraction_ok,pos_status,att_status,pos_evals,att_evals,"
     "pos_solve_ms,att_solve_ms,min_clearance,detected,contraction_release,thrust_saturated,torque_saturated,wind_x,wind_y,wind_z,"
-    "x_meas,y_meas,z_meas,vx_meas,vy_meas,vz_meas,roll_meas,pitch_meas,yaw_meas,p_meas,q_meas,r_meas";
+    "x_meas,y_meas,z_meas,vx_meas,vy_meas,vz_meas,roll_meas,pitch_meas,yaw_meas,p_meas,q_meas,r_meas,"
+    "x_est,y_est,z_est,vx_est,vy_est,vz_est,roll_est,pitch_est,yaw_est,dx_est,dy_est,dz_est,margin";
 
 const SolveStatus kStatuses[] = {SolveStatus::ClosedForm, SolveStatus::Converged, SolveStatus::IterationCap,
                                  SolveStatus::Infeasible, SolveStatus::Fallback};
@@ -71,6 +72,11 @@ std::vector<SampleRecord> distinctiveRecords() {
     r.measured.velocity = r.state.velocity - Vec3(s / 17, 0, 1e-5);
     r.measured.attitude = rotationFromEuler(eulers[k][0] + 0.01, eulers[k][1] - 0.02, 0.3);
     r.measured.angularVelocity = Vec3(-0.5 * s, 0.25, s / 19);
+    r.estimated.position = r.state.position - Vec3(2e-3 * s, 1.0 / 7.0, -3e-4);
+    r.estimated.velocity = r.state.velocity + Vec3(s / 23, 1e-6, -0.1);
+    r.estimated.attitude = rotationFromEuler(eulers[k][0] - 0.003, eulers[k][1] + 0.004, 0.29);
+    r.disturbanceEstimate = Vec3(0.1 * s, -1.0 / 11.0, 0.875);
+    r.margin = 0.01 * s + 1.0 / 3.0;
     records.push_back(r);
   }
   return records;
@@ -108,6 +114,11 @@ void expectSameRecord(const SampleRecord& a, const SampleRecord& b) {
   EXPECT_EQ(a.measured.velocity, b.measured.velocity);
   EXPECT_LE((a.measured.attitude - b.measured.attitude).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_EQ(a.measured.angularVelocity, b.measured.angularVelocity);
+  EXPECT_EQ(a.estimated.position, b.estimated.position);
+  EXPECT_EQ(a.estimated.velocity, b.estimated.velocity);
+  EXPECT_LE((a.estimated.attitude - b.estimated.attitude).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(a.disturbanceEstimate, b.disturbanceEstimate);
+  EXPECT_EQ(a.margin, b.margin);
   ASSERT_EQ(a.obstacleCenters.size(), b.obstacleCenters.size());
   for (std::size_t i = 0; i < a.obstacleCenters.size(); ++i) EXPECT_EQ(a.obstacleCenters[i], b.obstacleCenters[i]);
 }
@@ -292,7 +303,7 @@ TEST_F(RunCsv, BadStructureNamesTheLine) {
   writeText(path("run.csv"), join(lines, '\n'));
   std::vector<SampleRecord> read;
   EXPECT_FALSE(readRunCsv(path("run.csv"), &read, &error));
-  EXPECT_NE(error.find("line 4: expected 56 columns, found 57"), std::string::npos) << error;
+  EXPECT_NE(error.find("line 4: expected 69 columns, found 70"), std::string::npos) << error;
 
   lines = good;
   lines[0].replace(lines[0].find(",vx,"), 4, ",VX,");
@@ -305,7 +316,7 @@ TEST_F(RunCsv, BadStructureNamesTheLine) {
   lines.insert(lines.begin() + 2, "");
   writeText(path("run.csv"), join(lines, '\n'));
   EXPECT_FALSE(readRunCsv(path("run.csv"), &read, &error));
-  EXPECT_NE(error.find("line 3: expected 56 columns, found 1"), std::string::npos) << error;
+  EXPECT_NE(error.find("line 3: expected 69 columns, found 1"), std::string::npos) << error;
 
   writeText(path("run.csv"), "");
   EXPECT_FALSE(readRunCsv(path("run.csv"), &read, &error));
@@ -350,6 +361,38 @@ TEST_F(RunCsv, RunFilesWrittenBeforeTheReleaseColumnStillLoad) {
   EXPECT_EQ(read[1].contractionRelease, ContractionRelease::Solver);    // position loop: cannot tell which
   EXPECT_EQ(read[4].contractionRelease, ContractionRelease::Attitude);  // only the attitude loop did not hold
   EXPECT_EQ(read[1].positionContractionOk, false);
+}
+
+TEST_F(RunCsv, RunFilesWrittenBeforeTheEstimatorColumnsStillLoad) {
+  std::vector<SampleRecord> records = distinctiveRecords();
+  for (std::size_t k = 0; k < records.size(); ++k) records[k].obstacleCenters = {Vec3(4, 0.3 * k, 2)};
+  std::string error;
+  ASSERT_TRUE(writeRunCsv(records, path("run.csv"), &error)) << error;
+  // Such a file ends at "r_meas", its obstacle centres after it: cut x_est..margin from every line.
+  const std::string text = readText(path("run.csv"));
+  const std::vector<std::string> header = split(text.substr(0, text.find('\n')), ',');
+  const auto first = static_cast<std::size_t>(std::find(header.begin(), header.end(), "x_est") - header.begin());
+  const auto last = static_cast<std::size_t>(std::find(header.begin(), header.end(), "margin") - header.begin());
+  ASSERT_LT(first, last);
+  std::string older;
+  for (const std::string& line : split(text, '\n')) {
+    if (line.empty()) continue;
+    std::vector<std::string> cells = split(line, ',');
+    cells.erase(cells.begin() + static_cast<std::ptrdiff_t>(first), cells.begin() + static_cast<std::ptrdiff_t>(last + 1));
+    std::string joined = join(cells, ',');
+    joined.back() = '\n';
+    older += joined;
+  }
+  writeText(path("run.csv"), older);
+  std::vector<SampleRecord> read;
+  ASSERT_TRUE(readRunCsv(path("run.csv"), &read, &error)) << error;
+  ASSERT_EQ(read.size(), records.size());
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    EXPECT_EQ(read[i].measured.angularVelocity, records[i].measured.angularVelocity);
+    EXPECT_EQ(read[i].obstacleCenters, records[i].obstacleCenters);
+    EXPECT_EQ(read[i].estimated.position, Vec3::Zero());
+    EXPECT_EQ(read[i].margin, 0.0);
+  }
 }
 
 TEST_F(RunCsv, MissingFileNamesThePath) {
