@@ -69,9 +69,15 @@ double nearestRankPercentile(std::vector<double> values, double fraction) {
 
 MonteCarloStats monteCarloStats(const std::vector<RunSummary>& runs) {
   MonteCarloStats s;
-  std::vector<double> clearances, finalErrors;
+  std::vector<double> clearances, finalErrors, maxErrors, estimation50, estimation99, margins;
   int collisions = 0;
   for (const RunSummary& r : runs) {
+    maxErrors.push_back(r.maxTrackingError);
+    estimation50.push_back(r.estimationErrorP50);
+    estimation99.push_back(r.estimationErrorP99);
+    margins.push_back(r.marginMedian);
+    s.marginMax = std::max(s.marginMax, r.maxMargin);
+    s.positionSolveMaxMs = std::max(s.positionSolveMaxMs, r.positionSolveMaxMs);
     collisions += r.collision ? 1 : 0;
     clearances.push_back(r.minClearance());
     finalErrors.push_back(r.finalTrackingError);
@@ -86,6 +92,10 @@ MonteCarloStats monteCarloStats(const std::vector<RunSummary>& runs) {
   s.clearanceP50 = nearestRankPercentile(clearances, 0.50);
   s.finalErrorP50 = nearestRankPercentile(finalErrors, 0.50);
   s.finalErrorP95 = nearestRankPercentile(finalErrors, 0.95);
+  s.maxErrorP99 = nearestRankPercentile(maxErrors, 0.99);
+  s.estimationErrorP50 = nearestRankPercentile(estimation50, 0.50);
+  s.estimationErrorP99 = nearestRankPercentile(estimation99, 0.99);
+  s.marginP50 = nearestRankPercentile(margins, 0.50);
   return s;
 }
 
@@ -102,7 +112,18 @@ std::string formatMonteCarlo(const MonteCarloStats& s) {
                 100 * s.collision.low, 100 * s.collision.high, s.clearanceP1, s.clearanceP5, s.clearanceP50,
                 s.finalErrorP50, s.finalErrorP95, s.runsSaturated, s.saturatedSamples, s.runsContractionNotHeld,
                 s.contractionNotHeldSamples);
-  return text;
+  std::string out = text;
+  std::snprintf(text, sizeof text, "max error: p99 %.4f m; longest position solve %.3f ms\n", s.maxErrorP99,
+                s.positionSolveMaxMs);
+  out += text;
+  if (s.estimationErrorP99 > 0.0 || s.marginMax > 0.0) {
+    std::snprintf(text, sizeof text,
+                  "estimation error: median of the runs' p50 %.4f m, p99 of their p99 %.4f m; chance margin: "
+                  "median of the runs' medians %.4f m, max %.4f m\n",
+                  s.estimationErrorP50, s.estimationErrorP99, s.marginP50, s.marginMax);
+    out += text;
+  }
+  return out;
 }
 
 namespace {
@@ -131,7 +152,8 @@ bool writeStudyCsv(const std::vector<std::string>& sweepColumns, std::size_t stu
   for (const std::string& c : sweepColumns) csv += "," + c;
   csv += ",seed,collision,min_clearance";
   for (std::size_t i = 1; i <= obstacles; ++i) csv += ",obs" + std::to_string(i) + "_clearance";
-  csv += ",max_error,final_error,contraction_violations,pos_failures,att_failures,saturated_samples\n";
+  csv += ",max_error,final_error,contraction_violations,pos_failures,att_failures,saturated_samples,est_error_p50,"
+         "est_error_p99,margin\n";
   for (const StudyRow& row : rows) {
     const RunSummary& s = row.summary;
     csv += std::to_string(row.run) + "," + std::to_string(studySize);
@@ -141,7 +163,8 @@ bool writeStudyCsv(const std::vector<std::string>& sweepColumns, std::size_t stu
       csv += "," + number(i < s.minClearancePerObstacle.size() ? s.minClearancePerObstacle[i] : NAN);
     csv += "," + number(s.maxTrackingError) + "," + number(s.finalTrackingError) + "," +
            std::to_string(s.contractionViolations) + "," + std::to_string(s.positionFailures) + "," +
-           std::to_string(s.attitudeFailures) + "," + std::to_string(s.saturatedSamples) + "\n";
+           std::to_string(s.attitudeFailures) + "," + std::to_string(s.saturatedSamples) + "," +
+           number(s.estimationErrorP50) + "," + number(s.estimationErrorP99) + "," + number(s.marginMedian) + "\n";
   }
   return writeAtomically(path, csv, error);
 }

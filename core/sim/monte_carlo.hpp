@@ -50,6 +50,12 @@ struct MonteCarloStats {
   long saturatedSamples = 0;
   int runsContractionNotHeld = 0;     // runs in which the contraction was released (not held) at least once
   long contractionNotHeldSamples = 0;
+  double maxErrorP99 = 0.0;  // of the runs' largest tracking errors, m
+  // The runs' median and 99th-percentile estimation errors: their median and their p99 (m); the
+  // runs' median chance margins: their median, and the largest margin (m); the longest position solve.
+  double estimationErrorP50 = 0.0, estimationErrorP99 = 0.0;
+  double marginP50 = 0.0, marginMax = 0.0;
+  double positionSolveMaxMs = 0.0;
 };
 MonteCarloStats monteCarloStats(const std::vector<RunSummary>& runs);
 // Nearest-rank percentile (fraction in (0, 1]); 0 for no values.
@@ -58,7 +64,8 @@ std::string formatMonteCarlo(const MonteCarloStats& stats);
 
 // The per-run CSV: run, runs (the study's size), the swept settings' columns, seed, collision,
 // min_clearance, one clearance per obstacle (obs1_clearance, ...), max_error, final_error,
-// contraction_violations, pos_failures, att_failures, saturated_samples. No timings, so a
+// contraction_violations, pos_failures, att_failures, saturated_samples, est_error_p50,
+// est_error_p99, margin (the run's median chance margin). No timings, so a
 // seed's row is the same on every machine of a build. Atomic; on failure false with *error.
 struct StudyRow {
   std::size_t run = 0;

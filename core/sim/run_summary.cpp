@@ -51,7 +51,8 @@ RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord
   RunSummary s;
   s.samples = static_cast<int>(records.size());
   s.minClearancePerObstacle.assign(scenario.obstacles.size(), std::numeric_limits<double>::infinity());
-  std::vector<double> positionTimes, attitudeTimes;
+  std::vector<double> positionTimes, attitudeTimes, estimationErrors, margins;
+  estimationErrors.reserve(records.size());
   positionTimes.reserve(records.size());
   attitudeTimes.reserve(records.size());
   const std::vector<Vec3>& waypoints = scenario.reference.waypoints;
@@ -71,6 +72,10 @@ RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord
     if (isFailure(r.positionStatus)) ++s.positionFailures;
     if (isFailure(r.attitudeStatus)) ++s.attitudeFailures;
     if (r.thrustSaturated || r.torqueSaturated) ++s.saturatedSamples;
+    estimationErrors.push_back((r.estimated.position - r.state.position).norm());
+    s.maxMargin = std::max(s.maxMargin, r.margin);
+    if (r.margin > 0.0) margins.push_back(r.margin);
+    s.positionSolveMaxMs = std::max(s.positionSolveMaxMs, r.positionSolveMs);
     positionTimes.push_back(r.positionSolveMs);
     attitudeTimes.push_back(r.attitudeSolveMs);
   }
@@ -82,6 +87,9 @@ RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord
   s.positionSolveP99Ms = percentile(positionTimes, 0.99);
   s.attitudeSolveMedianMs = percentile(attitudeTimes, 0.5);
   s.attitudeSolveP99Ms = percentile(attitudeTimes, 0.99);
+  s.estimationErrorP50 = percentile(estimationErrors, 0.5);
+  s.estimationErrorP99 = percentile(estimationErrors, 0.99);
+  s.marginMedian = percentile(margins, 0.5);
   const double simulated = records.size() * scenario.sampleTime;
   s.realTimeFactor = wallSeconds > 0.0 ? simulated / wallSeconds : 0.0;
   return s;
@@ -104,6 +112,11 @@ std::string formatSummary(const Scenario& scenario, const RunSummary& s) {
   }
   std::snprintf(line, sizeof line, "tracking error: final %.4f m, max %.4f m\n", s.finalTrackingError, s.maxTrackingError);
   add(line);
+  if (s.estimationErrorP99 > 0.0 || s.maxMargin > 0.0) {  // the ideal world's summary stays as it was
+    std::snprintf(line, sizeof line, "estimation error: p50 %.4f m, p99 %.4f m; chance margin: median %.4f m, max %.4f m\n",
+                  s.estimationErrorP50, s.estimationErrorP99, s.marginMedian, s.maxMargin);
+    add(line);
+  }
   std::snprintf(line, sizeof line, "backward motion: max %.4f m\n", s.maxBackwardMotion);
   add(line);
   if (s.arrived) {

@@ -29,6 +29,12 @@ struct RunSummary {
   double positionSolveMedianMs = 0.0, positionSolveP99Ms = 0.0;
   double attitudeSolveMedianMs = 0.0, attitudeSolveP99Ms = 0.0;
   double realTimeFactor = 0.0;                  // simulated seconds per wall-clock second
+  double positionSolveMaxMs = 0.0;
+  // How far the estimate the controllers flew on was from the truth (position, m, over the
+  // samples), and the largest chance margin added to the obstacles (docs/estimation.md).
+  double estimationErrorP50 = 0.0, estimationErrorP99 = 0.0;
+  double maxMargin = 0.0;
+  double marginMedian = 0.0;  // over the samples with a margin (the first ones carry the prior's)
 
   // Over every obstacle; +inf without obstacles.
   double minClearance() const;
