@@ -29,6 +29,7 @@ bool avoidanceModeFromString(const char* text, AvoidanceMode* mode) {
 
 const char* toString(ContractionState state) { return state == ContractionState::Nominal ? "nominal" : "measured"; }
 const char* toString(ObstacleMotion motion) { return motion == ObstacleMotion::Static ? "static" : "predicted"; }
+const char* toString(BetweenNodes between) { return between == BetweenNodes::None ? "none" : "chord"; }
 
 const char* toString(LagModel model) {
   switch (model) {

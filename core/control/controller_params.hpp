@@ -44,6 +44,12 @@ bool contractionReleaseFromString(const char* text, ContractionRelease* reason);
 enum class ObstacleMotion { Static, Predicted };
 const char* toString(ObstacleMotion motion);
 
+// What constraint mode guarantees between consecutive predicted positions: nothing (the paper's
+// check at the nodes alone) or that the chord joining them stays outside the obstacle
+// (docs/continuous-path.md).
+enum class BetweenNodes { None, Chord };
+const char* toString(BetweenNodes between);
+
 struct PositionMpcParams {
   double k1 = 3.2;
   double horizon = 3.0;  // Pp * Ts, seconds
@@ -60,6 +66,7 @@ struct PositionMpcParams {
   ContractionState contractionState = ContractionState::Measured;
   LagModel lagModel = LagModel::Decaying;
   ObstacleMotion obstacleMotion = ObstacleMotion::Predicted;
+  BetweenNodes betweenNodes = BetweenNodes::Chord;
 };
 
 struct AttitudeMpcParams {

@@ -166,6 +166,7 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
   controllerObstacles(s, X, t, reference, obstacles, mode);
   Problem& pb = *problem_;
   s.warm = clampToBounds(pb, shiftedPlan(plan_, havePlan_));  // the previous plan shifted by one sample
+  pb.prepareChordAllowances(s.warm);
   s.solved = exactShortcuts(s);
   if (!s.solved) {
     chooseActiveSet(s);
@@ -328,6 +329,7 @@ void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const 
         radius = current;
       }
       c.squaredRadius = radius * radius;
+      c.chordWeight = params_.betweenNodes == BetweenNodes::Chord ? o.constraintP.maxCoeff() : 0.0;
       c.P = o.constraintP;
       c.Q = o.penaltyQ;
       c.K = o.penaltyK;
@@ -336,6 +338,10 @@ void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const 
   }
   s.penalty = mode == AvoidanceMode::Penalty && !pb.obstacles.empty();
   s.constrained = mode == AvoidanceMode::Constraints && !pb.obstacles.empty();
+  pb.chords = s.constrained && params_.betweenNodes == BetweenNodes::Chord;
+  pb.start = vehiclePosition;
+  pb.referenceStart = now.position;
+  pb.chordAllowance.setZero(Pp);  // the release test below checks the obstacles themselves
   // Released at once rather than after a long failed solve (the infeasibility policy).
   if (s.constrained && pb.contractionActive && pb.contractionEndsInsideAnObstacle()) release(ContractionRelease::Obstacle);
   if (s.penalty) {

@@ -19,6 +19,10 @@ constexpr double kConstraintTolerance = 1e-7;
 // A constraint gradient with less than this fraction of its norm outside the span of those before
 // it adds no direction to the subspace.
 constexpr double kDependent = 1e-12;
+// Under the chord guarantee each end point's allowance is for a chord this much longer than the
+// longer of its chords in the warm start and the reference (or, when a solution's chord outgrew
+// it, in that solution): room for the solution to lengthen its chords without another round.
+constexpr double kChordSlack = 1.1;
 
 struct ControllerObstacle {
   Vec3 center;    // where it is at the sample's time (t)
@@ -26,6 +30,10 @@ struct ControllerObstacle {
   double squaredRadius;  // (r + margin + tie-break)^2 in the P-metric
   Vec3 P, Q;
   double K;
+  // Weight of the chord allowance in this obstacle's squared radius: P's largest entry (a P-metric
+  // chord is at most its square root times the Euclidean one), less while the vehicle is still
+  // within the inflated radius (docs/continuous-path.md), 0 without the chord guarantee.
+  double chordWeight = 0.0;
 };
 
 struct CheckPoint {
@@ -45,6 +53,7 @@ using position_detail::CheckPoint;
 using position_detail::ControllerObstacle;
 using position_detail::kConstraintTolerance;
 using position_detail::kDependent;
+using position_detail::kChordSlack;
 
 // The NLopt problem in whitened variables w (U = T w). The objective is half the tracking cost
 // (Hessian exactly I) plus half the penalty terms.
@@ -67,6 +76,14 @@ struct PositionMpc::Problem {
   Eigen::VectorXd endOffsets, nodeOffsets;       // position part of the exogenous offsets
   Vec6 contractionOffset = Vec6::Zero();
   Eigen::VectorXd endPositions, nodePositions, U;  // scratch
+  // The chord guarantee (between_nodes "chord"): each end point keeps sqrt(r^2 + (l/2)^2) from an
+  // obstacle, l its longer adjacent chord, so that the chords keep r. The solver's constraints use
+  // the allowance (l/2)^2 fixed per end point; a plan is verified with its own chords.
+  bool chords = false;
+  Vec3 start = Vec3::Zero();        // the vehicle's position now: the first chord's start
+  Vec3 referenceStart = Vec3::Zero();  // the reference's now: its own first chord's start
+  Eigen::VectorXd chordAllowance;   // per end point, (l/2)^2 in m^2
+  Eigen::VectorXd planAllowance;    // the same for the plan last verified (scratch)
   int evaluations = 0;   // of the objective, finite-difference probes included
   int solverCalls = 0;   // NLopt's evaluations, which the sample's budget counts
   bool finiteDifferences = false;
@@ -86,6 +103,45 @@ struct PositionMpc::Problem {
   // fixed-size arithmetic (called inside the solver's callbacks).
   Vec3 centreAtStep(const ControllerObstacle& o, int step) const { return centreAt(o, (step + 1) * stepTime); }
   static Vec3 centreAt(const ControllerObstacle& o, double tau) { return o.center + tau * o.velocity; }
+
+  // The squared radius end point `step` keeps from `o` with the allowances `allowance`.
+  static double squaredRadiusAt(const ControllerObstacle& o, int step, const Eigen::VectorXd& allowance) {
+    return o.squaredRadius + o.chordWeight * allowance(step);
+  }
+
+  // Per end point of endPositions, (l/2)^2 of the longer of its two chords: from the end point
+  // before it (`from` for the first) and to the one after it.
+  void halfChordsSquared(Eigen::VectorXd& allowance, Vec3 from) const {
+    for (int i = 0; i < model->steps(); ++i) {
+      const Vec3 to = endPositions.segment<3>(3 * i);
+      const double chord = 0.25 * (to - from).squaredNorm();
+      allowance(i) = chord;
+      if (i > 0) allowance(i - 1) = std::max(allowance(i - 1), chord);
+      from = to;
+    }
+  }
+
+  // The allowances for this sample, from the reference's chords and the warm start's, and each
+  // obstacle's chord weight: P's largest entry, lowered while the vehicle is inside the inflated
+  // radius, so that the first end point asks no more than the distance it has now (the rule for a
+  // vehicle inside the obstacle itself, applied to the inflation).
+  void prepareChordAllowances(const Eigen::VectorXd& warm) {
+    const int steps = model->steps();
+    chordAllowance.setZero(steps);
+    planAllowance.setZero(steps);
+    if (!chords) return;
+    endPositions = referenceEnd;
+    halfChordsSquared(planAllowance, referenceStart);
+    endPositionsFromPlan(warm);
+    halfChordsSquared(chordAllowance, start);
+    chordAllowance = (kChordSlack * kChordSlack) * chordAllowance.cwiseMax(planAllowance);
+    for (ControllerObstacle& o : obstacles) {
+      const Vec3 d = start - o.center;
+      const double current = d.dot(o.P.cwiseProduct(d)), wanted = o.squaredRadius + o.chordWeight * chordAllowance(0);
+      if (current < wanted && chordAllowance(0) > 0.0)
+        o.chordWeight = std::max(0.0, (current - o.squaredRadius) / chordAllowance(0));
+    }
+  }
 
   Eigen::Index reducedRows() const {
     return (contractionActive ? 6 : 0) + 3 * static_cast<Eigen::Index>(checks.size()) +
@@ -221,7 +277,7 @@ struct PositionMpc::Problem {
       const ControllerObstacle& o = obstacles[check.obstacle];
       const Vec3 d = reducedValues.segment<3>(r);
       const Vec3 Pd = o.P.cwiseProduct(d);
-      result[c] = o.squaredRadius - d.dot(Pd);
+      result[c] = squaredRadiusAt(o, check.step, chordAllowance) - d.dot(Pd);
       if (grad) gradRow(c).noalias() = -2.0 * reducedMap.middleRows<3>(r).transpose() * Pd;
       ++c;
       r += 3;
@@ -307,7 +363,7 @@ struct PositionMpc::Problem {
       const ControllerObstacle& o = obstacles[c.obstacle];
       const Vec3 d = endPositions.segment<3>(3 * c.step) - centreAtStep(o, c.step);
       const Vec3 Pd = o.P.cwiseProduct(d);
-      result[k] = o.squaredRadius - d.dot(Pd);
+      result[k] = squaredRadiusAt(o, c.step, chordAllowance) - d.dot(Pd);
       if (grad) gradRow(k).noalias() = -2.0 * model->endPositionMapWhite().middleRows<3>(3 * c.step).transpose() * Pd;
       ++k;
     }
@@ -353,12 +409,18 @@ struct PositionMpc::Problem {
   double checkValue(int o, int step) const {
     const ControllerObstacle& ob = obstacles[o];
     const Vec3 d = endPositions.segment<3>(3 * step) - centreAtStep(ob, step);
-    return ob.squaredRadius - d.dot(ob.P.cwiseProduct(d));
+    return squaredRadiusAt(ob, step, planAllowance) - d.dot(ob.P.cwiseProduct(d));
   }
 
-  // Largest obstacle violation of `plan` over every check point; collects those not in the problem.
+  // Largest obstacle violation of `plan` over every check point, with the plan's own chords;
+  // collects those not in the problem (and then lets an allowance its chord outgrew grow).
   double maxObstacleViolation(const Eigen::VectorXd& plan, std::vector<CheckPoint>* missing) {
     endPositionsFromPlan(plan);
+    if (chords) {
+      halfChordsSquared(planAllowance, start);
+      for (int i = 0; missing && i < planAllowance.size(); ++i)
+        if (planAllowance(i) > chordAllowance(i)) chordAllowance(i) = kChordSlack * kChordSlack * planAllowance(i);
+    }
     double worst = 0.0;
     for (int o = 0; o < static_cast<int>(obstacles.size()); ++o) {
       for (int i = 0; i < model->steps(); ++i) {
@@ -389,7 +451,7 @@ struct PositionMpc::Problem {
   double gap(int o, int i) const {
     const ControllerObstacle& ob = obstacles[o];
     const Vec3 d = endPositions.segment<3>(3 * i) - centreAtStep(ob, i);
-    return std::sqrt(d.dot(ob.P.cwiseProduct(d))) - std::sqrt(ob.squaredRadius);
+    return std::sqrt(d.dot(ob.P.cwiseProduct(d))) - std::sqrt(squaredRadiusAt(ob, i, chordAllowance));
   }
 };
 

@@ -20,6 +20,7 @@ Scenario withPaperSettings(Scenario scenario) {
   scenario.positionMpc.contractionState = ContractionState::Nominal;
   scenario.positionMpc.lagModel = LagModel::None;
   scenario.positionMpc.Q.head<3>() = Vec3(2, 2, 2);
+  scenario.positionMpc.betweenNodes = BetweenNodes::None;
   return scenario;
 }
 
@@ -30,6 +31,7 @@ Scenario withDefaultFlightSettings(Scenario scenario) {
   scenario.positionMpc.contractionState = defaults.positionMpc.contractionState;
   scenario.positionMpc.lagModel = defaults.positionMpc.lagModel;
   scenario.positionMpc.Q.head<3>() = defaults.positionMpc.Q.head<3>();
+  scenario.positionMpc.betweenNodes = defaults.positionMpc.betweenNodes;
   return scenario;
 }
 

@@ -17,6 +17,7 @@ constexpr std::array<LagModel, 3> kLagModels{LagModel::None, LagModel::Held, Lag
 constexpr std::array<ReferenceProfile, 2> kProfiles{ReferenceProfile::Smooth, ReferenceProfile::Constant};
 constexpr std::array<StartState, 3> kStartStates{StartState::Auto, StartState::Rest, StartState::Moving};
 constexpr std::array<ObstacleMotion, 2> kObstacleMotions{ObstacleMotion::Predicted, ObstacleMotion::Static};
+constexpr std::array<BetweenNodes, 2> kBetweenNodes{BetweenNodes::Chord, BetweenNodes::None};
 
 void bounds(Visitor& v, const char* minKey, Vec3& lower, const char* maxKey, Vec3& upper) {
   numbers(v, minKey, lower);
@@ -115,6 +116,7 @@ void describeScenario(Visitor& v, Scenario& s) {
     choice(v, "contraction_state", p.contractionState, kContractionStates, "contraction state");
     choice(v, "lag_model", p.lagModel, kLagModels, "lag model");
     choice(v, "obstacle_motion", p.obstacleMotion, kObstacleMotions, "obstacle motion");
+    choice(v, "between_nodes", p.betweenNodes, kBetweenNodes, "between-nodes guarantee");
   });
   v.object("attitude_mpc", [&] {
     AttitudeMpcParams& p = s.attitudeMpc;

@@ -272,6 +272,11 @@ void positionMpc(Table& t) {
            "Whether the position MPC predicts a known obstacle moving on at its velocity over the horizon, or sees it "
            "where it is now (the paper's assumption).",
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.obstacleMotion; });
+  t.choice("position_mpc.between_nodes", "Between nodes",
+           std::array<BetweenNodes, 2>{BetweenNodes::Chord, BetweenNodes::None},
+           "Constraint mode: whether the chord between consecutive predicted positions must stay outside each "
+           "obstacle (its ends kept outside sqrt(r² + (ℓ/2)²)), or only the positions themselves (the paper).",
+           [](auto& s, std::size_t) -> auto& { return s.positionMpc.betweenNodes; });
 }
 
 void attitudeMpc(Table& t) {

@@ -4,6 +4,7 @@
 
 #include "core/control/position_mpc.hpp"
 #include "core/io/scenario.hpp"
+#include "core/io/scenario_io.hpp"
 #include "core/sim/simulation.hpp"
 
 using namespace mpc;
@@ -352,4 +353,40 @@ TEST(PositionMpc, SqpFastPathReachesSlsqpsSolutionOnTheConstrainedSamples) {
   }
   EXPECT_GE(iterative, 10);
   EXPECT_GE(solvedFast, 0.8 * iterative);
+}
+
+// At 12 m/s the predicted positions are 1.2 m apart: the paper's constraint at the nodes lets the
+// plan's chord run through a 0.1 m pole between two of them; the chord guarantee keeps every chord
+// (the first from the vehicle's position) outside the inflated radius.
+TEST(PositionMpc, ChordGuaranteeKeepsThePredictionOutsideBetweenItsNodes) {
+  const ScenarioLoadResult loaded = loadScenarioFile(std::string(MPC_SOURCE_DIR) + "/resources/scenarios/fast-pole-12ms.json");
+  ASSERT_TRUE(loaded.ok) << loaded.error;
+  const Scenario& s = loaded.scenario;
+  const PolylineReference ref(s.reference);
+  // On the reference, 6 m before the pole and still accelerating to 12 m/s.
+  double t = 0.0;
+  while (ref.at(t).position.x() < 24.0) t += 0.01;
+  ASSERT_GT(ref.at(t).velocity.norm(), 10.0);
+  const Obstacle inflated = Obstacle::cylinder(s.obstacles[0].center, s.obstacles[0].radius + s.positionMpc.safetyMargin);
+  // The least clearance of the prediction's chords from the inflated pole, and of its nodes.
+  auto clearances = [&](BetweenNodes between) {
+    PositionMpcParams params = s.positionMpc;
+    params.betweenNodes = between;
+    PositionMpc mpc(s.vehicle, params, s.sampleTime);
+    mpc.solve(Vec6::Zero(), t, ref, s.obstacles, AvoidanceMode::Constraints);
+    Vec3 from = ref.at(t).position;
+    double chords = 1e300, nodes = 1e300;
+    for (const Vec3& p : mpc.predictedPositions()) {
+      chords = std::min(chords, inflated.signedDistanceAlong(from, 0.0, p, 0.0));
+      nodes = std::min(nodes, inflated.signedDistance(p));
+      from = p;
+    }
+    return std::make_pair(chords, nodes);
+  };
+  const auto [paperChords, paperNodes] = clearances(BetweenNodes::None);
+  EXPECT_GE(paperNodes, -1e-6);   // the nodes keep the margin...
+  EXPECT_LT(paperChords, -0.05);  // ...and a chord cuts through the pole
+  const auto [chordChords, chordNodes] = clearances(BetweenNodes::Chord);
+  EXPECT_GE(chordChords, -1e-6);
+  EXPECT_GE(chordNodes, 0.3);  // sqrt(r^2 + (l/2)^2) - r for l about 1.2 m
 }

@@ -239,6 +239,7 @@ TEST(ScenarioJson, PaperSettingsAreOneCallAway) {
   EXPECT_EQ(literal.positionMpc.lagModel, LagModel::None);
   EXPECT_EQ(literal.positionMpc.contractionState, ContractionState::Nominal);
   EXPECT_EQ(literal.positionMpc.Q, (Vec6() << 2, 2, 2, 5, 5, 5).finished());  // Table 1's Q1
+  EXPECT_EQ(literal.positionMpc.betweenNodes, BetweenNodes::None);                // constraints at the nodes alone
   EXPECT_TRUE(PolylineReference(literal.reference).startsMoving());
   EXPECT_FALSE(PolylineReference(paperScenario().reference).startsMoving());
   // Everything else is the scenario's own.
@@ -247,6 +248,7 @@ TEST(ScenarioJson, PaperSettingsAreOneCallAway) {
   back.positionMpc.lagModel = paperScenario().positionMpc.lagModel;
   back.positionMpc.contractionState = paperScenario().positionMpc.contractionState;
   back.positionMpc.Q = paperScenario().positionMpc.Q;
+  back.positionMpc.betweenNodes = paperScenario().positionMpc.betweenNodes;
   EXPECT_EQ(scenarioToJson(back), scenarioToJson(paperScenario()));
   // And back again: the defaults for exactly those settings, the rest kept.
   Scenario tuned = paperScenario();
