@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/io/avoidance_check.hpp"
 #include "core/io/mission.hpp"
 #include "core/sim/monte_carlo.hpp"
 #include "core/io/output_file.hpp"
@@ -380,6 +381,8 @@ int main(int argc, char** argv) {
     return reportStudy(columns, values, mpc::runBatch(jobs), outPath, quiet);
   }
 
+  // Said before it flies (the summary repeats it): an obstacle the reference runs into too fast.
+  for (const std::string& warning : mpc::avoidanceWarnings(scenario)) std::fprintf(stderr, "mpc-sim: warning: %s\n", warning.c_str());
   mpc::Simulation simulation(scenario);
   simulation.runToEnd();
 

@@ -9,6 +9,7 @@
 #include <QSaveFile>
 #include <QString>
 
+#include "core/io/avoidance_check.hpp"
 #include "core/io/output_file.hpp"
 
 namespace mpc {
@@ -103,6 +104,7 @@ RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord
   s.attitudeSolveP99Ms = percentile(attitudeTimes, 0.99);
   const double simulated = records.size() * scenario.sampleTime;
   s.realTimeFactor = wallSeconds > 0.0 ? simulated / wallSeconds : 0.0;
+  s.warnings = avoidanceWarnings(scenario);
   return s;
 }
 
@@ -113,6 +115,7 @@ std::string formatSummary(const Scenario& scenario, const RunSummary& s) {
   std::snprintf(line, sizeof line, "samples: %d (%.2f s simulated, avoidance %s)\n", s.samples,
                 s.samples * scenario.sampleTime, toString(scenario.avoidance));
   add(line);
+  for (const std::string& warning : s.warnings) out += "warning: " + warning + "\n";
   std::snprintf(line, sizeof line, "collision: %s\n", s.collision ? "YES" : "no");
   add(line);
   for (size_t i = 0; i < s.minClearancePerObstacle.size(); ++i) {

@@ -29,6 +29,8 @@ struct RunSummary {
   double positionSolveMedianMs = 0.0, positionSolveP99Ms = 0.0;
   double attitudeSolveMedianMs = 0.0, attitudeSolveP99Ms = 0.0;
   double realTimeFactor = 0.0;                  // simulated seconds per wall-clock second
+  // What the scenario was warned of before it flew (core/io/avoidance_check.hpp), by name.
+  std::vector<std::string> warnings;
 
   // Over every obstacle; +inf without obstacles.
   double minClearance() const;

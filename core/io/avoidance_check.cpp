@@ -1,0 +1,69 @@
+#include "core/io/avoidance_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace mpc {
+namespace {
+
+// Closest approach of the segment [a, b] to the obstacle's centre (horizontal for a cylinder).
+double segmentToCentre(const Obstacle& o, Vec3 a, Vec3 b) {
+  if (o.shape == ObstacleShape::Cylinder) a.z() = b.z() = o.center.z();
+  const Vec3 d = b - a;
+  const double length2 = d.squaredNorm();
+  const double s = length2 > 0.0 ? std::clamp((o.center - a).dot(d) / length2, 0.0, 1.0) : 0.0;
+  return (a + s * d - o.center).norm();
+}
+
+// The highest speed on segment i: its cruise speed, or what the smooth profile reaches from rest
+// to rest at its acceleration limit over the segment's length.
+double peakSpeed(const ReferenceSpec& r, std::size_t i) {
+  const double v = r.segmentSpeed(i);
+  if (r.profile == ReferenceProfile::Constant) return v;
+  return std::min(v, std::sqrt(r.acceleration * (r.waypoints[i + 1] - r.waypoints[i]).norm()));
+}
+
+}  // namespace
+
+double swerveAcceleration(const Scenario& s) {
+  const double u = std::min(s.positionMpc.uMax.minCoeff(), (-s.positionMpc.uMin).minCoeff());
+  return std::max(0.0, s.positionMpc.k1 * u / s.vehicle.mass);
+}
+
+std::vector<std::string> avoidanceWarnings(const Scenario& s) {
+  std::vector<std::string> warnings;
+  if (s.avoidance == AvoidanceMode::None) return warnings;
+  const double margin = s.avoidance == AvoidanceMode::Constraints ? s.positionMpc.safetyMargin : 0.0;
+  const double a = swerveAcceleration(s);
+  const ReferenceSpec& r = s.reference;
+  for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+    const Obstacle& o = s.obstacles[k];
+    if (o.moves()) continue;  // where a moving obstacle meets the path depends on the flight
+    double worstNeed = 0.0, worstSpeed = 0.0, worstSwerve = 0.0, worstTime = 0.0;
+    for (std::size_t i = 0; i + 1 < r.waypoints.size(); ++i) {
+      const double swerve = o.radius + margin - segmentToCentre(o, r.waypoints[i], r.waypoints[i + 1]);
+      if (swerve <= 0.0) continue;
+      const double v = peakSpeed(r, i);
+      const double time = a > 0.0 ? std::sqrt(2.0 * swerve / a) : INFINITY;
+      const double need = v * (time + s.sampleTime);
+      if (need > worstNeed) worstNeed = need, worstSpeed = v, worstSwerve = swerve, worstTime = time;
+    }
+    if (worstNeed <= 0.0) continue;
+    const bool range = std::isfinite(s.detectionRange) && worstNeed > s.detectionRange;
+    const bool horizon = worstTime + s.sampleTime > s.positionMpc.horizon;
+    if (!range && !horizon) continue;
+    char limit[64];
+    if (range) std::snprintf(limit, sizeof limit, "detection_range %.3g m", s.detectionRange);
+    else std::snprintf(limit, sizeof limit, "position_mpc.horizon %.3g s", s.positionMpc.horizon);
+    char line[400];
+    std::snprintf(line, sizeof line,
+                  "obstacles[%zu]: too fast to avoid: at %.3g m/s the reference runs %.3g m into it; swerving that far "
+                  "with k1|u|/m <= %.3g m/s^2 takes %.3g s and %.3g m, more than %s",
+                  k, worstSpeed, worstSwerve, a, worstTime + s.sampleTime, worstNeed, limit);
+    warnings.emplace_back(line);
+  }
+  return warnings;
+}
+
+}  // namespace mpc
