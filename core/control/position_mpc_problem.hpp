@@ -23,6 +23,12 @@ constexpr double kDependent = 1e-12;
 // longer of its chords in the warm start and the reference (or, when a solution's chord outgrew
 // it, in that solution): room for the solution to lengthen its chords without another round.
 constexpr double kChordSlack = 1.1;
+// No allowance exceeds that of a chord this many times the reference's longest in the horizon, plus
+// kChordFloor (m, for a reference at rest): the warm start of a failed sample can swing its
+// controls bound to bound, and an allowance taken from its chords would make the next problem
+// infeasible in turn (a random draw of the settings flew into the cylinder that way).
+constexpr double kChordCapFactor = 2.0;
+constexpr double kChordFloor = 0.02;
 
 struct ControllerObstacle {
   Vec3 center;    // where it is at the sample's time (t)
@@ -54,6 +60,8 @@ using position_detail::ControllerObstacle;
 using position_detail::kConstraintTolerance;
 using position_detail::kDependent;
 using position_detail::kChordSlack;
+using position_detail::kChordCapFactor;
+using position_detail::kChordFloor;
 
 // The NLopt problem in whitened variables w (U = T w). The objective is half the tracking cost
 // (Hessian exactly I) plus half the penalty terms.
@@ -84,6 +92,7 @@ struct PositionMpc::Problem {
   Vec3 referenceStart = Vec3::Zero();  // the reference's now: its own first chord's start
   Eigen::VectorXd chordAllowance;   // per end point, (l/2)^2 in m^2
   Eigen::VectorXd planAllowance;    // the same for the plan last verified (scratch)
+  double chordCap = 0.0;            // the largest allowance, m^2
   int evaluations = 0;   // of the objective, finite-difference probes included
   int solverCalls = 0;   // NLopt's evaluations, which the sample's budget counts
   bool finiteDifferences = false;
@@ -132,9 +141,11 @@ struct PositionMpc::Problem {
     if (!chords) return;
     endPositions = referenceEnd;
     halfChordsSquared(planAllowance, referenceStart);
+    const double longest = 2.0 * std::sqrt(planAllowance.maxCoeff());
+    chordCap = std::pow(0.5 * (kChordCapFactor * longest + kChordFloor), 2);
     endPositionsFromPlan(warm);
     halfChordsSquared(chordAllowance, start);
-    chordAllowance = (kChordSlack * kChordSlack) * chordAllowance.cwiseMax(planAllowance);
+    chordAllowance = ((kChordSlack * kChordSlack) * chordAllowance.cwiseMax(planAllowance)).cwiseMin(chordCap);
     for (ControllerObstacle& o : obstacles) {
       const Vec3 d = start - o.center;
       const double current = d.dot(o.P.cwiseProduct(d)), wanted = o.squaredRadius + o.chordWeight * chordAllowance(0);
@@ -418,8 +429,10 @@ struct PositionMpc::Problem {
     endPositionsFromPlan(plan);
     if (chords) {
       halfChordsSquared(planAllowance, start);
+      planAllowance = planAllowance.cwiseMin(chordCap);  // what the guarantee covers
       for (int i = 0; missing && i < planAllowance.size(); ++i)
-        if (planAllowance(i) > chordAllowance(i)) chordAllowance(i) = kChordSlack * kChordSlack * planAllowance(i);
+        if (planAllowance(i) > chordAllowance(i))
+          chordAllowance(i) = std::min(chordCap, kChordSlack * kChordSlack * planAllowance(i));
     }
     double worst = 0.0;
     for (int o = 0; o < static_cast<int>(obstacles.size()); ++o) {
