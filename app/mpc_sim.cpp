@@ -11,6 +11,7 @@
 #include <QCommandLineParser>
 #include <QStringList>
 
+#include "core/io/avoidance_check.hpp"
 #include "core/io/mission.hpp"
 #include "core/sim/monte_carlo.hpp"
 #include "core/io/output_file.hpp"
@@ -437,6 +438,8 @@ int runStudy(Options o, const mpc::Scenario& scenario) {
 
 // One run: its CSV, its summary, the missions exported from its path.
 int runSingle(const Options& o, const mpc::Scenario& scenario) {
+  // Said before it flies (the summary repeats it): an obstacle the reference runs into too fast.
+  for (const std::string& warning : mpc::avoidanceWarnings(scenario)) std::fprintf(stderr, "mpc-sim: warning: %s\n", warning.c_str());
   mpc::Simulation simulation(scenario);
   simulation.runToEnd();
   if (!o.outPath.empty()) {

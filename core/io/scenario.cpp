@@ -22,6 +22,7 @@ Scenario withPaperSettings(Scenario scenario) {
   scenario.positionMpc.Q.head<3>() = Vec3(2, 2, 2);
   scenario.estimator.kind = EstimatorKind::None;
   scenario.positionMpc.collisionRisk = std::numeric_limits<double>::infinity();
+  scenario.positionMpc.betweenNodes = BetweenNodes::None;
   return scenario;
 }
 
@@ -34,6 +35,7 @@ Scenario withDefaultFlightSettings(Scenario scenario) {
   scenario.positionMpc.Q.head<3>() = defaults.positionMpc.Q.head<3>();
   scenario.estimator.kind = defaults.estimator.kind;
   scenario.positionMpc.collisionRisk = defaults.positionMpc.collisionRisk;
+  scenario.positionMpc.betweenNodes = defaults.positionMpc.betweenNodes;
   return scenario;
 }
 

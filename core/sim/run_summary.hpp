@@ -35,6 +35,8 @@ struct RunSummary {
   double estimationErrorP50 = 0.0, estimationErrorP99 = 0.0;
   double maxMargin = 0.0;
   double marginMedian = 0.0;  // over the samples with a margin (the first ones carry the prior's)
+  // What the scenario was warned of before it flew (core/io/avoidance_check.hpp), by name.
+  std::vector<std::string> warnings;
 
   // Over every obstacle; +inf without obstacles.
   double minClearance() const;

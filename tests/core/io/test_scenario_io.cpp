@@ -272,6 +272,7 @@ TEST(ScenarioJson, PaperSettingsAreOneCallAway) {
   EXPECT_EQ(literal.positionMpc.lagModel, LagModel::None);
   EXPECT_EQ(literal.positionMpc.contractionState, ContractionState::Nominal);
   EXPECT_EQ(literal.positionMpc.Q, (Vec6() << 2, 2, 2, 5, 5, 5).finished());  // Table 1's Q1
+  EXPECT_EQ(literal.positionMpc.betweenNodes, BetweenNodes::None);                // constraints at the nodes alone
   EXPECT_TRUE(PolylineReference(literal.reference).startsMoving());
   EXPECT_FALSE(PolylineReference(paperScenario().reference).startsMoving());
   // Everything else is the scenario's own.
@@ -284,6 +285,7 @@ TEST(ScenarioJson, PaperSettingsAreOneCallAway) {
   EXPECT_FALSE(literal.positionMpc.collisionRisk < 1.0);   // off: only the safety margin
   back.estimator.kind = paperScenario().estimator.kind;
   back.positionMpc.collisionRisk = paperScenario().positionMpc.collisionRisk;
+  back.positionMpc.betweenNodes = paperScenario().positionMpc.betweenNodes;
   EXPECT_EQ(scenarioToJson(back), scenarioToJson(paperScenario()));
   // And back again: the defaults for exactly those settings, the rest kept.
   Scenario tuned = paperScenario();
