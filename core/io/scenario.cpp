@@ -8,6 +8,11 @@ Scenario paperScenario() {
   return s;
 }
 
+bool sameMissionData(const Scenario& a, const Scenario& b) {
+  return a.reference.holdTimes == b.reference.holdTimes && a.reference.segmentSpeeds == b.reference.segmentSpeeds &&
+         a.geoOrigin == b.geoOrigin && a.boundaries == b.boundaries;
+}
+
 double arrivalTime(const Scenario& scenario) { return PolylineReference(scenario.reference).travelTime(); }
 
 double runDuration(const Scenario& scenario) {

@@ -25,6 +25,7 @@ constexpr double kArrivalTolerance = 0.10;  // m
 // x, y), drawn and checked after a run, not enforced by the controllers (see README).
 struct Boundary {
   std::vector<Eigen::Vector2d> vertices;
+  bool operator==(const Boundary& o) const { return vertices == o.vertices; }
 };
 
 struct Scenario {
@@ -46,6 +47,11 @@ struct Scenario {
   std::optional<GeoPoint> geoOrigin;
   std::vector<Boundary> boundaries;
 };
+
+// Whether two scenarios agree on what the settings table (settings.hpp) does not describe: an
+// imported mission's holds, segment speeds, geo origin and inclusion fences. With changedSettings
+// it covers every member of the scenario file (tests/core/sim/test_apply_scenario.cpp checks it).
+bool sameMissionData(const Scenario& a, const Scenario& b);
 
 // The paper's scenario (section 4 and Table 1): sphere at [2,2,2] and cylinder through [6,6,2],
 // with this program's defaults for what the paper leaves open.

@@ -225,8 +225,7 @@ ApplyResult Simulation::applyScenario(const Scenario& next) {
   if (scenario_.reference.holdTimes != next.reference.holdTimes) result.changed.push_back("reference.hold_times");
   if (scenario_.reference.segmentSpeeds != next.reference.segmentSpeeds)
     result.changed.push_back("reference.segment_speeds");
-  if (result.changed.empty() && scenarioToJson(scenario_) != scenarioToJson(next))
-    result.changed.push_back("mission data");
+  if (result.changed.empty() && !sameMissionData(scenario_, next)) result.changed.push_back("mission data");
   if (result.changed.empty()) return result;
   if (needsRestart(scenario_, next)) {
     scenario_ = next;
@@ -259,17 +258,6 @@ void Simulation::replaceObstacles(const std::vector<Obstacle>& obstacles) {
   scenario_.obstacles = obstacles;
   detected_ = detected;
   moveObstacles();
-}
-
-void Simulation::setPositionParams(const PositionMpcParams& params) {
-  scenario_.positionMpc = params;
-  positionMpc_->setParams(params);
-}
-
-void Simulation::setAttitudeParams(const AttitudeMpcParams& params) {
-  scenario_.attitudeMpc = params;
-  attitudeMpc_->setParams(params);
-  positionMpc_->setLagDecayRate(params.lambda);
 }
 
 }  // namespace mpc

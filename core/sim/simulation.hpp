@@ -91,13 +91,6 @@ class Simulation {
   void setSolverOptions(const SolverOptions& position, const SolverOptions& attitude);
 
  private:
-  // The individual parameter setters applyScenario replaced, private: they neither validate nor
-  // decide live or restart. Kept only so that a test can check that a live applyScenario flies
-  // exactly as a direct parameter change (tests/core/sim/test_apply_scenario.cpp).
-  friend struct SimulationTestAccess;
-  void setPositionParams(const PositionMpcParams& params);
-  void setAttitudeParams(const AttitudeMpcParams& params);
-
   void rebuildControllers();
   void replaceObstacles(const std::vector<Obstacle>& obstacles);
   void updateDetections();

@@ -266,7 +266,7 @@ void OperatorTest::missionLengthAndArrivalFollowEdits() {
 
 // Issue 10: a run cut before the vehicle reached the last waypoint says so.
 void OperatorTest::aRunEndingShortOfTheGoalSaysNotArrived() {
-  window_->document()->setDuration(4.0);  // the paper's path takes far longer
+  window_->document()->setSettings({{"duration", 4.0}}, QStringLiteral("duration"));  // the paper's path takes far longer
   auto* label = window_->findChild<QLabel*>("missionLengthLabel");
   QVERIFY(!label->text().contains(QLatin1String("NOT ARRIVED")));
   window_->worker()->setSpeed(SimSpeed::AsFastAsPossible);

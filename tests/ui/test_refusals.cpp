@@ -166,11 +166,9 @@ void RefusalsTest::editsTheFileFormatForbidsAreRefused() {
   doc->setObstacle(0, o);
   QVERIFY2(refused.back().front().toString().contains("obstacles[0].radius: must be in [0.05, 1e+05]"),
            qPrintable(refused.back().front().toString()));
-  mpc::PositionMpcParams p = doc->scenario().positionMpc;
-  p.alpha = 1.0;
-  doc->setPositionParams(p, QStringLiteral("alpha1"));
+  QVERIFY(!doc->setSettings({{"position_mpc.alpha", 1.0}}, QStringLiteral("alpha1")));
   QVERIFY2(refused.back().front().toString().contains("position_mpc.alpha"), qPrintable(refused.back().front().toString()));
-  doc->setReferenceSpeed(-0.5);
+  QVERIFY(!doc->setSettings({{"reference.speed", -0.5}}, QStringLiteral("speed")));
   QVERIFY2(refused.back().front().toString().contains("reference.speed"), qPrintable(refused.back().front().toString()));
   QCOMPARE(refused.count(), 4);
   QCOMPARE(mpc::scenarioToJson(doc->scenario()), before);

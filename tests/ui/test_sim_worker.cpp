@@ -200,7 +200,7 @@ void SimWorkerTest::collisionTurnsRedAndTrailShowsIt() {
   mode->setCurrentIndex(mode->findData(static_cast<int>(mpc::AvoidanceMode::None)));
   // The run ends by itself past the sphere. Pausing it once t >= 9 raced the unpaced loop: on a
   // quiet machine it reached the end (28 s) between two polls, and Start then began a new run.
-  window_->document()->setDuration(9.5);
+  window_->document()->setSettings({{"duration", 9.5}}, QStringLiteral("duration"));
   auto* speed = window_->findChild<QComboBox*>("speed");
   speed->setCurrentIndex(speed->findData(static_cast<int>(SimSpeed::AsFastAsPossible)));
   window_->action("startPause")->trigger();

@@ -238,7 +238,7 @@ void UndoTest::sliderGestureIsOneStep() {
 
 void UndoTest::modifiedFollowsCleanState() {
   QVERIFY(!doc_->isModified());
-  doc_->setReferenceSpeed(0.8);
+  doc_->setSettings({{"reference.speed", 0.8}}, QStringLiteral("speed"));
   QVERIFY(doc_->isModified());
   QVERIFY(window_->isWindowModified());
   const QString path = QDir::temp().filePath(QStringLiteral("mpc-undo-test.json"));
@@ -253,7 +253,7 @@ void UndoTest::modifiedFollowsCleanState() {
 }
 
 void UndoTest::openClearsHistory() {
-  doc_->setReferenceSpeed(0.8);
+  doc_->setSettings({{"reference.speed", 0.8}}, QStringLiteral("speed"));
   doc_->addObstacle(mpc::Obstacle::sphere(mpc::Vec3(1, 1, 2), 0.3));
   QCOMPARE(stack()->count(), 2);
   const QString path = QStringLiteral(MPC_SOURCE_DIR "/resources/scenarios/slalom.json");

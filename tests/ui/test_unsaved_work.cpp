@@ -36,9 +36,7 @@ std::string json(const mpc::Scenario& s) { return mpc::scenarioToJson(s); }
 // Two edits of different kinds, so that a restore that drops one of them shows.
 void edit(MainWindow& w) {
   w.document()->addObstacle(mpc::Obstacle::sphere(mpc::Vec3(4, 1, 2), 0.75));
-  mpc::PositionMpcParams p = w.document()->scenario().positionMpc;
-  p.k1 = 4.5;
-  w.document()->setPositionParams(p, QStringLiteral("k1"));
+  w.document()->setSettings({{"position_mpc.k1", 4.5}}, QStringLiteral("k1"));
 }
 
 mpc::ScenarioLoadResult load(const QString& path) { return mpc::loadScenarioFile(path.toStdString()); }

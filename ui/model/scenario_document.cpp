@@ -104,14 +104,9 @@ void ScenarioDocument::apply(const mpc::Scenario& scenario, Selection selection,
   selectedObstacle_ = selection.obstacle;
   selectedWaypoint_ = selection.waypoint;
   emit changed(ChangeSet{changes, false});
-  if (changes & Structure) emit structureChanged();
   if (changes & Reference) emit referenceChanged();
   if (changes & Obstacles) emit obstaclesChanged();
-  if (changes & Avoidance) emit avoidanceChanged();
   if (changes & PositionParams) emit positionParamsChanged();
-  if (changes & AttitudeParams) emit attitudeParamsChanged();
-  if (changes & DetectionRange) emit detectionRangeChanged();
-  if (changes & Duration) emit durationChanged();
   if (changes & GeoOrigin) emit geoOriginChanged();
   if (selectionMoved) emit selectionChanged();
 }
@@ -279,20 +274,6 @@ bool ScenarioDocument::setSegmentSpeed(int index, double speed) {
   return commit(QStringLiteral("Change speed of segment #%1").arg(index + 1), Reference, next);
 }
 
-void ScenarioDocument::setReferenceSpeed(double speed) {
-  if (speed == scenario_.reference.speed) return;
-  mpc::Scenario next = scenario_;
-  next.reference.speed = speed;
-  commit(QStringLiteral("Change speed"), Reference, next);
-}
-
-void ScenarioDocument::setReferenceYaw(double yaw) {
-  if (!std::isfinite(yaw) || yaw == scenario_.reference.yaw) return;
-  mpc::Scenario next = scenario_;
-  next.reference.yaw = yaw;
-  commit(QStringLiteral("Change yaw"), Reference, next);
-}
-
 int ScenarioDocument::addObstacle(const mpc::Obstacle& obstacle) {
   mpc::Scenario next = scenario_;
   next.obstacles.push_back(obstacle);
@@ -379,41 +360,6 @@ bool ScenarioDocument::removeGust(int index) {
   return commit(QStringLiteral("Remove gust #%1").arg(index + 1), Settings, next);
 }
 
-void ScenarioDocument::setAvoidance(mpc::AvoidanceMode mode) {
-  if (mode == scenario_.avoidance) return;
-  mpc::Scenario next = scenario_;
-  next.avoidance = mode;
-  commit(QStringLiteral("Set avoidance to %1").arg(QString::fromLatin1(mpc::toString(mode))), Avoidance, next);
-}
-
-void ScenarioDocument::setPositionParams(const mpc::PositionMpcParams& params, const QString& what) {
-  mpc::Scenario next = scenario_;
-  next.positionMpc = params;
-  commit(QStringLiteral("Change %1").arg(what.isEmpty() ? QStringLiteral("position MPC settings") : what),
-         PositionParams, next);
-}
-
-void ScenarioDocument::setAttitudeParams(const mpc::AttitudeMpcParams& params, const QString& what) {
-  mpc::Scenario next = scenario_;
-  next.attitudeMpc = params;
-  commit(QStringLiteral("Change %1").arg(what.isEmpty() ? QStringLiteral("attitude MPC settings") : what),
-         AttitudeParams, next);
-}
-
-void ScenarioDocument::setDetectionRange(double range) {
-  if (range == scenario_.detectionRange) return;
-  mpc::Scenario next = scenario_;
-  next.detectionRange = range;
-  commit(QStringLiteral("Change detection range"), DetectionRange, next);
-}
-
-void ScenarioDocument::setDuration(double duration) {
-  if (duration == scenario_.duration) return;
-  mpc::Scenario next = scenario_;
-  next.duration = duration;
-  commit(QStringLiteral("Change duration"), Duration, next);
-}
-
 void ScenarioDocument::setGeoOrigin(const std::optional<mpc::GeoPoint>& origin) {
   if (origin == scenario_.geoOrigin) return;
   mpc::Scenario next = scenario_;
@@ -455,14 +401,6 @@ bool ScenarioDocument::setSettings(const std::vector<std::pair<std::string, doub
   }
   if (changes == 0) return true;
   return commit(QStringLiteral("Change %1").arg(what), changes, next);
-}
-
-bool ScenarioDocument::setStructure(double sampleTime, double positionHorizon, double attitudeHorizon) {
-  mpc::Scenario next = scenario_;
-  next.sampleTime = sampleTime;
-  next.positionMpc.horizon = positionHorizon;
-  next.attitudeMpc.horizon = attitudeHorizon;
-  return commit(QStringLiteral("Change sample time and horizons"), Structure, next);
 }
 
 void ScenarioDocument::selectObstacle(int index) {

@@ -67,8 +67,6 @@ class ScenarioDocument : public QObject {
   // Speed (m/s) of segment `index`, from waypoint `index` to `index + 1` (reference.segment_speeds);
   // false when refused (editRefused says why, e.g. a speed <= 0).
   bool setSegmentSpeed(int index, double speed);
-  void setReferenceSpeed(double speed);
-  void setReferenceYaw(double yaw);
 
   // Obstacles.
   int addObstacle(const mpc::Obstacle& obstacle);  // returns its index, or -1 when refused
@@ -85,13 +83,6 @@ class ScenarioDocument : public QObject {
   int addGust(const mpc::Gust& gust);  // appended; returns its index, or -1 when refused
   bool removeGust(int index);
 
-  // Settings that the worker applies live.
-  void setAvoidance(mpc::AvoidanceMode mode);
-  // `what` names the changed setting in the undo text (e.g. "k1"); empty = the group's name.
-  void setPositionParams(const mpc::PositionMpcParams& params, const QString& what = QString());
-  void setAttitudeParams(const mpc::AttitudeMpcParams& params, const QString& what = QString());
-  void setDetectionRange(double range);
-  void setDuration(double duration);
   // Any settings of the description (core/io/settings.hpp) by concrete path, as one undo step named
   // "Change `what`" (the panel passes the description's label). Values equal to the current ones
   // are no edit (true, nothing recorded); an unknown path or a scenario the loader would refuse is
@@ -100,9 +91,6 @@ class ScenarioDocument : public QObject {
   bool setSettings(const std::vector<std::pair<std::string, double>>& values, const QString& what);
   // Where the local frame sits on the globe (nullopt: a local-only scenario). No effect on a run.
   void setGeoOrigin(const std::optional<mpc::GeoPoint>& origin);
-  // Settings that change the problem's structure: the run restarts.
-  // false when refused (e.g. a horizon shorter than the sample time; editRefused says why).
-  bool setStructure(double sampleTime, double positionHorizon, double attitudeHorizon);
 
   // Selection (not part of the saved scenario). -1 = none. Selecting one kind clears the other.
   int selectedObstacle() const { return selectedObstacle_; }
@@ -119,13 +107,8 @@ class ScenarioDocument : public QObject {
   void scenarioReplaced();
   void referenceChanged();
   void obstaclesChanged();
-  void avoidanceChanged();
   void positionParamsChanged();
-  void attitudeParamsChanged();
-  void detectionRangeChanged();
-  void durationChanged();
   void geoOriginChanged();
-  void structureChanged();
   void selectionChanged();
   void modifiedChanged(bool modified);
   // After an undo or a redo (not after the edit itself), once its own signals went out: for
@@ -140,10 +123,8 @@ class ScenarioDocument : public QObject {
   // What an edit announces (on redo and on undo alike).
   using Change = ChangeSet::Kind;
   static constexpr Change Reference = ChangeSet::Reference, Obstacles = ChangeSet::Obstacles,
-                          Avoidance = ChangeSet::Avoidance, PositionParams = ChangeSet::PositionParams,
-                          AttitudeParams = ChangeSet::AttitudeParams, DetectionRange = ChangeSet::DetectionRange,
-                          Duration = ChangeSet::Duration, Structure = ChangeSet::Structure,
-                          GeoOrigin = ChangeSet::GeoOrigin, Settings = ChangeSet::Settings;
+                          PositionParams = ChangeSet::PositionParams, GeoOrigin = ChangeSet::GeoOrigin,
+                          Settings = ChangeSet::Settings;
   struct Selection {
     int obstacle = -1;
     int waypoint = -1;

@@ -1,21 +1,20 @@
 // Simulation::applyScenario: the one path from an edited scenario to a running simulation. It
-// must decide live or restart from the settings description and, either way, fly exactly as the
-// individual setters it replaces (or a fresh simulation) would.
+// must decide live or restart from the settings description and, either way, fly as the new
+// settings say: from the next period with the run's history and warm starts (live), or as a fresh
+// simulation (restart).
 #include <gtest/gtest.h>
+
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+
+#include <functional>
 
 #include "core/io/scenario_io.hpp"
 #include "core/io/settings.hpp"
 #include "core/sim/simulation.hpp"
 
 using Outcome = mpc::ApplyResult::Outcome;
-
-// The private parameter setters applyScenario replaced, as the reference a live apply must match.
-namespace mpc {
-struct SimulationTestAccess {
-  static void setPositionParams(Simulation& s, const PositionMpcParams& p) { s.setPositionParams(p); }
-  static void setAttitudeParams(Simulation& s, const AttitudeMpcParams& p) { s.setAttitudeParams(p); }
-};
-}  // namespace mpc
 
 using namespace mpc;
 
@@ -39,28 +38,50 @@ void expectSameRecords(const std::vector<SampleRecord>& a, const std::vector<Sam
 
 }  // namespace
 
-TEST(ApplyScenario, LiveChangeKeepsTheRunAndFliesAsTheSetterDid) {
-  Simulation viaApply(shortPaperScenario()), viaSetter(shortPaperScenario());
-  for (int i = 0; i < 10; ++i) {
-    viaApply.step();
-    viaSetter.step();
-  }
-  Scenario next = viaApply.scenario();
+// A live change, made before the first step, flies as a simulation built with the new settings:
+// the controllers take every changed value, not part of them.
+TEST(ApplyScenario, LiveChangeAppliesEveryValueAsAFreshSimulationWould) {
+  Scenario next = shortPaperScenario();
   next.positionMpc.k1 = 4.0;
   next.positionMpc.Q[0] = 0.0;
   next.attitudeMpc.alpha = 0.2;
+  next.attitudeMpc.lambda = 3.0;
+  Simulation viaApply(shortPaperScenario()), fresh(next);
   const ApplyResult r = viaApply.applyScenario(next);
   EXPECT_EQ(r.outcome, Outcome::Live) << toString(r.outcome);
-  EXPECT_EQ(r.changed, (std::vector<std::string>{"position_mpc.k1", "position_mpc.Q[0]", "attitude_mpc.alpha"}));
-  EXPECT_DOUBLE_EQ(viaApply.time(), 1.0);
-  EXPECT_EQ(viaApply.records().size(), 10u);
-  EXPECT_EQ(viaApply.scenario().positionMpc.k1, 4.0);
-
-  SimulationTestAccess::setPositionParams(viaSetter, next.positionMpc);
-  SimulationTestAccess::setAttitudeParams(viaSetter, next.attitudeMpc);
+  EXPECT_EQ(r.changed, (std::vector<std::string>{"position_mpc.k1", "position_mpc.Q[0]", "attitude_mpc.lambda",
+                                                 "attitude_mpc.alpha"}));
   viaApply.runToEnd();
-  viaSetter.runToEnd();
-  expectSameRecords(viaApply.records(), viaSetter.records());
+  fresh.runToEnd();
+  expectSameRecords(viaApply.records(), fresh.records());
+}
+
+// In the middle of a run a live change keeps the time, the records and the warm starts: a change
+// undone before the next period leaves the flight exactly as if nothing had happened, and one
+// kept changes the flight from the next period on.
+TEST(ApplyScenario, LiveChangeKeepsTheRunAndActsFromTheNextPeriod) {
+  Simulation changed(shortPaperScenario()), undone(shortPaperScenario()), untouched(shortPaperScenario());
+  for (int i = 0; i < 10; ++i) {
+    changed.step();
+    undone.step();
+    untouched.step();
+  }
+  Scenario next = changed.scenario();
+  next.positionMpc.k1 = 4.0;
+  next.attitudeMpc.alpha = 0.2;
+  EXPECT_EQ(changed.applyScenario(next).outcome, Outcome::Live);
+  EXPECT_DOUBLE_EQ(changed.time(), 1.0);
+  EXPECT_EQ(changed.records().size(), 10u);
+  EXPECT_EQ(changed.scenario().positionMpc.k1, 4.0);
+  EXPECT_EQ(undone.applyScenario(next).outcome, Outcome::Live);
+  EXPECT_EQ(undone.applyScenario(shortPaperScenario()).outcome, Outcome::Live);
+  changed.runToEnd();
+  undone.runToEnd();
+  untouched.runToEnd();
+  expectSameRecords(undone.records(), untouched.records());
+  ASSERT_EQ(changed.records().size(), untouched.records().size());
+  for (size_t i = 0; i < 10; ++i) EXPECT_EQ(changed.records()[i].u, untouched.records()[i].u) << i;
+  EXPECT_NE(changed.records()[10].u, untouched.records()[10].u);
 }
 
 TEST(ApplyScenario, StructureChangeRestartsAsAFreshSimulation) {
@@ -154,4 +175,69 @@ TEST(ApplyScenario, MissionHoldsApplyLive) {
   EXPECT_EQ(r.changed, std::vector<std::string>{"reference.hold_times"});
   EXPECT_EQ(sim.scenario().reference.holdTimes, next.reference.holdTimes);
   EXPECT_EQ(sim.records().size(), 1u);
+}
+
+namespace {
+
+// Calls `visit` with the whole document once per number in it, that number changed (the first of
+// a few candidate values `visit` accepts); `path` names the number as the file spells it.
+using Visit = std::function<bool(const QJsonValue& document, const std::string& path)>;
+void forEachNumberChanged(const QJsonValue& value, const std::string& path, const Visit& visit) {
+  if (value.isDouble()) {
+    const double v = value.toDouble();
+    for (const double candidate : {1.1 * v + 0.01, 0.9 * v - 0.01, v + 1.0, v - 1.0})
+      if (visit(QJsonValue(candidate), path)) return;
+  } else if (value.isObject()) {
+    const QJsonObject object = value.toObject();
+    for (auto it = object.begin(); it != object.end(); ++it) {
+      const QString key = it.key();
+      forEachNumberChanged(it.value(), path + (path.empty() ? "" : ".") + key.toStdString(),
+                           [&](const QJsonValue& changed, const std::string& p) {
+                             QJsonObject copy = object;
+                             copy[key] = changed;
+                             return visit(copy, p);
+                           });
+    }
+  } else if (value.isArray()) {
+    const QJsonArray array = value.toArray();
+    for (qsizetype i = 0; i < array.size(); ++i)
+      forEachNumberChanged(array[i], path + "[" + std::to_string(i) + "]", [&](const QJsonValue& changed, const std::string& p) {
+        QJsonArray copy = array;
+        copy[i] = changed;
+        return visit(copy, p);
+      });
+  }
+}
+
+}  // namespace
+
+// No change of the scenario file goes unseen: every number the file holds (settings of the
+// description and an imported mission's data alike), changed to a legal value, is a change the
+// run applies, live or by restarting.
+TEST(ApplyScenario, EveryNumberOfTheFileIsAChangeTheRunSees) {
+  Scenario rich = shortPaperScenario();
+  rich.geoOrigin = GeoPoint{47.3977, 8.5456, 488.0};
+  rich.boundaries = {Boundary{{Eigen::Vector2d(-1, -1), Eigen::Vector2d(12, -1), Eigen::Vector2d(12, 12)}}};
+  rich.reference.holdTimes.assign(rich.reference.waypoints.size(), 0.5);
+  rich.reference.segmentSpeeds.assign(rich.reference.waypoints.size() - 1, 0.4);
+  rich.environment.wind.gusts = {Gust{1.0, 2.0, Vec3(0.5, 0.2, 0.1)}};
+  const ScenarioLoadResult base = parseScenarioJson(scenarioToJson(rich));
+  ASSERT_TRUE(base.ok) << base.error;
+  const QJsonObject file = QJsonDocument::fromJson(QByteArray::fromStdString(scenarioToJson(base.scenario))).object();
+  std::vector<std::string> seen;
+  forEachNumberChanged(file, "", [&](const QJsonValue& document, const std::string& path) {
+    const ScenarioLoadResult next = parseScenarioJson(QJsonDocument(document.toObject()).toJson().toStdString());
+    if (!next.ok) return false;  // not a legal value: the next candidate
+    Simulation sim(base.scenario);
+    sim.step();
+    const ApplyResult r = sim.applyScenario(next.scenario);
+    EXPECT_NE(r.outcome, Outcome::Unchanged) << path;
+    EXPECT_NE(r.outcome, Outcome::Refused) << path << ": " << r.error;
+    seen.push_back(path);
+    return true;
+  });
+  EXPECT_GT(seen.size(), 80u);
+  for (const char* path : {"geo_origin[0]", "geo_origin[2]", "boundaries[0].vertices[2][1]",
+                           "reference.hold_times[1]", "reference.segment_speeds[0]", "environment.wind.gusts[0].start"})
+    EXPECT_NE(std::find(seen.begin(), seen.end(), path), seen.end()) << path << " was not changed";
 }
