@@ -34,3 +34,7 @@ add_test(NAME monte_carlo_parallel_script
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/scripts/test-monte-carlo-parallel.sh $<TARGET_FILE:mpc-sim>
                  ${PROJECT_SOURCE_DIR}/tests/core/fixtures/windy-paper.json)
 set_tests_properties(monte_carlo_parallel_script PROPERTIES LABELS cli TIMEOUT 240)
+
+# bench/to_markdown.py writes its generated tables to their own file, never over bench/RESULTS.md.
+add_test(NAME bench_markdown_script COMMAND bash ${PROJECT_SOURCE_DIR}/tests/scripts/test-bench-markdown.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(bench_markdown_script PROPERTIES LABELS unit TIMEOUT 60)
