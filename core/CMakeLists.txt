@@ -23,7 +23,8 @@ mpc_core_room(io
           mission_export.cpp comparison_io.cpp
   PUBLIC mpc_control Qt6::Core PRIVATE PkgConfig::GeographicLib)
 mpc_core_room(sim
-  SOURCES simulation.cpp run_summary.cpp run_batch.cpp monte_carlo.cpp sweep.cpp run_csv.cpp
+  SOURCES simulation.cpp run_summary.cpp run_batch.cpp monte_carlo.cpp sweep.cpp run_csv.cpp study_stream.cpp
+          study_merge.cpp
   PUBLIC mpc_io PRIVATE Qt6::Core)
 
 # Everything, for the executables and the tests.

@@ -13,6 +13,8 @@ add_library(mpc_ui STATIC
   model/obstacle_limits.hpp
   files/file_dialogs.hpp
   files/file_dialogs.cpp
+  files/write_file.hpp
+  files/write_file.cpp
   model/document_files.hpp
   model/undo_key_filter.hpp
   model/undo_key_filter.cpp

@@ -1,13 +1,12 @@
 #include "core/io/comparison_io.hpp"
 
-#include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
-#include <QSaveFile>
 #include <QString>
 
 #include "core/io/json_messages.hpp"
+#include "core/io/output_file.hpp"
 #include "core/io/scenario_io.hpp"
 
 namespace mpc {
@@ -93,18 +92,17 @@ ComparisonLoadResult parseComparisonJson(const std::string& jsonText) {
 }
 
 ComparisonLoadResult loadComparisonFile(const std::string& path) {
-  QFile file(QString::fromStdString(path));
   ComparisonLoadResult failure;
-  if (!file.open(QIODevice::ReadOnly)) {
-    failure.error = "cannot load \"" + path + "\": " + file.errorString().toStdString();
+  std::string text, reason;
+  if (!readRegularFile(path, kMaxFileBytes, &text, &reason)) {
+    failure.error = "cannot load \"" + path + "\": " + reason;
     return failure;
   }
-  const QByteArray text = file.read(kMaxFileBytes + 1);
-  if (text.size() > kMaxFileBytes) {
+  if (text.size() > static_cast<std::size_t>(kMaxFileBytes)) {
     failure.error = "cannot load \"" + path + "\": file is too large (over 16 MiB)";
     return failure;
   }
-  ComparisonLoadResult result = parseComparisonJson(text.toStdString());
+  ComparisonLoadResult result = parseComparisonJson(text);
   if (!result.ok) result.error = "\"" + path + "\": " + result.error;
   return result;
 }
@@ -121,11 +119,7 @@ bool saveComparisonFile(const std::vector<ComparisonRun>& runs, const std::strin
     }
   }
   const std::string text = comparisonToJson(runs);
-  QSaveFile file(QString::fromStdString(path));
-  if (!file.open(QIODevice::WriteOnly)) return fail(file.errorString().toStdString());
-  file.write(text.data(), static_cast<qint64>(text.size()));
-  if (!file.commit()) return fail(file.errorString().toStdString());
-  return true;
+  return writeFileAtomically(path, text, FileSync::Durable, error);
 }
 
 }  // namespace mpc

@@ -5,7 +5,6 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QLocale>
-#include <QSaveFile>
 #include <QString>
 
 #include <algorithm>
@@ -13,6 +12,7 @@
 #include <limits>
 
 #include "core/io/mission.hpp"
+#include "core/io/output_file.hpp"
 
 namespace mpc {
 namespace {
@@ -278,13 +278,7 @@ MissionExport exportWaypoints(const Scenario& s, const std::vector<Vec3>& path, 
 }
 
 bool writeTextFile(const std::string& text, const std::string& path, std::string* error) {
-  QSaveFile file(QString::fromStdString(path));
-  if (file.open(QIODevice::WriteOnly)) {
-    file.write(text.data(), static_cast<qint64>(text.size()));
-    if (file.commit()) return true;
-  }
-  if (error) *error = "cannot write \"" + path + "\": " + file.errorString().toStdString();
-  return false;
+  return writeFileAtomically(path, text, FileSync::Durable, error);
 }
 
 bool insideBoundary(const Boundary& b, const Vec3& p) {

@@ -7,13 +7,15 @@
 //   DO_CHANGE_SPEED (178) param2 (m/s) is the reference speed from the next segment on
 // Anything else is skipped with a warning. Positions are refused rather than guessed when the
 // file cannot place them (terrain frames, null altitudes, frames without a position).
-#include <QFile>
 #include <QFileInfo>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstring>
 #include <map>
 
 #include "core/io/mission.hpp"
+#include "core/io/output_file.hpp"
 #include "core/io/scenario_io.hpp"
 
 namespace mpc {
@@ -279,14 +281,13 @@ class Importer {
 };
 
 std::string readFile(const std::string& path, std::string* error) {
-  QFile file(QString::fromStdString(path));
-  if (!file.open(QIODevice::ReadOnly)) {
-    *error = "cannot load \"" + path + "\": " + file.errorString().toStdString();
+  std::string text, reason;
+  if (!readRegularFile(path, kMaxFileBytes, &text, &reason)) {
+    *error = "cannot load \"" + path + "\": " + reason;
     return {};
   }
-  const QByteArray text = file.read(kMaxFileBytes + 1);
-  if (text.size() > kMaxFileBytes) *error = "cannot load \"" + path + "\": file is too large (over 16 MiB)";
-  return text.toStdString();
+  if (text.size() > static_cast<std::size_t>(kMaxFileBytes)) *error = "cannot load \"" + path + "\": file is too large (over 16 MiB)";
+  return text;
 }
 
 }  // namespace
@@ -330,8 +331,13 @@ bool looksLikeMissionFile(const std::string& path) {
   const QString suffix = QFileInfo(QString::fromStdString(path)).suffix().toLower();
   if (suffix == QLatin1String("plan") || suffix == QLatin1String("waypoints")) return true;
   if (suffix != QLatin1String("txt")) return false;
-  QFile file(QString::fromStdString(path));
-  return file.open(QIODevice::ReadOnly) && file.read(7) == "QGC WPL";
+  // Sniffed only in a regular file: a FIFO named *.txt is refused by the loader, not opened here.
+  const int fd = openRegularForReading(path, nullptr);
+  if (fd < 0) return false;
+  char head[7] = {};
+  const bool mission = ::read(fd, head, sizeof head) == 7 && std::memcmp(head, "QGC WPL", 7) == 0;
+  ::close(fd);
+  return mission;
 }
 
 }  // namespace mpc

@@ -1,13 +1,11 @@
 #include "core/io/scenario_io.hpp"
 
 #include <QByteArray>
-#include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QJsonParseError>
 #include <QJsonValue>
-#include <QSaveFile>
 #include <QSet>
 #include <QString>
 
@@ -19,6 +17,7 @@
 #include <utility>
 
 #include "core/io/json_messages.hpp"
+#include "core/io/output_file.hpp"
 #include "core/io/scenario_format.hpp"
 #include "core/io/settings.hpp"
 
@@ -415,20 +414,19 @@ ScenarioLoadResult parseScenarioJson(const std::string& jsonText) {
 }
 
 ScenarioLoadResult loadScenarioFile(const std::string& path) {
-  QFile file(QString::fromStdString(path));
-  const auto failure = [&path, &file](const std::string& reason) {
+  const auto failure = [&path](const std::string& reason) {
     ScenarioLoadResult result;
-    result.error = "cannot load \"" + path + "\": " + (reason.empty() ? file.errorString().toStdString() : reason);
+    result.error = "cannot load \"" + path + "\": " + reason;
     return result;
   };
-  if (!file.open(QIODevice::ReadOnly)) return failure({});
-  // Refused before parsing, and without reading more than the limit.
-  const QByteArray text = file.read(kMaxFileBytes + 1);
-  if (file.error() != QFileDevice::NoError) return failure({});
-  if (text.size() > kMaxFileBytes) {
+  // Only a regular file: a FIFO or a device would block or never end. Refused before parsing,
+  // and without reading more than the limit.
+  std::string text, error;
+  if (!readRegularFile(path, kMaxFileBytes, &text, &error)) return failure(error);
+  if (text.size() > static_cast<std::size_t>(kMaxFileBytes)) {
     return failure("file is too large (over " + std::to_string(kMaxFileBytes >> 20) + " MiB; a scenario is a few KiB)");
   }
-  return parseBytes(text);
+  return parseBytes(QByteArray::fromStdString(text));
 }
 
 std::string validateScenario(const Scenario& scenario) {
@@ -457,10 +455,16 @@ bool saveScenarioFile(const Scenario& scenario, const std::string& path, std::st
   // A file that the loader would refuse is no use to anyone.
   if (const std::string invalid = validateScenario(scenario); !invalid.empty()) return fail(invalid);
   const std::string text = scenarioToJson(scenario);
-  QSaveFile file(QString::fromStdString(path));
-  if (!file.open(QIODevice::WriteOnly)) return fail(file.errorString().toStdString());
-  file.write(text.data(), static_cast<qint64>(text.size()));
-  if (!file.commit()) return fail(file.errorString().toStdString());  // also reports a failed write
+  std::string reason;
+  if (!writeFileAtomically(path, text, FileSync::Durable, &reason)) {
+    if (error) *error = reason;
+    return false;
+  }
+  // Read back before anyone is told the work is safe (the planner then clears its unsaved mark
+  // and removes the autosave copy): a device or FIFO written in place is not read back.
+  std::string back;
+  if (notARegularFile(path).empty() && (!readRegularFile(path, text.size(), &back, &reason) || back != text))
+    return fail(reason.empty() ? "the file read back differs from what was written" : "cannot read it back: " + reason);
   return true;
 }
 

@@ -32,6 +32,20 @@ constexpr LegalRange kSpeed{-1e3, true, 1e3, true};  // m/s: beyond, a unit mist
 // Model error: the controllers' mass and inertia stay positive (the sign rule is the loader's).
 constexpr LegalRange kModelError{-1, false, 1, false};
 constexpr LegalRange kSeed{0, true, 9007199254740992.0, true};  // integers a double holds exactly
+// Physical bounds, wide enough for any VTOL vehicle from a 1 g micro drone to a 10 t air taxi and
+// narrow enough that no product of the dynamics (m g, I⁻¹ τ, the MPCs' weights times them)
+// overflows: a file cannot ask for a NaN flight (docs/files-and-faults.md).
+constexpr LegalRange kMass{1e-3, true, 1e4, true};          // kg
+constexpr LegalRange kInertia{1e-7, true, 1e6, true};       // kg m²
+constexpr LegalRange kGravity{0, true, 100, true};          // m/s²: none (space) to ten Earths
+constexpr LegalRange kDrag{0, true, 1e4, true};             // N s/m
+constexpr LegalRange kThrust{0, false, 1e7, true, true};    // N, or unlimited
+constexpr LegalRange kTorque{0, false, 1e6, true, true};    // N m, or unlimited
+constexpr LegalRange kFlightSpeed{0, false, 100, true};     // m/s along the reference
+constexpr LegalRange kAcceleration{0, false, 1e3, true};    // m/s², a hundred g
+constexpr LegalRange kSampleTime{0, false, 10, true};       // s
+constexpr LegalRange kWindSigma{0, true, 100, true};        // m/s
+constexpr LegalRange kNoise{0, true, 100, true};            // m, m/s, rad, rad/s of sensor noise
 
 struct Display {
   double min, max;
@@ -141,23 +155,23 @@ using G = SettingGroup;
 // The table, in the order of the scenario file, one function per part of the file.
 void vehicleAndReference(Table& t) {
   t.group(G::Vehicle, SettingApply::Restart);
-  t.number("vehicle.mass", "Mass", "kg", kPositive, {0.5, 50, 2, SettingScale::Log}, "Mass m of the vehicle.",
+  t.number("vehicle.mass", "Mass", "kg", kMass, {0.5, 50, 2, SettingScale::Log}, "Mass m of the vehicle.",
            [](auto& s, std::size_t) -> auto& { return s.vehicle.mass; });
-  t.vector("vehicle.inertia", {"Inertia x", "Inertia y", "Inertia z"}, "kg m²", kPositive,
+  t.vector("vehicle.inertia", {"Inertia x", "Inertia y", "Inertia z"}, "kg m²", kInertia,
            {0.01, 5, 3, SettingScale::Log}, "Diagonal of the inertia matrix I, body axes.",
            [](auto& s, std::size_t) -> auto& { return s.vehicle.inertia; });
   t.advanced();
-  t.number("vehicle.gravity", "Gravity", "m/s²", kNonNegative, {0, 20, 2, SettingScale::Linear},
+  t.number("vehicle.gravity", "Gravity", "m/s²", kGravity, {0, 20, 2, SettingScale::Linear},
            "Gravitational acceleration g, along +z (down).", [](auto& s, std::size_t) -> auto& { return s.vehicle.gravity; });
   t.group(SettingGroup::Vehicle, SettingApply::Live);  // the plant's own: no controller depends on them
   t.advanced();
-  t.vector("vehicle.drag", {"Drag x", "Drag y", "Drag z"}, "N s/m", kNonNegative, {0, 2, 2, SettingScale::Linear},
+  t.vector("vehicle.drag", {"Drag x", "Drag y", "Drag z"}, "N s/m", kDrag, {0, 2, 2, SettingScale::Linear},
            "Aerodynamic drag on the air-relative velocity, inertial axes; 0: the wind has no effect.",
            [](auto& s, std::size_t) -> auto& { return s.vehicle.drag; });
-  t.number("vehicle.thrust_max", "Thrust limit", "N", kPositiveOrInfinite, {10, 1000, 0, SettingScale::Log},
+  t.number("vehicle.thrust_max", "Thrust limit", "N", kThrust, {10, 1000, 0, SettingScale::Log},
            "Largest thrust the plant produces; infinite (null in the file): unlimited.",
            [](auto& s, std::size_t) -> auto& { return s.vehicle.thrustMax; });
-  t.vector("vehicle.torque_max", {"Torque limit x", "Torque limit y", "Torque limit z"}, "N m", kPositiveOrInfinite,
+  t.vector("vehicle.torque_max", {"Torque limit x", "Torque limit y", "Torque limit z"}, "N m", kTorque,
            {0.1, 20, 2, SettingScale::Log}, "Largest torque magnitude the plant produces per axis; infinite: unlimited.",
            [](auto& s, std::size_t) -> auto& { return s.vehicle.torqueMax; });
 
@@ -165,7 +179,7 @@ void vehicleAndReference(Table& t) {
   t.vector("reference.waypoints[i]", {"Waypoint x", "Waypoint y", "Waypoint z"}, "m", kCoordinate, kPosition,
            "Waypoint of the reference polyline, paper frame (z points down, altitude = -z).",
            [](auto& s, std::size_t i) -> auto& { return s.reference.waypoints[i]; });
-  t.number("reference.speed", "Speed", "m/s", kPositive, {0.05, 5, 2, SettingScale::Log},
+  t.number("reference.speed", "Speed", "m/s", kFlightSpeed, {0.05, 5, 2, SettingScale::Log},
            "Speed along the reference polyline.", [](auto& s, std::size_t) -> auto& { return s.reference.speed; });
   Setting& yaw = t.number("reference.yaw", "Yaw ψd", "rad", kAny, {-kPi, kPi, 1, SettingScale::Linear},
                           "Reference heading (rotation about z, which points down).",
@@ -176,7 +190,7 @@ void vehicleAndReference(Table& t) {
            "Smooth: every segment flown from rest to rest under the acceleration limit; constant: the paper's "
            "constant speed from t = 0, with steps at the corners.",
            [](auto& s, std::size_t) -> auto& { return s.reference.profile; });
-  t.number("reference.acceleration", "Acceleration", "m/s²", kPositive, {0.05, 5, 2, SettingScale::Log},
+  t.number("reference.acceleration", "Acceleration", "m/s²", kAcceleration, {0.05, 5, 2, SettingScale::Log},
            "Largest acceleration of the smooth profile.",
            [](auto& s, std::size_t) -> auto& { return s.reference.acceleration; });
   t.advanced();
@@ -212,7 +226,7 @@ void obstaclesAndRun(Table& t) {
            [](auto& s, std::size_t) -> auto& { return s.avoidance; });
 
   t.group(G::Run, SettingApply::Restart);
-  t.number("sample_time", "Sample time Ts", "s", kPositive, {0.01, 1, 3, SettingScale::Log},
+  t.number("sample_time", "Sample time Ts", "s", kSampleTime, {0.01, 1, 3, SettingScale::Log},
            "Control period Ts of both MPCs.", [](auto& s, std::size_t) -> auto& { return s.sampleTime; });
   t.group(G::Run);
   t.number("duration", "Duration", "s", kPositive, {1, 300, 1, SettingScale::Log},
@@ -316,7 +330,7 @@ void uncertainWorld(Table& t) {
            "Dryden turbulence: MIL-HDBK-1797 low-altitude levels, or the explicit sigma and scale length.",
            [](auto& s, std::size_t) -> auto& { return s.environment.wind.turbulence; });
   t.advanced();
-  t.vector("environment.wind.sigma", {"Turbulence σ u", "Turbulence σ v", "Turbulence σ w"}, "m/s", kNonNegative,
+  t.vector("environment.wind.sigma", {"Turbulence σ u", "Turbulence σ v", "Turbulence σ w"}, "m/s", kWindSigma,
            {0, 5, 2, SettingScale::Linear}, "Explicit turbulence intensity: longitudinal, lateral, vertical.",
            [](auto& s, std::size_t) -> auto& { return s.environment.wind.sigma; });
   t.vector("environment.wind.length", {"Scale length L u", "Scale length L v", "Scale length L w"}, "m", kLength,
@@ -335,16 +349,16 @@ void uncertainWorld(Table& t) {
            {-10, 10, 1, SettingScale::Linear}, "Peak wind of the gust, paper frame.",
            [](auto& s, std::size_t i) -> auto& { return s.environment.wind.gusts[i].amplitude; });
   t.group(SettingGroup::Environment, SettingApply::Live);
-  t.number("sensors.position_sigma", "Position noise σ", "m", kNonNegative, {0, 0.5, 3, SettingScale::Linear},
+  t.number("sensors.position_sigma", "Position noise σ", "m", kNoise, {0, 0.5, 3, SettingScale::Linear},
            "Standard deviation of the measured position, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.positionSigma; });
-  t.number("sensors.velocity_sigma", "Velocity noise σ", "m/s", kNonNegative, {0, 0.5, 3, SettingScale::Linear},
+  t.number("sensors.velocity_sigma", "Velocity noise σ", "m/s", kNoise, {0, 0.5, 3, SettingScale::Linear},
            "Standard deviation of the measured velocity, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.velocitySigma; });
-  t.number("sensors.attitude_sigma", "Attitude noise σ", "rad", kNonNegative, {0, 0.1, 4, SettingScale::Linear},
+  t.number("sensors.attitude_sigma", "Attitude noise σ", "rad", kNoise, {0, 0.1, 4, SettingScale::Linear},
            "Standard deviation of the measured attitude's rotation-vector error, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.attitudeSigma; });
-  t.number("sensors.rate_sigma", "Rate noise σ", "rad/s", kNonNegative, {0, 0.5, 3, SettingScale::Linear},
+  t.number("sensors.rate_sigma", "Rate noise σ", "rad/s", kNoise, {0, 0.5, 3, SettingScale::Linear},
            "Standard deviation of the measured angular velocity, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.rateSigma; });
   t.group(SettingGroup::Environment, SettingApply::Restart);

@@ -3,11 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
 
-#include <QFile>
-#include <QSaveFile>
-#include <QString>
+
+#include "core/io/output_file.hpp"
 
 namespace mpc {
 
@@ -67,26 +65,31 @@ double nearestRankPercentile(std::vector<double> values, double fraction) {
   return values[k];
 }
 
-MonteCarloStats monteCarloStats(const std::vector<RunSummary>& runs) {
-  MonteCarloStats s;
-  std::vector<double> clearances, finalErrors;
-  int collisions = 0;
-  for (const RunSummary& r : runs) {
-    collisions += r.collision ? 1 : 0;
-    clearances.push_back(r.minClearance());
-    finalErrors.push_back(r.finalTrackingError);
-    s.runsSaturated += r.saturatedSamples > 0 ? 1 : 0;
-    s.saturatedSamples += r.saturatedSamples;
-    s.runsContractionNotHeld += r.contractionViolations > 0 ? 1 : 0;
-    s.contractionNotHeldSamples += r.contractionViolations;
-  }
-  s.collision = wilsonInterval(collisions, static_cast<int>(runs.size()));
-  s.clearanceP1 = nearestRankPercentile(clearances, 0.01);
-  s.clearanceP5 = nearestRankPercentile(clearances, 0.05);
-  s.clearanceP50 = nearestRankPercentile(clearances, 0.50);
-  s.finalErrorP50 = nearestRankPercentile(finalErrors, 0.50);
-  s.finalErrorP95 = nearestRankPercentile(finalErrors, 0.95);
+void MonteCarloTally::add(const RunSummary& r) {
+  collisions_ += r.collision ? 1 : 0;
+  clearances_.push_back(r.minClearance());
+  finalErrors_.push_back(r.finalTrackingError);
+  counts_.runsSaturated += r.saturatedSamples > 0 ? 1 : 0;
+  counts_.saturatedSamples += r.saturatedSamples;
+  counts_.runsContractionNotHeld += r.contractionViolations > 0 ? 1 : 0;
+  counts_.contractionNotHeldSamples += r.contractionViolations;
+}
+
+MonteCarloStats MonteCarloTally::stats() const {
+  MonteCarloStats s = counts_;
+  s.collision = wilsonInterval(collisions_, static_cast<int>(clearances_.size()));
+  s.clearanceP1 = nearestRankPercentile(clearances_, 0.01);
+  s.clearanceP5 = nearestRankPercentile(clearances_, 0.05);
+  s.clearanceP50 = nearestRankPercentile(clearances_, 0.50);
+  s.finalErrorP50 = nearestRankPercentile(finalErrors_, 0.50);
+  s.finalErrorP95 = nearestRankPercentile(finalErrors_, 0.95);
   return s;
+}
+
+MonteCarloStats monteCarloStats(const std::vector<RunSummary>& runs) {
+  MonteCarloTally tally;
+  for (const RunSummary& r : runs) tally.add(r);
+  return tally.stats();
 }
 
 std::string formatMonteCarlo(const MonteCarloStats& s) {
@@ -107,14 +110,9 @@ std::string formatMonteCarlo(const MonteCarloStats& s) {
 
 namespace {
 
+// A study's hours are not lost to a power cut: forced to the disk before it replaces the old file.
 bool writeAtomically(const std::string& path, const std::string& text, std::string* error) {
-  QSaveFile file(QString::fromStdString(path));
-  if (!file.open(QIODevice::WriteOnly) ||
-      file.write(text.data(), static_cast<qint64>(text.size())) != static_cast<qint64>(text.size()) || !file.commit()) {
-    if (error) *error = "cannot write \"" + path + "\": " + file.errorString().toStdString();
-    return false;
-  }
-  return true;
+  return writeFileAtomically(path, text, FileSync::Durable, error);
 }
 
 std::string number(double value) {
@@ -125,73 +123,33 @@ std::string number(double value) {
 
 }  // namespace
 
-bool writeStudyCsv(const std::vector<std::string>& sweepColumns, std::size_t studySize, std::size_t obstacles,
-                   const std::vector<StudyRow>& rows, const std::string& path, std::string* error) {
+std::string studyCsvHeader(const std::vector<std::string>& sweepColumns, std::size_t obstacles) {
   std::string csv = "run,runs";
   for (const std::string& c : sweepColumns) csv += "," + c;
   csv += ",seed,collision,min_clearance";
   for (std::size_t i = 1; i <= obstacles; ++i) csv += ",obs" + std::to_string(i) + "_clearance";
   csv += ",max_error,final_error,contraction_violations,pos_failures,att_failures,saturated_samples\n";
-  for (const StudyRow& row : rows) {
-    const RunSummary& s = row.summary;
-    csv += std::to_string(row.run) + "," + std::to_string(studySize);
-    for (const std::string& v : row.values) csv += "," + v;
-    csv += "," + std::to_string(row.seed) + "," + (s.collision ? "1" : "0") + "," + number(s.minClearance());
-    for (std::size_t i = 0; i < obstacles; ++i)
-      csv += "," + number(i < s.minClearancePerObstacle.size() ? s.minClearancePerObstacle[i] : NAN);
-    csv += "," + number(s.maxTrackingError) + "," + number(s.finalTrackingError) + "," +
-           std::to_string(s.contractionViolations) + "," + std::to_string(s.positionFailures) + "," +
-           std::to_string(s.attitudeFailures) + "," + std::to_string(s.saturatedSamples) + "\n";
-  }
-  return writeAtomically(path, csv, error);
+  return csv;
 }
 
-bool mergeStudyCsv(const std::vector<std::string>& inputs, const std::string& output, std::string* error) {
-  const auto fail = [&](const std::string& problem) {
-    if (error) *error = problem;
-    return false;
-  };
-  if (inputs.empty()) return fail("--merge needs at least one file");
-  std::string header;
-  std::map<unsigned long long, std::string> rows;
-  unsigned long long studySize = 0;
-  for (const std::string& path : inputs) {
-    QFile file(QString::fromStdString(path));
-    if (!file.open(QIODevice::ReadOnly)) return fail("cannot read \"" + path + "\": " + file.errorString().toStdString());
-    int lineNumber = 0;
-    while (!file.atEnd()) {
-      std::string line = file.readLine().toStdString();
-      ++lineNumber;
-      while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
-      const std::string where = path + ", line " + std::to_string(lineNumber);
-      if (lineNumber == 1) {
-        if (line.rfind("run,runs,", 0) != 0) return fail(where + ": not a Monte Carlo study file (expected run,runs,...)");
-        if (!header.empty() && line != header) return fail(where + ": header differs from \"" + inputs.front() + "\"");
-        header = line;
-        continue;
-      }
-      if (line.empty()) continue;
-      unsigned long long run = 0, size = 0;
-      char comma = 0;
-      if (std::sscanf(line.c_str(), "%llu,%llu%c", &run, &size, &comma) != 3 || comma != ',')
-        return fail(where + ": expected the run and runs numbers first");
-      if (studySize != 0 && size != studySize)
-        return fail(where + ": belongs to a study of " + std::to_string(size) + " runs, not " + std::to_string(studySize));
-      studySize = size;
-      if (run >= size) return fail(where + ": run " + std::to_string(run) + " is beyond the study's " + std::to_string(size));
-      if (!rows.emplace(run, line).second) return fail(where + ": run " + std::to_string(run) + " appears twice");
-    }
-    if (lineNumber == 0) return fail("\"" + path + "\" is empty (expected the header row)");
-  }
-  if (rows.size() != studySize) {
-    unsigned long long missing = 0;
-    while (rows.count(missing)) ++missing;
-    return fail("the shards hold " + std::to_string(rows.size()) + " of the study's " + std::to_string(studySize) +
-                " runs (run " + std::to_string(missing) + " is missing)");
-  }
-  std::string csv = header + "\n";
-  for (const auto& [run, line] : rows) csv += line + "\n";
-  return writeAtomically(output, csv, error);
+std::string studyCsvRow(const StudyRow& row, std::size_t studySize, std::size_t obstacles) {
+  const RunSummary& s = row.summary;
+  std::string csv = std::to_string(row.run) + "," + std::to_string(studySize);
+  for (const std::string& v : row.values) csv += "," + v;
+  csv += "," + std::to_string(row.seed) + "," + (s.collision ? "1" : "0") + "," + number(s.minClearance());
+  for (std::size_t i = 0; i < obstacles; ++i)
+    csv += "," + number(i < s.minClearancePerObstacle.size() ? s.minClearancePerObstacle[i] : NAN);
+  csv += "," + number(s.maxTrackingError) + "," + number(s.finalTrackingError) + "," +
+         std::to_string(s.contractionViolations) + "," + std::to_string(s.positionFailures) + "," +
+         std::to_string(s.attitudeFailures) + "," + std::to_string(s.saturatedSamples) + "\n";
+  return csv;
+}
+
+bool writeStudyCsv(const std::vector<std::string>& sweepColumns, std::size_t studySize, std::size_t obstacles,
+                   const std::vector<StudyRow>& rows, const std::string& path, std::string* error) {
+  std::string csv = studyCsvHeader(sweepColumns, obstacles);
+  for (const StudyRow& row : rows) csv += studyCsvRow(row, studySize, obstacles);
+  return writeAtomically(path, csv, error);
 }
 
 }  // namespace mpc

@@ -52,6 +52,19 @@ struct MonteCarloStats {
   long contractionNotHeldSamples = 0;
 };
 MonteCarloStats monteCarloStats(const std::vector<RunSummary>& runs);
+// A study's statistics gathered run by run (the figures monteCarloStats takes, 16 bytes a run).
+class MonteCarloTally {
+ public:
+  void add(const RunSummary& run);
+  MonteCarloStats stats() const;
+  std::size_t runs() const { return clearances_.size(); }
+
+ private:
+  std::vector<double> clearances_, finalErrors_;
+  int collisions_ = 0;
+  MonteCarloStats counts_;
+};
+
 // Nearest-rank percentile (fraction in (0, 1]); 0 for no values.
 double nearestRankPercentile(std::vector<double> values, double fraction);
 std::string formatMonteCarlo(const MonteCarloStats& stats);
@@ -68,9 +81,15 @@ struct StudyRow {
 };
 bool writeStudyCsv(const std::vector<std::string>& sweepColumns, std::size_t studySize, std::size_t obstacles,
                    const std::vector<StudyRow>& rows, const std::string& path, std::string* error);
+// Its header line and one row, each with its line end.
+std::string studyCsvHeader(const std::vector<std::string>& sweepColumns, std::size_t obstacles);
+std::string studyCsvRow(const StudyRow& row, std::size_t studySize, std::size_t obstacles);
 
 // Joins the CSVs of a study's shards into the file one machine would have written: same header
-// in every file, rows ordered by run, each of the study's runs exactly once.
+// in every file, rows ordered by run, each of the study's runs exactly once. Every row is
+// checked (its field count against the header, every cell a number, the run index an integer of
+// the study, a line end after the last row) and a bad one named by file and line. Files whose
+// runs do not interleave (shards do not) are copied through without holding their rows.
 bool mergeStudyCsv(const std::vector<std::string>& inputs, const std::string& output, std::string* error);
 
 }  // namespace mpc

@@ -10,6 +10,8 @@
 #include <system_error>
 #include <utility>
 
+#include <unistd.h>
+
 #include "core/io/output_file.hpp"
 #include "core/plant/so3.hpp"
 
@@ -272,6 +274,8 @@ void appendRow(std::string& out, const SampleRecord& record, std::size_t obstacl
 
 }  // namespace
 
+std::vector<std::string_view> splitCsvLine(std::string_view line) { return splitCells(line); }
+
 std::string runCsvRow(const SampleRecord& record, std::size_t obstacleColumns) {
   std::string out;
   appendRow(out, record, obstacleColumns);
@@ -302,12 +306,18 @@ bool writeRunCsv(const std::vector<SampleRecord>& records, const std::string& pa
 }
 
 bool readRunCsv(const std::string& path, std::vector<SampleRecord>* records, std::string* error) {
-  QFile file(QString::fromStdString(path));
   const auto fail = [&](const std::string& problem) {
     if (error) *error = "cannot read \"" + path + "\": " + problem;
     return false;
   };
-  if (!file.open(QIODevice::ReadOnly)) return fail(file.errorString().toStdString());
+  std::string notRegular;
+  const int fd = openRegularForReading(path, &notRegular);  // a FIFO or device is refused, never waited on
+  if (fd < 0) return fail(notRegular);
+  QFile file;
+  if (!file.open(fd, QIODevice::ReadOnly, QFileDevice::AutoCloseHandle)) {
+    ::close(fd);
+    return fail(file.errorString().toStdString());
+  }
   std::vector<const char*> names = columnNames();
   bool legacy = false;
   std::vector<SampleRecord> result;

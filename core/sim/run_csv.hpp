@@ -2,6 +2,7 @@
 // Run files: CSV, one header row, one row per control sample; the paper's frame (e3 down).
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/io/output_file.hpp"
@@ -19,6 +20,8 @@ std::string runCsvRow(const SampleRecord& record, std::size_t obstacleColumns = 
 // to the disk first.
 bool writeRunCsv(const std::vector<SampleRecord>& records, const std::string& path, std::string* error,
                  FileSync sync = FileSync::Durable);
+// The cells of one CSV line split at its commas (no quoting: the project's CSVs hold numbers).
+std::vector<std::string_view> splitCsvLine(std::string_view line);
 // Reads a file written by writeRunCsv. On failure returns false and names the line and column.
 bool readRunCsv(const std::string& path, std::vector<SampleRecord>* records, std::string* error);
 

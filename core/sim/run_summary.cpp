@@ -5,8 +5,6 @@
 #include <cstdio>
 #include <limits>
 
-#include <QSaveFile>
-#include <QString>
 
 #include "core/io/output_file.hpp"
 
@@ -47,6 +45,20 @@ double RunSummary::minClearance() const {
   return c;
 }
 
+std::string nonFiniteProblem(const SampleRecord& r) {
+  const char* what = !r.state.position.allFinite()          ? "position"
+                     : !r.state.velocity.allFinite()        ? "velocity"
+                     : !r.state.attitude.allFinite()        ? "attitude"
+                     : !r.state.angularVelocity.allFinite() ? "angular velocity"
+                     : !std::isfinite(r.thrust)             ? "thrust"
+                     : !r.torque.allFinite()                ? "torque"
+                                                            : nullptr;
+  if (!what) return {};
+  char text[128];
+  std::snprintf(text, sizeof text, "the vehicle's %s became non-finite (NaN or infinite) at t = %.6g s", what, r.t);
+  return text;
+}
+
 RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord>& records, double wallSeconds) {
   RunSummary s;
   s.samples = static_cast<int>(records.size());
@@ -57,6 +69,7 @@ RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord
   const std::vector<Vec3>& waypoints = scenario.reference.waypoints;
   double mostProgress = -std::numeric_limits<double>::infinity();
   for (const SampleRecord& r : records) {
+    if (s.failure.empty()) s.failure = nonFiniteProblem(r);
     const double progress = progressAlong(waypoints, r.state.position);
     mostProgress = std::max(mostProgress, progress);
     s.maxBackwardMotion = std::max(s.maxBackwardMotion, mostProgress - progress);
@@ -94,6 +107,10 @@ std::string formatSummary(const Scenario& scenario, const RunSummary& s) {
   std::snprintf(line, sizeof line, "samples: %d (%.2f s simulated, avoidance %s)\n", s.samples,
                 s.samples * scenario.sampleTime, toString(scenario.avoidance));
   add(line);
+  if (!s.failure.empty()) {  // no verdict: "collision: no" after a NaN would be a false safety claim
+    out += "FAILED: " + s.failure + "; the run was stopped there and has no collision verdict\n";
+    return out;
+  }
   std::snprintf(line, sizeof line, "collision: %s\n", s.collision ? "YES" : "no");
   add(line);
   for (size_t i = 0; i < s.minClearancePerObstacle.size(); ++i) {
@@ -151,32 +168,33 @@ std::string csvCell(const std::string& text) {
 }
 }  // namespace
 
-bool writeSummaryCsv(const std::vector<std::string>& labelColumns, const std::vector<SummaryRow>& rows,
-                     const std::string& path, std::string* error) {
+std::string summaryCsvHeader(const std::vector<std::string>& labelColumns) {
   std::string csv;
   for (const std::string& column : labelColumns) csv += csvCell(column) + ",";
   csv += "collision,min_clearance,max_error,final_error,contraction_violations,pos_failures,att_failures,"
          "pos_median_ms,pos_p99_ms,att_median_ms,att_p99_ms,real_time_factor,arrived,final_distance_to_goal,"
          "max_backward_motion,releases_no_control,releases_obstacle,releases_solver,releases_attitude\n";
-  for (const SummaryRow& row : rows) {
-    for (const std::string& label : row.labels) csv += csvCell(label) + ",";
-    const RunSummary& s = row.summary;
-    char cells[512];
-    std::snprintf(cells, sizeof cells, "%d,%.6g,%.6g,%.6g,%d,%d,%d,%.4g,%.4g,%.4g,%.4g,%.4g,%d,%.6g,%.6g,%d,%d,%d,%d\n",
-                  s.collision ? 1 : 0, s.minClearance(), s.maxTrackingError, s.finalTrackingError, s.contractionViolations,
-                  s.positionFailures, s.attitudeFailures, s.positionSolveMedianMs, s.positionSolveP99Ms,
-                  s.attitudeSolveMedianMs, s.attitudeSolveP99Ms, s.realTimeFactor, s.arrived ? 1 : 0,
-                  s.finalDistanceToGoal, s.maxBackwardMotion, s.releases[1], s.releases[2], s.releases[3], s.releases[4]);
-    csv += cells;
-  }
-  QSaveFile file(QString::fromStdString(path));
-  file.setDirectWriteFallback(true);  // see writeRunCsv
-  if (!file.open(QIODevice::WriteOnly) || file.write(csv.data(), static_cast<qint64>(csv.size())) != static_cast<qint64>(csv.size()) ||
-      !file.commit()) {
-    if (error) *error = writeFailure(path, file.errorString().toStdString());
-    return false;
-  }
-  return true;
+  return csv;
+}
+
+std::string summaryCsvRow(const SummaryRow& row) {
+  std::string csv;
+  for (const std::string& label : row.labels) csv += csvCell(label) + ",";
+  const RunSummary& s = row.summary;
+  char cells[512];
+  std::snprintf(cells, sizeof cells, "%d,%.6g,%.6g,%.6g,%d,%d,%d,%.4g,%.4g,%.4g,%.4g,%.4g,%d,%.6g,%.6g,%d,%d,%d,%d\n",
+                s.collision ? 1 : 0, s.minClearance(), s.maxTrackingError, s.finalTrackingError, s.contractionViolations,
+                s.positionFailures, s.attitudeFailures, s.positionSolveMedianMs, s.positionSolveP99Ms,
+                s.attitudeSolveMedianMs, s.attitudeSolveP99Ms, s.realTimeFactor, s.arrived ? 1 : 0,
+                s.finalDistanceToGoal, s.maxBackwardMotion, s.releases[1], s.releases[2], s.releases[3], s.releases[4]);
+  return csv + cells;
+}
+
+bool writeSummaryCsv(const std::vector<std::string>& labelColumns, const std::vector<SummaryRow>& rows,
+                     const std::string& path, std::string* error) {
+  std::string csv = summaryCsvHeader(labelColumns);
+  for (const SummaryRow& row : rows) csv += summaryCsvRow(row);
+  return writeFileAtomically(path, csv, FileSync::Durable, error);
 }
 
 }  // namespace mpc

@@ -29,10 +29,17 @@ struct RunSummary {
   double positionSolveMedianMs = 0.0, positionSolveP99Ms = 0.0;
   double attitudeSolveMedianMs = 0.0, attitudeSolveP99Ms = 0.0;
   double realTimeFactor = 0.0;                  // simulated seconds per wall-clock second
+  // Why the run failed, "" when it did not: the state or the controls turned non-finite (NaN or
+  // infinite), e.g. "the vehicle's velocity became NaN at t = 3.2 s". A failed run has no
+  // collision verdict: its figures after that sample mean nothing.
+  std::string failure;
 
   // Over every obstacle; +inf without obstacles.
   double minClearance() const;
 };
+
+// What of `record` is not finite ("the vehicle's position became NaN at t = 3.2 s"), "" if all is.
+std::string nonFiniteProblem(const SampleRecord& record);
 
 // Arc length along `waypoints` of the point of the polyline nearest to `p`.
 double progressAlong(const std::vector<Vec3>& waypoints, const Vec3& p);
@@ -53,5 +60,8 @@ struct SummaryRow {
 };
 bool writeSummaryCsv(const std::vector<std::string>& labelColumns, const std::vector<SummaryRow>& rows,
                      const std::string& path, std::string* error);
+// Its header line and one row, each with its line end (for a study written as it streams).
+std::string summaryCsvHeader(const std::vector<std::string>& labelColumns);
+std::string summaryCsvRow(const SummaryRow& row);
 
 }  // namespace mpc

@@ -7,6 +7,7 @@
 #include "core/control/position_mpc.hpp"
 #include "core/io/scenario_io.hpp"
 #include "core/io/settings.hpp"
+#include "core/sim/run_summary.hpp"
 
 namespace mpc {
 namespace {
@@ -84,7 +85,11 @@ double Simulation::duration() const {
   return scenario_.duration == kAutoDuration ? reference_.travelTime() + kSettlingTime : scenario_.duration;
 }
 
-bool Simulation::finished() const { return stepIndex_ >= static_cast<int>(std::lround(duration() / scenario_.sampleTime)); }
+bool Simulation::finished() const {
+  // A state gone non-finite ends the run there: every later sample would be NaN (run_summary.hpp).
+  if (!records_.empty() && !nonFiniteProblem(records_.back()).empty()) return true;
+  return stepIndex_ >= static_cast<int>(std::lround(duration() / scenario_.sampleTime));
+}
 
 void Simulation::runToEnd() {
   while (!finished()) step();

@@ -31,25 +31,45 @@ bool parseSweepAxis(const std::string& text, SweepAxis* axis, std::string* error
   return true;
 }
 
+std::size_t sweepPointCount(const std::vector<SweepAxis>& axes) {
+  std::size_t count = 1;
+  for (const SweepAxis& a : axes) count *= a.values.size();
+  return count;
+}
+
+bool sweepPoint(const Scenario& scenario, const std::vector<SweepAxis>& axes, std::size_t index, StudyPoint* point,
+                std::string* error) {
+  point->scenario = scenario;
+  point->values.clear();
+  const std::size_t inner = axes.size() > 1 ? axes[1].values.size() : 1;
+  const std::size_t at[2] = {index / inner, index % inner};
+  for (std::size_t axis = 0; axis < axes.size() && axis < 2; ++axis) {
+    const double value = axes[axis].values[at[axis]];
+    if (!setScenarioNumber(&point->scenario, axes[axis].path, value, error)) return false;
+    char text[64];
+    std::snprintf(text, sizeof text, "%.6g", value);
+    point->values.push_back(text);
+  }
+  return true;
+}
+
+bool checkSweepValues(const Scenario& scenario, const std::vector<SweepAxis>& axes, std::string* error) {
+  for (const SweepAxis& axis : axes) {
+    for (const double value : axis.values) {
+      Scenario trial = scenario;
+      if (!setScenarioNumber(&trial, axis.path, value, error)) return false;
+    }
+  }
+  return true;
+}
+
 bool sweepPoints(const Scenario& scenario, const std::vector<SweepAxis>& axes, std::vector<StudyPoint>* points,
                  std::string* error) {
-  if (axes.empty()) {
-    points->push_back({{}, scenario});
-    return true;
-  }
-  const std::vector<double> second = axes.size() > 1 ? axes[1].values : std::vector<double>{0.0};
-  for (double a : axes[0].values) {
-    for (double b : second) {
-      StudyPoint point{{}, scenario};
-      for (size_t axis = 0; axis < axes.size() && axis < 2; ++axis) {
-        const double value = axis == 0 ? a : b;
-        if (!setScenarioNumber(&point.scenario, axes[axis].path, value, error)) return false;
-        char text[64];
-        std::snprintf(text, sizeof text, "%.6g", value);
-        point.values.push_back(text);
-      }
-      points->push_back(point);
-    }
+  const std::size_t count = sweepPointCount(axes);
+  for (std::size_t i = 0; i < count; ++i) {
+    StudyPoint point;
+    if (!sweepPoint(scenario, axes, i, &point, error)) return false;
+    points->push_back(std::move(point));
   }
   return true;
 }

@@ -25,4 +25,13 @@ bool parseSweepAxis(const std::string& text, SweepAxis* axis, std::string* error
 bool sweepPoints(const Scenario& scenario, const std::vector<SweepAxis>& axes, std::vector<StudyPoint>* points,
                  std::string* error);
 
+// The study's grid without holding it: how many points, and point `index` (first axis outermost),
+// each value applied through the checked setter as sweepPoints does.
+std::size_t sweepPointCount(const std::vector<SweepAxis>& axes);
+bool sweepPoint(const Scenario& scenario, const std::vector<SweepAxis>& axes, std::size_t index, StudyPoint* point,
+                std::string* error);
+// Every value of every axis tried alone on `scenario`, so that a value the file refuses is named
+// before anything flies (a combination refused only with another value is found when built).
+bool checkSweepValues(const Scenario& scenario, const std::vector<SweepAxis>& axes, std::string* error);
+
 }  // namespace mpc

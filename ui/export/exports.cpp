@@ -6,6 +6,7 @@
 #include <QWidget>
 
 #include "core/sim/run_csv.hpp"
+#include "ui/files/write_file.hpp"
 #include "ui/model/document_files.hpp"
 #include "ui/plots/plots_panel.hpp"
 #include "ui/sim/record_feed.hpp"
@@ -51,9 +52,11 @@ void Exports::exportPlotsDialog() {
   if (!path.isEmpty()) exportPlots(path);
 }
 
-bool Exports::reportImageWrite(bool written, const QString& path, const QString& what) {
+bool Exports::reportImageWrite(bool written, const QString& path, const QString& what, const QString& error) {
   if (!written) {
-    showError(parent_, tr("Cannot export %1").arg(what), tr("Could not write %1").arg(QDir::toNativeSeparators(path)));
+    showError(parent_, tr("Cannot export %1").arg(what),
+              tr("Could not write %1\n\n%2\n\nAn existing file of that name is kept as it was.")
+                  .arg(QDir::toNativeSeparators(path), error));
     return false;
   }
   emit message(tr("Saved the %1 to %2").arg(what, QDir::toNativeSeparators(path)), 8000);
@@ -62,16 +65,21 @@ bool Exports::reportImageWrite(bool written, const QString& path, const QString&
 
 bool Exports::exportPlots(const QString& path) {
   const bool svg = QFileInfo(path).suffix().compare(QLatin1String("svg"), Qt::CaseInsensitive) == 0;
-  return reportImageWrite(svg ? plots_->exportSvg(path) : plots_->exportPng(path), path, tr("plots"));
+  QString error;
+  const bool written = svg ? plots_->exportSvg(path, &error) : plots_->exportPng(path, &error);
+  return reportImageWrite(written, path, tr("plots"), error);
 }
 
 bool Exports::exportPlotsPng(const QString& path) {
-  return reportImageWrite(plots_->exportPng(path), path, tr("plots"));
+  QString error;
+  const bool written = plots_->exportPng(path, &error);
+  return reportImageWrite(written, path, tr("plots"), error);
 }
 
 bool Exports::exportViewPng(const QString& path) {
-  const QImage image = view_->renderImage();
-  return reportImageWrite(!image.isNull() && image.save(path, "PNG"), path, tr("view"));
+  QString error;
+  const bool written = writePng(view_->renderImage(), path, &error);
+  return reportImageWrite(written, path, tr("view"), error);
 }
 
 }  // namespace mpcui

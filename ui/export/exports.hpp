@@ -32,7 +32,7 @@ class Exports : public QObject {
 
  private:
   // The message box or the status message after writing an image ("plots", "view").
-  bool reportImageWrite(bool written, const QString& path, const QString& what);
+  bool reportImageWrite(bool written, const QString& path, const QString& what, const QString& error);
 
   RecordFeed* feed_;
   SceneView* view_;

@@ -6,12 +6,12 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QLockFile>
-#include <QSaveFile>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QTimer>
 #include <QUndoStack>
 
+#include "core/io/output_file.hpp"
 #include "core/io/scenario_io.hpp"
 #include "ui/model/scenario_document.hpp"
 
@@ -110,9 +110,9 @@ void Autosave::readFound() {
   found_.error = QString::fromStdString(r.error);
   found_.savedAt = QFileInfo(filePath()).lastModified();
   // The side file only names the document; without it the copy is still restorable, untitled.
-  QFile meta(metaPath());
-  if (meta.open(QIODevice::ReadOnly)) {
-    const QJsonObject o = QJsonDocument::fromJson(meta.readAll()).object();
+  std::string meta, unread;
+  if (mpc::readRegularFile(metaPath().toStdString(), 1 << 20, &meta, &unread)) {
+    const QJsonObject o = QJsonDocument::fromJson(QByteArray::fromStdString(meta)).object();
     found_.documentPath = o.value(QStringLiteral("document")).toString();
     found_.displayName = o.value(QStringLiteral("display_name")).toString();
   }
@@ -170,13 +170,10 @@ void Autosave::saveNow() {
   QJsonObject meta;
   meta.insert(QStringLiteral("document"), document_->filePath());
   meta.insert(QStringLiteral("display_name"), document_->displayName());
-  QSaveFile side(metaPath());
   std::string error;
-  if (!side.open(QIODevice::WriteOnly) || side.write(QJsonDocument(meta).toJson()) < 0 || !side.commit()) {
-    error = QStringLiteral("cannot write \"%1\": %2").arg(metaPath(), side.errorString()).toStdString();
-  } else {
+  if (mpc::writeFileAtomically(metaPath().toStdString(), QJsonDocument(meta).toJson().toStdString(), mpc::FileSync::Durable,
+                               &error))
     mpc::saveScenarioFile(document_->scenario(), filePath().toStdString(), &error);
-  }
   if (error.empty()) {
     lastFailure_.clear();
     QSettings().remove(discardedKey(filePath()));  // this session's copy is no discarded one

@@ -14,6 +14,7 @@
 #include <sys/stat.h>
 
 #include "core/io/mission.hpp"
+#include "core/io/output_file.hpp"
 #include "core/io/scenario_io.hpp"
 #include "ui/mission/mission_actions.hpp"
 #include "ui/model/autosave.hpp"
@@ -159,6 +160,10 @@ bool DocumentFiles::openFile(const QString& path) {
                   .arg(QDir::toNativeSeparators(path), QString::fromStdString(result.error)));
     return false;
   }
+  return adoptLoaded(path, result);
+}
+
+bool DocumentFiles::adoptLoaded(const QString& path, const mpc::ScenarioLoadResult& result) {
   document_->replace(result.scenario, path);
   addRecentFile(path);
   QString msg = tr("Opened %1").arg(QFileInfo(path).fileName());
@@ -184,7 +189,7 @@ bool DocumentFiles::openAtStart(const QString& path) {
                   .arg(QDir::toNativeSeparators(path), QString::fromStdString(result.error), documentName()));
     return false;
   }
-  return openFile(path);
+  return adoptLoaded(path, result);  // read once: a second read could see another file
 }
 
 bool DocumentFiles::save() {
@@ -219,6 +224,14 @@ bool DocumentFiles::saveFile(const QString& path) {
     if (box.clickedButton() == saveAsButton) return saveAs();
     if (box.clickedButton() != overwrite) return false;
   }
+  // A scenario goes to a file: "saved" to /dev/null or a pipe, the work would be gone while the
+  // title and the autosave said it was safe.
+  if (const std::string notFile = mpc::notARegularFile(path.toStdString()); !notFile.empty()) {
+    showError(parent_, tr("Cannot save scenario"),
+              tr("%1\n\n%2: a scenario is saved to a file. Your changes are kept here, unsaved.")
+                  .arg(QDir::toNativeSeparators(path), QString::fromStdString(notFile)));
+    return false;
+  }
   const std::string invalid = mpc::validateScenario(document_->scenario());
   if (!invalid.empty()) {
     showError(parent_, tr("Cannot save scenario"),
@@ -227,8 +240,13 @@ bool DocumentFiles::saveFile(const QString& path) {
   }
   std::string error;
   if (!mpc::saveScenarioFile(document_->scenario(), path.toStdString(), &error)) {
+    if (autosave_) autosave_->saveNow();  // the work is on disk somewhere before the dialog waits
+    const bool copied = autosave_ && autosave_->active() && QFileInfo::exists(autosave_->filePath());
     showError(parent_, tr("Cannot save scenario"),
-              tr("%1\n\n%2").arg(QDir::toNativeSeparators(path), QString::fromStdString(error)));
+              tr("%1\n\n%2\n\nYour changes are kept here, unsaved%3.")
+                  .arg(QDir::toNativeSeparators(path), QString::fromStdString(error),
+                       copied ? tr(", and in the autosave copy %1").arg(QDir::toNativeSeparators(autosave_->filePath()))
+                              : QString()));
     return false;
   }
   document_->setFilePath(path);

@@ -7,6 +7,7 @@
 #include <QObject>
 #include <QStringList>
 
+#include "core/io/scenario_io.hpp"
 #include "ui/files/file_dialogs.hpp"
 
 class QFileSystemWatcher;
@@ -72,6 +73,8 @@ class DocumentFiles : public QObject {
   void missionImported(const QString& fileName, const QStringList& notes);
 
  private:
+  // The document takes a scenario loaded from `path`, with the message naming its warnings.
+  bool adoptLoaded(const QString& path, const mpc::ScenarioLoadResult& result);
   void addRecentFile(const QString& path);
   void refreshRecentMenu();
   void forgetRecentFile(const QString& path);

@@ -15,12 +15,13 @@
 #include <QLineSeries>
 #include <QPainter>
 #include <QPen>
-#include <QSaveFile>
+#include <QBuffer>
 #include <QSvgGenerator>
 #include <QTimer>
 #include <QVBoxLayout>
 #include <QValueAxis>
 
+#include "ui/files/write_file.hpp"
 #include "ui/sim/record_feed.hpp"
 
 namespace mpcui {
@@ -502,28 +503,34 @@ QImage PlotsPanel::render() const {
   return image;
 }
 
-// Both exports write through QSaveFile: a failure midway leaves the previous file as it was.
-bool PlotsPanel::exportPng(const QString& path) const {
-  const QImage image = render();
-  QSaveFile file(path);
-  return file.open(QIODevice::WriteOnly) && image.save(&file, "PNG") && file.commit();
-}
+// Both exports are made in memory and written through the one write path (write_file.hpp): a
+// failure midway leaves the previous file as it was.
+bool PlotsPanel::exportPng(const QString& path, QString* error) const { return writePng(render(), path, error); }
 
-bool PlotsPanel::exportSvg(const QString& path) const {
+bool PlotsPanel::exportSvg(const QString& path, QString* error) const {
   QCoreApplication::processEvents(QEventLoop::ExcludeUserInputEvents);
-  QSaveFile file(path);
-  if (!file.open(QIODevice::WriteOnly)) return false;
+  QByteArray bytes;
+  QBuffer buffer(&bytes);
+  buffer.open(QIODevice::WriteOnly);
   const QSize size = stackSize();
   QSvgGenerator svg;
-  svg.setOutputDevice(&file);
+  svg.setOutputDevice(&buffer);
   svg.setSize(size);
   svg.setViewBox(QRect(QPoint(0, 0), size));
   svg.setTitle(QStringLiteral("mpc-planner plots"));
   QPainter painter;
-  if (!painter.begin(&svg)) return false;
+  if (!painter.begin(&svg)) {
+    if (error) *error = QStringLiteral("the SVG drawing could not be started");
+    return false;
+  }
   painter.fillRect(QRect(QPoint(0, 0), size), Qt::white);
   paintStack(&painter);
-  return painter.end() && file.commit();
+  if (!painter.end()) {
+    if (error) *error = QStringLiteral("the SVG drawing could not be finished");
+    return false;
+  }
+  buffer.close();
+  return writeFileSafely(path, bytes, error);
 }
 
 }  // namespace mpcui

@@ -74,8 +74,9 @@ class PlotsPanel : public QWidget {
   std::optional<double> cursor() const { return cursor_; }
 
   // Every chart, stacked, as one image: PNG (raster) or SVG (vector, for papers and reports).
-  bool exportPng(const QString& path) const;
-  bool exportSvg(const QString& path) const;
+  // False with the cause ("cannot write "PATH": No space left on device") in *error.
+  bool exportPng(const QString& path, QString* error = nullptr) const;
+  bool exportSvg(const QString& path, QString* error = nullptr) const;
   QImage render() const;
 
  private:

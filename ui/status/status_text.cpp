@@ -5,6 +5,7 @@
 #include <QRegularExpression>
 
 #include "core/io/scenario.hpp"
+#include "core/sim/run_summary.hpp"
 
 namespace mpcui {
 
@@ -59,6 +60,11 @@ StatusBadges StatusText::badges(const SimSnapshot& s) {
                              .arg(r.positionContractionOk ? "" : "position")
                              .arg(r.attitudeContractionOk ? "" : (r.positionContractionOk ? "attitude" : ", attitude")),
                    r.contractionOk() ? QString() : warning};
+  // A state gone non-finite has no clearance (it showed as ∞): the run failed, and says why.
+  if (const std::string failure = mpc::nonFiniteProblem(r); !failure.empty()) {
+    b.clearance = Badge{tr("RUN FAILED: %1").arg(QString::fromStdString(failure)), QLatin1String(kCollision)};
+    return b;
+  }
   const QString clearance = clearanceText(r.minClearance);
   b.clearance =
       s.collision
@@ -73,7 +79,9 @@ QString StatusText::rate(double realTimeFactor, double framesPerSecond) {
 }
 
 QString StatusText::liveHud(const SimSnapshot& s, SimSpeed speed) {
+  const bool nonFinite = s.haveRecord && !mpc::nonFiniteProblem(s.last).empty();
   const QString state = !s.error.empty() ? tr("stopped on an error")
+                        : nonFinite      ? tr("FAILED: the state became non-finite")
                         : s.finished     ? tr("finished")
                         : s.running      ? tr("running, %1").arg(speedName(speed))
                                          : tr("paused");

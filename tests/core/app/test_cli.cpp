@@ -13,29 +13,11 @@
 #include "core/sim/run_csv.hpp"
 #include "core/io/scenario_io.hpp"
 #include "core/io/settings.hpp"
+#include "tests/core/app/cli_support.hpp"
 
-namespace {
-
-struct Result {
-  int exitCode;
-  std::string output;
-};
-
-Result run(const std::string& arguments) {
-  const std::string command = std::string(MPC_SIM_EXE) + " " + arguments + " 2>&1";
-  Result r{-1, {}};
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  char buffer[512];
-  while (fgets(buffer, sizeof buffer, pipe)) r.output += buffer;
-  const int status = pclose(pipe);
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string scenario(const char* name) { return std::string(MPC_SOURCE_DIR) + "/resources/scenarios/" + name; }
-
-}  // namespace
+using mpctest::Result;
+using mpctest::run;
+using mpctest::scenario;
 
 TEST(MpcSim, RunsThePaperScenarioAndWritesTheCsv) {
   const std::string out = testing::TempDir() + "/paper-run.csv";

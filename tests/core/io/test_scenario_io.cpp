@@ -349,11 +349,17 @@ const BadCase kBadCases[] = {
      "obstacles[1].radius: must be in [0.05, 1e+05] (got -0.5)"},
     {"zero radius", R"({"obstacles": [{"radius": 0}]})", "obstacles[0].radius: must be in [0.05, 1e+05] (got 0)"},
     {"enormous radius", R"({"obstacles": [{"radius": 2e6}]})", "obstacles[0].radius: must be in [0.05, 1e+05] (got 2e+06)"},
-    {"zero mass", R"({"vehicle": {"mass": 0}})", "vehicle.mass: must be > 0 (got 0)"},
-    {"zero inertia entry", R"({"vehicle": {"inertia": [0.3, 0.3, 0]}})", "vehicle.inertia[2]: must be > 0"},
-    {"negative gravity", R"({"vehicle": {"gravity": -9.81}})", "vehicle.gravity: must be >= 0"},
-    {"zero speed", R"({"reference": {"speed": 0}})", "reference.speed: must be > 0"},
-    {"zero sample time", R"({"sample_time": 0})", "sample_time: must be > 0"},
+    {"zero mass", R"({"vehicle": {"mass": 0}})", "vehicle.mass: must be in [0.001, 10000] (got 0)"},
+    {"absurd mass", R"({"vehicle": {"mass": 1e308}})", "vehicle.mass: must be in [0.001, 10000] (got 1e+308)"},
+    {"absurd gravity", R"({"vehicle": {"gravity": 1e308}})", "vehicle.gravity: must be in [0, 100] (got 1e+308)"},
+    {"absurd inertia", R"({"vehicle": {"inertia": [0.3, 1e300, 0.5]}})", "vehicle.inertia[1]: must be in [1e-07, 1e+06]"},
+    {"absurd speed", R"({"reference": {"speed": 1e200}})", "reference.speed: must be in (0, 100] (got 1e+200)"},
+    {"absurd thrust limit", R"({"vehicle": {"thrust_max": 1e300}})", "vehicle.thrust_max: must be in (0, 1e+07]"},
+    {"absurd sensor noise", R"({"sensors": {"velocity_sigma": 1e300}})", "sensors.velocity_sigma: must be in [0, 100]"},
+    {"zero inertia entry", R"({"vehicle": {"inertia": [0.3, 0.3, 0]}})", "vehicle.inertia[2]: must be in [1e-07, 1e+06] (got 0)"},
+    {"negative gravity", R"({"vehicle": {"gravity": -9.81}})", "vehicle.gravity: must be in [0, 100] (got -9.81)"},
+    {"zero speed", R"({"reference": {"speed": 0}})", "reference.speed: must be in (0, 100] (got 0)"},
+    {"zero sample time", R"({"sample_time": 0})", "sample_time: must be in (0, 10] (got 0)"},
     {"negative duration", R"({"duration": -1})", "duration: must be > 0"},
     {"too many samples", R"({"sample_time": 0.0001, "duration": 1000})", "duration: must be at most 1e+06 samples"},
     {"horizon below sample time", R"({"sample_time": 0.5, "attitude_mpc": {"horizon": 0.2}})",
@@ -390,13 +396,13 @@ const BadCase kBadCases[] = {
     {"unknown shape", R"({"obstacles": [{"shape": "cube"}]})",
      R"(obstacles[0].shape: unknown shape "cube" (expected "sphere" or "cylinder"))"},
     // the uncertain world
-    {"negative drag", R"({"vehicle": {"drag": [0.3, -0.3, 0.5]}})", "vehicle.drag[1]: must be >= 0 (got -0.3)"},
-    {"zero thrust limit", R"({"vehicle": {"thrust_max": 0}})", "vehicle.thrust_max: must be > 0 (got 0)"},
-    {"negative torque limit", R"({"vehicle": {"torque_max": [2, 2, -1]}})", "vehicle.torque_max[2]: must be > 0 (got -1)"},
-    {"negative position sigma", R"({"sensors": {"position_sigma": -0.02}})", "sensors.position_sigma: must be >= 0 (got -0.02)"},
-    {"negative rate sigma", R"({"sensors": {"rate_sigma": -1}})", "sensors.rate_sigma: must be >= 0"},
+    {"negative drag", R"({"vehicle": {"drag": [0.3, -0.3, 0.5]}})", "vehicle.drag[1]: must be in [0, 10000] (got -0.3)"},
+    {"zero thrust limit", R"({"vehicle": {"thrust_max": 0}})", "vehicle.thrust_max: must be in (0, 1e+07] (got 0)"},
+    {"negative torque limit", R"({"vehicle": {"torque_max": [2, 2, -1]}})", "vehicle.torque_max[2]: must be in (0, 1e+06] (got -1)"},
+    {"negative position sigma", R"({"sensors": {"position_sigma": -0.02}})", "sensors.position_sigma: must be in [0, 100] (got -0.02)"},
+    {"negative rate sigma", R"({"sensors": {"rate_sigma": -1}})", "sensors.rate_sigma: must be in [0, 100] (got -1)"},
     {"negative turbulence sigma", R"({"environment": {"wind": {"turbulence": "explicit", "sigma": [1, -1, 1]}}})",
-     "environment.wind.sigma[1]: must be >= 0 (got -1)"},
+     "environment.wind.sigma[1]: must be in [0, 100] (got -1)"},
     {"unknown turbulence level", R"({"environment": {"wind": {"turbulence": "stormy"}}})",
      R"(environment.wind.turbulence: unknown turbulence level "stormy" (expected "none", "light", "moderate", "severe" or "explicit"))"},
     {"negative gust duration", R"({"environment": {"wind": {"gusts": [{"start": 6, "duration": -2, "amplitude": [0, 3, 0]}]}}})",
@@ -437,7 +443,7 @@ const BadCase kBadCases[] = {
      R"(duration: must be at most 1e+06 samples (got)"},
     {"unknown profile", R"({"reference": {"profile": "wobbly"}})",
      R"(reference.profile: unknown reference profile "wobbly" (expected "smooth" or "constant"))"},
-    {"zero acceleration", R"({"reference": {"acceleration": 0}})", "reference.acceleration: must be > 0 (got 0)"},
+    {"zero acceleration", R"({"reference": {"acceleration": 0}})", "reference.acceleration: must be in (0, 1000] (got 0)"},
     {"unknown start", R"({"reference": {"start": "running"}})",
      R"(reference.start: unknown start state "running" (expected "auto", "rest" or "moving"))"},
     {"unknown lag model", R"({"position_mpc": {"lag_model": "guess"}})",
@@ -554,7 +560,7 @@ TEST_F(ScenarioFiles, InvalidScenarioIsNotSavedAndTheOldFileSurvives) {
   Scenario bad = paperScenario();
   bad.reference.speed = 0;
   EXPECT_FALSE(saveScenarioFile(bad, path("a.json"), &error));
-  EXPECT_NE(error.find("reference.speed: must be > 0"), std::string::npos) << error;
+  EXPECT_NE(error.find("reference.speed: must be in (0, 100] (got 0)"), std::string::npos) << error;
   EXPECT_EQ(readAll(path("a.json")), before);
   EXPECT_FALSE(saveScenarioFile(bad, path("b.json"), &error));
   EXPECT_FALSE(QFile::exists(QString::fromStdString(path("b.json"))));
@@ -568,7 +574,7 @@ TEST_F(ScenarioFiles, UnreadableFilesNameThePath) {
 
   const ScenarioLoadResult directory = loadScenarioFile(dir_.path().toStdString());
   EXPECT_FALSE(directory.ok);
-  EXPECT_NE(directory.error.find("directory"), std::string::npos) << directory.error;
+  EXPECT_NE(directory.error.find("it is a folder, not a file"), std::string::npos) << directory.error;
 }
 
 TEST_F(ScenarioFiles, FilesOver16MiBAreRefusedBeforeParsing) {

@@ -3,8 +3,11 @@
 // individual setters it replaces (or a fresh simulation) would.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/io/scenario_io.hpp"
 #include "core/io/settings.hpp"
+#include "core/sim/run_summary.hpp"
 #include "core/sim/simulation.hpp"
 
 using Outcome = mpc::ApplyResult::Outcome;
@@ -14,6 +17,7 @@ namespace mpc {
 struct SimulationTestAccess {
   static void setPositionParams(Simulation& s, const PositionMpcParams& p) { s.setPositionParams(p); }
   static void setAttitudeParams(Simulation& s, const AttitudeMpcParams& p) { s.setAttitudeParams(p); }
+  static VehicleState& state(Simulation& s) { return s.state_; }
 };
 }  // namespace mpc
 
@@ -154,4 +158,25 @@ TEST(ApplyScenario, MissionHoldsApplyLive) {
   EXPECT_EQ(r.changed, std::vector<std::string>{"reference.hold_times"});
   EXPECT_EQ(sim.scenario().reference.holdTimes, next.reference.holdTimes);
   EXPECT_EQ(sim.records().size(), 1u);
+}
+
+// Whatever still turns non-finite (the ranges keep a file from asking for it) ends the run as a
+// failure naming its cause, never as a flight with "collision: no".
+TEST(NonFiniteRun, AnInjectedNaNEndsTheRunAsAFailureWithItsCause) {
+  const Scenario scenario = shortPaperScenario();
+  Simulation simulation(scenario);
+  for (int i = 0; i < 10; ++i) simulation.step();
+  SimulationTestAccess::state(simulation).velocity.x() = std::nan("");
+  simulation.runToEnd();  // flew to its end in NaN before
+  EXPECT_LE(simulation.records().size(), 12u);
+  const RunSummary summary = summarizeRun(scenario, simulation.records(), 1.0);
+  EXPECT_NE(summary.failure.find("velocity became non-finite"), std::string::npos) << summary.failure;
+  EXPECT_NE(summary.failure.find("t = 1 s"), std::string::npos) << summary.failure;
+  const std::string text = formatSummary(scenario, summary);
+  EXPECT_NE(text.find("FAILED"), std::string::npos) << text;
+  EXPECT_EQ(text.find("collision: no"), std::string::npos) << text;
+  // A sound run has no failure.
+  Simulation sound(scenario);
+  sound.runToEnd();
+  EXPECT_EQ(summarizeRun(scenario, sound.records(), 1.0).failure, "");
 }
