@@ -30,6 +30,20 @@ constexpr LegalRange kSpeed{-1e3, true, 1e3, true};  // m/s: beyond, a unit mist
 // Model error: the controllers' mass and inertia stay positive (the sign rule is the loader's).
 constexpr LegalRange kModelError{-1, false, 1, false};
 constexpr LegalRange kSeed{0, true, 9007199254740992.0, true};  // integers a double holds exactly
+// Physical bounds, wide enough for any VTOL vehicle from a 1 g micro drone to a 10 t air taxi and
+// narrow enough that no product of the dynamics (m g, I⁻¹ τ, the MPCs' weights times them)
+// overflows: a file cannot ask for a NaN flight (docs/files-and-faults.md).
+constexpr LegalRange kMass{1e-3, true, 1e4, true};          // kg
+constexpr LegalRange kInertia{1e-7, true, 1e6, true};       // kg m²
+constexpr LegalRange kGravity{0, true, 100, true};          // m/s²: none (space) to ten Earths
+constexpr LegalRange kDrag{0, true, 1e4, true};             // N s/m
+constexpr LegalRange kThrust{0, false, 1e7, true, true};    // N, or unlimited
+constexpr LegalRange kTorque{0, false, 1e6, true, true};    // N m, or unlimited
+constexpr LegalRange kFlightSpeed{0, false, 100, true};     // m/s along the reference
+constexpr LegalRange kAcceleration{0, false, 1e3, true};    // m/s², a hundred g
+constexpr LegalRange kSampleTime{0, false, 10, true};       // s
+constexpr LegalRange kWindSigma{0, true, 100, true};        // m/s
+constexpr LegalRange kNoise{0, true, 100, true};            // m, m/s, rad, rad/s of sensor noise
 
 struct Display {
   double min, max;

@@ -37,10 +37,17 @@ struct RunSummary {
   double marginMedian = 0.0;  // over the samples with a margin (the first ones carry the prior's)
   // What the scenario was warned of before it flew (core/io/avoidance_check.hpp), by name.
   std::vector<std::string> warnings;
+  // Why the run failed, "" when it did not: the state or the controls turned non-finite (NaN or
+  // infinite), e.g. "the vehicle's velocity became NaN at t = 3.2 s". A failed run has no
+  // collision verdict: its figures after that sample mean nothing.
+  std::string failure;
 
   // Over every obstacle; +inf without obstacles.
   double minClearance() const;
 };
+
+// What of `record` is not finite ("the vehicle's position became NaN at t = 3.2 s"), "" if all is.
+std::string nonFiniteProblem(const SampleRecord& record);
 
 // Arc length along `waypoints` of the point of the polyline nearest to `p`.
 double progressAlong(const std::vector<Vec3>& waypoints, const Vec3& p);
@@ -61,5 +68,8 @@ struct SummaryRow {
 };
 bool writeSummaryCsv(const std::vector<std::string>& labelColumns, const std::vector<SummaryRow>& rows,
                      const std::string& path, std::string* error);
+// Its header line and one row, each with its line end (for a study written as it streams).
+std::string summaryCsvHeader(const std::vector<std::string>& labelColumns);
+std::string summaryCsvRow(const SummaryRow& row);
 
 }  // namespace mpc

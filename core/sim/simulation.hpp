@@ -97,6 +97,9 @@ class Simulation {
   void setSolverOptions(const SolverOptions& position, const SolverOptions& attitude);
 
  private:
+  // The one way in for a fault that no legal scenario can cause: a non-finite state, to check
+  // that a run ends as a failure (tests/core/sim/test_apply_scenario.cpp).
+  friend struct SimulationFaultInjection;
   void rebuildControllers();
   void replaceObstacles(const std::vector<Obstacle>& obstacles);
   void updateDetections();

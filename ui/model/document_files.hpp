@@ -8,6 +8,7 @@
 #include <functional>
 #include <QStringList>
 
+#include "core/io/scenario_io.hpp"
 #include "ui/files/file_dialogs.hpp"
 
 class QFileSystemWatcher;
@@ -76,6 +77,8 @@ class DocumentFiles : public QObject {
   void missionImported(const QString& fileName, const QStringList& notes);
 
  private:
+  // The document takes a scenario loaded from `path`, with the message naming its warnings.
+  bool adoptLoaded(const QString& path, const mpc::ScenarioLoadResult& result);
   void addRecentFile(const QString& path);
   void refreshRecentMenu();
   void forgetRecentFile(const QString& path);

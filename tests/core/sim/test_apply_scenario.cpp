@@ -9,12 +9,21 @@
 #include <QJsonObject>
 
 #include <functional>
+#include <cmath>
 
 #include "core/io/scenario_io.hpp"
 #include "core/io/settings.hpp"
+#include "core/sim/run_summary.hpp"
 #include "core/sim/simulation.hpp"
 
 using Outcome = mpc::ApplyResult::Outcome;
+
+// A non-finite state cannot come from a legal file (the settings' ranges): the test puts one in.
+namespace mpc {
+struct SimulationFaultInjection {
+  static VehicleState& state(Simulation& s) { return s.state_; }
+};
+}  // namespace mpc
 
 using namespace mpc;
 
@@ -240,4 +249,23 @@ TEST(ApplyScenario, EveryNumberOfTheFileIsAChangeTheRunSees) {
   for (const char* path : {"geo_origin[0]", "geo_origin[2]", "boundaries[0].vertices[2][1]",
                            "reference.hold_times[1]", "reference.segment_speeds[0]", "environment.wind.gusts[0].start"})
     EXPECT_NE(std::find(seen.begin(), seen.end(), path), seen.end()) << path << " was not changed";
+// Whatever still turns non-finite (the ranges keep a file from asking for it) ends the run as a
+// failure naming its cause, never as a flight with "collision: no".
+TEST(NonFiniteRun, AnInjectedNaNEndsTheRunAsAFailureWithItsCause) {
+  const Scenario scenario = shortPaperScenario();
+  Simulation simulation(scenario);
+  for (int i = 0; i < 10; ++i) simulation.step();
+  SimulationFaultInjection::state(simulation).velocity.x() = std::nan("");
+  simulation.runToEnd();  // flew to its end in NaN before
+  EXPECT_LE(simulation.records().size(), 12u);
+  const RunSummary summary = summarizeRun(scenario, simulation.records(), 1.0);
+  EXPECT_NE(summary.failure.find("velocity became non-finite"), std::string::npos) << summary.failure;
+  EXPECT_NE(summary.failure.find("t = 1 s"), std::string::npos) << summary.failure;
+  const std::string text = formatSummary(scenario, summary);
+  EXPECT_NE(text.find("FAILED"), std::string::npos) << text;
+  EXPECT_EQ(text.find("collision: no"), std::string::npos) << text;
+  // A sound run has no failure.
+  Simulation sound(scenario);
+  sound.runToEnd();
+  EXPECT_EQ(summarizeRun(scenario, sound.records(), 1.0).failure, "");
 }
