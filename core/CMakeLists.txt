@@ -11,7 +11,7 @@ function(mpc_core_room name)
 endfunction()
 
 mpc_core_room(plant
-  SOURCES so3.cpp random.cpp vehicle.cpp dryden.cpp environment.cpp obstacle.cpp
+  SOURCES so3.cpp random.cpp vehicle.cpp dryden.cpp environment.cpp obstacle.cpp shapes.cpp
   PUBLIC Eigen3::Eigen)
 mpc_core_room(control
   SOURCES controller_params.cpp reference.cpp nlopt_support.cpp position_mpc.cpp position_mpc_model.cpp

@@ -1,11 +1,22 @@
 #include "core/plant/obstacle.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+
+#include "core/plant/shapes.hpp"
 
 namespace mpc {
 
-const char* toString(ObstacleShape shape) { return shape == ObstacleShape::Sphere ? "sphere" : "cylinder"; }
+const char* toString(ObstacleShape shape) {
+  switch (shape) {
+    case ObstacleShape::Sphere: return "sphere";
+    case ObstacleShape::Cylinder: return "cylinder";
+    case ObstacleShape::Box: return "box";
+    case ObstacleShape::Prism: return "prism";
+  }
+  return "sphere";
+}
 
 Obstacle Obstacle::sphere(const Vec3& center, double radius) {
   Obstacle o;
@@ -27,10 +38,72 @@ Obstacle Obstacle::cylinder(const Vec3& axisPoint, double radius) {
   return o;
 }
 
-double Obstacle::signedDistance(const Vec3& p) const {
+// The new shapes take the sphere's weights (their penalty and constraint forms use the signed
+// distance, not P and Q).
+Obstacle Obstacle::box(const Vec3& center, const Vec3& size, double yaw) {
+  Obstacle o = sphere(center, 0.5 * size.minCoeff());
+  o.shape = ObstacleShape::Box;
+  o.size = size;
+  o.yaw = yaw;
+  return o;
+}
+
+Obstacle Obstacle::prism(std::vector<Eigen::Vector2d> vertices, double bottom, double top) {
+  Obstacle o = sphere(Vec3::Zero(), 0.5);
+  o.shape = ObstacleShape::Prism;
+  o.vertices = std::move(vertices);
+  o.bottom = bottom;
+  o.top = top;
+  return o;
+}
+
+double Obstacle::signedDistance(const Vec3& p, Vec3* gradient) const {
   const Vec3 d = p - center;
-  if (shape == ObstacleShape::Sphere) return d.norm() - radius;
-  return d.head<2>().norm() - radius;
+  if (shape == ObstacleShape::Sphere) {
+    const double r = d.norm();
+    if (gradient) *gradient = r > 1e-12 ? Vec3(d / r) : Vec3(-Vec3::UnitZ());
+    return r - radius;
+  }
+  if (quadric()) {
+    const double r = d.head<2>().norm();
+    if (gradient) *gradient = r > 1e-12 ? Vec3(d.x() / r, d.y() / r, 0.0) : Vec3(Vec3::UnitX());
+    return r - radius;
+  }
+  if (shape == ObstacleShape::Box) {
+    // In the box's own frame: the textbook box distance, then the gradient turned back.
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+    const Vec3 q = R.transpose() * d;
+    const Vec3 excess = q.cwiseAbs() - 0.5 * size;
+    const Vec3 sign = q.unaryExpr([](double x) { return x < 0.0 ? -1.0 : 1.0; });
+    Vec3 local;
+    double value;
+    if (excess.maxCoeff() > 0.0) {
+      const Vec3 out = excess.cwiseMax(0.0);
+      value = out.norm();
+      local = sign.cwiseProduct(out) / value;
+    } else {
+      Eigen::Index k;
+      value = excess.maxCoeff(&k);
+      local = Vec3::Zero();
+      local(k) = sign(k);
+    }
+    if (gradient) *gradient = R * local;
+    return value;
+  }
+  // Finite cylinder or prism: the union of its convex parts, whose extrusion is exact for the
+  // footprint's own signed distance.
+  ConvexPart whole;
+  whole.bottom = bottom;
+  whole.top = top;
+  if (shape == ObstacleShape::Cylinder) {
+    whole.disc = true;
+    whole.centre = center.head<2>();
+    whole.radius = radius;
+  } else {
+    whole.vertices = vertices;
+    for (Eigen::Vector2d& v : whole.vertices) v += center.head<2>();
+  }
+  return whole.signedDistance(p, gradient);
 }
 
 double minSignedDistance(const std::vector<Obstacle>& obstacles, const Vec3& p) {

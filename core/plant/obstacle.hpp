@@ -1,5 +1,8 @@
 #pragma once
-// Convex obstacles of the paper's section 4: spheres and infinite vertical cylinders.
+// Obstacles: the paper's convex ones of section 4 (spheres, infinite vertical cylinders) and the
+// world of missions (boxes, footprints extruded between two altitudes, cylinders with ends). The
+// new shapes' geometry (signed distance, convex parts, supporting planes) is in shapes.hpp.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -7,7 +10,7 @@
 
 namespace mpc {
 
-enum class ObstacleShape { Sphere, Cylinder };
+enum class ObstacleShape { Sphere, Cylinder, Box, Prism };
 
 const char* toString(ObstacleShape shape);
 
@@ -22,6 +25,15 @@ struct Obstacle {
   Vec3 constraintP = Vec3(1, 1, 1);
   // Constant velocity (m/s): `center` is where the obstacle is at t = 0.
   Vec3 velocity = Vec3::Zero();
+  // Box: edge lengths along its own x, y, z (m) and the heading of its x edge (rad about z).
+  Vec3 size = Vec3::Ones();
+  double yaw = 0.0;
+  // Prism: the footprint's corners (x, y; either orientation, convex or not, not self-crossing),
+  // offset by center's x, y (zero unless the prism moves).
+  std::vector<Eigen::Vector2d> vertices;
+  // Cylinder, prism: altitudes (-z, m) of the lower and upper end; -inf / +inf: none.
+  double bottom = -std::numeric_limits<double>::infinity();
+  double top = std::numeric_limits<double>::infinity();
 
   bool moves() const { return velocity != Vec3::Zero(); }
   // This obstacle where it is at time t.
@@ -34,9 +46,20 @@ struct Obstacle {
   // The paper's defaults for each shape (sphere: P = I, Q = diag(1,1,4); cylinder: P = Q = diag(1,1,0)).
   static Obstacle sphere(const Vec3& center, double radius);
   static Obstacle cylinder(const Vec3& axisPoint, double radius);
+  static Obstacle box(const Vec3& center, const Vec3& size, double yaw);
+  static Obstacle prism(std::vector<Eigen::Vector2d> vertices, double bottom, double top);
 
-  // Signed distance (m) from p to the true surface, negative inside.
-  double signedDistance(const Vec3& p) const;
+  // Spheres and infinite cylinders: the paper's quadric forms, eq. (22)-(23). The others are
+  // treated through their convex parts (shapes.hpp).
+  bool quadric() const {
+    return shape == ObstacleShape::Sphere ||
+           (shape == ObstacleShape::Cylinder && bottom == -std::numeric_limits<double>::infinity() &&
+            top == std::numeric_limits<double>::infinity());
+  }
+
+  // Signed distance (m) from p to the true surface, negative inside; `gradient` (optional) gets
+  // its gradient, the unit outward direction (a choice of the nearest face where it has none).
+  double signedDistance(const Vec3& p, Vec3* gradient = nullptr) const;
 };
 
 // Signed distance to the nearest obstacle surface; +infinity when there are none.

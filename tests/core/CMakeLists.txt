@@ -1,5 +1,5 @@
 # Tests mirror the core's rooms: plant/, control/, io/, sim/ and app/ (the mpc-sim executable).
-mpc_core_test(test_plant unit 60 plant/test_so3.cpp plant/test_vehicle.cpp)
+mpc_core_test(test_plant unit 60 plant/test_so3.cpp plant/test_vehicle.cpp plant/test_shapes.cpp)
 mpc_core_test(test_reference unit 60 control/test_reference.cpp)
 mpc_core_test(test_position_mpc unit 120 control/test_position_mpc.cpp)
 mpc_core_test(test_attitude_mpc unit 120 control/test_attitude_mpc.cpp)
