@@ -114,6 +114,7 @@ void PositionMpc::reset() {
   periodStep_ = 0;
   released_ = ContractionRelease::Held;
   predicted_.assign(model_.steps(), Vec3::Zero());
+  escapes_.clear();
 }
 
 // One solve's working data, passed from step to step.
@@ -304,6 +305,7 @@ void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const 
   const Vec3 vehiclePosition = X.head<3>() + now.position;
   if (mode != AvoidanceMode::None) {
     for (const Obstacle& o : obstacles) {
+      if (!o.quadric()) continue;  // worldObstacles() below
       ControllerObstacle c;
       // Preferred side of evasion: over a sphere (-e3 is up), to the left of the reference
       // around a cylinder. The copy moves away from that side, so a symmetric start leans to it.
@@ -334,7 +336,20 @@ void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const 
       pb.obstacles.push_back(c);
     }
   }
-  s.penalty = mode == AvoidanceMode::Penalty && !pb.obstacles.empty();
+  WorldContext world;
+  world.vehicle = vehiclePosition;
+  world.planPoints.resize(Pp);
+  world.referencePoints.resize(Pp);
+  for (int i = 0; i < Pp; ++i) world.referencePoints[i] = pb.referenceEnd.segment<3>(3 * i);
+  for (int i = 0; i < Pp; ++i)
+    world.planPoints[i] = havePlan_ ? predicted_[std::min(i + 1, Pp - 1)] : Vec3(pb.referenceEnd.segment<3>(3 * i));
+  world.t = t;
+  world.horizon = Pp * sampleTime_;
+  world.insideTolerance = kInsideTolerance;
+  world.reference = &reference;
+  world.inside = &s.insideObstacle;
+  worldObstacles(obstacles, mode, world);
+  s.penalty = mode == AvoidanceMode::Penalty && (!pb.obstacles.empty() || !pb.shapes.empty());
   s.constrained = mode == AvoidanceMode::Constraints && !pb.obstacles.empty();
   // Released at once rather than after a long failed solve (the infeasibility policy).
   if (s.constrained && pb.contractionActive && pb.contractionEndsInsideAnObstacle()) release(ContractionRelease::Obstacle);

@@ -15,6 +15,7 @@
 
 #include "core/control/controller_params.hpp"
 #include "core/plant/obstacle.hpp"
+#include "core/plant/shapes.hpp"
 #include "core/control/reference.hpp"
 #include "core/control/solver_options.hpp"
 #include "core/control/solver_status.hpp"
@@ -162,6 +163,10 @@ class PositionMpc {
     lagMaps_.valid = false;
   }
 
+  // The ground, ceiling and inclusion fences, enforced in constraint mode from the next solve.
+  void setWorld(const WorldLimits& world);
+  const WorldLimits& world() const { return world_; }
+
   // Inertial positions predicted by the last solve at the end of each period of the horizon.
   const std::vector<Vec3>& predictedPositions() const { return predicted_; }
   // The full plan of the last solve.
@@ -188,6 +193,28 @@ class PositionMpc {
   void slsqpRounds(Sample& s);
   void classify(Sample& s);
   void release(ContractionRelease reason);
+  // The mission world's checks (position_mpc_world.cpp).
+  struct WorldContext {
+    Vec3 vehicle = Vec3::Zero();
+    std::vector<Vec3> planPoints;  // the end points the supporting planes are made at
+    std::vector<Vec3> referencePoints;  // the reference there
+    double t = 0.0, horizon = 0.0, insideTolerance = 0.0;
+    const PolylineReference* reference = nullptr;
+    bool* inside = nullptr;  // set when the vehicle is deeper than the tolerance inside a margin
+  };
+  // A face a part may be left through (a disc's side is curved: its plane is taken at a point).
+  struct Face {
+    bool radial = false;
+    SupportPlane plane;
+    SupportPlane at(const ConvexPart& part, const Vec3& p) const { return radial ? part.sidePlane(p) : plane; }
+  };
+  void worldObstacles(const std::vector<Obstacle>& obstacles, AvoidanceMode mode, const WorldContext& c);
+  void worldChecks(const std::vector<Obstacle>& obstacles, AvoidanceMode mode, const WorldContext& c);
+  void addPartChecks(const ConvexPart& part, const Vec3& velocity, double margin, const WorldContext& c);
+  void addFixedPlane(const SupportPlane& plane, double margin, const WorldContext& c);
+  bool admissible(const Vec3& x, double margin) const;
+  Face escapeFace(const ConvexPart& part, const Vec3& velocity, const std::vector<Vec3>& p,
+                  const std::vector<int>& inside, double margin, const WorldContext& c);
 
   VehicleParams vehicle_;
   PositionMpcParams params_;
@@ -212,6 +239,11 @@ class PositionMpc {
   const LagMaps& lagMaps();
   LagMaps lagMaps_;
   std::vector<Vec3> predicted_;
+  WorldLimits world_;
+  std::vector<FenceConstraints> fences_;
+  // The escape face of each part passed now and at the last sample, by the part's place at t = 0
+  // (first corner or centre, bottom, top): kept while the part is being passed.
+  std::vector<std::pair<Eigen::Vector4d, Face>> escapes_, nextEscapes_;
   std::unique_ptr<Problem> problem_;
   std::unique_ptr<PositionSqp> sqp_;
 };

@@ -9,6 +9,7 @@
 
 
 #include "core/control/position_mpc.hpp"
+#include "core/plant/shapes.hpp"
 
 namespace mpc {
 namespace position_detail {
@@ -26,6 +27,20 @@ struct ControllerObstacle {
   double squaredRadius;  // (r + margin + tie-break)^2 in the P-metric
   Vec3 P, Q;
   double K;
+  // A supporting-plane check instead (a convex part of a box, prism or cylinder with ends, a fence,
+  // the ground, a ceiling; docs/world-shapes.md): at end point i, normals[i] . (p - points[i]
+  // moved with the velocity) >= levels[i]. P then marks the axes the normals use.
+  bool plane = false;
+  std::vector<Vec3> normals, points;
+  std::vector<double> levels;
+};
+
+// A box, prism or cylinder with ends in penalty mode: K / (epsilon + (d + radius)^2) at the nodes,
+// d its signed distance (a sphere's form, eq. 22 with Q = I).
+struct PenaltyShape {
+  Obstacle obstacle;  // where it is at the sample's time
+  ConvexPart extrusion;  // its footprint extruded, for the distance (no allocation in the callback)
+  Vec3 velocity;
 };
 
 struct CheckPoint {
@@ -43,6 +58,7 @@ struct BoundRow {
 using position_detail::BoundRow;
 using position_detail::CheckPoint;
 using position_detail::ControllerObstacle;
+using position_detail::PenaltyShape;
 using position_detail::kConstraintTolerance;
 using position_detail::kDependent;
 
@@ -59,6 +75,7 @@ struct PositionMpc::Problem {
   Vec6 nominal = Vec6::Zero();
   double bound = 0.0;
   std::vector<ControllerObstacle> obstacles;
+  std::vector<PenaltyShape> shapes;
   std::vector<CheckPoint> checks;   // obstacle check points in the problem
   std::vector<BoundRow> boundRows;  // input bounds in the problem (the others are verified after)
   Eigen::VectorXd referenceEnd, referenceNodes;  // inertial reference at end points and nodes
@@ -86,6 +103,19 @@ struct PositionMpc::Problem {
   // fixed-size arithmetic (called inside the solver's callbacks).
   Vec3 centreAtStep(const ControllerObstacle& o, int step) const { return centreAt(o, (step + 1) * stepTime); }
   static Vec3 centreAt(const ControllerObstacle& o, double tau) { return o.center + tau * o.velocity; }
+  // What a check point's position is measured from: the centre, or the plane's point.
+  Vec3 anchorAtStep(const ControllerObstacle& o, int step) const {
+    return o.plane ? Vec3(o.points[static_cast<size_t>(step)] + (step + 1) * stepTime * o.velocity) : centreAtStep(o, step);
+  }
+  // The constraint value (<= 0 when met) of a check point at offset d from its anchor.
+  static double checkOf(const ControllerObstacle& o, int step, const Vec3& d) {
+    if (o.plane) return o.levels[static_cast<size_t>(step)] - o.normals[static_cast<size_t>(step)].dot(d);
+    return o.squaredRadius - d.dot(o.P.cwiseProduct(d));
+  }
+  // Its gradient with respect to d.
+  static Vec3 checkGradient(const ControllerObstacle& o, int step, const Vec3& d) {
+    return o.plane ? Vec3(-o.normals[static_cast<size_t>(step)]) : Vec3(-2.0 * o.P.cwiseProduct(d));
+  }
 
   Eigen::Index reducedRows() const {
     return (contractionActive ? 6 : 0) + 3 * static_cast<Eigen::Index>(checks.size()) +
@@ -184,7 +214,7 @@ struct PositionMpc::Problem {
     for (const CheckPoint& c : checks) {
       const Vec3 free = model->endPositionFree().middleRows<3>(3 * c.step) * X0 +
                         referenceEnd.segment<3>(3 * c.step) + endOffsets.segment<3>(3 * c.step) -
-                        centreAtStep(obstacles[c.obstacle], c.step);
+                        anchorAtStep(obstacles[c.obstacle], c.step);
       // An axis the obstacle's metric ignores (a cylinder's vertical) was no generator.
       for (int axis = 0; axis < 3 && mapsKnown; ++axis)
         if (obstacles[c.obstacle].P(axis) == 0.0)
@@ -220,9 +250,8 @@ struct PositionMpc::Problem {
       if (c >= m) break;
       const ControllerObstacle& o = obstacles[check.obstacle];
       const Vec3 d = reducedValues.segment<3>(r);
-      const Vec3 Pd = o.P.cwiseProduct(d);
-      result[c] = o.squaredRadius - d.dot(Pd);
-      if (grad) gradRow(c).noalias() = -2.0 * reducedMap.middleRows<3>(r).transpose() * Pd;
+      result[c] = checkOf(o, check.step, d);
+      if (grad) gradRow(c).noalias() = reducedMap.middleRows<3>(r).transpose() * checkGradient(o, check.step, d);
       ++c;
       r += 3;
     }
@@ -259,7 +288,7 @@ struct PositionMpc::Problem {
     const Eigen::Map<const Eigen::VectorXd> wv(w, n);
     double value = 0.5 * wv.squaredNorm() + wv.dot(linearTerm) + 0.5 * X0.dot(model->constantCost() * X0);
     if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = wv + linearTerm;
-    if (mode != AvoidanceMode::Penalty || obstacles.empty()) return value;
+    if (mode != AvoidanceMode::Penalty || (obstacles.empty() && shapes.empty())) return value;
     nodePositions.noalias() = model->nodePositionMapWhite() * wv;
     nodePositions.noalias() += model->nodePositionFree() * X0;
     nodePositions += referenceNodes + nodeOffsets;
@@ -273,6 +302,22 @@ struct PositionMpc::Problem {
         value += 0.5 * weights[q] * o.K / denominator;
         if (grad) {
           const Vec3 dPosition = (-weights[q] * o.K / (denominator * denominator)) * o.Q.cwiseProduct(d);
+          Eigen::Map<Eigen::VectorXd>(grad, n).noalias() +=
+              model->nodePositionMapWhite().middleRows<3>(3 * q).transpose() * dPosition;
+        }
+      }
+    }
+    for (const PenaltyShape& shape : shapes) {
+      for (int q = 0; q < nodes; ++q) {
+        const Vec3 p = nodePositions.segment<3>(3 * q) - times[q] * shape.velocity;
+        Vec3 g;
+        const double d = shape.obstacle.shape == ObstacleShape::Box ? shape.obstacle.signedDistance(p, &g)
+                                                                     : shape.extrusion.signedDistance(p, &g);
+        const double reach = std::max(d + shape.obstacle.radius, 0.0);
+        const double denominator = epsilon + reach * reach;
+        value += 0.5 * weights[q] * shape.obstacle.penaltyK / denominator;
+        if (grad && reach > 0.0) {
+          const Vec3 dPosition = (-weights[q] * shape.obstacle.penaltyK * reach / (denominator * denominator)) * g;
           Eigen::Map<Eigen::VectorXd>(grad, n).noalias() +=
               model->nodePositionMapWhite().middleRows<3>(3 * q).transpose() * dPosition;
         }
@@ -305,10 +350,11 @@ struct PositionMpc::Problem {
     for (const CheckPoint& c : checks) {
       if (k >= m) break;
       const ControllerObstacle& o = obstacles[c.obstacle];
-      const Vec3 d = endPositions.segment<3>(3 * c.step) - centreAtStep(o, c.step);
-      const Vec3 Pd = o.P.cwiseProduct(d);
-      result[k] = o.squaredRadius - d.dot(Pd);
-      if (grad) gradRow(k).noalias() = -2.0 * model->endPositionMapWhite().middleRows<3>(3 * c.step).transpose() * Pd;
+      const Vec3 d = endPositions.segment<3>(3 * c.step) - anchorAtStep(o, c.step);
+      result[k] = checkOf(o, c.step, d);
+      if (grad)
+        gradRow(k).noalias() =
+            model->endPositionMapWhite().middleRows<3>(3 * c.step).transpose() * checkGradient(o, c.step, d);
       ++k;
     }
     const Eigen::MatrixXd& T = model->whitening();
@@ -338,7 +384,11 @@ struct PositionMpc::Problem {
                         (model->contractionFree(remaining) * (X0 - nominal)).head<3>();
     const double reach = std::sqrt(2.0 * bound);
     for (const ControllerObstacle& o : obstacles) {
-      const Vec3 d = centre - centreAtStep(o, step);
+      const Vec3 d = centre - anchorAtStep(o, step);
+      if (o.plane) {
+        if (o.normals[static_cast<size_t>(step)].dot(d) + reach < o.levels[static_cast<size_t>(step)]) return true;
+        continue;
+      }
       if (std::sqrt(d.dot(o.P.cwiseProduct(d))) + std::sqrt(o.P.maxCoeff()) * reach < std::sqrt(o.squaredRadius)) return true;
     }
     return false;
@@ -352,8 +402,7 @@ struct PositionMpc::Problem {
 
   double checkValue(int o, int step) const {
     const ControllerObstacle& ob = obstacles[o];
-    const Vec3 d = endPositions.segment<3>(3 * step) - centreAtStep(ob, step);
-    return ob.squaredRadius - d.dot(ob.P.cwiseProduct(d));
+    return checkOf(ob, step, Vec3(endPositions.segment<3>(3 * step) - anchorAtStep(ob, step)));
   }
 
   // Largest obstacle violation of `plan` over every check point; collects those not in the problem.
@@ -388,7 +437,8 @@ struct PositionMpc::Problem {
   // Gap (m, in the P-metric) of check point (o, i) for the end positions last computed.
   double gap(int o, int i) const {
     const ControllerObstacle& ob = obstacles[o];
-    const Vec3 d = endPositions.segment<3>(3 * i) - centreAtStep(ob, i);
+    const Vec3 d = endPositions.segment<3>(3 * i) - anchorAtStep(ob, i);
+    if (ob.plane) return -checkOf(ob, i, d);
     return std::sqrt(d.dot(ob.P.cwiseProduct(d))) - std::sqrt(ob.squaredRadius);
   }
 };

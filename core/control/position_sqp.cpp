@@ -52,7 +52,7 @@ bool PositionSqp::factorise(const PositionMpc::Problem& problem) {
   }
   for (const CheckPoint& check : problem.checks) {
     const double weight = multipliers_(c);
-    if (weight > 0.0) {
+    if (weight > 0.0 && !problem.obstacles[check.obstacle].plane) {  // a plane has no curvature
       const Vec3 scale = (2.0 * weight * problem.obstacles[check.obstacle].P).cwiseSqrt();
       stackedRows_.middleRows<3>(convexRows + concaveRows) = scale.asDiagonal() * M.middleRows<3>(r);
       concaveRows += 3;

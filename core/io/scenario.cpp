@@ -1,5 +1,7 @@
 #include "core/io/scenario.hpp"
 
+#include <cmath>
+
 namespace mpc {
 
 Scenario paperScenario() {
@@ -31,6 +33,14 @@ Scenario withDefaultFlightSettings(Scenario scenario) {
   scenario.positionMpc.lagModel = defaults.positionMpc.lagModel;
   scenario.positionMpc.Q.head<3>() = defaults.positionMpc.Q.head<3>();
   return scenario;
+}
+
+WorldLimits worldLimits(const Scenario& scenario) {
+  WorldLimits w;
+  if (std::isfinite(scenario.environment.ground)) w.ground = scenario.environment.ground;
+  w.ceiling = scenario.environment.ceiling;
+  for (const Boundary& b : scenario.boundaries) w.fences.push_back(b.vertices);
+  return w;
 }
 
 }  // namespace mpc

@@ -8,6 +8,7 @@
 #include "core/plant/environment.hpp"
 #include "core/io/geodesy.hpp"
 #include "core/plant/obstacle.hpp"
+#include "core/plant/shapes.hpp"
 #include "core/control/reference.hpp"
 #include "core/plant/vehicle.hpp"
 
@@ -21,8 +22,8 @@ constexpr double kSettlingTime = 5.0;  // s
 // A run has arrived when its vehicle ends within this of the last waypoint.
 constexpr double kArrivalTolerance = 0.10;  // m
 
-// An inclusion geofence of an imported mission: a closed polygon in the horizontal plane (local
-// x, y), drawn and checked after a run, not enforced by the controllers (see README).
+// An inclusion geofence (from a mission or drawn): a closed polygon in the horizontal plane (local
+// x, y) the vehicle stays inside, enforced in constraint mode (docs/world-shapes.md).
 struct Boundary {
   std::vector<Eigen::Vector2d> vertices;
 };
@@ -64,5 +65,8 @@ Scenario withPaperSettings(Scenario scenario);
 
 // The other way: the same flight settings (those withPaperSettings changes) at their defaults.
 Scenario withDefaultFlightSettings(Scenario scenario);
+
+// The ground, ceiling and inclusion boundaries as the position MPC enforces them.
+WorldLimits worldLimits(const Scenario& scenario);
 
 }  // namespace mpc

@@ -116,6 +116,8 @@ void describeScenario(Visitor& v, Scenario& s);
 void describeMissionTiming(Visitor& v, ReferenceSpec& r);
 void describeGeoOrigin(Visitor& v, std::optional<GeoPoint>& origin);
 void describeBoundaries(Visitor& v, std::vector<Boundary>& boundaries);
+// A box's size and yaw, a prism's vertices, a cylinder's or prism's bottom and top.
+void describeShapeExtent(Visitor& v, Obstacle& o);
 // The uncertain world (environment.hpp); every key absent is the ideal world.
 void describeUncertainty(Visitor& v, Scenario& s);
 

@@ -9,7 +9,8 @@ namespace mpc {
 namespace scenario_format {
 namespace {
 
-constexpr std::array<ObstacleShape, 2> kShapes{ObstacleShape::Sphere, ObstacleShape::Cylinder};
+constexpr std::array<ObstacleShape, 4> kShapes{ObstacleShape::Sphere, ObstacleShape::Cylinder, ObstacleShape::Box,
+                                               ObstacleShape::Prism};
 constexpr std::array<AvoidanceMode, 3> kAvoidanceModes{AvoidanceMode::None, AvoidanceMode::Penalty,
                                                        AvoidanceMode::Constraints};
 constexpr std::array<ContractionState, 2> kContractionStates{ContractionState::Nominal, ContractionState::Measured};
@@ -40,12 +41,15 @@ void horizon(Visitor& v, double& value, double sampleTime) {
 void describeObstacle(Visitor& v, Obstacle& o) {
   // Read first, whatever its place in the file: the weights default to the paper's for the shape.
   if (choice(v, "shape", o.shape, kShapes, "shape")) {
-    o = o.shape == ObstacleShape::Sphere ? Obstacle::sphere(o.center, o.radius)
-                                         : Obstacle::cylinder(o.center, o.radius);
+    o = o.shape == ObstacleShape::Sphere   ? Obstacle::sphere(o.center, o.radius)
+        : o.shape == ObstacleShape::Cylinder ? Obstacle::cylinder(o.center, o.radius)
+        : o.shape == ObstacleShape::Box      ? Obstacle::box(o.center, o.size, o.yaw)
+                                             : Obstacle::prism(o.vertices, o.bottom, o.top);
   }
   numbers(v, "center", o.center);
   v.number("radius", o.radius);
   numbers(v, "velocity", o.velocity);
+  describeShapeExtent(v, o);
   v.object("penalty", [&] {
     v.number("K", o.penaltyK);
     numbers(v, "Q", o.penaltyQ);

@@ -7,6 +7,7 @@
 
 #include "core/io/geodesy.hpp"
 #include "core/io/scenario_format.hpp"
+#include "core/plant/shapes.hpp"
 
 namespace mpc {
 namespace scenario_format {
@@ -77,12 +78,39 @@ void describeBoundaries(Visitor& v, std::vector<Boundary>& boundaries) {
   });
 }
 
+void describeShapeExtent(Visitor& v, Obstacle& o) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (o.shape == ObstacleShape::Box) {
+    numbers(v, "size", o.size);
+    v.number("yaw", o.yaw);
+  }
+  if (o.shape == ObstacleShape::Prism) {
+    const LegalRange coordinate{-kMaxCoordinate, true, kMaxCoordinate, true};
+    list(v, "vertices", o.vertices,
+         [&](Key vertex, std::size_t, Eigen::Vector2d& p) { v.dataNumbers(vertex, p.data(), 2, coordinate); });
+    const std::string problem = polygonProblem(o.vertices);
+    v.require(problem.empty(), "vertices", problem);
+  }
+  if (o.shape == ObstacleShape::Cylinder || o.shape == ObstacleShape::Prism) {
+    if (v.present("bottom", o.bottom != -kInf)) v.number("bottom", o.bottom);
+    if (v.present("top", o.top != kInf)) v.number("top", o.top);
+    v.require(o.bottom < o.top, "top",
+              "must be above bottom (" + formatNumber(o.bottom) + " >= " + formatNumber(o.top) + ")");
+  }
+}
+
 void describeUncertainty(Visitor& v, Scenario& s) {
   v.object("environment", [&] {
     v.number("seed", s.environment.seed);
     v.require(s.environment.seed == std::floor(s.environment.seed), "seed",
               "must be an integer (got " + formatNumber(s.environment.seed) + ")");
     v.object("wind", [&] { describeWind(v, s.environment.wind); });
+    if (v.present("ground", std::isfinite(s.environment.ground))) v.number("ground", s.environment.ground);
+    if (v.present("ceiling", std::isfinite(s.environment.ceiling))) v.number("ceiling", s.environment.ceiling);
+    v.require(!std::isfinite(s.environment.ceiling) || !std::isfinite(s.environment.ground) ||
+                  s.environment.ground < s.environment.ceiling,
+              "ceiling", "must be above ground (" + formatNumber(s.environment.ground) + " >= " +
+                             formatNumber(s.environment.ceiling) + ")");
   });
   v.object("sensors", [&] {
     v.number("position_sigma", s.sensors.positionSigma);

@@ -27,6 +27,7 @@ constexpr LegalRange kCoordinate{-kMaxCoordinate, true, kMaxCoordinate, true};
 constexpr LegalRange kRadius{kMinObstacleRadius, true, kMaxObstacleRadius, true};
 constexpr LegalRange kMargin{0, true, kMaxCoordinate, true};
 constexpr LegalRange kPositiveOrInfinite{0, false, kInf, true, true};
+constexpr LegalRange kAltitudeOrNone{-kMaxCoordinate, true, kMaxCoordinate, true, true};  // +inf (null): none
 constexpr LegalRange kLength{0, false, kMaxCoordinate, true};
 constexpr LegalRange kSpeed{-1e3, true, 1e3, true};  // m/s: beyond, a unit mistake
 // Model error: the controllers' mass and inertia stay positive (the sign rule is the loader's).
@@ -104,6 +105,8 @@ class Table {
   }
 
   std::vector<Setting> take() { return std::move(settings_); }
+  std::size_t size() const { return settings_.size(); }
+  Setting& at(std::size_t k) { return settings_[k]; }
 
  private:
   Setting& add(const std::string& path, const char* label, const char* unit, const LegalRange& legal,
@@ -188,8 +191,10 @@ void vehicleAndReference(Table& t) {
 
 void obstaclesAndRun(Table& t) {
   t.group(G::Obstacles);
-  t.choice("obstacles[i].shape", "Shape", std::array<ObstacleShape, 2>{ObstacleShape::Sphere, ObstacleShape::Cylinder},
-           "A sphere, or an infinite vertical cylinder.", [](auto& s, std::size_t i) -> auto& { return obstacle(s, i).shape; });
+  t.choice("obstacles[i].shape", "Shape",
+           std::array<ObstacleShape, 4>{ObstacleShape::Sphere, ObstacleShape::Cylinder, ObstacleShape::Box, ObstacleShape::Prism},
+           "A sphere, a vertical cylinder (infinite unless it has a bottom or top), a box (a building), or a prism "
+           "(a footprint between two altitudes).", [](auto& s, std::size_t i) -> auto& { return obstacle(s, i).shape; });
   t.vector("obstacles[i].center", {"Centre x", "Centre y", "Centre z"}, "m", kCoordinate, kPosition,
            "Centre (sphere) or a point of the vertical axis (cylinder), paper frame; a cylinder ignores z.",
            [](auto& s, std::size_t i) -> auto& { return obstacle(s, i).center; });
@@ -198,6 +203,30 @@ void obstaclesAndRun(Table& t) {
   t.vector("obstacles[i].velocity", {"Velocity x", "Velocity y", "Velocity z"}, "m/s", kSpeed,
            {-5, 5, 2, SettingScale::Linear}, "Constant velocity of the obstacle; its centre is where it is at t = 0.",
            [](auto& s, std::size_t i) -> auto& { return obstacle(s, i).velocity; });
+  const std::size_t sizeFirst = t.size();
+  t.vector("obstacles[i].size", {"Size x", "Size y", "Size z"}, "m", kLength, {0.1, 50, 2, SettingScale::Log},
+           "A box's edge lengths along its own axes.", [](auto& s, std::size_t i) -> auto& { return obstacle(s, i).size; });
+  Setting& boxYaw = t.number("obstacles[i].yaw", "Yaw", "rad", kAny, {-kPi, kPi, 1, SettingScale::Linear},
+                             "A box's heading: its x edge turned about z (down) by this from north.",
+                             [](auto& s, std::size_t i) -> auto& { return obstacle(s, i).yaw; });
+  boxYaw.displayFactor = 180.0 / kPi;
+  boxYaw.displayUnit = "°";
+  t.number("obstacles[i].bottom", "Bottom", "m", kCoordinate, {0, 100, 1, SettingScale::Linear},
+           "Altitude (−z) of a cylinder's or prism's lower end; absent: none (down forever).",
+           [](auto& s, std::size_t i) -> auto& { return obstacle(s, i).bottom; });
+  t.number("obstacles[i].top", "Top", "m", kCoordinate, {0, 100, 1, SettingScale::Linear},
+           "Altitude (−z) of a cylinder's or prism's upper end; absent: none (up forever).",
+           [](auto& s, std::size_t i) -> auto& { return obstacle(s, i).top; });
+  // Each shape's own: a box's size and yaw, a cylinder's or prism's ends where it has them.
+  for (std::size_t k = sizeFirst; k < t.size(); ++k) {
+    const bool ends = t.at(k).path == "obstacles[i].bottom" || t.at(k).path == "obstacles[i].top";
+    const auto get = t.at(k).get;
+    t.at(k).applies = [ends, get](const Scenario& s, std::size_t i) {
+      const ObstacleShape shape = s.obstacles[i].shape;
+      if (!ends) return shape == ObstacleShape::Box;
+      return (shape == ObstacleShape::Cylinder || shape == ObstacleShape::Prism) && std::isfinite(get(s, i));
+    };
+  }
   t.number("obstacles[i].penalty.K", "Kᵢ", "", kNonNegative, {0.01, 1000, 2, SettingScale::Log},
            "Penalty gain of this obstacle, eq. (22).", [](auto& s, std::size_t i) -> auto& { return obstacle(s, i).penaltyK; });
   t.vector("obstacles[i].penalty.Q", {"Qᵢ x", "Qᵢ y", "Qᵢ z"}, "", kNonNegative, kMetric,
@@ -223,6 +252,14 @@ void obstaclesAndRun(Table& t) {
            "Obstacles whose surface is farther than this from the vehicle are unknown to the controller; "
            "infinite (null in the file): all are known from the start.",
            [](auto& s, std::size_t) -> auto& { return s.detectionRange; });
+  t.advanced();
+  t.number("environment.ground", "Ground", "m", kAltitudeOrNone, {-10, 100, 1, SettingScale::Linear},
+           "Altitude (−z) of the ground, kept below the vehicle by the safety margin in constraint mode; null: none "
+           "(an imported mission's is its home's).",
+           [](auto& s, std::size_t) -> auto& { return s.environment.ground; });
+  t.number("environment.ceiling", "Ceiling", "m", kAltitudeOrNone, {0, 500, 1, SettingScale::Linear},
+           "Altitude (−z) the vehicle stays below by the safety margin in constraint mode; null: none.",
+           [](auto& s, std::size_t) -> auto& { return s.environment.ceiling; });
 }
 
 void positionMpc(Table& t) {
@@ -515,7 +552,8 @@ std::vector<SettingRef> concreteSettings(const Scenario& scenario) {
   std::vector<SettingRef> refs;
   for (const Setting& s : settings()) {
     const std::size_t n = itemCount(scenario, s.list);
-    for (std::size_t i = 0; i < n; ++i) refs.push_back(SettingRef{&s, i});
+    for (std::size_t i = 0; i < n; ++i)
+      if (!s.applies || s.applies(scenario, i)) refs.push_back(SettingRef{&s, i});
   }
   return refs;
 }

@@ -77,6 +77,9 @@ struct Setting {
   // A Choice's value is the index of its name in `choices`.
   std::function<double(const Scenario&, std::size_t item)> get;
   std::function<void(Scenario&, std::size_t item, double value)> set;
+  // Whether item `item` of this scenario has the setting (a box's size, a finite cylinder's top);
+  // empty: always. concreteSettings() lists only those that apply.
+  std::function<bool(const Scenario&, std::size_t item)> applies;
 };
 
 // Every setting, in file order (the order of the panel within a group).

@@ -4,6 +4,7 @@
 // a realisation from `EnvironmentParams::seed` (random.hpp). All defaults are the ideal world:
 // no wind, exact measurements, exact model.
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "core/plant/dryden.hpp"
@@ -42,6 +43,10 @@ struct EnvironmentParams {
   double seed = 1;
   std::uint64_t seedValue() const { return static_cast<std::uint64_t>(seed); }
   WindParams wind;
+  // Altitudes (m, -z) of the ground and of a ceiling, enforced in constraint mode with the safety
+  // margin; +infinity (null in a file): none.
+  double ground = std::numeric_limits<double>::infinity();
+  double ceiling = std::numeric_limits<double>::infinity();
 };
 
 // Gaussian noise on what the controllers measure, one sigma per component.

@@ -90,20 +90,8 @@ double Obstacle::signedDistance(const Vec3& p, Vec3* gradient) const {
     if (gradient) *gradient = R * local;
     return value;
   }
-  // Finite cylinder or prism: the union of its convex parts, whose extrusion is exact for the
-  // footprint's own signed distance.
-  ConvexPart whole;
-  whole.bottom = bottom;
-  whole.top = top;
-  if (shape == ObstacleShape::Cylinder) {
-    whole.disc = true;
-    whole.centre = center.head<2>();
-    whole.radius = radius;
-  } else {
-    whole.vertices = vertices;
-    for (Eigen::Vector2d& v : whole.vertices) v += center.head<2>();
-  }
-  return whole.signedDistance(p, gradient);
+  // Finite cylinder or prism: the footprint's signed distance extruded (exact, convex or not).
+  return extrusion(*this).signedDistance(p, gradient);
 }
 
 double minSignedDistance(const std::vector<Obstacle>& obstacles, const Vec3& p) {

@@ -253,11 +253,33 @@ double ConvexPart::signedDistance(const Vec3& p, Vec3* gradient) const {
   return d;
 }
 
+std::vector<SupportPlane> ConvexPart::faces() const {
+  std::vector<SupportPlane> out;
+  if (!disc) {
+    const bool anyExternal = std::find(external.begin(), external.end(), 1) != external.end();
+    for (size_t i = 0; i < vertices.size(); ++i) {
+      if (anyExternal && !external[i]) continue;
+      const Vec2 n = outwardNormal(vertices[i], vertices[(i + 1) % vertices.size()], true);
+      out.push_back({Vec3(n.x(), n.y(), 0.0), Vec3(vertices[i].x(), vertices[i].y(), 0.0)});
+    }
+  }
+  if (std::isfinite(bottom)) out.push_back({Vec3::UnitZ(), Vec3(0.0, 0.0, -bottom)});
+  if (std::isfinite(top)) out.push_back({-Vec3::UnitZ(), Vec3(0.0, 0.0, -top)});
+  return out;
+}
+
+SupportPlane ConvexPart::sidePlane(const Vec3& p) const {
+  const Vec2 v = p.head<2>() - centre;
+  const double r = v.norm();
+  const Vec2 n = r > 1e-12 ? Vec2(v / r) : Vec2::UnitX();
+  const Vec2 a = centre + radius * n;
+  return {Vec3(n.x(), n.y(), 0.0), Vec3(a.x(), a.y(), p.z())};
+}
+
 SupportPlane ConvexPart::support(const Vec3& p) const {
   Vec3 g;
   const double d = signedDistance(p, &g);
   if (d > 0.0) return {g, p - d * g};
-  const double altitude = -p.z();
   double best = -kInf;
   Vec3 normal = Vec3::UnitX();
   auto consider = [&](double value, const Vec3& n) {
@@ -267,21 +289,26 @@ SupportPlane ConvexPart::support(const Vec3& p) const {
     }
   };
   if (disc) {
-    const Vec2 v = p.head<2>() - centre;
-    const double r = v.norm();
-    const Vec2 n = r > 1e-12 ? Vec2(v / r) : Vec2::UnitX();
-    consider(r - radius, Vec3(n.x(), n.y(), 0.0));
-  } else {
-    const bool anyExternal = std::find(external.begin(), external.end(), 1) != external.end();
-    for (size_t i = 0; i < vertices.size(); ++i) {
-      if (anyExternal && !external[i]) continue;
-      const Vec2 n = outwardNormal(vertices[i], vertices[(i + 1) % vertices.size()], true);
-      consider(n.dot(p.head<2>() - vertices[i]), Vec3(n.x(), n.y(), 0.0));
-    }
+    const SupportPlane side = sidePlane(p);
+    consider(side.value(p), side.normal);
   }
-  if (std::isfinite(bottom)) consider(bottom - altitude, Vec3::UnitZ());
-  if (std::isfinite(top)) consider(altitude - top, -Vec3::UnitZ());
+  for (const SupportPlane& face : faces()) consider(face.value(p), face.normal);
   return {normal, p - best * normal};
+}
+
+ConvexPart extrusion(const Obstacle& o) {
+  ConvexPart whole;
+  whole.bottom = o.bottom;
+  whole.top = o.top;
+  if (o.shape == ObstacleShape::Cylinder) {
+    whole.disc = true;
+    whole.centre = o.center.head<2>();
+    whole.radius = o.radius;
+  } else {
+    whole.vertices = o.vertices;
+    for (Vec2& v : whole.vertices) v += o.center.head<2>();
+  }
+  return whole;
 }
 
 std::vector<ConvexPart> convexParts(const Obstacle& o) {

@@ -34,6 +34,22 @@ struct ConvexPart {
   // p is least deep behind (an internal edge would push p into the neighbouring part, whose own
   // plane pushes it back: the two would contradict each other).
   SupportPlane support(const Vec3& p) const;
+  // The flat faces a point inside may leave through: the external edges' planes (all edges' when
+  // none is external) and the finite ends. A disc's side is curved: sidePlane() at a point.
+  std::vector<SupportPlane> faces() const;
+  SupportPlane sidePlane(const Vec3& p) const;
+};
+
+// A footprint (convex or not) extruded between two altitudes, as one part: its signed distance is
+// exact either way (the support planes are not, unless it is convex).
+ConvexPart extrusion(const Obstacle& obstacle);
+
+// What bounds the vehicle besides the obstacles: the ground, a ceiling (altitudes, -z; infinite:
+// none) and inclusion fences (polygons in x, y the vehicle stays inside).
+struct WorldLimits {
+  double ground = -std::numeric_limits<double>::infinity();
+  double ceiling = std::numeric_limits<double>::infinity();
+  std::vector<std::vector<Eigen::Vector2d>> fences;
 };
 
 // Polygons in the horizontal plane.

@@ -64,6 +64,11 @@ RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord
     for (size_t i = 0; i < scenario.obstacles.size(); ++i)
       s.minClearancePerObstacle[i] =
           std::min(s.minClearancePerObstacle[i], scenario.obstacles[i].at(r.t).signedDistance(r.state.position));
+    const double altitude = -r.state.position.z();
+    if (std::isfinite(scenario.environment.ground))
+      s.minGroundClearance = std::min(s.minGroundClearance, altitude - scenario.environment.ground);
+    if (std::isfinite(scenario.environment.ceiling))
+      s.minCeilingClearance = std::min(s.minCeilingClearance, scenario.environment.ceiling - altitude);
     const double error = (r.state.position - r.referencePosition).norm();
     s.maxTrackingError = std::max(s.maxTrackingError, error);
     s.finalTrackingError = error;
@@ -76,6 +81,7 @@ RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord
   }
   s.releases[0] = 0;
   for (double c : s.minClearancePerObstacle) s.collision = s.collision || c < 0.0;
+  s.collision = s.collision || s.minGroundClearance < 0.0;
   if (!records.empty() && !waypoints.empty()) s.finalDistanceToGoal = (records.back().state.position - waypoints.back()).norm();
   s.arrived = s.finalDistanceToGoal <= kArrivalTolerance;
   s.positionSolveMedianMs = percentile(positionTimes, 0.5);
@@ -100,6 +106,16 @@ std::string formatSummary(const Scenario& scenario, const RunSummary& s) {
     std::snprintf(line, sizeof line, "  obstacle %zu (%s): min clearance %+.4f m%s\n", i + 1,
                   toString(scenario.obstacles[i].shape), s.minClearancePerObstacle[i],
                   s.minClearancePerObstacle[i] < 0.0 ? "  (entered)" : "");
+    add(line);
+  }
+  if (std::isfinite(s.minGroundClearance)) {
+    std::snprintf(line, sizeof line, "  ground (altitude %.2f m): min clearance %+.4f m%s\n", scenario.environment.ground,
+                  s.minGroundClearance, s.minGroundClearance < 0.0 ? "  (below it)" : "");
+    add(line);
+  }
+  if (std::isfinite(s.minCeilingClearance)) {
+    std::snprintf(line, sizeof line, "  ceiling (altitude %.2f m): min clearance %+.4f m%s\n", scenario.environment.ceiling,
+                  s.minCeilingClearance, s.minCeilingClearance < 0.0 ? "  (above it)" : "");
     add(line);
   }
   std::snprintf(line, sizeof line, "tracking error: final %.4f m, max %.4f m\n", s.finalTrackingError, s.maxTrackingError);

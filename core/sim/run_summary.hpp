@@ -1,6 +1,7 @@
 #pragma once
 // The figures an operator reads after a run: collisions, tracking, contraction, solver health, speed.
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,9 @@ struct RunSummary {
   double positionSolveMedianMs = 0.0, positionSolveP99Ms = 0.0;
   double attitudeSolveMedianMs = 0.0, attitudeSolveP99Ms = 0.0;
   double realTimeFactor = 0.0;                  // simulated seconds per wall-clock second
+  // Lowest altitude above environment.ground and below environment.ceiling (m); +inf when none.
+  double minGroundClearance = std::numeric_limits<double>::infinity();
+  double minCeilingClearance = std::numeric_limits<double>::infinity();
 
   // Over every obstacle; +inf without obstacles.
   double minClearance() const;

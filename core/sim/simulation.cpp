@@ -19,7 +19,8 @@ double millisecondsSince(std::chrono::steady_clock::time_point start) {
 }
 
 bool sameObstacle(const Obstacle& a, const Obstacle& b) {
-  return a.shape == b.shape && a.center == b.center && a.radius == b.radius && a.velocity == b.velocity;
+  return a.shape == b.shape && a.center == b.center && a.radius == b.radius && a.velocity == b.velocity &&
+         a.size == b.size && a.yaw == b.yaw && a.vertices == b.vertices && a.bottom == b.bottom && a.top == b.top;
 }
 
 bool anyStartsWith(const std::vector<std::string>& paths, const char* prefix) {
@@ -46,6 +47,7 @@ void Simulation::rebuildControllers() {
   positionMpc_->setSolverOptions(positionOptions_);
   attitudeMpc_->setSolverOptions(attitudeOptions_);
   positionMpc_->setLagDecayRate(scenario_.attitudeMpc.lambda);
+  positionMpc_->setWorld(worldLimits(scenario_));
 }
 
 void Simulation::setSolverOptions(const SolverOptions& position, const SolverOptions& attitude) {
@@ -247,6 +249,7 @@ ApplyResult Simulation::applyScenario(const Scenario& next) {
   if (position) positionMpc_->setParams(scenario_.positionMpc);
   if (attitude) attitudeMpc_->setParams(scenario_.attitudeMpc);
   if (attitude) positionMpc_->setLagDecayRate(scenario_.attitudeMpc.lambda);
+  positionMpc_->setWorld(worldLimits(scenario_));
   result.outcome = ApplyResult::Outcome::Live;
   return result;
 }

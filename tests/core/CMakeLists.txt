@@ -7,6 +7,7 @@ mpc_core_test(test_scenario_io unit 60 io/test_scenario_io.cpp io/test_scenario_
 mpc_core_test(test_run_csv unit 60 sim/test_run_csv.cpp)
 mpc_core_test(test_paper flight 240 sim/test_paper.cpp sim/test_run_batch.cpp)
 mpc_core_test(test_hard_situations flight 240 sim/test_hard_situations.cpp)
+mpc_core_test(test_world_shapes flight 240 sim/test_world_shapes.cpp)
 mpc_core_test(test_flight flight 240 sim/test_flight.cpp)
 mpc_core_test(test_uncertain_world flight 240 sim/test_uncertain_world.cpp)
 mpc_core_test(test_apply_scenario flight 240 sim/test_apply_scenario.cpp)

@@ -29,6 +29,11 @@ void expectSameObstacle(const Obstacle& a, const Obstacle& b, const std::string&
   EXPECT_EQ(a.penaltyQ, b.penaltyQ);
   EXPECT_EQ(a.constraintP, b.constraintP);
   EXPECT_EQ(a.velocity, b.velocity);
+  EXPECT_EQ(a.size, b.size);
+  EXPECT_EQ(a.yaw, b.yaw);
+  EXPECT_EQ(a.vertices, b.vertices);
+  EXPECT_EQ(a.bottom, b.bottom);
+  EXPECT_EQ(a.top, b.top);
 }
 
 // Exact comparison: the file must carry every double bit for bit.
@@ -153,6 +158,34 @@ TEST(ScenarioJson, PaperScenarioRoundTrips) {
   const ScenarioLoadResult loaded = parseOk(json);
   expectSameScenario(loaded.scenario, paper);
   EXPECT_EQ(scenarioToJson(loaded.scenario), json);
+}
+
+// Every shape, each with its own fields, and the ground and ceiling, through the file and back.
+TEST(ScenarioJson, EveryShapeRoundTrips) {
+  Scenario s = paperScenario();
+  s.obstacles.push_back(Obstacle::box(Vec3(1, 2, -3), Vec3(4, 5.5, 6), 0.3));
+  s.obstacles.push_back(Obstacle::prism({{0, 0}, {6, 0}, {6, 2}, {2, 2}, {2, 6}, {0, 6}}, 1.5, 30));
+  s.obstacles.push_back(Obstacle::prism({{10, 0}, {16, 0}, {16, 2}}, -kInf, kInf));
+  Obstacle mast = Obstacle::cylinder(Vec3(3, 4, 0), 0.3);
+  mast.top = 12.25;
+  s.obstacles.push_back(mast);
+  s.obstacles[2].velocity = Vec3(0.1, 0, 0);
+  s.environment.ground = -1.5;
+  s.environment.ceiling = 120;
+  const std::string text = scenarioToJson(s);
+  const ScenarioLoadResult back = parseScenarioJson(text);
+  ASSERT_TRUE(back.ok) << back.error;
+  expectSameScenario(s, back.scenario);
+  EXPECT_EQ(back.scenario.environment.ground, -1.5);
+  EXPECT_EQ(back.scenario.environment.ceiling, 120);
+  EXPECT_EQ(scenarioToJson(back.scenario), text);
+  // Absent ends and an absent ground stay absent (today's files do not change).
+  EXPECT_EQ(scenarioToJson(paperScenario()).find("ground"), std::string::npos);
+  EXPECT_EQ(text.find("\"bottom\"", text.find("16, 2")), std::string::npos);
+  // null is none, as the settings table says.
+  const ScenarioLoadResult none = parseScenarioJson(R"({"environment": {"ground": null}})");
+  ASSERT_TRUE(none.ok) << none.error;
+  EXPECT_EQ(none.scenario.environment.ground, kInf);
 }
 
 TEST(ScenarioJson, AwkwardValuesRoundTripExactly) {
@@ -388,7 +421,23 @@ const BadCase kBadCases[] = {
      "reference.waypoints[1][1]: JSON syntax error at line 2"},
     // names
     {"unknown shape", R"({"obstacles": [{"shape": "cube"}]})",
-     R"(obstacles[0].shape: unknown shape "cube" (expected "sphere" or "cylinder"))"},
+     R"(obstacles[0].shape: unknown shape "cube" (expected "sphere", "cylinder", "box" or "prism"))"},
+    // the mission world's shapes
+    {"box size zero", R"({"obstacles": [{"shape": "box", "size": [1, 0, 1]}]})", "obstacles[0].size[1]: must be in (0, 1e+06] (got 0)"},
+    {"box size on a string", R"({"obstacles": [{"shape": "box", "size": "big"}]})",
+     "obstacles[0].size: expected an array of 3 numbers"},
+    {"prism without vertices", R"({"obstacles": [{"shape": "prism"}]})",
+     "obstacles[0].vertices: need at least 3 vertices (got 0)"},
+    {"prism vertex of 3 numbers", R"({"obstacles": [{"shape": "prism", "vertices": [[0, 0], [1, 0, 0], [1, 1]]}]})",
+     "obstacles[0].vertices[1]: expected an array of 2 numbers"},
+    {"self-crossing prism", R"({"obstacles": [{"shape": "prism", "vertices": [[0, 0], [2, 2], [2, 0], [0, 2]]}]})",
+     "obstacles[0].vertices: edges 0 and 2 cross"},
+    {"prism top below bottom", R"({"obstacles": [{"shape": "prism", "vertices": [[0, 0], [1, 0], [1, 1]], "bottom": 5, "top": 2}]})",
+     "obstacles[0].top: must be above bottom (5 >= 2)"},
+    {"cylinder top null", R"({"obstacles": [{"shape": "cylinder", "top": null}]})", "obstacles[0].top: expected a number"},
+    {"ceiling under the ground", R"({"environment": {"ground": 10, "ceiling": 5}})",
+     "environment.ceiling: must be above ground (10 >= 5)"},
+    {"ground a string", R"({"environment": {"ground": "sea"}})", R"(environment.ground: expected a number or null (got the string "sea"))"},
     // the uncertain world
     {"negative drag", R"({"vehicle": {"drag": [0.3, -0.3, 0.5]}})", "vehicle.drag[1]: must be >= 0 (got -0.3)"},
     {"zero thrust limit", R"({"vehicle": {"thrust_max": 0}})", "vehicle.thrust_max: must be > 0 (got 0)"},

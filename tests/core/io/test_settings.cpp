@@ -152,6 +152,7 @@ TEST(Settings, ScenarioWithZeroWeightsAndClosedEdgesLoadsAndSavesBackUnchanged) 
     const Setting& setting = *ref.setting;
     if (setting.kind != SettingKind::Number || isTiming(setting.path)) continue;
     if (setting.list == SettingList::Waypoints) continue;  // equal waypoints make a zero-length segment
+    if (setting.path == "environment.ceiling") continue;  // stays above the ground, at its minimum here
     // P needs an entry > 0 (a cylinder has P z = 0): only its x entry goes to 0.
     const bool metricP = setting.path.find("constraint.P") != std::string::npos;
     if (metricP && setting.path.find("constraint.P[0]") == std::string::npos) continue;
@@ -219,7 +220,7 @@ TEST(Settings, ChoicesAreTheFileNamesAndNumbersOnlyAreSweptAsNumbers) {
   const Setting* avoidance = findSetting("avoidance");
   ASSERT_NE(avoidance, nullptr);
   EXPECT_EQ(avoidance->choices, (std::vector<std::string>{"none", "penalty", "constraints"}));
-  EXPECT_EQ(findSetting("obstacles[i].shape")->choices, (std::vector<std::string>{"sphere", "cylinder"}));
+  EXPECT_EQ(findSetting("obstacles[i].shape")->choices, (std::vector<std::string>{"sphere", "cylinder", "box", "prism"}));
   Scenario s = paper;
   std::string error;
   ASSERT_TRUE(setSetting(&s, "avoidance", 1, &error)) << error;

@@ -1,0 +1,120 @@
+// Flights among the mission world's shapes (docs/world-shapes.md): boxes, a non-convex prism, a
+// cylinder with a top, the ground; constraint mode keeps the margin, penalty mode avoids them.
+#include <gtest/gtest.h>
+
+#include "core/sim/run_summary.hpp"
+#include "core/sim/simulation.hpp"
+
+using namespace mpc;
+
+namespace {
+
+struct Flight {
+  std::vector<SampleRecord> records;
+  RunSummary summary;
+};
+
+Flight fly(const Scenario& s) {
+  Simulation sim(s);
+  sim.runToEnd();
+  Flight f{sim.records(), summarizeRun(s, sim.records(), sim.wallSeconds())};
+  for (const SampleRecord& r : f.records) EXPECT_TRUE(r.state.position.allFinite());
+  return f;
+}
+
+Scenario straightLine(const Vec3& from, const Vec3& to, double speed) {
+  Scenario s = paperScenario();
+  s.obstacles.clear();
+  s.reference.waypoints = {from, to};
+  s.reference.speed = speed;
+  return s;
+}
+
+// The margin held at every sample, up to how far the vehicle moves between the check points.
+constexpr double kMarginSlack = 2e-3;
+
+// A box, a mast whose top is 0.4 m above the path, and an L-shaped building the path crosses.
+Scenario threeShapes() {
+  Scenario s = straightLine(Vec3(0, 0, -2), Vec3(30, 0, -2), 1.0);
+  s.obstacles.push_back(Obstacle::box(Vec3(6, 0.3, -2), Vec3(2, 2, 6), 0.3));
+  Obstacle mast = Obstacle::cylinder(Vec3(14, 0, 0), 1.0);
+  mast.top = 2.4;
+  s.obstacles.push_back(mast);
+  s.obstacles.push_back(Obstacle::prism({{20, -4}, {26, -4}, {26, -2}, {22, -2}, {22, 4}, {20, 4}}, 0.0, 10.0));
+  s.environment.ground = 0.0;
+  return s;
+}
+
+TEST(WorldShapes, ConstraintModeKeepsTheMarginAroundBoxMastAndLShape) {
+  const Scenario s = threeShapes();
+  const Flight f = fly(s);
+  const double margin = s.positionMpc.safetyMargin;
+  EXPECT_FALSE(f.summary.collision);
+  for (size_t i = 0; i < s.obstacles.size(); ++i)
+    EXPECT_GT(f.summary.minClearancePerObstacle[i], margin - kMarginSlack) << "obstacle " << i;
+  EXPECT_TRUE(f.summary.arrived) << f.summary.finalDistanceToGoal;
+  // Over the mast (0.4 m up) rather than around it (1 m aside): the shorter way.
+  double highest = 0.0;
+  for (const SampleRecord& r : f.records)
+    if (std::abs(r.state.position.x() - 14.0) < 0.5) highest = std::max(highest, -r.state.position.z());
+  EXPECT_GT(highest, 2.4 + margin - kMarginSlack);
+}
+
+// The penalty of eq. (22) in the signed distance: with a gain for obstacles of this size (the
+// paper's K = 15 is for its 1 m sphere at 0.5 m/s), the flight goes round them all.
+TEST(WorldShapes, PenaltyModeAvoidsTheShapes) {
+  Scenario s = threeShapes();
+  s.avoidance = AvoidanceMode::Penalty;
+  for (Obstacle& o : s.obstacles) o.penaltyK = 300;
+  const Flight f = fly(s);
+  EXPECT_FALSE(f.summary.collision);
+  // Past the box and the mast; before the L's 8 m wall, square across the path, the penalty's
+  // gradient points straight back and the vehicle stalls (a local minimum; constraint mode's
+  // escape face goes round it: docs/world-shapes.md).
+  EXPECT_GT(f.records.back().state.position.x(), 16.0);
+}
+
+// A sphere the reference passes through below its centre, reaching below the ground: without the
+// ground the evasion goes under it, through the ground; with it, the vehicle stops descending at
+// the ground's margin and goes round.
+Scenario underASphere() {
+  Scenario s = straightLine(Vec3(0, 0, -0.5), Vec3(8, 0, -0.5), 0.5);
+  s.obstacles = {Obstacle::sphere(Vec3(4, 0, -1.0), 1.2)};
+  return s;
+}
+
+TEST(WorldShapes, EvasionUnderASphereStopsAtTheGroundsMargin) {
+  const Flight free = fly(underASphere());
+  double lowest = 1e9;
+  for (const SampleRecord& r : free.records) lowest = std::min(lowest, -r.state.position.z());
+  EXPECT_LT(lowest, -0.2);  // the evasion without a ground: under the sphere, below altitude 0
+
+  Scenario s = underASphere();
+  s.environment.ground = 0.0;
+  const Flight f = fly(s);
+  const double margin = s.positionMpc.safetyMargin;
+  EXPECT_GT(f.summary.minGroundClearance, margin - kMarginSlack);
+  EXPECT_LT(f.summary.minGroundClearance, margin + 0.05);  // it did go down to the margin
+  EXPECT_GT(f.summary.minClearancePerObstacle[0], margin - kMarginSlack);
+  EXPECT_FALSE(f.summary.collision);
+  EXPECT_TRUE(f.summary.arrived);
+}
+
+// An inclusion fence 0.4 m beside the path, a box on the path whose near side is beyond the fence:
+// the evasion goes round the far side.
+TEST(WorldShapes, InclusionFenceIsEnforced) {
+  Scenario s = straightLine(Vec3(0, 0, -2), Vec3(12, 0, -2), 1.0);
+  s.obstacles = {Obstacle::box(Vec3(6, -0.5, -2), Vec3(2, 2, 8), 0.0)};
+  Boundary fence;
+  fence.vertices = {{-2, -8}, {14, -8}, {14, 0.4}, {-2, 0.4}};
+  s.boundaries = {fence};
+  const Flight f = fly(s);
+  const double margin = s.positionMpc.safetyMargin;
+  double mostNorth = -1e9;
+  for (const SampleRecord& r : f.records) mostNorth = std::max(mostNorth, r.state.position.y());
+  EXPECT_LT(mostNorth, 0.4 - margin + kMarginSlack);
+  EXPECT_GT(f.summary.minClearancePerObstacle[0], margin - kMarginSlack);
+  EXPECT_TRUE(f.summary.arrived);
+}
+
+}  // namespace
