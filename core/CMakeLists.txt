@@ -11,11 +11,11 @@ function(mpc_core_room name)
 endfunction()
 
 mpc_core_room(plant
-  SOURCES so3.cpp random.cpp vehicle.cpp dryden.cpp environment.cpp obstacle.cpp imu.cpp estimator.cpp
+  SOURCES so3.cpp random.cpp vehicle.cpp dryden.cpp environment.cpp obstacle.cpp imu.cpp estimator.cpp shapes.cpp
   PUBLIC Eigen3::Eigen)
 mpc_core_room(control
   SOURCES controller_params.cpp reference.cpp nlopt_support.cpp position_mpc.cpp position_mpc_model.cpp
-          position_mpc_problem.cpp position_sqp.cpp attitude_mpc.cpp attitude_gauss_newton.cpp
+          position_mpc_problem.cpp position_mpc_world.cpp position_sqp.cpp attitude_mpc.cpp attitude_gauss_newton.cpp
   PUBLIC mpc_plant PRIVATE NLopt::nlopt)
 mpc_core_room(io
   SOURCES scenario.cpp geodesy.cpp settings.cpp settings_estimation.cpp json_messages.cpp scenario_io.cpp scenario_layout.cpp

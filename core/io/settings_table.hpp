@@ -30,6 +30,7 @@ constexpr LegalRange kSpeed{-1e3, true, 1e3, true};  // m/s: beyond, a unit mist
 // Model error: the controllers' mass and inertia stay positive (the sign rule is the loader's).
 constexpr LegalRange kModelError{-1, false, 1, false};
 constexpr LegalRange kSeed{0, true, 9007199254740992.0, true};  // integers a double holds exactly
+constexpr LegalRange kAltitudeOrNone{-kMaxCoordinate, true, kMaxCoordinate, true, true};  // +inf (null): none
 // Physical bounds, wide enough for any VTOL vehicle from a 1 g micro drone to a 10 t air taxi and
 // narrow enough that no product of the dynamics (m g, I⁻¹ τ, the MPCs' weights times them)
 // overflows: a file cannot ask for a NaN flight (docs/files-and-faults.md).

@@ -1,11 +1,22 @@
 #include "core/plant/obstacle.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+
+#include "core/plant/shapes.hpp"
 
 namespace mpc {
 
-const char* toString(ObstacleShape shape) { return shape == ObstacleShape::Sphere ? "sphere" : "cylinder"; }
+const char* toString(ObstacleShape shape) {
+  switch (shape) {
+    case ObstacleShape::Sphere: return "sphere";
+    case ObstacleShape::Cylinder: return "cylinder";
+    case ObstacleShape::Box: return "box";
+    case ObstacleShape::Prism: return "prism";
+  }
+  return "sphere";
+}
 
 Obstacle Obstacle::sphere(const Vec3& center, double radius) {
   Obstacle o;
@@ -27,10 +38,60 @@ Obstacle Obstacle::cylinder(const Vec3& axisPoint, double radius) {
   return o;
 }
 
-double Obstacle::signedDistance(const Vec3& p) const {
+// The new shapes take the sphere's weights (their penalty and constraint forms use the signed
+// distance, not P and Q).
+Obstacle Obstacle::box(const Vec3& center, const Vec3& size, double yaw) {
+  Obstacle o = sphere(center, 0.5 * size.minCoeff());
+  o.shape = ObstacleShape::Box;
+  o.size = size;
+  o.yaw = yaw;
+  return o;
+}
+
+Obstacle Obstacle::prism(std::vector<Eigen::Vector2d> vertices, double bottom, double top) {
+  Obstacle o = sphere(Vec3::Zero(), 0.5);
+  o.shape = ObstacleShape::Prism;
+  o.vertices = std::move(vertices);
+  o.bottom = bottom;
+  o.top = top;
+  return o;
+}
+
+double Obstacle::signedDistance(const Vec3& p, Vec3* gradient) const {
   const Vec3 d = p - center;
-  if (shape == ObstacleShape::Sphere) return d.norm() - radius;
-  return d.head<2>().norm() - radius;
+  if (shape == ObstacleShape::Sphere) {
+    const double r = d.norm();
+    if (gradient) *gradient = r > 1e-12 ? Vec3(d / r) : Vec3(-Vec3::UnitZ());
+    return r - radius;
+  }
+  if (quadric()) {
+    const double r = d.head<2>().norm();
+    if (gradient) *gradient = r > 1e-12 ? Vec3(d.x() / r, d.y() / r, 0.0) : Vec3(Vec3::UnitX());
+    return r - radius;
+  }
+  if (shape == ObstacleShape::Box) {
+    // In the box's own frame: the textbook box distance, then the gradient turned back.
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+    const Vec3 q = R.transpose() * d;
+    const Vec3 excess = q.cwiseAbs() - 0.5 * size;
+    const Vec3 sign = q.unaryExpr([](double x) { return x < 0.0 ? -1.0 : 1.0; });
+    Vec3 local;
+    double value;
+    if (excess.maxCoeff() > 0.0) {
+      const Vec3 out = excess.cwiseMax(0.0);
+      value = out.norm();
+      local = sign.cwiseProduct(out) / value;
+    } else {
+      Eigen::Index k;
+      value = excess.maxCoeff(&k);
+      local = Vec3::Zero();
+      local(k) = sign(k);
+    }
+    if (gradient) *gradient = R * local;
+    return value;
+  }
+  // Finite cylinder or prism: the footprint's signed distance extruded (exact, convex or not).
+  return extrusion(*this).signedDistance(p, gradient);
 }
 
 namespace {
@@ -51,13 +112,37 @@ double cylinderAlong(const Obstacle& o, const Vec3& a, const Vec3& b) {
   return originToSegment<2>(a.head<2>(), b.head<2>()) - o.radius;
 }
 
+// A box, prism or cylinder with ends: the least signed distance along the relative segment by
+// golden-section search between its end points. Exact (to 1e-9 of the segment) for the convex
+// shapes, whose signed distance is convex along a line; for a non-convex footprint it finds a
+// local minimum of the segment, which a plant sub-step (<= 15 cm at 15 m/s) keeps to the nearest
+// corner's neighbourhood.
+double shapeAlong(const Obstacle& o, const Vec3& a, const Vec3& b) {
+  const auto at = [&](double s) { return o.signedDistance(o.center + a + s * (b - a)); };
+  double lo = 0.0, hi = 1.0;
+  constexpr double kInvPhi = 0.6180339887498949;
+  double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo), f1 = at(x1), f2 = at(x2);
+  for (int k = 0; k < 44 && (b - a).squaredNorm() > 0.0; ++k) {
+    if (f1 < f2) {
+      hi = x2, x2 = x1, f2 = f1;
+      x1 = hi - kInvPhi * (hi - lo), f1 = at(x1);
+    } else {
+      lo = x1, x1 = x2, f1 = f2;
+      x2 = lo + kInvPhi * (hi - lo), f2 = at(x2);
+    }
+  }
+  return std::min({at(0.0), at(1.0), f1, f2});
+}
+
 }  // namespace
 
 double Obstacle::signedDistanceAlong(const Vec3& a, double ta, const Vec3& b, double tb) const {
   // Relative motion: the obstacle's own translation is taken off both ends, and a point moving
   // at constant velocity against a constant-velocity obstacle is again a straight segment.
   const Vec3 ra = a - (center + ta * velocity), rb = b - (center + tb * velocity);
-  return shape == ObstacleShape::Sphere ? sphereAlong(*this, ra, rb) : cylinderAlong(*this, ra, rb);
+  if (shape == ObstacleShape::Sphere) return sphereAlong(*this, ra, rb);
+  if (quadric()) return cylinderAlong(*this, ra, rb);
+  return shapeAlong(*this, ra, rb);
 }
 
 double Obstacle::lowerBoundNear(const Vec3& centre, double reach, double ta, double tb) const {

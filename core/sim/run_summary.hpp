@@ -1,6 +1,7 @@
 #pragma once
 // The figures an operator reads after a run: collisions, tracking, contraction, solver health, speed.
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,9 @@ struct RunSummary {
   // infinite), e.g. "the vehicle's velocity became NaN at t = 3.2 s". A failed run has no
   // collision verdict: its figures after that sample mean nothing.
   std::string failure;
+  // Lowest altitude above environment.ground and below environment.ceiling (m); +inf when none.
+  double minGroundClearance = std::numeric_limits<double>::infinity();
+  double minCeilingClearance = std::numeric_limits<double>::infinity();
 
   // Over every obstacle; +inf without obstacles.
   double minClearance() const;
