@@ -7,7 +7,7 @@ namespace settings_table {
 namespace {
 
 constexpr LegalRange kRisk{0, false, 1, false, true};  // a probability in (0, 1), or null: off
-constexpr Display kNoise{0, 1, 3, SettingScale::Linear};
+constexpr Display kNoiseDisplay{0, 1, 3, SettingScale::Linear};
 
 }  // namespace
 
@@ -23,7 +23,7 @@ void estimation(Table& t) {
   t.last().set = [presets](Scenario& sc, std::size_t, double v) {
     applySensorPreset(sc.sensors, presets[static_cast<std::size_t>(std::lround(v))]);
   };
-  t.number("sensors.accel_sigma", "Accelerometer noise σ", "m/s²", kNonNegative, kNoise,
+  t.number("sensors.accel_sigma", "Accelerometer noise σ", "m/s²", kNoise, kNoiseDisplay,
            "Standard deviation of the accelerometer's sample, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.accelSigma; });
   t.number("sensors.accel_bias_sigma", "Accelerometer bias σ", "m/s²", kNonNegative, {0, 0.5, 3, SettingScale::Linear},

@@ -118,6 +118,8 @@ class Table {
 
   std::vector<Setting> take() { return std::move(settings_); }
   Setting& last() { return settings_.back(); }
+  std::size_t size() const { return settings_.size(); }
+  Setting& at(std::size_t k) { return settings_[k]; }
 
  private:
   Setting& add(const std::string& path, const char* label, const char* unit, const LegalRange& legal,

@@ -537,7 +537,7 @@ const BadCase kBadCases[] = {
     {"unknown lag model", R"({"position_mpc": {"lag_model": "guess"}})",
      R"(position_mpc.lag_model: unknown lag model "guess" (expected "none", "held" or "decaying"))"},
     // the estimator, its sensors and the chance margins
-    {"negative accelerometer sigma", R"({"sensors": {"accel_sigma": -0.1}})", "sensors.accel_sigma: must be >= 0 (got -0.1)"},
+    {"negative accelerometer sigma", R"({"sensors": {"accel_sigma": -0.1}})", "sensors.accel_sigma: must be in [0, 100] (got -0.1)"},
     {"negative fix rate", R"({"sensors": {"fix_rate": -5}})", "sensors.fix_rate: must be >= 0 (got -5)"},
     {"unknown sensor preset", R"({"sensors": {"preset": "rtk2"}})",
      R"(sensors.preset: unknown sensor preset "rtk2" (expected "custom", "ideal", "rtk" or "gnss"))"},
