@@ -2,6 +2,7 @@
 // a solver callback, so flying every mode through both obstacles checks the house rule.
 #include <gtest/gtest.h>
 
+#include "core/plant/estimator.hpp"
 #include "core/sim/simulation.hpp"
 
 using namespace mpc;
@@ -29,4 +30,26 @@ TEST(NoAllocation, SolverCallbacksNeverAllocate) {
   flyWithoutCallbackAllocations(AvoidanceMode::Constraints, ContractionState::Measured);
   for (AvoidanceMode mode : {AvoidanceMode::Penalty, AvoidanceMode::Constraints})
     flyWithoutCallbackAllocations(mode, ContractionState::Measured, /*moving=*/true);
+}
+
+// The state estimator runs at every sample: fixed-size Eigen throughout, so nothing allocates.
+TEST(NoAllocation, EstimatorStepsNeverAllocate) {
+  SensorParams sensors;
+  applySensorPreset(sensors, SensorPreset::Gnss);
+  StateEstimator estimator(EstimatorParams{}, sensors, 8.0, 9.81, 0.1);
+  VehicleState measured;
+  measured.position = Vec3(0.1, -0.2, -2.0);
+  estimator.start(measured);
+  ImuSample imu;
+  imu.deltaAngle = Vec3(1e-3, -2e-3, 0.0);
+  imu.specificForce = Vec3(0.01, 0.0, -9.7);
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int k = 0; k < 20; ++k) {
+    estimator.predict(78.0, imu);
+    estimator.update(measured, k % 2 == 0, imu, 78.0);
+  }
+  const double quantile = normalQuantile(0.9995);
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_TRUE(estimator.estimate().position.allFinite());
+  EXPECT_GT(quantile, 3.0);
 }
