@@ -1,8 +1,8 @@
 #include "mpc_sim_study.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <map>
 #include <memory>
@@ -12,57 +12,58 @@
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+std::string duration(double s) {
+  char text[64];
+  if (s < 120) std::snprintf(text, sizeof text, "%.0f s", s);
+  else if (s < 7200) std::snprintf(text, sizeof text, "%.0f min", s / 60);
+  else if (s < 172800) std::snprintf(text, sizeof text, "%.1f h", s / 3600);
+  else std::snprintf(text, sizeof text, "%.1f days", s / 86400);
+  return text;
+}
 
-// Runs done, runs/s and the time left, on stderr every few seconds (never with --quiet), and
-// once, when the study will take more than an hour, how long that is and how to split it.
-class Progress {
- public:
-  Progress(std::size_t total, bool quiet) : total_(total), quiet_(quiet), start_(Clock::now()), last_(start_) {}
+}  // namespace
 
-  void done(std::size_t count) {
-    if (quiet_) return;
-    const Clock::time_point now = Clock::now();
-    if (now - last_ < std::chrono::seconds(kEverySeconds) || count >= total_) return;
-    last_ = now;
-    const double seconds = std::chrono::duration<double>(now - start_).count();
-    const double rate = count / seconds;
-    const double left = (total_ - count) / rate;
-    std::fprintf(stderr, "mpc-sim: %zu of %zu runs (%.1f %%), %.3g runs/s, ETA %s\n", count, total_,
-                 100.0 * count / total_, rate, duration(left).c_str());
-    if (left > 3600 && !warned_) {
-      warned_ = true;
-      std::fprintf(stderr,
-                   "mpc-sim: note: at this rate the study needs about %s more on this machine; --shard K/N splits it "
-                   "over machines (scripts/monte-carlo-slurm.sh, scripts/monte-carlo-parallel.sh)\n",
-                   duration(left).c_str());
-    }
+unsigned studyThreads() {
+  // Inside a Slurm allocation the node's other cores belong to other jobs.
+  if (const char* slurm = std::getenv("SLURM_CPUS_PER_TASK")) {
+    const long n = std::strtol(slurm, nullptr, 10);
+    if (n > 0 && n < 4096) return static_cast<unsigned>(n);
   }
+  return 0;  // every core
+}
 
-  void finish(std::size_t count) const {
-    if (quiet_) return;
-    const double seconds = std::chrono::duration<double>(Clock::now() - start_).count();
-    std::fprintf(stderr, "mpc-sim: %zu of %zu runs done in %s (%.3g runs/s)\n", count, total_, duration(seconds).c_str(),
-                 seconds > 0 ? count / seconds : 0.0);
+Progress::Progress(double total, bool quiet, const char* unit)
+    : total_(total), unit_(unit), quiet_(quiet), start_(Clock::now()), last_(start_) {}
+
+void Progress::done(double count) {
+  if (quiet_) return;
+  const Clock::time_point now = Clock::now();
+  if (now - last_ < std::chrono::seconds(kEverySeconds) || count >= total_ || count <= 0) return;
+  last_ = now;
+  const double seconds = std::chrono::duration<double>(now - start_).count();
+  const double rate = count / seconds;
+  const double left = (total_ - count) / rate;
+  std::fprintf(stderr, "mpc-sim: %.0f of %.0f %s (%.1f %%), %.3g %s/s, ETA %s\n", count, total_, unit_, 100.0 * count / total_,
+               rate, unit_, duration(left).c_str());
+  if (left > 3600 && !warned_) {
+    warned_ = true;
+    std::fprintf(stderr,
+                 "mpc-sim: note: at this rate the work needs about %s more on this machine; a study's --shard K/N "
+                 "splits it over machines (scripts/monte-carlo-slurm.sh, scripts/monte-carlo-parallel.sh)\n",
+                 duration(left).c_str());
   }
+}
 
-  double seconds() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+void Progress::finish(double count) const {
+  if (quiet_) return;
+  const double s = seconds();
+  std::fprintf(stderr, "mpc-sim: %.0f of %.0f %s done in %s (%.3g %s/s)\n", count, total_, unit_, duration(s).c_str(),
+               s > 0 ? count / s : 0.0, unit_);
+}
 
- private:
-  static constexpr int kEverySeconds = 3;
-  static std::string duration(double s) {
-    char text[64];
-    if (s < 120) std::snprintf(text, sizeof text, "%.0f s", s);
-    else if (s < 7200) std::snprintf(text, sizeof text, "%.0f min", s / 60);
-    else if (s < 172800) std::snprintf(text, sizeof text, "%.1f h", s / 3600);
-    else std::snprintf(text, sizeof text, "%.1f days", s / 86400);
-    return text;
-  }
+double Progress::seconds() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
 
-  std::size_t total_;
-  bool quiet_, warned_ = false;
-  Clock::time_point start_, last_;
-};
+namespace {
 
 // Failed runs (non-finite state) are named on stderr, the first few of them, and counted.
 class Failures {
@@ -105,7 +106,7 @@ int flyMonteCarlo(const Grid& grid, std::size_t obstacles, std::uint64_t base, c
     std::printf("shard %d of %d: runs %zu..%zu of %zu\n", o.shard, o.shards, slice.begin, slice.end - 1, total);
   std::map<std::size_t, mpc::MonteCarloTally> tallies;  // per point of the shard
   std::map<std::size_t, std::vector<std::string>> values;
-  Progress progress(slice.end - slice.begin, o.quiet);
+  Progress progress(static_cast<double>(slice.end - slice.begin), o.quiet, "runs");
   Failures failures;
   bool outputFailed = false;
   const auto make = [&](std::size_t index, mpc::RunRequest* request, std::string* why) {
@@ -124,15 +125,15 @@ int flyMonteCarlo(const Grid& grid, std::size_t obstacles, std::uint64_t base, c
     const std::uint64_t seed = base + index % realisations;
     if (!summary.failure.empty()) failures.note(index, heading(o.sweepColumns, values[p]) + " seed " + std::to_string(seed), summary.failure);
     tallies[p].add(summary);
-    progress.done(index - slice.begin + 1);
+    progress.done(static_cast<double>(index - slice.begin + 1));
     if (csv && !csv->add({index, values[p], seed, summary}, why)) return !(outputFailed = true);
     return true;
   };
-  if (!mpc::streamRuns(slice.begin, slice.end, 0, make, take, &error)) {
+  if (!mpc::streamRuns(slice.begin, slice.end, studyThreads(), make, take, &error)) {
     std::fprintf(stderr, "mpc-sim: %s%s\n", outputFailed ? "" : "--sweep: ", error.c_str());
     return outputFailed ? 1 : 2;
   }
-  progress.finish(slice.end - slice.begin);
+  progress.finish(static_cast<double>(slice.end - slice.begin));
   if (!o.quiet) {
     for (const auto& [p, tally] : tallies) {
       if (!values[p].empty()) std::printf("%s== %s\n", p != tallies.begin()->first ? "\n" : "", heading(o.sweepColumns, values[p]).c_str());
@@ -156,15 +157,6 @@ int runMonteCarloStudy(const mpc::Scenario& scenario, const std::vector<mpc::Swe
                     return mpc::sweepPoint(scenario, axes, i, p, e);
                   }};
   return flyMonteCarlo(grid, scenario.obstacles.size(), base, o);
-}
-
-int runMonteCarloStudy(const std::vector<mpc::StudyPoint>& points, std::size_t obstacles, const StudyOptions& o) {
-  const std::uint64_t base = o.haveSeed ? o.seed : points.front().scenario.environment.seedValue();
-  const Grid grid{points.size(), [&](std::size_t i, mpc::StudyPoint* p, std::string*) {
-                    *p = points[i];
-                    return true;
-                  }};
-  return flyMonteCarlo(grid, obstacles, base, o);
 }
 
 void printSummaryHeader(int width, const std::string& firstColumn) {
@@ -211,7 +203,7 @@ int runSweepStudy(const mpc::Scenario& scenario, const std::vector<mpc::SweepAxi
   }
   if (!quiet) printSummaryHeader(width, header);
   const std::size_t total = mpc::sweepPointCount(axes);
-  Progress progress(total, quiet);
+  Progress progress(static_cast<double>(total), quiet, "runs");
   Failures failures;
   bool outputFailed = false;
   const auto make = [&](std::size_t index, mpc::RunRequest* request, std::string* why) {
@@ -227,7 +219,7 @@ int runSweepStudy(const mpc::Scenario& scenario, const std::vector<mpc::SweepAxi
     for (const std::string& v : point.values) label += (label.empty() ? "" : ",") + v;
     if (!summary.failure.empty()) failures.note(index, label, summary.failure);
     if (!quiet) printSummaryRow(width, label, summary);
-    progress.done(index + 1);
+    progress.done(static_cast<double>(index + 1));
     if (!outPath.empty() && !csv.write(mpc::summaryCsvRow({point.values, summary}))) {
       outputFailed = true;
       csv.commit(why);  // the write's own reason
@@ -235,11 +227,11 @@ int runSweepStudy(const mpc::Scenario& scenario, const std::vector<mpc::SweepAxi
     }
     return true;
   };
-  if (!mpc::streamRuns(0, total, 0, make, take, &error)) {
+  if (!mpc::streamRuns(0, total, studyThreads(), make, take, &error)) {
     std::fprintf(stderr, "mpc-sim: %s%s\n", outputFailed ? "" : "--sweep: ", error.c_str());
     return outputFailed ? 1 : 2;
   }
-  progress.finish(total);
+  progress.finish(static_cast<double>(total));
   if (!outPath.empty() && !csv.commit(&error)) return std::fprintf(stderr, "mpc-sim: %s\n", error.c_str()), 1;
   return failures.exitCode();
 }

@@ -2,6 +2,7 @@
 // mpc-sim's studies: --monte-carlo (with --sweep and --shard) and a plain --sweep, flown as they
 // stream (core/sim/study_stream.hpp): each run's row is written when it finishes, in order, and
 // memory is bounded by the shard and the cores, not by the study's size; progress goes to stderr.
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -23,11 +24,34 @@ struct StudyOptions {
 // 3 a run failed (its state turned non-finite; named on stderr).
 constexpr int kExitRunFailed = 3;
 
+// The threads a study flies on: SLURM_CPUS_PER_TASK inside a Slurm allocation, else 0 (every core).
+unsigned studyThreads();
+
+// Work done, its rate and the time left on stderr every few seconds (never when quiet); once, when
+// more than an hour is left, how long that is and how to split a study over machines.
+class Progress {
+ public:
+  Progress(double total, bool quiet, const char* unit);  // unit: "runs", "s simulated"
+  void done(double count);
+  void finish(double count) const;  // the closing line: all done, in how long
+  double seconds() const;
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static constexpr int kEverySeconds = 3;
+  double total_;
+  const char* unit_;
+  bool quiet_, warned_ = false;
+  Clock::time_point start_, last_;
+};
+
+// mpc-sim's summary table: its header and one run's row ("FAILED" and the cause for a failed run).
+void printSummaryHeader(int width, const std::string& firstColumn);
+void printSummaryRow(int width, const std::string& label, const mpc::RunSummary& summary);
+
 // Flies the study (its shard) on all cores, prints its statistics per point and writes the
 // per-run CSV with --out. Returns the exit code.
 int runMonteCarloStudy(const mpc::Scenario& scenario, const std::vector<mpc::SweepAxis>& axes, const StudyOptions& options);
-// The same over already built points (kept for callers that hold them).
-int runMonteCarloStudy(const std::vector<mpc::StudyPoint>& points, std::size_t obstacles, const StudyOptions& options);
 // A plain --sweep: one summary row per grid point, printed and (with --out) written as they finish.
 int runSweepStudy(const mpc::Scenario& scenario, const std::vector<mpc::SweepAxis>& axes, const std::string& outPath,
                   bool quiet);

@@ -83,8 +83,17 @@ std::string pathAtOffset(const QByteArray& text, qsizetype offset) {
       }
     }
   }
+  // A path thousands of levels deep (a fuzzer's, or a broken generator's) would fill a dialog:
+  // its first and last levels, and how many lie between.
+  constexpr std::size_t kHead = 6, kTail = 4;
   std::string path;
-  for (const Level& level : levels) {
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    if (levels.size() > kHead + kTail + 2 && k == kHead) {
+      path += "...(" + std::to_string(levels.size() - kHead - kTail) + " more levels)...";
+      k = levels.size() - kTail - 1;
+      continue;
+    }
+    const Level& level = levels[k];
     if (!level.isObject) {
       appendIndex(path, level.index);
     } else if (!level.key.empty()) {
@@ -96,7 +105,19 @@ std::string pathAtOffset(const QByteArray& text, qsizetype offset) {
 
 }  // namespace
 
+// Text that is not UTF-8 at all (Qt reads it as "illegal value" at offset 0 or 1).
+std::string encodingProblem(const QByteArray& text) {
+  const auto starts = [&text](const char* bom, int n) { return text.size() >= n && std::equal(bom, bom + n, text.constData()); };
+  if (starts("\xFF\xFE\x00\x00", 4) || starts("\x00\x00\xFE\xFF", 4)) return "the file is UTF-32 text; save it as UTF-8";
+  if (starts("\xFF\xFE", 2) || starts("\xFE\xFF", 2)) return "the file is UTF-16 text; save it as UTF-8";
+  // Without a byte-order mark: ASCII in UTF-16 has every other byte zero.
+  if (text.size() >= 4 && (text[0] == '\0') != (text[1] == '\0') && text.left(64).count('\0') >= 2)
+    return "the file looks like UTF-16 text (zero bytes between the characters); save it as UTF-8";
+  return {};
+}
+
 std::string syntaxErrorMessage(const QByteArray& text, const QJsonParseError& error) {
+  if (const std::string encoding = encodingProblem(text); !encoding.empty()) return encoding;
   qsizetype offset = std::min<qsizetype>(error.offset, text.size());
   std::string token;
   if (error.error == QJsonParseError::IllegalNumber) {

@@ -19,6 +19,8 @@ void appendMember(std::string& path, const char* name);
 void appendIndex(std::string& path, std::size_t index);
 // "reference.waypoints[2]: JSON syntax error at line 4, column 9 (offset 61): ..."
 std::string syntaxErrorMessage(const QByteArray& text, const QJsonParseError& error);
+// "the file is UTF-16 text; save it as UTF-8" for text that is not UTF-8 at all, else "".
+std::string encodingProblem(const QByteArray& text);
 // Control characters escaped (\n, \t, \x01), so that every error and warning is one line.
 std::string oneLine(const std::string& message);
 

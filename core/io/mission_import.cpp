@@ -319,6 +319,11 @@ MissionImport importMissionText(const std::string& text, const Scenario& base) {
 MissionImport importMissionFile(const std::string& path, const Scenario& base) {
   std::string error;
   const std::string text = readFile(path, &error);
+  // A .waypoints file is QGC WPL whatever it holds: one without its header is not "JSON".
+  const bool waypoints = QFileInfo(QString::fromStdString(path)).suffix().compare(QLatin1String("waypoints"), Qt::CaseInsensitive) == 0;
+  const std::size_t start = text.find_first_not_of(" \t\r\n");
+  if (error.empty() && waypoints && (start == std::string::npos || text.compare(start, 7, "QGC WPL") != 0))
+    error = parseWaypointsText(text).error;
   if (!error.empty()) {
     MissionImport out;
     out.error = error;

@@ -85,6 +85,38 @@ ssize_t writeWithoutSigpipe(int fd, const char* data, std::size_t size) {
   return written;
 }
 
+// The temporary files being written, for a signal handler to remove: a study stopped by Ctrl+C
+// or by its scheduler (SIGTERM) leaves the old output and nothing beside it. Fixed slots, since
+// a handler may not allocate; a slot is claimed with an atomic flag.
+constexpr int kSlots = 64;
+struct Slot {
+  std::atomic<bool> used{false};
+  char path[PATH_MAX];
+};
+Slot temporaries[kSlots];
+
+int claimSlot(const std::string& path) {
+  if (path.size() >= PATH_MAX) return -1;
+  for (int i = 0; i < kSlots; ++i) {
+    bool expected = false;
+    if (temporaries[i].used.load() || !temporaries[i].used.compare_exchange_strong(expected, true)) continue;
+    std::memcpy(temporaries[i].path, path.c_str(), path.size() + 1);
+    return i;
+  }
+  return -1;  // more files at once than slots: that one is not cleaned up on a signal
+}
+
+void releaseSlot(int slot) {
+  if (slot >= 0) temporaries[slot].used.store(false);
+}
+
+extern "C" void removeTemporariesAndDie(int signal) {
+  for (Slot& slot : temporaries)
+    if (slot.used.load()) ::unlink(slot.path);
+  ::signal(signal, SIG_DFL);
+  ::raise(signal);
+}
+
 void syncFolder(const std::string& path) {
   const int dir = ::open(folderOf(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dir < 0) return;  // the rename itself succeeded; a folder that cannot be opened cannot be synced
@@ -143,6 +175,17 @@ void AtomicFile::discard() {
   fd_ = -1;
   if (!temporary_.empty()) ::unlink(temporary_.c_str());
   temporary_.clear();
+  releaseSlot(slot_);
+  slot_ = -1;
+}
+
+void removeTemporariesOnSignals() {
+  for (const int s : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction action {};
+    action.sa_handler = removeTemporariesAndDie;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(s, &action, nullptr);
+  }
 }
 
 bool AtomicFile::fail(std::string* error, int errorNumber) {
@@ -189,8 +232,12 @@ bool AtomicFile::open(std::string* error) {
   for (int attempt = 0; attempt < 100 && fd_ < 0; ++attempt) {
     const std::string name = target_ + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
     fd_ = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd_ >= 0) temporary_ = name;
-    else if (errno != EEXIST) break;
+    if (fd_ >= 0) {
+      temporary_ = name;
+      slot_ = claimSlot(name);
+    } else if (errno != EEXIST) {
+      break;
+    }
   }
   if (fd_ < 0) return fail(error, errno);
   if (exists && ::fchmod(fd_, existing.st_mode & 07777) != 0) return fail(error, errno);
@@ -220,6 +267,8 @@ bool AtomicFile::commit(std::string* error) {
   if (special_) return true;
   if (::rename(temporary_.c_str(), target_.c_str()) != 0) return fail(error, errno);
   temporary_.clear();
+  releaseSlot(slot_);
+  slot_ = -1;
   if (sync_ == FileSync::Durable) syncFolder(target_);
   return true;
 }

@@ -90,6 +90,8 @@ std::string studyCsvRow(const StudyRow& row, std::size_t studySize, std::size_t 
 // checked (its field count against the header, every cell a number, the run index an integer of
 // the study, a line end after the last row) and a bad one named by file and line. Files whose
 // runs do not interleave (shards do not) are copied through without holding their rows.
-bool mergeStudyCsv(const std::vector<std::string>& inputs, const std::string& output, std::string* error);
+// *outputFailed (when given) tells a failed write of `output` (exit 1) from a bad input (exit 2).
+bool mergeStudyCsv(const std::vector<std::string>& inputs, const std::string& output, std::string* error,
+                   bool* outputFailed = nullptr);
 
 }  // namespace mpc

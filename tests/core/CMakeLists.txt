@@ -1,14 +1,14 @@
 # Tests mirror the core's rooms: plant/, control/, io/, sim/ and app/ (the mpc-sim executable).
-mpc_core_test(test_plant unit 60 plant/test_so3.cpp plant/test_vehicle.cpp)
+mpc_core_test(test_plant unit 60 plant/test_so3.cpp plant/test_vehicle.cpp plant/test_obstacle.cpp plant/test_estimator.cpp)
 mpc_core_test(test_reference unit 60 control/test_reference.cpp)
 mpc_core_test(test_position_mpc unit 120 control/test_position_mpc.cpp)
 mpc_core_test(test_attitude_mpc unit 120 control/test_attitude_mpc.cpp)
 mpc_core_test(test_scenario_io unit 60 io/test_scenario_io.cpp io/test_scenario_edit.cpp io/test_settings.cpp io/test_comparison_io.cpp)
-mpc_core_test(test_run_csv unit 60 sim/test_run_csv.cpp)
+mpc_core_test(test_run_csv unit 60 sim/test_run_csv.cpp sim/test_study_stream.cpp)
 mpc_core_test(test_output_file unit 60 io/test_output_file.cpp)
 mpc_core_test(test_paper flight 240 sim/test_paper.cpp sim/test_run_batch.cpp)
 mpc_core_test(test_hard_situations flight 240 sim/test_hard_situations.cpp)
-mpc_core_test(test_flight flight 240 sim/test_flight.cpp)
+mpc_core_test(test_flight flight 240 sim/test_flight.cpp sim/test_continuous_path.cpp)
 mpc_core_test(test_uncertain_world flight 240 sim/test_uncertain_world.cpp)
 mpc_core_test(test_apply_scenario flight 240 sim/test_apply_scenario.cpp)
 mpc_core_test(test_fuzz_regressions unit 120 io/test_fuzz_regressions.cpp)
@@ -35,3 +35,9 @@ add_test(NAME monte_carlo_parallel_script
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/scripts/test-monte-carlo-parallel.sh $<TARGET_FILE:mpc-sim>
                  ${PROJECT_SOURCE_DIR}/tests/core/fixtures/windy-paper.json)
 set_tests_properties(monte_carlo_parallel_script PROPERTIES LABELS cli TIMEOUT 240)
+
+# scripts/monte-carlo-slurm.sh on a real Slurm (docs/files-and-faults.md); skipped without one.
+add_test(NAME monte_carlo_slurm_script
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/scripts/test-monte-carlo-slurm.sh $<TARGET_FILE:mpc-sim>
+                 ${PROJECT_SOURCE_DIR}/tests/core/fixtures/windy-paper.json)
+set_tests_properties(monte_carlo_slurm_script PROPERTIES LABELS cli TIMEOUT 600 SKIP_RETURN_CODE 77)

@@ -3,6 +3,8 @@
 // system's reason and the old file kept, a device never replaced, a FIFO refused at once.
 #include <gtest/gtest.h>
 
+#include <csignal>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -29,7 +31,7 @@ struct Output {
   const char* what;
   std::string command;
 };
-std::vector<Output> everyOutput() {
+std::vector<Output> everyOutput(const std::string& shard) {
   const std::string paper = scenario("paper-constraints.json");
   return {
       {"run CSV", paper + " --duration 3 --quiet --out OUT"},
@@ -38,6 +40,7 @@ std::vector<Output> everyOutput() {
       {"--sweep", paper + " --duration 2 --quiet --sweep position_mpc.k1=2:4:2 --out OUT"},
       {"--monte-carlo", windy() + " --duration 2 --quiet --monte-carlo 3 --out OUT"},
       {"--monte-carlo --shard", windy() + " --duration 2 --quiet --monte-carlo 4 --shard 1/2 --out OUT"},
+      {"--merge", "--merge " + shard + " --quiet --out OUT"},
       {"--export-plan", plan() + " --duration 2 --quiet --export-plan OUT"},
       {"--export-waypoints", plan() + " --duration 2 --quiet --export-waypoints OUT"},
   };
@@ -47,14 +50,23 @@ std::string with(std::string command, const std::string& path) {
   return command.replace(command.find("OUT"), 3, path);
 }
 
+// A shard that the merge accepts, written before the disk is filled.
+std::string writeShard() {
+  const std::string shard = testing::TempDir() + "/faults-shard.csv";
+  const Result r = run(windy() + " --duration 2 --quiet --monte-carlo 2 --out " + shard);
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  return shard;
+}
+
 const char* const kOld = "old file, kept\n";
 
 }  // namespace
 
 TEST(MpcSimFaults, EveryOutputOnAFullDiskExits1KeepsTheOldFileAndSaysWhy) {
+  const std::string shard = writeShard();
   mpctest::SmallDisk disk;
   if (!disk.mounted()) GTEST_SKIP() << disk.why();
-  for (const Output& o : everyOutput()) {
+  for (const Output& o : everyOutput(shard)) {
     disk.empty();
     const std::string out = disk.path("out");
     std::ofstream(out) << kOld;
@@ -67,12 +79,13 @@ TEST(MpcSimFaults, EveryOutputOnAFullDiskExits1KeepsTheOldFileAndSaysWhy) {
 }
 
 TEST(MpcSimFaults, EveryOutputOnAReadOnlyDiskExits1AndSaysWhy) {
+  const std::string shard = writeShard();
   mpctest::SmallDisk disk;
   if (!disk.mounted()) GTEST_SKIP() << disk.why();
   const std::string out = disk.path("out");
   std::ofstream(out) << kOld;
   if (!disk.makeReadOnly()) GTEST_SKIP() << "cannot remount the small disk read-only";
-  for (const Output& o : everyOutput()) {
+  for (const Output& o : everyOutput(shard)) {
     const Result r = run(with(o.command, out));
     EXPECT_EQ(r.exitCode, 1) << o.what << ": " << r.output;
     EXPECT_NE(r.output.find("Read-only file system"), std::string::npos) << o.what << ": " << r.output;
@@ -81,13 +94,14 @@ TEST(MpcSimFaults, EveryOutputOnAReadOnlyDiskExits1AndSaysWhy) {
 }
 
 TEST(MpcSimFaults, ADeviceOrALinkToOneIsWrittenInPlaceNeverReplaced) {
+  const std::string shard = writeShard();
   // A null device of our own: a regression replaces it, not the machine's /dev/null.
   const std::string device = testing::TempDir() + "/cli-null-device";
   if (const std::string why = mpctest::makeNullDevice(device); !why.empty()) GTEST_SKIP() << why;
   const std::string link = testing::TempDir() + "/cli-null-link";
   ::unlink(link.c_str());
   ASSERT_EQ(::symlink(device.c_str(), link.c_str()), 0);
-  for (const Output& o : everyOutput()) {
+  for (const Output& o : everyOutput(shard)) {
     for (const std::string& out : {device, link}) {
       const Result r = run(with(o.command, out));
       EXPECT_EQ(r.exitCode, 0) << o.what << " to " << out << ": " << r.output;
@@ -110,9 +124,10 @@ TEST(MpcSimFaults, ADeviceOrALinkToOneIsWrittenInPlaceNeverReplaced) {
 }
 
 TEST(MpcSimFaults, AFifoNobodyReadsIsRefusedNotReplaced) {
+  const std::string shard = writeShard();
   const std::string fifo = testing::TempDir() + "/out.fifo";
   ASSERT_EQ(mpctest::makeFifo(fifo), "");
-  for (const Output& o : everyOutput()) {
+  for (const Output& o : everyOutput(shard)) {
     const Result r = run(with(o.command, fifo));  // waited for a reader for ever before the fix
     EXPECT_EQ(r.exitCode, 1) << o.what << ": " << r.output;
     EXPECT_NE(r.output.find("FIFO"), std::string::npos) << o.what << ": " << r.output;
@@ -134,4 +149,39 @@ TEST(MpcSimFaults, AFifoOrADeviceAsInputIsRefusedByNameAtOnce) {
     EXPECT_EQ(r.exitCode, 2) << r.output;
     EXPECT_NE(r.output.find(kind), std::string::npos) << r.output;
   }
+}
+
+// A big study is not silent: runs done, runs/s and the time left on stderr, and a closing line;
+// nothing of it with --quiet. (The lines come every 3 s; the closing one always.)
+TEST(MpcSimStudies, A2000RunStudyShowsItsProgressUnlessQuiet) {
+  const std::string out = testing::TempDir() + "/progress.csv";
+  Result r = run(windy() + " --monte-carlo 2000 --duration 0.2 --out " + out);
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("mpc-sim: 2000 of 2000 runs done in "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("runs: 2000"), std::string::npos) << r.output;
+  // Every row, in run order.
+  std::istringstream rows(mpctest::readText(out));
+  std::string line;
+  std::getline(rows, line);
+  for (int run = 0; run < 2000 && std::getline(rows, line); ++run)
+    ASSERT_EQ(line.rfind(std::to_string(run) + ",2000,", 0), 0u) << line;
+  r = run(windy() + " --monte-carlo 20 --duration 0.2 --quiet --out " + out);
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(r.output, "");
+}
+
+// A study stopped by Ctrl+C or its scheduler (SIGTERM) keeps the old file and leaves no temporary.
+TEST(MpcSimStudies, AStoppedStudyKeepsTheOldFileAndLeavesNoTemporary) {
+  const std::string dir = testing::TempDir() + "/stopped-study";
+  ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
+  std::ofstream(dir + "/runs.csv") << kOld;
+  const std::string script = std::string(MPC_SIM_EXE) + " " + windy() +
+                             " --monte-carlo 100000 --duration 0.2 --quiet --out " + dir + "/runs.csv & p=$!; "
+                             "for i in $(seq 200); do ls " + dir + "/runs.csv.tmp-* >/dev/null 2>&1 && break; sleep 0.05; done; "
+                             "kill -TERM $p; wait $p; exit $?";
+  const int status = std::system(("bash -c '" + script + "'").c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  EXPECT_EQ(mpctest::readText(dir + "/runs.csv"), kOld);
+  const int leftovers = std::system(("ls " + dir + "/runs.csv.tmp-* >/dev/null 2>&1").c_str());
+  EXPECT_NE(WEXITSTATUS(leftovers), 0) << "a temporary file was left in " << dir;
 }
