@@ -23,9 +23,9 @@ using namespace settings_table;
 // narrow enough that no product of the dynamics (m g, I⁻¹ τ, the MPCs' weights times them)
 // overflows: a file cannot ask for a NaN flight (docs/files-and-faults.md).
 constexpr LegalRange kMass{1e-3, true, 1e4, true};          // kg
-constexpr LegalRange kInertia{1e-7, true, 1e6, true};       // kg m²
+constexpr LegalRange kInertia{1e-7, true, 1e3, true};       // kg m²
 constexpr LegalRange kGravity{0, true, 100, true};          // m/s²: none (space) to ten Earths
-constexpr LegalRange kDrag{0, true, 1e4, true};             // N s/m
+constexpr LegalRange kDrag{0, true, 100, true};             // N s/m
 constexpr LegalRange kThrust{0, false, 1e7, true, true};    // N, or unlimited
 constexpr LegalRange kTorque{0, false, 1e6, true, true};    // N m, or unlimited
 constexpr LegalRange kFlightSpeed{0, false, 100, true};     // m/s along the reference

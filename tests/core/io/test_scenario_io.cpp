@@ -108,7 +108,7 @@ ScenarioLoadResult parseOk(const std::string& json) {
 Scenario awkwardScenario() {
   Scenario s = paperScenario();
   s.vehicle.mass = 1.0 / 3.0;
-  s.vehicle.inertia = Vec3(0.1 + 0.2, 1e-7, 123456.789);
+  s.vehicle.inertia = Vec3(0.1 + 0.2, 1e-7, 123.456789);
   s.reference.waypoints = {Vec3(-1.0 / 7.0, 0, 2), Vec3(5e-324, 1, 2), Vec3(999999.99999, -3, 0.5)};
   s.reference.yaw = -M_PI;
   s.reference.profile = ReferenceProfile::Constant;
@@ -389,11 +389,11 @@ const BadCase kBadCases[] = {
     {"zero mass", R"({"vehicle": {"mass": 0}})", "vehicle.mass: must be in [0.001, 10000] (got 0)"},
     {"absurd mass", R"({"vehicle": {"mass": 1e308}})", "vehicle.mass: must be in [0.001, 10000] (got 1e+308)"},
     {"absurd gravity", R"({"vehicle": {"gravity": 1e308}})", "vehicle.gravity: must be in [0, 100] (got 1e+308)"},
-    {"absurd inertia", R"({"vehicle": {"inertia": [0.3, 1e300, 0.5]}})", "vehicle.inertia[1]: must be in [1e-07, 1e+06]"},
+    {"absurd inertia", R"({"vehicle": {"inertia": [0.3, 1e300, 0.5]}})", "vehicle.inertia[1]: must be in [1e-07, 1000]"},
     {"absurd speed", R"({"reference": {"speed": 1e200}})", "reference.speed: must be in (0, 100] (got 1e+200)"},
     {"absurd thrust limit", R"({"vehicle": {"thrust_max": 1e300}})", "vehicle.thrust_max: must be in (0, 1e+07]"},
     {"absurd sensor noise", R"({"sensors": {"velocity_sigma": 1e300}})", "sensors.velocity_sigma: must be in [0, 100]"},
-    {"zero inertia entry", R"({"vehicle": {"inertia": [0.3, 0.3, 0]}})", "vehicle.inertia[2]: must be in [1e-07, 1e+06] (got 0)"},
+    {"zero inertia entry", R"({"vehicle": {"inertia": [0.3, 0.3, 0]}})", "vehicle.inertia[2]: must be in [1e-07, 1000] (got 0)"},
     {"negative gravity", R"({"vehicle": {"gravity": -9.81}})", "vehicle.gravity: must be in [0, 100] (got -9.81)"},
     {"zero speed", R"({"reference": {"speed": 0}})", "reference.speed: must be in (0, 100] (got 0)"},
     {"zero sample time", R"({"sample_time": 0})", "sample_time: must be in (0, 10] (got 0)"},
@@ -433,7 +433,7 @@ const BadCase kBadCases[] = {
     {"unknown shape", R"({"obstacles": [{"shape": "cube"}]})",
      R"(obstacles[0].shape: unknown shape "cube" (expected "sphere" or "cylinder"))"},
     // the uncertain world
-    {"negative drag", R"({"vehicle": {"drag": [0.3, -0.3, 0.5]}})", "vehicle.drag[1]: must be in [0, 10000] (got -0.3)"},
+    {"negative drag", R"({"vehicle": {"drag": [0.3, -0.3, 0.5]}})", "vehicle.drag[1]: must be in [0, 100] (got -0.3)"},
     {"zero thrust limit", R"({"vehicle": {"thrust_max": 0}})", "vehicle.thrust_max: must be in (0, 1e+07] (got 0)"},
     {"negative torque limit", R"({"vehicle": {"torque_max": [2, 2, -1]}})", "vehicle.torque_max[2]: must be in (0, 1e+06] (got -1)"},
     {"negative position sigma", R"({"sensors": {"position_sigma": -0.02}})", "sensors.position_sigma: must be in [0, 100] (got -0.02)"},
