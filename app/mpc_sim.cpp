@@ -55,7 +55,8 @@ void printUsage(FILE* to) {
                "scenario about its home position. --export-plan / --export-waypoints write the flown path,\n"
                "decimated to --tolerance (default 0.05 m), as a mission; a scenario without geo_origin\n"
                "needs --origin LAT,LON,ALT (degrees, degrees, metres AMSL).\n"
-               "Exit 0 on finished runs, 2 on bad input, 1 when the output cannot be written.\n");
+               "Exit 0 on finished runs, 2 on bad input, 1 when the output cannot be written, 3 when a run\n"
+               "failed (its state became non-finite; the cause is named).\n");
 }
 
 int fail(const std::string& message) {
@@ -148,17 +149,19 @@ void reportBoundaries(const mpc::Scenario& scenario, const std::vector<mpc::Samp
 void printTable(const std::string& firstColumn, const std::vector<mpc::FinishedRun>& jobs) {
   int width = std::max<int>(24, static_cast<int>(firstColumn.size()));
   for (const mpc::FinishedRun& j : jobs) width = std::max(width, static_cast<int>(j.label.size()));
-  std::printf("%-*s %9s %10s %9s %9s %7s %8s %17s %17s %7s\n", width, firstColumn.c_str(), "collision", "min clear",
-              "max err", "final err", "no-contr", "failures", "pos med/p99 ms", "att med/p99 ms", "RTF");
-  for (const mpc::FinishedRun& j : jobs) {
-    const mpc::RunSummary& s = j.summary;
-    char pos[32], att[32];
-    std::snprintf(pos, sizeof pos, "%.3f/%.2f", s.positionSolveMedianMs, s.positionSolveP99Ms);
-    std::snprintf(att, sizeof att, "%.3f/%.2f", s.attitudeSolveMedianMs, s.attitudeSolveP99Ms);
-    std::printf("%-*s %9s %+10.4f %9.4f %9.4f %7d %8d %17s %17s %6.1fx\n", width, j.label.c_str(), s.collision ? "YES" : "no",
-                s.minClearance(), s.maxTrackingError, s.finalTrackingError, s.contractionViolations,
-                s.positionFailures + s.attitudeFailures, pos, att, s.realTimeFactor);
+  printSummaryHeader(width, firstColumn);
+  for (const mpc::FinishedRun& j : jobs) printSummaryRow(width, j.label, j.summary);
+}
+
+// kExitRunFailed, each failure named on stderr, when a run's state turned non-finite; else 0.
+int failedRuns(const std::vector<mpc::FinishedRun>& runs) {
+  int failed = 0;
+  for (const mpc::FinishedRun& r : runs) {
+    if (r.summary.failure.empty()) continue;
+    ++failed;
+    std::fprintf(stderr, "mpc-sim: %s: FAILED: %s\n", r.label.c_str(), r.summary.failure.c_str());
   }
+  return failed > 0 ? kExitRunFailed : 0;
 }
 
 // Prints the study's table (unless quiet) and, with --out, writes its summaries as CSV.
@@ -167,7 +170,7 @@ int reportStudy(const std::vector<std::string>& labelColumns, const std::vector<
   std::string header;
   for (const std::string& c : labelColumns) header += (header.empty() ? "" : ",") + c;
   if (!quiet) printTable(header, runs);
-  if (outPath.empty()) return 0;
+  if (outPath.empty()) return failedRuns(runs);
   std::vector<mpc::SummaryRow> rows;
   for (size_t i = 0; i < runs.size(); ++i) rows.push_back({labels[i], runs[i].summary});
   std::string error;
@@ -175,7 +178,7 @@ int reportStudy(const std::vector<std::string>& labelColumns, const std::vector<
     std::fprintf(stderr, "mpc-sim: %s\n", error.c_str());
     return 1;
   }
-  return 0;
+  return failedRuns(runs);
 }
 
 // Each run's label as its one label cell.
@@ -271,14 +274,21 @@ bool positiveBelowMillion(const std::string& text, double* value) {
   return *end == '\0' && *value > 0.0 && *value <= 1e6;
 }
 
+bool positiveFinite(const std::string& text, double* value) {
+  char* end = nullptr;
+  *value = std::strtod(text.c_str(), &end);
+  return !text.empty() && *end == '\0' && std::isfinite(*value) && *value > 0.0;
+}
+
 // The options' values checked, each refusal naming its option; kParsed when all are good.
 constexpr int kParsed = -1;
 int readValues(const QCommandLineParser& parser, Options* o) {
   const auto value = [&](const char* name) { return toArgument(parser.value(name)); };
   o->outPath = value("out");
   o->avoidance = value("avoidance");
-  if (parser.isSet("duration") && !positiveBelowMillion(value("duration"), &o->duration))
-    return fail("--duration needs a positive number of seconds");
+  // Its upper limit is the run's 10^6 samples, checked with the scenario's sample time.
+  if (parser.isSet("duration") && !positiveFinite(value("duration"), &o->duration))
+    return fail("--duration needs a positive number of seconds (got \"" + value("duration") + "\")");
   o->compare = value("compare");
   if (parser.isSet("figure")) {
     const std::string figure = value("figure");
@@ -361,7 +371,12 @@ int runMerge(const Options& o) {
   if (!o.scenarioPath.empty()) return fail("--merge takes shard files, not a scenario (" + o.scenarioPath + ")");
   if (o.mergeInputs.empty() || o.outPath.empty()) return fail("--merge needs shard files and --out ALL.csv");
   std::string error;
-  if (!mpc::mergeStudyCsv(o.mergeInputs, o.outPath, &error)) return fail("--merge: " + error);
+  bool outputFailed = false;
+  if (!mpc::mergeStudyCsv(o.mergeInputs, o.outPath, &error, &outputFailed)) {
+    if (!outputFailed) return fail("--merge: " + error);
+    std::fprintf(stderr, "mpc-sim: --merge: %s\n", error.c_str());
+    return 1;
+  }
   if (!o.quiet) std::printf("merged %zu files into %s\n", o.mergeInputs.size(), o.outPath.c_str());
   return 0;
 }
@@ -385,7 +400,11 @@ int prepareScenario(const Options& o, mpc::Scenario* scenario) {
     return fail("--avoidance: unknown mode \"" + o.avoidance + "\" (expected none, penalty or constraints)");
   // The paper's literal reading (constant profile, eq. 12, no lag model) instead of the defaults.
   if (o.paperSettings) *scenario = mpc::withPaperSettings(*scenario);
-  if (o.duration > 0.0) scenario->duration = o.duration;
+  if (o.duration > 0.0) {
+    scenario->duration = o.duration;
+    if (const std::string invalid = mpc::validateScenario(*scenario); invalid.rfind("duration:", 0) == 0)
+      return fail("--" + invalid);  // e.g. "--duration: must be at most 1e+06 samples (got 1e+09 s at sample_time 0.1)"
+  }
   if (o.study.haveSeed) scenario->environment.seed = static_cast<double>(o.study.seed);
   if ((!o.compare.empty()) + (!o.sweeps.empty()) + (o.figure != 0) > 1)
     return fail("--compare, --sweep and --figure do not go together");
@@ -415,25 +434,15 @@ int runStudy(Options o, const mpc::Scenario& scenario) {
     }
     return reportStudy({"mode"}, labelCells(jobs), mpc::runBatch(jobs), o.outPath, o.quiet);
   }
-  std::vector<mpc::StudyPoint> points;
-  std::string error;
-  if (!mpc::sweepPoints(scenario, o.sweeps, &points, &error)) return fail("--sweep: " + error);
+  // Both stream: the grid is built point by point and each row written as its run finishes.
   if (o.monteCarlo > 0) {
     o.study.realisations = o.monteCarlo;
     o.study.outPath = o.outPath;
     o.study.quiet = o.quiet;
     for (const mpc::SweepAxis& axis : o.sweeps) o.study.sweepColumns.push_back(axis.path);
-    return runMonteCarloStudy(points, scenario.obstacles.size(), o.study);
+    return runMonteCarloStudy(scenario, o.sweeps, o.study);
   }
-  std::vector<Job> jobs;
-  std::vector<std::vector<std::string>> values;  // the swept values of each job, one cell each
-  for (const mpc::StudyPoint& point : points) {
-    jobs.push_back(Job{point.values.size() > 1 ? point.values[0] + "," + point.values[1] : point.values[0], point.scenario});
-    values.push_back(point.values);
-  }
-  std::vector<std::string> columns{o.sweeps[0].path};
-  if (o.sweeps.size() > 1) columns.push_back(o.sweeps[1].path);
-  return reportStudy(columns, values, mpc::runBatch(jobs), o.outPath, o.quiet);
+  return runSweepStudy(scenario, o.sweeps, o.outPath, o.quiet);
 }
 
 // One run: its CSV, its summary, the missions exported from its path.
@@ -441,7 +450,14 @@ int runSingle(const Options& o, const mpc::Scenario& scenario) {
   // Said before it flies (the summary repeats it): an obstacle the reference runs into too fast.
   for (const std::string& warning : mpc::avoidanceWarnings(scenario)) std::fprintf(stderr, "mpc-sim: warning: %s\n", warning.c_str());
   mpc::Simulation simulation(scenario);
-  simulation.runToEnd();
+  // A long flight says how far it is (stderr, every few seconds, never with --quiet).
+  Progress progress(mpc::runDuration(scenario), o.quiet, "s simulated");
+  for (int k = 0; !simulation.finished(); ++k) {
+    simulation.step();
+    if (k % 64 == 0) progress.done(simulation.records().back().t);
+  }
+  const mpc::RunSummary summary = mpc::summarizeRun(scenario, simulation.records(), simulation.wallSeconds());
+  if (!summary.failure.empty()) std::fprintf(stderr, "mpc-sim: the run FAILED: %s\n", summary.failure.c_str());
   if (!o.outPath.empty()) {
     std::string error;
     // Running the same command again reproduces the run (the seed is in the scenario): the file
@@ -452,11 +468,11 @@ int runSingle(const Options& o, const mpc::Scenario& scenario) {
     }
   }
   if (!o.quiet) {
-    const mpc::RunSummary summary = mpc::summarizeRun(scenario, simulation.records(), simulation.wallSeconds());
     std::fputs(mpc::formatSummary(scenario, summary).c_str(), stdout);
     if (!o.outPath.empty()) std::printf("run written to %s\n", o.outPath.c_str());
     reportBoundaries(scenario, simulation.records());
   }
+  if (!summary.failure.empty()) return kExitRunFailed;  // no mission out of a NaN path
   if (exporting(o)) return exportMissions(scenario, simulation.records(), o.missionOutputs, o.quiet);
   return 0;
 }
@@ -464,6 +480,7 @@ int runSingle(const Options& o, const mpc::Scenario& scenario) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  mpc::removeTemporariesOnSignals();  // Ctrl+C or a scheduler's SIGTERM leaves no OUT.tmp-* behind
   Options options;
   if (const int code = parseOptions(argc, argv, &options); code != kParsed) return code;
   if (options.merge) return runMerge(options);

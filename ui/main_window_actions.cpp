@@ -44,7 +44,8 @@ void MainWindow::buildActions() {
   make("open", tr("&Open\xE2\x80\xA6"), QKeySequence::Open, tr("Open a scenario file (JSON)"),
        [this] { files_->openDialog(); });
   make("save", tr("&Save"), QKeySequence::Save, tr("Save the scenario"), [this] { files_->save(); });
-  make("saveAs", tr("Save &As\xE2\x80\xA6"), QKeySequence::SaveAs, tr("Save the scenario under a new name"),
+  // Ctrl+Shift+S spelled out: QKeySequence::SaveAs is empty where the platform theme has none.
+  make("saveAs", tr("Save &As\xE2\x80\xA6"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S), tr("Save the scenario under a new name"),
        [this] { files_->saveAs(); });
   make("exportCsv", tr("Export Run as &CSV\xE2\x80\xA6"), QKeySequence(), tr("Write every sample of the current run"),
        [this] { exports_->exportRunCsvDialog(); });

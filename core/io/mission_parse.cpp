@@ -215,6 +215,7 @@ void readGeoFence(const QJsonObject& root, Mission& out) {
 }
 
 std::string syntaxError(const QByteArray& text, const QJsonParseError& error) {
+  if (const std::string encoding = encodingProblem(text); !encoding.empty()) return encoding;
   int line = 1, column = 1;
   const qsizetype end = std::min<qsizetype>(error.offset, text.size());
   for (qsizetype i = 0; i < end; ++i) {

@@ -61,8 +61,14 @@ class AtomicFile {
   FileSync sync_;
   int fd_ = -1;
   int writeErrno_ = 0;
+  int slot_ = -1;         // where removeTemporariesOnSignals finds the temporary file
   bool special_ = false;  // a device or FIFO, written in place
 };
+
+// For a program (mpc-sim): SIGINT, SIGTERM and SIGHUP remove every temporary file being written
+// and then end the program as the signal would. Old outputs are untouched either way; without
+// this a stopped study left OUT.tmp-PID-N beside them (a kill -9 or a power cut still may).
+void removeTemporariesOnSignals();
 
 // The whole of `text` through an AtomicFile; on failure false with the cause in *error
 // ("cannot write "PATH": No space left on device").

@@ -260,16 +260,16 @@ void uncertainWorld(Table& t) {
            {-10, 10, 1, SettingScale::Linear}, "Peak wind of the gust, paper frame.",
            [](auto& s, std::size_t i) -> auto& { return s.environment.wind.gusts[i].amplitude; });
   t.group(SettingGroup::Environment, SettingApply::Live);
-  t.number("sensors.position_sigma", "Position noise σ", "m", kNoise, {0, 0.5, 3, SettingScale::Linear},
+  t.number("sensors.position_sigma", "Position noise σ", "m", kSensorNoise, {0, 0.5, 3, SettingScale::Linear},
            "Standard deviation of the measured position, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.positionSigma; });
-  t.number("sensors.velocity_sigma", "Velocity noise σ", "m/s", kNoise, {0, 0.5, 3, SettingScale::Linear},
+  t.number("sensors.velocity_sigma", "Velocity noise σ", "m/s", kSensorNoise, {0, 0.5, 3, SettingScale::Linear},
            "Standard deviation of the measured velocity, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.velocitySigma; });
-  t.number("sensors.attitude_sigma", "Attitude noise σ", "rad", kNoise, {0, 0.1, 4, SettingScale::Linear},
+  t.number("sensors.attitude_sigma", "Attitude noise σ", "rad", kSensorNoise, {0, 0.1, 4, SettingScale::Linear},
            "Standard deviation of the measured attitude's rotation-vector error, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.attitudeSigma; });
-  t.number("sensors.rate_sigma", "Rate noise σ", "rad/s", kNoise, {0, 0.5, 3, SettingScale::Linear},
+  t.number("sensors.rate_sigma", "Rate noise σ", "rad/s", kSensorNoise, {0, 0.5, 3, SettingScale::Linear},
            "Standard deviation of the measured angular velocity, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.rateSigma; });
   t.group(SettingGroup::Environment, SettingApply::Restart);

@@ -207,10 +207,13 @@ bool mergeStreaming(std::vector<ShardRange> ranges, const Study& study, AtomicFi
 
 }  // namespace
 
-bool mergeStudyCsv(const std::vector<std::string>& inputs, const std::string& output, std::string* error) {
+bool mergeStudyCsv(const std::vector<std::string>& inputs, const std::string& output, std::string* error,
+                   bool* outputFailed) {
   std::string problem;
+  bool writing = false;
   const auto fail = [&] {
     if (error) *error = problem;
+    if (outputFailed) *outputFailed = writing;
     return false;
   };
   if (inputs.empty()) return (problem = "--merge needs at least one file"), fail();
@@ -228,11 +231,14 @@ bool mergeStudyCsv(const std::vector<std::string>& inputs, const std::string& ou
     if (i > 0 && byFirst[i - 1].rows > 0 && byFirst[i].rows > 0 && byFirst[i].first <= byFirst[i - 1].last) streamable = false;
   }
   AtomicFile out(output, FileSync::Durable);
+  writing = true;
   if (!out.open(&problem)) return fail();
+  writing = false;
   out.write(study.header);
   out.write("\n", 1);
   if (!(streamable ? mergeStreaming(ranges, study, &out, &problem) : mergeInMemory(ranges, study, &out, &problem)))
     return fail();
+  writing = true;
   return out.commit(&problem) || fail();
 }
 

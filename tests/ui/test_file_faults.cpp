@@ -3,7 +3,9 @@
 // title's unsaved mark and the autosave copy; a FIFO or a device given to Open is refused at once.
 #include <QDir>
 #include <QFile>
+#include <QLabel>
 #include <QTemporaryDir>
+#include <QTimer>
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -26,6 +28,8 @@ class FileFaultsTest : public QObject {
   void exportsOnAFullDiskKeepTheOldFileAndSayWhy();
   void aReadOnlyDiskIsReportedAsSuch();
   void aFifoOrADeviceIsNeitherSavedToNorOpened();
+  void aFileReplacedByAFolderIsNotOfferedForReload();
+  void saveAsIsCtrlShiftS();
 };
 
 namespace {
@@ -193,6 +197,37 @@ void FileFaultsTest::aFifoOrADeviceIsNeitherSavedToNorOpened() {
     QVERIFY2(refusal.contains(target == fifo ? QStringLiteral("FIFO") : QStringLiteral("character device")),
              qPrintable(refusal));
   }
+}
+
+void FileFaultsTest::aFileReplacedByAFolderIsNotOfferedForReload() {
+  QTemporaryDir dir;
+  const QString path = dir.filePath(QStringLiteral("mission.json"));
+  std::string error;
+  QVERIFY2(mpc::saveScenarioFile(test::paperScenario(), path.toStdString(), &error), error.c_str());
+  QWidget parent;
+  ScenarioDocument doc;
+  DocumentFiles files(&doc, &parent);
+  QVERIFY(files.openFile(path));
+  QSignalSpy messages(&files, &DocumentFiles::message);
+  QVERIFY(QFile::remove(path));
+  QVERIFY(QDir().mkdir(path));
+  // "changed on disk ... Reload?" before: a modal question about a folder.
+  QString asked;
+  QTimer::singleShot(3000, [&] {
+    if (QWidget* box = QApplication::activeModalWidget()) {
+      asked = box->findChild<QLabel*>() ? box->findChild<QLabel*>()->text() : QStringLiteral("a dialog");
+      box->close();
+    }
+  });
+  QTRY_VERIFY_WITH_TIMEOUT(!messages.isEmpty(), 2500);
+  QVERIFY2(asked.isEmpty(), qPrintable(asked));
+  const QString text = messages.back().front().toString();
+  QVERIFY2(text.contains(QStringLiteral("it is a folder")) && text.contains(QStringLiteral("Save As")), qPrintable(text));
+}
+
+void FileFaultsTest::saveAsIsCtrlShiftS() {
+  auto w = test::openWindow(test::paperScenario());
+  QCOMPARE(w->action("saveAs")->shortcut(), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
 }
 
 MPC_UI_TEST_MAIN(FileFaultsTest)

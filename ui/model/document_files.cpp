@@ -82,6 +82,13 @@ void DocumentFiles::fileChangedOnDisk() {
     emit message(tr("%1 was removed or renamed on disk; Save writes it again.").arg(QDir::toNativeSeparators(path)), 15000);
     return;
   }
+  // Not "changed": there is nothing to reload, and Save cannot write there.
+  if (const std::string notFile = mpc::notARegularFile(path.toStdString()); !notFile.empty()) {
+    emit message(tr("%1 was replaced on disk: %2. Save cannot write there; use Save As.")
+                     .arg(QDir::toNativeSeparators(path), QString::fromStdString(notFile)),
+                 15000);
+    return;
+  }
   asking_ = true;
   QMessageBox box(QMessageBox::Question, tr("File changed on disk"),
                   tr("%1 was changed on disk by another program.").arg(QDir::toNativeSeparators(path)),

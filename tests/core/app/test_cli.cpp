@@ -65,8 +65,10 @@ TEST(MpcSim, EveryOptionsRefusalIsItsOwnLineAndExit2) {
       {sc + " --out", "mpc-sim: --out needs a file name\n"},
       {sc + " --avoidance", "mpc-sim: --avoidance needs one of none, penalty, constraints\n"},
       {sc + " --duration", "mpc-sim: --duration needs a positive number of seconds\n"},
-      {sc + " --duration 2s", "mpc-sim: --duration needs a positive number of seconds\n"},
-      {sc + " --duration 1e7", "mpc-sim: --duration needs a positive number of seconds\n"},
+      {sc + " --duration 2s", "mpc-sim: --duration needs a positive number of seconds (got \"2s\")\n"},
+      // Too long is not "not positive": the limit is the run's 10^6 samples, at the scenario's Ts.
+      {sc + " --duration 1e7", "mpc-sim: --duration: must be at most 1e+06 samples (got 1e+07 s at sample_time 0.1)\n"},
+      {sc + " --duration 1e9", "mpc-sim: --duration: must be at most 1e+06 samples (got 1e+09 s at sample_time 0.1)\n"},
       {sc + " --compare", "mpc-sim: --compare needs a comma-separated list of modes, e.g. none,penalty,constraints\n"},
       {sc + " --compare none,sideways", "mpc-sim: --compare: unknown mode \"sideways\" (expected none, penalty or constraints)\n"},
       {sc + " --figure 2x", "mpc-sim: --figure needs 2 (penalty) or 3 (constraints)\n"},
@@ -109,7 +111,8 @@ TEST(MpcSim, EveryOptionsRefusalIsItsOwnLineAndExit2) {
   for (const std::string help : {"--help", "-h"}) {
     r = run(help);
     EXPECT_EQ(r.exitCode, 0) << help;
-    EXPECT_NE(r.output.find("Exit 0 on finished runs, 2 on bad input, 1 when the output cannot be written."), std::string::npos)
+    EXPECT_NE(r.output.find("Exit 0 on finished runs, 2 on bad input, 1 when the output cannot be written, 3 when a run"),
+              std::string::npos)
         << help << ": " << r.output;
   }
 }

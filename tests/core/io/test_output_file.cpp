@@ -227,3 +227,35 @@ TEST(OnlyRegularInputs, AFifoOrADeviceIsRefusedByNameAtOnce) {
 
 }  // namespace
 }  // namespace mpc
+
+namespace mpc {
+namespace {
+
+std::string writeBytes(const std::string& name, const std::string& bytes) {
+  const std::string path = testing::TempDir() + "/" + name;
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+// The messages name the real cause, not "JSON syntax error ... illegal value".
+TEST(RealCauses, Utf16AHeaderlessWaypointsFileAndDeepNestingAreNamed) {
+  const std::string json = R"({"vehicle": {"mass": 8}})";
+  std::string utf16 = "\xFF\xFE";
+  for (const char c : json) utf16 += std::string{c, '\0'};
+  ScenarioLoadResult r = loadScenarioFile(writeBytes("utf16.json", utf16));
+  EXPECT_NE(r.error.find("UTF-16"), std::string::npos) << r.error;
+  r = loadScenarioFile(writeBytes("utf16-no-bom.json", utf16.substr(2)));
+  EXPECT_NE(r.error.find("UTF-16"), std::string::npos) << r.error;
+  const MissionImport m = importMissionFile(writeBytes("no-header.waypoints", "0\t1\t0\t16\t0\t0\t0\t0\t47.4\t8.5\t488\t1\n"));
+  EXPECT_FALSE(m.ok);
+  EXPECT_NE(m.error.find("QGC WPL 110"), std::string::npos) << m.error;
+  EXPECT_EQ(m.error.find("JSON"), std::string::npos) << m.error;
+  const std::string deep = std::string(100000, '[') + "}";
+  r = loadScenarioFile(writeBytes("deep.json", deep));
+  EXPECT_FALSE(r.ok);
+  EXPECT_LT(r.error.size(), 300u) << r.error.size() << " bytes: " << r.error.substr(0, 300);
+  EXPECT_NE(r.error.find("more levels"), std::string::npos) << r.error.substr(0, 300);
+}
+
+}  // namespace
+}  // namespace mpc
