@@ -103,8 +103,8 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
   status_ = new StatusLabels(statusBar());
   new MissionStatus(document_, feed_, statusBar());
   // After the alarms, in this order (issue 25): what the operator must see first stays longest.
-  for (const char* name : {"clearanceLabel", "timeLabel", "missionLengthLabel", "pointerLabel", "contractionLabel",
-                           "positionLabel", "attitudeLabel", "missionLabel", "geoOriginLabel", "rateLabel"})
+  for (const char* name : {"clearanceLabel", "timeLabel", "missionLengthLabel", "missionLabel", "pointerLabel", "contractionLabel",
+                           "positionLabel", "attitudeLabel", "geoOriginLabel", "rateLabel"})
     fit->add(statusBar()->findChild<FitLabel*>(QLatin1String(name)));
   // The one path from the document to the simulation.
   connect(document_, &ScenarioDocument::changed, this,

@@ -215,11 +215,12 @@ void CompareTest::hidingRemovingAndReplacingTheScenario() {
 
   // File > New asks first (issue 25): Cancel keeps everything, Discard empties the comparison, and
   // a batch still flying for the old scenario is left out.
-  window_->action("figure3")->trigger();
-  QVERIFY(window_->batchRunner()->busy());
   const QString asked = test::answerMessageBox([&] { window_->action("new")->trigger(); }, QStringLiteral("Cancel"));
   QVERIFY2(asked.contains("1 kept run"), qPrintable(asked));
   QCOMPARE(library->runs().size(), size_t(1));
+  QVERIFY(window_->document()->scenario().obstacles.size() > 0);  // not replaced
+  window_->action("figure3")->trigger();
+  QVERIFY(window_->batchRunner()->busy());
   test::answerMessageBox([&] { window_->action("new")->trigger(); }, QStringLiteral("Discard"));
   QCOMPARE(window_->document()->scenario().obstacles.size(), size_t(0));  // the new, empty scenario
   QCOMPARE(library->runs().size(), size_t(0));

@@ -1,10 +1,14 @@
 // The planner in an operator's hands, second round (issue 25): a status bar that always fits (the
 // collision and NOT ARRIVED in sight at 1024 px, nothing cut), a toolbar that fits at 1024 px,
 // nothing discarded without asking (Paper Figure 2 over kept runs), obstacles resized in the view.
+#include <cmath>
+#include <limits>
+
 #include <QComboBox>
 #include <QDir>
 #include <QDockWidget>
 #include <QSettings>
+#include <QSignalSpy>
 #include <QLabel>
 #include <QStatusBar>
 #include <QToolBar>
@@ -16,7 +20,10 @@
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/side_panel.hpp"
 #include "ui/status/fit_label.hpp"
+#include "ui/status/number_format.hpp"
 #include "ui/view/label_placer.hpp"
+#include "ui/view/motion_layer.hpp"
+#include "ui/view/scene_content.hpp"
 #include "ui/view/scene_view.hpp"
 #include "ui_test_support.hpp"
 
@@ -36,6 +43,8 @@ class FitAndFeelTest : public QObject {
   void placeToolDragOnASphereResizesIt();
   void windowLayoutAndSpeedComeBack();
   void noTwoVisibleLabelsOverlap();
+  void topViewTrapsAndStaleText();
+  void oneFormatPerQuantity();
 
  private:
   // Every field of the bar shows its whole text or an elided one ending in "…", inside its width.
@@ -238,6 +247,54 @@ void FitAndFeelTest::noTwoVisibleLabelsOverlap() {
     window_.reset();
   }
   QVERIFY(hiddenSomewhere > 0);  // the placement had something to do
+}
+
+// Issue 25: Shift+drag in the Top view did nothing and said nothing; the velocity knob sat on the
+// sphere's centre (grabbing it moved the sphere); the pointer's coordinates stayed after it left.
+void FitAndFeelTest::topViewTrapsAndStaleText() {
+  window_ = test::openWindow(test::paperScenario());
+  SceneView* view = window_->sceneView();
+  view->viewTop();
+  test::settle(*window_, 100);
+  const mpc::Vec3 start = window_->document()->scenario().reference.waypoints.front();
+  QSignalSpy said(view, &SceneView::statusMessage);
+  test::drag(view, *view->project(start), *view->project(start) + QPointF(0, -40), 8, Qt::ShiftModifier);
+  QCOMPARE(window_->document()->scenario().reference.waypoints.front(), start);
+  bool told = false;
+  for (const QList<QVariant>& m : said) told = told || m.at(0).toString().contains(QLatin1String("Side or Iso"));
+  QVERIFY(told);
+
+  window_->document()->selectObstacle(0);
+  test::settle(*window_, 50);
+  const mpc::Obstacle& o = window_->document()->scenario().obstacles[0];
+  const auto centre = view->project(o.center);
+  const auto rim = view->project(o.center + mpc::Vec3(o.radius, 0.0, 0.0));
+  const auto knob = view->project(MotionLayer::handle(o, view->content().drawnTop()));
+  QVERIFY(centre && rim && knob);
+  const double radiusPx = std::hypot(rim->x() - centre->x(), rim->y() - centre->y());
+  QVERIFY2(std::hypot(knob->x() - centre->x(), knob->y() - centre->y()) > radiusPx + 3.0, "knob over the body");
+  QCOMPARE(view->pickObject(*knob, false).kind, PickTarget::Kind::Velocity);
+
+  auto* pointer = window_->statusBar()->findChild<FitLabel*>("pointerLabel");
+  test::moveTo(view, *centre);
+  QVERIFY(!pointer->fullText().isEmpty());
+  QEvent leave(QEvent::Leave);
+  QApplication::sendEvent(view, &leave);
+  QVERIFY(pointer->fullText().isEmpty());
+  test::settle(*window_, 20);
+  QVERIFY(!pointer->isVisible());
+}
+
+// Issue 25: "-0.640131, 0.687238, 0" beside 2-decimal columns, "-0.000" read as a collision.
+void FitAndFeelTest::oneFormatPerQuantity() {
+  QCOMPARE(fmt::fixed(-0.0004, 3), QStringLiteral("0.000"));
+  QCOMPARE(fmt::clearance(-0.0004), QStringLiteral("0.000 m"));
+  QCOMPARE(fmt::clearance(std::numeric_limits<double>::infinity()), QString::fromUtf8("\xE2\x88\x9E"));
+  QCOMPARE(fmt::vector(mpc::Vec3(-0.640131, 0.687238, 0.0), 2), QStringLiteral("-0.64, 0.69, 0"));
+  QCOMPARE(fmt::seconds(2.9), QStringLiteral("2.90 s"));
+  QCOMPARE(fmt::tickStep(-1.24, 1.28, 5), 1.0);
+  QCOMPARE(fmt::tickFormat(fmt::tickStep(-1.24, 1.28, 5)), QStringLiteral("%.0f"));
+  QCOMPARE(fmt::tickFormat(fmt::tickStep(0.0, 0.0157, 5)), QStringLiteral("%.3f"));
 }
 
 MPC_UI_TEST_MAIN(FitAndFeelTest)

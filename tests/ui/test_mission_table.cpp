@@ -25,6 +25,7 @@
 #include "ui/table/mission_table.hpp"
 #include "ui/table/mission_table_model.hpp"
 #include "ui/view/scene_view.hpp"
+#include "ui/status/fit_label.hpp"
 #include "ui/status/number_format.hpp"
 #include "ui_test_support.hpp"
 
@@ -301,9 +302,9 @@ void MissionTableTest::footerShowsLengthAndArrival() {
   QVERIFY2(footer->text().startsWith(expected()), qPrintable(footer->text() + " / " + expected()));
   QVERIFY(footer->text().contains(QLatin1String("4 waypoints")));
   // The same figures as the status bar's.
-  auto* status = window_->findChild<QLabel*>(QStringLiteral("missionLengthLabel"));
+  auto* status = window_->findChild<FitLabel*>(QStringLiteral("missionLengthLabel"));
   QVERIFY(status);
-  QVERIFY(footer->text().startsWith(status->text()));
+  QVERIFY(footer->text().startsWith(status->fullText()));
   // A longer last segment and a faster one: both follow.
   const QString was = footer->text();
   const int x = column(waypoints(), Kind::Number, "reference.waypoints[i][0]");

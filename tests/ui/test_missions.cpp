@@ -13,6 +13,7 @@
 #include "ui/model/scenario_document.hpp"
 #include "ui/sim/simulation_worker.hpp"
 #include "ui/view/scene_view.hpp"
+#include "ui/status/fit_label.hpp"
 #include "ui_test_support.hpp"
 
 using namespace mpcui;
@@ -36,7 +37,7 @@ void MissionsTest::importShowsTheMissionAndThePointerOnTheGlobe() {
   auto w = test::openWindow(test::paperScenario());
   MissionControls* m = w->missionControls();
   QVERIFY(m);
-  QVERIFY(m->originLabel()->text().contains("none"));
+  QVERIFY(m->originLabel()->fullText().contains("none"));
   QVERIFY(m->importFile(fixture("inclusion-polygon.plan")));
   const mpc::Scenario& s = w->document()->scenario();
   QVERIFY(s.geoOrigin.has_value());
@@ -44,10 +45,10 @@ void MissionsTest::importShowsTheMissionAndThePointerOnTheGlobe() {
   QCOMPARE(s.avoidance, mpc::AvoidanceMode::Constraints);
   QVERIFY(w->document()->filePath().isEmpty());  // Save must not write JSON over the .plan
   QVERIFY(w->windowTitle().contains("inclusion-polygon.plan"));
-  QVERIFY2(m->missionLabel()->isVisible() && m->missionLabel()->text().contains("inclusion-polygon.plan"),
-           qPrintable(m->missionLabel()->text()));
+  QTRY_VERIFY2(m->missionLabel()->isVisible() && m->missionLabel()->fullText().contains("inclusion-polygon.plan"),
+           qPrintable(m->missionLabel()->fullText()));
   QVERIFY(m->missionLabel()->toolTip().contains("NOT enforced"));
-  QVERIFY(m->originLabel()->text().contains("47.397742"));
+  QVERIFY(m->originLabel()->fullText().contains("47.397742"));
 
   // The view fits the mission; the pointer over the view's centre reads as a place near home.
   w->sceneView()->viewTop();
@@ -56,7 +57,7 @@ void MissionsTest::importShowsTheMissionAndThePointerOnTheGlobe() {
   const QPointF centre(view->width() / 2.0, view->height() / 2.0);
   test::moveTo(view, centre);
   test::moveTo(view, centre + QPointF(3, 3));
-  const QString text = m->pointerLabel()->text();
+  const QString text = m->pointerLabel()->fullText();
   QVERIFY2(text.startsWith("47.39"), qPrintable(text));
   QVERIFY2(text.contains(", 8.54"), qPrintable(text));
   const auto p = view->pickOnHorizontalPlane(centre + QPointF(3, 3), view->editPlaneZ());
@@ -84,9 +85,9 @@ void MissionsTest::openingAMissionShowsItsWaypointsNameAndSkippedItems() {
   QVERIFY(s.obstacles.empty());  // the paper's two obstacles are gone: a new document
   QVERIFY(w->document()->filePath().isEmpty());
   QVERIFY(w->windowTitle().contains("current-form.plan"));
-  QLabel* label = w->missionControls()->missionLabel();
-  QVERIFY2(label->isVisible() && label->text().contains("current-form.plan") && label->text().contains("1 note"),
-           qPrintable(label->text()));
+  FitLabel* label = w->missionControls()->missionLabel();
+  QTRY_VERIFY2(label->isVisible() && label->fullText().contains("current-form.plan") && label->fullText().contains("1 note"),
+           qPrintable(label->fullText()));
   QVERIFY2(label->toolTip().contains("mission.items[3]: command 201 (DO_SET_ROI) skipped"), qPrintable(label->toolTip()));
   QCOMPARE(w->missionControls()->notes().size(), 1);
 
@@ -109,11 +110,11 @@ void MissionsTest::refusedImportKeepsTheScenario() {
 void MissionsTest::geoOriginIsEditableAndUndoable() {
   auto w = test::openWindow(test::paperScenario());
   w->document()->setGeoOrigin(mpc::GeoPoint{46.5, 6.6, 372});
-  QVERIFY(w->missionControls()->originLabel()->text().contains("46.500000"));
+  QVERIFY(w->missionControls()->originLabel()->fullText().contains("46.500000"));
   QVERIFY(w->document()->isModified());
   w->action("undo")->trigger();
   QVERIFY(!w->document()->scenario().geoOrigin);
-  QVERIFY(w->missionControls()->originLabel()->text().contains("none"));
+  QVERIFY(w->missionControls()->originLabel()->fullText().contains("none"));
 }
 
 void MissionsTest::flownPathExportsAsAPlan() {
@@ -149,7 +150,7 @@ void MissionsTest::flownPathExportsAsAPlan() {
   QVERIFY(w->missionControls()->importFile(out));
   QCOMPARE(w->document()->scenario().obstacles.size(), size_t(1));
   QCOMPARE(w->document()->scenario().reference.waypoints.size(), back.scenario.reference.waypoints.size());
-  QVERIFY(w->missionControls()->missionLabel()->text().contains("flown.plan"));
+  QVERIFY(w->missionControls()->missionLabel()->fullText().contains("flown.plan"));
 }
 
 MPC_UI_TEST_MAIN(MissionsTest)

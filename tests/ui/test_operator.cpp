@@ -23,6 +23,7 @@
 #include "ui/model/scenario_document.hpp"
 #include "ui/plots/plots_panel.hpp"
 #include "ui/status/mission_status.hpp"
+#include "ui/status/fit_label.hpp"
 #include "ui/status/number_format.hpp"
 #include "ui/status/status_text.hpp"
 #include "ui/view/scene_content.hpp"
@@ -248,21 +249,21 @@ void OperatorTest::aboutShowsTheVersionAndTheManual() {
 
 // Issue 10: the mission's length and arrival time in the status bar, following edits.
 void OperatorTest::missionLengthAndArrivalFollowEdits() {
-  auto* label = window_->findChild<QLabel*>("missionLengthLabel");
+  auto* label = window_->findChild<FitLabel*>("missionLengthLabel");  // its whole text (fullText)
   QVERIFY(label);
   const auto expected = [&] {
     const mpc::Scenario& s = window_->document()->scenario();
     return QStringLiteral("mission %1").arg(fmt::metres(mpc::PolylineReference(s.reference).length()));
   };
-  QVERIFY2(label->text().startsWith(expected()), qPrintable(label->text()));
-  const QString before = label->text();
+  QVERIFY2(label->fullText().startsWith(expected()), qPrintable(label->fullText()));
+  const QString before = label->fullText();
   const int n = static_cast<int>(window_->document()->scenario().reference.waypoints.size());
   const mpc::Vec3 last = window_->document()->scenario().reference.waypoints.back();
   QVERIFY(window_->document()->moveWaypoint(n - 1, last + mpc::Vec3(3, 0, 0)));
-  QVERIFY2(label->text() != before, qPrintable(label->text()));
-  QVERIFY2(label->text().startsWith(expected()), qPrintable(label->text()));
+  QVERIFY2(label->fullText() != before, qPrintable(label->fullText()));
+  QVERIFY2(label->fullText().startsWith(expected()), qPrintable(label->fullText()));
   const QString arrival = fmt::time(mpc::arrivalTime(window_->document()->scenario()));
-  QVERIFY2(label->text().contains(arrival + QStringLiteral(" s")), qPrintable(label->text()));
+  QVERIFY2(label->fullText().contains(arrival + QStringLiteral(" s")), qPrintable(label->fullText()));
 }
 
 // Issue 10: a run cut before the vehicle reached the last waypoint says so.

@@ -16,6 +16,8 @@
 #include "ui/sim/simulation_worker.hpp"
 #include "ui/view/scene_view.hpp"
 #include "ui/view/timeline_bar.hpp"
+#include "ui/status/fit_label.hpp"
+#include "ui/status/number_format.hpp"
 #include "ui_test_support.hpp"
 
 using namespace mpcui;
@@ -193,9 +195,13 @@ void ReplayTest::liveHandleFollowsTheLiveRunBesideKeptRuns() {
   QVERIFY(!window_->timeline()->replaying());
   QVERIFY(slider()->maximum() > 50);  // the kept run's length: it can still be scrubbed
   QCOMPARE(slider()->value(), static_cast<int>(n) - 1);
-  const QString liveTime = QString::number(window_->feed()->records().back().t, 'f', 2);
+  // Live, the label and the status bar show the same time: the state in the view (issue 25: the
+  // label said 2.80 while the bar said 2.90).
+  const QString liveTime = fmt::time(window_->feed()->snapshot().time);
   auto* label = window_->findChild<QLabel*>("timelineLabel");
   QVERIFY2(label->text().startsWith(QStringLiteral("t = ") + liveTime + QStringLiteral(" /")), qPrintable(label->text()));
+  auto* bar = window_->findChild<FitLabel*>("timeLabel");
+  QVERIFY2(bar->fullText().startsWith(QStringLiteral("t = ") + liveTime + QStringLiteral(" /")), qPrintable(bar->fullText()));
 }
 
 MPC_UI_TEST_MAIN(ReplayTest)

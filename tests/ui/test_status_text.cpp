@@ -42,7 +42,7 @@ void StatusTextTest::beforeTheFirstSampleEverythingIsADash() {
   SimSnapshot s;
   s.scenario.duration = 12.0;
   const mpcui::StatusBadges b = StatusText::badges(s);
-  QCOMPARE(b.time.text, QStringLiteral("t = 0.00 / 12.0 s"));
+  QCOMPARE(b.time.text, QStringLiteral("t = 0.00 / 12.00 s"));
   QCOMPARE(b.position.text, QString::fromUtf8("position: \xE2\x80\x94"));
   QCOMPARE(b.clearance.text, QString::fromUtf8("clearance: \xE2\x80\x94"));
   QVERIFY(b.position.background.isEmpty() && b.clearance.background.isEmpty());
@@ -50,7 +50,7 @@ void StatusTextTest::beforeTheFirstSampleEverythingIsADash() {
 
 void StatusTextTest::healthySampleIsPlain() {
   const mpcui::StatusBadges b = StatusText::badges(withSample());
-  QCOMPARE(b.time.text, QStringLiteral("t = 2.50 / 20.0 s"));
+  QCOMPARE(b.time.text, QStringLiteral("t = 2.50 / 20.00 s"));
   QCOMPARE(b.position.text, QStringLiteral("position: %1 3.2 ms").arg(QLatin1String(mpc::toString(mpc::SolveStatus::Converged))));
   QCOMPARE(b.contraction.text, QStringLiteral("contraction held"));
   QCOMPARE(b.clearance.text, QStringLiteral("clearance 1.234 m"));

@@ -69,8 +69,8 @@ bool CompareController::askBeforeReplacing() {
   QMessageBox box(QMessageBox::Question, tr("Kept runs"), QString(), QMessageBox::NoButton, parent_);
   box.setObjectName(QStringLiteral("keepRunsQuestion"));
   QStringList what;
-  if (runs > 0) what << tr("%n kept run(s)", nullptr, runs);
-  if (paths > 0) what << tr("%n Monte Carlo path(s)", nullptr, paths);
+  if (runs > 0) what << (runs == 1 ? tr("1 kept run") : tr("%1 kept runs").arg(runs));
+  if (paths > 0) what << (paths == 1 ? tr("1 Monte Carlo path") : tr("%1 Monte Carlo paths").arg(paths));
   box.setText(tr("The comparison holds %1.").arg(what.join(tr(" and "))));
   box.setInformativeText(tr("Keep the kept runs beside the next scenario (each keeps its own settings), or discard "
                             "them? Monte Carlo paths belong to the open scenario and close with it."));

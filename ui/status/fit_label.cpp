@@ -130,7 +130,7 @@ void StatusFit::refit() {
   int messageWidth = 0;
   for (int k = 0; k < order.size(); ++k) {
     if (k == firstOrdinary && message) {
-      messageWidth = std::min({fm.horizontalAdvance(message_) + kSpacing + kSlack, room / 2 + room / 4, std::max(room, 0)});
+      messageWidth = std::min({fm.horizontalAdvance(message_) + kSpacing + kSlack, room / 2, std::max(room, 0)});
       room -= messageWidth;
     }
     FitLabel* l = order[k];
