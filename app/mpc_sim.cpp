@@ -32,6 +32,7 @@ void printUsage(FILE* to) {
                "       mpc-sim --merge SHARD.csv... --out RUNS.csv\n"
                "       mpc-sim SCENARIO.json|MISSION.plan|MISSION.waypoints [--out RUN.csv] [--origin LAT,LON,ALT]\n"
                "               [--export-plan OUT.plan] [--export-waypoints OUT.waypoints] [--tolerance METRES]\n"
+               "               [--speed M/S]\n"
                "--paper-settings flies the paper's literal reading (constant-speed reference, eq. 12, no lag model).\n"
                "Runs the closed loop of SCENARIO.json to its end, writes one CSV row per control\n"
                "sample to RUN.csv and prints a summary. --compare runs the scenario in each avoidance\n"
@@ -47,7 +48,9 @@ void printUsage(FILE* to) {
                "per realisation. --shard K/N flies the K-th of N slices of those runs; --merge joins the\n"
                "shards' files into the one a single machine writes. --seed S alone sets a run's seed.\n"
                "A QGroundControl mission (.plan, or .waypoints / .txt in QGC WPL 110) is imported as a\n"
-               "scenario about its home position. --export-plan / --export-waypoints write the flown path,\n"
+               "scenario about its home position, above the ground at home's altitude; --speed is the cruise\n"
+               "speed of a mission whose file gives none (default 5 m/s, ArduPilot's WPNAV_SPEED default).\n"
+               "--export-plan / --export-waypoints write the flown path,\n"
                "decimated to --tolerance (default 0.05 m), as a mission; a scenario without geo_origin\n"
                "needs --origin LAT,LON,ALT (degrees, degrees, metres AMSL).\n"
                "Exit 0 on finished runs, 2 on bad input, 1 when the output cannot be written.\n");
@@ -74,16 +77,19 @@ bool parseOrigin(const std::string& text, mpc::GeoPoint* origin, std::string* er
 }
 
 // The scenario from a scenario file or an imported mission; warnings go to stderr.
-bool loadInput(const std::string& path, mpc::Scenario* scenario, std::string* error) {
+bool loadInput(const std::string& path, const mpc::MissionImportOptions& options, mpc::Scenario* scenario,
+               std::string* error) {
   std::vector<std::string> warnings;
   if (mpc::looksLikeMissionFile(path)) {
-    mpc::MissionImport imported = mpc::importMissionFile(path);
+    mpc::MissionImport imported = mpc::importMissionFile(path, mpc::Scenario{}, options);
     if (!imported.ok) {
       *error = path + ": " + imported.error;
       return false;
     }
     *scenario = imported.scenario;
     warnings = imported.warnings;
+    std::fprintf(stderr, "mpc-sim: %s: cruise speed %.3g m/s (%s)\n", path.c_str(), scenario->reference.speed,
+                 imported.speedSource.c_str());
   } else {
     mpc::ScenarioLoadResult loaded = mpc::loadScenarioFile(path);
     if (!loaded.ok) {
@@ -190,6 +196,7 @@ int main(int argc, char** argv) {
   bool quiet = false;
   bool paperSettings = false;
   MissionOutputs missionOutputs;
+  mpc::MissionImportOptions importOptions;
   std::string originText;
   int monteCarlo = 0;
   StudyOptions study;
@@ -251,6 +258,12 @@ int main(int argc, char** argv) {
       const char* v = value("--origin");
       if (!v) return fail("--origin needs LAT,LON,ALT");
       originText = v;
+    } else if (arg == "--speed") {
+      const char* v = value("--speed");
+      char* end = nullptr;
+      importOptions.speed = v ? std::strtod(v, &end) : 0.0;
+      if (!v || *end != '\0' || !(importOptions.speed > 0) || importOptions.speed > 1000)
+        return fail("--speed needs a speed in (0, 1000] m/s");
     } else if (arg == "--paper-settings") {
       paperSettings = true;
     } else if (arg == "--quiet") {
@@ -311,7 +324,7 @@ int main(int argc, char** argv) {
   }
 
   mpc::Scenario scenario;
-  if (std::string error; !loadInput(scenarioPath, &scenario, &error)) return fail(error);
+  if (std::string error; !loadInput(scenarioPath, importOptions, &scenario, &error)) return fail(error);
   if (!originText.empty()) {
     mpc::GeoPoint origin;
     if (std::string error; !parseOrigin(originText, &origin, &error)) return fail(error);

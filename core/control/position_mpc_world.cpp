@@ -169,7 +169,9 @@ void PositionMpc::addFixedPlane(const SupportPlane& plane, double margin, const 
   o.points.assign(Pp, plane.point);
   const double now = plane.value(c.vehicle);
   o.levels.assign(Pp, std::min(margin, now));
-  if (now < margin - c.insideTolerance) *c.inside = true;
+  // Within the margin is where a mission starts (on the ground at home): not a failure, only
+  // beyond the plane is.
+  if (now < -c.insideTolerance) *c.inside = true;
   o.P = plane.normal.cwiseAbs().unaryExpr([](double x) { return x > 0.0 ? 1.0 : 0.0; });
   problem_->obstacles.push_back(std::move(o));
 }

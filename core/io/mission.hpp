@@ -82,13 +82,27 @@ struct MissionImport {
   std::string error;
   std::vector<std::string> warnings;  // items skipped, fences not enforced, ...
   std::vector<MissionTarget> targets;
+  std::string speedSource;  // where reference.speed came from, for the summary
 };
 
-// The scenario flies in constraint mode with the default safety margin, from home at rest;
-// `base` gives every setting the mission does not (vehicle, controllers, sample time).
-MissionImport missionToScenario(const Mission& mission, const Scenario& base = Scenario{});
-MissionImport importMissionText(const std::string& text, const Scenario& base = Scenario{});
-MissionImport importMissionFile(const std::string& path, const Scenario& base = Scenario{});
+// The cruise speed of a mission whose file has none (a WPL file without DO_CHANGE_SPEED, a Plan
+// without hoverSpeed): by default ArduPilot's WPNAV_SPEED default, 5 m/s (500 cm/s), what an
+// ArduCopter flies such a file at.
+constexpr double kDefaultMissionSpeed = 5.0;
+struct MissionImportOptions {
+  double speed = kDefaultMissionSpeed;  // m/s
+};
+
+// The scenario flies in constraint mode with the default safety margin, from home at rest, above
+// the ground at home's altitude; `base` gives every setting the mission does not (vehicle,
+// controllers, sample time). Exclusion polygons become prisms from the ground up, inclusion
+// circles and polygons boundaries the vehicle is kept inside (docs/world-shapes.md).
+MissionImport missionToScenario(const Mission& mission, const Scenario& base = Scenario{},
+                                const MissionImportOptions& options = {});
+MissionImport importMissionText(const std::string& text, const Scenario& base = Scenario{},
+                                const MissionImportOptions& options = {});
+MissionImport importMissionFile(const std::string& path, const Scenario& base = Scenario{},
+                                const MissionImportOptions& options = {});
 // By name: ".plan", ".waypoints" or ".txt" with a "QGC WPL" first line.
 bool looksLikeMissionFile(const std::string& path);
 

@@ -13,6 +13,7 @@
 #include <limits>
 
 #include "core/io/mission.hpp"
+#include "core/plant/shapes.hpp"
 
 namespace mpc {
 namespace {
@@ -152,8 +153,28 @@ QJsonValue jsonNumber(double v) { return std::isnan(v) ? QJsonValue(QJsonValue::
 
 QJsonObject fenceJson(const Scenario& s, const LocalFrame& frame, std::vector<std::string>& notes) {
   QJsonArray circles, polygons;
+  auto polygonJson = [&frame](std::vector<Eigen::Vector2d> footprint, bool inclusion) {
+    // The documented winding is clockwise seen from above; x north, y east is clockwise when the
+    // signed area in (x, y) is positive.
+    if (signedArea(footprint) < 0) std::reverse(footprint.begin(), footprint.end());
+    QJsonArray vertices;
+    for (const Eigen::Vector2d& v : footprint) {
+      const GeoPoint g = frame.toGeo(Vec3(v.x(), v.y(), 0.0));
+      vertices.append(QJsonArray{g.latitude, g.longitude});
+    }
+    return QJsonObject{{"inclusion", inclusion}, {"polygon", vertices}, {"version", 1}};
+  };
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
     const Obstacle& o = s.obstacles[i];
+    if (o.shape == ObstacleShape::Box || o.shape == ObstacleShape::Prism) {
+      // A geofence polygon has no bottom or top: the footprint stands for the whole column.
+      if (o.shape == ObstacleShape::Box || std::isfinite(o.top))
+        notes.push_back("obstacles[" + std::to_string(i) + "]: a " + toString(o.shape) +
+                        ", written as the exclusion polygon of its footprint (a geofence polygon has no top)");
+      polygons.append(polygonJson(o.shape == ObstacleShape::Box ? convexParts(o).front().vertices : extrusion(o).vertices,
+                                  false));
+      continue;
+    }
     const GeoPoint c = frame.toGeo(Vec3(o.center.x(), o.center.y(), 0.0));
     if (o.shape == ObstacleShape::Sphere) {
       notes.push_back("obstacles[" + std::to_string(i) + "]: a sphere, written as the exclusion circle of its horizontal "
@@ -163,23 +184,7 @@ QJsonObject fenceJson(const Scenario& s, const LocalFrame& frame, std::vector<st
                                {"inclusion", false},
                                {"version", 1}});
   }
-  for (const Boundary& b : s.boundaries) {
-    QJsonArray vertices;
-    // The documented winding is clockwise seen from above; x north, y east is clockwise when the
-    // signed area in (x, y) is positive.
-    double area = 0;
-    for (std::size_t j = 0; j < b.vertices.size(); ++j) {
-      const Eigen::Vector2d& p = b.vertices[j];
-      const Eigen::Vector2d& q = b.vertices[(j + 1) % b.vertices.size()];
-      area += p.x() * q.y() - q.x() * p.y();
-    }
-    for (std::size_t k = 0; k < b.vertices.size(); ++k) {
-      const Eigen::Vector2d& v = b.vertices[area >= 0 ? k : b.vertices.size() - 1 - k];
-      const GeoPoint g = frame.toGeo(Vec3(v.x(), v.y(), 0.0));
-      vertices.append(QJsonArray{g.latitude, g.longitude});
-    }
-    polygons.append(QJsonObject{{"inclusion", true}, {"polygon", vertices}, {"version", 1}});
-  }
+  for (const Boundary& b : s.boundaries) polygons.append(polygonJson(b.vertices, true));
   return QJsonObject{{"circles", circles}, {"polygons", polygons}, {"version", 2}};
 }
 

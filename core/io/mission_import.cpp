@@ -11,7 +11,10 @@
 #include <QFileInfo>
 
 #include <cmath>
+#include <limits>
 #include <map>
+
+#include "core/plant/shapes.hpp"
 
 #include "core/io/mission.hpp"
 #include "core/io/scenario_io.hpp"
@@ -50,15 +53,18 @@ std::string commandName(int command) {
 
 class Importer {
  public:
-  Importer(const Mission& mission, const Scenario& base, MissionImport& out)
+  Importer(const Mission& mission, const Scenario& base, const MissionImportOptions& options, MissionImport& out)
       : mission_(mission), out_(out), frame_(origin(mission)), current_(Vec3::Zero()) {
     out_.scenario = base;
     ReferenceSpec& r = out_.scenario.reference;
     r.waypoints = {Vec3::Zero()};  // home, on the ground, where the vehicle starts at rest
     r.holdTimes = {0.0};
     r.segmentSpeeds.clear();
-    if (mission.hoverSpeed > 0) r.speed = mission.hoverSpeed;
+    r.speed = mission.hoverSpeed > 0 ? mission.hoverSpeed : options.speed;
+    out_.speedSource = mission.hoverSpeed > 0 ? "the file's hoverSpeed" : "the import's speed option";
     speed_ = r.speed;
+    // Home is on the ground: the local frame's origin, altitude 0.
+    out_.scenario.environment.ground = 0.0;
   }
 
   void run() {
@@ -234,10 +240,6 @@ class Importer {
       inclusion(c.where, b);
     }
     for (const GeoFencePolygon& p : mission_.polygons) {
-      if (!p.inclusion) {
-        throw Refusal{p.where + ": exclusion polygons are not supported (the obstacles here are spheres and vertical "
-                                "cylinders); cover the area with exclusion circles instead"};
-      }
       Boundary b;
       for (std::size_t j = 0; j < p.vertices.size(); ++j) {
         const GeoPoint g{p.vertices[j][0], p.vertices[j][1], mission_.home->altitude};
@@ -248,13 +250,18 @@ class Importer {
         if (!(v.cwiseAbs().maxCoeff() <= kMaxLocal)) throw Refusal{p.where + ": farther than 1000 km from home"};
         b.vertices.emplace_back(v.x(), v.y());
       }
+      if (const std::string problem = polygonProblem(b.vertices); !problem.empty())
+        throw Refusal{p.where + ".polygon: " + problem};
+      if (!p.inclusion) {
+        // A stay-out zone: a prism from the ground (home) up, without a top.
+        out_.scenario.obstacles.push_back(Obstacle::prism(b.vertices, 0.0, std::numeric_limits<double>::infinity()));
+        continue;
+      }
       inclusion(p.where, b);
     }
   }
 
   void inclusion(const std::string& where, const Boundary& b) {
-    out_.warnings.push_back(where + ": inclusion fence drawn as a boundary and checked after the run, NOT enforced by "
-                                    "the controller");
     for (const MissionTarget& t : out_.targets) {
       if (!insideBoundary(b, t.position)) out_.warnings.push_back(t.where + ": outside the inclusion fence " + where);
     }
@@ -291,10 +298,12 @@ std::string readFile(const std::string& path, std::string* error) {
 
 }  // namespace
 
-MissionImport missionToScenario(const Mission& mission, const Scenario& base) {
+MissionImport missionToScenario(const Mission& mission, const Scenario& base, const MissionImportOptions& options) {
   MissionImport out;
   try {
-    Importer(mission, base, out).run();
+    if (!(options.speed > 0) || options.speed > 1000)
+      throw Refusal{"speed: must be in (0, 1000] m/s (got " + num(options.speed) + ")"};
+    Importer(mission, base, options, out).run();
     out.ok = true;
   } catch (const Refusal& r) {
     out = MissionImport{};
@@ -303,19 +312,19 @@ MissionImport missionToScenario(const Mission& mission, const Scenario& base) {
   return out;
 }
 
-MissionImport importMissionText(const std::string& text, const Scenario& base) {
+MissionImport importMissionText(const std::string& text, const Scenario& base, const MissionImportOptions& options) {
   const MissionParseResult parsed = parseMissionText(text);
   if (!parsed.ok) {
     MissionImport out;
     out.error = parsed.error;
     return out;
   }
-  MissionImport out = missionToScenario(parsed.mission, base);
+  MissionImport out = missionToScenario(parsed.mission, base, options);
   out.warnings.insert(out.warnings.begin(), parsed.warnings.begin(), parsed.warnings.end());
   return out;
 }
 
-MissionImport importMissionFile(const std::string& path, const Scenario& base) {
+MissionImport importMissionFile(const std::string& path, const Scenario& base, const MissionImportOptions& options) {
   std::string error;
   const std::string text = readFile(path, &error);
   if (!error.empty()) {
@@ -323,7 +332,7 @@ MissionImport importMissionFile(const std::string& path, const Scenario& base) {
     out.error = error;
     return out;
   }
-  return importMissionText(text, base);
+  return importMissionText(text, base, options);
 }
 
 bool looksLikeMissionFile(const std::string& path) {

@@ -210,8 +210,10 @@ void readGeoFence(const QJsonObject& root, Mission& out) {
       readPolygon(json.value("polygon"), where, inclusion.toBool(true));
     }
   }
-  // Geofence version 1 (older QGroundControl): one inclusion polygon of [lat, lon] pairs.
-  if (fence.contains("polygon")) readPolygon(fence.value("polygon"), "geoFence", true);
+  // Geofence version 1 (older QGroundControl): one inclusion polygon of [lat, lon] pairs; empty
+  // (as QGroundControl writes it without a fence, e.g. its own SectionTest.plan): no fence.
+  if (fence.contains("polygon") && !(fence.value("polygon").isArray() && fence.value("polygon").toArray().isEmpty()))
+    readPolygon(fence.value("polygon"), "geoFence", true);
 }
 
 std::string syntaxError(const QByteArray& text, const QJsonParseError& error) {

@@ -9,9 +9,12 @@
 #include <QJsonObject>
 
 #include <cmath>
+#include <limits>
 
 #include "core/io/mission.hpp"
 #include "core/io/scenario_io.hpp"
+#include "core/plant/shapes.hpp"
+#include "core/sim/run_summary.hpp"
 #include "core/sim/simulation.hpp"
 
 using namespace mpc;
@@ -187,23 +190,106 @@ TEST(MissionImport, ExclusionCircleIsACylinderAndIsEvadedHorizontally) {
   EXPECT_LT((sim.records().back().state.position - s.reference.waypoints.back()).norm(), 2.0);  // and on to the end
 }
 
-TEST(MissionImport, InclusionPolygonIsABoundaryReportedAsNotEnforced) {
+TEST(MissionImport, InclusionPolygonIsABoundaryTheFlightStaysInside) {
   const MissionImport m = importMissionFile(fixture("inclusion-polygon.plan"));
   ASSERT_TRUE(m.ok) << m.error;
   ASSERT_EQ(m.scenario.boundaries.size(), 1u);
   const Boundary& b = m.scenario.boundaries[0];
   ASSERT_EQ(b.vertices.size(), 4u);
   EXPECT_LT((b.vertices[2] - expected(47.3979219, 8.545844, kHome.altitude).head<2>()).norm(), 1e-3);
-  EXPECT_TRUE(contains(m.warnings, "geoFence.polygons[0]: inclusion fence drawn as a boundary")) << joined(m.warnings);
-  EXPECT_TRUE(contains(m.warnings, "NOT enforced"));
   // items[2] lies east of the fence.
   EXPECT_TRUE(contains(m.warnings, "mission.items[2]: outside the inclusion fence geoFence.polygons[0]")) << joined(m.warnings);
   EXPECT_FALSE(contains(m.warnings, "mission.items[1]: outside"));
   std::vector<double> times;
   const std::vector<Vec3> path = flownPath(m.scenario, &times);
-  const BoundaryExit exit = firstBoundaryExit(m.scenario.boundaries, times, path);
-  EXPECT_EQ(exit.boundary, 0);
-  EXPECT_GT(exit.time, 0.0);
+  // Enforced: the flight stops at the fence short of items[2] instead of following the reference
+  // out (unenforced, as before, it flew out to it). Pressed against the fence for 20 s by a
+  // reference ever farther beyond it, the vehicle creeps up to a metre out: a known limit of
+  // "no farther than now" once inside the margin (docs/world-shapes.md).
+  double beyond = -1e9;
+  for (const Vec3& p : path) beyond = std::max(beyond, polygonSignedDistance(b.vertices, p.head<2>()));
+  EXPECT_LT(beyond, 1.0);
+  EXPECT_GT((path.back() - m.targets[2].position).norm(), 5.0);  // items[2] not reached
+}
+
+TEST(MissionImport, ExclusionPolygonIsAPrismFromTheGroundUp) {
+  const MissionImport m = importMissionFile(fixture("exclusion-polygon.plan"));
+  ASSERT_TRUE(m.ok) << m.error;
+  ASSERT_EQ(m.scenario.obstacles.size(), 1u);
+  const Obstacle& o = m.scenario.obstacles[0];
+  EXPECT_EQ(o.shape, ObstacleShape::Prism);
+  ASSERT_EQ(o.vertices.size(), 4u);
+  EXPECT_LT((o.vertices[2] - expected(47.3979219, 8.545844, kHome.altitude).head<2>()).norm(), 1e-3);
+  EXPECT_EQ(o.bottom, 0.0);  // home's altitude, the ground
+  EXPECT_EQ(o.top, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(m.scenario.environment.ground, 0.0);
+}
+
+// QGroundControl's own test plan: items with a `coordinate`, an empty version-1 polygon (no fence).
+TEST(MissionImport, QGroundControlsSectionTestPlanImportsAndFlies) {
+  const MissionImport m = importMissionFile(fixture("SectionTest.plan"));
+  ASSERT_TRUE(m.ok) << m.error;
+  EXPECT_TRUE(m.scenario.boundaries.empty());
+  EXPECT_EQ(m.scenario.reference.speed, 5.0);  // its hoverSpeed
+  Simulation sim(m.scenario);
+  sim.runToEnd();
+  const RunSummary summary = summarizeRun(m.scenario, sim.records(), sim.wallSeconds());
+  EXPECT_FALSE(summary.collision);
+  EXPECT_GE(summary.minGroundClearance, -1e-3);
+  for (const MissionTarget& t : m.targets) {
+    double nearest = 1e9;
+    for (const SampleRecord& r : sim.records()) nearest = std::min(nearest, (r.state.position - t.position).norm());
+    EXPECT_LT(nearest, t.acceptanceRadius) << t.where;
+  }
+}
+
+// The mission: a 10 m x 10 m building across the first leg, an inclusion fence 9 m east
+// of the path. Flown round the building, inside the fence, above the ground, every waypoint reached.
+TEST(MissionImport, BuildingOnThePathIsFlownRoundInsideTheFence) {
+  const MissionImport m = importMissionFile(fixture("building-on-the-path.plan"));
+  ASSERT_TRUE(m.ok) << m.error;
+  ASSERT_EQ(m.scenario.obstacles.size(), 1u);
+  ASSERT_EQ(m.scenario.boundaries.size(), 1u);
+  Simulation sim(m.scenario);
+  sim.runToEnd();
+  const RunSummary summary = summarizeRun(m.scenario, sim.records(), sim.wallSeconds());
+  const double margin = m.scenario.positionMpc.safetyMargin;
+  EXPECT_FALSE(summary.collision);
+  EXPECT_GT(summary.minClearancePerObstacle[0], margin - 2e-3);
+  EXPECT_GE(summary.minGroundClearance, -1e-3);  // it starts on the ground
+  std::vector<Vec3> path;
+  std::vector<double> times;
+  double fenceClearance = 1e9;
+  for (const SampleRecord& r : sim.records()) {
+    path.push_back(r.state.position);
+    times.push_back(r.t);
+    fenceClearance = std::min(fenceClearance, -polygonSignedDistance(m.scenario.boundaries[0].vertices, r.state.position.head<2>()));
+  }
+  EXPECT_EQ(firstBoundaryExit(m.scenario.boundaries, times, path).boundary, -1);
+  double sideways = 0;  // round the building (y from -5 to 5 between 25 and 35 m north)
+  for (const Vec3& p : path)
+    if (p.x() > 25 && p.x() < 35) sideways = std::max(sideways, std::abs(p.y()));
+  EXPECT_GT(sideways, 5.0 + margin - 2e-3);
+  EXPECT_GT(fenceClearance, margin - 2e-3);
+  for (const MissionTarget& t : m.targets) {
+    double nearest = 1e9;
+    for (const Vec3& p : path) nearest = std::min(nearest, (p - t.position).norm());
+    EXPECT_LT(nearest, t.acceptanceRadius) << t.where;
+  }
+  EXPECT_TRUE(summary.arrived) << summary.finalDistanceToGoal;
+}
+
+// A waypoint file has no speed: the import option's, by default ArduPilot's WPNAV_SPEED (5 m/s).
+TEST(MissionImport, WaypointFileSpeedIsTheImportOption) {
+  EXPECT_EQ(importMissionFile(fixture("mission.waypoints")).scenario.reference.speed, 5.0);
+  MissionImportOptions options;
+  options.speed = 2.5;
+  const MissionImport m = importMissionFile(fixture("mission.waypoints"), Scenario{}, options);
+  EXPECT_EQ(m.scenario.reference.speed, 2.5);
+  EXPECT_EQ(m.speedSource, "the import's speed option");
+  options.speed = 0;
+  EXPECT_NE(importMissionFile(fixture("mission.waypoints"), Scenario{}, options).error.find("speed: must be in (0, 1000]"),
+            std::string::npos);
 }
 
 TEST(MissionImport, RefusalsNameTheItemAndField) {
@@ -213,7 +299,6 @@ TEST(MissionImport, RefusalsNameTheItemAndField) {
       {"bad-latitude-91.plan", {"mission.items[2].params[4]: latitude: must be in [-90, 90] (got 91)"}},
       {"bad-no-home.plan", {"mission.plannedHomePosition: missing"}},
       {"bad-complex-item.plan", {"mission.items[1]: complex item \"survey\"", "not supported"}},
-      {"bad-exclusion-polygon.plan", {"geoFence.polygons[0]: exclusion polygons are not supported"}},
       {"bad-malformed.plan", {"JSON syntax error at line 22"}},
       {"bad-terrain-frame.waypoints", {"line 5 (item 3): altitude is terrain-relative (frame 10)"}},
   };
