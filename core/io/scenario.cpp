@@ -10,6 +10,11 @@ Scenario paperScenario() {
   return s;
 }
 
+bool sameMissionData(const Scenario& a, const Scenario& b) {
+  return a.reference.holdTimes == b.reference.holdTimes && a.reference.segmentSpeeds == b.reference.segmentSpeeds &&
+         a.geoOrigin == b.geoOrigin && a.boundaries == b.boundaries;
+}
+
 double arrivalTime(const Scenario& scenario) { return PolylineReference(scenario.reference).travelTime(); }
 
 double runDuration(const Scenario& scenario) {
@@ -22,6 +27,9 @@ Scenario withPaperSettings(Scenario scenario) {
   scenario.positionMpc.contractionState = ContractionState::Nominal;
   scenario.positionMpc.lagModel = LagModel::None;
   scenario.positionMpc.Q.head<3>() = Vec3(2, 2, 2);
+  scenario.estimator.kind = EstimatorKind::None;
+  scenario.positionMpc.collisionRisk = std::numeric_limits<double>::infinity();
+  scenario.positionMpc.betweenNodes = BetweenNodes::None;
   return scenario;
 }
 
@@ -32,6 +40,9 @@ Scenario withDefaultFlightSettings(Scenario scenario) {
   scenario.positionMpc.contractionState = defaults.positionMpc.contractionState;
   scenario.positionMpc.lagModel = defaults.positionMpc.lagModel;
   scenario.positionMpc.Q.head<3>() = defaults.positionMpc.Q.head<3>();
+  scenario.estimator.kind = defaults.estimator.kind;
+  scenario.positionMpc.collisionRisk = defaults.positionMpc.collisionRisk;
+  scenario.positionMpc.betweenNodes = defaults.positionMpc.betweenNodes;
   return scenario;
 }
 

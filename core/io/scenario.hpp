@@ -6,6 +6,7 @@
 
 #include "core/control/controller_params.hpp"
 #include "core/plant/environment.hpp"
+#include "core/plant/estimator.hpp"
 #include "core/io/geodesy.hpp"
 #include "core/plant/obstacle.hpp"
 #include "core/plant/shapes.hpp"
@@ -26,6 +27,7 @@ constexpr double kArrivalTolerance = 0.10;  // m
 // x, y) the vehicle stays inside, enforced in constraint mode (docs/world-shapes.md).
 struct Boundary {
   std::vector<Eigen::Vector2d> vertices;
+  bool operator==(const Boundary& o) const { return vertices == o.vertices; }
 };
 
 struct Scenario {
@@ -43,10 +45,16 @@ struct Scenario {
   EnvironmentParams environment;
   SensorParams sensors;
   ModelErrorParams modelError;
+  EstimatorParams estimator;
   // Where the local frame (north-east-down) sits on the globe; absent for a local-only scenario.
   std::optional<GeoPoint> geoOrigin;
   std::vector<Boundary> boundaries;
 };
+
+// Whether two scenarios agree on what the settings table (settings.hpp) does not describe: an
+// imported mission's holds, segment speeds, geo origin and inclusion fences. With changedSettings
+// it covers every member of the scenario file (tests/core/sim/test_apply_scenario.cpp checks it).
+bool sameMissionData(const Scenario& a, const Scenario& b);
 
 // The paper's scenario (section 4 and Table 1): sphere at [2,2,2] and cylinder through [6,6,2],
 // with this program's defaults for what the paper leaves open.
@@ -59,7 +67,8 @@ double runDuration(const Scenario& scenario);
 
 // The paper's literal reading, one call away from the defaults: the constant-speed reference
 // (steps at the corners, started on the reference at its velocity), the nominal state of eq. (12),
-// predictions without the attitude lag and Table 1's position weights Q1. Everything else is kept.
+// predictions without the attitude lag, Table 1's position weights Q1 and the obstacle constraints
+// at the prediction's nodes alone (between_nodes "none"). Everything else is kept.
 // Paper Figure 2 / 3 fly this.
 Scenario withPaperSettings(Scenario scenario);
 

@@ -1,13 +1,11 @@
 #include "core/io/scenario_io.hpp"
 
 #include <QByteArray>
-#include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QJsonParseError>
 #include <QJsonValue>
-#include <QSaveFile>
 #include <QSet>
 #include <QString>
 
@@ -19,11 +17,17 @@
 #include <utility>
 
 #include "core/io/json_messages.hpp"
+#include "core/io/output_file.hpp"
 #include "core/io/scenario_format.hpp"
 #include "core/io/settings.hpp"
 
 namespace mpc {
 namespace {
+
+bool isBooleanChoice(const std::vector<const char*>& names) {
+  return names.size() == 2 && ((std::string(names[0]) == "true" && std::string(names[1]) == "false") ||
+                               (std::string(names[0]) == "false" && std::string(names[1]) == "true"));
+}
 
 constexpr const char* kFormatName = "mpc-planner-scenario";
 constexpr int kFormatVersion = 1;
@@ -245,8 +249,11 @@ class Reader : public Checker {
   bool choice(Key key, int& index, const std::vector<const char*>& names, const char* noun) override {
     const QJsonValue json = take(key);
     if (json.isUndefined()) return false;
-    if (!json.isString()) fail(key, "expected a string" + got(json));
-    const QString text = json.toString();
+    // A choice between "true" and "false" is a JSON boolean (estimator.disturbance).
+    const bool boolean = isBooleanChoice(names);
+    if (boolean && !json.isBool()) fail(key, "expected true or false" + got(json));
+    if (!boolean && !json.isString()) fail(key, "expected a string" + got(json));
+    const QString text = boolean ? QString::fromLatin1(json.toBool() ? "true" : "false") : json.toString();
     std::string expected;
     for (std::size_t i = 0; i < names.size(); ++i) {
       if (text == QLatin1String(names[i])) {
@@ -334,7 +341,8 @@ class Writer : public Visitor {
   bool choice(Key key, int& index, const std::vector<const char*>& names, const char*) override {
     item(key);
     // The names are the program's own identifiers: nothing to escape.
-    out_ += std::string("\"") + names[static_cast<std::size_t>(index)] + "\"";
+    const char* name = names[static_cast<std::size_t>(index)];
+    out_ += isBooleanChoice(names) ? std::string(name) : std::string("\"") + name + "\"";
     return false;
   }
   void require(bool, Key, const std::string&) override {}
@@ -415,20 +423,19 @@ ScenarioLoadResult parseScenarioJson(const std::string& jsonText) {
 }
 
 ScenarioLoadResult loadScenarioFile(const std::string& path) {
-  QFile file(QString::fromStdString(path));
-  const auto failure = [&path, &file](const std::string& reason) {
+  const auto failure = [&path](const std::string& reason) {
     ScenarioLoadResult result;
-    result.error = "cannot load \"" + path + "\": " + (reason.empty() ? file.errorString().toStdString() : reason);
+    result.error = "cannot load \"" + path + "\": " + reason;
     return result;
   };
-  if (!file.open(QIODevice::ReadOnly)) return failure({});
-  // Refused before parsing, and without reading more than the limit.
-  const QByteArray text = file.read(kMaxFileBytes + 1);
-  if (file.error() != QFileDevice::NoError) return failure({});
-  if (text.size() > kMaxFileBytes) {
+  // Only a regular file: a FIFO or a device would block or never end. Refused before parsing,
+  // and without reading more than the limit.
+  std::string text, error;
+  if (!readRegularFile(path, kMaxFileBytes, &text, &error)) return failure(error);
+  if (text.size() > static_cast<std::size_t>(kMaxFileBytes)) {
     return failure("file is too large (over " + std::to_string(kMaxFileBytes >> 20) + " MiB; a scenario is a few KiB)");
   }
-  return parseBytes(text);
+  return parseBytes(QByteArray::fromStdString(text));
 }
 
 std::string validateScenario(const Scenario& scenario) {
@@ -457,10 +464,16 @@ bool saveScenarioFile(const Scenario& scenario, const std::string& path, std::st
   // A file that the loader would refuse is no use to anyone.
   if (const std::string invalid = validateScenario(scenario); !invalid.empty()) return fail(invalid);
   const std::string text = scenarioToJson(scenario);
-  QSaveFile file(QString::fromStdString(path));
-  if (!file.open(QIODevice::WriteOnly)) return fail(file.errorString().toStdString());
-  file.write(text.data(), static_cast<qint64>(text.size()));
-  if (!file.commit()) return fail(file.errorString().toStdString());  // also reports a failed write
+  std::string reason;
+  if (!writeFileAtomically(path, text, FileSync::Durable, &reason)) {
+    if (error) *error = reason;
+    return false;
+  }
+  // Read back before anyone is told the work is safe (the planner then clears its unsaved mark
+  // and removes the autosave copy): a device or FIFO written in place is not read back.
+  std::string back;
+  if (notARegularFile(path).empty() && (!readRegularFile(path, text.size(), &back, &reason) || back != text))
+    return fail(reason.empty() ? "the file read back differs from what was written" : "cannot read it back: " + reason);
   return true;
 }
 

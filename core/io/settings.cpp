@@ -12,129 +12,12 @@
 #include <utility>
 
 #include "core/io/scenario_io.hpp"
+#include "core/io/settings_table.hpp"
 
 namespace mpc {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = 3.14159265358979323846;
-
-constexpr LegalRange kAny{};
-constexpr LegalRange kPositive{0, false};
-constexpr LegalRange kNonNegative{0, true};
-constexpr LegalRange kFraction{0, true, 1, false};
-constexpr LegalRange kCoordinate{-kMaxCoordinate, true, kMaxCoordinate, true};
-constexpr LegalRange kRadius{kMinObstacleRadius, true, kMaxObstacleRadius, true};
-constexpr LegalRange kMargin{0, true, kMaxCoordinate, true};
-constexpr LegalRange kPositiveOrInfinite{0, false, kInf, true, true};
-constexpr LegalRange kAltitudeOrNone{-kMaxCoordinate, true, kMaxCoordinate, true, true};  // +inf (null): none
-constexpr LegalRange kLength{0, false, kMaxCoordinate, true};
-constexpr LegalRange kSpeed{-1e3, true, 1e3, true};  // m/s: beyond, a unit mistake
-// Model error: the controllers' mass and inertia stay positive (the sign rule is the loader's).
-constexpr LegalRange kModelError{-1, false, 1, false};
-constexpr LegalRange kSeed{0, true, 9007199254740992.0, true};  // integers a double holds exactly
-
-struct Display {
-  double min, max;
-  int decimals;
-  SettingScale scale;
-};
-constexpr Display kWeight{0.01, 100.0, 2, SettingScale::Log};
-constexpr Display kPosition{-100.0, 100.0, 2, SettingScale::Linear};
-constexpr Display kBound{-20.0, 20.0, 2, SettingScale::Linear};
-constexpr Display kMetric{0.0, 20.0, 2, SettingScale::Linear};
-constexpr Display kContraction{0.01, 0.99, 2, SettingScale::Linear};
-
-SettingList listOf(const std::string& path) {
-  if (path.rfind("obstacles[i]", 0) == 0) return SettingList::Obstacles;
-  if (path.rfind("reference.waypoints[i]", 0) == 0) return SettingList::Waypoints;
-  if (path.rfind("environment.wind.gusts[i]", 0) == 0) return SettingList::Gusts;
-  return SettingList::None;
-}
-
-// Builds the table: each call is one setting (a vector: one per component). `group` and `apply`
-// hold for the calls that follow them.
-class Table {
- public:
-  void group(SettingGroup g, SettingApply apply = SettingApply::Live) {
-    group_ = g;
-    apply_ = apply;
-    advanced_ = false;
-  }
-  // Marks the settings that follow (until the next group() call) as rarely changed.
-  void advanced() { advanced_ = true; }
-
-  // `field(scenario, item)` returns a reference to the stored double.
-  template <class Field>
-  Setting& number(const char* path, const char* label, const char* unit, const LegalRange& legal, const Display& display,
-                  const char* help, Field field) {
-    Setting& s = add(path, label, unit, legal, display, help);
-    s.get = [field](const Scenario& sc, std::size_t i) { return field(sc, i); };
-    s.set = [field](Scenario& sc, std::size_t i, double v) { field(sc, i) = v; };
-    return s;
-  }
-
-  // `field(scenario, item)` returns a reference to a fixed-size Eigen vector of labels.size() entries.
-  template <class Field>
-  void vector(const char* path, const std::vector<const char*>& labels, const char* unit, const LegalRange& legal,
-              const Display& display, const char* help, Field field) {
-    for (std::size_t k = 0; k < labels.size(); ++k) {
-      const std::string p = std::string(path) + "[" + std::to_string(k) + "]";
-      const Eigen::Index c = static_cast<Eigen::Index>(k);
-      Setting& s = add(p, labels[k], unit, legal, display, help);
-      s.get = [field, c](const Scenario& sc, std::size_t i) { return field(sc, i)[c]; };
-      s.set = [field, c](Scenario& sc, std::size_t i, double v) { field(sc, i)[c] = v; };
-    }
-  }
-
-  // `options` lists an enum's values in the file's order; `field` returns a reference to the enum.
-  template <class Enum, std::size_t N, class Field>
-  void choice(const char* path, const char* label, const std::array<Enum, N>& options, const char* help, Field field) {
-    Setting& s = add(path, label, "", kAny, Display{0, static_cast<double>(N - 1), 0, SettingScale::Linear}, help);
-    s.kind = SettingKind::Choice;
-    s.legal = LegalRange{0, true, static_cast<double>(N - 1), true};
-    for (Enum e : options) s.choices.push_back(toString(e));
-    s.get = [field, options](const Scenario& sc, std::size_t i) {
-      for (std::size_t k = 0; k < N; ++k)
-        if (options[k] == field(sc, i)) return static_cast<double>(k);
-      return 0.0;
-    };
-    s.set = [field, options](Scenario& sc, std::size_t i, double v) {
-      field(sc, i) = options[static_cast<std::size_t>(std::lround(v))];
-    };
-  }
-
-  std::vector<Setting> take() { return std::move(settings_); }
-  std::size_t size() const { return settings_.size(); }
-  Setting& at(std::size_t k) { return settings_[k]; }
-
- private:
-  Setting& add(const std::string& path, const char* label, const char* unit, const LegalRange& legal,
-               const Display& display, const char* help) {
-    Setting s;
-    s.path = path;
-    s.label = label;
-    s.unit = unit;
-    s.displayUnit = unit;
-    s.help = help;
-    s.group = group_;
-    s.apply = apply_;
-    s.advanced = advanced_;
-    s.list = listOf(path);
-    s.legal = legal;
-    s.displayMin = display.min;
-    s.displayMax = display.max;
-    s.decimals = display.decimals;
-    s.scale = display.scale;
-    settings_.push_back(std::move(s));
-    return settings_.back();
-  }
-
-  SettingGroup group_ = SettingGroup::Advanced;
-  SettingApply apply_ = SettingApply::Live;
-  bool advanced_ = false;
-  std::vector<Setting> settings_;
-};
+using namespace settings_table;
 
 Obstacle& obstacle(Scenario& s, std::size_t i) { return s.obstacles[i]; }
 const Obstacle& obstacle(const Scenario& s, std::size_t i) { return s.obstacles[i]; }
@@ -144,23 +27,23 @@ using G = SettingGroup;
 // The table, in the order of the scenario file, one function per part of the file.
 void vehicleAndReference(Table& t) {
   t.group(G::Vehicle, SettingApply::Restart);
-  t.number("vehicle.mass", "Mass", "kg", kPositive, {0.5, 50, 2, SettingScale::Log}, "Mass m of the vehicle.",
+  t.number("vehicle.mass", "Mass", "kg", kMass, {0.5, 50, 2, SettingScale::Log}, "Mass m of the vehicle.",
            [](auto& s, std::size_t) -> auto& { return s.vehicle.mass; });
-  t.vector("vehicle.inertia", {"Inertia x", "Inertia y", "Inertia z"}, "kg m²", kPositive,
+  t.vector("vehicle.inertia", {"Inertia x", "Inertia y", "Inertia z"}, "kg m²", kInertia,
            {0.01, 5, 3, SettingScale::Log}, "Diagonal of the inertia matrix I, body axes.",
            [](auto& s, std::size_t) -> auto& { return s.vehicle.inertia; });
   t.advanced();
-  t.number("vehicle.gravity", "Gravity", "m/s²", kNonNegative, {0, 20, 2, SettingScale::Linear},
+  t.number("vehicle.gravity", "Gravity", "m/s²", kGravity, {0, 20, 2, SettingScale::Linear},
            "Gravitational acceleration g, along +z (down).", [](auto& s, std::size_t) -> auto& { return s.vehicle.gravity; });
   t.group(SettingGroup::Vehicle, SettingApply::Live);  // the plant's own: no controller depends on them
   t.advanced();
-  t.vector("vehicle.drag", {"Drag x", "Drag y", "Drag z"}, "N s/m", kNonNegative, {0, 2, 2, SettingScale::Linear},
+  t.vector("vehicle.drag", {"Drag x", "Drag y", "Drag z"}, "N s/m", kDrag, {0, 2, 2, SettingScale::Linear},
            "Aerodynamic drag on the air-relative velocity, inertial axes; 0: the wind has no effect.",
            [](auto& s, std::size_t) -> auto& { return s.vehicle.drag; });
-  t.number("vehicle.thrust_max", "Thrust limit", "N", kPositiveOrInfinite, {10, 1000, 0, SettingScale::Log},
+  t.number("vehicle.thrust_max", "Thrust limit", "N", kThrust, {10, 1000, 0, SettingScale::Log},
            "Largest thrust the plant produces; infinite (null in the file): unlimited.",
            [](auto& s, std::size_t) -> auto& { return s.vehicle.thrustMax; });
-  t.vector("vehicle.torque_max", {"Torque limit x", "Torque limit y", "Torque limit z"}, "N m", kPositiveOrInfinite,
+  t.vector("vehicle.torque_max", {"Torque limit x", "Torque limit y", "Torque limit z"}, "N m", kTorque,
            {0.1, 20, 2, SettingScale::Log}, "Largest torque magnitude the plant produces per axis; infinite: unlimited.",
            [](auto& s, std::size_t) -> auto& { return s.vehicle.torqueMax; });
 
@@ -168,7 +51,7 @@ void vehicleAndReference(Table& t) {
   t.vector("reference.waypoints[i]", {"Waypoint x", "Waypoint y", "Waypoint z"}, "m", kCoordinate, kPosition,
            "Waypoint of the reference polyline, paper frame (z points down, altitude = -z).",
            [](auto& s, std::size_t i) -> auto& { return s.reference.waypoints[i]; });
-  t.number("reference.speed", "Speed", "m/s", kPositive, {0.05, 5, 2, SettingScale::Log},
+  t.number("reference.speed", "Speed", "m/s", kFlightSpeed, {0.05, 5, 2, SettingScale::Log},
            "Speed along the reference polyline.", [](auto& s, std::size_t) -> auto& { return s.reference.speed; });
   Setting& yaw = t.number("reference.yaw", "Yaw ψd", "rad", kAny, {-kPi, kPi, 1, SettingScale::Linear},
                           "Reference heading (rotation about z, which points down).",
@@ -179,7 +62,7 @@ void vehicleAndReference(Table& t) {
            "Smooth: every segment flown from rest to rest under the acceleration limit; constant: the paper's "
            "constant speed from t = 0, with steps at the corners.",
            [](auto& s, std::size_t) -> auto& { return s.reference.profile; });
-  t.number("reference.acceleration", "Acceleration", "m/s²", kPositive, {0.05, 5, 2, SettingScale::Log},
+  t.number("reference.acceleration", "Acceleration", "m/s²", kAcceleration, {0.05, 5, 2, SettingScale::Log},
            "Largest acceleration of the smooth profile.",
            [](auto& s, std::size_t) -> auto& { return s.reference.acceleration; });
   t.advanced();
@@ -241,7 +124,7 @@ void obstaclesAndRun(Table& t) {
            [](auto& s, std::size_t) -> auto& { return s.avoidance; });
 
   t.group(G::Run, SettingApply::Restart);
-  t.number("sample_time", "Sample time Ts", "s", kPositive, {0.01, 1, 3, SettingScale::Log},
+  t.number("sample_time", "Sample time Ts", "s", kSampleTime, {0.01, 1, 3, SettingScale::Log},
            "Control period Ts of both MPCs.", [](auto& s, std::size_t) -> auto& { return s.sampleTime; });
   t.group(G::Run);
   t.number("duration", "Duration", "s", kPositive, {1, 300, 1, SettingScale::Log},
@@ -309,6 +192,11 @@ void positionMpc(Table& t) {
            "Whether the position MPC predicts a known obstacle moving on at its velocity over the horizon, or sees it "
            "where it is now (the paper's assumption).",
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.obstacleMotion; });
+  t.choice("position_mpc.between_nodes", "Between nodes",
+           std::array<BetweenNodes, 2>{BetweenNodes::Chord, BetweenNodes::None},
+           "Constraint mode: whether the chord between consecutive predicted positions must stay outside each "
+           "obstacle (its ends kept outside sqrt(r² + (ℓ/2)²)), or only the positions themselves (the paper).",
+           [](auto& s, std::size_t) -> auto& { return s.positionMpc.betweenNodes; });
 }
 
 void attitudeMpc(Table& t) {
@@ -353,7 +241,7 @@ void uncertainWorld(Table& t) {
            "Dryden turbulence: MIL-HDBK-1797 low-altitude levels, or the explicit sigma and scale length.",
            [](auto& s, std::size_t) -> auto& { return s.environment.wind.turbulence; });
   t.advanced();
-  t.vector("environment.wind.sigma", {"Turbulence σ u", "Turbulence σ v", "Turbulence σ w"}, "m/s", kNonNegative,
+  t.vector("environment.wind.sigma", {"Turbulence σ u", "Turbulence σ v", "Turbulence σ w"}, "m/s", kWindSigma,
            {0, 5, 2, SettingScale::Linear}, "Explicit turbulence intensity: longitudinal, lateral, vertical.",
            [](auto& s, std::size_t) -> auto& { return s.environment.wind.sigma; });
   t.vector("environment.wind.length", {"Scale length L u", "Scale length L v", "Scale length L w"}, "m", kLength,
@@ -372,16 +260,16 @@ void uncertainWorld(Table& t) {
            {-10, 10, 1, SettingScale::Linear}, "Peak wind of the gust, paper frame.",
            [](auto& s, std::size_t i) -> auto& { return s.environment.wind.gusts[i].amplitude; });
   t.group(SettingGroup::Environment, SettingApply::Live);
-  t.number("sensors.position_sigma", "Position noise σ", "m", kNonNegative, {0, 0.5, 3, SettingScale::Linear},
+  t.number("sensors.position_sigma", "Position noise σ", "m", kNoise, {0, 0.5, 3, SettingScale::Linear},
            "Standard deviation of the measured position, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.positionSigma; });
-  t.number("sensors.velocity_sigma", "Velocity noise σ", "m/s", kNonNegative, {0, 0.5, 3, SettingScale::Linear},
+  t.number("sensors.velocity_sigma", "Velocity noise σ", "m/s", kNoise, {0, 0.5, 3, SettingScale::Linear},
            "Standard deviation of the measured velocity, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.velocitySigma; });
-  t.number("sensors.attitude_sigma", "Attitude noise σ", "rad", kNonNegative, {0, 0.1, 4, SettingScale::Linear},
+  t.number("sensors.attitude_sigma", "Attitude noise σ", "rad", kNoise, {0, 0.1, 4, SettingScale::Linear},
            "Standard deviation of the measured attitude's rotation-vector error, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.attitudeSigma; });
-  t.number("sensors.rate_sigma", "Rate noise σ", "rad/s", kNonNegative, {0, 0.5, 3, SettingScale::Linear},
+  t.number("sensors.rate_sigma", "Rate noise σ", "rad/s", kNoise, {0, 0.5, 3, SettingScale::Linear},
            "Standard deviation of the measured angular velocity, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.rateSigma; });
   t.group(SettingGroup::Environment, SettingApply::Restart);
@@ -405,6 +293,7 @@ std::vector<Setting> buildSettings() {
   positionMpc(t);
   attitudeMpc(t);
   uncertainWorld(t);
+  estimation(t);
   return t.take();
 }
 

@@ -94,6 +94,84 @@ double Obstacle::signedDistance(const Vec3& p, Vec3* gradient) const {
   return extrusion(*this).signedDistance(p, gradient);
 }
 
+namespace {
+
+// The least distance from the origin to the segment [a, b]: the closest point's parameter
+// clamped to the segment (a degenerate segment is its end point).
+template <int N>
+double originToSegment(const Eigen::Matrix<double, N, 1>& a, const Eigen::Matrix<double, N, 1>& b) {
+  const Eigen::Matrix<double, N, 1> d = b - a;
+  const double length2 = d.squaredNorm();
+  const double s = length2 > 0.0 ? std::clamp(-a.dot(d) / length2, 0.0, 1.0) : 0.0;
+  return (a + s * d).norm();
+}
+
+// One function per shape, on the segment relative to the obstacle held still at its centre.
+double sphereAlong(const Obstacle& o, const Vec3& a, const Vec3& b) { return originToSegment<3>(a, b) - o.radius; }
+double cylinderAlong(const Obstacle& o, const Vec3& a, const Vec3& b) {
+  return originToSegment<2>(a.head<2>(), b.head<2>()) - o.radius;
+}
+
+// A box, prism or cylinder with ends: the least signed distance along the relative segment by
+// golden-section search between its end points. Exact (to 1e-9 of the segment) for the convex
+// shapes, whose signed distance is convex along a line; for a non-convex footprint it finds a
+// local minimum of the segment, which a plant sub-step (<= 15 cm at 15 m/s) keeps to the nearest
+// corner's neighbourhood.
+double shapeAlong(const Obstacle& o, const Vec3& a, const Vec3& b) {
+  const auto at = [&](double s) { return o.signedDistance(o.center + a + s * (b - a)); };
+  double lo = 0.0, hi = 1.0;
+  constexpr double kInvPhi = 0.6180339887498949;
+  double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo), f1 = at(x1), f2 = at(x2);
+  for (int k = 0; k < 44 && (b - a).squaredNorm() > 0.0; ++k) {
+    if (f1 < f2) {
+      hi = x2, x2 = x1, f2 = f1;
+      x1 = hi - kInvPhi * (hi - lo), f1 = at(x1);
+    } else {
+      lo = x1, x1 = x2, f1 = f2;
+      x2 = lo + kInvPhi * (hi - lo), f2 = at(x2);
+    }
+  }
+  return std::min({at(0.0), at(1.0), f1, f2});
+}
+
+}  // namespace
+
+double Obstacle::signedDistanceAlong(const Vec3& a, double ta, const Vec3& b, double tb) const {
+  // Relative motion: the obstacle's own translation is taken off both ends, and a point moving
+  // at constant velocity against a constant-velocity obstacle is again a straight segment.
+  const Vec3 ra = a - (center + ta * velocity), rb = b - (center + tb * velocity);
+  if (shape == ObstacleShape::Sphere) return sphereAlong(*this, ra, rb);
+  if (quadric()) return cylinderAlong(*this, ra, rb);
+  return shapeAlong(*this, ra, rb);
+}
+
+double Obstacle::lowerBoundNear(const Vec3& centre, double reach, double ta, double tb) const {
+  const double half = 0.5 * (tb - ta);
+  return at(ta + half).signedDistance(centre) - reach - velocity.norm() * half;
+}
+
+double FlownPath::reach() const {
+  double r = 0.0;
+  for (int j = 1; j < count; ++j) r = std::max(r, (points[j] - points[0]).norm());
+  return r;
+}
+
+double signedDistanceAlong(const Obstacle& obstacle, const FlownPath& path) {
+  double best = obstacle.at(path.t0).signedDistance(path.points[0]);
+  for (int j = 1; j < path.count; ++j)
+    best = std::min(best, obstacle.signedDistanceAlong(path.points[j - 1], path.t0 + (j - 1) * path.dt,
+                                                       path.points[j], path.t0 + j * path.dt));
+  return best;
+}
+
+double minSignedDistanceAlong(const std::vector<Obstacle>& obstacles, const FlownPath& path, double below) {
+  const double reach = path.reach(), t1 = path.endTime();
+  double best = below;
+  for (const Obstacle& o : obstacles)
+    if (o.lowerBoundNear(path.points[0], reach, path.t0, t1) < best) best = std::min(best, signedDistanceAlong(o, path));
+  return best;
+}
+
 double minSignedDistance(const std::vector<Obstacle>& obstacles, const Vec3& p) {
   double best = std::numeric_limits<double>::infinity();
   for (const Obstacle& o : obstacles) best = std::min(best, o.signedDistance(p));

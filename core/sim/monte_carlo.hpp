@@ -50,15 +50,35 @@ struct MonteCarloStats {
   long saturatedSamples = 0;
   int runsContractionNotHeld = 0;     // runs in which the contraction was released (not held) at least once
   long contractionNotHeldSamples = 0;
+  double maxErrorP99 = 0.0;  // of the runs' largest tracking errors, m
+  // The runs' median and 99th-percentile estimation errors: their median and their p99 (m); the
+  // runs' median chance margins: their median, and the largest margin (m); the longest position solve.
+  double estimationErrorP50 = 0.0, estimationErrorP99 = 0.0;
+  double marginP50 = 0.0, marginMax = 0.0;
+  double positionSolveMaxMs = 0.0;
 };
 MonteCarloStats monteCarloStats(const std::vector<RunSummary>& runs);
+// A study's statistics gathered run by run (the figures monteCarloStats takes, 48 bytes a run).
+class MonteCarloTally {
+ public:
+  void add(const RunSummary& run);
+  MonteCarloStats stats() const;
+  std::size_t runs() const { return clearances_.size(); }
+
+ private:
+  std::vector<double> clearances_, finalErrors_, maxErrors_, estimation50_, estimation99_, margins_;
+  int collisions_ = 0;
+  MonteCarloStats counts_;
+};
+
 // Nearest-rank percentile (fraction in (0, 1]); 0 for no values.
 double nearestRankPercentile(std::vector<double> values, double fraction);
 std::string formatMonteCarlo(const MonteCarloStats& stats);
 
 // The per-run CSV: run, runs (the study's size), the swept settings' columns, seed, collision,
 // min_clearance, one clearance per obstacle (obs1_clearance, ...), max_error, final_error,
-// contraction_violations, pos_failures, att_failures, saturated_samples. No timings, so a
+// contraction_violations, pos_failures, att_failures, saturated_samples, est_error_p50,
+// est_error_p99, margin (the run's median chance margin). No timings, so a
 // seed's row is the same on every machine of a build. Atomic; on failure false with *error.
 struct StudyRow {
   std::size_t run = 0;
@@ -68,9 +88,15 @@ struct StudyRow {
 };
 bool writeStudyCsv(const std::vector<std::string>& sweepColumns, std::size_t studySize, std::size_t obstacles,
                    const std::vector<StudyRow>& rows, const std::string& path, std::string* error);
+// Its header line and one row, each with its line end.
+std::string studyCsvHeader(const std::vector<std::string>& sweepColumns, std::size_t obstacles);
+std::string studyCsvRow(const StudyRow& row, std::size_t studySize, std::size_t obstacles);
 
 // Joins the CSVs of a study's shards into the file one machine would have written: same header
-// in every file, rows ordered by run, each of the study's runs exactly once.
+// in every file, rows ordered by run, each of the study's runs exactly once. Every row is
+// checked (its field count against the header, every cell a number, the run index an integer of
+// the study, a line end after the last row) and a bad one named by file and line. Files whose
+// runs do not interleave (shards do not) are copied through without holding their rows.
 bool mergeStudyCsv(const std::vector<std::string>& inputs, const std::string& output, std::string* error);
 
 }  // namespace mpc

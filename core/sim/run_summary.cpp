@@ -1,13 +1,13 @@
 #include "core/sim/run_summary.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
-#include <QSaveFile>
-#include <QString>
 
+#include "core/io/avoidance_check.hpp"
 #include "core/io/output_file.hpp"
 
 namespace mpc {
@@ -21,6 +21,24 @@ double percentile(std::vector<double> values, double fraction) {
 }
 
 bool isFailure(SolveStatus s) { return s == SolveStatus::Infeasible || s == SolveStatus::Fallback; }
+
+// Sample k's period as flown: its record's sub-step path, or for a run read back from a CSV the
+// chord to the next sample (the instant alone for the last).
+FlownPath periodPath(const std::vector<SampleRecord>& records, size_t k, double Ts, std::array<Vec3, 2>& chord) {
+  const SampleRecord& r = records[k];
+  if (r.path.size() >= 2) return {r.path.data(), static_cast<int>(r.path.size()), r.t, Ts / static_cast<double>(r.path.size() - 1)};
+  chord = {r.state.position, k + 1 < records.size() ? records[k + 1].state.position : r.state.position};
+  return {chord.data(), k + 1 < records.size() ? 2 : 1, r.t, Ts};
+}
+
+// Each obstacle's least clearance over the period, lowered into `least`, the broad phase skipping
+// the obstacles that cannot beat their own best so far.
+void lowerClearances(const std::vector<Obstacle>& obstacles, const FlownPath& path, std::vector<double>& least) {
+  const double reach = path.reach(), t1 = path.endTime();
+  for (size_t i = 0; i < obstacles.size(); ++i)
+    if (obstacles[i].lowerBoundNear(path.points[0], reach, path.t0, t1) < least[i])
+      least[i] = std::min(least[i], signedDistanceAlong(obstacles[i], path));
+}
 
 }  // namespace
 
@@ -47,28 +65,48 @@ double RunSummary::minClearance() const {
   return c;
 }
 
+std::string nonFiniteProblem(const SampleRecord& r) {
+  const char* what = !r.state.position.allFinite()          ? "position"
+                     : !r.state.velocity.allFinite()        ? "velocity"
+                     : !r.state.attitude.allFinite()        ? "attitude"
+                     : !r.state.angularVelocity.allFinite() ? "angular velocity"
+                     : !std::isfinite(r.thrust)             ? "thrust"
+                     : !r.torque.allFinite()                ? "torque"
+                                                            : nullptr;
+  if (!what) return {};
+  char text[128];
+  std::snprintf(text, sizeof text, "the vehicle's %s became non-finite (NaN or infinite) at t = %.6g s", what, r.t);
+  return text;
+}
+
 RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord>& records, double wallSeconds) {
   RunSummary s;
   s.samples = static_cast<int>(records.size());
   s.minClearancePerObstacle.assign(scenario.obstacles.size(), std::numeric_limits<double>::infinity());
-  std::vector<double> positionTimes, attitudeTimes;
+  std::vector<double> positionTimes, attitudeTimes, estimationErrors, margins;
+  estimationErrors.reserve(records.size());
   positionTimes.reserve(records.size());
   attitudeTimes.reserve(records.size());
   const std::vector<Vec3>& waypoints = scenario.reference.waypoints;
   double mostProgress = -std::numeric_limits<double>::infinity();
-  for (const SampleRecord& r : records) {
+  std::array<Vec3, 2> chord;
+  for (size_t k = 0; k < records.size(); ++k) {
+    const SampleRecord& r = records[k];
+    if (s.failure.empty()) s.failure = nonFiniteProblem(r);
     const double progress = progressAlong(waypoints, r.state.position);
     mostProgress = std::max(mostProgress, progress);
     s.maxBackwardMotion = std::max(s.maxBackwardMotion, mostProgress - progress);
     ++s.releases[static_cast<size_t>(r.contractionRelease)];
-    for (size_t i = 0; i < scenario.obstacles.size(); ++i)
-      s.minClearancePerObstacle[i] =
-          std::min(s.minClearancePerObstacle[i], scenario.obstacles[i].at(r.t).signedDistance(r.state.position));
-    const double altitude = -r.state.position.z();
-    if (std::isfinite(scenario.environment.ground))
-      s.minGroundClearance = std::min(s.minGroundClearance, altitude - scenario.environment.ground);
-    if (std::isfinite(scenario.environment.ceiling))
-      s.minCeilingClearance = std::min(s.minCeilingClearance, scenario.environment.ceiling - altitude);
+    lowerClearances(scenario.obstacles, periodPath(records, k, scenario.sampleTime, chord), s.minClearancePerObstacle);
+    // The ground and the ceiling on the flown path too (each plant sub-step's end point: a plane
+    // is crossed at the sub-step ends when a chord crosses it).
+    for (const Vec3& p : r.path.empty() ? std::vector<Vec3>{r.state.position} : r.path) {
+      const double altitude = -p.z();
+      if (std::isfinite(scenario.environment.ground))
+        s.minGroundClearance = std::min(s.minGroundClearance, altitude - scenario.environment.ground);
+      if (std::isfinite(scenario.environment.ceiling))
+        s.minCeilingClearance = std::min(s.minCeilingClearance, scenario.environment.ceiling - altitude);
+    }
     const double error = (r.state.position - r.referencePosition).norm();
     s.maxTrackingError = std::max(s.maxTrackingError, error);
     s.finalTrackingError = error;
@@ -76,6 +114,10 @@ RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord
     if (isFailure(r.positionStatus)) ++s.positionFailures;
     if (isFailure(r.attitudeStatus)) ++s.attitudeFailures;
     if (r.thrustSaturated || r.torqueSaturated) ++s.saturatedSamples;
+    estimationErrors.push_back((r.estimated.position - r.state.position).norm());
+    s.maxMargin = std::max(s.maxMargin, r.margin);
+    if (r.margin > 0.0) margins.push_back(r.margin);
+    s.positionSolveMaxMs = std::max(s.positionSolveMaxMs, r.positionSolveMs);
     positionTimes.push_back(r.positionSolveMs);
     attitudeTimes.push_back(r.attitudeSolveMs);
   }
@@ -88,8 +130,12 @@ RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord
   s.positionSolveP99Ms = percentile(positionTimes, 0.99);
   s.attitudeSolveMedianMs = percentile(attitudeTimes, 0.5);
   s.attitudeSolveP99Ms = percentile(attitudeTimes, 0.99);
+  s.estimationErrorP50 = percentile(estimationErrors, 0.5);
+  s.estimationErrorP99 = percentile(estimationErrors, 0.99);
+  s.marginMedian = percentile(margins, 0.5);
   const double simulated = records.size() * scenario.sampleTime;
   s.realTimeFactor = wallSeconds > 0.0 ? simulated / wallSeconds : 0.0;
+  s.warnings = avoidanceWarnings(scenario);
   return s;
 }
 
@@ -100,6 +146,11 @@ std::string formatSummary(const Scenario& scenario, const RunSummary& s) {
   std::snprintf(line, sizeof line, "samples: %d (%.2f s simulated, avoidance %s)\n", s.samples,
                 s.samples * scenario.sampleTime, toString(scenario.avoidance));
   add(line);
+  for (const std::string& warning : s.warnings) out += "warning: " + warning + "\n";
+  if (!s.failure.empty()) {  // no verdict: "collision: no" after a NaN would be a false safety claim
+    out += "FAILED: " + s.failure + "; the run was stopped there and has no collision verdict\n";
+    return out;
+  }
   std::snprintf(line, sizeof line, "collision: %s\n", s.collision ? "YES" : "no");
   add(line);
   for (size_t i = 0; i < s.minClearancePerObstacle.size(); ++i) {
@@ -120,6 +171,11 @@ std::string formatSummary(const Scenario& scenario, const RunSummary& s) {
   }
   std::snprintf(line, sizeof line, "tracking error: final %.4f m, max %.4f m\n", s.finalTrackingError, s.maxTrackingError);
   add(line);
+  if (s.estimationErrorP99 > 0.0 || s.maxMargin > 0.0) {  // the ideal world's summary stays as it was
+    std::snprintf(line, sizeof line, "estimation error: p50 %.4f m, p99 %.4f m; chance margin: median %.4f m, max %.4f m\n",
+                  s.estimationErrorP50, s.estimationErrorP99, s.marginMedian, s.maxMargin);
+    add(line);
+  }
   std::snprintf(line, sizeof line, "backward motion: max %.4f m\n", s.maxBackwardMotion);
   add(line);
   if (s.arrived) {
@@ -167,32 +223,33 @@ std::string csvCell(const std::string& text) {
 }
 }  // namespace
 
-bool writeSummaryCsv(const std::vector<std::string>& labelColumns, const std::vector<SummaryRow>& rows,
-                     const std::string& path, std::string* error) {
+std::string summaryCsvHeader(const std::vector<std::string>& labelColumns) {
   std::string csv;
   for (const std::string& column : labelColumns) csv += csvCell(column) + ",";
   csv += "collision,min_clearance,max_error,final_error,contraction_violations,pos_failures,att_failures,"
          "pos_median_ms,pos_p99_ms,att_median_ms,att_p99_ms,real_time_factor,arrived,final_distance_to_goal,"
          "max_backward_motion,releases_no_control,releases_obstacle,releases_solver,releases_attitude\n";
-  for (const SummaryRow& row : rows) {
-    for (const std::string& label : row.labels) csv += csvCell(label) + ",";
-    const RunSummary& s = row.summary;
-    char cells[512];
-    std::snprintf(cells, sizeof cells, "%d,%.6g,%.6g,%.6g,%d,%d,%d,%.4g,%.4g,%.4g,%.4g,%.4g,%d,%.6g,%.6g,%d,%d,%d,%d\n",
-                  s.collision ? 1 : 0, s.minClearance(), s.maxTrackingError, s.finalTrackingError, s.contractionViolations,
-                  s.positionFailures, s.attitudeFailures, s.positionSolveMedianMs, s.positionSolveP99Ms,
-                  s.attitudeSolveMedianMs, s.attitudeSolveP99Ms, s.realTimeFactor, s.arrived ? 1 : 0,
-                  s.finalDistanceToGoal, s.maxBackwardMotion, s.releases[1], s.releases[2], s.releases[3], s.releases[4]);
-    csv += cells;
-  }
-  QSaveFile file(QString::fromStdString(path));
-  file.setDirectWriteFallback(true);  // see writeRunCsv
-  if (!file.open(QIODevice::WriteOnly) || file.write(csv.data(), static_cast<qint64>(csv.size())) != static_cast<qint64>(csv.size()) ||
-      !file.commit()) {
-    if (error) *error = writeFailure(path, file.errorString().toStdString());
-    return false;
-  }
-  return true;
+  return csv;
+}
+
+std::string summaryCsvRow(const SummaryRow& row) {
+  std::string csv;
+  for (const std::string& label : row.labels) csv += csvCell(label) + ",";
+  const RunSummary& s = row.summary;
+  char cells[512];
+  std::snprintf(cells, sizeof cells, "%d,%.6g,%.6g,%.6g,%d,%d,%d,%.4g,%.4g,%.4g,%.4g,%.4g,%d,%.6g,%.6g,%d,%d,%d,%d\n",
+                s.collision ? 1 : 0, s.minClearance(), s.maxTrackingError, s.finalTrackingError, s.contractionViolations,
+                s.positionFailures, s.attitudeFailures, s.positionSolveMedianMs, s.positionSolveP99Ms,
+                s.attitudeSolveMedianMs, s.attitudeSolveP99Ms, s.realTimeFactor, s.arrived ? 1 : 0,
+                s.finalDistanceToGoal, s.maxBackwardMotion, s.releases[1], s.releases[2], s.releases[3], s.releases[4]);
+  return csv + cells;
+}
+
+bool writeSummaryCsv(const std::vector<std::string>& labelColumns, const std::vector<SummaryRow>& rows,
+                     const std::string& path, std::string* error) {
+  std::string csv = summaryCsvHeader(labelColumns);
+  for (const SummaryRow& row : rows) csv += summaryCsvRow(row);
+  return writeFileAtomically(path, csv, FileSync::Durable, error);
 }
 
 }  // namespace mpc

@@ -30,6 +30,18 @@ struct RunSummary {
   double positionSolveMedianMs = 0.0, positionSolveP99Ms = 0.0;
   double attitudeSolveMedianMs = 0.0, attitudeSolveP99Ms = 0.0;
   double realTimeFactor = 0.0;                  // simulated seconds per wall-clock second
+  double positionSolveMaxMs = 0.0;
+  // How far the estimate the controllers flew on was from the truth (position, m, over the
+  // samples), and the largest chance margin added to the obstacles (docs/estimation.md).
+  double estimationErrorP50 = 0.0, estimationErrorP99 = 0.0;
+  double maxMargin = 0.0;
+  double marginMedian = 0.0;  // over the samples with a margin (the first ones carry the prior's)
+  // What the scenario was warned of before it flew (core/io/avoidance_check.hpp), by name.
+  std::vector<std::string> warnings;
+  // Why the run failed, "" when it did not: the state or the controls turned non-finite (NaN or
+  // infinite), e.g. "the vehicle's velocity became NaN at t = 3.2 s". A failed run has no
+  // collision verdict: its figures after that sample mean nothing.
+  std::string failure;
   // Lowest altitude above environment.ground and below environment.ceiling (m); +inf when none.
   double minGroundClearance = std::numeric_limits<double>::infinity();
   double minCeilingClearance = std::numeric_limits<double>::infinity();
@@ -37,6 +49,9 @@ struct RunSummary {
   // Over every obstacle; +inf without obstacles.
   double minClearance() const;
 };
+
+// What of `record` is not finite ("the vehicle's position became NaN at t = 3.2 s"), "" if all is.
+std::string nonFiniteProblem(const SampleRecord& record);
 
 // Arc length along `waypoints` of the point of the polyline nearest to `p`.
 double progressAlong(const std::vector<Vec3>& waypoints, const Vec3& p);
@@ -57,5 +72,8 @@ struct SummaryRow {
 };
 bool writeSummaryCsv(const std::vector<std::string>& labelColumns, const std::vector<SummaryRow>& rows,
                      const std::string& path, std::string* error);
+// Its header line and one row, each with its line end (for a study written as it streams).
+std::string summaryCsvHeader(const std::vector<std::string>& labelColumns);
+std::string summaryCsvRow(const SummaryRow& row);
 
 }  // namespace mpc

@@ -1,20 +1,23 @@
 # Tests mirror the core's rooms: plant/, control/, io/, sim/ and app/ (the mpc-sim executable).
-mpc_core_test(test_plant unit 60 plant/test_so3.cpp plant/test_vehicle.cpp plant/test_shapes.cpp)
+mpc_core_test(test_plant unit 60 plant/test_so3.cpp plant/test_vehicle.cpp plant/test_obstacle.cpp plant/test_estimator.cpp plant/test_shapes.cpp)
 mpc_core_test(test_reference unit 60 control/test_reference.cpp)
 mpc_core_test(test_position_mpc unit 120 control/test_position_mpc.cpp)
 mpc_core_test(test_attitude_mpc unit 120 control/test_attitude_mpc.cpp)
 mpc_core_test(test_scenario_io unit 60 io/test_scenario_io.cpp io/test_scenario_edit.cpp io/test_settings.cpp io/test_comparison_io.cpp)
 mpc_core_test(test_run_csv unit 60 sim/test_run_csv.cpp)
+mpc_core_test(test_output_file unit 60 io/test_output_file.cpp)
 mpc_core_test(test_paper flight 240 sim/test_paper.cpp sim/test_run_batch.cpp)
 mpc_core_test(test_hard_situations flight 240 sim/test_hard_situations.cpp)
+mpc_core_test(test_random_settings flight 240 sim/test_random_settings.cpp)
+mpc_core_test(test_flight flight 240 sim/test_flight.cpp sim/test_continuous_path.cpp)
 mpc_core_test(test_world_shapes flight 240 sim/test_world_shapes.cpp)
-mpc_core_test(test_flight flight 240 sim/test_flight.cpp)
 mpc_core_test(test_uncertain_world flight 240 sim/test_uncertain_world.cpp)
 mpc_core_test(test_apply_scenario flight 240 sim/test_apply_scenario.cpp)
+mpc_core_test(test_estimation flight 120 sim/test_estimation.cpp)
 mpc_core_test(test_fuzz_regressions unit 120 io/test_fuzz_regressions.cpp)
 mpc_core_test(test_mission flight 240 io/test_mission.cpp)
 target_link_libraries(test_mission PRIVATE PkgConfig::GeographicLib)
-mpc_core_test(test_cli cli 240 app/test_cli.cpp)
+mpc_core_test(test_cli cli 240 app/test_cli.cpp app/test_cli_faults.cpp)
 add_dependencies(test_cli mpc-sim)
 target_compile_definitions(test_cli PRIVATE MPC_SIM_EXE="$<TARGET_FILE:mpc-sim>")
 
@@ -35,3 +38,7 @@ add_test(NAME monte_carlo_parallel_script
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/scripts/test-monte-carlo-parallel.sh $<TARGET_FILE:mpc-sim>
                  ${PROJECT_SOURCE_DIR}/tests/core/fixtures/windy-paper.json)
 set_tests_properties(monte_carlo_parallel_script PROPERTIES LABELS cli TIMEOUT 240)
+
+# bench/to_markdown.py writes its generated tables to their own file, never over bench/RESULTS.md.
+add_test(NAME bench_markdown_script COMMAND bash ${PROJECT_SOURCE_DIR}/tests/scripts/test-bench-markdown.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(bench_markdown_script PROPERTIES LABELS unit TIMEOUT 60)

@@ -5,8 +5,10 @@
 // through message() (the window's status bar), what went wrong in a message
 // box, and the scenario in the document is never touched by a failure.
 #include <QObject>
+#include <functional>
 #include <QStringList>
 
+#include "core/io/scenario_io.hpp"
 #include "ui/files/file_dialogs.hpp"
 
 class QFileSystemWatcher;
@@ -29,6 +31,9 @@ class DocumentFiles : public QObject {
 
   // Save / Discard / Cancel over unsaved changes; true when the caller may go on.
   bool maybeDiscardChanges();
+  // Asked first by maybeDiscardChanges (before every replacement of the document: New, Open, Open
+  // Recent, Import Mission, a paper figure): false cancels. The comparison's Keep / Discard / Cancel.
+  void setReplaceGuard(std::function<bool()> guard) { replaceGuard_ = std::move(guard); }
   void newScenario();
   void openDialog();
   bool save();
@@ -72,6 +77,8 @@ class DocumentFiles : public QObject {
   void missionImported(const QString& fileName, const QStringList& notes);
 
  private:
+  // The document takes a scenario loaded from `path`, with the message naming its warnings.
+  bool adoptLoaded(const QString& path, const mpc::ScenarioLoadResult& result);
   void addRecentFile(const QString& path);
   void refreshRecentMenu();
   void forgetRecentFile(const QString& path);
@@ -94,6 +101,7 @@ class DocumentFiles : public QObject {
 
   ScenarioDocument* document_;
   QWidget* parent_;
+  std::function<bool()> replaceGuard_;
   QMenu* recentMenu_ = nullptr;
   Autosave* autosave_ = nullptr;
   DiskState known_;

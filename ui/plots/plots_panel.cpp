@@ -1,5 +1,7 @@
 #include "plots_panel.hpp"
 
+#include "ui/status/number_format.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -15,12 +17,13 @@
 #include <QLineSeries>
 #include <QPainter>
 #include <QPen>
-#include <QSaveFile>
+#include <QBuffer>
 #include <QSvgGenerator>
 #include <QTimer>
 #include <QVBoxLayout>
 #include <QValueAxis>
 
+#include "ui/files/write_file.hpp"
 #include "ui/sim/record_feed.hpp"
 
 namespace mpcui {
@@ -125,7 +128,17 @@ PlotsPanel::Chart& PlotsPanel::addChart(const QString& name, const QString& titl
   }
   x->setTickType(QValueAxis::TicksDynamic);
   x->setLabelFormat("%.0f");
-  y->setLabelFormat("%.3g");
+  // Round steps anchored at 0 (a tick at exactly 0, never "-0.00"), one format for the whole axis
+  // (fmt::tickFormat), whatever range a rescale or a rubber-band zoom gives it.
+  y->setTickType(QValueAxis::TicksDynamic);
+  y->setTickAnchor(0.0);
+  const auto retick = [y](qreal lo, qreal hi) {
+    const double step = fmt::tickStep(lo, hi, 5);
+    y->setTickInterval(step);
+    y->setLabelFormat(fmt::tickFormat(step));
+  };
+  connect(y, &QValueAxis::rangeChanged, this, retick);
+  retick(y->min(), y->max());
   chart->addAxis(x, Qt::AlignBottom);
   chart->addAxis(y, Qt::AlignLeft);
   auto* view = new QChartView(chart, this);
@@ -502,28 +515,34 @@ QImage PlotsPanel::render() const {
   return image;
 }
 
-// Both exports write through QSaveFile: a failure midway leaves the previous file as it was.
-bool PlotsPanel::exportPng(const QString& path) const {
-  const QImage image = render();
-  QSaveFile file(path);
-  return file.open(QIODevice::WriteOnly) && image.save(&file, "PNG") && file.commit();
-}
+// Both exports are made in memory and written through the one write path (write_file.hpp): a
+// failure midway leaves the previous file as it was.
+bool PlotsPanel::exportPng(const QString& path, QString* error) const { return writePng(render(), path, error); }
 
-bool PlotsPanel::exportSvg(const QString& path) const {
+bool PlotsPanel::exportSvg(const QString& path, QString* error) const {
   QCoreApplication::processEvents(QEventLoop::ExcludeUserInputEvents);
-  QSaveFile file(path);
-  if (!file.open(QIODevice::WriteOnly)) return false;
+  QByteArray bytes;
+  QBuffer buffer(&bytes);
+  buffer.open(QIODevice::WriteOnly);
   const QSize size = stackSize();
   QSvgGenerator svg;
-  svg.setOutputDevice(&file);
+  svg.setOutputDevice(&buffer);
   svg.setSize(size);
   svg.setViewBox(QRect(QPoint(0, 0), size));
   svg.setTitle(QStringLiteral("mpc-planner plots"));
   QPainter painter;
-  if (!painter.begin(&svg)) return false;
+  if (!painter.begin(&svg)) {
+    if (error) *error = QStringLiteral("the SVG drawing could not be started");
+    return false;
+  }
   painter.fillRect(QRect(QPoint(0, 0), size), Qt::white);
   paintStack(&painter);
-  return painter.end() && file.commit();
+  if (!painter.end()) {
+    if (error) *error = QStringLiteral("the SVG drawing could not be finished");
+    return false;
+  }
+  buffer.close();
+  return writeFileSafely(path, bytes, error);
 }
 
 }  // namespace mpcui

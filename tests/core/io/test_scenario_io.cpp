@@ -1,4 +1,5 @@
 #include "core/io/scenario_io.hpp"
+#include "core/io/settings.hpp"
 
 #include <gtest/gtest.h>
 
@@ -266,12 +267,45 @@ TEST(ScenarioJson, FilesWithoutTheFlightSettingsGetTheNewDefaults) {
   EXPECT_EQ(r.scenario.duration, 28.0);
 }
 
+TEST(ScenarioJson, FilesWithoutTheEstimatorGetTheKalmanFilter) {
+  const ScenarioLoadResult r = parseOk(R"({"sensors": {"position_sigma": 0.02}})");
+  EXPECT_EQ(r.scenario.estimator.kind, EstimatorKind::Kalman);
+  EXPECT_EQ(r.scenario.estimator.disturbance, DisturbanceEstimate::On);
+  EXPECT_EQ(r.scenario.positionMpc.collisionRisk, 0.001);
+  EXPECT_EQ(r.scenario.sensors.preset, SensorPreset::Custom);
+  EXPECT_EQ(r.scenario.sensors.positionSigma, 0.02);
+  EXPECT_EQ(r.scenario.sensors.fixRate, 0.0);
+  // null: the chance margins off; false: no disturbance estimate.
+  const ScenarioLoadResult off =
+      parseOk(R"({"position_mpc": {"collision_risk": null}, "estimator": {"kind": "none", "disturbance": false}})");
+  EXPECT_FALSE(off.scenario.positionMpc.collisionRisk < 1.0);
+  EXPECT_EQ(off.scenario.estimator.kind, EstimatorKind::None);
+  EXPECT_EQ(off.scenario.estimator.disturbance, DisturbanceEstimate::Off);
+  EXPECT_NE(scenarioToJson(off.scenario).find(R"("disturbance": false)"), std::string::npos);
+}
+
+TEST(ScenarioJson, APresetSetsTheSensorsAndTheFileOverridesIt) {
+  const ScenarioLoadResult r = parseOk(R"({"sensors": {"velocity_sigma": 0.1, "preset": "gnss"}})");
+  EXPECT_EQ(r.scenario.sensors.preset, SensorPreset::Gnss);
+  EXPECT_EQ(r.scenario.sensors.positionSigma, 0.5);  // PX4 EKF2_GPS_P_NOISE
+  EXPECT_EQ(r.scenario.sensors.velocitySigma, 0.1);  // the file's, whatever the key order
+  EXPECT_EQ(r.scenario.sensors.fixRate, 5.0);
+  const ScenarioLoadResult back = parseOk(scenarioToJson(r.scenario));
+  EXPECT_EQ(scenarioToJson(back.scenario), scenarioToJson(r.scenario));
+  std::string error;
+  Scenario s = paperScenario();
+  ASSERT_TRUE(setSetting(&s, "sensors.preset", 2, &error)) << error;  // rtk, as the panel sets it
+  EXPECT_EQ(s.sensors.positionSigma, 0.02);
+  EXPECT_EQ(s.sensors.accelSigma, 0.35);
+}
+
 TEST(ScenarioJson, PaperSettingsAreOneCallAway) {
   const Scenario literal = withPaperSettings(paperScenario());
   EXPECT_EQ(literal.reference.profile, ReferenceProfile::Constant);
   EXPECT_EQ(literal.positionMpc.lagModel, LagModel::None);
   EXPECT_EQ(literal.positionMpc.contractionState, ContractionState::Nominal);
   EXPECT_EQ(literal.positionMpc.Q, (Vec6() << 2, 2, 2, 5, 5, 5).finished());  // Table 1's Q1
+  EXPECT_EQ(literal.positionMpc.betweenNodes, BetweenNodes::None);                // constraints at the nodes alone
   EXPECT_TRUE(PolylineReference(literal.reference).startsMoving());
   EXPECT_FALSE(PolylineReference(paperScenario().reference).startsMoving());
   // Everything else is the scenario's own.
@@ -280,6 +314,11 @@ TEST(ScenarioJson, PaperSettingsAreOneCallAway) {
   back.positionMpc.lagModel = paperScenario().positionMpc.lagModel;
   back.positionMpc.contractionState = paperScenario().positionMpc.contractionState;
   back.positionMpc.Q = paperScenario().positionMpc.Q;
+  EXPECT_EQ(literal.estimator.kind, EstimatorKind::None);  // the paper's full-state assumption
+  EXPECT_FALSE(literal.positionMpc.collisionRisk < 1.0);   // off: only the safety margin
+  back.estimator.kind = paperScenario().estimator.kind;
+  back.positionMpc.collisionRisk = paperScenario().positionMpc.collisionRisk;
+  back.positionMpc.betweenNodes = paperScenario().positionMpc.betweenNodes;
   EXPECT_EQ(scenarioToJson(back), scenarioToJson(paperScenario()));
   // And back again: the defaults for exactly those settings, the rest kept.
   Scenario tuned = paperScenario();
@@ -382,11 +421,17 @@ const BadCase kBadCases[] = {
      "obstacles[1].radius: must be in [0.05, 1e+05] (got -0.5)"},
     {"zero radius", R"({"obstacles": [{"radius": 0}]})", "obstacles[0].radius: must be in [0.05, 1e+05] (got 0)"},
     {"enormous radius", R"({"obstacles": [{"radius": 2e6}]})", "obstacles[0].radius: must be in [0.05, 1e+05] (got 2e+06)"},
-    {"zero mass", R"({"vehicle": {"mass": 0}})", "vehicle.mass: must be > 0 (got 0)"},
-    {"zero inertia entry", R"({"vehicle": {"inertia": [0.3, 0.3, 0]}})", "vehicle.inertia[2]: must be > 0"},
-    {"negative gravity", R"({"vehicle": {"gravity": -9.81}})", "vehicle.gravity: must be >= 0"},
-    {"zero speed", R"({"reference": {"speed": 0}})", "reference.speed: must be > 0"},
-    {"zero sample time", R"({"sample_time": 0})", "sample_time: must be > 0"},
+    {"zero mass", R"({"vehicle": {"mass": 0}})", "vehicle.mass: must be in [0.001, 10000] (got 0)"},
+    {"absurd mass", R"({"vehicle": {"mass": 1e308}})", "vehicle.mass: must be in [0.001, 10000] (got 1e+308)"},
+    {"absurd gravity", R"({"vehicle": {"gravity": 1e308}})", "vehicle.gravity: must be in [0, 100] (got 1e+308)"},
+    {"absurd inertia", R"({"vehicle": {"inertia": [0.3, 1e300, 0.5]}})", "vehicle.inertia[1]: must be in [1e-07, 1e+06]"},
+    {"absurd speed", R"({"reference": {"speed": 1e200}})", "reference.speed: must be in (0, 100] (got 1e+200)"},
+    {"absurd thrust limit", R"({"vehicle": {"thrust_max": 1e300}})", "vehicle.thrust_max: must be in (0, 1e+07]"},
+    {"absurd sensor noise", R"({"sensors": {"velocity_sigma": 1e300}})", "sensors.velocity_sigma: must be in [0, 100]"},
+    {"zero inertia entry", R"({"vehicle": {"inertia": [0.3, 0.3, 0]}})", "vehicle.inertia[2]: must be in [1e-07, 1e+06] (got 0)"},
+    {"negative gravity", R"({"vehicle": {"gravity": -9.81}})", "vehicle.gravity: must be in [0, 100] (got -9.81)"},
+    {"zero speed", R"({"reference": {"speed": 0}})", "reference.speed: must be in (0, 100] (got 0)"},
+    {"zero sample time", R"({"sample_time": 0})", "sample_time: must be in (0, 10] (got 0)"},
     {"negative duration", R"({"duration": -1})", "duration: must be > 0"},
     {"too many samples", R"({"sample_time": 0.0001, "duration": 1000})", "duration: must be at most 1e+06 samples"},
     {"horizon below sample time", R"({"sample_time": 0.5, "attitude_mpc": {"horizon": 0.2}})",
@@ -439,13 +484,13 @@ const BadCase kBadCases[] = {
      "environment.ceiling: must be above ground (10 >= 5)"},
     {"ground a string", R"({"environment": {"ground": "sea"}})", R"(environment.ground: expected a number or null (got the string "sea"))"},
     // the uncertain world
-    {"negative drag", R"({"vehicle": {"drag": [0.3, -0.3, 0.5]}})", "vehicle.drag[1]: must be >= 0 (got -0.3)"},
-    {"zero thrust limit", R"({"vehicle": {"thrust_max": 0}})", "vehicle.thrust_max: must be > 0 (got 0)"},
-    {"negative torque limit", R"({"vehicle": {"torque_max": [2, 2, -1]}})", "vehicle.torque_max[2]: must be > 0 (got -1)"},
-    {"negative position sigma", R"({"sensors": {"position_sigma": -0.02}})", "sensors.position_sigma: must be >= 0 (got -0.02)"},
-    {"negative rate sigma", R"({"sensors": {"rate_sigma": -1}})", "sensors.rate_sigma: must be >= 0"},
+    {"negative drag", R"({"vehicle": {"drag": [0.3, -0.3, 0.5]}})", "vehicle.drag[1]: must be in [0, 10000] (got -0.3)"},
+    {"zero thrust limit", R"({"vehicle": {"thrust_max": 0}})", "vehicle.thrust_max: must be in (0, 1e+07] (got 0)"},
+    {"negative torque limit", R"({"vehicle": {"torque_max": [2, 2, -1]}})", "vehicle.torque_max[2]: must be in (0, 1e+06] (got -1)"},
+    {"negative position sigma", R"({"sensors": {"position_sigma": -0.02}})", "sensors.position_sigma: must be in [0, 100] (got -0.02)"},
+    {"negative rate sigma", R"({"sensors": {"rate_sigma": -1}})", "sensors.rate_sigma: must be in [0, 100] (got -1)"},
     {"negative turbulence sigma", R"({"environment": {"wind": {"turbulence": "explicit", "sigma": [1, -1, 1]}}})",
-     "environment.wind.sigma[1]: must be >= 0 (got -1)"},
+     "environment.wind.sigma[1]: must be in [0, 100] (got -1)"},
     {"unknown turbulence level", R"({"environment": {"wind": {"turbulence": "stormy"}}})",
      R"(environment.wind.turbulence: unknown turbulence level "stormy" (expected "none", "light", "moderate", "severe" or "explicit"))"},
     {"negative gust duration", R"({"environment": {"wind": {"gusts": [{"start": 6, "duration": -2, "amplitude": [0, 3, 0]}]}}})",
@@ -486,11 +531,23 @@ const BadCase kBadCases[] = {
      R"(duration: must be at most 1e+06 samples (got)"},
     {"unknown profile", R"({"reference": {"profile": "wobbly"}})",
      R"(reference.profile: unknown reference profile "wobbly" (expected "smooth" or "constant"))"},
-    {"zero acceleration", R"({"reference": {"acceleration": 0}})", "reference.acceleration: must be > 0 (got 0)"},
+    {"zero acceleration", R"({"reference": {"acceleration": 0}})", "reference.acceleration: must be in (0, 1000] (got 0)"},
     {"unknown start", R"({"reference": {"start": "running"}})",
      R"(reference.start: unknown start state "running" (expected "auto", "rest" or "moving"))"},
     {"unknown lag model", R"({"position_mpc": {"lag_model": "guess"}})",
      R"(position_mpc.lag_model: unknown lag model "guess" (expected "none", "held" or "decaying"))"},
+    // the estimator, its sensors and the chance margins
+    {"negative accelerometer sigma", R"({"sensors": {"accel_sigma": -0.1}})", "sensors.accel_sigma: must be >= 0 (got -0.1)"},
+    {"negative fix rate", R"({"sensors": {"fix_rate": -5}})", "sensors.fix_rate: must be >= 0 (got -5)"},
+    {"unknown sensor preset", R"({"sensors": {"preset": "rtk2"}})",
+     R"(sensors.preset: unknown sensor preset "rtk2" (expected "custom", "ideal", "rtk" or "gnss"))"},
+    {"unknown estimator kind", R"({"estimator": {"kind": "ekf"}})",
+     R"(estimator.kind: unknown estimator kind "ekf" (expected "kalman" or "none"))"},
+    {"disturbance as a string", R"({"estimator": {"disturbance": "true"}})",
+     R"(estimator.disturbance: expected true or false (got the string "true"))"},
+    {"zero noise scale", R"({"estimator": {"noise_scale": 0}})", "estimator.noise_scale: must be > 0 (got 0)"},
+    {"risk of one", R"({"position_mpc": {"collision_risk": 1}})", "position_mpc.collision_risk: must be in (0, 1) (got 1)"},
+    {"risk of zero", R"({"position_mpc": {"collision_risk": 0}})", "position_mpc.collision_risk: must be in (0, 1) (got 0)"},
     // syntax and encoding
     {"truncated", "{\"reference\": {\"waypoints\": [[0, 0, 2], [8, 8", "reference.waypoints[1][1]: JSON syntax error"},
     {"truncated after a key", R"({"vehicle": {"mass")", "vehicle.mass: JSON syntax error"},
@@ -603,7 +660,7 @@ TEST_F(ScenarioFiles, InvalidScenarioIsNotSavedAndTheOldFileSurvives) {
   Scenario bad = paperScenario();
   bad.reference.speed = 0;
   EXPECT_FALSE(saveScenarioFile(bad, path("a.json"), &error));
-  EXPECT_NE(error.find("reference.speed: must be > 0"), std::string::npos) << error;
+  EXPECT_NE(error.find("reference.speed: must be in (0, 100] (got 0)"), std::string::npos) << error;
   EXPECT_EQ(readAll(path("a.json")), before);
   EXPECT_FALSE(saveScenarioFile(bad, path("b.json"), &error));
   EXPECT_FALSE(QFile::exists(QString::fromStdString(path("b.json"))));
@@ -617,7 +674,7 @@ TEST_F(ScenarioFiles, UnreadableFilesNameThePath) {
 
   const ScenarioLoadResult directory = loadScenarioFile(dir_.path().toStdString());
   EXPECT_FALSE(directory.ok);
-  EXPECT_NE(directory.error.find("directory"), std::string::npos) << directory.error;
+  EXPECT_NE(directory.error.find("it is a folder, not a file"), std::string::npos) << directory.error;
 }
 
 TEST_F(ScenarioFiles, FilesOver16MiBAreRefusedBeforeParsing) {
