@@ -37,6 +37,7 @@ void printUsage(FILE* to) {
                "       mpc-sim --merge SHARD.csv... --out RUNS.csv\n"
                "       mpc-sim SCENARIO.json|MISSION.plan|MISSION.waypoints [--out RUN.csv] [--origin LAT,LON,ALT]\n"
                "               [--export-plan OUT.plan] [--export-waypoints OUT.waypoints] [--tolerance METRES]\n"
+               "               [--speed M/S]\n"
                "--paper-settings flies the paper's literal reading (constant-speed reference, eq. 12, no lag model).\n"
                "Runs the closed loop of SCENARIO.json to its end, writes one CSV row per control\n"
                "sample to RUN.csv and prints a summary. --compare runs the scenario in each avoidance\n"
@@ -52,7 +53,9 @@ void printUsage(FILE* to) {
                "per realisation. --shard K/N flies the K-th of N slices of those runs; --merge joins the\n"
                "shards' files into the one a single machine writes. --seed S alone sets a run's seed.\n"
                "A QGroundControl mission (.plan, or .waypoints / .txt in QGC WPL 110) is imported as a\n"
-               "scenario about its home position. --export-plan / --export-waypoints write the flown path,\n"
+               "scenario about its home position, above the ground at home's altitude; --speed is the cruise\n"
+               "speed of a mission whose file gives none (default 5 m/s, ArduPilot's WPNAV_SPEED default).\n"
+               "--export-plan / --export-waypoints write the flown path,\n"
                "decimated to --tolerance (default 0.05 m), as a mission; a scenario without geo_origin\n"
                "needs --origin LAT,LON,ALT (degrees, degrees, metres AMSL).\n"
                "Exit 0 on finished runs, 2 on bad input, 1 when the output cannot be written, 3 when a run\n"
@@ -80,16 +83,19 @@ bool parseOrigin(const std::string& text, mpc::GeoPoint* origin, std::string* er
 }
 
 // The scenario from a scenario file or an imported mission; warnings go to stderr.
-bool loadInput(const std::string& path, mpc::Scenario* scenario, std::string* error) {
+bool loadInput(const std::string& path, const mpc::MissionImportOptions& options, mpc::Scenario* scenario,
+               std::string* error) {
   std::vector<std::string> warnings;
   if (mpc::looksLikeMissionFile(path)) {
-    mpc::MissionImport imported = mpc::importMissionFile(path);
+    mpc::MissionImport imported = mpc::importMissionFile(path, mpc::Scenario{}, options);
     if (!imported.ok) {
       *error = path + ": " + imported.error;
       return false;
     }
     *scenario = imported.scenario;
     warnings = imported.warnings;
+    std::fprintf(stderr, "mpc-sim: %s: cruise speed %.3g m/s (%s)\n", path.c_str(), scenario->reference.speed,
+                 imported.speedSource.c_str());
   } else {
     mpc::ScenarioLoadResult loaded = mpc::loadScenarioFile(path);
     if (!loaded.ok) {
@@ -196,6 +202,7 @@ struct Options {
   double duration = -1.0;
   bool quiet = false, paperSettings = false, merge = false, shardGiven = false;
   MissionOutputs missionOutputs;
+  mpc::MissionImportOptions importOptions;
   int monteCarlo = 0;
   StudyOptions study;
   std::vector<std::string> mergeInputs;
@@ -219,6 +226,7 @@ constexpr OptionSpec kOptions[] = {
     {"export-waypoints", "FILE", "--export-waypoints needs a file name"},
     {"tolerance", "METRES", "--tolerance needs a positive number of metres"},
     {"origin", "LAT,LON,ALT", "--origin needs LAT,LON,ALT"},
+    {"speed", "M/S", "--speed needs a speed in (0, 1000] m/s"},
     {"monte-carlo", "N", "--monte-carlo needs a number of runs in 1..1000000"},
     {"seed", "S", "--seed needs an integer in [0, 2^53]"},
     {"shard", "K/N", "--shard needs K/N, e.g. 2/4"},
@@ -307,6 +315,9 @@ int readValues(const QCommandLineParser& parser, Options* o) {
   if (parser.isSet("tolerance") && !positiveBelowMillion(value("tolerance"), &o->missionOutputs.tolerance))
     return fail("--tolerance needs a positive number of metres");
   o->originText = value("origin");
+  if (parser.isSet("speed") &&
+      (!positiveBelowMillion(value("speed"), &o->importOptions.speed) || o->importOptions.speed > 1000))
+    return fail("--speed needs a speed in (0, 1000] m/s");
   if (parser.isSet("monte-carlo")) {
     const std::string text = value("monte-carlo");
     char* end = nullptr;
@@ -385,7 +396,7 @@ bool exporting(const Options& o) { return !o.missionOutputs.planPath.empty() || 
 
 // The scenario to fly: the input with the options applied, and the options' combination checked.
 int prepareScenario(const Options& o, mpc::Scenario* scenario) {
-  if (std::string error; !loadInput(o.scenarioPath, scenario, &error)) return fail(error);
+  if (std::string error; !loadInput(o.scenarioPath, o.importOptions, scenario, &error)) return fail(error);
   if (!o.originText.empty()) {
     mpc::GeoPoint origin;
     if (std::string error; !parseOrigin(o.originText, &origin, &error)) return fail(error);
