@@ -27,6 +27,10 @@ add_library(mpc_ui STATIC
   status/status_labels.cpp
   sim/simulation_worker.hpp
   sim/simulation_worker.cpp
+  sim/pacer.hpp
+  sim/pacer.cpp
+  sim/worker_run.hpp
+  sim/worker_run.cpp
   sim/record_feed.hpp
   sim/record_feed.cpp
   view/scene_content.hpp

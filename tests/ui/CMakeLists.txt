@@ -54,6 +54,7 @@ function(mpc_ui_offscreen_test name source)
 endfunction()
 mpc_ui_offscreen_test(test_document test_document.cpp)
 mpc_ui_offscreen_test(test_status_text test_status_text.cpp)
+mpc_ui_offscreen_test(test_worker_parts test_worker_parts.cpp)
 # The frame rate is a measurement, not a pass/fail test (timings vary with the machine's load): it
 # is built here and run by hand; figures in docs/measurements.md.
 add_executable(measure_frame_rate test_frame_rate.cpp)

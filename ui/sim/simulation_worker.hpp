@@ -44,6 +44,17 @@ struct SimSnapshot {
   std::string error;                     // the core threw; the run is paused
 };
 
+// What the worker thread publishes for the GUI: the snapshot, and the run's records with the plan
+// made at each (bounded by duration / Ts; cleared on every new run).
+struct PublishedRun {
+  SimSnapshot snapshot;
+  std::vector<mpc::SampleRecord> records;
+  std::vector<std::vector<mpc::Vec3>> plans;
+};
+
+class Pacer;
+struct WorkerRun;
+
 class SimulationWorker {
  public:
   explicit SimulationWorker(const mpc::Scenario& scenario);
@@ -79,7 +90,7 @@ class SimulationWorker {
   // published. For tests and for exports that must include the latest edit.
   bool waitUntilIdle(int timeoutMs) const;
 
- private:
+  // The commands posted since the worker last drained them (worker_run.hpp applies them).
   struct Commands {
     std::optional<mpc::Scenario> replace;
     std::optional<mpc::Scenario> scenario;
@@ -92,9 +103,13 @@ class SimulationWorker {
   };
   static constexpr int kMaxQueuedSteps = 100;
 
+ private:
   void threadMain();
   template <typename F>
   void post(F&& edit);
+  // Blocks until a command is pending or the run's next period is due; false when quitting.
+  bool waitForWork(const WorkerRun& run, const Pacer& pacer, Commands* commands, std::uint64_t* serial);
+  void publish(const WorkerRun& run, double realTimeFactor, bool appended, std::uint64_t appliedSerial);
 
   mutable std::mutex commandMutex_;
   std::condition_variable commandCv_;
@@ -104,9 +119,7 @@ class SimulationWorker {
 
   mutable std::mutex snapshotMutex_;
   mutable std::condition_variable appliedCv_;
-  SimSnapshot snapshot_;
-  std::vector<mpc::SampleRecord> records_;
-  std::vector<std::vector<mpc::Vec3>> plans_;  // one per record: bounded like records_
+  PublishedRun published_;
   std::uint64_t appliedSerial_ = 0;  // guarded by snapshotMutex_
 
   mpc::Scenario initial_;
