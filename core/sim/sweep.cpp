@@ -14,7 +14,10 @@ bool makeSweepAxis(const std::string& path, double from, double to, int count, S
   }
   axis->path = path;
   axis->values.clear();
-  for (int i = 0; i < count; ++i) axis->values.push_back(count == 1 ? from : from + (to - from) * i / (count - 1));
+  // The last value is TO as typed: from + (to - from) can round away from it (0.2 + 0.7 is
+  // 0.8999999999999999), which would fly a value the label does not show or leave a legal range.
+  for (int i = 0; i < count; ++i)
+    axis->values.push_back(count == 1 ? from : i == count - 1 ? to : from + (to - from) * i / (count - 1));
   return true;
 }
 

@@ -228,8 +228,9 @@ void SimWorkerTest::collisionTurnsRedAndTrailShowsIt() {
 }
 
 void SimWorkerTest::detectionRangeScenario() {
+  // A shipped scenario that no longer loads is a regression: it fails here, naming the loader's reason.
   const mpc::ScenarioLoadResult r = mpc::loadScenarioFile(MPC_SOURCE_DIR "/resources/scenarios/pop-up-obstacle.json");
-  if (!r.ok) QSKIP("pop-up-obstacle.json not shipped");
+  QVERIFY2(r.ok, r.error.c_str());
   QVERIFY(window_->files()->openFile(MPC_SOURCE_DIR "/resources/scenarios/pop-up-obstacle.json"));
   const double range = window_->document()->scenario().detectionRange;
   QVERIFY(std::isfinite(range));
