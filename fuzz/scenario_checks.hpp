@@ -10,7 +10,7 @@
 
 namespace mpcfuzz {
 
-// Every refusal's error is one line (docs/design.md, error convention). A switch, so that a
+// Every refusal's error is one line (docs/architecture.md, error convention). A switch, so that a
 // future open finding can be parked while the bounded fuzz run keeps going; the first finding (a
 // key holding a raw newline, quoted verbatim, fixtures parse-multiline-key*.json) is fixed in
 // core/io/json_messages.cpp (oneLine).

@@ -1,7 +1,7 @@
 #pragma once
 // Tuning of the two contractive MPCs. Defaults are the paper's Table 1 plus the project's choices
 // where the paper gives none (sample time, input bounds, epsilon) and a safety margin found by
-// measurement (docs/design.md, deviations from the paper).
+// measurement (docs/controllers.md, deviations from the paper).
 #include <Eigen/Core>
 
 #include "core/plant/so3.hpp"
@@ -49,7 +49,7 @@ struct PositionMpcParams {
   double horizon = 3.0;  // Pp * Ts, seconds
   // Diagonal of Q1 over [eps1; delta1]. The position weights are 4, not Table 1's 2: with 2 the
   // vehicle returns from an evasion with a 2 s time constant and is not within 1 cm 3 s after the
-  // reference stops (docs/design.md, "Flight quality"); withPaperSettings() restores Table 1.
+  // reference stops (docs/controllers.md, "Flight quality"); withPaperSettings() restores Table 1.
   Vec6 Q = (Vec6() << 4, 4, 4, 5, 5, 5).finished();
   Vec3 S = Vec3(1, 1, 1);                              // diagonal of S1
   double alpha = 0.5;                                  // contraction factor alpha1

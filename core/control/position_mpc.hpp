@@ -3,10 +3,10 @@
 // terms (eq. 22) or state constraints (eq. 23).
 //
 // The error model (6) is linear, X' = A X + B u, and its 2x2 block squares to zero, so the
-// zero-order-hold discretisation is exact and closed form (notes, section 2). The cost of (9) is
-// therefore a fixed quadratic form U'HU + 2U'F X0 + X0'C0 X0, integrated exactly with 3-point
-// Gauss-Legendre per period, and every predicted position is an affine map of the control
-// sequence U = [u_0; ...; u_{Pp-1}] (3 Pp variables). All of that is precomputed here.
+// zero-order-hold discretisation is exact and closed form (docs/controllers.md, "Position MPC").
+// The cost of (9) is therefore a fixed quadratic form U'HU + 2U'F X0 + X0'C0 X0, integrated
+// exactly with 3-point Gauss-Legendre per period, and every predicted position is an affine map of
+// the control sequence U = [u_0; ...; u_{Pp-1}] (3 Pp variables). All of that is precomputed here.
 #include <memory>
 #include <vector>
 
@@ -124,7 +124,7 @@ struct PositionMpcResult {
   SolveStatus status = SolveStatus::ClosedForm;
   bool contractionOk = true;  // the contraction of eq. (9) holds for the applied plan
   double L1 = 0.0;            // of the measured error
-  double L1Bound = 0.0;       // alpha1 * L1(X_k), floored (docs/design.md)
+  double L1Bound = 0.0;       // alpha1 * L1(X_k), floored (docs/controllers.md)
   int evaluations = 0;
   double maxObstacleViolation = 0.0;  // m^2 in the P-metric, 0 when all constraints hold
   // Why the contraction is released at this sample (Held when it is not): the reason of the

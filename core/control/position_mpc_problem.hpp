@@ -331,7 +331,8 @@ struct PositionMpc::Problem {
   // contraction holds the end state's error within sqrt(2 beta) of zero, and the check point at the
   // period's end is that error plus the reference there plus the measured state's offset from the
   // nominal one, propagated: a ball of positions. Inside an obstacle's region as a whole, no control
-  // sequence meets both (notes, section 7: the paper's reference at 6 s is inside the sphere).
+  // sequence meets both (docs/controllers.md, "Infeasibility policy": the paper's reference at 6 s is inside
+  // the sphere).
   bool contractionEndsInsideAnObstacle() const {
     const int step = remaining - 1;
     const Vec3 centre = referenceEnd.segment<3>(3 * step) +

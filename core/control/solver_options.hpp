@@ -20,12 +20,12 @@ struct SolverOptions {
   // Position loop: use the closed-form and contraction-only exact solutions when they are feasible.
   bool exactShortcuts = true;
   // Position loop, constraint and no-avoidance modes: optimise over w = -b + Z y, Z spanning the
-  // gradients of the constraints in the problem, where every KKT point lies (docs/design.md).
+  // gradients of the constraints in the problem, where every KKT point lies (docs/controllers.md).
   bool subspaceReduction = true;
   // Attitude loop: try the Gauss-Newton SQP step (core/control/attitude_gauss_newton.hpp) first; NLopt
   // runs only when it does not end at a verified KKT point. On by default since the position loop
   // takes its contraction from the measured state (the nominal state's limit cycle it exposed is
-  // gone); false is SLSQP alone, the previous solver, kept for comparison (docs/design.md).
+  // gone); false is SLSQP alone, the previous solver, kept for comparison (docs/controllers.md).
   bool gaussNewton = true;
   // Position loop, constraint and no-avoidance modes: solve the reduced problem (subspaceReduction)
   // by the exact-Hessian SQP step (core/control/position_sqp.hpp) first; NLopt runs only when it does not

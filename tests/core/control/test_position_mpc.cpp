@@ -93,7 +93,7 @@ TEST(PositionModel, EndPositionMapsAgreeWithPrediction) {
   EXPECT_LT((model.whitening() * w - U).norm(), 1e-9);
 }
 
-// Each axis is built on its own (docs/design.md): with a different weight on every state and
+// Each axis is built on its own (docs/controllers.md): with a different weight on every state and
 // input every map must still be the whole model's, checked here against the exact prediction.
 TEST(PositionModel, EveryMapHoldsWithADifferentWeightOnEachAxis) {
   PositionMpcParams params;

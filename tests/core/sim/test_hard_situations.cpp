@@ -1,4 +1,4 @@
-// Situations an operator creates by accident; each has a documented outcome (docs/design.md,
+// Situations an operator creates by accident; each has a documented outcome (docs/controllers.md,
 // "Infeasibility policy"): no NaN, no hang, no silent entry into an obstacle.
 #include <gtest/gtest.h>
 
