@@ -249,6 +249,8 @@ TEST(ApplyScenario, EveryNumberOfTheFileIsAChangeTheRunSees) {
   for (const char* path : {"geo_origin[0]", "geo_origin[2]", "boundaries[0].vertices[2][1]",
                            "reference.hold_times[1]", "reference.segment_speeds[0]", "environment.wind.gusts[0].start"})
     EXPECT_NE(std::find(seen.begin(), seen.end(), path), seen.end()) << path << " was not changed";
+}
+
 // Whatever still turns non-finite (the ranges keep a file from asking for it) ends the run as a
 // failure naming its cause, never as a flight with "collision: no".
 TEST(NonFiniteRun, AnInjectedNaNEndsTheRunAsAFailureWithItsCause) {
