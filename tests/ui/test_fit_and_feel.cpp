@@ -75,7 +75,7 @@ void FitAndFeelTest::statusFitsAt1024WithCollisionAndNotArrived() {
   // Without avoidance the paper's path goes through the sphere; 9.5 s is far short of the goal.
   QComboBox* mode = window_->sidePanel()->avoidanceBox();
   mode->setCurrentIndex(mode->findData(static_cast<int>(mpc::AvoidanceMode::None)));
-  window_->document()->setDuration(9.5);
+  window_->document()->setSettings({{"duration", 9.5}}, QStringLiteral("duration"));
   window_->worker()->setSpeed(SimSpeed::AsFastAsPossible);
   window_->action("startPause")->trigger();
   QTRY_VERIFY_WITH_TIMEOUT(window_->worker()->snapshot().finished, 60000);
