@@ -144,10 +144,14 @@ void reportBoundaries(const mpc::Scenario& scenario, const std::vector<mpc::Samp
     path.push_back(r.state.position);
   }
   const mpc::BoundaryExit exit = mpc::firstBoundaryExit(scenario.boundaries, times, path);
+  // Constraint mode keeps the vehicle inside (docs/world-shapes.md); the other modes only check.
+  const char* enforcement = scenario.avoidance == mpc::AvoidanceMode::Constraints
+                                ? "enforced by the controller"
+                                : "checked only: enforced in constraint mode";
   if (exit.boundary < 0) {
-    std::printf("inclusion fences: the flown path stays inside (not enforced by the controller)\n");
+    std::printf("inclusion fences: the flown path stays inside (%s)\n", enforcement);
   } else {
-    std::printf("inclusion fences: LEFT boundary %d at t = %.2f s (not enforced by the controller)\n", exit.boundary, exit.time);
+    std::printf("inclusion fences: LEFT boundary %d at t = %.2f s (%s)\n", exit.boundary, exit.time, enforcement);
   }
 }
 

@@ -370,7 +370,9 @@ TEST(MpcSim, FliesAQGroundControlPlanAndExportsTheFlownPath) {
                        " --export-waypoints " + wpl + " --tolerance 0.1");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("avoidance constraints"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("warning: " + mission("inclusion-polygon.plan") + ": geoFence.polygons[0]: inclusion fence"),
+  // Its third item lies outside its own fence: said before the flight (the fence is enforced).
+  EXPECT_NE(r.output.find("warning: " + mission("inclusion-polygon.plan") +
+                          ": mission.items[2]: outside the inclusion fence geoFence.polygons[0]"),
             std::string::npos) << r.output;
   EXPECT_NE(r.output.find("inclusion fences: LEFT boundary 0"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("written to " + plan), std::string::npos) << r.output;
