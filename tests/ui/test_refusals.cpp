@@ -155,7 +155,9 @@ void RefusalsTest::editsTheFileFormatForbidsAreRefused() {
   QCOMPARE(refused.count(), 1);
   const QString message = refused.front().front().toString();
   QVERIFY2(message.contains("obstacles[0].constraint.P: needs an entry > 0"), qPrintable(message));
-  QCOMPARE(window_->statusBar()->currentMessage(), message);
+  // The bar shows it elided to its share when it is long; the whole text is the bar's tooltip.
+  QCOMPARE(window_->statusBar()->toolTip(), message);
+  QVERIFY(message.startsWith(window_->statusBar()->currentMessage().chopped(1)));
   QCOMPARE(mpc::scenarioToJson(doc->scenario()), before);
   QCOMPARE(doc->undoStack()->count(), history);
   QCOMPARE(window_->sidePanel()->row("obstacles[i].constraint.P[2]")->value(), 1.0);  // the field shows the kept value
