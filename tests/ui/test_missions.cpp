@@ -47,7 +47,8 @@ void MissionsTest::importShowsTheMissionAndThePointerOnTheGlobe() {
   QVERIFY(w->windowTitle().contains("inclusion-polygon.plan"));
   QTRY_VERIFY2(m->missionLabel()->isVisible() && m->missionLabel()->fullText().contains("inclusion-polygon.plan"),
            qPrintable(m->missionLabel()->fullText()));
-  QVERIFY(m->missionLabel()->toolTip().contains("NOT enforced"));
+  // The import warns of its waypoint outside its own fence (the fence is enforced in constraint mode).
+  QVERIFY2(m->missionLabel()->toolTip().contains("outside the inclusion fence"), qPrintable(m->missionLabel()->toolTip()));
   QVERIFY(m->originLabel()->fullText().contains("47.397742"));
 
   // The view fits the mission; the pointer over the view's centre reads as a place near home.
