@@ -462,6 +462,10 @@ void PlotsPanel::updateAxes() {
     if (!c.rescale && lo >= c.y->min() && hi <= c.y->max()) continue;
     c.rescale = false;
     const double pad = hi > lo ? 0.05 * (hi - lo) : std::max(1e-3, 0.1 * std::abs(hi));
+    // The step first: Qt Charts lays the ticks out for a new range before rangeChanged reaches the
+    // retick slot, so the old step over a range a million times wider (a 100 km sphere's
+    // clearance) built millions of tick items (a minute and half a GiB in the random-input test).
+    c.y->setTickInterval(fmt::tickStep(lo - pad, hi + pad, 5));
     c.y->setRange(lo - pad, hi + pad);
     c.y->applyNiceNumbers();
   }
