@@ -36,6 +36,7 @@ const char* toString(LagModel model) {
     case LagModel::None: return "none";
     case LagModel::Held: return "held";
     case LagModel::Decaying: return "decaying";
+    case LagModel::Filtered: return "filtered";
   }
   return "none";
 }

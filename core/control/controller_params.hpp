@@ -25,7 +25,10 @@ const char* toString(ContractionState state);
 // d = -(T/k1)(R - Rd) e3 of eq. (7), which enters the error model exactly as an input, X' = A X +
 // B (u + d), and is measured at every sample: left out (the paper), held at the measured value
 // over the horizon, or decaying from it at the attitude loop's rate lambda.
-enum class LagModel { None, Held, Decaying };
+// Filtered: the commands themselves reach the model through a first-order lag, the attitude
+// loop's mean delay identified from its settings (attitude_lag.hpp), and the known sequence is
+// the realised input's start fading at that rate (docs/continuous-path.md).
+enum class LagModel { None, Held, Decaying, Filtered };
 const char* toString(LagModel model);
 
 // Why a sample's contraction was not held (the run CSV's contraction_release column).

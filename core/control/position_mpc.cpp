@@ -58,7 +58,7 @@ PositionMpc::PositionMpc(const VehicleParams& vehicle, const PositionMpcParams& 
     : vehicle_(vehicle),
       params_(params),
       sampleTime_(sampleTime),
-      model_(vehicle.mass, params, sampleTime),
+      model_(vehicle.mass, params, sampleTime),  // no attitude lag known yet (setAttitudeLagTime)
       problem_(std::make_unique<Problem>()),
       sqp_(std::make_unique<PositionSqp>()) {
   reset();
@@ -83,9 +83,20 @@ Eigen::VectorXd PositionMpc::lastConstraints(const Eigen::VectorXd& w, Eigen::Ma
   return values;
 }
 
+Vec3 PositionMpc::modelLagTime() const {
+  if (params_.lagModel != LagModel::Filtered || !(attitudeLagTime_ > 0.0)) return Vec3::Zero();
+  return Vec3(attitudeLagTime_, attitudeLagTime_, 0.0);
+}
+
+void PositionMpc::setAttitudeLagTime(double seconds) {
+  const bool changed = seconds != attitudeLagTime_;
+  attitudeLagTime_ = seconds;
+  if (changed && params_.lagModel == LagModel::Filtered) setParams(params_);
+}
+
 void PositionMpc::setParams(const PositionMpcParams& params) {
   params_ = params;
-  model_ = PositionMpcModel(vehicle_.mass, params_, sampleTime_);
+  model_ = PositionMpcModel(vehicle_.mass, params_, sampleTime_, modelLagTime());
   lagMaps_.valid = false;
   disturbanceMaps_.valid = false;
   if (plan_.size() != model_.size()) reset();
@@ -110,7 +121,10 @@ void PositionMpc::composeMaps(LagMaps& maps, bool inputWeight) const {
 const PositionMpc::LagMaps& PositionMpc::lagMaps() {
   if (lagMaps_.valid) return lagMaps_;
   const int Pp = model_.steps();
-  const double r = lagDecayRate_ * sampleTime_;
+  // Filtered: the realised input's share of its start, the mean of exp(-t / lag time) over each
+  // period (the complement of the filter's rows, position_mpc_model.cpp).
+  const double rate = model_.lagTime().isZero(0.0) ? lagDecayRate_ : 1.0 / attitudeLagTime_;
+  const double r = rate * sampleTime_;
   lagMaps_.factors.resize(Pp);
   // Decaying: the mean of d exp(-lambda tau) over period i.
   for (int i = 0; i < Pp; ++i)
@@ -127,6 +141,7 @@ void PositionMpc::reset() {
   released_ = ContractionRelease::Held;
   predicted_.assign(model_.steps(), Vec3::Zero());
   escapes_.clear();
+  lastU_.setZero();
 }
 
 // One solve's working data, passed from step to step.
@@ -208,7 +223,9 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
   predicted_.resize(s.Pp);
   for (int i = 0; i < s.Pp; ++i) predicted_[i] = pb.endPositions.segment<3>(3 * i);
 
-  nominalError_ = model_.Ad() * nominalError_ + model_.Bd() * result.u + s.firstOffset;
+  const Vec3 realised = model_.lagTime().isZero(0.0) ? result.u : Vec3(model_.realisedInputs(U).head<3>());
+  nominalError_ = model_.Ad() * nominalError_ + model_.Bd() * realised + s.firstOffset;
+  lastU_ = result.u;
   periodStep_ = (periodStep_ + 1) % s.Pp;
   return result;
 }
@@ -274,15 +291,19 @@ void PositionMpc::exogenousOffsets(Sample& s, double t, const PolylineReference&
   // sequence D it shifts every predicted state by the maps of U applied to D, and the tracking
   // part of the cost (not the S-term, which weighs u alone) couples U to it.
   s.firstOffset = firstJump;
-  s.haveLag = params_.lagModel != LagModel::None && lag.allFinite() && !lag.isZero(0.0);
+  // Filtered: the known sequence is the realised input's start, the last command plus its lag,
+  // fading as the filter takes over from it (the commands' own lag is in the model's maps).
+  Vec3 known = lag;
+  if (!model_.lagTime().isZero(0.0) && lag.allFinite()) known.head<2>() += lastU_.head<2>();
+  s.haveLag = params_.lagModel != LagModel::None && known.allFinite() && !known.isZero(0.0);
   if (s.haveLag) {
     const LagMaps& maps = lagMaps();
-    s.lag = lag;
-    s.linear.noalias() += maps.cost * lag;
-    pb.endOffsets.noalias() += maps.end * lag;
+    s.lag = known;
+    s.linear.noalias() += maps.cost * known;
+    pb.endOffsets.noalias() += maps.end * known;
     // The quadrature nodes' positions enter the penalty terms only.
-    if (pb.mode == AvoidanceMode::Penalty) pb.nodeOffsets.noalias() += maps.node * lag;
-    s.firstOffset.noalias() += maps.factors(0) * (model_.Bd() * lag);
+    if (pb.mode == AvoidanceMode::Penalty) pb.nodeOffsets.noalias() += maps.node * known;
+    s.firstOffset.noalias() += maps.factors(0) * (model_.Bd() * known);
     s.anyOffset = true;
   }
   // A disturbance estimate enters the same way, held over the horizon.

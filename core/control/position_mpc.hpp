@@ -28,7 +28,11 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 
 class PositionMpcModel {
  public:
-  PositionMpcModel(double mass, const PositionMpcParams& params, double sampleTime);
+  // `lagTime` per axis (s): the commands reach the model through a first-order lag of that time
+  // constant, the attitude loop's (LagModel::Filtered; 0: at once, the paper's model). Every map
+  // of U below is then of the commands; known input sequences (lag, disturbance) are of the
+  // realised input, and predictState takes U as realised.
+  PositionMpcModel(double mass, const PositionMpcParams& params, double sampleTime, const Vec3& lagTime = Vec3::Zero());
 
   int steps() const { return steps_; }
   int size() const { return 3 * steps_; }
@@ -86,6 +90,10 @@ class PositionMpcModel {
   const Mat6& contractionFree(int remaining) const { return contractionFree_[remaining]; }
   Eigen::MatrixXd contractionMap(int remaining) const;
   Vec6 contractionResponse(int remaining, const Eigen::VectorXd& U) const;
+  // The realised input of the commands U (from a realised input of zero), per period; U itself on
+  // an axis without a lag.
+  Eigen::VectorXd realisedInputs(const Eigen::VectorXd& U) const;
+  const Vec3& lagTime() const { return lagTime_; }
 
   // A known input sequence D added to U whose period i is f_i d (the attitude lag of the lag
   // model) enters through these maps applied to D, each a (rows x 3) matrix times d: the tracking
@@ -106,11 +114,14 @@ class PositionMpcModel {
   struct AxisMaps {
     Eigen::MatrixXd H, Hq, F, T, Lt, endMap, nodeMap;
     std::vector<Eigen::MatrixXd> contractionMap, periodLinear;
+    Eigen::MatrixXd realisedHq, realisedEnd, realisedNode, filter;  // with an input lag, else empty
+    std::vector<Eigen::MatrixXd> realisedContraction;
   };
 
  private:
   int steps_;
   double sampleTime_;
+  Vec3 lagTime_ = Vec3::Zero();
   Mat6 A_, Ad_;
   Eigen::Matrix<double, 6, 3> Bd_;
   Mat6 C0_;
@@ -166,6 +177,10 @@ class PositionMpc {
     lagDecayRate_ = rate;
     lagMaps_.valid = false;
   }
+  // The attitude loop's mean delay (s, attitudeLagTime): the Filtered lag model's time constant
+  // of the horizontal axes (the thrust's magnitude, the vertical, acts at once).
+  void setAttitudeLagTime(double seconds);
+  double attitudeLagTime() const { return attitudeLagTime_; }
 
   // The ground, ceiling and inclusion fences, enforced in constraint mode from the next solve.
   void setWorld(const WorldLimits& world);
@@ -232,6 +247,9 @@ class PositionMpc {
   Vec6 nominalError_ = Vec6::Zero();  // X-check of eq. (12)
   ContractionRelease released_ = ContractionRelease::Held;  // this period's release, if any
   double lagDecayRate_ = 1.0;
+  double attitudeLagTime_ = 0.0;
+  Vec3 lastU_ = Vec3::Zero();  // the command applied over the last period (Filtered)
+  Vec3 modelLagTime() const;   // the model's per axis: the attitude's lag when Filtered, else none
   // The lag model's input sequence is D = (f_0 d, ..., f_Pp-1 d): the maps of D, applied at every
   // sample, are those of d alone composed with the factors f_i, formed once for the rate.
   struct LagMaps {

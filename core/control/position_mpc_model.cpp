@@ -1,5 +1,6 @@
 #include "core/control/position_mpc.hpp"
 
+#include <cmath>
 #include <utility>
 
 namespace mpc {
@@ -21,13 +22,33 @@ AxisEntries axisEntries(Eigen::MatrixXd& full, int axis) {
                      Eigen::Stride<Eigen::Dynamic, 3>(3 * rows, 3));
 }
 
+// The realised input of a first-order lag with time constant tau, averaged over each period, as
+// a map of the commands from a realised input of zero: z_{i+1} = rho z_i + (1 - rho) u_i at the
+// sample instants, mean over period i (1 - c) u_i + c z_i, rho = exp(-Ts / tau), c = (1 - rho)
+// tau / Ts. Lower triangular, Toeplitz; its rows sum to 1 - c rho^i, the rest being the share of
+// the realised input at the start, which the lag's known sequence carries.
+Eigen::MatrixXd inputLagFilter(int n, double Ts, double tau) {
+  const double rho = std::exp(-Ts / tau), c = (1.0 - rho) * tau / Ts;
+  Eigen::MatrixXd filter = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    filter(i, i) = 1.0 - c;
+    for (int j = 0; j < i; ++j) filter(i, j) = c * std::pow(rho, i - 1 - j) * (1.0 - rho);
+  }
+  return filter;
+}
+
 // One axis of the model: its states (p, v), its controls u_0..u_{P-1}, and every map of
 // PositionMpcModel restricted to them, with the same meaning and the same construction.
 struct AxisModel {
   Eigen::MatrixXd H, Hq, F, Lt, T, whiteLinear, endMap, endFree, nodeMap, nodeFree, endMapWhite;
   std::vector<Eigen::MatrixXd> contractionMap, contractionMapWhite, periodLinear;
+  // With an input lag: the maps of the realised input (for known input sequences) and the
+  // realised input's map of the commands; all empty without a lag.
+  Eigen::MatrixXd realisedHq, realisedEnd, realisedNode, filter;
+  std::vector<Eigen::MatrixXd> realisedContraction;
 
-  AxisModel(int steps, double c, double Ts, double positionWeight, double velocityWeight, double inputWeight) {
+  AxisModel(int steps, double c, double Ts, double positionWeight, double velocityWeight, double inputWeight,
+            double lagTime) {
     const int n = steps;
     Mat2 A;
     A << -c, c, -c, c;
@@ -77,6 +98,22 @@ struct AxisModel {
       contractionMap[i + 1] = Gamma;
     }
     Hq = H;
+    if (lagTime > 0.0) {
+      // Every map of the commands is the realised input's map composed with the filter.
+      realisedEnd = endMap;
+      realisedNode = nodeMap;
+      realisedContraction = contractionMap;
+      filter = inputLagFilter(n, Ts, lagTime);
+      const auto lower = filter.triangularView<Eigen::Lower>();
+      realisedHq = filter.transpose() * Hq;
+      Hq = (realisedHq * lower).eval();
+      F = (filter.transpose() * F).eval();
+      for (Eigen::MatrixXd& map : periodLinear) map = (filter.transpose() * map).eval();
+      endMap = (endMap * lower).eval();
+      nodeMap = (nodeMap * lower).eval();
+      for (Eigen::MatrixXd& map : contractionMap) map = (map * lower).eval();
+    }
+    H = Hq;
     H.diagonal().array() += Ts * inputWeight;
     const Eigen::LLT<Eigen::MatrixXd> llt(H);
     Lt = llt.matrixU();
@@ -92,8 +129,8 @@ struct AxisModel {
 
 }  // namespace
 
-PositionMpcModel::PositionMpcModel(double mass, const PositionMpcParams& params, double sampleTime)
-    : steps_(horizonSteps(params.horizon, sampleTime)), sampleTime_(sampleTime) {
+PositionMpcModel::PositionMpcModel(double mass, const PositionMpcParams& params, double sampleTime, const Vec3& lagTime)
+    : steps_(horizonSteps(params.horizon, sampleTime)), sampleTime_(sampleTime), lagTime_(lagTime) {
   const int n = size();
   const double c = params.k1 / mass;
   const Eigen::Matrix3d I3 = Eigen::Matrix3d::Identity();
@@ -140,7 +177,7 @@ PositionMpcModel::PositionMpcModel(double mass, const PositionMpcParams& params,
   nodeFree_ = Eigen::MatrixXd::Zero(9 * steps_, 6);
   contractionMapWhite_.assign(steps_ + 1, Eigen::MatrixXd::Zero(6, n));
   for (int axis = 0; axis < 3; ++axis) {
-    AxisModel part(steps_, c, Ts, params.Q(axis), params.Q(3 + axis), params.S(axis));
+    AxisModel part(steps_, c, Ts, params.Q(axis), params.Q(3 + axis), params.S(axis), lagTime(axis));
     const std::pair<Eigen::MatrixXd*, const Eigen::MatrixXd*> maps[] = {
         {&T_, &part.T},           {&whiteLinear_, &part.whiteLinear}, {&endFree_, &part.endFree},
         {&endMapWhite_, &part.endMapWhite}, {&nodeFree_, &part.nodeFree}};
@@ -156,6 +193,11 @@ PositionMpcModel::PositionMpcModel(double mass, const PositionMpcParams& params,
     kept.nodeMap = std::move(part.nodeMap);
     kept.contractionMap = std::move(part.contractionMap);
     kept.periodLinear = std::move(part.periodLinear);
+    kept.realisedHq = std::move(part.realisedHq);
+    kept.realisedEnd = std::move(part.realisedEnd);
+    kept.realisedNode = std::move(part.realisedNode);
+    kept.realisedContraction = std::move(part.realisedContraction);
+    kept.filter = std::move(part.filter);
   }
 }
 
@@ -208,9 +250,21 @@ void PositionMpcModel::addPeriodOffsetTerm(int period, const Vec6& offset, Eigen
 }
 
 Vec6 PositionMpcModel::contractionResponse(int remaining, const Eigen::VectorXd& U) const {
+  const Eigen::VectorXd realised = lagTime_.isZero(0.0) ? U : realisedInputs(U);
   Vec6 X = Vec6::Zero();
-  for (int i = 0; i < remaining; ++i) X = Ad_ * X + Bd_ * U.segment<3>(3 * i);
+  for (int i = 0; i < remaining; ++i) X = Ad_ * X + Bd_ * realised.segment<3>(3 * i);
   return X;
+}
+
+Eigen::VectorXd PositionMpcModel::realisedInputs(const Eigen::VectorXd& U) const {
+  Eigen::VectorXd out = U, part(steps_);
+  for (int axis = 0; axis < 3; ++axis) {
+    if (axes_[axis].filter.size() == 0) continue;
+    for (int c = 0; c < steps_; ++c) part(c) = U(3 * c + axis);
+    part = (axes_[axis].filter * part).eval();
+    for (int c = 0; c < steps_; ++c) out(3 * c + axis) = part(c);
+  }
+  return out;
 }
 
 PositionMpcModel::PeriodComposition PositionMpcModel::composeOverPeriods(const Eigen::VectorXd& factors,
@@ -227,10 +281,15 @@ PositionMpcModel::PeriodComposition PositionMpcModel::composeOverPeriods(const E
   };
   for (int axis = 0; axis < 3; ++axis) {
     const AxisMaps& part = axes_[axis];
-    place((inputWeight ? part.H : part.Hq) * factors, axis, out.cost);
-    place(part.endMap * factors, axis, out.end);
-    place(part.nodeMap * factors, axis, out.node);
-    for (int r = 0; r <= steps_; ++r) place(part.contractionMap[r] * factors, axis, out.contraction[r]);
+    // A known sequence is of realised input: on an axis with a lag, the realised input's maps.
+    const bool lagged = part.filter.size() > 0;
+    Eigen::VectorXd cost = (lagged ? part.realisedHq : part.Hq) * factors;
+    if (inputWeight) cost += (part.H - part.Hq).diagonal().cwiseProduct(factors);
+    place(cost, axis, out.cost);
+    place((lagged ? part.realisedEnd : part.endMap) * factors, axis, out.end);
+    place((lagged ? part.realisedNode : part.nodeMap) * factors, axis, out.node);
+    for (int r = 0; r <= steps_; ++r)
+      place((lagged ? part.realisedContraction[r] : part.contractionMap[r]) * factors, axis, out.contraction[r]);
   }
   return out;
 }

@@ -335,6 +335,7 @@ struct PositionMpc::Problem {
     }
   }
 
+  Eigen::VectorXd realised;  // endPositionsFromPlan's realised input, with an input lag
   void endPositionsFromWhite(const double* w) {
     const Eigen::Map<const Eigen::VectorXd> wv(w, model->size());
     endPositions.noalias() = model->endPositionMapWhite() * wv;
@@ -343,7 +344,9 @@ struct PositionMpc::Problem {
   }
   // By the recursion X_{i+1} = Ad X_i + Bd u_i from X0 (the stacked maps' own construction):
   // O(Pp) fixed-size products instead of the O(Pp^2) of endPositionMap() * plan.
-  void endPositionsFromPlan(const Eigen::VectorXd& plan) {
+  void endPositionsFromPlan(const Eigen::VectorXd& commands) {
+    // With an input lag the recursion runs on the realised input (not in a solver's callback).
+    const Eigen::VectorXd& plan = model->lagTime().isZero(0.0) ? commands : (realised = model->realisedInputs(commands));
     Vec6 X = X0;
     for (int i = 0; i < model->steps(); ++i) {
       X = model->Ad() * X + model->Bd() * plan.segment<3>(3 * i);

@@ -14,7 +14,7 @@ constexpr std::array<ObstacleShape, 4> kShapes{ObstacleShape::Sphere, ObstacleSh
 constexpr std::array<AvoidanceMode, 3> kAvoidanceModes{AvoidanceMode::None, AvoidanceMode::Penalty,
                                                        AvoidanceMode::Constraints};
 constexpr std::array<ContractionState, 2> kContractionStates{ContractionState::Nominal, ContractionState::Measured};
-constexpr std::array<LagModel, 3> kLagModels{LagModel::None, LagModel::Held, LagModel::Decaying};
+constexpr std::array<LagModel, 4> kLagModels{LagModel::None, LagModel::Held, LagModel::Decaying, LagModel::Filtered};
 constexpr std::array<ReferenceProfile, 2> kProfiles{ReferenceProfile::Smooth, ReferenceProfile::Constant};
 constexpr std::array<StartState, 3> kStartStates{StartState::Auto, StartState::Rest, StartState::Moving};
 constexpr std::array<ObstacleMotion, 2> kObstacleMotions{ObstacleMotion::Predicted, ObstacleMotion::Static};

@@ -181,9 +181,10 @@ void positionMpc(Table& t) {
            "Whether the contraction constraint after a period's first sample starts from the nominal state of eq. (12) "
            "or from the measurement.",
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.contractionState; });
-  t.choice("position_mpc.lag_model", "Lag model", std::array<LagModel, 3>{LagModel::None, LagModel::Held, LagModel::Decaying},
+  t.choice("position_mpc.lag_model", "Lag model", std::array<LagModel, 4>{LagModel::None, LagModel::Held, LagModel::Decaying, LagModel::Filtered},
            "How the predictions treat the measured attitude lag of eq. (7): left out (the paper), held over the "
-           "horizon, or decaying at the attitude loop's rate λ.",
+           "horizon, decaying at the attitude loop's rate λ, or filtered: every command reaches the model through the "
+           "attitude loop's lag, identified from its settings.",
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.lagModel; });
   t.group(G::Obstacles);
   t.advanced();

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/control/attitude_lag.hpp"
 #include "core/control/attitude_mpc.hpp"
 #include "core/control/position_mpc.hpp"
 #include "core/io/scenario_io.hpp"
@@ -16,6 +17,9 @@ namespace {
 
 // Plant integration steps per control period: 10 ms with the paper's Ts, well below it.
 constexpr int kPlantSubsteps = 10;
+// The step of tilt (rad) the attitude loop's lag is identified on: about what a third of the
+// default input range asks of the default k1 (6 N of 78 N).
+constexpr double kLagIdentificationTilt = 0.08;
 
 double millisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -50,7 +54,15 @@ void Simulation::rebuildControllers() {
   positionMpc_->setSolverOptions(positionOptions_);
   attitudeMpc_->setSolverOptions(attitudeOptions_);
   positionMpc_->setLagDecayRate(scenario_.attitudeMpc.lambda);
+  identifyAttitudeLag();
   positionMpc_->setWorld(worldLimits(scenario_));
+}
+
+void Simulation::identifyAttitudeLag() {
+  // Only the Filtered model uses it: one attitude solve (about 0.1 ms) at each change.
+  if (scenario_.positionMpc.lagModel != LagModel::Filtered) return;
+  positionMpc_->setAttitudeLagTime(attitudeLagTime(controllerVehicle_, scenario_.attitudeMpc, scenario_.sampleTime,
+                                                   kLagIdentificationTilt));
 }
 
 void Simulation::setSolverOptions(const SolverOptions& position, const SolverOptions& attitude) {
@@ -307,6 +319,7 @@ ApplyResult Simulation::applyScenario(const Scenario& next) {
   if (position) positionMpc_->setParams(scenario_.positionMpc);
   if (attitude) attitudeMpc_->setParams(scenario_.attitudeMpc);
   if (attitude) positionMpc_->setLagDecayRate(scenario_.attitudeMpc.lambda);
+  if (attitude || position) identifyAttitudeLag();
   positionMpc_->setWorld(worldLimits(scenario_));
   result.outcome = ApplyResult::Outcome::Live;
   return result;

@@ -2,6 +2,7 @@
 
 #include <random>
 
+#include "core/control/attitude_lag.hpp"
 #include "core/control/attitude_mpc.hpp"
 
 using namespace mpc;
@@ -246,4 +247,18 @@ TEST(AttitudeGaussNewton, ReleasesOnlyWhatSlsqpCannotMeet) {
   }
   EXPECT_GE(bothReleased, 4);  // the test exercises releases ...
   EXPECT_LT(fastEvaluations * 3, slsqpEvaluations) << fastEvaluations << " against " << slsqpEvaluations;
+}
+
+TEST(AttitudeLag, TheIdentifiedLagIsTheFractionOfAStepLeftAfterOneSample) {
+  // The defaults' attitude loop does about 70 % of a step of Rd within the sample it is made in
+  // (its feed-forward of Rd's rate): a first-order lag of about 0.08 s leaves as much.
+  const VehicleParams vehicle;
+  const AttitudeMpcParams params;
+  const double tau = attitudeLagTime(vehicle, params, 0.1, 0.08);
+  EXPECT_GT(tau, 0.05);
+  EXPECT_LT(tau, 0.12);
+  // Ten times the inertia against the same torque bounds: a slower loop, a longer lag.
+  VehicleParams heavy = vehicle;
+  heavy.inertia *= 10.0;
+  EXPECT_GT(attitudeLagTime(heavy, params, 0.1, 0.08), 1.5 * tau);
 }

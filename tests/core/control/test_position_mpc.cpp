@@ -390,3 +390,46 @@ TEST(PositionMpc, ChordGuaranteeKeepsThePredictionOutsideBetweenItsNodes) {
   EXPECT_GE(chordChords, -1e-6);
   EXPECT_GE(chordNodes, 0.3);  // sqrt(r^2 + (l/2)^2) - r for l about 1.2 m
 }
+
+TEST(PositionMpcModel, AnInputLagComposesEveryMapWithTheFirstOrderFilter) {
+  // The Filtered lag model: commands reach the model through z' = (u - z) / tau on x and y. The
+  // lagged model's maps of the commands must be the plain model's maps of the realised input, and
+  // that realised input the exact period means of the filter, integrated finely here.
+  const Scenario s = paperScenario();
+  const double tau = 0.2, Ts = s.sampleTime;
+  const PositionMpcModel plain(s.vehicle.mass, s.positionMpc, Ts);
+  const PositionMpcModel lagged(s.vehicle.mass, s.positionMpc, Ts, Vec3(tau, tau, 0.0));
+  const int n = plain.size();
+  const Eigen::VectorXd U = randomPlan(n, 7);
+  const Eigen::VectorXd realised = lagged.realisedInputs(U);
+  for (int axis = 0; axis < 3; ++axis) {
+    double z = 0.0;
+    const int fine = 1000;
+    for (int i = 0; i < plain.steps(); ++i) {
+      const double u = U(3 * i + axis);
+      double mean = 0.0;
+      for (int k = 0; k < fine; ++k) {
+        const double h = Ts / fine, before = z;
+        z = axis == 2 ? u : u + (z - u) * std::exp(-h / tau);
+        mean += 0.5 * (before + z) / fine;
+      }
+      if (axis == 2) mean = u;  // the vertical: at once
+      EXPECT_NEAR(realised(3 * i + axis), mean, 1e-6) << axis << " " << i;
+    }
+  }
+  const Vec6 X0 = someError();
+  EXPECT_LT((lagged.endPositionMap() * U - plain.endPositionMap() * realised).norm(), 1e-10);
+  EXPECT_LT((lagged.nodePositionMap() * U - plain.nodePositionMap() * realised).norm(), 1e-10);
+  EXPECT_LT((lagged.contractionMap(9) * U - plain.contractionMap(9) * realised).norm(), 1e-10);
+  EXPECT_LT((lagged.contractionResponse(9, U) - plain.contractionResponse(9, realised)).norm(), 1e-10);
+  // The cost of the commands is the tracking cost of the realised input plus S on the commands.
+  Eigen::VectorXd g(n);
+  const double withS = lagged.trackingCost(U, X0, g.data());
+  const double tracking = plain.trackingCost(realised, X0, g.data()) - Ts * realised.dot(
+      Eigen::VectorXd(s.positionMpc.S.replicate(plain.steps(), 1)).cwiseProduct(realised));
+  const double inputCost = Ts * U.dot(Eigen::VectorXd(s.positionMpc.S.replicate(plain.steps(), 1)).cwiseProduct(U));
+  EXPECT_NEAR(withS, tracking + inputCost, 1e-9 * std::abs(withS));
+  // A known sequence of realised input enters through the plain model's maps.
+  const Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(plain.steps(), 1.0, 0.1);
+  EXPECT_LT((lagged.composeOverPeriods(f).end - plain.composeOverPeriods(f).end).norm(), 1e-12);
+}

@@ -535,7 +535,7 @@ const BadCase kBadCases[] = {
     {"unknown start", R"({"reference": {"start": "running"}})",
      R"(reference.start: unknown start state "running" (expected "auto", "rest" or "moving"))"},
     {"unknown lag model", R"({"position_mpc": {"lag_model": "guess"}})",
-     R"(position_mpc.lag_model: unknown lag model "guess" (expected "none", "held" or "decaying"))"},
+     R"(position_mpc.lag_model: unknown lag model "guess" (expected "none", "held", "decaying" or "filtered"))"},
     // the estimator, its sensors and the chance margins
     {"negative accelerometer sigma", R"({"sensors": {"accel_sigma": -0.1}})", "sensors.accel_sigma: must be in [0, 100] (got -0.1)"},
     {"negative fix rate", R"({"sensors": {"fix_rate": -5}})", "sensors.fix_rate: must be >= 0 (got -5)"},

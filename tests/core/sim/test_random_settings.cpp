@@ -3,10 +3,12 @@
 // obstacles, each to be collision-free along the whole path or warned of by name before it flies,
 // and none diverging.
 //
-// NOT YET MET (docs/continuous-path.md, "Random legal settings"): 3-7 of 40 draws still collide
-// and 0-2 diverge, depending on the seed, so this is an opt-in diagnostic rather than a gate:
-// MPC_RANDOM_SETTINGS=1 runs it (MPC_RANDOM_SETTINGS_SEED, _COUNT; _DUMP=DIR saves each failing
-// draw as a scenario file for mpc-sim).
+// Flown with position_mpc.lag_model "filtered" (the attitude loop's lag of every command in the
+// prediction, identified from the attitude MPC's settings): with the default "decaying" 4 of
+// these 40 draws collide and 1 diverges. The filtered model does not yet keep every seed's draws
+// clear (docs/continuous-path.md, "Random legal settings": 7 of 440 over 11 seeds), so this gate
+// is one seed; MPC_RANDOM_SETTINGS_SEED, _COUNT and _LAG (none/held/decaying/filtered) fly others,
+// _DUMP=DIR saves each failing draw as a scenario file for mpc-sim.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -35,6 +37,12 @@ Scenario draw(std::mt19937_64& rng) {
   s.attitudeMpc.lambda = uniform(0.5, 3);
   s.attitudeMpc.alpha = uniform(0.05, 0.5);
   s.reference.speed = uniform(0.3, 2);
+  if (const char* lag = std::getenv("MPC_RANDOM_SETTINGS_LAG")) {
+    for (LagModel m : {LagModel::None, LagModel::Held, LagModel::Decaying, LagModel::Filtered})
+      if (std::string(lag) == toString(m)) s.positionMpc.lagModel = m;
+  } else {
+    s.positionMpc.lagModel = LagModel::Filtered;
+  }
   return s;
 }
 
@@ -55,9 +63,6 @@ const char* environment(const char* name, const char* otherwise) {
 }  // namespace
 
 TEST(RandomSettings, EveryDrawKeepsClearOrIsWarnedOfByName) {
-  if (!std::getenv("MPC_RANDOM_SETTINGS")) {
-    GTEST_SKIP() << "opt-in diagnostic, not yet met: set MPC_RANDOM_SETTINGS=1";
-  }
   const std::uint64_t seed = std::strtoull(environment("MPC_RANDOM_SETTINGS_SEED", "20261224"), nullptr, 10);
   const int count = std::atoi(environment("MPC_RANDOM_SETTINGS_COUNT", "40"));
   const std::string dump = environment("MPC_RANDOM_SETTINGS_DUMP", "");

@@ -1,0 +1,38 @@
+#include "core/control/attitude_lag.hpp"
+
+#include <cmath>
+
+#include "core/control/attitude_mpc.hpp"
+#include "core/plant/so3.hpp"
+
+namespace mpc {
+
+namespace {
+constexpr int kSubsteps = 10;  // per sample, as the plant's integration
+constexpr double kSlowest = 0.999;  // of the step left after a sample: taken as this
+}  // namespace
+
+double attitudeLagTime(const VehicleParams& vehicle, const AttitudeMpcParams& params, double sampleTime, double tilt) {
+  AttitudeMpc mpc(vehicle, params, sampleTime);
+  const Mat3 Rd = expSO3(Vec3(tilt, 0.0, 0.0));
+  VehicleState state;
+  const double hover = vehicle.mass * vehicle.gravity;
+  const double h = sampleTime / kSubsteps;
+  // The thrust direction's error along the step's, (R - Rd) e3 . (I - Rd) e3 / |(I - Rd) e3|^2.
+  const Vec3 initial = (Mat3::Identity() - Rd) * Vec3::UnitZ();
+  const auto error = [&](const Mat3& R) { return ((R - Rd) * Vec3::UnitZ()).dot(initial) / initial.squaredNorm(); };
+  // The step's sample, with Rd's rate and acceleration by backward differences as the simulation takes them.
+  const Vec3 omegaD = logSO3(Rd) / sampleTime, omegaDotD = omegaD / sampleTime;
+  const AttitudeMpcResult att = mpc.solve(state.attitude, state.angularVelocity, Rd, omegaD, omegaDotD);
+  Vec3 torque = att.gamma + omegaD.cross(vehicle.inertia.cwiseProduct(omegaD)) + vehicle.inertia.cwiseProduct(omegaDotD);
+  if (!torque.allFinite()) torque.setZero();
+  for (int i = 0; i < kSubsteps; ++i) state = integratePlant(vehicle, state, hover, torque, h, 1);
+  // The first-order lag whose realised input is as far along at the next sample, where the next
+  // plan starts from it: exp(-Ts / tau) = the error left.
+  const double left = error(state.attitude);
+  if (!(left > 0.0)) return 0.0;
+  if (left >= kSlowest) return -sampleTime / std::log(kSlowest);
+  return -sampleTime / std::log(left);
+}
+
+}  // namespace mpc

@@ -1,0 +1,17 @@
+#pragma once
+// How long the attitude loop takes to realise a new thrust direction: the position loop's
+// prediction of its own input lag (LagModel::Filtered, docs/continuous-path.md).
+#include "core/control/controller_params.hpp"
+#include "core/plant/vehicle.hpp"
+
+namespace mpc {
+
+// The attitude MPC with these settings, on this vehicle, against a step of the desired attitude
+// as the position loop makes one at a sample (Rd's rate by backward differences, as in the
+// simulation): the time constant of the first-order lag that leaves as much of the step at the
+// next sample, where the next plan starts. The loop's feed-forward does most of a step within that
+// period, then overshoots and creeps back, which a longer fit would average into a lag the next
+// plans do not see (measured on random settings: docs/continuous-path.md). `tilt`: the step, rad.
+double attitudeLagTime(const VehicleParams& vehicle, const AttitudeMpcParams& params, double sampleTime, double tilt);
+
+}  // namespace mpc
