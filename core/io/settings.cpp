@@ -259,7 +259,7 @@ void uncertainWorld(Table& t) {
   t.vector("environment.wind.gusts[i].amplitude", {"Gust x", "Gust y", "Gust z"}, "m/s", kSpeed,
            {-10, 10, 1, SettingScale::Linear}, "Peak wind of the gust, paper frame.",
            [](auto& s, std::size_t i) -> auto& { return s.environment.wind.gusts[i].amplitude; });
-  t.group(SettingGroup::Environment, SettingApply::Live);
+  t.group(SettingGroup::Estimator, SettingApply::Live);
   t.number("sensors.position_sigma", "Position noise σ", "m", kSensorNoise, {0, 0.5, 3, SettingScale::Linear},
            "Standard deviation of the measured position, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.positionSigma; });
@@ -324,6 +324,7 @@ const char* toString(SettingGroup group) {
     case SettingGroup::Run: return "run";
     case SettingGroup::Environment: return "environment";
     case SettingGroup::Advanced: return "advanced";
+    case SettingGroup::Estimator: return "estimator";
   }
   return "advanced";
 }
@@ -338,6 +339,7 @@ const char* groupLabel(SettingGroup group) {
     case SettingGroup::Run: return "Run";
     case SettingGroup::Environment: return "Environment";
     case SettingGroup::Advanced: return "Advanced";
+    case SettingGroup::Estimator: return "Estimator";
   }
   return "Advanced";
 }

@@ -22,8 +22,10 @@ namespace mpc {
 
 // Advanced is kept for old code only: every setting now belongs to the group of the part of the
 // file it configures, and Setting::advanced marks the rarely changed ones.
-enum class SettingGroup { Vehicle, Reference, PositionMpc, AttitudeMpc, Obstacles, Run, Environment, Advanced };
-const char* toString(SettingGroup group);  // "vehicle", "reference", "position_mpc", ...
+// Estimator: the sensors and the state estimator (docs/estimation.md), with the collision risk
+// the estimate's covariance sets the margins from.
+enum class SettingGroup { Vehicle, Reference, PositionMpc, AttitudeMpc, Obstacles, Run, Environment, Advanced, Estimator };
+const char* toString(SettingGroup group);  // "vehicle", "reference", "position_mpc", ..., "estimator"
 const char* groupLabel(SettingGroup group);  // "Vehicle", "Position MPC", ...
 
 enum class SettingScale { Linear, Log };

@@ -12,8 +12,7 @@ constexpr Display kNoiseDisplay{0, 1, 3, SettingScale::Linear};
 }  // namespace
 
 void estimation(Table& t) {
-  t.group(SettingGroup::Environment, SettingApply::Restart);
-  t.advanced();
+  t.group(SettingGroup::Estimator, SettingApply::Restart);
   constexpr std::array<SensorPreset, 4> presets{SensorPreset::Custom, SensorPreset::Ideal, SensorPreset::Rtk,
                                                 SensorPreset::Gnss};
   t.choice("sensors.preset", "Sensor preset", presets,
@@ -23,6 +22,7 @@ void estimation(Table& t) {
   t.last().set = [presets](Scenario& sc, std::size_t, double v) {
     applySensorPreset(sc.sensors, presets[static_cast<std::size_t>(std::lround(v))]);
   };
+  t.advanced();  // the figures a preset sets
   t.number("sensors.accel_sigma", "Accelerometer noise σ", "m/s²", kSensorNoise, kNoiseDisplay,
            "Standard deviation of the accelerometer's sample, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.accelSigma; });
@@ -39,7 +39,7 @@ void estimation(Table& t) {
            "Rate of the position and velocity fixes (rounded to whole control samples); 0: one every sample.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.fixRate; });
 
-  t.group(SettingGroup::Environment, SettingApply::Restart);
+  t.group(SettingGroup::Estimator, SettingApply::Restart);
   t.choice("estimator.kind", "Estimator",
            std::array<EstimatorKind, 2>{EstimatorKind::Kalman, EstimatorKind::None},
            "kalman: the controllers fly on a Kalman filter's estimate; none: on the raw measurement (the paper).",
@@ -57,7 +57,7 @@ void estimation(Table& t) {
            "How fast the filter lets the disturbance acceleration change (its random walk).",
            [](auto& s, std::size_t) -> auto& { return s.estimator.disturbanceWalk; });
 
-  t.group(SettingGroup::Obstacles);
+  t.group(SettingGroup::Estimator);
   t.number("position_mpc.collision_risk", "Collision risk", "", kRisk, {1e-5, 0.5, 5, SettingScale::Log},
            "Probability per flight the obstacle margins allow; each obstacle grows by the estimate's σ along its "
            "normal times Φ⁻¹(1 − risk / obstacles); null: off (only the safety margin).",

@@ -113,9 +113,11 @@ void SettingField::buildNumber(QWidget* parent) {
     emit edited(lastFinite_);
   });
   if (!s.legal.infinityAllowed) return;
-  infinite_ = new QCheckBox(QString::fromUtf8("\xE2\x88\x9E"), row_);  // ∞
+  // Null is "no limit" for an unbounded setting; for a bounded one (a probability) it is "off".
+  const bool off = std::isfinite(s.legal.max);
+  infinite_ = new QCheckBox(off ? tr("off") : QString::fromUtf8("\xE2\x88\x9E"), row_);  // ∞
   infinite_->setObjectName(QString::fromStdString(s.path) + QStringLiteral(".infinite"));
-  infinite_->setToolTip(tr("No limit (null in the file)"));
+  infinite_->setToolTip(off ? tr("Off (null in the file)") : tr("No limit (null in the file)"));
   row_->layout()->addWidget(infinite_);
   connect(infinite_, &QCheckBox::toggled, this, [this](bool unlimited) {
     row_->slider()->setEnabled(!unlimited);

@@ -29,7 +29,7 @@ using mpc::SettingGroup;
 // The panel's order: what an operator changes while watching a flight first.
 constexpr SettingGroup kOrder[] = {SettingGroup::Obstacles, SettingGroup::PositionMpc, SettingGroup::AttitudeMpc,
                                    SettingGroup::Reference, SettingGroup::Run,         SettingGroup::Vehicle,
-                                   SettingGroup::Environment};
+                                   SettingGroup::Environment, SettingGroup::Estimator};
 
 QString pathOf(const mpc::Setting& s) { return QString::fromStdString(s.path); }
 
