@@ -39,7 +39,7 @@ PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   layout->setSpacing(2);
-  charts_.reserve(8);  // Chart& references stay valid while building
+  charts_.reserve(10);  // Chart& references stay valid while building
   // The kept runs' colours, above the charts: a legend entry per run in a 340 px chart would be
   // elided to nothing.
   key_ = new QLabel(this);
@@ -90,6 +90,15 @@ PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
   Chart& solve = addChart("solve", tr("Solve time"), "ms");
   addSeries(solve, "pos_solve_ms", tr("position"), kZ);
   addSeries(solve, "att_solve_ms", tr("attitude"), kY);
+
+  // What the controllers flew on (docs/estimation.md): how far the estimate is from the truth, and
+  // the force the filter attributes to wind, drag or a wrong mass.
+  Chart& estimate = addChart("estimate", tr("Estimation error"), "m");
+  addSeries(estimate, "est_error", "|x\xCC\x82 \xE2\x88\x92 x|", kNorm);
+  Chart& disturbance = addChart("disturbance", tr("Disturbance estimate"), "m/s\xC2\xB2");
+  addSeries(disturbance, "dx_est", "dx", kX);
+  addSeries(disturbance, "dy_est", "dy", kY);
+  addSeries(disturbance, "dz_est", "dz", kZ);
 
   for (Chart& c : charts_)
     c.cursor = addSeries(c, QStringLiteral("cursor_%1").arg(c.view->objectName()), QString(), QColor(0xe0, 0x8a, 0x00), true);
@@ -249,7 +258,7 @@ void PlotsPanel::appendRecords(const std::vector<mpc::SampleRecord>& records) {
   if (records.empty()) return;
   // One batch per series: QLineSeries::append(QList) repaints once, per-point append would
   // repaint per sample.
-  QList<QPointF> ex, ey, ez, en, thrust, t1, t2, t3, ux, uy, uz, clearance, l1, l1b, l2, l2b, ps, as;
+  QList<QPointF> ex, ey, ez, en, thrust, t1, t2, t3, ux, uy, uz, clearance, l1, l1b, l2, l2b, ps, as, ee, dx, dy, dz;
   for (const mpc::SampleRecord& r : records) {
     const mpc::Vec3 e = r.state.position - r.referencePosition;
     const double t = r.t;
@@ -286,6 +295,13 @@ void PlotsPanel::appendRecords(const std::vector<mpc::SampleRecord>& records) {
     extend(charts_[6], r.L2Bound);
     extend(charts_[7], r.positionSolveMs);
     extend(charts_[7], r.attitudeSolveMs);
+    const double estimateError = (r.estimated.position - r.state.position).norm();
+    ee.append({t, estimateError});
+    dx.append({t, r.disturbanceEstimate.x()});
+    dy.append({t, r.disturbanceEstimate.y()});
+    dz.append({t, r.disturbanceEstimate.z()});
+    extend(charts_[8], estimateError);
+    for (int k = 0; k < 3; ++k) extend(charts_[9], r.disturbanceEstimate(k));
   }
   if (samples_ == 0) tFirst_ = records.front().t;
   tLast_ = records.back().t;
@@ -293,7 +309,8 @@ void PlotsPanel::appendRecords(const std::vector<mpc::SampleRecord>& records) {
   const std::pair<const char*, QList<QPointF>*> batches[] = {
       {"error_x", &ex}, {"error_y", &ey}, {"error_z", &ez}, {"error_norm", &en}, {"thrust", &thrust},
       {"tau1", &t1}, {"tau2", &t2}, {"tau3", &t3}, {"ux", &ux}, {"uy", &uy}, {"uz", &uz}, {"clearance", &clearance}, {"L1", &l1}, {"L1_bound", &l1b},
-      {"L2", &l2}, {"L2_bound", &l2b}, {"pos_solve_ms", &ps}, {"att_solve_ms", &as}};
+      {"L2", &l2}, {"L2_bound", &l2b}, {"pos_solve_ms", &ps}, {"att_solve_ms", &as}, {"est_error", &ee},
+      {"dx_est", &dx}, {"dy_est", &dy}, {"dz_est", &dz}};
   for (const auto& [name, points] : batches)
     if (!points->isEmpty()) series(QLatin1String(name))->append(*points);
   updateAxes();
@@ -311,11 +328,13 @@ const Quantity kOverlayQuantities[] = {
     [](const mpc::SampleRecord& r) { return r.minClearance; },
     [](const mpc::SampleRecord& r) { return r.L1; },
     [](const mpc::SampleRecord& r) { return r.L2; },
-    [](const mpc::SampleRecord& r) { return r.positionSolveMs; }};
+    [](const mpc::SampleRecord& r) { return r.positionSolveMs; },
+    [](const mpc::SampleRecord& r) { return (r.estimated.position - r.state.position).norm(); },
+    [](const mpc::SampleRecord& r) { return r.disturbanceEstimate.norm(); }};
 }  // namespace
 
 void PlotsPanel::setOverlays(const std::vector<Overlay>& overlays) {
-  static_assert(std::size(kOverlayQuantities) == 8, "one overlay quantity per chart");
+  static_assert(std::size(kOverlayQuantities) == 10, "one overlay quantity per chart");
   for (Chart& c : charts_) {
     for (QLineSeries* s : c.overlays) {
       c.view->chart()->removeSeries(s);
@@ -376,7 +395,7 @@ void PlotsPanel::setOverlays(const std::vector<Overlay>& overlays) {
                .arg(o.colour.name())
                .arg(++number)
                .arg(o.label.toHtmlEscaped());
-  key_->setText(tr("Kept runs (|e|, T, |\u0393|, |u|, clearance, L\u2081, L\u2082, position solve): %1")
+  key_->setText(tr("Kept runs (|e|, T, |\u0393|, |u|, clearance, L\u2081, L\u2082, position solve, estimation error, |d|): %1")
                     .arg(key.join(QStringLiteral(" &nbsp; "))));
   key_->setVisible(!overlays.empty());
   updateAxes();

@@ -1,7 +1,7 @@
 #pragma once
 // Live plots of the run beside the 3D view: tracking error, thrust, torques, the position control u
 // with its bounds, clearance,
-// both contraction conditions and the solve times. Fed from the worker's records on the GUI thread
+// both contraction conditions, the solve times, the estimation error and the disturbance estimate. Fed from the worker's records on the GUI thread
 // at a modest rate: each poll appends only the records it has not seen, so the cost per poll is the
 // new samples, not the run.
 #include <cstdint>
@@ -51,14 +51,15 @@ class PlotsPanel : public QWidget {
   void setFinished(bool finished);
   static constexpr double kWindow = 10.0;  // s
 
-  // Series by name ("error_x", "error_norm", "thrust", "tau1", "ux", "ux_min", "clearance", "L1", "L1_bound", ...).
+  // Series by name ("error_x", "error_norm", "thrust", "tau1", "ux", "ux_min", "clearance", "L1", "L1_bound", ...,
+  // "est_error", "dx_est").
   QLineSeries* series(const QString& name) const;
   QChartView* chartView(const QString& name) const;  // "error", "thrust", "torque", ...
   std::vector<QChartView*> chartViews() const { return views_; }
   size_t sampleCount() const { return samples_; }
 
   // Kept runs drawn over the live curves, each in its own colour: one quantity per chart (|e|,
-  // T, |Gamma|, |u|, clearance, L1, L2, position solve time), with a key of colours above.
+  // T, |Gamma|, |u|, clearance, L1, L2, position solve time, estimation error, |d|), with a key of colours above.
   struct Overlay {
     QString label;
     QColor colour;
