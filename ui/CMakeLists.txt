@@ -55,11 +55,14 @@ add_library(mpc_ui STATIC
   view/obstacle_chunk.cpp
   view/envelope_layer.hpp
   view/envelope_layer.cpp
+  view/estimate_layer.hpp
+  view/estimate_layer.cpp
   view/motion_layer.hpp
   view/motion_layer.cpp
   view/scene_view.hpp
   view/scene_view.cpp
   view/scene_view_picking.cpp
+  view/scene_view_hud.cpp
   view/edit_mode.hpp
   view/edit_mode.cpp
   view/reference_edit_mode.hpp

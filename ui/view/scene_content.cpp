@@ -19,6 +19,7 @@
 
 #include "ui/display_frame.hpp"
 #include "ui/view/envelope_layer.hpp"
+#include "ui/view/estimate_layer.hpp"
 #include "ui/view/motion_layer.hpp"
 #include "ui/view/obstacle_layer.hpp"
 #include "ui/view/label_placer.hpp"
@@ -133,6 +134,8 @@ SceneContent::SceneContent() {
 
   buildAxes();
   buildVehicle();
+  estimate_ = std::make_unique<EstimateLayer>(vehicleSize_.get());
+  root_->addChild(estimate_->root());
 
   // Wire sphere of radius 1, scaled to the detection range: 3 great circles and 2 latitudes.
   std::vector<osg::Vec3d> v;
@@ -330,6 +333,7 @@ double SceneContent::drawnTop() const { return std::min({contentLo_.z(), gridPla
 void SceneContent::rebuildObstacleGeometry() {
   const double zBottom = std::max({contentHi_.z(), gridPlaneZ_}) + 2.0;
   obstacles_->set(obstacleData_, selectedObstacle_, detected_, drawnTop(), zBottom, px(13.0));
+  estimate_->setObstacles(obstacleData_, drawnTop(), zBottom);
   rebuildSelectionDrop();
   rebuildMotion();
 }
@@ -361,6 +365,7 @@ void SceneContent::rebuildSelectionDrop() {
 void SceneContent::setObstacleTime(double t) {
   obstacles_->setTime(t);
   motion_->setTime(t);
+  estimate_->setTime(t);
 }
 
 void SceneContent::setWind(const mpc::WindParams& wind) {

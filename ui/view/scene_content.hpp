@@ -23,6 +23,7 @@
 namespace mpcui {
 
 class EnvelopeLayer;
+class EstimateLayer;
 class MotionLayer;
 class ObstacleLayer;
 
@@ -85,6 +86,9 @@ class SceneContent {
   // The last Monte Carlo study's paths (envelope_layer.hpp).
   EnvelopeLayer& envelope() { return *envelope_; }
   const EnvelopeLayer& envelope() const { return *envelope_; }
+  // The estimate's ghost, ellipsoid and the obstacles' margin shells (estimate_layer.hpp).
+  EstimateLayer& estimate() { return *estimate_; }
+  const EstimateLayer& estimate() const { return *estimate_; }
   // Paper z of the top of the drawn cylinders (smaller is higher).
   double drawnTop() const;
   // Inclusion geofences of an imported mission, drawn as closed lines at the grid plane.
@@ -132,6 +136,7 @@ class SceneContent {
   std::unique_ptr<ObstacleLayer> obstacles_;
   std::unique_ptr<MotionLayer> motion_;
   std::unique_ptr<EnvelopeLayer> envelope_;
+  std::unique_ptr<EstimateLayer> estimate_;
   mpc::WindParams wind_;
   osg::ref_ptr<osg::Group> boundaries_;
   osg::ref_ptr<osg::MatrixTransform> vehicle_;

@@ -16,6 +16,7 @@
 #include "ui/display_frame.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/sim/simulation_worker.hpp"
+#include "ui/view/estimate_layer.hpp"
 #include "ui/view/place_obstacle_mode.hpp"
 #include "ui/view/reference_edit_mode.hpp"
 #include "ui/view/select_move_mode.hpp"
@@ -55,6 +56,31 @@ SceneView::SceneView(ScenarioDocument* document, QWidget* parent)
   setMouseTracking(true);  // the pointer on the edit plane, for the status bar
   setMinimumSize(320, 240);
 
+  setUpViewer();
+  modes_.push_back(std::make_unique<SelectMoveMode>(*this, *document_));
+  modes_.push_back(std::make_unique<ReferenceEditMode>(*this, *document_));
+  modes_.push_back(std::make_unique<PlaceObstacleMode>(*this, *document_, mpc::ObstacleShape::Sphere));
+  modes_.push_back(std::make_unique<PlaceObstacleMode>(*this, *document_, mpc::ObstacleShape::Cylinder));
+
+  if (!document_->scenario().reference.waypoints.empty())
+    editPlaneZ_ = document_->scenario().reference.waypoints.front().z();
+
+  connectDocument();
+  rebuildGrid();
+  rebuildReference();
+  rebuildObstacles();
+  if (!document_->scenario().reference.waypoints.empty()) {
+    mpc::VehicleState s;
+    s.position = document_->scenario().reference.waypoints.front();
+    content_->setVehicle(s);
+  }
+  viewIso();
+
+  buildHud();
+  startFrameTimer();
+}
+
+void SceneView::setUpViewer() {
   // One viewer for this widget, rendering into Qt's context from paintGL (single GL thread).
   viewer_ = new osgViewer::Viewer;
   viewer_->setThreadingModel(osgViewer::ViewerBase::SingleThreaded);
@@ -78,14 +104,10 @@ SceneView::SceneView(ScenarioDocument* document, QWidget* parent)
   viewer_->setCameraManipulator(manipulator_, false);
   updateProjection();
 
-  modes_.push_back(std::make_unique<SelectMoveMode>(*this, *document_));
-  modes_.push_back(std::make_unique<ReferenceEditMode>(*this, *document_));
-  modes_.push_back(std::make_unique<PlaceObstacleMode>(*this, *document_, mpc::ObstacleShape::Sphere));
-  modes_.push_back(std::make_unique<PlaceObstacleMode>(*this, *document_, mpc::ObstacleShape::Cylinder));
+}
 
-  if (!document_->scenario().reference.waypoints.empty())
-    editPlaneZ_ = document_->scenario().reference.waypoints.front().z();
-
+// The document's changes redrawn: each signal rebuilds only the parts it can have changed.
+void SceneView::connectDocument() {
   connect(document_, &ScenarioDocument::referenceChanged, this, [this] {
     rebuildGrid();
     rebuildReference();
@@ -119,47 +141,9 @@ SceneView::SceneView(ScenarioDocument* document, QWidget* parent)
     rebuildObstacles();
     fitAll();
   });
+}
 
-  rebuildGrid();
-  rebuildReference();
-  rebuildObstacles();
-  if (!document_->scenario().reference.waypoints.empty()) {
-    mpc::VehicleState s;
-    s.position = document_->scenario().reference.waypoints.front();
-    content_->setVehicle(s);
-  }
-  viewIso();
-
-  auto makeLabel = [this](const char* css) {
-    auto* l = new QLabel(this);
-    l->setAttribute(Qt::WA_TransparentForMouseEvents);
-    l->setTextFormat(Qt::RichText);
-    l->setStyleSheet(QLatin1String(css));
-    return l;
-  };
-  hudStatus_ = makeLabel("QLabel { color: #f2f2f2; background: transparent; font-weight: bold; }");
-  hudStatus_->setObjectName(QStringLiteral("hudStatus"));
-  hudStatus_->setTextFormat(Qt::PlainText);
-  hudStatus_->setWordWrap(true);  // a narrow view wraps the line: the collision note (first) stays in sight
-  hudTool_ = makeLabel("QLabel { color: #c0c8d0; background: transparent; }");
-  hudLegend_ = makeLabel("QLabel { color: #c0c8d0; background: transparent; }");
-  auto css = [](const osg::Vec4& c) { return QColor::fromRgbF(c.r(), c.g(), c.b()).name(); };
-  hudLegend_->setText(QStringLiteral("<span style='color:%1'>\u2014 reference path (drag the handles)</span><br>"
-                                     "<span style='color:%2'>\u2014 flown trail</span> "
-                                     "<span style='color:%3'>(red: inside an obstacle)</span><br>"
-                                     "<span style='color:%4'>\u2014 position MPC prediction</span><br>"
-                                     "axes: x, y, z down; altitude = \u2212z")
-                          .arg(css(colours::path()), css(colours::trail()), css(colours::trailInside()),
-                               css(colours::prediction())));
-  auto* overlay = new QVBoxLayout(this);
-  overlay->setContentsMargins(10, 8, 10, 8);
-  overlay->setSpacing(2);
-  overlay->addWidget(hudStatus_);
-  overlay->addWidget(hudTool_);
-  overlay->addStretch(1);
-  overlay->addWidget(hudLegend_);
-  setHudText(QStringLiteral("t = 0.00 s   paused"));
-
+void SceneView::startFrameTimer() {
   auto* tick = new QTimer(this);
   tick->setTimerType(Qt::PreciseTimer);  // a coarse 16 ms timer drifts to 50-55 Hz
   tick->setInterval(16);
@@ -291,6 +275,10 @@ void SceneView::applySnapshot(const SimSnapshot& snapshot, const std::vector<mpc
   content_->setObstacleTime(snapshot.time);  // 0 after a reset: the scenario's centres
   content_->setPrediction(snapshot.state.position, snapshot.predictedPath);
   content_->setDetectionRange(snapshot.scenario.detectionRange, snapshot.state.position);
+  if (snapshot.haveRecord)
+    showEstimate(snapshot.last, snapshot.scenario);
+  else
+    showEstimate(mpc::SampleRecord{}, snapshot.scenario);  // no estimate before the first step
   // Undetected obstacles are drawn faint; the list follows the simulation's obstacles, which
   // trail the document's by at most one control period.
   std::vector<bool> detected = snapshot.detected;
@@ -313,7 +301,17 @@ void SceneView::showReplay(const mpc::SampleRecord& record, const std::vector<mp
   content_->setObstacleTime(record.t);
   content_->setPrediction(record.state.position, plan);
   content_->setDetectionRange(detectionRange, record.state.position);
+  showEstimate(record, document_->scenario());
   requestFrame();
+}
+
+void SceneView::showEstimate(const mpc::SampleRecord& record, const mpc::Scenario& scenario) {
+  content_->estimate().setEstimate(record.state, record.estimated, record.estimateCovariance);
+  // What the controller keeps from each surface: the safety margin (constraint mode only) and the
+  // chance margin of this sample.
+  const double safety =
+      scenario.avoidance == mpc::AvoidanceMode::Constraints ? scenario.positionMpc.safetyMargin : 0.0;
+  content_->estimate().setMargin(safety + record.margin, record.estimated.position);
 }
 
 void SceneView::showObstaclesAt(double t) {
@@ -329,22 +327,6 @@ void SceneView::setOverlays(const std::vector<OverlayPath>& overlays) {
 void SceneView::setEnvelope(const std::vector<EnvelopePath>& paths) {
   content_->envelope().set(paths);
   requestFrame();
-}
-
-void SceneView::setHudText(const QString& status) {
-  hudText_ = status;
-  if (hudStatus_->text() != status) hudStatus_->setText(status);
-  const QString tool = QStringLiteral("Tool: ") + activeMode()->name();
-  if (hudTool_->text() != tool) hudTool_->setText(tool);
-}
-
-QImage SceneView::renderImage() {
-  QImage image = grabFramebuffer();
-  if (image.isNull()) return image;
-  QPainter painter(&image);  // the image carries the device pixel ratio: logical coordinates
-  for (QLabel* label : {hudStatus_, hudTool_, hudLegend_})
-    if (label->isVisible()) label->render(&painter, label->pos(), QRegion(), QWidget::DrawChildren);
-  return image;
 }
 
 // ---------------------------------------------------------------------------------------------

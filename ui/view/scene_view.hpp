@@ -123,9 +123,17 @@ class SceneView : public QOpenGLWidget {
   void keyPressEvent(QKeyEvent* event) override;
 
  private:
+  // The constructor's parts: the OSG viewer and camera, the document's signals, the text
+  // overlay (scene_view_hud.cpp) and the frame timer.
+  void setUpViewer();
+  void connectDocument();
+  void buildHud();
+  void startFrameTimer();
   void rebuildReference();
   void rebuildObstacles();
   void rebuildGrid();
+  // The estimate's ghost and ellipsoid and the margin shells of a sample (estimate_layer.hpp).
+  void showEstimate(const mpc::SampleRecord& record, const mpc::Scenario& scenario);
   void contentBounds(mpc::Vec3* lo, mpc::Vec3* hi) const;
   void setCameraLookAt(const osg::Vec3d& eye, const osg::Vec3d& center, const osg::Vec3d& up);
   void syncCameraMatrices() const;
