@@ -5,9 +5,14 @@
 // legal radius. MPC_UI_ZOOM=N turns the wheel N notches towards the scene first (a near view);
 // MPC_UI_SHOT=NAME saves the view as NAME.png (saveShot) before the orbit. MPC_UI_SPEED=5 flies at 5x real time.
 // MPC_UI_PLOTS=0 closes the plots dock (open by default).
+// It also prints the GUI thread's CPU time per frame (plots open minus closed is the plots' share)
+// and the label placer's own cost per frame, replaying the last frame's labels through it.
+#include <ctime>
+
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QEventLoop>
+#include <QFile>
 #include <QTimer>
 #include <QWheelEvent>
 
@@ -19,6 +24,37 @@
 #include "ui_test_support.hpp"
 
 using namespace mpcui;
+
+namespace {
+
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// The placer's bookkeeping for one frame (record every label, then resolve), with the labels of
+// the last frame drawn; the cull callback's projection per label comes on top (a few matrix
+// products).
+double labelPlacerMicroseconds(const SceneView& view) {
+  auto& placer = const_cast<LabelPlacer&>(view.labels());
+  const std::vector<LabelPlacer::Label> labels = placer.lastFrame();
+  constexpr int kRounds = 2000;
+  QElapsedTimer t;
+  t.start();
+  for (int i = 0; i < kRounds; ++i) {
+    for (const LabelPlacer::Label& l : labels) placer.record(l.text, l.rect, l.priority);
+    placer.resolve();
+  }
+  return static_cast<double>(t.nsecsElapsed()) * 1e-3 / kRounds;
+}
+
+QString loadAverage() {
+  QFile f(QStringLiteral("/proc/loadavg"));
+  return f.open(QIODevice::ReadOnly) ? QString::fromLatin1(f.readAll()).section(QLatin1Char(' '), 0, 2) : QString();
+}
+
+}  // namespace
 
 class FrameRateTest : public QObject {
   Q_OBJECT
@@ -87,6 +123,7 @@ void FrameRateTest::orbitWhileSimulatingAtRealTime() {
   const double t0 = w->worker()->snapshot().time;
   QElapsedTimer clock;
   clock.start();
+  const double cpu0 = threadCpuSeconds();
   // The orbit is driven from the event loop: QTest::qWait sleeps in 10 ms slices, which would
   // cap the measured rate by itself.
   int k = 0;
@@ -103,12 +140,17 @@ void FrameRateTest::orbitWhileSimulatingAtRealTime() {
   orbit.stop();
   test::release(view, start);
   const double seconds = clock.elapsed() / 1000.0;
-  const double fps = (view->framesRendered() - frames0) / seconds;
+  const int frames = view->framesRendered() - frames0;
+  const double guiMsPerFrame = (threadCpuSeconds() - cpu0) * 1e3 / std::max(1, frames);
+  const double fps = frames / seconds;
   const double rtf = (w->worker()->snapshot().time - t0) / seconds;
   w->worker()->pause();
   qInfo("frame rate while orbiting and simulating: %.1f fps (view %dx%d logical, dpr %.1f); "
         "simulation advanced at %.2fx real time",
         fps, view->width(), view->height(), view->devicePixelRatioF(), rtf);
+  qInfo("GUI thread CPU %.2f ms per frame (plots dock %s); label placer %.1f us per frame (%zu labels); load %s",
+        guiMsPerFrame, plotsDock->isVisible() ? "open" : "closed", labelPlacerMicroseconds(*view),
+        view->labels().lastFrame().size(), qPrintable(loadAverage()));
   const double minimum = qEnvironmentVariableIsSet("MPC_UI_MIN_FPS") ? qEnvironmentVariable("MPC_UI_MIN_FPS").toDouble() : 24.0;
   QVERIFY2(fps >= minimum, qPrintable(QStringLiteral("%1 fps < %2").arg(fps).arg(minimum)));
 }
