@@ -3,7 +3,7 @@ mpc_core_test(test_plant unit 60 plant/test_so3.cpp plant/test_vehicle.cpp plant
 mpc_core_test(test_reference unit 60 control/test_reference.cpp)
 mpc_core_test(test_position_mpc unit 120 control/test_position_mpc.cpp)
 mpc_core_test(test_attitude_mpc unit 120 control/test_attitude_mpc.cpp)
-mpc_core_test(test_scenario_io unit 60 io/test_scenario_io.cpp io/test_scenario_edit.cpp io/test_settings.cpp io/test_comparison_io.cpp)
+mpc_core_test(test_scenario_io unit 60 io/test_scenario_io.cpp io/test_scenario_edit.cpp io/test_settings.cpp io/test_comparison_io.cpp io/test_golden_files.cpp)
 mpc_core_test(test_run_csv unit 60 sim/test_run_csv.cpp sim/test_study_stream.cpp)
 mpc_core_test(test_output_file unit 60 io/test_output_file.cpp)
 mpc_core_test(test_sweep_grid unit 60 sim/test_sweep.cpp)
