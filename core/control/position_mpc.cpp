@@ -51,6 +51,15 @@ constexpr int kMaxRounds = 8;
 constexpr double kInsideTolerance = 0.005;
 // Bounds within this distance of being active in a candidate plan enter the problem.
 constexpr double kBoundBand = 1.0;
+// While the vehicle is inside an inflated obstacle, the first control moves at most this far from
+// the one applied at the last sample (per axis). Inside, the problem's solution is not continuous
+// in the estimate (there is more than one way out, and a fix moves the estimate by centimetres to
+// decimetres), and a bound-to-bound swing of u turns the desired attitude by up to 0.5 rad in one
+// sample, which the feed-forward I dOmega_d/dt turns into a torque kick the attitude loop then
+// takes a second to recover from. 1.5 is the swing whose feed-forward stays within the attitude
+// MPC's own torque bounds at the paper's values: dtheta = gamma_max Ts^2 / I = 2 * 0.01 / 0.32 rad,
+// du = dtheta m g / k1 = 0.0625 * 78.5 / 3.2 (docs/estimation.md, "Recovery").
+constexpr double kRecoverySlew = 1.5;
 
 }  // namespace
 
@@ -120,6 +129,10 @@ const PositionMpc::LagMaps& PositionMpc::lagMaps() {
   return lagMaps_;
 }
 
+void PositionMpc::setTieBreakShift(double metres) {
+  tieBreakShift_ = std::isfinite(metres) ? std::max(kTieBreakShift, metres) : kTieBreakShift;
+}
+
 void PositionMpc::reset() {
   plan_ = Eigen::VectorXd::Zero(model_.size());
   havePlan_ = false;
@@ -145,6 +158,7 @@ struct PositionMpc::Sample {
   Eigen::VectorXd linear;
   Vec6 firstOffset = Vec6::Zero();  // what the nominal state gains besides Bd u over the first period
   bool penalty = false, constrained = false, insideObstacle = false;
+  bool recovering = false;  // inside an inflated obstacle: the first control's swing is limited
   Eigen::VectorXd warm, closedForm, relaxed, U;
   bool solved = false;
   nlopt_result code = NLOPT_SUCCESS;
@@ -156,6 +170,26 @@ namespace {
 Eigen::VectorXd clampToBounds(const PositionMpc::Problem& pb, const Eigen::VectorXd& plan) {
   return plan.cwiseMax(pb.lower).cwiseMin(pb.upper);
 }
+// The side the last plan passes `o` on: from the centre to the plan's end point nearest to it (in
+// the P-metric), less its component along the reference's motion, when that is clearly off the
+// centre; else `fallback`. Kept from sample to sample, the side of evasion does not flip with the
+// estimate's noise once it is taken (a vehicle stalled in front of a cylinder otherwise).
+Vec3 sideOfPlan(const Obstacle& o, const std::vector<Vec3>& plan, const Vec3& heading, double Ts, const Vec3& fallback) {
+  double nearest = std::numeric_limits<double>::infinity();
+  Vec3 side = Vec3::Zero();
+  for (size_t i = 0; i < plan.size(); ++i) {
+    const Vec3 d = o.constraintP.cwiseProduct(plan[i] - o.center - (static_cast<double>(i) + 1.0) * Ts * o.velocity);
+    const double distance = d.norm();
+    if (distance < nearest) {
+      nearest = distance;
+      side = d;
+    }
+  }
+  if (heading.norm() > 1e-9) side -= side.dot(heading.normalized()) * heading.normalized();
+  if (!(nearest < 2.0 * o.radius + 1.0) || side.norm() < 0.25 * o.radius) return fallback;
+  return side.normalized();
+}
+
 bool contractionHolds(const PositionMpc::Problem& pb, const Eigen::VectorXd& plan) {
   return pb.contractionExcess(plan) <= kConstraintTolerance;
 }
@@ -331,6 +365,7 @@ void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const 
   pb.stepTime = sampleTime_;
   const ReferenceSample now = reference.at(t);
   const Vec3 vehiclePosition = X.head<3>() + now.position;
+  const bool uncertain = tieBreakShift_ > kTieBreakShift;
   if (mode != AvoidanceMode::None) {
     for (const Obstacle& o : obstacles) {
       if (!o.quadric()) continue;  // worldObstacles() below
@@ -344,18 +379,21 @@ void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const 
         if (h.norm() <= 1e-9) h = reference.at(t + sampleTime_).velocity.head<2>();
         preferred = h.norm() > 1e-9 ? Vec3(-h.y(), h.x(), 0.0).normalized() : Vec3::UnitX();
       }
-      c.center = o.center - kTieBreakShift * preferred;
+      if (havePlan_ && uncertain) preferred = sideOfPlan(o, predicted_, now.velocity, sampleTime_, preferred);
+      c.center = o.center - tieBreakShift_ * preferred;
       c.velocity = params_.obstacleMotion == ObstacleMotion::Predicted ? o.velocity : Vec3::Zero();
-      double radius = o.radius + (mode == AvoidanceMode::Constraints ? params_.safetyMargin : 0.0) + kTieBreakShift;
-      // A vehicle already inside the (inflated) obstacle cannot meet the constraint at the first
-      // check points; dropping it would let the reference pull the vehicle deeper in. Instead the
-      // obstacle is enforced at the vehicle's current P-distance: no closer than now, always
-      // feasible, and growing back to the full radius as the vehicle leaves.
+      double radius = o.radius + (mode == AvoidanceMode::Constraints ? params_.safetyMargin : 0.0) + tieBreakShift_;
+      // A vehicle already inside the (inflated) obstacle, or heading into it faster than the
+      // inputs can stop, cannot meet the constraint at the first check points: relaxToReachable
+      // below lowers them to what a recovery plan reaches (docs/estimation.md, "Recovery").
       const Vec3 d = vehiclePosition - c.center;
       const double current = std::sqrt(d.dot(o.constraintP.cwiseProduct(d)));
+      if (mode == AvoidanceMode::Constraints && current < radius - kInsideTolerance) s.insideObstacle = true;
+      // With an exact state (no chance margin) the rule of no closer than now: the vehicle cannot
+      // be deeper than it knows. With an estimate, the recovery below (docs/estimation.md).
       if (mode == AvoidanceMode::Constraints && current < radius) {
-        if (current < radius - kInsideTolerance) s.insideObstacle = true;
-        radius = current;
+        if (uncertain) s.recovering = true;
+        else radius = current;
       }
       c.squaredRadius = radius * radius;
       c.chordWeight = params_.betweenNodes == BetweenNodes::Chord ? o.constraintP.maxCoeff() : 0.0;
@@ -393,6 +431,14 @@ void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const 
   }
   pb.lower = stackedBound(params_.uMin, Pp);
   pb.upper = stackedBound(params_.uMax, Pp);
+  if (havePlan_ && s.recovering) {
+    const Vec3 last = plan_.head<3>(), swing = Vec3::Constant(kRecoverySlew);
+    pb.lower.head<3>() = pb.lower.head<3>().cwiseMax(last - swing).cwiseMin(pb.upper.head<3>());
+    pb.upper.head<3>() = pb.upper.head<3>().cwiseMin(last + swing).cwiseMax(pb.lower.head<3>());
+  }
+  // The violation of an inflated radius is asked to decay at the attitude loop's rate lambda.
+  if (mode == AvoidanceMode::Constraints && uncertain)
+    relaxToReachable(pb, vehiclePosition, params_.uMin, params_.uMax, lagDecayRate_);
 }
 
 bool PositionMpc::exactShortcuts(Sample& s) {

@@ -167,6 +167,11 @@ class PositionMpc {
     lagMaps_.valid = false;
   }
 
+  // How far the controller's copy of each obstacle is moved away from the preferred side of
+  // evasion (and grown by as much), at least 1 mm: the simulation sets the chance margin here at
+  // each sample, so that the estimate's noise does not flip the side (docs/estimation.md).
+  void setTieBreakShift(double metres);
+
   // The ground, ceiling and inclusion fences, enforced in constraint mode from the next solve.
   void setWorld(const WorldLimits& world);
   const WorldLimits& world() const { return world_; }
@@ -232,6 +237,7 @@ class PositionMpc {
   Vec6 nominalError_ = Vec6::Zero();  // X-check of eq. (12)
   ContractionRelease released_ = ContractionRelease::Held;  // this period's release, if any
   double lagDecayRate_ = 1.0;
+  double tieBreakShift_ = 1e-3;
   // The lag model's input sequence is D = (f_0 d, ..., f_Pp-1 d): the maps of D, applied at every
   // sample, are those of d alone composed with the factors f_i, formed once for the rate.
   struct LagMaps {

@@ -47,6 +47,10 @@ struct ControllerObstacle {
   bool plane = false;
   std::vector<Vec3> normals, points;
   std::vector<double> levels;
+  // Per end point, the squared radius a recovery plan reaches when the vehicle is already within
+  // (or heading into) the inflated radius; empty when the full radius is reachable everywhere
+  // (relaxToReachable below, docs/estimation.md "Recovery").
+  std::vector<double> reachable;
 };
 
 // A box, prism or cylinder with ends in penalty mode: K / (epsilon + (d + radius)^2) at the nodes,
@@ -147,7 +151,8 @@ struct PositionMpc::Problem {
 
   // The squared radius end point `step` keeps from `o` with the allowances `allowance`.
   static double squaredRadiusAt(const ControllerObstacle& o, int step, const Eigen::VectorXd& allowance) {
-    return o.squaredRadius + o.chordWeight * allowance(step);
+    const double wanted = o.squaredRadius + o.chordWeight * allowance(step);
+    return o.reachable.empty() ? wanted : std::min(wanted, o.reachable[static_cast<size_t>(step)]);
   }
 
   // Per end point of endPositions, (l/2)^2 of the longer of its two chords: from the end point
@@ -529,6 +534,14 @@ void constraintsThunk(unsigned m, double* result, unsigned n, const double* x, d
 double reducedObjectiveThunk(unsigned k, const double* y, double* grad, void* data);
 void reducedConstraintsThunk(unsigned m, double* result, unsigned k, const double* y, double* grad, void* data);
 double secondsSince(std::chrono::steady_clock::time_point start);
+// Lowers each quadric obstacle's radius at each end point to what the vehicle can keep when it is
+// inside the inflated radius or heading into it faster than the inputs can stop: no more than a
+// recovery plan reaches there (the plan pushing away along the obstacle's normal at the input
+// bounds), and no more than the violation decayed at `recoveryRate` (1/s). So the problem is
+// feasible by construction there. Returns true when
+// any radius was lowered (position_mpc_recovery.cpp, docs/estimation.md "Recovery").
+bool relaxToReachable(PositionMpc::Problem& pb, const Vec3& vehicle, const Vec3& uMin, const Vec3& uMax,
+                      double recoveryRate);
 bool solveContractionOnly(const Eigen::VectorXd& b, const Vec6& e, const Eigen::MatrixXd& C, double beta,
                           Eigen::VectorXd* w);
 

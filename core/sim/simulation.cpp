@@ -143,6 +143,7 @@ const SampleRecord& Simulation::step() {
   rec.measured = sensed;
   const VehicleState measured = controllerView(rec, sensed);
   addChanceMargins(rec, known);
+  positionMpc_->setTieBreakShift(rec.margin);
   rec.wind = wind_->next(time_);
   rec.referencePosition = ref.position;
   rec.detected = static_cast<int>(known.size());

@@ -1,0 +1,63 @@
+// Recovery when the vehicle's estimate is already within, or heading into faster than it can stop,
+// an obstacle's inflated radius (safety margin plus the chance margin of its estimate's uncertainty): the constraint at
+// each end point is relaxed to what a recovery plan reaches there, so the problem stays feasible
+// and its solution continuous in the state (docs/estimation.md, "Recovery").
+#include <cmath>
+#include <limits>
+
+#include "core/control/position_mpc_problem.hpp"
+
+namespace mpc::position_detail {
+
+bool relaxToReachable(PositionMpc::Problem& pb, const Vec3& vehicle, const Vec3& uMin, const Vec3& uMax,
+                      double recoveryRate) {
+  const int steps = pb.model->steps();
+  bool lowered = false;
+  Eigen::VectorXd plan(3 * steps);
+  for (ControllerObstacle& o : pb.obstacles) {
+    o.reachable.clear();
+    if (o.plane) continue;
+    // In the P-metric's coordinates y = P^1/2 (x - c) the distance is |y|; the unit vector n of
+    // the vehicle's y now gives the lower bound n . y <= |y| at every end point, affine in the plan.
+    const Vec3 root = o.P.cwiseSqrt();
+    const Vec3 y = root.cwiseProduct(vehicle - o.center);
+    if (!(y.norm() > 1e-9)) continue;
+    const double radius = std::sqrt(o.squaredRadius), violation = std::max(0.0, radius - y.norm());
+    const Vec3 n = y.normalized();
+    Vec3 push = root.cwiseProduct(n);  // raises n . y fastest per unit of input
+    if (!(push.norm() > 1e-12)) continue;
+    push.normalize();
+    double scale = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k) {
+      if (push(k) > 0.0) scale = std::min(scale, uMax(k) / push(k));
+      if (push(k) < 0.0) scale = std::min(scale, uMin(k) / push(k));
+    }
+    if (!(scale > 0.0) || !std::isfinite(scale)) continue;
+    const Vec3 u = scale * push;
+    for (int i = 0; i < steps; ++i)
+      plan.segment<3>(3 * i) = u.cwiseMax(pb.lower.segment<3>(3 * i)).cwiseMin(pb.upper.segment<3>(3 * i));
+    pb.endPositionsFromPlan(plan);
+    // n . y ignores the way round, so this is pessimistic for a fast vehicle that could still
+    // pass beside the obstacle: it is used only when flying on an estimate (the caller), where an
+    // infeasible problem's best effort is what made the plans jump.
+    // Inside already, the violation is asked to decay as exp(-rate t): not at once (leaving at the
+    // bounds kicks the attitude loop), and not never (the old rule, no closer than now, let the
+    // reference hold the vehicle inside the margin while the estimate's error carried it into
+    // the obstacle). At the radius itself nothing is relaxed: the constraint is continuous there.
+    std::vector<double> reachable(static_cast<size_t>(steps));
+    bool below = violation > 0.0;
+    for (int i = 0; i < steps; ++i) {
+      const double floor = n.dot(root.cwiseProduct(Vec3(pb.endPositions.segment<3>(3 * i)) - pb.centreAtStep(o, i)));
+      const double asked = radius - violation * std::exp(-recoveryRate * (i + 1) * pb.stepTime);
+      const double kept = std::max(0.0, std::min(floor, asked));
+      reachable[static_cast<size_t>(i)] = std::min(kept * kept, o.squaredRadius);
+      below = below || floor < radius;
+    }
+    if (!below) continue;
+    o.reachable = std::move(reachable);
+    lowered = true;
+  }
+  return lowered;
+}
+
+}  // namespace mpc::position_detail
