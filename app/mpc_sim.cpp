@@ -13,6 +13,7 @@
 
 #include "core/io/avoidance_check.hpp"
 #include "core/io/mission.hpp"
+#include "core/io/obstacles_geojson.hpp"
 #include "core/sim/monte_carlo.hpp"
 #include "core/io/output_file.hpp"
 #include "core/sim/run_batch.hpp"
@@ -37,7 +38,7 @@ void printUsage(FILE* to) {
                "       mpc-sim --merge SHARD.csv... --out RUNS.csv\n"
                "       mpc-sim SCENARIO.json|MISSION.plan|MISSION.waypoints [--out RUN.csv] [--origin LAT,LON,ALT]\n"
                "               [--export-plan OUT.plan] [--export-waypoints OUT.waypoints] [--tolerance METRES]\n"
-               "               [--speed M/S]\n"
+               "               [--speed M/S] [--obstacles MAP.geojson]\n"
                "--paper-settings flies the paper's literal reading (constant-speed reference, eq. 12, no lag model).\n"
                "Runs the closed loop of SCENARIO.json to its end, writes one CSV row per control\n"
                "sample to RUN.csv and prints a summary. --compare runs the scenario in each avoidance\n"
@@ -55,6 +56,9 @@ void printUsage(FILE* to) {
                "A QGroundControl mission (.plan, or .waypoints / .txt in QGC WPL 110) is imported as a\n"
                "scenario about its home position, above the ground at home's altitude; --speed is the cruise\n"
                "speed of a mission whose file gives none (default 5 m/s, ArduPilot's WPNAV_SPEED default).\n"
+               "--obstacles adds a GeoJSON map's Polygons / MultiPolygons as prisms from the ground (top: the\n"
+               "feature's height property, default 10 m) and its Points with a radius as cylinders, placed\n"
+               "through the scenario's geo_origin (or --origin).\n"
                "--export-plan / --export-waypoints write the flown path,\n"
                "decimated to --tolerance (default 0.05 m), as a mission; a scenario without geo_origin\n"
                "needs --origin LAT,LON,ALT (degrees, degrees, metres AMSL).\n"
@@ -200,7 +204,7 @@ std::vector<std::vector<std::string>> labelCells(const std::vector<mpc::RunReque
 
 // Everything the command line asks for, checked.
 struct Options {
-  std::string scenarioPath, outPath, avoidance, compare, originText;
+  std::string scenarioPath, outPath, avoidance, compare, originText, obstaclesPath;
   int figure = 0;
   std::vector<mpc::SweepAxis> sweeps;
   double duration = -1.0;
@@ -231,6 +235,7 @@ constexpr OptionSpec kOptions[] = {
     {"tolerance", "METRES", "--tolerance needs a positive number of metres"},
     {"origin", "LAT,LON,ALT", "--origin needs LAT,LON,ALT"},
     {"speed", "M/S", "--speed needs a speed in (0, 1000] m/s"},
+    {"obstacles", "MAP.geojson", "--obstacles needs a GeoJSON file"},
     {"monte-carlo", "N", "--monte-carlo needs a number of runs in 1..1000000"},
     {"seed", "S", "--seed needs an integer in [0, 2^53]"},
     {"shard", "K/N", "--shard needs K/N, e.g. 2/4"},
@@ -319,6 +324,7 @@ int readValues(const QCommandLineParser& parser, Options* o) {
   if (parser.isSet("tolerance") && !positiveBelowMillion(value("tolerance"), &o->missionOutputs.tolerance))
     return fail("--tolerance needs a positive number of metres");
   o->originText = value("origin");
+  o->obstaclesPath = value("obstacles");
   if (parser.isSet("speed") &&
       (!positiveBelowMillion(value("speed"), &o->importOptions.speed) || o->importOptions.speed > 1000))
     return fail("--speed needs a speed in (0, 1000] m/s");
@@ -405,6 +411,15 @@ int prepareScenario(const Options& o, mpc::Scenario* scenario) {
     mpc::GeoPoint origin;
     if (std::string error; !parseOrigin(o.originText, &origin, &error)) return fail(error);
     scenario->geoOrigin = origin;
+  }
+  if (!o.obstaclesPath.empty()) {
+    const mpc::MapObstacles map = mpc::loadMapObstaclesFile(o.obstaclesPath, *scenario);
+    if (!map.ok) return fail("--obstacles " + map.error);
+    for (const std::string& warning : map.warnings)
+      std::fprintf(stderr, "mpc-sim: warning: %s: %s\n", o.obstaclesPath.c_str(), warning.c_str());
+    scenario->obstacles.insert(scenario->obstacles.end(), map.obstacles.begin(), map.obstacles.end());
+    if (const std::string invalid = mpc::validateScenario(*scenario); !invalid.empty()) return fail("--obstacles: " + invalid);
+    if (!o.quiet) std::printf("obstacles: %zu from %s\n", map.obstacles.size(), o.obstaclesPath.c_str());
   }
   if (exporting(o) && !scenario->geoOrigin) {
     return fail((o.missionOutputs.planPath.empty() ? "--export-waypoints" : "--export-plan") +

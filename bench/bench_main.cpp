@@ -35,6 +35,10 @@
 #include "core/sim/simulation.hpp"
 #include "recording.hpp"
 
+namespace mpc_bench {
+void registerWorldShapes();  // world_shapes.cpp
+}
+
 namespace {
 
 using mpc::NloptAlgorithm;
@@ -641,6 +645,7 @@ int main(int argc, char** argv) {
   registerReplays(false);
   registerClosedLoops();
   registerScaling();
+  mpc_bench::registerWorldShapes();
   benchmark::Initialize(&count, args.data());
   if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 1;
   benchmark::AddCustomContext("recorded_through", "mpc::Simulation");

@@ -20,7 +20,7 @@ mpc_core_room(control
 mpc_core_room(io
   SOURCES scenario.cpp geodesy.cpp settings.cpp settings_estimation.cpp json_messages.cpp scenario_io.cpp scenario_layout.cpp
           scenario_layout_world.cpp scenario_edit.cpp output_file.cpp mission_parse.cpp mission_import.cpp
-          mission_export.cpp comparison_io.cpp avoidance_check.cpp
+          mission_export.cpp comparison_io.cpp avoidance_check.cpp obstacles_geojson.cpp
   PUBLIC mpc_control Qt6::Core PRIVATE PkgConfig::GeographicLib)
 mpc_core_room(sim
   SOURCES simulation.cpp run_summary.cpp run_batch.cpp monte_carlo.cpp sweep.cpp run_csv.cpp study_stream.cpp

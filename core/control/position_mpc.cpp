@@ -374,6 +374,9 @@ void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const 
     world.planPoints[i] = havePlan_ ? predicted_[std::min(i + 1, Pp - 1)] : Vec3(pb.referenceEnd.segment<3>(3 * i));
   world.t = t;
   world.horizon = Pp * sampleTime_;
+  for (int i = 0; i < Pp; ++i)
+    world.reach = std::max({world.reach, (world.planPoints[i] - vehiclePosition).norm(),
+                            (world.referencePoints[i] - vehiclePosition).norm()});
   world.insideTolerance = kInsideTolerance;
   world.reference = &reference;
   world.inside = &s.insideObstacle;

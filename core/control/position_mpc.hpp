@@ -203,6 +203,9 @@ class PositionMpc {
     std::vector<Vec3> planPoints;  // the end points the supporting planes are made at
     std::vector<Vec3> referencePoints;  // the reference there
     double t = 0.0, horizon = 0.0, insideTolerance = 0.0;
+    // How far from the vehicle the previous plan's and the reference's end points reach: a still
+    // part farther than this plus the margin gets one plane for every end point (the broad phase).
+    double reach = 0.0;
     const PolylineReference* reference = nullptr;
     bool* inside = nullptr;  // set when the vehicle is deeper than the tolerance inside a margin
   };
@@ -217,6 +220,7 @@ class PositionMpc {
   void addPartChecks(const ConvexPart& part, const Vec3& velocity, double margin, const WorldContext& c);
   void addFixedPlane(const SupportPlane& plane, double margin, const WorldContext& c);
   bool admissible(const Vec3& x, double margin) const;
+  const std::vector<ConvexPart>& partsOf(const Obstacle& o);
   Face escapeFace(const ConvexPart& part, const Vec3& velocity, const std::vector<Vec3>& p,
                   const std::vector<int>& inside, double margin, const WorldContext& c);
 
@@ -252,6 +256,13 @@ class PositionMpc {
   // The escape face of each part passed now and at the last sample, by the part's place at t = 0
   // (first corner or centre, bottom, top): kept while the part is being passed.
   std::vector<std::pair<Eigen::Vector4d, Face>> escapes_, nextEscapes_;
+  // Each obstacle's convex parts, kept from sample to sample while its geometry is unchanged
+  // (cutting a footprint allocates and was a third of the world checks' cost).
+  struct CachedParts {
+    Obstacle obstacle;
+    std::vector<ConvexPart> parts;
+  };
+  std::vector<CachedParts> partsCache_, nextPartsCache_;
   std::unique_ptr<Problem> problem_;
   std::unique_ptr<PositionSqp> sqp_;
 };

@@ -19,7 +19,76 @@ using position_detail::ControllerObstacle;
 constexpr double kGoalSearch = 120.0;
 constexpr double kGoalStep = 1.0;
 
+bool sameGeometry(const Obstacle& a, const Obstacle& b) {
+  return a.shape == b.shape && a.center == b.center && a.radius == b.radius && a.size == b.size && a.yaw == b.yaw &&
+         a.bottom == b.bottom && a.top == b.top && a.vertices == b.vertices;
+}
+
+// The axes the planes' normals use (the check points' metric P).
+void planeAxes(ControllerObstacle& o) {
+  o.P = Vec3::Zero();
+  for (const Vec3& n : o.normals)
+    for (int axis = 0; axis < 3; ++axis)
+      if (n(axis) != 0.0) o.P(axis) = 1.0;
+}
+
+// The chord guarantee for planes that change from node to node (docs/world-shapes.md): a chord is
+// on the safe side of a plane when both its ends are. Where two nodes' planes differ (past a
+// corner), the chord between them gets one plane of its own, applied to both its ends: the part's
+// supporting plane at the previous plan's chord midpoint (the corner's diagonal), or the end's
+// plane when that midpoint was inside. The first chord starts at the vehicle: node 0 is held by the
+// plane at the vehicle too when its own plane does not hold the vehicle. `p` are the previous
+// plan's nodes in the part's frame.
+void chordPlanes(const ConvexPart& part, const ControllerObstacle& o, const std::vector<Vec3>& p, const Vec3& vehicle,
+                 double margin, std::vector<ControllerObstacle>& out) {
+  const size_t Pp = p.size();
+  std::vector<SupportPlane> chord(Pp);
+  bool any = false;
+  for (size_t j = 0; j < Pp; ++j) {
+    const SupportPlane own{o.normals[j], o.points[j]};
+    chord[j] = own;
+    if (j == 0) {
+      if (own.value(vehicle) < margin) chord[j] = part.support(vehicle), any = true;
+    } else if (own.normal != o.normals[j - 1] || own.point != o.points[j - 1]) {
+      const Vec3 m = 0.5 * (p[j - 1] + p[j]);
+      if (part.signedDistance(m) > 0.0) chord[j] = part.support(m);
+      any = true;
+    }
+  }
+  if (!any) return;
+  // Each chord's plane at its end node and (for all but the first) at its start node.
+  ControllerObstacle ends = o, starts = o;
+  for (size_t j = 0; j < Pp; ++j) {
+    ends.normals[j] = chord[j].normal;
+    ends.points[j] = chord[j].point;
+    if (j + 1 < Pp) {
+      starts.normals[j] = chord[j + 1].normal;
+      starts.points[j] = chord[j + 1].point;
+    }
+  }
+  planeAxes(ends);
+  planeAxes(starts);
+  out.push_back(std::move(ends));
+  out.push_back(std::move(starts));
+}
+
 }  // namespace
+
+// The obstacles come in the same order from sample to sample: the entry after the last one
+// matched is tried first. The reference is valid until the next call.
+const std::vector<ConvexPart>& PositionMpc::partsOf(const Obstacle& o) {
+  const size_t n = partsCache_.size(), hint = nextPartsCache_.size();
+  for (size_t k = 0; k < n; ++k) {
+    CachedParts& entry = partsCache_[(hint + k) % n];
+    if (!entry.parts.empty() && sameGeometry(entry.obstacle, o)) {
+      nextPartsCache_.push_back(std::move(entry));
+      entry.parts.clear();
+      return nextPartsCache_.back().parts;
+    }
+  }
+  nextPartsCache_.push_back(CachedParts{o, convexParts(o)});
+  return nextPartsCache_.back().parts;
+}
 
 
 void PositionMpc::setWorld(const WorldLimits& world) {
@@ -51,6 +120,12 @@ void PositionMpc::addPartChecks(const ConvexPart& part, const Vec3& velocity, do
     std::fill(o.points.begin(), o.points.end(), plane.point);
     std::fill(o.levels.begin(), o.levels.end(), plane.value(c.vehicle));
     if (vehicleDistance < margin - c.insideTolerance) *c.inside = true;
+  } else if (vehicleDistance > margin + c.reach + c.horizon * velocity.norm()) {
+    // Farther than any end point of the previous plan or the reference can be: the plane at the
+    // vehicle holds them all beyond the margin, and it is as safe as any supporting plane.
+    const SupportPlane plane = part.support(c.vehicle);
+    std::fill(o.normals.begin(), o.normals.end(), plane.normal);
+    std::fill(o.points.begin(), o.points.end(), plane.point);
   } else {
     // An end point outside the part whose reference is on the same side of the part's nearest
     // plane keeps that plane. The others (inside, or with the part between them and their
@@ -77,11 +152,9 @@ void PositionMpc::addPartChecks(const ConvexPart& part, const Vec3& velocity, do
         o.points[i] = plane.point;
       }
     }
+    if (params_.betweenNodes == BetweenNodes::Chord) chordPlanes(part, o, p, c.vehicle, margin, problem_->obstacles);
   }
-  o.P = Vec3::Zero();
-  for (const Vec3& n : o.normals)
-    for (int axis = 0; axis < 3; ++axis)
-      if (n(axis) != 0.0) o.P(axis) = 1.0;
+  planeAxes(o);
   problem_->obstacles.push_back(std::move(o));
 }
 
@@ -180,8 +253,10 @@ void PositionMpc::worldObstacles(const std::vector<Obstacle>& obstacles, Avoidan
   Problem& pb = *problem_;
   pb.shapes.clear();
   nextEscapes_.clear();
+  nextPartsCache_.clear();
   worldChecks(obstacles, mode, c);
   std::swap(escapes_, nextEscapes_);
+  std::swap(partsCache_, nextPartsCache_);
 }
 
 void PositionMpc::worldChecks(const std::vector<Obstacle>& obstacles, AvoidanceMode mode, const WorldContext& c) {
@@ -196,7 +271,7 @@ void PositionMpc::worldChecks(const std::vector<Obstacle>& obstacles, AvoidanceM
       pb.shapes.push_back(PenaltyShape{o, extrusion(o), velocity});
       continue;
     }
-    for (const ConvexPart& part : convexParts(o)) addPartChecks(part, velocity, margin, c);
+    for (const ConvexPart& part : partsOf(o)) addPartChecks(part, velocity, margin, c);
   }
   if (!constrained) return;
   // The world's limits: constraint mode only (docs/world-shapes.md).

@@ -91,7 +91,7 @@ double Obstacle::signedDistance(const Vec3& p, Vec3* gradient) const {
     return value;
   }
   // Finite cylinder or prism: the footprint's signed distance extruded (exact, convex or not).
-  return extrusion(*this).signedDistance(p, gradient);
+  return extrusionSignedDistance(*this, p, gradient);
 }
 
 namespace {
@@ -112,17 +112,39 @@ double cylinderAlong(const Obstacle& o, const Vec3& a, const Vec3& b) {
   return originToSegment<2>(a.head<2>(), b.head<2>()) - o.radius;
 }
 
+// A simple polygon whose corners all turn the same way is convex (either orientation).
+bool convexFootprint(const std::vector<Eigen::Vector2d>& v) {
+  bool left = false, right = false;
+  for (size_t i = 0; i < v.size(); ++i) {
+    const Eigen::Vector2d e = v[(i + 1) % v.size()] - v[i], f = v[(i + 2) % v.size()] - v[(i + 1) % v.size()];
+    const double turn = e.x() * f.y() - e.y() * f.x();
+    left = left || turn > 0.0;
+    right = right || turn < 0.0;
+  }
+  return !(left && right);
+}
+
 // A box, prism or cylinder with ends: the least signed distance along the relative segment by
-// golden-section search between its end points. Exact (to 1e-9 of the segment) for the convex
-// shapes, whose signed distance is convex along a line; for a non-convex footprint it finds a
-// local minimum of the segment, which a plant sub-step (<= 15 cm at 15 m/s) keeps to the nearest
+// golden-section search between its end points, to 1e-7 m of the segment (the distance is
+// 1-Lipschitz, so to 1e-7 m of the least value). Exact to that for the convex shapes, whose signed
+// distance is convex along a line: there the search is skipped when a subgradient at an end points
+// away from the segment (the end is the least). For a non-convex footprint it finds a local
+// minimum of the segment, which a plant sub-step (<= 15 cm at 15 m/s) keeps to the nearest
 // corner's neighbourhood.
 double shapeAlong(const Obstacle& o, const Vec3& a, const Vec3& b) {
   const auto at = [&](double s) { return o.signedDistance(o.center + a + s * (b - a)); };
+  const double length = (b - a).norm();
+  Vec3 ga, gb;
+  const double fa = o.signedDistance(o.center + a, &ga), fb = o.signedDistance(o.center + b, &gb);
+  if (length == 0.0) return fa;
+  const bool convex = o.shape != ObstacleShape::Prism || convexFootprint(o.vertices);
+  if (convex && ga.dot(b - a) >= 0.0) return fa;
+  if (convex && gb.dot(a - b) >= 0.0) return fb;
+  constexpr double kInvPhi = 0.6180339887498949, kTolerance = 1e-7;
+  const int iterations = static_cast<int>(std::ceil(std::log(kTolerance / length) / std::log(kInvPhi)));
   double lo = 0.0, hi = 1.0;
-  constexpr double kInvPhi = 0.6180339887498949;
   double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo), f1 = at(x1), f2 = at(x2);
-  for (int k = 0; k < 44 && (b - a).squaredNorm() > 0.0; ++k) {
+  for (int k = 0; k < iterations; ++k) {
     if (f1 < f2) {
       hi = x2, x2 = x1, f2 = f1;
       x1 = hi - kInvPhi * (hi - lo), f1 = at(x1);
@@ -131,7 +153,7 @@ double shapeAlong(const Obstacle& o, const Vec3& a, const Vec3& b) {
       x2 = lo + kInvPhi * (hi - lo), f2 = at(x2);
     }
   }
-  return std::min({at(0.0), at(1.0), f1, f2});
+  return std::min({fa, fb, f1, f2});
 }
 
 }  // namespace
@@ -147,7 +169,8 @@ double Obstacle::signedDistanceAlong(const Vec3& a, double ta, const Vec3& b, do
 
 double Obstacle::lowerBoundNear(const Vec3& centre, double reach, double ta, double tb) const {
   const double half = 0.5 * (tb - ta);
-  return at(ta + half).signedDistance(centre) - reach - velocity.norm() * half;
+  // The obstacle at a time is its t = 0 self seen from the point moved back (no copy).
+  return signedDistance(centre - (ta + half) * velocity) - reach - velocity.norm() * half;
 }
 
 double FlownPath::reach() const {
@@ -157,10 +180,27 @@ double FlownPath::reach() const {
 }
 
 double signedDistanceAlong(const Obstacle& obstacle, const FlownPath& path) {
-  double best = obstacle.at(path.t0).signedDistance(path.points[0]);
+  auto relative = [&](int j) { return Vec3(path.points[j] - (path.t0 + j * path.dt) * obstacle.velocity); };
+  if (obstacle.quadric()) {
+    double best = obstacle.signedDistance(relative(0));
+    for (int j = 1; j < path.count; ++j)
+      best = std::min(best, obstacle.signedDistanceAlong(path.points[j - 1], path.t0 + (j - 1) * path.dt,
+                                                         path.points[j], path.t0 + j * path.dt));
+    return best;
+  }
+  // The other shapes search each segment: first the points, then only the segments whose
+  // 1-Lipschitz bound, (d(a) + d(b) - |b - a|) / 2, could beat the best point (exactly what the
+  // search of every segment gives, at a fraction of its cost).
+  constexpr int kStack = 32;
+  double stack[kStack];
+  std::vector<double> heap;
+  double* d = path.count <= kStack ? stack : (heap.resize(static_cast<size_t>(path.count)), heap.data());
+  double best = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < path.count; ++j) best = std::min(best, d[j] = obstacle.signedDistance(relative(j)));
   for (int j = 1; j < path.count; ++j)
-    best = std::min(best, obstacle.signedDistanceAlong(path.points[j - 1], path.t0 + (j - 1) * path.dt,
-                                                       path.points[j], path.t0 + j * path.dt));
+    if (0.5 * (d[j - 1] + d[j] - (relative(j) - relative(j - 1)).norm()) < best)
+      best = std::min(best, obstacle.signedDistanceAlong(path.points[j - 1], path.t0 + (j - 1) * path.dt,
+                                                         path.points[j], path.t0 + j * path.dt));
   return best;
 }
 

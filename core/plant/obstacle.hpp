@@ -36,10 +36,12 @@ struct Obstacle {
   double top = std::numeric_limits<double>::infinity();
 
   bool moves() const { return velocity != Vec3::Zero(); }
-  // This obstacle where it is at time t.
+  // This obstacle where it is at time t: all of it translated, its altitudes too (-z).
   Obstacle at(double t) const {
     Obstacle o = *this;
     o.center += t * velocity;
+    o.bottom -= t * velocity.z();
+    o.top -= t * velocity.z();
     return o;
   }
 

@@ -235,8 +235,11 @@ std::vector<ConvexPart> convexPieces(const std::vector<Vec2>& polygon, double bo
   return parts;
 }
 
-double ConvexPart::signedDistance(const Vec3& p, Vec3* gradient) const {
-  const Vec2 p2 = p.head<2>();
+namespace {
+
+// A disc's or a polygon's signed distance at p2, extruded between two altitudes.
+double extrudedFootprint(bool disc, const Vec2& centre, double radius, const std::vector<Vec2>& polygon, const Vec2& p2,
+                         double z, double bottom, double top, Vec3* gradient) {
   Vec2 g2 = Vec2::UnitX();
   double d2 = 0.0;
   if (disc) {
@@ -245,12 +248,26 @@ double ConvexPart::signedDistance(const Vec3& p, Vec3* gradient) const {
     if (r > 1e-12) g2 = v / r;
     d2 = r - radius;
   } else {
-    d2 = polygonSignedDistance(vertices, p2, &g2);
+    d2 = polygonSignedDistance(polygon, p2, &g2);
   }
   Vec3 g;
-  const double d = extrude(d2, g2, p.z(), bottom, top, &g);
+  const double d = extrude(d2, g2, z, bottom, top, &g);
   if (gradient) *gradient = g;
   return d;
+}
+
+}  // namespace
+
+double ConvexPart::signedDistance(const Vec3& p, Vec3* gradient) const {
+  return extrudedFootprint(disc, centre, radius, vertices, p.head<2>(), p.z(), bottom, top, gradient);
+}
+
+double extrusionSignedDistance(const Obstacle& o, const Vec3& p, Vec3* gradient) {
+  // The footprint's own corners against p relative to the centre: no copy (this is the plant's
+  // clearance, evaluated many times per sub-step).
+  const bool disc = o.shape == ObstacleShape::Cylinder;
+  const Vec2 p2 = disc ? Vec2(p.head<2>()) : Vec2(p.head<2>() - o.center.head<2>());
+  return extrudedFootprint(disc, o.center.head<2>(), o.radius, o.vertices, p2, p.z(), o.bottom, o.top, gradient);
 }
 
 std::vector<SupportPlane> ConvexPart::faces() const {

@@ -43,6 +43,8 @@ struct ConvexPart {
 // A footprint (convex or not) extruded between two altitudes, as one part: its signed distance is
 // exact either way (the support planes are not, unless it is convex).
 ConvexPart extrusion(const Obstacle& obstacle);
+// extrusion(obstacle).signedDistance(p, gradient) without building the part (no allocation).
+double extrusionSignedDistance(const Obstacle& obstacle, const Vec3& p, Vec3* gradient = nullptr);
 
 // What bounds the vehicle besides the obstacles: the ground, a ceiling (altitudes, -z; infinite:
 // none) and inclusion fences (polygons in x, y the vehicle stays inside).

@@ -85,3 +85,38 @@ TEST(ObstacleSegment, PathMinimumAndTheBroadPhaseAgreeWithTheExhaustiveOne) {
   }
   EXPECT_EQ(minSignedDistanceAlong({}, FlownPath{points.data(), 11, 0.0, 0.01}), std::numeric_limits<double>::infinity());
 }
+
+// The shapes' path minimum skips segments by a Lipschitz bound and a convex shape's segment search
+// by a subgradient at its ends: both against brute force over every segment, for paths that dip
+// past corners between their points (the ends far, the middle near), still and moving shapes (a
+// climbing cylinder's ends climb with it: Obstacle::at moves the altitudes too).
+TEST(ObstacleSegment, ShapesPathMinimumMatchesBruteForce) {
+  std::vector<Obstacle> shapes = {Obstacle::box(Vec3(0, 0, -2), Vec3(2, 1, 3), 0.4),
+                                  Obstacle::prism({{-1, -1}, {1, -1}, {1, -0.5}, {-0.5, -0.5}, {-0.5, 1}, {-1, 1}}, 0.5, 3.0),
+                                  Obstacle::prism({{-1, -1}, {-1, 1}, {1, 1}, {1, -1}}, 0.0, 2.0),  // clockwise
+                                  Obstacle::cylinder(Vec3(0, 0, 0), 0.7)};
+  shapes[3].bottom = 1.0;
+  shapes[3].top = 2.5;
+  int dips = 0;
+  for (int moving = 0; moving < 2; ++moving) {
+    for (Obstacle o : shapes) {
+      if (moving) o.velocity = Vec3(0.8, -0.3, 0.1);
+      for (double offset = -2.0; offset <= 2.0; offset += 0.25) {
+        // Ten 0.3 m segments bending past the shape at a height inside its vertical extent.
+        std::vector<Vec3> points;
+        for (int j = 0; j <= 10; ++j) points.push_back(Vec3(-1.5 + 0.3 * j, offset + 0.03 * j * j - 1.0, -1.8 + 0.02 * j));
+        const FlownPath path{points.data(), 11, 1.0, 0.05};
+        double brute = 1e300, atPoints = 1e300;
+        for (int j = 0; j <= 10; ++j) atPoints = std::min(atPoints, o.at(1.0 + 0.05 * j).signedDistance(points[j]));
+        for (int j = 1; j <= 10; ++j)
+          brute = std::min(brute, sampled(o, points[j - 1], 1.0 + 0.05 * (j - 1), points[j], 1.0 + 0.05 * j, 4000));
+        // At most the sampled least (nothing missed; to the search tolerance), at least it less the samples' spacing.
+        const double along = signedDistanceAlong(o, path);
+        EXPECT_LE(along, brute + 2e-7) << toString(o.shape) << " offset " << offset << " moving " << moving;
+        EXPECT_GE(along, brute - 1e-4) << toString(o.shape) << " offset " << offset << " moving " << moving;
+        if (brute < atPoints - 1e-3) ++dips;
+      }
+    }
+  }
+  EXPECT_GT(dips, 10);  // the paths do dip between their points
+}

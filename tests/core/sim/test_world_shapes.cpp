@@ -45,14 +45,19 @@ Scenario threeShapes() {
   return s;
 }
 
+// Collision-free, every obstacle's margin kept on the continuous flown path, arrived.
+void expectMarginKeptAndArrived(const Scenario& s, const Flight& f) {
+  EXPECT_FALSE(f.summary.collision);
+  for (size_t i = 0; i < s.obstacles.size(); ++i)
+    EXPECT_GT(f.summary.minClearancePerObstacle[i], s.positionMpc.safetyMargin - kMarginSlack) << "obstacle " << i;
+  EXPECT_TRUE(f.summary.arrived) << f.summary.finalDistanceToGoal;
+}
+
 TEST(WorldShapes, ConstraintModeKeepsTheMarginAroundBoxMastAndLShape) {
   const Scenario s = threeShapes();
   const Flight f = fly(s);
   const double margin = s.positionMpc.safetyMargin;
-  EXPECT_FALSE(f.summary.collision);
-  for (size_t i = 0; i < s.obstacles.size(); ++i)
-    EXPECT_GT(f.summary.minClearancePerObstacle[i], margin - kMarginSlack) << "obstacle " << i;
-  EXPECT_TRUE(f.summary.arrived) << f.summary.finalDistanceToGoal;
+  expectMarginKeptAndArrived(s, f);
   // Over the mast (0.4 m up) rather than around it (1 m aside): the shorter way.
   double highest = 0.0;
   for (const SampleRecord& r : f.records)
@@ -115,6 +120,25 @@ TEST(WorldShapes, InclusionFenceIsEnforced) {
   EXPECT_LT(mostNorth, 0.4 - margin + kMarginSlack);
   EXPECT_GT(f.summary.minClearancePerObstacle[0], margin - kMarginSlack);
   EXPECT_TRUE(f.summary.arrived);
+}
+
+// Ten L-shaped buildings along a 100 m leg at 2 m/s (bench/scenarios/ten-prisms.json), alternately
+// across the path and beside it: the planes change from node to node past each corner, and the
+// chords between the nodes must keep the margin too (both ends of each on the safe side of one
+// plane), as the continuous flown path does.
+Scenario tenPrisms() {
+  Scenario s = straightLine(Vec3(0, 0, -2), Vec3(100, 0, -2), 2.0);
+  for (int i = 0; i < 10; ++i) {
+    const double x = 5 + 9 * i, y = i % 2 == 0 ? -2.5 : 1.0;
+    s.obstacles.push_back(Obstacle::prism({{x, y}, {x + 4, y}, {x + 4, y + 1.5}, {x + 1.5, y + 1.5}, {x + 1.5, y + 5}, {x, y + 5}}, 0.0, 8.0));
+  }
+  s.environment.ground = 0.0;
+  return s;
+}
+
+TEST(WorldShapes, TenLShapedPrismsKeepTheMarginOnTheContinuousPath) {
+  const Scenario s = tenPrisms();
+  expectMarginKeptAndArrived(s, fly(s));
 }
 
 }  // namespace
