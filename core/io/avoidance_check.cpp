@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
+
+#include "core/plant/shapes.hpp"
 
 namespace mpc {
 namespace {
@@ -22,6 +25,33 @@ double peakSpeed(const ReferenceSpec& r, std::size_t i) {
   const double v = r.segmentSpeed(i);
   if (r.profile == ReferenceProfile::Constant) return v;
   return std::min(v, std::sqrt(r.acceleration * (r.waypoints[i + 1] - r.waypoints[i]).norm()));
+}
+
+// A reference beyond an inclusion fence (or within its margin) presses the vehicle against the fence
+// for as long as it stays there, and "no closer than now" inside the margin lets the vehicle creep
+// out (docs/world-shapes.md, "Limits"): named before the flight, the first place per boundary.
+void fenceWarnings(const Scenario& s, double margin, std::vector<std::string>& warnings) {
+  if (s.avoidance != AvoidanceMode::Constraints) return;
+  const std::vector<Vec3>& w = s.reference.waypoints;
+  for (std::size_t b = 0; b < s.boundaries.size(); ++b) {
+    const auto beyond = [&](const Vec3& p) { return polygonSignedDistance(s.boundaries[b].vertices, p.head<2>()) + margin; };
+    std::string where;
+    double by = 0.0;
+    for (std::size_t i = 0; i < w.size() && where.empty(); ++i) {
+      if ((by = beyond(w[i])) > 0.0) where = "reference.waypoints[" + std::to_string(i) + "]";
+      const int steps = i + 1 < w.size() ? static_cast<int>(std::ceil((w[i + 1] - w[i]).norm() / 0.5)) : 0;
+      for (int k = 1; k < steps && where.empty(); ++k)
+        if ((by = beyond(w[i] + (w[i + 1] - w[i]) * (static_cast<double>(k) / steps))) > 0.0)
+          where = "reference.waypoints[" + std::to_string(i) + "] to [" + std::to_string(i + 1) + "]";
+    }
+    if (where.empty()) continue;
+    char line[400];
+    std::snprintf(line, sizeof line,
+                  "%s: runs %.3g m beyond boundaries[%zu] less its %.3g m margin: the fence holds the vehicle short of "
+                  "it, pressed against the fence, and the vehicle can creep out while the reference stays beyond",
+                  where.c_str(), by, b, margin);
+    warnings.emplace_back(line);
+  }
 }
 
 }  // namespace
@@ -63,6 +93,7 @@ std::vector<std::string> avoidanceWarnings(const Scenario& s) {
                   k, worstSpeed, worstSwerve, a, worstTime + s.sampleTime, worstNeed, limit);
     warnings.emplace_back(line);
   }
+  fenceWarnings(s, margin, warnings);
   return warnings;
 }
 

@@ -401,3 +401,22 @@ TEST(MpcSim, RefusedMissionNamesTheItem) {
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.output.find("mission.items[5]: altitude is terrain-relative (frame 10)"), std::string::npos) << r.output;
 }
+
+// --obstacles: a GeoJSON map's buildings and mast join the scenario (placed through its geo_origin),
+// its skipped features are warned of, a bad map is refused by feature and field.
+TEST(MpcSim, ObstaclesFromAMap) {
+  const std::string maps = std::string(MPC_TEST_FIXTURES) + "/maps/";
+  const Result r = run(maps + "street.json --obstacles " + maps + "street.geojson --duration 3");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("obstacles: 5 from"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("warning: " + maps + "street.geojson: features[4].geometry.type: LineString is not an obstacle"),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("obstacle 5 (cylinder)"), std::string::npos) << r.output;
+  const Result bad = run(maps + "street.json --obstacles " + maps + "bad-short-ring.geojson");
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
+  EXPECT_NE(bad.output.find("features[3].geometry.coordinates[0]: ring needs at least 4 positions (got 3)"), std::string::npos)
+      << bad.output;
+  const Result nowhere = run(scenario("paper-constraints.json") + " --obstacles " + maps + "street.geojson");
+  EXPECT_EQ(nowhere.exitCode, 2) << nowhere.output;
+  EXPECT_NE(nowhere.output.find("geo_origin: the scenario has none"), std::string::npos) << nowhere.output;
+}

@@ -2,6 +2,7 @@
 // cylinder with a top, the ground; constraint mode keeps the margin, penalty mode avoids them.
 #include <gtest/gtest.h>
 
+#include "core/io/avoidance_check.hpp"
 #include "core/sim/run_summary.hpp"
 #include "core/sim/simulation.hpp"
 
@@ -139,6 +140,41 @@ Scenario tenPrisms() {
 TEST(WorldShapes, TenLShapedPrismsKeepTheMarginOnTheContinuousPath) {
   const Scenario s = tenPrisms();
   expectMarginKeptAndArrived(s, fly(s));
+}
+
+// A reference beyond an inclusion fence is named before the flight (the vehicle is held at the
+// fence and can creep out while pressed against it: docs/world-shapes.md, "Limits").
+TEST(WorldShapes, ReferenceBeyondAFenceIsWarnedOfByName) {
+  auto fenceWarnings = [](const Scenario& s) {
+    std::vector<std::string> out;
+    for (const std::string& w : avoidanceWarnings(s))
+      if (w.find("boundaries[") != std::string::npos) out.push_back(w);
+    return out;
+  };
+  Scenario s = straightLine(Vec3(0, 0, -2), Vec3(12, 0, -2), 1.0);
+  Boundary fence;
+  fence.vertices = {{-2, -8}, {14, -8}, {14, 0.4}, {-2, 0.4}};
+  s.boundaries = {fence};
+  EXPECT_TRUE(fenceWarnings(s).empty());  // 0.4 m inside all along
+  // The first place beyond it: on the leg to a waypoint outside, or the start itself.
+  s.reference.waypoints.back() = Vec3(12, 3, -2);
+  std::vector<std::string> w = fenceWarnings(s);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].rfind("reference.waypoints[0] to [1]: runs", 0), 0u) << w[0];
+  EXPECT_NE(w[0].find("beyond boundaries[0]"), std::string::npos) << w[0];
+  s.reference.waypoints = {Vec3(0, 1, -2), Vec3(12, 0, -2)};
+  w = fenceWarnings(s);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].rfind("reference.waypoints[0]: runs 0.635 m beyond boundaries[0]", 0), 0u) << w[0];  // 0.6 m + the margin
+  // Both waypoints inside a U-shaped fence, the leg between them across its notch.
+  s.reference.waypoints = {Vec3(0, 0, -2), Vec3(10, 0, -2)};
+  fence.vertices = {{-2, -4}, {12, -4}, {12, 4}, {8, 4}, {8, -1}, {3, -1}, {3, 4}, {-2, 4}};
+  s.boundaries = {fence};
+  w = fenceWarnings(s);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].rfind("reference.waypoints[0] to [1]: runs", 0), 0u) << w[0];
+  s.avoidance = AvoidanceMode::Penalty;  // fences are enforced in constraint mode only
+  EXPECT_TRUE(fenceWarnings(s).empty());
 }
 
 }  // namespace
