@@ -182,6 +182,11 @@ class PositionMpc {
   void setAttitudeLagTime(double seconds);
   double attitudeLagTime() const { return attitudeLagTime_; }
 
+  // How far the controller's copy of each obstacle is moved away from the preferred side of
+  // evasion (and grown by as much), at least 1 mm: the simulation sets the chance margin here at
+  // each sample, so that the estimate's noise does not flip the side (docs/estimation.md).
+  void setTieBreakShift(double metres);
+
   // The ground, ceiling and inclusion fences, enforced in constraint mode from the next solve.
   void setWorld(const WorldLimits& world);
   const WorldLimits& world() const { return world_; }
@@ -218,6 +223,9 @@ class PositionMpc {
     std::vector<Vec3> planPoints;  // the end points the supporting planes are made at
     std::vector<Vec3> referencePoints;  // the reference there
     double t = 0.0, horizon = 0.0, insideTolerance = 0.0;
+    // How far from the vehicle the previous plan's and the reference's end points reach: a still
+    // part farther than this plus the margin gets one plane for every end point (the broad phase).
+    double reach = 0.0;
     const PolylineReference* reference = nullptr;
     bool* inside = nullptr;  // set when the vehicle is deeper than the tolerance inside a margin
   };
@@ -232,6 +240,7 @@ class PositionMpc {
   void addPartChecks(const ConvexPart& part, const Vec3& velocity, double margin, const WorldContext& c);
   void addFixedPlane(const SupportPlane& plane, double margin, const WorldContext& c);
   bool admissible(const Vec3& x, double margin) const;
+  const std::vector<ConvexPart>& partsOf(const Obstacle& o);
   Face escapeFace(const ConvexPart& part, const Vec3& velocity, const std::vector<Vec3>& p,
                   const std::vector<int>& inside, double margin, const WorldContext& c);
 
@@ -250,6 +259,7 @@ class PositionMpc {
   double attitudeLagTime_ = 0.0;
   Vec3 lastU_ = Vec3::Zero();  // the command applied over the last period (Filtered)
   Vec3 modelLagTime() const;   // the model's per axis: the attitude's lag when Filtered, else none
+  double tieBreakShift_ = 1e-3;
   // The lag model's input sequence is D = (f_0 d, ..., f_Pp-1 d): the maps of D, applied at every
   // sample, are those of d alone composed with the factors f_i, formed once for the rate.
   struct LagMaps {
@@ -270,6 +280,13 @@ class PositionMpc {
   // The escape face of each part passed now and at the last sample, by the part's place at t = 0
   // (first corner or centre, bottom, top): kept while the part is being passed.
   std::vector<std::pair<Eigen::Vector4d, Face>> escapes_, nextEscapes_;
+  // Each obstacle's convex parts, kept from sample to sample while its geometry is unchanged
+  // (cutting a footprint allocates and was a third of the world checks' cost).
+  struct CachedParts {
+    Obstacle obstacle;
+    std::vector<ConvexPart> parts;
+  };
+  std::vector<CachedParts> partsCache_, nextPartsCache_;
   std::unique_ptr<Problem> problem_;
   std::unique_ptr<PositionSqp> sqp_;
 };
