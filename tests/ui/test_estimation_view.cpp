@@ -7,11 +7,14 @@
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QGroupBox>
+#include <QChart>
+#include <QChartView>
 #include <QLineSeries>
 #include <QPushButton>
 #include <QSlider>
 #include <QToolBar>
 #include <QToolButton>
+#include <QValueAxis>
 
 #include "core/plant/environment.hpp"
 #include "ui/display_frame.hpp"
@@ -203,6 +206,16 @@ void EstimationViewTest::plotsShowTheEstimationErrorAndTheDisturbance() {
   QCOMPARE(plots.series(QStringLiteral("dx_est"))->at(2).y(), 0.2);
   QCOMPARE(plots.series(QStringLiteral("dy_est"))->at(1).y(), -0.2);
   QCOMPARE(plots.series(QStringLiteral("dz_est"))->at(0).y(), 0.05);
+
+  // Centimetres (RTK) fill their chart: the empty chart's placeholder range gives way to the data.
+  PlotsPanel rtk;
+  std::vector<mpc::SampleRecord> small(records);
+  for (size_t i = 0; i < small.size(); ++i)
+    small[i].estimated.position = small[i].state.position + mpc::Vec3(0.01 + 0.005 * static_cast<double>(i), 0, 0);
+  rtk.appendRecords(small);
+  auto* y = qobject_cast<QValueAxis*>(rtk.chartView(QStringLiteral("estimate"))->chart()->axes(Qt::Vertical).first());
+  QVERIFY(y);
+  QVERIFY2(y->max() <= 0.05 && y->min() >= -0.01, qPrintable(QStringLiteral("%1 .. %2").arg(y->min()).arg(y->max())));
 }
 
 void EstimationViewTest::onlyTheCheckedToolLooksActive() {

@@ -4,7 +4,7 @@
 // (MPC_UI_MIN_FPS overrides it). MPC_UI_TABLE=1 opens the mission table. MPC_UI_DRAG_RADIUS=1 first drags out a sphere at the largest
 // legal radius. MPC_UI_ZOOM=N turns the wheel N notches towards the scene first (a near view);
 // MPC_UI_SHOT=NAME saves the view as NAME.png (saveShot) before the orbit. MPC_UI_SPEED=5 flies at 5x real time.
-// MPC_UI_PLOTS=0 closes the plots dock (open by default).
+// MPC_UI_PLOTS=0 closes the plots dock (open by default). MPC_UI_ORBIT=0 watches without orbiting.
 // It also prints the GUI thread's CPU time per frame (plots open minus closed is the plots' share)
 // and the label placer's own cost per frame, replaying the last frame's labels through it.
 #include <ctime>
@@ -118,7 +118,10 @@ void FrameRateTest::orbitWhileSimulatingAtRealTime() {
   if (qEnvironmentVariableIsSet("MPC_UI_SHOT")) test::saveShot(view->renderImage(), qEnvironmentVariable("MPC_UI_SHOT"));
 
   const QPointF start(40, view->height() - 40.0);  // empty corner: a drag there orbits
-  test::press(view, start);
+  // MPC_UI_ORBIT=0: no orbit, the view redrawn by its timer alone: the plots keep polling (a held
+  // mouse button in the view holds them, so the orbit measures the view without their updates).
+  const bool orbiting = !qEnvironmentVariableIsSet("MPC_UI_ORBIT") || qEnvironmentVariableIntValue("MPC_UI_ORBIT") != 0;
+  if (orbiting) test::press(view, start);
   const int frames0 = view->framesRendered();
   const double t0 = w->worker()->snapshot().time;
   QElapsedTimer clock;
@@ -133,21 +136,21 @@ void FrameRateTest::orbitWhileSimulatingAtRealTime() {
     test::moveTo(view, start + QPointF(40.0 * std::sin(k * 0.05), 10.0 * std::cos(k * 0.05)));
     ++k;
   });
-  orbit.start();
+  if (orbiting) orbit.start();
   QEventLoop loop;
   QTimer::singleShot(4000, &loop, &QEventLoop::quit);
   loop.exec();
   orbit.stop();
-  test::release(view, start);
+  if (orbiting) test::release(view, start);
   const double seconds = clock.elapsed() / 1000.0;
   const int frames = view->framesRendered() - frames0;
   const double guiMsPerFrame = (threadCpuSeconds() - cpu0) * 1e3 / std::max(1, frames);
   const double fps = frames / seconds;
   const double rtf = (w->worker()->snapshot().time - t0) / seconds;
   w->worker()->pause();
-  qInfo("frame rate while orbiting and simulating: %.1f fps (view %dx%d logical, dpr %.1f); "
+  qInfo("frame rate while %s and simulating: %.1f fps (view %dx%d logical, dpr %.1f); "
         "simulation advanced at %.2fx real time",
-        fps, view->width(), view->height(), view->devicePixelRatioF(), rtf);
+        orbiting ? "orbiting" : "watching", fps, view->width(), view->height(), view->devicePixelRatioF(), rtf);
   qInfo("GUI thread CPU %.2f ms per frame (plots dock %s); label placer %.1f us per frame (%zu labels); load %s",
         guiMsPerFrame, plotsDock->isVisible() ? "open" : "closed", labelPlacerMicroseconds(*view),
         view->labels().lastFrame().size(), qPrintable(loadAverage()));

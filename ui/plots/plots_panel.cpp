@@ -94,7 +94,7 @@ PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
   // What the controllers flew on (docs/estimation.md): how far the estimate is from the truth, and
   // the force the filter attributes to wind, drag or a wrong mass.
   Chart& estimate = addChart("estimate", tr("Estimation error"), "m");
-  addSeries(estimate, "est_error", "|x\xCC\x82 \xE2\x88\x92 x|", kNorm);
+  addSeries(estimate, "est_error", tr("|estimate \xE2\x88\x92 truth|"), kNorm);
   Chart& disturbance = addChart("disturbance", tr("Disturbance estimate"), "m/s\xC2\xB2");
   addSeries(disturbance, "dx_est", "dx", kX);
   addSeries(disturbance, "dy_est", "dy", kY);
@@ -479,7 +479,9 @@ void PlotsPanel::updateAxes() {
       hi = std::max(hi, 0.0);
     }
     if (!c.rescale && lo >= c.y->min() && hi <= c.y->max()) continue;
-    c.rescale = false;
+    // An empty chart's placeholder range must not stay: the first samples fit the axis to them
+    // (centimetres of estimation error would sit flat in a metre-high chart for the whole run).
+    c.rescale = c.empty && c.overlayEmpty;
     const double pad = hi > lo ? 0.05 * (hi - lo) : std::max(1e-3, 0.1 * std::abs(hi));
     // The step first: Qt Charts lays the ticks out for a new range before rangeChanged reaches the
     // retick slot, so the old step over a range a million times wider (a 100 km sphere's
