@@ -19,6 +19,7 @@
 #include "core/io/scenario_io.hpp"
 #include "ui/model/obstacle_limits.hpp"
 #include "ui/model/scenario_document.hpp"
+#include "ui/plots/plots_panel.hpp"
 #include "ui/sim/simulation_worker.hpp"
 #include "ui/view/scene_view.hpp"
 #include "ui_test_support.hpp"
@@ -151,8 +152,10 @@ void FrameRateTest::orbitWhileSimulatingAtRealTime() {
   qInfo("frame rate while %s and simulating: %.1f fps (view %dx%d logical, dpr %.1f); "
         "simulation advanced at %.2fx real time",
         orbiting ? "orbiting" : "watching", fps, view->width(), view->height(), view->devicePixelRatioF(), rtf);
-  qInfo("GUI thread CPU %.2f ms per frame (plots dock %s); label placer %.1f us per frame (%zu labels); load %s",
-        guiMsPerFrame, plotsDock->isVisible() ? "open" : "closed", labelPlacerMicroseconds(*view),
+  qInfo("GUI thread CPU %.2f ms per frame (plots dock %s, last poll %.1f ms, next in %d ms); label placer %.1f us "
+        "per frame (%zu labels); load %s",
+        guiMsPerFrame, plotsDock->isVisible() ? "open" : "closed", w->plotsPanel()->lastPollMs(),
+        w->plotsPanel()->pollIntervalMs(), labelPlacerMicroseconds(*view),
         view->labels().lastFrame().size(), qPrintable(loadAverage()));
   const double minimum = qEnvironmentVariableIsSet("MPC_UI_MIN_FPS") ? qEnvironmentVariable("MPC_UI_MIN_FPS").toDouble() : 24.0;
   QVERIFY2(fps >= minimum, qPrintable(QStringLiteral("%1 fps < %2").arg(fps).arg(minimum)));

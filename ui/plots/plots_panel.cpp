@@ -8,6 +8,7 @@
 #include <QChart>
 #include <QChartView>
 #include <QCoreApplication>
+#include <QElapsedTimer>
 #include <QEventLoop>
 #include <QGraphicsLayout>
 #include <QImage>
@@ -33,6 +34,8 @@ const QColor kX(0xd6, 0x27, 0x28), kY(0x2c, 0xa0, 0x2c), kZ(0x1f, 0x77, 0xb4), k
 const QColor kBound(0x80, 0x80, 0x80);
 const char* const kAxisNames[] = {"x", "y", "z"};
 constexpr int kPollMs = 100;  // 10 Hz: smooth enough to read; each poll with new samples repaints every chart
+constexpr int kMaxPollMs = 1000;
+constexpr double kCostFactor = 10.0;
 }  // namespace
 
 PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
@@ -112,7 +115,16 @@ PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
   timer_ = new QTimer(this);
   timer_->setInterval(kPollMs);
   connect(timer_, &QTimer::timeout, this, [this] {
-    if (feed_ && isVisible() && !held_) poll(*feed_);
+    if (!feed_ || !isVisible() || held_) return;
+    QElapsedTimer cost;
+    cost.start();
+    poll(*feed_);
+    lastPollMs_ = static_cast<double>(cost.nsecsElapsed()) * 1e-6;
+    // Qt Charts strokes every point of a series anew on each append (its hover shape), so a poll
+    // costs milliseconds, and several times that on a loaded machine where the GUI thread waits
+    // for a core: the next poll waits kCostFactor times the last one's cost, and the charts never
+    // take more than a tenth of the GUI thread from the 3D view.
+    timer_->setInterval(std::clamp(static_cast<int>(kCostFactor * lastPollMs_), kPollMs, kMaxPollMs));
   });
   updateAxes();
 }
@@ -198,6 +210,8 @@ void PlotsPanel::setHeld(bool held) {
   held_ = held;
   if (!held_ && feed_ && isVisible()) poll(*feed_);
 }
+
+int PlotsPanel::pollIntervalMs() const { return timer_->interval(); }
 
 void PlotsPanel::start(const RecordFeed* feed) {
   feed_ = feed;

@@ -42,6 +42,9 @@ class PlotsPanel : public QWidget {
   // stack costs the 3D view half its frame rate while the operator moves the camera.
   void setHeld(bool held);
   bool held() const { return held_; }
+  // Wall-clock cost of the timer's last poll (ms) and the interval it set for the next (ms).
+  double lastPollMs() const { return lastPollMs_; }
+  int pollIntervalMs() const;
   void appendRecords(const std::vector<mpc::SampleRecord>& records);
   void clear();
   // Bound lines drawn with u (u_min/u_max of the position MPC).
@@ -122,6 +125,7 @@ class PlotsPanel : public QWidget {
   size_t overlayCount_ = 0;
   double overlayT0_ = 0.0, overlayT1_ = 0.0;  // time span of the overlays (0, 0 without)
   std::optional<double> cursor_;
+  double lastPollMs_ = 0.0;
 };
 
 }  // namespace mpcui
