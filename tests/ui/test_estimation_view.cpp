@@ -138,13 +138,16 @@ void EstimationViewTest::ghostEllipsoidAndShellsFollowTheRunAndTheReplay() {
 }
 
 void EstimationViewTest::idealSensorsDrawNoGhost() {
-  // The paper's own world: the estimate is the truth, its covariance zero; only the safety margin.
+  // The paper's own world: the estimate is the truth, its covariance zero, no chance margin: no
+  // ghost, no ellipsoid, no shells (the safety margin alone draws none).
   auto w = test::openWindow(test::paperScenario());
   fly(*w, 10);
   const EstimateLayer& layer = w->sceneView()->content().estimate();
   QCOMPARE(layer.ghost()->getNodeMask(), 0u);
   QCOMPARE(layer.ellipsoid()->getNodeMask(), 0u);
-  QCOMPARE(layer.margin(), w->document()->scenario().positionMpc.safetyMargin);
+  QCOMPARE(w->feed()->snapshot().last.margin, 0.0);
+  QCOMPARE(layer.margin(), 0.0);
+  QCOMPARE(layer.shells()->getNodeMask(), 0u);
 }
 
 void EstimationViewTest::estimatorGroupAppliesLiveOrRestarts() {

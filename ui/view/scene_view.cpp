@@ -307,11 +307,13 @@ void SceneView::showReplay(const mpc::SampleRecord& record, const std::vector<mp
 
 void SceneView::showEstimate(const mpc::SampleRecord& record, const mpc::Scenario& scenario) {
   content_->estimate().setEstimate(record.state, record.estimated, record.estimateCovariance);
-  // What the controller keeps from each surface: the safety margin (constraint mode only) and the
-  // chance margin of this sample.
+  // Shells while the estimate's uncertainty widens the margin (a chance margin this sample), at
+  // what the controller then keeps from each surface: the safety margin (constraint mode) plus it.
+  // The fixed safety margin alone draws none: the panel shows it, and a translucent shell per
+  // obstacle is fill a software renderer pays for.
   const double safety =
       scenario.avoidance == mpc::AvoidanceMode::Constraints ? scenario.positionMpc.safetyMargin : 0.0;
-  content_->estimate().setMargin(safety + record.margin, record.estimated.position);
+  content_->estimate().setMargin(record.margin > 0.0 ? safety + record.margin : 0.0, record.estimated.position);
 }
 
 void SceneView::showObstaclesAt(double t) {
