@@ -15,12 +15,12 @@ mpc_core_room(plant
   PUBLIC Eigen3::Eigen)
 mpc_core_room(control
   SOURCES controller_params.cpp reference.cpp nlopt_support.cpp position_mpc.cpp position_mpc_model.cpp
-          position_mpc_problem.cpp position_mpc_world.cpp position_sqp.cpp attitude_mpc.cpp attitude_gauss_newton.cpp
+          position_mpc_problem.cpp position_mpc_recovery.cpp position_mpc_world.cpp position_sqp.cpp attitude_mpc.cpp attitude_gauss_newton.cpp
   PUBLIC mpc_plant PRIVATE NLopt::nlopt)
 mpc_core_room(io
   SOURCES scenario.cpp geodesy.cpp settings.cpp settings_estimation.cpp json_messages.cpp scenario_io.cpp scenario_layout.cpp
           scenario_layout_world.cpp scenario_edit.cpp output_file.cpp mission_parse.cpp mission_import.cpp
-          mission_export.cpp comparison_io.cpp avoidance_check.cpp
+          mission_export.cpp comparison_io.cpp avoidance_check.cpp obstacles_geojson.cpp
   PUBLIC mpc_control Qt6::Core PRIVATE PkgConfig::GeographicLib)
 mpc_core_room(sim
   SOURCES simulation.cpp run_summary.cpp run_batch.cpp monte_carlo.cpp sweep.cpp run_csv.cpp study_stream.cpp
