@@ -170,26 +170,6 @@ namespace {
 Eigen::VectorXd clampToBounds(const PositionMpc::Problem& pb, const Eigen::VectorXd& plan) {
   return plan.cwiseMax(pb.lower).cwiseMin(pb.upper);
 }
-// The side the last plan passes `o` on: from the centre to the plan's end point nearest to it (in
-// the P-metric), less its component along the reference's motion, when that is clearly off the
-// centre; else `fallback`. Kept from sample to sample, the side of evasion does not flip with the
-// estimate's noise once it is taken (a vehicle stalled in front of a cylinder otherwise).
-Vec3 sideOfPlan(const Obstacle& o, const std::vector<Vec3>& plan, const Vec3& heading, double Ts, const Vec3& fallback) {
-  double nearest = std::numeric_limits<double>::infinity();
-  Vec3 side = Vec3::Zero();
-  for (size_t i = 0; i < plan.size(); ++i) {
-    const Vec3 d = o.constraintP.cwiseProduct(plan[i] - o.center - (static_cast<double>(i) + 1.0) * Ts * o.velocity);
-    const double distance = d.norm();
-    if (distance < nearest) {
-      nearest = distance;
-      side = d;
-    }
-  }
-  if (heading.norm() > 1e-9) side -= side.dot(heading.normalized()) * heading.normalized();
-  if (!(nearest < 2.0 * o.radius + 1.0) || side.norm() < 0.25 * o.radius) return fallback;
-  return side.normalized();
-}
-
 bool contractionHolds(const PositionMpc::Problem& pb, const Eigen::VectorXd& plan) {
   return pb.contractionExcess(plan) <= kConstraintTolerance;
 }

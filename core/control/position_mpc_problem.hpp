@@ -542,6 +542,8 @@ double secondsSince(std::chrono::steady_clock::time_point start);
 // any radius was lowered (position_mpc_recovery.cpp, docs/estimation.md "Recovery").
 bool relaxToReachable(PositionMpc::Problem& pb, const Vec3& vehicle, const Vec3& uMin, const Vec3& uMax,
                       double recoveryRate);
+// The side the last plan passes `o` on, kept from sample to sample (position_mpc_recovery.cpp).
+Vec3 sideOfPlan(const Obstacle& o, const std::vector<Vec3>& plan, const Vec3& heading, double Ts, const Vec3& fallback);
 bool solveContractionOnly(const Eigen::VectorXd& b, const Vec6& e, const Eigen::MatrixXd& C, double beta,
                           Eigen::VectorXd* w);
 
