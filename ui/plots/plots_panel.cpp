@@ -8,6 +8,7 @@
 #include <QChart>
 #include <QChartView>
 #include <QCoreApplication>
+#include <QElapsedTimer>
 #include <QEventLoop>
 #include <QGraphicsLayout>
 #include <QImage>
@@ -33,6 +34,8 @@ const QColor kX(0xd6, 0x27, 0x28), kY(0x2c, 0xa0, 0x2c), kZ(0x1f, 0x77, 0xb4), k
 const QColor kBound(0x80, 0x80, 0x80);
 const char* const kAxisNames[] = {"x", "y", "z"};
 constexpr int kPollMs = 100;  // 10 Hz: smooth enough to read; each poll with new samples repaints every chart
+constexpr int kMaxPollMs = 1000;
+constexpr double kCostFactor = 10.0;
 }  // namespace
 
 PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
@@ -94,7 +97,7 @@ PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
   // What the controllers flew on (docs/estimation.md): how far the estimate is from the truth, and
   // the force the filter attributes to wind, drag or a wrong mass.
   Chart& estimate = addChart("estimate", tr("Estimation error"), "m");
-  addSeries(estimate, "est_error", "|x\xCC\x82 \xE2\x88\x92 x|", kNorm);
+  addSeries(estimate, "est_error", tr("|estimate \xE2\x88\x92 truth|"), kNorm);
   Chart& disturbance = addChart("disturbance", tr("Disturbance estimate"), "m/s\xC2\xB2");
   addSeries(disturbance, "dx_est", "dx", kX);
   addSeries(disturbance, "dy_est", "dy", kY);
@@ -112,7 +115,16 @@ PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
   timer_ = new QTimer(this);
   timer_->setInterval(kPollMs);
   connect(timer_, &QTimer::timeout, this, [this] {
-    if (feed_ && isVisible() && !held_) poll(*feed_);
+    if (!feed_ || !isVisible() || held_) return;
+    QElapsedTimer cost;
+    cost.start();
+    poll(*feed_);
+    lastPollMs_ = static_cast<double>(cost.nsecsElapsed()) * 1e-6;
+    // Qt Charts strokes every point of a series anew on each append (its hover shape), so a poll
+    // costs milliseconds, and several times that on a loaded machine where the GUI thread waits
+    // for a core: the next poll waits kCostFactor times the last one's cost, and the charts never
+    // take more than a tenth of the GUI thread from the 3D view.
+    timer_->setInterval(std::clamp(static_cast<int>(kCostFactor * lastPollMs_), kPollMs, kMaxPollMs));
   });
   updateAxes();
 }
@@ -198,6 +210,8 @@ void PlotsPanel::setHeld(bool held) {
   held_ = held;
   if (!held_ && feed_ && isVisible()) poll(*feed_);
 }
+
+int PlotsPanel::pollIntervalMs() const { return timer_->interval(); }
 
 void PlotsPanel::start(const RecordFeed* feed) {
   feed_ = feed;
@@ -479,7 +493,9 @@ void PlotsPanel::updateAxes() {
       hi = std::max(hi, 0.0);
     }
     if (!c.rescale && lo >= c.y->min() && hi <= c.y->max()) continue;
-    c.rescale = false;
+    // An empty chart's placeholder range must not stay: the first samples fit the axis to them
+    // (centimetres of estimation error would sit flat in a metre-high chart for the whole run).
+    c.rescale = c.empty && c.overlayEmpty;
     const double pad = hi > lo ? 0.05 * (hi - lo) : std::max(1e-3, 0.1 * std::abs(hi));
     // The step first: Qt Charts lays the ticks out for a new range before rangeChanged reaches the
     // retick slot, so the old step over a range a million times wider (a 100 km sphere's
