@@ -159,7 +159,7 @@ void MainWindow::buildMenus() {
     }
     return m;
   };
-  QMenu* file = menu(tr("&File"), {"new", "open", "importMission", "save", "saveAs", "-", "exportCsv", "exportPng",
+  QMenu* file = menu(tr("&File"), {"new", "open", "importMission", "importObstacles", "save", "saveAs", "-", "exportCsv", "exportPng",
                                    "exportPlots", "exportMission", "-", "quit"});
   files_->setRecentMenu(new QMenu(tr("Open &Recent"), file));
   file->insertMenu(action("save"), files_->recentMenu());

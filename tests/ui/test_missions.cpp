@@ -7,7 +7,11 @@
 #include <QLabel>
 #include <QTemporaryDir>
 
+#include <QAction>
+#include <QUndoStack>
+
 #include "core/io/mission.hpp"
+#include "core/io/scenario_io.hpp"
 #include "ui/model/document_files.hpp"
 #include "ui/mission/mission_controls.hpp"
 #include "ui/model/scenario_document.hpp"
@@ -27,6 +31,7 @@ class MissionsTest : public QObject {
   void refusedImportKeepsTheScenario();
   void geoOriginIsEditableAndUndoable();
   void flownPathExportsAsAPlan();
+  void importObstaclesAddsAMapsBuildingsAsOneUndoStep();
 };
 
 namespace {
@@ -152,6 +157,35 @@ void MissionsTest::flownPathExportsAsAPlan() {
   QCOMPARE(w->document()->scenario().obstacles.size(), size_t(1));
   QCOMPARE(w->document()->scenario().reference.waypoints.size(), back.scenario.reference.waypoints.size());
   QVERIFY(w->missionControls()->missionLabel()->fullText().contains("flown.plan"));
+}
+
+// File > Import Obstacles...: a GeoJSON map's buildings and mast join the scenario's obstacles as one
+// undo step, placed through its geo origin; a bad map is refused by feature and adds nothing.
+void MissionsTest::importObstaclesAddsAMapsBuildingsAsOneUndoStep() {
+  const QString maps = QStringLiteral(MPC_SOURCE_DIR "/tests/core/fixtures/maps/");
+  const mpc::ScenarioLoadResult street = mpc::loadScenarioFile((maps + "street.json").toStdString());
+  QVERIFY2(street.ok, street.error.c_str());
+  auto w = test::openWindow(street.scenario);
+  QAction* action = w->findChild<QAction*>(QStringLiteral("importObstacles"));
+  QVERIFY(action);
+  QVERIFY(action->text().contains("Import"));
+  MissionControls* m = w->missionControls();
+  QString said;
+  connect(m, &MissionControls::message, this, [&](const QString& t, int) { said = t; });
+  QVERIFY(m->importObstaclesFile(maps + "street.geojson"));
+  const mpc::Scenario& s = w->document()->scenario();
+  QCOMPARE(s.obstacles.size(), size_t(5));
+  QCOMPARE(s.obstacles[0].shape, mpc::ObstacleShape::Prism);
+  QCOMPARE(s.obstacles[0].top, 12.0);
+  QCOMPARE(s.obstacles[4].shape, mpc::ObstacleShape::Cylinder);
+  QVERIFY2(said.contains("Imported 5 obstacles from street.geojson") && said.contains("LineString"), qPrintable(said));
+  w->document()->undoStack()->undo();
+  QCOMPARE(w->document()->scenario().obstacles.size(), size_t(0));
+  QString error;
+  QVERIFY(!m->importObstaclesFile(maps + "bad-short-ring.geojson", &error));
+  QVERIFY2(error.contains("features[3].geometry.coordinates[0]: ring needs at least 4 positions (got 3)"), qPrintable(error));
+  QVERIFY2(said.contains("Obstacles not imported"), qPrintable(said));
+  QCOMPARE(w->document()->scenario().obstacles.size(), size_t(0));
 }
 
 MPC_UI_TEST_MAIN(MissionsTest)

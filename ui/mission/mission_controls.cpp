@@ -10,6 +10,7 @@
 #include <QMessageBox>
 #include <QStatusBar>
 
+#include "core/io/obstacles_geojson.hpp"
 #include "ui/mission/mission_actions.hpp"
 #include "ui/model/document_files.hpp"
 #include "ui/model/scenario_document.hpp"
@@ -25,6 +26,11 @@ MissionControls::MissionControls(ScenarioDocument* document, DocumentFiles* file
   import_->setStatusTip(tr("Open a QGroundControl mission (.plan or QGC WPL .waypoints) as a new scenario"));
   import_->setObjectName(QStringLiteral("importMission"));
   connect(import_, &QAction::triggered, this, &MissionControls::importDialog);
+  importObstacles_ = new QAction(tr("Import &Obstacles\xE2\x80\xA6"), this);
+  importObstacles_->setStatusTip(
+      tr("Add a GeoJSON map's buildings (polygons: prisms from the ground) and masts (points with a radius) as obstacles"));
+  importObstacles_->setObjectName(QStringLiteral("importObstacles"));
+  connect(importObstacles_, &QAction::triggered, this, &MissionControls::importObstaclesDialog);
   export_ = new QAction(tr("Export Flown Path as M&ission\xE2\x80\xA6"), this);
   export_->setStatusTip(tr("Write the path the vehicle flew as a QGroundControl mission, obstacles as geofence circles"));
   export_->setObjectName(QStringLiteral("exportMission"));
@@ -98,6 +104,36 @@ void MissionControls::importDialog() {
     QMessageBox::warning(parent_, tr("Cannot import mission"),
                          tr("%1\n\n%2\n\nThe current scenario is kept.").arg(QDir::toNativeSeparators(path), error));
   }
+}
+
+bool MissionControls::importObstaclesFile(const QString& path, QString* error) {
+  const mpc::MapObstacles map = mpc::loadMapObstaclesFile(path.toStdString(), document_->scenario());
+  const QString name = QFileInfo(path).fileName();
+  if (!map.ok) {
+    if (error) *error = QString::fromStdString(map.error);
+    emit message(tr("Obstacles not imported: %1").arg(QString::fromStdString(map.error)), 15000);
+    return false;
+  }
+  if (!document_->addObstacles(map.obstacles, tr("Import %1 obstacles from %2").arg(map.obstacles.size()).arg(name))) return false;
+  QStringList notes;
+  for (const std::string& w : map.warnings) notes << QString::fromStdString(w);
+  emit message(notes.isEmpty() ? tr("Imported %1 obstacles from %2").arg(map.obstacles.size()).arg(name)
+                               : tr("Imported %1 obstacles from %2: %3").arg(map.obstacles.size()).arg(name, notes.join(QStringLiteral("; "))),
+               15000);
+  return true;
+}
+
+void MissionControls::importObstaclesDialog() {
+  if (!document_->scenario().geoOrigin) {
+    std::optional<mpc::GeoPoint> origin;
+    if (!askGeoOrigin(parent_, tr("Geo origin for the map"), std::nullopt, false, &origin) || !origin) return;
+    document_->setGeoOrigin(origin);
+  }
+  const QString path = askOpenPath(parent_, tr("Import obstacles"), tr("GeoJSON maps (*.geojson *.json);;All files (*)"));
+  if (path.isEmpty()) return;
+  QString error;
+  if (!importObstaclesFile(path, &error))
+    QMessageBox::warning(parent_, tr("Cannot import obstacles"), tr("%1\n\n%2").arg(QDir::toNativeSeparators(path), error));
 }
 
 bool MissionControls::exportTo(const QString& path, double tolerance) {

@@ -40,6 +40,9 @@ class MissionControls : public QObject {
   // Without dialogs (the command line, tests). The document is untouched by a refusal.
   bool importFile(const QString& path);
   bool exportTo(const QString& path, double tolerance = 0.05);
+  // A GeoJSON map's buildings and masts added as obstacles (one undo step), placed through the
+  // scenario's geo origin; false with the message when refused (nothing added).
+  bool importObstaclesFile(const QString& path, QString* error = nullptr);
   // The notes of the last import (items skipped, fences not enforced), one line each.
   const QStringList& notes() const { return notes_; }
 
@@ -52,6 +55,7 @@ class MissionControls : public QObject {
 
  private:
   void importDialog();
+  void importObstaclesDialog();
   void exportDialog();
   void editGeoOrigin();
   void refreshOrigin();
@@ -62,6 +66,7 @@ class MissionControls : public QObject {
   QWidget* parent_;
   RecordsFn flownRecords_;
   QAction* import_ = nullptr;
+  QAction* importObstacles_ = nullptr;
   QAction* export_ = nullptr;
   QAction* geoOrigin_ = nullptr;
   FitLabel* pointer_ = nullptr;

@@ -286,6 +286,12 @@ int ScenarioDocument::addObstacle(const mpc::Obstacle& obstacle) {
   return done ? index : -1;
 }
 
+bool ScenarioDocument::addObstacles(const std::vector<mpc::Obstacle>& obstacles, const QString& what) {
+  mpc::Scenario next = scenario_;
+  next.obstacles.insert(next.obstacles.end(), obstacles.begin(), obstacles.end());
+  return commit(what, Obstacles, next);
+}
+
 void ScenarioDocument::setObstacle(int index, const mpc::Obstacle& obstacle, const QString& what) {
   if (!validObstacle(index)) return;
   mpc::Scenario next = scenario_;

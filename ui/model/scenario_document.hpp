@@ -70,6 +70,8 @@ class ScenarioDocument : public QObject {
 
   // Obstacles.
   int addObstacle(const mpc::Obstacle& obstacle);  // returns its index, or -1 when refused
+  // Appended, one undo step named `what` (an import); false when refused.
+  bool addObstacles(const std::vector<mpc::Obstacle>& obstacles, const QString& what);
   void setObstacle(int index, const mpc::Obstacle& obstacle, const QString& what = QString());
   void moveObstacle(int index, const mpc::Vec3& center);
   bool removeObstacle(int index);
