@@ -19,7 +19,7 @@ mpc_core_room(control
   PUBLIC mpc_plant PRIVATE NLopt::nlopt)
 mpc_core_room(io
   SOURCES scenario.cpp geodesy.cpp settings.cpp settings_estimation.cpp json_messages.cpp scenario_io.cpp scenario_layout.cpp
-          scenario_layout_world.cpp scenario_edit.cpp output_file.cpp mission_parse.cpp mission_import.cpp
+          scenario_layout_world.cpp scenario_settings.cpp scenario_edit.cpp output_file.cpp mission_parse.cpp mission_import.cpp
           mission_export.cpp comparison_io.cpp avoidance_check.cpp
   PUBLIC mpc_control Qt6::Core PRIVATE PkgConfig::GeographicLib)
 mpc_core_room(sim

@@ -8,38 +8,6 @@
 
 namespace mpc {
 
-const char* toString(AvoidanceMode mode) {
-  switch (mode) {
-    case AvoidanceMode::None: return "none";
-    case AvoidanceMode::Penalty: return "penalty";
-    case AvoidanceMode::Constraints: return "constraints";
-  }
-  return "none";
-}
-
-bool avoidanceModeFromString(const char* text, AvoidanceMode* mode) {
-  for (AvoidanceMode m : {AvoidanceMode::None, AvoidanceMode::Penalty, AvoidanceMode::Constraints}) {
-    if (std::strcmp(text, toString(m)) == 0) {
-      *mode = m;
-      return true;
-    }
-  }
-  return false;
-}
-
-const char* toString(ContractionState state) { return state == ContractionState::Nominal ? "nominal" : "measured"; }
-const char* toString(ObstacleMotion motion) { return motion == ObstacleMotion::Static ? "static" : "predicted"; }
-const char* toString(BetweenNodes between) { return between == BetweenNodes::None ? "none" : "chord"; }
-
-const char* toString(LagModel model) {
-  switch (model) {
-    case LagModel::None: return "none";
-    case LagModel::Held: return "held";
-    case LagModel::Decaying: return "decaying";
-  }
-  return "none";
-}
-
 const char* toString(ContractionRelease reason) {
   switch (reason) {
     case ContractionRelease::Held: return "";

@@ -4,6 +4,7 @@
 // measurement (docs/controllers.md, deviations from the paper).
 #include <Eigen/Core>
 
+#include "core/plant/choice_names.hpp"
 #include "core/plant/so3.hpp"
 
 namespace mpc {
@@ -11,22 +12,25 @@ namespace mpc {
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 enum class AvoidanceMode { None, Penalty, Constraints };
-const char* toString(AvoidanceMode mode);
+inline constexpr ChoiceNames<AvoidanceMode, 3> kAvoidanceModeNames{"avoidance mode", {{{AvoidanceMode::None, "none"}, {AvoidanceMode::Penalty, "penalty"}, {AvoidanceMode::Constraints, "constraints"}}}};
+inline const char* toString(AvoidanceMode value) { return kAvoidanceModeNames.name(value); }
 // Returns false when `text` names no mode.
-bool avoidanceModeFromString(const char* text, AvoidanceMode* mode);
+inline bool avoidanceModeFromString(const char* text, AvoidanceMode* mode) { return kAvoidanceModeNames.parse(text, mode); }
 
 // Which state the position loop's contraction constraint starts from at samples after a
 // period's first: the paper's nominal state of eq. (12), propagated with the applied controls, or
 // the measurement (which sees the attitude-lag disturbance the nominal state ignores).
 enum class ContractionState { Nominal, Measured };
-const char* toString(ContractionState state);
+inline constexpr ChoiceNames<ContractionState, 2> kContractionStateNames{"contraction state", {{{ContractionState::Nominal, "nominal"}, {ContractionState::Measured, "measured"}}}};
+inline const char* toString(ContractionState value) { return kContractionStateNames.name(value); }
 
 // How the position loop's predictions (11) and nominal state (12) treat the attitude lag
 // d = -(T/k1)(R - Rd) e3 of eq. (7), which enters the error model exactly as an input, X' = A X +
 // B (u + d), and is measured at every sample: left out (the paper), held at the measured value
 // over the horizon, or decaying from it at the attitude loop's rate lambda.
 enum class LagModel { None, Held, Decaying };
-const char* toString(LagModel model);
+inline constexpr ChoiceNames<LagModel, 3> kLagModelNames{"lag model", {{{LagModel::None, "none"}, {LagModel::Held, "held"}, {LagModel::Decaying, "decaying"}}}};
+inline const char* toString(LagModel value) { return kLagModelNames.name(value); }
 
 // Why a sample's contraction was not held (the run CSV's contraction_release column).
 //  NoControl: no control sequence can meet the position contraction (its exact relaxation is empty).
@@ -42,13 +46,15 @@ bool contractionReleaseFromString(const char* text, ContractionRelease* reason);
 // How the position MPC predicts a known obstacle over its horizon: where it is now (the paper's
 // static assumption) or moving on with its current velocity.
 enum class ObstacleMotion { Static, Predicted };
-const char* toString(ObstacleMotion motion);
+inline constexpr ChoiceNames<ObstacleMotion, 2> kObstacleMotionNames{"obstacle motion", {{{ObstacleMotion::Predicted, "predicted"}, {ObstacleMotion::Static, "static"}}}};
+inline const char* toString(ObstacleMotion value) { return kObstacleMotionNames.name(value); }
 
 // What constraint mode guarantees between consecutive predicted positions: nothing (the paper's
 // check at the nodes alone) or that the chord joining them stays outside the obstacle
 // (docs/continuous-path.md).
 enum class BetweenNodes { None, Chord };
-const char* toString(BetweenNodes between);
+inline constexpr ChoiceNames<BetweenNodes, 2> kBetweenNodesNames{"between-nodes guarantee", {{{BetweenNodes::Chord, "chord"}, {BetweenNodes::None, "none"}}}};
+inline const char* toString(BetweenNodes value) { return kBetweenNodesNames.name(value); }
 
 struct PositionMpcParams {
   double k1 = 3.2;

@@ -33,17 +33,6 @@ AlongTrack smoothSegment(double tau, double L, double V, double Ta, double total
 
 }  // namespace
 
-const char* toString(ReferenceProfile profile) { return profile == ReferenceProfile::Smooth ? "smooth" : "constant"; }
-
-const char* toString(StartState start) {
-  switch (start) {
-    case StartState::Auto: return "auto";
-    case StartState::Rest: return "rest";
-    case StartState::Moving: return "moving";
-  }
-  return "auto";
-}
-
 PolylineReference::PolylineReference(const ReferenceSpec& spec) : spec_(spec) {
   const auto& w = spec_.waypoints;
   startTime_.reserve(w.size());

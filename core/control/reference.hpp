@@ -4,6 +4,7 @@
 // hold time) and change the speed from one segment on (DO_CHANGE_SPEED).
 #include <vector>
 
+#include "core/plant/choice_names.hpp"
 #include "core/plant/so3.hpp"
 
 namespace mpc {
@@ -23,13 +24,15 @@ struct ReferenceSample {
 //            segment too short to reach `speed` is flown at the speed it can reach.
 //  Constant: the paper's reading: `speed` from t = 0, velocity steps at every corner and at the end.
 enum class ReferenceProfile { Smooth, Constant };
-const char* toString(ReferenceProfile profile);
+inline constexpr ChoiceNames<ReferenceProfile, 2> kReferenceProfileNames{"reference profile", {{{ReferenceProfile::Smooth, "smooth"}, {ReferenceProfile::Constant, "constant"}}}};
+inline const char* toString(ReferenceProfile value) { return kReferenceProfileNames.name(value); }
 
 // Where the vehicle starts: hovering at rest at the first waypoint, or on the reference moving at
 // its initial velocity. Auto: at rest for the smooth profile (whose velocity starts at 0), moving
 // for the constant one (the paper's figures start on the reference line).
 enum class StartState { Auto, Rest, Moving };
-const char* toString(StartState start);
+inline constexpr ChoiceNames<StartState, 3> kStartStateNames{"start state", {{{StartState::Auto, "auto"}, {StartState::Rest, "rest"}, {StartState::Moving, "moving"}}}};
+inline const char* toString(StartState value) { return kStartStateNames.name(value); }
 
 struct ReferenceSpec {
   std::vector<Vec3> waypoints{Vec3(0, 0, 2), Vec3(8, 8, 2)};

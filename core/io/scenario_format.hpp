@@ -2,11 +2,11 @@
 // Internal to the scenario file code (scenario_io.cpp, scenario_layout*.cpp): the format's layout,
 // written once as describe* functions over a Visitor, and the visitor interface that gives the
 // layout a meaning (read, check or write). Not part of the core's API.
-#include <array>
 #include <cstddef>
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/io/json_messages.hpp"
@@ -97,18 +97,15 @@ void list(Visitor& v, Key key, std::vector<T>& items, VisitElement visitElement)
       [&](std::size_t i) { visitElement(Key::item(i), i, items[i]); });
 }
 
-template <class Enum, std::size_t N>
-bool choice(Visitor& v, Key key, Enum& value, const std::array<Enum, N>& options, const char* noun) {
-  std::vector<const char*> names;
-  int index = 0;
-  for (std::size_t i = 0; i < N; ++i) {
-    names.push_back(toString(options[i]));
-    if (options[i] == value) index = static_cast<int>(i);
-  }
-  if (!v.choice(key, index, names, noun)) return false;
-  value = options[static_cast<std::size_t>(index)];
-  return true;
-}
+// Hand-written parts of the layout (rules, lists, objects without settings), each run right after
+// the turn of the named member of the object (visited or not).
+using After = std::vector<std::pair<const char*, std::function<void()>>>;
+// Visits every setting of the table (settings.hpp) that is a member of the object at template path
+// `object` ("" for the top level, "position_mpc", "obstacles[i]" with its item `item`), in the
+// table's order, which is the file's: numbers, vectors of numbers, choices (by the enum's name
+// table), "auto" and absent optional members as the record says. Sub-objects and lists are the
+// layout's own (describeScenario). A name in `after` that is no member is a programming error.
+void settingsOf(Visitor& v, Scenario& s, std::size_t item, const std::string& object, const After& after = {});
 
 // The whole layout, in file order.
 void describeScenario(Visitor& v, Scenario& s);
@@ -116,8 +113,9 @@ void describeScenario(Visitor& v, Scenario& s);
 void describeMissionTiming(Visitor& v, ReferenceSpec& r);
 void describeGeoOrigin(Visitor& v, std::optional<GeoPoint>& origin);
 void describeBoundaries(Visitor& v, std::vector<Boundary>& boundaries);
-// A box's size and yaw, a prism's vertices, a cylinder's or prism's bottom and top.
-void describeShapeExtent(Visitor& v, Obstacle& o);
+// A prism's vertices; the rule that a cylinder's or prism's top is above its bottom.
+void describePrismVertices(Visitor& v, Obstacle& o);
+void describeEnds(Visitor& v, const Obstacle& o);
 // The uncertain world (environment.hpp); every key absent is the ideal world.
 void describeUncertainty(Visitor& v, Scenario& s);
 

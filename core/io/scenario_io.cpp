@@ -281,6 +281,8 @@ class Reader : public Checker {
     Frame& frame = frames_.back();
     if (key.name == nullptr) return frame.json.toArray().at(static_cast<qsizetype>(key.index));
     const QString name = QString::fromLatin1(key.name);
+    // A member read twice is the layout's mistake (a hand-written line beside its settings record).
+    if (frame.known.contains(name)) throw std::logic_error("scenario member " + std::string(key.name) + " visited twice");
     frame.known.insert(name);
     return frame.json.toObject().value(name);
   }

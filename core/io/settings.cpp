@@ -58,7 +58,7 @@ void vehicleAndReference(Table& t) {
                           [](auto& s, std::size_t) -> auto& { return s.reference.yaw; });
   yaw.displayFactor = 180.0 / kPi;
   yaw.displayUnit = "°";
-  t.choice("reference.profile", "Profile", std::array<ReferenceProfile, 2>{ReferenceProfile::Smooth, ReferenceProfile::Constant},
+  t.choice("reference.profile", "Profile", kReferenceProfileNames,
            "Smooth: every segment flown from rest to rest under the acceleration limit; constant: the paper's "
            "constant speed from t = 0, with steps at the corners.",
            [](auto& s, std::size_t) -> auto& { return s.reference.profile; });
@@ -66,7 +66,7 @@ void vehicleAndReference(Table& t) {
            "Largest acceleration of the smooth profile.",
            [](auto& s, std::size_t) -> auto& { return s.reference.acceleration; });
   t.advanced();
-  t.choice("reference.start", "Start", std::array<StartState, 3>{StartState::Auto, StartState::Rest, StartState::Moving},
+  t.choice("reference.start", "Start", kStartStateNames,
            "Where the vehicle starts: auto (at rest for the smooth profile, moving on the reference for the constant "
            "one), at rest, or moving at the reference's velocity (takes effect at the next start).",
            [](auto& s, std::size_t) -> auto& { return s.reference.start; });
@@ -75,9 +75,18 @@ void vehicleAndReference(Table& t) {
 void obstaclesAndRun(Table& t) {
   t.group(G::Obstacles);
   t.choice("obstacles[i].shape", "Shape",
-           std::array<ObstacleShape, 4>{ObstacleShape::Sphere, ObstacleShape::Cylinder, ObstacleShape::Box, ObstacleShape::Prism},
+           kObstacleShapeNames,
            "A sphere, a vertical cylinder (infinite unless it has a bottom or top), a box (a building), or a prism "
-           "(a footprint between two altitudes).", [](auto& s, std::size_t i) -> auto& { return obstacle(s, i).shape; });
+           "(a footprint between two altitudes).", [](auto& s, std::size_t i) -> auto& { return obstacle(s, i).shape; })
+      .load = [](Scenario& s, std::size_t i, double v) {
+        // Read first (the weights that follow in the file override): the shape's own weights.
+        Obstacle& o = obstacle(s, i);
+        const ObstacleShape shape = kObstacleShapeNames.entries[static_cast<std::size_t>(v)].value;
+        o = shape == ObstacleShape::Sphere     ? Obstacle::sphere(o.center, o.radius)
+            : shape == ObstacleShape::Cylinder ? Obstacle::cylinder(o.center, o.radius)
+            : shape == ObstacleShape::Box      ? Obstacle::box(o.center, o.size, o.yaw)
+                                               : Obstacle::prism(o.vertices, o.bottom, o.top);
+      };
   t.vector("obstacles[i].center", {"Centre x", "Centre y", "Centre z"}, "m", kCoordinate, kPosition,
            "Centre (sphere) or a point of the vertical axis (cylinder), paper frame; a cylinder ignores z.",
            [](auto& s, std::size_t i) -> auto& { return obstacle(s, i).center; });
@@ -103,11 +112,10 @@ void obstaclesAndRun(Table& t) {
   // Each shape's own: a box's size and yaw, a cylinder's or prism's ends where it has them.
   for (std::size_t k = sizeFirst; k < t.size(); ++k) {
     const bool ends = t.at(k).path == "obstacles[i].bottom" || t.at(k).path == "obstacles[i].top";
-    const auto get = t.at(k).get;
-    t.at(k).applies = [ends, get](const Scenario& s, std::size_t i) {
+    t.at(k).optional = ends;
+    t.at(k).inItem = [ends](const Scenario& s, std::size_t i) {
       const ObstacleShape shape = s.obstacles[i].shape;
-      if (!ends) return shape == ObstacleShape::Box;
-      return (shape == ObstacleShape::Cylinder || shape == ObstacleShape::Prism) && std::isfinite(get(s, i));
+      return ends ? shape == ObstacleShape::Cylinder || shape == ObstacleShape::Prism : shape == ObstacleShape::Box;
     };
   }
   t.number("obstacles[i].penalty.K", "Kᵢ", "", kNonNegative, {0.01, 1000, 2, SettingScale::Log},
@@ -119,7 +127,7 @@ void obstaclesAndRun(Table& t) {
            "Diagonal of the constraint metric Pᵢ of eq. (23); a cylinder has P z = 0.",
            [](auto& s, std::size_t i) -> auto& { return obstacle(s, i).constraintP; });
   t.choice("avoidance", "Avoidance",
-           std::array<AvoidanceMode, 3>{AvoidanceMode::None, AvoidanceMode::Penalty, AvoidanceMode::Constraints},
+           kAvoidanceModeNames,
            "How the position MPC treats the detected obstacles: ignore them, penalty (eq. 22) or constraints (eq. 23).",
            [](auto& s, std::size_t) -> auto& { return s.avoidance; });
 
@@ -129,20 +137,28 @@ void obstaclesAndRun(Table& t) {
   t.group(G::Run);
   t.number("duration", "Duration", "s", kPositive, {1, 300, 1, SettingScale::Log},
            "Length of the simulated run; \"auto\" (0 here) is the reference's arrival time plus 5 s.",
-           [](auto& s, std::size_t) -> auto& { return s.duration; });
+           [](auto& s, std::size_t) -> auto& { return s.duration; })
+      .autoValue = kAutoDuration;
   t.group(G::Obstacles);
   t.number("detection_range", "Detection range", "m", kPositiveOrInfinite, {0.1, 50, 2, SettingScale::Log},
            "Obstacles whose surface is farther than this from the vehicle are unknown to the controller; "
            "infinite (null in the file): all are known from the start.",
            [](auto& s, std::size_t) -> auto& { return s.detectionRange; });
+}
+
+// The world's limits: part of the environment in the file, of the obstacles in the panel.
+void groundAndCeiling(Table& t) {
+  t.group(G::Obstacles);
   t.advanced();
   t.number("environment.ground", "Ground", "m", kAltitudeOrNone, {-10, 100, 1, SettingScale::Linear},
            "Altitude (−z) of the ground, kept below the vehicle by the safety margin in constraint mode; null: none "
            "(an imported mission's is its home's).",
-           [](auto& s, std::size_t) -> auto& { return s.environment.ground; });
+           [](auto& s, std::size_t) -> auto& { return s.environment.ground; })
+      .optional = true;
   t.number("environment.ceiling", "Ceiling", "m", kAltitudeOrNone, {0, 500, 1, SettingScale::Linear},
            "Altitude (−z) the vehicle stays below by the safety margin in constraint mode; null: none.",
-           [](auto& s, std::size_t) -> auto& { return s.environment.ceiling; });
+           [](auto& s, std::size_t) -> auto& { return s.environment.ceiling; })
+      .optional = true;
 }
 
 void positionMpc(Table& t) {
@@ -177,23 +193,23 @@ void positionMpc(Table& t) {
   t.group(G::PositionMpc);
   t.advanced();
   t.choice("position_mpc.contraction_state", "Contraction state",
-           std::array<ContractionState, 2>{ContractionState::Nominal, ContractionState::Measured},
+           kContractionStateNames,
            "Whether the contraction constraint after a period's first sample starts from the nominal state of eq. (12) "
            "or from the measurement.",
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.contractionState; });
-  t.choice("position_mpc.lag_model", "Lag model", std::array<LagModel, 3>{LagModel::None, LagModel::Held, LagModel::Decaying},
+  t.choice("position_mpc.lag_model", "Lag model", kLagModelNames,
            "How the predictions treat the measured attitude lag of eq. (7): left out (the paper), held over the "
            "horizon, or decaying at the attitude loop's rate λ.",
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.lagModel; });
   t.group(G::Obstacles);
   t.advanced();
   t.choice("position_mpc.obstacle_motion", "Obstacle motion",
-           std::array<ObstacleMotion, 2>{ObstacleMotion::Predicted, ObstacleMotion::Static},
+           kObstacleMotionNames,
            "Whether the position MPC predicts a known obstacle moving on at its velocity over the horizon, or sees it "
            "where it is now (the paper's assumption).",
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.obstacleMotion; });
   t.choice("position_mpc.between_nodes", "Between nodes",
-           std::array<BetweenNodes, 2>{BetweenNodes::Chord, BetweenNodes::None},
+           kBetweenNodesNames,
            "Constraint mode: whether the chord between consecutive predicted positions must stay outside each "
            "obstacle (its ends kept outside sqrt(r² + (ℓ/2)²)), or only the positions themselves (the paper).",
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.betweenNodes; });
@@ -236,8 +252,7 @@ void uncertainWorld(Table& t) {
            "Mean wind, paper frame (z down); it acts through the vehicle's drag.",
            [](auto& s, std::size_t) -> auto& { return s.environment.wind.mean; });
   t.choice("environment.wind.turbulence", "Turbulence",
-           std::array<TurbulenceLevel, 5>{TurbulenceLevel::None, TurbulenceLevel::Light, TurbulenceLevel::Moderate,
-                                          TurbulenceLevel::Severe, TurbulenceLevel::Explicit},
+           kTurbulenceLevelNames,
            "Dryden turbulence: MIL-HDBK-1797 low-altitude levels, or the explicit sigma and scale length.",
            [](auto& s, std::size_t) -> auto& { return s.environment.wind.turbulence; });
   t.advanced();
@@ -275,7 +290,7 @@ void uncertainWorld(Table& t) {
   t.group(SettingGroup::Environment, SettingApply::Restart);
   t.advanced();
   t.choice("model_error.sign", "Model error sign",
-           std::array<ModelErrorSign, 2>{ModelErrorSign::Random, ModelErrorSign::Fixed},
+           kModelErrorSignNames,
            "Random: each magnitude gets a sign drawn per run; fixed: the signed values apply.",
            [](auto& s, std::size_t) -> auto& { return s.modelError.sign; });
   t.number("model_error.mass", "Mass error", "", kModelError, {-0.5, 0.5, 2, SettingScale::Linear},
@@ -293,8 +308,18 @@ std::vector<Setting> buildSettings() {
   positionMpc(t);
   attitudeMpc(t);
   uncertainWorld(t);
+  groundAndCeiling(t);
   estimation(t);
-  return t.take();
+  std::vector<Setting> table = t.take();
+  const Scenario defaults;
+  for (Setting& s : table) {
+    if (s.list == SettingList::None) s.defaultValue = s.get(defaults, 0);
+    if (!s.inItem && !s.optional) continue;
+    s.applies = [inItem = s.inItem, optional = s.optional, get = s.get](const Scenario& sc, std::size_t i) {
+      return (!inItem || inItem(sc, i)) && (!optional || std::isfinite(get(sc, i)));
+    };
+  }
+  return table;
 }
 
 const std::map<std::string, const Setting*>& index() {

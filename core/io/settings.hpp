@@ -75,6 +75,7 @@ struct Setting {
   std::string displayUnit;
   SettingApply apply = SettingApply::Live;
   std::vector<std::string> choices;  // Choice settings: the file's names; the value is the index
+  std::string noun;                  // Choice settings: the loader's word for it ("avoidance mode")
   // Rarely changed: the planner's side panel shows it under its group's collapsed "Advanced".
   bool advanced = false;
 
@@ -85,6 +86,27 @@ struct Setting {
   // Whether item `item` of this scenario has the setting (a box's size, a finite cylinder's top);
   // empty: always. concreteSettings() lists only those that apply.
   std::function<bool(const Scenario&, std::size_t item)> applies;
+
+  // The scenario file: the member is `path`'s last step, in the object its earlier steps name; the
+  // reader and writer visit every setting of an object in this table's order (settingsOf in
+  // scenario_format.hpp), which is the file's.
+  // Whether the item's kind has the member at all (a box's size); empty: every item has it.
+  std::function<bool(const Scenario&, std::size_t item)> inItem;
+  // The member is left out of the file while the value is not finite (a cylinder's open top, no
+  // ground), and an absent member keeps it.
+  bool optional = false;
+  // The member's place in its object when it is not the table's (the panel's) order: before this
+  // member ("" keeps the table's order).
+  std::string fileBefore;
+  // The file's word "auto" stands for this value (duration); NaN: no such word.
+  double autoValue = std::numeric_limits<double>::quiet_NaN();
+  // What reading the member from a file does (a new shape resets the obstacle's weights to its
+  // shape's); empty: `set`.
+  std::function<void(Scenario&, std::size_t item, double value)> load;
+  // The value of a new scenario (Scenario{}): the struct's member initialiser, read when the
+  // table is built (the room that uses a value owns its default, so the controllers stand alone
+  // without this table). NaN for list items, whose defaults are the item's (Obstacle::sphere, Gust).
+  double defaultValue = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Every setting, in file order (the order of the panel within a group).

@@ -6,7 +6,6 @@ namespace mpc {
 namespace settings_table {
 namespace {
 
-constexpr LegalRange kRisk{0, false, 1, false, true};  // a probability in (0, 1), or null: off
 constexpr Display kNoiseDisplay{0, 1, 3, SettingScale::Linear};
 
 }  // namespace
@@ -14,15 +13,14 @@ constexpr Display kNoiseDisplay{0, 1, 3, SettingScale::Linear};
 void estimation(Table& t) {
   t.group(SettingGroup::Environment, SettingApply::Restart);
   t.advanced();
-  constexpr std::array<SensorPreset, 4> presets{SensorPreset::Custom, SensorPreset::Ideal, SensorPreset::Rtk,
-                                                SensorPreset::Gnss};
-  t.choice("sensors.preset", "Sensor preset", presets,
+  t.choice("sensors.preset", "Sensor preset", kSensorPresetNames,
            "Named sensor figures: ideal, rtk (RTK-grade fixes), gnss (PX4 EKF2's default noise); custom: as given. "
            "Choosing one sets every sensor figure.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.preset; });
-  t.last().set = [presets](Scenario& sc, std::size_t, double v) {
-    applySensorPreset(sc.sensors, presets[static_cast<std::size_t>(std::lround(v))]);
+  t.last().set = [](Scenario& sc, std::size_t, double v) {
+    applySensorPreset(sc.sensors, kSensorPresetNames.entries[static_cast<std::size_t>(std::lround(v))].value);
   };
+  t.last().fileBefore = "position_sigma";  // first in the file: the figures after it override the preset's
   t.number("sensors.accel_sigma", "Accelerometer noise σ", "m/s²", kSensorNoise, kNoiseDisplay,
            "Standard deviation of the accelerometer's sample, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.accelSigma; });
@@ -41,11 +39,11 @@ void estimation(Table& t) {
 
   t.group(SettingGroup::Environment, SettingApply::Restart);
   t.choice("estimator.kind", "Estimator",
-           std::array<EstimatorKind, 2>{EstimatorKind::Kalman, EstimatorKind::None},
+           kEstimatorKindNames,
            "kalman: the controllers fly on a Kalman filter's estimate; none: on the raw measurement (the paper).",
            [](auto& s, std::size_t) -> auto& { return s.estimator.kind; });
   t.choice("estimator.disturbance", "Disturbance estimate",
-           std::array<DisturbanceEstimate, 2>{DisturbanceEstimate::On, DisturbanceEstimate::Off},
+           kDisturbanceEstimateNames,
            "Whether the filter estimates the unknown force (wind, drag, a wrong mass) and the position MPC "
            "counters it (offset-free MPC).",
            [](auto& s, std::size_t) -> auto& { return s.estimator.disturbance; });
@@ -61,7 +59,8 @@ void estimation(Table& t) {
   t.number("position_mpc.collision_risk", "Collision risk", "", kRisk, {1e-5, 0.5, 5, SettingScale::Log},
            "Probability per flight the obstacle margins allow; each obstacle grows by the estimate's σ along its "
            "normal times Φ⁻¹(1 − risk / obstacles); null: off (only the safety margin).",
-           [](auto& s, std::size_t) -> auto& { return s.positionMpc.collisionRisk; });
+           [](auto& s, std::size_t) -> auto& { return s.positionMpc.collisionRisk; })
+      .fileBefore = "contraction_state";
 }
 
 }  // namespace settings_table

@@ -45,6 +45,7 @@ constexpr LegalRange kAcceleration{0, false, 1e3, true};    // m/s², a hundred 
 constexpr LegalRange kSampleTime{0, false, 10, true};       // s
 constexpr LegalRange kWindSigma{0, true, 100, true};        // m/s
 constexpr LegalRange kSensorNoise{0, true, 100, true};      // m, m/s, rad, rad/s of sensor noise
+constexpr LegalRange kRisk{0, false, 1, false, true};       // a probability in (0, 1), or null: off
 
 struct Display {
   double min, max;
@@ -99,21 +100,21 @@ class Table {
     }
   }
 
-  // `options` lists an enum's values in the file's order; `field` returns a reference to the enum.
+  // The enum's one name table (core/plant/choice_names.hpp) gives the file's names, their order
+  // (the value is the index) and the loader's noun; `field` returns a reference to the enum.
   template <class Enum, std::size_t N, class Field>
-  void choice(const char* path, const char* label, const std::array<Enum, N>& options, const char* help, Field field) {
+  Setting& choice(const char* path, const char* label, const ChoiceNames<Enum, N>& names, const char* help,
+                  Field field) {
     Setting& s = add(path, label, "", kAny, Display{0, static_cast<double>(N - 1), 0, SettingScale::Linear}, help);
     s.kind = SettingKind::Choice;
     s.legal = LegalRange{0, true, static_cast<double>(N - 1), true};
-    for (Enum e : options) s.choices.push_back(toString(e));
-    s.get = [field, options](const Scenario& sc, std::size_t i) {
-      for (std::size_t k = 0; k < N; ++k)
-        if (options[k] == field(sc, i)) return static_cast<double>(k);
-      return 0.0;
+    s.noun = names.noun;
+    for (const Named<Enum>& e : names.entries) s.choices.push_back(e.name);
+    s.get = [field, names](const Scenario& sc, std::size_t i) { return static_cast<double>(names.index(field(sc, i))); };
+    s.set = [field, names](Scenario& sc, std::size_t i, double v) {
+      field(sc, i) = names.entries[static_cast<std::size_t>(std::lround(v))].value;
     };
-    s.set = [field, options](Scenario& sc, std::size_t i, double v) {
-      field(sc, i) = options[static_cast<std::size_t>(std::lround(v))];
-    };
+    return s;
   }
 
   std::vector<Setting> take() { return std::move(settings_); }

@@ -5,27 +5,6 @@
 
 namespace mpc {
 
-const char* toString(TurbulenceLevel level) {
-  switch (level) {
-    case TurbulenceLevel::None: return "none";
-    case TurbulenceLevel::Light: return "light";
-    case TurbulenceLevel::Moderate: return "moderate";
-    case TurbulenceLevel::Severe: return "severe";
-    case TurbulenceLevel::Explicit: return "explicit";
-  }
-  return "none";
-}
-
-const char* toString(SensorPreset preset) {
-  switch (preset) {
-    case SensorPreset::Custom: return "custom";
-    case SensorPreset::Ideal: return "ideal";
-    case SensorPreset::Rtk: return "rtk";
-    case SensorPreset::Gnss: return "gnss";
-  }
-  return "custom";
-}
-
 void applySensorPreset(SensorParams& s, SensorPreset preset) {
   s.preset = preset;
   if (preset == SensorPreset::Custom) return;
@@ -54,8 +33,6 @@ void applySensorPreset(SensorParams& s, SensorPreset preset) {
     s.fixRate = 5.0;
   }
 }
-
-const char* toString(ModelErrorSign sign) { return sign == ModelErrorSign::Random ? "random" : "fixed"; }
 
 Vec3 Gust::at(double t) const {
   if (!(duration > 0.0) || t < start || t > start + duration) return Vec3::Zero();

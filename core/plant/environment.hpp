@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "core/plant/choice_names.hpp"
 #include "core/plant/dryden.hpp"
 #include "core/plant/random.hpp"
 #include "core/plant/vehicle.hpp"
@@ -15,7 +16,8 @@ namespace mpc {
 
 // MIL-HDBK-1797 low-altitude intensities (wind at 20 ft: 15, 30, 45 kt), or sigma and L as given.
 enum class TurbulenceLevel { None, Light, Moderate, Severe, Explicit };
-const char* toString(TurbulenceLevel level);
+inline constexpr ChoiceNames<TurbulenceLevel, 5> kTurbulenceLevelNames{"turbulence level", {{{TurbulenceLevel::None, "none"}, {TurbulenceLevel::Light, "light"}, {TurbulenceLevel::Moderate, "moderate"}, {TurbulenceLevel::Severe, "severe"}, {TurbulenceLevel::Explicit, "explicit"}}}};
+inline const char* toString(TurbulenceLevel value) { return kTurbulenceLevelNames.name(value); }
 
 // The "1 - cosine" discrete gust: amplitude/2 (1 - cos(2 pi (t - start) / duration)) over
 // [start, start + duration], zero outside; it peaks at `amplitude` half-way.
@@ -52,7 +54,8 @@ struct EnvironmentParams {
 // Named sets of sensor figures (applySensorPreset; docs/estimation.md gives their sources).
 // Custom: the figures as given.
 enum class SensorPreset { Custom, Ideal, Rtk, Gnss };
-const char* toString(SensorPreset preset);
+inline constexpr ChoiceNames<SensorPreset, 4> kSensorPresetNames{"sensor preset", {{{SensorPreset::Custom, "custom"}, {SensorPreset::Ideal, "ideal"}, {SensorPreset::Rtk, "rtk"}, {SensorPreset::Gnss, "gnss"}}}};
+inline const char* toString(SensorPreset value) { return kSensorPresetNames.name(value); }
 
 // Gaussian noise on what the controllers measure, one sigma per component, and the inertial
 // sensors an estimator fuses (core/plant/imu.hpp).
@@ -79,7 +82,8 @@ void applySensorPreset(SensorParams& sensors, SensorPreset preset);
 // With a Random sign the given magnitudes (|error|) get a sign drawn per run (per axis for the inertia); Fixed applies them as
 // signed.
 enum class ModelErrorSign { Random, Fixed };
-const char* toString(ModelErrorSign sign);
+inline constexpr ChoiceNames<ModelErrorSign, 2> kModelErrorSignNames{"sign", {{{ModelErrorSign::Random, "random"}, {ModelErrorSign::Fixed, "fixed"}}}};
+inline const char* toString(ModelErrorSign value) { return kModelErrorSignNames.name(value); }
 
 struct ModelErrorParams {
   double mass = 0.0;

@@ -43,8 +43,6 @@ void forgetVariance(Eigen::Matrix<double, N, N>& P, int first, int count) {
 
 }  // namespace
 
-const char* toString(EstimatorKind kind) { return kind == EstimatorKind::Kalman ? "kalman" : "none"; }
-const char* toString(DisturbanceEstimate estimate) { return estimate == DisturbanceEstimate::On ? "true" : "false"; }
 
 StateEstimator::StateEstimator(const EstimatorParams& params, const SensorParams& sensors, double mass, double gravity,
                                double sampleTime)

@@ -15,10 +15,12 @@ namespace mpc {
 
 // None: the controllers take the measurement as it is (the paper's full-state assumption).
 enum class EstimatorKind { None, Kalman };
-const char* toString(EstimatorKind kind);
+inline constexpr ChoiceNames<EstimatorKind, 2> kEstimatorKindNames{"estimator kind", {{{EstimatorKind::Kalman, "kalman"}, {EstimatorKind::None, "none"}}}};
+inline const char* toString(EstimatorKind value) { return kEstimatorKindNames.name(value); }
 // Whether the filter estimates the force disturbance (and the MPC uses it); the file's "false" / "true".
 enum class DisturbanceEstimate { Off, On };
-const char* toString(DisturbanceEstimate estimate);
+inline constexpr ChoiceNames<DisturbanceEstimate, 2> kDisturbanceEstimateNames{"disturbance estimate", {{{DisturbanceEstimate::On, "true"}, {DisturbanceEstimate::Off, "false"}}}};
+inline const char* toString(DisturbanceEstimate value) { return kDisturbanceEstimateNames.name(value); }
 
 struct EstimatorParams {
   EstimatorKind kind = EstimatorKind::Kalman;

@@ -8,16 +8,6 @@
 
 namespace mpc {
 
-const char* toString(ObstacleShape shape) {
-  switch (shape) {
-    case ObstacleShape::Sphere: return "sphere";
-    case ObstacleShape::Cylinder: return "cylinder";
-    case ObstacleShape::Box: return "box";
-    case ObstacleShape::Prism: return "prism";
-  }
-  return "sphere";
-}
-
 Obstacle Obstacle::sphere(const Vec3& center, double radius) {
   Obstacle o;
   o.shape = ObstacleShape::Sphere;

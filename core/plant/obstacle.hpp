@@ -6,13 +6,16 @@
 #include <string>
 #include <vector>
 
+#include "core/plant/choice_names.hpp"
 #include "core/plant/so3.hpp"
 
 namespace mpc {
 
 enum class ObstacleShape { Sphere, Cylinder, Box, Prism };
 
-const char* toString(ObstacleShape shape);
+inline constexpr ChoiceNames<ObstacleShape, 4> kObstacleShapeNames{
+    "shape", {{{ObstacleShape::Sphere, "sphere"}, {ObstacleShape::Cylinder, "cylinder"}, {ObstacleShape::Box, "box"}, {ObstacleShape::Prism, "prism"}}}};
+inline const char* toString(ObstacleShape value) { return kObstacleShapeNames.name(value); }
 
 struct Obstacle {
   ObstacleShape shape = ObstacleShape::Sphere;

@@ -5,7 +5,11 @@
 #include <QUndoStack>
 #include <QtTest/QtTest>
 
+#include <cmath>
+#include <vector>
+
 #include "core/io/scenario.hpp"
+#include "core/io/settings.hpp"
 #include "ui/model/scenario_document.hpp"
 
 using mpcui::ScenarioDocument;
@@ -21,6 +25,7 @@ class DocumentTest : public QObject {
   void severalRowsAreOneStepAndTheSelectionFollows();
   void replaceClearsHistorySelectionAndModified();
   void saveMarksCleanAndAnEditAfterItModifies();
+  void aSettingsChangeSetFollowsItsRecord();
 };
 
 namespace {
@@ -174,6 +179,41 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   DocumentTest tc;
   return QTest::qExec(&tc, argc, argv);
+}
+
+// Every setting of the table, edited alone: Structure exactly when its record restarts the run
+// (the simulation's own rule), and the part of the scenario its path lies in.
+using mpcui::ChangeSet;
+
+void DocumentTest::aSettingsChangeSetFollowsItsRecord() {
+  const mpc::Scenario base = twoObstacles();
+  int restarts = 0, checked = 0;
+  for (const mpc::SettingRef& ref : mpc::concreteSettings(base)) {
+    const mpc::Setting& s = *ref.setting;
+    // A legal value other than the current one: the other end of the display range, or a choice's next name.
+    const double now = mpc::settingValue(base, ref);
+    double next = s.kind == mpc::SettingKind::Choice ? std::fmod(now + 1, static_cast<double>(s.choices.size()))
+                                                     : (now == s.displayMax ? s.displayMin : s.displayMax);
+    if (s.path == "duration") next = 30;
+    ScenarioDocument doc;
+    doc.replace(base, QString());
+    std::vector<ChangeSet> changes;
+    QObject::connect(&doc, &ScenarioDocument::changed, [&changes](const ChangeSet& c) { changes.push_back(c); });
+    const std::string path = mpc::settingPath(ref);
+    if (!doc.setSettings({{path, next}}, QString::fromStdString(s.label))) continue;  // refused by a rule elsewhere
+    QCOMPARE(changes.size(), std::size_t{1});
+    const ChangeSet c = changes.front();
+    const bool restart = s.apply == mpc::SettingApply::Restart;
+    QVERIFY2(((c.kinds & ChangeSet::Structure) != 0) == restart, path.c_str());
+    QCOMPARE(mpc::needsRestart(base, doc.scenario()), restart);
+    const bool obstacle = s.list == mpc::SettingList::Obstacles, reference = s.path.rfind("reference.", 0) == 0;
+    QVERIFY2(((c.kinds & ChangeSet::Obstacles) != 0) == obstacle, path.c_str());
+    QVERIFY2(((c.kinds & ChangeSet::Reference) != 0) == reference, path.c_str());
+    restarts += restart;
+    ++checked;
+  }
+  QVERIFY(checked > 80);
+  QVERIFY(restarts > 10);
 }
 
 #include "test_document.moc"

@@ -14,7 +14,7 @@ struct ChangeSet {
     AttitudeParams = 1u << 4,
     DetectionRange = 1u << 5,
     Duration = 1u << 6,
-    Structure = 1u << 7,  // sample time, horizons
+    Structure = 1u << 7,  // a setting whose record restarts the run (SettingApply::Restart)
     GeoOrigin = 1u << 8,  // mission data: applies live
     Settings = 1u << 9,   // vehicle, environment, sensors, model error (ScenarioDocument::setSettings)
   };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include <QUndoCommand>
 #include <QUndoStack>
@@ -368,19 +369,19 @@ void ScenarioDocument::setGeoOrigin(const std::optional<mpc::GeoPoint>& origin) 
 }
 
 namespace {
-// What an edit of the setting at `path` announces; the simulation decides live or restart itself.
-ChangeSet::Kind changeOf(const std::string& path) {
-  const auto starts = [&path](const char* prefix) { return path.rfind(prefix, 0) == 0; };
-  if (path == "sample_time" || path == "position_mpc.horizon" || path == "attitude_mpc.horizon")
-    return ChangeSet::Structure;
-  if (starts("reference.")) return ChangeSet::Reference;
-  if (starts("obstacles[")) return ChangeSet::Obstacles;
-  if (path == "avoidance") return ChangeSet::Avoidance;
-  if (path == "detection_range") return ChangeSet::DetectionRange;
-  if (path == "duration") return ChangeSet::Duration;
-  if (starts("position_mpc.")) return ChangeSet::PositionParams;
-  if (starts("attitude_mpc.")) return ChangeSet::AttitudeParams;
-  return ChangeSet::Settings;
+// What an edit of a setting announces, from its record: the part of the scenario that holds it (the
+// first step of its path: the views that draw one part listen to that part), and Structure when
+// its record says a change restarts the run. The simulation decides live or restart itself, from
+// the same record.
+unsigned changeOf(const mpc::Setting& setting) {
+  static const std::map<std::string, ChangeSet::Kind> parts{
+      {"reference", ChangeSet::Reference},       {"obstacles", ChangeSet::Obstacles},
+      {"avoidance", ChangeSet::Avoidance},       {"detection_range", ChangeSet::DetectionRange},
+      {"duration", ChangeSet::Duration},         {"position_mpc", ChangeSet::PositionParams},
+      {"attitude_mpc", ChangeSet::AttitudeParams}};
+  const auto part = parts.find(setting.path.substr(0, setting.path.find_first_of(".[")));
+  const unsigned kinds = part == parts.end() ? ChangeSet::Settings : part->second;
+  return setting.apply == mpc::SettingApply::Restart ? kinds | ChangeSet::Structure : kinds;
 }
 }  // namespace
 
@@ -397,7 +398,7 @@ bool ScenarioDocument::setSettings(const std::vector<std::pair<std::string, doub
     const double old = mpc::settingValue(next, ref);
     if (old == value || (std::isnan(old) && std::isnan(value))) continue;
     mpc::setSettingValue(next, ref, value);
-    changes |= changeOf(path);
+    changes |= changeOf(*ref.setting);
   }
   if (changes == 0) return true;
   return commit(QStringLiteral("Change %1").arg(what), changes, next);

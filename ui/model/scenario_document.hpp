@@ -86,8 +86,9 @@ class ScenarioDocument : public QObject {
   // Any settings of the description (core/io/settings.hpp) by concrete path, as one undo step named
   // "Change `what`" (the panel passes the description's label). Values equal to the current ones
   // are no edit (true, nothing recorded); an unknown path or a scenario the loader would refuse is
-  // refused (false, editRefused). The change set follows the paths: "position_mpc.k1" announces
-  // PositionParams, "sample_time" and the horizons Structure, "vehicle.mass" Settings, ...
+  // refused (false, editRefused). The change set follows the records: the part of the scenario a
+  // path lies in ("position_mpc.k1": PositionParams, "vehicle.mass": Settings), and Structure for a
+  // setting whose change restarts the run ("sample_time", the horizons, "vehicle.mass").
   bool setSettings(const std::vector<std::pair<std::string, double>>& values, const QString& what);
   // Where the local frame sits on the globe (nullopt: a local-only scenario). No effect on a run.
   void setGeoOrigin(const std::optional<mpc::GeoPoint>& origin);

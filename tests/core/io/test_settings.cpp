@@ -4,9 +4,12 @@
 // loader's own.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "core/io/scenario_edit.hpp"
 #include "core/io/scenario_io.hpp"
@@ -257,4 +260,52 @@ TEST(Settings, ChangedSettingsAndRestartFollowTheDescription) {
   EXPECT_EQ(changedSettings(a, b), (std::vector<std::string>{"obstacles", "position_mpc.k1"}));
   b.attitudeMpc.horizon = 0.5;
   EXPECT_TRUE(needsRestart(a, b));
+}
+
+// The record's default is what a new scenario holds and what a file without the member loads to;
+// the settings the paper's literal reading changes are the only ones withPaperSettings moves.
+TEST(Settings, EveryRecordCarriesTheDefaultAFileWithoutItLoads) {
+  const ScenarioLoadResult empty = parseScenarioJson("{}");
+  ASSERT_TRUE(empty.ok) << empty.error;
+  const Scenario fresh;
+  std::size_t records = 0;
+  for (const Setting& s : settings()) {
+    if (s.list != SettingList::None) {
+      EXPECT_TRUE(std::isnan(s.defaultValue)) << s.path;  // an item's defaults are the item's
+      continue;
+    }
+    const SettingRef ref{&s, 0};
+    EXPECT_EQ(settingValue(fresh, ref), s.defaultValue) << s.path;
+    if (std::isnan(s.defaultValue)) ADD_FAILURE() << s.path << " has no default";
+    EXPECT_EQ(settingValue(empty.scenario, ref), s.defaultValue) << s.path;
+    ++records;
+  }
+  EXPECT_GT(records, 60u);
+  EXPECT_EQ(findSetting("position_mpc.k1")->defaultValue, 3.2);            // Table 1
+  EXPECT_EQ(findSetting("position_mpc.safety_margin")->defaultValue, 0.035);  // docs/controllers.md
+  EXPECT_EQ(findSetting("avoidance")->defaultValue, 2.0);                   // "constraints"
+  EXPECT_EQ(findSetting("duration")->defaultValue, kAutoDuration);
+}
+
+// A member the layout visits beside its record would be written twice (and the reader refuses to
+// take a member twice): no object of a saved file names a member twice.
+TEST(Settings, EachRecordIsOneMemberOfTheFile) {
+  const ScenarioLoadResult every = loadScenarioFile(MPC_TEST_FIXTURES "/every-member.json");
+  ASSERT_TRUE(every.ok) << every.error;
+  const std::string text = scenarioToJson(every.scenario);
+  std::vector<std::set<std::string>> keysAtDepth(16);
+  std::size_t keys = 0, start = 0;
+  while (start < text.size()) {
+    const std::size_t end = text.find('\n', start);
+    const std::string line = text.substr(start, end - start);
+    start = end == std::string::npos ? text.size() : end + 1;
+    const std::size_t depth = std::min<std::size_t>(line.find_first_not_of(' ') / 2, 15);
+    for (std::size_t d = depth + 1; d < keysAtDepth.size(); ++d) keysAtDepth[d].clear();
+    const std::size_t colon = line.find("\": ");
+    if (colon == std::string::npos) continue;
+    const std::string key = line.substr(0, colon);
+    EXPECT_TRUE(keysAtDepth[depth].insert(key).second) << key << " twice";
+    ++keys;
+  }
+  EXPECT_GT(keys, 100u);
 }
