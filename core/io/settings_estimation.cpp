@@ -11,8 +11,7 @@ constexpr Display kNoiseDisplay{0, 1, 3, SettingScale::Linear};
 }  // namespace
 
 void estimation(Table& t) {
-  t.group(SettingGroup::Environment, SettingApply::Restart);
-  t.advanced();
+  t.group(SettingGroup::Estimator, SettingApply::Restart);
   t.choice("sensors.preset", "Sensor preset", kSensorPresetNames,
            "Named sensor figures: ideal, rtk (RTK-grade fixes), gnss (PX4 EKF2's default noise); custom: as given. "
            "Choosing one sets every sensor figure.",
@@ -21,6 +20,7 @@ void estimation(Table& t) {
     applySensorPreset(sc.sensors, kSensorPresetNames.entries[static_cast<std::size_t>(std::lround(v))].value);
   };
   t.last().fileBefore = "position_sigma";  // first in the file: the figures after it override the preset's
+  t.advanced();  // the figures a preset sets
   t.number("sensors.accel_sigma", "Accelerometer noise σ", "m/s²", kSensorNoise, kNoiseDisplay,
            "Standard deviation of the accelerometer's sample, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.accelSigma; });
@@ -37,7 +37,7 @@ void estimation(Table& t) {
            "Rate of the position and velocity fixes (rounded to whole control samples); 0: one every sample.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.fixRate; });
 
-  t.group(SettingGroup::Environment, SettingApply::Restart);
+  t.group(SettingGroup::Estimator, SettingApply::Restart);
   t.choice("estimator.kind", "Estimator",
            kEstimatorKindNames,
            "kalman: the controllers fly on a Kalman filter's estimate; none: on the raw measurement (the paper).",
@@ -55,7 +55,7 @@ void estimation(Table& t) {
            "How fast the filter lets the disturbance acceleration change (its random walk).",
            [](auto& s, std::size_t) -> auto& { return s.estimator.disturbanceWalk; });
 
-  t.group(SettingGroup::Obstacles);
+  t.group(SettingGroup::Estimator);
   t.number("position_mpc.collision_risk", "Collision risk", "", kRisk, {1e-5, 0.5, 5, SettingScale::Log},
            "Probability per flight the obstacle margins allow; each obstacle grows by the estimate's σ along its "
            "normal times Φ⁻¹(1 − risk / obstacles); null: off (only the safety margin).",
