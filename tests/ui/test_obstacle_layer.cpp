@@ -44,6 +44,7 @@ class ObstacleLayerTest : public QObject {
   void seenWholeEachIsADotOfItsColourAndIsPicked();
   void seenCloseEachIsAMeshOfItsColourAndIsPicked();
   void aLargeObstacleAmongManyIsDrawnWholeAndSelected();
+  void aBoxAndAnLShapedPrismAreDrawnAndPickedWhereTheyStand();
 
  private:
   // Where obstacle i's centre (a cylinder's axis at the edit plane) is on screen, logical px.
@@ -168,3 +169,49 @@ void ObstacleLayerTest::aLargeObstacleAmongManyIsDrawnWholeAndSelected() {
 
 MPC_UI_TEST_MAIN(ObstacleLayerTest)
 #include "test_obstacle_layer.moc"
+
+// A building and an L-shaped footprint seen from above: each is hit where it stands (the view
+// once drew every non-round shape as a post of its radius at its centre: a prism's centre is
+// the origin), and the L's notch, inside its hull but outside the footprint, is empty.
+void ObstacleLayerTest::aBoxAndAnLShapedPrismAreDrawnAndPickedWhereTheyStand() {
+  mpc::Scenario s = test::paperScenario();
+  s.obstacles.clear();
+  s.obstacles.push_back(mpc::Obstacle::box(mpc::Vec3(4.0, -4.0, -1.0), mpc::Vec3(3.0, 1.0, 2.0), 0.5));
+  const std::vector<Eigen::Vector2d> l{{10, 10}, {14, 10}, {14, 11}, {11, 11}, {11, 15}, {10, 15}};
+  s.obstacles.push_back(mpc::Obstacle::prism(l, 0.0, 4.0));
+  window_ = test::openWindow(s);
+  SceneView* view = window_->sceneView();
+  view->viewTop();
+  view->fitAll();
+  test::settle(*window_);
+  test::saveShot(view->grabFramebuffer(), "obstacles-box-and-prism-top");
+  auto pickAt = [&](const mpc::Vec3& p) {
+    const auto at = view->project(p);
+    return at ? view->pickObject(*at, false) : PickTarget{};
+  };
+  // Along the box's own x edge (turned by its yaw), 1.2 m from its centre: beyond its 0.5 m
+  // radius, within its 1.5 m half length.
+  const mpc::Vec3 alongBox = mpc::Vec3(4.0, -4.0, -1.0) + 1.2 * mpc::Vec3(std::cos(0.5), std::sin(0.5), 0.0);
+  PickTarget hit = pickAt(alongBox);
+  QCOMPARE(hit.kind, PickTarget::Kind::Obstacle);
+  QCOMPARE(hit.index, 0);
+  // Each arm of the L, far from the origin.
+  for (const mpc::Vec3& inArm : {mpc::Vec3(13.5, 10.5, -2.0), mpc::Vec3(10.5, 14.5, -2.0)}) {
+    hit = pickAt(inArm);
+    QCOMPARE(hit.kind, PickTarget::Kind::Obstacle);
+    QCOMPARE(hit.index, 1);
+  }
+  QVERIFY2(pickAt(mpc::Vec3(13.0, 14.0, -2.0)).kind != PickTarget::Kind::Obstacle, "the L's notch is picked");
+  // Drawn where it stands, in its colour: the L's two arms (the fitted view holds the whole L)
+  // and the box's long end; not in the notch.
+  const QImage image = view->grabFramebuffer();
+  const double dpr = view->devicePixelRatioF();
+  auto colourAt = [&](const mpc::Vec3& p, int index) {
+    const auto at = view->project(p);
+    return at ? test::hueFraction(image, *at * dpr, 3.0 * dpr, colours::obstacle(index), 22.0, 0.3) : 0.0;
+  };
+  QVERIFY2(colourAt(alongBox, 0) > 0.6, "the box is not drawn along its own x edge");
+  QVERIFY2(colourAt(mpc::Vec3(13.5, 10.5, 0.0), 1) > 0.6, "the L's x arm is not drawn");
+  QVERIFY2(colourAt(mpc::Vec3(10.5, 14.5, 0.0), 1) > 0.6, "the L's y arm is not drawn");
+  QVERIFY2(colourAt(mpc::Vec3(13.0, 14.0, 0.0), 1) < 0.1, "the L's notch is drawn filled");
+}

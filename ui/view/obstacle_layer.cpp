@@ -13,6 +13,7 @@
 #include <osg/LOD>
 #include <osg/PolygonMode>
 #include <osg/ValueObject>
+#include <osgUtil/Tessellator>
 
 #include "ui/display_frame.hpp"
 #include "ui/view/obstacle_chunk.hpp"
@@ -67,12 +68,143 @@ class LazyLabel : public osg::NodeCallback {
   float sizePx_;
 };
 
+// A finite cylinder or a prism is drawn between its own ends, within the drawn altitudes; a box
+// and a prism get their own node (their meshes are not a scaled unit shape).
+void shapeKey(const mpc::Obstacle& o, ObstacleLayer::Key* k) {
+  if (o.shape == mpc::ObstacleShape::Sphere) return;
+  if (o.shape == mpc::ObstacleShape::Box) {
+    k->own = true;
+    k->z = o.center.z();
+    k->sizeX = o.size.x();
+    k->sizeY = o.size.y();
+    k->sizeZ = o.size.z();
+    k->yaw = o.yaw;
+    k->zTop = o.center.z() - 0.5 * o.size.z();
+    k->zBottom = o.center.z() + 0.5 * o.size.z();
+    return;
+  }
+  // Altitudes are -z: the top's z is -top. An end beyond the drawn span is drawn at the span.
+  if (std::isfinite(o.top)) k->zTop = std::clamp(-o.top, k->zTop, k->zBottom);
+  if (std::isfinite(o.bottom)) k->zBottom = std::clamp(-o.bottom, k->zTop, k->zBottom);
+  k->zBottom = std::max(k->zBottom, k->zTop + 1e-3);  // an end beyond the span: a sliver, still picked
+  if (o.shape == mpc::ObstacleShape::Prism && !o.vertices.empty()) {
+    // Drawn about the footprint's mean corner, where its label and the camera's focus belong.
+    k->own = true;
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const Eigen::Vector2d& p : o.vertices) mean += p;
+    mean /= static_cast<double>(o.vertices.size());
+    k->x += mean.x();
+    k->y += mean.y();
+    for (const Eigen::Vector2d& p : o.vertices) k->footprint.push_back(p - mean);
+  }
+}
+
+// The footprint's outline at two display heights: side quads, and caps cut into triangles by
+// OSG's tessellator (a footprint need not be convex). Vertices relative to (x, y) in the paper
+// frame; display y is -y.
+osg::ref_ptr<osg::Geometry> extrusion(const std::vector<osg::Vec2d>& outline, double low, double high,
+                                      const osg::Vec4& colour) {
+  osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
+  auto* v = new osg::Vec3Array;
+  auto* n = new osg::Vec3Array;
+  const size_t m = outline.size();
+  double area2 = 0;  // twice the signed area: the outward normal's side
+  for (size_t i = 0; i < m; ++i) {
+    const osg::Vec2d& a = outline[i];
+    const osg::Vec2d& b = outline[(i + 1) % m];
+    area2 += a.x() * b.y() - b.x() * a.y();
+  }
+  for (size_t i = 0; i < m; ++i) {
+    const osg::Vec2d& a = outline[i];
+    const osg::Vec2d& b = outline[(i + 1) % m];
+    osg::Vec3 normal(static_cast<float>(b.y() - a.y()), static_cast<float>(a.x() - b.x()), 0.0f);
+    if (area2 < 0) normal = -normal;
+    normal.normalize();
+    for (const osg::Vec3d& p : {osg::Vec3d(a.x(), a.y(), low), osg::Vec3d(b.x(), b.y(), low),
+                                osg::Vec3d(b.x(), b.y(), high), osg::Vec3d(a.x(), a.y(), high)}) {
+      v->push_back(osg::Vec3(p));
+      n->push_back(normal);
+    }
+  }
+  g->addPrimitiveSet(new osg::DrawArrays(GL_QUADS, 0, static_cast<GLsizei>(v->size())));
+  for (const double z : {low, high}) {
+    const auto first = static_cast<GLint>(v->size());
+    for (const osg::Vec2d& p : outline) {
+      v->push_back(osg::Vec3(osg::Vec3d(p.x(), p.y(), z)));
+      n->push_back(osg::Vec3(0.0f, 0.0f, z == high ? 1.0f : -1.0f));
+    }
+    g->addPrimitiveSet(new osg::DrawArrays(osg::PrimitiveSet::POLYGON, first, static_cast<GLsizei>(m)));
+  }
+  g->setVertexArray(v);
+  g->setNormalArray(n, osg::Array::BIND_PER_VERTEX);
+  auto* c = new osg::Vec4Array(1);
+  (*c)[0] = colour;
+  g->setColorArray(c, osg::Array::BIND_OVERALL);
+  osg::ref_ptr<osgUtil::Tessellator> cut = new osgUtil::Tessellator;
+  cut->setTessellationType(osgUtil::Tessellator::TESS_TYPE_POLYGONS);
+  cut->setWindingType(osgUtil::Tessellator::TESS_WINDING_ODD);
+  cut->retessellatePolygons(*g);
+  return g;
+}
+
+// Where the segment from -> to (t in [0, 1]) first meets a box or prism, or +inf: sphere tracing
+// on the shape's exact signed distance (each step the distance itself, which cannot overshoot
+// the surface), cut short where the step can no longer be seen.
+double shapedHit(const mpc::Obstacle& o, const mpc::Vec3& from, const mpc::Vec3& to) {
+  const double length = (to - from).norm();
+  if (!(length > 0.0)) return std::numeric_limits<double>::infinity();
+  double t = 0.0;
+  for (int step = 0; step < 256 && t <= 1.0; ++step) {
+    const double d = o.signedDistance(from + t * (to - from));
+    if (!std::isfinite(d)) break;
+    if (d < 1e-4 + 1e-6 * t * length) return t;
+    t += d / length;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+// How far a box's or prism's footprint reaches from its (x, y): its size on screen for the label.
+double shapedReach(const ObstacleLayer::Key& k) {
+  if (k.shape == mpc::ObstacleShape::Box) return 0.5 * std::hypot(k.sizeX, k.sizeY);
+  double reach = 0;
+  for (const Eigen::Vector2d& p : k.footprint) reach = std::max(reach, p.norm());
+  return reach;
+}
+
+// A box's or prism's body around the node's origin (the box's centre; the prism's (x, y) at the
+// middle of its drawn span), in the display frame, and its wire cage when selected.
+osg::ref_ptr<osg::Geode> shapedGeode(const ObstacleLayer::Key& k, const osg::Vec4& colour, bool cageOnly) {
+  std::vector<osg::Vec2d> outline;  // display x, y
+  double half = 0.5 * (k.zBottom - k.zTop);
+  if (k.shape == mpc::ObstacleShape::Box) {
+    const double c = std::cos(k.yaw), s = std::sin(k.yaw);
+    for (const auto& [u, w] : {std::pair{1, 1}, std::pair{-1, 1}, std::pair{-1, -1}, std::pair{1, -1}}) {
+      const double px = 0.5 * u * k.sizeX, py = 0.5 * w * k.sizeY;
+      outline.emplace_back(c * px - s * py, -(s * px + c * py));
+    }
+  } else {
+    for (const Eigen::Vector2d& p : k.footprint) outline.emplace_back(p.x(), -p.y());
+  }
+  osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+  geode->addDrawable(extrusion(outline, -half, half, colour));
+  osg::StateSet* ss = geode->getOrCreateStateSet();
+  if (cageOnly) {
+    ss->setAttributeAndModes(new osg::PolygonMode(osg::PolygonMode::FRONT_AND_BACK, osg::PolygonMode::LINE));
+    unlit(ss);
+    geode->setNodeMask(kMaskDraw);  // picking hits the body, not the cage
+  } else {
+    translucent(ss);
+  }
+  return geode;
+}
+
 }  // namespace
 
 bool ObstacleLayer::Key::operator==(const Key& o) const {
   return shape == o.shape && x == o.x && y == o.y && z == o.z && radius == o.radius && zTop == o.zTop &&
          zBottom == o.zBottom && index == o.index && alphaState == o.alphaState && labelPx == o.labelPx &&
-         moving == o.moving && own == o.own;
+         moving == o.moving && own == o.own && sizeX == o.sizeX && sizeY == o.sizeY && sizeZ == o.sizeZ &&
+         yaw == o.yaw && footprint == o.footprint;
 }
 
 ObstacleLayer::ObstacleLayer() {
@@ -120,21 +252,33 @@ osg::ref_ptr<osg::MatrixTransform> ObstacleLayer::build(const Key& k, bool body)
   node->setMatrix(osg::Matrix::translate(toDisplay(mpc::Vec3(k.x, k.y, zMid))));
   node->setUserValue("obstacle", k.index);
 
-  auto* scale = new osg::MatrixTransform;
-  scale->setMatrix(osg::Matrix::scale(r, r, sphere ? r : height));
-  auto* lod = new osg::LOD;
-  lod->setRangeMode(osg::LOD::PIXEL_SIZE_ON_SCREEN);
   const int colourIndex = ((k.index % 6) + 6) % 6;
-  for (int level = 0; level < kLevels && body; ++level)
-    lod->addChild(mesh(k.shape, level, colourIndex, k.alphaState), kFromPx[level],
-                  level + 1 < kLevels ? kFromPx[level + 1] : FLT_MAX);
-  if (body) scale->addChild(lod);
-  if (k.alphaState == 2) scale->addChild(cage(k.shape));
-  node->addChild(scale);
+  if (k.shape == mpc::ObstacleShape::Box || k.shape == mpc::ObstacleShape::Prism) {
+    osg::Vec4 colour = colours::obstacle(colourIndex);
+    colour.a() = k.alphaState == 0 ? 0.15f : k.alphaState == 2 ? 0.6f : 0.45f;
+    if (body) node->addChild(shapedGeode(k, colour, false));
+    if (k.alphaState == 2) node->addChild(shapedGeode(k, colours::selection(), true));
+  } else {
+    auto* scale = new osg::MatrixTransform;
+    scale->setMatrix(osg::Matrix::scale(r, r, sphere ? r : height));
+    auto* lod = new osg::LOD;
+    lod->setRangeMode(osg::LOD::PIXEL_SIZE_ON_SCREEN);
+    for (int level = 0; level < kLevels && body; ++level)
+      lod->addChild(mesh(k.shape, level, colourIndex, k.alphaState), kFromPx[level],
+                    level + 1 < kLevels ? kFromPx[level + 1] : FLT_MAX);
+    if (body) scale->addChild(lod);
+    if (k.alphaState == 2) scale->addChild(cage(k.shape));
+    node->addChild(scale);
+  }
 
   char text[96];
-  std::snprintf(text, sizeof text, "#%d %s r=%.2f m%s", k.index + 1, mpc::toString(k.shape), r,
-                k.alphaState == 0 ? " (not detected yet)" : "");
+  const bool round = k.shape == mpc::ObstacleShape::Sphere || k.shape == mpc::ObstacleShape::Cylinder;
+  if (round)
+    std::snprintf(text, sizeof text, "#%d %s r=%.2f m%s", k.index + 1, mpc::toString(k.shape), r,
+                  k.alphaState == 0 ? " (not detected yet)" : "");
+  else
+    std::snprintf(text, sizeof text, "#%d %s%s", k.index + 1, mpc::toString(k.shape),
+                  k.alphaState == 0 ? " (not detected yet)" : "");
   const osg::Vec4 lc = k.alphaState == 2 ? colours::selection() : colours::obstacle(k.index);
   auto* labelGeode = new osg::Geode;
   labelGeode->setCullCallback(new LazyLabel(text, osg::Vec3d(0, 0, 0.5 * height + 0.08), lc, k.labelPx));
@@ -142,7 +286,7 @@ osg::ref_ptr<osg::MatrixTransform> ObstacleLayer::build(const Key& k, bool body)
   labelLod->setRangeMode(osg::LOD::PIXEL_SIZE_ON_SCREEN);
   labelLod->setCenterMode(osg::LOD::USER_DEFINED_CENTER);  // measured on the obstacle, not the text
   labelLod->setCenter(osg::Vec3());
-  labelLod->setRadius(r);
+  labelLod->setRadius(round ? r : static_cast<float>(std::max(0.5 * height, shapedReach(k))));
   labelLod->addChild(labelGeode, k.alphaState == 2 ? 0.0f : kLabelFromPx, FLT_MAX);
   node->addChild(labelLod);
   return node;
@@ -159,7 +303,8 @@ void ObstacleLayer::set(const std::vector<mpc::Obstacle>& obstacles, int selecte
     // A sphere does not depend on the drawn altitudes: moving the grid rebuilds cylinders only.
     keys.push_back(Key{o.shape, o.center.x(), o.center.y(), sphere ? o.center.z() : 0.0, o.radius, sphere ? 0 : zTop,
                        sphere ? 0 : zBottom, static_cast<int>(i), !known ? 0 : static_cast<int>(i) == selected ? 2 : 1,
-                       labelPx, o.moves(), o.moves()});
+                       labelPx, o.moves(), o.moves(), 0, 0, 0, 0, {}});
+    shapeKey(o, &keys.back());
   }
   const bool batch = keys.size() > kBatchAbove;
   if (batch) {
@@ -204,6 +349,9 @@ void ObstacleLayer::set(const std::vector<mpc::Obstacle>& obstacles, int selecte
     if (obstacles[i].moves()) moving_.push_back({obstacles[i], i, node});
   }
   shift_.assign(obstacles.size(), mpc::Vec3::Zero());
+  shaped_.assign(obstacles.size(), mpc::Obstacle{});
+  for (size_t i = 0; i < obstacles.size(); ++i)
+    if (!keys[i].footprint.empty() || obstacles[i].shape == mpc::ObstacleShape::Box) shaped_[i] = obstacles[i];
   placeMoving();
 }
 
@@ -220,6 +368,9 @@ void ObstacleLayer::placeMoving() {
     // A cylinder is infinite: only its axis moves; it keeps the drawn span's altitudes.
     mpc::Vec3 drawn = at;
     if (k.shape == mpc::ObstacleShape::Cylinder) drawn.z() = 0.5 * (k.zTop + k.zBottom);
+    if (k.shape == mpc::ObstacleShape::Prism)
+      drawn += mpc::Vec3(k.x - m.obstacle.center.x(), k.y - m.obstacle.center.y(),
+                         0.5 * (k.zTop + k.zBottom) - m.obstacle.center.z());
     m.node->setMatrix(osg::Matrix::translate(toDisplay(drawn)));
     shift_[m.index] = at - m.obstacle.center;
   }
@@ -309,6 +460,14 @@ int ObstacleLayer::pick(const mpc::Vec3& from, const mpc::Vec3& to) const {
   int best = -1;
   double bestT = std::numeric_limits<double>::infinity();
   for (const Key& k : keys_) {
+    if (!k.footprint.empty() || k.shape == mpc::ObstacleShape::Box) {
+      const double t = shapedHit(shaped_[static_cast<size_t>(k.index)].at(time_), from, to);
+      if (t < bestT) {
+        bestT = t;
+        best = k.index;
+      }
+      continue;
+    }
     // The ray's parameter interval inside the shape: a quadratic in t (3D for a sphere, in x-y
     // for a cylinder), cut by the drawn altitudes for a cylinder.
     const bool sphere = k.shape == mpc::ObstacleShape::Sphere;

@@ -68,7 +68,11 @@ class ObstacleLayer {
     int index, alphaState;  // 0 undetected, 1 normal, 2 selected
     float labelPx;
     bool moving;  // moved by setTime
-    bool own;     // drawn by its own node even in batched mode: moving, or large (kOwnAboveTypical)
+    bool own;     // drawn by its own node even in batched mode: moving, large (kOwnAboveTypical), a box or prism
+    // A box's edges and heading, a prism's footprint (offset by x, y): the shapes that are not
+    // a scaled unit mesh.
+    double sizeX = 0, sizeY = 0, sizeZ = 0, yaw = 0;
+    std::vector<Eigen::Vector2d> footprint;
     bool operator==(const Key& o) const;
   };
 
@@ -98,6 +102,8 @@ class ObstacleLayer {
   mutable std::map<int, osg::ref_ptr<osg::Geode>> cages_;
   std::vector<Moving> moving_;
   std::vector<mpc::Vec3> shift_;  // per obstacle: where it is drawn minus its t = 0 centre
+  // Boxes and prisms by index (others left as spheres): picked by their signed distance.
+  std::vector<mpc::Obstacle> shaped_;
   double time_ = 0.0;
 };
 

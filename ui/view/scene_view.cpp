@@ -228,9 +228,19 @@ void SceneView::contentBounds(mpc::Vec3* lo, mpc::Vec3* hi) const {
   for (const auto& w : s.reference.waypoints) grow(w, 0.0);
   grow(mpc::Vec3(a.x(), a.y(), editPlaneZ_), 0.0);
   // A cylinder is infinite: only its footprint counts (its radius must not stretch the altitudes).
+  auto footprint = [&](double x, double y) {
+    a.head<2>() = a.head<2>().cwiseMin(Eigen::Vector2d(x, y));
+    b.head<2>() = b.head<2>().cwiseMax(Eigen::Vector2d(x, y));
+  };
   for (const auto& o : s.obstacles) {
     if (o.shape == mpc::ObstacleShape::Sphere) {
       grow(o.center, o.radius);
+    } else if (o.shape == mpc::ObstacleShape::Box) {
+      const double reach = 0.5 * std::hypot(o.size.x(), o.size.y());
+      footprint(o.center.x() - reach, o.center.y() - reach);
+      footprint(o.center.x() + reach, o.center.y() + reach);
+    } else if (o.shape == mpc::ObstacleShape::Prism) {
+      for (const Eigen::Vector2d& v : o.vertices) footprint(o.center.x() + v.x(), o.center.y() + v.y());
     } else {
       a.x() = std::min(a.x(), o.center.x() - o.radius);
       a.y() = std::min(a.y(), o.center.y() - o.radius);
