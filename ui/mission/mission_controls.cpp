@@ -123,12 +123,16 @@ bool MissionControls::importObstaclesFile(const QString& path, QString* error) {
   return true;
 }
 
+bool MissionControls::ensureGeoOrigin(const QString& title) {
+  if (document_->scenario().geoOrigin) return true;
+  std::optional<mpc::GeoPoint> origin;
+  if (!askGeoOrigin(parent_, title, std::nullopt, false, &origin) || !origin) return false;
+  document_->setGeoOrigin(origin);
+  return true;
+}
+
 void MissionControls::importObstaclesDialog() {
-  if (!document_->scenario().geoOrigin) {
-    std::optional<mpc::GeoPoint> origin;
-    if (!askGeoOrigin(parent_, tr("Geo origin for the map"), std::nullopt, false, &origin) || !origin) return;
-    document_->setGeoOrigin(origin);
-  }
+  if (!ensureGeoOrigin(tr("Geo origin for the map"))) return;
   const QString path = askOpenPath(parent_, tr("Import obstacles"), tr("GeoJSON maps (*.geojson *.json);;All files (*)"));
   if (path.isEmpty()) return;
   QString error;
@@ -150,11 +154,7 @@ bool MissionControls::exportTo(const QString& path, double tolerance) {
 }
 
 void MissionControls::exportDialog() {
-  if (!document_->scenario().geoOrigin) {
-    std::optional<mpc::GeoPoint> origin;
-    if (!askGeoOrigin(parent_, tr("Geo origin for the export"), std::nullopt, false, &origin) || !origin) return;
-    document_->setGeoOrigin(origin);
-  }
+  if (!ensureGeoOrigin(tr("Geo origin for the export"))) return;
   const QString path = askSavePath(parent_, tr("Export flown path as mission"),
                                    suggestedSavePath(parent_, QStringLiteral("flown"), QStringLiteral("plan")),
                                    tr("QGroundControl plan (*.plan);;QGC WPL waypoints (*.waypoints)"));

@@ -55,6 +55,8 @@ class MissionControls : public QObject {
 
  private:
   void importDialog();
+  // The scenario's geo origin, asked for (titled `title`) when it has none; false: none given.
+  bool ensureGeoOrigin(const QString& title);
   void importObstaclesDialog();
   void exportDialog();
   void editGeoOrigin();
