@@ -234,7 +234,7 @@ constexpr OptionSpec kOptions[] = {
     {"export-waypoints", "FILE", "--export-waypoints needs a file name"},
     {"tolerance", "METRES", "--tolerance needs a positive number of metres"},
     {"origin", "LAT,LON,ALT", "--origin needs LAT,LON,ALT"},
-    {"speed", "M/S", "--speed needs a speed in (0, 1000] m/s"},
+    {"speed", "M/S", "--speed needs a speed in (0, 100] m/s"},
     {"obstacles", "MAP.geojson", "--obstacles needs a GeoJSON file"},
     {"monte-carlo", "N", "--monte-carlo needs a number of runs in 1..1000000"},
     {"seed", "S", "--seed needs an integer in [0, 2^53]"},
@@ -326,8 +326,8 @@ int readValues(const QCommandLineParser& parser, Options* o) {
   o->originText = value("origin");
   o->obstaclesPath = value("obstacles");
   if (parser.isSet("speed") &&
-      (!positiveBelowMillion(value("speed"), &o->importOptions.speed) || o->importOptions.speed > 1000))
-    return fail("--speed needs a speed in (0, 1000] m/s");
+      (!positiveBelowMillion(value("speed"), &o->importOptions.speed) || o->importOptions.speed > mpc::kMaxReferenceSpeed))
+    return fail("--speed needs a speed in (0, 100] m/s");
   if (parser.isSet("monte-carlo")) {
     const std::string text = value("monte-carlo");
     char* end = nullptr;

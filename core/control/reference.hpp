@@ -34,6 +34,10 @@ enum class StartState { Auto, Rest, Moving };
 inline constexpr ChoiceNames<StartState, 3> kStartStateNames{"start state", {{{StartState::Auto, "auto"}, {StartState::Rest, "rest"}, {StartState::Moving, "moving"}}}};
 inline const char* toString(StartState value) { return kStartStateNames.name(value); }
 
+// The fastest a reference may ask for (m/s): the speed, every segment's and every imported one, so
+// that a mission that imports also saves, loads and exports again.
+constexpr double kMaxReferenceSpeed = 100.0;
+
 struct ReferenceSpec {
   std::vector<Vec3> waypoints{Vec3(0, 0, 2), Vec3(8, 8, 2)};
   double speed = 0.5;  // m/s, the cruise speed

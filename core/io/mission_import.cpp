@@ -206,7 +206,8 @@ class Importer {
       return;
     }
     if (std::isnan(v) || v == -1 || v == -2 || v == 0) return;  // "no change" / "default"
-    if (!(v > 0) || v > 1000) throw Refusal{it.paramKeys[1] + ": speed must be in (0, 1000] m/s (got " + num(v) + ")"};
+    if (!(v > 0) || v > kMaxReferenceSpeed)
+      throw Refusal{it.paramKeys[1] + ": speed must be in (0, " + num(kMaxReferenceSpeed) + "] m/s (got " + num(v) + ")"};
     speed_ = v;
   }
 
@@ -302,8 +303,8 @@ std::string readFile(const std::string& path, std::string* error) {
 MissionImport missionToScenario(const Mission& mission, const Scenario& base, const MissionImportOptions& options) {
   MissionImport out;
   try {
-    if (!(options.speed > 0) || options.speed > 1000)
-      throw Refusal{"speed: must be in (0, 1000] m/s (got " + num(options.speed) + ")"};
+    if (!(options.speed > 0) || options.speed > kMaxReferenceSpeed)
+      throw Refusal{"speed: must be in (0, " + num(kMaxReferenceSpeed) + "] m/s (got " + num(options.speed) + ")"};
     Importer(mission, base, options, out).run();
     out.ok = true;
   } catch (const Refusal& r) {

@@ -248,8 +248,8 @@ Mission parsePlan(const QByteArray& text) {
   if (mission.contains("plannedHomePosition")) out.home = homeAt(mission.value("plannedHomePosition"), out.homeWhere);
   if (mission.contains("hoverSpeed")) {
     out.hoverSpeed = numberAt(mission.value("hoverSpeed"), "mission.hoverSpeed");
-    if (!(out.hoverSpeed >= 0) || out.hoverSpeed > 1000) {
-      fail("mission.hoverSpeed", "must be in [0, 1000] m/s (got " + number(out.hoverSpeed) + ")");
+    if (!(out.hoverSpeed >= 0) || out.hoverSpeed > kMaxReferenceSpeed) {
+      fail("mission.hoverSpeed", "must be in [0, " + number(kMaxReferenceSpeed) + "] m/s (got " + number(out.hoverSpeed) + ")");
     }
   }
   readItems(mission, out);

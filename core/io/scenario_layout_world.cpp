@@ -24,7 +24,7 @@ void describeWind(Visitor& v, Scenario& s) {
 // The mission additions of a reference: optional; shorter lists mean "no hold" / `speed`.
 void describeMissionTiming(Visitor& v, ReferenceSpec& r) {
   const LegalRange holdRange{0, true, kMaxRunSamples, true};
-  const LegalRange speedRange{0, false};
+  const LegalRange speedRange{0, false, kMaxReferenceSpeed, true};
   if (v.present("hold_times", !r.holdTimes.empty())) {
     list(v, "hold_times", r.holdTimes, [&](Key key, std::size_t, double& hold) { v.dataNumber(key, hold, holdRange); });
   }

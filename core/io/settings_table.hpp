@@ -40,7 +40,7 @@ constexpr LegalRange kGravity{0, true, 100, true};          // m/s²: none (spac
 constexpr LegalRange kDrag{0, true, 100, true};             // N s/m
 constexpr LegalRange kThrust{0, false, 1e7, true, true};    // N, or unlimited
 constexpr LegalRange kTorque{0, false, 1e6, true, true};    // N m, or unlimited
-constexpr LegalRange kFlightSpeed{0, false, 100, true};     // m/s along the reference
+constexpr LegalRange kFlightSpeed{0, false, kMaxReferenceSpeed, true};  // m/s along the reference
 constexpr LegalRange kAcceleration{0, false, 1e3, true};    // m/s², a hundred g
 constexpr LegalRange kSampleTime{0, false, 10, true};       // s
 constexpr LegalRange kWindSigma{0, true, 100, true};        // m/s

@@ -288,7 +288,7 @@ TEST(MissionImport, WaypointFileSpeedIsTheImportOption) {
   EXPECT_EQ(m.scenario.reference.speed, 2.5);
   EXPECT_EQ(m.speedSource, "the import's speed option");
   options.speed = 0;
-  EXPECT_NE(importMissionFile(fixture("mission.waypoints"), Scenario{}, options).error.find("speed: must be in (0, 1000]"),
+  EXPECT_NE(importMissionFile(fixture("mission.waypoints"), Scenario{}, options).error.find("speed: must be in (0, 100]"),
             std::string::npos);
 }
 
@@ -516,7 +516,10 @@ TEST(MissionScenarioKeys, BadValuesNameTheField) {
             std::string::npos);
   EXPECT_NE(parseScenarioJson(R"({"geo_origin": [47, 8]})").error.find("geo_origin: expected an array of 3 numbers"),
             std::string::npos);
-  EXPECT_NE(parseScenarioJson(R"({"reference": {"segment_speeds": [1, -1]}})").error.find("reference.segment_speeds[1]: must be > 0"),
+  EXPECT_NE(parseScenarioJson(R"({"reference": {"segment_speeds": [1, -1]}})").error.find("reference.segment_speeds[1]: must be in (0, 100]"),
+            std::string::npos);
+  // The same ceiling as reference.speed: a segment the file flies at 122 m/s would not export again.
+  EXPECT_NE(parseScenarioJson(R"({"reference": {"segment_speeds": [122]}})").error.find("reference.segment_speeds[0]: must be in (0, 100] (got 122)"),
             std::string::npos);
   EXPECT_NE(parseScenarioJson(R"({"reference": {"hold_times": [0, 1, 2]}})").error.find("reference.hold_times: has more entries (3) than waypoints (2)"),
             std::string::npos);
