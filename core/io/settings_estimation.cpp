@@ -7,6 +7,9 @@ namespace settings_table {
 namespace {
 
 constexpr Display kNoiseDisplay{0, 1, 3, SettingScale::Linear};
+// s: a second late is a receiver's fault, not a delay to fuse around (PX4's EKF2_GPS_DELAY
+// allows up to 300 ms).
+constexpr LegalRange kFixDelay{0, true, 1, true};
 
 }  // namespace
 
@@ -36,6 +39,10 @@ void estimation(Table& t) {
   t.number("sensors.fix_rate", "Fix rate", "Hz", kNonNegative, {0, 50, 1, SettingScale::Linear},
            "Rate of the position and velocity fixes (rounded to whole control samples); 0: one every sample.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.fixRate; });
+  t.number("sensors.fix_delay", "Fix delay", "s", kFixDelay, {0, 1, 2, SettingScale::Linear},
+           "Time from a position/velocity fix's validity to its arrival at the estimator (rounded to whole "
+           "control samples); 0: at once.",
+           [](auto& s, std::size_t) -> auto& { return s.sensors.fixDelay; });
 
   t.group(SettingGroup::Estimator, SettingApply::Restart);
   t.choice("estimator.kind", "Estimator",
@@ -54,6 +61,10 @@ void estimation(Table& t) {
   t.number("estimator.disturbance_walk", "Disturbance walk", "m/s²/√s", kNonNegative, {0, 5, 2, SettingScale::Linear},
            "How fast the filter lets the disturbance acceleration change (its random walk).",
            [](auto& s, std::size_t) -> auto& { return s.estimator.disturbanceWalk; });
+  t.choice("estimator.delay_compensation", "Fix delay compensation", kDelayCompensationNames,
+           "true: a late fix is fused at its time of validity and the estimate replayed to now; false: as if "
+           "it were taken now (the naive filter, for studies).",
+           [](auto& s, std::size_t) -> auto& { return s.estimator.delayCompensation; });
 
   t.group(SettingGroup::Estimator);
   t.number("position_mpc.collision_risk", "Collision risk", "", kRisk, {1e-5, 0.5, 5, SettingScale::Log},

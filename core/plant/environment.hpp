@@ -73,6 +73,8 @@ struct SensorParams {
   // Hz at which position and velocity fixes arrive; 0: one at every control sample. The inertial
   // sensors and the attitude report at every sample.
   double fixRate = 0.0;
+  // s between a fix's time of validity and its arrival at the estimator (PX4's EKF2_GPS_DELAY).
+  double fixDelay = 0.0;
   bool anyInertial() const { return accelSigma > 0 || accelBiasSigma > 0 || accelBiasWalk > 0 || gyroBiasSigma > 0; }
 };
 // The preset's figures into `sensors` (Custom leaves them), the preset recorded.

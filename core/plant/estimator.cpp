@@ -66,9 +66,16 @@ StateEstimator::StateEstimator(const EstimatorParams& params, const SensorParams
                      disturbance ? std::pow(k * sensors.accelBiasSigma, 2) : 0.0)
                     .asDiagonal();
   }
+  if (params.delayCompensation == DelayCompensation::On) delay_ = fixDelaySamples(sensors, sampleTime);
+  history_.resize(static_cast<std::size_t>(delay_) + 1);
+}
+
+int fixDelaySamples(const SensorParams& sensors, double sampleTime) {
+  return static_cast<int>(std::lround(sensors.fixDelay / sampleTime));
 }
 
 void StateEstimator::start(const VehicleState& measured) {
+  sample_ = 0;
   estimate_ = measured;
   for (int i = 0; i < 3; ++i) {
     axis_[i](0) = measured.position(i);
@@ -78,16 +85,25 @@ void StateEstimator::start(const VehicleState& measured) {
 }
 
 void StateEstimator::predict(double thrust, const ImuSample& imu) {
-  const double Ts = sampleTime_;
-  const Vec3 rotation = imu.deltaAngle - Ts * gyroBias_;
+  const Vec3 rotation = imu.deltaAngle - sampleTime_ * gyroBias_;
   // The thrust's direction at the period's middle, from the gyro: a second-order error, not the
   // first-order one of the start's attitude held over the period.
-  const Vec3 acceleration = -(thrust / mass_) * (estimate_.attitude * expSO3(0.5 * rotation) * Vec3::UnitZ()) +
-                            gravity_ * Vec3::UnitZ();
+  lastAcceleration_ = -(thrust / mass_) * (estimate_.attitude * expSO3(0.5 * rotation) * Vec3::UnitZ()) +
+                      gravity_ * Vec3::UnitZ();
   // What the attitude's uncertainty does to the thrust's direction, as white acceleration.
   const Mat3 tilt = attitudeCovariance();
-  const double sigmaA2 = std::pow(thrust / mass_, 2) * 0.5 * (tilt(0, 0) + tilt(1, 1)) +
-                         kModelAcceleration * kModelAcceleration;
+  lastAccelerationVariance_ = std::pow(thrust / mass_, 2) * 0.5 * (tilt(0, 0) + tilt(1, 1)) +
+                              kModelAcceleration * kModelAcceleration;
+  predictTranslation(lastAcceleration_, lastAccelerationVariance_);
+  predictAttitude(rotation);
+  for (int i = 0; i < 3; ++i) {
+    estimate_.position(i) = axis_[i](0);
+    estimate_.velocity(i) = axis_[i](1);
+  }
+}
+
+void StateEstimator::predictTranslation(const Vec3& acceleration, double variance) {
+  const double Ts = sampleTime_;
   Mat4 F = Mat4::Identity();
   F(0, 1) = Ts;
   F(0, 2) = 0.5 * Ts * Ts;
@@ -95,7 +111,7 @@ void StateEstimator::predict(double thrust, const ImuSample& imu) {
   const Vec4 G(0.5 * Ts * Ts, Ts, 0.0, 0.0);
   Mat4 Q = Mat4::Zero();
   Q.topLeftCorner<2, 2>() << Ts * Ts * Ts * Ts / 4, Ts * Ts * Ts / 2, Ts * Ts * Ts / 2, Ts * Ts;
-  Q.topLeftCorner<2, 2>() *= sigmaA2;
+  Q.topLeftCorner<2, 2>() *= variance;
   if (params_.disturbance == DisturbanceEstimate::On) {
     Q(2, 2) = params_.disturbanceWalk * params_.disturbanceWalk * Ts;
     Q(3, 3) = accelBiasWalk_ * accelBiasWalk_ * Ts;
@@ -103,11 +119,6 @@ void StateEstimator::predict(double thrust, const ImuSample& imu) {
   for (int i = 0; i < 3; ++i) {
     axis_[i] = F * axis_[i] + G * acceleration(i);
     axisP_[i] = F * axisP_[i] * F.transpose() + Q;
-  }
-  predictAttitude(rotation);
-  for (int i = 0; i < 3; ++i) {
-    estimate_.position(i) = axis_[i](0);
-    estimate_.velocity(i) = axis_[i](1);
   }
 }
 
@@ -139,13 +150,13 @@ void StateEstimator::updateAttitude(const Mat3& measured) {
   }
 }
 
-void StateEstimator::updateFix(const VehicleState& measured) {
+void StateEstimator::updateFix(const PositionFix& fix) {
   Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
   H(0, 0) = 1.0;
   H(1, 1) = 1.0;
   const Eigen::Matrix2d Rn = Eigen::Vector2d(positionSigma_ * positionSigma_, velocitySigma_ * velocitySigma_).asDiagonal();
   for (int i = 0; i < 3; ++i) {
-    const Eigen::Vector2d z(measured.position(i), measured.velocity(i));
+    const Eigen::Vector2d z(fix.position(i), fix.velocity(i));
     kalmanUpdate<4, 2>(axis_[i], axisP_[i], H, z - H * axis_[i], Rn);
     if (positionSigma_ == 0.0) {
       axis_[i](0) = z(0);
@@ -173,19 +184,59 @@ void StateEstimator::updateAccelerometer(const Vec3& residual) {
   }
 }
 
-void StateEstimator::update(const VehicleState& measured, bool fix, const ImuSample& imu, double thrust) {
+void StateEstimator::update(const VehicleState& measured, const PositionFix* fix, const ImuSample& imu, double thrust) {
+  ++sample_;
   updateAttitude(measured.attitude);
-  if (fix) updateFix(measured);
-  if (params_.disturbance == DisturbanceEstimate::On) {
-    // The specific force less the thrust's share, turned to inertial axes: the non-thrust force
-    // per unit of the controllers' mass, which is the disturbance (a wrong mass included).
-    updateAccelerometer(estimate_.attitude * (imu.specificForce + (thrust / mass_) * Vec3::UnitZ()));
+  Step& now = stepAt(sample_);
+  now.acceleration = lastAcceleration_;
+  now.accelerationVariance = lastAccelerationVariance_;
+  // The specific force less the thrust's share, turned to inertial axes: the non-thrust force
+  // per unit of the controllers' mass, which is the disturbance (a wrong mass included).
+  now.residual = estimate_.attitude * (imu.specificForce + (thrust / mass_) * Vec3::UnitZ());
+  for (int i = 0; i < 3; ++i) {
+    now.prior[i] = axis_[i];
+    now.priorP[i] = axisP_[i];
+  }
+  if (fix && delay_ > 0) {
+    fuseDelayedFix(*fix);
+  } else {
+    if (fix) updateFix(*fix);
+    if (params_.disturbance == DisturbanceEstimate::On) updateAccelerometer(now.residual);
   }
   for (int i = 0; i < 3; ++i) {
     estimate_.position(i) = axis_[i](0);
     estimate_.velocity(i) = axis_[i](1);
   }
   estimate_.angularVelocity = measured.angularVelocity - gyroBias_;
+}
+
+void StateEstimator::fuseDelayedFix(const PositionFix& fix) {
+  // The linear filter's exact answer to a late measurement: back to the prior at the fix's time
+  // of validity, fuse it there, and replay the buffered thrust accelerations and accelerometer
+  // residuals to now (the samples' priors rewritten, so that the next fix builds on this one).
+  // A fix valid at or before start() is the start's own measurement: already in the estimate.
+  const long valid = sample_ - delay_;
+  if (valid < 1) {
+    if (params_.disturbance == DisturbanceEstimate::On) updateAccelerometer(stepAt(sample_).residual);
+    return;
+  }
+  for (long k = valid; k <= sample_; ++k) {
+    Step& step = stepAt(k);
+    if (k == valid) {
+      for (int i = 0; i < 3; ++i) {
+        axis_[i] = step.prior[i];
+        axisP_[i] = step.priorP[i];
+      }
+      updateFix(fix);
+    } else {
+      predictTranslation(step.acceleration, step.accelerationVariance);
+      for (int i = 0; i < 3; ++i) {
+        step.prior[i] = axis_[i];
+        step.priorP[i] = axisP_[i];
+      }
+    }
+    if (params_.disturbance == DisturbanceEstimate::On) updateAccelerometer(step.residual);
+  }
 }
 
 Vec3 StateEstimator::disturbance() const { return Vec3(axis_[0](2), axis_[1](2), axis_[2](2)); }

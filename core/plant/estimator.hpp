@@ -6,6 +6,8 @@
 // applied along the estimated thrust direction, so the disturbance state collects what that model
 // misses (wind and drag, a wrong mass): the offset-free MPC's d. Fixed-size Eigen throughout: no
 // allocation per step.
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "core/plant/environment.hpp"
@@ -21,6 +23,11 @@ inline const char* toString(EstimatorKind value) { return kEstimatorKindNames.na
 enum class DisturbanceEstimate { Off, On };
 inline constexpr ChoiceNames<DisturbanceEstimate, 2> kDisturbanceEstimateNames{"disturbance estimate", {{{DisturbanceEstimate::On, "true"}, {DisturbanceEstimate::Off, "false"}}}};
 inline const char* toString(DisturbanceEstimate value) { return kDisturbanceEstimateNames.name(value); }
+// Whether the filter fuses a late fix at its time of validity (sensors.fix_delay) or as if it
+// were taken now (the naive design, for studies); the file's "true" / "false".
+enum class DelayCompensation { Off, On };
+inline constexpr ChoiceNames<DelayCompensation, 2> kDelayCompensationNames{"delay compensation", {{{DelayCompensation::On, "true"}, {DelayCompensation::Off, "false"}}}};
+inline const char* toString(DelayCompensation value) { return kDelayCompensationNames.name(value); }
 
 struct EstimatorParams {
   EstimatorKind kind = EstimatorKind::Kalman;
@@ -30,7 +37,19 @@ struct EstimatorParams {
   double noiseScale = 1.0;
   // m/s^2/sqrt(s): the random walk the filter allows the disturbance acceleration.
   double disturbanceWalk = 0.03;
+  DelayCompensation delayCompensation = DelayCompensation::On;
 };
+
+// A position and velocity fix, as the receiver reports it (its time of validity is the
+// sensors' fix_delay before it arrives).
+struct PositionFix {
+  Vec3 position = Vec3::Zero();
+  Vec3 velocity = Vec3::Zero();
+};
+
+// Samples between a fix's time of validity and its arrival: sensors.fix_delay rounded to whole
+// control samples (as the fix rate is).
+int fixDelaySamples(const SensorParams& sensors, double sampleTime);
 
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 
@@ -43,10 +62,11 @@ class StateEstimator {
   void start(const VehicleState& measured);
   // Over the control period just flown, with the thrust applied and the gyro's delta angle.
   void predict(double thrust, const ImuSample& imu);
-  // At the new sample: the attitude report, a position/velocity fix when `fix`, the accelerometer
-  // (its sample at the end of the period flown with `thrust`) and the gyro's rate for the
-  // estimated angular velocity.
-  void update(const VehicleState& measured, bool fix, const ImuSample& imu, double thrust);
+  // At the new sample: the attitude report, the position/velocity fix arriving now if any (valid
+  // fixDelaySamples() ago, or now without delay compensation), the accelerometer (its sample at
+  // the end of the period flown with `thrust`) and the gyro's rate for the estimated angular
+  // velocity. Only the attitude and rate of `measured` are read.
+  void update(const VehicleState& measured, const PositionFix* fix, const ImuSample& imu, double thrust);
 
   // Position, velocity, attitude and the gyro's rate less its estimated bias.
   const VehicleState& estimate() const { return estimate_; }
@@ -60,10 +80,23 @@ class StateEstimator {
  private:
   using Vec4 = Eigen::Matrix<double, 4, 1>;
   using Mat4 = Eigen::Matrix<double, 4, 4>;
+  // One sample of the translational filter as the delayed fusion replays it: the acceleration
+  // the thrust gave over the period into the sample (with its white variance), the
+  // accelerometer's residual at the sample, and the prior (before the sample's measurements).
+  struct Step {
+    Vec3 acceleration = Vec3::Zero();
+    double accelerationVariance = 0.0;
+    Vec3 residual = Vec3::Zero();
+    Vec4 prior[3];
+    Mat4 priorP[3];
+  };
   void predictAttitude(const Vec3& rotation);
+  void predictTranslation(const Vec3& acceleration, double variance);
   void updateAttitude(const Mat3& measured);
-  void updateFix(const VehicleState& measured);
+  void updateFix(const PositionFix& fix);
   void updateAccelerometer(const Vec3& residual);
+  void fuseDelayedFix(const PositionFix& fix);
+  Step& stepAt(long sample) { return history_[static_cast<std::size_t>(sample % static_cast<long>(history_.size()))]; }
 
   EstimatorParams params_;
   double mass_, gravity_, sampleTime_;
@@ -75,6 +108,13 @@ class StateEstimator {
   // Per inertial axis: [position, velocity, disturbance, accelerometer bias] and its covariance.
   Vec4 axis_[3];
   Mat4 axisP_[3];
+  // The delayed fusion horizon: the last delay + 1 samples (a ring), so that a fix valid `delay_`
+  // samples ago is fused into that sample's prior and the samples since are replayed to now.
+  int delay_ = 0;
+  long sample_ = 0;  // samples since start()
+  Vec3 lastAcceleration_ = Vec3::Zero();
+  double lastAccelerationVariance_ = 0.0;
+  std::vector<Step> history_;
 };
 
 // Phi^-1(p) of the standard normal, p in (0, 1).

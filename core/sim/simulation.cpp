@@ -100,6 +100,7 @@ void Simulation::reset() {
                                                   controllerVehicle_.gravity, scenario_.sampleTime);
   const double fixRate = scenario_.sensors.fixRate;
   fixEvery_ = fixRate > 0.0 ? std::max(1, static_cast<int>(std::lround(1.0 / (fixRate * scenario_.sampleTime)))) : 1;
+  fixes_.assign(static_cast<std::size_t>(fixDelaySamples(scenario_.sensors, scenario_.sampleTime)) + 1, PositionFix{});
   moveObstacles();
   positionMpc_->reset();
   attitudeMpc_->reset();
@@ -250,8 +251,14 @@ VehicleState Simulation::controllerView(SampleRecord& rec, const VehicleState& m
     rec.estimateCovariance.diagonal() << p2, p2, p2, v2, v2, v2;
     return measured;
   }
+  // The fix taken now goes into the ring; the one arriving was taken the fix delay ago (the
+  // start's own measurement, at sample 0, is not fused twice).
+  const long slots = static_cast<long>(fixes_.size());
+  fixes_[static_cast<std::size_t>(stepIndex_ % slots)] = PositionFix{measured.position, measured.velocity};
+  const long taken = stepIndex_ - (slots - 1);
+  const PositionFix* fix = taken >= 1 && taken % fixEvery_ == 0 ? &fixes_[static_cast<std::size_t>(taken % slots)] : nullptr;
   if (stepIndex_ == 0) estimator_->start(measured);
-  else estimator_->update(measured, stepIndex_ % fixEvery_ == 0, lastImu_, previousThrust_);
+  else estimator_->update(measured, fix, lastImu_, previousThrust_);
   rec.estimated = estimator_->estimate();
   if (scenario_.estimator.disturbance == DisturbanceEstimate::On) rec.disturbanceEstimate = estimator_->disturbance();
   rec.estimateCovariance = estimator_->positionVelocityCovariance();

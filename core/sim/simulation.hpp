@@ -135,6 +135,9 @@ class Simulation {
   std::unique_ptr<StateEstimator> estimator_;
   ImuSample lastImu_;  // over the period just flown
   int fixEvery_ = 1;   // samples between position/velocity fixes
+  // The fixes taken over the last sensors.fix_delay (a ring, by sample): the one arriving now
+  // was taken fixes_.size() - 1 samples ago.
+  std::vector<PositionFix> fixes_;
   std::vector<Obstacle> obstacles_;
 };
 

@@ -36,6 +36,7 @@ TEST(NoAllocation, SolverCallbacksNeverAllocate) {
 TEST(NoAllocation, EstimatorStepsNeverAllocate) {
   SensorParams sensors;
   applySensorPreset(sensors, SensorPreset::Gnss);
+  sensors.fixDelay = 0.2;  // the delayed fusion's ring is allocated once, at construction
   StateEstimator estimator(EstimatorParams{}, sensors, 8.0, 9.81, 0.1);
   VehicleState measured;
   measured.position = Vec3(0.1, -0.2, -2.0);
@@ -43,10 +44,11 @@ TEST(NoAllocation, EstimatorStepsNeverAllocate) {
   ImuSample imu;
   imu.deltaAngle = Vec3(1e-3, -2e-3, 0.0);
   imu.specificForce = Vec3(0.01, 0.0, -9.7);
+  const PositionFix fix{measured.position, measured.velocity};
   Eigen::internal::set_is_malloc_allowed(false);
   for (int k = 0; k < 20; ++k) {
     estimator.predict(78.0, imu);
-    estimator.update(measured, k % 2 == 0, imu, 78.0);
+    estimator.update(measured, k % 2 == 0 ? &fix : nullptr, imu, 78.0);
   }
   const double quantile = normalQuantile(0.9995);
   Eigen::internal::set_is_malloc_allowed(true);

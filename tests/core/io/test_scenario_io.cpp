@@ -546,6 +546,11 @@ const BadCase kBadCases[] = {
     {"disturbance as a string", R"({"estimator": {"disturbance": "true"}})",
      R"(estimator.disturbance: expected true or false (got the string "true"))"},
     {"zero noise scale", R"({"estimator": {"noise_scale": 0}})", "estimator.noise_scale: must be > 0 (got 0)"},
+    {"negative noise scale", R"({"estimator": {"noise_scale": -1}})", "estimator.noise_scale: must be > 0 (got -1)"},
+    {"negative fix delay", R"({"sensors": {"fix_delay": -0.1}})", "sensors.fix_delay: must be in [0, 1] (got -0.1)"},
+    {"fix delay over a second", R"({"sensors": {"fix_delay": 2}})", "sensors.fix_delay: must be in [0, 1] (got 2)"},
+    {"delay compensation as a string", R"({"estimator": {"delay_compensation": "yes"}})",
+     R"(estimator.delay_compensation: expected true or false (got the string "yes"))"},
     {"risk of one", R"({"position_mpc": {"collision_risk": 1}})", "position_mpc.collision_risk: must be in (0, 1) (got 1)"},
     {"risk of zero", R"({"position_mpc": {"collision_risk": 0}})", "position_mpc.collision_risk: must be in (0, 1) (got 0)"},
     // syntax and encoding

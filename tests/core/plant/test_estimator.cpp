@@ -29,10 +29,13 @@ struct OpenLoop {
   SensorParams sensors;
   EstimatorParams params;
   double torque = 0.02;  // N m, the amplitude of a slow roll/pitch excitation
+  Vec3 velocity = Vec3::Zero();  // m/s at the start: a late fix is then a fix from elsewhere
+  int fixLate = 0;       // samples between a fix's validity and its arrival (the world's delay)
 };
 
 // Flies the plant open loop (hover thrust for the believed mass, a slow torque) for `steps`
-// samples and calls `check(k, truth, estimator)` after each update.
+// samples and calls `check(k, truth, estimator)` after each update; each fix arrives `fixLate`
+// samples after it was taken, whatever the filter assumes.
 template <class Check>
 void flyOpenLoop(const OpenLoop& w, std::uint64_t seed, int steps, Check check) {
   Rng sensorRng(seed, RandomStream::Sensors);
@@ -40,13 +43,17 @@ void flyOpenLoop(const OpenLoop& w, std::uint64_t seed, int steps, Check check) 
   StateEstimator estimator(w.params, w.sensors, w.believedMass, w.plant.gravity, kTs);
   VehicleState truth;
   truth.position = Vec3(0, 0, -2);
+  truth.velocity = w.velocity;
   const double thrust = w.believedMass * w.plant.gravity;
   ImuSample last;
+  std::vector<PositionFix> fixes;
   for (int k = 0; k < steps; ++k) {
     VehicleState measured = measureState(truth, w.sensors, sensorRng);
     measured.angularVelocity += imu.gyroBias();
+    fixes.push_back(PositionFix{measured.position, measured.velocity});
+    const int taken = k - w.fixLate;
     if (k == 0) estimator.start(measured);
-    else estimator.update(measured, true, last, thrust);
+    else estimator.update(measured, taken >= 1 ? &fixes[static_cast<std::size_t>(taken)] : nullptr, last, thrust);
     check(k, truth, estimator);
     const double t = k * kTs;
     const Vec3 torque(w.torque * std::sin(0.7 * t), w.torque * std::cos(0.5 * t), 0.0);
@@ -66,8 +73,59 @@ TEST(NormalQuantile, MatchesTheTable) {
 }
 
 // The averaged NEES of [position; velocity] over N seeds is chi-square of 6 N degrees of freedom
-// over N when the filter's covariance is right; it must stay within the two-sided 99 % bounds
-// at (nearly) every sample, and so must the attitude's (3 N degrees of freedom).
+// over N when the filter's covariance is right, the attitude's of 3 N: per sample, the averages,
+// how many samples fall outside the two-sided 99 % bounds, and the position error's RMS.
+struct Consistency {
+  double meanT = 0.0, meanR = 0.0, lowT = 0.0, highT = 0.0, lowR = 0.0, highR = 0.0;
+  int outsideT = 0, outsideR = 0, aboveT = 0;
+  double positionRms = 0.0;  // m, over seeds and samples
+};
+constexpr int kNeesSeeds = 100, kNeesSteps = 150;
+
+Consistency measureConsistency(const OpenLoop& w) {
+  std::vector<double> translational(kNeesSteps, 0.0), rotational(kNeesSteps, 0.0);
+  double squared = 0.0;
+  for (int seed = 1; seed <= kNeesSeeds; ++seed) {
+    flyOpenLoop(w, static_cast<std::uint64_t>(seed), kNeesSteps, [&](int k, const VehicleState& truth, const StateEstimator& e) {
+      Eigen::Matrix<double, 6, 1> error;
+      error << e.estimate().position - truth.position, e.estimate().velocity - truth.velocity;
+      translational[k] += error.dot(e.positionVelocityCovariance().ldlt().solve(error)) / kNeesSeeds;
+      const Vec3 rotation = logSO3(e.estimate().attitude.transpose() * truth.attitude);
+      rotational[k] += rotation.dot(e.attitudeCovariance().ldlt().solve(rotation)) / kNeesSeeds;
+      if (k > 0) squared += error.head<3>().squaredNorm() / (kNeesSeeds * (kNeesSteps - 1));
+    });
+  }
+  Consistency c;
+  c.lowT = chiSquareQuantile(0.005, 6 * kNeesSeeds) / kNeesSeeds;
+  c.highT = chiSquareQuantile(0.995, 6 * kNeesSeeds) / kNeesSeeds;
+  c.lowR = chiSquareQuantile(0.005, 3 * kNeesSeeds) / kNeesSeeds;
+  c.highR = chiSquareQuantile(0.995, 3 * kNeesSeeds) / kNeesSeeds;
+  for (int k = 1; k < kNeesSteps; ++k) {
+    c.outsideT += translational[k] < c.lowT || translational[k] > c.highT;
+    c.aboveT += translational[k] > c.highT;
+    c.outsideR += rotational[k] < c.lowR || rotational[k] > c.highR;
+    c.meanT += translational[k] / (kNeesSteps - 1);
+    c.meanR += rotational[k] / (kNeesSteps - 1);
+  }
+  c.positionRms = std::sqrt(squared);
+  return c;
+}
+
+// Within the bounds at (nearly) every sample: 1 % of the samples are outside by chance;
+// consecutive samples are correlated, so allow 5 %. Without `twoSided` only never overconfident
+// (the obstacle margins come from this covariance).
+void expectConsistent(const Consistency& c, bool twoSided) {
+  EXPECT_LE(c.outsideR, kNeesSteps / 20) << "mean NEES " << c.meanR << " (expected 3, bounds " << c.lowR << ".." << c.highR << ")";
+  EXPECT_NEAR(c.meanR, 3.0, 0.3);
+  if (twoSided) {
+    EXPECT_LE(c.outsideT, kNeesSteps / 20) << "mean NEES " << c.meanT << " (expected 6, bounds " << c.lowT << ".." << c.highT << ")";
+    EXPECT_NEAR(c.meanT, 6.0, 0.6);
+  } else {
+    EXPECT_LE(c.aboveT, kNeesSteps / 20) << "mean NEES " << c.meanT << ", upper bound " << c.highT;
+    EXPECT_LE(c.meanT, c.highT);
+  }
+}
+
 void expectConsistent(const SensorParams& sensors, double walk, bool twoSided) {
   OpenLoop w;
   w.sensors = sensors;
@@ -76,36 +134,7 @@ void expectConsistent(const SensorParams& sensors, double walk, bool twoSided) {
   // this loop's excitation 0.5 m/s^2/sqrt(s) covers it (the default 0.03 is conservative
   // here, mean NEES 5.2 of 6; with no walk at all the filter is overconfident, 8.6).
   w.params.disturbanceWalk = walk;
-  constexpr int kSeeds = 100, kSteps = 150;
-  std::vector<double> translational(kSteps, 0.0), rotational(kSteps, 0.0);
-  for (int seed = 1; seed <= kSeeds; ++seed) {
-    flyOpenLoop(w, static_cast<std::uint64_t>(seed), kSteps, [&](int k, const VehicleState& truth, const StateEstimator& e) {
-      Eigen::Matrix<double, 6, 1> error;
-      error << e.estimate().position - truth.position, e.estimate().velocity - truth.velocity;
-      translational[k] += error.dot(e.positionVelocityCovariance().ldlt().solve(error)) / kSeeds;
-      const Vec3 rotation = logSO3(e.estimate().attitude.transpose() * truth.attitude);
-      rotational[k] += rotation.dot(e.attitudeCovariance().ldlt().solve(rotation)) / kSeeds;
-    });
-  }
-  int outsideT = 0, outsideR = 0;
-  const double lowT = chiSquareQuantile(0.005, 6 * kSeeds) / kSeeds, highT = chiSquareQuantile(0.995, 6 * kSeeds) / kSeeds;
-  const double lowR = chiSquareQuantile(0.005, 3 * kSeeds) / kSeeds, highR = chiSquareQuantile(0.995, 3 * kSeeds) / kSeeds;
-  double meanT = 0.0, meanR = 0.0;
-  for (int k = 1; k < kSteps; ++k) {
-    outsideT += translational[k] < lowT || translational[k] > highT;
-    outsideR += rotational[k] < lowR || rotational[k] > highR;
-    meanT += translational[k] / (kSteps - 1);
-    meanR += rotational[k] / (kSteps - 1);
-  }
-  // 1 % of the samples are outside by chance; consecutive samples are correlated, so allow 5 %.
-  EXPECT_LE(outsideR, kSteps / 20) << "mean NEES " << meanR << " (expected 3, bounds " << lowR << ".." << highR << ")";
-  EXPECT_NEAR(meanR, 3.0, 0.3);
-  if (twoSided) {
-    EXPECT_LE(outsideT, kSteps / 20) << "mean NEES " << meanT << " (expected 6, bounds " << lowT << ".." << highT << ")";
-    EXPECT_NEAR(meanT, 6.0, 0.6);
-  } else {  // never overconfident: the obstacle margins come from this covariance
-    EXPECT_LE(meanT, highT);
-  }
+  expectConsistent(measureConsistency(w), twoSided);
 }
 
 TEST(Estimator, RtkFilterIsConsistent) {
@@ -121,6 +150,55 @@ TEST(Estimator, GnssFilterIsConsistent) {
   s.fixRate = 0.0;  // a fix every sample: this loop has no fix schedule
   expectConsistent(s, 0.5, true);
   expectConsistent(s, EstimatorParams{}.disturbanceWalk, false);
+}
+
+// What the filter assumes against what the sensors do (estimator.noise_scale): a filter that
+// believes its sensors twice as good as they are is overconfident (NEES above the upper bound at
+// most samples), one that believes them twice as bad conservative (below the lower bound), and
+// the one that knows them inside the bounds.
+TEST(Estimator, AFilterAssumingTooLittleNoiseIsInconsistent) {
+  OpenLoop w;
+  applySensorPreset(w.sensors, SensorPreset::Rtk);
+  w.params.disturbanceWalk = 0.5;  // as RtkFilterIsConsistent: the two-sided bounds hold
+  expectConsistent(measureConsistency(w), true);
+  w.params.noiseScale = 0.5;
+  const Consistency optimistic = measureConsistency(w);
+  EXPECT_GT(optimistic.meanT, optimistic.highT);
+  EXPECT_GT(optimistic.aboveT, kNeesSteps / 2);
+  EXPECT_GT(optimistic.meanR, optimistic.highR);
+  w.params.noiseScale = 2.0;
+  const Consistency pessimistic = measureConsistency(w);
+  EXPECT_LT(pessimistic.meanT, pessimistic.lowT);
+  EXPECT_LT(pessimistic.meanR, pessimistic.lowR);
+}
+
+// Fixes 0.2 s late (PX4's EKF2_GPS_DELAY is of this order) on a vehicle flying level at 2.2 m/s:
+// the filter fusing each at its time of validity stays consistent, and its position error is
+// clearly smaller than that of the naive filter, which fuses the late fix as if it were taken now
+// and is overconfident by the 0.45 m the vehicle flew since (RMS: RTK 2.4 cm against 44 cm,
+// GNSS 0.26 m against 0.51 m).
+TEST(Estimator, DelayedFixesAreFusedAtTheirTimeOfValidity) {
+  for (SensorPreset preset : {SensorPreset::Rtk, SensorPreset::Gnss}) {
+    SCOPED_TRACE(toString(preset));
+    OpenLoop w;
+    applySensorPreset(w.sensors, preset);
+    w.sensors.fixRate = 0.0;  // a fix every sample, each arriving two samples late
+    w.sensors.fixDelay = 0.2;
+    w.fixLate = 2;
+    w.velocity = Vec3(2.0, 1.0, 0.0);
+    w.torque = 0.0;
+    w.params.disturbanceWalk = 0.5;
+    const Consistency aware = measureConsistency(w);
+    // RTK's centimetre fixes leave the conservative model noise (its floor, the walk) a larger share:
+    // there the filter is never overconfident and within 10 % of its 6 on average.
+    expectConsistent(aware, preset == SensorPreset::Gnss);
+    EXPECT_GT(aware.meanT, 0.9 * 6.0);
+    w.params.delayCompensation = DelayCompensation::Off;
+    const Consistency naive = measureConsistency(w);
+    EXPECT_GT(naive.meanT, naive.highT);
+    EXPECT_GT(naive.aboveT, kNeesSteps / 2);
+    EXPECT_GT(naive.positionRms, 1.5 * aware.positionRms) << "delay-aware " << aware.positionRms << " m";
+  }
 }
 
 // The controllers' mass 10 % light: the thrust they command for hover leaves a constant
