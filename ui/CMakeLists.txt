@@ -109,6 +109,8 @@ add_library(mpc_ui STATIC
   view/timeline_bar.cpp
   status/mission_status.hpp
   status/mission_status.cpp
+  status/setup_warnings.hpp
+  status/setup_warnings.cpp
   help/about.hpp
   help/about.cpp
   table/mission_table_model.hpp

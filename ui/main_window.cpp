@@ -34,6 +34,7 @@
 #include "ui/sim/simulation_worker.hpp"
 #include "ui/status/fit_label.hpp"
 #include "ui/status/mission_status.hpp"
+#include "ui/status/setup_warnings.hpp"
 #include "ui/status/status_labels.hpp"
 #include "ui/status/status_text.hpp"
 #include "ui/table/mission_table.hpp"
@@ -102,8 +103,10 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
   auto* fit = new StatusFit(statusBar());
   status_ = new StatusLabels(statusBar());
   new MissionStatus(document_, feed_, statusBar());
-  // After the alarms, in this order (issue 25): what the operator must see first stays longest.
-  for (const char* name : {"clearanceLabel", "timeLabel", "missionLengthLabel", "missionLabel", "pointerLabel", "contractionLabel",
+  new SetupWarnings(document_, statusBar());
+  // After the alarms, in this order (issue 25): what the operator must see first stays longest; a
+  // warning about the setting right after the flight's clearance and time (its long line elides).
+  for (const char* name : {"clearanceLabel", "timeLabel", "setupWarningsLabel", "missionLengthLabel", "missionLabel", "pointerLabel", "contractionLabel",
                            "positionLabel", "attitudeLabel", "geoOriginLabel", "rateLabel"})
     fit->add(statusBar()->findChild<FitLabel*>(QLatin1String(name)));
   // The one path from the document to the simulation.

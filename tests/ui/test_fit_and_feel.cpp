@@ -21,6 +21,7 @@
 #include "ui/panels/side_panel.hpp"
 #include "ui/status/fit_label.hpp"
 #include "ui/status/number_format.hpp"
+#include "ui/status/setup_warnings.hpp"
 #include "ui/view/label_placer.hpp"
 #include "ui/view/motion_layer.hpp"
 #include "ui/view/scene_content.hpp"
@@ -45,6 +46,7 @@ class FitAndFeelTest : public QObject {
   void noTwoVisibleLabelsOverlap();
   void topViewTrapsAndStaleText();
   void oneFormatPerQuantity();
+  void aSettingTooFastToAvoidIsNamedInTheStatusBar();
 
  private:
   // Every field of the bar shows its whole text or an elided one ending in "…", inside its width.
@@ -295,6 +297,34 @@ void FitAndFeelTest::oneFormatPerQuantity() {
   QCOMPARE(fmt::tickStep(-1.24, 1.28, 5), 1.0);
   QCOMPARE(fmt::tickFormat(fmt::tickStep(-1.24, 1.28, 5)), QStringLiteral("%.0f"));
   QCOMPARE(fmt::tickFormat(fmt::tickStep(0.0, 0.0157, 5)), QStringLiteral("%.3f"));
+}
+
+
+// Issue 22: a combination that cannot keep the vehicle clear is named when it is set, in the
+// status bar, not after the collision: the 12 m/s pole seen only 2 m ahead.
+void FitAndFeelTest::aSettingTooFastToAvoidIsNamedInTheStatusBar() {
+  const mpc::ScenarioLoadResult pole = mpc::loadScenarioFile(MPC_SOURCE_DIR "/resources/scenarios/fast-pole-12ms.json");
+  QVERIFY2(pole.ok, pole.error.c_str());
+  window_ = test::openWindow(pole.scenario);
+  window_->resize(1024, 768);
+  test::settle(*window_, 100);
+  QStatusBar* bar = window_->statusBar();
+  auto* field = bar->findChild<FitLabel*>("setupWarningsLabel");
+  QVERIFY(field);
+  QVERIFY2(field->fullText().isEmpty() && !field->isVisible(), qPrintable(field->fullText()));  // seen from afar: nothing to say
+  QVERIFY(window_->document()->setSettings({{"detection_range", 2.0}}, QStringLiteral("detection range")));
+  QTRY_VERIFY_WITH_TIMEOUT(field->fullText().contains("obstacles[0]: too fast to avoid"), 2000);
+  QVERIFY(field->fullText().contains("detection_range 2 m"));
+  test::settle(*window_, 100);
+  QVERIFY(field->isVisible());
+  QVERIFY(bar->findChild<FitLabel*>("clearanceLabel")->isVisible());
+  verifyNothingCut(bar);
+  test::saveShot(window_->grab().toImage(), "setup-warning-1024");
+  // Undone, the warning goes with it.
+  window_->document()->undoStack()->undo();
+  QTRY_VERIFY_WITH_TIMEOUT(field->fullText().isEmpty(), 2000);
+  test::settle(*window_, 50);
+  QVERIFY(!field->isVisible());
 }
 
 MPC_UI_TEST_MAIN(FitAndFeelTest)
