@@ -124,5 +124,29 @@ TEST(EstimatedFlight, SteadyWindWithDragLeavesNoStandingOffset) {
   EXPECT_GT(finalError(s), 0.03);
 }
 
+// Fixes 0.2 s late at RTK grade on the paper's scenario: fused at their time of validity the
+// flight stays clear of both obstacles and the estimate within centimetres; fused as if they were
+// current the estimate trails the vehicle by the 0.1 m it flies in 0.2 s (5 times the error).
+TEST(EstimatedFlight, LateFixesFusedAtTheirTimeKeepTheFlightClear) {
+  Scenario s = paperScenario();
+  applySensorPreset(s.sensors, SensorPreset::Rtk);
+  s.sensors.fixDelay = 0.2;
+  double aware = 0.0, naive = 0.0;
+  constexpr int kSeeds = 12;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    SCOPED_TRACE(seed);
+    s.environment.seed = static_cast<std::uint64_t>(seed);
+    s.estimator.delayCompensation = DelayCompensation::On;
+    const RunSummary r = summarizeRun(s, fly(s), 0.0);
+    EXPECT_FALSE(r.collision) << "clearance " << r.minClearance();
+    EXPECT_LE(r.estimationErrorP99, 0.08);
+    EXPECT_LE(r.finalTrackingError, 0.15);  // p95 7.7 cm over 400 seeds (docs/estimation.md)
+    aware += r.estimationErrorP50 / kSeeds;
+    s.estimator.delayCompensation = DelayCompensation::Off;
+    naive += summarizeRun(s, fly(s), 0.0).estimationErrorP50 / kSeeds;
+  }
+  EXPECT_GT(naive, 3.0 * aware) << "delay-aware " << aware << " m";
+}
+
 }  // namespace
 }  // namespace mpc
