@@ -4,6 +4,7 @@ find_package(benchmark REQUIRED)
 
 add_executable(mpc-bench
   bench_main.cpp
+  estimation.cpp
   recording.cpp
   world_shapes.cpp
 )

@@ -37,6 +37,7 @@
 
 namespace mpc_bench {
 void registerWorldShapes();  // world_shapes.cpp
+void registerEstimation();   // estimation.cpp
 }
 
 namespace {
@@ -646,6 +647,7 @@ int main(int argc, char** argv) {
   registerClosedLoops();
   registerScaling();
   mpc_bench::registerWorldShapes();
+  mpc_bench::registerEstimation();
   benchmark::Initialize(&count, args.data());
   if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 1;
   benchmark::AddCustomContext("recorded_through", "mpc::Simulation");
