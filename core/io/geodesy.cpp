@@ -46,4 +46,20 @@ GeoPoint LocalFrame::toGeo(const Vec3& ned) const {
   return p;
 }
 
+GeoPoint LocalFrame::toGeoAtAltitude(const Eigen::Vector2d& northEast, double altitude) const {
+  // Fixed-point iteration on the plane's point: the map from it to the level point's north and
+  // east is the identity to within a relative h/R (a few 1e-5 at 100 km), so each round gains
+  // about five digits.
+  Eigen::Vector2d aim = northEast;
+  GeoPoint g;
+  for (int round = 0; round < 8; ++round) {
+    g = toGeo(Vec3(aim.x(), aim.y(), 0.0));
+    g.altitude = altitude;
+    const Eigen::Vector2d miss = northEast - toLocal(g).head<2>();
+    if (!(miss.norm() > 1e-7)) break;
+    aim += miss;
+  }
+  return g;
+}
+
 }  // namespace mpc

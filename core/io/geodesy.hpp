@@ -37,6 +37,11 @@ class LocalFrame {
   // North-east-down metres about the origin.
   Vec3 toLocal(const GeoPoint& point) const;
   GeoPoint toGeo(const Vec3& ned) const;
+  // The point at `altitude` (m AMSL) whose north and east are `northEast`: the inverse of how a
+  // mission's footprint is placed (its corners at one altitude, the local height dropped). Far
+  // from the origin the tangent plane and a level surface part (tens of metres at 20 km), so
+  // toGeo of the plane's point would come back elsewhere; within 1e-6 m here.
+  GeoPoint toGeoAtAltitude(const Eigen::Vector2d& northEast, double altitude) const;
 
  private:
   GeoPoint origin_;

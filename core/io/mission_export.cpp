@@ -159,7 +159,9 @@ QJsonObject fenceJson(const Scenario& s, const LocalFrame& frame, std::vector<st
     if (signedArea(footprint) < 0) std::reverse(footprint.begin(), footprint.end());
     QJsonArray vertices;
     for (const Eigen::Vector2d& v : footprint) {
-      const GeoPoint g = frame.toGeo(Vec3(v.x(), v.y(), 0.0));
+      // At home's altitude, where the importer places a footprint's corners: the polygon comes back
+      // where it was (the tangent plane's point 100 km out moved corners by metres and crossed edges).
+      const GeoPoint g = frame.toGeoAtAltitude(v, frame.origin().altitude);
       vertices.append(QJsonArray{g.latitude, g.longitude});
     }
     return QJsonObject{{"inclusion", inclusion}, {"polygon", vertices}, {"version", 1}};
@@ -175,7 +177,7 @@ QJsonObject fenceJson(const Scenario& s, const LocalFrame& frame, std::vector<st
                                   false));
       continue;
     }
-    const GeoPoint c = frame.toGeo(Vec3(o.center.x(), o.center.y(), 0.0));
+    const GeoPoint c = frame.toGeoAtAltitude(o.center.head<2>(), frame.origin().altitude);
     if (o.shape == ObstacleShape::Sphere) {
       notes.push_back("obstacles[" + std::to_string(i) + "]: a sphere, written as the exclusion circle of its horizontal "
                       "section through the centre (a geofence circle is a vertical cylinder: wider above and below)");

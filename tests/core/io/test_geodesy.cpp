@@ -111,6 +111,25 @@ TEST(Geodesy, BackAndForthIsTheSamePlace) {
   EXPECT_NEAR(back.altitude, p.altitude, 1e-6);
 }
 
+// A footprint's corners are read at one altitude (the importer drops the local height), so the
+// exporter must write them where that reading gives its north and east back: 100 km out, the
+// tangent plane's own point is 0.8 km above the level and reads back metres off.
+TEST(Geodesy, AFootprintCornerComesBackWhereItWasAtItsAltitude) {
+  const GeoPoint origin{47.3977419, 7.545594, 488.0};
+  const LocalFrame frame(origin);
+  for (const Eigen::Vector2d& ne : {Eigen::Vector2d(12.5, -3.25), Eigen::Vector2d(-1500, 2200), Eigen::Vector2d(-111000, 75000),
+                                   Eigen::Vector2d(44000, 90000)}) {
+    GeoPoint g = frame.toGeoAtAltitude(ne, origin.altitude);
+    EXPECT_EQ(g.altitude, origin.altitude);
+    EXPECT_LT((frame.toLocal(g).head<2>() - ne).norm(), 1e-6) << ne.transpose();
+    if (ne.norm() > 1e5) {
+      g = frame.toGeo(Vec3(ne.x(), ne.y(), 0.0));
+      g.altitude = origin.altitude;
+      EXPECT_GT((frame.toLocal(g).head<2>() - ne).norm(), 1.0) << "the plane's point reads back elsewhere";
+    }
+  }
+}
+
 TEST(Geodesy, ProblemsNameTheCoordinateAndItsRange) {
   EXPECT_EQ(geoPointProblem(GeoPoint{47.4, 8.5, 488}), "");
   EXPECT_EQ(geoPointProblem(GeoPoint{-90, 180, -100000}), "");
