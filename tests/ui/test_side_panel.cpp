@@ -106,7 +106,7 @@ void SidePanelTest::everySettingOfTheFileHasARow() {
     QCOMPARE(w->objectName(), path);  // the naming rule: objectName = path
     QCOMPARE(panel_->findChild<QWidget*>(path), w);
     if (s.kind == mpc::SettingKind::Choice) QCOMPARE(f->combo()->count(), static_cast<int>(s.choices.size()));
-    QCOMPARE(f->infinite() != nullptr, s.legal.infinityAllowed);
+    QCOMPARE(f->infinite() != nullptr, s.legal.infinityAllowed || s.optional);  // "∞" or an optional end's "none"
     ++rows;
   }
   QVERIFY(rows >= 90);  // the description holds about a hundred

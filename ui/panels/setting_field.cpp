@@ -28,6 +28,19 @@ constexpr int kLabelWidth = 118;
 
 bool autoDuration(const mpc::Setting& s) { return s.path == "duration"; }
 
+// What "no value" stores: +infinity for a setting whose file may hold null (no limit, off); for an
+// optional member that is left out of the file while not finite (a cylinder's bottom or top), the
+// infinity a new item has there (a bottom: -infinity, down forever). NaN: the setting has none.
+double noneValueOf(const mpc::Setting& s) {
+  if (s.legal.infinityAllowed) return kInf;
+  if (!s.optional) return std::numeric_limits<double>::quiet_NaN();
+  mpc::Scenario blank;
+  if (s.list == mpc::SettingList::Obstacles) blank.obstacles.emplace_back();
+  else if (s.list != mpc::SettingList::None) return kInf;
+  const double v = s.get(blank, 0);
+  return std::isinf(v) ? v : kInf;
+}
+
 QString tip(const mpc::Setting& s) {
   QString t = QString::fromStdString(s.help);
   t += QStringLiteral("\n%1 · ").arg(QString::fromStdString(s.path));
@@ -102,6 +115,10 @@ void SettingField::buildNumber(QWidget* parent) {
   widget_ = row_;
   lastFinite_ = s.scale == mpc::SettingScale::Log && s.displayMin > 0 ? std::sqrt(s.displayMin * s.displayMax)
                                                                         : 0.5 * (s.displayMin + s.displayMax);
+  noneValue_ = noneValueOf(s);
+  // An end given where there was none starts at the display range's low end (a bottom at the
+  // ground, 0 m), not halfway up it (50 m, likely above the top).
+  if (!s.legal.infinityAllowed && !std::isnan(noneValue_)) lastFinite_ = s.displayMin;
   row_->setValue(lastFinite_ * s.displayFactor);
   lastFinite_ = row_->value() / s.displayFactor;  // what the field shows, at its decimals
   connect(row_, &ParamRow::refused, this, &SettingField::refused);
@@ -112,17 +129,21 @@ void SettingField::buildNumber(QWidget* parent) {
     lastFinite_ = shown / setting_->displayFactor;
     emit edited(lastFinite_);
   });
-  if (!s.legal.infinityAllowed) return;
-  // Null is "no limit" for an unbounded setting; for a bounded one (a probability) it is "off".
-  const bool off = std::isfinite(s.legal.max);
-  infinite_ = new QCheckBox(off ? tr("off") : QString::fromUtf8("\xE2\x88\x9E"), row_);  // ∞
+  if (std::isnan(noneValue_)) return;
+  // Null is "no limit" for an unbounded setting; for a bounded one (a probability) it is "off"; an
+  // optional member's absence is "none".
+  const bool absent = !s.legal.infinityAllowed;
+  const bool off = !absent && std::isfinite(s.legal.max);
+  infinite_ = new QCheckBox(absent ? tr("none") : off ? tr("off") : QString::fromUtf8("\xE2\x88\x9E"), row_);  // ∞
   infinite_->setObjectName(QString::fromStdString(s.path) + QStringLiteral(".infinite"));
-  infinite_->setToolTip(off ? tr("Off (null in the file)") : tr("No limit (null in the file)"));
+  infinite_->setToolTip(absent ? tr("None (left out of the file): %1").arg(QString::fromStdString(s.help))
+                        : off  ? tr("Off (null in the file)")
+                               : tr("No limit (null in the file)"));
   row_->layout()->addWidget(infinite_);
   connect(infinite_, &QCheckBox::toggled, this, [this](bool unlimited) {
     row_->slider()->setEnabled(!unlimited);
     row_->spinBox()->setEnabled(!unlimited);
-    emit edited(unlimited ? kInf : lastFinite_);
+    emit edited(unlimited ? noneValue_ : lastFinite_);
   });
 }
 
@@ -150,7 +171,7 @@ void SettingField::buildChoice(QWidget* parent) {
 
 double SettingField::value() const {
   if (combo_) return combo_->currentData().toInt();
-  if (infinite_ && infinite_->isChecked()) return kInf;
+  if (infinite_ && infinite_->isChecked()) return noneValue_;
   return row_->value() / setting_->displayFactor;
 }
 
@@ -160,7 +181,9 @@ void SettingField::setValue(double stored) {
     combo_->setCurrentIndex(combo_->findData(static_cast<int>(std::lround(stored))));
     return;
   }
-  const bool unlimited = stored == kInf;
+  // Any infinity is "none" here: -infinity too (a bottom), which the row would otherwise pin to its
+  // range's end and show as -1000000.0 m.
+  const bool unlimited = infinite_ ? std::isinf(stored) : stored == kInf;
   if (infinite_) {
     const QSignalBlocker block(infinite_);
     infinite_->setChecked(unlimited);

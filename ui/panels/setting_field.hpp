@@ -1,7 +1,8 @@
 #pragma once
 // The widgets of one setting in the side panel, built from its description (core/io/settings.hpp):
 // a number is a slider + field row (ParamRow), a choice a combo box, and a number whose file may
-// hold null (infinity: no limit) gets a check box "∞" beside its row. Values are in the stored
+// hold null (infinity: no limit) gets a check box "∞" beside its row, an optional member (a
+// cylinder's bottom: -infinity while absent) a check box "none". Values are in the stored
 // units; the display factor (yaw: degrees) and the ranges come from the description:
 //  - the field accepts the whole legal range, rounded inwards to the shown decimals (α < 1 at two
 //    decimals: up to 0.99; Q >= 0: down to 0); an unbounded side stops at ±kUnboundedField;
@@ -38,7 +39,8 @@ class SettingField : public QObject {
   QComboBox* combo() const { return combo_; }  // Choice settings, else nullptr
   QCheckBox* infinite() const { return infinite_; }
 
-  // The shown value in stored units (+infinity when "∞" is ticked; a choice's index).
+  // The shown value in stored units (the none value, +-infinity, when "∞" / "none" is ticked; a
+  // choice's index).
   double value() const;
   // Shows `stored` without emitting edited().
   void setValue(double stored);
@@ -64,6 +66,7 @@ class SettingField : public QObject {
   QComboBox* combo_ = nullptr;
   QCheckBox* infinite_ = nullptr;
   double lastFinite_ = 0.0;  // what unticking "∞" restores, stored units
+  double noneValue_ = 0.0;   // what ticking it stores (+-infinity); NaN: no such box
 };
 
 // The panel's row text for a setting: the description's label (plain Unicode, e.g. "k₁").

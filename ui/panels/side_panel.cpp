@@ -33,6 +33,18 @@ constexpr SettingGroup kOrder[] = {SettingGroup::Obstacles, SettingGroup::Positi
 
 QString pathOf(const mpc::Setting& s) { return QString::fromStdString(s.path); }
 
+// The selected obstacle's rows of its own shape: a box's size and yaw, a cylinder's or prism's
+// ends; a radius only where there is one (a box's and a prism's extent is their size and
+// footprint), a height only where it is not a prism's ends.
+bool shownFor(const mpc::Setting& s, const mpc::Scenario& scenario, std::size_t item) {
+  if (s.inItem && !s.inItem(scenario, item)) return false;
+  const mpc::ObstacleShape shape = scenario.obstacles[item].shape;
+  if (s.path == "obstacles[i].radius")
+    return shape == mpc::ObstacleShape::Sphere || shape == mpc::ObstacleShape::Cylinder;
+  if (s.path == "obstacles[i].center[2]") return shape != mpc::ObstacleShape::Prism;
+  return true;
+}
+
 }  // namespace
 
 SidePanel::SidePanel(ScenarioDocument* document, QWidget* parent) : QWidget(parent), document_(document) {
@@ -247,6 +259,9 @@ void SidePanel::refresh() {
     double v = 0.0;
     if (s.list == mpc::SettingList::Obstacles) {
       if (!haveObstacle) continue;
+      const bool shown = shownFor(s, sc, static_cast<std::size_t>(selected));
+      f->widget()->setVisible(shown);
+      if (!shown) continue;
       v = s.get(sc, static_cast<std::size_t>(selected));
     } else {
       const auto it = pending_.find(s.path);
