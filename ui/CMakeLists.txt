@@ -71,6 +71,12 @@ add_library(mpc_ui STATIC
   view/place_obstacle_mode.cpp
   view/select_move_mode.hpp
   view/select_move_mode.cpp
+  view/sketch_layer.hpp
+  view/fence_layer.hpp
+  view/fence_layer.cpp
+  view/sketch_layer.cpp
+  view/draw_polygon_mode.hpp
+  view/draw_polygon_mode.cpp
   view/placement_controls.hpp
   view/placement_controls.cpp
   panels/gust_editor.hpp
@@ -113,6 +119,8 @@ add_library(mpc_ui STATIC
   help/about.cpp
   table/mission_table_model.hpp
   table/mission_table_model.cpp
+  table/world_text.hpp
+  table/world_text.cpp
   table/mission_table.hpp
   table/mission_table.cpp
 )

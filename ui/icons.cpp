@@ -83,6 +83,38 @@ QIcon cylinderTool() {
   });
 }
 
+QIcon boxTool() {
+  return draw([](QPainter& p) {
+    p.setPen(QPen(kInk, 1));
+    p.setBrush(QColor(150, 120, 230));
+    p.drawPolygon(QPolygonF{QVector<QPointF>{{4, 8}, {14, 8}, {14, 21}, {4, 21}}});
+    p.setBrush(QColor(200, 185, 245));
+    p.drawPolygon(QPolygonF{QVector<QPointF>{{4, 8}, {10, 3}, {20, 3}, {14, 8}}});
+    p.setBrush(QColor(115, 90, 200));
+    p.drawPolygon(QPolygonF{QVector<QPointF>{{14, 8}, {20, 3}, {20, 16}, {14, 21}}});
+  });
+}
+
+QIcon prismTool() {
+  return draw([](QPainter& p) {
+    const QPointF pts[] = {{3, 20}, {3, 9}, {11, 9}, {11, 4}, {21, 4}, {21, 20}};
+    p.setPen(QPen(kInk, 1));
+    p.setBrush(QColor(200, 185, 245));
+    p.drawPolygon(pts, 6);
+    p.setBrush(QColor(255, 218, 150));
+    for (const auto& q : pts) p.drawEllipse(q, 2.0, 2.0);
+  });
+}
+
+QIcon fenceTool() {
+  return draw([](QPainter& p) {
+    const QPointF pts[] = {{3, 6}, {14, 3}, {21, 12}, {12, 21}, {4, 16}};
+    p.setPen(QPen(kGreen.darker(120), 2, Qt::DashLine));
+    p.setBrush(QColor(64, 217, 90, 60));
+    p.drawPolygon(pts, 5);
+  });
+}
+
 QIcon fitView() {
   return draw([](QPainter& p) {
     p.setPen(QPen(kInk, 2));

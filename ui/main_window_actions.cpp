@@ -131,7 +131,10 @@ void MainWindow::buildActions() {
       {"toolSelect", tr("Select / move"), icons::selectTool(), SceneView::Tool::SelectMove, Qt::Key_1},
       {"toolPath", tr("Edit path"), icons::pathTool(), SceneView::Tool::EditPath, Qt::Key_2},
       {"toolSphere", tr("Place sphere"), icons::sphereTool(), SceneView::Tool::PlaceSphere, Qt::Key_3},
-      {"toolCylinder", tr("Place cylinder"), icons::cylinderTool(), SceneView::Tool::PlaceCylinder, Qt::Key_4}};
+      {"toolCylinder", tr("Place cylinder"), icons::cylinderTool(), SceneView::Tool::PlaceCylinder, Qt::Key_4},
+      {"toolBox", tr("Place box"), icons::boxTool(), SceneView::Tool::PlaceBox, Qt::Key_5},
+      {"toolPrism", tr("Draw prism"), icons::prismTool(), SceneView::Tool::DrawPrism, Qt::Key_6},
+      {"toolFence", tr("Draw fence"), icons::fenceTool(), SceneView::Tool::DrawFence, Qt::Key_7}};
   for (const auto& t : tools) {
     auto* a = new QAction(t.icon, t.text, tools_);
     a->setObjectName(QLatin1String(t.name));

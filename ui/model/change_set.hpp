@@ -17,6 +17,7 @@ struct ChangeSet {
     Structure = 1u << 7,  // a setting whose record restarts the run (SettingApply::Restart)
     GeoOrigin = 1u << 8,  // mission data: applies live
     Settings = 1u << 9,   // vehicle, environment, sensors, model error (ScenarioDocument::setSettings)
+    Boundaries = 1u << 10,  // inclusion fences: mission data, applies live
   };
   unsigned kinds = 0;
   // A new document (New, Open, a restored autosave): everything changed and a new run begins,

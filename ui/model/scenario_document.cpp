@@ -109,12 +109,13 @@ void ScenarioDocument::apply(const mpc::Scenario& scenario, Selection selection,
   if (changes & Obstacles) emit obstaclesChanged();
   if (changes & PositionParams) emit positionParamsChanged();
   if (changes & GeoOrigin) emit geoOriginChanged();
+  if (changes & Boundaries) emit boundariesChanged();
   if (selectionMoved) emit selectionChanged();
 }
 
 QString ScenarioDocument::obstacleName(int index) const {
-  const bool sphere = validObstacle(index) && scenario_.obstacles[static_cast<size_t>(index)].shape == mpc::ObstacleShape::Sphere;
-  return QStringLiteral("%1 #%2").arg(sphere ? QStringLiteral("sphere") : QStringLiteral("cylinder")).arg(index + 1);
+  if (!validObstacle(index)) return QStringLiteral("obstacle #%1").arg(index + 1);
+  return QStringLiteral("%1 #%2").arg(QLatin1String(mpc::toString(scenario_.obstacles[static_cast<size_t>(index)].shape))).arg(index + 1);
 }
 
 bool ScenarioDocument::validWaypoint(int index) const {
@@ -279,11 +280,8 @@ int ScenarioDocument::addObstacle(const mpc::Obstacle& obstacle) {
   mpc::Scenario next = scenario_;
   next.obstacles.push_back(obstacle);
   const int index = static_cast<int>(next.obstacles.size()) - 1;
-  const bool done = commit(QStringLiteral("Place %1 #%2")
-                               .arg(obstacle.shape == mpc::ObstacleShape::Sphere ? QStringLiteral("sphere")
-                                                                                 : QStringLiteral("cylinder"))
-                               .arg(index + 1),
-                           Obstacles, next);
+  const bool done =
+      commit(QStringLiteral("Place %1 #%2").arg(QLatin1String(mpc::toString(obstacle.shape))).arg(index + 1), Obstacles, next);
   return done ? index : -1;
 }
 
@@ -291,6 +289,20 @@ bool ScenarioDocument::addObstacles(const std::vector<mpc::Obstacle>& obstacles,
   mpc::Scenario next = scenario_;
   next.obstacles.insert(next.obstacles.end(), obstacles.begin(), obstacles.end());
   return commit(what, Obstacles, next);
+}
+
+int ScenarioDocument::addBoundary(const mpc::Boundary& boundary) {
+  mpc::Scenario next = scenario_;
+  next.boundaries.push_back(boundary);
+  const int index = static_cast<int>(next.boundaries.size()) - 1;
+  return commit(QStringLiteral("Draw fence #%1").arg(index + 1), Boundaries, next) ? index : -1;
+}
+
+bool ScenarioDocument::removeBoundary(int index) {
+  if (index < 0 || index >= static_cast<int>(scenario_.boundaries.size())) return false;
+  mpc::Scenario next = scenario_;
+  next.boundaries.erase(next.boundaries.begin() + index);
+  return commit(QStringLiteral("Delete fence #%1").arg(index + 1), Boundaries, next);
 }
 
 void ScenarioDocument::setObstacle(int index, const mpc::Obstacle& obstacle, const QString& what) {

@@ -81,6 +81,11 @@ class ScenarioDocument : public QObject {
   // apart or picked), one undo step. Returns the copies' indices, empty when refused.
   std::vector<int> duplicateObstacles(std::vector<int> indices);
 
+  // Inclusion fences (boundaries), one undo step each; refused (-1 / false) as the loader refuses
+  // a polygon (fewer than 3 corners, crossing edges).
+  int addBoundary(const mpc::Boundary& boundary);  // appended; returns its index, or -1 when refused
+  bool removeBoundary(int index);
+
   // The wind's gusts (environment.wind.gusts), one undo step each; a change restarts the run.
   int addGust(const mpc::Gust& gust);  // appended; returns its index, or -1 when refused
   bool removeGust(int index);
@@ -112,6 +117,7 @@ class ScenarioDocument : public QObject {
   void obstaclesChanged();
   void positionParamsChanged();
   void geoOriginChanged();
+  void boundariesChanged();
   void selectionChanged();
   void modifiedChanged(bool modified);
   // After an undo or a redo (not after the edit itself), once its own signals went out: for
@@ -127,7 +133,7 @@ class ScenarioDocument : public QObject {
   using Change = ChangeSet::Kind;
   static constexpr Change Reference = ChangeSet::Reference, Obstacles = ChangeSet::Obstacles,
                           PositionParams = ChangeSet::PositionParams, GeoOrigin = ChangeSet::GeoOrigin,
-                          Settings = ChangeSet::Settings;
+                          Settings = ChangeSet::Settings, Boundaries = ChangeSet::Boundaries;
   struct Selection {
     int obstacle = -1;
     int waypoint = -1;

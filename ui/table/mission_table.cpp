@@ -110,6 +110,7 @@ MissionTable::MissionTable(ScenarioDocument* document, QWidget* parent) : QWidge
   setObjectName(QStringLiteral("missionTable"));
   waypointModel_ = new MissionTableModel(document_, MissionTableModel::List::Waypoints, this);
   obstacleModel_ = new MissionTableModel(document_, MissionTableModel::List::Obstacles, this);
+  fenceModel_ = new MissionTableModel(document_, MissionTableModel::List::Fences, this);
 
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 2, 4, 2);
@@ -147,14 +148,20 @@ MissionTable::MissionTable(ScenarioDocument* document, QWidget* parent) : QWidge
   waypoints_->setObjectName(QStringLiteral("waypointTable"));
   obstacles_ = makeTable(obstacleModel_);
   obstacles_->setObjectName(QStringLiteral("obstacleTable"));
+  fences_ = makeTable(fenceModel_);
+  fences_->setObjectName(QStringLiteral("fenceTable"));
+  fences_->horizontalHeader()->setStretchLastSection(true);
   titled(tr("Waypoints"), waypoints_);
   titled(tr("Obstacles"), obstacles_);
-  // The waypoints' few columns at their width, the obstacles' many get the rest.
+  titled(tr("Inclusion fences"), fences_);
+  // The waypoints' few columns and the fences' one at their width, the obstacles' many get the rest.
   splitter->setStretchFactor(0, 0);
   splitter->setStretchFactor(1, 1);
+  splitter->setStretchFactor(2, 0);
   const int waypointWidth = waypoints_->horizontalHeader()->length() + 2 * waypoints_->frameWidth() +
                             waypoints_->style()->pixelMetric(QStyle::PM_ScrollBarExtent) + 4;
-  splitter->setSizes({waypointWidth, 4 * waypointWidth});
+  const int fenceWidth = fontMetrics().horizontalAdvance(QStringLiteral("# 4 corners, 100.00 \u00D7 100.00 m around 100.00, 100.00"));
+  splitter->setSizes({waypointWidth, 4 * waypointWidth, fenceWidth});
   layout->addWidget(splitter, 1);
 
   footer_ = new QLabel(this);
@@ -217,7 +224,7 @@ std::vector<int> MissionTable::selectedRows(QTableView* table) const {
 }
 
 QTableView* MissionTable::activeTable() const {
-  for (QTableView* t : {waypoints_, obstacles_})
+  for (QTableView* t : {waypoints_, obstacles_, fences_})
     if (t->selectionModel()->hasSelection()) return t;
   return nullptr;
 }
@@ -239,8 +246,17 @@ void MissionTable::tableSelectionChanged(QTableView* table) {
   refreshButtons();
   if (syncing_) return;
   const std::vector<int> rows = selectedRows(table);
-  QTableView* other = table == waypoints_ ? obstacles_ : waypoints_;
-  if (!rows.empty() && other->selectionModel()->hasSelection()) selectRows(other, {});
+  for (QTableView* other : {waypoints_, obstacles_, fences_})
+    if (other != table && !rows.empty() && other->selectionModel()->hasSelection()) selectRows(other, {});
+  if (table == fences_) {
+    // Fences are no part of the document's selection: their rows clear it.
+    if (!rows.empty()) {
+      syncing_ = true;
+      document_->clearSelection();
+      syncing_ = false;
+    }
+    return;
+  }
   // The current row, if selected, is the item the view shows selected; else the last one.
   int row = -1;
   if (!rows.empty()) {
@@ -288,6 +304,10 @@ void MissionTable::duplicateSelected() {
   if (!table) return;
   const std::vector<int> rows = selectedRows(table);
   const bool waypoints = table == waypoints_;
+  if (table == fences_) {
+    emit message(tr("Fences are not duplicated: draw another with Draw fence (7)."));
+    return;
+  }
   const std::vector<int> copies = waypoints ? document_->duplicateWaypoints(rows) : document_->duplicateObstacles(rows);
   if (copies.empty()) {
     if (waypoints) emit message(tr("Duplicate refused: a copy would make a segment shorter than %1 m.").arg(ScenarioDocument::kMinSegment));
@@ -303,7 +323,11 @@ void MissionTable::deleteSelected() {
   if (!table) return;
   const std::vector<int> rows = selectedRows(table);
   const bool waypoints = table == waypoints_;
-  if (waypoints ? !document_->removeWaypoints(rows) : !document_->removeObstacles(rows)) {
+  if (table == fences_) {
+    document_->beginGesture();  // all of them one undo step
+    for (auto r = rows.rbegin(); r != rows.rend(); ++r) document_->removeBoundary(*r);
+    document_->endGesture();
+  } else if (waypoints ? !document_->removeWaypoints(rows) : !document_->removeObstacles(rows)) {
     if (waypoints) emit message(ScenarioDocument::tooFewWaypointsMessage());
     return;
   }
@@ -333,10 +357,11 @@ bool MissionTable::eventFilter(QObject* watched, QEvent* event) {
 
 void MissionTable::refreshFooter() {
   const mpc::Scenario& s = document_->scenario();
-  footer_->setText(tr("%1 \xC2\xB7 %2 waypoints \xC2\xB7 %3 obstacles")
+  footer_->setText(tr("%1 \xC2\xB7 %2 waypoints \xC2\xB7 %3 obstacles \xC2\xB7 %4 fences")
                        .arg(MissionStatus::missionText(s))
                        .arg(s.reference.waypoints.size())
-                       .arg(s.obstacles.size()));
+                       .arg(s.obstacles.size())
+                       .arg(s.boundaries.size()));
 }
 
 void MissionTable::refreshButtons() {

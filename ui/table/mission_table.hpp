@@ -1,5 +1,6 @@
 #pragma once
-// The mission table (View ▸ Mission Table): the waypoints and the obstacles as rows, side by side,
+// The mission table (View ▸ Mission Table): the waypoints, the obstacles and the inclusion fences
+// as rows, side by side,
 // over MissionTableModel, with Duplicate / Delete of the selected rows (each one undo step) and a
 // footer with the mission's length and arrival time (MissionStatus::missionText).
 //
@@ -46,6 +47,8 @@ class MissionTable : public QWidget {
 
   QTableView* waypointTable() const { return waypoints_; }
   QTableView* obstacleTable() const { return obstacles_; }
+  QTableView* fenceTable() const { return fences_; }
+  MissionTableModel* fenceModel() const { return fenceModel_; }
   MissionTableModel* waypointModel() const { return waypointModel_; }
   MissionTableModel* obstacleModel() const { return obstacleModel_; }
   QLabel* footer() const { return footer_; }
@@ -79,8 +82,10 @@ class MissionTable : public QWidget {
   ScenarioDocument* document_;
   MissionTableModel* waypointModel_ = nullptr;
   MissionTableModel* obstacleModel_ = nullptr;
+  MissionTableModel* fenceModel_ = nullptr;
   QTableView* waypoints_ = nullptr;
   QTableView* obstacles_ = nullptr;
+  QTableView* fences_ = nullptr;  // read-only rows; Delete removes them (one undo step)
   QLabel* footer_ = nullptr;
   QPushButton* duplicate_ = nullptr;
   QPushButton* delete_ = nullptr;

@@ -12,6 +12,7 @@
 
 #include "ui/model/scenario_document.hpp"
 #include "ui/panels/setting_field.hpp"
+#include "ui/table/world_text.hpp"
 
 namespace mpcui {
 
@@ -70,6 +71,14 @@ MissionTableModel::MissionTableModel(ScenarioDocument* document, List list, QObj
             "starts none"),
          setting("reference.speed")},
     };
+  } else if (list_ == List::Fences) {
+    columns_ = {
+        {Kind::Index, tr("#"), tr("Fence number"), nullptr},
+        {Kind::Extent, tr("Inclusion fence"),
+         tr("A polygon the vehicle stays inside in constraint mode: its corners, size and centre (draw one with "
+            "Draw fence)"),
+         nullptr},
+    };
   } else {
     const mpc::Setting* z = setting("obstacles[i].center[2]");
     columns_ = {
@@ -80,6 +89,10 @@ MissionTableModel::MissionTableModel(ScenarioDocument* document, List list, QObj
         number(&altitudeSetting(*z), tr("Altitude [m]"), down + tr(" A cylinder is vertical and infinite: its height only places its label.")),
         number(z, tr("z down [m]"), down),
         number(setting("obstacles[i].radius"), tr("Radius [m]"), QString()),
+        {Kind::Extent, tr("Extent"),
+         tr("What the obstacle covers: a radius, a box's edges and yaw, a prism's footprint (corners, size and "
+            "centre) and its altitudes; edit them in the side panel"),
+         nullptr},
         number(setting("obstacles[i].penalty.K"), tr("K\u1D62"), QString()),
         {Kind::Triple, tr("Q\u1D62 (x, y, z)"), QString::fromStdString(setting("obstacles[i].penalty.Q[0]")->help),
          setting("obstacles[i].penalty.Q[0]")},
@@ -92,7 +105,10 @@ MissionTableModel::MissionTableModel(ScenarioDocument* document, List list, QObj
   }
   rows_ = rowCount();
   connect(document_, &ScenarioDocument::changed, this, [this](const ChangeSet& c) {
-    if (c.has(list_ == List::Waypoints ? ChangeSet::Reference : ChangeSet::Obstacles)) documentChanged();
+    const ChangeSet::Kind kind = list_ == List::Waypoints ? ChangeSet::Reference
+                                 : list_ == List::Fences  ? ChangeSet::Boundaries
+                                                          : ChangeSet::Obstacles;
+    if (c.has(kind)) documentChanged();
   });
 }
 
@@ -119,6 +135,7 @@ void MissionTableModel::documentChanged() {
 int MissionTableModel::rowCount(const QModelIndex& parent) const {
   if (parent.isValid()) return 0;
   const mpc::Scenario& s = document_->scenario();
+  if (list_ == List::Fences) return static_cast<int>(s.boundaries.size());
   return static_cast<int>(list_ == List::Waypoints ? s.reference.waypoints.size() : s.obstacles.size());
 }
 
@@ -128,9 +145,10 @@ int MissionTableModel::columnCount(const QModelIndex& parent) const {
 
 QString MissionTableModel::rowName(int row) const {
   if (list_ == List::Waypoints) return tr("waypoint #%1").arg(row + 1);
+  if (list_ == List::Fences) return tr("fence #%1").arg(row + 1);
   const auto& o = document_->scenario().obstacles;
-  const bool sphere = row >= 0 && row < static_cast<int>(o.size()) && o[static_cast<size_t>(row)].shape == mpc::ObstacleShape::Sphere;
-  return QStringLiteral("%1 #%2").arg(sphere ? QStringLiteral("sphere") : QStringLiteral("cylinder")).arg(row + 1);
+  if (row < 0 || row >= static_cast<int>(o.size())) return tr("obstacle #%1").arg(row + 1);
+  return QStringLiteral("%1 #%2").arg(QLatin1String(mpc::toString(o[static_cast<size_t>(row)].shape))).arg(row + 1);
 }
 
 double MissionTableModel::storedValue(const Column& c, int row) const {
@@ -147,19 +165,23 @@ QVariant MissionTableModel::data(const QModelIndex& index, int role) const {
   const bool lastWaypoint = list_ == List::Waypoints && row + 1 == static_cast<int>(s.reference.waypoints.size());
   const mpc::Obstacle* o = list_ == List::Obstacles ? &s.obstacles[static_cast<size_t>(row)] : nullptr;
   if (role == Qt::TextAlignmentRole)
-    return QVariant::fromValue(c.kind == Kind::Shape || c.kind == Kind::Triple ? Qt::AlignLeft | Qt::AlignVCenter
-                                                                                : Qt::AlignRight | Qt::AlignVCenter);
+    return QVariant::fromValue(c.kind == Kind::Shape || c.kind == Kind::Triple || c.kind == Kind::Extent
+                                   ? Qt::AlignLeft | Qt::AlignVCenter
+                                   : Qt::AlignRight | Qt::AlignVCenter);
   if (role == Qt::ToolTipRole) {
     if (c.kind == Kind::Speed && lastWaypoint) return tr("The last waypoint starts no segment: nothing to fly after it.");
     return c.tip;
   }
   if (role == Qt::ForegroundRole) {
-    // What does not act on the flight reads grey: a cylinder's height, the last waypoint's speed,
-    // a still obstacle's velocity.
-    const bool cylinderHeight = o && o->shape == mpc::ObstacleShape::Cylinder && c.setting &&
-                                c.setting->path == "obstacles[i].center[2]";
+    // What does not act on the flight reads grey: a cylinder's or prism's height (their ends are
+    // their bottom and top), a box's or prism's radius, the last waypoint's speed, a still
+    // obstacle's velocity.
+    const bool shaped = o && (o->shape == mpc::ObstacleShape::Box || o->shape == mpc::ObstacleShape::Prism);
+    const bool cylinderHeight = o && (o->shape == mpc::ObstacleShape::Cylinder || o->shape == mpc::ObstacleShape::Prism) &&
+                                c.setting && c.setting->path == "obstacles[i].center[2]";
+    const bool unusedRadius = shaped && c.setting && c.setting->path == "obstacles[i].radius";
     const bool still = o && c.setting && c.setting->path == "obstacles[i].velocity[0]" && !o->moves();
-    if (cylinderHeight || still || (c.kind == Kind::Speed && lastWaypoint))
+    if (cylinderHeight || unusedRadius || still || (c.kind == Kind::Speed && lastWaypoint))
       return QBrush(QPalette().color(QPalette::Disabled, QPalette::Text));
     return {};
   }
@@ -167,6 +189,9 @@ QVariant MissionTableModel::data(const QModelIndex& index, int role) const {
   switch (c.kind) {
     case Kind::Index:
       return row + 1;
+    case Kind::Extent:
+      if (o) return obstacleExtent(*o);
+      return footprintText(s.boundaries[static_cast<size_t>(row)].vertices, Eigen::Vector2d::Zero());
     case Kind::Shape:
       if (role == Qt::EditRole) return static_cast<int>(o->shape);
       return QString::fromLatin1(mpc::toString(o->shape));
@@ -201,7 +226,7 @@ Qt::ItemFlags MissionTableModel::flags(const QModelIndex& index) const {
   Qt::ItemFlags f = Qt::ItemIsEnabled | Qt::ItemIsSelectable;
   const Column& c = column(index.column());
   const bool lastWaypoint = list_ == List::Waypoints && index.row() + 1 == rowCount();
-  if (c.kind != Kind::Index && !(c.kind == Kind::Speed && lastWaypoint)) f |= Qt::ItemIsEditable;
+  if (c.kind != Kind::Index && c.kind != Kind::Extent && !(c.kind == Kind::Speed && lastWaypoint)) f |= Qt::ItemIsEditable;
   return f;
 }
 

@@ -23,10 +23,12 @@ class MissionTableModel : public QAbstractTableModel {
   Q_OBJECT
 
  public:
-  enum class List { Waypoints, Obstacles };
+  // Fences: the inclusion fences (boundaries), read-only rows (drawn with Draw fence).
+  enum class List { Waypoints, Obstacles, Fences };
   // What a column shows. Number: one setting; Triple: a vector setting's three components as
-  // "x, y, z" in one cell; Shape: a choice; Speed: the segment leaving the waypoint.
-  enum class Kind { Index, Number, Triple, Shape, Speed };
+  // "x, y, z" in one cell; Shape: a choice; Speed: the segment leaving the waypoint; Extent: an
+  // obstacle's size (or a fence's footprint) in words, read-only (world_text.hpp).
+  enum class Kind { Index, Number, Triple, Shape, Speed, Extent };
   struct Column {
     Kind kind = Kind::Number;
     QString header;  // with the unit, e.g. "Radius [m]"

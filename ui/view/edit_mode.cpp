@@ -5,6 +5,7 @@
 #include "ui/model/scenario_document.hpp"
 #include "ui/view/motion_layer.hpp"
 #include "ui/view/scene_view.hpp"
+#include "ui/view/sketch_layer.hpp"
 
 namespace mpcui {
 
@@ -15,6 +16,9 @@ mpc::Vec3 EditMode::targetPosition(const PickTarget& target) const {
   if (target.kind == PickTarget::Kind::Obstacle && i < s.obstacles.size()) return s.obstacles[i].center;
   if (target.kind == PickTarget::Kind::Velocity && i < s.obstacles.size())
     return MotionLayer::handle(s.obstacles[i], view_.content().drawnTop());
+  if (target.kind == PickTarget::Kind::Corner && i < s.obstacles.size() && target.corner >= 0 &&
+      static_cast<size_t>(target.corner) < s.obstacles[i].vertices.size())
+    return SketchLayer::cornerPosition(s.obstacles[i], static_cast<size_t>(target.corner), view_.editPlaneZ());
   return mpc::Vec3::Zero();
 }
 
@@ -41,6 +45,7 @@ void EditMode::mouseDrag(const QPointF& pos, Qt::KeyboardModifiers modifiers) {
   if (!dragging()) return;
   const mpc::Vec3 current = targetPosition(drag_.target);
   mpc::Vec3 next = current;
+  if (drag_.target.kind == PickTarget::Kind::Corner) return dragCorner(pos, current);
   if (modifiers & Qt::ShiftModifier) {
     // Altitude only: intersect with the vertical plane through the object facing the camera.
     auto hit = view_.pickOnVerticalPlane(pos, current);
@@ -73,6 +78,21 @@ void EditMode::mouseDrag(const QPointF& pos, Qt::KeyboardModifiers modifiers) {
   } else {
     document_.moveObstacle(drag_.target.index, next);
   }
+}
+
+void EditMode::dragCorner(const QPointF& pos, const mpc::Vec3& current) {
+  auto hit = view_.pickOnHorizontalPlane(pos, current.z());
+  const auto i = static_cast<size_t>(drag_.target.index);
+  if (!hit || i >= document_.scenario().obstacles.size()) return;
+  mpc::Obstacle o = document_.scenario().obstacles[i];
+  const auto k = static_cast<size_t>(drag_.target.corner);
+  if (k >= o.vertices.size()) return;
+  const Eigen::Vector2d corner = hit->head<2>() + drag_.grabOffset.head<2>() - o.center.head<2>();
+  if (corner == o.vertices[k]) return;
+  o.vertices[k] = corner;
+  // A footprint that would cross itself is refused by the document (the status bar says which
+  // edges); the corner stays where it last was legal and follows again once the pointer is.
+  document_.setObstacle(drag_.target.index, o, QStringLiteral("corner %1").arg(k + 1));
 }
 
 void EditMode::mouseRelease(const QPointF& pos, Qt::KeyboardModifiers modifiers) {

@@ -38,6 +38,8 @@ class EditMode {
   virtual void mouseDrag(const QPointF& pos, Qt::KeyboardModifiers modifiers);
   virtual void mouseRelease(const QPointF& pos, Qt::KeyboardModifiers modifiers);
   virtual void click(const QPointF& pos, Qt::KeyboardModifiers modifiers) = 0;
+  // The pointer moved with no button held (a tool that draws a rubber band follows it).
+  virtual void hover(const QPointF& /*pos*/) {}
   // Delete/Backspace and friends; returns whether the key was used.
   virtual bool keyPress(QKeyEvent* event);
   // Deletes the selected waypoint or obstacle (Delete key, Edit > Delete Selected), reporting a
@@ -48,8 +50,8 @@ class EditMode {
 
  protected:
   // Dragging an existing waypoint or obstacle: horizontally in the plane of its current
-  // altitude, or vertically (its altitude only) while Shift is held. The grab offset keeps the
-  // object from jumping to the cursor.
+  // altitude, or vertically (its altitude only) while Shift is held; a prism's corner
+  // horizontally only (its footprint). The grab offset keeps the object from jumping to the cursor.
   void beginDrag(const PickTarget& target, const QPointF& pos);
   void endDrag();
 
@@ -65,6 +67,7 @@ class EditMode {
     bool toldNoAltitude = false;  // a Shift+drag in the Top view said why nothing moves
   };
   mpc::Vec3 targetPosition(const PickTarget& target) const;
+  void dragCorner(const QPointF& pos, const mpc::Vec3& current);
   Drag drag_;
 };
 

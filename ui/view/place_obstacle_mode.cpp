@@ -11,15 +11,42 @@ namespace mpcui {
 
 namespace {
 constexpr double kDragThresholdPx = 5.0;
+
+// What a drag sizes: a sphere's or cylinder's radius, a box's half width (its larger horizontal
+// edge's half, the other edge scaled with it: a resize keeps its proportions and its height).
+double extentOf(const mpc::Obstacle& o) {
+  return o.shape == mpc::ObstacleShape::Box ? 0.5 * std::max(o.size.x(), o.size.y()) : o.radius;
+}
+
+mpc::Obstacle withExtent(mpc::Obstacle o, double extent) {
+  extent = std::clamp(extent, limits::kObstacleRadiusMin, limits::kObstacleRadiusMax);
+  if (o.shape != mpc::ObstacleShape::Box) {
+    o.radius = extent;
+    return o;
+  }
+  const double scale = extent / extentOf(o);
+  o.size.x() *= scale;
+  o.size.y() *= scale;
+  return o;
+}
+
+bool sizable(mpc::ObstacleShape shape) {
+  return shape == mpc::ObstacleShape::Sphere || shape == mpc::ObstacleShape::Cylinder || shape == mpc::ObstacleShape::Box;
+}
+
 }  // namespace
 
 QString PlaceObstacleMode::name() const {
-  return shape_ == mpc::ObstacleShape::Sphere ? QStringLiteral("Place sphere") : QStringLiteral("Place cylinder");
+  return QStringLiteral("Place %1").arg(QLatin1String(mpc::toString(shape_)));
 }
 
 QString PlaceObstacleMode::hint() const {
+  if (shape_ == mpc::ObstacleShape::Box)
+    return QStringLiteral("Place box: click the grid to drop a cube (twice the toolbar's radius wide), or press and "
+                          "drag outwards to set its half width; drag on an existing box, sphere or cylinder to resize "
+                          "it; its size and yaw are in the panel; Alt+drag orbits.");
   return QStringLiteral("%1: click the grid to drop one (radius from the toolbar), or press and drag outwards to "
-                        "set its radius; drag on an existing sphere or cylinder to resize it; Delete removes the "
+                        "set its radius; drag on an existing sphere, cylinder or box to resize it; Delete removes the "
                         "selected obstacle; Alt+drag orbits.")
       .arg(name());
 }
@@ -43,13 +70,14 @@ void PlaceObstacleMode::resizeTo(const QPointF& pos) {
   if (!distance || placing_ >= static_cast<int>(obstacles.size())) return;
   mpc::Obstacle o = obstacles[static_cast<size_t>(placing_)];
   const double wanted = pressRadius_ + (*distance - pressDistance_);
-  o.radius = std::clamp(wanted, limits::kObstacleRadiusMin, limits::kObstacleRadiusMax);
-  if (o.radius == obstacles[static_cast<size_t>(placing_)].radius) return;
+  o = withExtent(o, wanted);
+  if (extentOf(o) == extentOf(obstacles[static_cast<size_t>(placing_)])) return;
   document_.setObstacle(placing_, o);
-  view_.showMessage(QStringLiteral("Resize %1 #%2: radius %3 m%4")
+  view_.showMessage(QStringLiteral("Resize %1 #%2: %3 %4 m%5")
                         .arg(QLatin1String(mpc::toString(o.shape)))
                         .arg(placing_ + 1)
-                        .arg(o.radius, 0, 'f', 2)
+                        .arg(o.shape == mpc::ObstacleShape::Box ? QStringLiteral("half width") : QStringLiteral("radius"))
+                        .arg(extentOf(o), 0, 'f', 2)
                         .arg(wanted > limits::kObstacleRadiusMax   ? QStringLiteral(" (the largest allowed)")
                              : wanted < limits::kObstacleRadiusMin ? QStringLiteral(" (the smallest allowed)")
                                                                    : QString()));
@@ -60,13 +88,13 @@ bool PlaceObstacleMode::mousePress(const QPointF& pos, Qt::KeyboardModifiers /*m
   const auto& obstacles = document_.scenario().obstacles;
   if (target.kind == PickTarget::Kind::Obstacle && target.index < static_cast<int>(obstacles.size())) {
     const mpc::Obstacle& o = obstacles[static_cast<size_t>(target.index)];
-    if (o.shape == mpc::ObstacleShape::Sphere || o.shape == mpc::ObstacleShape::Cylinder) {
+    if (sizable(o.shape)) {
       placing_ = target.index;
       resizing_ = true;
       center_ = o.center;
       pressPos_ = pos;
-      pressRadius_ = o.radius;
-      pressDistance_ = distanceFromCentre(pos).value_or(o.radius);
+      pressRadius_ = extentOf(o);
+      pressDistance_ = distanceFromCentre(pos).value_or(pressRadius_);
       document_.selectObstacle(placing_);
       document_.beginGesture();  // the resize is one undo step
       return true;
@@ -79,7 +107,8 @@ bool PlaceObstacleMode::mousePress(const QPointF& pos, Qt::KeyboardModifiers /*m
   pressPos_ = pos;
   const double r = view_.placementRadius();
   const mpc::Obstacle o = shape_ == mpc::ObstacleShape::Sphere ? mpc::Obstacle::sphere(center_, r)
-                                                                : mpc::Obstacle::cylinder(center_, r);
+                          : shape_ == mpc::ObstacleShape::Box  ? mpc::Obstacle::box(center_, mpc::Vec3::Constant(2.0 * r), 0.0)
+                                                               : mpc::Obstacle::cylinder(center_, r);
   // Placing and sizing by the drag that follows is one undo step.
   document_.beginGesture();
   placing_ = document_.addObstacle(o);
@@ -103,11 +132,12 @@ void PlaceObstacleMode::mouseDrag(const QPointF& pos, Qt::KeyboardModifiers /*mo
   mpc::Obstacle o = obstacles[static_cast<size_t>(placing_)];
   // The drag sizes within the file format's range; past its ends the radius stays there.
   const double dragged = (hit->head<2>() - center_.head<2>()).norm();
-  o.radius = std::clamp(dragged, limits::kObstacleRadiusMin, limits::kObstacleRadiusMax);
+  o = withExtent(o, dragged);
   document_.setObstacle(placing_, o);
+  const QString what = o.shape == mpc::ObstacleShape::Box ? QStringLiteral("Half width") : QStringLiteral("Radius");
   view_.showMessage(dragged > limits::kObstacleRadiusMax
-                        ? QStringLiteral("Radius %1 m (the largest allowed)").arg(o.radius, 0, 'f', 2)
-                        : QStringLiteral("Radius %1 m").arg(o.radius, 0, 'f', 2));
+                        ? QStringLiteral("%1 %2 m (the largest allowed)").arg(what).arg(extentOf(o), 0, 'f', 2)
+                        : QStringLiteral("%1 %2 m").arg(what).arg(extentOf(o), 0, 'f', 2));
 }
 
 void PlaceObstacleMode::mouseRelease(const QPointF& pos, Qt::KeyboardModifiers modifiers) {
@@ -116,13 +146,21 @@ void PlaceObstacleMode::mouseRelease(const QPointF& pos, Qt::KeyboardModifiers m
   const auto& obstacles = document_.scenario().obstacles;
   if (!resizing_ && placing_ < static_cast<int>(obstacles.size())) {
     const mpc::Obstacle& o = obstacles[static_cast<size_t>(placing_)];
-    view_.showMessage(QStringLiteral("%1 #%2 at x = %3, y = %4, altitude %5 m, radius %6 m.")
-                          .arg(shape_ == mpc::ObstacleShape::Sphere ? "Sphere" : "Cylinder")
+    const QString extent = o.shape == mpc::ObstacleShape::Box
+                               ? QStringLiteral("size %1 \u00D7 %2 \u00D7 %3 m (size and yaw in the panel)")
+                                     .arg(o.size.x(), 0, 'f', 2)
+                                     .arg(o.size.y(), 0, 'f', 2)
+                                     .arg(o.size.z(), 0, 'f', 2)
+                               : QStringLiteral("radius %1 m").arg(o.radius, 0, 'f', 2);
+    QString shape = QLatin1String(mpc::toString(shape_));
+    shape[0] = shape[0].toUpper();
+    view_.showMessage(QStringLiteral("%1 #%2 at x = %3, y = %4, altitude %5 m, %6.")
+                          .arg(shape)
                           .arg(placing_ + 1)
                           .arg(o.center.x(), 0, 'f', 2)
                           .arg(o.center.y(), 0, 'f', 2)
                           .arg(altitudeFromZ(o.center.z()), 0, 'f', 2)
-                          .arg(o.radius, 0, 'f', 2));
+                          .arg(extent));
   }
   placing_ = -1;
   resizing_ = false;

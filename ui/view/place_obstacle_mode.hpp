@@ -6,11 +6,12 @@
 
 namespace mpcui {
 
-// Places a sphere or a vertical cylinder: a click puts one at the clicked point of the edit
-// plane with the default radius; pressing and dragging sets its radius to the drag distance.
-// A press on an existing sphere or cylinder resizes that one instead (no second obstacle over
-// it): the radius grows by the drag's distance outwards from the centre, refused edits as any
-// other, one undo step.
+// Places a sphere, a vertical cylinder or a box: a click puts one at the clicked point of the edit
+// plane with the default radius (a box: a cube of twice that edge); pressing and dragging sets its
+// radius (a box's half width) to the drag distance. A press on an existing sphere, cylinder or box
+// resizes that one instead (no second obstacle over it): the radius grows by the drag's distance
+// outwards from the centre (a box keeps its proportions and height), refused edits as any other,
+// one undo step.
 class PlaceObstacleMode final : public EditMode {
  public:
   PlaceObstacleMode(SceneView& view, ScenarioDocument& document, mpc::ObstacleShape shape)

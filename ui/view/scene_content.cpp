@@ -20,6 +20,8 @@
 #include "ui/display_frame.hpp"
 #include "ui/view/envelope_layer.hpp"
 #include "ui/view/estimate_layer.hpp"
+#include "ui/view/fence_layer.hpp"
+#include "ui/view/sketch_layer.hpp"
 #include "ui/view/motion_layer.hpp"
 #include "ui/view/obstacle_layer.hpp"
 #include "ui/view/label_placer.hpp"
@@ -136,6 +138,8 @@ SceneContent::SceneContent() {
   buildVehicle();
   estimate_ = std::make_unique<EstimateLayer>(vehicleSize_.get());
   root_->addChild(estimate_->root());
+  sketch_ = std::make_unique<SketchLayer>();
+  root_->addChild(sketch_->root());
 
   // Wire sphere of radius 1, scaled to the detection range: 3 great circles and 2 latitudes.
   std::vector<osg::Vec3d> v;
@@ -252,18 +256,16 @@ void SceneContent::setDevicePixelRatio(double devicePixelRatio) {
   setOverlays(overlays);
 }
 
-void SceneContent::setBoundaries(const std::vector<mpc::Boundary>& boundaries) {
+void SceneContent::setBoundaries(const std::vector<mpc::Boundary>& boundaries, double ground, double ceiling) {
   boundaries_->removeChildren(0, boundaries_->getNumChildren());
   if (boundaries.empty()) return;
-  auto* geode = new osg::Geode;
-  for (const mpc::Boundary& b : boundaries) {
-    std::vector<osg::Vec3d> loop;
-    for (const Eigen::Vector2d& v : b.vertices) loop.push_back(toDisplay(mpc::Vec3(v.x(), v.y(), gridPlaneZ_)));
-    osg::ref_ptr<osg::Geometry> g = lines(loop, {0.35f, 0.9f, 0.45f, 0.9f}, GL_LINE_LOOP, px(2.0));
-    g->getOrCreateStateSet()->setAttributeAndModes(new osg::LineStipple(3, 0xF0F0));
-    geode->addDrawable(g);
-  }
-  boundaries_->addChild(geode);
+  // Altitudes (-z): the walls stand on the ground (the grid without one) and reach the ceiling
+  // (without one, a few metres above the highest of the content and the grid).
+  const double plane = altitudeFromZ(gridPlaneZ_);
+  const double low = std::isfinite(ground) ? std::min(ground, plane) : plane;
+  const double high = std::isfinite(ceiling) ? ceiling : std::max(plane, altitudeFromZ(contentLo_.z())) + kFenceAbove;
+  boundaries_->addChild(fenceGeode(boundaries, zFromAltitude(low), zFromAltitude(std::max(high, low + 1.0)), gridPlaneZ_,
+                                   static_cast<float>(dpr_)));
 }
 
 void SceneContent::setReference(const mpc::ReferenceSpec& reference, int selectedWaypoint) {

@@ -26,6 +26,7 @@ class EnvelopeLayer;
 class EstimateLayer;
 class MotionLayer;
 class ObstacleLayer;
+class SketchLayer;
 
 // Node masks: the camera draws everything; the pick visitor only enters kMaskPick nodes.
 constexpr unsigned kMaskDraw = 0x1;
@@ -59,9 +60,11 @@ struct OverlayPath {
 };
 
 struct PickTarget {
-  enum class Kind { None, Waypoint, Obstacle, Velocity };  // Velocity: obstacle `index`'s arrow handle
+  // Velocity: obstacle `index`'s arrow handle; Corner: corner `corner` of prism `index`.
+  enum class Kind { None, Waypoint, Obstacle, Velocity, Corner };
   Kind kind = Kind::None;
   int index = -1;
+  int corner = -1;
 };
 
 class SceneContent {
@@ -89,10 +92,16 @@ class SceneContent {
   // The estimate's ghost, ellipsoid and the obstacles' margin shells (estimate_layer.hpp).
   EstimateLayer& estimate() { return *estimate_; }
   const EstimateLayer& estimate() const { return *estimate_; }
+  // The polygon tools' footprint being drawn and the selected prism's corners (sketch_layer.hpp).
+  SketchLayer& sketch() { return *sketch_; }
+  const SketchLayer& sketch() const { return *sketch_; }
+  float devicePixelRatio() const { return static_cast<float>(dpr_); }
   // Paper z of the top of the drawn cylinders (smaller is higher).
   double drawnTop() const;
-  // Inclusion geofences of an imported mission, drawn as closed lines at the grid plane.
-  void setBoundaries(const std::vector<mpc::Boundary>& boundaries);
+  // Inclusion geofences, drawn as translucent walls from the ground (altitude, +-inf: none) to
+  // the ceiling (fence_layer.hpp).
+  void setBoundaries(const std::vector<mpc::Boundary>& boundaries, double ground, double ceiling);
+  static constexpr double kFenceAbove = 4.0;  // m: the walls' top above the content without a ceiling
   void setVehicle(const mpc::VehicleState& state);
   void setTrail(const std::vector<TrailPoint>& points, const std::optional<mpc::Vec3>& current);
   void setPrediction(const mpc::Vec3& from, const std::vector<mpc::Vec3>& path);
@@ -137,6 +146,7 @@ class SceneContent {
   std::unique_ptr<MotionLayer> motion_;
   std::unique_ptr<EnvelopeLayer> envelope_;
   std::unique_ptr<EstimateLayer> estimate_;
+  std::unique_ptr<SketchLayer> sketch_;
   mpc::WindParams wind_;
   osg::ref_ptr<osg::Group> boundaries_;
   osg::ref_ptr<osg::MatrixTransform> vehicle_;

@@ -16,10 +16,13 @@
 #include "ui/display_frame.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/sim/simulation_worker.hpp"
+#include "ui/table/world_text.hpp"
+#include "ui/view/draw_polygon_mode.hpp"
 #include "ui/view/estimate_layer.hpp"
 #include "ui/view/place_obstacle_mode.hpp"
 #include "ui/view/reference_edit_mode.hpp"
 #include "ui/view/select_move_mode.hpp"
+#include "ui/view/sketch_layer.hpp"
 
 namespace mpcui {
 
@@ -61,6 +64,9 @@ SceneView::SceneView(ScenarioDocument* document, QWidget* parent)
   modes_.push_back(std::make_unique<ReferenceEditMode>(*this, *document_));
   modes_.push_back(std::make_unique<PlaceObstacleMode>(*this, *document_, mpc::ObstacleShape::Sphere));
   modes_.push_back(std::make_unique<PlaceObstacleMode>(*this, *document_, mpc::ObstacleShape::Cylinder));
+  modes_.push_back(std::make_unique<PlaceObstacleMode>(*this, *document_, mpc::ObstacleShape::Box));
+  modes_.push_back(std::make_unique<DrawPolygonMode>(*this, *document_, DrawPolygonMode::Target::Prism));
+  modes_.push_back(std::make_unique<DrawPolygonMode>(*this, *document_, DrawPolygonMode::Target::Fence));
 
   if (!document_->scenario().reference.waypoints.empty())
     editPlaneZ_ = document_->scenario().reference.waypoints.front().z();
@@ -117,6 +123,10 @@ void SceneView::connectDocument() {
     rebuildGrid();
     rebuildObstacles();
     showSelectionPosition();
+  });
+  connect(document_, &ScenarioDocument::boundariesChanged, this, [this] {
+    rebuildGrid();
+    rebuildReference();
   });
   // Wind settings have no signal of their own: any change may be one.
   connect(document_, &ScenarioDocument::changed, this, [this] {
@@ -189,6 +199,7 @@ void SceneView::setEditPlaneZ(double z) {
   editPlaneZ_ = z;
   rebuildGrid();
   rebuildReference();  // drop lines go to the plane
+  rebuildObstacles();  // corner handles of a prism without a top are drawn at the plane
   requestFrame();
 }
 
@@ -207,6 +218,8 @@ void SceneView::showSelectionPosition() {
   const int w = document_->selectedWaypoint(), o = document_->selectedObstacle();
   if (w >= 0 && static_cast<size_t>(w) < s.reference.waypoints.size())
     emit statusMessage(QStringLiteral("Waypoint %1: %2").arg(w + 1).arg(coordinates(s.reference.waypoints[static_cast<size_t>(w)])));
+  else if (o >= 0 && static_cast<size_t>(o) < s.obstacles.size() && s.obstacles[static_cast<size_t>(o)].shape == mpc::ObstacleShape::Prism)
+    emit statusMessage(QStringLiteral("Prism #%1: %2").arg(o + 1).arg(obstacleExtent(s.obstacles[static_cast<size_t>(o)])));  // its centre is an offset
   else if (o >= 0 && static_cast<size_t>(o) < s.obstacles.size())
     emit statusMessage(QStringLiteral("Obstacle #%1 centre: %2").arg(o + 1).arg(coordinates(s.obstacles[static_cast<size_t>(o)].center)));
 }
@@ -261,12 +274,15 @@ void SceneView::rebuildGrid() {
 
 void SceneView::rebuildReference() {
   content_->setReference(document_->scenario().reference, document_->selectedWaypoint());
-  content_->setBoundaries(document_->scenario().boundaries);
+  const mpc::EnvironmentParams& e = document_->scenario().environment;
+  content_->setBoundaries(document_->scenario().boundaries, e.ground, e.ceiling);
   requestFrame();
 }
 
 void SceneView::rebuildObstacles() {
   content_->setObstacles(document_->scenario().obstacles, document_->selectedObstacle(), detected_);
+  content_->sketch().showCornersOf(document_->scenario().obstacles, document_->selectedObstacle(), editPlaneZ_,
+                                   content_->devicePixelRatio());
   content_->setWind(document_->scenario().environment.wind);
   requestFrame();
 }
@@ -521,8 +537,8 @@ void SceneView::leaveEvent(QEvent* event) {
 
 void SceneView::mouseMoveEvent(QMouseEvent* event) {
   emit pointerMoved(pickOnHorizontalPlane(event->position(), editPlaneZ_));
-  // Hover (tracking is on for the pointer's position): nothing to drag, orbit or redraw.
-  if (event->buttons() == Qt::NoButton) return;
+  // Hover (tracking is on for the pointer's position): nothing to drag or orbit.
+  if (event->buttons() == Qt::NoButton) return activeMode()->hover(event->position());
   if (leftDown_ && modeOwnsLeft_) {
     activeMode()->mouseDrag(event->position(), event->modifiers());
     update();

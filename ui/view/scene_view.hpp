@@ -36,7 +36,7 @@ class SceneView : public QOpenGLWidget {
   Q_OBJECT
 
  public:
-  enum class Tool { SelectMove, EditPath, PlaceSphere, PlaceCylinder };
+  enum class Tool { SelectMove, EditPath, PlaceSphere, PlaceCylinder, PlaceBox, DrawPrism, DrawFence };
 
   explicit SceneView(ScenarioDocument* document, QWidget* parent = nullptr);
   ~SceneView() override;

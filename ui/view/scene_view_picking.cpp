@@ -9,6 +9,7 @@
 #include "ui/model/scenario_document.hpp"
 #include "ui/view/motion_layer.hpp"
 #include "ui/view/scene_view.hpp"
+#include "ui/view/sketch_layer.hpp"
 
 namespace mpcui {
 
@@ -73,6 +74,21 @@ std::optional<mpc::Vec3> SceneView::pickOnVerticalPlane(const QPointF& pos, cons
 
 PickTarget SceneView::pickObject(const QPointF& pos, bool waypointsOnly) const {
   syncCameraMatrices();
+  // The selected prism's corners first: small handles on its outline, meant when within reach.
+  if (!waypointsOnly) {
+    constexpr double kCornerGrabPx = 8.0;
+    double best = kCornerGrabPx;
+    PickTarget corner;
+    const std::vector<mpc::Vec3>& corners = content_->sketch().corners();
+    for (size_t k = 0; k < corners.size(); ++k) {
+      const std::optional<QPointF> at = project(corners[k]);
+      const double distance = at ? std::hypot(at->x() - pos.x(), at->y() - pos.y()) : best + 1.0;
+      if (distance > best) continue;
+      best = distance;
+      corner = PickTarget{PickTarget::Kind::Corner, content_->sketch().cornersOf(), static_cast<int>(k)};
+    }
+    if (corner.kind != PickTarget::Kind::None) return corner;
+  }
   // Velocity handles (points of a fixed size on screen) first: within kGrabPx of one, it was
   // meant, even over its own obstacle's body. Except the knob of a still obstacle seen over that
   // obstacle (a sphere from above): there a press means the body, which is what it always meant.

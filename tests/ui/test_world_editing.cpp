@@ -1,0 +1,313 @@
+// The world of missions in the planner: placing a box, drawing a prism's footprint and an inclusion
+// fence by clicking corners, dragging a prism's corner, the panel's rows of each shape, the fences
+// shaded in the view and the mission table's rows. Driven through the real event path (mouse and
+// keys on the 3D view, typing in the panel), each edit undone through the document's history.
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QLabel>
+#include <QSignalSpy>
+#include <QTableView>
+#include <QUndoStack>
+
+#include "ui/model/scenario_document.hpp"
+#include "ui/table/mission_table.hpp"
+#include "ui/table/mission_table_model.hpp"
+#include "ui/view/draw_polygon_mode.hpp"
+#include "ui/view/fence_layer.hpp"
+#include "ui/panels/param_row.hpp"
+#include "ui/panels/setting_field.hpp"
+#include "ui/panels/side_panel.hpp"
+#include "ui/view/scene_view.hpp"
+#include "ui_test_support.hpp"
+
+using namespace mpcui;
+
+namespace {
+
+constexpr double kTolerance = 0.02;  // m; clicks are sub-pixel exact, this is float slack
+
+void typeInto(ParamRow* row, const QString& text) {
+  QDoubleSpinBox* box = row->spinBox();
+  box->setFocus();
+  box->selectAll();
+  QTest::keyClicks(box, text);
+  QTest::keyClick(box, Qt::Key_Return);
+}
+
+// An L-shaped footprint (non-convex) in the paper scenario's free corner, counter-clockwise.
+const std::vector<Eigen::Vector2d> kL = {{-3, -3}, {1, -3}, {1, -1}, {-1, -1}, {-1, 1}, {-3, 1}};
+
+QPointF at(SceneView* view, const Eigen::Vector2d& xy) {
+  const std::optional<QPointF> p = view->project(mpc::Vec3(xy.x(), xy.y(), view->editPlaneZ()));
+  return p.value_or(QPointF(-1, -1));
+}
+
+}  // namespace
+
+class WorldEditingTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void init();
+  void cleanup() { window_.reset(); }
+  void placeBoxLikeASphereAndEditItsSizeAndYaw();
+  void panelShowsEachShapesOwnRowsAndNoneForAnOpenEnd();
+  void drawPrismByClickingCornersAndCloseOnTheFirst();
+  void drawingCancelledByEscAndSelfCrossingRefused();
+  void dragPrismCornerIsOneUndoStep();
+  void drawFenceClosedByEnter();
+  void fenceDrawnAsTranslucentWalls();
+  void missionTableListsBoxesPrismsAndFences();
+
+ private:
+  std::unique_ptr<MainWindow> window_;
+  SceneView* view_ = nullptr;
+  ScenarioDocument* doc_ = nullptr;
+  SidePanel* panel_ = nullptr;
+};
+
+void WorldEditingTest::init() {
+  window_ = test::openWindow(test::paperScenario());
+  view_ = window_->sceneView();
+  doc_ = window_->document();
+  panel_ = window_->sidePanel();
+  view_->viewTop();
+  test::settle(*window_);
+}
+
+void WorldEditingTest::placeBoxLikeASphereAndEditItsSizeAndYaw() {
+  view_->setTool(SceneView::Tool::PlaceBox);
+  const double z = view_->editPlaneZ();
+  const mpc::Vec3 target(4.0, 1.0, z);
+  test::click(view_, *view_->project(target));
+  QCOMPARE(doc_->scenario().obstacles.size(), size_t(3));
+  mpc::Obstacle o = doc_->scenario().obstacles.back();
+  QCOMPARE(o.shape, mpc::ObstacleShape::Box);
+  QVERIFY((o.center - target).norm() < kTolerance);
+  QCOMPARE(o.size, mpc::Vec3::Constant(2.0 * view_->placementRadius()));
+  QCOMPARE(doc_->selectedObstacle(), 2);
+
+  // Press and drag outwards: the half width follows the drag, one undo step with the placement.
+  const int before = doc_->undoStack()->count();
+  const mpc::Vec3 c(1.0, 5.0, z);
+  test::drag(view_, *view_->project(c), *view_->project(c + mpc::Vec3(0.0, 1.5, 0.0)), 12);
+  QCOMPARE(doc_->scenario().obstacles.size(), size_t(4));
+  QCOMPARE(doc_->undoStack()->count(), before + 1);
+  o = doc_->scenario().obstacles.back();
+  QCOMPARE(o.shape, mpc::ObstacleShape::Box);
+  QVERIFY2(std::abs(o.size.x() - 3.0) < 2 * kTolerance && std::abs(o.size.y() - 3.0) < 2 * kTolerance,
+           qPrintable(QStringLiteral("%1 x %2").arg(o.size.x()).arg(o.size.y())));
+
+  // Its size and yaw in the panel (the yaw in degrees), each one undo step; no radius row there.
+  ParamRow* sizeX = panel_->row(QStringLiteral("obstacles[i].size[0]"));
+  ParamRow* yaw = panel_->row(QStringLiteral("obstacles[i].yaw"));
+  QVERIFY(sizeX && yaw);
+  QVERIFY(sizeX->isVisible() && yaw->isVisible());
+  QVERIFY(!panel_->row(QStringLiteral("obstacles[i].radius"))->isVisible());
+  typeInto(sizeX, QStringLiteral("7.5"));
+  QCOMPARE(doc_->scenario().obstacles.back().size.x(), 7.5);
+  typeInto(yaw, QStringLiteral("30"));
+  QVERIFY(std::abs(doc_->scenario().obstacles.back().yaw - M_PI / 6.0) < 1e-9);
+  doc_->undoStack()->undo();
+  QCOMPARE(doc_->scenario().obstacles.back().yaw, 0.0);
+  doc_->undoStack()->undo();
+  QVERIFY(std::abs(doc_->scenario().obstacles.back().size.x() - 3.0) < 2 * kTolerance);
+  doc_->undoStack()->undo();
+  QCOMPARE(doc_->scenario().obstacles.size(), size_t(3));  // the dragged box, one step
+}
+
+void WorldEditingTest::panelShowsEachShapesOwnRowsAndNoneForAnOpenEnd() {
+  // A cylinder without a bottom (down forever) and with a top, as a file or an import gives it.
+  mpc::Scenario s = test::paperScenario();
+  s.obstacles[1].top = 6.0;
+  doc_->replace(s, QString());
+  doc_->selectObstacle(1);
+  test::settle(*window_);
+  ParamRow* bottom = panel_->row(QStringLiteral("obstacles[i].bottom"));
+  ParamRow* top = panel_->row(QStringLiteral("obstacles[i].top"));
+  QVERIFY(bottom && top);
+  QVERIFY(bottom->isVisible() && top->isVisible());
+  // The open end reads as none, not as the legal range's end (-1000000.0 m).
+  SettingField* bottomField = panel_->field(QStringLiteral("obstacles[i].bottom"));
+  QVERIFY(bottomField->infinite());
+  QVERIFY(bottomField->infinite()->isChecked());
+  QVERIFY(!bottom->spinBox()->isEnabled());
+  QVERIFY2(!bottom->spinBox()->text().contains(QStringLiteral("1000000")), qPrintable(bottom->spinBox()->text()));
+  QCOMPARE(top->value(), 6.0);
+  QVERIFY(!panel_->field(QStringLiteral("obstacles[i].top"))->infinite()->isChecked());
+  QVERIFY(!panel_->row(QStringLiteral("obstacles[i].size[0]"))->isVisible());  // a box's, not a cylinder's
+
+  // Giving it a bottom and taking it away again: each one undo step, the open end -inf (not +inf).
+  bottomField->infinite()->click();
+  const double given = doc_->scenario().obstacles[1].bottom;
+  QVERIFY2(std::isfinite(given) && given < 6.0, qPrintable(QString::number(given)));
+  bottomField->infinite()->click();
+  QCOMPARE(doc_->scenario().obstacles[1].bottom, -std::numeric_limits<double>::infinity());
+  doc_->undoStack()->undo();
+  QCOMPARE(doc_->scenario().obstacles[1].bottom, given);
+
+  // A sphere shows neither ends nor size.
+  doc_->selectObstacle(0);
+  test::settle(*window_);
+  QVERIFY(!bottom->isVisible() && !top->isVisible());
+  QVERIFY(panel_->row(QStringLiteral("obstacles[i].radius"))->isVisible());
+}
+
+void WorldEditingTest::drawPrismByClickingCornersAndCloseOnTheFirst() {
+  view_->setTool(SceneView::Tool::DrawPrism);
+  auto* mode = static_cast<DrawPolygonMode*>(view_->activeMode());
+  const int steps = doc_->undoStack()->count();
+  for (const Eigen::Vector2d& c : kL) test::click(view_, at(view_, c));
+  QCOMPARE(mode->corners().size(), kL.size());
+  QCOMPARE(doc_->scenario().obstacles.size(), size_t(2));  // nothing added before it closes
+  test::moveTo(view_, at(view_, kL.front()) + QPointF(2, 1));  // hovering the first corner: the band closes
+  test::settle(*window_);
+  test::click(view_, at(view_, kL.front()) + QPointF(2, 1));  // a click on the first corner closes it
+  QVERIFY(mode->corners().empty());
+  QCOMPARE(doc_->scenario().obstacles.size(), size_t(3));
+  const mpc::Obstacle& o = doc_->scenario().obstacles.back();
+  QCOMPARE(o.shape, mpc::ObstacleShape::Prism);
+  QCOMPARE(o.vertices.size(), kL.size());
+  for (size_t k = 0; k < kL.size(); ++k)
+    QVERIFY2((o.vertices[k] + o.center.head<2>() - kL[k]).norm() < kTolerance, qPrintable(QString::number(k)));
+  QCOMPARE(o.bottom, -std::numeric_limits<double>::infinity());  // no ground in the paper's scenario
+  QCOMPARE(o.top, -view_->editPlaneZ() + DrawPolygonMode::kTopAbovePlane);
+  QCOMPARE(doc_->selectedObstacle(), 2);
+  QCOMPARE(doc_->undoStack()->count(), steps + 1);
+  // Its ends in the panel: typed, each one undo step.
+  ParamRow* top = panel_->row(QStringLiteral("obstacles[i].top"));
+  QVERIFY(top->isVisible());
+  typeInto(top, QStringLiteral("12"));
+  QCOMPARE(doc_->scenario().obstacles.back().top, 12.0);
+  doc_->undoStack()->undo();
+  doc_->undoStack()->undo();
+  QCOMPARE(doc_->scenario().obstacles.size(), size_t(2));
+}
+
+void WorldEditingTest::drawingCancelledByEscAndSelfCrossingRefused() {
+  view_->setTool(SceneView::Tool::DrawPrism);
+  auto* mode = static_cast<DrawPolygonMode*>(view_->activeMode());
+  test::click(view_, at(view_, {-3, -3}));
+  test::click(view_, at(view_, {0, -3}));
+  QCOMPARE(mode->corners().size(), size_t(2));
+  QTest::keyClick(view_, Qt::Key_Escape);
+  QVERIFY(mode->corners().empty());
+  QCOMPARE(doc_->scenario().obstacles.size(), size_t(2));
+
+  // A bow tie: its edges cross. Enter is refused with the problem named; the drawing stays.
+  QSignalSpy messages(view_, &SceneView::statusMessage);
+  for (const Eigen::Vector2d& c : std::vector<Eigen::Vector2d>{{-3, -3}, {0, 0}, {0, -3}, {-3, 0}})
+    test::click(view_, at(view_, c));
+  QTest::keyClick(view_, Qt::Key_Return);
+  QCOMPARE(doc_->scenario().obstacles.size(), size_t(2));
+  QCOMPARE(mode->corners().size(), size_t(4));
+  QVERIFY(!messages.isEmpty());
+  const QString said = messages.back().at(0).toString();
+  QVERIFY2(said.contains(QStringLiteral("refused")) && said.contains(QStringLiteral("cross")), qPrintable(said));
+  // Backspace takes the last corner back: a triangle closes.
+  QTest::keyClick(view_, Qt::Key_Backspace);
+  QCOMPARE(mode->corners().size(), size_t(3));
+  QTest::keyClick(view_, Qt::Key_Return);
+  QCOMPARE(doc_->scenario().obstacles.size(), size_t(3));
+}
+
+void WorldEditingTest::dragPrismCornerIsOneUndoStep() {
+  mpc::Scenario s = test::paperScenario();
+  s.obstacles.push_back(mpc::Obstacle::prism(kL, 0.0, 4.0));
+  doc_->replace(s, QString());
+  view_->viewTop();
+  doc_->selectObstacle(2);
+  test::settle(*window_);
+  view_->setTool(SceneView::Tool::SelectMove);
+  const int steps = doc_->undoStack()->count();
+  // Corner 2 (1, -1): the L's outer corner of the notch, dragged out to (2, 0).
+  const mpc::Vec3 grab = mpc::Vec3(1, -1, -4.0);  // handles sit at the top (altitude 4)
+  const mpc::Vec3 drop = mpc::Vec3(2, 0, -4.0);
+  test::drag(view_, *view_->project(grab), *view_->project(drop), 10);
+  const mpc::Obstacle& o = doc_->scenario().obstacles[2];
+  QVERIFY2((o.vertices[2] - Eigen::Vector2d(2, 0)).norm() < kTolerance,
+           qPrintable(QStringLiteral("%1 %2").arg(o.vertices[2].x()).arg(o.vertices[2].y())));
+  for (size_t k : {0, 1, 3, 4, 5}) QCOMPARE(o.vertices[k], kL[k]);  // the others stay
+  QCOMPARE(o.center, mpc::Vec3::Zero());                              // the prism did not move
+  QCOMPARE(doc_->undoStack()->count(), steps + 1);
+  doc_->undoStack()->undo();
+  QCOMPARE(doc_->scenario().obstacles[2].vertices, kL);
+}
+
+void WorldEditingTest::drawFenceClosedByEnter() {
+  view_->setTool(SceneView::Tool::DrawFence);
+  const std::vector<Eigen::Vector2d> square = {{-1, -1}, {9, -1}, {9, 9}, {-1, 9}};
+  for (const Eigen::Vector2d& c : square) test::click(view_, at(view_, c));
+  QTest::keyClick(view_, Qt::Key_Enter);
+  QCOMPARE(doc_->scenario().boundaries.size(), size_t(1));
+  QCOMPARE(doc_->scenario().obstacles.size(), size_t(2));
+  for (size_t k = 0; k < square.size(); ++k)
+    QVERIFY((doc_->scenario().boundaries[0].vertices[k] - square[k]).norm() < kTolerance);
+  doc_->undoStack()->undo();
+  QVERIFY(doc_->scenario().boundaries.empty());
+}
+
+void WorldEditingTest::fenceDrawnAsTranslucentWalls() {
+  // A wall's middle, seen from the side at an angle: greener with the fence than without it.
+  view_->viewIso();
+  test::settle(*window_);
+  const mpc::Vec3 wallMiddle(4.0, -1.0, view_->editPlaneZ() - 2.0);  // 2 m above the plane, on the south edge
+  const std::optional<QPointF> p = view_->project(wallMiddle);
+  QVERIFY(p);
+  const double dpr = view_->devicePixelRatioF();
+  const auto greenness = [&] {
+    const QImage image = view_->grabFramebuffer();
+    double sum = 0.0;
+    int n = 0;
+    for (int dy = -3; dy <= 3; ++dy)
+      for (int dx = -3; dx <= 3; ++dx) {
+        const QColor c = image.pixelColor(QPoint(static_cast<int>(p->x() * dpr) + dx, static_cast<int>(p->y() * dpr) + dy));
+        sum += c.greenF() - 0.5 * (c.redF() + c.blueF());
+        ++n;
+      }
+    return sum / n;
+  };
+  const double without = greenness();
+  mpc::Scenario s = doc_->scenario();
+  s.boundaries.push_back(mpc::Boundary{{{-1, -1}, {9, -1}, {9, 9}, {-1, 9}}});
+  doc_->replace(s, QString());
+  view_->viewIso();
+  test::settle(*window_);
+  QCOMPARE(view_->project(wallMiddle).value_or(QPointF()), *p);  // the same view
+  const double with = greenness();
+  test::saveShot(view_->grabFramebuffer(), QStringLiteral("fence_walls"));
+  QVERIFY2(with > without + 0.04, qPrintable(QStringLiteral("greenness %1 -> %2").arg(without).arg(with)));
+}
+
+void WorldEditingTest::missionTableListsBoxesPrismsAndFences() {
+  mpc::Scenario s = test::paperScenario();
+  s.obstacles.push_back(mpc::Obstacle::box(mpc::Vec3(5, 1, 2), mpc::Vec3(4, 6, 10), M_PI / 6));
+  s.obstacles.push_back(mpc::Obstacle::prism(kL, 0.0, 4.0));
+  s.boundaries.push_back(mpc::Boundary{{{-1, -1}, {9, -1}, {9, 9}, {-1, 9}}});
+  doc_->replace(s, QString());
+  MissionTable* table = window_->missionTable();
+  MissionTableModel* obstacles = table->obstacleModel();
+  const int extent = obstacles->columnOf(MissionTableModel::Kind::Extent);
+  QVERIFY(extent >= 0);
+  const auto cell = [&](int row, int column) { return obstacles->data(obstacles->index(row, column)).toString(); };
+  const int shape = obstacles->columnOf(MissionTableModel::Kind::Shape);
+  QCOMPARE(cell(2, shape), QStringLiteral("box"));
+  QCOMPARE(cell(2, extent), QStringLiteral("4.00 \u00D7 6.00 \u00D7 10.00 m, yaw 30.0\u00B0"));
+  QCOMPARE(cell(3, shape), QStringLiteral("prism"));
+  QCOMPARE(cell(3, extent), QStringLiteral("6 corners, 4.00 \u00D7 4.00 m around -1.00, -1.00, altitude 0.00 to 4.00 m"));
+  QCOMPARE(cell(1, extent), QStringLiteral("radius 0.50 m, infinite"));
+  QCOMPARE(obstacles->rowName(3), QStringLiteral("prism #4"));
+  MissionTableModel* fences = table->fenceModel();
+  QCOMPARE(fences->rowCount(), 1);
+  QCOMPARE(fences->data(fences->index(0, 1)).toString(), QStringLiteral("4 corners, 10.00 \u00D7 10.00 m around 4.00, 4.00"));
+  QVERIFY(table->footer()->text().contains(QStringLiteral("1 fences")));
+  // A fence's row deleted from the table: one undo step.
+  table->fenceTable()->selectRow(0);
+  table->deleteSelected();
+  QVERIFY(doc_->scenario().boundaries.empty());
+  doc_->undoStack()->undo();
+  QCOMPARE(doc_->scenario().boundaries.size(), size_t(1));
+}
+
+MPC_UI_TEST_MAIN(WorldEditingTest)
+#include "test_world_editing.moc"
