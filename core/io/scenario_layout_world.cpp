@@ -95,7 +95,14 @@ void describeUncertainty(Visitor& v, Scenario& s) {
                  }}});
   });
   // The preset comes first in the table: a file's figures after it override the preset's own.
-  v.object("sensors", [&] { settingsOf(v, s, 0, "sensors"); });
+  v.object("sensors", [&] {
+    settingsOf(v, s, 0, "sensors", {{"fix_delay", [&] {
+                 // The estimator buffers a sample per control period of the delay.
+                 v.require(s.sensors.fixDelay / s.sampleTime <= kMaxFixDelaySamples, "fix_delay",
+                           "must be at most " + formatNumber(kMaxFixDelaySamples) + " samples (got " +
+                               formatNumber(s.sensors.fixDelay) + " s at sample_time " + formatNumber(s.sampleTime) + ")");
+               }}});
+  });
   v.object("model_error", [&] { settingsOf(v, s, 0, "model_error"); });
   // Absent in files saved before the estimator existed: those get the defaults (the Kalman filter).
   v.object("estimator", [&] { settingsOf(v, s, 0, "estimator"); });

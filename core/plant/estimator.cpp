@@ -1,5 +1,6 @@
 #include "core/plant/estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Cholesky>
@@ -71,7 +72,7 @@ StateEstimator::StateEstimator(const EstimatorParams& params, const SensorParams
 }
 
 int fixDelaySamples(const SensorParams& sensors, double sampleTime) {
-  return static_cast<int>(std::lround(sensors.fixDelay / sampleTime));
+  return static_cast<int>(std::lround(std::min(sensors.fixDelay / sampleTime, kMaxFixDelaySamples)));
 }
 
 void StateEstimator::start(const VehicleState& measured) {

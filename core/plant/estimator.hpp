@@ -48,7 +48,9 @@ struct PositionFix {
 };
 
 // Samples between a fix's time of validity and its arrival: sensors.fix_delay rounded to whole
-// control samples (as the fix rate is).
+// control samples (as the fix rate is), at most kMaxFixDelaySamples (a file asking for more is
+// refused; the estimator buffers one sample per sample of delay).
+inline constexpr double kMaxFixDelaySamples = 1000;
 int fixDelaySamples(const SensorParams& sensors, double sampleTime);
 
 using Mat6 = Eigen::Matrix<double, 6, 6>;
