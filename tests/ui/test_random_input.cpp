@@ -76,7 +76,9 @@ void RandomInputTest::randomActionsKeepThePlannerConsistent() {
     Qt::KeyboardModifiers mods;
     const char* name;
   } keys[] = {{Qt::Key_1, {}, "1"},          {Qt::Key_2, {}, "2"},          {Qt::Key_3, {}, "3"},
-              {Qt::Key_4, {}, "4"},          {Qt::Key_F, {}, "F"},          {Qt::Key_T, {}, "T"},
+              {Qt::Key_4, {}, "4"},          {Qt::Key_5, {}, "5"},          {Qt::Key_6, {}, "6"},
+              {Qt::Key_7, {}, "7"},          {Qt::Key_Return, {}, "Return"}, {Qt::Key_Backspace, {}, "Backspace"},
+              {Qt::Key_F, {}, "F"},          {Qt::Key_T, {}, "T"},
               {Qt::Key_I, {}, "I"},          {Qt::Key_P, {}, "P"},          {Qt::Key_S, {}, "S"},
               {Qt::Key_S, Qt::ShiftModifier, "Shift+S"}, {Qt::Key_R, {}, "R"}, {Qt::Key_Space, {}, "Space"},
               {Qt::Key_Delete, {}, "Delete"}, {Qt::Key_Escape, {}, "Escape"},

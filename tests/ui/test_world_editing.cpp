@@ -8,11 +8,13 @@
 #include <QSignalSpy>
 #include <QTableView>
 #include <QUndoStack>
+#include <osg/ComputeBoundsVisitor>
 
 #include "ui/model/scenario_document.hpp"
 #include "ui/table/mission_table.hpp"
 #include "ui/table/mission_table_model.hpp"
 #include "ui/view/draw_polygon_mode.hpp"
+#include "ui/view/estimate_layer.hpp"
 #include "ui/view/fence_layer.hpp"
 #include "ui/panels/param_row.hpp"
 #include "ui/panels/setting_field.hpp"
@@ -58,6 +60,7 @@ class WorldEditingTest : public QObject {
   void drawFenceClosedByEnter();
   void fenceDrawnAsTranslucentWalls();
   void missionTableListsBoxesPrismsAndFences();
+  void prismsAndBoxesGetMarginShells();
 
  private:
   std::unique_ptr<MainWindow> window_;
@@ -307,6 +310,41 @@ void WorldEditingTest::missionTableListsBoxesPrismsAndFences() {
   QVERIFY(doc_->scenario().boundaries.empty());
   doc_->undoStack()->undo();
   QCOMPARE(doc_->scenario().boundaries.size(), size_t(1));
+}
+
+void WorldEditingTest::prismsAndBoxesGetMarginShells() {
+  // The L grown by 0.2 m: its outer corners (90 degrees) mitred out by 0.2 in x and y, the notch's
+  // corner moved into the notch.
+  const std::vector<Eigen::Vector2d> grown = EstimateLayer::grownFootprint(kL, 0.2);
+  QCOMPARE(grown.size(), kL.size());
+  QVERIFY((grown[0] - Eigen::Vector2d(-3.2, -3.2)).norm() < 1e-12);
+  QVERIFY((grown[3] - Eigen::Vector2d(-0.8, -0.8)).norm() < 1e-12);
+  QVERIFY((grown[4] - Eigen::Vector2d(-0.8, 1.2)).norm() < 1e-12);
+  // The same clockwise: the same shell.
+  std::vector<Eigen::Vector2d> clockwise(kL.rbegin(), kL.rend());
+  QVERIFY((EstimateLayer::grownFootprint(clockwise, 0.2)[2] - Eigen::Vector2d(-0.8, -0.8)).norm() < 1e-12);
+
+  // A prism and a box beside a sphere: a shell each, the prism's between its ends grown by the margin.
+  osg::ref_ptr<osg::Group> model = new osg::Group;
+  EstimateLayer layer(model.get());
+  const std::vector<mpc::Obstacle> obstacles = {mpc::Obstacle::sphere(mpc::Vec3(5, 5, 2), 0.5),
+                                                mpc::Obstacle::prism(kL, 0.0, 4.0),
+                                                mpc::Obstacle::box(mpc::Vec3(5, -4, -1), mpc::Vec3(2, 3, 4), 0.0)};
+  layer.setObstacles(obstacles, -10.0, 10.0);
+  layer.setMargin(0.2, mpc::Vec3::Zero());
+  QCOMPARE(layer.shellCount(), size_t(3));
+  osg::ComputeBoundsVisitor bounds;
+  for (unsigned k = 0; k < layer.shells()->getNumChildren(); ++k) {
+    const auto* node = static_cast<const osg::MatrixTransform*>(layer.shells()->getChild(k));
+    if (node->getNumChildren() == 1 && node->getChild(0)->asGeode() && node->getMatrix().isIdentity())
+      const_cast<osg::Node*>(node->getChild(0))->accept(bounds);
+  }
+  const osg::BoundingBox& b = bounds.getBoundingBox();
+  QVERIFY(b.valid());
+  // Display frame: x, -y, altitude.
+  QVERIFY(std::abs(b.xMin() - -3.2) < 1e-5 && std::abs(b.xMax() - 1.2) < 1e-5);
+  QVERIFY(std::abs(b.yMin() - -1.2) < 1e-5 && std::abs(b.yMax() - 3.2) < 1e-5);
+  QVERIFY(std::abs(b.zMin() - -0.2) < 1e-5 && std::abs(b.zMax() - 4.2) < 1e-5);
 }
 
 MPC_UI_TEST_MAIN(WorldEditingTest)

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Eigenvalues>
 #include <osg/Material>
 #include <osg/Shape>
 #include <osg/ShapeDrawable>
 
+#include "core/plant/shapes.hpp"
 #include "ui/display_frame.hpp"
 #include "ui/view/scene_content.hpp"
 #include "ui/view/scene_style.hpp"
@@ -111,21 +113,21 @@ void EstimateLayer::chooseShells(const mpc::Vec3& near) {
   chosenNear_ = near;
   std::vector<std::pair<double, size_t>> order;
   order.reserve(obstacles_.size());
-  for (size_t i = 0; i < obstacles_.size(); ++i)
-    if (obstacles_[i].shape != mpc::ObstacleShape::Prism)  // no offset footprint drawn yet
-      order.emplace_back(obstacles_[i].at(t_).signedDistance(near), i);
+  for (size_t i = 0; i < obstacles_.size(); ++i) order.emplace_back(obstacles_[i].at(t_).signedDistance(near), i);
   const size_t n = std::min(order.size(), kMaxShells);
   std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n), order.end());
   shown_.clear();
   for (size_t k = 0; k < n; ++k) shown_.push_back(order[k].second);
   shells_->removeChildren(0, shells_->getNumChildren());
   nodes_.clear();
+  builtMargin_.assign(shown_.size(), std::numeric_limits<double>::quiet_NaN());
   for (size_t i : shown_) {
     osg::ref_ptr<osg::MatrixTransform> node = new osg::MatrixTransform;
     const mpc::ObstacleShape shape = obstacles_[i].shape;
-    node->addChild(shape == mpc::ObstacleShape::Sphere     ? sphere_.get()
-                   : shape == mpc::ObstacleShape::Cylinder ? cylinder_.get()
-                                                           : box_.get());
+    if (shape != mpc::ObstacleShape::Prism)  // a prism's is built by placeShells, at its margin
+      node->addChild(shape == mpc::ObstacleShape::Sphere     ? sphere_.get()
+                     : shape == mpc::ObstacleShape::Cylinder ? cylinder_.get()
+                                                             : box_.get());
     shells_->addChild(node);
     nodes_.push_back(node);
   }
@@ -137,6 +139,18 @@ void EstimateLayer::placeShells() {
     const mpc::Obstacle o = obstacles_[shown_[k]].at(t_);
     mpc::Mat3 shape = mpc::Mat3::Identity();
     mpc::Vec3 centre = o.center;
+    if (o.shape == mpc::ObstacleShape::Prism) {
+      // Rebuilt only when the margin moved by more than a few millimetres: a footprint is not a
+      // scaled unit shape, and the chance margin changes every sample by a little.
+      if (!(std::abs(builtMargin_[k] - m) <= 5e-3)) {
+        nodes_[k]->removeChildren(0, nodes_[k]->getNumChildren());
+        nodes_[k]->addChild(prismShell(obstacles_[shown_[k]], m));
+        builtMargin_[k] = m;
+      }
+      // Built at its t = 0 place: moved with it.
+      nodes_[k]->setMatrix(osg::Matrixd::translate(toDisplay(o.center) - toDisplay(obstacles_[shown_[k]].center)));
+      continue;
+    }
     if (o.shape == mpc::ObstacleShape::Sphere) {
       shape *= o.radius + m;
     } else if (o.shape == mpc::ObstacleShape::Cylinder) {
@@ -151,6 +165,43 @@ void EstimateLayer::placeShells() {
     }
     nodes_[k]->setMatrix(bodyPoseToDisplay(shape, centre));
   }
+}
+
+std::vector<Eigen::Vector2d> EstimateLayer::grownFootprint(const std::vector<Eigen::Vector2d>& footprint, double margin) {
+  const std::vector<Eigen::Vector2d>& p = footprint;
+  const double turn = mpc::signedArea(p) < 0.0 ? -1.0 : 1.0;  // clockwise: the outside is on the left
+  const size_t n = p.size();
+  const auto outward = [&](size_t i) {  // of edge i -> i + 1
+    const Eigen::Vector2d d = (p[(i + 1) % n] - p[i]).normalized();
+    return Eigen::Vector2d(turn * d.y(), -turn * d.x());
+  };
+  std::vector<Eigen::Vector2d> out;
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d a = outward((i + n - 1) % n), b = outward(i);
+    const double c = 1.0 + a.dot(b);  // 1 + cos(turn): the mitre is margin * |a + b| / c long
+    const bool convex = turn * (a.x() * b.y() - a.y() * b.x()) >= 0.0;
+    if (convex && c < 1.0) {  // sharper than 90 degrees: bevelled
+      out.push_back(p[i] + margin * a);
+      out.push_back(p[i] + margin * b);
+    } else {
+      out.push_back(p[i] + margin * (a + b) / std::max(c, 1e-6));
+    }
+  }
+  return out;
+}
+
+osg::ref_ptr<osg::Geode> EstimateLayer::prismShell(const mpc::Obstacle& o, double m) const {
+  std::vector<osg::Vec2d> outline;  // display x, y
+  for (const Eigen::Vector2d& v : grownFootprint(o.vertices, m)) {
+    const osg::Vec3d d = toDisplay(mpc::Vec3(o.center.x() + v.x(), o.center.y() + v.y(), 0.0));
+    outline.emplace_back(d.x(), d.y());
+  }
+  // Display heights (altitudes): its ends grown by the margin, or the view's drawn span.
+  const double low = std::isfinite(o.bottom) ? o.bottom - m : altitudeFromZ(zBottom_);
+  const double high = std::isfinite(o.top) ? o.top + m : altitudeFromZ(zTop_);
+  osg::ref_ptr<osg::Geode> geode = new osg::Geode;
+  geode->addDrawable(extrusion(outline, low, std::max(high, low + 1e-3), osg::Vec4(1, 1, 1, 1)));
+  return geode;
 }
 
 }  // namespace mpcui

@@ -41,6 +41,13 @@ class EstimateLayer {
   static mpc::Mat3 ellipsoidAxes(const mpc::Mat3& positionCovariance);
   static constexpr double kChiSquare3Dof95 = 7.815;
 
+  // A footprint grown outwards by `margin` (paper x, y; either orientation, its corners' order
+  // kept, a bevelled corner two): each edge moved
+  // out by the margin, corners mitred, a corner sharper than 90 degrees bevelled (two corners) so
+  // that the shell stays within 1.5 margins of the footprint; a reflex corner moves into its notch
+  // along the bisector (a margin smaller than the footprint's features, as margins are).
+  static std::vector<Eigen::Vector2d> grownFootprint(const std::vector<Eigen::Vector2d>& footprint, double margin);
+
   // At most this many shells, the obstacles nearest the vehicle: a shell is a draw call.
   static constexpr size_t kMaxShells = 64;
 
@@ -54,6 +61,8 @@ class EstimateLayer {
  private:
   void chooseShells(const mpc::Vec3& near);
   void placeShells();
+  // Obstacle i's prism shell at margin m: its grown footprint between its ends grown by m.
+  osg::ref_ptr<osg::Geode> prismShell(const mpc::Obstacle& o, double m) const;
 
   osg::ref_ptr<osg::Group> root_, shells_;
   osg::ref_ptr<osg::MatrixTransform> ghost_, ellipsoid_;
@@ -61,6 +70,7 @@ class EstimateLayer {
   std::vector<mpc::Obstacle> obstacles_;
   std::vector<size_t> shown_;  // obstacle indices with a shell
   std::vector<osg::ref_ptr<osg::MatrixTransform>> nodes_;
+  std::vector<double> builtMargin_;  // per shell: the margin a prism's was built at (NaN: none yet)
   double zTop_ = 0.0, zBottom_ = 0.0, t_ = 0.0, margin_ = 0.0;
   mpc::Vec3 chosenNear_ = mpc::Vec3::Constant(1e300);
   bool chosen_ = false;

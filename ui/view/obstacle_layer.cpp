@@ -13,7 +13,6 @@
 #include <osg/LOD>
 #include <osg/PolygonMode>
 #include <osg/ValueObject>
-#include <osgUtil/Tessellator>
 
 #include "ui/display_frame.hpp"
 #include "ui/view/obstacle_chunk.hpp"
@@ -97,54 +96,6 @@ void shapeKey(const mpc::Obstacle& o, ObstacleLayer::Key* k) {
     k->y += mean.y();
     for (const Eigen::Vector2d& p : o.vertices) k->footprint.push_back(p - mean);
   }
-}
-
-// The footprint's outline at two display heights: side quads, and caps cut into triangles by
-// OSG's tessellator (a footprint need not be convex). Vertices relative to (x, y) in the paper
-// frame; display y is -y.
-osg::ref_ptr<osg::Geometry> extrusion(const std::vector<osg::Vec2d>& outline, double low, double high,
-                                      const osg::Vec4& colour) {
-  osg::ref_ptr<osg::Geometry> g = new osg::Geometry;
-  auto* v = new osg::Vec3Array;
-  auto* n = new osg::Vec3Array;
-  const size_t m = outline.size();
-  double area2 = 0;  // twice the signed area: the outward normal's side
-  for (size_t i = 0; i < m; ++i) {
-    const osg::Vec2d& a = outline[i];
-    const osg::Vec2d& b = outline[(i + 1) % m];
-    area2 += a.x() * b.y() - b.x() * a.y();
-  }
-  for (size_t i = 0; i < m; ++i) {
-    const osg::Vec2d& a = outline[i];
-    const osg::Vec2d& b = outline[(i + 1) % m];
-    osg::Vec3 normal(static_cast<float>(b.y() - a.y()), static_cast<float>(a.x() - b.x()), 0.0f);
-    if (area2 < 0) normal = -normal;
-    normal.normalize();
-    for (const osg::Vec3d& p : {osg::Vec3d(a.x(), a.y(), low), osg::Vec3d(b.x(), b.y(), low),
-                                osg::Vec3d(b.x(), b.y(), high), osg::Vec3d(a.x(), a.y(), high)}) {
-      v->push_back(osg::Vec3(p));
-      n->push_back(normal);
-    }
-  }
-  g->addPrimitiveSet(new osg::DrawArrays(GL_QUADS, 0, static_cast<GLsizei>(v->size())));
-  for (const double z : {low, high}) {
-    const auto first = static_cast<GLint>(v->size());
-    for (const osg::Vec2d& p : outline) {
-      v->push_back(osg::Vec3(osg::Vec3d(p.x(), p.y(), z)));
-      n->push_back(osg::Vec3(0.0f, 0.0f, z == high ? 1.0f : -1.0f));
-    }
-    g->addPrimitiveSet(new osg::DrawArrays(osg::PrimitiveSet::POLYGON, first, static_cast<GLsizei>(m)));
-  }
-  g->setVertexArray(v);
-  g->setNormalArray(n, osg::Array::BIND_PER_VERTEX);
-  auto* c = new osg::Vec4Array(1);
-  (*c)[0] = colour;
-  g->setColorArray(c, osg::Array::BIND_OVERALL);
-  osg::ref_ptr<osgUtil::Tessellator> cut = new osgUtil::Tessellator;
-  cut->setTessellationType(osgUtil::Tessellator::TESS_TYPE_POLYGONS);
-  cut->setWindingType(osgUtil::Tessellator::TESS_WINDING_ODD);
-  cut->retessellatePolygons(*g);
-  return g;
 }
 
 // Where the segment from -> to (t in [0, 1]) first meets a box or prism, or +inf: sphere tracing

@@ -26,6 +26,10 @@ osg::ref_ptr<osg::Geode> shapeGeode(osg::Shape* shape, const osg::Vec4& colour, 
 // when the colour is translucent.
 osg::ref_ptr<osg::Geometry> lines(const std::vector<osg::Vec3d>& vertices, const osg::Vec4& colour, GLenum mode,
                                   float width);
+// The footprint `outline` (display x, y; either orientation, convex or not) extruded from display
+// height `low` to `high`: side quads and caps cut into triangles by OSG's tessellator, with normals.
+osg::ref_ptr<osg::Geometry> extrusion(const std::vector<osg::Vec2d>& outline, double low, double high,
+                                      const osg::Vec4& colour);
 // The smallest of 1, 2, 5, 10, 20, 50, ... that is at least `atLeast` (and at least 1).
 double niceStep(double atLeast);
 // A length for a label ("%g"), with a Unicode minus so that negative numbers read cleanly.

@@ -128,10 +128,11 @@ void SceneView::connectDocument() {
     rebuildGrid();
     rebuildReference();
   });
-  // Wind settings have no signal of their own: any change may be one.
-  connect(document_, &ScenarioDocument::changed, this, [this] {
+  // Wind, ground and ceiling have no signal of their own: any change may be one.
+  connect(document_, &ScenarioDocument::changed, this, [this](const ChangeSet& c) {
     content_->setWind(document_->scenario().environment.wind);
     content_->envelope().clear();
+    if (c.has(ChangeSet::Settings)) rebuildReference();  // the ground or ceiling the fences' walls span
     requestFrame();
   });
   connect(document_, &ScenarioDocument::selectionChanged, this, [this] {
