@@ -134,7 +134,13 @@ void SettingField::buildNumber(QWidget* parent) {
   // optional member's absence is "none".
   const bool absent = !s.legal.infinityAllowed;
   const bool off = !absent && std::isfinite(s.legal.max);
-  infinite_ = new QCheckBox(absent ? tr("none") : off ? tr("off") : QString::fromUtf8("\xE2\x88\x9E"), row_);  // ∞
+  // An absent end reads as its infinity (a bottom "−∞": down forever), as short as the "∞" boxes
+  // beside it (the panel's width is its widest row's).
+  const QString infinity = QString::fromUtf8("\xE2\x88\x9E");  // ∞
+  infinite_ = new QCheckBox(absent ? (noneValue_ < 0 ? QString::fromUtf8("\xE2\x88\x92") + infinity : infinity)
+                            : off  ? tr("off")
+                                   : infinity,
+                            row_);
   infinite_->setObjectName(QString::fromStdString(s.path) + QStringLiteral(".infinite"));
   infinite_->setToolTip(absent ? tr("None (left out of the file): %1").arg(QString::fromStdString(s.help))
                         : off  ? tr("Off (null in the file)")

@@ -1,8 +1,8 @@
 #pragma once
 // The widgets of one setting in the side panel, built from its description (core/io/settings.hpp):
 // a number is a slider + field row (ParamRow), a choice a combo box, and a number whose file may
-// hold null (infinity: no limit) gets a check box "∞" beside its row, an optional member (a
-// cylinder's bottom: -infinity while absent) a check box "none". Values are in the stored
+// hold null (infinity: no limit) gets a check box "∞" beside its row, an optional member a check
+// box for its absence, its own infinity (a cylinder's top "∞", its bottom "−∞": down forever). Values are in the stored
 // units; the display factor (yaw: degrees) and the ranges come from the description:
 //  - the field accepts the whole legal range, rounded inwards to the shown decimals (α < 1 at two
 //    decimals: up to 0.99; Q >= 0: down to 0); an unbounded side stops at ±kUnboundedField;
