@@ -46,7 +46,7 @@ mpc_ui_test(test_mission_table test_mission_table.cpp)
 mpc_ui_test(test_sweep test_sweep.cpp)
 mpc_ui_test(test_fit_and_feel test_fit_and_feel.cpp)
 mpc_ui_test(test_estimation_view test_estimation_view.cpp)
-mpc_ui_test(test_world_editing test_world_editing.cpp)
+mpc_ui_test(test_world_editing test_world_editing.cpp SCALE 2)
 
 # Window-free tests: no GL, Qt's offscreen platform, no Xvfb.
 function(mpc_ui_offscreen_test name source)
