@@ -96,6 +96,7 @@ void PositionMpc::setParams(const PositionMpcParams& params) {
   params_ = params;
   model_ = PositionMpcModel(vehicle_.mass, params_, sampleTime_, modelLagTime());
   lagMaps_.valid = false;
+  residualMaps_.valid = false;
   disturbanceMaps_.valid = false;
   if (plan_.size() != model_.size()) reset();
 }
@@ -112,6 +113,8 @@ void PositionMpc::reset() {
   predicted_.assign(model_.steps(), Vec3::Zero());
   escapes_.clear();
   lastU_.setZero();
+  lastFeedForward_.setZero();
+  filterState_.setZero();
 }
 
 // One solve's working data, passed from step to step.
@@ -124,6 +127,7 @@ struct PositionMpc::Sample {
   std::vector<Vec6> offsets;
   Vec3 lag = Vec3::Zero();  // the measured lag d, when haveLag
   bool haveLag = false;
+  FilteredStart filtered;  // Filtered: the feed-forward's lag and what the filter misses
   Vec3 disturbance = Vec3::Zero();  // the estimated disturbance over k1, when haveDisturbance
   bool haveDisturbance = false;
   bool anyOffset = false;
@@ -197,6 +201,7 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
   const Vec3 realised = model_.lagTime().isZero(0.0) ? result.u : Vec3(model_.realisedInputs(U).head<3>());
   nominalError_ = model_.Ad() * nominalError_ + model_.Bd() * realised + s.firstOffset;
   lastU_ = result.u;
+  if (!model_.lagTime().isZero(0.0)) advanceFilter(t, reference, result.u);
   periodStep_ = (periodStep_ + 1) % s.Pp;
   return result;
 }
@@ -265,7 +270,13 @@ void PositionMpc::exogenousOffsets(Sample& s, double t, const PolylineReference&
   // Filtered: the known sequence is the realised input's start, the last command plus its lag,
   // fading as the filter takes over from it (the commands' own lag is in the model's maps).
   Vec3 known = lag;
-  if (!model_.lagTime().isZero(0.0) && lag.allFinite()) known.head<2>() += lastU_.head<2>();
+  const bool lagged = !model_.lagTime().isZero(0.0);
+  if (lagged) {
+    s.filtered = filteredStart(t, reference, lag);
+    if (lag.allFinite()) known.head<2>() = s.filtered.start.head<2>();
+    addFilteredTerms(s.filtered, s.linear, s.firstOffset);
+    s.anyOffset = true;
+  }
   s.haveLag = params_.lagModel != LagModel::None && known.allFinite() && !known.isZero(0.0);
   if (s.haveLag) {
     const LagMaps& maps = lagMaps();
@@ -309,6 +320,7 @@ void PositionMpc::contractionBookkeeping(Sample& s, const Vec6& X) {
   pb.contractionActive = released_ == ContractionRelease::Held;
   pb.contractionOffset = s.offsets[pb.remaining];
   if (s.haveLag) pb.contractionOffset.noalias() += lagMaps().contraction[pb.remaining] * s.lag;
+  if (s.filtered.feedForwardLag.size() > 0) pb.contractionOffset += filteredContraction(s.filtered, pb.remaining);
   if (s.haveDisturbance) pb.contractionOffset.noalias() += disturbanceMaps().contraction[pb.remaining] * s.disturbance;
 }
 

@@ -106,6 +106,12 @@ class PositionMpcModel {
   // With `inputWeight` the cost map is the whole Hessian's: for a disturbance the S-term weighs
   // u + d, the total force asked of the thrust, so that a held d is countered exactly (u = -d).
   PeriodComposition composeOverPeriods(const Eigen::VectorXd& factors, bool inputWeight = false) const;
+  // A known sequence of realised input D (interleaved as U; the lagged axes' entries are used):
+  // adds its share of the cost's linear term, of the end positions and (given) of the nodes'; and
+  // the contraction's end state it causes with `remaining` controls left.
+  void addRealisedSequence(const Eigen::VectorXd& D, Eigen::VectorXd& linear, Eigen::VectorXd& endOffsets,
+                           Eigen::VectorXd* nodeOffsets) const;
+  Vec6 realisedContraction(int remaining, const Eigen::VectorXd& D) const;
 
   // The maps not needed at every sample are kept per axis only (a third of the memory, every
   // page of which is a fault on first touch) and the interleaved ones above are formed on demand;
@@ -176,6 +182,7 @@ class PositionMpc {
   void setLagDecayRate(double rate) {
     lagDecayRate_ = rate;
     lagMaps_.valid = false;
+    residualMaps_.valid = false;
   }
   // The attitude loop's mean delay (s, attitudeLagTime): the Filtered lag model's time constant
   // of the horizontal axes (the thrust's magnitude, the vertical, acts at once).
@@ -259,6 +266,25 @@ class PositionMpc {
   double attitudeLagTime_ = 0.0;
   Vec3 lastU_ = Vec3::Zero();  // the command applied over the last period (Filtered)
   Vec3 modelLagTime() const;   // the model's per axis: the attitude's lag when Filtered, else none
+  // Filtered (position_mpc_lag.cpp): the reference's feed-forward (m/k1) a_d goes to the attitude
+  // loop with each command and is realised through the same lag. The start of the realised ask
+  // the model knows is the filter's own state, run on the asks sent (horizontal); what it misses
+  // of the measured one (the last command plus d plus its feed-forward: the attitude loop's sag
+  // and overshoot, which no first-order lag has) fades at lambda, as the Decaying model lets d.
+  Vec3 lastFeedForward_ = Vec3::Zero();  // sent with the last command
+  Vec3 filterState_ = Vec3::Zero();
+  Vec3 feedForward(double t, const PolylineReference& reference) const;
+  struct FilteredStart {
+    Vec3 start = Vec3::Zero();       // the filter's state: its share fades at 1 / lag time
+    Vec3 residual = Vec3::Zero();    // what it misses of the measured realised ask
+    Eigen::VectorXd feedForwardLag;  // what the feed-forward's lag takes off the realised input (as U)
+  };
+  FilteredStart filteredStart(double t, const PolylineReference& reference, const Vec3& lag) const;
+  // The residual's and the feed-forward lag's share of the cost's linear term, of the problem's
+  // end (and node) offsets and of the first period; and of the contraction's end state.
+  void addFilteredTerms(const FilteredStart& f, Eigen::VectorXd& linear, Vec6& firstOffset);
+  Vec6 filteredContraction(const FilteredStart& f, int remaining);
+  void advanceFilter(double t, const PolylineReference& reference, const Vec3& u);
   double tieBreakShift_ = 1e-3;
   // The lag model's input sequence is D = (f_0 d, ..., f_Pp-1 d): the maps of D, applied at every
   // sample, are those of d alone composed with the factors f_i, formed once for the rate.
@@ -270,6 +296,9 @@ class PositionMpc {
   };
   const LagMaps& lagMaps();
   LagMaps lagMaps_;
+  const LagMaps& residualMaps();
+  LagMaps residualMaps_;
+
   // The held disturbance's maps (factors 1, the S-term in the cost map), formed on first use.
   const LagMaps& disturbanceMaps();
   void composeMaps(LagMaps& maps, bool inputWeight) const;  // from maps.factors

@@ -3,6 +3,7 @@
 // decaying, and the disturbance estimate) composed over the periods, cached until the settings
 // change.
 #include "core/control/position_mpc.hpp"
+#include "core/control/position_mpc_problem.hpp"
 
 #include <cmath>
 #include <utility>
@@ -18,6 +19,50 @@ void PositionMpc::setAttitudeLagTime(double seconds) {
   const bool changed = seconds != attitudeLagTime_;
   attitudeLagTime_ = seconds;
   if (changed && params_.lagModel == LagModel::Filtered) setParams(params_);
+}
+
+Vec3 PositionMpc::feedForward(double t, const PolylineReference& reference) const {
+  return (vehicle_.mass / params_.k1) * reference.at(t).acceleration;
+}
+
+PositionMpc::FilteredStart PositionMpc::filteredStart(double t, const PolylineReference& reference,
+                                                      const Vec3& lag) const {
+  FilteredStart f;
+  // The error model (eq. 7) takes m a_d as realised at once; through the filter it is Phi f, and
+  // the filter's start carries the one sent with the last command.
+  const int Pp = model_.steps();
+  Eigen::VectorXd ahead(3 * Pp);
+  for (int i = 0; i < Pp; ++i) ahead.segment<3>(3 * i) = feedForward(t + i * sampleTime_, reference);
+  f.feedForwardLag = model_.realisedInputs(ahead) - ahead;
+  f.start.head<2>() = filterState_.head<2>();
+  if (lag.allFinite()) f.residual.head<2>() = (lastU_ + lag + lastFeedForward_ - filterState_).head<2>();
+  return f;
+}
+
+void PositionMpc::addFilteredTerms(const FilteredStart& f, Eigen::VectorXd& linear, Vec6& firstOffset) {
+  Problem& pb = *problem_;
+  Eigen::VectorXd* nodes = pb.mode == AvoidanceMode::Penalty ? &pb.nodeOffsets : nullptr;
+  model_.addRealisedSequence(f.feedForwardLag, linear, pb.endOffsets, nodes);
+  firstOffset.noalias() += model_.Bd() * f.feedForwardLag.head<3>();
+  if (f.residual.isZero(0.0)) return;
+  const LagMaps& maps = residualMaps();
+  linear.noalias() += maps.cost * f.residual;
+  pb.endOffsets.noalias() += maps.end * f.residual;
+  if (nodes) nodes->noalias() += maps.node * f.residual;
+  firstOffset.noalias() += maps.factors(0) * (model_.Bd() * f.residual);
+}
+
+Vec6 PositionMpc::filteredContraction(const FilteredStart& f, int remaining) {
+  Vec6 X = model_.realisedContraction(remaining, f.feedForwardLag);
+  if (!f.residual.isZero(0.0)) X.noalias() += residualMaps().contraction[remaining] * f.residual;
+  return X;
+}
+
+void PositionMpc::advanceFilter(double t, const PolylineReference& reference, const Vec3& u) {
+  // z_{k+1} = rho z_k + (1 - rho) (u_k + f_k): the filter of position_mpc_model.cpp at the samples.
+  lastFeedForward_ = feedForward(t, reference);
+  const double rho = std::exp(-sampleTime_ / attitudeLagTime_);
+  filterState_.head<2>() = rho * filterState_.head<2>() + (1.0 - rho) * (u + lastFeedForward_).head<2>();
 }
 
 const PositionMpc::LagMaps& PositionMpc::disturbanceMaps() {
@@ -36,20 +81,36 @@ void PositionMpc::composeMaps(LagMaps& maps, bool inputWeight) const {
   maps.valid = true;
 }
 
+namespace {
+
+// The mean of exp(-rate t) over each period i of Ts (all 1 at rate 0).
+Eigen::VectorXd decayFactors(int Pp, double rate, double Ts) {
+  const double r = rate * Ts;
+  Eigen::VectorXd factors = Eigen::VectorXd::Ones(Pp);
+  if (r > 0.0)
+    for (int i = 0; i < Pp; ++i) factors(i) = (std::exp(-r * i) - std::exp(-r * (i + 1))) / r;
+  return factors;
+}
+
+}  // namespace
+
 const PositionMpc::LagMaps& PositionMpc::lagMaps() {
   if (lagMaps_.valid) return lagMaps_;
-  const int Pp = model_.steps();
   // Filtered: the realised input's share of its start, the mean of exp(-t / lag time) over each
-  // period (the complement of the filter's rows, position_mpc_model.cpp).
+  // period (the complement of the filter's rows, position_mpc_model.cpp). Decaying: the mean of
+  // d exp(-lambda tau) over period i.
   const double rate = model_.lagTime().isZero(0.0) ? lagDecayRate_ : 1.0 / attitudeLagTime_;
-  const double r = rate * sampleTime_;
-  lagMaps_.factors.resize(Pp);
-  // Decaying: the mean of d exp(-lambda tau) over period i.
-  for (int i = 0; i < Pp; ++i)
-    lagMaps_.factors(i) = params_.lagModel == LagModel::Held || r <= 0.0 ? 1.0
-                                                                        : (std::exp(-r * i) - std::exp(-r * (i + 1))) / r;
+  lagMaps_.factors = decayFactors(model_.steps(), params_.lagModel == LagModel::Held ? 0.0 : rate, sampleTime_);
   composeMaps(lagMaps_, false);
   return lagMaps_;
+}
+
+const PositionMpc::LagMaps& PositionMpc::residualMaps() {
+  if (residualMaps_.valid) return residualMaps_;
+  // What the filter misses of the measured lag fades as the decaying model lets d fade.
+  residualMaps_.factors = decayFactors(model_.steps(), lagDecayRate_, sampleTime_);
+  composeMaps(residualMaps_, false);
+  return residualMaps_;
 }
 
 }  // namespace mpc

@@ -267,6 +267,38 @@ Eigen::VectorXd PositionMpcModel::realisedInputs(const Eigen::VectorXd& U) const
   return out;
 }
 
+void PositionMpcModel::addRealisedSequence(const Eigen::VectorXd& D, Eigen::VectorXd& linear, Eigen::VectorXd& endOffsets,
+                                           Eigen::VectorXd* nodeOffsets) const {
+  Eigen::VectorXd part(steps_);
+  for (int axis = 0; axis < 3; ++axis) {
+    const AxisMaps& maps = axes_[axis];
+    if (maps.filter.size() == 0) continue;
+    for (int c = 0; c < steps_; ++c) part(c) = D(3 * c + axis);
+    const Eigen::VectorXd cost = maps.realisedHq * part, end = maps.realisedEnd * part;
+    for (int c = 0; c < steps_; ++c) {
+      linear(3 * c + axis) += cost(c);
+      endOffsets(3 * c + axis) += end(c);
+    }
+    if (!nodeOffsets) continue;
+    const Eigen::VectorXd node = maps.realisedNode * part;
+    for (Eigen::Index r = 0; r < node.size(); ++r) (*nodeOffsets)(3 * r + axis) += node(r);
+  }
+}
+
+Vec6 PositionMpcModel::realisedContraction(int remaining, const Eigen::VectorXd& D) const {
+  Vec6 out = Vec6::Zero();
+  Eigen::VectorXd part(steps_);
+  for (int axis = 0; axis < 3; ++axis) {
+    const AxisMaps& maps = axes_[axis];
+    if (maps.filter.size() == 0) continue;
+    for (int c = 0; c < steps_; ++c) part(c) = D(3 * c + axis);
+    const Eigen::Vector2d state = maps.realisedContraction[remaining] * part;
+    out(axis) = state(0);
+    out(3 + axis) = state(1);
+  }
+  return out;
+}
+
 PositionMpcModel::PeriodComposition PositionMpcModel::composeOverPeriods(const Eigen::VectorXd& factors,
                                                                          bool inputWeight) const {
   // Composed, a map M of the interleaved controls gives sum_i f_i M(:, 3i..3i+2); on each axis's

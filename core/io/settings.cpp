@@ -199,8 +199,9 @@ void positionMpc(Table& t) {
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.contractionState; });
   t.choice("position_mpc.lag_model", "Lag model", kLagModelNames,
            "How the predictions treat the measured attitude lag of eq. (7): left out (the paper), held over the "
-           "horizon, decaying at the attitude loop's rate λ, or filtered: every command reaches the model through the "
-           "attitude loop's lag, identified from its settings.",
+           "horizon, decaying at the attitude loop's rate λ, or filtered: every command and the reference's "
+           "feed-forward reach the model through the attitude loop's lag, identified from its settings, and what "
+           "that misses of the measured lag decays at λ.",
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.lagModel; });
   t.group(G::Obstacles);
   t.advanced();
