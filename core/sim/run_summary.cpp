@@ -83,6 +83,7 @@ RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord
   RunSummary s;
   s.samples = static_cast<int>(records.size());
   s.minClearancePerObstacle.assign(scenario.obstacles.size(), std::numeric_limits<double>::infinity());
+  s.minClearanceTimes.assign(scenario.obstacles.size(), 0.0);
   std::vector<double> positionTimes, attitudeTimes, estimationErrors, margins;
   estimationErrors.reserve(records.size());
   positionTimes.reserve(records.size());
@@ -90,6 +91,7 @@ RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord
   const std::vector<Vec3>& waypoints = scenario.reference.waypoints;
   double mostProgress = -std::numeric_limits<double>::infinity();
   std::array<Vec3, 2> chord;
+  std::vector<double> before;
   for (size_t k = 0; k < records.size(); ++k) {
     const SampleRecord& r = records[k];
     if (s.failure.empty()) s.failure = nonFiniteProblem(r);
@@ -97,7 +99,10 @@ RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord
     mostProgress = std::max(mostProgress, progress);
     s.maxBackwardMotion = std::max(s.maxBackwardMotion, mostProgress - progress);
     ++s.releases[static_cast<size_t>(r.contractionRelease)];
+    before = s.minClearancePerObstacle;
     lowerClearances(scenario.obstacles, periodPath(records, k, scenario.sampleTime, chord), s.minClearancePerObstacle);
+    for (size_t i = 0; i < before.size(); ++i)
+      if (s.minClearancePerObstacle[i] < before[i]) s.minClearanceTimes[i] = r.t;
     // The ground and the ceiling on the flown path too (each plant sub-step's end point: a plane
     // is crossed at the sub-step ends when a chord crosses it).
     for (const Vec3& p : r.path.empty() ? std::vector<Vec3>{r.state.position} : r.path) {
@@ -136,7 +141,34 @@ RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord
   const double simulated = records.size() * scenario.sampleTime;
   s.realTimeFactor = wallSeconds > 0.0 ? simulated / wallSeconds : 0.0;
   s.warnings = avoidanceWarnings(scenario);
+  if (s.failure.empty()) s.breaches = continuousPathBreaches(scenario, s);
   return s;
+}
+
+std::vector<std::string> continuousPathBreaches(const Scenario& scenario, const RunSummary& summary) {
+  std::vector<std::string> out;
+  // Without constraint mode nothing was promised: the per-obstacle lines say "(entered)".
+  const bool constraints = scenario.avoidance == AvoidanceMode::Constraints;
+  if (!constraints) return out;
+  const double margin = scenario.positionMpc.safetyMargin;
+  char text[256];
+  for (size_t i = 0; i < summary.minClearancePerObstacle.size() && i < scenario.obstacles.size(); ++i) {
+    const double c = summary.minClearancePerObstacle[i];
+    const double t = i < summary.minClearanceTimes.size() ? summary.minClearanceTimes[i] : 0.0;
+    const char* shape = toString(scenario.obstacles[i].shape);
+    if (c < 0.0) {
+      std::snprintf(text, sizeof text, "obstacles[%zu] (%s): the flown path entered it by %.1f cm at t = %.1f s, which constraint mode is to keep it out of",
+                    i, shape, -100.0 * c, t);
+    } else if (c < 0.5 * margin) {
+      std::snprintf(text, sizeof text,
+                    "obstacles[%zu] (%s): the flown path kept only %.1f cm of the %.1f cm safety margin at t = %.1f s", i,
+                    shape, 100.0 * c, 100.0 * margin, t);
+    } else {
+      continue;
+    }
+    out.push_back(text);
+  }
+  return out;
 }
 
 std::string formatSummary(const Scenario& scenario, const RunSummary& s) {
@@ -153,6 +185,7 @@ std::string formatSummary(const Scenario& scenario, const RunSummary& s) {
   }
   std::snprintf(line, sizeof line, "collision: %s\n", s.collision ? "YES" : "no");
   add(line);
+  for (const std::string& breach : s.breaches) out += "warning: " + breach + "\n";
   for (size_t i = 0; i < s.minClearancePerObstacle.size(); ++i) {
     std::snprintf(line, sizeof line, "  obstacle %zu (%s): min clearance %+.4f m%s\n", i + 1,
                   toString(scenario.obstacles[i].shape), s.minClearancePerObstacle[i],

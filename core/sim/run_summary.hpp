@@ -38,6 +38,10 @@ struct RunSummary {
   double marginMedian = 0.0;  // over the samples with a margin (the first ones carry the prior's)
   // What the scenario was warned of before it flew (core/io/avoidance_check.hpp), by name.
   std::vector<std::string> warnings;
+  // What constraint mode promised and the flown path did not keep, by name, after it flew
+  // (continuousPathBreaches): each obstacle it entered, and each whose margin it used more than half of.
+  std::vector<std::string> breaches;
+  std::vector<double> minClearanceTimes;  // s, when each obstacle's least clearance was reached
   // Why the run failed, "" when it did not: the state or the controls turned non-finite (NaN or
   // infinite), e.g. "the vehicle's velocity became NaN at t = 3.2 s". A failed run has no
   // collision verdict: its figures after that sample mean nothing.
@@ -58,6 +62,14 @@ double progressAlong(const std::vector<Vec3>& waypoints, const Vec3& p);
 
 RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord>& records,
                         double wallSeconds);
+
+// In constraint mode, the breaches of a summary's clearances (RunSummary::breaches), e.g.
+// "obstacles[1] (cylinder): the flown path entered it by 4.1 cm at t = 12.3 s, which constraint mode
+// is to keep it out of"; none in the other modes, which promise nothing.
+// Constraint mode's margin covers the attitude lag and the path's bow between the prediction's
+// chords (docs/continuous-path.md); a path that used more than half of it is out of what the design
+// accounts for, and is named too.
+std::vector<std::string> continuousPathBreaches(const Scenario& scenario, const RunSummary& summary);
 std::string formatSummary(const Scenario& scenario, const RunSummary& summary);
 
 // A study's summaries as CSV, one row per run: the label columns (a run's name, or the values of

@@ -24,11 +24,16 @@ using namespace mpc;
 
 namespace {
 
+// At most one draw in this many may break constraint mode's promise (named after it flew).
+constexpr int kBreachShare = 10;
+
 // One draw of the ranges: k1 1-10, Q1 0.5-40, S1 0.1-5, alpha1 0.1-0.9, lambda 0.5-3,
-// alpha2 0.05-0.5, speed 0.3-2 m/s; everything else the paper's scenario, constraint mode.
-Scenario draw(std::mt19937_64& rng) {
+// alpha2 0.05-0.5, speed 0.3-2 m/s (or `speeds`); everything else `base` (by default the paper's
+// scenario), constraint mode.
+Scenario draw(std::mt19937_64& rng, const Scenario& base = paperScenario(), double slowest = 0.3, double fastest = 2,
+              LagModel lagModel = LagModel::Filtered) {
   auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
-  Scenario s = paperScenario();
+  Scenario s = base;
   s.avoidance = AvoidanceMode::Constraints;
   s.positionMpc.k1 = uniform(1, 10);
   for (int i = 0; i < 6; ++i) s.positionMpc.Q(i) = uniform(0.5, 40);
@@ -36,12 +41,12 @@ Scenario draw(std::mt19937_64& rng) {
   s.positionMpc.alpha = uniform(0.1, 0.9);
   s.attitudeMpc.lambda = uniform(0.5, 3);
   s.attitudeMpc.alpha = uniform(0.05, 0.5);
-  s.reference.speed = uniform(0.3, 2);
+  s.reference.speed = uniform(slowest, fastest);
   if (const char* lag = std::getenv("MPC_RANDOM_SETTINGS_LAG")) {
     for (LagModel m : {LagModel::None, LagModel::Held, LagModel::Decaying, LagModel::Filtered})
       if (std::string(lag) == toString(m)) s.positionMpc.lagModel = m;
   } else {
-    s.positionMpc.lagModel = LagModel::Filtered;
+    s.positionMpc.lagModel = lagModel;
   }
   return s;
 }
@@ -87,4 +92,56 @@ TEST(RandomSettings, EveryDrawKeepsClearOrIsWarnedOfByName) {
     }
   }
   EXPECT_LE(warned, count / 10);
+}
+
+namespace {
+
+// Whether `text` names obstacle i as the summaries and warnings do ("obstacles[i]").
+bool names(const std::vector<std::string>& lines, size_t i) {
+  const std::string name = "obstacles[" + std::to_string(i) + "]";
+  for (const std::string& line : lines)
+    if (line.find(name) != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
+
+// The same draws at a mission's speeds, 5-15 m/s, on the 80 m line past five small spheres and
+// poles (fast-field-10ms.json, its lag model: the default), over several seeds: every obstacle the
+// continuous path entered is named, before the flight (too fast to avoid) or in the summary after
+// it (a breach of constraint mode's promise), never silent; and few draws need the after-the-fact
+// warning (2 of these 120 with the default, 1 with "filtered"; MPC_RANDOM_SETTINGS_SEEDS, _COUNT,
+// _LAG fly others).
+TEST(RandomSettings, AtMissionSpeedsEveryEntryIsNamed) {
+  const ScenarioLoadResult loaded = loadScenarioFile(std::string(MPC_SOURCE_DIR) + "/resources/scenarios/fast-field-10ms.json");
+  ASSERT_TRUE(loaded.ok) << loaded.error;
+  const int count = std::atoi(environment("MPC_RANDOM_SETTINGS_COUNT", "40"));
+  const int seeds = std::atoi(environment("MPC_RANDOM_SETTINGS_SEEDS", "3"));
+  std::vector<RunRequest> requests;
+  for (int seed = 0; seed < seeds; ++seed) {
+    std::mt19937_64 rng(20261225 + seed);
+    for (int i = 0; i < count; ++i)
+      requests.push_back({std::to_string(seed) + "/" + std::to_string(i), draw(rng, loaded.scenario, 5, 15, loaded.scenario.positionMpc.lagModel)});
+  }
+  const std::vector<FinishedRun> runs = runBatch(requests, 0, nullptr, false);
+  int breached = 0, entered = 0, warned = 0;
+  for (const FinishedRun& run : runs) {
+    const RunSummary& s = run.summary;
+    ASSERT_TRUE(s.failure.empty()) << run.label << ": " << s.failure;
+    warned += !s.warnings.empty();
+    breached += !s.breaches.empty();
+    for (size_t i = 0; i < s.minClearancePerObstacle.size(); ++i) {
+      if (s.minClearancePerObstacle[i] >= 0.0) continue;
+      ++entered;
+      EXPECT_TRUE(names(s.warnings, i) || names(s.breaches, i))
+          << run.label << ": " << describe(run.scenario) << ": entered obstacles[" << i << "] unnamed";
+      EXPECT_TRUE(names(s.breaches, i)) << run.label << ": the summary does not name obstacles[" << i << "]";
+    }
+    if (!s.breaches.empty() || !s.warnings.empty())
+      std::printf("%s: %s | clearance %+.4f final %.3f warnings %zu breaches %zu%s%s\n", run.label.c_str(),
+                  describe(run.scenario).c_str(), s.minClearance(), s.finalTrackingError, s.warnings.size(),
+                  s.breaches.size(), s.breaches.empty() ? "" : ": ", s.breaches.empty() ? "" : s.breaches[0].c_str());
+  }
+  std::printf("%zu draws: %d warned before flying, %d breached (%d obstacles entered)\n", runs.size(), warned, breached, entered);
+  EXPECT_LE(breached, static_cast<int>(runs.size()) / kBreachShare);
 }
