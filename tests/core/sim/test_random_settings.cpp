@@ -6,8 +6,7 @@
 // Flown with position_mpc.lag_model "filtered" (the attitude loop's lag of every command in the
 // prediction, identified from the attitude MPC's settings): with the default "decaying" 4 of
 // these 40 draws collide and 1 diverges. The filtered model does not yet keep every seed's draws
-// clear (docs/continuous-path.md, "Random legal settings": 7 of 440 over 11 seeds), so this gate
-// is one seed; MPC_RANDOM_SETTINGS_SEED, _COUNT and _LAG (none/held/decaying/filtered) fly others,
+// clear (docs/attitude-lag.md: 10 of 520 over 13 seeds), so this gate is one seed; MPC_RANDOM_SETTINGS_SEED, _COUNT and _LAG (none/held/decaying/filtered) fly others,
 // _DUMP=DIR saves each failing draw as a scenario file for mpc-sim.
 #include <gtest/gtest.h>
 
