@@ -267,8 +267,9 @@ void PositionMpc::exogenousOffsets(Sample& s, double t, const PolylineReference&
   // sequence D it shifts every predicted state by the maps of U applied to D, and the tracking
   // part of the cost (not the S-term, which weighs u alone) couples U to it.
   s.firstOffset = firstJump;
-  // Filtered: the known sequence is the realised input's start, the last command plus its lag,
-  // fading as the filter takes over from it (the commands' own lag is in the model's maps).
+  // Filtered: the known sequence is the filter's own state, fading as the filter takes over from it
+  // (the commands' own lag is in the model's maps); the feed-forward's lag and what the filter
+  // misses of the measured realised input are known sequences of their own (filteredStart).
   Vec3 known = lag;
   const bool lagged = !model_.lagTime().isZero(0.0);
   if (lagged) {
