@@ -70,3 +70,6 @@ set_target_properties(test_file_lifecycle PROPERTIES AUTOMOC ON)
 target_link_libraries(test_file_lifecycle PRIVATE mpc_ui_test_support mpc_warnings)
 add_test(NAME ui_test_file_lifecycle COMMAND $<TARGET_FILE:test_file_lifecycle>)
 set_tests_properties(ui_test_file_lifecycle PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" LABELS gui TIMEOUT 240)
+# The plots' poll cost as a run grows (run by hand; figures in bench/RESULTS.md).
+add_executable(measure_plots_poll measure_plots_poll.cpp)
+target_link_libraries(measure_plots_poll PRIVATE mpc_ui mpc_warnings)

@@ -1,6 +1,8 @@
 // The live plots: after a few seconds of flight every series holds exactly the values of the
 // worker's records at the records' times, polling appends only what is new, a reset empties the
 // plots, and the export writes an image of them.
+#include <cmath>
+
 #include <QAction>
 #include <QComboBox>
 #include <QDockWidget>
@@ -27,6 +29,7 @@ class PlotsTest : public QObject {
   void exportWritesPng();
   void exportWritesSvg();
   void chartsWaitWhileTheCameraMoves();
+  void aLongRunShowsItsWindowWhileFlyingAndItsPeaksWhenWhole();
 
  private:
   // Flies at full speed until t >= `seconds`, then pauses and lets the plots catch up.
@@ -180,6 +183,57 @@ void PlotsTest::chartsWaitWhileTheCameraMoves() {
   QVERIFY(!plots_->held());
   QVERIFY(plots_->sampleCount() > before);  // caught up at once
   worker->pause();
+}
+
+// A series used to hold the whole run, and Qt Charts strokes all of it again on each append: at
+// five minutes of flight a poll took 100 ms of the GUI thread (bench/RESULTS.md). While flying, a
+// series now holds its window (and at most one more); shown whole, the run thinned to its envelope.
+void PlotsTest::aLongRunShowsItsWindowWhileFlyingAndItsPeaksWhenWhole() {
+  PlotsPanel panel;
+  panel.resize(340, 1200);
+  panel.show();
+  std::vector<mpc::SampleRecord> all;
+  double t = 0.0;
+  for (int poll = 0; poll < 1200; ++poll) {  // 600 s at Ts = 0.1 s, five samples a poll
+    std::vector<mpc::SampleRecord> batch(5);
+    for (mpc::SampleRecord& r : batch) {
+      r.t = t;
+      r.thrust = 9.81 + std::sin(0.7 * t);
+      r.minClearance = 1.0 + std::cos(0.3 * t);
+      t += 0.1;
+    }
+    batch[2].thrust = poll == 777 ? 40.0 : batch[2].thrust;  // one spike, a few minutes in
+    batch[3].minClearance = poll == 311 ? -0.25 : batch[3].minClearance;  // one brief collision
+    panel.appendRecords(batch);
+    all.insert(all.end(), batch.begin(), batch.end());
+    if (poll % 100 == 99) {
+      const QLineSeries* thrust = panel.series("thrust");
+      const auto* x = static_cast<const QValueAxis*>(panel.chartView("thrust")->chart()->axes(Qt::Horizontal).front());
+      QVERIFY2(thrust->count() <= static_cast<int>(2 * PlotsPanel::kWindow / 0.1) + 30,
+               qPrintable(QStringLiteral("%1 points at t = %2 s").arg(thrust->count()).arg(t)));
+      QCOMPARE(thrust->at(thrust->count() - 1).x(), all.back().t);  // the newest sample is drawn
+      QVERIFY(thrust->at(0).x() <= x->min());                     // the curve enters from the edge
+      QCOMPARE(thrust->at(thrust->count() - 1).y(), all.back().thrust);
+    }
+  }
+  panel.setFinished(true);
+  for (const char* name : {"thrust", "clearance", "error_norm"}) {
+    const QLineSeries* s = panel.series(QLatin1String(name));
+    QVERIFY2(s->count() >= 800 && s->count() <= 1601, qPrintable(QStringLiteral("%1: %2").arg(name).arg(s->count())));
+    QCOMPARE(s->at(0).x(), all.front().t);
+    QCOMPARE(s->at(s->count() - 1).x(), all.back().t);
+  }
+  double top = -1e9, least = 1e9;
+  for (const QPointF& p : panel.series("thrust")->points()) top = std::max(top, p.y());
+  for (const QPointF& p : panel.series("clearance")->points()) least = std::min(least, p.y());
+  QCOMPARE(top, 40.0);     // the spike survives the thinning
+  QCOMPARE(least, -0.25);  // and so does the collision
+  // Flying again (a new run): the window again, from its own samples.
+  panel.clear();
+  panel.setFinished(false);
+  QCOMPARE(panel.series("thrust")->count(), 0);
+  panel.appendRecords(std::vector<mpc::SampleRecord>(all.begin(), all.begin() + 50));
+  QCOMPARE(panel.series("thrust")->count(), 50);
 }
 
 MPC_UI_TEST_MAIN(PlotsTest)

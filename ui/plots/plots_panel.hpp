@@ -107,7 +107,24 @@ class PlotsPanel : public QWidget {
   void paintStack(QPainter* painter) const;
   QSize stackSize() const;
 
+  // A recorded quantity of the live run: every point is kept here, and its series shows what the
+  // time axis shows. Qt Charts strokes a series' whole path again on each append (its hover
+  // shape), so a series holding the whole run made each poll cost in proportion to the run's
+  // length; it holds at most two windows while running, and the whole run thinned to kMaxShown
+  // points once it is shown whole (finished or replayed).
+  struct Trace {
+    QLineSeries* series = nullptr;
+    QList<QPointF> points;
+    qsizetype shownFrom = 0, shownTo = 0;  // points[shownFrom, shownTo) are in the series (unthinned)
+    bool shownWhole = false;
+  };
+  static constexpr qsizetype kMaxShown = 1600;  // a few points per pixel column of a dock-wide chart
+  static QList<QPointF> thinned(const QList<QPointF>& points, qsizetype most);
+  Trace& trace(const char* name);
+  void showTraces();
+
   std::vector<Chart> charts_;
+  std::vector<Trace> traces_;
   std::vector<QChartView*> views_;
   std::vector<QLineSeries*> series_;
   QLineSeries* uMin_[3] = {nullptr, nullptr, nullptr};
