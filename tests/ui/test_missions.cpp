@@ -5,6 +5,7 @@
 #include <QComboBox>
 #include <QFile>
 #include <QLabel>
+#include <QStatusBar>
 #include <QTemporaryDir>
 
 #include <QAction>
@@ -50,8 +51,16 @@ void MissionsTest::importShowsTheMissionAndThePointerOnTheGlobe() {
   QCOMPARE(s.avoidance, mpc::AvoidanceMode::Constraints);
   QVERIFY(w->document()->filePath().isEmpty());  // Save must not write JSON over the .plan
   QVERIFY(w->windowTitle().contains("inclusion-polygon.plan"));
+  // Its reference runs beyond its own fence: the status bar says so as soon as it is set, before the
+  // mission's name (at 1400 px, beside the import's message, there is room for one of them).
+  auto* warning = w->statusBar()->findChild<FitLabel*>("setupWarningsLabel");
+  QTRY_VERIFY2(warning->isVisible() && warning->text().startsWith(QStringLiteral("\u26A0 reference.waypoints")),
+               qPrintable(warning->text()));
+  QVERIFY2(warning->toolTip().contains("beyond boundaries[0]"), qPrintable(warning->toolTip()));
+  w->statusBar()->clearMessage();  // as when the import's message times out
   QTRY_VERIFY2(m->missionLabel()->isVisible() && m->missionLabel()->fullText().contains("inclusion-polygon.plan"),
            qPrintable(m->missionLabel()->fullText()));
+  QVERIFY(warning->isVisible());
   // The import warns of its waypoint outside its own fence (the fence is enforced in constraint mode).
   QVERIFY2(m->missionLabel()->toolTip().contains("outside the inclusion fence"), qPrintable(m->missionLabel()->toolTip()));
   QVERIFY(m->originLabel()->fullText().contains("47.397742"));

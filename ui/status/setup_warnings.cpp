@@ -14,6 +14,9 @@ namespace {
 // A drag changes the document at the mouse's rate; the check walks every segment against every
 // obstacle and fence, so it runs once the edits pause this long.
 constexpr int kDebounceMs = 120;
+// A fence's headline names two waypoints, a distance and the boundary: held to this, so that the
+// field leaves the bar room for the flight's own fields (the tooltip has it whole).
+constexpr qsizetype kHeadlineChars = 44;
 }  // namespace
 
 SetupWarnings::SetupWarnings(ScenarioDocument* document, QStatusBar* bar) : QObject(bar), document_(document) {
@@ -36,7 +39,14 @@ SetupWarnings::SetupWarnings(ScenarioDocument* document, QStatusBar* bar) : QObj
 
 QString SetupWarnings::fieldText(const QStringList& warnings) {
   if (warnings.isEmpty()) return {};
-  QString text = QStringLiteral("\u26A0 ") + warnings.front();
+  // The headline, "what: the problem", without the figures after it: the field shares the bar
+  // with the mission's own note, and the tooltip has every line whole.
+  const QString& first = warnings.front();
+  const qsizetype what = first.indexOf(QStringLiteral(": "));
+  const qsizetype problem = what < 0 ? -1 : first.indexOf(QStringLiteral(": "), what + 2);
+  QString headline = problem < 0 ? first : first.left(problem);
+  if (headline.size() > kHeadlineChars) headline = headline.left(kHeadlineChars - 1) + QChar(0x2026);
+  QString text = QStringLiteral("\u26A0 ") + headline;
   if (warnings.size() > 1) text += tr(" (+%1 more)").arg(warnings.size() - 1);
   return text;
 }
@@ -47,8 +57,7 @@ void SetupWarnings::refresh() {
   if (warnings == warnings_) return;
   warnings_ = warnings;
   // The field shows the first line; its tooltip every line, then what the field means.
-  label_->setMeaning(warnings_.size() > 1 ? warnings_.mid(1).join(QLatin1Char('\n')) + QStringLiteral("\n\n") + meaning_
-                                          : meaning_);
+  label_->setMeaning(warnings_.join(QLatin1Char('\n')) + QStringLiteral("\n\n") + meaning_);
   label_->setFullText(fieldText(warnings_));
 }
 

@@ -23,7 +23,7 @@ class SetupWarnings : public QObject {
 
   const QStringList& warnings() const { return warnings_; }
   FitLabel* label() const { return label_; }
-  // "⚠ obstacles[0]: too fast to avoid … (+1 more)"; empty without warnings.
+  // "⚠ obstacles[0]: too fast to avoid (+1 more)": the first line's headline; empty without warnings.
   static QString fieldText(const QStringList& warnings);
 
  private:
