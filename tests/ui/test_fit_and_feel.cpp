@@ -314,7 +314,7 @@ void FitAndFeelTest::aSettingTooFastToAvoidIsNamedInTheStatusBar() {
   QVERIFY2(field->fullText().isEmpty() && !field->isVisible(), qPrintable(field->fullText()));  // seen from afar: nothing to say
   QVERIFY(window_->document()->setSettings({{"detection_range", 2.0}}, QStringLiteral("detection range")));
   QTRY_VERIFY_WITH_TIMEOUT(field->fullText().contains("obstacles[0]: too fast to avoid"), 2000);
-  QVERIFY(field->fullText().contains("detection_range 2 m"));
+  QVERIFY(field->toolTip().contains("more than detection_range 2 m"));  // the whole line, figures and all
   test::settle(*window_, 100);
   QVERIFY(field->isVisible());
   QVERIFY(bar->findChild<FitLabel*>("clearanceLabel")->isVisible());
