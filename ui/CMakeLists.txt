@@ -93,6 +93,7 @@ add_library(mpc_ui STATIC
   panels/wheel_guard.cpp
   plots/plots_panel.hpp
   plots/plots_panel.cpp
+  plots/plots_panel_traces.cpp
   compare/run_library.hpp
   compare/run_library.cpp
   compare/batch_runner.hpp
