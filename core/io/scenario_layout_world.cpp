@@ -60,6 +60,11 @@ void describeBoundaries(Visitor& v, std::vector<Boundary>& boundaries) {
            [&](Key vertex, std::size_t, Eigen::Vector2d& p) { v.dataNumbers(vertex, p.data(), 2, coordinate); });
       v.require(b.vertices.size() >= 3, "vertices",
                 "need at least 3 vertices (got " + std::to_string(b.vertices.size()) + ")");
+      // A crossing fence has no inside to keep the vehicle in (the planner's corner drag meets this).
+      if (b.vertices.size() >= 3) {
+        const std::string problem = polygonProblem(b.vertices);
+        v.require(problem.empty(), "vertices", problem);
+      }
     });
   });
 }

@@ -3,6 +3,7 @@
 // shaded in the view and the mission table's rows. Driven through the real event path (mouse and
 // keys on the 3D view, typing in the panel), each edit undone through the document's history.
 #include <QCheckBox>
+#include <QItemSelectionModel>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QSignalSpy>
@@ -10,12 +11,14 @@
 #include <QUndoStack>
 #include <osg/ComputeBoundsVisitor>
 
+#include "core/plant/shapes.hpp"
 #include "ui/model/scenario_document.hpp"
 #include "ui/table/mission_table.hpp"
 #include "ui/table/mission_table_model.hpp"
 #include "ui/view/draw_polygon_mode.hpp"
 #include "ui/view/estimate_layer.hpp"
 #include "ui/view/fence_layer.hpp"
+#include "ui/view/sketch_layer.hpp"
 #include "ui/panels/param_row.hpp"
 #include "ui/panels/setting_field.hpp"
 #include "ui/panels/side_panel.hpp"
@@ -38,6 +41,8 @@ void typeInto(ParamRow* row, const QString& text) {
 
 // An L-shaped footprint (non-convex) in the paper scenario's free corner, counter-clockwise.
 const std::vector<Eigen::Vector2d> kL = {{-3, -3}, {1, -3}, {1, -1}, {-1, -1}, {-1, 1}, {-3, 1}};
+// A fence around the paper scenario's path, counter-clockwise.
+const std::vector<Eigen::Vector2d> kSquare = {{-1, -1}, {9, -1}, {9, 9}, {-1, 9}};
 
 QPointF at(SceneView* view, const Eigen::Vector2d& xy) {
   const std::optional<QPointF> p = view->project(mpc::Vec3(xy.x(), xy.y(), view->editPlaneZ()));
@@ -58,11 +63,20 @@ class WorldEditingTest : public QObject {
   void drawingCancelledByEscAndSelfCrossingRefused();
   void dragPrismCornerIsOneUndoStep();
   void drawFenceClosedByEnter();
+  void selectFenceByItsOutlineAndDragACornerOneUndoStep();
+  void fenceCornerThatWouldCrossIsRefusedWithTheEdgesNamed();
+  void fenceSelectedByItsWallOrFromTheTableAndDeleted();
   void fenceDrawnAsTranslucentWalls();
   void missionTableListsBoxesPrismsAndFences();
   void prismsAndBoxesGetMarginShells();
 
  private:
+  // The paper scenario with the fence kSquare around its path.
+  void openWithSquareFence() {
+    mpc::Scenario s = test::paperScenario();
+    s.boundaries.push_back(mpc::Boundary{kSquare});
+    doc_->replace(s, QString());
+  }
   std::unique_ptr<MainWindow> window_;
   SceneView* view_ = nullptr;
   ScenarioDocument* doc_ = nullptr;
@@ -246,12 +260,120 @@ void WorldEditingTest::drawFenceClosedByEnter() {
   QCOMPARE(doc_->scenario().obstacles.size(), size_t(2));
   for (size_t k = 0; k < square.size(); ++k)
     QVERIFY((doc_->scenario().boundaries[0].vertices[k] - square[k]).norm() < kTolerance);
+  QCOMPARE(doc_->selectedBoundary(), 0);  // the new fence, its corners ready to drag
+  QCOMPARE(view_->content().sketch().corners().size(), square.size());
   doc_->undoStack()->undo();
   QVERIFY(doc_->scenario().boundaries.empty());
+  QCOMPARE(doc_->selectedBoundary(), -1);
+  QVERIFY(view_->content().sketch().corners().empty());
+}
+
+void WorldEditingTest::selectFenceByItsOutlineAndDragACornerOneUndoStep() {
+  openWithSquareFence();
+  view_->viewTop();
+  view_->setTool(SceneView::Tool::SelectMove);
+  test::settle(*window_);
+  // From above a wall is its outline: a click beside the north edge's middle (3 px off) selects it.
+  QSignalSpy messages(view_, &SceneView::statusMessage);
+  test::click(view_, at(view_, {4, 9}) + QPointF(0, 3));
+  QCOMPARE(doc_->selectedBoundary(), 0);
+  QCOMPARE(doc_->selectedObstacle(), -1);
+  QVERIFY(!messages.isEmpty());
+  QVERIFY2(messages.back().at(0).toString().startsWith(QStringLiteral("Fence #1: 4 corners")),
+           qPrintable(messages.back().at(0).toString()));
+  QCOMPARE(view_->content().sketch().corners().size(), kSquare.size());
+  // A click on empty ground inside it clears the selection (a fence is not a solid).
+  test::click(view_, at(view_, {4, 0}));
+  QCOMPARE(doc_->selectedBoundary(), -1);
+  test::click(view_, at(view_, {9, 4}));
+  QCOMPARE(doc_->selectedBoundary(), 0);
+
+  // Corner 3 (9, 9) dragged out to (11, 10): one undo step, the others stay.
+  const int steps = doc_->undoStack()->count();
+  test::drag(view_, at(view_, kSquare[2]), at(view_, {11, 10}), 10);
+  const mpc::Boundary& b = doc_->scenario().boundaries[0];
+  QVERIFY2((b.vertices[2] - Eigen::Vector2d(11, 10)).norm() < kTolerance,
+           qPrintable(QStringLiteral("%1 %2").arg(b.vertices[2].x()).arg(b.vertices[2].y())));
+  for (size_t k : {0, 1, 3}) QCOMPARE(b.vertices[k], kSquare[k]);
+  QCOMPARE(doc_->undoStack()->count(), steps + 1);
+  QCOMPARE(doc_->undoStack()->undoText(), QStringLiteral("Change corner 3 of fence #1"));
+  QCOMPARE(doc_->selectedBoundary(), 0);  // still selected: the next corner can follow
+  QVERIFY(messages.back().at(0).toString().startsWith(QStringLiteral("Fence #1: 4 corners")));
+  doc_->undoStack()->undo();
+  QCOMPARE(doc_->scenario().boundaries[0].vertices, kSquare);
+}
+
+void WorldEditingTest::fenceCornerThatWouldCrossIsRefusedWithTheEdgesNamed() {
+  openWithSquareFence();
+  view_->viewTop();
+  doc_->selectBoundary(0);
+  test::settle(*window_);
+  // In the fence tool too (nothing being drawn, a press on a corner drags it): corner 1 (-1, -1)
+  // pulled across the north edge to (5, 12) would make edge 0 cross edge 2.
+  view_->setTool(SceneView::Tool::DrawFence);
+  QSignalSpy refusals(doc_, &ScenarioDocument::editRefused);
+  const int steps = doc_->undoStack()->count();
+  test::drag(view_, at(view_, kSquare[0]), at(view_, {5, 12}), 12);
+  QVERIFY(!refusals.isEmpty());
+  const QString said = refusals.back().at(0).toString();
+  QVERIFY2(said.contains(QStringLiteral("corner 1 of fence #1 refused")) && said.contains(QStringLiteral("edges 0 and 2 cross")),
+           qPrintable(said));
+  // The corner waits where it last was legal, short of the north edge; the fence never crossed.
+  const mpc::Boundary& b = doc_->scenario().boundaries[0];
+  QVERIFY(b.vertices[0] != kSquare[0]);
+  QVERIFY2(b.vertices[0].y() < 9.0, qPrintable(QString::number(b.vertices[0].y())));
+  QVERIFY(mpc::polygonProblem(b.vertices).empty());
+  QCOMPARE(doc_->undoStack()->count(), steps + 1);
+  QVERIFY(view_->activeMode() && static_cast<DrawPolygonMode*>(view_->activeMode())->corners().empty());
+  doc_->undoStack()->undo();
+  QCOMPARE(doc_->scenario().boundaries[0].vertices, kSquare);
+}
+
+void WorldEditingTest::fenceSelectedByItsWallOrFromTheTableAndDeleted() {
+  openWithSquareFence();
+  view_->viewIso();
+  view_->setTool(SceneView::Tool::SelectMove);
+  test::settle(*window_);
+  // The south wall's middle, 2 m above the edit plane: the ray meets the wall itself.
+  const std::optional<QPointF> wall = view_->project(mpc::Vec3(4.0, -1.0, view_->editPlaneZ() - 2.0));
+  QVERIFY(wall);
+  QCOMPARE(view_->pickObject(*wall, false).kind, PickTarget::Kind::Fence);
+  test::click(view_, *wall);
+  QCOMPARE(doc_->selectedBoundary(), 0);
+  test::settle(*window_);
+  test::saveShot(view_->grabFramebuffer(), QStringLiteral("fence_selected"));
+  // A sphere in front of or behind a wall is still the sphere's: the walls are picked last.
+  const std::optional<QPointF> sphere = view_->project(doc_->scenario().obstacles[0].center);
+  QCOMPARE(view_->pickObject(*sphere, false).kind, PickTarget::Kind::Obstacle);
+
+  // From the mission table's fence list: the row selects the fence, the view shows its corners.
+  doc_->clearSelection();
+  MissionTable* table = window_->missionTable();
+  table->fenceTable()->selectRow(0);
+  QCOMPARE(doc_->selectedBoundary(), 0);
+  QCOMPARE(view_->content().sketch().corners().size(), kSquare.size());
+  // Selecting in the view selects the row; another kind clears it.
+  doc_->selectObstacle(1);
+  QVERIFY(!table->fenceTable()->selectionModel()->hasSelection());
+  doc_->selectBoundary(0);
+  QVERIFY(table->fenceTable()->selectionModel()->isRowSelected(0, QModelIndex()));
+  // Delete in the view removes the selected fence, one undo step.
+  view_->setFocus();
+  QTest::keyClick(view_, Qt::Key_Delete);
+  QVERIFY(doc_->scenario().boundaries.empty());
+  QCOMPARE(doc_->selectedBoundary(), -1);
+  doc_->undoStack()->undo();
+  QCOMPARE(doc_->scenario().boundaries.size(), size_t(1));
 }
 
 void WorldEditingTest::fenceDrawnAsTranslucentWalls() {
-  // A wall's middle, seen from the side at an angle: greener with the fence than without it.
+  // A wall's middle, seen from the side at an angle: greener with the fence than without it. The
+  // view fits the fences too: "without" is the same fence under a ceiling 1 m above the edit
+  // plane, its walls below the point looked at, in the same view.
+  mpc::Scenario low = doc_->scenario();
+  low.boundaries.push_back(mpc::Boundary{kSquare});
+  low.environment.ceiling = -view_->editPlaneZ() + 1.0;
+  doc_->replace(low, QString());
   view_->viewIso();
   test::settle(*window_);
   const mpc::Vec3 wallMiddle(4.0, -1.0, view_->editPlaneZ() - 2.0);  // 2 m above the plane, on the south edge
@@ -271,9 +393,8 @@ void WorldEditingTest::fenceDrawnAsTranslucentWalls() {
     return sum / n;
   };
   const double without = greenness();
-  mpc::Scenario s = doc_->scenario();
-  s.boundaries.push_back(mpc::Boundary{{{-1, -1}, {9, -1}, {9, 9}, {-1, 9}}});
-  doc_->replace(s, QString());
+  test::saveShot(view_->grabFramebuffer(), QStringLiteral("fence_walls_without"));
+  openWithSquareFence();
   view_->viewIso();
   test::settle(*window_);
   QCOMPARE(view_->project(wallMiddle).value_or(QPointF()), *p);  // the same view

@@ -91,7 +91,7 @@ bool ScenarioDocument::commit(const QString& text, unsigned changes, const mpc::
     emit editRefused(QStringLiteral("%1 refused: %2").arg(text, QString::fromStdString(invalid)));
     return false;
   }
-  undoStack_->push(new ScenarioEditCommand(this, text, changes, scenario_, {selectedObstacle_, selectedWaypoint_},
+  undoStack_->push(new ScenarioEditCommand(this, text, changes, scenario_, this->selection(),
                                            next, selection, gesture_));
   return true;
 }
@@ -101,9 +101,12 @@ void ScenarioDocument::apply(const mpc::Scenario& scenario, Selection selection,
   // The selection may have moved on since the command was recorded: keep only what still exists.
   if (!validObstacle(selection.obstacle)) selection.obstacle = -1;
   if (!validWaypoint(selection.waypoint)) selection.waypoint = -1;
-  const bool selectionMoved = selection.obstacle != selectedObstacle_ || selection.waypoint != selectedWaypoint_;
+  if (!validBoundary(selection.boundary)) selection.boundary = -1;
+  const bool selectionMoved = selection.obstacle != selectedObstacle_ || selection.waypoint != selectedWaypoint_ ||
+                              selection.boundary != selectedBoundary_;
   selectedObstacle_ = selection.obstacle;
   selectedWaypoint_ = selection.waypoint;
+  selectedBoundary_ = selection.boundary;
   emit changed(ChangeSet{changes, false});
   if (changes & Reference) emit referenceChanged();
   if (changes & Obstacles) emit obstaclesChanged();
@@ -126,6 +129,10 @@ bool ScenarioDocument::validObstacle(int index) const {
   return index >= 0 && index < static_cast<int>(scenario_.obstacles.size());
 }
 
+bool ScenarioDocument::validBoundary(int index) const {
+  return index >= 0 && index < static_cast<int>(scenario_.boundaries.size());
+}
+
 void ScenarioDocument::replace(const mpc::Scenario& scenario, const QString& filePath, const QString& displayName) {
   // Commands hold scenarios of the old document: none of them applies to the new one.
   undoStack_->clear();
@@ -136,6 +143,7 @@ void ScenarioDocument::replace(const mpc::Scenario& scenario, const QString& fil
   displayName_ = displayName;
   selectedObstacle_ = -1;
   selectedWaypoint_ = -1;
+  selectedBoundary_ = -1;
   emit changed(ChangeSet{0, true});
   emit scenarioReplaced();
   emit selectionChanged();
@@ -165,7 +173,7 @@ bool ScenarioDocument::insertWaypoint(int index, const mpc::Vec3& p) {
   index = std::clamp(index, 0, static_cast<int>(w.size()));
   mpc::insertWaypoint(next.reference, static_cast<size_t>(index), p);  // its hold and speed stay in step
   if (!segmentsOk(w, static_cast<size_t>(index))) return false;
-  Selection selection{selectedObstacle_, selectedWaypoint_};
+  Selection selection = this->selection();
   if (selection.waypoint >= index) ++selection.waypoint;
   return commit(QStringLiteral("Insert waypoint #%1").arg(index + 1), Reference, next, selection);
 }
@@ -184,7 +192,7 @@ bool ScenarioDocument::removeWaypoint(int index) {
   if (!validWaypoint(index) || static_cast<int>(scenario_.reference.waypoints.size()) <= kMinWaypoints) return false;
   mpc::Scenario next = scenario_;
   mpc::removeWaypoint(next.reference, static_cast<size_t>(index));
-  Selection selection{selectedObstacle_, selectedWaypoint_};
+  Selection selection = this->selection();
   if (selection.waypoint == index)
     selection.waypoint = -1;
   else if (selection.waypoint > index)
@@ -228,7 +236,8 @@ bool ScenarioDocument::removeWaypoints(std::vector<int> indices) {
   const auto& w = next.reference.waypoints;
   for (size_t i = 0; i < w.size(); ++i)
     if (!segmentsOk(w, i)) return false;
-  const Selection selection{selectedObstacle_, indexAfterRemoval(selectedWaypoint_, indices)};
+  Selection selection = this->selection();
+  selection.waypoint = indexAfterRemoval(selectedWaypoint_, indices);
   return commit(QStringLiteral("Delete %1").arg(countedName(indices, QStringLiteral("waypoint"), QStringLiteral("waypoints"))),
                 Reference, next, selection);
 }
@@ -254,7 +263,7 @@ std::vector<int> ScenarioDocument::duplicateWaypoints(std::vector<int> indices) 
     if (!segmentsOk(next.reference.waypoints, i)) return {};
     if (copy[i]) copies.push_back(static_cast<int>(i));
   }
-  Selection selection{selectedObstacle_, selectedWaypoint_};
+  Selection selection = this->selection();
   if (selection.waypoint >= 0)  // the same waypoint, wherever the copies pushed it
     for (size_t i = 0, original = 0; i < copy.size(); ++i)
       if (!copy[i] && static_cast<int>(original++) == selectedWaypoint_) {
@@ -299,10 +308,20 @@ int ScenarioDocument::addBoundary(const mpc::Boundary& boundary) {
 }
 
 bool ScenarioDocument::removeBoundary(int index) {
-  if (index < 0 || index >= static_cast<int>(scenario_.boundaries.size())) return false;
+  if (!validBoundary(index)) return false;
   mpc::Scenario next = scenario_;
   next.boundaries.erase(next.boundaries.begin() + index);
-  return commit(QStringLiteral("Delete fence #%1").arg(index + 1), Boundaries, next);
+  Selection selection = this->selection();
+  selection.boundary = indexAfterRemoval(selectedBoundary_, {index});
+  return commit(QStringLiteral("Delete fence #%1").arg(index + 1), Boundaries, next, selection);
+}
+
+bool ScenarioDocument::setBoundary(int index, const mpc::Boundary& boundary, const QString& what) {
+  if (!validBoundary(index)) return false;
+  if (scenario_.boundaries[static_cast<size_t>(index)] == boundary) return true;
+  mpc::Scenario next = scenario_;
+  next.boundaries[static_cast<size_t>(index)] = boundary;
+  return commit(QStringLiteral("Change %1 of fence #%2").arg(what).arg(index + 1), Boundaries, next);
 }
 
 void ScenarioDocument::setObstacle(int index, const mpc::Obstacle& obstacle, const QString& what) {
@@ -330,7 +349,7 @@ bool ScenarioDocument::removeObstacle(int index) {
   const QString text = QStringLiteral("Delete %1").arg(obstacleName(index));
   mpc::Scenario next = scenario_;
   next.obstacles.erase(next.obstacles.begin() + index);
-  Selection selection{selectedObstacle_, selectedWaypoint_};
+  Selection selection = this->selection();
   if (selection.obstacle == index)
     selection.obstacle = -1;
   else if (selection.obstacle > index)
@@ -345,7 +364,8 @@ bool ScenarioDocument::removeObstacles(std::vector<int> indices) {
                                            : QStringLiteral("Delete %1 obstacles").arg(indices.size());
   mpc::Scenario next = scenario_;
   for (auto i = indices.rbegin(); i != indices.rend(); ++i) next.obstacles.erase(next.obstacles.begin() + *i);
-  const Selection selection{indexAfterRemoval(selectedObstacle_, indices), selectedWaypoint_};
+  Selection selection = this->selection();
+  selection.obstacle = indexAfterRemoval(selectedObstacle_, indices);
   return commit(text, Obstacles, next, selection);
 }
 
@@ -422,27 +442,33 @@ bool ScenarioDocument::setSettings(const std::vector<std::pair<std::string, doub
   return commit(QStringLiteral("Change %1").arg(what), changes, next);
 }
 
-void ScenarioDocument::selectObstacle(int index) {
-  if (!validObstacle(index)) index = -1;
-  if (index == selectedObstacle_ && (index < 0 || selectedWaypoint_ < 0)) return;
-  selectedObstacle_ = index;
-  if (index >= 0) selectedWaypoint_ = -1;
+void ScenarioDocument::select(Selection next) {
+  if (next.obstacle == selectedObstacle_ && next.waypoint == selectedWaypoint_ && next.boundary == selectedBoundary_) return;
+  selectedObstacle_ = next.obstacle;
+  selectedWaypoint_ = next.waypoint;
+  selectedBoundary_ = next.boundary;
   emit selectionChanged();
+}
+
+// Selecting none of one kind leaves a selection of another kind as it is.
+void ScenarioDocument::selectObstacle(int index) {
+  Selection next = selection();
+  next.obstacle = -1;
+  select(validObstacle(index) ? Selection{index, -1, -1} : next);
 }
 
 void ScenarioDocument::selectWaypoint(int index) {
-  if (!validWaypoint(index)) index = -1;
-  if (index == selectedWaypoint_ && (index < 0 || selectedObstacle_ < 0)) return;
-  selectedWaypoint_ = index;
-  if (index >= 0) selectedObstacle_ = -1;
-  emit selectionChanged();
+  Selection next = selection();
+  next.waypoint = -1;
+  select(validWaypoint(index) ? Selection{-1, index, -1} : next);
 }
 
-void ScenarioDocument::clearSelection() {
-  if (selectedObstacle_ < 0 && selectedWaypoint_ < 0) return;
-  selectedObstacle_ = -1;
-  selectedWaypoint_ = -1;
-  emit selectionChanged();
+void ScenarioDocument::selectBoundary(int index) {
+  Selection next = selection();
+  next.boundary = -1;
+  select(validBoundary(index) ? Selection{-1, -1, index} : next);
 }
+
+void ScenarioDocument::clearSelection() { select({}); }
 
 }  // namespace mpcui

@@ -85,6 +85,8 @@ class ScenarioDocument : public QObject {
   // a polygon (fewer than 3 corners, crossing edges).
   int addBoundary(const mpc::Boundary& boundary);  // appended; returns its index, or -1 when refused
   bool removeBoundary(int index);
+  // Replaces fence `index` (a corner dragged), named "Change `what` of fence #n"; false when refused.
+  bool setBoundary(int index, const mpc::Boundary& boundary, const QString& what);
 
   // The wind's gusts (environment.wind.gusts), one undo step each; a change restarts the run.
   int addGust(const mpc::Gust& gust);  // appended; returns its index, or -1 when refused
@@ -100,11 +102,13 @@ class ScenarioDocument : public QObject {
   // Where the local frame sits on the globe (nullopt: a local-only scenario). No effect on a run.
   void setGeoOrigin(const std::optional<mpc::GeoPoint>& origin);
 
-  // Selection (not part of the saved scenario). -1 = none. Selecting one kind clears the other.
+  // Selection (not part of the saved scenario). -1 = none. Selecting one kind clears the others.
   int selectedObstacle() const { return selectedObstacle_; }
   int selectedWaypoint() const { return selectedWaypoint_; }
+  int selectedBoundary() const { return selectedBoundary_; }  // an inclusion fence
   void selectObstacle(int index);
   void selectWaypoint(int index);
+  void selectBoundary(int index);
   void clearSelection();
 
  signals:
@@ -137,18 +141,23 @@ class ScenarioDocument : public QObject {
   struct Selection {
     int obstacle = -1;
     int waypoint = -1;
+    int boundary = -1;
   };
+  Selection selection() const { return {selectedObstacle_, selectedWaypoint_, selectedBoundary_}; }
+  // Selects exactly `next` (one kind at most), announcing it when it moved.
+  void select(Selection next);
   // Records `next` (with `selection` after it) as one undo step and applies it.
   // false (and editRefused) when `next` is not a valid scenario: nothing changes then.
   bool commit(const QString& text, unsigned changes, const mpc::Scenario& next, Selection selection);
   bool commit(const QString& text, unsigned changes, const mpc::Scenario& next) {
-    return commit(text, changes, next, {selectedObstacle_, selectedWaypoint_});
+    return commit(text, changes, next, selection());
   }
   void apply(const mpc::Scenario& scenario, Selection selection, unsigned changes);
   QString obstacleName(int index) const;
   void setModifiedFlag(bool modified);
   bool validWaypoint(int index) const;
   bool validObstacle(int index) const;
+  bool validBoundary(int index) const;
   // Whether `p` at position `index` of `w` (already in place) keeps every segment long enough.
   static bool segmentsOk(const std::vector<mpc::Vec3>& w, size_t index);
 
@@ -162,6 +171,7 @@ class ScenarioDocument : public QObject {
   quint64 lastGesture_ = 0;
   int selectedObstacle_ = -1;
   int selectedWaypoint_ = -1;
+  int selectedBoundary_ = -1;
 };
 
 }  // namespace mpcui

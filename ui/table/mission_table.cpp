@@ -248,29 +248,24 @@ void MissionTable::tableSelectionChanged(QTableView* table) {
   const std::vector<int> rows = selectedRows(table);
   for (QTableView* other : {waypoints_, obstacles_, fences_})
     if (other != table && !rows.empty() && other->selectionModel()->hasSelection()) selectRows(other, {});
-  if (table == fences_) {
-    // Fences are no part of the document's selection: their rows clear it.
-    if (!rows.empty()) {
-      syncing_ = true;
-      document_->clearSelection();
-      syncing_ = false;
-    }
-    return;
-  }
   // The current row, if selected, is the item the view shows selected; else the last one.
   int row = -1;
   if (!rows.empty()) {
     const int current = table->currentIndex().row();
     row = std::binary_search(rows.begin(), rows.end(), current) ? current : rows.back();
   }
-  const bool waypoints = table == waypoints_;
+  const int selected = table == waypoints_ ? document_->selectedWaypoint()
+                       : table == fences_  ? document_->selectedBoundary()
+                                           : document_->selectedObstacle();
   syncing_ = true;
   if (row >= 0) {
-    if (waypoints)
+    if (table == waypoints_)
       document_->selectWaypoint(row);
+    else if (table == fences_)
+      document_->selectBoundary(row);  // its corners in the view, to be dragged
     else
       document_->selectObstacle(row);
-  } else if ((waypoints ? document_->selectedWaypoint() : document_->selectedObstacle()) >= 0) {
+  } else if (selected >= 0) {
     document_->clearSelection();
   }
   syncing_ = false;
@@ -291,6 +286,7 @@ void MissionTable::documentSelectionChanged() {
   };
   follow(waypoints_, w);
   follow(obstacles_, o);
+  follow(fences_, document_->selectedBoundary());
 }
 
 QTableView* MissionTable::tableToActOn(const QString& verb) {

@@ -25,8 +25,8 @@ QString DrawPolygonMode::hint() const {
   const QString what = target_ == Target::Prism ? QStringLiteral("a prism's footprint (bottom and top in the panel)")
                                                 : QStringLiteral("an inclusion fence the vehicle must stay inside");
   return QStringLiteral("%1: click the grid at each corner of %2; Enter or a click on the first corner closes it, "
-                        "Backspace takes a corner back, Esc drops it; drag a selected prism's white corner to "
-                        "reshape it; drag empty space to orbit.")
+                        "Backspace takes a corner back, Esc drops it; drag a selected prism's or fence's white "
+                        "corner to reshape it; drag empty space to orbit.")
       .arg(name(), what);
 }
 
@@ -38,7 +38,7 @@ void DrawPolygonMode::deactivate() {
 bool DrawPolygonMode::mousePress(const QPointF& pos, Qt::KeyboardModifiers /*modifiers*/) {
   if (!corners_.empty()) return false;  // drawing: a click adds a corner, a drag orbits
   const PickTarget target = view_.pickObject(pos, /*waypointsOnly=*/false);
-  if (target.kind != PickTarget::Kind::Corner) return false;
+  if (!target.isCorner()) return false;
   beginDrag(target, pos);
   return true;
 }
@@ -127,10 +127,13 @@ bool DrawPolygonMode::close() {
   } else {
     const int index = document_.addBoundary(mpc::Boundary{corners_});
     done = index >= 0;
-    if (done)
-      view_.showMessage(QStringLiteral("Fence #%1: %2 corners; in constraint mode the vehicle stays inside it.")
+    if (done) {
+      document_.selectBoundary(index);  // its corners at once, to be dragged
+      view_.showMessage(QStringLiteral("Fence #%1: %2 corners; in constraint mode the vehicle stays inside it. "
+                                       "Drag a white corner to reshape it.")
                             .arg(index + 1)
                             .arg(corners_.size()));
+    }
   }
   if (done) cancel();  // the drawing is the document's now
   return done;

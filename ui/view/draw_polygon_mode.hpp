@@ -14,7 +14,8 @@ namespace mpcui {
 // refused with the problem named, and the drawing stays to be fixed. A closed prism's bottom is
 // the ground (none without one) and its top 5 m above the edit plane, both set in the panel; the
 // new prism or fence is one undo step. Dragging on empty space orbits; while nothing is being
-// drawn, a press on a corner of the selected prism drags that corner (one undo step per drag).
+// drawn, a press on a corner of the selected prism or fence drags that corner (one undo step per
+// drag); a closed fence is selected, its corners ready.
 class DrawPolygonMode final : public EditMode {
  public:
   enum class Target { Prism, Fence };

@@ -16,9 +16,7 @@ mpc::Vec3 EditMode::targetPosition(const PickTarget& target) const {
   if (target.kind == PickTarget::Kind::Obstacle && i < s.obstacles.size()) return s.obstacles[i].center;
   if (target.kind == PickTarget::Kind::Velocity && i < s.obstacles.size())
     return MotionLayer::handle(s.obstacles[i], view_.content().drawnTop());
-  if (target.kind == PickTarget::Kind::Corner && i < s.obstacles.size() && target.corner >= 0 &&
-      static_cast<size_t>(target.corner) < s.obstacles[i].vertices.size())
-    return SketchLayer::cornerPosition(s.obstacles[i], static_cast<size_t>(target.corner), view_.editPlaneZ());
+  if (target.isCorner()) return SketchLayer::cornerPosition(s, target, view_.editPlaneZ()).value_or(mpc::Vec3::Zero());
   return mpc::Vec3::Zero();
 }
 
@@ -45,7 +43,7 @@ void EditMode::mouseDrag(const QPointF& pos, Qt::KeyboardModifiers modifiers) {
   if (!dragging()) return;
   const mpc::Vec3 current = targetPosition(drag_.target);
   mpc::Vec3 next = current;
-  if (drag_.target.kind == PickTarget::Kind::Corner) return dragCorner(pos, current);
+  if (drag_.target.isCorner()) return dragCorner(pos, current);
   if (modifiers & Qt::ShiftModifier) {
     // Altitude only: intersect with the vertical plane through the object facing the camera.
     auto hit = view_.pickOnVerticalPlane(pos, current);
@@ -80,19 +78,28 @@ void EditMode::mouseDrag(const QPointF& pos, Qt::KeyboardModifiers modifiers) {
   }
 }
 
+// A prism's corner or a fence's: the same drag, each through its own edit of the document.
 void EditMode::dragCorner(const QPointF& pos, const mpc::Vec3& current) {
   auto hit = view_.pickOnHorizontalPlane(pos, current.z());
+  const mpc::Scenario& s = document_.scenario();
+  const bool fence = drag_.target.kind == PickTarget::Kind::FenceCorner;
   const auto i = static_cast<size_t>(drag_.target.index);
-  if (!hit || i >= document_.scenario().obstacles.size()) return;
-  mpc::Obstacle o = document_.scenario().obstacles[i];
+  if (!hit || i >= (fence ? s.boundaries.size() : s.obstacles.size())) return;
+  mpc::Obstacle o = fence ? mpc::Obstacle{} : s.obstacles[i];
+  mpc::Boundary b = fence ? s.boundaries[i] : mpc::Boundary{};
+  std::vector<Eigen::Vector2d>& vertices = fence ? b.vertices : o.vertices;
   const auto k = static_cast<size_t>(drag_.target.corner);
-  if (k >= o.vertices.size()) return;
-  const Eigen::Vector2d corner = hit->head<2>() + drag_.grabOffset.head<2>() - o.center.head<2>();
-  if (corner == o.vertices[k]) return;
-  o.vertices[k] = corner;
-  // A footprint that would cross itself is refused by the document (the status bar says which
-  // edges); the corner stays where it last was legal and follows again once the pointer is.
-  document_.setObstacle(drag_.target.index, o, QStringLiteral("corner %1").arg(k + 1));
+  if (k >= vertices.size()) return;
+  const Eigen::Vector2d corner = hit->head<2>() + drag_.grabOffset.head<2>() - (fence ? Eigen::Vector2d::Zero() : o.center.head<2>().eval());
+  if (corner == vertices[k]) return;
+  vertices[k] = corner;
+  // A footprint or fence that would cross itself is refused by the document (the status bar says
+  // which edges); the corner stays where it last was legal and follows again once the pointer is.
+  const QString what = QStringLiteral("corner %1").arg(k + 1);
+  if (fence)
+    document_.setBoundary(drag_.target.index, b, what);
+  else
+    document_.setObstacle(drag_.target.index, o, what);
 }
 
 void EditMode::mouseRelease(const QPointF& pos, Qt::KeyboardModifiers modifiers) {
@@ -112,6 +119,11 @@ bool EditMode::deleteSelection() {
   if (document_.selectedObstacle() >= 0) {
     document_.removeObstacle(document_.selectedObstacle());
     view_.showMessage(QStringLiteral("Obstacle deleted."));
+    return true;
+  }
+  if (document_.selectedBoundary() >= 0) {
+    document_.removeBoundary(document_.selectedBoundary());
+    view_.showMessage(QStringLiteral("Fence deleted."));
     return true;
   }
   view_.showMessage(QStringLiteral("Nothing selected to delete."));

@@ -42,7 +42,7 @@ class EditMode {
   virtual void hover(const QPointF& /*pos*/) {}
   // Delete/Backspace and friends; returns whether the key was used.
   virtual bool keyPress(QKeyEvent* event);
-  // Deletes the selected waypoint or obstacle (Delete key, Edit > Delete Selected), reporting a
+  // Deletes the selected waypoint, obstacle or fence (Delete key, Edit > Delete Selected), reporting a
   // refusal in the status bar; false when nothing was selected.
   bool deleteSelection();
 
@@ -50,8 +50,8 @@ class EditMode {
 
  protected:
   // Dragging an existing waypoint or obstacle: horizontally in the plane of its current
-  // altitude, or vertically (its altitude only) while Shift is held; a prism's corner
-  // horizontally only (its footprint). The grab offset keeps the object from jumping to the cursor.
+  // altitude, or vertically (its altitude only) while Shift is held; a prism's or a fence's
+  // corner horizontally only (its footprint). The grab offset keeps the object from jumping to the cursor.
   void beginDrag(const PickTarget& target, const QPointF& pos);
   void endDrag();
 

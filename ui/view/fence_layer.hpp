@@ -19,8 +19,13 @@ osg::Vec4 fence();      // the outlines
 osg::Vec4 fenceWall();  // the translucent walls
 }  // namespace colours
 
-// Paper z of the walls' foot and top (lowZ > highZ: z points down), the edit plane's z.
+// Paper z of the walls' foot and top (lowZ > highZ: z points down), the edit plane's z; fence
+// `selected` (-1: none) outlined in the selection's colour, wider.
 osg::ref_ptr<osg::Geode> fenceGeode(const std::vector<mpc::Boundary>& fences, double lowZ, double highZ, double planeZ,
-                                    float dpr);
+                                    float dpr, int selected = -1);
+// The fence whose wall (between paper z highZ and lowZ) the ray from `from` through `to` (paper
+// frame) meets first, or -1.
+int fenceAlongRay(const std::vector<mpc::Boundary>& fences, double lowZ, double highZ, const mpc::Vec3& from,
+                  const mpc::Vec3& to);
 
 }  // namespace mpcui

@@ -256,16 +256,19 @@ void SceneContent::setDevicePixelRatio(double devicePixelRatio) {
   setOverlays(overlays);
 }
 
-void SceneContent::setBoundaries(const std::vector<mpc::Boundary>& boundaries, double ground, double ceiling) {
+void SceneContent::setBoundaries(const std::vector<mpc::Boundary>& boundaries, double ground, double ceiling,
+                                 int selected) {
   boundaries_->removeChildren(0, boundaries_->getNumChildren());
+  fenceData_ = boundaries;
   if (boundaries.empty()) return;
   // Altitudes (-z): the walls stand on the ground (the grid without one) and reach the ceiling
   // (without one, a few metres above the highest of the content and the grid).
   const double plane = altitudeFromZ(gridPlaneZ_);
   const double low = std::isfinite(ground) ? std::min(ground, plane) : plane;
   const double high = std::isfinite(ceiling) ? ceiling : std::max(plane, altitudeFromZ(contentLo_.z())) + kFenceAbove;
-  boundaries_->addChild(fenceGeode(boundaries, zFromAltitude(low), zFromAltitude(std::max(high, low + 1.0)), gridPlaneZ_,
-                                   static_cast<float>(dpr_)));
+  fenceLowZ_ = zFromAltitude(low);
+  fenceHighZ_ = zFromAltitude(std::max(high, low + 1.0));
+  boundaries_->addChild(fenceGeode(boundaries, fenceLowZ_, fenceHighZ_, gridPlaneZ_, static_cast<float>(dpr_), selected));
 }
 
 void SceneContent::setReference(const mpc::ReferenceSpec& reference, int selectedWaypoint) {

@@ -60,11 +60,13 @@ struct OverlayPath {
 };
 
 struct PickTarget {
-  // Velocity: obstacle `index`'s arrow handle; Corner: corner `corner` of prism `index`.
-  enum class Kind { None, Waypoint, Obstacle, Velocity, Corner };
+  // Velocity: obstacle `index`'s arrow handle; Corner: corner `corner` of prism `index`; Fence:
+  // inclusion fence `index` (its wall or outline); FenceCorner: corner `corner` of fence `index`.
+  enum class Kind { None, Waypoint, Obstacle, Velocity, Corner, Fence, FenceCorner };
   Kind kind = Kind::None;
   int index = -1;
   int corner = -1;
+  bool isCorner() const { return kind == Kind::Corner || kind == Kind::FenceCorner; }
 };
 
 class SceneContent {
@@ -100,7 +102,12 @@ class SceneContent {
   double drawnTop() const;
   // Inclusion geofences, drawn as translucent walls from the ground (altitude, +-inf: none) to
   // the ceiling (fence_layer.hpp).
-  void setBoundaries(const std::vector<mpc::Boundary>& boundaries, double ground, double ceiling);
+  // Fence `selected` (-1: none) is outlined in the selection's colour.
+  void setBoundaries(const std::vector<mpc::Boundary>& boundaries, double ground, double ceiling, int selected);
+  // The fences as drawn: their walls span paper z fenceHighZ() (top) to fenceLowZ() (foot).
+  const std::vector<mpc::Boundary>& fences() const { return fenceData_; }
+  double fenceLowZ() const { return fenceLowZ_; }
+  double fenceHighZ() const { return fenceHighZ_; }
   static constexpr double kFenceAbove = 4.0;  // m: the walls' top above the content without a ceiling
   void setVehicle(const mpc::VehicleState& state);
   void setTrail(const std::vector<TrailPoint>& points, const std::optional<mpc::Vec3>& current);
@@ -166,6 +173,8 @@ class SceneContent {
   std::vector<mpc::Obstacle> obstacleData_;
   int selectedObstacle_ = -1;
   std::vector<bool> detected_;
+  std::vector<mpc::Boundary> fenceData_;
+  double fenceLowZ_ = 0.0, fenceHighZ_ = 0.0;
   double dpr_ = 1.0;
 };
 

@@ -127,6 +127,7 @@ void SceneView::connectDocument() {
   connect(document_, &ScenarioDocument::boundariesChanged, this, [this] {
     rebuildGrid();
     rebuildReference();
+    showSelectionPosition();
   });
   // Wind, ground and ceiling have no signal of their own: any change may be one.
   connect(document_, &ScenarioDocument::changed, this, [this](const ChangeSet& c) {
@@ -223,6 +224,10 @@ void SceneView::showSelectionPosition() {
     emit statusMessage(QStringLiteral("Prism #%1: %2").arg(o + 1).arg(obstacleExtent(s.obstacles[static_cast<size_t>(o)])));  // its centre is an offset
   else if (o >= 0 && static_cast<size_t>(o) < s.obstacles.size())
     emit statusMessage(QStringLiteral("Obstacle #%1 centre: %2").arg(o + 1).arg(coordinates(s.obstacles[static_cast<size_t>(o)].center)));
+  else if (const int f = document_->selectedBoundary(); f >= 0 && static_cast<size_t>(f) < s.boundaries.size())
+    emit statusMessage(QStringLiteral("Fence #%1: %2; drag a white corner to reshape it, Delete removes it.")
+                           .arg(f + 1)
+                           .arg(footprintText(s.boundaries[static_cast<size_t>(f)].vertices, Eigen::Vector2d::Zero())));
 }
 
 void SceneView::requestFrame() { update(); }
@@ -262,6 +267,8 @@ void SceneView::contentBounds(mpc::Vec3* lo, mpc::Vec3* hi) const {
       b.y() = std::max(b.y(), o.center.y() + o.radius);
     }
   }
+  for (const mpc::Boundary& f : s.boundaries)
+    for (const Eigen::Vector2d& v : f.vertices) footprint(v.x(), v.y());
   *lo = a;
   *hi = b;
 }
@@ -276,16 +283,21 @@ void SceneView::rebuildGrid() {
 void SceneView::rebuildReference() {
   content_->setReference(document_->scenario().reference, document_->selectedWaypoint());
   const mpc::EnvironmentParams& e = document_->scenario().environment;
-  content_->setBoundaries(document_->scenario().boundaries, e.ground, e.ceiling);
+  content_->setBoundaries(document_->scenario().boundaries, e.ground, e.ceiling, document_->selectedBoundary());
+  rebuildCorners();
   requestFrame();
 }
 
 void SceneView::rebuildObstacles() {
   content_->setObstacles(document_->scenario().obstacles, document_->selectedObstacle(), detected_);
-  content_->sketch().showCornersOf(document_->scenario().obstacles, document_->selectedObstacle(), editPlaneZ_,
-                                   content_->devicePixelRatio());
+  rebuildCorners();
   content_->setWind(document_->scenario().environment.wind);
   requestFrame();
+}
+
+void SceneView::rebuildCorners() {
+  content_->sketch().showCornersOf(document_->scenario(), document_->selectedObstacle(), document_->selectedBoundary(),
+                                   editPlaneZ_, content_->devicePixelRatio());
 }
 
 // ---------------------------------------------------------------------------------------------

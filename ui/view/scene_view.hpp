@@ -96,7 +96,7 @@ class SceneView : public QOpenGLWidget {
   void setContinuousRendering(bool on) { continuous_ = on; }
 
   void showMessage(const QString& message);
-  // The selected waypoint's or obstacle's coordinates (and altitude) in the status bar.
+  // The selected waypoint's or obstacle's coordinates (and altitude), or fence's extent, in the status bar.
   void showSelectionPosition();
   // Per obstacle: drawn as known to the controller (or about to be, at t = 0).
   const std::vector<bool>& shownDetected() const { return detected_; }
@@ -131,6 +131,7 @@ class SceneView : public QOpenGLWidget {
   void startFrameTimer();
   void rebuildReference();
   void rebuildObstacles();
+  void rebuildCorners();  // the selected prism's or fence's handles
   void rebuildGrid();
   // The estimate's ghost and ellipsoid and the margin shells of a sample (estimate_layer.hpp).
   void showEstimate(const mpc::SampleRecord& record, const mpc::Scenario& scenario);
@@ -144,6 +145,9 @@ class SceneView : public QOpenGLWidget {
   osg::Matrixd windowMatrix() const;  // view * projection * viewport, device pixels
   osg::Vec3d devicePoint(const QPointF& pos) const;
   bool rayAt(const QPointF& pos, osg::Vec3d* nearPoint, osg::Vec3d* farPoint) const;
+  // The inclusion fence whose wall the ray through `pos` (from `from` to `to`, paper frame) meets,
+  // or whose outline passes within a few pixels of `pos`; -1 for none.
+  int pickFence(const QPointF& pos, const mpc::Vec3& from, const mpc::Vec3& to) const;
   void forwardButton(QMouseEvent* event, bool press);
   void noteButtons(Qt::MouseButtons buttons);
   void requestFrame();

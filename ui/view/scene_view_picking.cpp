@@ -1,5 +1,6 @@
 // SceneView's picking: rays from the widget's pixels through the camera, onto the edit planes
 // and into the scene.
+#include <algorithm>
 #include <cmath>
 
 #include <osgUtil/LineSegmentIntersector>
@@ -7,6 +8,7 @@
 
 #include "ui/display_frame.hpp"
 #include "ui/model/scenario_document.hpp"
+#include "ui/view/fence_layer.hpp"
 #include "ui/view/motion_layer.hpp"
 #include "ui/view/scene_view.hpp"
 #include "ui/view/sketch_layer.hpp"
@@ -74,7 +76,7 @@ std::optional<mpc::Vec3> SceneView::pickOnVerticalPlane(const QPointF& pos, cons
 
 PickTarget SceneView::pickObject(const QPointF& pos, bool waypointsOnly) const {
   syncCameraMatrices();
-  // The selected prism's corners first: small handles on its outline, meant when within reach.
+  // The selected prism's or fence's corners first: small handles on its outline, meant when within reach.
   if (!waypointsOnly) {
     constexpr double kCornerGrabPx = 8.0;
     double best = kCornerGrabPx;
@@ -85,7 +87,7 @@ PickTarget SceneView::pickObject(const QPointF& pos, bool waypointsOnly) const {
       const double distance = at ? std::hypot(at->x() - pos.x(), at->y() - pos.y()) : best + 1.0;
       if (distance > best) continue;
       best = distance;
-      corner = PickTarget{PickTarget::Kind::Corner, content_->sketch().cornersOf(), static_cast<int>(k)};
+      corner = content_->sketch().cornerTarget(k);
     }
     if (corner.kind != PickTarget::Kind::None) return corner;
   }
@@ -122,7 +124,38 @@ PickTarget SceneView::pickObject(const QPointF& pos, bool waypointsOnly) const {
   osg::Vec3d n, f;
   if (!rayAt(pos, &n, &f)) return {};
   const int obstacle = content_->pickObstacle(n, f);
-  return obstacle >= 0 ? PickTarget{PickTarget::Kind::Obstacle, obstacle} : PickTarget{};
+  if (obstacle >= 0) return PickTarget{PickTarget::Kind::Obstacle, obstacle};
+  // Fences last: their walls are see-through, what stands behind one is what a click there means.
+  const int fence = pickFence(pos, fromDisplay(n), fromDisplay(f));
+  return fence >= 0 ? PickTarget{PickTarget::Kind::Fence, fence} : PickTarget{};
+}
+
+int SceneView::pickFence(const QPointF& pos, const mpc::Vec3& from, const mpc::Vec3& to) const {
+  const std::vector<mpc::Boundary>& fences = content_->fences();
+  if (const int wall = fenceAlongRay(fences, content_->fenceLowZ(), content_->fenceHighZ(), from, to); wall >= 0)
+    return wall;
+  // Seen edge-on (the Top view) a wall is its outline: within a few pixels of it, at its foot or at
+  // the edit plane, the fence was meant.
+  constexpr double kOutlineGrabPx = 6.0;
+  double best = kOutlineGrabPx;
+  int hit = -1;
+  const Eigen::Vector2d p(pos.x(), pos.y());
+  for (size_t i = 0; i < fences.size(); ++i) {
+    const std::vector<Eigen::Vector2d>& v = fences[i].vertices;
+    for (size_t k = 0; k < v.size(); ++k)
+      for (const double z : {content_->fenceLowZ(), editPlaneZ_}) {
+        const std::optional<QPointF> a = project(mpc::Vec3(v[k].x(), v[k].y(), z));
+        const std::optional<QPointF> b = project(mpc::Vec3(v[(k + 1) % v.size()].x(), v[(k + 1) % v.size()].y(), z));
+        if (!a || !b) continue;
+        const Eigen::Vector2d pa(a->x(), a->y()), e = Eigen::Vector2d(b->x(), b->y()) - pa;
+        const double s = e.squaredNorm() > 0.0 ? std::clamp((p - pa).dot(e) / e.squaredNorm(), 0.0, 1.0) : 0.0;
+        const double distance = (pa + s * e - p).norm();
+        if (distance > best) continue;
+        best = distance;
+        hit = static_cast<int>(i);
+      }
+  }
+  return hit;
 }
 
 std::optional<QPointF> SceneView::project(const mpc::Vec3& p) const {

@@ -16,7 +16,7 @@ namespace {
 
 const osg::Vec4 kSketch(1.0f, 0.85f, 0.2f, 1.0f);     // the footprint being drawn
 const osg::Vec4 kClosing(0.35f, 1.0f, 0.45f, 1.0f);   // the band to the first corner: a click closes
-const osg::Vec4 kCorner(1.0f, 1.0f, 1.0f, 1.0f);      // a selected prism's corner handles
+const osg::Vec4 kCorner(1.0f, 1.0f, 1.0f, 1.0f);      // a selected prism's or fence's corner handles
 
 std::vector<osg::Vec3d> display(const std::vector<mpc::Vec3>& points) {
   std::vector<osg::Vec3d> out;
@@ -68,15 +68,37 @@ void SketchLayer::setSketch(const std::vector<mpc::Vec3>& corners, const std::op
   sketch_->addChild(geode);
 }
 
-void SketchLayer::showCornersOf(const std::vector<mpc::Obstacle>& obstacles, int selected, double planeZ, float dpr) {
-  std::vector<mpc::Vec3> corners;
-  const bool prism = selected >= 0 && static_cast<size_t>(selected) < obstacles.size() &&
-                     obstacles[static_cast<size_t>(selected)].shape == mpc::ObstacleShape::Prism;
-  if (prism) {
-    const mpc::Obstacle& o = obstacles[static_cast<size_t>(selected)];
-    for (size_t k = 0; k < o.vertices.size(); ++k) corners.push_back(cornerPosition(o, k, planeZ));
+std::optional<mpc::Vec3> SketchLayer::cornerPosition(const mpc::Scenario& scenario, const PickTarget& target,
+                                                     double planeZ) {
+  const auto i = static_cast<size_t>(target.index), k = static_cast<size_t>(target.corner);
+  if (target.index < 0 || target.corner < 0) return std::nullopt;
+  if (target.kind == PickTarget::Kind::Corner && i < scenario.obstacles.size() && k < scenario.obstacles[i].vertices.size())
+    return cornerPosition(scenario.obstacles[i], k, planeZ);
+  if (target.kind == PickTarget::Kind::FenceCorner && i < scenario.boundaries.size() &&
+      k < scenario.boundaries[i].vertices.size()) {
+    const Eigen::Vector2d& v = scenario.boundaries[i].vertices[k];
+    return mpc::Vec3(v.x(), v.y(), planeZ);
   }
-  cornersOf_ = prism ? selected : -1;
+  return std::nullopt;
+}
+
+void SketchLayer::showCornersOf(const mpc::Scenario& scenario, int selectedObstacle, int selectedFence, double planeZ,
+                                float dpr) {
+  const auto o = static_cast<size_t>(selectedObstacle), f = static_cast<size_t>(selectedFence);
+  size_t count = 0;
+  cornersKind_ = PickTarget::Kind::None;
+  cornersOf_ = -1;
+  if (selectedObstacle >= 0 && o < scenario.obstacles.size() && scenario.obstacles[o].shape == mpc::ObstacleShape::Prism) {
+    cornersKind_ = PickTarget::Kind::Corner;
+    cornersOf_ = selectedObstacle;
+    count = scenario.obstacles[o].vertices.size();
+  } else if (selectedFence >= 0 && f < scenario.boundaries.size()) {
+    cornersKind_ = PickTarget::Kind::FenceCorner;
+    cornersOf_ = selectedFence;
+    count = scenario.boundaries[f].vertices.size();
+  }
+  std::vector<mpc::Vec3> corners;
+  for (size_t k = 0; k < count; ++k) corners.push_back(*cornerPosition(scenario, cornerTarget(k), planeZ));
   setCorners(corners, dpr);
 }
 

@@ -477,6 +477,8 @@ const BadCase kBadCases[] = {
      "obstacles[0].vertices[1]: expected an array of 2 numbers"},
     {"self-crossing prism", R"({"obstacles": [{"shape": "prism", "vertices": [[0, 0], [2, 2], [2, 0], [0, 2]]}]})",
      "obstacles[0].vertices: edges 0 and 2 cross"},
+    {"self-crossing fence", R"({"boundaries": [{"vertices": [[0, 0], [2, 2], [2, 0], [0, 2]]}]})",
+     "boundaries[0].vertices: edges 0 and 2 cross"},
     {"prism top below bottom", R"({"obstacles": [{"shape": "prism", "vertices": [[0, 0], [1, 0], [1, 1]], "bottom": 5, "top": 2}]})",
      "obstacles[0].top: must be above bottom (5 >= 2)"},
     {"cylinder top null", R"({"obstacles": [{"shape": "cylinder", "top": null}]})", "obstacles[0].top: expected a number"},
