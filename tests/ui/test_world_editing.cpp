@@ -69,6 +69,7 @@ class WorldEditingTest : public QObject {
   void fenceDrawnAsTranslucentWalls();
   void missionTableListsBoxesPrismsAndFences();
   void prismsAndBoxesGetMarginShells();
+  void marginShellRoundsASharpCornerOnScreen();
 
  private:
   // The paper scenario with the fence kSquare around its path.
@@ -434,16 +435,29 @@ void WorldEditingTest::missionTableListsBoxesPrismsAndFences() {
 }
 
 void WorldEditingTest::prismsAndBoxesGetMarginShells() {
-  // The L grown by 0.2 m: its outer corners (90 degrees) mitred out by 0.2 in x and y, the notch's
-  // corner moved into the notch.
-  const std::vector<Eigen::Vector2d> grown = EstimateLayer::grownFootprint(kL, 0.2);
-  QCOMPARE(grown.size(), kL.size());
-  QVERIFY((grown[0] - Eigen::Vector2d(-3.2, -3.2)).norm() < 1e-12);
-  QVERIFY((grown[3] - Eigen::Vector2d(-0.8, -0.8)).norm() < 1e-12);
-  QVERIFY((grown[4] - Eigen::Vector2d(-0.8, 1.2)).norm() < 1e-12);
-  // The same clockwise: the same shell.
-  std::vector<Eigen::Vector2d> clockwise(kL.rbegin(), kL.rend());
-  QVERIFY((EstimateLayer::grownFootprint(clockwise, 0.2)[2] - Eigen::Vector2d(-0.8, -0.8)).norm() < 1e-12);
+  // The shell is the footprint's Minkowski sum with a disc of the margin, what the controller keeps
+  // clear: every point of its outline (each edge walked in 50 steps) is at least the margin from
+  // the footprint, never inside it, and at most 0.9 % beyond (the arcs' tangent segments). An L
+  // (five 90-degree corners, mitred before: 1.41 margins out) and a 20-degree spike (bevelled
+  // before: the bevel's middle 0.17 margins from the corner, 0.83 margins inside the true offset).
+  const double m = 0.2;
+  const std::vector<Eigen::Vector2d> spike = {{0, 0}, {6, 1}, {0, 2.1}};
+  for (const std::vector<Eigen::Vector2d>& footprint : {kL, std::vector<Eigen::Vector2d>(kL.rbegin(), kL.rend()), spike}) {
+    const std::vector<Eigen::Vector2d> grown = EstimateLayer::grownFootprint(footprint, m);
+    double least = std::numeric_limits<double>::infinity(), most = 0.0;
+    for (size_t k = 0; k < grown.size(); ++k)
+      for (int j = 0; j < 50; ++j) {
+        const Eigen::Vector2d q = grown[k] + (grown[(k + 1) % grown.size()] - grown[k]) * (j / 50.0);
+        const double d = mpc::polygonSignedDistance(footprint, q, nullptr);
+        least = std::min(least, d);
+        most = std::max(most, d);
+      }
+    QVERIFY2(least >= m - 1e-9 && most <= m / std::cos(0.5 * EstimateLayer::kMaxArcStep) + 1e-9,
+             qPrintable(QStringLiteral("%1 corners: outline %2 to %3 m from the footprint").arg(footprint.size()).arg(least).arg(most)));
+  }
+  // The L's reflex corner: the moved edges meet on the bisector, inside the notch (exact there).
+  const std::vector<Eigen::Vector2d> grownL = EstimateLayer::grownFootprint(kL, m);
+  QVERIFY(std::any_of(grownL.begin(), grownL.end(), [](const Eigen::Vector2d& v) { return (v - Eigen::Vector2d(-0.8, -0.8)).norm() < 1e-12; }));
 
   // A prism and a box beside a sphere: a shell each, the prism's between its ends grown by the margin.
   osg::ref_ptr<osg::Group> model = new osg::Group;
@@ -466,6 +480,37 @@ void WorldEditingTest::prismsAndBoxesGetMarginShells() {
   QVERIFY(std::abs(b.xMin() - -3.2) < 1e-5 && std::abs(b.xMax() - 1.2) < 1e-5);
   QVERIFY(std::abs(b.yMin() - -1.2) < 1e-5 && std::abs(b.yMax() - 3.2) < 1e-5);
   QVERIFY(std::abs(b.zMin() - -0.2) < 1e-5 && std::abs(b.zMax() - 4.2) < 1e-5);
+}
+
+void WorldEditingTest::marginShellRoundsASharpCornerOnScreen() {
+  // A 20-degree spike with a 1 m margin, seen from above: the shell reaches 1 m beyond its tip (its
+  // Minkowski sum's arc), not the 0.17 m a bevel did. The shell is faint (10 % opaque): brightness
+  // with it against without, at 0.85 m beyond the tip on the bisector and at 1.25 m (outside),
+  // both between the grid's lines.
+  mpc::Scenario s = test::paperScenario();
+  s.obstacles = {mpc::Obstacle::prism({{0, 0.2}, {6, 1.25}, {0, 2.3}}, 0.0, 4.0)};
+  doc_->replace(s, QString());
+  view_->viewTop();
+  test::settle(*window_);
+  const Eigen::Vector2d tip(6, 1.25), bisector(1, 0);
+  const double dpr = view_->devicePixelRatioF();
+  const auto brightness = [&](const QImage& image, double beyond) {
+    const QPointF p = at(view_, tip + beyond * bisector) * dpr;
+    double sum = 0.0;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) sum += image.pixelColor(QPoint(int(p.x()) + dx, int(p.y()) + dy)).valueF();
+    return sum / 9.0;
+  };
+  const QImage without = view_->grabFramebuffer();
+  view_->content().estimate().setMargin(1.0, mpc::Vec3(8, 1, view_->editPlaneZ()));
+  view_->update();
+  test::settle(*window_);
+  const QImage with = view_->grabFramebuffer();
+  test::saveShot(with, QStringLiteral("margin_shell_spike"));
+  const double inside = brightness(with, 0.85) - brightness(without, 0.85);
+  const double outside = brightness(with, 1.25) - brightness(without, 1.25);
+  QVERIFY2(inside > 0.015 && std::abs(outside) < 0.005,
+           qPrintable(QStringLiteral("brighter by %1 at 0.85 m, by %2 at 1.25 m").arg(inside).arg(outside)));
 }
 
 MPC_UI_TEST_MAIN(WorldEditingTest)

@@ -142,7 +142,8 @@ void EstimateLayer::placeShells() {
     if (o.shape == mpc::ObstacleShape::Prism) {
       // Rebuilt only when the margin moved by more than a few millimetres: a footprint is not a
       // scaled unit shape, and the chance margin changes every sample by a little.
-      if (!(std::abs(builtMargin_[k] - m) <= 5e-3)) {
+      // Never below it: a shell inside the margin would show room the controller does not give.
+      if (!(m <= builtMargin_[k] && builtMargin_[k] - m <= 5e-3)) {
         nodes_[k]->removeChildren(0, nodes_[k]->getNumChildren());
         nodes_[k]->addChild(prismShell(obstacles_[shown_[k]], m));
         builtMargin_[k] = m;
@@ -175,17 +176,28 @@ std::vector<Eigen::Vector2d> EstimateLayer::grownFootprint(const std::vector<Eig
     const Eigen::Vector2d d = (p[(i + 1) % n] - p[i]).normalized();
     return Eigen::Vector2d(turn * d.y(), -turn * d.x());
   };
+  const auto rotated = [&](const Eigen::Vector2d& v, double angle) {
+    const double c = std::cos(turn * angle), s = std::sin(turn * angle);
+    return Eigen::Vector2d(c * v.x() - s * v.y(), s * v.x() + c * v.y());
+  };
   std::vector<Eigen::Vector2d> out;
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector2d a = outward((i + n - 1) % n), b = outward(i);
-    const double c = 1.0 + a.dot(b);  // 1 + cos(turn): the mitre is margin * |a + b| / c long
-    const bool convex = turn * (a.x() * b.y() - a.y() * b.x()) >= 0.0;
-    if (convex && c < 1.0) {  // sharper than 90 degrees: bevelled
-      out.push_back(p[i] + margin * a);
-      out.push_back(p[i] + margin * b);
-    } else {
-      out.push_back(p[i] + margin * (a + b) / std::max(c, 1e-6));
+    const double sine = turn * (a.x() * b.y() - a.y() * b.x());
+    const double angle = std::atan2(sine, a.dot(b));  // how far the outward normal turns here
+    if (angle <= 0.0) {
+      // A reflex corner (or none): the two moved edges meet on the bisector, inside the notch.
+      out.push_back(p[i] + margin * (a + b) / std::max(1.0 + a.dot(b), 1e-6));
+      continue;
     }
+    // A convex corner: the Minkowski sum's arc of the margin about it, drawn by tangents (steps of
+    // at most kMaxArcStep), so that every point of the outline is at least the margin out and at
+    // most margin / cos(step / 2) (0.9 % more at 15 degrees).
+    const int steps = std::max(1, static_cast<int>(std::ceil(angle / kMaxArcStep - 1e-9)));
+    const double step = angle / steps;
+    out.push_back(p[i] + margin * a);
+    for (int j = 0; j < steps; ++j) out.push_back(p[i] + margin / std::cos(0.5 * step) * rotated(a, (j + 0.5) * step));
+    out.push_back(p[i] + margin * b);
   }
   return out;
 }

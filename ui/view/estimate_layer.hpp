@@ -41,11 +41,13 @@ class EstimateLayer {
   static mpc::Mat3 ellipsoidAxes(const mpc::Mat3& positionCovariance);
   static constexpr double kChiSquare3Dof95 = 7.815;
 
-  // A footprint grown outwards by `margin` (paper x, y; either orientation, its corners' order
-  // kept, a bevelled corner two): each edge moved
-  // out by the margin, corners mitred, a corner sharper than 90 degrees bevelled (two corners) so
-  // that the shell stays within 1.5 margins of the footprint; a reflex corner moves into its notch
-  // along the bisector (a margin smaller than the footprint's features, as margins are).
+  // A footprint grown outwards by `margin` (paper x, y; either orientation): its Minkowski sum with
+  // a disc of the margin, which is what the controller keeps clear (a signed distance >= margin).
+  // Each edge moved out by the margin; at a convex corner the sum's arc, drawn by tangent
+  // segments of at most kMaxArcStep (so the outline is never inside the arc, and at most 0.9 %
+  // of the margin beyond it); a reflex corner moves into its notch along the bisector (exact while
+  // the notch is wider than twice the margin, as it is for margins of centimetres).
+  static constexpr double kMaxArcStep = 0.2617993877991494;  // 15 degrees
   static std::vector<Eigen::Vector2d> grownFootprint(const std::vector<Eigen::Vector2d>& footprint, double margin);
 
   // At most this many shells, the obstacles nearest the vehicle: a shell is a draw call.
