@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+
+#include "core/plant/shapes.hpp"
 
 namespace mpc {
 namespace {
@@ -83,7 +86,7 @@ void removeWaypoint(ReferenceSpec& spec, std::size_t index) {
   if (gone < speeds.size()) speeds.erase(speeds.begin() + static_cast<std::ptrdiff_t>(gone));
 }
 
-ReferenceSample PolylineReference::at(double t) const {
+ReferenceSample PolylineReference::unfenced(double t) const {
   ReferenceSample r;
   r.yaw = spec_.yaw;
   const auto& w = spec_.waypoints;
@@ -120,6 +123,37 @@ ReferenceSample PolylineReference::at(double t) const {
   r.position = w[i] + direction * m.s;
   r.velocity = direction * m.v;
   r.acceleration = direction * m.a;
+  return r;
+}
+
+void PolylineReference::holdInside(std::vector<std::vector<Eigen::Vector2d>> fences, double inset) {
+  fences_ = std::move(fences);
+  inset_ = std::max(0.0, inset);
+}
+
+bool PolylineReference::held(double t) const {
+  const Eigen::Vector2d p = unfenced(t).position.head<2>();
+  for (const auto& fence : fences_)
+    if (polygonSignedDistance(fence, p) > -inset_ + 1e-9) return true;
+  return false;
+}
+
+ReferenceSample PolylineReference::at(double t) const {
+  ReferenceSample r = unfenced(t);
+  for (const auto& fence : fences_) {
+    Eigen::Vector2d p = r.position.head<2>(), n;
+    double d = polygonSignedDistance(fence, p, &n);
+    if (d <= -inset_) continue;
+    // Down the signed distance's gradient: one step is exact beside an edge, a few reach the
+    // inset's corner near a corner of the fence.
+    for (int k = 0; k < 8 && d > -inset_ + 1e-9; ++k) {
+      p -= (d + inset_) * n;
+      d = polygonSignedDistance(fence, p, &n);
+    }
+    r.position.head<2>() = p;
+    r.velocity.head<2>() -= r.velocity.head<2>().dot(n) * n;
+    r.acceleration.head<2>() -= r.acceleration.head<2>().dot(n) * n;
+  }
   return r;
 }
 

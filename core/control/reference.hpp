@@ -66,6 +66,15 @@ class PolylineReference {
   explicit PolylineReference(const ReferenceSpec& spec);
 
   ReferenceSample at(double t) const;
+  // The reference as its waypoints give it, without the fence hold below (where the vehicle starts).
+  ReferenceSample unfenced(double t) const;
+  // Keeps the reference `inset` metres inside each fence (polygons, x, y): a sample beyond is moved
+  // to the nearest point that far inside, its velocity and acceleration along the fence (their
+  // components across it dropped). In constraint mode a waypoint beyond its own fence would
+  // otherwise press the vehicle against the fence for as long as it lasts (docs/world-shapes.md).
+  void holdInside(std::vector<std::vector<Eigen::Vector2d>> fences, double inset);
+  // Whether the sample at time t was held inside a fence (it lies beyond one less the inset).
+  bool held(double t) const;
   // Time at which the last waypoint is reached (the arrival time): from then on the reference rests.
   double travelTime() const { return startTime_.empty() ? 0.0 : startTime_.back(); }
   // Length of the polyline, m.
@@ -80,6 +89,8 @@ class PolylineReference {
   std::vector<double> departureTime_;  // that plus its hold
   std::vector<double> cruise_;         // per segment: its cruise speed
   double length_ = 0.0;
+  std::vector<std::vector<Eigen::Vector2d>> fences_;
+  double inset_ = 0.0;
 };
 
 }  // namespace mpc

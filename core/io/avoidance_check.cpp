@@ -10,6 +10,12 @@
 namespace mpc {
 namespace {
 
+std::string formatMetres(double m) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g m", m);
+  return text;
+}
+
 // Closest approach of the segment [a, b] to the obstacle's centre (horizontal for a cylinder).
 double segmentToCentre(const Obstacle& o, Vec3 a, Vec3 b) {
   if (o.shape == ObstacleShape::Cylinder) a.z() = b.z() = o.center.z();
@@ -27,30 +33,37 @@ double peakSpeed(const ReferenceSpec& r, std::size_t i) {
   return std::min(v, std::sqrt(r.acceleration * (r.waypoints[i + 1] - r.waypoints[i]).norm()));
 }
 
-// A reference beyond an inclusion fence (or within its margin) presses the vehicle against the fence
-// for as long as it stays there, and "no closer than now" inside the margin lets the vehicle creep
-// out (docs/world-shapes.md, "Limits"): named before the flight, the first place per boundary.
+// A waypoint beyond its own inclusion fence (or within its margin) cannot be reached in constraint
+// mode: the reference is held inside the fence (kFenceHoldAllowance) and the vehicle stops there.
+// Named before the flight, each waypoint with how far out it is, and each leg between two kept
+// waypoints that runs out (a leg across a fence's notch) with how far it reaches.
 void fenceWarnings(const Scenario& s, double margin, std::vector<std::string>& warnings) {
-  if (s.avoidance != AvoidanceMode::Constraints) return;
   const std::vector<Vec3>& w = s.reference.waypoints;
-  for (std::size_t b = 0; b < s.boundaries.size(); ++b) {
-    const auto beyond = [&](const Vec3& p) { return polygonSignedDistance(s.boundaries[b].vertices, p.head<2>()) + margin; };
-    std::string where;
-    double by = 0.0;
-    for (std::size_t i = 0; i < w.size() && where.empty(); ++i) {
-      if ((by = beyond(w[i])) > 0.0) where = "reference.waypoints[" + std::to_string(i) + "]";
-      const int steps = i + 1 < w.size() ? static_cast<int>(std::ceil((w[i + 1] - w[i]).norm() / 0.5)) : 0;
-      for (int k = 1; k < steps && where.empty(); ++k)
-        if ((by = beyond(w[i] + (w[i + 1] - w[i]) * (static_cast<double>(k) / steps))) > 0.0)
-          where = "reference.waypoints[" + std::to_string(i) + "] to [" + std::to_string(i + 1) + "]";
-    }
-    if (where.empty()) continue;
+  const double inset = margin + kFenceHoldAllowance;
+  for (const WaypointBeyondFence& beyond : waypointsBeyondFences(s)) {
     char line[400];
     std::snprintf(line, sizeof line,
-                  "%s: runs %.3g m beyond boundaries[%zu] less its %.3g m margin: the fence holds the vehicle short of "
-                  "it, pressed against the fence, and the vehicle can creep out while the reference stays beyond",
-                  where.c_str(), by, b, margin);
+                  "reference.waypoints[%zu]: %.3g m %s boundaries[%zu]%s: the reference is held %.3g m inside the "
+                  "fence and the vehicle will not reach the waypoint",
+                  beyond.waypoint, std::abs(beyond.outside), beyond.outside > 0.0 ? "outside" : "inside", beyond.boundary,
+                  beyond.outside > 0.0 ? "" : (", within its " + formatMetres(margin) + " margin").c_str(), inset);
     warnings.emplace_back(line);
+  }
+  for (std::size_t b = 0; b < s.boundaries.size(); ++b) {
+    const auto outside = [&](const Vec3& p) { return polygonSignedDistance(s.boundaries[b].vertices, p.head<2>()); };
+    for (std::size_t i = 0; i + 1 < w.size(); ++i) {
+      if (outside(w[i]) > -margin || outside(w[i + 1]) > -margin) continue;  // named above
+      const int steps = static_cast<int>(std::ceil((w[i + 1] - w[i]).norm() / 0.5));
+      double most = -INFINITY;
+      for (int k = 1; k < steps; ++k) most = std::max(most, outside(w[i] + (w[i + 1] - w[i]) * (static_cast<double>(k) / steps)));
+      if (most <= -margin) continue;
+      char line[400];
+      std::snprintf(line, sizeof line,
+                    "reference.waypoints[%zu] to [%zu]: runs %.3g m %s boundaries[%zu]: the reference is held %.3g m "
+                    "inside the fence there",
+                    i, i + 1, std::abs(most), most > 0.0 ? "outside" : "into the margin of", b, inset);
+      warnings.emplace_back(line);
+    }
   }
 }
 
@@ -93,8 +106,19 @@ std::vector<std::string> avoidanceWarnings(const Scenario& s) {
                   k, worstSpeed, worstSwerve, a, worstTime + s.sampleTime, worstNeed, limit);
     warnings.emplace_back(line);
   }
-  fenceWarnings(s, margin, warnings);
+  if (s.avoidance == AvoidanceMode::Constraints) fenceWarnings(s, margin, warnings);
   return warnings;
+}
+
+std::vector<WaypointBeyondFence> waypointsBeyondFences(const Scenario& s) {
+  std::vector<WaypointBeyondFence> out;
+  if (s.avoidance != AvoidanceMode::Constraints) return out;
+  const std::vector<Vec3>& w = s.reference.waypoints;
+  for (std::size_t i = 0; i < w.size(); ++i)
+    for (std::size_t b = 0; b < s.boundaries.size(); ++b)
+      if (const double d = polygonSignedDistance(s.boundaries[b].vertices, w[i].head<2>()); d > -s.positionMpc.safetyMargin)
+        out.push_back({i, b, d});
+  return out;
 }
 
 }  // namespace mpc

@@ -22,6 +22,9 @@ constexpr double kAutoDuration = 0.0;
 constexpr double kSettlingTime = 5.0;  // s
 // A run has arrived when its vehicle ends within this of the last waypoint.
 constexpr double kArrivalTolerance = 0.10;  // m
+// In constraint mode the reference is held this far inside an inclusion fence beyond the safety
+// margin (a waypoint beyond its fence is flown to the fence, not pressed against it).
+constexpr double kFenceHoldAllowance = 0.10;  // m
 
 // An inclusion geofence (from a mission or drawn): a closed polygon in the horizontal plane (local
 // x, y) the vehicle stays inside, enforced in constraint mode (docs/world-shapes.md).

@@ -141,6 +141,18 @@ RunSummary summarizeRun(const Scenario& scenario, const std::vector<SampleRecord
   const double simulated = records.size() * scenario.sampleTime;
   s.realTimeFactor = wallSeconds > 0.0 ? simulated / wallSeconds : 0.0;
   s.warnings = avoidanceWarnings(scenario);
+  for (const WaypointBeyondFence& beyond : waypointsBeyondFences(scenario)) {
+    double closest = std::numeric_limits<double>::infinity();
+    for (const SampleRecord& r : records) closest = std::min(closest, (r.state.position - waypoints[beyond.waypoint]).norm());
+    if (closest <= kArrivalTolerance) continue;
+    char line[300];
+    std::snprintf(line, sizeof line,
+                  "reference.waypoints[%zu] (%.3g m %s boundaries[%zu]): the vehicle came no closer than %.2f m, "
+                  "held inside the fence",
+                  beyond.waypoint, std::abs(beyond.outside), beyond.outside > 0.0 ? "outside" : "inside the margin of",
+                  beyond.boundary, closest);
+    s.unreached.emplace_back(line);
+  }
   if (s.failure.empty()) s.breaches = continuousPathBreaches(scenario, s);
   return s;
 }
@@ -218,6 +230,7 @@ std::string formatSummary(const Scenario& scenario, const RunSummary& s) {
                   s.finalDistanceToGoal, kArrivalTolerance);
   }
   add(line);
+  for (const std::string& u : s.unreached) out += "not reached: " + u + "\n";
   std::snprintf(line, sizeof line, "contraction not held: %d of %d samples", s.contractionViolations, s.samples);
   add(line);
   if (s.contractionViolations > 0) {

@@ -42,6 +42,11 @@ struct RunSummary {
   // (continuousPathBreaches): each obstacle it entered, and each whose margin it used more than half of.
   std::vector<std::string> breaches;
   std::vector<double> minClearanceTimes;  // s, when each obstacle's least clearance was reached
+  // The waypoints an inclusion fence kept the vehicle from (constraint mode holds the reference
+  // inside the fence), by name, with how far out each is and how near the vehicle came, e.g.
+  // "reference.waypoints[3] (18.9 m outside boundaries[0]): the vehicle came no closer than 19.01 m,
+  // held inside the fence".
+  std::vector<std::string> unreached;
   // Why the run failed, "" when it did not: the state or the controls turned non-finite (NaN or
   // infinite), e.g. "the vehicle's velocity became NaN at t = 3.2 s". A failed run has no
   // collision verdict: its figures after that sample mean nothing.

@@ -36,9 +36,21 @@ bool anyStartsWith(const std::vector<std::string>& paths, const char* prefix) {
   return false;
 }
 
+// In constraint mode the reference is held inside the inclusion fences, the margin plus
+// kFenceHoldAllowance in: a waypoint beyond its own fence is flown to the fence and held there
+// (the run's summary names it), not pressed against (docs/world-shapes.md, "Limits").
+PolylineReference fencedReference(const Scenario& s) {
+  PolylineReference reference(s.reference);
+  if (s.avoidance != AvoidanceMode::Constraints || s.boundaries.empty()) return reference;
+  std::vector<std::vector<Eigen::Vector2d>> fences;
+  for (const Boundary& b : s.boundaries) fences.push_back(b.vertices);
+  reference.holdInside(std::move(fences), s.positionMpc.safetyMargin + kFenceHoldAllowance);
+  return reference;
+}
+
 }  // namespace
 
-Simulation::Simulation(const Scenario& scenario) : scenario_(scenario), reference_(scenario.reference) {
+Simulation::Simulation(const Scenario& scenario) : scenario_(scenario), reference_(fencedReference(scenario)) {
   rebuildControllers();
   reset();
 }
@@ -76,7 +88,7 @@ void Simulation::reset() {
   time_ = 0.0;
   stepIndex_ = 0;
   state_ = VehicleState{};
-  const ReferenceSample start = reference_.at(0.0);
+  const ReferenceSample start = reference_.unfenced(0.0);  // where the mission starts, fence or not
   state_.position = start.position;
   if (reference_.startsMoving()) state_.velocity = start.velocity;
   records_.clear();
@@ -310,7 +322,7 @@ ApplyResult Simulation::applyScenario(const Scenario& next) {
   if (result.changed.empty()) return result;
   if (needsRestart(scenario_, next)) {
     scenario_ = next;
-    reference_ = PolylineReference(scenario_.reference);
+    reference_ = fencedReference(scenario_);
     rebuildControllers();
     reset();
     result.outcome = ApplyResult::Outcome::Restarted;
@@ -319,11 +331,11 @@ ApplyResult Simulation::applyScenario(const Scenario& next) {
   // Live: every setting not flagged Restart. The controllers keep their warm starts (setParams
   // resets one only when its problem size changes, which a live setting never does).
   replaceObstacles(next.obstacles);
-  const bool reference = anyStartsWith(result.changed, "reference.");
   const bool position = anyStartsWith(result.changed, "position_mpc.");
   const bool attitude = anyStartsWith(result.changed, "attitude_mpc.");
   scenario_ = next;
-  if (reference) reference_ = PolylineReference(scenario_.reference);
+  // The fences, the avoidance mode and the margin hold the reference too: rebuilt on any change.
+  reference_ = fencedReference(scenario_);
   if (position) positionMpc_->setParams(scenario_.positionMpc);
   if (attitude) attitudeMpc_->setParams(scenario_.attitudeMpc);
   if (attitude) positionMpc_->setLagDecayRate(scenario_.attitudeMpc.lambda);

@@ -374,7 +374,10 @@ TEST(MpcSim, FliesAQGroundControlPlanAndExportsTheFlownPath) {
   EXPECT_NE(r.output.find("warning: " + mission("inclusion-polygon.plan") +
                           ": mission.items[2]: outside the inclusion fence geoFence.polygons[0]"),
             std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("inclusion fences: LEFT boundary 0"), std::string::npos) << r.output;
+  // The reference is held inside the fence: the flight stays inside and names what it did not reach.
+  EXPECT_NE(r.output.find("inclusion fences: the flown path stays inside"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("not reached: reference.waypoints[3] (18.9 m outside boundaries[0])"), std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("written to " + plan), std::string::npos) << r.output;
   const Result back = run(plan + " --duration 1 --quiet");
   EXPECT_EQ(back.exitCode, 0) << back.output;

@@ -203,12 +203,12 @@ TEST(MissionImport, InclusionPolygonIsABoundaryTheFlightStaysInside) {
   std::vector<double> times;
   const std::vector<Vec3> path = flownPath(m.scenario, &times);
   // Enforced: the flight stops at the fence short of items[2] instead of following the reference
-  // out (unenforced, as before, it flew out to it). Pressed against the fence for 20 s by a
-  // reference ever farther beyond it, the vehicle creeps up to a metre out: a known limit of
-  // "no farther than now" once inside the margin (docs/world-shapes.md).
+  // out (unenforced, as before, it flew out to it). The reference is held inside the fence there
+  // (docs/world-shapes.md): the vehicle stays inside by the margin; pressed against the fence by a
+  // reference ever farther beyond it, it had crept 0.9 m out.
   double beyond = -1e9;
   for (const Vec3& p : path) beyond = std::max(beyond, polygonSignedDistance(b.vertices, p.head<2>()));
-  EXPECT_LT(beyond, 1.0);
+  EXPECT_LT(beyond, -m.scenario.positionMpc.safetyMargin + 2e-3);
   EXPECT_GT((path.back() - m.targets[2].position).norm(), 5.0);  // items[2] not reached
 }
 

@@ -1,8 +1,11 @@
 // Flights among the mission world's shapes (docs/world-shapes.md): boxes, a non-convex prism, a
 // cylinder with a top, the ground; constraint mode keeps the margin, penalty mode avoids them.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "core/io/avoidance_check.hpp"
+#include "core/plant/shapes.hpp"
 #include "core/sim/run_summary.hpp"
 #include "core/sim/simulation.hpp"
 
@@ -142,39 +145,66 @@ TEST(WorldShapes, TenLShapedPrismsKeepTheMarginOnTheContinuousPath) {
   expectMarginKeptAndArrived(s, fly(s));
 }
 
-// A reference beyond an inclusion fence is named before the flight (the vehicle is held at the
-// fence and can creep out while pressed against it: docs/world-shapes.md, "Limits").
+// A waypoint beyond its own inclusion fence is named before the flight with how far out it is;
+// so is a leg between kept waypoints that runs out (docs/world-shapes.md, "A waypoint beyond its
+// fence").
+std::vector<std::string> fenceWarnings(const Scenario& s) {
+  std::vector<std::string> out;
+  for (const std::string& w : avoidanceWarnings(s))
+    if (w.find("boundaries[") != std::string::npos) out.push_back(w);
+  return out;
+}
+
 TEST(WorldShapes, ReferenceBeyondAFenceIsWarnedOfByName) {
-  auto fenceWarnings = [](const Scenario& s) {
-    std::vector<std::string> out;
-    for (const std::string& w : avoidanceWarnings(s))
-      if (w.find("boundaries[") != std::string::npos) out.push_back(w);
-    return out;
-  };
   Scenario s = straightLine(Vec3(0, 0, -2), Vec3(12, 0, -2), 1.0);
   Boundary fence;
   fence.vertices = {{-2, -8}, {14, -8}, {14, 0.4}, {-2, 0.4}};
   s.boundaries = {fence};
   EXPECT_TRUE(fenceWarnings(s).empty());  // 0.4 m inside all along
-  // The first place beyond it: on the leg to a waypoint outside, or the start itself.
   s.reference.waypoints.back() = Vec3(12, 3, -2);
   std::vector<std::string> w = fenceWarnings(s);
   ASSERT_EQ(w.size(), 1u);
-  EXPECT_EQ(w[0].rfind("reference.waypoints[0] to [1]: runs", 0), 0u) << w[0];
-  EXPECT_NE(w[0].find("beyond boundaries[0]"), std::string::npos) << w[0];
-  s.reference.waypoints = {Vec3(0, 1, -2), Vec3(12, 0, -2)};
+  EXPECT_EQ(w[0], "reference.waypoints[1]: 2.6 m outside boundaries[0]: the reference is held 0.135 m inside the fence "
+                  "and the vehicle will not reach the waypoint");
+  // Within the margin, not outside: named as such.
+  s.reference.waypoints.back() = Vec3(12, 0.38, -2);
   w = fenceWarnings(s);
   ASSERT_EQ(w.size(), 1u);
-  EXPECT_EQ(w[0].rfind("reference.waypoints[0]: runs 0.635 m beyond boundaries[0]", 0), 0u) << w[0];  // 0.6 m + the margin
-  // Both waypoints inside a U-shaped fence, the leg between them across its notch.
+  EXPECT_EQ(w[0].rfind("reference.waypoints[1]: 0.02 m inside boundaries[0], within its 0.035 m margin:", 0), 0u) << w[0];
+  // Both waypoints inside a U-shaped fence, the leg between them across its notch (1 m out).
   s.reference.waypoints = {Vec3(0, 0, -2), Vec3(10, 0, -2)};
   fence.vertices = {{-2, -4}, {12, -4}, {12, 4}, {8, 4}, {8, -1}, {3, -1}, {3, 4}, {-2, 4}};
   s.boundaries = {fence};
   w = fenceWarnings(s);
   ASSERT_EQ(w.size(), 1u);
-  EXPECT_EQ(w[0].rfind("reference.waypoints[0] to [1]: runs", 0), 0u) << w[0];
+  EXPECT_EQ(w[0].rfind("reference.waypoints[0] to [1]: runs 1 m outside boundaries[0]", 0), 0u) << w[0];
   s.avoidance = AvoidanceMode::Penalty;  // fences are enforced in constraint mode only
   EXPECT_TRUE(fenceWarnings(s).empty());
+}
+
+// In constraint mode a waypoint beyond its fence is flown to the fence and held there: the flown
+// path (every plant sub-step) stays inside by the margin, the vehicle goes on to the next waypoint,
+// and the run names the one it did not reach. Before, the reference pressed the vehicle against
+// the fence and "no closer than now" let it creep out (0.9 m in 20 s in inclusion-polygon.plan).
+TEST(WorldShapes, WaypointBeyondItsFenceIsHeldAtTheFenceAndNamedNotReached) {
+  Scenario s = straightLine(Vec3(0, 0, -2), Vec3(12, 0, -2), 1.0);
+  s.reference.waypoints = {Vec3(0, 0, -2), Vec3(6, 4, -2), Vec3(12, 0, -2)};
+  s.reference.holdTimes = {0, 15, 0};  // 15 s at the unreachable waypoint: the press that crept out
+  s.boundaries = {Boundary{{{-2, -8}, {14, -8}, {14, 1}, {-2, 1}}}};
+  const Flight f = fly(s);
+  const double margin = s.positionMpc.safetyMargin;
+  double most = -INFINITY;
+  for (const SampleRecord& r : f.records)
+    for (const Vec3& p : r.path.empty() ? std::vector<Vec3>{r.state.position} : r.path)
+      most = std::max(most, polygonSignedDistance(s.boundaries[0].vertices, p.head<2>()));
+  EXPECT_LT(most, -margin + kMarginSlack) << "the flown path reached " << most << " m from the fence";
+  EXPECT_TRUE(f.summary.arrived) << f.summary.finalDistanceToGoal;  // and on to the last waypoint
+  ASSERT_EQ(f.summary.unreached.size(), 1u);
+  EXPECT_EQ(f.summary.unreached[0].rfind("reference.waypoints[1] (3 m outside boundaries[0]): the vehicle came no closer than 3.1", 0), 0u)
+      << f.summary.unreached[0];
+  EXPECT_NE(formatSummary(s, f.summary).find("not reached: reference.waypoints[1]"), std::string::npos);
+  // Not pressed against the fence: no solver failure, the contraction held but for a few samples.
+  EXPECT_EQ(f.summary.positionFailures, 0);
 }
 
 }  // namespace
