@@ -51,12 +51,12 @@ void MissionsTest::importShowsTheMissionAndThePointerOnTheGlobe() {
   QCOMPARE(s.avoidance, mpc::AvoidanceMode::Constraints);
   QVERIFY(w->document()->filePath().isEmpty());  // Save must not write JSON over the .plan
   QVERIFY(w->windowTitle().contains("inclusion-polygon.plan"));
-  // Its reference runs beyond its own fence: the status bar says so as soon as it is set, before the
+  // Its last waypoint lies beyond its own fence: the status bar says so as soon as it is set, before the
   // mission's name (at 1400 px, beside the import's message, there is room for one of them).
   auto* warning = w->statusBar()->findChild<FitLabel*>("setupWarningsLabel");
   QTRY_VERIFY2(warning->isVisible() && warning->text().startsWith(QStringLiteral("\u26A0 reference.waypoints")),
                qPrintable(warning->text()));
-  QVERIFY2(warning->toolTip().contains("beyond boundaries[0]"), qPrintable(warning->toolTip()));
+  QVERIFY2(warning->toolTip().contains("reference.waypoints[3]: 18.9 m outside boundaries[0]"), qPrintable(warning->toolTip()));
   w->statusBar()->clearMessage();  // as when the import's message times out
   QTRY_VERIFY2(m->missionLabel()->isVisible() && m->missionLabel()->fullText().contains("inclusion-polygon.plan"),
            qPrintable(m->missionLabel()->fullText()));
