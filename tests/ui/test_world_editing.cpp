@@ -283,6 +283,9 @@ void WorldEditingTest::selectFenceByItsOutlineAndDragACornerOneUndoStep() {
   QVERIFY2(messages.back().at(0).toString().startsWith(QStringLiteral("Fence #1: 4 corners")),
            qPrintable(messages.back().at(0).toString()));
   QCOMPARE(view_->content().sketch().corners().size(), kSquare.size());
+  const QLabel* title = panel_->findChild<QLabel*>(QStringLiteral("obstacleTitle"));
+  QVERIFY(title);
+  QVERIFY2(title->text().startsWith(QStringLiteral("Fence #1 selected")), qPrintable(title->text()));  // not "None selected"
   // A click on empty ground inside it clears the selection (a fence is not a solid).
   test::click(view_, at(view_, {4, 0}));
   QCOMPARE(doc_->selectedBoundary(), -1);

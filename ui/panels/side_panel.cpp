@@ -168,6 +168,7 @@ QGroupBox* SidePanel::buildSelectedObstacle(QWidget* parent) {
   box->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Maximum);
   auto* layout = new QVBoxLayout(box);
   obstacleTitle_ = new QLabel(box);
+  obstacleTitle_->setObjectName(QStringLiteral("obstacleTitle"));
   obstacleTitle_->setWordWrap(true);
   layout->addWidget(obstacleTitle_);
   obstacleFields_ = new QWidget(box);
@@ -276,6 +277,11 @@ void SidePanel::refresh() {
     obstacleTitle_->setText(tr("#%1 %2. Altitude = \u2212z: the frame's z points down.")
                                 .arg(selected + 1)
                                 .arg(QString::fromLatin1(mpc::toString(o.shape))));
+  } else if (document_->selectedBoundary() >= 0) {
+    // A fence has no fields: its corners are edited in the view.
+    obstacleTitle_->setText(tr("Fence #%1 selected (an inclusion fence, not an obstacle): drag its white corners in the "
+                               "view; Delete removes it.")
+                                .arg(document_->selectedBoundary() + 1));
   } else {
     obstacleTitle_->setText(tr("None selected. Click an obstacle in <i>Select / move</i>, or place one."));
   }
