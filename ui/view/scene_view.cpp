@@ -207,29 +207,6 @@ void SceneView::setEditPlaneZ(double z) {
 
 void SceneView::showMessage(const QString& message) { emit statusMessage(message); }
 
-void SceneView::showSelectionPosition() {
-  const mpc::Scenario& s = document_->scenario();
-  const auto coordinates = [](const mpc::Vec3& p) {
-    // The altitude is the height an operator reads; z (pointing down) is the file's.
-    return QStringLiteral("x %1, y %2 m, altitude %3 m (z %4 m, down)")
-        .arg(p.x(), 0, 'f', 2)
-        .arg(p.y(), 0, 'f', 2)
-        .arg(altitudeFromZ(p.z()) + 0.0, 0, 'f', 2)
-        .arg(p.z(), 0, 'f', 2);
-  };
-  const int w = document_->selectedWaypoint(), o = document_->selectedObstacle();
-  if (w >= 0 && static_cast<size_t>(w) < s.reference.waypoints.size())
-    emit statusMessage(QStringLiteral("Waypoint %1: %2").arg(w + 1).arg(coordinates(s.reference.waypoints[static_cast<size_t>(w)])));
-  else if (o >= 0 && static_cast<size_t>(o) < s.obstacles.size() && s.obstacles[static_cast<size_t>(o)].shape == mpc::ObstacleShape::Prism)
-    emit statusMessage(QStringLiteral("Prism #%1: %2").arg(o + 1).arg(obstacleExtent(s.obstacles[static_cast<size_t>(o)])));  // its centre is an offset
-  else if (o >= 0 && static_cast<size_t>(o) < s.obstacles.size())
-    emit statusMessage(QStringLiteral("Obstacle #%1 centre: %2").arg(o + 1).arg(coordinates(s.obstacles[static_cast<size_t>(o)].center)));
-  else if (const int f = document_->selectedBoundary(); f >= 0 && static_cast<size_t>(f) < s.boundaries.size())
-    emit statusMessage(QStringLiteral("Fence #%1: %2; drag a white corner to reshape it, Delete removes it.")
-                           .arg(f + 1)
-                           .arg(footprintText(s.boundaries[static_cast<size_t>(f)].vertices, Eigen::Vector2d::Zero())));
-}
-
 void SceneView::requestFrame() { update(); }
 
 // ---------------------------------------------------------------------------------------------
