@@ -8,6 +8,7 @@
 // It also prints the GUI thread's CPU time per frame (plots open minus closed is the plots' share)
 // and the label placer's own cost per frame, replaying the last frame's labels through it.
 #include <ctime>
+#include <map>
 
 #include <QDockWidget>
 #include <QElapsedTimer>
@@ -54,6 +55,22 @@ QString loadAverage() {
   QFile f(QStringLiteral("/proc/loadavg"));
   return f.open(QIODevice::ReadOnly) ? QString::fromLatin1(f.readAll()).section(QLatin1Char(' '), 0, 2) : QString();
 }
+
+// MPC_UI_PAINTS=1: which widgets repaint while measuring (each repaint is a compose of the window
+// with the GL view, and so a frame's worth of the software renderer's time).
+class PaintCounter : public QObject {
+ public:
+  std::map<QString, int> counts;
+  bool eventFilter(QObject* o, QEvent* e) override {
+    if (e->type() == QEvent::Paint) {
+      QObject* named = o;
+      while (named && named->objectName().isEmpty()) named = named->parent();
+      ++counts[QStringLiteral("%1 in %2").arg(QString::fromLatin1(o->metaObject()->className()),
+                                              named ? named->objectName() : QStringLiteral("?"))];
+    }
+    return false;
+  }
+};
 
 }  // namespace
 
@@ -138,6 +155,8 @@ void FrameRateTest::orbitWhileSimulatingAtRealTime() {
     ++k;
   });
   if (orbiting) orbit.start();
+  PaintCounter paints;
+  if (qEnvironmentVariableIntValue("MPC_UI_PAINTS") == 1) qApp->installEventFilter(&paints);
   QEventLoop loop;
   QTimer::singleShot(4000, &loop, &QEventLoop::quit);
   loop.exec();
@@ -149,6 +168,8 @@ void FrameRateTest::orbitWhileSimulatingAtRealTime() {
   const double fps = frames / seconds;
   const double rtf = (w->worker()->snapshot().time - t0) / seconds;
   w->worker()->pause();
+  qApp->removeEventFilter(&paints);
+  for (const auto& [name, n] : paints.counts) qInfo("paints per second: %5.1f %s", n / seconds, qPrintable(name));
   qInfo("frame rate while %s and simulating: %.1f fps (view %dx%d logical, dpr %.1f); "
         "simulation advanced at %.2fx real time",
         orbiting ? "orbiting" : "watching", fps, view->width(), view->height(), view->devicePixelRatioF(), rtf);

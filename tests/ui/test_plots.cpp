@@ -1,7 +1,10 @@
 // The live plots: after a few seconds of flight every series holds exactly the values of the
 // worker's records at the records' times, polling appends only what is new, a reset empties the
 // plots, and the export writes an image of them.
+#include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <set>
 
 #include <QAction>
 #include <QComboBox>
@@ -29,6 +32,7 @@ class PlotsTest : public QObject {
   void exportWritesPng();
   void exportWritesSvg();
   void chartsWaitWhileTheCameraMoves();
+  void chartsRepaintInTheViewsFrame();
   void aLongRunShowsItsWindowWhileFlyingAndItsPeaksWhenWhole();
 
  private:
@@ -183,6 +187,57 @@ void PlotsTest::chartsWaitWhileTheCameraMoves() {
   QVERIFY(!plots_->held());
   QVERIFY(plots_->sampleCount() > before);  // caught up at once
   worker->pause();
+}
+
+namespace {
+// Numbers the window's repaint passes (each one a compose of the whole window with the GL view's
+// texture and a swap) and notes which passes painted a chart and which the 3D view.
+class PassRecorder : public QObject {
+ public:
+  PassRecorder(QWidget* window, QWidget* view, const std::vector<QChartView*>& charts) : window_(window), view_(view) {
+    for (QChartView* c : charts) charts_.insert(c->viewport());
+  }
+  int pass = 0;
+  std::set<int> chartPasses, viewPasses;
+  bool eventFilter(QObject* o, QEvent* e) override {
+    if (o == window_ && e->type() == QEvent::UpdateRequest) ++pass;
+    if (e->type() == QEvent::Paint) {
+      if (o == view_) viewPasses.insert(pass);
+      if (charts_.count(o)) chartPasses.insert(pass);
+    }
+    return false;
+  }
+
+ private:
+  QWidget* window_;
+  QWidget* view_;
+  std::set<QObject*> charts_;
+};
+}  // namespace
+
+// Each chart repaint of its own made Qt compose the whole window with the 3D view again and swap:
+// at 5x on a software renderer the view lost half its frames with the dock open (bench/RESULTS.md).
+// The charts now repaint in the passes that draw the view's frame, and they still follow the flight.
+void PlotsTest::chartsRepaintInTheViewsFrame() {
+  SimulationWorker* worker = window_->worker();
+  worker->setSpeed(SimSpeed::Five);
+  worker->start();
+  QTRY_VERIFY_WITH_TIMEOUT(plots_->sampleCount() >= 5, 10000);
+  PassRecorder passes(window_.get(), window_->sceneView(), plots_->chartViews());
+  qApp->installEventFilter(&passes);
+  const size_t before = plots_->sampleCount();
+  QTest::qWait(2000);
+  qApp->removeEventFilter(&passes);
+  worker->pause();
+  QVERIFY(plots_->sampleCount() > before + 20);  // live: 2 s at 5x are 100 samples
+  std::vector<int> alone;
+  std::set_difference(passes.chartPasses.begin(), passes.chartPasses.end(), passes.viewPasses.begin(),
+                      passes.viewPasses.end(), std::back_inserter(alone));
+  qInfo("%zu passes painted charts, %zu of them without the view's frame; %zu passes drew the view",
+        passes.chartPasses.size(), alone.size(), passes.viewPasses.size());
+  QVERIFY(passes.chartPasses.size() >= 5);  // about 10 a second
+  // A repaint may still fall in a pass of its own when the GUI thread waits for a core longer than a tick.
+  QVERIFY2(alone.size() * 5 <= passes.chartPasses.size(), "the charts repaint in passes of their own");
 }
 
 // A series used to hold the whole run, and Qt Charts strokes all of it again on each append: at

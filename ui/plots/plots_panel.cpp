@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <QChart>
 #include <QChartView>
@@ -20,7 +21,6 @@
 #include <QPen>
 #include <QBuffer>
 #include <QSvgGenerator>
-#include <QTimer>
 #include <QVBoxLayout>
 #include <QValueAxis>
 
@@ -112,20 +112,7 @@ PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
     }
   layout->addStretch(0);
 
-  timer_ = new QTimer(this);
-  timer_->setInterval(kPollMs);
-  connect(timer_, &QTimer::timeout, this, [this] {
-    if (!feed_ || !isVisible() || held_) return;
-    QElapsedTimer cost;
-    cost.start();
-    poll(*feed_);
-    lastPollMs_ = static_cast<double>(cost.nsecsElapsed()) * 1e-6;
-    // Qt Charts strokes every point of a series anew on each append (its hover shape), so a poll
-    // costs milliseconds, and several times that on a loaded machine where the GUI thread waits
-    // for a core: the next poll waits kCostFactor times the last one's cost, and the charts never
-    // take more than a tenth of the GUI thread from the 3D view.
-    timer_->setInterval(std::clamp(static_cast<int>(kCostFactor * lastPollMs_), kPollMs, kMaxPollMs));
-  });
+  sincePoll_.start();
   updateAxes();
 }
 
@@ -211,11 +198,44 @@ void PlotsPanel::setHeld(bool held) {
   if (!held_ && feed_ && isVisible()) poll(*feed_);
 }
 
-int PlotsPanel::pollIntervalMs() const { return timer_->interval(); }
-
 void PlotsPanel::start(const RecordFeed* feed) {
+  if (feed_) disconnect(feed_, nullptr, this, nullptr);
   feed_ = feed;
-  timer_->start();
+  // On the display tick, in the same event-loop turn as the 3D view's frame: the charts' repaint
+  // then goes out in the window's one compose with the GL frame. A timer of their own made each
+  // poll a compose of the whole window of its own (a second swap), which on a software GL stack
+  // cost the 3D view half its frames at 5x (bench/RESULTS.md).
+  connect(feed_, &RecordFeed::updated, this, [this] { frameThisTick_ = true; });
+  connect(feed_, &RecordFeed::ticked, this, &PlotsPanel::onTick);
+}
+
+void PlotsPanel::onTick() {
+  // A poll's changes reach the charts' viewports over the next few event-loop turns (the scenes'
+  // queued dirty-item passes, the charts' deferred layouts), each turn a repaint and a compose of
+  // its own: the panel takes them with its updates off and repaints once, on the next tick, in
+  // the same turn as the GL frame (a tick with a new snapshot: the view draws one then; paused or
+  // finished, there is none to wait for beyond a few ticks).
+  const bool frame = std::exchange(frameThisTick_, false);
+  if (repaintDue_) {
+    if (!frame && ++ticksWaited_ < 3) return;
+    repaintDue_ = false;
+    ticksWaited_ = 0;
+    setUpdatesEnabled(true);  // repaints the whole panel
+    return;
+  }
+  if (!feed_ || !isVisible() || held_ || sincePoll_.elapsed() < pollIntervalMs_) return;
+  sincePoll_.restart();
+  QElapsedTimer cost;
+  cost.start();
+  setUpdatesEnabled(false);
+  repaintDue_ = true;
+  poll(*feed_);
+  lastPollMs_ = static_cast<double>(cost.nsecsElapsed()) * 1e-6;
+  // Qt Charts strokes every point of a series anew on each append (its hover shape), so a poll
+  // costs milliseconds, and several times that on a loaded machine where the GUI thread waits
+  // for a core: the next poll waits kCostFactor times the last one's cost, and the charts never
+  // take more than a tenth of the GUI thread from the 3D view.
+  pollIntervalMs_ = std::clamp(static_cast<int>(kCostFactor * lastPollMs_), kPollMs, kMaxPollMs);
 }
 
 void PlotsPanel::poll(const RecordFeed& feed) {

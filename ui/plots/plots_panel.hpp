@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <QColor>
+#include <QElapsedTimer>
 #include <QString>
 #include <QWidget>
 
@@ -21,7 +22,6 @@ class QChartView;
 class QLabel;
 class QLineSeries;
 class QValueAxis;
-class QTimer;
 
 namespace mpcui {
 
@@ -33,18 +33,18 @@ class PlotsPanel : public QWidget {
  public:
   explicit PlotsPanel(QWidget* parent = nullptr);
 
-  // Reads the feed's records it has not shown yet (of a new run: starts over). The panel's own
-  // timer calls it at 10 Hz once start() was called; tests call it directly.
+  // Reads the feed's records it has not shown yet (of a new run: starts over). Once start() was
+  // called, the feed's display tick calls it at 10 Hz at most; tests call it directly.
   void poll(const RecordFeed& feed);
   void start(const RecordFeed* feed);
-  // While held, the timer leaves the charts as they are; they catch up when released. Each chart
+  // While held, the ticks leave the charts as they are; they catch up when released. Each chart
   // repaint makes Qt compose the whole window with the GL view again, which on a software GL
-  // stack costs the 3D view half its frame rate while the operator moves the camera.
+  // stack costs the 3D view frames while the operator moves the camera.
   void setHeld(bool held);
   bool held() const { return held_; }
   // Wall-clock cost of the timer's last poll (ms) and the interval it set for the next (ms).
   double lastPollMs() const { return lastPollMs_; }
-  int pollIntervalMs() const;
+  int pollIntervalMs() const { return pollIntervalMs_; }
   void appendRecords(const std::vector<mpc::SampleRecord>& records);
   void clear();
   // Bound lines drawn with u (u_min/u_max of the position MPC).
@@ -105,6 +105,7 @@ class PlotsPanel : public QWidget {
   void updateBoundLines(double t0, double t1);
   void updateCursor();
   void paintStack(QPainter* painter) const;
+  void onTick();
   QSize stackSize() const;
 
   // A recorded quantity of the live run: every point is kept here, and its series shows what the
@@ -131,7 +132,11 @@ class PlotsPanel : public QWidget {
   QLineSeries* uMax_[3] = {nullptr, nullptr, nullptr};
   QLineSeries* zeroLine_ = nullptr;
   mpc::Scenario scenario_;
-  QTimer* timer_ = nullptr;
+  QElapsedTimer sincePoll_;
+  int pollIntervalMs_ = 100;
+  bool repaintDue_ = false;  // updates are off until the next tick with a frame
+  bool frameThisTick_ = false;
+  int ticksWaited_ = 0;
   QLabel* key_ = nullptr;
   const RecordFeed* feed_ = nullptr;
   std::uint64_t runId_ = 0;
