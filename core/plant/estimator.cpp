@@ -17,30 +17,8 @@ constexpr double kModelAcceleration = 0.02;
 // The prior of the disturbance acceleration (m/s^2): a tenth of g, a 10 % mass error's size.
 constexpr double kDisturbancePrior = 1.0;
 
-// The Kalman update of (x, P) with z = H x + noise of covariance Rn, in Joseph form (it keeps P
-// symmetric and positive). Returns false, changing nothing, when the innovation's covariance is
-// singular (an exact measurement of an exactly known state): the caller then sets the measured
-// components themselves.
-template <int N, int M>
-bool kalmanUpdate(Eigen::Matrix<double, N, 1>& x, Eigen::Matrix<double, N, N>& P, const Eigen::Matrix<double, M, N>& H,
-                  const Eigen::Matrix<double, M, 1>& innovation, const Eigen::Matrix<double, M, M>& Rn) {
-  const Eigen::Matrix<double, M, M> S = H * P * H.transpose() + Rn;
-  const Eigen::LDLT<Eigen::Matrix<double, M, M>> ldlt(S);
-  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-300)) return false;
-  const Eigen::Matrix<double, N, M> K = ldlt.solve(H * P).transpose();
-  x += K * innovation;
-  const Eigen::Matrix<double, N, N> IKH = Eigen::Matrix<double, N, N>::Identity() - K * H;
-  P = IKH * P * IKH.transpose() + K * Rn * K.transpose();
-  return true;
-}
-
-// An exactly measured state (count states from `first`) is known: no variance, no covariance
-// with the others, rather than the rounding error the update leaves.
-template <int N>
-void forgetVariance(Eigen::Matrix<double, N, N>& P, int first, int count) {
-  P.middleRows(first, count).setZero();
-  P.middleCols(first, count).setZero();
-}
+// Indices of the error state's blocks.
+constexpr int kP = 0, kV = 3, kTheta = 6, kGyroBias = 9, kDisturbance = 12, kAccelBias = 15;
 
 }  // namespace
 
@@ -56,17 +34,12 @@ StateEstimator::StateEstimator(const EstimatorParams& params, const SensorParams
   accelSigma_ = k * sensors.accelSigma;
   accelBiasWalk_ = k * sensors.accelBiasWalk;
   gyroBiasWalk_ = sensors.gyroBiasSigma > 0.0 ? k * kGyroBiasWalk : 0.0;
-  attitudeP_.setZero();
-  attitudeP_.topLeftCorner<3, 3>() = Mat3::Identity() * attitudeSigma_ * attitudeSigma_;
-  attitudeP_.bottomRightCorner<3, 3>() = Mat3::Identity() * std::pow(k * sensors.gyroBiasSigma, 2);
   const bool disturbance = params.disturbance == DisturbanceEstimate::On;
-  for (int i = 0; i < 3; ++i) {
-    axis_[i].setZero();
-    axisP_[i] = Vec4(positionSigma_ * positionSigma_, velocitySigma_ * velocitySigma_,
-                     disturbance ? kDisturbancePrior * kDisturbancePrior : 0.0,
-                     disturbance ? std::pow(k * sensors.accelBiasSigma, 2) : 0.0)
-                    .asDiagonal();
-  }
+  StateVector prior;
+  prior << Vec3::Constant(positionSigma_), Vec3::Constant(velocitySigma_), Vec3::Constant(attitudeSigma_),
+      Vec3::Constant(k * sensors.gyroBiasSigma), Vec3::Constant(disturbance ? kDisturbancePrior : 0.0),
+      Vec3::Constant(disturbance ? k * sensors.accelBiasSigma : 0.0);
+  P_ = prior.cwiseAbs2().asDiagonal();
   if (params.delayCompensation == DelayCompensation::On) delay_ = fixDelaySamples(sensors, sampleTime);
   history_.resize(static_cast<std::size_t>(delay_) + 1);
 }
@@ -78,187 +51,194 @@ int fixDelaySamples(const SensorParams& sensors, double sampleTime) {
 void StateEstimator::start(const VehicleState& measured) {
   sample_ = 0;
   estimate_ = measured;
-  for (int i = 0; i < 3; ++i) {
-    axis_[i](0) = measured.position(i);
-    axis_[i](1) = measured.velocity(i);
-  }
-  estimate_.angularVelocity = measured.angularVelocity - gyroBias_;
+  x_.position = measured.position;
+  x_.velocity = measured.velocity;
+  x_.attitude = measured.attitude;
+  estimate_.angularVelocity = measured.angularVelocity - x_.gyroBias;
 }
 
 void StateEstimator::predict(double thrust, const ImuSample& imu) {
-  const Vec3 rotation = imu.deltaAngle - sampleTime_ * gyroBias_;
+  Step& next = stepAt(sample_ + 1);
+  next.thrust = thrust;
+  next.deltaAngle = imu.deltaAngle;
+  predictWith(thrust, imu.deltaAngle);
+  estimate_.position = x_.position;
+  estimate_.velocity = x_.velocity;
+  estimate_.attitude = x_.attitude;
+}
+
+void StateEstimator::predictWith(double thrust, const Vec3& deltaAngle) {
+  const double Ts = sampleTime_;
+  const Vec3 rotation = deltaAngle - Ts * x_.gyroBias;
   // The thrust's direction at the period's middle, from the gyro: a second-order error, not the
   // first-order one of the start's attitude held over the period.
-  lastAcceleration_ = -(thrust / mass_) * (estimate_.attitude * expSO3(0.5 * rotation) * Vec3::UnitZ()) +
-                      gravity_ * Vec3::UnitZ();
-  // What the attitude's uncertainty does to the thrust's direction, as white acceleration.
-  const Mat3 tilt = attitudeCovariance();
-  lastAccelerationVariance_ = std::pow(thrust / mass_, 2) * 0.5 * (tilt(0, 0) + tilt(1, 1)) +
-                              kModelAcceleration * kModelAcceleration;
-  predictTranslation(lastAcceleration_, lastAccelerationVariance_);
-  predictAttitude(rotation);
-  for (int i = 0; i < 3; ++i) {
-    estimate_.position(i) = axis_[i](0);
-    estimate_.velocity(i) = axis_[i](1);
-  }
-}
+  const Mat3 middle = x_.attitude * expSO3(0.5 * rotation);
+  const Vec3 acceleration = -(thrust / mass_) * (middle * Vec3::UnitZ()) + gravity_ * Vec3::UnitZ() + x_.disturbance;
+  x_.position += Ts * x_.velocity + 0.5 * Ts * Ts * acceleration;
+  x_.velocity += Ts * acceleration;
+  x_.attitude = reorthonormalise(x_.attitude * expSO3(rotation));
 
-void StateEstimator::predictTranslation(const Vec3& acceleration, double variance) {
-  const double Ts = sampleTime_;
-  Mat4 F = Mat4::Identity();
-  F(0, 1) = Ts;
-  F(0, 2) = 0.5 * Ts * Ts;
-  F(1, 2) = Ts;
-  const Vec4 G(0.5 * Ts * Ts, Ts, 0.0, 0.0);
-  Mat4 Q = Mat4::Zero();
-  Q.topLeftCorner<2, 2>() << Ts * Ts * Ts * Ts / 4, Ts * Ts * Ts / 2, Ts * Ts * Ts / 2, Ts * Ts;
-  Q.topLeftCorner<2, 2>() *= variance;
+  // The error's dynamics. With R = R_hat exp(dtheta) the thrust's direction is off by
+  // -R_hat [e3]x dtheta, so a tilt error pushes the vehicle by (T/m) R_hat [e3]x dtheta: the
+  // coupling that makes the attitude's error a correlated acceleration of the translation.
+  const Mat3 tiltPush = (thrust / mass_) * middle * skew(Vec3::UnitZ());
+  Covariance F = Covariance::Identity();
+  F.block<3, 3>(kP, kV) = Ts * Mat3::Identity();
+  F.block<3, 3>(kP, kTheta) = 0.5 * Ts * Ts * tiltPush;
+  F.block<3, 3>(kP, kDisturbance) = 0.5 * Ts * Ts * Mat3::Identity();
+  F.block<3, 3>(kV, kTheta) = Ts * tiltPush;
+  F.block<3, 3>(kV, kDisturbance) = Ts * Mat3::Identity();
+  F.block<3, 3>(kTheta, kTheta) = expSO3(rotation).transpose();
+  F.block<3, 3>(kTheta, kGyroBias) = -Ts * Mat3::Identity();
+  Covariance Q = Covariance::Zero();
+  const double a2 = kModelAcceleration * kModelAcceleration;
+  Q.block<3, 3>(kP, kP) = (a2 * Ts * Ts * Ts * Ts / 4) * Mat3::Identity();
+  Q.block<3, 3>(kP, kV) = Q.block<3, 3>(kV, kP) = (a2 * Ts * Ts * Ts / 2) * Mat3::Identity();
+  Q.block<3, 3>(kV, kV) = (a2 * Ts * Ts) * Mat3::Identity();
+  Q.block<3, 3>(kTheta, kTheta) = std::pow(Ts * rateSigma_, 2) * Mat3::Identity();
+  Q.block<3, 3>(kGyroBias, kGyroBias) = (gyroBiasWalk_ * gyroBiasWalk_ * Ts) * Mat3::Identity();
   if (params_.disturbance == DisturbanceEstimate::On) {
-    Q(2, 2) = params_.disturbanceWalk * params_.disturbanceWalk * Ts;
-    Q(3, 3) = accelBiasWalk_ * accelBiasWalk_ * Ts;
+    Q.block<3, 3>(kDisturbance, kDisturbance) = (params_.disturbanceWalk * params_.disturbanceWalk * Ts) * Mat3::Identity();
+    Q.block<3, 3>(kAccelBias, kAccelBias) = (accelBiasWalk_ * accelBiasWalk_ * Ts) * Mat3::Identity();
   }
-  for (int i = 0; i < 3; ++i) {
-    axis_[i] = F * axis_[i] + G * acceleration(i);
-    axisP_[i] = F * axisP_[i] * F.transpose() + Q;
-  }
+  P_ = F * P_ * F.transpose() + Q;
 }
 
-void StateEstimator::predictAttitude(const Vec3& rotation) {
-  const double Ts = sampleTime_;
-  estimate_.attitude = reorthonormalise(estimate_.attitude * expSO3(rotation));
-  // The error R = R_hat exp(dtheta), in body axes: dtheta' = exp(-rotation) dtheta - Ts dbias.
-  Mat6 F = Mat6::Identity();
-  F.topLeftCorner<3, 3>() = expSO3(rotation).transpose();
-  F.topRightCorner<3, 3>() = -Ts * Mat3::Identity();
-  Mat6 Q = Mat6::Zero();
-  Q.topLeftCorner<3, 3>() = Mat3::Identity() * std::pow(Ts * rateSigma_, 2);
-  Q.bottomRightCorner<3, 3>() = Mat3::Identity() * gyroBiasWalk_ * gyroBiasWalk_ * Ts;
-  attitudeP_ = F * attitudeP_ * F.transpose() + Q;
+// The Kalman update with z = H dx + noise of sigma^2 I, in Joseph form (it keeps P symmetric and
+// positive), and the correction moved into the nominal state. An innovation covariance that is
+// singular (an exact measurement of an exactly known state) changes nothing: the caller then sets
+// the measured components themselves.
+template <int M>
+void StateEstimator::fuse(const Eigen::Matrix<double, M, kStates>& H, const Eigen::Matrix<double, M, 1>& innovation,
+                          double sigma) {
+  const Eigen::Matrix<double, M, M> Rn = Eigen::Matrix<double, M, M>::Identity() * (sigma * sigma);
+  const Eigen::Matrix<double, M, M> S = H * P_ * H.transpose() + Rn;
+  const Eigen::LDLT<Eigen::Matrix<double, M, M>> ldlt(S);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-300)) return;
+  const Eigen::Matrix<double, kStates, M> K = ldlt.solve(H * P_).transpose();
+  const Covariance IKH = Covariance::Identity() - K * H;
+  P_ = IKH * P_ * IKH.transpose() + K * Rn * K.transpose();
+  inject(K * innovation);
+}
+
+void StateEstimator::inject(const StateVector& dx) {
+  x_.position += dx.segment<3>(kP);
+  x_.velocity += dx.segment<3>(kV);
+  // Untouched when the rotation is known exactly (its gain is zero): re-orthonormalising would move
+  // an exact attitude report by rounding.
+  if (!dx.segment<3>(kTheta).isZero(0.0)) x_.attitude = reorthonormalise(x_.attitude * expSO3(dx.segment<3>(kTheta)));
+  x_.gyroBias += dx.segment<3>(kGyroBias);
+  x_.disturbance += dx.segment<3>(kDisturbance);
+  x_.accelBias += dx.segment<3>(kAccelBias);
+}
+
+// An exactly measured state (count states from `first`) is known: no variance, no covariance
+// with the others, rather than the rounding error the update leaves.
+void StateEstimator::forget(int first, int count) {
+  P_.middleRows(first, count).setZero();
+  P_.middleCols(first, count).setZero();
 }
 
 void StateEstimator::updateAttitude(const Mat3& measured) {
-  Eigen::Matrix<double, 6, 1> dx = Eigen::Matrix<double, 6, 1>::Zero();
-  Eigen::Matrix<double, 3, 6> H = Eigen::Matrix<double, 3, 6>::Zero();
-  H.leftCols<3>().setIdentity();
-  const Vec3 innovation = logSO3(estimate_.attitude.transpose() * measured);
-  if (kalmanUpdate<6, 3>(dx, attitudeP_, H, innovation, Mat3::Identity() * attitudeSigma_ * attitudeSigma_)) {
-    estimate_.attitude = reorthonormalise(estimate_.attitude * expSO3(dx.head<3>()));
-    gyroBias_ += dx.tail<3>();
-  }
+  Eigen::Matrix<double, 3, kStates> H = Eigen::Matrix<double, 3, kStates>::Zero();
+  H.block<3, 3>(0, kTheta).setIdentity();
+  fuse<3>(H, logSO3(x_.attitude.transpose() * measured), attitudeSigma_);
   if (attitudeSigma_ == 0.0) {  // an exact report is the attitude, known exactly
-    estimate_.attitude = measured;
-    forgetVariance(attitudeP_, 0, 3);
+    x_.attitude = measured;
+    forget(kTheta, 3);
   }
 }
 
 void StateEstimator::updateFix(const PositionFix& fix) {
-  Eigen::Matrix<double, 2, 4> H = Eigen::Matrix<double, 2, 4>::Zero();
-  H(0, 0) = 1.0;
-  H(1, 1) = 1.0;
-  const Eigen::Matrix2d Rn = Eigen::Vector2d(positionSigma_ * positionSigma_, velocitySigma_ * velocitySigma_).asDiagonal();
-  for (int i = 0; i < 3; ++i) {
-    const Eigen::Vector2d z(fix.position(i), fix.velocity(i));
-    kalmanUpdate<4, 2>(axis_[i], axisP_[i], H, z - H * axis_[i], Rn);
-    if (positionSigma_ == 0.0) {
-      axis_[i](0) = z(0);
-      forgetVariance(axisP_[i], 0, 1);
-    }
-    if (velocitySigma_ == 0.0) {
-      axis_[i](1) = z(1);
-      forgetVariance(axisP_[i], 1, 1);
-    }
+  Eigen::Matrix<double, 3, kStates> H = Eigen::Matrix<double, 3, kStates>::Zero();
+  H.block<3, 3>(0, kP).setIdentity();
+  fuse<3>(H, fix.position - x_.position, positionSigma_);
+  if (positionSigma_ == 0.0) {
+    x_.position = fix.position;
+    forget(kP, 3);
+  }
+  H.setZero();
+  H.block<3, 3>(0, kV).setIdentity();
+  fuse<3>(H, fix.velocity - x_.velocity, velocitySigma_);
+  if (velocitySigma_ == 0.0) {
+    x_.velocity = fix.velocity;
+    forget(kV, 3);
   }
 }
 
-void StateEstimator::updateAccelerometer(const Vec3& residual) {
-  // The accelerometer's residual measures the disturbance plus the accelerometer's bias (taken in
-  // inertial axes: docs/estimation.md).
-  const Eigen::Matrix<double, 1, 4> H(0.0, 0.0, 1.0, 1.0);
-  const Eigen::Matrix<double, 1, 1> Rn(accelSigma_ * accelSigma_);
-  for (int i = 0; i < 3; ++i) {
-    const Eigen::Matrix<double, 1, 1> innovation(residual(i) - H * axis_[i]);
-    kalmanUpdate<4, 1>(axis_[i], axisP_[i], H, innovation, Rn);
-    if (accelSigma_ == 0.0 && axisP_[i](3, 3) == 0.0) {  // the bias known: so is the disturbance
-      axis_[i](2) = residual(i) - axis_[i](3);
-      forgetVariance(axisP_[i], 2, 1);
-    }
+void StateEstimator::updateAccelerometer(double thrust, const Vec3& specificForce) {
+  if (params_.disturbance != DisturbanceEstimate::On) return;
+  // The specific force less the thrust's share, turned to inertial axes: the non-thrust force
+  // per unit of the controllers' mass, which is the disturbance (a wrong mass included), plus the
+  // accelerometer's bias (taken in inertial axes: docs/estimation.md).
+  const Vec3 residual = x_.attitude * (specificForce + (thrust / mass_) * Vec3::UnitZ());
+  Eigen::Matrix<double, 3, kStates> H = Eigen::Matrix<double, 3, kStates>::Zero();
+  H.block<3, 3>(0, kDisturbance).setIdentity();
+  H.block<3, 3>(0, kAccelBias).setIdentity();
+  fuse<3>(H, residual - x_.disturbance - x_.accelBias, accelSigma_);
+  if (accelSigma_ == 0.0 && P_.block<3, 3>(kAccelBias, kAccelBias).isZero(0.0)) {  // the bias known: so is the disturbance
+    x_.disturbance = residual - x_.accelBias;
+    forget(kDisturbance, 3);
   }
 }
 
 void StateEstimator::update(const VehicleState& measured, const PositionFix* fix, const ImuSample& imu, double thrust) {
   ++sample_;
-  updateAttitude(measured.attitude);
   Step& now = stepAt(sample_);
-  now.acceleration = lastAcceleration_;
-  now.accelerationVariance = lastAccelerationVariance_;
-  // The specific force less the thrust's share, turned to inertial axes: the non-thrust force
-  // per unit of the controllers' mass, which is the disturbance (a wrong mass included).
-  now.residual = estimate_.attitude * (imu.specificForce + (thrust / mass_) * Vec3::UnitZ());
-  for (int i = 0; i < 3; ++i) {
-    now.prior[i] = axis_[i];
-    now.priorP[i] = axisP_[i];
-  }
+  now.attitudeReport = measured.attitude;
+  now.specificForce = imu.specificForce;
+  now.thrust = thrust;
+  now.prior = x_;
+  now.priorP = P_;
   if (fix && delay_ > 0) {
     fuseDelayedFix(*fix);
   } else {
-    if (fix) updateFix(*fix);
-    if (params_.disturbance == DisturbanceEstimate::On) updateAccelerometer(now.residual);
+    measureSample(now, fix);
   }
-  for (int i = 0; i < 3; ++i) {
-    estimate_.position(i) = axis_[i](0);
-    estimate_.velocity(i) = axis_[i](1);
-  }
-  estimate_.angularVelocity = measured.angularVelocity - gyroBias_;
+  estimate_.position = x_.position;
+  estimate_.velocity = x_.velocity;
+  estimate_.attitude = x_.attitude;
+  estimate_.angularVelocity = measured.angularVelocity - x_.gyroBias;
+}
+
+void StateEstimator::measureSample(const Step& step, const PositionFix* fix) {
+  updateAttitude(step.attitudeReport);
+  if (fix) updateFix(*fix);
+  updateAccelerometer(step.thrust, step.specificForce);
 }
 
 void StateEstimator::fuseDelayedFix(const PositionFix& fix) {
-  // The linear filter's exact answer to a late measurement: back to the prior at the fix's time
-  // of validity, fuse it there, and replay the buffered thrust accelerations and accelerometer
-  // residuals to now (the samples' priors rewritten, so that the next fix builds on this one).
-  // A fix valid at or before start() is the start's own measurement: already in the estimate.
+  // The filter's answer to a late measurement: back to the prior at the fix's time of validity,
+  // fuse it there with that sample's own measurements, and replay the buffered thrusts, delta
+  // angles and measurements to now (the samples' priors rewritten, so that the next fix builds on
+  // this one). A fix valid at or before start() is the start's own measurement: already in the
+  // estimate.
   const long valid = sample_ - delay_;
   if (valid < 1) {
-    if (params_.disturbance == DisturbanceEstimate::On) updateAccelerometer(stepAt(sample_).residual);
+    measureSample(stepAt(sample_), nullptr);
     return;
   }
   for (long k = valid; k <= sample_; ++k) {
     Step& step = stepAt(k);
     if (k == valid) {
-      for (int i = 0; i < 3; ++i) {
-        axis_[i] = step.prior[i];
-        axisP_[i] = step.priorP[i];
-      }
-      updateFix(fix);
+      x_ = step.prior;
+      P_ = step.priorP;
     } else {
-      predictTranslation(step.acceleration, step.accelerationVariance);
-      for (int i = 0; i < 3; ++i) {
-        step.prior[i] = axis_[i];
-        step.priorP[i] = axisP_[i];
-      }
+      predictWith(step.thrust, step.deltaAngle);
+      step.prior = x_;
+      step.priorP = P_;
     }
-    if (params_.disturbance == DisturbanceEstimate::On) updateAccelerometer(step.residual);
+    measureSample(step, k == valid ? &fix : nullptr);
   }
 }
 
-Vec3 StateEstimator::disturbance() const { return Vec3(axis_[0](2), axis_[1](2), axis_[2](2)); }
+Vec3 StateEstimator::disturbance() const { return x_.disturbance; }
 
-Mat3 StateEstimator::positionCovariance() const {
-  return Vec3(axisP_[0](0, 0), axisP_[1](0, 0), axisP_[2](0, 0)).asDiagonal();
-}
+Mat3 StateEstimator::positionCovariance() const { return P_.block<3, 3>(kP, kP); }
 
-Mat3 StateEstimator::disturbanceCovariance() const {
-  return Vec3(axisP_[0](2, 2), axisP_[1](2, 2), axisP_[2](2, 2)).asDiagonal();
-}
+Mat3 StateEstimator::disturbanceCovariance() const { return P_.block<3, 3>(kDisturbance, kDisturbance); }
 
-Mat6 StateEstimator::positionVelocityCovariance() const {
-  Mat6 P = Mat6::Zero();
-  for (int i = 0; i < 3; ++i) {
-    P(i, i) = axisP_[i](0, 0);
-    P(i, i + 3) = P(i + 3, i) = axisP_[i](0, 1);
-    P(i + 3, i + 3) = axisP_[i](1, 1);
-  }
-  return P;
-}
+Mat6 StateEstimator::positionVelocityCovariance() const { return P_.topLeftCorner<6, 6>(); }
 
 double normalQuantile(double p) {
   // Bisection on Phi(x) = erfc(-x / sqrt 2) / 2, monotone: 90 halvings of [-40, 40] reach the

@@ -1,10 +1,11 @@
 #pragma once
-// The state estimator between the sensors and both controllers (docs/estimation.md): a
-// multiplicative EKF on SO(3) for the attitude and the gyro's bias, and per inertial axis a linear
-// Kalman filter on position, velocity, a force disturbance (as an acceleration) and the
-// accelerometer's bias. The translational filter is predicted with the thrust the controllers
-// applied along the estimated thrust direction, so the disturbance state collects what that model
-// misses (wind and drag, a wrong mass): the offset-free MPC's d. Fixed-size Eigen throughout: no
+// The state estimator between the sensors and both controllers (docs/estimation.md): one
+// error-state EKF on position, velocity, the attitude (multiplicative, on SO(3)), the gyro's bias,
+// a force disturbance (as an acceleration) and the accelerometer's bias. It is predicted with the
+// thrust the controllers applied along the estimated thrust direction, so the disturbance state
+// collects what that model misses (wind and drag, a wrong mass): the offset-free MPC's d; and the
+// attitude error is a state of the translation's model, so a tilt error's push is a correlated
+// acceleration the fixes and the attitude reports both correct. Fixed-size Eigen throughout: no
 // allocation per step.
 #include <vector>
 
@@ -77,45 +78,55 @@ class StateEstimator {
   Mat3 positionCovariance() const;
   Mat3 disturbanceCovariance() const;
   Mat6 positionVelocityCovariance() const;  // [position; velocity]
-  Mat3 attitudeCovariance() const { return attitudeP_.topLeftCorner<3, 3>(); }
+  Mat3 attitudeCovariance() const { return P_.block<3, 3>(6, 6); }
 
  private:
-  using Vec4 = Eigen::Matrix<double, 4, 1>;
-  using Mat4 = Eigen::Matrix<double, 4, 4>;
-  // One sample of the translational filter as the delayed fusion replays it: the acceleration
-  // the thrust gave over the period into the sample (with its white variance), the
-  // accelerometer's residual at the sample, and the prior (before the sample's measurements).
-  struct Step {
-    Vec3 acceleration = Vec3::Zero();
-    double accelerationVariance = 0.0;
-    Vec3 residual = Vec3::Zero();
-    Vec4 prior[3];
-    Mat4 priorP[3];
+  static constexpr int kStates = 18;  // error: position, velocity, rotation, gyro bias, disturbance, accel bias
+  using StateVector = Eigen::Matrix<double, kStates, 1>;
+  using Covariance = Eigen::Matrix<double, kStates, kStates>;
+  // The nominal state the error state is taken about.
+  struct Nominal {
+    Vec3 position = Vec3::Zero();
+    Vec3 velocity = Vec3::Zero();
+    Mat3 attitude = Mat3::Identity();
+    Vec3 gyroBias = Vec3::Zero();
+    Vec3 disturbance = Vec3::Zero();
+    Vec3 accelBias = Vec3::Zero();  // inertial axes (docs/estimation.md)
   };
-  void predictAttitude(const Vec3& rotation);
-  void predictTranslation(const Vec3& acceleration, double variance);
+  // One sample as the delayed fusion replays it: what predicted it (the thrust and the gyro's
+  // delta angle over the period into it), what it measured besides the fix (the attitude report
+  // and the accelerometer), and the prior before those measurements.
+  struct Step {
+    double thrust = 0.0;
+    Vec3 deltaAngle = Vec3::Zero();
+    Mat3 attitudeReport = Mat3::Identity();
+    Vec3 specificForce = Vec3::Zero();
+    Nominal prior;
+    Covariance priorP = Covariance::Zero();
+  };
+  void predictWith(double thrust, const Vec3& deltaAngle);
   void updateAttitude(const Mat3& measured);
   void updateFix(const PositionFix& fix);
-  void updateAccelerometer(const Vec3& residual);
+  void updateAccelerometer(double thrust, const Vec3& specificForce);
+  void measureSample(const Step& step, const PositionFix* fix);
   void fuseDelayedFix(const PositionFix& fix);
+  template <int M>
+  void fuse(const Eigen::Matrix<double, M, kStates>& H, const Eigen::Matrix<double, M, 1>& innovation, double sigma);
+  void inject(const StateVector& dx);
+  void forget(int first, int count);
   Step& stepAt(long sample) { return history_[static_cast<std::size_t>(sample % static_cast<long>(history_.size()))]; }
 
   EstimatorParams params_;
   double mass_, gravity_, sampleTime_;
   // Assumed figures (the sensors' times noiseScale).
   double positionSigma_, velocitySigma_, attitudeSigma_, rateSigma_, accelSigma_, accelBiasWalk_, gyroBiasWalk_;
+  Nominal x_;
+  Covariance P_ = Covariance::Zero();
   VehicleState estimate_;
-  Vec3 gyroBias_ = Vec3::Zero();
-  Eigen::Matrix<double, 6, 6> attitudeP_ = Eigen::Matrix<double, 6, 6>::Zero();  // [rotation error; gyro bias]
-  // Per inertial axis: [position, velocity, disturbance, accelerometer bias] and its covariance.
-  Vec4 axis_[3];
-  Mat4 axisP_[3];
   // The delayed fusion horizon: the last delay + 1 samples (a ring), so that a fix valid `delay_`
   // samples ago is fused into that sample's prior and the samples since are replayed to now.
   int delay_ = 0;
   long sample_ = 0;  // samples since start()
-  Vec3 lastAcceleration_ = Vec3::Zero();
-  double lastAccelerationVariance_ = 0.0;
   std::vector<Step> history_;
 };
 
