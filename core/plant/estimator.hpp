@@ -37,7 +37,7 @@ struct EstimatorParams {
   // knows its sensors; other values study a mismatch.
   double noiseScale = 1.0;
   // m/s^2/sqrt(s): the random walk the filter allows the disturbance acceleration.
-  double disturbanceWalk = 0.03;
+  double disturbanceWalk = 0.01;
   DelayCompensation delayCompensation = DelayCompensation::On;
 };
 

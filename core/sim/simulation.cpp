@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 
 #include "core/control/attitude_lag.hpp"
 #include "core/control/attitude_mpc.hpp"
@@ -21,8 +22,13 @@ constexpr int kPlantSubsteps = 10;
 // default input range asks of the default k1 (6 N of 78 N).
 constexpr double kLagIdentificationTilt = 0.08;
 
-double millisecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+// Solve times are the solving thread's CPU time: what a solve costs, the same on an idle machine
+// and on one whose other processes (or the other runs of a study) take the cores in between; the
+// wall clock there measures the scheduler too.
+double threadCpuMilliseconds() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return 1e3 * static_cast<double>(now.tv_sec) + 1e-6 * static_cast<double>(now.tv_nsec);
 }
 
 bool sameObstacle(const Obstacle& a, const Obstacle& b) {
@@ -172,10 +178,10 @@ const SampleRecord& Simulation::step() {
   // the last period against the measured attitude.
   Vec3 lag = Vec3::Zero();
   if (haveRdHistory_) lag = -(previousThrust_ / k1) * (measured.attitude - previousRd_) * Vec3::UnitZ();
-  auto t0 = std::chrono::steady_clock::now();
+  double t0 = threadCpuMilliseconds();
   const Vec3 disturbance = (m / k1) * rec.disturbanceEstimate;
   const PositionMpcResult pos = positionMpc_->solve(X, time_, reference_, known, scenario_.avoidance, lag, disturbance);
-  rec.positionSolveMs = millisecondsSince(t0);
+  rec.positionSolveMs = threadCpuMilliseconds() - t0;
   rec.u = pos.u;
   rec.L1 = pos.L1;
   rec.L1Bound = pos.L1Bound;
@@ -199,9 +205,9 @@ const SampleRecord& Simulation::step() {
   haveRdHistory_ = true;
 
   // Attitude loop, eq. (15)-(21).
-  t0 = std::chrono::steady_clock::now();
+  t0 = threadCpuMilliseconds();
   const AttitudeMpcResult att = attitudeMpc_->solve(measured.attitude, measured.angularVelocity, Rd, omegaD, omegaDotD);
-  rec.attitudeSolveMs = millisecondsSince(t0);
+  rec.attitudeSolveMs = threadCpuMilliseconds() - t0;
   rec.L2 = att.L2;
   rec.L2Bound = att.L2Bound;
   rec.attitudeContractionOk = att.contractionOk;
@@ -240,7 +246,7 @@ const SampleRecord& Simulation::step() {
   time_ = stepIndex_ * Ts;
   moveObstacles();  // obstacles() is where they are at time()
   records_.push_back(std::move(rec));
-  wallSeconds_ += millisecondsSince(wallStart) / 1000.0;
+  wallSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
   return records_.back();
 }
 
