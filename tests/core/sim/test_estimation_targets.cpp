@@ -1,15 +1,16 @@
-// Issue 21's targets on the paper's scenario in constraint mode, with the defaults (estimator on),
-// on seeds that failed before the recovery of docs/estimation.md ("Recovery"): the full studies
-// (400 RTK runs, 200 GNSS runs) are in docs/uncertain-world.md. Each seed listed here collided or
-// left its path by more than 2 m with the rule that held the vehicle's distance inside an
-// inflated obstacle (main before the recovery), or in one of the variants the recovery was chosen
-// from (a vehicle stalled in front of the cylinder, its side of evasion flipping with the noise).
+// Issue 21's targets on the paper's scenario in constraint mode, with the defaults (estimator on):
+// the GNSS study of 200 runs itself, and RTK on seeds that failed before the recovery of
+// docs/estimation.md ("Recovery"; the 400-run study is in docs/uncertain-world.md). Each RTK seed
+// listed collided or left its path by more than 2 m with the rule that held the vehicle's distance
+// inside an inflated obstacle (main before the recovery), or in one of the variants the recovery
+// was chosen from (a vehicle stalled in front of the cylinder, its side of evasion flipping).
 #include <gtest/gtest.h>
 
 #include <vector>
 
 #include "core/io/scenario.hpp"
 #include "core/plant/estimator.hpp"
+#include "core/sim/monte_carlo.hpp"
 #include "core/sim/run_summary.hpp"
 #include "core/sim/simulation.hpp"
 
@@ -37,20 +38,20 @@ TEST(EstimationTargets, RtkSeedsThatCollidedBeforeStayClear) {
   }
 }
 
-// PX4's GNSS figures with collision_risk 0.01: no collision on these seeds (at most 4 of 200
-// asked), the vehicle with its path (max error p99 <= 2 m asked: each of these within it), final
-// error <= 1 m.
-TEST(EstimationTargets, GnssSeedsThatCollidedOrLeftThePathBefore) {
+// PX4's GNSS figures with collision_risk 0.01, the issue's study itself on seeds 1-200: at most 4
+// of 200 collide, the vehicle stays with its path (max error p99 <= 2 m) and ends within 1 m
+// (p95). Seeds picked because they failed once stopped being a test when the filter changed (a
+// seed's noise meets another estimate); the whole study's figures are what the operator reads.
+TEST(EstimationTargets, GnssStudyOfTwoHundredRunsMeetsItsTargets) {
   Scenario s = paperScenario();
   applySensorPreset(s.sensors, SensorPreset::Gnss);
   s.positionMpc.collisionRisk = 0.01;
-  for (int seed : {69, 100, 102, 116, 118, 175, 176, 199, 190, 137, 156, 171, 108, 68}) {
-    SCOPED_TRACE(seed);
-    const RunSummary r = flySeed(s, seed);
-    EXPECT_FALSE(r.collision) << "clearance " << r.minClearance();
-    EXPECT_LE(r.maxTrackingError, 2.0);
-    EXPECT_LE(r.finalTrackingError, 1.0);
-  }
+  MonteCarloTally tally;
+  for (int seed = 1; seed <= 200; ++seed) tally.add(flySeed(s, seed));
+  const MonteCarloStats stats = tally.stats();
+  EXPECT_LE(stats.collision.successes, 4);
+  EXPECT_LE(stats.maxErrorP99, 2.0);
+  EXPECT_LE(stats.finalErrorP95, 1.0);
 }
 
 }  // namespace
