@@ -42,6 +42,10 @@ StateEstimator::StateEstimator(const EstimatorParams& params, const SensorParams
   P_ = prior.cwiseAbs2().asDiagonal();
   if (params.delayCompensation == DelayCompensation::On) delay_ = fixDelaySamples(sensors, sampleTime);
   history_.resize(static_cast<std::size_t>(delay_) + 1);
+  const bool fixEverySample = !(sensors.fixRate > 0.0) || std::lround(1.0 / (sensors.fixRate * sampleTime)) <= 1;
+  exact_ = positionSigma_ == 0.0 && velocitySigma_ == 0.0 && attitudeSigma_ == 0.0 && rateSigma_ == 0.0 &&
+           accelSigma_ == 0.0 && accelBiasWalk_ == 0.0 && sensors.accelBiasSigma == 0.0 &&
+           sensors.gyroBiasSigma == 0.0 && fixEverySample && fixDelaySamples(sensors, sampleTime) == 0;
 }
 
 int fixDelaySamples(const SensorParams& sensors, double sampleTime) {
@@ -58,6 +62,7 @@ void StateEstimator::start(const VehicleState& measured) {
 }
 
 void StateEstimator::predict(double thrust, const ImuSample& imu) {
+  if (exact_) return;
   Step& next = stepAt(sample_ + 1);
   next.thrust = thrust;
   next.deltaAngle = imu.deltaAngle;
@@ -104,20 +109,22 @@ void StateEstimator::predictWith(double thrust, const Vec3& deltaAngle) {
   P_ = F * P_ * F.transpose() + Q;
 }
 
-// The Kalman update with z = H dx + noise of sigma^2 I, in Joseph form (it keeps P symmetric and
-// positive), and the correction moved into the nominal state. An innovation covariance that is
-// singular (an exact measurement of an exactly known state) changes nothing: the caller then sets
-// the measured components themselves.
+// The Kalman update with z = H dx + noise of sigma^2 I, and the correction moved into the nominal
+// state. The covariance takes the short form P - K H P, made symmetric again: the Joseph form's
+// two 18x18 products per measurement were a third of a whole run's instructions, and a
+// measurement this filter takes with sigma 0 has its states forgotten anyway (forget()). An
+// innovation covariance that is singular (an exact measurement of an exactly known state) changes
+// nothing: the caller then sets the measured components themselves.
 template <int M>
 void StateEstimator::fuse(const Eigen::Matrix<double, M, kStates>& H, const Eigen::Matrix<double, M, 1>& innovation,
                           double sigma) {
-  const Eigen::Matrix<double, M, M> Rn = Eigen::Matrix<double, M, M>::Identity() * (sigma * sigma);
-  const Eigen::Matrix<double, M, M> S = H * P_ * H.transpose() + Rn;
+  const Eigen::Matrix<double, M, kStates> HP = H * P_;
+  const Eigen::Matrix<double, M, M> S = HP * H.transpose() + Eigen::Matrix<double, M, M>::Identity() * (sigma * sigma);
   const Eigen::LDLT<Eigen::Matrix<double, M, M>> ldlt(S);
   if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-300)) return;
-  const Eigen::Matrix<double, kStates, M> K = ldlt.solve(H * P_).transpose();
-  const Covariance IKH = Covariance::Identity() - K * H;
-  P_ = IKH * P_ * IKH.transpose() + K * Rn * K.transpose();
+  const Eigen::Matrix<double, kStates, M> K = ldlt.solve(HP).transpose();
+  P_.noalias() -= K * HP;
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
   inject(K * innovation);
 }
 
@@ -184,6 +191,19 @@ void StateEstimator::updateAccelerometer(double thrust, const Vec3& specificForc
 
 void StateEstimator::update(const VehicleState& measured, const PositionFix* fix, const ImuSample& imu, double thrust) {
   ++sample_;
+  if (exact_ && fix) {
+    x_.position = fix->position;
+    x_.velocity = fix->velocity;
+    x_.attitude = measured.attitude;
+    if (params_.disturbance == DisturbanceEstimate::On)
+      x_.disturbance = measured.attitude * (imu.specificForce + (thrust / mass_) * Vec3::UnitZ());
+    P_.setZero();
+    estimate_.position = x_.position;
+    estimate_.velocity = x_.velocity;
+    estimate_.attitude = x_.attitude;
+    estimate_.angularVelocity = measured.angularVelocity;
+    return;
+  }
   Step& now = stepAt(sample_);
   now.attitudeReport = measured.attitude;
   now.specificForce = imu.specificForce;

@@ -122,6 +122,9 @@ class StateEstimator {
   double positionSigma_, velocitySigma_, attitudeSigma_, rateSigma_, accelSigma_, accelBiasWalk_, gyroBiasWalk_;
   Nominal x_;
   Covariance P_ = Covariance::Zero();
+  // Every sensor exact, a fix every sample and none late: the filter's answer is the measurement
+  // itself (what its exact updates give), so it is taken without the filter's arithmetic.
+  bool exact_ = false;
   VehicleState estimate_;
   // The delayed fusion horizon: the last delay + 1 samples (a ring), so that a fix valid `delay_`
   // samples ago is fused into that sample's prior and the samples since are replayed to now.
