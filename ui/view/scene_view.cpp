@@ -127,6 +127,7 @@ void SceneView::connectDocument() {
   connect(document_, &ScenarioDocument::boundariesChanged, this, [this] {
     rebuildGrid();
     rebuildReference();
+    showSelectionPosition();
   });
   // Wind, ground and ceiling have no signal of their own: any change may be one.
   connect(document_, &ScenarioDocument::changed, this, [this](const ChangeSet& c) {
@@ -206,25 +207,6 @@ void SceneView::setEditPlaneZ(double z) {
 
 void SceneView::showMessage(const QString& message) { emit statusMessage(message); }
 
-void SceneView::showSelectionPosition() {
-  const mpc::Scenario& s = document_->scenario();
-  const auto coordinates = [](const mpc::Vec3& p) {
-    // The altitude is the height an operator reads; z (pointing down) is the file's.
-    return QStringLiteral("x %1, y %2 m, altitude %3 m (z %4 m, down)")
-        .arg(p.x(), 0, 'f', 2)
-        .arg(p.y(), 0, 'f', 2)
-        .arg(altitudeFromZ(p.z()) + 0.0, 0, 'f', 2)
-        .arg(p.z(), 0, 'f', 2);
-  };
-  const int w = document_->selectedWaypoint(), o = document_->selectedObstacle();
-  if (w >= 0 && static_cast<size_t>(w) < s.reference.waypoints.size())
-    emit statusMessage(QStringLiteral("Waypoint %1: %2").arg(w + 1).arg(coordinates(s.reference.waypoints[static_cast<size_t>(w)])));
-  else if (o >= 0 && static_cast<size_t>(o) < s.obstacles.size() && s.obstacles[static_cast<size_t>(o)].shape == mpc::ObstacleShape::Prism)
-    emit statusMessage(QStringLiteral("Prism #%1: %2").arg(o + 1).arg(obstacleExtent(s.obstacles[static_cast<size_t>(o)])));  // its centre is an offset
-  else if (o >= 0 && static_cast<size_t>(o) < s.obstacles.size())
-    emit statusMessage(QStringLiteral("Obstacle #%1 centre: %2").arg(o + 1).arg(coordinates(s.obstacles[static_cast<size_t>(o)].center)));
-}
-
 void SceneView::requestFrame() { update(); }
 
 // ---------------------------------------------------------------------------------------------
@@ -262,6 +244,8 @@ void SceneView::contentBounds(mpc::Vec3* lo, mpc::Vec3* hi) const {
       b.y() = std::max(b.y(), o.center.y() + o.radius);
     }
   }
+  for (const mpc::Boundary& f : s.boundaries)
+    for (const Eigen::Vector2d& v : f.vertices) footprint(v.x(), v.y());
   *lo = a;
   *hi = b;
 }
@@ -276,16 +260,21 @@ void SceneView::rebuildGrid() {
 void SceneView::rebuildReference() {
   content_->setReference(document_->scenario().reference, document_->selectedWaypoint());
   const mpc::EnvironmentParams& e = document_->scenario().environment;
-  content_->setBoundaries(document_->scenario().boundaries, e.ground, e.ceiling);
+  content_->setBoundaries(document_->scenario().boundaries, e.ground, e.ceiling, document_->selectedBoundary());
+  rebuildCorners();
   requestFrame();
 }
 
 void SceneView::rebuildObstacles() {
   content_->setObstacles(document_->scenario().obstacles, document_->selectedObstacle(), detected_);
-  content_->sketch().showCornersOf(document_->scenario().obstacles, document_->selectedObstacle(), editPlaneZ_,
-                                   content_->devicePixelRatio());
+  rebuildCorners();
   content_->setWind(document_->scenario().environment.wind);
   requestFrame();
+}
+
+void SceneView::rebuildCorners() {
+  content_->sketch().showCornersOf(document_->scenario(), document_->selectedObstacle(), document_->selectedBoundary(),
+                                   editPlaneZ_, content_->devicePixelRatio());
 }
 
 // ---------------------------------------------------------------------------------------------
