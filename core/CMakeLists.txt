@@ -15,7 +15,7 @@ mpc_core_room(plant
   PUBLIC Eigen3::Eigen)
 mpc_core_room(control
   SOURCES controller_params.cpp reference.cpp nlopt_support.cpp position_mpc.cpp position_mpc_model.cpp
-          position_mpc_problem.cpp position_mpc_lag.cpp position_mpc_recovery.cpp position_mpc_world.cpp position_sqp.cpp attitude_mpc.cpp attitude_gauss_newton.cpp
+          position_mpc_problem.cpp position_mpc_lag.cpp position_mpc_slew.cpp position_mpc_recovery.cpp position_mpc_world.cpp position_sqp.cpp attitude_mpc.cpp attitude_gauss_newton.cpp
           attitude_lag.cpp
   PUBLIC mpc_plant PRIVATE NLopt::nlopt)
 mpc_core_room(io

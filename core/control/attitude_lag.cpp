@@ -1,6 +1,8 @@
 #include "core/control/attitude_lag.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/control/attitude_mpc.hpp"
 #include "core/plant/so3.hpp"
@@ -33,6 +35,12 @@ double attitudeLagTime(const VehicleParams& vehicle, const AttitudeMpcParams& pa
   if (!(left > 0.0)) return 0.0;
   if (left >= kSlowest) return -sampleTime / std::log(kSlowest);
   return -sampleTime / std::log(left);
+}
+
+Vec3 attitudeTurnPerPeriod(const VehicleParams& vehicle, const AttitudeMpcParams& params, double sampleTime) {
+  const Vec3 gamma = params.gammaMax.cwiseAbs().cwiseMin(params.gammaMin.cwiseAbs());
+  const double turn = std::min(gamma(0) / vehicle.inertia(0), gamma(1) / vehicle.inertia(1)) * sampleTime * sampleTime;
+  return Vec3(turn, turn, std::numeric_limits<double>::infinity());
 }
 
 }  // namespace mpc

@@ -14,4 +14,11 @@ namespace mpc {
 // plans do not see (measured on random settings: docs/continuous-path.md). `tilt`: the step, rad.
 double attitudeLagTime(const VehicleParams& vehicle, const AttitudeMpcParams& params, double sampleTime, double tilt);
 
+// How far (rad) the attitude loop can turn the thrust direction in one period and stop, about
+// either horizontal body axis: gamma_max Ts^2 / I, at the attitude MPC's bounds on the torque
+// beyond its feed-forward (bang-bang, half the period each way). The horizontal commands' largest
+// change per period follows (command_slew "attitude"); the vertical's is infinite (the thrust's
+// magnitude acts at once).
+Vec3 attitudeTurnPerPeriod(const VehicleParams& vehicle, const AttitudeMpcParams& params, double sampleTime);
+
 }  // namespace mpc

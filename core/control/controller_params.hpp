@@ -61,6 +61,12 @@ enum class BetweenNodes { None, Chord };
 inline constexpr ChoiceNames<BetweenNodes, 2> kBetweenNodesNames{"between-nodes guarantee", {{{BetweenNodes::Chord, "chord"}, {BetweenNodes::None, "none"}}}};
 inline const char* toString(BetweenNodes value) { return kBetweenNodesNames.name(value); }
 
+// How fast the plan's horizontal commands may change: "attitude", by at most what the attitude
+// loop can turn the thrust by in one period (attitudeTurnPerPeriod), or "none" (the paper's).
+enum class CommandSlew { None, Attitude };
+inline constexpr ChoiceNames<CommandSlew, 2> kCommandSlewNames{"command slew", {{{CommandSlew::Attitude, "attitude"}, {CommandSlew::None, "none"}}}};
+inline const char* toString(CommandSlew value) { return kCommandSlewNames.name(value); }
+
 struct PositionMpcParams {
   double k1 = 3.2;
   double horizon = 3.0;  // Pp * Ts, seconds
@@ -81,6 +87,7 @@ struct PositionMpcParams {
   // allow (docs/estimation.md); +infinity (null in the file): off, only safetyMargin.
   double collisionRisk = 0.001;
   BetweenNodes betweenNodes = BetweenNodes::Chord;
+  CommandSlew commandSlew = CommandSlew::Attitude;
 };
 
 struct AttitudeMpcParams {

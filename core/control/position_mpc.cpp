@@ -410,6 +410,7 @@ void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const 
     pb.lower.head<3>() = pb.lower.head<3>().cwiseMax(last - swing).cwiseMin(pb.upper.head<3>());
     pb.upper.head<3>() = pb.upper.head<3>().cwiseMin(last + swing).cwiseMax(pb.lower.head<3>());
   }
+  limitSlew();
   // The violation of an inflated radius is asked to decay at the attitude loop's rate lambda.
   if (mode == AvoidanceMode::Constraints && uncertain)
     relaxToReachable(pb, vehiclePosition, params_.uMin, params_.uMax, lagDecayRate_);
@@ -433,8 +434,9 @@ bool PositionMpc::exactShortcuts(Sample& s) {
       s.relaxed = model_.unwhiten(w);
     else
       release(ContractionRelease::NoControl);  // now, rather than after a failed solve
+    if (pb.contractionActive && !pb.slewHolds(s.relaxed) && contractionOutOfSlew()) release(ContractionRelease::NoControl);
   }
-  if (s.relaxed == clampToBounds(pb, s.relaxed) && contractionHolds(pb, s.relaxed) &&
+  if (s.relaxed == clampToBounds(pb, s.relaxed) && pb.slewHolds(s.relaxed) && contractionHolds(pb, s.relaxed) &&
       obstaclesHold(pb, s.constrained, s.relaxed)) {
     s.U = s.relaxed;
     s.result.status = SolveStatus::ClosedForm;
@@ -470,6 +472,7 @@ void PositionMpc::chooseActiveSet(Sample& s) {
   for (int o = 0; s.constrained && o < static_cast<int>(pb.obstacles.size()); ++o)
     for (int i = 0; i < Pp; ++i)
       if (chosen[o * Pp + i]) pb.checks.push_back({o, i});
+  for (const Eigen::VectorXd* candidate : candidates) pb.addNearSlewRows(*candidate, kSlewBand);
   for (int i = 0; i < n; ++i) {
     const double high = std::max(s.warm(i), s.relaxed(i)), low = std::min(s.warm(i), s.relaxed(i));
     if (high > pb.upper(i) - kBoundBand) pb.boundRows.push_back({i, true});
@@ -559,12 +562,20 @@ void PositionMpc::slsqpRounds(Sample& s) {
   solveFrom(U);
   // Infeasibility policy (docs/design.md): if the contraction cannot hold together with the
   // obstacle constraints and the bounds, it is released for the rest of this period; obstacles
-  // stay hard.
+  // stay hard. Under the command slew, when even then no plan within it keeps the obstacles, the
+  // slew is doubled for this sample (an obstacle outranks the attitude loop's comfort); if that
+  // does not do either, the release did not help and is taken back: the best effort is kept and
+  // the contraction stays for the period's next samples (docs/continuous-path.md, "The command slew").
   if (pb.contractionActive && (!U.allFinite() || !contractionHolds(pb, clampToBounds(pb, U)) ||
                                !obstaclesHold(pb, s.constrained, clampToBounds(pb, U)))) {
+    const ContractionRelease before = released_;
     release(ContractionRelease::Solver);
     if (!U.allFinite()) U = s.warm;
     solveFrom(U);
+    if (s.constrained && !obstaclesWithinWiderSlew(U, s.warm, solveFrom)) {
+      released_ = before;
+      pb.contractionActive = true;
+    }
   }
 }
 

@@ -7,7 +7,9 @@
 // The cost of (9) is therefore a fixed quadratic form U'HU + 2U'F X0 + X0'C0 X0, integrated
 // exactly with 3-point Gauss-Legendre per period, and every predicted position is an affine map of
 // the control sequence U = [u_0; ...; u_{Pp-1}] (3 Pp variables). All of that is precomputed here.
+#include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -188,6 +190,12 @@ class PositionMpc {
   // of the horizontal axes (the thrust's magnitude, the vertical, acts at once).
   void setAttitudeLagTime(double seconds);
   double attitudeLagTime() const { return attitudeLagTime_; }
+  // How far (rad) the attitude loop turns the thrust in one period (attitudeTurnPerPeriod): each
+  // horizontal command of the plan then changes by at most that turn's share of the hover thrust
+  // over k1 from one period to the next, the first from the one applied last; infinite or zero:
+  // no limit (command_slew "none", the paper's).
+  void setAttitudeTurn(const Vec3& radians) { attitudeTurn_ = radians; }
+  Vec3 commandSlew() const;
 
   // How far the controller's copy of each obstacle is moved away from the preferred side of
   // evasion (and grown by as much), at least 1 mm: the simulation sets the chance margin here at
@@ -264,6 +272,17 @@ class PositionMpc {
   ContractionRelease released_ = ContractionRelease::Held;  // this period's release, if any
   double lagDecayRate_ = 1.0;
   double attitudeLagTime_ = 0.0;
+  Vec3 attitudeTurn_ = Vec3::Zero();
+  // The slew's rows and the first control's bounds; whether no plan within the slew meets the
+  // contraction (position_mpc_slew.cpp).
+  void limitSlew();
+  void widenSlew(double factor);  // the slew times `factor`, the first control's bounds from it
+  // After a release whose plan still misses an obstacle: the slew widened and `solveFrom` run
+  // again from U; whether the obstacles hold now (true, untouched, when they did or no slew is on).
+  bool obstaclesWithinWiderSlew(Eigen::VectorXd& U, const Eigen::VectorXd& warm,
+                                const std::function<void(Eigen::VectorXd&)>& solveFrom);
+  bool contractionOutOfSlew() const;
+  std::pair<Vec3, Vec3> freeFirstBounds_;
   Vec3 lastU_ = Vec3::Zero();  // the command applied over the last period (Filtered)
   Vec3 modelLagTime() const;   // the model's per axis: the attitude's lag when Filtered, else none
   // Filtered (position_mpc_lag.cpp): the reference's feed-forward (m/k1) a_d goes to the attitude

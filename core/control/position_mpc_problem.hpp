@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 
@@ -30,6 +31,10 @@ constexpr double kChordSlack = 1.1;
 // infeasible in turn (a random draw of the settings flew into the cylinder that way).
 constexpr double kChordCapFactor = 2.0;
 constexpr double kChordFloor = 0.02;
+// Slew rows within this fraction of their slew in a candidate plan enter the problem; where no
+// plan within the command slew keeps the obstacles, the slew is multiplied by kSlewWidening once.
+constexpr double kSlewBand = 0.25;
+constexpr double kSlewWidening = 2.0;
 
 struct ControllerObstacle {
   Vec3 center;    // where it is at the sample's time (t)
@@ -69,6 +74,9 @@ struct CheckPoint {
 struct BoundRow {
   int index;   // component of U
   bool upper;  // U_index <= upper bound, else >= lower bound
+  // A slew row instead: U_index - U_(index - 3) (the same axis one period before) within
+  // +-slew(index % 3), what the attitude loop can turn the thrust by in one period.
+  bool slew = false;
 };
 
 }  // namespace position_detail
@@ -82,6 +90,8 @@ using position_detail::kDependent;
 using position_detail::kChordSlack;
 using position_detail::kChordCapFactor;
 using position_detail::kChordFloor;
+using position_detail::kSlewBand;
+using position_detail::kSlewWidening;
 
 // The NLopt problem in whitened variables w (U = T w). The objective is half the tracking cost
 // (Hessian exactly I) plus half the penalty terms.
@@ -101,6 +111,15 @@ struct PositionMpc::Problem {
   std::vector<BoundRow> boundRows;  // input bounds in the problem (the others are verified after)
   Eigen::VectorXd referenceEnd, referenceNodes;  // inertial reference at end points and nodes
   Eigen::VectorXd lower, upper;
+  // Largest change of each axis' command from one period to the next (infinite: none); the rows
+  // of slewWhite are those differences in w (row i: T's row i less its row i - 3).
+  Vec3 slew = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Eigen::MatrixXd slewWhite;
+  const Eigen::MatrixXd& rowMap(const BoundRow& b) const { return b.slew ? slewWhite : model->whitening(); }
+  double rowLimit(const BoundRow& b) const {
+    if (b.slew) return b.upper ? slew(b.index % 3) : -slew(b.index % 3);
+    return b.upper ? upper(b.index) : lower(b.index);
+  }
   Eigen::VectorXd linearTerm;                    // b = T^T (F X0 + sum_i L_i D_i)
   Eigen::VectorXd endOffsets, nodeOffsets;       // position part of the exogenous offsets
   Vec6 contractionOffset = Vec6::Zero();
@@ -254,7 +273,7 @@ struct PositionMpc::Problem {
         if (obstacles[c.obstacle].P(axis) != 0.0) add(model->endPositionMapWhite(), 3 * c.step + axis, axis);
         else ++row;  // filled below
       }
-    for (const BoundRow& b : boundRows) add(model->whitening(), b.index, b.index % 3);
+    for (const BoundRow& b : boundRows) add(rowMap(b), b.index, b.index % 3);
     Z.setZero(n, rank);
     for (int axis = 0; axis < 3; ++axis)
       for (size_t j = 0; j < axisColumns[axis].size(); ++j)
@@ -296,7 +315,7 @@ struct PositionMpc::Problem {
           reducedMap.row(r + axis).noalias() = model->endPositionMapWhite().row(3 * c.step + axis) * Z;
       append(model->endPositionMapWhite().middleRows<3>(3 * c.step), free);
     }
-    for (const BoundRow& b : boundRows) append(model->whitening().row(b.index), Eigen::Matrix<double, 1, 1>::Zero());
+    for (const BoundRow& b : boundRows) append(rowMap(b).row(b.index), Eigen::Matrix<double, 1, 1>::Zero());
     reducedConstant = -0.5 * linearTerm.squaredNorm() + 0.5 * X0.dot(model->constantCost() * X0);
   }
 
@@ -333,7 +352,7 @@ struct PositionMpc::Problem {
     for (const BoundRow& b : boundRows) {
       if (c >= m) break;
       const double Ui = reducedValues(r);
-      result[c] = b.upper ? Ui - upper(b.index) : lower(b.index) - Ui;
+      result[c] = b.upper ? Ui - rowLimit(b) : rowLimit(b) - Ui;
       if (grad) gradRow(c) = (b.upper ? 1.0 : -1.0) * reducedMap.row(r).transpose();
       ++c;
       ++r;
@@ -435,17 +454,17 @@ struct PositionMpc::Problem {
             model->endPositionMapWhite().middleRows<3>(3 * c.step).transpose() * checkGradient(o, c.step, d);
       ++k;
     }
-    const Eigen::MatrixXd& T = model->whitening();
     for (const BoundRow& b : boundRows) {
       if (k >= m) break;
-      // T is upper triangular: U_i depends on w_j for j >= i only.
-      const int i = b.index;
-      const double Ui = T.row(i).tail(n - i).dot(wv.tail(n - i));
-      result[k] = b.upper ? Ui - upper(i) : lower(i) - Ui;
+      // T is upper triangular: U_i depends on w_j for j >= i only (a slew row on j >= i - 3).
+      const Eigen::MatrixXd& T = rowMap(b);
+      const int i = b.slew ? b.index - 3 : b.index;
+      const double Ui = T.row(b.index).tail(n - i).dot(wv.tail(n - i));
+      result[k] = b.upper ? Ui - rowLimit(b) : rowLimit(b) - Ui;
       if (grad) {
         auto g = gradRow(k);
         g.head(i).setZero();
-        g.tail(n - i) = (b.upper ? 1.0 : -1.0) * T.row(i).tail(n - i).transpose();
+        g.tail(n - i) = (b.upper ? 1.0 : -1.0) * T.row(b.index).tail(n - i).transpose();
       }
       ++k;
     }
@@ -516,9 +535,34 @@ struct PositionMpc::Problem {
       if (!high && !low) continue;
       const BoundRow row{i, high};
       if (std::none_of(boundRows.begin(), boundRows.end(),
-                       [&](const BoundRow& b) { return b.index == row.index && b.upper == row.upper; }))
+                       [&](const BoundRow& b) { return b.index == row.index && b.upper == row.upper && !b.slew; }))
         missing->push_back(row);
     }
+    for (int i = 3; i < plan.size(); ++i) {
+      const double change = plan(i) - plan(i - 3), limit = slew(i % 3) + 1e-6;
+      if (!(std::abs(change) > limit)) continue;
+      const BoundRow row{i, change > 0.0, true};
+      if (std::none_of(boundRows.begin(), boundRows.end(),
+                       [&](const BoundRow& b) { return b.index == row.index && b.upper == row.upper && b.slew; }))
+        missing->push_back(row);
+    }
+  }
+  // The slew rows `plan` comes within `band` of its slew (a fraction) or beyond, not yet in the problem.
+  void addNearSlewRows(const Eigen::VectorXd& plan, double band) {
+    for (int i = 3; i < plan.size(); ++i) {
+      const double change = plan(i) - plan(i - 3);
+      if (!(std::abs(change) > (1.0 - band) * slew(i % 3))) continue;
+      const BoundRow row{i, change > 0.0, true};
+      if (std::none_of(boundRows.begin(), boundRows.end(),
+                       [&](const BoundRow& b) { return b.index == row.index && b.upper == row.upper && b.slew; }))
+        boundRows.push_back(row);
+    }
+  }
+  // Whether `plan` keeps the slew between its periods.
+  bool slewHolds(const Eigen::VectorXd& plan) const {
+    for (int i = 3; i < plan.size(); ++i)
+      if (std::abs(plan(i) - plan(i - 3)) > slew(i % 3) + 1e-6) return false;
+    return true;
   }
 
   // Gap (m, in the P-metric) of check point (o, i) for the end positions last computed.

@@ -30,6 +30,7 @@ Scenario withPaperSettings(Scenario scenario) {
   scenario.estimator.kind = EstimatorKind::None;
   scenario.positionMpc.collisionRisk = std::numeric_limits<double>::infinity();
   scenario.positionMpc.betweenNodes = BetweenNodes::None;
+  scenario.positionMpc.commandSlew = CommandSlew::None;
   return scenario;
 }
 
@@ -43,6 +44,7 @@ Scenario withDefaultFlightSettings(Scenario scenario) {
   scenario.estimator.kind = defaults.estimator.kind;
   scenario.positionMpc.collisionRisk = defaults.positionMpc.collisionRisk;
   scenario.positionMpc.betweenNodes = defaults.positionMpc.betweenNodes;
+  scenario.positionMpc.commandSlew = defaults.positionMpc.commandSlew;
   return scenario;
 }
 

@@ -68,7 +68,8 @@ double runDuration(const Scenario& scenario);
 // The paper's literal reading, one call away from the defaults: the constant-speed reference
 // (steps at the corners, started on the reference at its velocity), the nominal state of eq. (12),
 // predictions without the attitude lag, Table 1's position weights Q1 and the obstacle constraints
-// at the prediction's nodes alone (between_nodes "none"). Everything else is kept.
+// at the prediction's nodes alone (between_nodes "none"), commands free to change at once
+// (command_slew "none"). Everything else is kept.
 // Paper Figure 2 / 3 fly this.
 Scenario withPaperSettings(Scenario scenario);
 

@@ -203,6 +203,11 @@ void positionMpc(Table& t) {
            "feed-forward reach the model through the attitude loop's lag, identified from its settings, and what "
            "that misses of the measured lag decays at λ.",
            [](auto& s, std::size_t) -> auto& { return s.positionMpc.lagModel; });
+  t.choice("position_mpc.command_slew", "Command slew", kCommandSlewNames,
+           "Whether each horizontal command of a plan may change from one period to the next by at most what the "
+           "attitude loop can turn the thrust by in one period at its torque bounds (γ_max Ts² / I, times m g / k1), "
+           "or freely (the paper).",
+           [](auto& s, std::size_t) -> auto& { return s.positionMpc.commandSlew; });
   t.group(G::Obstacles);
   t.advanced();
   t.choice("position_mpc.obstacle_motion", "Obstacle motion",

@@ -55,6 +55,7 @@ void Simulation::rebuildControllers() {
   attitudeMpc_->setSolverOptions(attitudeOptions_);
   positionMpc_->setLagDecayRate(scenario_.attitudeMpc.lambda);
   identifyAttitudeLag();
+  positionMpc_->setAttitudeTurn(attitudeTurnPerPeriod(controllerVehicle_, scenario_.attitudeMpc, scenario_.sampleTime));
   positionMpc_->setWorld(worldLimits(scenario_));
 }
 

@@ -2,6 +2,7 @@
 
 #include <random>
 
+#include "core/control/attitude_lag.hpp"
 #include "core/control/position_mpc.hpp"
 #include "core/io/scenario.hpp"
 #include "core/io/scenario_io.hpp"
@@ -432,4 +433,35 @@ TEST(PositionMpcModel, AnInputLagComposesEveryMapWithTheFirstOrderFilter) {
   // A known sequence of realised input enters through the plain model's maps.
   const Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(plain.steps(), 1.0, 0.1);
   EXPECT_LT((lagged.composeOverPeriods(f).end - plain.composeOverPeriods(f).end).norm(), 1e-12);
+}
+
+TEST(PositionMpc, CommandSlewKeepsEveryPlanWithinWhatTheAttitudeLoopCanTurn) {
+  // On the reference, then a 1 m error at the next sample (a gust) at k1 = 9: the free plan jumps
+  // its command at once and swings it within the plan faster than the attitude loop can turn. Under command_slew "attitude" each horizontal command of the plan
+  // moves by at most gamma_max Ts^2 / I of the hover thrust over k1 per period (0.55 here), the
+  // first from the one applied last; "none" (the paper's) is free.
+  Scenario s = paperScenario();
+  s.positionMpc.k1 = 9.0;
+  const PolylineReference ref(s.reference);
+  const Vec3 turn = attitudeTurnPerPeriod(s.vehicle, s.attitudeMpc, s.sampleTime);
+  const double slew = turn.x() * s.vehicle.mass * s.vehicle.gravity / s.positionMpc.k1;
+  EXPECT_NEAR(slew, 2.0 / 0.32 * 0.01 * 8.0 * 9.81 / 9.0, 1e-12);
+  const Vec6 X = (Vec6() << 1.0, -0.8, 0.0, 1.0, -0.8, 0.0).finished();
+  auto largestStep = [&](CommandSlew mode, Vec3* first, Vec3* second) {
+    s.positionMpc.commandSlew = mode;
+    PositionMpc mpc(s.vehicle, s.positionMpc, s.sampleTime);
+    mpc.setAttitudeTurn(turn);
+    *first = mpc.solve(Vec6::Zero(), 5.0, ref, s.obstacles, AvoidanceMode::Constraints).u;
+    *second = mpc.solve(X, 5.1, ref, s.obstacles, AvoidanceMode::Constraints).u;
+    const Eigen::VectorXd& U = mpc.plan();
+    double step = 0.0;
+    for (int i = 3; i < U.size(); ++i)
+      if (i % 3 != 2) step = std::max(step, std::abs(U(i) - U(i - 3)));
+    return step;
+  };
+  Vec3 first, second;
+  EXPECT_GT(largestStep(CommandSlew::None, &first, &second), slew);
+  EXPECT_GT((second - first).head<2>().cwiseAbs().maxCoeff(), 2.0 * slew);
+  EXPECT_LE(largestStep(CommandSlew::Attitude, &first, &second), slew + 1e-6);
+  EXPECT_LE((second - first).head<2>().cwiseAbs().maxCoeff(), slew + 1e-6);
 }
