@@ -87,7 +87,7 @@ struct PositionMpcParams {
   // allow (docs/estimation.md); +infinity (null in the file): off, only safetyMargin.
   double collisionRisk = 0.001;
   BetweenNodes betweenNodes = BetweenNodes::Chord;
-  CommandSlew commandSlew = CommandSlew::Attitude;
+  CommandSlew commandSlew = CommandSlew::None;
 };
 
 struct AttitudeMpcParams {

@@ -93,8 +93,8 @@ TEST(RandomSettings, EveryDrawKeepsClearOrIsWarnedOfByName) {
   EXPECT_LE(warned, count / 10);
 }
 
-// The default lag model ("decaying") over three seeds: none of the 120 draws diverges. Before the
-// command slew (position_mpc.command_slew "attitude") the plans swung the commands bound to bound
+// The default lag model ("decaying") with position_mpc.command_slew "attitude" (not yet the default)
+// over three seeds: none of the 120 draws diverges. Without the slew the plans swung the commands bound to bound
 // faster than the attitude loop can turn, and 3 of these 120 (19 of 520 over 13 seeds) ended tens
 // to hundreds of metres from the goal, some with the vehicle upside down; with it none of 520.
 // Their collisions are not yet nil (4 of these 120, 18 of 520; "filtered": 0 of 520), so they are
@@ -105,6 +105,7 @@ TEST(RandomSettings, TheDefaultLagModelsDrawsDivergeNowhere) {
     std::mt19937_64 rng(seed);
     for (int i = 0; i < 40; ++i)
       requests.push_back({std::to_string(seed) + "/" + std::to_string(i), draw(rng, paperScenario(), 0.3, 2, PositionMpcParams{}.lagModel)});
+    for (RunRequest& r : requests) r.scenario.positionMpc.commandSlew = CommandSlew::Attitude;
   }
   int collisions = 0;
   for (const FinishedRun& run : runBatch(requests, 0, nullptr, false)) {
