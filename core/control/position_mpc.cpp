@@ -56,12 +56,9 @@ constexpr double kBoundBand = 1.0;
 // in the estimate (there is more than one way out, and a fix moves the estimate by centimetres to
 // decimetres), and a bound-to-bound swing of u turns the desired attitude by up to 0.5 rad in one
 // sample, which the feed-forward I dOmega_d/dt turns into a torque kick the attitude loop then
-// takes a second to recover from. 1.5 is the swing whose feed-forward stays within the attitude
-// MPC's own torque bounds at the paper's values (dtheta = gamma_max Ts^2 / I = 2 * 0.01 / 0.32
-// rad, du = dtheta m g / k1 = 0.0625 * 78.5 / 3.2), but it is a sample's swing from rest: held
-// for the whole way out, it kept a vehicle heading in from turning away in time (GNSS noise, 600
-// runs: 14 collisions at 1.5, 9 at 2.5; 3 lets the plans swing wider, max error p99 2.2-2.4 m;
-// docs/estimation.md, "Recovery").
+// takes a second to recover from. 2.5, not the 1.5 the attitude MPC's torque bounds turn in one
+// sample from rest: held for the whole way out, 1.5 kept vehicles from turning away in time (GNSS,
+// 600 runs: 14 collisions at 1.5, 9 at 2.5; at 3 max error p99 2.2-2.4 m; docs/estimation.md).
 constexpr double kRecoverySlew = 2.5;
 
 }  // namespace

@@ -43,8 +43,7 @@ PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
   layout->setContentsMargins(2, 2, 2, 2);
   layout->setSpacing(2);
   charts_.reserve(10);  // Chart& references stay valid while building
-  // The kept runs' colours, above the charts: a legend entry per run in a 340 px chart would be
-  // elided to nothing.
+  // The kept runs' colours, above the charts: a legend entry per run in a 340 px chart elides away.
   key_ = new QLabel(this);
   key_->setObjectName(QStringLiteral("overlayKey"));
   key_->setWordWrap(true);
@@ -201,20 +200,17 @@ void PlotsPanel::setHeld(bool held) {
 void PlotsPanel::start(const RecordFeed* feed) {
   if (feed_) disconnect(feed_, nullptr, this, nullptr);
   feed_ = feed;
-  // On the display tick, in the same event-loop turn as the 3D view's frame: the charts' repaint
-  // then goes out in the window's one compose with the GL frame. A timer of their own made each
-  // poll a compose of the whole window of its own (a second swap), which on a software GL stack
-  // cost the 3D view half its frames at 5x (bench/RESULTS.md).
+  // Polled on the display tick, so that the charts' repaint goes out in the window's one compose
+  // with the 3D view's frame (onTick). A timer of their own made each poll a compose of the whole
+  // window (a second swap): on a software GL stack, half the view's frames at 5x (bench/RESULTS.md).
   connect(feed_, &RecordFeed::updated, this, [this] { frameThisTick_ = true; });
   connect(feed_, &RecordFeed::ticked, this, &PlotsPanel::onTick);
 }
 
 void PlotsPanel::onTick() {
-  // A poll's changes reach the charts' viewports over the next few event-loop turns (the scenes'
-  // queued dirty-item passes, the charts' deferred layouts), each turn a repaint and a compose of
-  // its own: the panel takes them with its updates off and repaints once, on the next tick, in
-  // the same turn as the GL frame (a tick with a new snapshot: the view draws one then; paused or
-  // finished, there is none to wait for beyond a few ticks).
+  // A poll's changes reach the charts over the next few event-loop turns (queued scene passes,
+  // deferred layouts), each a repaint and compose of its own: they are taken with updates off and
+  // painted once on the next tick with a new snapshot (the view draws then), or a few ticks later.
   const bool frame = std::exchange(frameThisTick_, false);
   if (repaintDue_) {
     if (!frame && ++ticksWaited_ < 3) return;
@@ -231,10 +227,8 @@ void PlotsPanel::onTick() {
   repaintDue_ = true;
   poll(*feed_);
   lastPollMs_ = static_cast<double>(cost.nsecsElapsed()) * 1e-6;
-  // Qt Charts strokes every point of a series anew on each append (its hover shape), so a poll
-  // costs milliseconds, and several times that on a loaded machine where the GUI thread waits
-  // for a core: the next poll waits kCostFactor times the last one's cost, and the charts never
-  // take more than a tenth of the GUI thread from the 3D view.
+  // A poll costs milliseconds (Qt Charts strokes a series anew on each append), more on a loaded
+  // machine: waiting kCostFactor times its cost keeps the charts to a tenth of the GUI thread.
   pollIntervalMs_ = std::clamp(static_cast<int>(kCostFactor * lastPollMs_), kPollMs, kMaxPollMs);
 }
 
@@ -291,8 +285,7 @@ void PlotsPanel::extend(Chart& chart, double y) {
 
 void PlotsPanel::appendRecords(const std::vector<mpc::SampleRecord>& records) {
   if (records.empty()) return;
-  // One batch per series: QLineSeries::append(QList) repaints once, per-point append would
-  // repaint per sample.
+  // One batch per series: QLineSeries::append(QList) repaints once, not once per sample.
   QList<QPointF> ex, ey, ez, en, thrust, t1, t2, t3, ux, uy, uz, clearance, l1, l1b, l2, l2b, ps, as, ee, dx, dy, dz;
   for (const mpc::SampleRecord& r : records) {
     const mpc::Vec3 e = r.state.position - r.referencePosition;
@@ -563,8 +556,7 @@ void PlotsPanel::paintStack(QPainter* painter) const {
 }
 
 QImage PlotsPanel::render() const {
-  // A chart applies new axis ranges in its next layout pass: without it an image taken right after
-  // a poll shows the new points against the old axes.
+  // A chart applies new axis ranges in its next layout: an image right after a poll needs it.
   QCoreApplication::processEvents(QEventLoop::ExcludeUserInputEvents);
   const qreal dpr = devicePixelRatioF();
   QImage image(stackSize() * dpr, QImage::Format_ARGB32_Premultiplied);
