@@ -10,6 +10,7 @@
 #include <QFileInfo>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <cstring>
@@ -28,6 +29,10 @@ constexpr double kDefaultAcceptance = 2.0;  // m, what PX4 uses when param2 is 0
 constexpr double kEndMargin = 10.0;         // s flown after the reference's end
 constexpr double kMaxLocal = 1e6;           // m, the scenario's coordinate limit
 constexpr double kMaxHold = 1e5;            // s
+// m: an imported polygon must be at least this wide on average (its area over its extent). The
+// file's coordinates come back from an export with finite decimals, and a sliver whose area is a
+// rounding error could lose it on the way (a fence or a building has width).
+constexpr double kMinPolygonWidth = 0.01;
 constexpr qint64 kMaxFileBytes = 16 * 1024 * 1024;
 
 struct Refusal {
@@ -255,6 +260,11 @@ class Importer {
       }
       if (const std::string problem = polygonProblem(b.vertices); !problem.empty())
         throw Refusal{p.where + ".polygon: " + problem};
+      double extent = 0.0;
+      for (const Eigen::Vector2d& v : b.vertices) extent = std::max(extent, (v - b.vertices[0]).norm());
+      if (std::abs(signedArea(b.vertices)) < kMinPolygonWidth * extent)
+        throw Refusal{p.where + ".polygon: narrower than 1 cm on average over its " + std::to_string(std::lround(extent)) +
+                      " m (area " + std::to_string(std::abs(signedArea(b.vertices))) + " m²): a sliver, not a fence"};
       if (!p.inclusion) {
         // A stay-out zone: a prism from the ground (home) up, without a top.
         out_.scenario.obstacles.push_back(Obstacle::prism(b.vertices, 0.0, std::numeric_limits<double>::infinity()));
