@@ -260,11 +260,10 @@ class Importer {
       }
       if (const std::string problem = polygonProblem(b.vertices); !problem.empty())
         throw Refusal{p.where + ".polygon: " + problem};
-      double extent = 0.0;
-      for (const Eigen::Vector2d& v : b.vertices) extent = std::max(extent, (v - b.vertices[0]).norm());
-      if (std::abs(signedArea(b.vertices)) < kMinPolygonWidth * extent)
+      const double extent = polygonExtent(b.vertices), area = std::abs(signedArea(b.vertices));
+      if (area < kMinPolygonWidth * extent)
         throw Refusal{p.where + ".polygon: narrower than 1 cm on average over its " + std::to_string(std::lround(extent)) +
-                      " m (area " + std::to_string(std::abs(signedArea(b.vertices))) + " m²): a sliver, not a fence"};
+                      " m (area " + std::to_string(area) + " m²): a sliver, not a fence"};
       if (!p.inclusion) {
         // A stay-out zone: a prism from the ground (home) up, without a top.
         out_.scenario.obstacles.push_back(Obstacle::prism(b.vertices, 0.0, std::numeric_limits<double>::infinity()));

@@ -67,9 +67,7 @@ void StateEstimator::predict(double thrust, const ImuSample& imu) {
   next.thrust = thrust;
   next.deltaAngle = imu.deltaAngle;
   predictWith(thrust, imu.deltaAngle);
-  estimate_.position = x_.position;
-  estimate_.velocity = x_.velocity;
-  estimate_.attitude = x_.attitude;
+  publishNominal();
 }
 
 void StateEstimator::predictWith(double thrust, const Vec3& deltaAngle) {
@@ -126,6 +124,12 @@ void StateEstimator::fuse(const Eigen::Matrix<double, M, kStates>& H, const Eige
   P_.noalias() -= K * HP;
   P_ = 0.5 * (P_ + P_.transpose()).eval();
   inject(K * innovation);
+}
+
+void StateEstimator::publishNominal() {
+  estimate_.position = x_.position;
+  estimate_.velocity = x_.velocity;
+  estimate_.attitude = x_.attitude;
 }
 
 void StateEstimator::inject(const StateVector& dx) {
@@ -198,9 +202,7 @@ void StateEstimator::update(const VehicleState& measured, const PositionFix* fix
     if (params_.disturbance == DisturbanceEstimate::On)
       x_.disturbance = measured.attitude * (imu.specificForce + (thrust / mass_) * Vec3::UnitZ());
     P_.setZero();
-    estimate_.position = x_.position;
-    estimate_.velocity = x_.velocity;
-    estimate_.attitude = x_.attitude;
+    publishNominal();
     estimate_.angularVelocity = measured.angularVelocity;
     return;
   }
@@ -215,9 +217,7 @@ void StateEstimator::update(const VehicleState& measured, const PositionFix* fix
   } else {
     measureSample(now, fix);
   }
-  estimate_.position = x_.position;
-  estimate_.velocity = x_.velocity;
-  estimate_.attitude = x_.attitude;
+  publishNominal();
   estimate_.angularVelocity = measured.angularVelocity - x_.gyroBias;
 }
 

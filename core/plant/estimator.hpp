@@ -113,6 +113,7 @@ class StateEstimator {
   template <int M>
   void fuse(const Eigen::Matrix<double, M, kStates>& H, const Eigen::Matrix<double, M, 1>& innovation, double sigma);
   void inject(const StateVector& dx);
+  void publishNominal();  // the estimate's position, velocity and attitude from the nominal state
   void forget(int first, int count);
   Step& stepAt(long sample) { return history_[static_cast<std::size_t>(sample % static_cast<long>(history_.size()))]; }
 

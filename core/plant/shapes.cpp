@@ -130,6 +130,12 @@ bool isConvex(const std::vector<Vec2>& polygon) {
   return signedArea(polygon) > 0.0 && convexIndices(polygon, all);
 }
 
+double polygonExtent(const std::vector<Vec2>& polygon) {
+  double extent = 0.0;
+  for (const Vec2& v : polygon) extent = std::max(extent, (v - polygon[0]).norm());
+  return extent;
+}
+
 std::string polygonProblem(const std::vector<Vec2>& polygon) {
   const size_t n = polygon.size();
   if (n < 3) return "need at least 3 vertices (got " + std::to_string(n) + ")";
@@ -142,8 +148,7 @@ std::string polygonProblem(const std::vector<Vec2>& polygon) {
       if (segmentsCross(polygon[i], polygon[(i + 1) % n], polygon[j], polygon[(j + 1) % n]))
         return "edges " + std::to_string(i) + " and " + std::to_string(j) + " cross";
     }
-  double extent = 0.0;
-  for (const Vec2& v : polygon) extent = std::max(extent, (v - polygon[0]).norm());
+  const double extent = polygonExtent(polygon);
   if (std::abs(signedArea(polygon)) <= 1e-9 * extent * extent) return "has no area (its vertices are collinear)";
   return "";
 }
@@ -380,8 +385,7 @@ FenceConstraints fenceConstraints(const std::vector<Vec2>& polygon) {
       pocket.push_back(P[m]);
       if (m == j) break;
     }
-    double extent = 0.0;
-    for (const Vec2& v : pocket) extent = std::max(extent, (v - pocket[0]).norm());
+    const double extent = polygonExtent(pocket);
     if (std::abs(signedArea(pocket)) <= 1e-9 * extent * extent) continue;  // corners on the hull edge
     std::vector<char> external(pocket.size(), 1);
     external.back() = 0;

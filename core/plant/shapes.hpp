@@ -60,6 +60,8 @@ bool isConvex(const std::vector<Eigen::Vector2d>& polygon);  // counter-clockwis
 // Empty when the footprint is a usable polygon (>= 3 corners, no repeated corner, non-zero area,
 // no two edges crossing), else the problem ("edges 0 and 2 cross").
 std::string polygonProblem(const std::vector<Eigen::Vector2d>& polygon);
+// The largest distance of a corner from the first: the polygon's scale for area tolerances.
+double polygonExtent(const std::vector<Eigen::Vector2d>& polygon);
 // Signed distance (negative inside) to a simple polygon, with its gradient.
 double polygonSignedDistance(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p,
                              Eigen::Vector2d* gradient = nullptr);
