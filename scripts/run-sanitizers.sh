@@ -37,8 +37,10 @@ if want asan; then
   stamp "asan: core tests"
   # The finite-difference solve compares against the analytic one, but the position MPC stops at
   # a wall-clock budget (0.25 s, core/control/position_mpc.cpp): 5-10x slower under ASan it is cut short
-  # and differs by ~2e-2 > 1e-3. A timing effect, not a memory error, hence left out here.
-  exclude=(-E "${MPC_ASAN_EXCLUDE-FiniteDifferenceOptionComputesTheSameSolutionTheSlowWay}")
+  # and differs by ~2e-2 > 1e-3. A timing effect, not a memory error, hence left out here. So is
+  # the 200-run GNSS study (12 s here, over its 120 s under ASan, and its slowest solves would meet
+  # that budget and fly otherwise); the estimator it exercises is flown by the other flight tests.
+  exclude=(-E "${MPC_ASAN_EXCLUDE-FiniteDifferenceOptionComputesTheSameSolutionTheSlowWay|GnssStudyOfTwoHundredRunsMeetsItsTargets}")
   [ -z "${MPC_ASAN_EXCLUDE-x}" ] && exclude=()
   ctest --preset asan --parallel "$jobs" --timeout 900 "${exclude[@]}" || status=1
 fi
