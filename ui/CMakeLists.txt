@@ -94,6 +94,7 @@ add_library(mpc_ui STATIC
   plots/plots_panel.hpp
   plots/plots_panel.cpp
   plots/plots_panel_traces.cpp
+  plots/plots_panel_repaint.cpp
   compare/run_library.hpp
   compare/run_library.cpp
   compare/batch_runner.hpp

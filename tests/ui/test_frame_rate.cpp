@@ -5,11 +5,15 @@
 // legal radius. MPC_UI_ZOOM=N turns the wheel N notches towards the scene first (a near view);
 // MPC_UI_SHOT=NAME saves the view as NAME.png (saveShot) before the orbit. MPC_UI_SPEED=5 flies at 5x real time.
 // MPC_UI_PLOTS=0 closes the plots dock (open by default). MPC_UI_ORBIT=0 watches without orbiting.
+// MPC_UI_ALTERNATE=N watches with the dock closed and open in turn (alternatePlotsDock).
 // It also prints the GUI thread's CPU time per frame (plots open minus closed is the plots' share)
 // and the label placer's own cost per frame, replaying the last frame's labels through it.
+#include <algorithm>
 #include <ctime>
 #include <map>
+#include <vector>
 
+#include <QDir>
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QEventLoop>
@@ -72,6 +76,79 @@ class PaintCounter : public QObject {
   }
 };
 
+
+// CPU time of the software renderer's threads (Mesa's llvmpipe-N), from the kernel's per-thread
+// schedstat (ns on a CPU): with the GUI thread's, what a frame costs the machine, whatever the load.
+double rasterCpuSeconds() {
+  double ns = 0.0;
+  for (const QString& tid : QDir(QStringLiteral("/proc/self/task")).entryList(QDir::Dirs | QDir::NoDotAndDotDot)) {
+    QFile comm(QStringLiteral("/proc/self/task/%1/comm").arg(tid)), stat(QStringLiteral("/proc/self/task/%1/schedstat").arg(tid));
+    if (!comm.open(QIODevice::ReadOnly) || !comm.readAll().startsWith("llvmpipe") || !stat.open(QIODevice::ReadOnly)) continue;
+    ns += QString::fromLatin1(stat.readAll()).section(QLatin1Char(' '), 0, 0).toDouble();
+  }
+  return ns * 1e-9;
+}
+
+// Runs the event loop for `ms` (QTest::qWait sleeps in 10 ms slices, which would cap the rate).
+void runLoop(int ms) {
+  QEventLoop loop;
+  QTimer::singleShot(ms, &loop, &QEventLoop::quit);
+  loop.exec();
+}
+
+// MPC_UI_ALTERNATE=N: the plots dock closed and open in turn, N phases each, counted over each
+// phase's last second after half a second to settle (the view's new size, the charts' catch-up).
+// Phases a second apart see the same load on a shared machine, where two runs a minute apart do
+// not: the open / closed ratio holds where each frame rate alone swings by a third. The flight
+// starts anew every four phases (30 s at 5x, the paper's flight through its obstacles), closed,
+// open, open, closed, then open, closed, closed, open: each part of the flight and each place in a
+// pair is seen as often with the dock open as closed.
+void alternatePlotsDock(SimulationWorker* worker, SceneView* view, QDockWidget* dock, int phasesEach) {
+  struct Phase {
+    bool open;
+    double seconds, frames, cpu, raster;
+  };
+  std::vector<Phase> phases;
+  for (int i = 0; i < 2 * phasesEach; ++i) {
+    const bool open = (((i % 4) + 1) / 2 % 2 == 1) != ((i / 4) % 2 == 1);
+    if (i % 4 == 0) {
+      worker->reset();
+      worker->start();
+    }
+    dock->setVisible(open);
+    runLoop(500);
+    const int frames0 = view->framesRendered();
+    const double cpu0 = threadCpuSeconds(), raster0 = rasterCpuSeconds();
+    QElapsedTimer clock;
+    clock.start();
+    runLoop(1000);
+    phases.push_back({open, clock.elapsed() / 1000.0, double(view->framesRendered() - frames0), threadCpuSeconds() - cpu0,
+                      rasterCpuSeconds() - raster0});
+  }
+  double seconds[2] = {0, 0}, frames[2] = {0, 0}, cpu[2] = {0, 0}, raster[2] = {0, 0};
+  std::vector<double> ratios;
+  for (size_t i = 0; i < phases.size(); ++i) {
+    const Phase& p = phases[i];
+    seconds[p.open] += p.seconds;
+    frames[p.open] += p.frames;
+    cpu[p.open] += p.cpu;
+    raster[p.open] += p.raster;
+    if (i % 2 == 1) {
+      const Phase& o = p.open ? p : phases[i - 1];
+      const Phase& c = p.open ? phases[i - 1] : p;
+      ratios.push_back((o.frames / o.seconds) / std::max(1e-9, c.frames / c.seconds));
+    }
+  }
+  std::sort(ratios.begin(), ratios.end());
+  QStringList each;
+  for (double r : ratios) each << QString::number(r, 'f', 2);
+  const double fpsOpen = frames[1] / seconds[1], fpsClosed = frames[0] / seconds[0];
+  const auto perFrame = [&](const double* x, int open) { return 1e3 * x[open] / std::max(1.0, frames[open]); };
+  qInfo("alternating %d phases each: dock closed %.1f fps (per frame: GUI thread %.2f ms, llvmpipe %.2f ms), "
+        "open %.1f fps (GUI thread %.2f ms, llvmpipe %.2f ms); open / closed %.3f; pairs' ratios %s (median %.3f); load %s",
+        phasesEach, fpsClosed, perFrame(cpu, 0), perFrame(raster, 0), fpsOpen, perFrame(cpu, 1), perFrame(raster, 1),
+        fpsOpen / fpsClosed, qPrintable(each.join(QLatin1Char(' '))), ratios[ratios.size() / 2], qPrintable(loadAverage()));
+}
 }  // namespace
 
 class FrameRateTest : public QObject {
@@ -135,6 +212,11 @@ void FrameRateTest::orbitWhileSimulatingAtRealTime() {
   QTest::qWait(1000);  // warm-up: GL objects compiled, solver running
   if (qEnvironmentVariableIsSet("MPC_UI_SHOT")) test::saveShot(view->renderImage(), qEnvironmentVariable("MPC_UI_SHOT"));
 
+  if (qEnvironmentVariableIsSet("MPC_UI_ALTERNATE")) {
+    alternatePlotsDock(w->worker(), view, plotsDock, std::max(1, qEnvironmentVariableIntValue("MPC_UI_ALTERNATE")));
+    w->worker()->pause();
+    return;
+  }
   const QPointF start(40, view->height() - 40.0);  // empty corner: a drag there orbits
   // MPC_UI_ORBIT=0: no orbit, the view redrawn by its timer alone: the plots keep polling (a held
   // mouse button in the view holds them, so the orbit measures the view without their updates).

@@ -13,6 +13,7 @@
 #include <QLineSeries>
 #include <QValueAxis>
 #include <QChartView>
+#include <QPaintEvent>
 
 #include "ui/plots/plots_panel.hpp"
 #include "ui/sim/simulation_worker.hpp"
@@ -199,11 +200,17 @@ class PassRecorder : public QObject {
   }
   int pass = 0;
   std::set<int> chartPasses, viewPasses;
+  int chartPaints = 0, wholeChartPaints = 0;  // a whole chart: its title, legend and tick labels too
   bool eventFilter(QObject* o, QEvent* e) override {
     if (o == window_ && e->type() == QEvent::UpdateRequest) ++pass;
     if (e->type() == QEvent::Paint) {
       if (o == view_) viewPasses.insert(pass);
-      if (charts_.count(o)) chartPasses.insert(pass);
+      if (charts_.count(o)) {
+        chartPasses.insert(pass);
+        ++chartPaints;
+        const auto* w = static_cast<QWidget*>(o);
+        if (static_cast<QPaintEvent*>(e)->region().boundingRect().contains(w->rect())) ++wholeChartPaints;
+      }
     }
     return false;
   }
@@ -218,6 +225,8 @@ class PassRecorder : public QObject {
 // Each chart repaint of its own made Qt compose the whole window with the 3D view again and swap:
 // at 5x on a software renderer the view lost half its frames with the dock open (bench/RESULTS.md).
 // The charts now repaint in the passes that draw the view's frame, and they still follow the flight.
+// And a repaint is the curves' plot area: a whole chart (its title, legend and tick labels, rich
+// text laid out anew, half a chart's painting) only where an axis moved.
 void PlotsTest::chartsRepaintInTheViewsFrame() {
   SimulationWorker* worker = window_->worker();
   worker->setSpeed(SimSpeed::Five);
@@ -233,11 +242,12 @@ void PlotsTest::chartsRepaintInTheViewsFrame() {
   std::vector<int> alone;
   std::set_difference(passes.chartPasses.begin(), passes.chartPasses.end(), passes.viewPasses.begin(),
                       passes.viewPasses.end(), std::back_inserter(alone));
-  qInfo("%zu passes painted charts, %zu of them without the view's frame; %zu passes drew the view",
-        passes.chartPasses.size(), alone.size(), passes.viewPasses.size());
+  qInfo("%zu passes painted charts, %zu of them without the view's frame; %zu passes drew the view; %d chart paints, %d whole",
+        passes.chartPasses.size(), alone.size(), passes.viewPasses.size(), passes.chartPaints, passes.wholeChartPaints);
   QVERIFY(passes.chartPasses.size() >= 5);  // about 10 a second
   // A repaint may still fall in a pass of its own when the GUI thread waits for a core longer than a tick.
   QVERIFY2(alone.size() * 5 <= passes.chartPasses.size(), "the charts repaint in passes of their own");
+  QVERIFY2(passes.wholeChartPaints * 2 <= passes.chartPaints, "the charts repaint whole for new samples");
 }
 
 // A series used to hold the whole run, and Qt Charts strokes all of it again on each append: at

@@ -33,9 +33,6 @@ namespace {
 const QColor kX(0xd6, 0x27, 0x28), kY(0x2c, 0xa0, 0x2c), kZ(0x1f, 0x77, 0xb4), kNorm(0x30, 0x30, 0x30);
 const QColor kBound(0x80, 0x80, 0x80);
 const char* const kAxisNames[] = {"x", "y", "z"};
-constexpr int kPollMs = 100;  // 10 Hz: smooth enough to read; each poll with new samples repaints every chart
-constexpr int kMaxPollMs = 1000;
-constexpr double kCostFactor = 10.0;
 }  // namespace
 
 PlotsPanel::PlotsPanel(QWidget* parent) : QWidget(parent) {
@@ -191,47 +188,6 @@ QChartView* PlotsPanel::chartView(const QString& name) const {
   return nullptr;
 }
 
-void PlotsPanel::setHeld(bool held) {
-  if (held == held_) return;
-  held_ = held;
-  if (!held_ && feed_ && isVisible()) poll(*feed_);
-}
-
-void PlotsPanel::start(const RecordFeed* feed) {
-  if (feed_) disconnect(feed_, nullptr, this, nullptr);
-  feed_ = feed;
-  // Polled on the display tick, so that the charts' repaint goes out in the window's one compose
-  // with the 3D view's frame (onTick). A timer of their own made each poll a compose of the whole
-  // window (a second swap): on a software GL stack, half the view's frames at 5x (bench/RESULTS.md).
-  connect(feed_, &RecordFeed::updated, this, [this] { frameThisTick_ = true; });
-  connect(feed_, &RecordFeed::ticked, this, &PlotsPanel::onTick);
-}
-
-void PlotsPanel::onTick() {
-  // A poll's changes reach the charts over the next few event-loop turns (queued scene passes,
-  // deferred layouts), each a repaint and compose of its own: they are taken with updates off and
-  // painted once on the next tick with a new snapshot (the view draws then), or a few ticks later.
-  const bool frame = std::exchange(frameThisTick_, false);
-  if (repaintDue_) {
-    if (!frame && ++ticksWaited_ < 3) return;
-    repaintDue_ = false;
-    ticksWaited_ = 0;
-    setUpdatesEnabled(true);  // repaints the whole panel
-    return;
-  }
-  if (!feed_ || !isVisible() || held_ || sincePoll_.elapsed() < pollIntervalMs_) return;
-  sincePoll_.restart();
-  QElapsedTimer cost;
-  cost.start();
-  setUpdatesEnabled(false);
-  repaintDue_ = true;
-  poll(*feed_);
-  lastPollMs_ = static_cast<double>(cost.nsecsElapsed()) * 1e-6;
-  // A poll costs milliseconds (Qt Charts strokes a series anew on each append), more on a loaded
-  // machine: waiting kCostFactor times its cost keeps the charts to a tenth of the GUI thread.
-  pollIntervalMs_ = std::clamp(static_cast<int>(kCostFactor * lastPollMs_), kPollMs, kMaxPollMs);
-}
-
 void PlotsPanel::poll(const RecordFeed& feed) {
   const SimSnapshot& s = feed.snapshot();
   if (s.runId != runId_) {
@@ -361,6 +317,7 @@ const Quantity kOverlayQuantities[] = {
 }  // namespace
 
 void PlotsPanel::setOverlays(const std::vector<Overlay>& overlays) {
+  endQuiet();
   static_assert(std::size(kOverlayQuantities) == 10, "one overlay quantity per chart");
   for (Chart& c : charts_) {
     for (QLineSeries* s : c.overlays) {
@@ -435,6 +392,7 @@ QLineSeries* PlotsPanel::overlaySeries(const QString& chartName, size_t index) c
 }
 
 void PlotsPanel::setCursor(std::optional<double> t) {
+  endQuiet();
   if (t && !std::isfinite(*t)) t.reset();
   if (t == cursor_) return;
   const bool toggled = t.has_value() != cursor_.has_value();

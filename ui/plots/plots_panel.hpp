@@ -4,12 +4,14 @@
 // both contraction conditions, the solve times, the estimation error and the disturbance estimate. Fed from the worker's records on the GUI thread
 // at a modest rate: each poll appends only the records it has not seen, so the cost per poll is the
 // new samples, not the run.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
 
 #include <QColor>
 #include <QElapsedTimer>
+#include <QRect>
 #include <QString>
 #include <QWidget>
 
@@ -97,6 +99,8 @@ class PlotsPanel : public QWidget {
     QLineSeries* cursor = nullptr;
     std::vector<QLineSeries*> overlays;  // one per overlay run
   };
+  QRect plotRect(const Chart& chart) const;
+  static std::array<double, 8> chartLayout(const Chart& chart);  // axis ranges and plot area
   Chart& addChart(const QString& name, const QString& title, const QString& unit);
   QLineSeries* addSeries(Chart& chart, const QString& name, const QString& label, const QColor& colour,
                          bool dashed = false);
@@ -106,12 +110,15 @@ class PlotsPanel : public QWidget {
   void updateCursor();
   void paintStack(QPainter* painter) const;
   void onTick();
+  void pollQuietly();
+  void repaintCharts(bool whole);
+  void endQuiet();
   QSize stackSize() const;
 
   // A recorded quantity of the live run: every point is kept here, and its series shows what the
   // time axis shows. Qt Charts strokes a series' whole path again on each append (its hover
   // shape), so a series holding the whole run made each poll cost in proportion to the run's
-  // length; it holds at most two windows while running, and the whole run thinned to kMaxShown
+  // length; it holds its window while running, and the whole run thinned to kMaxShown
   // points once it is shown whole (finished or replayed).
   struct Trace {
     QLineSeries* series = nullptr;
@@ -134,7 +141,15 @@ class PlotsPanel : public QWidget {
   mpc::Scenario scenario_;
   QElapsedTimer sincePoll_;
   int pollIntervalMs_ = 100;
-  bool repaintDue_ = false;  // updates are off until the next tick with a frame
+  // From a poll with new samples to the next tick with a frame, the views ignore their scenes'
+  // changes (plots_panel_repaint.cpp); what the poll started from, to know what to repaint.
+  bool repaintDue_ = false;
+  bool polling_ = false;
+  struct {
+    std::vector<std::array<double, 8>> layouts;  // each chart's chartLayout()
+    size_t samples = 0;
+    std::uint64_t runId = 0;
+  } quiet_;
   bool frameThisTick_ = false;
   int ticksWaited_ = 0;
   QLabel* key_ = nullptr;

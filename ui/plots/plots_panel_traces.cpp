@@ -56,13 +56,13 @@ void PlotsPanel::showTraces() {
     const auto first = std::lower_bound(tr.points.cbegin(), tr.points.cend(), t0,
                                         [](const QPointF& p, double t) { return p.x() < t; });
     const qsizetype from = std::max<qsizetype>(0, (first - tr.points.cbegin()) - 1);
-    if (tr.shownWhole || tr.shownTo > n || (tr.shownFrom < n && tr.points[tr.shownFrom].x() < t0 - kWindow)) {
-      tr.series->replace(tr.points.mid(from));
-      tr.shownFrom = from;
-    } else if (tr.shownTo < n) {
-      tr.series->append(tr.points.mid(tr.shownTo));
-    }
+    // One replace, never an append: QXYSeries::append(QList) adds the points one at a time and
+    // Qt Charts strokes the whole series again for each (five strokes a poll at 5x); a replace
+    // strokes the window once.
+    if (!tr.shownWhole && tr.shownFrom == from && tr.shownTo == n) continue;
+    tr.series->replace(tr.points.mid(from));
     tr.shownWhole = false;
+    tr.shownFrom = from;
     tr.shownTo = n;
   }
 }
