@@ -436,6 +436,7 @@ void PlotsPanel::updateAxes() {
   }
   const double span = t1 - t0;
   const double tick = span <= 6 ? 1.0 : span <= 12 ? 2.0 : span <= 30 ? 5.0 : span <= 60 ? 10.0 : 30.0;
+  if (charts_.front().x->min() != t0 || charts_.front().x->max() != t1) emptyTraces(nullptr);
   for (Chart& c : charts_) {
     if (c.x->min() == t0 && c.x->max() == t1) continue;
     c.x->setRange(t0, t1);
@@ -467,6 +468,7 @@ void PlotsPanel::updateAxes() {
     // An empty chart's placeholder range must not stay: the first samples fit the axis to them
     // (centimetres of estimation error would sit flat in a metre-high chart for the whole run).
     c.rescale = c.empty && c.overlayEmpty;
+    emptyTraces(c.view->chart());
     const double pad = hi > lo ? 0.05 * (hi - lo) : std::max(1e-3, 0.1 * std::abs(hi));
     // The step first: Qt Charts lays the ticks out for a new range before rangeChanged reaches the
     // retick slot, so the old step over a range a million times wider (a 100 km sphere's

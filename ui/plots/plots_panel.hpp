@@ -130,6 +130,7 @@ class PlotsPanel : public QWidget {
   static QList<QPointF> thinned(const QList<QPointF>& points, qsizetype most);
   Trace& trace(const char* name);
   void showTraces();
+  void emptyTraces(const QChart* chart);
 
   std::vector<Chart> charts_;
   std::vector<Trace> traces_;

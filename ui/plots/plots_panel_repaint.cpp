@@ -6,8 +6,9 @@
 // own and then paints the window at once (QGraphicsScene's dirty-item pass dispatches the window's
 // pending update request), ten charts ten composes; and a chart repaints its titles, legends and
 // tick labels, rich text laid out anew, whenever a curve under them moved. So during a poll the
-// views ignore their scenes' changes, the scenes' work is done at once, and on the next tick that
-// draws a frame each chart repaints its plot area, or all of it where an axis moved.
+// views ignore their scenes' changes, and on the next tick that draws a frame each chart repaints
+// its plot area, with the tick labels of an axis that moved: its title and legend only when its
+// layout changed.
 #include "plots_panel.hpp"
 
 #include <algorithm>
@@ -18,6 +19,7 @@
 #include <QChartView>
 #include <QCoreApplication>
 #include <QElapsedTimer>
+#include <QFontMetrics>
 #include <QGraphicsScene>
 #include <QValueAxis>
 
@@ -96,10 +98,22 @@ void PlotsPanel::repaintCharts(bool whole) {
   for (size_t i = 0; i < charts_.size(); ++i) {
     Chart& c = charts_[i];
     c.view->setViewportUpdateMode(QGraphicsView::MinimalViewportUpdate);
-    if (whole || chartLayout(c) != quiet_.layouts[i])
-      c.view->viewport()->update();  // an axis moved: its tick labels, the grid, every curve
-    else if (drawn)
-      c.view->viewport()->update(plotRect(c));
+    const std::array<double, 8> now = chartLayout(c), &then = quiet_.layouts[i];
+    const bool xMoved = now[0] != then[0] || now[1] != then[1], yMoved = now[2] != then[2] || now[3] != then[3];
+    if (whole || !std::equal(now.begin() + 4, now.end(), then.begin() + 4)) {
+      c.view->viewport()->update();  // the plot area moved (wider tick labels): all of it
+      continue;
+    }
+    if (!drawn && !xMoved && !yMoved) continue;
+    // The curves, and the tick labels of an axis that moved; the title and the legend stay.
+    const QRect plot = plotRect(c), all = c.view->viewport()->rect();
+    QRegion region(plot);
+    if (xMoved) region += QRect(all.left(), plot.bottom(), all.width(), all.bottom() - plot.bottom() + 1);
+    if (yMoved) {
+      const int label = QFontMetrics(c.y->labelsFont()).height();  // the end ticks' labels reach past the plot
+      region += QRect(all.left(), plot.top() - label, plot.left() - all.left() + 1, plot.height() + 2 * label);
+    }
+    c.view->viewport()->update(region);
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include <QChart>
 #include <QLineSeries>
 #include <QValueAxis>
 
@@ -37,6 +38,18 @@ QList<QPointF> PlotsPanel::thinned(const QList<QPointF>& points, qsizetype most)
   }
   if (out.back() != points.back()) out.append(points.back());
   return out;
+}
+
+void PlotsPanel::emptyTraces(const QChart* chart) {
+  // Before an axis of the chart (nullptr: of every chart) changes: Qt Charts strokes each of its
+  // series anew for the new range, and showTraces() then strokes the new points once more; emptied
+  // first, a series is stroked once.
+  for (Trace& tr : traces_) {
+    if ((chart && tr.series->chart() != chart) || tr.series->count() == 0) continue;
+    tr.series->clear();
+    tr.shownWhole = false;
+    tr.shownTo = -1;
+  }
 }
 
 void PlotsPanel::showTraces() {
