@@ -419,7 +419,6 @@ void PlotsPanel::updateAxes() {
   // Changing an axis re-lays the whole chart out, which costs far more than drawing a few new
   // points: the time axis therefore moves in steps of kStep, and a value axis only grows, so most
   // polls change no axis at all and the GUI thread stays free for the 3D view.
-  constexpr double kStep = 2.0;  // s
   double t0 = 0.0, t1 = kWindow;
   const bool overlays = overlayT1_ > overlayT0_;
   // A finished run, or one being replayed, is shown whole.

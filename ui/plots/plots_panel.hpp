@@ -51,10 +51,14 @@ class PlotsPanel : public QWidget {
   void clear();
   // Bound lines drawn with u (u_min/u_max of the position MPC).
   void setScenario(const mpc::Scenario& scenario);
-  // While running the time axes scroll over the last kWindow seconds (in 2 s steps); a finished run is shown
-  // whole and can be zoomed with the rubber band (right click zooms out).
+  // While running the time axes scroll over the last kWindow seconds in kStep steps (the newest
+  // 8 s or more always in view); a finished run is shown whole and can be zoomed with the rubber
+  // band (right click zooms out).
   void setFinished(bool finished);
-  static constexpr double kWindow = 10.0;  // s
+  static constexpr double kWindow = 12.0;  // s
+  // A move of the time axis lays out all ten charts anew and draws their time labels again: the
+  // costliest poll by far, once in two seconds of wall time at 5x with 4 s steps.
+  static constexpr double kStep = 4.0;  // s
 
   // Series by name ("error_x", "error_norm", "thrust", "tau1", "ux", "ux_min", "clearance", "L1", "L1_bound", ...,
   // "est_error", "dx_est").
