@@ -241,7 +241,7 @@ void PlotsPanel::extend(Chart& chart, double y) {
 
 void PlotsPanel::appendRecords(const std::vector<mpc::SampleRecord>& records) {
   if (records.empty()) return;
-  // One batch per series: QLineSeries::append(QList) repaints once, not once per sample.
+  // One batch per quantity, added to its trace; showTraces() hands each series its window once.
   QList<QPointF> ex, ey, ez, en, thrust, t1, t2, t3, ux, uy, uz, clearance, l1, l1b, l2, l2b, ps, as, ee, dx, dy, dz;
   for (const mpc::SampleRecord& r : records) {
     const mpc::Vec3 e = r.state.position - r.referencePosition;
