@@ -14,6 +14,7 @@
 #include <QValueAxis>
 #include <QChartView>
 #include <QPaintEvent>
+#include <QSignalSpy>
 
 #include "ui/plots/plots_panel.hpp"
 #include "ui/sim/simulation_worker.hpp"
@@ -35,6 +36,7 @@ class PlotsTest : public QObject {
   void chartsWaitWhileTheCameraMoves();
   void chartsRepaintInTheViewsFrame();
   void aLongRunShowsItsWindowWhileFlyingAndItsPeaksWhenWhole();
+  void aPollChangesEachSeriesOnce();
 
  private:
   // Flies at full speed until t >= `seconds`, then pauses and lets the plots catch up.
@@ -252,7 +254,7 @@ void PlotsTest::chartsRepaintInTheViewsFrame() {
 
 // A series used to hold the whole run, and Qt Charts strokes all of it again on each append: at
 // five minutes of flight a poll took 100 ms of the GUI thread (bench/RESULTS.md). While flying, a
-// series now holds its window (and at most one more); shown whole, the run thinned to its envelope.
+// series now holds its window; shown whole, the run thinned to its envelope.
 void PlotsTest::aLongRunShowsItsWindowWhileFlyingAndItsPeaksWhenWhole() {
   PlotsPanel panel;
   panel.resize(340, 1200);
@@ -274,7 +276,7 @@ void PlotsTest::aLongRunShowsItsWindowWhileFlyingAndItsPeaksWhenWhole() {
     if (poll % 100 == 99) {
       const QLineSeries* thrust = panel.series("thrust");
       const auto* x = static_cast<const QValueAxis*>(panel.chartView("thrust")->chart()->axes(Qt::Horizontal).front());
-      QVERIFY2(thrust->count() <= static_cast<int>(2 * PlotsPanel::kWindow / 0.1) + 30,
+      QVERIFY2(thrust->count() <= static_cast<int>(PlotsPanel::kWindow / 0.1) + 3,  // and the point entering it
                qPrintable(QStringLiteral("%1 points at t = %2 s").arg(thrust->count()).arg(t)));
       QCOMPARE(thrust->at(thrust->count() - 1).x(), all.back().t);  // the newest sample is drawn
       QVERIFY(thrust->at(0).x() <= x->min());                     // the curve enters from the edge
@@ -299,6 +301,38 @@ void PlotsTest::aLongRunShowsItsWindowWhileFlyingAndItsPeaksWhenWhole() {
   QCOMPARE(panel.series("thrust")->count(), 0);
   panel.appendRecords(std::vector<mpc::SampleRecord>(all.begin(), all.begin() + 50));
   QCOMPARE(panel.series("thrust")->count(), 50);
+}
+
+// QXYSeries::append(QList) adds its points one by one and Qt Charts strokes the whole series
+// again for each: five strokes per series per poll at 5x, three quarters of a poll's cost
+// (bench/RESULTS.md). A poll hands each series its window once (emptied first when the time axis
+// moves, so that the new range does not stroke the old points).
+void PlotsTest::aPollChangesEachSeriesOnce() {
+  PlotsPanel panel;
+  panel.resize(340, 1200);
+  panel.show();
+  std::vector<mpc::SampleRecord> batch(5);
+  double t = 0.0;
+  const auto next = [&] {
+    for (mpc::SampleRecord& r : batch) {
+      r.t = t;
+      r.thrust = 9.81 + std::sin(t);
+      t += 0.1;
+    }
+  };
+  next();
+  panel.appendRecords(batch);
+  QLineSeries* thrust = panel.series("thrust");
+  QSignalSpy added(thrust, &QXYSeries::pointAdded), replaced(thrust, &QXYSeries::pointsReplaced),
+      removed(thrust, &QXYSeries::pointsRemoved);
+  for (int poll = 0; poll < 60; ++poll) {  // 30 s: the time axis moves too
+    next();
+    const qsizetype before = replaced.count() + removed.count();
+    panel.appendRecords(batch);
+    QCOMPARE(added.count(), 0);
+    QVERIFY2(replaced.count() + removed.count() - before <= 2, qPrintable(QStringLiteral("poll %1").arg(poll)));
+    QCOMPARE(thrust->at(thrust->count() - 1), QPointF(batch.back().t, batch.back().thrust));
+  }
 }
 
 MPC_UI_TEST_MAIN(PlotsTest)
