@@ -363,6 +363,7 @@ void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const 
       // With an exact state (no chance margin) the rule of no closer than now: the vehicle cannot
       // be deeper than it knows. With an estimate, the recovery below (docs/estimation.md).
       if (mode == AvoidanceMode::Constraints && current < radius) {
+        c.within = true;
         if (uncertain) s.recovering = true;
         else radius = current;
       }
@@ -411,9 +412,10 @@ void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const 
     pb.upper.head<3>() = pb.upper.head<3>().cwiseMin(last + swing).cwiseMax(pb.lower.head<3>());
   }
   limitSlew();
-  // The violation of an inflated radius is asked to decay at the attitude loop's rate lambda.
-  if (mode == AvoidanceMode::Constraints && uncertain)
-    relaxToReachable(pb, vehiclePosition, params_.uMin, params_.uMax, lagDecayRate_);
+  // An inflated radius's violation decays at lambda; under the slew, within a margin: what is reachable.
+  const bool slew = havePlan_ && pb.slew.array().isFinite().any();
+  if (mode == AvoidanceMode::Constraints && (uncertain || slew))
+    relaxToReachable(pb, vehiclePosition, params_.uMin, params_.uMax, lagDecayRate_, slew ? &lastU_ : nullptr, !uncertain);
 }
 
 bool PositionMpc::exactShortcuts(Sample& s) {
@@ -560,22 +562,21 @@ void PositionMpc::slsqpRounds(Sample& s) {
   Eigen::VectorXd& U = s.U;
   U = s.warm;
   solveFrom(U);
-  // Infeasibility policy (docs/design.md): if the contraction cannot hold together with the
-  // obstacle constraints and the bounds, it is released for the rest of this period; obstacles
-  // stay hard. Under the command slew, when even then no plan within it keeps the obstacles, the
-  // slew is doubled for this sample (an obstacle outranks the attitude loop's comfort); if that
-  // does not do either, the release did not help and is taken back: the best effort is kept and
-  // the contraction stays for the period's next samples (docs/continuous-path.md, "The command slew").
-  if (pb.contractionActive && (!U.allFinite() || !contractionHolds(pb, clampToBounds(pb, U)) ||
-                               !obstaclesHold(pb, s.constrained, clampToBounds(pb, U)))) {
-    const ContractionRelease before = released_;
+  // Infeasibility policy (docs/design.md): a contraction that cannot hold with the obstacles and the
+  // bounds is released for the rest of this period; obstacles stay hard. Under the slew, where no plan
+  // within it keeps the obstacles the slew is doubled for this sample; if that fails too, a release
+  // here is taken back and the least violating effort flown (docs/continuous-path.md).
+  const ContractionRelease before = released_;
+  const bool releasing = pb.contractionActive && (!U.allFinite() || !contractionHolds(pb, clampToBounds(pb, U)) ||
+                                                  !obstaclesHold(pb, s.constrained, clampToBounds(pb, U)));
+  if (releasing) {
     release(ContractionRelease::Solver);
     if (!U.allFinite()) U = s.warm;
     solveFrom(U);
-    if (s.constrained && !obstaclesWithinWiderSlew(U, s.warm, solveFrom)) {
-      released_ = before;
-      pb.contractionActive = true;
-    }
+  }
+  if (s.constrained && !obstaclesWithinWiderSlew(U, s.warm, solveFrom) && releasing) {
+    released_ = before;
+    pb.contractionActive = true;
   }
 }
 

@@ -56,6 +56,7 @@ struct ControllerObstacle {
   // (or heading into) the inflated radius; empty when the full radius is reachable everywhere
   // (relaxToReachable below, docs/estimation.md "Recovery").
   std::vector<double> reachable;
+  bool within = false;  // the vehicle is within the inflated radius (a plane's margin) now
 };
 
 // A box, prism or cylinder with ends in penalty mode: K / (epsilon + (d + radius)^2) at the nodes,
@@ -584,11 +585,12 @@ double secondsSince(std::chrono::steady_clock::time_point start);
 // Lowers each quadric obstacle's radius at each end point to what the vehicle can keep when it is
 // inside the inflated radius or heading into it faster than the inputs can stop: no more than a
 // recovery plan reaches there (the plan pushing away along the obstacle's normal at the input
-// bounds), and no more than the violation decayed at `recoveryRate` (1/s). So the problem is
-// feasible by construction there. Returns true when
-// any radius was lowered (position_mpc_recovery.cpp, docs/estimation.md "Recovery").
+// bounds), and no more than the violation decayed at `recoveryRate` (1/s). So the problem is feasible
+// by construction there. True when any was lowered (position_mpc_recovery.cpp, docs/estimation.md).
+// Under the slew (`slewFrom`: the last command) the plan turns by pb.slew per period at most, and planes
+// are relaxed too; `withinOnly`: only what the vehicle is within (docs/continuous-path.md).
 bool relaxToReachable(PositionMpc::Problem& pb, const Vec3& vehicle, const Vec3& uMin, const Vec3& uMax,
-                      double recoveryRate);
+                      double recoveryRate, const Vec3* slewFrom = nullptr, bool withinOnly = false);
 // The side the last plan passes `o` on, kept from sample to sample (position_mpc_recovery.cpp).
 Vec3 sideOfPlan(const Obstacle& o, const std::vector<Vec3>& plan, const Vec3& heading, double Ts, const Vec3& fallback);
 bool solveContractionOnly(const Eigen::VectorXd& b, const Vec6& e, const Eigen::MatrixXd& C, double beta,

@@ -61,7 +61,16 @@ bool PositionMpc::obstaclesWithinWiderSlew(Eigen::VectorXd& U, const Eigen::Vect
   widenSlew(kSlewWidening);
   if (!U.allFinite()) U = warm;
   solveFrom(U);
-  return hold();
+  if (hold()) return true;
+  // No plan within the slew keeps the obstacles. SLSQP's last iterate on an infeasible problem is
+  // no least violation (it trades the obstacles for the cost: a plan along a wall was seen turned
+  // into the wall); of it and the last plan shifted, the one that violates them least is flown.
+  auto violation = [&](const Eigen::VectorXd& plan) {
+    return plan.allFinite() ? pb.maxObstacleViolation(plan.cwiseMax(pb.lower).cwiseMin(pb.upper), nullptr)
+                            : std::numeric_limits<double>::infinity();
+  };
+  if (violation(warm) < violation(U)) U = warm;
+  return false;
 }
 
 bool PositionMpc::contractionOutOfSlew() const {

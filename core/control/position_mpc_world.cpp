@@ -72,6 +72,12 @@ void chordPlanes(const ConvexPart& part, const ControllerObstacle& o, const std:
   out.push_back(std::move(starts));
 }
 
+// What a part's escape face is kept by: its place at t = 0 (first corner or centre, bottom, top).
+Eigen::Vector4d escapeKey(const ConvexPart& part, const Vec3& velocity, double t) {
+  const Eigen::Vector2d corner = (part.disc ? part.centre : part.vertices.front()) - t * velocity.head<2>();
+  return {corner.x(), corner.y(), part.bottom, part.top};
+}
+
 }  // namespace
 
 // The obstacles come in the same order from sample to sample: the entry after the last one
@@ -119,7 +125,16 @@ void PositionMpc::addPartChecks(const ConvexPart& part, const Vec3& velocity, do
     std::fill(o.normals.begin(), o.normals.end(), plane.normal);
     std::fill(o.points.begin(), o.points.end(), plane.point);
     std::fill(o.levels.begin(), o.levels.end(), plane.value(c.vehicle));
+    o.within = true;
     if (vehicleDistance < margin - c.insideTolerance) *c.inside = true;
+    // The face being passed is still the one to leave by once the vehicle is out of the margin
+    // again: chosen afresh there, the straight way to the goal crosses it and rules it out.
+    const Eigen::Vector4d key = escapeKey(part, velocity, c.t);
+    for (const auto& entry : escapes_)
+      if (entry.first == key) {
+        nextEscapes_.push_back(entry);
+        break;
+      }
   } else if (vehicleDistance > margin + c.reach + c.horizon * velocity.norm()) {
     // Farther than any end point of the previous plan or the reference can be: the plane at the
     // vehicle holds them all beyond the margin, and it is as safe as any supporting plane.
@@ -174,8 +189,7 @@ PositionMpc::Face PositionMpc::escapeFace(const ConvexPart& part, const Vec3& ve
   };
   // Kept once chosen: near the face it follows, the vehicle's straight way to the goal crosses
   // that very face, and the choice below would turn it back.
-  const Eigen::Vector2d corner = (part.disc ? part.centre : part.vertices.front()) - c.t * velocity.head<2>();
-  const Eigen::Vector4d key(corner.x(), corner.y(), part.bottom, part.top);
+  const Eigen::Vector4d key = escapeKey(part, velocity, c.t);
   for (const auto& [known, face] : escapes_)
     if (known == key && admissibleFace(face)) {
       nextEscapes_.emplace_back(key, face);
@@ -242,6 +256,7 @@ void PositionMpc::addFixedPlane(const SupportPlane& plane, double margin, const 
   o.points.assign(Pp, plane.point);
   const double now = plane.value(c.vehicle);
   o.levels.assign(Pp, std::min(margin, now));
+  o.within = now < margin;
   // Within the margin is where a mission starts (on the ground at home): not a failure, only
   // beyond the plane is.
   if (now < -c.insideTolerance) *c.inside = true;

@@ -279,6 +279,31 @@ TEST(MissionImport, BuildingOnThePathIsFlownRoundInsideTheFence) {
   EXPECT_TRUE(summary.arrived) << summary.finalDistanceToGoal;
 }
 
+// The same mission under position_mpc.command_slew "attitude": the plan rides the wall at the
+// margin and the attitude loop's lag carries the vehicle a millimetre into it. There the rule of no
+// closer than now asked what a slew-limited command cannot do in one period, SLSQP's last iterate
+// on the infeasible problem turned into the wall, and once out of the margin again the face being
+// followed was chosen afresh and ruled out (the straight way to the goal crosses it): the face
+// behind was taken and the vehicle entered the building by 84 cm (docs/continuous-path.md).
+TEST(MissionImport, BuildingOnThePathUnderTheCommandSlewIsFlownRoundCollisionFree) {
+  MissionImport m = importMissionFile(fixture("building-on-the-path.plan"));
+  ASSERT_TRUE(m.ok) << m.error;
+  m.scenario.positionMpc.commandSlew = CommandSlew::Attitude;
+  Simulation sim(m.scenario);
+  sim.runToEnd();
+  const RunSummary summary = summarizeRun(m.scenario, sim.records(), sim.wallSeconds());
+  EXPECT_FALSE(summary.collision);
+  EXPECT_GT(summary.minClearancePerObstacle[0], 0.0);
+  std::vector<Vec3> path;
+  std::vector<double> times;
+  for (const SampleRecord& r : sim.records()) {
+    path.push_back(r.state.position);
+    times.push_back(r.t);
+  }
+  EXPECT_EQ(firstBoundaryExit(m.scenario.boundaries, times, path).boundary, -1);
+  EXPECT_TRUE(summary.arrived) << summary.finalDistanceToGoal;
+}
+
 // A waypoint file has no speed: the import option's, by default ArduPilot's WPNAV_SPEED (5 m/s).
 TEST(MissionImport, WaypointFileSpeedIsTheImportOption) {
   EXPECT_EQ(importMissionFile(fixture("mission.waypoints")).scenario.reference.speed, 5.0);
