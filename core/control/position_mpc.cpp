@@ -412,10 +412,10 @@ void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const 
     pb.upper.head<3>() = pb.upper.head<3>().cwiseMin(last + swing).cwiseMax(pb.lower.head<3>());
   }
   limitSlew();
-  // An inflated radius's violation decays at lambda; under the slew, within a margin: what is reachable.
+  // On an estimate the violation decays at lambda; exact, within a margin under the slew: what it reaches.
   const bool slew = havePlan_ && pb.slew.array().isFinite().any();
   if (mode == AvoidanceMode::Constraints && (uncertain || slew))
-    relaxToReachable(pb, vehiclePosition, params_.uMin, params_.uMax, lagDecayRate_, slew ? &lastU_ : nullptr, !uncertain);
+    relaxToReachable(pb, vehiclePosition, params_.uMin, params_.uMax, lagDecayRate_, slew && !uncertain ? &lastU_ : nullptr, !uncertain);
 }
 
 bool PositionMpc::exactShortcuts(Sample& s) {
