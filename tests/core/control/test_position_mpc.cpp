@@ -465,3 +465,29 @@ TEST(PositionMpc, CommandSlewKeepsEveryPlanWithinWhatTheAttitudeLoopCanTurn) {
   EXPECT_LE(largestStep(CommandSlew::Attitude, &first, &second), slew + 1e-6);
   EXPECT_LE((second - first).head<2>().cwiseAbs().maxCoeff(), slew + 1e-6);
 }
+
+TEST(PositionMpc, UnderTheCommandSlewAVehicleClosingOnAWallWithinItsMarginGetsAFeasiblePlan) {
+  // A wall (a box's face at y = 0) beside the path, the vehicle 3.2 cm from it (inside the 3.5 cm
+  // margin) closing in at 0.3 m/s, its last command pushing it there. No closer than now asks a
+  // stop within one period, which no command can give and a slew-limited one even less: the
+  // problem was infeasible and the solver's last iterate ran into the wall. Under the slew each
+  // end point now asks what turning away at the slew reaches (docs/continuous-path.md).
+  Scenario s = paperScenario();
+  s.reference.waypoints = {Vec3(0, 0, 2), Vec3(20, 0, 2)};
+  s.reference.speed = 1.0;
+  s.obstacles = {Obstacle::box(Vec3(10, 1.0, 2), Vec3(10, 2, 8), 0.0)};
+  s.positionMpc.commandSlew = CommandSlew::Attitude;
+  const PolylineReference ref(s.reference);
+  PositionMpc mpc(s.vehicle, s.positionMpc, s.sampleTime);
+  mpc.setAttitudeTurn(attitudeTurnPerPeriod(s.vehicle, s.attitudeMpc, s.sampleTime));
+  const Vec6 approaching = (Vec6() << 0.0, -0.3, 0.0, 0.0, 0.0, 0.0).finished();
+  const double pushed = mpc.solve(approaching, 9.9, ref, s.obstacles, AvoidanceMode::Constraints).u.y();
+  EXPECT_GT(pushed, 0.0);  // towards the reference, and the wall
+  const Vec6 within = (Vec6() << 0.0, -0.032, 0.0, 0.0, 0.3, 0.0).finished();
+  const PositionMpcResult r = mpc.solve(within, 10.0, ref, s.obstacles, AvoidanceMode::Constraints);
+  EXPECT_NE(r.status, SolveStatus::Infeasible);
+  EXPECT_EQ(r.maxObstacleViolation, 0.0);
+  EXPECT_LT(r.u.y(), pushed);  // turning away, within the slew
+  // The plan turns back and leaves the wall: its last end point is outside the margin again.
+  EXPECT_LT(mpc.predictedPositions().back().y(), -s.positionMpc.safetyMargin + 1e-3);
+}

@@ -97,7 +97,8 @@ TEST(RandomSettings, EveryDrawKeepsClearOrIsWarnedOfByName) {
 // over three seeds: none of the 120 draws diverges. Without the slew the plans swung the commands bound to bound
 // faster than the attitude loop can turn, and 3 of these 120 (19 of 520 over 13 seeds) ended tens
 // to hundreds of metres from the goal, some with the vehicle upside down; with it none of 520.
-// Their collisions are not yet nil (4 of these 120, 18 of 520; "filtered": 0 of 520), so they are
+// Their collisions are not yet nil (3 of these 120, 4 before the fourth pass; 18 of 520 before it;
+// "filtered": 0 of 520), so they are
 // counted here, not asserted (docs/continuous-path.md, "The command slew").
 TEST(RandomSettings, TheDefaultLagModelsDrawsDivergeNowhere) {
   std::vector<RunRequest> requests;
