@@ -35,7 +35,8 @@ target_compile_options(mpc_core_no_malloc PUBLIC -UNDEBUG)
 target_link_libraries(mpc_core_no_malloc PUBLIC Eigen3::Eigen Qt6::Core PRIVATE NLopt::nlopt PkgConfig::GeographicLib mpc_warnings)
 add_executable(test_no_allocation control/test_no_allocation.cpp)
 target_link_libraries(test_no_allocation PRIVATE mpc_core_no_malloc GTest::gtest_main mpc_warnings)
-gtest_discover_tests(test_no_allocation DISCOVERY_TIMEOUT 60 PROPERTIES LABELS flight TIMEOUT 240)
+math(EXPR no_allocation_timeout "240 * ${MPC_TEST_TIMEOUT_SCALE}")
+gtest_discover_tests(test_no_allocation DISCOVERY_TIMEOUT 60 PROPERTIES LABELS flight TIMEOUT ${no_allocation_timeout})
 
 # scripts/monte-carlo-parallel.sh, run locally on a windy scenario with GNU parallel.
 add_test(NAME monte_carlo_parallel_script
