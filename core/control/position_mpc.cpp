@@ -180,7 +180,7 @@ PositionMpcResult PositionMpc::solve(const Vec6& X, double t, const PolylineRefe
     chooseActiveSet(s);
     slsqpRounds(s);
     classify(s);
-    s.result.fastPath = s.nloptRuns == 0 && s.result.status == SolveStatus::Converged;
+    s.result.fastPath = s.nloptRuns == 0 && (s.result.status == SolveStatus::Converged || s.result.status == SolveStatus::Infeasible);
   }
   PositionMpcResult& result = s.result;
   const Eigen::VectorXd& U = s.U;
@@ -522,17 +522,18 @@ void PositionMpc::slsqpRounds(Sample& s) {
     pb.fdUp.reserve(m);
     pb.fdDown.reserve(m);
     if (reduce) pb.buildSubspace();
-    const bool useSubspace = reduce && pb.Z.cols() > 0 && pb.Z.cols() < n;
+    // At full rank Z is a rotation of w: the same problem, for the SQP at a tenth of SLSQP's cost.
+    const bool useSubspace = reduce && pb.Z.cols() > 0 && pb.Z.cols() <= n;
     Eigen::VectorXd variables = useSubspace ? Eigen::VectorXd(pb.Z.transpose() * (w + pb.linearTerm)) : w;
-    // The fast path on the reduced problem; SLSQP from the same start when it is not verified.
+    // The fast path; SLSQP unless it verified a solution or showed none exists (best effort found).
     bool fast = false;
     if (useSubspace && options_.positionSqp && !options_.finiteDifferenceGradients &&
         options_.algorithm == NloptAlgorithm::Slsqp) {
       Eigen::VectorXd y = variables;
       const PositionSqpOutcome outcome = sqp_->solve(pb, y);
       pb.evaluations += outcome.evaluations;
-      if (outcome.solved) {
-        variables = y;
+      if (outcome.solved || outcome.infeasible || outcome.betterStart) variables = y;
+      if (outcome.solved || outcome.infeasible) {
         s.code = NLOPT_SUCCESS;
         fast = true;
       }

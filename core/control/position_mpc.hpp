@@ -152,7 +152,9 @@ struct PositionMpcResult {
   // Why the contraction is released at this sample (Held when it is not): the reason of the
   // release in this contraction period, or Solver when the applied plan misses it unreleased.
   ContractionRelease release = ContractionRelease::Held;
-  bool fastPath = false;  // solved and verified by the SQP step (core/control/position_sqp.hpp), NLopt not called
+  // Solved and verified, or shown infeasible and its best effort found, by the SQP step
+  // (core/control/position_sqp.hpp); NLopt not called.
+  bool fastPath = false;
 };
 
 class PositionSqp;

@@ -26,6 +26,24 @@ constexpr double kMaxMultiplier = 1e8;
 // Weight of the active constraints' gradients added to an indefinite Hessian (relative to |a|^2,
 // so in the units of the identity of the objective's Hessian).
 constexpr double kAugmentation = 10.0;
+// Weights of the squared violations in the elastic problem: the input bounds and the command slew
+// all but hard (a plan outside them is clamped afterwards and would not be the plan optimised);
+// the obstacles and the contraction (rows in m^2 and in cost units, against the objective's
+// sqrt(cost) units) first at 1e4, then at 100 times that. A penalty is never exact: its answer
+// misses each constraint by its multiplier over its weight even where a plan meeting them all
+// exists (a merely degenerate problem). Only a miss that does not shrink with the weight proves
+// that none exists (see solve()). The contraction is not weighted lower although the
+// infeasibility policy (docs/design.md) gives it up first: the policy does that itself, on an
+// answer that misses it.
+constexpr double kElasticBoundWeight = 1e8;
+constexpr double kElasticWeights[] = {1e4, 1e6};
+// The miss must keep this fraction of itself when the weight grows a hundredfold (a feasible
+// problem's falls to a hundredth), and exceed a rounding error.
+constexpr double kElasticPersistence = 0.1;
+constexpr double kElasticFloor = 1e-7;
+// The elastic run stops when its step is this small (y units): its answer is a best effort, and
+// centimetres of plan are worth nothing once the violation no longer moves.
+constexpr double kElasticStepTolerance = 1e-6;
 
 }  // namespace
 
@@ -119,6 +137,8 @@ bool PositionSqp::solveQp(const Eigen::VectorXd& y) {
         rhsW_(a) = slack_(active_[a]);
         for (int b = 0; b < w; ++b) Gw_(a, b) = G_(active_[a], active_[b]);
       }
+      if (elastic_)
+        for (int a = 0; a < w; ++a) Gw_(a, a) += 1.0 / elasticWeights_(active_[a]);
       schur_.compute(Gw_);
       const Eigen::VectorXd pivots = schur_.vectorD();
       if (schur_.info() != Eigen::Success || !(pivots.minCoeff() > kSingularPivot * std::max(1.0, pivots.maxCoeff())))
@@ -153,13 +173,65 @@ bool PositionSqp::solveQp(const Eigen::VectorXd& y) {
     multipliers_.setZero(m_);
     for (int a = 0; a < w; ++a) multipliers_(active_[a]) = lambdaW_(a);
     d_ = -p_ - activeStep(lambdaW_);
-    return d_.allFinite() && multipliers_.maxCoeff() <= kMaxMultiplier;
+    return d_.allFinite() && (elastic_ || multipliers_.maxCoeff() <= kMaxMultiplier);
   }
   return false;
 }
 
+double PositionSqp::merit(const Eigen::VectorXd& y, const Eigen::VectorXd& c, double rho) const {
+  if (elastic_) return 0.5 * y.squaredNorm() + 0.5 * elasticWeights_.dot(c.cwiseMax(0.0).cwiseAbs2());
+  return 0.5 * y.squaredNorm() + rho * c.cwiseMax(0.0).sum();
+}
+
 PositionSqpOutcome PositionSqp::solve(PositionMpc::Problem& problem, Eigen::VectorXd& y) {
+  const Eigen::VectorXd start = y;
+  PositionSqpOutcome out = run(problem, y, 0.0);
+  if (out.solved) return out;
+  // The programme failing at once is how an infeasible problem shows itself (its linearisation
+  // has no solution: a dependent active set or unbounded multipliers). If the elastic problem
+  // shows that no plan meets the constraints, its answer is the best effort; if not, the problem
+  // may be only degenerate, and SLSQP (the caller) decides.
+  Eigen::VectorXd elasticY = start;
+  double miss = 0.0;
+  for (double weight : kElasticWeights) {
+    const PositionSqpOutcome elastic = run(problem, elasticY, weight);
+    out.evaluations += elastic.evaluations;
+    out.iterations += elastic.iterations;
+    if (elastic.solved) {
+      y = elasticY;
+      out.solved = true;
+      return out;
+    }
+    const double violation = c_.maxCoeff();
+    if (!elastic.infeasible) return out;  // not settled
+    if (violation <= kElasticFloor || (miss > 0.0 && violation < kElasticPersistence * miss)) {
+      // Shrinking with the weight: a plan meeting every constraint is near. The SQP from there
+      // (its active set mostly settled), else SLSQP from there rather than from the start.
+      Eigen::VectorXd polished = elasticY;
+      const PositionSqpOutcome again = run(problem, polished, 0.0);
+      out.evaluations += again.evaluations;
+      out.iterations += again.iterations;
+      out.solved = again.solved;
+      y = again.solved ? polished : elasticY;
+      out.betterStart = !again.solved;
+      return out;
+    }
+    miss = violation;
+  }
+  y = elasticY;
+  out.infeasible = true;
+  out.leastViolation = miss;
+  return out;
+}
+
+PositionSqpOutcome PositionSqp::run(PositionMpc::Problem& problem, Eigen::VectorXd& y, double elasticWeight) {
   PositionSqpOutcome out;
+  elastic_ = elasticWeight > 0.0;
+  if (elastic_) {
+    elasticWeights_.setConstant(problem.constraintCount(), kElasticBoundWeight);
+    const auto soft = (problem.contractionActive ? 1 : 0) + static_cast<Eigen::Index>(problem.checks.size());
+    elasticWeights_.head(soft).setConstant(elasticWeight);
+  }
   k_ = static_cast<int>(y.size());
   m_ = problem.constraintCount();
   c_.resize(m_);
@@ -174,6 +246,12 @@ PositionSqpOutcome PositionSqp::solve(PositionMpc::Problem& problem, Eigen::Vect
   for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
     if (!factorise(problem) || !solveQp(y)) return out;
     ++out.iterations;
+    if (elastic_) {
+      if (d_.lpNorm<Eigen::Infinity>() <= kElasticStepTolerance) {
+        out.infeasible = true;  // settled; solve() judges the miss
+        return out;
+      }
+    }
     // Gradient of the Lagrangian at y with the programme's multipliers (all >= 0).
     const double residual = (y + A_.transpose() * multipliers_).lpNorm<Eigen::Infinity>();
     out.kktResidual = residual;
@@ -184,22 +262,23 @@ PositionSqpOutcome PositionSqp::solve(PositionMpc::Problem& problem, Eigen::Vect
       return out;
     }
     rho = std::max(rho, 2.0 * multipliers_.maxCoeff());
-    const double f = 0.5 * y.squaredNorm();
-    const double merit = f + rho * violation;
-    const double slope = y.dot(d_) - rho * violation;
+    const double current = merit(y, c_, rho);
+    // The l1 merit's directional derivative is at most y'd - rho |c+|_1 for the programme's step;
+    // the elastic merit's is exact.
+    const double slope = elastic_ ? y.dot(d_) + elasticWeights_.cwiseProduct(c_.cwiseMax(0.0)).dot(A_ * d_)
+                                  : y.dot(d_) - rho * violation;
     if (!(slope < 0.0)) return out;
     bool accepted = false;
     double t = 1.0;
     auto acceptable = [&](double step) {
       problem.reducedConstraints(static_cast<unsigned>(m_), trialValues_.data(), trial_.data(), nullptr);
       ++out.evaluations;
-      return trialValues_.allFinite() &&
-             0.5 * trial_.squaredNorm() + rho * trialValues_.cwiseMax(0.0).sum() <= merit + kArmijo * step * slope;
+      return trialValues_.allFinite() && merit(trial_, trialValues_, rho) <= current + kArmijo * step * slope;
     };
     for (int halving = 0; halving <= kMaxHalvings && !accepted; ++halving, t *= 0.5) {
       trial_ = y + t * d_;
       accepted = acceptable(t);
-      if (accepted || halving > 0 || active_.empty() || !trialValues_.allFinite()) continue;
+      if (accepted || halving > 0 || active_.empty() || !trialValues_.allFinite() || elastic_) continue;
       // Second-order correction of a rejected full step (the Maratos effect: along a curved
       // obstacle surface the full step's O(|d|^2) violation outweighs its decrease): the
       // minimum-norm step in the H metric back onto the active constraints, on the programme's

@@ -25,6 +25,15 @@ namespace mpc {
 
 struct PositionSqpOutcome {
   bool solved = false;  // y is a verified KKT point of the reduced problem
+  // No plan meets the constraints (their linearisation had no solution): y is instead the
+  // stationary point of the elastic problem min 1/2 |y|^2 + sum mu_j/2 max(0, c_j)^2, still violating
+  // them by leastViolation, a miss that does not shrink when mu grows (see position_sqp.cpp). The
+  // caller's best effort, without SLSQP.
+  bool infeasible = false;
+  double leastViolation = 0.0;
+  // Neither: y is a start for SLSQP nearer the solution than the one given (the elastic answer of
+  // a problem that is only degenerate).
+  bool betterStart = false;
   int iterations = 0;   // quadratic programmes solved
   int evaluations = 0;  // constraint evaluations (values and gradients)
   double kktResidual = 0.0;
@@ -37,18 +46,28 @@ class PositionSqp {
   PositionSqpOutcome solve(PositionMpc::Problem& problem, Eigen::VectorXd& y);
 
  private:
+  // One SQP on the problem as it is (elasticWeight 0), or on its elastic form with that weight on
+  // the obstacles and the contraction (see PositionSqpOutcome::infeasible); from the elastic form,
+  // `infeasible` only says that the run settled.
+  PositionSqpOutcome run(PositionMpc::Problem& problem, Eigen::VectorXd& y, double elasticWeight);
+  // The merit of y with constraint values c: the l1 merit (exact, weight rho) or the elastic one.
+  double merit(const Eigen::VectorXd& y, const Eigen::VectorXd& c, double rho) const;
   // Values and gradients (rows of A_) of the problem's m constraints at y.
   void evaluate(PositionMpc::Problem& problem, const Eigen::VectorXd& y);
   // H = I + sum of the constraints' Hessians weighted by the multipliers; false if not positive
   // definite even without the (concave) obstacle terms.
   bool factorise(const PositionMpc::Problem& problem);
   // min 1/2 d'Hd + y'd s.t. c + A d <= 0, by a dual active set on the Schur complement A H^-1 A'.
+  // Elastic: each constraint j may be missed by s_j at the cost mu_j/2 s_j^2, which adds 1/mu_j to
+  // the Schur complement's diagonal (s = l/mu): the programme always has a solution, and bounded
+  // multipliers.
   bool solveQp(const Eigen::VectorXd& y);
   // V_W l = H^-1 A_W' l for the active set's multipliers l.
   const Eigen::VectorXd& activeStep(const Eigen::VectorXd& lambda);
 
   int m_ = 0, k_ = 0;
-  Eigen::VectorXd c_, multipliers_, trialValues_;
+  bool elastic_ = false;
+  Eigen::VectorXd c_, multipliers_, trialValues_, elasticWeights_;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> A_;
   std::vector<double> jacobian_;
   Eigen::MatrixXd H_, E_, G_, Gw_;  // E = L^-1 A' with H = L L'; G = E'E

@@ -491,3 +491,27 @@ TEST(PositionMpc, UnderTheCommandSlewAVehicleClosingOnAWallWithinItsMarginGetsAF
   // The plan turns back and leaves the wall: its last end point is outside the margin again.
   EXPECT_LT(mpc.predictedPositions().back().y(), -s.positionMpc.safetyMargin + 1e-3);
 }
+
+// A vehicle inside the wall's margin closing in at 3 m/s: no command within the bounds stops it in
+// time, so no plan keeps the wall. The SQP's elastic form shows that and gives the best effort
+// itself (SLSQP's runs on such problems took up to 90 ms at the full 90 variables); that plan
+// misses the wall by no more than SLSQP's own best effort does.
+TEST(PositionMpc, AnInfeasibleSampleIsSettledByTheSqpWithoutSlsqp) {
+  Scenario s = paperScenario();
+  s.reference.waypoints = {Vec3(0, 0, 2), Vec3(20, 0, 2)};
+  s.reference.speed = 1.0;
+  s.obstacles = {Obstacle::box(Vec3(10, 1.0, 2), Vec3(10, 2, 8), 0.0)};
+  const PolylineReference ref(s.reference);
+  PositionMpc fast(s.vehicle, s.positionMpc, s.sampleTime), alone(s.vehicle, s.positionMpc, s.sampleTime);
+  SolverOptions slsqpAlone;
+  slsqpAlone.positionSqp = false;
+  alone.setSolverOptions(slsqpAlone);
+  const Vec6 closing = (Vec6() << 0.0, -0.032, 0.0, 0.0, 3.0, 0.0).finished();
+  const PositionMpcResult a = fast.solve(closing, 10.0, ref, s.obstacles, AvoidanceMode::Constraints);
+  const PositionMpcResult b = alone.solve(closing, 10.0, ref, s.obstacles, AvoidanceMode::Constraints);
+  ASSERT_EQ(b.status, SolveStatus::Infeasible);
+  EXPECT_EQ(a.status, SolveStatus::Infeasible);
+  EXPECT_TRUE(a.fastPath);
+  EXPECT_LE(a.maxObstacleViolation, b.maxObstacleViolation + 1e-3);
+  EXPECT_LT(a.u.y(), 0.0);  // braking away from the wall
+}
