@@ -533,10 +533,8 @@ void PositionMpc::slsqpRounds(Sample& s) {
       const PositionSqpOutcome outcome = sqp_->solve(pb, y);
       pb.evaluations += outcome.evaluations;
       if (outcome.solved || outcome.infeasible || outcome.betterStart) variables = y;
-      if (outcome.solved || outcome.infeasible) {
-        s.code = NLOPT_SUCCESS;
-        fast = true;
-      }
+      fast = outcome.solved || outcome.infeasible;
+      if (fast) s.code = NLOPT_SUCCESS;
     }
     if (!fast) runNlopt(variables, useSubspace, m);
     if (useSubspace) w = pb.Z * variables - pb.linearTerm;
