@@ -203,7 +203,9 @@ PositionSqpOutcome PositionSqp::solve(PositionMpc::Problem& problem, Eigen::Vect
       return out;
     }
     const double violation = c_.maxCoeff();
-    if (!elastic.infeasible) return out;  // not settled
+    // The first weight's answer must have settled. At the second, a run that cannot move from it
+    // (its line search fails at once) has not shrunk the miss either.
+    if (!elastic.infeasible && miss == 0.0) return out;
     if (violation <= kElasticFloor || (miss > 0.0 && violation < kElasticPersistence * miss)) {
       // Shrinking with the weight: a plan meeting every constraint is near. The SQP from there
       // (its active set mostly settled), else SLSQP from there rather than from the start.
@@ -220,7 +222,7 @@ PositionSqpOutcome PositionSqp::solve(PositionMpc::Problem& problem, Eigen::Vect
   }
   y = elasticY;
   out.infeasible = true;
-  out.leastViolation = miss;
+  out.leastViolation = c_.maxCoeff();
   return out;
 }
 
