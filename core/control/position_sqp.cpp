@@ -267,7 +267,8 @@ PositionSqpOutcome PositionSqp::run(PositionMpc::Problem& problem, Eigen::Vector
     const double current = merit(y, c_, rho);
     // The l1 merit's directional derivative is at most y'd - rho |c+|_1 for the programme's step;
     // the elastic merit's is exact.
-    const double slope = elastic_ ? y.dot(d_) + elasticWeights_.cwiseProduct(c_.cwiseMax(0.0)).dot(A_ * d_)
+    if (elastic_) constraintSlopes_.noalias() = A_ * d_;
+    const double slope = elastic_ ? y.dot(d_) + elasticWeights_.cwiseProduct(c_.cwiseMax(0.0)).dot(constraintSlopes_)
                                   : y.dot(d_) - rho * violation;
     if (!(slope < 0.0)) return out;
     bool accepted = false;

@@ -67,7 +67,7 @@ class PositionSqp {
 
   int m_ = 0, k_ = 0;
   bool elastic_ = false;
-  Eigen::VectorXd c_, multipliers_, trialValues_, elasticWeights_;
+  Eigen::VectorXd c_, multipliers_, trialValues_, elasticWeights_, constraintSlopes_;  // A d
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> A_;
   std::vector<double> jacobian_;
   Eigen::MatrixXd H_, E_, G_, Gw_;  // E = L^-1 A' with H = L L'; G = E'E
