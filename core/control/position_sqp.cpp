@@ -184,14 +184,13 @@ double PositionSqp::merit(const Eigen::VectorXd& y, const Eigen::VectorXd& c, do
 }
 
 PositionSqpOutcome PositionSqp::solve(PositionMpc::Problem& problem, Eigen::VectorXd& y) {
-  const Eigen::VectorXd start = y;
+  Eigen::VectorXd elasticY = y;  // the elastic runs start where this one did
   PositionSqpOutcome out = run(problem, y, 0.0);
   if (out.solved) return out;
   // The programme failing at once is how an infeasible problem shows itself (its linearisation
   // has no solution: a dependent active set or unbounded multipliers). If the elastic problem
   // shows that no plan meets the constraints, its answer is the best effort; if not, the problem
   // may be only degenerate, and SLSQP (the caller) decides.
-  Eigen::VectorXd elasticY = start;
   double miss = 0.0;
   for (double weight : kElasticWeights) {
     const PositionSqpOutcome elastic = run(problem, elasticY, weight);
@@ -222,7 +221,6 @@ PositionSqpOutcome PositionSqp::solve(PositionMpc::Problem& problem, Eigen::Vect
   }
   y = elasticY;
   out.infeasible = true;
-  out.leastViolation = c_.maxCoeff();
   return out;
 }
 
@@ -248,11 +246,9 @@ PositionSqpOutcome PositionSqp::run(PositionMpc::Problem& problem, Eigen::Vector
   for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
     if (!factorise(problem) || !solveQp(y)) return out;
     ++out.iterations;
-    if (elastic_) {
-      if (d_.lpNorm<Eigen::Infinity>() <= kElasticStepTolerance) {
-        out.infeasible = true;  // settled; solve() judges the miss
-        return out;
-      }
+    if (elastic_ && d_.lpNorm<Eigen::Infinity>() <= kElasticStepTolerance) {
+      out.infeasible = true;  // settled; solve() judges the miss
+      return out;
     }
     // Gradient of the Lagrangian at y with the programme's multipliers (all >= 0).
     const double residual = (y + A_.transpose() * multipliers_).lpNorm<Eigen::Infinity>();

@@ -27,10 +27,9 @@ struct PositionSqpOutcome {
   bool solved = false;  // y is a verified KKT point of the reduced problem
   // No plan meets the constraints (their linearisation had no solution): y is instead the
   // stationary point of the elastic problem min 1/2 |y|^2 + sum mu_j/2 max(0, c_j)^2, still violating
-  // them by leastViolation, a miss that does not shrink when mu grows (see position_sqp.cpp). The
-  // caller's best effort, without SLSQP.
+  // them by a miss that does not shrink when mu grows (see position_sqp.cpp). The caller's best
+  // effort, without SLSQP.
   bool infeasible = false;
-  double leastViolation = 0.0;
   // Neither: y is a start for SLSQP nearer the solution than the one given (the elastic answer of
   // a problem that is only degenerate).
   bool betterStart = false;
