@@ -8,9 +8,12 @@
 namespace mpc {
 namespace {
 
-// The gyro's bias walk the filter allows when the sensors have a bias at all: PX4 EKF2's
-// EKF2_GYR_B_NOISE, 0.001 rad/s^2.
-constexpr double kGyroBiasWalk = 0.001;
+// The gyro's bias walk the filter allows when the sensors have a bias at all (rad/s/sqrt(s)): PX4
+// EKF2's EKF2_GYR_B_NOISE, 0.001 rad/s^2, as EKF2 applies it: a step of the bias of
+// EKF2_GYR_B_NOISE times its 10 ms prediction period at every prediction, so a walk of
+// 0.001 sqrt(0.01) = 1e-4 rad/s per sqrt(s). Taken as the density itself it was ten times that,
+// and at the gyro's 1 kHz the bias's wander was then the attitude's largest error.
+constexpr double kGyroBiasWalk = 0.001 * 0.1;  // 0.001 rad/s^2 * sqrt(0.01 s)
 // The white acceleration the translational model always allows (m/s^2): what the midpoint thrust
 // direction and the held thrust miss within a period.
 constexpr double kModelAcceleration = 0.02;
@@ -98,7 +101,7 @@ void StateEstimator::predictWith(double thrust, const Vec3& deltaAngle) {
   Q.block<3, 3>(kP, kP) = (a2 * Ts * Ts * Ts * Ts / 4) * Mat3::Identity();
   Q.block<3, 3>(kP, kV) = Q.block<3, 3>(kV, kP) = (a2 * Ts * Ts * Ts / 2) * Mat3::Identity();
   Q.block<3, 3>(kV, kV) = (a2 * Ts * Ts) * Mat3::Identity();
-  Q.block<3, 3>(kTheta, kTheta) = std::pow(Ts * rateSigma_, 2) * Mat3::Identity();
+  Q.block<3, 3>(kTheta, kTheta) = std::pow(deltaAngleSigma(rateSigma_, Ts), 2) * Mat3::Identity();
   Q.block<3, 3>(kGyroBias, kGyroBias) = (gyroBiasWalk_ * gyroBiasWalk_ * Ts) * Mat3::Identity();
   if (params_.disturbance == DisturbanceEstimate::On) {
     Q.block<3, 3>(kDisturbance, kDisturbance) = (params_.disturbanceWalk * params_.disturbanceWalk * Ts) * Mat3::Identity();

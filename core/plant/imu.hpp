@@ -8,9 +8,18 @@
 
 namespace mpc {
 
+// The gyro's sample period (s): the IMU reads its gyro at 1 kHz, each sample with the noise
+// sensors.rate_sigma, and hands the filter the delta angle integrated over the control period, as
+// autopilot IMU drivers do (docs/estimation.md). At the presets' 10-15 mrad/s that is a noise
+// density of 0.3-0.5 mrad/s/sqrt(Hz), a flight-controller MEMS gyro's order; one sample held
+// over a 0.1 s period would be ten times that, a gyro read at 10 Hz.
+inline constexpr double kGyroSamplePeriod = 1e-3;
+// The delta angle's noise (rad, per axis) over `period` seconds of samples of noise `rateSigma`.
+double deltaAngleSigma(double rateSigma, double period);
+
 struct ImuSample {
   // The rotation over the control period, body axes, as the gyro integrated it (its bias and
-  // noise included): log(R_k^T R_k+1) + Ts (bias + rate_sigma n).
+  // noise included): log(R_k^T R_k+1) + Ts bias + deltaAngleSigma(rate_sigma, Ts) n.
   Vec3 deltaAngle = Vec3::Zero();
   // The accelerometer's sample at the period's end, body axes: the specific force, the
   // non-gravitational acceleration -T/m e3 + R^T F_aero / m, plus bias and noise.

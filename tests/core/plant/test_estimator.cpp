@@ -228,6 +228,34 @@ TEST(Estimator, DisturbanceConvergesToAKnownConstantForce) {
   }
 }
 
+// The gyro's delta angle is its 1 kHz samples integrated over the period: its noise is
+// rate_sigma sqrt(Ts / 1 kHz), not one sample held over the period (rate_sigma Ts, ten times it
+// at Ts = 0.1 s, a gyro read at 10 Hz), and the bias enters as Ts times the bias.
+TEST(Imu, DeltaAngleNoiseIsTheGyrosSamplesIntegrated) {
+  SensorParams sensors;
+  applySensorPreset(sensors, SensorPreset::Rtk);
+  const VehicleParams plant;
+  VehicleState rest;
+  rest.attitude = expSO3(Vec3(0.02, -0.01, 0.3));
+  constexpr int kSamples = 20000;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), squares = Eigen::Vector3d::Zero();
+  ImuModel imu(sensors, kTs, 7);
+  for (int k = 0; k < kSamples; ++k) {
+    const Vec3 noise = imu.sample(plant, rest, rest, 78.0, Vec3::Zero()).deltaAngle - kTs * imu.gyroBias();
+    sum += noise;
+    squares += noise.cwiseAbs2();
+  }
+  const double expected = sensors.rateSigma * std::sqrt(kTs * kGyroSamplePeriod);
+  EXPECT_DOUBLE_EQ(deltaAngleSigma(sensors.rateSigma, kTs), expected);
+  for (int i = 0; i < 3; ++i) {
+    const double mean = sum(i) / kSamples, sigma = std::sqrt(squares(i) / kSamples - mean * mean);
+    EXPECT_NEAR(sigma, expected, 0.03 * expected) << "axis " << i;
+    EXPECT_NEAR(mean, 0.0, 4.0 * expected / std::sqrt(kSamples)) << "axis " << i;
+  }
+  // A period shorter than a gyro sample is one sample held over it.
+  EXPECT_DOUBLE_EQ(deltaAngleSigma(0.01, 5e-4), 0.01 * 5e-4);
+}
+
 TEST(Estimator, IdealSensorsPassTheTruthThrough) {
   OpenLoop w;  // every sigma zero
   flyOpenLoop(w, 1, 100, [&](int, const VehicleState& truth, const StateEstimator& e) {

@@ -38,6 +38,19 @@ TEST(EstimationTargets, RtkSeedsThatCollidedBeforeStayClear) {
   }
 }
 
+// RTK-grade sensors, the study itself on seeds 1-400: none collides and the final error's
+// p95 is within 5 cm (5.2 cm before the gyro's delta angle was its 1 kHz samples integrated and
+// the filter's gyro bias walk EKF2's as EKF2 applies it; docs/estimation.md, 2026-12-25).
+TEST(EstimationTargets, RtkStudyOfFourHundredRunsEndsWithinFiveCentimetres) {
+  Scenario s = paperScenario();
+  applySensorPreset(s.sensors, SensorPreset::Rtk);
+  MonteCarloTally tally;
+  for (int seed = 1; seed <= 400; ++seed) tally.add(flySeed(s, seed));
+  const MonteCarloStats stats = tally.stats();
+  EXPECT_EQ(stats.collision.successes, 0);
+  EXPECT_LE(stats.finalErrorP95, 0.05);
+}
+
 // PX4's GNSS figures with collision_risk 0.01, the study itself on seeds 1-200: at most 4
 // of 200 collide, the vehicle stays with its path (max error p99 <= 2 m) and ends within 1 m
 // (p95). Seeds picked because they failed once stopped being a test when the filter changed (a
