@@ -132,6 +132,7 @@ MainWindow::MainWindow(const mpc::Scenario& scenario, const QString& filePath, c
 
   refreshTitle();
   if (!restoreWindowLayout(this, speed_)) resize(1400, 880);
+  fitWindowToScreen(this);
   showMessage(view_->activeMode()->hint(), 10000);
 }
 

@@ -10,6 +10,7 @@
 #include <QSettings>
 #include <QSignalSpy>
 #include <QLabel>
+#include <QScreen>
 #include <QStatusBar>
 #include <QToolBar>
 #include <QToolButton>
@@ -26,6 +27,7 @@
 #include "ui/view/motion_layer.hpp"
 #include "ui/view/scene_content.hpp"
 #include "ui/view/scene_view.hpp"
+#include "ui/window_layout.hpp"
 #include "ui_test_support.hpp"
 
 using namespace mpcui;
@@ -43,6 +45,7 @@ class FitAndFeelTest : public QObject {
   void paperFigureAsksBeforeDroppingKeptRuns();
   void placeToolDragOnASphereResizesIt();
   void windowLayoutAndSpeedComeBack();
+  void aWindowKeptOnALargerScreenIsFittedToThisOne();
   void noTwoVisibleLabelsOverlap();
   void topViewTrapsAndStaleText();
   void oneFormatPerQuantity();
@@ -207,6 +210,35 @@ void FitAndFeelTest::windowLayoutAndSpeedComeBack() {
   QVERIFY(!window_->findChild<QDockWidget*>("plotsDock")->isVisible());
   QVERIFY(window_->findChild<QDockWidget*>("settingsDock")->isVisible());
   QCOMPARE(window_->findChild<QComboBox*>("speed")->currentData().toInt(), static_cast<int>(SimSpeed::Five));
+}
+
+// Issue 25: a window closed at 1400 px on a 1600 px screen came back 1400 px wide on a 1024 px one,
+// its settings panel and status bar off the screen.
+void FitAndFeelTest::aWindowKeptOnALargerScreenIsFittedToThisOne() {
+  const QRect small(0, 0, 1024, 768);
+  const QRect fitted = fittedGeometry(QRect(0, 0, 1400, 880), QSize(0, 0), small);  // the first start's size
+  QVERIFY2(small.contains(fitted), qPrintable(QStringLiteral("%1x%2").arg(fitted.width()).arg(fitted.height())));
+  QCOMPARE(fitted.size(), small.size());
+  const QRect framed = fittedGeometry(QRect(700, 500, 1400, 880), QSize(10, 40), small);
+  QVERIFY(small.contains(framed.adjusted(-5, -35, 5, 5)));  // the frame on screen too
+  QCOMPARE(fittedGeometry(QRect(50, 60, 800, 600), QSize(10, 40), small), QRect(50, 60, 800, 600));
+
+  window_ = test::openWindow(test::paperScenario());
+  const QRect available = window_->screen()->availableGeometry();
+  window_->resize(available.width() + 600, available.height() + 400);  // kept on a larger screen
+  test::settle(*window_, 50);
+  QVERIFY(window_->close());
+  window_.reset();
+  window_ = std::make_unique<MainWindow>(test::paperScenario());
+  window_->show();
+  QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+  test::settle(*window_, 50);
+  QVERIFY2(available.contains(window_->frameGeometry()),
+           qPrintable(QStringLiteral("%1,%2 %3x%4 on %5x%6").arg(window_->frameGeometry().x()).arg(window_->frameGeometry().y())
+                          .arg(window_->frameGeometry().width()).arg(window_->frameGeometry().height())
+                          .arg(available.width()).arg(available.height())));
+  auto* bar = window_->statusBar();
+  QVERIFY(available.contains(QRect(bar->mapToGlobal(QPoint(0, 0)), bar->size())));
 }
 
 // Issue 25: "#3 cylinder" over "end", ruler ticks on top of each other, the speed and wind labels
