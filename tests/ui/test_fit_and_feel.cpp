@@ -54,6 +54,8 @@ class FitAndFeelTest : public QObject {
  private:
   // Every field of the bar shows its whole text or an elided one ending in "…", inside its width.
   static void verifyNothingCut(QStatusBar* bar);
+  // Closes the window (which keeps its layout) and opens the next start's.
+  void reopenWindow();
   std::unique_ptr<MainWindow> window_;
 };
 
@@ -69,6 +71,16 @@ void FitAndFeelTest::verifyNothingCut(QStatusBar* bar) {
   }
   const QString message = bar->currentMessage();
   QVERIFY2(bar->fontMetrics().horizontalAdvance(message) <= bar->width(), qPrintable(message));
+}
+
+void FitAndFeelTest::reopenWindow() {
+  test::settle(*window_, 50);
+  QVERIFY(window_->close());
+  window_.reset();
+  window_ = std::make_unique<MainWindow>(test::paperScenario());
+  window_->show();
+  QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+  test::settle(*window_, 50);
 }
 
 // Issue 25: at 1600 px "arrives at …" was cut and NOT ARRIVED could be off-screen.
@@ -199,13 +211,7 @@ void FitAndFeelTest::windowLayoutAndSpeedComeBack() {
   window_->findChild<QDockWidget*>("plotsDock")->hide();
   auto* speed = window_->findChild<QComboBox*>("speed");
   speed->setCurrentIndex(speed->findData(static_cast<int>(SimSpeed::Five)));
-  test::settle(*window_, 50);
-  QVERIFY(window_->close());
-  window_.reset();
-
-  window_ = std::make_unique<MainWindow>(test::paperScenario());
-  window_->show();
-  QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+  reopenWindow();
   QCOMPARE(window_->size(), QSize(1100, 760));
   QVERIFY(!window_->findChild<QDockWidget*>("plotsDock")->isVisible());
   QVERIFY(window_->findChild<QDockWidget*>("settingsDock")->isVisible());
@@ -226,13 +232,7 @@ void FitAndFeelTest::aWindowKeptOnALargerScreenIsFittedToThisOne() {
   window_ = test::openWindow(test::paperScenario());
   const QRect available = window_->screen()->availableGeometry();
   window_->resize(available.width() + 600, available.height() + 400);  // kept on a larger screen
-  test::settle(*window_, 50);
-  QVERIFY(window_->close());
-  window_.reset();
-  window_ = std::make_unique<MainWindow>(test::paperScenario());
-  window_->show();
-  QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
-  test::settle(*window_, 50);
+  reopenWindow();
   QVERIFY2(available.contains(window_->frameGeometry()),
            qPrintable(QStringLiteral("%1,%2 %3x%4 on %5x%6").arg(window_->frameGeometry().x()).arg(window_->frameGeometry().y())
                           .arg(window_->frameGeometry().width()).arg(window_->frameGeometry().height())
