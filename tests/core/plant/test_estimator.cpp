@@ -229,7 +229,7 @@ TEST(Estimator, DisturbanceConvergesToAKnownConstantForce) {
 }
 
 // The gyro's delta angle is its 1 kHz samples integrated over the period: its noise is
-// rate_sigma sqrt(Ts / 1 kHz), not one sample held over the period (rate_sigma Ts, ten times it
+// rate_sigma sqrt(Ts * 1 ms), not one sample held over the period (rate_sigma Ts, ten times it
 // at Ts = 0.1 s, a gyro read at 10 Hz), and the bias enters as Ts times the bias.
 TEST(Imu, DeltaAngleNoiseIsTheGyrosSamplesIntegrated) {
   SensorParams sensors;

@@ -1,6 +1,6 @@
 // Issue 21's targets on the paper's scenario in constraint mode, with the defaults (estimator on):
-// the GNSS study of 200 runs itself, and RTK on seeds that failed before the recovery of
-// docs/estimation.md ("Recovery"; the 400-run study is in docs/uncertain-world.md). Each RTK seed
+// the GNSS study of 200 runs and the RTK study of 400 themselves, and RTK on seeds that failed
+// before the recovery of docs/estimation.md ("Recovery"). Each RTK seed
 // listed collided or left its path by more than 2 m with the rule that held the vehicle's distance
 // inside an inflated obstacle (main before the recovery), or in one of the variants the recovery
 // was chosen from (a vehicle stalled in front of the cylinder, its side of evasion flipping).
