@@ -543,7 +543,7 @@ void PositionMpc::slsqpRounds(Sample& s) {
   };
 
   // Solves from plan `x` (in U), growing the problem by whatever the solution violates that was
-  // left out, at most kMaxRounds times.
+  // left out, at most kMaxRounds times; with the SQP, from within the bounds (docs/controllers.md).
   auto solveFrom = [&](Eigen::VectorXd& x) {
     for (int round = 0; round < kMaxRounds && pb.solverCalls < maxEvaluations; ++round) {
       runOnce(x);
@@ -555,6 +555,7 @@ void PositionMpc::slsqpRounds(Sample& s) {
       if (missedChecks.empty() && missedBounds.empty()) return;
       pb.checks.insert(pb.checks.end(), missedChecks.begin(), missedChecks.end());
       pb.boundRows.insert(pb.boundRows.end(), missedBounds.begin(), missedBounds.end());
+      if (reduce && options_.positionSqp && !missedBounds.empty()) x = clampToBounds(pb, x);
     }
   };
 

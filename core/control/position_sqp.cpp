@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "core/control/position_mpc_problem.hpp"
 
@@ -21,22 +22,28 @@ constexpr double kFeasibilityTolerance = 0.1 * kConstraintTolerance;
 constexpr double kQpTolerance = 1e-12;
 // Pivots of the Schur complement below this fraction of its largest: dependent active constraints.
 constexpr double kSingularPivot = 1e-12;
+// A constraint joining the active set with less than this fraction of its pivot left after the
+// active ones depends on them (looser than kSingularPivot: the pivot is a difference of rounded
+// products, and the factorisation must stay well clear of singular).
+constexpr double kDependentPivot = 1e-8;
 // A multiplier this large means the linearised constraints are barely compatible: SLSQP decides.
 constexpr double kMaxMultiplier = 1e8;
 // Weight of the active constraints' gradients added to an indefinite Hessian (relative to |a|^2,
 // so in the units of the identity of the objective's Hessian).
-constexpr double kAugmentation = 10.0;
+constexpr double kAugmentations[] = {10.0, 1e3, 1e5};
 // Weights of the squared violations in the elastic problem: the input bounds and the command slew
-// all but hard (a plan outside them is clamped afterwards and would not be the plan optimised);
-// the obstacles and the contraction (rows in m^2 and in cost units, against the objective's
-// sqrt(cost) units) first at 1e4, then at 100 times that. A penalty is never exact: its answer
-// misses each constraint by its multiplier over its weight even where a plan meeting them all
-// exists (a merely degenerate problem). Only a miss that does not shrink with the weight proves
-// that none exists (see solve()). The contraction is not weighted lower although the
-// infeasibility policy (docs/design.md) gives it up first: the policy does that itself, on an
-// answer that misses it.
+// all but hard (a plan outside them is clamped afterwards and would not be the plan optimised;
+// always a hundred times the others' weight), the obstacles and the contraction (rows in m^2 and
+// in cost units, against the objective's sqrt(cost) units) first at 1e4, then at 100 times that,
+// and once more where the miss shrank but the SQP still fails from that answer. A penalty is never
+// exact: its answer misses each constraint by its multiplier over its weight even where a plan
+// meeting them all exists (a merely degenerate problem). Only a miss that does not shrink with the
+// weight proves that none exists (see solve()). The contraction is not weighted lower although
+// the infeasibility policy (docs/controllers.md) gives it up first: the policy does that itself,
+// on an answer that misses it.
 constexpr double kElasticBoundWeight = 1e8;
-constexpr double kElasticWeights[] = {1e4, 1e6};
+constexpr double kElasticBoundRatio = 100.0;
+constexpr double kElasticWeights[] = {1e4, 1e6, 1e8};
 // The miss must keep this fraction of itself when the weight grows a hundredfold (a feasible
 // problem's falls to a hundredth), and exceed a rounding error.
 constexpr double kElasticPersistence = 0.1;
@@ -83,27 +90,41 @@ bool PositionSqp::factorise(const PositionMpc::Problem& problem) {
   // First the exact Hessian of the Lagrangian, then that made convex (see below), then without the
   // concave obstacle terms (the step stays a descent direction of the merit function, only the
   // convergence is slower).
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    const bool concave = attempt < 2 && concaveRows > 0;
-    if (attempt == 1 && !concave) continue;
-    if (attempt == 2 && concaveRows == 0) return false;  // the same matrix as attempt 0
-    H_ = convexHessian_;
-    if (concave) {
-      const auto rows = stackedRows_.middleRows(convexRows, concaveRows);
-      H_.noalias() -= rows.transpose() * rows;
-    }
-    if (attempt == 1) {
-      // Adding sigma a a' for the constraints active at the last programme leaves its solution
-      // unchanged while they stay active (a'd is fixed there), and makes H positive definite when
-      // the Hessian of the Lagrangian is so on their null space (second-order sufficiency).
-      for (int j = 0; j < m_; ++j)
-        if (multipliers_(j) > 0.0)
-          H_.noalias() += (kAugmentation / std::max(A_.row(j).squaredNorm(), 1e-300)) * (A_.row(j).transpose() * A_.row(j));
-    }
-    llt_.compute(H_);
-    if (llt_.info() == Eigen::Success) return true;
+  H_ = convexHessian_;
+  if (concaveRows > 0) {
+    const auto rows = stackedRows_.middleRows(convexRows, concaveRows);
+    H_.noalias() -= rows.transpose() * rows;
   }
-  return false;
+  llt_.compute(H_);
+  if (llt_.info() == Eigen::Success) return true;
+  if (concaveRows == 0) return false;
+  // Adding sigma a a' for the constraints active at the last programme leaves its solution
+  // unchanged while they stay active (a'd is fixed there), and makes H positive definite when the
+  // Hessian of the Lagrangian is so on their null space (second-order sufficiency) and sigma is
+  // large enough: the concave terms grow with the multipliers (tens on a GNSS sample pressed
+  // against an obstacle), so sigma grows until it suffices. Dropping the concave terms instead
+  // leaves H = I, whose steps converge only linearly (a ratio of about a half): 20 programmes
+  // then end short of the tolerances and SLSQP took over at full rank.
+  Eigen::Index activeRows = 0;
+  for (int j = 0; j < m_; ++j)
+    if (multipliers_(j) > 0.0) ++activeRows;
+  if (activeRows > 0) {
+    normalisedRows_.resize(activeRows, k_);
+    Eigen::Index row = 0;
+    for (int j = 0; j < m_; ++j)
+      if (multipliers_(j) > 0.0) normalisedRows_.row(row++) = A_.row(j) / std::max(A_.row(j).norm(), 1e-150);
+    augmentation_.noalias() = normalisedRows_.transpose() * normalisedRows_;
+    exactHessian_ = H_;
+    for (double sigma : kAugmentations) {
+      H_ = exactHessian_;
+      H_.noalias() += sigma * augmentation_;
+      llt_.compute(H_);
+      if (llt_.info() == Eigen::Success) return true;
+    }
+  }
+  H_ = convexHessian_;
+  llt_.compute(H_);
+  return llt_.info() == Eigen::Success;
 }
 
 const Eigen::VectorXd& PositionSqp::activeStep(const Eigen::VectorXd& lambda) {
@@ -111,6 +132,31 @@ const Eigen::VectorXd& PositionSqp::activeStep(const Eigen::VectorXd& lambda) {
   for (size_t a = 0; a < active_.size(); ++a) step_.noalias() += lambda(static_cast<Eigen::Index>(a)) * E_.col(active_[a]);
   llt_.matrixU().solveInPlace(step_);
   return step_;
+}
+
+bool PositionSqp::exchangeDependent(int add) {
+  // The new constraint's gradient against the active ones' (in the H^-1 metric): G_WW r = G_W,add,
+  // and what is left of its pivot after them. A degenerate problem has such constraints at its
+  // solution: a check point on the first end point, which only the first command moves, with
+  // that command at its bounds on all three axes (the recovery radius is what those bounds
+  // reach). Its Schur complement is then singular; the programme stays solvable by exchanging the
+  // new constraint for an active one it depends on (Goldfarb and Idnani's dual step: the multiplier
+  // of the new constraint grows at the expense of the others by r until the first reaches zero).
+  const int w = static_cast<int>(active_.size());
+  rhsW_.resize(w);
+  for (int a = 0; a < w; ++a) rhsW_(a) = G_(active_[a], add);
+  dependence_ = schur_.solve(rhsW_);
+  const double pivot = G_(add, add) - rhsW_.dot(dependence_);
+  if (pivot > kDependentPivot * G_(add, add)) return true;
+  int blocking = -1;
+  for (int a = 0; a < w; ++a)
+    if (dependence_(a) > kSingularPivot &&
+        (blocking < 0 || lambdaW_(a) * dependence_(blocking) < lambdaW_(blocking) * dependence_(a)))
+      blocking = a;
+  if (blocking < 0) return false;  // no active constraint to give way: the linearisation has no solution
+  inActive_[active_[blocking]] = 0;
+  active_.erase(active_.begin() + blocking);
+  return true;
 }
 
 bool PositionSqp::solveQp(const Eigen::VectorXd& y) {
@@ -141,8 +187,16 @@ bool PositionSqp::solveQp(const Eigen::VectorXd& y) {
         for (int a = 0; a < w; ++a) Gw_(a, a) += 1.0 / elasticWeights_(active_[a]);
       schur_.compute(Gw_);
       const Eigen::VectorXd pivots = schur_.vectorD();
-      if (schur_.info() != Eigen::Success || !(pivots.minCoeff() > kSingularPivot * std::max(1.0, pivots.maxCoeff())))
+      if (schur_.info() != Eigen::Success || !(pivots.minCoeff() > kSingularPivot * std::max(1.0, pivots.maxCoeff()))) {
+        // The previous programme's active set, taken as this one's start, can have become
+        // dependent at the new point: start again from an empty set.
+        if (change == 0) {
+          active_.clear();
+          inActive_.assign(m_, 0);
+          continue;
+        }
         return false;
+      }
       lambdaW_ = schur_.solve(rhsW_);
     }
     // Drop the most negative multiplier first, then add the most violated constraint.
@@ -166,6 +220,7 @@ bool PositionSqp::solveQp(const Eigen::VectorXd& y) {
       }
     }
     if (add >= 0) {
+      if (w > 0 && !elastic_ && !exchangeDependent(add)) return false;
       active_.push_back(add);
       inActive_[add] = 1;
       continue;
@@ -192,8 +247,9 @@ PositionSqpOutcome PositionSqp::solve(PositionMpc::Problem& problem, Eigen::Vect
   // shows that no plan meets the constraints, its answer is the best effort; if not, the problem
   // may be only degenerate, and SLSQP (the caller) decides.
   double miss = 0.0;
-  for (double weight : kElasticWeights) {
-    const PositionSqpOutcome elastic = run(problem, elasticY, weight);
+  const size_t weights = std::size(kElasticWeights);
+  for (size_t i = 0; i < weights; ++i) {
+    const PositionSqpOutcome elastic = run(problem, elasticY, kElasticWeights[i]);
     out.evaluations += elastic.evaluations;
     out.iterations += elastic.iterations;
     if (elastic.solved) {
@@ -202,20 +258,31 @@ PositionSqpOutcome PositionSqp::solve(PositionMpc::Problem& problem, Eigen::Vect
       return out;
     }
     const double violation = c_.maxCoeff();
-    // The first weight's answer must have settled. At the second, a run that cannot move from it
+    // The first weight's answer must have settled. At the next, a run that cannot move from it
     // (its line search fails at once) has not shrunk the miss either.
     if (!elastic.infeasible && miss == 0.0) return out;
-    if (violation <= kElasticFloor || (miss > 0.0 && violation < kElasticPersistence * miss)) {
-      // Shrinking with the weight: a plan meeting every constraint is near. The SQP from there
-      // (its active set mostly settled), else SLSQP from there rather than from the start.
+    const bool shrinking = violation <= kElasticFloor || (miss > 0.0 && violation < kElasticPersistence * miss);
+    if (miss > 0.0 && !shrinking) break;
+    if (shrinking) {
+      // Shrinking with the weight: a plan meeting every constraint may be near. The SQP from
+      // there (its active set mostly settled).
       Eigen::VectorXd polished = elasticY;
       const PositionSqpOutcome again = run(problem, polished, 0.0);
       out.evaluations += again.evaluations;
       out.iterations += again.iterations;
-      out.solved = again.solved;
-      y = again.solved ? polished : elasticY;
-      out.betterStart = !again.solved;
-      return out;
+      if (again.solved) {
+        y = polished;
+        out.solved = true;
+        return out;
+      }
+      // A miss that fell tenfold for a hundredfold weight may still be a floor approached slowly
+      // (an infeasible contraction whose miss the obstacles share at the lower weights): the next
+      // weight judges. After the last, SLSQP from the elastic answer rather than from the start.
+      if (i + 1 == weights || violation <= kElasticFloor) {
+        y = elasticY;
+        out.betterStart = true;
+        return out;
+      }
     }
     miss = violation;
   }
@@ -228,7 +295,7 @@ PositionSqpOutcome PositionSqp::run(PositionMpc::Problem& problem, Eigen::Vector
   PositionSqpOutcome out;
   elastic_ = elasticWeight > 0.0;
   if (elastic_) {
-    elasticWeights_.setConstant(problem.constraintCount(), kElasticBoundWeight);
+    elasticWeights_.setConstant(problem.constraintCount(), std::max(kElasticBoundWeight, kElasticBoundRatio * elasticWeight));
     const auto soft = (problem.contractionActive ? 1 : 0) + static_cast<Eigen::Index>(problem.checks.size());
     elasticWeights_.head(soft).setConstant(elasticWeight);
   }

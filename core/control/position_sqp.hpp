@@ -61,6 +61,10 @@ class PositionSqp {
   // the Schur complement's diagonal (s = l/mu): the programme always has a solution, and bounded
   // multipliers.
   bool solveQp(const Eigen::VectorXd& y);
+  // Before `add` joins the active set: false if its gradient depends on the active ones' and no
+  // active constraint can give way (the linearised constraints have no solution); else the
+  // constraint it depends on most is dropped (see position_sqp.cpp).
+  bool exchangeDependent(int add);
   // V_W l = H^-1 A_W' l for the active set's multipliers l.
   const Eigen::VectorXd& activeStep(const Eigen::VectorXd& lambda);
 
@@ -70,10 +74,10 @@ class PositionSqp {
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> A_;
   std::vector<double> jacobian_;
   Eigen::MatrixXd H_, E_, G_, Gw_;  // E = L^-1 A' with H = L L'; G = E'E
-  Eigen::MatrixXd stackedRows_, convexHessian_;  // see factorise()
+  Eigen::MatrixXd stackedRows_, convexHessian_, exactHessian_, normalisedRows_, augmentation_;  // see factorise()
   Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::LDLT<Eigen::MatrixXd> schur_;
-  Eigen::VectorXd p_, q_, d_, lambdaW_, rhsW_, slack_, trial_, step_;
+  Eigen::VectorXd p_, q_, d_, lambdaW_, rhsW_, slack_, trial_, step_, dependence_;
   std::vector<int> active_;
   std::vector<char> inActive_;
 };

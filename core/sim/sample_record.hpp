@@ -28,6 +28,7 @@ struct SampleRecord {
   SolveStatus positionStatus = SolveStatus::ClosedForm;
   SolveStatus attitudeStatus = SolveStatus::ClosedForm;
   int positionEvaluations = 0;
+  bool positionFastPath = false;   // solved (or shown infeasible) without NLopt (PositionMpcResult)
   int attitudeEvaluations = 0;
   double positionSolveMs = 0.0;
   double attitudeSolveMs = 0.0;

@@ -201,6 +201,7 @@ const SampleRecord& Simulation::step() {
   rec.positionContractionOk = pos.contractionOk;
   rec.positionStatus = pos.status;
   rec.positionEvaluations = pos.evaluations;
+  rec.positionFastPath = pos.fastPath;
 
   const ThrustCommand command = thrustCommand(believed, k1, pos.u, ref.acceleration, ref.yaw);
   if (command.fallback) rec.positionStatus = SolveStatus::Fallback;

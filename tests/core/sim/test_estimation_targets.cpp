@@ -54,5 +54,37 @@ TEST(EstimationTargets, GnssStudyOfTwoHundredRunsMeetsItsTargets) {
   EXPECT_LE(stats.finalErrorP95, 1.0);
 }
 
+// The GNSS study's samples whose position solve ran longest (10-20 ms of CPU, main 4d6cd9f), each
+// SLSQP's at full rank after the SQP fast path gave up: seed 158 at t = 15.8 (an SQP creeping
+// along the obstacles on the Hessian without its concave terms), 5060 at 16.1 (the same) and 16.2
+// (a round started hundreds outside the bounds), 125 at 4.8 (a degenerate problem: the first
+// command at its bounds and a check point that only it moves) and 31 at 14.6 (a contraction out of
+// reach, its elastic miss falling only tenfold). Every iterative sample of those flights is now
+// settled by the SQP (docs/estimation.md, "GNSS solve times"), and the flights stay clear.
+TEST(EstimationTargets, GnssSamplesThatRanLongAreSettledWithoutSlsqp) {
+  Scenario s = paperScenario();
+  applySensorPreset(s.sensors, SensorPreset::Gnss);
+  s.positionMpc.collisionRisk = 0.01;
+  for (int seed : {158, 5060, 125, 31}) {
+    SCOPED_TRACE(seed);
+    s.environment.seed = static_cast<std::uint64_t>(seed);
+    Simulation sim(s);
+    sim.runToEnd();
+    int iterative = 0;
+    for (const SampleRecord& r : sim.records()) {
+      if (r.positionEvaluations == 0) continue;  // closed form (reported infeasible inside an inflated obstacle)
+      ++iterative;
+      EXPECT_TRUE(r.positionFastPath) << "t = " << r.t << " " << toString(r.positionStatus);
+      EXPECT_TRUE(r.positionStatus == SolveStatus::Converged || r.positionStatus == SolveStatus::Infeasible)
+          << "t = " << r.t << " " << toString(r.positionStatus);
+    }
+    EXPECT_GT(iterative, 20);
+    const RunSummary summary = summarizeRun(s, sim.records(), 0.0);
+    EXPECT_FALSE(summary.collision) << "clearance " << summary.minClearance();
+    EXPECT_LE(summary.maxTrackingError, 2.0);
+    EXPECT_LE(summary.finalTrackingError, 1.0);
+  }
+}
+
 }  // namespace
 }  // namespace mpc
