@@ -573,7 +573,7 @@ void PositionMpc::slsqpRounds(Sample& s) {
     if (!U.allFinite()) U = s.warm;
     solveFrom(U);
   }
-  if (s.constrained && !obstaclesWithinWiderSlew(U, s.warm, solveFrom) && releasing) {
+  if (s.constrained && !obstaclesWithinWiderSlew(U, s.warm, solveFrom, releasing ? &before : nullptr) && releasing) {
     released_ = before;
     pb.contractionActive = true;
   }

@@ -281,8 +281,11 @@ class PositionMpc {
   void widenSlew(double factor);  // the slew times `factor`, the first control's bounds from it
   // After a release whose plan still misses an obstacle: the slew widened and `solveFrom` run
   // again from U; whether the obstacles hold now (true, untouched, when they did or no slew is on).
+  // `before`: the release made at this sample, if any (what released_ was before it): taken back
+  // when a plan within the wider slew keeps the contraction with the obstacles.
   bool obstaclesWithinWiderSlew(Eigen::VectorXd& U, const Eigen::VectorXd& warm,
-                                const std::function<void(Eigen::VectorXd&)>& solveFrom);
+                                const std::function<void(Eigen::VectorXd&)>& solveFrom,
+                                const ContractionRelease* before = nullptr);
   bool contractionOutOfSlew() const;
   std::pair<Vec3, Vec3> freeFirstBounds_;
   Vec3 lastU_ = Vec3::Zero();  // the command applied over the last period (Filtered)

@@ -52,13 +52,31 @@ void PositionMpc::widenSlew(double factor) {
 }
 
 bool PositionMpc::obstaclesWithinWiderSlew(Eigen::VectorXd& U, const Eigen::VectorXd& warm,
-                                           const std::function<void(Eigen::VectorXd&)>& solveFrom) {
+                                           const std::function<void(Eigen::VectorXd&)>& solveFrom,
+                                           const ContractionRelease* before) {
   Problem& pb = *problem_;
-  auto hold = [&] {
-    return U.allFinite() && pb.maxObstacleViolation(U.cwiseMax(pb.lower).cwiseMin(pb.upper), nullptr) == 0.0;
+  auto holdFor = [&](const Eigen::VectorXd& plan) {
+    return plan.allFinite() && pb.maxObstacleViolation(plan.cwiseMax(pb.lower).cwiseMin(pb.upper), nullptr) == 0.0;
   };
+  auto hold = [&] { return holdFor(U); };
   if (!pb.slew.array().isFinite().any() || hold()) return true;
   widenSlew(kSlewWidening);
+  if (before) {
+    // The release did not keep the obstacles within the slew, so the slew gives way (obstacles
+    // outrank it); within the wider slew the contraction may hold with them, and a release it does
+    // not need is not made (the slalom's last pole: one release, 19 samples of its period).
+    const ContractionRelease released = released_;
+    released_ = *before;
+    pb.contractionActive = true;
+    Eigen::VectorXd held = U.allFinite() ? U : warm;
+    solveFrom(held);
+    if (holdFor(held) && pb.contractionExcess(held.cwiseMax(pb.lower).cwiseMin(pb.upper)) <= kConstraintTolerance) {
+      U = held;
+      return true;
+    }
+    released_ = released;
+    pb.contractionActive = false;
+  }
   if (!U.allFinite()) U = warm;
   solveFrom(U);
   if (hold()) return true;
