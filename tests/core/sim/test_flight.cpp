@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/sim/run_summary.hpp"
 #include "core/io/scenario_io.hpp"
@@ -36,18 +38,23 @@ Scenario shipped(const char* file) {
 }
 
 // The paper's scenario and each shipped file, as loaded (the defaults), in constraint mode.
+// `adjust` changes each before it flies (none: as loaded).
+std::vector<Flight> flyConstraintScenarios(void (*adjust)(Scenario&)) {
+  std::vector<Flight> out;
+  std::vector<std::pair<std::string, Scenario>> scenarios = {{"paper scenario", paperScenario()}};
+  for (const char* file : {"paper-constraints.json", "paper-penalty.json", "pop-up-obstacle.json", "slalom.json",
+                           "sphere-only-constraints.json", "sphere-only-penalty.json"})
+    scenarios.emplace_back(file, shipped(file));
+  for (auto& [name, s] : scenarios) {
+    s.avoidance = AvoidanceMode::Constraints;
+    if (adjust) adjust(s);
+    out.push_back(fly(name, s));
+  }
+  return out;
+}
+
 const std::vector<Flight>& constraintFlights() {
-  static const std::vector<Flight> flights = [] {
-    std::vector<Flight> out;
-    out.push_back(fly("paper scenario", paperScenario()));
-    for (const char* file : {"paper-constraints.json", "paper-penalty.json", "pop-up-obstacle.json", "slalom.json",
-                             "sphere-only-constraints.json", "sphere-only-penalty.json"}) {
-      Scenario s = shipped(file);
-      s.avoidance = AvoidanceMode::Constraints;
-      out.push_back(fly(file, s));
-    }
-    return out;
-  }();
+  static const std::vector<Flight> flights = flyConstraintScenarios(nullptr);
   return flights;
 }
 
@@ -115,12 +122,12 @@ TEST(Flight, TracksWithinFifteenCentimetresWithoutObstaclesAndSettlesToOneCentim
   }
 }
 
-TEST(Flight, ThePositionContractionIsReleasedOnlyWhereNoPlanOrNoFreeEndPointCanMeetIt) {
-  // Of the samples where the position loop released its contraction, at least 95 % because no
-  // control sequence meets it or every end point it allows is inside an obstacle. (The attitude
-  // loop's own releases are counted apart, as "attitude".)
+// Of the samples where the position loop released its contraction, at least 95 % because no
+// control sequence meets it or every end point it allows is inside an obstacle. (The attitude
+// loop's own releases are counted apart, as "attitude".)
+void expectReleasesStructural(const std::vector<Flight>& flights) {
   int structural = 0, position = 0;
-  for (const Flight& f : constraintFlights()) {
+  for (const Flight& f : flights) {
     const auto& r = f.summary.releases;
     const int fromStructure =
         r[static_cast<size_t>(ContractionRelease::NoControl)] + r[static_cast<size_t>(ContractionRelease::Obstacle)];
@@ -133,6 +140,26 @@ TEST(Flight, ThePositionContractionIsReleasedOnlyWhereNoPlanOrNoFreeEndPointCanM
   }
   ASSERT_GT(position, 0);  // the obstacles on the reference do force releases
   EXPECT_GE(structural, 0.95 * position) << structural << " of " << position;
+}
+
+TEST(Flight, ThePositionContractionIsReleasedOnlyWhereNoPlanOrNoFreeEndPointCanMeetIt) {
+  expectReleasesStructural(constraintFlights());
+}
+
+// The same under the command slew, with either lag model that measures the attitude loop: where no
+// plan within the slew keeps the obstacles even without the contraction, the slew is widened, and
+// the contraction is kept if a plan within the wider slew meets it with them. Releasing it first
+// left one release at the slalom's last pole to the solver for the 19 samples of its period
+// (302 of 321 structural with "filtered", 300 of 329 with "decaying"; now 302 of 306 and 301 of 311).
+TEST(Flight, UnderTheCommandSlewTheContractionIsReleasedOnlyWhereNoPlanCanMeetIt) {
+  expectReleasesStructural(flyConstraintScenarios([](Scenario& s) {
+    s.positionMpc.commandSlew = CommandSlew::Attitude;
+    s.positionMpc.lagModel = LagModel::Filtered;
+  }));
+  expectReleasesStructural(flyConstraintScenarios([](Scenario& s) {
+    s.positionMpc.commandSlew = CommandSlew::Attitude;
+    s.positionMpc.lagModel = LagModel::Decaying;
+  }));
 }
 
 TEST(Flight, ARunCutBeforeTheGoalSaysSo) {
