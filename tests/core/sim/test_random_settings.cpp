@@ -3,11 +3,11 @@
 // obstacles, each to be collision-free along the whole path or warned of by name before it flies,
 // and none diverging.
 //
-// Flown with position_mpc.lag_model "filtered" (the attitude loop's lag of every command in the
-// prediction, identified from the attitude MPC's settings): with the default "decaying" 4 of
-// these 40 draws collide and 1 diverges. The filtered model does not yet keep every seed's draws
-// clear (docs/attitude-lag.md: 10 of 520 over 13 seeds), so this gate is one seed; MPC_RANDOM_SETTINGS_SEED, _COUNT and _LAG (none/held/decaying/filtered) fly others,
-// _DUMP=DIR saves each failing draw as a scenario file for mpc-sim.
+// Flown with position_mpc.lag_model "filtered" and command_slew "attitude", the defaults-to-be
+// (docs/continuous-path.md, "Fifth pass": 0 of 520 draws over 13 seeds collide or diverge; with the
+// present defaults, "decaying" and no slew, 4 of these 40 collide and 1 diverges, so the test fails
+// with them). MPC_RANDOM_SETTINGS_SEED, _COUNT, _LAG (none/held/decaying/filtered) and _SLEW
+// (none/attitude) fly others, _DUMP=DIR saves each failing draw as a scenario file for mpc-sim.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -28,9 +28,9 @@ constexpr int kBreachShare = 10;
 
 // One draw of the ranges: k1 1-10, Q1 0.5-40, S1 0.1-5, alpha1 0.1-0.9, lambda 0.5-3,
 // alpha2 0.05-0.5, speed 0.3-2 m/s (or `speeds`); everything else `base` (by default the paper's
-// scenario), constraint mode.
+// scenario), constraint mode, with `lagModel` and `commandSlew`.
 Scenario draw(std::mt19937_64& rng, const Scenario& base = paperScenario(), double slowest = 0.3, double fastest = 2,
-              LagModel lagModel = LagModel::Filtered) {
+              LagModel lagModel = LagModel::Filtered, CommandSlew commandSlew = CommandSlew::Attitude) {
   auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
   Scenario s = base;
   s.avoidance = AvoidanceMode::Constraints;
@@ -46,6 +46,11 @@ Scenario draw(std::mt19937_64& rng, const Scenario& base = paperScenario(), doub
       if (std::string(lag) == toString(m)) s.positionMpc.lagModel = m;
   } else {
     s.positionMpc.lagModel = lagModel;
+  }
+  s.positionMpc.commandSlew = commandSlew;
+  if (const char* slew = std::getenv("MPC_RANDOM_SETTINGS_SLEW")) {
+    for (CommandSlew m : {CommandSlew::None, CommandSlew::Attitude})
+      if (std::string(slew) == toString(m)) s.positionMpc.commandSlew = m;
   }
   return s;
 }
@@ -97,16 +102,14 @@ TEST(RandomSettings, EveryDrawKeepsClearOrIsWarnedOfByName) {
 // over three seeds: none of the 120 draws diverges. Without the slew the plans swung the commands bound to bound
 // faster than the attitude loop can turn, and 3 of these 120 (19 of 520 over 13 seeds) ended tens
 // to hundreds of metres from the goal, some with the vehicle upside down; with it none of 520.
-// Their collisions are not yet nil (3 of these 120, 4 before the fourth pass; 18 of 520 before it;
-// "filtered": 0 of 520), so they are
-// counted here, not asserted (docs/continuous-path.md, "The command slew").
+// Their collisions: 0 of these 120 (3 in the fourth pass, 18 of 520 in the third), but 2 of 320 on
+// seeds 13-20, so they are counted here, not asserted (docs/continuous-path.md, "Fifth pass").
 TEST(RandomSettings, TheDefaultLagModelsDrawsDivergeNowhere) {
   std::vector<RunRequest> requests;
   for (const std::uint64_t seed : {20261224ull, 1ull, 2ull}) {
     std::mt19937_64 rng(seed);
     for (int i = 0; i < 40; ++i)
-      requests.push_back({std::to_string(seed) + "/" + std::to_string(i), draw(rng, paperScenario(), 0.3, 2, PositionMpcParams{}.lagModel)});
-    for (RunRequest& r : requests) r.scenario.positionMpc.commandSlew = CommandSlew::Attitude;
+      requests.push_back({std::to_string(seed) + "/" + std::to_string(i), draw(rng, paperScenario(), 0.3, 2, PositionMpcParams{}.lagModel, CommandSlew::Attitude)});
   }
   int collisions = 0;
   for (const FinishedRun& run : runBatch(requests, 0, nullptr, false)) {
@@ -143,7 +146,7 @@ TEST(RandomSettings, AtMissionSpeedsEveryEntryIsNamed) {
   for (int seed = 0; seed < seeds; ++seed) {
     std::mt19937_64 rng(20261225 + seed);
     for (int i = 0; i < count; ++i)
-      requests.push_back({std::to_string(seed) + "/" + std::to_string(i), draw(rng, loaded.scenario, 5, 15, loaded.scenario.positionMpc.lagModel)});
+      requests.push_back({std::to_string(seed) + "/" + std::to_string(i), draw(rng, loaded.scenario, 5, 15, loaded.scenario.positionMpc.lagModel, loaded.scenario.positionMpc.commandSlew)});
   }
   const std::vector<FinishedRun> runs = runBatch(requests, 0, nullptr, false);
   int breached = 0, entered = 0, warned = 0;
