@@ -292,7 +292,7 @@ void uncertainWorld(Table& t) {
            "Standard deviation of the measured attitude's rotation-vector error, per axis.",
            [](auto& s, std::size_t) -> auto& { return s.sensors.attitudeSigma; });
   t.number("sensors.rate_sigma", "Rate noise σ", "rad/s", kSensorNoise, {0, 0.5, 3, SettingScale::Linear},
-           "Standard deviation of the measured angular velocity, per axis.",
+           "Standard deviation of the measured angular velocity, per axis, of each gyro sample at 1 kHz (the filter's delta angle integrates them).",
            [](auto& s, std::size_t) -> auto& { return s.sensors.rateSigma; });
   t.group(SettingGroup::Environment, SettingApply::Restart);
   t.advanced();
