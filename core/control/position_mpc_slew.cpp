@@ -55,9 +55,11 @@ bool PositionMpc::obstaclesWithinWiderSlew(Eigen::VectorXd& U, const Eigen::Vect
                                            const std::function<void(Eigen::VectorXd&)>& solveFrom,
                                            const ContractionRelease* before) {
   Problem& pb = *problem_;
-  auto holdFor = [&](const Eigen::VectorXd& plan) {
-    return plan.allFinite() && pb.maxObstacleViolation(plan.cwiseMax(pb.lower).cwiseMin(pb.upper), nullptr) == 0.0;
+  auto clamped = [&](const Eigen::VectorXd& plan) { return plan.cwiseMax(pb.lower).cwiseMin(pb.upper); };
+  auto violation = [&](const Eigen::VectorXd& plan) {
+    return plan.allFinite() ? pb.maxObstacleViolation(clamped(plan), nullptr) : std::numeric_limits<double>::infinity();
   };
+  auto holdFor = [&](const Eigen::VectorXd& plan) { return violation(plan) == 0.0; };
   auto hold = [&] { return holdFor(U); };
   if (!pb.slew.array().isFinite().any() || hold()) return true;
   widenSlew(kSlewWidening);
@@ -70,7 +72,7 @@ bool PositionMpc::obstaclesWithinWiderSlew(Eigen::VectorXd& U, const Eigen::Vect
     pb.contractionActive = true;
     Eigen::VectorXd held = U.allFinite() ? U : warm;
     solveFrom(held);
-    if (holdFor(held) && pb.contractionExcess(held.cwiseMax(pb.lower).cwiseMin(pb.upper)) <= kConstraintTolerance) {
+    if (holdFor(held) && pb.contractionExcess(clamped(held)) <= kConstraintTolerance) {
       U = held;
       return true;
     }
@@ -83,10 +85,6 @@ bool PositionMpc::obstaclesWithinWiderSlew(Eigen::VectorXd& U, const Eigen::Vect
   // No plan within the slew keeps the obstacles. SLSQP's last iterate on an infeasible problem is
   // no least violation (it trades the obstacles for the cost: a plan along a wall was seen turned
   // into the wall); of it and the last plan shifted, the one that violates them least is flown.
-  auto violation = [&](const Eigen::VectorXd& plan) {
-    return plan.allFinite() ? pb.maxObstacleViolation(plan.cwiseMax(pb.lower).cwiseMin(pb.upper), nullptr)
-                            : std::numeric_limits<double>::infinity();
-  };
   if (violation(warm) < violation(U)) U = warm;
   return false;
 }

@@ -109,11 +109,12 @@ bool PositionSqp::factorise(const PositionMpc::Problem& problem) {
   for (int j = 0; j < m_; ++j)
     if (multipliers_(j) > 0.0) ++activeRows;
   if (activeRows > 0) {
-    normalisedRows_.resize(activeRows, k_);
+    normalisedRows_.resize(m_, k_);  // sized as A_, so that a new active count allocates nothing
     Eigen::Index row = 0;
     for (int j = 0; j < m_; ++j)
       if (multipliers_(j) > 0.0) normalisedRows_.row(row++) = A_.row(j) / std::max(A_.row(j).norm(), 1e-150);
-    augmentation_.noalias() = normalisedRows_.transpose() * normalisedRows_;
+    const auto rows = normalisedRows_.topRows(activeRows);
+    augmentation_.noalias() = rows.transpose() * rows;
     exactHessian_ = H_;
     for (double sigma : kAugmentations) {
       H_ = exactHessian_;
