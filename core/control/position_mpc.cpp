@@ -397,8 +397,11 @@ void PositionMpc::controllerObstacles(Sample& s, const Vec6& X, double t, const 
   pb.start = vehiclePosition;
   pb.referenceStart = now.position;
   pb.chordAllowance.setZero(Pp);  // the release test below checks the obstacles themselves
-  // Released at once rather than after a long failed solve (the infeasibility policy).
-  if (s.constrained && pb.contractionActive && pb.contractionEndsInsideAnObstacle()) release(ContractionRelease::Obstacle);
+  // Released at once rather than after a long failed solve (the infeasibility policy). In penalty
+  // mode the hard contraction there outweighs any finite penalty and the plan ends its period inside
+  // the obstacle; under the filtered lag only, for now (docs/continuous-path.md, "Sixth pass").
+  const bool structural = s.constrained || (s.penalty && !model_.lagTime().isZero(0.0));
+  if (structural && pb.contractionActive && pb.contractionEndsInsideAnObstacle()) release(ContractionRelease::Obstacle);
   if (s.penalty) {
     const auto& times = model_.nodeTimes();
     pb.referenceNodes.resize(3 * static_cast<int>(times.size()));

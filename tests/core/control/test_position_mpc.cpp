@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "core/control/attitude_lag.hpp"
@@ -320,6 +321,38 @@ TEST(PositionMpc, ContractionThatCanOnlyEndInsideAnObstacleIsReleasedBeforeAnySo
       EXPECT_LT(r.evaluations, 50);  // one solve without the contraction, not a failed one with it first
     }
   }
+}
+
+TEST(PositionMpc, PenaltyModeUnderTheFilteredLagReleasesAContractionThatEndsInsideTheSphere) {
+  // The paper's scenario at t = 3 s, on the reference: the period ends at 6 s, where the reference
+  // is 0.33 m from the sphere's centre (radius 0.5). The hard contraction outweighs the finite
+  // penalty, so the plan meeting it ends inside the sphere (21 cm deep in the flight); released
+  // at once, the plan passes over it, as under `decaying` where SLSQP's run cap releases it.
+  Scenario s = paperScenario();
+  s.positionMpc.lagModel = LagModel::Filtered;
+  const PolylineReference ref(s.reference);
+  PositionMpc mpc(s.vehicle, s.positionMpc, s.sampleTime);
+  mpc.setAttitudeLagTime(attitudeLagTime(s.vehicle, s.attitudeMpc, s.sampleTime, 0.08));
+  const std::vector<Obstacle> sphere(s.obstacles.begin(), s.obstacles.begin() + 1);
+  const PositionMpcResult r = mpc.solve(Vec6::Zero(), 3.0, ref, sphere, AvoidanceMode::Penalty);
+  EXPECT_EQ(r.release, ContractionRelease::Obstacle);
+  double clearance = std::numeric_limits<double>::infinity();
+  for (const Vec3& p : mpc.predictedPositions()) clearance = std::min(clearance, (p - sphere[0].center).norm() - sphere[0].radius);
+  EXPECT_GT(clearance, 0.1);
+}
+
+TEST(PositionMpc, PenaltyModeGradientsUnderTheFilteredLagMatchFiniteDifferences) {
+  // The penalty's node positions go through the filtered maps and the filter's known start (a
+  // measured lag d here, and a plan already sent): value and gradient agree.
+  Scenario s = paperScenario();
+  s.positionMpc.lagModel = LagModel::Filtered;
+  PositionMpc mpc(s.vehicle, s.positionMpc, s.sampleTime);
+  mpc.setAttitudeLagTime(attitudeLagTime(s.vehicle, s.attitudeMpc, s.sampleTime, 0.08));
+  const PolylineReference ref(s.reference);
+  const Vec3 lag(0.2, -0.1, 0.05);
+  mpc.solve(someError(), 4.0, ref, s.obstacles, AvoidanceMode::Penalty, lag);
+  mpc.solve(someError(), 4.1, ref, s.obstacles, AvoidanceMode::Penalty, lag);
+  expectProblemGradientsMatch(mpc, 8);
 }
 
 TEST(PositionMpc, SqpFastPathReachesSlsqpsSolutionOnTheConstrainedSamples) {

@@ -89,6 +89,31 @@ TEST(Flight, NoCollisionAndTheThreeCentimetreMarginKept) {
   }
 }
 
+// The shipped penalty files under the candidate defaults (`filtered`, with or without the slew):
+// over the sphere as under `decaying` (19.9 cm clear) and round the cylinder (33.4 cm there). The
+// hard contraction, kept where its period ends inside the sphere, held both 21 cm inside it
+// (docs/continuous-path.md, "Sixth pass").
+TEST(Flight, PenaltyFilesUnderTheFilteredLagPassOverTheSphere) {
+  for (const CommandSlew slew : {CommandSlew::None, CommandSlew::Attitude}) {
+    for (const char* file : {"paper-penalty.json", "sphere-only-penalty.json"}) {
+      Scenario s = shipped(file);
+      s.positionMpc.lagModel = LagModel::Filtered;
+      s.positionMpc.commandSlew = slew;
+      const Flight f = fly(file, s);
+      const auto& clearance = f.summary.minClearancePerObstacle;  // on the continuous path
+      EXPECT_FALSE(f.summary.collision) << file;
+      EXPECT_GE(clearance[0], 0.19) << file;
+      if (clearance.size() > 1) {
+        EXPECT_GE(clearance[1], 0.28) << file;
+      }
+      double climb = 0.0;  // Q = diag(1, 1, 4): over the sphere (-z is up), figure 2's evasion
+      for (const SampleRecord& r : f.records) climb = std::max(climb, r.referencePosition.z() - r.state.position.z());
+      EXPECT_GT(climb, 0.5) << file;
+      EXPECT_TRUE(f.summary.arrived) << file;
+    }
+  }
+}
+
 TEST(Flight, NeverMovesBackwardsAlongThePath) {
   for (const Flight& f : constraintFlights()) EXPECT_LE(f.summary.maxBackwardMotion, 0.01) << f.name;
   const Flight free = fly("no obstacles", [] {
