@@ -39,7 +39,8 @@ inline const char* toString(LagModel value) { return kLagModelNames.name(value);
 
 // Why a sample's contraction was not held (the run CSV's contraction_release column).
 //  NoControl: no control sequence can meet the position contraction (its exact relaxation is empty).
-//  Obstacle:  every end point the contraction allows lies inside an obstacle.
+//  Obstacle:  every end point the contraction allows lies inside an obstacle (penalty mode under the
+//             filtered lag: or the plan that meets it enters one).
 //  Solver:    the position solver ended without meeting it (the cascade's lag included).
 //  Attitude:  the position contraction held, the attitude loop's did not.
 // A release lasts to the end of its contraction period, and so does its reason.

@@ -152,6 +152,14 @@ bool contractionHolds(const PositionMpc::Problem& pb, const Eigen::VectorXd& pla
 bool obstaclesHold(PositionMpc::Problem& pb, bool constrained, const Eigen::VectorXd& plan) {
   return !constrained || pb.maxObstacleViolation(plan, nullptr) == 0.0;
 }
+// Whether an end point of `plan` is inside a quadric obstacle (its radius in the P-metric).
+bool planEntersAnObstacle(PositionMpc::Problem& pb, const Eigen::VectorXd& plan) {
+  pb.endPositionsFromPlan(plan);
+  for (int o = 0; o < static_cast<int>(pb.obstacles.size()); ++o)
+    for (int i = 0; i < pb.model->steps(); ++i)
+      if (!pb.obstacles[static_cast<size_t>(o)].plane && pb.gap(o, i) < 0.0) return true;
+  return false;
+}
 
 }  // namespace
 
@@ -570,10 +578,16 @@ void PositionMpc::slsqpRounds(Sample& s) {
   // within it keeps the obstacles the slew is doubled for this sample; if that fails too, a release
   // here is taken back and the least violating effort flown (docs/continuous-path.md).
   const ContractionRelease before = released_;
-  const bool releasing = pb.contractionActive && (!U.allFinite() || !contractionHolds(pb, clampToBounds(pb, U)) ||
-                                                  !obstaclesHold(pb, s.constrained, clampToBounds(pb, U)));
+  const bool failed = pb.contractionActive && (!U.allFinite() || !contractionHolds(pb, clampToBounds(pb, U)) ||
+                                               !obstaclesHold(pb, s.constrained, clampToBounds(pb, U)));
+  // Penalty mode under the filtered lag: a plan that meets the contraction and enters an obstacle was
+  // drawn in by it (a finite penalty against a hard constraint); released, as where it can only end
+  // inside one (controllerObstacles), and solved again without it.
+  const bool drawnIn = !failed && s.penalty && pb.contractionActive && !model_.lagTime().isZero(0.0) &&
+                       planEntersAnObstacle(pb, U);
+  const bool releasing = failed || drawnIn;
   if (releasing) {
-    release(ContractionRelease::Solver);
+    release(failed ? ContractionRelease::Solver : ContractionRelease::Obstacle);
     if (!U.allFinite()) U = s.warm;
     solveFrom(U);
   }

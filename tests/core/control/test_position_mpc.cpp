@@ -323,21 +323,42 @@ TEST(PositionMpc, ContractionThatCanOnlyEndInsideAnObstacleIsReleasedBeforeAnySo
   }
 }
 
-TEST(PositionMpc, PenaltyModeUnderTheFilteredLagReleasesAContractionThatEndsInsideTheSphere) {
-  // The paper's scenario at t = 3 s, on the reference: the period ends at 6 s, where the reference
-  // is 0.33 m from the sphere's centre (radius 0.5). The hard contraction outweighs the finite
-  // penalty, so the plan meeting it ends inside the sphere (21 cm deep in the flight); released
-  // at once, the plan passes over it, as under `decaying` where SLSQP's run cap releases it.
+namespace {
+
+// The paper's scenario under the filtered lag, its sphere alone, one penalty-mode solve at t = 3 s
+// from error X: the period ends at 6 s, where the reference is 0.33 m from the sphere's centre
+// (radius 0.5). Returns the release; `clearance` gets the plan's least clearance at its end points.
+ContractionRelease penaltySolveBeforeTheSphere(const Vec6& X, double* clearance) {
   Scenario s = paperScenario();
   s.positionMpc.lagModel = LagModel::Filtered;
   const PolylineReference ref(s.reference);
   PositionMpc mpc(s.vehicle, s.positionMpc, s.sampleTime);
   mpc.setAttitudeLagTime(attitudeLagTime(s.vehicle, s.attitudeMpc, s.sampleTime, 0.08));
-  const std::vector<Obstacle> sphere(s.obstacles.begin(), s.obstacles.begin() + 1);
-  const PositionMpcResult r = mpc.solve(Vec6::Zero(), 3.0, ref, sphere, AvoidanceMode::Penalty);
-  EXPECT_EQ(r.release, ContractionRelease::Obstacle);
-  double clearance = std::numeric_limits<double>::infinity();
-  for (const Vec3& p : mpc.predictedPositions()) clearance = std::min(clearance, (p - sphere[0].center).norm() - sphere[0].radius);
+  const Obstacle& sphere = s.obstacles[0];
+  const PositionMpcResult r = mpc.solve(X, 3.0, ref, {sphere}, AvoidanceMode::Penalty);
+  *clearance = std::numeric_limits<double>::infinity();
+  for (const Vec3& p : mpc.predictedPositions()) *clearance = std::min(*clearance, (p - sphere.center).norm() - sphere.radius);
+  return r.release;
+}
+
+}  // namespace
+
+TEST(PositionMpc, PenaltyModeUnderTheFilteredLagReleasesAContractionThatEndsInsideTheSphere) {
+  // On the reference every plan meeting the contraction ends inside the sphere: the hard
+  // contraction outweighs the finite penalty (21 cm deep in the flight). Released at once, the plan
+  // passes over it, as under `decaying` where SLSQP's run cap releases it.
+  double clearance = 0.0;
+  EXPECT_EQ(penaltySolveBeforeTheSphere(Vec6::Zero(), &clearance), ContractionRelease::Obstacle);
+  EXPECT_GT(clearance, 0.1);
+}
+
+TEST(PositionMpc, PenaltyModeUnderTheFilteredLagReleasesAContractionThatDrawsThePlanIntoTheSphere) {
+  // 0.2 m off on both horizontal axes the contraction also allows ends outside the sphere, but its
+  // plan, held, still passes 2 cm inside it (a position estimate's error does this to a flight:
+  // paper-penalty under RTK noise).
+  double clearance = 0.0;
+  const Vec6 X = (Vec6() << 0.2, 0.2, 0, 0, 0, 0).finished();
+  EXPECT_EQ(penaltySolveBeforeTheSphere(X, &clearance), ContractionRelease::Obstacle);
   EXPECT_GT(clearance, 0.1);
 }
 

@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "core/sim/run_summary.hpp"
 #include "core/io/scenario_io.hpp"
+#include "core/plant/environment.hpp"
 #include "core/sim/simulation.hpp"
 
 using namespace mpc;
@@ -111,6 +113,22 @@ TEST(Flight, PenaltyFilesUnderTheFilteredLagPassOverTheSphere) {
       EXPECT_GT(climb, 0.5) << file;
       EXPECT_TRUE(f.summary.arrived) << file;
     }
+  }
+}
+
+// The same on RTK-grade estimates, seeds that entered the sphere by 13-18 cm when only a contraction
+// that can end nowhere but inside was released: the estimate's error widens the ends it allows, and
+// the plan meeting it still passed through the sphere (10 of seeds 1-40 collided; now 0 of 40).
+TEST(Flight, PenaltyFileUnderTheFilteredLagOnRtkEstimatesPassesOverTheSphere) {
+  Scenario s = shipped("paper-penalty.json");
+  s.positionMpc.lagModel = LagModel::Filtered;
+  s.positionMpc.commandSlew = CommandSlew::Attitude;
+  applySensorPreset(s.sensors, SensorPreset::Rtk);
+  for (const int seed : {5, 24, 33, 36}) {
+    s.environment.seed = static_cast<std::uint64_t>(seed);
+    const Flight f = fly("paper-penalty.json", s);
+    EXPECT_FALSE(f.summary.collision) << seed;
+    EXPECT_GE(f.summary.minClearancePerObstacle[0], 0.15) << seed;
   }
 }
 
