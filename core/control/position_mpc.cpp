@@ -63,13 +63,15 @@ constexpr double kRecoverySlew = 2.5;
 
 }  // namespace
 
-PositionMpc::PositionMpc(const VehicleParams& vehicle, const PositionMpcParams& params, double sampleTime)
+PositionMpc::PositionMpc(const VehicleParams& vehicle, const PositionMpcParams& params, double sampleTime,
+                         double attitudeLagTime)
     : vehicle_(vehicle),
       params_(params),
       sampleTime_(sampleTime),
-      model_(vehicle.mass, params, sampleTime),  // no attitude lag known yet (setAttitudeLagTime)
+      model_(vehicle.mass, params, sampleTime, filteredLagTime(params, attitudeLagTime)),
       problem_(std::make_unique<Problem>()),
       sqp_(std::make_unique<PositionSqp>()) {
+  attitudeLagTime_ = attitudeLagTime;
   reset();
 }
 

@@ -8,6 +8,7 @@
 // exactly with 3-point Gauss-Legendre per period, and every predicted position is an affine map of
 // the control sequence U = [u_0; ...; u_{Pp-1}] (3 Pp variables). All of that is precomputed here.
 #include <functional>
+#include <limits>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -55,6 +56,9 @@ class PositionMpcModel {
   // whose Hessian is the identity SLSQP starts from, so its first step is already Newton's.
   // U = whitening() w; the *White maps are the maps above composed with whitening().
   const Eigen::MatrixXd& whitening() const { return T_; }
+  // Row i: U_i - U_(i-3) in w (T's rows differenced; row 0-2 zero), the command slew's rows. Kept
+  // with the model: forming it at each sample was a tenth of a slew-limited run's instructions.
+  const Eigen::MatrixXd& commandChangesWhite() const { return commandChangesWhite_; }
   Eigen::MatrixXd choleskyFactorTransposed() const;  // Lt = T^-1, formed from the axes' blocks
   const Eigen::MatrixXd& whiteLinear() const { return whiteLinear_; }  // T^T F
   const Eigen::MatrixXd& endPositionMapWhite() const { return endMapWhite_; }
@@ -94,7 +98,8 @@ class PositionMpcModel {
   Vec6 contractionResponse(int remaining, const Eigen::VectorXd& U) const;
   // The realised input of the commands U (from a realised input of zero), per period; U itself on
   // an axis without a lag.
-  Eigen::VectorXd realisedInputs(const Eigen::VectorXd& U) const;
+  // Only the first `periods` are filtered (the rest are U's).
+  Eigen::VectorXd realisedInputs(const Eigen::VectorXd& U, int periods = std::numeric_limits<int>::max()) const;
   const Vec3& lagTime() const { return lagTime_; }
 
   // A known input sequence D added to U whose period i is f_i d (the attitude lag of the lag
@@ -136,7 +141,7 @@ class PositionMpcModel {
   Eigen::MatrixXd endFree_, nodeFree_;
   std::vector<double> nodeTimes_, nodeWeights_;
   std::vector<Mat6> contractionFree_;
-  Eigen::MatrixXd T_, whiteLinear_, endMapWhite_, nodeMapWhite_;
+  Eigen::MatrixXd T_, whiteLinear_, endMapWhite_, nodeMapWhite_, commandChangesWhite_;
   AxisMaps axes_[3];
   std::vector<Eigen::MatrixXd> contractionMapWhite_;
 };
@@ -159,9 +164,15 @@ struct PositionMpcResult {
 
 class PositionSqp;
 
+// The model's lag time per axis: the attitude loop's on the horizontal axes under
+// LagModel::Filtered (the thrust's magnitude, the vertical, acts at once), else none.
+Vec3 filteredLagTime(const PositionMpcParams& params, double attitudeLagTime);
+
 class PositionMpc {
  public:
-  PositionMpc(const VehicleParams& vehicle, const PositionMpcParams& params, double sampleTime);
+  // `attitudeLagTime` as setAttitudeLagTime, known at construction so that the model is built once.
+  PositionMpc(const VehicleParams& vehicle, const PositionMpcParams& params, double sampleTime,
+              double attitudeLagTime = 0.0);
   ~PositionMpc();
 
   // Weights, bounds, alpha and margins apply from the next solve; a new horizon or k1 rebuilds
@@ -289,7 +300,7 @@ class PositionMpc {
   bool contractionOutOfSlew() const;
   std::pair<Vec3, Vec3> freeFirstBounds_;
   Vec3 lastU_ = Vec3::Zero();  // the command applied over the last period (Filtered)
-  Vec3 modelLagTime() const;   // the model's per axis: the attitude's lag when Filtered, else none
+  Vec3 modelLagTime() const;   // filteredLagTime of the present settings
   // Filtered (position_mpc_lag.cpp): the reference's feed-forward (m/k1) a_d goes to the attitude
   // loop with each command and is realised through the same lag. The start of the realised ask
   // the model knows is the filter's own state, run on the asks sent (horizontal); what it misses

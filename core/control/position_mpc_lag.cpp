@@ -10,10 +10,12 @@
 
 namespace mpc {
 
-Vec3 PositionMpc::modelLagTime() const {
-  if (params_.lagModel != LagModel::Filtered || !(attitudeLagTime_ > 0.0)) return Vec3::Zero();
-  return Vec3(attitudeLagTime_, attitudeLagTime_, 0.0);
+Vec3 filteredLagTime(const PositionMpcParams& params, double attitudeLagTime) {
+  if (params.lagModel != LagModel::Filtered || !(attitudeLagTime > 0.0)) return Vec3::Zero();
+  return Vec3(attitudeLagTime, attitudeLagTime, 0.0);
 }
+
+Vec3 PositionMpc::modelLagTime() const { return filteredLagTime(params_, attitudeLagTime_); }
 
 void PositionMpc::setAttitudeLagTime(double seconds) {
   const bool changed = seconds != attitudeLagTime_;

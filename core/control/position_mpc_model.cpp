@@ -199,6 +199,8 @@ PositionMpcModel::PositionMpcModel(double mass, const PositionMpcParams& params,
     kept.realisedContraction = std::move(part.realisedContraction);
     kept.filter = std::move(part.filter);
   }
+  commandChangesWhite_ = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 3; i < n; ++i) commandChangesWhite_.row(i) = T_.row(i) - T_.row(i - 3);
 }
 
 void PositionMpcModel::prepareQuadratureNodes() {
@@ -250,19 +252,26 @@ void PositionMpcModel::addPeriodOffsetTerm(int period, const Vec6& offset, Eigen
 }
 
 Vec6 PositionMpcModel::contractionResponse(int remaining, const Eigen::VectorXd& U) const {
-  const Eigen::VectorXd realised = lagTime_.isZero(0.0) ? U : realisedInputs(U);
+  const Eigen::VectorXd realised = lagTime_.isZero(0.0) ? U : realisedInputs(U, remaining);
   Vec6 X = Vec6::Zero();
   for (int i = 0; i < remaining; ++i) X = Ad_ * X + Bd_ * realised.segment<3>(3 * i);
   return X;
 }
 
-Eigen::VectorXd PositionMpcModel::realisedInputs(const Eigen::VectorXd& U) const {
-  Eigen::VectorXd out = U, part(steps_);
+Eigen::VectorXd PositionMpcModel::realisedInputs(const Eigen::VectorXd& U, int periods) const {
+  // The filter's own recursion (inputLagFilter): O(Pp) a call where its dense product was O(Pp^2),
+  // and the contraction check calls it at every evaluation.
+  const int count = std::min(periods, steps_);
+  Eigen::VectorXd out = U;
   for (int axis = 0; axis < 3; ++axis) {
-    if (axes_[axis].filter.size() == 0) continue;
-    for (int c = 0; c < steps_; ++c) part(c) = U(3 * c + axis);
-    part = (axes_[axis].filter * part).eval();
-    for (int c = 0; c < steps_; ++c) out(3 * c + axis) = part(c);
+    if (!(lagTime_(axis) > 0.0)) continue;
+    const double rho = std::exp(-sampleTime_ / lagTime_(axis)), c = (1.0 - rho) * lagTime_(axis) / sampleTime_;
+    double z = 0.0;
+    for (int i = 0; i < count; ++i) {
+      const double u = U(3 * i + axis);
+      out(3 * i + axis) = (1.0 - c) * u + c * z;
+      z = rho * z + (1.0 - rho) * u;
+    }
   }
   return out;
 }

@@ -112,11 +112,9 @@ struct PositionMpc::Problem {
   std::vector<BoundRow> boundRows;  // input bounds in the problem (the others are verified after)
   Eigen::VectorXd referenceEnd, referenceNodes;  // inertial reference at end points and nodes
   Eigen::VectorXd lower, upper;
-  // Largest change of each axis' command from one period to the next (infinite: none); the rows
-  // of slewWhite are those differences in w (row i: T's row i less its row i - 3).
+  // Largest change of each axis' command from one period to the next (infinite: none).
   Vec3 slew = Vec3::Constant(std::numeric_limits<double>::infinity());
-  Eigen::MatrixXd slewWhite;
-  const Eigen::MatrixXd& rowMap(const BoundRow& b) const { return b.slew ? slewWhite : model->whitening(); }
+  const Eigen::MatrixXd& rowMap(const BoundRow& b) const { return b.slew ? model->commandChangesWhite() : model->whitening(); }
   double rowLimit(const BoundRow& b) const {
     if (b.slew) return b.upper ? slew(b.index % 3) : -slew(b.index % 3);
     return b.upper ? upper(b.index) : lower(b.index);

@@ -28,11 +28,6 @@ void PositionMpc::limitSlew() {
   Problem& pb = *problem_;
   pb.slew = commandSlew();
   if (!pb.slew.array().isFinite().any()) return;
-  // Row i of slewWhite is U_i - U_(i-3) in w: T's rows differenced.
-  const Eigen::MatrixXd& T = model_.whitening();
-  const int n = model_.size();
-  pb.slewWhite.setZero(n, n);
-  for (int i = 3; i < n; ++i) pb.slewWhite.row(i) = T.row(i) - T.row(i - 3);
   freeFirstBounds_ = {pb.lower.head<3>(), pb.upper.head<3>()};
   widenSlew(1.0);
 }

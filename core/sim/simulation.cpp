@@ -67,21 +67,20 @@ void Simulation::rebuildControllers() {
   // Model error reaches the controllers only; the plant integrates scenario_.vehicle.
   Rng modelRng(scenario_.environment.seedValue(), RandomStream::ModelError);
   controllerVehicle_ = mpc::controllerVehicle(scenario_.vehicle, scenario_.modelError, modelRng);
-  positionMpc_ = std::make_unique<PositionMpc>(controllerVehicle_, scenario_.positionMpc, scenario_.sampleTime);
+  positionMpc_ = std::make_unique<PositionMpc>(controllerVehicle_, scenario_.positionMpc, scenario_.sampleTime,
+                                               identifiedAttitudeLag());
   attitudeMpc_ = std::make_unique<AttitudeMpc>(controllerVehicle_, scenario_.attitudeMpc, scenario_.sampleTime);
   positionMpc_->setSolverOptions(positionOptions_);
   attitudeMpc_->setSolverOptions(attitudeOptions_);
   positionMpc_->setLagDecayRate(scenario_.attitudeMpc.lambda);
-  identifyAttitudeLag();
   positionMpc_->setAttitudeTurn(attitudeTurnPerPeriod(controllerVehicle_, scenario_.attitudeMpc, scenario_.sampleTime));
   positionMpc_->setWorld(worldLimits(scenario_));
 }
 
-void Simulation::identifyAttitudeLag() {
+double Simulation::identifiedAttitudeLag() const {
   // Only the Filtered model uses it: one attitude solve (about 0.1 ms) at each change.
-  if (scenario_.positionMpc.lagModel != LagModel::Filtered) return;
-  positionMpc_->setAttitudeLagTime(attitudeLagTime(controllerVehicle_, scenario_.attitudeMpc, scenario_.sampleTime,
-                                                   kLagIdentificationTilt));
+  if (scenario_.positionMpc.lagModel != LagModel::Filtered) return 0.0;
+  return attitudeLagTime(controllerVehicle_, scenario_.attitudeMpc, scenario_.sampleTime, kLagIdentificationTilt);
 }
 
 void Simulation::setSolverOptions(const SolverOptions& position, const SolverOptions& attitude) {
@@ -347,7 +346,7 @@ ApplyResult Simulation::applyScenario(const Scenario& next) {
   if (position) positionMpc_->setParams(scenario_.positionMpc);
   if (attitude) attitudeMpc_->setParams(scenario_.attitudeMpc);
   if (attitude) positionMpc_->setLagDecayRate(scenario_.attitudeMpc.lambda);
-  if (attitude || position) identifyAttitudeLag();
+  if (attitude || position) positionMpc_->setAttitudeLagTime(identifiedAttitudeLag());
   positionMpc_->setWorld(worldLimits(scenario_));
   result.outcome = ApplyResult::Outcome::Live;
   return result;

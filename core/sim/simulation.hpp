@@ -101,7 +101,7 @@ class Simulation {
   // that a run ends as a failure (tests/core/sim/test_apply_scenario.cpp).
   friend struct SimulationFaultInjection;
   void rebuildControllers();
-  void identifyAttitudeLag();  // the Filtered lag model's time constant, from the attitude MPC
+  double identifiedAttitudeLag() const;  // the Filtered lag model's time constant (0: not Filtered)
   void replaceObstacles(const std::vector<Obstacle>& obstacles);
   void updateDetections();
   void moveObstacles();
