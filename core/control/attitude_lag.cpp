@@ -14,7 +14,7 @@ constexpr int kSubsteps = 10;  // per sample, as the plant's integration
 constexpr double kSlowest = 0.999;  // of the step left after a sample: taken as this
 }  // namespace
 
-double attitudeLagTime(const VehicleParams& vehicle, const AttitudeMpcParams& params, double sampleTime, double tilt) {
+AttitudeLagFit fitAttitudeLag(const VehicleParams& vehicle, const AttitudeMpcParams& params, double sampleTime, double tilt) {
   AttitudeMpc mpc(vehicle, params, sampleTime);
   const Mat3 Rd = expSO3(Vec3(tilt, 0.0, 0.0));
   VehicleState state;
@@ -28,13 +28,26 @@ double attitudeLagTime(const VehicleParams& vehicle, const AttitudeMpcParams& pa
   const AttitudeMpcResult att = mpc.solve(state.attitude, state.angularVelocity, Rd, omegaD, omegaDotD);
   Vec3 torque = att.gamma + omegaD.cross(vehicle.inertia.cwiseProduct(omegaD)) + vehicle.inertia.cwiseProduct(omegaDotD);
   if (!torque.allFinite()) torque.setZero();
-  for (int i = 0; i < kSubsteps; ++i) state = integratePlant(vehicle, state, hover, torque, h, 1);
+  // The realised share 1 - error over the period, by the trapezoid rule on the sub-steps (0 at the step).
+  double realisedSum = 0.0, left = 1.0;
+  for (int i = 0; i < kSubsteps; ++i) {
+    state = integratePlant(vehicle, state, hover, torque, h, 1);
+    const double previous = left;
+    left = error(state.attitude);
+    realisedSum += 1.0 - 0.5 * (previous + left);
+  }
   // The first-order lag whose realised input is as far along at the next sample, where the next
   // plan starts from it: exp(-Ts / tau) = the error left.
-  const double left = error(state.attitude);
-  if (!(left > 0.0)) return 0.0;
-  if (left >= kSlowest) return -sampleTime / std::log(kSlowest);
-  return -sampleTime / std::log(left);
+  AttitudeLagFit fit;
+  if (!(left > 0.0)) return fit;
+  fit.time = left >= kSlowest ? -sampleTime / std::log(kSlowest) : -sampleTime / std::log(left);
+  const double mean = realisedSum / kSubsteps;
+  if (mean > 0.0 && mean < 1.0) fit.periodShare = mean;
+  return fit;
+}
+
+double attitudeLagTime(const VehicleParams& vehicle, const AttitudeMpcParams& params, double sampleTime, double tilt) {
+  return fitAttitudeLag(vehicle, params, sampleTime, tilt).time;
 }
 
 Vec3 attitudeTurnPerPeriod(const VehicleParams& vehicle, const AttitudeMpcParams& params, double sampleTime) {

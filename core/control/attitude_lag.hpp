@@ -14,6 +14,17 @@ namespace mpc {
 // plans do not see (measured on random settings: docs/continuous-path.md). `tilt`: the step, rad.
 double attitudeLagTime(const VehicleParams& vehicle, const AttitudeMpcParams& params, double sampleTime, double tilt);
 
+// The same step, two figures of it: `time` as attitudeLagTime, and `periodShare`, the share of the
+// step the loop realises on average over the step's own period (what the position integrates over
+// that period). The loop builds its rate up first (the share grows about as t^2), so the mean is
+// well below the exponential's 1 - (1 - e^{-Ts/tau}) tau / Ts of the same end share (0 when the
+// step gives none: the exponential's own is then taken).
+struct AttitudeLagFit {
+  double time = 0.0;
+  double periodShare = 0.0;
+};
+AttitudeLagFit fitAttitudeLag(const VehicleParams& vehicle, const AttitudeMpcParams& params, double sampleTime, double tilt);
+
 // How far (rad) the attitude loop can turn the thrust direction in one period and stop, about
 // either horizontal body axis: gamma_max Ts^2 / I, at the attitude MPC's bounds on the torque
 // beyond its feed-forward (bang-bang, half the period each way). The horizontal commands' largest

@@ -94,7 +94,7 @@ Eigen::VectorXd PositionMpc::lastConstraints(const Eigen::VectorXd& w, Eigen::Ma
 
 void PositionMpc::setParams(const PositionMpcParams& params) {
   params_ = params;
-  model_ = PositionMpcModel(vehicle_.mass, params_, sampleTime_, modelLagTime());
+  model_ = PositionMpcModel(vehicle_.mass, params_, sampleTime_, modelLagTime(), modelLagTime().isZero(0.0) ? 0.0 : attitudeLagShare_);
   lagMaps_.valid = false;
   residualMaps_.valid = false;
   disturbanceMaps_.valid = false;

@@ -33,8 +33,10 @@ class PositionMpcModel {
   // `lagTime` per axis (s): the commands reach the model through a first-order lag of that time
   // constant, the attitude loop's (LagModel::Filtered; 0: at once, the paper's model). Every map
   // of U below is then of the commands; known input sequences (lag, disturbance) are of the
-  // realised input, and predictState takes U as realised.
-  PositionMpcModel(double mass, const PositionMpcParams& params, double sampleTime, const Vec3& lagTime = Vec3::Zero());
+  // realised input, and predictState takes U as realised. `lagShare`: the lag's mean share of a
+  // new command over its own period (fitAttitudeLag; 0: the first-order lag's own).
+  PositionMpcModel(double mass, const PositionMpcParams& params, double sampleTime, const Vec3& lagTime = Vec3::Zero(),
+                   double lagShare = 0.0);
 
   int steps() const { return steps_; }
   int size() const { return 3 * steps_; }
@@ -96,6 +98,7 @@ class PositionMpcModel {
   // an axis without a lag.
   Eigen::VectorXd realisedInputs(const Eigen::VectorXd& U) const;
   const Vec3& lagTime() const { return lagTime_; }
+  double lagShare() const { return lagShare_; }
 
   // A known input sequence D added to U whose period i is f_i d (the attitude lag of the lag
   // model) enters through these maps applied to D, each a (rows x 3) matrix times d: the tracking
@@ -130,6 +133,7 @@ class PositionMpcModel {
   int steps_;
   double sampleTime_;
   Vec3 lagTime_ = Vec3::Zero();
+  double lagShare_ = 0.0;
   Mat6 A_, Ad_;
   Eigen::Matrix<double, 6, 3> Bd_;
   Mat6 C0_;
@@ -189,8 +193,10 @@ class PositionMpc {
     residualMaps_.valid = false;
   }
   // The attitude loop's mean delay (s, attitudeLagTime): the Filtered lag model's time constant
-  // of the horizontal axes (the thrust's magnitude, the vertical, acts at once).
-  void setAttitudeLagTime(double seconds);
+  // of the horizontal axes (the thrust's magnitude, the vertical, acts at once). `periodShare`:
+  // its mean share of a new command over the command's own period (fitAttitudeLag; 0: the
+  // first-order lag's own).
+  void setAttitudeLagTime(double seconds, double periodShare = 0.0);
   double attitudeLagTime() const { return attitudeLagTime_; }
   // How far (rad) the attitude loop turns the thrust in one period (attitudeTurnPerPeriod): each
   // horizontal command of the plan then changes by at most that turn's share of the hover thrust
@@ -274,6 +280,7 @@ class PositionMpc {
   ContractionRelease released_ = ContractionRelease::Held;  // this period's release, if any
   double lagDecayRate_ = 1.0;
   double attitudeLagTime_ = 0.0;
+  double attitudeLagShare_ = 0.0;
   Vec3 attitudeTurn_ = Vec3::Zero();
   // The slew's rows and the first control's bounds; whether no plan within the slew meets the
   // contraction (position_mpc_slew.cpp).

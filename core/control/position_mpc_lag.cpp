@@ -15,9 +15,10 @@ Vec3 PositionMpc::modelLagTime() const {
   return Vec3(attitudeLagTime_, attitudeLagTime_, 0.0);
 }
 
-void PositionMpc::setAttitudeLagTime(double seconds) {
-  const bool changed = seconds != attitudeLagTime_;
+void PositionMpc::setAttitudeLagTime(double seconds, double periodShare) {
+  const bool changed = seconds != attitudeLagTime_ || periodShare != attitudeLagShare_;
   attitudeLagTime_ = seconds;
+  attitudeLagShare_ = periodShare;
   if (changed && params_.lagModel == LagModel::Filtered) setParams(params_);
 }
 
@@ -101,6 +102,11 @@ const PositionMpc::LagMaps& PositionMpc::lagMaps() {
   // d exp(-lambda tau) over period i.
   const double rate = model_.lagTime().isZero(0.0) ? lagDecayRate_ : 1.0 / attitudeLagTime_;
   lagMaps_.factors = decayFactors(model_.steps(), params_.lagModel == LagModel::Held ? 0.0 : rate, sampleTime_);
+  if (model_.lagShare() > 0.0) {
+    // The filter's start, with the loop's own mean share of a new command: c rho^i, c = 1 - share.
+    const double rho = std::exp(-sampleTime_ / attitudeLagTime_);
+    for (int i = 0; i < model_.steps(); ++i) lagMaps_.factors(i) = (1.0 - model_.lagShare()) * std::pow(rho, i);
+  }
   composeMaps(lagMaps_, false);
   return lagMaps_;
 }

@@ -24,11 +24,12 @@ AxisEntries axisEntries(Eigen::MatrixXd& full, int axis) {
 
 // The realised input of a first-order lag with time constant tau, averaged over each period, as
 // a map of the commands from a realised input of zero: z_{i+1} = rho z_i + (1 - rho) u_i at the
-// sample instants, mean over period i (1 - c) u_i + c z_i, rho = exp(-Ts / tau), c = (1 - rho)
-// tau / Ts. Lower triangular, Toeplitz; its rows sum to 1 - c rho^i, the rest being the share of
-// the realised input at the start, which the lag's known sequence carries.
-Eigen::MatrixXd inputLagFilter(int n, double Ts, double tau) {
-  const double rho = std::exp(-Ts / tau), c = (1.0 - rho) * tau / Ts;
+// sample instants, mean over period i (1 - c) u_i + c z_i, rho = exp(-Ts / tau), c = 1 - share
+// (`share` the loop's own mean share of a new command over its period, fitAttitudeLag; 0: the
+// exponential's, c = (1 - rho) tau / Ts). Lower triangular, Toeplitz; its rows sum to 1 - c rho^i,
+// the rest being the share of the realised input at the start, which the lag's known sequence carries.
+Eigen::MatrixXd inputLagFilter(int n, double Ts, double tau, double share) {
+  const double rho = std::exp(-Ts / tau), c = share > 0.0 ? 1.0 - share : (1.0 - rho) * tau / Ts;
   Eigen::MatrixXd filter = Eigen::MatrixXd::Zero(n, n);
   for (int i = 0; i < n; ++i) {
     filter(i, i) = 1.0 - c;
@@ -48,7 +49,7 @@ struct AxisModel {
   std::vector<Eigen::MatrixXd> realisedContraction;
 
   AxisModel(int steps, double c, double Ts, double positionWeight, double velocityWeight, double inputWeight,
-            double lagTime) {
+            double lagTime, double lagShare) {
     const int n = steps;
     Mat2 A;
     A << -c, c, -c, c;
@@ -103,7 +104,7 @@ struct AxisModel {
       realisedEnd = endMap;
       realisedNode = nodeMap;
       realisedContraction = contractionMap;
-      filter = inputLagFilter(n, Ts, lagTime);
+      filter = inputLagFilter(n, Ts, lagTime, lagShare);
       const auto lower = filter.triangularView<Eigen::Lower>();
       realisedHq = filter.transpose() * Hq;
       Hq = (realisedHq * lower).eval();
@@ -129,8 +130,9 @@ struct AxisModel {
 
 }  // namespace
 
-PositionMpcModel::PositionMpcModel(double mass, const PositionMpcParams& params, double sampleTime, const Vec3& lagTime)
-    : steps_(horizonSteps(params.horizon, sampleTime)), sampleTime_(sampleTime), lagTime_(lagTime) {
+PositionMpcModel::PositionMpcModel(double mass, const PositionMpcParams& params, double sampleTime, const Vec3& lagTime,
+                                   double lagShare)
+    : steps_(horizonSteps(params.horizon, sampleTime)), sampleTime_(sampleTime), lagTime_(lagTime), lagShare_(lagShare) {
   const int n = size();
   const double c = params.k1 / mass;
   const Eigen::Matrix3d I3 = Eigen::Matrix3d::Identity();
@@ -177,7 +179,7 @@ PositionMpcModel::PositionMpcModel(double mass, const PositionMpcParams& params,
   nodeFree_ = Eigen::MatrixXd::Zero(9 * steps_, 6);
   contractionMapWhite_.assign(steps_ + 1, Eigen::MatrixXd::Zero(6, n));
   for (int axis = 0; axis < 3; ++axis) {
-    AxisModel part(steps_, c, Ts, params.Q(axis), params.Q(3 + axis), params.S(axis), lagTime(axis));
+    AxisModel part(steps_, c, Ts, params.Q(axis), params.Q(3 + axis), params.S(axis), lagTime(axis), lagShare);
     const std::pair<Eigen::MatrixXd*, const Eigen::MatrixXd*> maps[] = {
         {&T_, &part.T},           {&whiteLinear_, &part.whiteLinear}, {&endFree_, &part.endFree},
         {&endMapWhite_, &part.endMapWhite}, {&nodeFree_, &part.nodeFree}};

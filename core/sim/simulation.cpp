@@ -80,8 +80,8 @@ void Simulation::rebuildControllers() {
 void Simulation::identifyAttitudeLag() {
   // Only the Filtered model uses it: one attitude solve (about 0.1 ms) at each change.
   if (scenario_.positionMpc.lagModel != LagModel::Filtered) return;
-  positionMpc_->setAttitudeLagTime(attitudeLagTime(controllerVehicle_, scenario_.attitudeMpc, scenario_.sampleTime,
-                                                   kLagIdentificationTilt));
+  const AttitudeLagFit fit = fitAttitudeLag(controllerVehicle_, scenario_.attitudeMpc, scenario_.sampleTime, kLagIdentificationTilt);
+  positionMpc_->setAttitudeLagTime(fit.time, fit.periodShare);
 }
 
 void Simulation::setSolverOptions(const SolverOptions& position, const SolverOptions& attitude) {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "core/control/attitude_lag.hpp"
@@ -261,4 +262,20 @@ TEST(AttitudeLag, TheIdentifiedLagIsTheFractionOfAStepLeftAfterOneSample) {
   VehicleParams heavy = vehicle;
   heavy.inertia *= 10.0;
   EXPECT_GT(attitudeLagTime(heavy, params, 0.1, 0.08), 1.5 * tau);
+}
+
+TEST(AttitudeLag, ANewCommandsMeanShareOverItsPeriodIsTheLoopsNotTheExponentials) {
+  // The loop builds its rate up before it turns the thrust (the share grows about as t^2): over the
+  // step's own period it realises about a quarter of the step on average, where the first-order
+  // lag that is as far along at the next sample has 1 - (1 - rho) tau / Ts, about 0.42.
+  const VehicleParams vehicle;
+  const AttitudeMpcParams params;
+  const AttitudeLagFit fit = fitAttitudeLag(vehicle, params, 0.1, 0.08);
+  EXPECT_EQ(fit.time, attitudeLagTime(vehicle, params, 0.1, 0.08));
+  const double rho = std::exp(-0.1 / fit.time), exponential = 1.0 - (1.0 - rho) * fit.time / 0.1;
+  EXPECT_GT(exponential, 0.38);
+  EXPECT_GT(fit.periodShare, 0.15);
+  EXPECT_LT(fit.periodShare, 0.3);
+  // Below the end of the period's share, as a mean of a share growing from zero must be.
+  EXPECT_LT(fit.periodShare, 1.0 - rho);
 }

@@ -304,6 +304,24 @@ TEST(MissionImport, BuildingOnThePathUnderTheCommandSlewIsFlownRoundCollisionFre
   EXPECT_TRUE(summary.arrived) << summary.finalDistanceToGoal;
 }
 
+// The same under the defaults-to-be, lag_model "filtered" and command_slew "attitude": the margin
+// kept less 2 mm, as with today's defaults. Riding the wall at the margin, the plan turns its command
+// away while the last one still pushes the vehicle in; the loop realises about a quarter of a new
+// command over its first period, the exponential lag 0.42, so the plan expected to stop sooner and
+// the vehicle kept 3.27 cm (docs/continuous-path.md, "Sixth pass").
+TEST(MissionImport, BuildingOnThePathUnderTheCandidateDefaultsKeepsTheMargin) {
+  MissionImport m = importMissionFile(fixture("building-on-the-path.plan"));
+  ASSERT_TRUE(m.ok) << m.error;
+  m.scenario.positionMpc.lagModel = LagModel::Filtered;
+  m.scenario.positionMpc.commandSlew = CommandSlew::Attitude;
+  Simulation sim(m.scenario);
+  sim.runToEnd();
+  const RunSummary summary = summarizeRun(m.scenario, sim.records(), sim.wallSeconds());
+  EXPECT_FALSE(summary.collision);
+  EXPECT_GT(summary.minClearancePerObstacle[0], m.scenario.positionMpc.safetyMargin - 2e-3);
+  EXPECT_TRUE(summary.arrived) << summary.finalDistanceToGoal;
+}
+
 // A waypoint file has no speed: the import option's, by default ArduPilot's WPNAV_SPEED (5 m/s).
 TEST(MissionImport, WaypointFileSpeedIsTheImportOption) {
   EXPECT_EQ(importMissionFile(fixture("mission.waypoints")).scenario.reference.speed, 5.0);
