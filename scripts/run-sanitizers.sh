@@ -39,9 +39,9 @@ if want asan; then
   # a wall-clock budget (0.25 s, core/control/position_mpc.cpp): 5-10x slower under ASan it is cut short
   # and differs by ~2e-2 > 1e-3. A timing effect, not a memory error, hence left out here. So is
   # the 200-run GNSS study (12 s here, over its 120 s under ASan, and its slowest solves would meet
-  # that budget and fly otherwise), and the 400-run RTK study (13 s here, minutes under ASan: 400
+  # that budget and fly otherwise), and the 400-run RTK studies (13 s here, minutes under ASan: 400
   # flights of the code one flight covers); the estimator they exercise is flown by the other flight tests.
-  exclude=(-E "${MPC_ASAN_EXCLUDE-FiniteDifferenceOptionComputesTheSameSolutionTheSlowWay|GnssStudyOfTwoHundredRunsMeetsItsTargets|RtkStudyOfFourHundredRunsEndsWithinFiveCentimetres}")
+  exclude=(-E "${MPC_ASAN_EXCLUDE-FiniteDifferenceOptionComputesTheSameSolutionTheSlowWay|GnssStudyOfTwoHundredRunsMeetsItsTargets|RtkStudyOfFourHundredRunsEndsWithinFiveCentimetres|RtkStudyUnderTheCandidateDefaultsEndsWithinFiveCentimetres}")
   [ -z "${MPC_ASAN_EXCLUDE-x}" ] && exclude=()
   ctest --preset asan --parallel "$jobs" --timeout 900 "${exclude[@]}" || status=1
 fi

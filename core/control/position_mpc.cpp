@@ -319,6 +319,11 @@ void PositionMpc::contractionBookkeeping(Sample& s, const Vec6& X) {
   pb.remaining = s.Pp - periodStep_;
   pb.bound = s.result.L1Bound;
   pb.contractionActive = released_ == ContractionRelease::Held;
+  // Filtered: at a period's last sample the end state is one period ahead, and the command reaches
+  // it only by the loop's mean share over its first period (a quarter): the contraction asked of
+  // the (noisy) state there is met by the period's largest kick, which the loop realises late
+  // (docs/continuous-path.md, "Sixth pass"). Out of the control's reach: released as such.
+  if (pb.contractionActive && pb.remaining == 1 && !model_.lagTime().isZero(0.0)) release(ContractionRelease::NoControl);
   pb.contractionOffset = s.offsets[pb.remaining];
   if (s.haveLag) pb.contractionOffset.noalias() += lagMaps().contraction[pb.remaining] * s.lag;
   if (s.filtered.feedForwardLag.size() > 0) pb.contractionOffset += filteredContraction(s.filtered, pb.remaining);

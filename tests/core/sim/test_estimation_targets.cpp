@@ -51,6 +51,25 @@ TEST(EstimationTargets, RtkStudyOfFourHundredRunsEndsWithinFiveCentimetres) {
   EXPECT_LE(stats.finalErrorP95, 0.05);
 }
 
+// The same study under the defaults-to-be, lag_model "filtered" and command_slew "attitude", on seeds
+// 1-400 and 5001-5400. With the loop's own first-period share in the filter (a quarter of a new
+// command) a contraction asked at a period's last sample was met by a kick the loop realised late,
+// on the estimate's noise: 4.88 and 5.16 cm (docs/continuous-path.md, "Sixth pass").
+TEST(EstimationTargets, RtkStudyUnderTheCandidateDefaultsEndsWithinFiveCentimetres) {
+  Scenario s = paperScenario();
+  applySensorPreset(s.sensors, SensorPreset::Rtk);
+  s.positionMpc.lagModel = LagModel::Filtered;
+  s.positionMpc.commandSlew = CommandSlew::Attitude;
+  for (int first : {1, 5001}) {
+    SCOPED_TRACE(first);
+    MonteCarloTally tally;
+    for (int seed = first; seed < first + 400; ++seed) tally.add(flySeed(s, seed));
+    const MonteCarloStats stats = tally.stats();
+    EXPECT_EQ(stats.collision.successes, 0);
+    EXPECT_LE(stats.finalErrorP95, 0.05);
+  }
+}
+
 // PX4's GNSS figures with collision_risk 0.01, the study itself on seeds 1-200: at most 4
 // of 200 collide, the vehicle stays with its path (max error p99 <= 2 m) and ends within 1 m
 // (p95). Seeds picked because they failed once stopped being a test when the filter changed (a
