@@ -4,7 +4,7 @@
 // and none diverging.
 //
 // Flown with position_mpc.lag_model "filtered" and command_slew "attitude", the defaults-to-be
-// (docs/continuous-path.md, "Fifth pass": 0 of 520 draws over 13 seeds collide or diverge). With the
+// (docs/continuous-path.md, "Sixth pass": 2 of 520 draws over 13 seeds collide, none diverges). With the
 // present defaults, "decaying" and no slew, 2 of these 40 collide (before main 59fb06f 4 collided
 // and 1 diverged), so the test fails with them. MPC_RANDOM_SETTINGS_SEED, _COUNT, _LAG
 // (none/held/decaying/filtered) and _SLEW (none/attitude) fly others, _DUMP=DIR saves each failing
