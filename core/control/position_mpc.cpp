@@ -63,13 +63,16 @@ constexpr double kRecoverySlew = 2.5;
 
 }  // namespace
 
-PositionMpc::PositionMpc(const VehicleParams& vehicle, const PositionMpcParams& params, double sampleTime)
+PositionMpc::PositionMpc(const VehicleParams& vehicle, const PositionMpcParams& params, double sampleTime,
+                         double attitudeLagTime, double attitudeLagShare)
     : vehicle_(vehicle),
       params_(params),
       sampleTime_(sampleTime),
-      model_(vehicle.mass, params, sampleTime),  // no attitude lag known yet (setAttitudeLagTime)
+      model_(vehicle.mass, params, sampleTime, filteredLagTime(params, attitudeLagTime), attitudeLagShare),
       problem_(std::make_unique<Problem>()),
       sqp_(std::make_unique<PositionSqp>()) {
+  attitudeLagTime_ = attitudeLagTime;
+  attitudeLagShare_ = attitudeLagShare;
   reset();
 }
 
@@ -94,7 +97,7 @@ Eigen::VectorXd PositionMpc::lastConstraints(const Eigen::VectorXd& w, Eigen::Ma
 
 void PositionMpc::setParams(const PositionMpcParams& params) {
   params_ = params;
-  model_ = PositionMpcModel(vehicle_.mass, params_, sampleTime_, modelLagTime(), modelLagTime().isZero(0.0) ? 0.0 : attitudeLagShare_);
+  model_ = PositionMpcModel(vehicle_.mass, params_, sampleTime_, modelLagTime(), attitudeLagShare_);
   lagMaps_.valid = false;
   residualMaps_.valid = false;
   disturbanceMaps_.valid = false;

@@ -22,6 +22,11 @@ AxisEntries axisEntries(Eigen::MatrixXd& full, int axis) {
                      Eigen::Stride<Eigen::Dynamic, 3>(3 * rows, 3));
 }
 
+// c below: the weight of the realised input at a period's start in that period's mean.
+double lagStartWeight(double Ts, double tau, double share) {
+  return share > 0.0 ? 1.0 - share : (1.0 - std::exp(-Ts / tau)) * tau / Ts;
+}
+
 // The realised input of a first-order lag with time constant tau, averaged over each period, as
 // a map of the commands from a realised input of zero: z_{i+1} = rho z_i + (1 - rho) u_i at the
 // sample instants, mean over period i (1 - c) u_i + c z_i, rho = exp(-Ts / tau), c = 1 - share
@@ -29,7 +34,7 @@ AxisEntries axisEntries(Eigen::MatrixXd& full, int axis) {
 // exponential's, c = (1 - rho) tau / Ts). Lower triangular, Toeplitz; its rows sum to 1 - c rho^i,
 // the rest being the share of the realised input at the start, which the lag's known sequence carries.
 Eigen::MatrixXd inputLagFilter(int n, double Ts, double tau, double share) {
-  const double rho = std::exp(-Ts / tau), c = share > 0.0 ? 1.0 - share : (1.0 - rho) * tau / Ts;
+  const double rho = std::exp(-Ts / tau), c = lagStartWeight(Ts, tau, share);
   Eigen::MatrixXd filter = Eigen::MatrixXd::Zero(n, n);
   for (int i = 0; i < n; ++i) {
     filter(i, i) = 1.0 - c;
@@ -201,6 +206,8 @@ PositionMpcModel::PositionMpcModel(double mass, const PositionMpcParams& params,
     kept.realisedContraction = std::move(part.realisedContraction);
     kept.filter = std::move(part.filter);
   }
+  commandChangesWhite_ = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 3; i < n; ++i) commandChangesWhite_.row(i) = T_.row(i) - T_.row(i - 3);
 }
 
 void PositionMpcModel::prepareQuadratureNodes() {
@@ -252,19 +259,26 @@ void PositionMpcModel::addPeriodOffsetTerm(int period, const Vec6& offset, Eigen
 }
 
 Vec6 PositionMpcModel::contractionResponse(int remaining, const Eigen::VectorXd& U) const {
-  const Eigen::VectorXd realised = lagTime_.isZero(0.0) ? U : realisedInputs(U);
+  const Eigen::VectorXd realised = lagTime_.isZero(0.0) ? U : realisedInputs(U, remaining);
   Vec6 X = Vec6::Zero();
   for (int i = 0; i < remaining; ++i) X = Ad_ * X + Bd_ * realised.segment<3>(3 * i);
   return X;
 }
 
-Eigen::VectorXd PositionMpcModel::realisedInputs(const Eigen::VectorXd& U) const {
-  Eigen::VectorXd out = U, part(steps_);
+Eigen::VectorXd PositionMpcModel::realisedInputs(const Eigen::VectorXd& U, int periods) const {
+  // The filter's own recursion (inputLagFilter): O(Pp) a call where its dense product was O(Pp^2),
+  // and the contraction check calls it at every evaluation.
+  const int count = std::min(periods, steps_);
+  Eigen::VectorXd out = U;
   for (int axis = 0; axis < 3; ++axis) {
-    if (axes_[axis].filter.size() == 0) continue;
-    for (int c = 0; c < steps_; ++c) part(c) = U(3 * c + axis);
-    part = (axes_[axis].filter * part).eval();
-    for (int c = 0; c < steps_; ++c) out(3 * c + axis) = part(c);
+    if (!(lagTime_(axis) > 0.0)) continue;
+    const double rho = std::exp(-sampleTime_ / lagTime_(axis)), c = lagStartWeight(sampleTime_, lagTime_(axis), lagShare_);
+    double z = 0.0;
+    for (int i = 0; i < count; ++i) {
+      const double u = U(3 * i + axis);
+      out(3 * i + axis) = (1.0 - c) * u + c * z;
+      z = rho * z + (1.0 - rho) * u;
+    }
   }
   return out;
 }

@@ -67,21 +67,21 @@ void Simulation::rebuildControllers() {
   // Model error reaches the controllers only; the plant integrates scenario_.vehicle.
   Rng modelRng(scenario_.environment.seedValue(), RandomStream::ModelError);
   controllerVehicle_ = mpc::controllerVehicle(scenario_.vehicle, scenario_.modelError, modelRng);
-  positionMpc_ = std::make_unique<PositionMpc>(controllerVehicle_, scenario_.positionMpc, scenario_.sampleTime);
+  const AttitudeLagFit lag = identifiedAttitudeLag();
+  positionMpc_ = std::make_unique<PositionMpc>(controllerVehicle_, scenario_.positionMpc, scenario_.sampleTime, lag.time,
+                                               lag.periodShare);
   attitudeMpc_ = std::make_unique<AttitudeMpc>(controllerVehicle_, scenario_.attitudeMpc, scenario_.sampleTime);
   positionMpc_->setSolverOptions(positionOptions_);
   attitudeMpc_->setSolverOptions(attitudeOptions_);
   positionMpc_->setLagDecayRate(scenario_.attitudeMpc.lambda);
-  identifyAttitudeLag();
   positionMpc_->setAttitudeTurn(attitudeTurnPerPeriod(controllerVehicle_, scenario_.attitudeMpc, scenario_.sampleTime));
   positionMpc_->setWorld(worldLimits(scenario_));
 }
 
-void Simulation::identifyAttitudeLag() {
+AttitudeLagFit Simulation::identifiedAttitudeLag() const {
   // Only the Filtered model uses it: one attitude solve (about 0.1 ms) at each change.
-  if (scenario_.positionMpc.lagModel != LagModel::Filtered) return;
-  const AttitudeLagFit fit = fitAttitudeLag(controllerVehicle_, scenario_.attitudeMpc, scenario_.sampleTime, kLagIdentificationTilt);
-  positionMpc_->setAttitudeLagTime(fit.time, fit.periodShare);
+  if (scenario_.positionMpc.lagModel != LagModel::Filtered) return {};
+  return fitAttitudeLag(controllerVehicle_, scenario_.attitudeMpc, scenario_.sampleTime, kLagIdentificationTilt);
 }
 
 void Simulation::setSolverOptions(const SolverOptions& position, const SolverOptions& attitude) {
@@ -347,7 +347,10 @@ ApplyResult Simulation::applyScenario(const Scenario& next) {
   if (position) positionMpc_->setParams(scenario_.positionMpc);
   if (attitude) attitudeMpc_->setParams(scenario_.attitudeMpc);
   if (attitude) positionMpc_->setLagDecayRate(scenario_.attitudeMpc.lambda);
-  if (attitude || position) identifyAttitudeLag();
+  if (attitude || position) {
+    const AttitudeLagFit lag = identifiedAttitudeLag();
+    positionMpc_->setAttitudeLagTime(lag.time, lag.periodShare);
+  }
   positionMpc_->setWorld(worldLimits(scenario_));
   result.outcome = ApplyResult::Outcome::Live;
   return result;
