@@ -64,14 +64,15 @@ constexpr double kRecoverySlew = 2.5;
 }  // namespace
 
 PositionMpc::PositionMpc(const VehicleParams& vehicle, const PositionMpcParams& params, double sampleTime,
-                         double attitudeLagTime)
+                         double attitudeLagTime, double attitudeLagShare)
     : vehicle_(vehicle),
       params_(params),
       sampleTime_(sampleTime),
-      model_(vehicle.mass, params, sampleTime, filteredLagTime(params, attitudeLagTime)),
+      model_(vehicle.mass, params, sampleTime, filteredLagTime(params, attitudeLagTime), attitudeLagShare),
       problem_(std::make_unique<Problem>()),
       sqp_(std::make_unique<PositionSqp>()) {
   attitudeLagTime_ = attitudeLagTime;
+  attitudeLagShare_ = attitudeLagShare;
   reset();
 }
 
@@ -96,7 +97,7 @@ Eigen::VectorXd PositionMpc::lastConstraints(const Eigen::VectorXd& w, Eigen::Ma
 
 void PositionMpc::setParams(const PositionMpcParams& params) {
   params_ = params;
-  model_ = PositionMpcModel(vehicle_.mass, params_, sampleTime_, modelLagTime());
+  model_ = PositionMpcModel(vehicle_.mass, params_, sampleTime_, modelLagTime(), attitudeLagShare_);
   lagMaps_.valid = false;
   residualMaps_.valid = false;
   disturbanceMaps_.valid = false;
@@ -329,6 +330,11 @@ void PositionMpc::contractionBookkeeping(Sample& s, const Vec6& X) {
   pb.remaining = s.Pp - periodStep_;
   pb.bound = s.result.L1Bound;
   pb.contractionActive = released_ == ContractionRelease::Held;
+  // Filtered: at a period's last sample the end state is one period ahead, and the command reaches
+  // it only by the loop's mean share over its first period (a quarter): the contraction asked of
+  // the (noisy) state there is met by the period's largest kick, which the loop realises late
+  // (docs/continuous-path.md, "Sixth pass"). Out of the control's reach: released as such.
+  if (pb.contractionActive && pb.remaining == 1 && !model_.lagTime().isZero(0.0)) release(ContractionRelease::NoControl);
   pb.contractionOffset = s.offsets[pb.remaining];
   if (s.haveLag) pb.contractionOffset.noalias() += lagMaps().contraction[pb.remaining] * s.lag;
   if (s.filtered.feedForwardLag.size() > 0) pb.contractionOffset += filteredContraction(s.filtered, pb.remaining);

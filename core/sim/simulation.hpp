@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/control/attitude_lag.hpp"
 #include "core/plant/environment.hpp"
 #include "core/plant/imu.hpp"
 #include "core/control/reference.hpp"
@@ -101,7 +102,7 @@ class Simulation {
   // that a run ends as a failure (tests/core/sim/test_apply_scenario.cpp).
   friend struct SimulationFaultInjection;
   void rebuildControllers();
-  double identifiedAttitudeLag() const;  // the Filtered lag model's time constant (0: not Filtered)
+  AttitudeLagFit identifiedAttitudeLag() const;  // the Filtered lag model's time and share (0: not Filtered)
   void replaceObstacles(const std::vector<Obstacle>& obstacles);
   void updateDetections();
   void moveObstacles();
