@@ -1,9 +1,10 @@
 // The attitude loop's lag as the position MPC's predictions see it: the lag time of the
 // filtered model, and the maps of a known input sequence (the measured lag d of eq. (7), held or
 // decaying, and the disturbance estimate) composed over the periods, cached until the settings
-// change.
+// change; and each sample's exogenous offsets, which those sequences feed.
 #include "core/control/position_mpc.hpp"
 #include "core/control/position_mpc_problem.hpp"
+#include "core/control/position_mpc_sample.hpp"
 
 #include <cmath>
 #include <utility>
@@ -119,6 +120,82 @@ const PositionMpc::LagMaps& PositionMpc::residualMaps() {
   residualMaps_.factors = decayFactors(model_.steps(), lagDecayRate_, sampleTime_);
   composeMaps(residualMaps_, false);
   return residualMaps_;
+}
+
+void PositionMpc::exogenousOffsets(Sample& s, double t, const PolylineReference& reference, const Vec3& lag) {
+  const int n = s.n, Pp = s.Pp;
+  const double Ts = sampleTime_;
+  Problem& pb = *problem_;
+  // Where the reference velocity changes within the horizon by more than the feed-forward m a_d
+  // (taken at each sample and held over its period) accounts for, the error state jumps by
+  // [0; -(m/k1) dvd]: a known exogenous input of the model (the v-dot-d of eq. 7), so the plan
+  // anticipates it. Jumps are placed at the sample that follows them. For the constant profile
+  // these are its corners and its stop; for the smooth one they are the feed-forward's
+  // second-order residual.
+  s.offsets.assign(Pp + 1, Vec6::Zero());
+  Vec6 firstJump = Vec6::Zero();
+  {
+    ReferenceSample previous = reference.at(t);
+    for (int i = 1; i <= Pp; ++i) {
+      const ReferenceSample next = reference.at(t + i * Ts);
+      Vec6 jump = Vec6::Zero();
+      jump.tail<3>() = -(vehicle_.mass / params_.k1) * (next.velocity - previous.velocity - Ts * previous.acceleration);
+      s.anyOffset = s.anyOffset || !jump.isZero(0.0);
+      if (i == 1) firstJump = jump;
+      s.offsets[i] = model_.Ad() * s.offsets[i - 1] + jump;
+      previous = next;
+    }
+  }
+  s.linear = Eigen::VectorXd::Zero(n);
+  pb.endOffsets = Eigen::VectorXd::Zero(3 * Pp);
+  pb.nodeOffsets = Eigen::VectorXd::Zero(9 * Pp);
+  if (s.anyOffset) {
+    for (int i = 0; i < Pp; ++i) {
+      if (!s.offsets[i].isZero(0.0)) model_.addPeriodOffsetTerm(i, s.offsets[i], s.linear);
+      pb.endOffsets.segment<3>(3 * i) = s.offsets[i + 1].head<3>();
+      for (int q = 0; q < 3 && pb.mode == AvoidanceMode::Penalty; ++q) {
+        const double tau = model_.nodeTimes()[3 * i + q] - i * Ts;
+        pb.nodeOffsets.segment<3>(3 * (3 * i + q)) = ((Mat6::Identity() + model_.A() * tau) * s.offsets[i]).head<3>();
+      }
+    }
+  }
+  // The attitude lag enters the error model as an input beside u: X' = A X + B (u + d). As a known
+  // sequence D it shifts every predicted state by the maps of U applied to D, and the tracking
+  // part of the cost (not the S-term, which weighs u alone) couples U to it.
+  s.firstOffset = firstJump;
+  // Filtered: the known sequence is the filter's own state, fading as the filter takes over from it
+  // (the commands' own lag is in the model's maps); the feed-forward's lag and what the filter
+  // misses of the measured realised input are known sequences of their own (filteredStart).
+  Vec3 known = lag;
+  const bool lagged = !model_.lagTime().isZero(0.0);
+  if (lagged) {
+    s.filtered = filteredStart(t, reference, lag);
+    if (lag.allFinite()) known.head<2>() = s.filtered.start.head<2>();
+    addFilteredTerms(s.filtered, s.linear, s.firstOffset);
+    s.anyOffset = true;
+  }
+  s.haveLag = params_.lagModel != LagModel::None && known.allFinite() && !known.isZero(0.0);
+  if (s.haveLag) {
+    const LagMaps& maps = lagMaps();
+    s.lag = known;
+    s.linear.noalias() += maps.cost * known;
+    pb.endOffsets.noalias() += maps.end * known;
+    // The quadrature nodes' positions enter the penalty terms only.
+    if (pb.mode == AvoidanceMode::Penalty) pb.nodeOffsets.noalias() += maps.node * known;
+    s.firstOffset.noalias() += maps.factors(0) * (model_.Bd() * known);
+    s.anyOffset = true;
+  }
+  // A disturbance estimate enters the same way, held over the horizon.
+  if (s.haveDisturbance) {
+    const LagMaps& maps = disturbanceMaps();
+    s.linear.noalias() += maps.cost * s.disturbance;
+    pb.endOffsets.noalias() += maps.end * s.disturbance;
+    if (pb.mode == AvoidanceMode::Penalty) pb.nodeOffsets.noalias() += maps.node * s.disturbance;
+    s.firstOffset.noalias() += model_.Bd() * s.disturbance;
+    s.anyOffset = true;
+  }
+  pb.linearTerm.noalias() = model_.whiteLinear() * pb.X0;
+  if (s.anyOffset) pb.linearTerm += model_.whiteningTransposedTimes(s.linear);
 }
 
 }  // namespace mpc
