@@ -52,6 +52,15 @@ constexpr int kMaxRounds = 8;
 constexpr double kInsideTolerance = 0.005;
 // Bounds within this distance of being active in a candidate plan enter the problem.
 constexpr double kBoundBand = 1.0;
+// Filtered: the elastic SQP's stopping step. Its programmes there creep at a ratio of about 0.8
+// once the active set has settled (the augmentation that makes the Hessian positive definite
+// stiffens the elastic rows), 20 programmes short of 1e-6, and SLSQP took over at full rank
+// (40 ms); the miss no longer moves by then (docs/continuous-path.md, "Eighth pass").
+constexpr double kFilteredElasticStep = 1e-3;
+// Filtered: after a round that missed slew or bound rows, the slew rows whose change its plan
+// takes to a quarter of the slew or more (a band of 3/4, as kSlewBand), and the bound rows within
+// kBoundBand, join the problem.
+constexpr double kFilteredSlewBand = 0.75;
 // While the vehicle is inside an inflated obstacle, the first control moves at most this far from
 // the one applied at the last sample (per axis). Inside, the problem's solution is not continuous
 // in the estimate (there is more than one way out, and a fix moves the estimate by centimetres to
@@ -409,6 +418,8 @@ void PositionMpc::slsqpRounds(Sample& s) {
   const int runCap = options_.algorithm == NloptAlgorithm::Slsqp ? kMaxEvaluationsPerRun : maxEvaluations;
   const auto solveStart = std::chrono::steady_clock::now();
   const bool reduce = options_.subspaceReduction && !s.penalty;
+  const bool filteredLag = !model_.lagTime().isZero(0.0);
+  s.lastResort = !pb.slew.array().isFinite().any();
   std::vector<double> tolerances;
 
   // One NLopt run on `variables` (y over the subspace, else w) for the problem's m constraints.
@@ -450,10 +461,13 @@ void PositionMpc::slsqpRounds(Sample& s) {
     if (useSubspace && options_.positionSqp && !options_.finiteDifferenceGradients &&
         options_.algorithm == NloptAlgorithm::Slsqp) {
       Eigen::VectorXd y = variables;
+      sqp_->setColumnwiseSchur(filteredLag);
+      sqp_->setElasticStepTolerance(filteredLag ? kFilteredElasticStep : PositionSqp::kElasticStepTolerance);
       const PositionSqpOutcome outcome = sqp_->solve(pb, y);
       pb.evaluations += outcome.evaluations;
       if (outcome.solved || outcome.infeasible || outcome.betterStart) variables = y;
       fast = outcome.solved || outcome.infeasible;
+      s.sqpInfeasible = outcome.infeasible;
       if (fast) s.code = NLOPT_SUCCESS;
     }
     if (!fast) runNlopt(variables, useSubspace, m);
@@ -462,12 +476,28 @@ void PositionMpc::slsqpRounds(Sample& s) {
     x = model_.unwhiten(w);
   };
 
+  auto addNearRows = [&](const Eigen::VectorXd& x) {
+    pb.addNearSlewRows(x, kFilteredSlewBand);
+    for (int i = 0; i < n; ++i)
+      for (const bool upper : {true, false}) {
+        if (upper ? x(i) <= pb.upper(i) - kBoundBand : x(i) >= pb.lower(i) + kBoundBand) continue;
+        if (std::none_of(pb.boundRows.begin(), pb.boundRows.end(),
+                         [&](const BoundRow& b) { return b.index == i && b.upper == upper && !b.slew; }))
+          pb.boundRows.push_back({i, upper});
+      }
+  };
+
   // Solves from plan `x` (in U), growing the problem by whatever the solution violates that was
   // left out, at most kMaxRounds times; with the SQP, from within the bounds (docs/controllers.md).
   auto solveFrom = [&](Eigen::VectorXd& x) {
     for (int round = 0; round < kMaxRounds && pb.solverCalls < maxEvaluations; ++round) {
+      s.sqpInfeasible = false;
       runOnce(x);
       if (!x.allFinite()) return;
+      // Filtered: a problem shown to have no solution keeps none as it grows; while a remedy is
+      // left (the contraction's release, the wider slew), the rounds stop here and it is taken
+      // (docs/continuous-path.md, "Eighth pass").
+      if (s.sqpInfeasible && filteredLag && (pb.contractionActive || !s.lastResort)) return;
       std::vector<CheckPoint> missedChecks;
       std::vector<BoundRow> missedBounds;
       if (s.constrained) pb.maxObstacleViolation(x, &missedChecks);
@@ -475,6 +505,10 @@ void PositionMpc::slsqpRounds(Sample& s) {
       if (missedChecks.empty() && missedBounds.empty()) return;
       pb.checks.insert(pb.checks.end(), missedChecks.begin(), missedChecks.end());
       pb.boundRows.insert(pb.boundRows.end(), missedBounds.begin(), missedBounds.end());
+      // Filtered: a plan pushed out of its slew and bounds leaves them a few rows a round (a second
+      // sample's plan from the first's command at its bounds: 11, 25, 70, 129 rows); the rows it
+      // comes near join with those it missed.
+      if (filteredLag && !missedBounds.empty()) addNearRows(x);
       if (reduce && options_.positionSqp && !missedBounds.empty()) x = clampToBounds(pb, x);
     }
   };
@@ -500,6 +534,7 @@ void PositionMpc::slsqpRounds(Sample& s) {
     if (!U.allFinite()) U = s.warm;
     solveFrom(U);
   }
+  s.lastResort = true;  // what obstaclesWithinWiderSlew solves is within the wider slew
   if (s.constrained && !obstaclesWithinWiderSlew(U, s.warm, solveFrom, releasing ? &before : nullptr) && releasing) {
     released_ = before;
     pb.contractionActive = true;

@@ -32,6 +32,8 @@ struct PositionMpc::Sample {
   bool solved = false;
   nlopt_result code = NLOPT_SUCCESS;
   int nloptRuns = 0;  // runs the SQP fast path left to NLopt
+  bool sqpInfeasible = false;  // the last run's SQP showed that no plan meets the constraints
+  bool lastResort = false;     // no remedy left for an infeasible problem (the slew widened or none)
 };
 
 }  // namespace mpc

@@ -48,9 +48,6 @@ constexpr double kElasticWeights[] = {1e4, 1e6, 1e8};
 // problem's falls to a hundredth), and exceed a rounding error.
 constexpr double kElasticPersistence = 0.1;
 constexpr double kElasticFloor = 1e-7;
-// The elastic run stops when its step is this small (y units): its answer is a best effort, and
-// centimetres of plan are worth nothing once the violation no longer moves.
-constexpr double kElasticStepTolerance = 1e-6;
 
 }  // namespace
 
@@ -128,7 +125,20 @@ bool PositionSqp::factorise(const PositionMpc::Problem& problem) {
   return llt_.info() == Eigen::Success;
 }
 
+void PositionSqp::needColumn(int j) {
+  if (!columnwise_ || haveColumn_[j]) return;
+  haveColumn_[j] = 1;
+  column_ = llt_.solve(A_.row(j).transpose());
+  G_.col(j).noalias() = A_ * column_;
+}
+
 const Eigen::VectorXd& PositionSqp::activeStep(const Eigen::VectorXd& lambda) {
+  if (columnwise_) {
+    column_.setZero(k_);
+    for (size_t a = 0; a < active_.size(); ++a) column_.noalias() += lambda(static_cast<Eigen::Index>(a)) * A_.row(active_[a]).transpose();
+    step_ = llt_.solve(column_);
+    return step_;
+  }
   step_.setZero(k_);
   for (size_t a = 0; a < active_.size(); ++a) step_.noalias() += lambda(static_cast<Eigen::Index>(a)) * E_.col(active_[a]);
   llt_.matrixU().solveInPlace(step_);
@@ -144,6 +154,7 @@ bool PositionSqp::exchangeDependent(int add) {
   // new constraint for an active one it depends on (Goldfarb and Idnani's dual step: the multiplier
   // of the new constraint grows at the expense of the others by r until the first reaches zero).
   const int w = static_cast<int>(active_.size());
+  needColumn(add);
   rhsW_.resize(w);
   for (int a = 0; a < w; ++a) rhsW_(a) = G_(active_[a], add);
   dependence_ = schur_.solve(rhsW_);
@@ -166,13 +177,19 @@ bool PositionSqp::solveQp(const Eigen::VectorXd& y) {
   // whole active-set search runs on m-sized data. With H = L L', G = E'E for E = L^-1 A', and V_W l
   // = L^-T (E_W l) is formed for the final l only: one triangular solve with m columns, not two.
   p_ = llt_.solve(y);
-  E_ = A_.transpose();
-  llt_.matrixL().solveInPlace(E_);
-  G_.noalias() = E_.transpose() * E_;
+  if (columnwise_) {
+    G_.resize(m_, m_);
+    haveColumn_.assign(m_, 0);
+  } else {
+    E_ = A_.transpose();
+    llt_.matrixL().solveInPlace(E_);
+    G_.noalias() = E_.transpose() * E_;
+  }
   q_.noalias() = A_ * p_;
   slack_ = c_ - q_;  // the linearised constraints at the unconstrained step
   inActive_.assign(m_, 0);
   for (int j : active_) inActive_[j] = 1;
+  for (int j : active_) needColumn(j);
   const int maxChanges = 4 * m_ + 10;
   for (int change = 0; change <= maxChanges; ++change) {
     const int w = static_cast<int>(active_.size());
@@ -222,6 +239,7 @@ bool PositionSqp::solveQp(const Eigen::VectorXd& y) {
     }
     if (add >= 0) {
       if (w > 0 && !elastic_ && !exchangeDependent(add)) return false;
+      needColumn(add);
       active_.push_back(add);
       inActive_[add] = 1;
       continue;
@@ -314,7 +332,7 @@ PositionSqpOutcome PositionSqp::run(PositionMpc::Problem& problem, Eigen::Vector
   for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
     if (!factorise(problem) || !solveQp(y)) return out;
     ++out.iterations;
-    if (elastic_ && d_.lpNorm<Eigen::Infinity>() <= kElasticStepTolerance) {
+    if (elastic_ && d_.lpNorm<Eigen::Infinity>() <= elasticStepTolerance_) {
       out.infeasible = true;  // settled; solve() judges the miss
       return out;
     }

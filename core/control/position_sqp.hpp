@@ -43,6 +43,15 @@ class PositionSqp {
   // Minimises 1/2 |y|^2 over the problem's reduced constraints from y (in: the start; out: the
   // verified solution when solved, unspecified otherwise).
   PositionSqpOutcome solve(PositionMpc::Problem& problem, Eigen::VectorXd& y);
+  // Each programme's Schur complement formed a column at a time, for the constraints that join its
+  // active set only (m |W| k instead of m^2 k): the filtered lag model's long problems, whose
+  // hundred-odd slew and bound rows are mostly inactive. Off, the whole product (bit for bit the
+  // solves before it).
+  void setColumnwiseSchur(bool on) { columnwise_ = on; }
+  // The elastic run stops when its step is this small (y units): its answer is a best effort, and
+  // centimetres of plan are worth nothing once the violation no longer moves.
+  static constexpr double kElasticStepTolerance = 1e-6;
+  void setElasticStepTolerance(double tolerance) { elasticStepTolerance_ = tolerance; }
 
  private:
   // One SQP on the problem as it is (elasticWeight 0), or on its elastic form with that weight on
@@ -67,9 +76,15 @@ class PositionSqp {
   bool exchangeDependent(int add);
   // V_W l = H^-1 A_W' l for the active set's multipliers l.
   const Eigen::VectorXd& activeStep(const Eigen::VectorXd& lambda);
+  // Column j of G = A H^-1 A' (formed on first use when columnwise_).
+  void needColumn(int j);
 
   int m_ = 0, k_ = 0;
   bool elastic_ = false;
+  bool columnwise_ = false;
+  double elasticStepTolerance_ = kElasticStepTolerance;
+  std::vector<char> haveColumn_;
+  Eigen::VectorXd column_;
   Eigen::VectorXd c_, multipliers_, trialValues_, elasticWeights_, constraintSlopes_;  // A d
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> A_;
   std::vector<double> jacobian_;

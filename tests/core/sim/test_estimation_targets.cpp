@@ -118,5 +118,34 @@ TEST(EstimationTargets, GnssSamplesThatRanLongAreSettledWithoutSlsqp) {
   }
 }
 
+// The same study under lag_model filtered and command_slew attitude (the defaults to be): the
+// samples whose solves ran longest (20-50 ms of CPU, main 27f60e7) went to SLSQP after an elastic
+// SQP crept (seed 141 at t = 16.8, 10141 at 15.0) or proved the same problem infeasible round
+// after round while growing it by its missed slew rows (17 at t = 0.1: 367 evaluations, 10173 at
+// 14.8: 481). Now each iterative sample is settled by the SQP, none takes over 300 evaluations
+// (docs/continuous-path.md, "Eighth pass"), and the flights stay clear.
+TEST(EstimationTargets, GnssSamplesThatRanLongUnderFilteredAreSettledWithoutSlsqp) {
+  Scenario s = paperScenario();
+  applySensorPreset(s.sensors, SensorPreset::Gnss);
+  s.positionMpc.collisionRisk = 0.01;
+  s.positionMpc.lagModel = LagModel::Filtered;
+  s.positionMpc.commandSlew = CommandSlew::Attitude;
+  for (int seed : {141, 10141, 17, 10173}) {
+    SCOPED_TRACE(seed);
+    s.environment.seed = static_cast<std::uint64_t>(seed);
+    Simulation sim(s);
+    sim.runToEnd();
+    for (const SampleRecord& r : sim.records()) {
+      if (r.positionEvaluations == 0) continue;
+      EXPECT_TRUE(r.positionFastPath) << "t = " << r.t << " " << toString(r.positionStatus);
+      EXPECT_LE(r.positionEvaluations, 300) << "t = " << r.t;
+    }
+    const RunSummary summary = summarizeRun(s, sim.records(), 0.0);
+    EXPECT_FALSE(summary.collision) << "clearance " << summary.minClearance();
+    EXPECT_LE(summary.maxTrackingError, 2.0);
+    EXPECT_LE(summary.finalTrackingError, 1.0);
+  }
+}
+
 }  // namespace
 }  // namespace mpc
