@@ -43,6 +43,26 @@ AttitudeLagFit fitAttitudeLag(const VehicleParams& vehicle, const AttitudeMpcPar
   fit.time = left >= kSlowest ? -sampleTime / std::log(kSlowest) : -sampleTime / std::log(left);
   const double mean = realisedSum / kSubsteps;
   if (mean > 0.0 && mean < 1.0) fit.periodShare = mean;
+  if (fit.periodShare == 0.0) return fit;
+  // The periods after, Rd held: its rate 0, its acceleration the backward difference.
+  const double rho = std::exp(-sampleTime / fit.time), c = 1.0 - fit.periodShare;
+  Vec3 previousOmegaD = omegaD;
+  for (int k = 1; k <= kOvershootPeriods; ++k) {
+    const Vec3 heldDot = -previousOmegaD / sampleTime;
+    previousOmegaD.setZero();
+    const AttitudeMpcResult next = mpc.solve(state.attitude, state.angularVelocity, Rd, Vec3::Zero(), heldDot);
+    Vec3 applied = next.gamma + vehicle.inertia.cwiseProduct(heldDot);
+    if (!applied.allFinite()) applied.setZero();
+    double sum = 0.0;
+    for (int i = 0; i < kSubsteps; ++i) {
+      state = integratePlant(vehicle, state, hover, applied, h, 1);
+      const double previous = left;
+      left = error(state.attitude);
+      sum += 1.0 - 0.5 * (previous + left);
+    }
+    fit.periodOvershoot[k - 1] = sum / kSubsteps - (1.0 - c * std::pow(rho, k));
+    fit.sampleOvershoot[k - 1] = (1.0 - left) - (1.0 - std::pow(rho, k + 1));
+  }
   return fit;
 }
 

@@ -19,9 +19,17 @@ double attitudeLagTime(const VehicleParams& vehicle, const AttitudeMpcParams& pa
 // that period). The loop builds its rate up first (the share grows about as t^2), so the mean is
 // well below the exponential's 1 - (1 - e^{-Ts/tau}) tau / Ts of the same end share (0 when the
 // step gives none: the exponential's own is then taken).
+// `periodOvershoot[k - 1]` and `sampleOvershoot[k - 1]`, k = 1..kOvershootPeriods: how far the
+// loop is past the filter in the k-th period after the step's own (its mean against the filter's
+// 1 - c rho^k, c = 1 - periodShare) and at that period's end (against 1 - rho^(k + 1)), Rd held,
+// its rate's backward differences as the simulation takes them. The loop's rate feed-forward
+// overshoots a step by a fifth for two periods, which the filter has not (all 0 without a share).
+constexpr int kOvershootPeriods = 2;
 struct AttitudeLagFit {
   double time = 0.0;
   double periodShare = 0.0;
+  double periodOvershoot[kOvershootPeriods] = {};
+  double sampleOvershoot[kOvershootPeriods] = {};
 };
 AttitudeLagFit fitAttitudeLag(const VehicleParams& vehicle, const AttitudeMpcParams& params, double sampleTime, double tilt);
 

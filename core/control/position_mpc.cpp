@@ -119,6 +119,8 @@ void PositionMpc::reset() {
   lastU_.setZero();
   lastFeedForward_.setZero();
   filterState_.setZero();
+  pastSteps_.assign(periodOvershoot_.size(), Vec3::Zero());
+  lastSent_.setZero();
 }
 
 namespace {

@@ -210,6 +210,15 @@ class PositionMpc {
   // first-order lag's own).
   void setAttitudeLagTime(double seconds, double periodShare = 0.0);
   double attitudeLagTime() const { return attitudeLagTime_; }
+  // Filtered: how far the attitude loop is past the filter in the k-th period after a unit step
+  // of the command (its mean, `periodOvershoot[k - 1]`) and at that period's end
+  // (`sampleOvershoot[k - 1]`), fitAttitudeLag's; the steps sent in the last periods then carry
+  // it over the horizon as a known realised sequence (empty: none).
+  void setAttitudeOvershoot(std::vector<double> periodOvershoot, std::vector<double> sampleOvershoot) {
+    periodOvershoot_ = std::move(periodOvershoot);
+    sampleOvershoot_ = std::move(sampleOvershoot);
+    if (pastSteps_.size() != periodOvershoot_.size()) pastSteps_.assign(periodOvershoot_.size(), Vec3::Zero());
+  }
   // How far (rad) the attitude loop turns the thrust in one period (attitudeTurnPerPeriod): each
   // horizontal command of the plan then changes by at most that turn's share of the hover thrust
   // over k1 from one period to the next, the first from the one applied last; infinite or zero:
@@ -316,6 +325,9 @@ class PositionMpc {
   // and overshoot, which no first-order lag has) fades at lambda, as the Decaying model lets d.
   Vec3 lastFeedForward_ = Vec3::Zero();  // sent with the last command
   Vec3 filterState_ = Vec3::Zero();
+  std::vector<double> periodOvershoot_, sampleOvershoot_;
+  std::vector<Vec3> pastSteps_;  // the steps of u + f sent, the last first (setAttitudeOvershoot)
+  Vec3 lastSent_ = Vec3::Zero();  // u + f sent last
   Vec3 feedForward(double t, const PolylineReference& reference) const;
   struct FilteredStart {
     Vec3 start = Vec3::Zero();       // the filter's state: its share fades at 1 / lag time

@@ -39,7 +39,15 @@ PositionMpc::FilteredStart PositionMpc::filteredStart(double t, const PolylineRe
   for (int i = 0; i < Pp; ++i) ahead.segment<3>(3 * i) = feedForward(t + i * sampleTime_, reference);
   f.feedForwardLag = model_.realisedInputs(ahead) - ahead;
   f.start.head<2>() = filterState_.head<2>();
-  if (lag.allFinite()) f.residual.head<2>() = (lastU_ + lag + lastFeedForward_ - filterState_).head<2>();
+  // The loop's overshoot of the steps sent in the last periods, which the filter has not: known
+  // over the horizon's first periods, and the part of the measured residual it accounts for.
+  Vec3 explained = Vec3::Zero();
+  for (size_t m = 0; m < pastSteps_.size(); ++m) {
+    if (m > 0) explained += sampleOvershoot_[m - 1] * pastSteps_[m];
+    for (size_t i = 0; m + i < periodOvershoot_.size() && static_cast<int>(i) < Pp; ++i)
+      f.feedForwardLag.segment<2>(3 * static_cast<int>(i)) += periodOvershoot_[m + i] * pastSteps_[m].head<2>();
+  }
+  if (lag.allFinite()) f.residual.head<2>() = (lastU_ + lag + lastFeedForward_ - filterState_ - explained).head<2>();
   return f;
 }
 
@@ -65,6 +73,11 @@ Vec6 PositionMpc::filteredContraction(const FilteredStart& f, int remaining) {
 void PositionMpc::advanceFilter(double t, const PolylineReference& reference, const Vec3& u) {
   // z_{k+1} = rho z_k + (1 - rho) (u_k + f_k): the filter of position_mpc_model.cpp at the samples.
   lastFeedForward_ = feedForward(t, reference);
+  if (!pastSteps_.empty()) {
+    for (size_t m = pastSteps_.size() - 1; m > 0; --m) pastSteps_[m] = pastSteps_[m - 1];
+    pastSteps_[0] = u + lastFeedForward_ - lastSent_;
+  }
+  lastSent_ = u + lastFeedForward_;
   const double rho = std::exp(-sampleTime_ / attitudeLagTime_);
   filterState_.head<2>() = rho * filterState_.head<2>() + (1.0 - rho) * (u + lastFeedForward_).head<2>();
 }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <iterator>
 
 #include "core/control/attitude_lag.hpp"
 #include "core/control/attitude_mpc.hpp"
@@ -74,6 +75,7 @@ void Simulation::rebuildControllers() {
   positionMpc_->setSolverOptions(positionOptions_);
   attitudeMpc_->setSolverOptions(attitudeOptions_);
   positionMpc_->setLagDecayRate(scenario_.attitudeMpc.lambda);
+  setAttitudeOvershoot(lag);
   positionMpc_->setAttitudeTurn(attitudeTurnPerPeriod(controllerVehicle_, scenario_.attitudeMpc, scenario_.sampleTime));
   positionMpc_->setWorld(worldLimits(scenario_));
 }
@@ -82,6 +84,15 @@ AttitudeLagFit Simulation::identifiedAttitudeLag() const {
   // Only the Filtered model uses it: one attitude solve (about 0.1 ms) at each change.
   if (scenario_.positionMpc.lagModel != LagModel::Filtered) return {};
   return fitAttitudeLag(controllerVehicle_, scenario_.attitudeMpc, scenario_.sampleTime, kLagIdentificationTilt);
+}
+
+void Simulation::setAttitudeOvershoot(const AttitudeLagFit& lag) {
+  std::vector<double> period, sample;
+  if (lag.periodShare > 0.0) {
+    period.assign(std::begin(lag.periodOvershoot), std::end(lag.periodOvershoot));
+    sample.assign(std::begin(lag.sampleOvershoot), std::end(lag.sampleOvershoot));
+  }
+  positionMpc_->setAttitudeOvershoot(std::move(period), std::move(sample));
 }
 
 void Simulation::setSolverOptions(const SolverOptions& position, const SolverOptions& attitude) {
@@ -350,6 +361,7 @@ ApplyResult Simulation::applyScenario(const Scenario& next) {
   if (attitude || position) {
     const AttitudeLagFit lag = identifiedAttitudeLag();
     positionMpc_->setAttitudeLagTime(lag.time, lag.periodShare);
+    setAttitudeOvershoot(lag);
   }
   positionMpc_->setWorld(worldLimits(scenario_));
   result.outcome = ApplyResult::Outcome::Live;

@@ -103,6 +103,7 @@ class Simulation {
   friend struct SimulationFaultInjection;
   void rebuildControllers();
   AttitudeLagFit identifiedAttitudeLag() const;  // the Filtered lag model's time and share (0: not Filtered)
+  void setAttitudeOvershoot(const AttitudeLagFit& lag);  // the loop's overshoot of a step, for Filtered
   void replaceObstacles(const std::vector<Obstacle>& obstacles);
   void updateDetections();
   void moveObstacles();

@@ -279,3 +279,20 @@ TEST(AttitudeLag, ANewCommandsMeanShareOverItsPeriodIsTheLoopsNotTheExponentials
   // Below the end of the period's share, as a mean of a share growing from zero must be.
   EXPECT_LT(fit.periodShare, 1.0 - rho);
 }
+
+TEST(AttitudeLag, TheLoopOvershootsAStepForTwoPeriodsWhereTheFilterHasNot) {
+  // The loop's rate feed-forward takes it past the step after the step's own period (the filter,
+  // identified on that period's end, approaches it from below): by about a third of the step over
+  // the next period, a quarter over the one after, and at the next sample by a third; the filter's
+  // 1 - rho^2 there is 0.92 of it.
+  const VehicleParams vehicle;
+  const AttitudeMpcParams params;
+  const AttitudeLagFit fit = fitAttitudeLag(vehicle, params, 0.1, 0.08);
+  EXPECT_GT(fit.periodOvershoot[0], 0.25);
+  EXPECT_LT(fit.periodOvershoot[0], 0.45);
+  EXPECT_GT(fit.periodOvershoot[1], 0.15);
+  EXPECT_LT(fit.periodOvershoot[1], fit.periodOvershoot[0]);
+  EXPECT_GT(fit.sampleOvershoot[0], 0.25);
+  // Without a share (a loop that gives no step within the period) nothing is identified.
+  EXPECT_EQ(AttitudeLagFit{}.periodOvershoot[0], 0.0);
+}

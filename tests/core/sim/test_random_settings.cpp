@@ -4,7 +4,8 @@
 // and none diverging.
 //
 // Flown with position_mpc.lag_model "filtered" and command_slew "attitude", the defaults-to-be
-// (docs/continuous-path.md, "Sixth pass": 2 of 520 draws over 13 seeds collide, none diverges). With the
+// (docs/continuous-path.md, "Eighth pass": 0 of 1240 draws over seeds 20261224 and 1-30 collide, 2 of
+// 1200 over 31-60, none diverges). With the
 // present defaults, "decaying" and no slew, 2 of these 40 collide (before main 59fb06f 4 collided
 // and 1 diverged), so the test fails with them. MPC_RANDOM_SETTINGS_SEED, _COUNT, _LAG
 // (none/held/decaying/filtered) and _SLEW (none/attitude) fly others, _DUMP=DIR saves each failing
@@ -15,6 +16,7 @@
 #include <cstdlib>
 #include <random>
 #include <string>
+#include <utility>
 
 #include "core/io/scenario.hpp"
 #include "core/io/scenario_io.hpp"
@@ -97,6 +99,30 @@ TEST(RandomSettings, EveryDrawKeepsClearOrIsWarnedOfByName) {
     }
   }
   EXPECT_LE(warned, count / 10);
+}
+
+// Three draws that entered an obstacle unwarned under "filtered" + "attitude" (seed 3 no. 37 the
+// cylinder by 6.8 cm, seed 11 no. 15 the sphere by 1.0 cm, seed 30 no. 39 the cylinder by 0.7 cm):
+// riding the margin, the plan stepped its command by the slew (or twice it), the attitude loop's
+// rate feed-forward carried it past the step by a third for two periods, which the filter has not
+// (it approaches a step from below), and the plan, seeing that only once measured and then as a
+// residual lasting a second, chattered against the loop's momentum into the obstacle. With the
+// loop's identified overshoot of the steps sent carried over the next periods (fitAttitudeLag's
+// periodOvershoot) all three keep clear (docs/continuous-path.md, "Eighth pass").
+TEST(RandomSettings, DrawsThatRodeTheMarginIntoAnOvershootKeepClear) {
+  std::vector<RunRequest> requests;
+  for (const auto& [seed, number] : {std::pair<std::uint64_t, int>{3, 37}, {11, 15}, {30, 39}}) {
+    std::mt19937_64 rng(seed);
+    for (int i = 0; i < number; ++i) draw(rng);
+    requests.push_back({std::to_string(seed) + "/" + std::to_string(number), draw(rng)});
+  }
+  for (const FinishedRun& run : runBatch(requests, 0, nullptr, false)) {
+    const RunSummary& s = run.summary;
+    EXPECT_TRUE(s.warnings.empty()) << run.label;
+    EXPECT_FALSE(s.collision) << run.label << ": " << describe(run.scenario) << ": " << s.minClearance();
+    EXPECT_GT(s.minClearance(), 0.0) << run.label;
+    EXPECT_LE(s.finalTrackingError, 0.5) << run.label;
+  }
 }
 
 // The default lag model ("decaying") with position_mpc.command_slew "attitude" (not yet the default)
