@@ -104,6 +104,9 @@ class PositionMpcModel {
   Eigen::VectorXd realisedInputs(const Eigen::VectorXd& U, int periods = std::numeric_limits<int>::max()) const;
   const Vec3& lagTime() const { return lagTime_; }
   double lagShare() const { return lagShare_; }
+  // The realised input at the start's weight in period i's mean on `axis`: c rho^i, the complement
+  // of the filter's row sums (0 on an axis without a lag).
+  double startShare(int axis, int period) const;
 
   // A known input sequence D added to U whose period i is f_i d (the attitude lag of the lag
   // model) enters through these maps applied to D, each a (rows x 3) matrix times d: the tracking

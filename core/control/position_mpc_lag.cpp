@@ -119,9 +119,8 @@ const PositionMpc::LagMaps& PositionMpc::lagMaps() {
   const double rate = model_.lagTime().isZero(0.0) ? lagDecayRate_ : 1.0 / attitudeLagTime_;
   lagMaps_.factors = decayFactors(model_.steps(), params_.lagModel == LagModel::Held ? 0.0 : rate, sampleTime_);
   if (!model_.lagTime().isZero(0.0) && model_.lagShare() > 0.0) {
-    // The filter's start, with the loop's own mean share of a new command: c rho^i, c = 1 - share.
-    const double rho = std::exp(-sampleTime_ / attitudeLagTime_);
-    for (int i = 0; i < model_.steps(); ++i) lagMaps_.factors(i) = (1.0 - model_.lagShare()) * std::pow(rho, i);
+    // The filter's start, with the loop's own mean share of a new command (the horizontal axes').
+    for (int i = 0; i < model_.steps(); ++i) lagMaps_.factors(i) = model_.startShare(0, i);
   }
   composeMaps(lagMaps_, false);
   return lagMaps_;

@@ -265,6 +265,11 @@ Vec6 PositionMpcModel::contractionResponse(int remaining, const Eigen::VectorXd&
   return X;
 }
 
+double PositionMpcModel::startShare(int axis, int period) const {
+  if (!(lagTime_(axis) > 0.0)) return 0.0;
+  return lagStartWeight(sampleTime_, lagTime_(axis), lagShare_) * std::pow(std::exp(-sampleTime_ / lagTime_(axis)), period);
+}
+
 Eigen::VectorXd PositionMpcModel::realisedInputs(const Eigen::VectorXd& U, int periods) const {
   // The filter's own recursion (inputLagFilter): O(Pp) a call where its dense product was O(Pp^2),
   // and the contraction check calls it at every evaluation.
