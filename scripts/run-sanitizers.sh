@@ -41,7 +41,7 @@ if want asan; then
   # the 200-run GNSS study (12 s here, over its 120 s under ASan, and its slowest solves would meet
   # that budget and fly otherwise), and the 400-run RTK studies (13 s here, minutes under ASan: 400
   # flights of the code one flight covers); the estimator they exercise is flown by the other flight tests.
-  exclude=(-E "${MPC_ASAN_EXCLUDE-FiniteDifferenceOptionComputesTheSameSolutionTheSlowWay|GnssStudyOfTwoHundredRunsMeetsItsTargets|RtkStudyOfFourHundredRunsEndsWithinFiveCentimetres|RtkStudyUnderTheCandidateDefaultsEndsWithinFiveCentimetres}")
+  exclude=(-E "${MPC_ASAN_EXCLUDE-FiniteDifferenceOptionComputesTheSameSolutionTheSlowWay|GnssStudyOfTwoHundredRunsMeetsItsTargets|RtkStudyOfFourHundredRunsEndsWithinFiveCentimetres}")
   [ -z "${MPC_ASAN_EXCLUDE-x}" ] && exclude=()
   ctest --preset asan --parallel "$jobs" --timeout 900 "${exclude[@]}" || status=1
 fi

@@ -82,13 +82,13 @@ struct PositionMpcParams {
   double epsilon = 0.01;       // penalty singularity guard of eq. (22)
   double safetyMargin = 0.035;  // m added to every obstacle radius in constraint mode
   ContractionState contractionState = ContractionState::Measured;
-  LagModel lagModel = LagModel::Decaying;
+  LagModel lagModel = LagModel::Filtered;
   ObstacleMotion obstacleMotion = ObstacleMotion::Predicted;
   // Probability per flight that the obstacle margins drawn from the state estimate's covariance
   // allow (docs/estimation.md); +infinity (null in the file): off, only safetyMargin.
   double collisionRisk = 0.001;
   BetweenNodes betweenNodes = BetweenNodes::Chord;
-  CommandSlew commandSlew = CommandSlew::None;
+  CommandSlew commandSlew = CommandSlew::Attitude;
 };
 
 struct AttitudeMpcParams {

@@ -244,7 +244,11 @@ TEST(MissionImport, QGroundControlsSectionTestPlanImportsAndFlies) {
 }
 
 // The mission: a 10 m x 10 m building across the first leg, an inclusion fence 9 m east
-// of the path. Flown round the building, inside the fence, above the ground, every waypoint reached.
+// of the path. Flown round the building, inside the fence, above the ground, every waypoint reached,
+// the margin kept less 2 mm. Riding the wall at the margin, the plan turns its command away while
+// the last one still pushes the vehicle in; the loop realises about a quarter of a new command over
+// its first period, the exponential lag 0.42, and with the exponential's share in the filter the
+// plan expected to stop sooner and the vehicle kept 3.27 cm (docs/continuous-path.md, "Sixth pass").
 TEST(MissionImport, BuildingOnThePathIsFlownRoundInsideTheFence) {
   const MissionImport m = importMissionFile(fixture("building-on-the-path.plan"));
   ASSERT_TRUE(m.ok) << m.error;
@@ -279,7 +283,8 @@ TEST(MissionImport, BuildingOnThePathIsFlownRoundInsideTheFence) {
   EXPECT_TRUE(summary.arrived) << summary.finalDistanceToGoal;
 }
 
-// The same mission under position_mpc.command_slew "attitude": the plan rides the wall at the
+// The same mission under lag_model "decaying" (the defaults before "filtered") and command_slew
+// "attitude": the plan rides the wall at the
 // margin and the attitude loop's lag carries the vehicle a millimetre into it. There the rule of no
 // closer than now asked what a slew-limited command cannot do in one period, SLSQP's last iterate
 // on the infeasible problem turned into the wall, and once out of the margin again the face being
@@ -288,6 +293,7 @@ TEST(MissionImport, BuildingOnThePathIsFlownRoundInsideTheFence) {
 TEST(MissionImport, BuildingOnThePathUnderTheCommandSlewIsFlownRoundCollisionFree) {
   MissionImport m = importMissionFile(fixture("building-on-the-path.plan"));
   ASSERT_TRUE(m.ok) << m.error;
+  m.scenario.positionMpc.lagModel = LagModel::Decaying;
   m.scenario.positionMpc.commandSlew = CommandSlew::Attitude;
   Simulation sim(m.scenario);
   sim.runToEnd();
@@ -301,24 +307,6 @@ TEST(MissionImport, BuildingOnThePathUnderTheCommandSlewIsFlownRoundCollisionFre
     times.push_back(r.t);
   }
   EXPECT_EQ(firstBoundaryExit(m.scenario.boundaries, times, path).boundary, -1);
-  EXPECT_TRUE(summary.arrived) << summary.finalDistanceToGoal;
-}
-
-// The same under the defaults-to-be, lag_model "filtered" and command_slew "attitude": the margin
-// kept less 2 mm, as with today's defaults. Riding the wall at the margin, the plan turns its command
-// away while the last one still pushes the vehicle in; the loop realises about a quarter of a new
-// command over its first period, the exponential lag 0.42, so the plan expected to stop sooner and
-// the vehicle kept 3.27 cm (docs/continuous-path.md, "Sixth pass").
-TEST(MissionImport, BuildingOnThePathUnderTheCandidateDefaultsKeepsTheMargin) {
-  MissionImport m = importMissionFile(fixture("building-on-the-path.plan"));
-  ASSERT_TRUE(m.ok) << m.error;
-  m.scenario.positionMpc.lagModel = LagModel::Filtered;
-  m.scenario.positionMpc.commandSlew = CommandSlew::Attitude;
-  Simulation sim(m.scenario);
-  sim.runToEnd();
-  const RunSummary summary = summarizeRun(m.scenario, sim.records(), sim.wallSeconds());
-  EXPECT_FALSE(summary.collision);
-  EXPECT_GT(summary.minClearancePerObstacle[0], m.scenario.positionMpc.safetyMargin - 2e-3);
   EXPECT_TRUE(summary.arrived) << summary.finalDistanceToGoal;
 }
 

@@ -38,28 +38,15 @@ TEST(EstimationTargets, RtkSeedsThatCollidedBeforeStayClear) {
   }
 }
 
-// RTK-grade sensors, the study itself on seeds 1-400: none collides and the final error's
-// p95 is within 5 cm (5.2 cm before the gyro's delta angle was its 1 kHz samples integrated and
-// the filter's gyro bias walk EKF2's as EKF2 applies it; docs/estimation.md, 2026-12-25).
+// RTK-grade sensors, the study itself on seeds 1-400, and again on 5001-5400: none
+// collides and the final error's p95 is within 5 cm (5.2 cm before the gyro's delta angle was its
+// 1 kHz samples integrated and the filter's gyro bias walk EKF2's as EKF2 applies it,
+// docs/estimation.md; under lag_model "filtered" 4.88 and 5.16 cm before the loop's own
+// first-period share went into the filter and a contraction asked at a period's last sample was
+// released, docs/continuous-path.md, "Sixth pass").
 TEST(EstimationTargets, RtkStudyOfFourHundredRunsEndsWithinFiveCentimetres) {
   Scenario s = paperScenario();
   applySensorPreset(s.sensors, SensorPreset::Rtk);
-  MonteCarloTally tally;
-  for (int seed = 1; seed <= 400; ++seed) tally.add(flySeed(s, seed));
-  const MonteCarloStats stats = tally.stats();
-  EXPECT_EQ(stats.collision.successes, 0);
-  EXPECT_LE(stats.finalErrorP95, 0.05);
-}
-
-// The same study under the defaults-to-be, lag_model "filtered" and command_slew "attitude", on seeds
-// 1-400 and 5001-5400. With the loop's own first-period share in the filter (a quarter of a new
-// command) a contraction asked at a period's last sample was met by a kick the loop realised late,
-// on the estimate's noise: 4.88 and 5.16 cm (docs/continuous-path.md, "Sixth pass").
-TEST(EstimationTargets, RtkStudyUnderTheCandidateDefaultsEndsWithinFiveCentimetres) {
-  Scenario s = paperScenario();
-  applySensorPreset(s.sensors, SensorPreset::Rtk);
-  s.positionMpc.lagModel = LagModel::Filtered;
-  s.positionMpc.commandSlew = CommandSlew::Attitude;
   for (int first : {1, 5001}) {
     SCOPED_TRACE(first);
     MonteCarloTally tally;

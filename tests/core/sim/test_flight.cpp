@@ -1,5 +1,5 @@
-// Flight quality under the default settings (smooth reference, duration "auto", the decaying lag
-// model, the measured contraction state): on the paper's scenario and on every shipped scenario,
+// Flight quality under the default settings (smooth reference, duration "auto", the filtered lag
+// model and the command slew, the measured contraction state): on the paper's scenario and on every shipped scenario,
 // in constraint mode. The paper's literal settings are tested in test_paper.cpp.
 #include <gtest/gtest.h>
 
@@ -91,7 +91,7 @@ TEST(Flight, NoCollisionAndTheThreeCentimetreMarginKept) {
   }
 }
 
-// The shipped penalty files under the candidate defaults (`filtered`, with or without the slew):
+// The shipped penalty files under the default `filtered`, with or without the slew:
 // over the sphere as under `decaying` (19.9 cm clear) and round the cylinder (33.4 cm there). The
 // hard contraction, kept where its period ends inside the sphere, held both 21 cm inside it
 // (docs/continuous-path.md, "Sixth pass").
@@ -195,10 +195,7 @@ TEST(Flight, ThePositionContractionIsReleasedOnlyWhereNoPlanOrNoFreeEndPointCanM
 // left one release at the slalom's last pole to the solver for the 19 samples of its period
 // (302 of 321 structural with "filtered", 300 of 329 with "decaying"; now 302 of 306 and 301 of 311).
 TEST(Flight, UnderTheCommandSlewTheContractionIsReleasedOnlyWhereNoPlanCanMeetIt) {
-  expectReleasesStructural(flyConstraintScenarios([](Scenario& s) {
-    s.positionMpc.commandSlew = CommandSlew::Attitude;
-    s.positionMpc.lagModel = LagModel::Filtered;
-  }));
+  // With "filtered", the default, the test above.
   expectReleasesStructural(flyConstraintScenarios([](Scenario& s) {
     s.positionMpc.commandSlew = CommandSlew::Attitude;
     s.positionMpc.lagModel = LagModel::Decaying;

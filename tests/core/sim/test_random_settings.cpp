@@ -3,11 +3,11 @@
 // obstacles, each to be collision-free along the whole path or warned of by name before it flies,
 // and none diverging.
 //
-// Flown with position_mpc.lag_model "filtered" and command_slew "attitude", the defaults-to-be
+// Flown with the defaults, position_mpc.lag_model "filtered" and command_slew "attitude"
 // (docs/continuous-path.md, "Eighth pass": 0 of 1240 draws over seeds 20261224 and 1-30 collide, 2 of
-// 1200 over 31-60, none diverges). With the
-// present defaults, "decaying" and no slew, 2 of these 40 collide (before main 59fb06f 4 collided
-// and 1 diverged), so the test fails with them. MPC_RANDOM_SETTINGS_SEED, _COUNT, _LAG
+// 1200 over 31-60, none diverges). With the former defaults, "decaying" and no slew, 2 of these 40
+// collide (before main 59fb06f 4 collided and 1 diverged), so the test fails with them.
+// MPC_RANDOM_SETTINGS_SEED, _COUNT, _LAG
 // (none/held/decaying/filtered) and _SLEW (none/attitude) fly others, _DUMP=DIR saves each failing
 // draw as a scenario file for mpc-sim.
 #include <gtest/gtest.h>
@@ -31,9 +31,9 @@ constexpr int kBreachShare = 10;
 
 // One draw of the ranges: k1 1-10, Q1 0.5-40, S1 0.1-5, alpha1 0.1-0.9, lambda 0.5-3,
 // alpha2 0.05-0.5, speed 0.3-2 m/s (or `speeds`); everything else `base` (by default the paper's
-// scenario), constraint mode, with `lagModel` and `commandSlew`.
+// scenario), constraint mode, with `lagModel` and `commandSlew` (the defaults unless given).
 Scenario draw(std::mt19937_64& rng, const Scenario& base = paperScenario(), double slowest = 0.3, double fastest = 2,
-              LagModel lagModel = LagModel::Filtered, CommandSlew commandSlew = CommandSlew::Attitude) {
+              LagModel lagModel = PositionMpcParams{}.lagModel, CommandSlew commandSlew = PositionMpcParams{}.commandSlew) {
   auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
   Scenario s = base;
   s.avoidance = AvoidanceMode::Constraints;
@@ -125,25 +125,25 @@ TEST(RandomSettings, DrawsThatRodeTheMarginIntoAnOvershootKeepClear) {
   }
 }
 
-// The default lag model ("decaying") with position_mpc.command_slew "attitude" (not yet the default)
+// The former default lag model ("decaying", an operator's choice) with command_slew "attitude"
 // over three seeds: none of the 120 draws diverges. Without the slew the plans swung the commands bound to bound
 // faster than the attitude loop can turn, and 3 of these 120 (19 of 520 over 13 seeds) ended tens
 // to hundreds of metres from the goal, some with the vehicle upside down; with it none of 520.
 // Their collisions: 0 of these 120 (3 in the fourth pass, 18 of 520 in the third), but 2 of 320 on
 // seeds 13-20, so they are counted here, not asserted (docs/continuous-path.md, "Fifth pass").
-TEST(RandomSettings, TheDefaultLagModelsDrawsDivergeNowhere) {
+TEST(RandomSettings, TheDecayingLagModelsDrawsUnderTheSlewDivergeNowhere) {
   std::vector<RunRequest> requests;
   for (const std::uint64_t seed : {20261224ull, 1ull, 2ull}) {
     std::mt19937_64 rng(seed);
     for (int i = 0; i < 40; ++i)
-      requests.push_back({std::to_string(seed) + "/" + std::to_string(i), draw(rng, paperScenario(), 0.3, 2, PositionMpcParams{}.lagModel, CommandSlew::Attitude)});
+      requests.push_back({std::to_string(seed) + "/" + std::to_string(i), draw(rng, paperScenario(), 0.3, 2, LagModel::Decaying, CommandSlew::Attitude)});
   }
   int collisions = 0;
   for (const FinishedRun& run : runBatch(requests, 0, nullptr, false)) {
     collisions += run.summary.collision;
     EXPECT_LE(run.summary.finalTrackingError, 0.5) << run.label << ": " << describe(run.scenario);
   }
-  std::printf("%zu draws with the default lag model: %d collide\n", requests.size(), collisions);
+  std::printf("%zu draws with the decaying lag model: %d collide\n", requests.size(), collisions);
 }
 
 namespace {
