@@ -319,6 +319,8 @@ TEST(ScenarioJson, PaperSettingsAreOneCallAway) {
   back.estimator.kind = paperScenario().estimator.kind;
   back.positionMpc.collisionRisk = paperScenario().positionMpc.collisionRisk;
   back.positionMpc.betweenNodes = paperScenario().positionMpc.betweenNodes;
+  EXPECT_EQ(literal.positionMpc.commandSlew, CommandSlew::None);  // commands as free as the paper's
+  back.positionMpc.commandSlew = paperScenario().positionMpc.commandSlew;
   EXPECT_EQ(scenarioToJson(back), scenarioToJson(paperScenario()));
   // And back again: the defaults for exactly those settings, the rest kept.
   Scenario tuned = paperScenario();
