@@ -57,10 +57,6 @@ constexpr double kBoundBand = 1.0;
 // stiffens the elastic rows), 20 programmes short of 1e-6, and SLSQP took over at full rank
 // (40 ms); the miss no longer moves by then (docs/continuous-path.md, "Eighth pass").
 constexpr double kFilteredElasticStep = 1e-3;
-// Filtered: after a round that missed slew or bound rows, the slew rows whose change its plan
-// takes to a quarter of the slew or more (a band of 3/4, as kSlewBand), and the bound rows within
-// kBoundBand, join the problem.
-constexpr double kFilteredSlewBand = 0.75;
 // While the vehicle is inside an inflated obstacle, the first control moves at most this far from
 // the one applied at the last sample (per axis). Inside, the problem's solution is not continuous
 // in the estimate (there is more than one way out, and a fix moves the estimate by centimetres to
@@ -478,17 +474,6 @@ void PositionMpc::slsqpRounds(Sample& s) {
     x = model_.unwhiten(w);
   };
 
-  auto addNearRows = [&](const Eigen::VectorXd& x) {
-    pb.addNearSlewRows(x, kFilteredSlewBand);
-    for (int i = 0; i < n; ++i)
-      for (const bool upper : {true, false}) {
-        if (upper ? x(i) <= pb.upper(i) - kBoundBand : x(i) >= pb.lower(i) + kBoundBand) continue;
-        if (std::none_of(pb.boundRows.begin(), pb.boundRows.end(),
-                         [&](const BoundRow& b) { return b.index == i && b.upper == upper && !b.slew; }))
-          pb.boundRows.push_back({i, upper});
-      }
-  };
-
   // Solves from plan `x` (in U), growing the problem by whatever the solution violates that was
   // left out, at most kMaxRounds times; with the SQP, from within the bounds (docs/controllers.md).
   auto solveFrom = [&](Eigen::VectorXd& x) {
@@ -507,10 +492,6 @@ void PositionMpc::slsqpRounds(Sample& s) {
       if (missedChecks.empty() && missedBounds.empty()) return;
       pb.checks.insert(pb.checks.end(), missedChecks.begin(), missedChecks.end());
       pb.boundRows.insert(pb.boundRows.end(), missedBounds.begin(), missedBounds.end());
-      // Filtered: a plan pushed out of its slew and bounds leaves them a few rows a round (a second
-      // sample's plan from the first's command at its bounds: 11, 25, 70, 129 rows); the rows it
-      // comes near join with those it missed.
-      if (filteredLag && !missedBounds.empty()) addNearRows(x);
       if (reduce && options_.positionSqp && !missedBounds.empty()) x = clampToBounds(pb, x);
     }
   };
