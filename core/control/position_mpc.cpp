@@ -133,6 +133,17 @@ namespace {
 Eigen::VectorXd clampToBounds(const PositionMpc::Problem& pb, const Eigen::VectorXd& plan) {
   return plan.cwiseMax(pb.lower).cwiseMin(pb.upper);
 }
+// `plan` within its bounds and, period by period, within the slew of its previous (clamped) command
+// where the two intervals meet: a point that meets every bound and slew row.
+Eigen::VectorXd withinSlewAndBounds(const PositionMpc::Problem& pb, const Eigen::VectorXd& plan) {
+  Eigen::VectorXd x = clampToBounds(pb, plan);
+  for (int i = 3; i < x.size(); ++i) {
+    const double s = pb.slew(i % 3);
+    const double low = std::max(pb.lower(i), x(i - 3) - s), high = std::min(pb.upper(i), x(i - 3) + s);
+    if (std::isfinite(s) && low <= high) x(i) = std::min(std::max(x(i), low), high);
+  }
+  return x;
+}
 bool contractionHolds(const PositionMpc::Problem& pb, const Eigen::VectorXd& plan) {
   return pb.contractionExcess(plan) <= kConstraintTolerance;
 }
@@ -492,7 +503,10 @@ void PositionMpc::slsqpRounds(Sample& s) {
       if (missedChecks.empty() && missedBounds.empty()) return;
       pb.checks.insert(pb.checks.end(), missedChecks.begin(), missedChecks.end());
       pb.boundRows.insert(pb.boundRows.end(), missedBounds.begin(), missedBounds.end());
-      if (reduce && options_.positionSqp && !missedBounds.empty()) x = clampToBounds(pb, x);
+      // Filtered: from within the slew as well (the second sample's plan leaves it by tens of rows
+      // a round; started there, the SQP has only the contraction and the obstacles to meet).
+      if (reduce && options_.positionSqp && !missedBounds.empty())
+        x = filteredLag ? withinSlewAndBounds(pb, x) : clampToBounds(pb, x);
     }
   };
 

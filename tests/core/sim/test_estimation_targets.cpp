@@ -134,5 +134,24 @@ TEST(EstimationTargets, GnssSamplesThatRanLongUnderFilteredAreSettledWithoutSlsq
   }
 }
 
+// The second sample (t = 0.1) of a tenth of those runs leaves its slew by tens of rows a round
+// and is shown infeasible at m = 60-140 rows. Restarting each round from within the slew as well
+// as the bounds settles seeds 50 and 121 in 193 and 206 evaluations (240 and 270 from the bounds
+// alone; a third to a half of the instructions, docs/continuous-path.md, "Eighth pass").
+TEST(EstimationTargets, GnssSecondSamplesRestartFromWithinTheSlew) {
+  Scenario s = paperScenario();
+  applySensorPreset(s.sensors, SensorPreset::Gnss);
+  s.positionMpc.collisionRisk = 0.01;
+  for (int seed : {50, 121}) {
+    SCOPED_TRACE(seed);
+    s.environment.seed = static_cast<std::uint64_t>(seed);
+    Simulation sim(s);
+    sim.step();
+    sim.step();
+    ASSERT_EQ(sim.records().size(), 2u);
+    EXPECT_LE(sim.records()[1].positionEvaluations, 215) << "t = " << sim.records()[1].t;
+  }
+}
+
 }  // namespace
 }  // namespace mpc
