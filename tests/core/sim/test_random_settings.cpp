@@ -4,7 +4,7 @@
 // and none diverging.
 //
 // Flown with the defaults, position_mpc.lag_model "filtered" and command_slew "attitude"
-// (docs/continuous-path.md, "Eighth pass": 0 of 1240 draws over seeds 20261224 and 1-30 collide, 2 of
+// (docs/continuous-path.md, "Eighth pass": 0 of 1240 draws over seeds 20261224 and 1-30 collide, 1 of
 // 1200 over 31-60, none diverges). With the former defaults, "decaying" and no slew, 2 of these 40
 // collide (before main 59fb06f 4 collided and 1 diverged), so the test fails with them.
 // MPC_RANDOM_SETTINGS_SEED, _COUNT, _LAG
