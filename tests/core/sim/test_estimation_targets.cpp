@@ -79,11 +79,14 @@ TEST(EstimationTargets, GnssStudyOfTwoHundredRunsMeetsItsTargets) {
 // (a round started hundreds outside the bounds), 125 at 4.8 (a degenerate problem: the first
 // command at its bounds and a check point that only it moves) and 31 at 14.6 (a contraction out of
 // reach, its elastic miss falling only tenfold). Every iterative sample of those flights is now
-// settled by the SQP (docs/estimation.md, "GNSS solve times"), and the flights stay clear.
+// settled by the SQP (docs/estimation.md, "GNSS solve times"), and the flights stay clear. Flown
+// under the lag model and slew of then, "decaying" and "none"; the defaults' are below.
 TEST(EstimationTargets, GnssSamplesThatRanLongAreSettledWithoutSlsqp) {
   Scenario s = paperScenario();
   applySensorPreset(s.sensors, SensorPreset::Gnss);
   s.positionMpc.collisionRisk = 0.01;
+  s.positionMpc.lagModel = LagModel::Decaying;
+  s.positionMpc.commandSlew = CommandSlew::None;
   for (int seed : {158, 5060, 125, 31}) {
     SCOPED_TRACE(seed);
     s.environment.seed = static_cast<std::uint64_t>(seed);
@@ -105,7 +108,7 @@ TEST(EstimationTargets, GnssSamplesThatRanLongAreSettledWithoutSlsqp) {
   }
 }
 
-// The same study under lag_model filtered and command_slew attitude (the defaults to be): the
+// The same study under lag_model filtered and command_slew attitude (the defaults, set here): the
 // samples whose solves ran longest (20-50 ms of CPU, main 27f60e7) went to SLSQP after an elastic
 // SQP crept (seed 141 at t = 16.8, 10141 at 15.0) or proved the same problem infeasible round
 // after round while growing it by its missed slew rows (17 at t = 0.1: 367 evaluations, 10173 at
