@@ -24,6 +24,22 @@ RunSummary flySeed(Scenario s, int seed) {
   return summarizeRun(s, sim.records(), 0.0);
 }
 
+// PX4's GNSS figures (the sensors preset) with collision_risk 0.01: issue 21's GNSS study.
+Scenario gnssStudy() {
+  Scenario s = paperScenario();
+  applySensorPreset(s.sensors, SensorPreset::Gnss);
+  s.positionMpc.collisionRisk = 0.01;
+  return s;
+}
+
+// A GNSS flight kept clear, within 2 m of its path and ending within 1 m of it.
+void expectClearAndWithItsPath(const Scenario& s, const std::vector<SampleRecord>& records) {
+  const RunSummary summary = summarizeRun(s, records, 0.0);
+  EXPECT_FALSE(summary.collision) << "clearance " << summary.minClearance();
+  EXPECT_LE(summary.maxTrackingError, 2.0);
+  EXPECT_LE(summary.finalTrackingError, 1.0);
+}
+
 // RTK-grade sensors: no collision (0 of 400 asked), the path kept within the evasion's width.
 TEST(EstimationTargets, RtkSeedsThatCollidedBeforeStayClear) {
   Scenario s = paperScenario();
@@ -62,9 +78,7 @@ TEST(EstimationTargets, RtkStudyOfFourHundredRunsEndsWithinFiveCentimetres) {
 // (p95). Seeds picked because they failed once stopped being a test when the filter changed (a
 // seed's noise meets another estimate); the whole study's figures are what the operator reads.
 TEST(EstimationTargets, GnssStudyOfTwoHundredRunsMeetsItsTargets) {
-  Scenario s = paperScenario();
-  applySensorPreset(s.sensors, SensorPreset::Gnss);
-  s.positionMpc.collisionRisk = 0.01;
+  Scenario s = gnssStudy();
   MonteCarloTally tally;
   for (int seed = 1; seed <= 200; ++seed) tally.add(flySeed(s, seed));
   const MonteCarloStats stats = tally.stats();
@@ -82,9 +96,7 @@ TEST(EstimationTargets, GnssStudyOfTwoHundredRunsMeetsItsTargets) {
 // settled by the SQP (docs/estimation.md, "GNSS solve times"), and the flights stay clear. Flown
 // under the lag model and slew of then, "decaying" and "none"; the defaults' are below.
 TEST(EstimationTargets, GnssSamplesThatRanLongAreSettledWithoutSlsqp) {
-  Scenario s = paperScenario();
-  applySensorPreset(s.sensors, SensorPreset::Gnss);
-  s.positionMpc.collisionRisk = 0.01;
+  Scenario s = gnssStudy();
   s.positionMpc.lagModel = LagModel::Decaying;
   s.positionMpc.commandSlew = CommandSlew::None;
   for (int seed : {158, 5060, 125, 31}) {
@@ -101,10 +113,7 @@ TEST(EstimationTargets, GnssSamplesThatRanLongAreSettledWithoutSlsqp) {
           << "t = " << r.t << " " << toString(r.positionStatus);
     }
     EXPECT_GT(iterative, 20);
-    const RunSummary summary = summarizeRun(s, sim.records(), 0.0);
-    EXPECT_FALSE(summary.collision) << "clearance " << summary.minClearance();
-    EXPECT_LE(summary.maxTrackingError, 2.0);
-    EXPECT_LE(summary.finalTrackingError, 1.0);
+    expectClearAndWithItsPath(s, sim.records());
   }
 }
 
@@ -115,9 +124,7 @@ TEST(EstimationTargets, GnssSamplesThatRanLongAreSettledWithoutSlsqp) {
 // 14.8: 481). Now each iterative sample is settled by the SQP, none takes over 300 evaluations
 // (docs/continuous-path.md, "Eighth pass"), and the flights stay clear.
 TEST(EstimationTargets, GnssSamplesThatRanLongUnderFilteredAreSettledWithoutSlsqp) {
-  Scenario s = paperScenario();
-  applySensorPreset(s.sensors, SensorPreset::Gnss);
-  s.positionMpc.collisionRisk = 0.01;
+  Scenario s = gnssStudy();
   s.positionMpc.lagModel = LagModel::Filtered;
   s.positionMpc.commandSlew = CommandSlew::Attitude;
   for (int seed : {141, 10141, 17, 10173}) {
@@ -130,10 +137,7 @@ TEST(EstimationTargets, GnssSamplesThatRanLongUnderFilteredAreSettledWithoutSlsq
       EXPECT_TRUE(r.positionFastPath) << "t = " << r.t << " " << toString(r.positionStatus);
       EXPECT_LE(r.positionEvaluations, 300) << "t = " << r.t;
     }
-    const RunSummary summary = summarizeRun(s, sim.records(), 0.0);
-    EXPECT_FALSE(summary.collision) << "clearance " << summary.minClearance();
-    EXPECT_LE(summary.maxTrackingError, 2.0);
-    EXPECT_LE(summary.finalTrackingError, 1.0);
+    expectClearAndWithItsPath(s, sim.records());
   }
 }
 
@@ -142,9 +146,7 @@ TEST(EstimationTargets, GnssSamplesThatRanLongUnderFilteredAreSettledWithoutSlsq
 // as the bounds settles seeds 50 and 121 in 193 and 206 evaluations (240 and 270 from the bounds
 // alone; a third to a half of the instructions, docs/continuous-path.md, "Eighth pass").
 TEST(EstimationTargets, GnssSecondSamplesRestartFromWithinTheSlew) {
-  Scenario s = paperScenario();
-  applySensorPreset(s.sensors, SensorPreset::Gnss);
-  s.positionMpc.collisionRisk = 0.01;
+  Scenario s = gnssStudy();
   for (int seed : {50, 121}) {
     SCOPED_TRACE(seed);
     s.environment.seed = static_cast<std::uint64_t>(seed);
